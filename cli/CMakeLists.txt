@@ -1,0 +1,7 @@
+find_package(CLI11 REQUIRED)
+add_executable(vsgrasp main.cc)
+target_link_libraries(vsgrasp PRIVATE vsgrasp::model vsgrasp::datasets CLI11::CLI11
+                      nlohmann_json::nlohmann_json vsg_warnings)
+target_compile_definitions(vsgrasp PRIVATE VSG_VERSION="${PROJECT_VERSION}")
+set_target_properties(vsgrasp PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS vsgrasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,84 @@
+#pragma once
+/// @file
+/// The catalogue of built-in hands and objects, and loading a hand or an object by catalogue
+/// name or by file path.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "model/hand.h"
+#include "model/object.h"
+
+namespace vsg::datasets {
+
+/// A catalogue entry, for listings.
+struct CatalogueEntry {
+  std::string name;
+  std::string description;
+};
+
+/// Built-in hands: "dlr-hit-ii", "allegro-v4".
+std::vector<CatalogueEntry> BuiltinHands();
+/// Built-in objects: "glue-stick", "spray-bottle", "box", "sphere".
+std::vector<CatalogueEntry> BuiltinObjects();
+
+/// The default hand and object of the main job.
+inline constexpr std::string_view kDefaultHand = "dlr-hit-ii";
+inline constexpr std::string_view kDefaultObject = "glue-stick";
+
+/// URDF text of a built-in hand. @throws std::invalid_argument for an unknown name, listing
+/// the known ones.
+std::string_view BuiltinHandUrdf(std::string_view name);
+
+/// A loaded hand with the identity of the bytes it came from.
+struct LoadedHand {
+  model::Hand hand;
+  std::string name;    ///< catalogue name, or the file name
+  std::string sha256;  ///< of the URDF bytes
+};
+
+/// Loads a built-in hand by name, or a URDF file when `name_or_path` names an existing file
+/// (or contains a '/' or ends in ".urdf").
+/// @throws std::invalid_argument with the file, element and rule on bad input.
+LoadedHand LoadHand(std::string_view name_or_path);
+
+/// How to turn a mesh into an object.
+struct ObjectOptions {
+  std::optional<double> mass_kg;        ///< default: the built-in's own; files use the density
+  double density_kg_per_m3{500.0};      ///< for files without a mass
+  std::optional<double> friction;       ///< default: the built-in's own, 0.5 for files
+  bool repair{false};                   ///< merge coincident vertices and re-orient first
+};
+
+/// A mesh file read and validated, before it becomes an object.
+struct MeshInspection {
+  std::string name;                  ///< file name or built-in name
+  std::string format;                ///< "obj", "ply", "stl", "off", or "builtin"
+  std::string sha256;                ///< of the file bytes
+  model::TriangleMesh mesh;
+  model::MeshReport report;
+  std::vector<std::string> repairs;  ///< what repair changed, when requested
+};
+
+/// Reads and validates a mesh file. Geometric defects are reported, not thrown.
+/// @throws std::invalid_argument "mesh 'FILE': ..." for unreadable or malformed files.
+MeshInspection InspectMeshFile(const std::filesystem::path& path, bool repair = false);
+
+/// A loaded object with the identity of the bytes it came from.
+struct LoadedObject {
+  model::Object object;
+  std::string name;
+  std::string sha256;  ///< of the mesh file bytes; of the canonical description for built-ins
+  model::MeshReport report;
+  std::vector<std::string> repairs;
+};
+
+/// Loads a built-in object by name, or a mesh file (OBJ, PLY, STL, OFF) when `name_or_path`
+/// names a file.
+/// @throws std::invalid_argument naming the file and the rule when the mesh is invalid.
+LoadedObject LoadObject(std::string_view name_or_path, const ObjectOptions& options = {});
+
+}  // namespace vsg::datasets

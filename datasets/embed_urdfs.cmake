@@ -1,0 +1,12 @@
+# Writes OUT: a C++ file defining vsg::datasets::internal::BuiltinHandUrdfs().
+set(body "#include <string_view>\n#include <utility>\n#include <vector>\n\nnamespace vsg::datasets::internal {\n\nconst std::vector<std::pair<std::string_view, std::string_view>>& BuiltinHandUrdfs() {\n  static const std::vector<std::pair<std::string_view, std::string_view>> kHands = {\n")
+foreach(hand ${HANDS})
+  file(READ "${DIR}/${hand}.urdf" text)
+  string(FIND "${text}" ")vsgurdf\"" clash)
+  if(NOT clash EQUAL -1)
+    message(FATAL_ERROR "${hand}.urdf contains the raw-string delimiter )vsgurdf\"")
+  endif()
+  string(APPEND body "      {\"${hand}\", R\"vsgurdf(${text})vsgurdf\"},\n")
+endforeach()
+string(APPEND body "  };\n  return kHands;\n}\n\n}  // namespace vsg::datasets::internal\n")
+file(WRITE "${OUT}" "${body}")

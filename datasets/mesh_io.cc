@@ -1,0 +1,1 @@
+#include "datasets/mesh_io.h"

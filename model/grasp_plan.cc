@@ -1,0 +1,1 @@
+#include "model/grasp_plan.h"

@@ -1,0 +1,146 @@
+#pragma once
+/// @file
+/// GraspPlan: the contract between planning and execution (DESIGN.md "Data flow").
+///
+/// Frames: H is the hand base (palm root link) frame; W is the world frame, z up, the table
+/// top at z = 0; O is the object frame (the mesh's own frame). Units SI throughout.
+/// The JSON form is versioned by the `schema` field (kGraspPlanSchema); parsing is strict:
+/// unknown fields, missing fields, wrong types and non-finite numbers are errors that name the
+/// field by its JSON path (e.g. `fingers[2].approach_path[0].t_s`).
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "model/types.h"
+
+namespace vsg::model {
+
+/// Schema identifier written to and required in the `schema` field.
+inline constexpr std::string_view kGraspPlanSchema = "vsgrasp.grasp_plan/1";
+
+/// A file the plan was made for, by name and content hash.
+struct PlannedAsset {
+  std::string name;    ///< catalogue name ("dlr-hit-ii") or file name
+  std::string sha256;  ///< lowercase hex SHA-256 of the URDF / mesh bytes (64 characters)
+};
+
+/// A timed waypoint of a fingertip sphere centre in H.
+struct PathPoint {
+  double t_s{0.0};                                  ///< time since the approach start [s]
+  Eigen::Vector3d p_H_m{Eigen::Vector3d::Zero()};   ///< position in H [m]
+};
+
+/// One participating finger.
+struct PlannedFinger {
+  std::string name;  ///< a finger of the hand (thumb first in GraspPlan::fingers)
+  /// Planned contact point on the object surface, in H [m].
+  Eigen::Vector3d contact_point_H_m{Eigen::Vector3d::Zero()};
+  /// Inward surface normal at the contact (unit, pointing into the object), in H.
+  Eigen::Vector3d contact_normal_H{Eigen::Vector3d::UnitX()};
+  /// Fingertip-sphere-centre path from the preshape to the planned contact; times strictly
+  /// increasing, first at t = 0 (the preshape), last where the sphere touches the contact.
+  std::vector<PathPoint> approach_path;
+};
+
+/// Thumb → finger spring (paper eq. 2–4).
+struct ThumbSpring {
+  std::string finger;                   ///< the non-thumb end
+  double rest_length_m{0.05};           ///< l_0
+  double stiffness_N_per_m{220.0};      ///< K_1i
+  double damping_N_s_per_m{100.0};      ///< D_1i along the spring
+};
+
+/// Collision-avoidance spring between adjacent non-thumb fingers (paper eq. 8–10).
+struct CollisionSpring {
+  std::string finger_a;
+  std::string finger_b;
+  double safe_distance_m{0.03};         ///< l_safe
+  double stiffness_N_per_m{160.0};      ///< K_ic
+  double damping_N_s_per_m{80.0};       ///< D_ic
+};
+
+/// Contact detection on the external joint torque (paper phase 2).
+struct ContactDetection {
+  double threshold_N_m{0.05};        ///< |filtered τ_ext| above this on any joint of the finger
+  double filter_cutoff_Hz{100.0};    ///< first-order low-pass on τ_ext
+  double min_duration_s{0.002};      ///< the threshold must be exceeded this long
+};
+
+/// Cartesian impedance of the approach phase (phase 1).
+struct ApproachImpedance {
+  double stiffness_N_per_m{300.0};   ///< K_c, isotropic
+  double damping_N_s_per_m{6.0};     ///< D_c, isotropic
+};
+
+/// Torque feedback, eq. 11: τ_m = K_τ (τ_adam + τ_col) + (I − K_τ) τ_s.
+struct TorqueFeedback {
+  double k_tau{1.0};                 ///< k_τ ≥ 1 on every joint; 1 disables the feedback
+};
+
+/// When the grasp counts as complete (phase 5).
+struct Completion {
+  double rest_speed_m_per_s{0.01};   ///< every fingertip slower than this ...
+  double hold_time_s{0.2};           ///< ... for this long, with every finger in contact
+};
+
+/// The hand carried by the arm: pose at the grasp and the approach / lift motion in W.
+struct ArmMotion {
+  /// Pose of H in W at the end of the approach (the grasp pose).
+  Eigen::Isometry3d X_WH_grasp{Eigen::Isometry3d::Identity()};
+  /// Unit direction in W the palm travels along during the arm approach (e.g. (0,0,-1) from
+  /// above); the palm starts `approach_distance_m` back along it.
+  Eigen::Vector3d approach_direction_W{0.0, 0.0, -1.0};
+  double approach_distance_m{0.05};
+  double approach_duration_s{0.5};
+  double lift_height_m{0.05};
+  double lift_duration_s{0.5};
+  double hold_duration_s{1.0};
+};
+
+/// Predicted grasp quality of the planned contacts.
+struct PredictedQuality {
+  double epsilon{0.0};       ///< Ferrari–Canny ε, L1 grasp wrench space
+  double volume{0.0};        ///< hull volume
+  bool force_closure{false};
+  std::string convention;    ///< e.g. "L1 GWS, 8-edge pyramids, mu=0.5, torque/rho, rho=max radius 0.051 m"
+};
+
+/// A complete precision-grasp plan.
+struct GraspPlan {
+  std::string planner_version;
+  PlannedAsset hand;
+  PlannedAsset object;
+  /// Object pose in H that the plan assumes (at the grasp pose of the arm).
+  Eigen::Isometry3d X_HO{Eigen::Isometry3d::Identity()};
+  /// Approach label: "top" or "side" (informative; the motion is ArmMotion).
+  std::string approach{"top"};
+  ArmMotion arm;
+  /// Participating fingers, thumb first.
+  std::vector<PlannedFinger> fingers;
+  /// Preshape: every actuated joint of the hand by name [rad] / [m].
+  std::vector<std::pair<std::string, double>> preshape;
+  std::vector<ThumbSpring> thumb_springs;          ///< n − 1 springs
+  std::vector<CollisionSpring> collision_springs;  ///< n − 2 springs
+  ContactDetection contact_detection;
+  ApproachImpedance impedance;
+  TorqueFeedback torque_feedback;
+  Completion completion;
+  PredictedQuality quality;
+  /// Free-text explanation of the planner's choices (finger form, springs).
+  std::string rationale;
+};
+
+/// Serialises to the JSON form (pretty-printed, 2-space indent).
+std::string ToJson(const GraspPlan& plan);
+
+/// Parses and validates the JSON form. `source` names the document in messages.
+/// @throws std::invalid_argument "plan 'SOURCE': FIELD: RULE" on any schema violation.
+GraspPlan GraspPlanFromJson(std::string_view json, std::string_view source);
+
+/// Checks the plan's internal consistency (thumb first, spring count n−1 / n−2, springs name
+/// participating fingers, path times increasing, positive stiffness, k_tau ≥ 1, …).
+/// @throws std::invalid_argument naming the field and the rule.
+void ValidateGraspPlan(const GraspPlan& plan, std::string_view source);
+
+}  // namespace vsg::model

@@ -1,0 +1,1 @@
+#include "model/sha256.h"

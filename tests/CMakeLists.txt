@@ -1,0 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# vsg_add_test(NAME SOURCES ... LIBS ... [LABELS ...])
+# Test data beside the tests is reached through VSG_TEST_DATA_DIR; the YCB meshes through the
+# VSG_YCB_DIR environment variable that CTest sets (tests skip, saying so, when it is absent).
+function(vsg_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  list(GET ARG_SOURCES 0 first)
+  if(NOT EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${first}")  # TEMPORARY while modules land
+    message(STATUS "vsgrasp: ${name} not yet written, skipped")
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main vsg_warnings)
+  target_compile_definitions(${name} PRIVATE
+    VSG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(${name}
+    PROPERTIES ENVIRONMENT "VSG_YCB_DIR=${VSG_YCB_DIR}" LABELS "${ARG_LABELS}"
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(module model datasets executor planner sim hardware analysis reports cli)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt")
+    add_subdirectory(${module})
+  endif()
+endforeach()

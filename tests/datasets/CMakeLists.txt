@@ -1,0 +1,2 @@
+vsg_add_test(datasets_mesh_io_test SOURCES mesh_io_test.cc LIBS vsgrasp::datasets vsgrasp::model)
+vsg_add_test(datasets_catalogue_test SOURCES catalogue_test.cc LIBS vsgrasp::datasets vsgrasp::model)
