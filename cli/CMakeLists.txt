@@ -1,5 +1,5 @@
 find_package(CLI11 REQUIRED)
-add_executable(vsgrasp main.cc)
+add_executable(vsgrasp main.cc inspect.cc)
 target_link_libraries(vsgrasp PRIVATE vsgrasp::model vsgrasp::datasets CLI11::CLI11
                       nlohmann_json::nlohmann_json vsg_warnings)
 target_compile_definitions(vsgrasp PRIVATE VSG_VERSION="${PROJECT_VERSION}")

@@ -1,1 +1,89 @@
-int main() { return 0; }
+// The `vsgrasp` command: the only place that parses flags.
+
+#include <CLI/CLI.hpp>
+
+#include <exception>
+#include <functional>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+#include "cli/commands.h"
+
+namespace {
+
+using vsg::cli::Io;
+
+// Runs one subcommand, mapping exceptions to the documented exit codes.
+int Guarded(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "vsgrasp: error: " << e.what() << "\n";
+    return vsg::cli::kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "vsgrasp: internal error: " << e.what() << "\n";
+    return vsg::cli::kExitInternal;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"vsgrasp: virtual-spring adaptive compliant grasps for multi-finger hands\n"
+               "(plan preshapes from meshes, simulate coverage, execute on hardware)"};
+  app.set_version_flag("--version", std::string("vsgrasp ") + VSG_VERSION);
+  app.require_subcommand(1);
+  Io io{std::cout, std::cerr};
+  std::function<int()> run;
+
+  bool json = false;
+  auto add_json = [&](CLI::App* sub) {
+    sub->add_flag("--json", json, "Machine-readable JSON output on stdout");
+  };
+
+  CLI::App* hands = app.add_subcommand("hands", "List the built-in hands");
+  add_json(hands);
+  hands->callback([&] { run = [&] { return vsg::cli::RunHands(json, io); }; });
+
+  CLI::App* objects = app.add_subcommand("objects", "List the built-in objects");
+  add_json(objects);
+  objects->callback([&] { run = [&] { return vsg::cli::RunObjects(json, io); }; });
+
+  vsg::cli::InspectOptions inspect;
+  double inspect_mass_kg = 0.0;
+  CLI::App* insp = app.add_subcommand(
+      "inspect", "Summarise a hand (fingers, joints, DOF, limits, kinematics) or an object mesh "
+                 "(statistics, validation verdict, dimensions, mass properties)");
+  insp->add_option("target", inspect.target,
+                   "Built-in hand or object name, a .urdf file, or an OBJ/PLY/STL/OFF mesh")
+      ->required();
+  insp->add_option("--joints", inspect.joints,
+                   "Hands: configuration NAME=RAD,... (others at 0 clamped into their limits)");
+  insp->add_option("--mass-kg", inspect_mass_kg, "Objects: scale mass properties to this mass [kg]")
+      ->check(CLI::PositiveNumber);
+  insp->add_option("--density", inspect.density_kg_per_m3,
+                   "Mesh files: density for the mass properties [kg/m³] (default 500)")
+      ->check(CLI::PositiveNumber);
+  insp->add_flag("--repair", inspect.repair,
+                 "Mesh files: merge coincident vertices and re-orient before validating");
+  add_json(insp);
+  insp->callback([&] {
+    if (inspect_mass_kg > 0.0) inspect.mass_kg = inspect_mass_kg;
+    inspect.json = json;
+    run = [&] { return vsg::cli::RunInspect(inspect, io); };
+  });
+
+  CLI::App* demo = app.add_subcommand(
+      "demo", "The main job on the built-in default hand and object");
+  add_json(demo);
+  demo->callback([&] { run = [&] { return vsg::cli::RunDemo(json, io); }; });
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? vsg::cli::kExitOk : vsg::cli::kExitUsage;
+  }
+  return Guarded(run);
+}

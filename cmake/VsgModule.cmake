@@ -9,7 +9,8 @@ function(vsg_add_module name)
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME vsgrasp_${name})
   target_include_directories(${target} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/vsgrasp>)
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/vsgrasp>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS}
                         $<BUILD_INTERFACE:vsg_warnings>)
   target_compile_features(${target} PUBLIC cxx_std_20)

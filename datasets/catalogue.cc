@@ -1,1 +1,175 @@
 #include "datasets/catalogue.h"
+
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+
+#include "datasets/mesh_io.h"
+#include "datasets/primitives.h"
+#include "model/sha256.h"
+
+namespace vsg::datasets {
+namespace internal {
+// Defined in the file generated from datasets/hands/*.urdf (embed_urdfs.cmake).
+const std::vector<std::pair<std::string_view, std::string_view>>& BuiltinHandUrdfs();
+}  // namespace internal
+
+namespace {
+
+// The built-in objects. Numbers: glue stick and spray bottle from the paper (φ30 mm and φ50 mm
+// cylinders; lengths and masses are typical of such products, our choice); box and sphere are
+// ours. Friction 0.5 is a typical fingertip-rubber-on-plastic value (an estimate).
+struct BuiltinObject {
+  std::string_view name;
+  std::string_view description;
+  model::Primitive primitive;
+  double mass_kg;
+  double friction;
+};
+
+const std::vector<BuiltinObject>& Objects() {
+  using K = model::Primitive::Kind;
+  static const std::vector<BuiltinObject> kObjects = {
+      {"glue-stick", "cylinder φ30 mm × 100 mm, 40 g (the paper's 2- and 3-finger object)",
+       {K::kCylinder, 0.015, 0.100, Eigen::Vector3d::Zero()}, 0.040, 0.5},
+      {"spray-bottle", "cylinder φ50 mm × 200 mm, 350 g (the paper's 5-finger object)",
+       {K::kCylinder, 0.025, 0.200, Eigen::Vector3d::Zero()}, 0.350, 0.5},
+      {"box", "box 50 × 40 × 90 mm, 120 g",
+       {K::kBox, 0.0, 0.0, Eigen::Vector3d(0.050, 0.040, 0.090)}, 0.120, 0.5},
+      {"sphere", "sphere φ60 mm, 100 g", {K::kSphere, 0.030, 0.0, Eigen::Vector3d::Zero()},
+       0.100, 0.5},
+  };
+  return kObjects;
+}
+
+std::string ReadFileBytes(const std::filesystem::path& path, std::string_view what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw std::invalid_argument(std::string(what) + " '" + path.string() +
+                                "': cannot open the file for reading");
+  }
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) {
+    throw std::invalid_argument(std::string(what) + " '" + path.string() + "': read error");
+  }
+  return bytes;
+}
+
+std::string KnownNames(const std::vector<CatalogueEntry>& entries) {
+  std::string s;
+  for (const auto& e : entries) s += (s.empty() ? "" : ", ") + e.name;
+  return s;
+}
+
+std::string CanonicalDescription(const BuiltinObject& o) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "vsgrasp builtin object v1 " << o.name << ' ' << model::ToString(o.primitive.kind)
+    << " r=" << o.primitive.radius_m << " h=" << o.primitive.height_m << " box="
+    << o.primitive.box_size_m.transpose() << " m=" << o.mass_kg << " mu=" << o.friction;
+  return s.str();
+}
+
+}  // namespace
+
+std::vector<CatalogueEntry> BuiltinHands() {
+  return {
+      {"dlr-hit-ii", "DLR/HIT Hand II: 5 fingers, 20 joints, 15 DOF (distal joint coupled 1:1)"},
+      {"allegro-v4", "Wonik Allegro Hand V4: 4 fingers, 16 joints, 16 DOF, CAN bus"},
+  };
+}
+
+std::vector<CatalogueEntry> BuiltinObjects() {
+  std::vector<CatalogueEntry> out;
+  for (const auto& o : Objects()) out.push_back({std::string(o.name), std::string(o.description)});
+  return out;
+}
+
+std::string_view BuiltinHandUrdf(std::string_view name) {
+  for (const auto& [n, urdf] : internal::BuiltinHandUrdfs()) {
+    if (n == name) return urdf;
+  }
+  throw std::invalid_argument("unknown hand '" + std::string(name) +
+                              "' (built-in hands: " + KnownNames(BuiltinHands()) +
+                              "; or give the path of a .urdf file)");
+}
+
+LoadedHand LoadHand(std::string_view name_or_path) {
+  for (const auto& [n, urdf] : internal::BuiltinHandUrdfs()) {
+    if (n == name_or_path) {
+      return {model::Hand::FromUrdf(urdf, "builtin:" + std::string(n)), std::string(n),
+              model::Sha256Hex(urdf)};
+    }
+  }
+  const std::filesystem::path path(name_or_path);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    if (name_or_path.find('/') != std::string_view::npos || path.extension() == ".urdf") {
+      throw std::invalid_argument("URDF '" + path.string() + "': no such file");
+    }
+    BuiltinHandUrdf(name_or_path);  // throws the "unknown hand" message
+  }
+  const std::string bytes = ReadFileBytes(path, "URDF");
+  return {model::Hand::FromUrdf(bytes, path.string()), path.filename().string(),
+          model::Sha256Hex(bytes)};
+}
+
+MeshInspection InspectMeshFile(const std::filesystem::path& path, bool repair) {
+  MeshInspection out;
+  out.name = path.filename().string();
+  out.format = std::string(ToString(MeshFormatFromPath(path)));
+  out.sha256 = model::Sha256Hex(ReadFileBytes(path, "mesh"));
+  out.mesh = ReadMesh(path);
+  if (repair) out.repairs = RepairMesh(&out.mesh);
+  out.report = model::ValidateMesh(out.mesh);
+  return out;
+}
+
+LoadedObject LoadObject(std::string_view name_or_path, const ObjectOptions& options) {
+  for (const BuiltinObject& o : Objects()) {
+    if (o.name != name_or_path) continue;
+    const double mass = options.mass_kg.value_or(o.mass_kg);
+    const double mu = options.friction.value_or(o.friction);
+    const std::string name(o.name);
+    model::Object object = [&] {
+      switch (o.primitive.kind) {
+        case model::Primitive::Kind::kCylinder:
+          return MakeCylinderObject(name, o.primitive.radius_m, o.primitive.height_m, mass, mu);
+        case model::Primitive::Kind::kBox:
+          return MakeBoxObject(name, o.primitive.box_size_m, mass, mu);
+        case model::Primitive::Kind::kSphere:
+          return MakeSphereObject(name, o.primitive.radius_m, mass, mu);
+        case model::Primitive::Kind::kCapsule:
+          return MakeCapsuleObject(name, o.primitive.radius_m, o.primitive.height_m, mass, mu);
+      }
+      throw std::logic_error("unhandled primitive");
+    }();
+    LoadedObject out{std::move(object), name, model::Sha256Hex(CanonicalDescription(o)), {}, {}};
+    out.report = model::ValidateMesh(out.object.mesh);
+    return out;
+  }
+  const std::filesystem::path path(name_or_path);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    if (name_or_path.find('/') != std::string_view::npos || path.has_extension()) {
+      throw std::invalid_argument("mesh '" + path.string() + "': no such file");
+    }
+    throw std::invalid_argument("unknown object '" + std::string(name_or_path) +
+                                "' (built-in objects: " + KnownNames(BuiltinObjects()) +
+                                "; or give the path of an OBJ, PLY, STL or OFF file)");
+  }
+  MeshInspection inspection = InspectMeshFile(path, options.repair);
+  if (!inspection.report.ok()) {
+    std::string why;
+    for (const auto& issue : inspection.report.issues) why += (why.empty() ? "" : "; ") + issue.message;
+    throw std::invalid_argument("mesh '" + path.string() + "': " + why);
+  }
+  model::Object object =
+      model::MakeObject(inspection.name, inspection.mesh, options.mass_kg.value_or(0.0),
+                        options.density_kg_per_m3, options.friction.value_or(0.5));
+  return {std::move(object), inspection.name, inspection.sha256, inspection.report,
+          inspection.repairs};
+}
+
+}  // namespace vsg::datasets

@@ -25,3 +25,11 @@ foreach(module model datasets executor planner sim hardware analysis reports cli
     add_subdirectory(${module})
   endif()
 endforeach()
+
+# find_package(vsgrasp) from an install: install this build, build a tiny consumer against it.
+add_test(NAME install_consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+          -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/install_consumer
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_consumer_work
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_consumer/run_consumer.cmake)
+set_tests_properties(install_consumer PROPERTIES LABELS install)

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Installs everything, builds and runs every test:
+#   1. Release build, warnings as errors, the whole CTest suite (unit, integration,
+#      install-consumer, real-kernel CAN under qemu, headless-browser report);
+#   2. an AddressSanitizer + UndefinedBehaviorSanitizer build running all tests but those
+#      labelled `slow` or `qemu`.
+# Prints a closing line "tests: N passed, N failed".
+set -euo pipefail
+cd "$(dirname "$0")/.."
+start=$(date +%s)
+bash scripts/install-deps.sh --test
+jobs=$(nproc)
+
+cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DVSG_WERROR=ON >/dev/null
+cmake --build build/release -j"$jobs"
+built=$(date +%s)
+echo "test-all: release build took $((built - start)) s"
+rc1=0
+ctest --test-dir build/release --output-on-failure -j"$jobs" --timeout 1500 \
+  --output-junit "$PWD/build/release/ctest-junit.xml" || rc1=$?
+
+cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DVSG_SANITIZE=ON -DVSG_WERROR=ON \
+  -DVSG_BUILD_BENCH=OFF >/dev/null
+cmake --build build/asan -j"$jobs"
+rc2=0
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir build/asan --output-on-failure -j"$jobs" -LE 'slow|qemu|install' \
+  --timeout 1500 --output-junit "$PWD/build/asan/ctest-junit.xml" || rc2=$?
+
+summary() {  # passed failed skipped from a JUnit file
+  python3 - "$1" <<'PY'
+import sys, xml.etree.ElementTree as ET
+r = ET.parse(sys.argv[1]).getroot()
+t = int(r.get("tests", 0)); f = int(r.get("failures", 0)) + int(r.get("errors", 0))
+s = int(r.get("skipped", 0)) + int(r.get("disabled", 0))
+print(t - f - s, f, s)
+PY
+}
+read -r p1 f1 s1 < <(summary build/release/ctest-junit.xml)
+read -r p2 f2 s2 < <(summary build/asan/ctest-junit.xml)
+end=$(date +%s)
+echo "test-all: release ${p1} passed, ${f1} failed, ${s1} skipped; asan+ubsan ${p2} passed, ${f2} failed, ${s2} skipped; $((end - start)) s in all"
+echo "tests: $((p1 + p2)) passed, $((f1 + f2)) failed, $((s1 + s2)) skipped"
+if [[ $rc1 -ne 0 || $rc2 -ne 0 ]]; then exit 1; fi

@@ -1,0 +1,5 @@
+vsg_add_test(cli_test SOURCES cli_test.cc LIBS nlohmann_json::nlohmann_json Eigen3::Eigen)
+if(TARGET cli_test)
+  target_compile_definitions(cli_test PRIVATE VSG_CLI_PATH="$<TARGET_FILE:vsgrasp>")
+  add_dependencies(cli_test vsgrasp)
+endif()
