@@ -131,8 +131,11 @@ json HandJson(const datasets::LoadedHand& loaded, const model::HandVector& q) {
 
   model::HandKinematics kin(hand);
   kin.Update(q);
-  json config = json::object();
-  for (int k = 0; k < hand.num_coordinates(); ++k) config[hand.coordinate_joint(k).name] = q[k];
+  // In coordinate order (thumb first), as [name, value] pairs.
+  json config = json::array();
+  for (int k = 0; k < hand.num_coordinates(); ++k) {
+    config.push_back({hand.coordinate_joint(k).name, q[k]});
+  }
   j["configuration_rad"] = config;
   json kinematics = json::array();
   for (int fi = 0; fi < hand.num_fingers(); ++fi) {
@@ -169,7 +172,7 @@ void PrintHand(const json& j, std::ostream& out) {
         << ": " << f["dof"] << " DOF, tip sphere r = " << std::setprecision(1)
         << 1000.0 * f["sphere_radius_m"].get<double>() << " mm\n";
     for (const auto& jj : f["joints"]) {
-      out << "    " << std::left << std::setw(16) << jj["name"].get<std::string>() << std::setw(11)
+      out << "    " << std::left << std::setw(18) << jj["name"].get<std::string>() << std::setw(11)
           << jj["type"].get<std::string>() << std::right;
       if (jj.contains("lower")) {
         out << std::setprecision(1) << std::setw(7) << jj["lower"].get<double>() * 180.0 / M_PI
@@ -186,8 +189,9 @@ void PrintHand(const json& j, std::ostream& out) {
     }
   }
   out << "  at the configuration (rad):";
-  for (const auto& [name, value] : j["configuration_rad"].items()) {
-    out << " " << name << "=" << std::setprecision(3) << value.get<double>();
+  for (const auto& entry : j["configuration_rad"]) {
+    out << " " << entry[0].get<std::string>() << "=" << std::setprecision(3)
+        << entry[1].get<double>();
   }
   out << "\n";
   for (const auto& k : j["kinematics"]) {

@@ -5,11 +5,14 @@
 /// Frames: H is the hand base (palm root link) frame; W is the world frame, z up, the table
 /// top at z = 0; O is the object frame (the mesh's own frame). Units SI throughout.
 /// The JSON form is versioned by the `schema` field (kGraspPlanSchema); parsing is strict:
-/// unknown fields, missing fields, wrong types and non-finite numbers are errors that name the
-/// field by its JSON path (e.g. `fingers[2].approach_path[0].t_s`).
+/// unknown fields, duplicate fields, missing fields, wrong types and non-finite numbers are
+/// errors that name the field by its JSON path (e.g. `fingers[2].approach_path[0].t_s`).
+/// docs/grasp-plan.md documents every field of the JSON form with its unit and rule.
 
+#include <array>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "model/types.h"
@@ -19,6 +22,9 @@ namespace vsg::model {
 /// Schema identifier written to and required in the `schema` field.
 inline constexpr std::string_view kGraspPlanSchema = "vsgrasp.grasp_plan/1";
 
+/// Tolerance on the norm of unit vectors and quaternions: |‖v‖ − 1| ≤ this.
+inline constexpr double kGraspPlanUnitTolerance = 1e-6;
+
 /// A file the plan was made for, by name and content hash.
 struct PlannedAsset {
   std::string name;    ///< catalogue name ("dlr-hit-ii") or file name
@@ -27,8 +33,8 @@ struct PlannedAsset {
 
 /// A timed waypoint of a fingertip sphere centre in H.
 struct PathPoint {
-  double t_s{0.0};                                  ///< time since the approach start [s]
-  Eigen::Vector3d p_H_m{Eigen::Vector3d::Zero()};   ///< position in H [m]
+  double t_s{0.0};                                 ///< time since the approach start [s]
+  Eigen::Vector3d p_H_m{Eigen::Vector3d::Zero()};  ///< position in H [m]
 };
 
 /// One participating finger.
@@ -45,43 +51,44 @@ struct PlannedFinger {
 
 /// Thumb → finger spring (paper eq. 2–4).
 struct ThumbSpring {
-  std::string finger;                   ///< the non-thumb end
-  double rest_length_m{0.05};           ///< l_0
-  double stiffness_N_per_m{220.0};      ///< K_1i
-  double damping_N_s_per_m{100.0};      ///< D_1i along the spring
+  std::string finger;               ///< the non-thumb end
+  double rest_length_m{0.05};       ///< l_0
+  double stiffness_N_per_m{220.0};  ///< K_1i
+  double damping_N_s_per_m{100.0};  ///< D_1i along the spring
 };
 
 /// Collision-avoidance spring between adjacent non-thumb fingers (paper eq. 8–10).
+/// collision_springs[j] joins fingers[j + 1] (finger_a) and fingers[j + 2] (finger_b).
 struct CollisionSpring {
   std::string finger_a;
   std::string finger_b;
-  double safe_distance_m{0.03};         ///< l_safe
-  double stiffness_N_per_m{160.0};      ///< K_ic
-  double damping_N_s_per_m{80.0};       ///< D_ic
+  double safe_distance_m{0.03};     ///< l_safe
+  double stiffness_N_per_m{160.0};  ///< K_ic
+  double damping_N_s_per_m{80.0};   ///< D_ic
 };
 
 /// Contact detection on the external joint torque (paper phase 2).
 struct ContactDetection {
-  double threshold_N_m{0.05};        ///< |filtered τ_ext| above this on any joint of the finger
-  double filter_cutoff_Hz{100.0};    ///< first-order low-pass on τ_ext
-  double min_duration_s{0.002};      ///< the threshold must be exceeded this long
+  double threshold_N_m{0.05};      ///< |filtered τ_ext| above this on any joint of the finger
+  double filter_cutoff_Hz{100.0};  ///< first-order low-pass on τ_ext
+  double min_duration_s{0.002};    ///< the threshold must be exceeded this long
 };
 
 /// Cartesian impedance of the approach phase (phase 1).
 struct ApproachImpedance {
-  double stiffness_N_per_m{300.0};   ///< K_c, isotropic
-  double damping_N_s_per_m{6.0};     ///< D_c, isotropic
+  double stiffness_N_per_m{300.0};  ///< K_c, isotropic
+  double damping_N_s_per_m{6.0};    ///< D_c, isotropic
 };
 
 /// Torque feedback, eq. 11: τ_m = K_τ (τ_adam + τ_col) + (I − K_τ) τ_s.
 struct TorqueFeedback {
-  double k_tau{1.0};                 ///< k_τ ≥ 1 on every joint; 1 disables the feedback
+  double k_tau{1.0};  ///< k_τ ≥ 1 on every joint; 1 disables the feedback
 };
 
 /// When the grasp counts as complete (phase 5).
 struct Completion {
-  double rest_speed_m_per_s{0.01};   ///< every fingertip slower than this ...
-  double hold_time_s{0.2};           ///< ... for this long, with every finger in contact
+  double rest_speed_m_per_s{0.01};  ///< every fingertip slower than this ...
+  double hold_time_s{0.2};          ///< ... for this long, with every finger in contact
 };
 
 /// The hand carried by the arm: pose at the grasp and the approach / lift motion in W.
@@ -91,19 +98,30 @@ struct ArmMotion {
   /// Unit direction in W the palm travels along during the arm approach (e.g. (0,0,-1) from
   /// above); the palm starts `approach_distance_m` back along it.
   Eigen::Vector3d approach_direction_W{0.0, 0.0, -1.0};
-  double approach_distance_m{0.05};
-  double approach_duration_s{0.5};
-  double lift_height_m{0.05};
-  double lift_duration_s{0.5};
-  double hold_duration_s{1.0};
+  double approach_distance_m{0.05};  ///< ≥ 0 [m]
+  double approach_duration_s{0.5};   ///< > 0 [s]
+  double lift_height_m{0.05};        ///< > 0 [m], along +z of W
+  double lift_duration_s{0.5};       ///< > 0 [s]
+  double hold_duration_s{1.0};       ///< > 0 [s], holding after the lift
 };
 
 /// Predicted grasp quality of the planned contacts.
 struct PredictedQuality {
-  double epsilon{0.0};       ///< Ferrari–Canny ε, L1 grasp wrench space
-  double volume{0.0};        ///< hull volume
+  double epsilon{0.0};  ///< Ferrari–Canny ε, L1 grasp wrench space (≥ 0)
+  double volume{0.0};   ///< hull volume (≥ 0)
   bool force_closure{false};
-  std::string convention;    ///< e.g. "L1 GWS, 8-edge pyramids, mu=0.5, torque/rho, rho=max radius 0.051 m"
+  std::string
+      convention;  ///< e.g. "L1 GWS, 8-edge pyramids, mu=0.5, torque/rho, rho=max radius 0.051 m"
+};
+
+/// The quaternions [w, x, y, z] GraspPlanFromJson read for the plan's two poses. A rotation
+/// matrix does not determine the double-precision quaternion it came from, so ToJson writes
+/// these digits back as long as the pose's rotation is still exactly the one they produce;
+/// once code changes the rotation, ToJson writes the quaternion of the new rotation. Planners
+/// and other code building plans can ignore this; it is not validated.
+struct QuaternionsAsRead {
+  std::array<double, 4> X_HO_wxyz{1.0, 0.0, 0.0, 0.0};
+  std::array<double, 4> X_WH_grasp_wxyz{1.0, 0.0, 0.0, 0.0};
 };
 
 /// A complete precision-grasp plan.
@@ -118,10 +136,10 @@ struct GraspPlan {
   ArmMotion arm;
   /// Participating fingers, thumb first.
   std::vector<PlannedFinger> fingers;
-  /// Preshape: every actuated joint of the hand by name [rad] / [m].
+  /// Preshape: every actuated joint of the hand by name [rad] / [m], in the order given.
   std::vector<std::pair<std::string, double>> preshape;
-  std::vector<ThumbSpring> thumb_springs;          ///< n − 1 springs
-  std::vector<CollisionSpring> collision_springs;  ///< n − 2 springs
+  std::vector<ThumbSpring> thumb_springs;          ///< n − 1 springs, one per non-thumb finger
+  std::vector<CollisionSpring> collision_springs;  ///< n − 2 springs, see CollisionSpring
   ContactDetection contact_detection;
   ApproachImpedance impedance;
   TorqueFeedback torque_feedback;
@@ -129,18 +147,31 @@ struct GraspPlan {
   PredictedQuality quality;
   /// Free-text explanation of the planner's choices (finger form, springs).
   std::string rationale;
+  /// Set by GraspPlanFromJson, used by ToJson (see QuaternionsAsRead).
+  QuaternionsAsRead quaternions_as_read;
 };
 
-/// Serialises to the JSON form (pretty-printed, 2-space indent).
+/// Serialises a valid plan to the JSON form (pretty-printed, 2-space indent, fields in the
+/// documented order, numbers in the shortest form that reads back to the same double).
+/// Rotations are written as unit quaternions with w ≥ 0 (w = 0: first non-zero component
+/// positive), or as the digits they were read from (QuaternionsAsRead). So
+/// GraspPlanFromJson(ToJson(p)) equals p field by field (rotation matrices to within a few
+/// 1e-15), and ToJson of that is byte-identical to ToJson(p).
+/// @throws std::invalid_argument "plan '<in memory>': FIELD: RULE" if ValidateGraspPlan fails.
 std::string ToJson(const GraspPlan& plan);
 
-/// Parses and validates the JSON form. `source` names the document in messages.
-/// @throws std::invalid_argument "plan 'SOURCE': FIELD: RULE" on any schema violation.
+/// Parses and validates the JSON form (then calls ValidateGraspPlan). `source` names the
+/// document in messages (usually the file name).
+/// @throws std::invalid_argument "plan 'SOURCE': FIELD: RULE" on any schema violation, and
+///         "plan 'SOURCE': line L, column C: malformed JSON: …" on a syntax error.
 GraspPlan GraspPlanFromJson(std::string_view json, std::string_view source);
 
-/// Checks the plan's internal consistency (thumb first, spring count n−1 / n−2, springs name
-/// participating fingers, path times increasing, positive stiffness, k_tau ≥ 1, …).
-/// @throws std::invalid_argument naming the field and the rule.
+/// Checks the plan's internal consistency: 2…kMaxFingers fingers, thumb first, unique names,
+/// n − 1 thumb springs naming each non-thumb finger once, n − 2 collision springs between
+/// consecutive non-thumb fingers, positive stiffness, non-negative damping, paths starting at
+/// t = 0 with strictly increasing times, unit normals, k_tau ≥ 1, finite numbers, … (the full
+/// list is in docs/grasp-plan.md). It does not compare the plan with a hand or object model.
+/// @throws std::invalid_argument "plan 'SOURCE': FIELD: RULE" at the first violation.
 void ValidateGraspPlan(const GraspPlan& plan, std::string_view source);
 
 }  // namespace vsg::model

@@ -102,7 +102,7 @@ TEST(CliTest, InspectHandKinematicsMatchesClosedFormReach) {
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["num_fingers"], 5);
-  EXPECT_EQ(j["num_joints"], 20);
+  EXPECT_EQ(j["num_movable_joints"], 20);
   EXPECT_EQ(j["num_dof"], 15);
   EXPECT_EQ(j["fingers"][0]["name"], "thumb");
   const auto& k = j["kinematics"][1];
