@@ -1,9 +1,10 @@
 #include "model/hand.h"
 
+#include <console_bridge/console.h>
 #include <tinyxml.h>
+#include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -11,9 +12,6 @@
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
-
-#include <console_bridge/console.h>
-#include <urdf_parser/urdf_parser.h>
 
 namespace vsg::model {
 namespace {
@@ -43,6 +41,22 @@ std::mutex& ParseMutex() {
   static std::mutex m;
   return m;
 }
+
+// Installs a handler for the lifetime of the object, restoring the previous one even when the
+// parser throws.
+class ScopedOutputHandler {
+ public:
+  explicit ScopedOutputHandler(console_bridge::OutputHandler* handler)
+      : previous_(console_bridge::getOutputHandler()) {
+    console_bridge::useOutputHandler(handler);
+  }
+  ~ScopedOutputHandler() { console_bridge::useOutputHandler(previous_); }
+  ScopedOutputHandler(const ScopedOutputHandler&) = delete;
+  ScopedOutputHandler& operator=(const ScopedOutputHandler&) = delete;
+
+ private:
+  console_bridge::OutputHandler* previous_;
+};
 
 Eigen::Isometry3d ToIsometry(const urdf::Pose& pose) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
@@ -76,10 +90,14 @@ std::vector<std::string> LinkNamesInOrder(const std::string& xml) {
 
 std::string_view ToString(JointType type) {
   switch (type) {
-    case JointType::kRevolute: return "revolute";
-    case JointType::kContinuous: return "continuous";
-    case JointType::kPrismatic: return "prismatic";
-    case JointType::kFixed: return "fixed";
+    case JointType::kRevolute:
+      return "revolute";
+    case JointType::kContinuous:
+      return "continuous";
+    case JointType::kPrismatic:
+      return "prismatic";
+    case JointType::kFixed:
+      return "fixed";
   }
   return "unknown";
 }
@@ -90,10 +108,15 @@ Hand Hand::FromUrdf(std::string_view urdf_xml, std::string_view source) {
   {
     std::lock_guard<std::mutex> lock(ParseMutex());
     CaptureHandler capture;
-    console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
-    console_bridge::useOutputHandler(&capture);
-    urdf = urdf::parseURDF(xml);
-    console_bridge::useOutputHandler(previous);
+    {
+      const ScopedOutputHandler scoped(&capture);
+      try {
+        urdf = urdf::parseURDF(xml);
+      } catch (const std::exception& e) {
+        urdf.reset();
+        capture.log(e.what(), console_bridge::CONSOLE_BRIDGE_LOG_ERROR, __FILE__, __LINE__);
+      }
+    }
     if (!urdf) {
       Fail(source, "not a valid URDF document" +
                        (capture.messages.empty() ? std::string() : ": " + capture.messages));
@@ -130,7 +153,8 @@ Hand Hand::FromUrdf(std::string_view urdf_xml, std::string_view source) {
       link.I_Cm_L = X_LI.linear() * I * X_LI.linear().transpose();
       if (!std::isfinite(link.mass_kg) || link.mass_kg < 0.0 || !link.p_LCm.allFinite() ||
           !link.I_Cm_L.allFinite()) {
-        Fail(source, "link '" + n + "' <inertial>: mass, origin and inertia must be finite, mass >= 0");
+        Fail(source,
+             "link '" + n + "' <inertial>: mass, origin and inertia must be finite, mass >= 0");
       }
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(link.I_Cm_L);
       if (link.mass_kg > 0.0 && eig.eigenvalues().minCoeff() < -1e-12) {
@@ -161,14 +185,15 @@ Hand Hand::FromUrdf(std::string_view urdf_xml, std::string_view source) {
           break;
         }
         default:
-          Fail(source, "link '" + n + "' <collision>: only sphere, box and cylinder geometry is "
-                       "supported (mesh collision geometry is not)");
+          Fail(source, "link '" + n +
+                           "' <collision>: only sphere, box and cylinder geometry is "
+                           "supported (mesh collision geometry is not)");
       }
-      const bool positive = shape.kind == CollisionShape::Kind::kBox
-                                ? (shape.box_size_m.array() > 0.0).all()
-                                : shape.radius_m > 0.0 &&
-                                      (shape.kind != CollisionShape::Kind::kCylinder ||
-                                       shape.length_m > 0.0);
+      const bool positive =
+          shape.kind == CollisionShape::Kind::kBox
+              ? (shape.box_size_m.array() > 0.0).all()
+              : shape.radius_m > 0.0 &&
+                    (shape.kind != CollisionShape::Kind::kCylinder || shape.length_m > 0.0);
       if (!positive || !AllFinite(shape.X_LG) || !shape.box_size_m.allFinite() ||
           !std::isfinite(shape.radius_m) || !std::isfinite(shape.length_m)) {
         Fail(source, "link '" + n + "' <collision>: sizes must be finite and positive");
@@ -193,12 +218,21 @@ Hand Hand::FromUrdf(std::string_view urdf_xml, std::string_view source) {
     j.X_PJ = ToIsometry(uj->parent_to_joint_origin_transform);
     j.axis = Eigen::Vector3d(uj->axis.x, uj->axis.y, uj->axis.z);
     const std::string where = "joint '" + j.name + "'";
-    if (!AllFinite(j.X_PJ) || !j.axis.allFinite()) Fail(source, where + ": non-finite <origin> or <axis>");
+    if (!AllFinite(j.X_PJ) || !j.axis.allFinite())
+      Fail(source, where + ": non-finite <origin> or <axis>");
     switch (uj->type) {
-      case urdf::Joint::REVOLUTE: j.type = JointType::kRevolute; break;
-      case urdf::Joint::CONTINUOUS: j.type = JointType::kContinuous; break;
-      case urdf::Joint::PRISMATIC: j.type = JointType::kPrismatic; break;
-      case urdf::Joint::FIXED: j.type = JointType::kFixed; break;
+      case urdf::Joint::REVOLUTE:
+        j.type = JointType::kRevolute;
+        break;
+      case urdf::Joint::CONTINUOUS:
+        j.type = JointType::kContinuous;
+        break;
+      case urdf::Joint::PRISMATIC:
+        j.type = JointType::kPrismatic;
+        break;
+      case urdf::Joint::FIXED:
+        j.type = JointType::kFixed;
+        break;
       default:
         Fail(source, where + ": type must be revolute, continuous, prismatic or fixed");
     }
@@ -212,7 +246,9 @@ Hand Hand::FromUrdf(std::string_view urdf_xml, std::string_view source) {
       j.friction = uj->dynamics->friction;
     }
     if (j.type == JointType::kRevolute || j.type == JointType::kPrismatic) {
-      if (!uj->limits) Fail(source, where + ": <limit> is required for a " + std::string(ToString(j.type)) + " joint");
+      if (!uj->limits)
+        Fail(source,
+             where + ": <limit> is required for a " + std::string(ToString(j.type)) + " joint");
       j.lower = uj->limits->lower;
       j.upper = uj->limits->upper;
       j.effort_limit = uj->limits->effort;
@@ -272,7 +308,9 @@ Hand Hand::FromUrdf(std::string_view urdf_xml, std::string_view source) {
       if (c.name == kFingertipCollision && c.kind == CollisionShape::Kind::kSphere) sphere = &c;
     }
     if (sphere == nullptr) {
-      Fail(source, "link '" + tl.name + "': needs <collision name=\"fingertip\"> with a <sphere> (the contact sphere)");
+      Fail(source,
+           "link '" + tl.name +
+               "': needs <collision name=\"fingertip\"> with a <sphere> (the contact sphere)");
     }
     f.p_TS = sphere->X_LG.translation();
     f.sphere_radius_m = sphere->radius_m;
@@ -291,7 +329,8 @@ Hand Hand::FromUrdf(std::string_view urdf_xml, std::string_view source) {
   const auto thumbs = std::count_if(hand.fingers_.begin(), hand.fingers_.end(),
                                     [](const Finger& f) { return f.is_thumb; });
   if (thumbs != 1) {
-    Fail(source, "exactly one fingertip link must be named 'thumb_tip' (found " + std::to_string(thumbs) + ")");
+    Fail(source, "exactly one fingertip link must be named 'thumb_tip' (found " +
+                     std::to_string(thumbs) + ")");
   }
   std::stable_partition(hand.fingers_.begin(), hand.fingers_.end(),
                         [](const Finger& f) { return f.is_thumb; });
@@ -331,11 +370,13 @@ Hand Hand::FromUrdf(std::string_view urdf_xml, std::string_view source) {
     const urdf::JointConstSharedPtr uj = urdf->joints_.at(joint.name);
     const auto src = joint_index.find(uj->mimic->joint_name);
     if (src == joint_index.end()) {
-      Fail(source, "joint '" + joint.name + "' <mimic joint=\"" + uj->mimic->joint_name + "\">: no such joint");
+      Fail(source, "joint '" + joint.name + "' <mimic joint=\"" + uj->mimic->joint_name +
+                       "\">: no such joint");
     }
     const Joint& sj = hand.joints_[src->second];
     if (sj.is_mimic || sj.coordinate < 0) {
-      Fail(source, "joint '" + joint.name + "' <mimic>: must follow an actuated (non-mimic, movable) joint");
+      Fail(source, "joint '" + joint.name +
+                       "' <mimic>: must follow an actuated (non-mimic, movable) joint");
     }
     if (joint_owner[src->second] != joint_owner[j]) {
       Fail(source, "joint '" + joint.name + "' <mimic>: must follow a joint of the same finger");
@@ -357,9 +398,8 @@ Hand Hand::FromUrdf(std::string_view urdf_xml, std::string_view source) {
 }
 
 int Hand::num_movable_joints() const {
-  return static_cast<int>(std::count_if(joints_.begin(), joints_.end(), [](const Joint& j) {
-    return j.type != JointType::kFixed;
-  }));
+  return static_cast<int>(std::count_if(
+      joints_.begin(), joints_.end(), [](const Joint& j) { return j.type != JointType::kFixed; }));
 }
 
 std::optional<int> Hand::FindFinger(std::string_view name) const {

@@ -66,12 +66,12 @@ struct Joint {
   /// Pose of the child (joint) frame in the parent link frame at zero joint value.
   Eigen::Isometry3d X_PJ{Eigen::Isometry3d::Identity()};
   Eigen::Vector3d axis{Eigen::Vector3d::UnitZ()};  ///< unit axis in the joint frame
-  double lower{0.0};             ///< [rad] or [m]; -inf for continuous joints
-  double upper{0.0};             ///< [rad] or [m]; +inf for continuous joints
-  double effort_limit{0.0};      ///< [N·m] or [N]
-  double velocity_limit{0.0};    ///< [rad/s] or [m/s]; 0 = not given
-  double damping{0.0};           ///< URDF <dynamics damping> [N·m·s/rad]
-  double friction{0.0};          ///< URDF <dynamics friction> [N·m]
+  double lower{0.0};                               ///< [rad] or [m]; -inf for continuous joints
+  double upper{0.0};                               ///< [rad] or [m]; +inf for continuous joints
+  double effort_limit{0.0};                        ///< [N·m] or [N]
+  double velocity_limit{0.0};                      ///< [rad/s] or [m/s]; 0 = not given
+  double damping{0.0};                             ///< URDF <dynamics damping> [N·m·s/rad]
+  double friction{0.0};                            ///< URDF <dynamics friction> [N·m]
   /// Index of the actuated coordinate this joint's value comes from; -1 for fixed joints.
   int coordinate{-1};
   /// Coupling θ = multiplier · q[coordinate] + offset (1, 0 for actuated joints).
@@ -82,12 +82,12 @@ struct Joint {
 
 /// A palm → fingertip chain.
 struct Finger {
-  std::string name;          ///< e.g. "thumb", "index"
+  std::string name;  ///< e.g. "thumb", "index"
   bool is_thumb{false};
-  int tip_link{-1};          ///< the `<name>_tip` link
-  std::vector<int> chain;    ///< joint indices from the palm to the tip link, in order
-  int first_coordinate{0};   ///< this finger's actuated coordinates are contiguous:
-  int num_coordinates{0};    ///< q[first_coordinate, first_coordinate + num_coordinates)
+  int tip_link{-1};         ///< the `<name>_tip` link
+  std::vector<int> chain;   ///< joint indices from the palm to the tip link, in order
+  int first_coordinate{0};  ///< this finger's actuated coordinates are contiguous:
+  int num_coordinates{0};   ///< q[first_coordinate, first_coordinate + num_coordinates)
   Eigen::Vector3d p_TS{Eigen::Vector3d::Zero()};  ///< fingertip sphere centre in the tip frame
   double sphere_radius_m{0.0};
 };

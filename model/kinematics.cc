@@ -16,8 +16,16 @@ HandKinematics::HandKinematics(const Hand& hand)
     J_S_.emplace_back(FingerJacobian::Zero(3, f.num_coordinates));
     J_T_.emplace_back(FingerJacobian::Zero(3, f.num_coordinates));
   }
-  for (int fi = 0; fi < hand.num_fingers(); ++fi) {
-    for (int j : hand.fingers()[fi].chain) link_finger_[hand.joints()[j].child_link] = fi;
+  // The finger whose joints move each link: that of the nearest movable joint towards the palm.
+  for (int l = 0; l < static_cast<int>(hand.links().size()); ++l) {
+    for (int at = l; hand.links()[at].parent_joint >= 0;) {
+      const Joint& joint = hand.joints()[hand.links()[at].parent_joint];
+      if (joint.coordinate >= 0) {
+        link_finger_[l] = hand.coordinate_finger(joint.coordinate);
+        break;
+      }
+      at = joint.parent_link;
+    }
   }
   // Parent-before-child order: repeatedly take joints whose parent link is placed.
   std::vector<bool> placed(hand.links().size(), false);
@@ -105,6 +113,8 @@ void HandKinematics::AccumulateAngular(int finger, int link, FingerJacobian* Jw)
 
 void HandKinematics::CalcPointJacobian(int finger, int link, const Eigen::Vector3d& p_H,
                                        FingerJacobian* J) const {
+  // A link of another finger would index columns outside this finger's block.
+  assert(link_finger_[link] == finger || link_finger_[link] < 0);
   J->setZero(3, hand_->fingers()[finger].num_coordinates);
   AccumulateColumns(finger, link, p_H, J);
 }
@@ -131,8 +141,8 @@ void HandKinematics::CalcMassMatrix(HandMatrix* M) const {
   M->setZero(n, n);
   for (int fi = 0; fi < hand_->num_fingers(); ++fi) {
     const Finger& f = hand_->fingers()[fi];
-    auto block = M->block(f.first_coordinate, f.first_coordinate, f.num_coordinates,
-                          f.num_coordinates);
+    auto block =
+        M->block(f.first_coordinate, f.first_coordinate, f.num_coordinates, f.num_coordinates);
     for (int j : f.chain) {
       const int l = hand_->joints()[j].child_link;
       const Link& link = hand_->links()[l];

@@ -27,7 +27,9 @@ class HandKinematics {
   /// Pose of link l in H (valid after Update()).
   const Eigen::Isometry3d& X_HL(int link) const { return X_HL_[link]; }
   /// Fingertip frame of finger f in H.
-  const Eigen::Isometry3d& X_HT(int finger) const { return X_HL_[hand_->fingers()[finger].tip_link]; }
+  const Eigen::Isometry3d& X_HT(int finger) const {
+    return X_HL_[hand_->fingers()[finger].tip_link];
+  }
   /// Fingertip sphere centre of finger f in H [m].
   const Eigen::Vector3d& p_HS(int finger) const { return p_HS_[finger]; }
   /// 3×n_f Jacobian of the sphere centre of finger f w.r.t. that finger's coordinates.
@@ -36,10 +38,10 @@ class HandKinematics {
   const FingerJacobian& J_T(int finger) const { return J_T_[finger]; }
 
   /// 3×n_f Jacobian of the point p_H (expressed in H, rigidly attached to link `link` of finger
-  /// f) w.r.t. that finger's coordinates. Valid after Update().
+  /// f) w.r.t. that finger's coordinates. Valid after Update(). Precondition: `link` is moved by
+  /// finger f's joints only, or is rigid with the palm (then J = 0); checked in debug builds.
   /// @note real-time safe
-  void CalcPointJacobian(int finger, int link, const Eigen::Vector3d& p_H,
-                         FingerJacobian* J) const;
+  void CalcPointJacobian(int finger, int link, const Eigen::Vector3d& p_H, FingerJacobian* J) const;
 
   /// Generalised forces gravity exerts on the actuated coordinates, τ_g = Σ_l J_l,cmᵀ m_l g_H,
   /// for gravity g_H [m/s²] expressed in H. A controller compensates with −τ_g.
@@ -54,8 +56,7 @@ class HandKinematics {
  private:
   // Adds to J (3×n_f) the column contributions of every movable joint on finger f's chain up
   // to and including link `link`, for point p_H.
-  void AccumulateColumns(int finger, int link, const Eigen::Vector3d& p_H,
-                         FingerJacobian* J) const;
+  void AccumulateColumns(int finger, int link, const Eigen::Vector3d& p_H, FingerJacobian* J) const;
   void AccumulateAngular(int finger, int link, FingerJacobian* Jw) const;
 
   const Hand* hand_;
@@ -66,8 +67,8 @@ class HandKinematics {
   std::vector<Eigen::Vector3d> p_HS_;
   std::vector<FingerJacobian> J_S_;
   std::vector<FingerJacobian> J_T_;
-  std::vector<int> link_finger_;           // finger owning each link, -1 for palm/other
-  std::vector<int> topo_joints_;           // joints in parent-before-child order
+  std::vector<int> link_finger_;  // finger moving each link, -1 if rigid with palm
+  std::vector<int> topo_joints_;  // joints in parent-before-child order
   mutable FingerJacobian scratch_;
   mutable FingerJacobian scratch_w_;
 };

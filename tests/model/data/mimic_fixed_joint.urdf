@@ -1,0 +1,50 @@
+<?xml version="1.0"?>
+<!-- A mimic joint following a fixed joint. -->
+<robot name="mimic_fixed">
+  <link name="palm"/>
+  <joint name="thumb_j0" type="revolute">
+    <parent link="palm"/>
+    <child link="thumb_link0"/>
+    <origin xyz="0 0.02 0" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <link name="thumb_link0"/>
+  <joint name="thumb_tip_joint" type="fixed">
+    <parent link="thumb_link0"/>
+    <child link="thumb_tip"/>
+    <origin xyz="0.05 0 0" rpy="0 0 0"/>
+  </joint>
+  <link name="thumb_tip">
+    <collision name="fingertip">
+      <geometry><sphere radius="0.01"/></geometry>
+    </collision>
+  </link>
+  <joint name="index_j0" type="revolute">
+    <parent link="palm"/>
+    <child link="index_link0"/>
+    <origin xyz="0 -0.02 0" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <link name="index_link0"/>
+  <joint name="index_j1" type="revolute">
+    <parent link="index_link0"/>
+    <child link="index_link1"/>
+    <origin xyz="0.03 0 0" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <mimic joint="thumb_tip_joint" multiplier="1" offset="0"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <link name="index_link1"/>
+  <joint name="index_tip_joint" type="fixed">
+    <parent link="index_link1"/>
+    <child link="index_tip"/>
+    <origin xyz="0.05 0 0" rpy="0 0 0"/>
+  </joint>
+  <link name="index_tip">
+    <collision name="fingertip">
+      <geometry><sphere radius="0.01"/></geometry>
+    </collision>
+  </link>
+</robot>

@@ -1,0 +1,23 @@
+<?xml version="1.0"?>
+<!-- No link named *_tip. -->
+<robot name="no_tips">
+  <link name="palm"/>
+  <joint name="thumb_j0" type="revolute">
+    <parent link="palm"/>
+    <child link="thumb_link0"/>
+    <origin xyz="0 0.02 0" rpy="0 0 0"/>
+    <axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <link name="thumb_link0"/>
+  <joint name="thumb_tip_joint" type="fixed">
+    <parent link="thumb_link0"/>
+    <child link="thumb_end"/>
+    <origin xyz="0.05 0 0" rpy="0 0 0"/>
+  </joint>
+  <link name="thumb_end">
+    <collision name="fingertip">
+      <geometry><sphere radius="0.01"/></geometry>
+    </collision>
+  </link>
+</robot>
