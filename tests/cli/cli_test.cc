@@ -33,7 +33,7 @@ std::string ReadAll(const std::filesystem::path& p) {
 }
 
 // Runs `vsgrasp ARGS` with stdout and stderr captured in temporary files.
-Result Run(const std::string& args) {
+Result RunCli(const std::string& args) {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("vsgrasp_cli_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
@@ -49,24 +49,24 @@ Result Run(const std::string& args) {
 }
 
 TEST(CliTest, VersionAndHelp) {
-  const Result v = Run("--version");
+  const Result v = RunCli("--version");
   EXPECT_EQ(v.rc, 0);
   EXPECT_NE(v.out.find("vsgrasp 0."), std::string::npos) << v.out;
-  const Result h = Run("inspect --help");
+  const Result h = RunCli("inspect --help");
   EXPECT_EQ(h.rc, 0);
   EXPECT_NE(h.out.find("--joints"), std::string::npos);
 }
 
 TEST(CliTest, BadUsageExitsTwo) {
-  EXPECT_EQ(Run("").rc, 2);
-  EXPECT_EQ(Run("no-such-subcommand").rc, 2);
-  EXPECT_EQ(Run("inspect").rc, 2);  // missing target
-  EXPECT_EQ(Run("hands --no-such-flag").rc, 2);
-  EXPECT_EQ(Run("inspect glue-stick --mass-kg -1").rc, 2);
+  EXPECT_EQ(RunCli("").rc, 2);
+  EXPECT_EQ(RunCli("no-such-subcommand").rc, 2);
+  EXPECT_EQ(RunCli("inspect").rc, 2);  // missing target
+  EXPECT_EQ(RunCli("hands --no-such-flag").rc, 2);
+  EXPECT_EQ(RunCli("inspect glue-stick --mass-kg -1").rc, 2);
 }
 
 TEST(CliTest, CataloguesListBuiltins) {
-  const Result hands = Run("hands --json");
+  const Result hands = RunCli("hands --json");
   ASSERT_EQ(hands.rc, 0) << hands.err;
   const auto jh = nlohmann::json::parse(hands.out);
   ASSERT_EQ(jh.size(), 2u);
@@ -74,7 +74,7 @@ TEST(CliTest, CataloguesListBuiltins) {
   EXPECT_EQ(jh[0]["dof"], 15);
   EXPECT_EQ(jh[1]["name"], "allegro-v4");
   EXPECT_EQ(jh[1]["dof"], 16);
-  const Result objects = Run("objects --json");
+  const Result objects = RunCli("objects --json");
   ASSERT_EQ(objects.rc, 0) << objects.err;
   const auto jo = nlohmann::json::parse(objects.out);
   std::vector<std::string> names;
@@ -83,11 +83,11 @@ TEST(CliTest, CataloguesListBuiltins) {
 }
 
 TEST(CliTest, UnknownTargetExitsThreeNamingIt) {
-  const Result r = Run("inspect no-such-thing");
+  const Result r = RunCli("inspect no-such-thing");
   EXPECT_EQ(r.rc, 3);
   EXPECT_NE(r.err.find("unknown object 'no-such-thing'"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("glue-stick"), std::string::npos) << r.err;
-  const Result f = Run("inspect /nonexistent/hand.urdf");
+  const Result f = RunCli("inspect /nonexistent/hand.urdf");
   EXPECT_EQ(f.rc, 3);
   EXPECT_NE(f.err.find("'/nonexistent/hand.urdf': no such file"), std::string::npos) << f.err;
 }
@@ -97,7 +97,7 @@ TEST(CliTest, UnknownTargetExitsThreeNamingIt) {
 // distal joint), so its distance from the finger base is known in closed form.
 TEST(CliTest, InspectHandKinematicsMatchesClosedFormReach) {
   const double t1 = 0.6, t2 = 0.4;
-  const Result r = Run("inspect dlr-hit-ii --json --joints index_j0=0,index_j1=" +
+  const Result r = RunCli("inspect dlr-hit-ii --json --joints index_j0=0,index_j1=" +
                        std::to_string(t1) + ",index_j2=" + std::to_string(t2));
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -120,22 +120,22 @@ TEST(CliTest, InspectHandKinematicsMatchesClosedFormReach) {
 }
 
 TEST(CliTest, JointsFlagIsValidated) {
-  Result r = Run("inspect dlr-hit-ii --joints index_j3=0.2");
+  Result r = RunCli("inspect dlr-hit-ii --joints index_j3=0.2");
   EXPECT_EQ(r.rc, 3);
   EXPECT_NE(r.err.find("coupled to 'index_j2'"), std::string::npos) << r.err;
-  r = Run("inspect dlr-hit-ii --joints index_j1=3.0");
+  r = RunCli("inspect dlr-hit-ii --joints index_j1=3.0");
   EXPECT_EQ(r.rc, 3);
   EXPECT_NE(r.err.find("outside its limits"), std::string::npos) << r.err;
-  r = Run("inspect dlr-hit-ii --joints index_j1=abc");
+  r = RunCli("inspect dlr-hit-ii --joints index_j1=abc");
   EXPECT_EQ(r.rc, 3);
   EXPECT_NE(r.err.find("finite number"), std::string::npos) << r.err;
-  r = Run("inspect dlr-hit-ii --joints wrist=0");
+  r = RunCli("inspect dlr-hit-ii --joints wrist=0");
   EXPECT_EQ(r.rc, 3);
   EXPECT_NE(r.err.find("no actuated joint 'wrist'"), std::string::npos) << r.err;
 }
 
 TEST(CliTest, InspectBuiltinObjectMassProperties) {
-  const Result r = Run("inspect glue-stick --json");
+  const Result r = RunCli("inspect glue-stick --json");
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["valid"].get<bool>());
@@ -150,7 +150,7 @@ TEST(CliTest, InvalidMeshFileIsReportedAndExitsThree) {
   std::filesystem::create_directories(dir);
   const auto path = dir / "open_tetra.obj";
   std::ofstream(path) << "v 0 0 0\nv 0.05 0 0\nv 0 0.05 0\nv 0 0 0.05\nf 1 3 2\nf 1 2 4\nf 2 3 4\n";
-  const Result r = Run("inspect " + path.string() + " --json");
+  const Result r = RunCli("inspect " + path.string() + " --json");
   EXPECT_EQ(r.rc, 3);
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_FALSE(j["valid"].get<bool>());
@@ -163,7 +163,7 @@ TEST(CliTest, YcbMeshInspects) {
   if (ycb == nullptr || !std::filesystem::is_directory(ycb)) {
     GTEST_SKIP() << "VSG_YCB_DIR is not set to the YCB mesh folder (shared/datasets/ycb); skipped";
   }
-  const Result r = Run("inspect " + (std::filesystem::path(ycb) / "025_mug.ply").string() +
+  const Result r = RunCli("inspect " + (std::filesystem::path(ycb) / "025_mug.ply").string() +
                        " --mass-kg 0.3 --json");
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -173,7 +173,7 @@ TEST(CliTest, YcbMeshInspects) {
 }
 
 TEST(CliTest, DemoRuns) {
-  const Result r = Run("demo");
+  const Result r = RunCli("demo");
   EXPECT_EQ(r.rc, 0) << r.err;
   EXPECT_NE(r.out.find("dlr-hit-ii"), std::string::npos);
   EXPECT_NE(r.out.find("glue-stick"), std::string::npos);

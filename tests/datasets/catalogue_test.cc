@@ -1,0 +1,148 @@
+// The catalogue: built-in hands and objects by name, files by path, and the messages for
+// names and files that are not there.
+
+#include "datasets/catalogue.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "datasets/mesh_io.h"
+#include "datasets/primitives.h"
+#include "model/sha256.h"
+
+namespace vsg::datasets {
+namespace {
+
+std::filesystem::path TempDir() {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("vsgrasp_catalogue_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string ReadBytes(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+template <typename F>
+std::string ThrownMessage(F&& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(nothing thrown)";
+}
+
+TEST(CatalogueTest, BuiltinHandsLoadWithTheirCounts) {
+  const auto hands = BuiltinHands();
+  ASSERT_EQ(hands.size(), 2u);
+  const LoadedHand dlr = LoadHand("dlr-hit-ii");
+  EXPECT_EQ(dlr.hand.num_fingers(), 5);
+  EXPECT_EQ(dlr.hand.num_movable_joints(), 20);
+  EXPECT_EQ(dlr.hand.num_coordinates(), 15);
+  EXPECT_EQ(dlr.sha256, model::Sha256Hex(BuiltinHandUrdf("dlr-hit-ii")));
+  const LoadedHand allegro = LoadHand("allegro-v4");
+  EXPECT_EQ(allegro.hand.num_fingers(), 4);
+  EXPECT_EQ(allegro.hand.num_coordinates(), 16);
+  EXPECT_EQ(allegro.hand.fingers()[0].name, "thumb");
+}
+
+TEST(CatalogueTest, HandFromFileHasTheSameHashAsTheBuiltin) {
+  const auto path = TempDir() / "dlr.urdf";
+  std::ofstream(path, std::ios::binary) << BuiltinHandUrdf("dlr-hit-ii");
+  const LoadedHand from_file = LoadHand(path.string());
+  EXPECT_EQ(from_file.sha256, LoadHand("dlr-hit-ii").sha256);
+  EXPECT_EQ(from_file.name, "dlr.urdf");
+  EXPECT_EQ(from_file.hand.source(), path.string());
+}
+
+TEST(CatalogueTest, UnknownHandNamesTheKnownOnes) {
+  const std::string msg = ThrownMessage([] { LoadHand("shadow-hand"); });
+  EXPECT_NE(msg.find("unknown hand 'shadow-hand'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("dlr-hit-ii, allegro-v4"), std::string::npos) << msg;
+  const std::string missing = ThrownMessage([] { LoadHand("/no/such/hand.urdf"); });
+  EXPECT_EQ(missing, "URDF '/no/such/hand.urdf': no such file");
+}
+
+TEST(CatalogueTest, BadUrdfFileNamesTheFile) {
+  const auto path = TempDir() / "broken.urdf";
+  std::ofstream(path) << "<robot name='x'><link name='palm'/>";
+  const std::string msg = ThrownMessage([&] { LoadHand(path.string()); });
+  EXPECT_EQ(msg.rfind("URDF '" + path.string() + "'", 0), 0u) << msg;
+}
+
+TEST(CatalogueTest, BuiltinObjectsHaveThePapersDimensionsAndMasses) {
+  const LoadedObject glue = LoadObject("glue-stick");
+  ASSERT_TRUE(glue.object.primitive.has_value());
+  EXPECT_EQ(glue.object.primitive->kind, model::Primitive::Kind::kCylinder);
+  EXPECT_DOUBLE_EQ(glue.object.primitive->radius_m, 0.015);
+  EXPECT_DOUBLE_EQ(glue.object.primitive->height_m, 0.100);
+  EXPECT_NEAR(glue.object.mass.mass_kg, 0.040, 1e-12);
+  EXPECT_TRUE(glue.report.ok());
+  const LoadedObject spray = LoadObject("spray-bottle");
+  EXPECT_DOUBLE_EQ(spray.object.primitive->radius_m, 0.025);
+  EXPECT_NEAR(spray.object.mass.mass_kg, 0.350, 1e-12);
+  // Mass and friction overrides.
+  ObjectOptions options;
+  options.mass_kg = 0.1;
+  options.friction = 0.8;
+  const LoadedObject heavy = LoadObject("glue-stick", options);
+  EXPECT_NEAR(heavy.object.mass.mass_kg, 0.1, 1e-12);
+  EXPECT_DOUBLE_EQ(heavy.object.friction, 0.8);
+  // The identity of a built-in depends on its parameters only.
+  EXPECT_EQ(LoadObject("glue-stick").sha256, glue.sha256);
+  EXPECT_NE(glue.sha256, spray.sha256);
+  for (const auto& entry : BuiltinObjects()) {
+    EXPECT_TRUE(LoadObject(entry.name).report.ok()) << entry.name;
+  }
+}
+
+TEST(CatalogueTest, ObjectFromMeshFileUsesDensityOrMass) {
+  const auto path = TempDir() / "box.stl";
+  const Eigen::Vector3d size(0.04, 0.05, 0.06);
+  WriteMesh(path, MakeBoxMesh(size), MeshFormat::kStl, true);
+  ObjectOptions by_density;
+  by_density.density_kg_per_m3 = 1000.0;
+  const LoadedObject a = LoadObject(path.string(), by_density);
+  // Binary STL stores float32 coordinates: agreement to 1e-6 relative.
+  EXPECT_NEAR(a.object.mass.volume_m3, size.prod(), 1e-6 * size.prod());
+  EXPECT_NEAR(a.object.mass.mass_kg, 1000.0 * size.prod(), 1e-6 * 1000.0 * size.prod());
+  EXPECT_EQ(a.sha256, model::Sha256Hex(ReadBytes(path)));
+  ObjectOptions by_mass;
+  by_mass.mass_kg = 0.5;
+  const LoadedObject b = LoadObject(path.string(), by_mass);
+  EXPECT_NEAR(b.object.mass.mass_kg, 0.5, 1e-12);
+  // I = m (b² + c²) / 12 about x.
+  const double Ixx = 0.5 * (0.05 * 0.05 + 0.06 * 0.06) / 12.0;
+  EXPECT_NEAR(b.object.mass.I_Cm_kg_m2(0, 0), Ixx, 1e-6 * Ixx);
+}
+
+TEST(CatalogueTest, InvalidMeshFileIsRejectedWithItsDefect) {
+  const auto path = TempDir() / "open.obj";
+  std::ofstream(path) << "v 0 0 0\nv 0.05 0 0\nv 0 0.05 0\nv 0 0 0.05\nf 1 3 2\nf 1 2 4\nf 2 3 4\n";
+  const std::string msg = ThrownMessage([&] { LoadObject(path.string()); });
+  EXPECT_EQ(msg.rfind("mesh '" + path.string() + "': ", 0), 0u) << msg;
+  EXPECT_NE(msg.find("boundary edge"), std::string::npos) << msg;
+  const MeshInspection inspection = InspectMeshFile(path);
+  EXPECT_FALSE(inspection.report.ok());
+  EXPECT_EQ(inspection.format, "obj");
+}
+
+TEST(CatalogueTest, UnknownObjectNamesTheKnownOnes) {
+  const std::string msg = ThrownMessage([] { LoadObject("teapot"); });
+  EXPECT_NE(msg.find("unknown object 'teapot'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("glue-stick, spray-bottle, box, sphere"), std::string::npos) << msg;
+  EXPECT_EQ(ThrownMessage([] { LoadObject("/no/such/mesh.ply"); }),
+            "mesh '/no/such/mesh.ply': no such file");
+}
+
+}  // namespace
+}  // namespace vsg::datasets
