@@ -221,6 +221,12 @@ json ObjectJson(const std::string& name, const std::string& format, const std::s
                       {"message", issue.message}});
   }
   j["issues"] = issues;
+  json warnings = json::array();
+  for (const auto& w : report.warnings) {
+    warnings.push_back({{"defect", std::string(model::ToString(w.defect))},
+                        {"message", w.message}});
+  }
+  j["warnings"] = warnings;
   j["repairs"] = repairs;
   j["mesh"] = {{"vertices", report.num_vertices},
                {"triangles", report.num_triangles},
@@ -271,6 +277,9 @@ void PrintObject(const json& j, std::ostream& out) {
   out << "  verdict     " << (j["valid"].get<bool>() ? "valid closed mesh" : "INVALID") << "\n";
   for (const auto& issue : j["issues"]) {
     out << "    - " << issue["message"].get<std::string>() << "\n";
+  }
+  for (const auto& w : j["warnings"]) {
+    out << "    warning: " << w["message"].get<std::string>() << "\n";
   }
   for (const auto& r : j["repairs"]) out << "    repaired: " << r.get<std::string>() << "\n";
   if (j.contains("volume_m3")) {
