@@ -1,0 +1,249 @@
+#pragma once
+/// @file
+/// The simulated plant: a Simbody model of the hand (from model::Hand), the prescribed-motion
+/// "arm" carrying the palm, the object (a free body from model::Object) and the table, with
+/// compliant contact and Coulomb friction, joint drives with rotor inertia, friction and torque
+/// limits, and joint torque sensors with noise. This header is Simbody-free (pimpl).
+///
+/// World frame W: z up, the table top is the plane z = table_height_m, gravity along −z.
+///
+/// Drive model (one per actuated coordinate k, a flexible-joint model in the style of Spong; all
+/// numbers are estimates for the DLR/HIT II, see ActuatorConfig):
+///   B θ̈ = sat(τ_cmd) − b θ̇ − τ_c tanh(θ̇ / ω_c) − τ_s,        (motor side, output units)
+///   τ_s = K (θ − q) + D (θ̇ − q̇),                              (torque sensor, acts on the link)
+/// θ is the drive output angle, q the link (actuated joint) angle, B the rotor inertia reflected
+/// through the gear (I_rotor·N²), b and τ_c viscous and Coulomb friction, K and D the stiffness
+/// and damping of gear and sensor, sat() the URDF effort limit. The joint torque sensor reads τ_s
+/// plus white noise. This is the setting of the paper's eq. 11: with τ_m = K_τ τ_d + (I − K_τ) τ_s
+/// the apparent rotor inertia and friction scale by 1/K_τ.
+///
+/// Contact: compliant Hertz contact with Hunt–Crossley dissipation and Stribeck/Coulomb friction
+/// (Simbody CompliantContactSubsystem, HertzCircular). Hand geometry is a set of spheres: the
+/// fingertip spheres plus spheres filling each link collision shape (box, cylinder, sphere).
+/// Primitive objects use exact contact geometry with rounded edges (sphere against finite
+/// cylinder, box and sphere), their table contact a ring (cylinder) or the corners (box) of small
+/// rounding spheres; any other object (capsules too) is its triangle mesh, refined to
+/// mesh_cell_m, with elastic-foundation contact.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "model/hand.h"
+#include "model/object.h"
+#include "model/types.h"
+#include "sim/arm_motion.h"
+
+namespace vsg::sim {
+
+/// How a mimic joint follows its actuated joint (θ = m·q + offset).
+enum class CouplingModel {
+  kCoordinateCoupler,  ///< Simbody Constraint::CoordinateCoupler (exact, slowest)
+  kLinearConstraint,   ///< a hand-written linear holonomic constraint (exact)
+  kElasticWire,        ///< a stiff spring–damper between the two joints (the steel wire)
+};
+
+/// Returns "coordinate_coupler", "linear_constraint" or "elastic_wire".
+std::string_view ToString(CouplingModel model);
+
+/// Contact geometry choice for the object.
+enum class ObjectContactModel {
+  kAuto,  ///< analytic for cylinder, box and sphere primitives, the mesh otherwise
+  kMesh,  ///< always the mesh (elastic foundation)
+};
+
+/// Contact parameters. Moduli combine in series per Hertz pair (both 2e7 Pa give ≈ 7e6 Pa).
+struct ContactConfig {
+  ObjectContactModel object_model{ObjectContactModel::kAuto};
+  double hand_modulus_Pa{2.0e7};      ///< fingertip pads and links
+  double object_modulus_Pa{2.0e7};
+  double table_modulus_Pa{2.0e8};
+  /// The small rounding spheres an analytic object stands on (its rim or corners).
+  double support_modulus_Pa{2.0e8};
+  double dissipation_s_per_m{2.0};    ///< Hunt–Crossley c, all materials
+  /// Friction transition (creep) velocity: no true stiction, creep ≈ vt·(f_t / μ f_n).
+  double transition_velocity_m_per_s{1.0e-3};
+  /// Coefficient of friction: object against hand and table. ≤ 0 means the object's own.
+  double friction{0.0};
+  double edge_radius_m{1.0e-3};       ///< rounding of primitive edges and corners
+  int cylinder_rim_points{16};        ///< table-contact spheres per cylinder end (≥ 3)
+  bool link_contacts{true};           ///< finger link and palm shapes touch the object/table
+  bool fingertip_table_contact{true}; ///< fingertip spheres touch the table
+  /// Finger link and palm spheres touch the table too.
+  bool link_table_contact{true};
+  double mesh_cell_m{1.5e-3};         ///< mesh objects: refine until every edge is shorter
+  double mesh_thickness_m{5.0e-3};    ///< elastic-foundation layer thickness
+  /// @throws std::invalid_argument naming the field and its rule.
+  void Validate() const;
+};
+
+/// Drive parameters, the same for every actuated coordinate (numbers: DLR/HIT II estimates,
+/// no public data sheet gives them). See the file comment for the model.
+struct ActuatorConfig {
+  /// B: a flat brushless motor rotor of ≈ 0.4 g·cm² through a 100:1 harmonic drive. [kg·m²]
+  double rotor_inertia_kg_m2{4.0e-4};
+  /// b, at the output. [N·m·s/rad]
+  double viscous_friction_N_m_s_per_rad{0.01};
+  /// τ_c, ≈ 5 % of the 0.6 N·m joint limit, typical of a small harmonic drive. [N·m]
+  double coulomb_friction_N_m{0.03};
+  /// ω_c of the tanh that smooths the Coulomb term. [rad/s]
+  double coulomb_velocity_rad_per_s{0.01};
+  /// K of gear plus torque sensor. [N·m/rad]
+  double transmission_stiffness_N_m_per_rad{30.0};
+  /// D of gear plus torque sensor. [N·m·s/rad]
+  double transmission_damping_N_m_s_per_rad{0.02};
+  /// σ of the white noise on each torque sensor reading (paper: < 0.01 N·m). [N·m]
+  double torque_noise_N_m{0.005};
+  /// Bandwidth of the ideal external-torque observer (a generalised-momentum observer with a
+  /// perfect model is a first-order low-pass of the true external torque). [rad/s]
+  double observer_bandwidth_rad_per_s{100.0};
+  /// @throws std::invalid_argument naming the field and its rule.
+  void Validate() const;
+};
+
+/// Plant parameters.
+struct PlantConfig {
+  ContactConfig contact;
+  ActuatorConfig actuator;
+  CouplingModel coupling{CouplingModel::kElasticWire};
+  double wire_stiffness_N_m_per_rad{200.0};   ///< kElasticWire
+  double wire_damping_N_m_s_per_rad{0.02};    ///< kElasticWire
+  double joint_limit_stiffness_N_m_per_rad{20.0};  ///< penalty stops at the URDF limits
+  double joint_limit_dissipation{1.0};        ///< Simbody MobilityLinearStop dissipation
+  double control_period_s{1.0e-3};            ///< torques are held for one period
+  double integrator_accuracy{1.0e-3};         ///< CPodes BDF/Newton relative accuracy
+  /// Restart the integrator at every tick (slow; only to check that not restarting is exact).
+  bool restart_integrator_each_tick{false};
+  double gravity_m_per_s2{model::kStandardGravity_m_per_s2};
+  double table_height_m{0.0};
+  std::uint64_t noise_seed{1};                ///< torque-sensor noise stream
+  /// @throws std::invalid_argument naming the field and its rule.
+  void Validate() const;
+};
+
+/// Initial conditions.
+struct PlantInitialState {
+  Eigen::Isometry3d X_WH{Eigen::Isometry3d::Identity()};  ///< palm pose (orientation kept)
+  Eigen::Isometry3d X_WO{Eigen::Isometry3d::Identity()};  ///< object pose
+  model::HandVector q;  ///< actuated coordinates; empty = the midpoint of the limits
+};
+
+/// One sensor sample, taken at the end of the last tick.
+struct PlantSample {
+  double t_s{0.0};
+  model::HandVector q;              ///< actuated joint positions (link side) [rad]
+  model::HandVector qd;             ///< actuated joint velocities [rad/s]
+  model::HandVector tau_sensor;     ///< τ_s + noise [N·m]
+  model::HandVector tau_ext_estimate;  ///< ideal-observer external torque + noise [N·m]
+  model::HandVector tau_applied;    ///< saturated drive torque in force [N·m]
+};
+
+/// Contact forces at the end of the last tick.
+struct ContactSummary {
+  /// Per finger (model order): magnitude of the total force the object exerts on the finger's
+  /// bodies [N], and the normal part of it summed over contacts [N].
+  std::vector<double> finger_force_N;
+  std::vector<double> finger_normal_force_N;
+  double palm_force_N{0.0};          ///< object on the palm
+  double object_table_force_N{0.0};  ///< normal force table → object
+  double hand_table_force_N{0.0};    ///< normal force table → hand
+  int num_contacts{0};
+};
+
+/// Result of advancing the plant.
+enum class [[nodiscard]] StepStatus { kOk, kDiverged };
+
+/// Integrator counters.
+struct PlantStats {
+  long steps{0};
+  long realizations{0};
+  long error_test_failures{0};
+  long convergence_failures{0};
+  long restarts{0};
+};
+
+/// The plant. Not copyable; one per trial; not thread safe (one thread per plant).
+class Plant {
+ public:
+  /// Builds the Simbody system. The hand and object are copied.
+  /// @throws std::invalid_argument for an invalid config, a q of the wrong size or non-finite
+  ///         or outside the limits, a non-finite pose, or an object whose mass is not positive.
+  Plant(const model::Hand& hand, const model::Object& object, const PlantConfig& config,
+        const PlantInitialState& initial);
+  ~Plant();
+  Plant(const Plant&) = delete;
+  Plant& operator=(const Plant&) = delete;
+
+  const model::Hand& hand() const;
+  const PlantConfig& config() const;
+  double time_s() const;
+
+  /// Sets the drive torque command, held from now on (saturated at the URDF effort limits).
+  /// Precondition: size hand().num_coordinates(). Non-finite entries are rejected (false).
+  bool SetTorqueCommand(const Eigen::Ref<const model::HandVector>& tau_N_m);
+
+  /// Advances one control period, then samples the sensors.
+  StepStatus Step();
+  /// Advances `duration_s` in control periods (rounded to whole periods), torques held.
+  StepStatus AdvanceBy(double duration_s);
+
+  /// The latest sample (sensor noise drawn once per tick).
+  const PlantSample& sample() const;
+  /// Contact forces at the latest tick.
+  const ContactSummary& contacts() const;
+
+  /// Queues an arm move of the palm origin to p_WH (see ArmTrajectory::AppendMove); returns its
+  /// end time. Restarts the integrator once.
+  /// @throws std::invalid_argument for a non-finite target or non-positive duration.
+  double MoveArm(const Eigen::Vector3d& p_target_WH_m, double duration_s);
+  /// True while a queued arm move is still running.
+  bool arm_moving() const;
+
+  /// Applies a constant force f_W [N] (world axes) at point p_L of `link` (model index, link
+  /// frame), until cleared or replaced. Several links may carry forces at once.
+  /// @throws std::invalid_argument for an unknown link or non-finite input.
+  void SetExternalForce(int link, const Eigen::Vector3d& p_L_m, const Eigen::Vector3d& f_W_N);
+  /// Removes every external force.
+  void ClearExternalForces();
+
+  /// Palm pose in W (the prescribed arm).
+  Eigen::Isometry3d X_WH() const;
+  /// Object pose, spatial velocity (angular; linear of the object origin) in W.
+  Eigen::Isometry3d X_WO() const;
+  Eigen::Vector3d w_WO() const;
+  Eigen::Vector3d v_WO() const;
+  /// Pose of a model link in W (from Simbody).
+  Eigen::Isometry3d X_WL(int link) const;
+  /// All joint values (model joint order, fixed joints 0), from Simbody.
+  std::vector<double> joint_positions() const;
+  /// Motor-side drive angles θ (actuated coordinates).
+  model::HandVector drive_positions() const;
+  /// Gravity expressed in the palm frame H.
+  Eigen::Vector3d g_H() const;
+
+  /// Simbody's fingertip sphere centre of finger f in H and its 3×n_f Jacobian with respect to
+  /// the finger's actuated coordinates (coupled joints folded in), at configuration q; computed
+  /// on a scratch copy of the state (the simulation is not disturbed).
+  /// @throws std::invalid_argument for a wrong size or finger index.
+  void CalcFingertipKinematics(const Eigen::Ref<const model::HandVector>& q, int finger,
+                               Eigen::Vector3d* p_HS, model::FingerJacobian* J_S) const;
+
+  /// Total mechanical energy of the multibody system (kinetic + gravity + springs) [J].
+  double CalcEnergy() const;
+  PlantStats stats() const;
+  /// Why the plant diverged (the integrator's message), empty while healthy.
+  const std::string& last_error() const;
+  /// Number of contact surfaces (hand spheres, object, table).
+  int num_contact_surfaces() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vsg::sim

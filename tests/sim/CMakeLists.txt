@@ -1,0 +1,6 @@
+vsg_add_test(sim_plant_test SOURCES plant_test.cc LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
+vsg_add_test(sim_arm_motion_test SOURCES arm_motion_test.cc LIBS vsgrasp::sim)
+vsg_add_test(sim_mesh_refine_test SOURCES mesh_refine_test.cc LIBS vsgrasp::sim)
+if(TARGET vsg_executor)
+  vsg_add_test(sim_hand_test SOURCES sim_hand_test.cc LIBS vsgrasp::sim)
+endif()
