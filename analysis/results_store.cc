@@ -1,0 +1,413 @@
+#include "analysis/results_store.h"
+
+#include <sqlite3.h>
+
+#include <charconv>
+#include <ctime>
+#include <set>
+#include <stdexcept>
+#include <tuple>
+#include <utility>
+
+namespace vsg::analysis {
+namespace internal {
+namespace {
+
+std::string Where(const std::filesystem::path& file) {
+  return "results store '" + file.string() + "'";
+}
+
+// Shortest text that reads back to exactly the same doubles, comma separated.
+std::string JoinDoubles(const std::vector<double>& values) {
+  std::string out;
+  char buf[64];
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i > 0) out += ',';
+    const auto res = std::to_chars(buf, buf + sizeof buf, values[i]);
+    out.append(buf, res.ptr);
+  }
+  return out;
+}
+
+std::vector<double> SplitDoubles(const std::string& text, const std::filesystem::path& file,
+                                 const char* column) {
+  std::vector<double> values;
+  if (text.empty()) return values;
+  const char* p = text.data();
+  const char* end = p + text.size();
+  while (true) {
+    double v = 0.0;
+    const auto res = std::from_chars(p, end, v);
+    if (res.ec != std::errc()) {
+      throw std::invalid_argument(Where(file) + ": column " + column + " holds '" + text +
+                                  "', expected a comma-separated list of numbers");
+    }
+    values.push_back(v);
+    p = res.ptr;
+    if (p == end) break;
+    if (*p != ',') {
+      throw std::invalid_argument(Where(file) + ": column " + column + " holds '" + text +
+                                  "', expected a comma-separated list of numbers");
+    }
+    ++p;
+  }
+  return values;
+}
+
+std::string NowUtc() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// One prepared statement; finalised on destruction.
+class Statement {
+ public:
+  Statement(sqlite3* db, const char* sql, const std::filesystem::path& file)
+      : db_(db), file_(file) {
+    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) {
+      Fail("cannot prepare statement");
+    }
+  }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  void Bind(int i, double v) { Check(sqlite3_bind_double(stmt_, i, v)); }
+  void Bind(int i, std::int64_t v) { Check(sqlite3_bind_int64(stmt_, i, v)); }
+  void Bind(int i, int v) { Check(sqlite3_bind_int(stmt_, i, v)); }
+  void Bind(int i, const std::string& v) {
+    Check(sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+  }
+
+  // Returns true while a row is available, false when done.
+  bool Step() {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    Fail("statement failed");
+    return false;
+  }
+
+  double Double(int i) const { return sqlite3_column_double(stmt_, i); }
+  std::int64_t Int64(int i) const { return sqlite3_column_int64(stmt_, i); }
+  int Int(int i) const { return sqlite3_column_int(stmt_, i); }
+  std::string Text(int i) const {
+    const auto* p = sqlite3_column_text(stmt_, i);
+    return p == nullptr ? std::string()
+                        : std::string(reinterpret_cast<const char*>(p),
+                                      static_cast<std::size_t>(sqlite3_column_bytes(stmt_, i)));
+  }
+
+  [[noreturn]] void Fail(const std::string& what) const {
+    throw std::runtime_error(Where(file_) + ": " + what + ": " + sqlite3_errmsg(db_));
+  }
+
+ private:
+  void Check(int rc) const {
+    if (rc != SQLITE_OK) Fail("cannot bind a value");
+  }
+  sqlite3* db_;
+  const std::filesystem::path& file_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+void Exec(sqlite3* db, const char* sql, const std::filesystem::path& file) {
+  char* err = nullptr;
+  if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string msg = err != nullptr ? err : sqlite3_errmsg(db);
+    sqlite3_free(err);
+    throw std::runtime_error(Where(file) + ": " + msg);
+  }
+}
+
+constexpr const char* kCreateSchema = R"sql(
+BEGIN;
+CREATE TABLE vsgrasp_schema (version INTEGER NOT NULL);
+CREATE TABLE sweeps (
+  id INTEGER PRIMARY KEY,
+  plan_sha256 TEXT NOT NULL,
+  range_x_m REAL NOT NULL,
+  range_y_m REAL NOT NULL,
+  step_m REAL NOT NULL,
+  yaw_rad TEXT NOT NULL,
+  trials_per_cell INTEGER NOT NULL,
+  base_seed INTEGER NOT NULL,
+  created_utc TEXT NOT NULL,
+  software_version TEXT NOT NULL);
+CREATE TABLE trials (
+  id INTEGER PRIMARY KEY,
+  sweep_id INTEGER NOT NULL REFERENCES sweeps(id),
+  plan_sha256 TEXT NOT NULL,
+  controller TEXT NOT NULL CHECK (controller IN ('adaptive', 'non_adaptive')),
+  error_x_m REAL NOT NULL,
+  error_y_m REAL NOT NULL,
+  yaw_rad REAL NOT NULL,
+  seed INTEGER NOT NULL,
+  cell_index INTEGER NOT NULL,
+  trial_index INTEGER NOT NULL,
+  outcome TEXT NOT NULL,
+  success INTEGER NOT NULL,
+  first_contact_finger INTEGER NOT NULL,
+  first_contact_time_s REAL NOT NULL,
+  displacement_before_lift_m REAL NOT NULL,
+  peak_force_N TEXT NOT NULL,
+  sim_time_s REAL NOT NULL,
+  wall_time_s REAL NOT NULL,
+  friction REAL NOT NULL,
+  mass_kg REAL NOT NULL,
+  sensor_noise_N_m REAL NOT NULL,
+  pose_noise_m REAL NOT NULL,
+  software_version TEXT NOT NULL,
+  UNIQUE (sweep_id, controller, error_x_m, error_y_m, yaw_rad, seed));
+COMMIT;
+)sql";
+
+constexpr const char* kTrialColumns =
+    "plan_sha256, controller, error_x_m, error_y_m, yaw_rad, seed, cell_index, trial_index, "
+    "outcome, success, first_contact_finger, first_contact_time_s, displacement_before_lift_m, "
+    "peak_force_N, sim_time_s, wall_time_s, friction, mass_kg, sensor_noise_N_m, pose_noise_m, "
+    "software_version";
+
+constexpr const char* kSweepColumns =
+    "id, plan_sha256, range_x_m, range_y_m, step_m, yaw_rad, trials_per_cell, base_seed, "
+    "created_utc, software_version";
+
+SweepInfo ReadSweep(const Statement& s, const std::filesystem::path& file) {
+  SweepInfo info;
+  info.id = s.Int64(0);
+  info.plan_sha256 = s.Text(1);
+  info.grid.range_x_m = s.Double(2);
+  info.grid.range_y_m = s.Double(3);
+  info.grid.step_m = s.Double(4);
+  info.grid.yaw_rad = SplitDoubles(s.Text(5), file, "sweeps.yaw_rad");
+  info.grid.trials_per_cell = s.Int(6);
+  info.grid.base_seed = static_cast<std::uint64_t>(s.Int64(7));
+  info.created_utc = s.Text(8);
+  info.software_version = s.Text(9);
+  return info;
+}
+
+}  // namespace
+}  // namespace internal
+
+ResultsStore::ResultsStore(const std::filesystem::path& file) : file_(file) {
+  using internal::Where;
+  const int rc =
+      sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  if (rc != SQLITE_OK) {
+    const std::string msg = db_ != nullptr ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw std::invalid_argument(Where(file) + ": cannot open or create the file: " + msg);
+  }
+  try {
+    sqlite3_busy_timeout(db_, 10000);
+    std::set<std::string> tables;
+    {
+      sqlite3_stmt* raw = nullptr;
+      int prc = sqlite3_prepare_v2(db_, "SELECT name FROM sqlite_master WHERE type = 'table'", -1,
+                                   &raw, nullptr);
+      while (prc == SQLITE_OK && (prc = sqlite3_step(raw)) == SQLITE_ROW) {
+        tables.insert(reinterpret_cast<const char*>(sqlite3_column_text(raw, 0)));
+        prc = SQLITE_OK;
+      }
+      const int ext = sqlite3_extended_errcode(db_);
+      sqlite3_finalize(raw);
+      if (prc != SQLITE_DONE) {
+        if (ext == SQLITE_NOTADB || prc == SQLITE_NOTADB) {
+          throw std::invalid_argument(Where(file) +
+                                      " is not a vsgrasp results store (not an SQLite database)");
+        }
+        throw std::invalid_argument(Where(file) + ": cannot read the file: " + sqlite3_errmsg(db_));
+      }
+    }
+    internal::Exec(db_,
+                   "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;"
+                   " PRAGMA foreign_keys = ON;",
+                   file);
+    if (tables.empty()) {
+      internal::Exec(db_, internal::kCreateSchema, file);
+      internal::Statement s(db_, "INSERT INTO vsgrasp_schema (version) VALUES (?)", file_);
+      s.Bind(1, kSchemaVersion);
+      s.Step();
+    } else {
+      if (tables.count("vsgrasp_schema") == 0) {
+        throw std::invalid_argument(
+            Where(file) +
+            " is an SQLite database but not a vsgrasp results store (no vsgrasp_schema table)");
+      }
+      internal::Statement s(db_, "SELECT version FROM vsgrasp_schema", file_);
+      if (!s.Step()) {
+        throw std::invalid_argument(Where(file) + ": the vsgrasp_schema table is empty");
+      }
+      const int version = s.Int(0);
+      if (version != kSchemaVersion) {
+        throw std::invalid_argument(Where(file) + " has schema version " + std::to_string(version) +
+                                    ", this vsgrasp reads version " +
+                                    std::to_string(kSchemaVersion));
+      }
+    }
+  } catch (...) {
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
+  }
+}
+
+ResultsStore::~ResultsStore() { sqlite3_close(db_); }
+
+std::int64_t ResultsStore::CreateSweep(const SweepInfo& info) {
+  info.grid.Validate();
+  internal::Statement s(db_,
+                        "INSERT INTO sweeps (plan_sha256, range_x_m, range_y_m, step_m, yaw_rad, "
+                        "trials_per_cell, base_seed, created_utc, software_version) "
+                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                        file_);
+  s.Bind(1, info.plan_sha256);
+  s.Bind(2, info.grid.range_x_m);
+  s.Bind(3, info.grid.range_y_m);
+  s.Bind(4, info.grid.step_m);
+  s.Bind(5, internal::JoinDoubles(info.grid.yaw_rad));
+  s.Bind(6, info.grid.trials_per_cell);
+  s.Bind(7, static_cast<std::int64_t>(info.grid.base_seed));
+  s.Bind(8, info.created_utc.empty() ? internal::NowUtc() : info.created_utc);
+  s.Bind(9, info.software_version);
+  s.Step();
+  return sqlite3_last_insert_rowid(db_);
+}
+
+SweepInfo ResultsStore::LoadSweep(std::int64_t sweep_id) const {
+  internal::Statement s(
+      db_, (std::string("SELECT ") + internal::kSweepColumns + " FROM sweeps WHERE id = ?").c_str(),
+      file_);
+  s.Bind(1, sweep_id);
+  if (!s.Step()) {
+    throw std::invalid_argument(internal::Where(file_) + " has no sweep with id " +
+                                std::to_string(sweep_id));
+  }
+  return internal::ReadSweep(s, file_);
+}
+
+std::vector<SweepInfo> ResultsStore::ListSweeps() const {
+  internal::Statement s(
+      db_, (std::string("SELECT ") + internal::kSweepColumns + " FROM sweeps ORDER BY id").c_str(),
+      file_);
+  std::vector<SweepInfo> out;
+  while (s.Step()) out.push_back(internal::ReadSweep(s, file_));
+  return out;
+}
+
+bool ResultsStore::Insert(std::int64_t sweep_id, const TrialRecord& r) {
+  ValidateRecord(r);
+  const SweepInfo sweep = LoadSweep(sweep_id);
+  if (r.spec.plan_sha256 != sweep.plan_sha256) {
+    throw std::invalid_argument(internal::Where(file_) + ": record for plan " + r.spec.plan_sha256 +
+                                " does not belong to sweep " + std::to_string(sweep_id) +
+                                " of plan " + sweep.plan_sha256);
+  }
+  internal::Statement s(
+      db_,
+      (std::string("INSERT OR IGNORE INTO trials (sweep_id, ") + internal::kTrialColumns +
+       ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+       "?)")
+          .c_str(),
+      file_);
+  int i = 1;
+  s.Bind(i++, sweep_id);
+  s.Bind(i++, r.spec.plan_sha256);
+  s.Bind(i++, std::string(ToString(r.spec.controller)));
+  s.Bind(i++, r.spec.error_x_m);
+  s.Bind(i++, r.spec.error_y_m);
+  s.Bind(i++, r.spec.yaw_rad);
+  s.Bind(i++, static_cast<std::int64_t>(r.spec.seed));
+  s.Bind(i++, r.spec.cell_index);
+  s.Bind(i++, r.spec.trial_index);
+  s.Bind(i++, r.outcome);
+  s.Bind(i++, r.success ? 1 : 0);
+  s.Bind(i++, r.first_contact_finger);
+  s.Bind(i++, r.first_contact_time_s);
+  s.Bind(i++, r.displacement_before_lift_m);
+  s.Bind(i++, internal::JoinDoubles(r.peak_force_N));
+  s.Bind(i++, r.sim_time_s);
+  s.Bind(i++, r.wall_time_s);
+  s.Bind(i++, r.friction);
+  s.Bind(i++, r.mass_kg);
+  s.Bind(i++, r.sensor_noise_N_m);
+  s.Bind(i++, r.pose_noise_m);
+  s.Bind(i++, r.software_version);
+  s.Step();
+  return sqlite3_changes(db_) == 1;
+}
+
+std::vector<TrialSpec> ResultsStore::Pending(std::int64_t sweep_id,
+                                             const std::vector<TrialSpec>& all) const {
+  using Key = std::tuple<std::string, double, double, double, std::uint64_t>;
+  std::set<Key> done;
+  internal::Statement s(db_,
+                        "SELECT controller, error_x_m, error_y_m, yaw_rad, seed FROM trials "
+                        "WHERE sweep_id = ?",
+                        file_);
+  s.Bind(1, sweep_id);
+  while (s.Step()) {
+    done.emplace(s.Text(0), s.Double(1), s.Double(2), s.Double(3),
+                 static_cast<std::uint64_t>(s.Int64(4)));
+  }
+  std::vector<TrialSpec> pending;
+  for (const TrialSpec& spec : all) {
+    const Key key{std::string(ToString(spec.controller)), spec.error_x_m, spec.error_y_m,
+                  spec.yaw_rad, spec.seed};
+    if (done.count(key) == 0) pending.push_back(spec);
+  }
+  return pending;
+}
+
+std::vector<TrialRecord> ResultsStore::LoadTrials(std::int64_t sweep_id) const {
+  internal::Statement s(db_,
+                        (std::string("SELECT ") + internal::kTrialColumns +
+                         " FROM trials WHERE sweep_id = ? "
+                         "ORDER BY cell_index, trial_index, controller, id")
+                            .c_str(),
+                        file_);
+  s.Bind(1, sweep_id);
+  std::vector<TrialRecord> out;
+  while (s.Step()) {
+    TrialRecord r;
+    int i = 0;
+    r.spec.plan_sha256 = s.Text(i++);
+    r.spec.controller = ControllerFromString(s.Text(i++));
+    r.spec.error_x_m = s.Double(i++);
+    r.spec.error_y_m = s.Double(i++);
+    r.spec.yaw_rad = s.Double(i++);
+    r.spec.seed = static_cast<std::uint64_t>(s.Int64(i++));
+    r.spec.cell_index = s.Int(i++);
+    r.spec.trial_index = s.Int(i++);
+    r.outcome = s.Text(i++);
+    r.success = s.Int(i++) != 0;
+    r.first_contact_finger = s.Int(i++);
+    r.first_contact_time_s = s.Double(i++);
+    r.displacement_before_lift_m = s.Double(i++);
+    r.peak_force_N = internal::SplitDoubles(s.Text(i++), file_, "trials.peak_force_N");
+    r.sim_time_s = s.Double(i++);
+    r.wall_time_s = s.Double(i++);
+    r.friction = s.Double(i++);
+    r.mass_kg = s.Double(i++);
+    r.sensor_noise_N_m = s.Double(i++);
+    r.pose_noise_m = s.Double(i++);
+    r.software_version = s.Text(i++);
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::int64_t ResultsStore::CountTrials(std::int64_t sweep_id) const {
+  internal::Statement s(db_, "SELECT COUNT(*) FROM trials WHERE sweep_id = ?", file_);
+  s.Bind(1, sweep_id);
+  s.Step();
+  return s.Int64(0);
+}
+
+}  // namespace vsg::analysis

@@ -1,0 +1,81 @@
+#pragma once
+/// @file
+/// SQLite results store of coverage sweeps: one row per finished trial with every input and
+/// outcome, written as trials finish, so a sweep can resume and a report can be rebuilt from the
+/// file alone (DESIGN.md "Coverage").
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "analysis/sweep.h"
+
+struct sqlite3;
+
+namespace vsg::analysis {
+
+/// One sweep of a store: what was asked for.
+struct SweepInfo {
+  std::int64_t id = 0;           ///< assigned by ResultsStore::CreateSweep
+  std::string plan_sha256;       ///< the plan every trial of the sweep runs
+  GridSpec grid;                 ///< the error grid and seeding
+  std::string created_utc;       ///< ISO-8601 UTC creation time (set by CreateSweep if empty)
+  std::string software_version;  ///< vsgrasp version that created the sweep
+
+  friend bool operator==(const SweepInfo&, const SweepInfo&) = default;
+};
+
+/// A results file. One object is one SQLite connection; it is not thread safe (guard it with a
+/// mutex, as RunSweep does). Several processes may read the file while one writes (WAL mode).
+/// Every trial row is committed in its own transaction with synchronous=NORMAL, so a crash or
+/// kill loses at most the trials in flight; UNIQUE(sweep, controller, error x, error y, yaw,
+/// seed) makes a duplicate row impossible.
+class ResultsStore {
+ public:
+  /// Schema version this build reads and writes.
+  static constexpr int kSchemaVersion = 1;
+
+  /// Opens `file`, creating it (and the schema) if it does not exist or is an empty database.
+  /// @throws std::invalid_argument naming the file if it cannot be opened or created, is not an
+  /// SQLite database, is an SQLite database that is not a vsgrasp store, or has another schema
+  /// version (the message names both versions).
+  explicit ResultsStore(const std::filesystem::path& file);
+  ~ResultsStore();
+  ResultsStore(const ResultsStore&) = delete;
+  ResultsStore& operator=(const ResultsStore&) = delete;
+
+  /// The file this store was opened on.
+  [[nodiscard]] const std::filesystem::path& file() const { return file_; }
+
+  /// Adds a sweep and returns its id. @throws std::invalid_argument if the grid is invalid.
+  std::int64_t CreateSweep(const SweepInfo& info);
+
+  /// The sweep with `sweep_id`. @throws std::invalid_argument naming the file if there is none.
+  [[nodiscard]] SweepInfo LoadSweep(std::int64_t sweep_id) const;
+
+  /// All sweeps in id order.
+  [[nodiscard]] std::vector<SweepInfo> ListSweeps() const;
+
+  /// Stores one finished trial in its own transaction. Returns false (and changes nothing) if
+  /// the sweep already has a row with the same controller, errors and seed.
+  /// @throws std::invalid_argument if the record fails ValidateRecord, its plan differs from the
+  /// sweep's plan or the sweep does not exist; std::runtime_error on an SQLite write error.
+  bool Insert(std::int64_t sweep_id, const TrialRecord& record);
+
+  /// The specs of `all` that have no row in the sweep yet, in the order of `all` (for resume).
+  [[nodiscard]] std::vector<TrialSpec> Pending(std::int64_t sweep_id,
+                                               const std::vector<TrialSpec>& all) const;
+
+  /// Every trial row of the sweep, ordered by cell index, trial index and controller.
+  [[nodiscard]] std::vector<TrialRecord> LoadTrials(std::int64_t sweep_id) const;
+
+  /// Number of trial rows of the sweep.
+  [[nodiscard]] std::int64_t CountTrials(std::int64_t sweep_id) const;
+
+ private:
+  std::filesystem::path file_;
+  sqlite3* db_ = nullptr;
+};
+
+}  // namespace vsg::analysis

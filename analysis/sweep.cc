@@ -1,0 +1,212 @@
+#include "analysis/sweep.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+
+namespace vsg::analysis {
+namespace internal {
+namespace {
+
+// Shortest text that reads back to the same double.
+std::string Num(double value) {
+  char buf[64];
+  const auto res = std::to_chars(buf, buf + sizeof buf, value);
+  return std::string(buf, res.ptr);
+}
+
+// Number of steps from 0 to range, checking that range is a whole multiple of step.
+int StepsTo(double range_m, double step_m, const char* field) {
+  const double steps = range_m / step_m;
+  const double rounded = std::round(steps);
+  if (std::abs(steps - rounded) > 1e-6 * std::max(1.0, rounded)) {
+    throw std::invalid_argument("grid: " + std::string(field) + " = " + Num(range_m) +
+                                " m is not a whole multiple of step_m = " + Num(step_m) +
+                                " m (the zero-error cell must be a cell centre)");
+  }
+  return static_cast<int>(rounded);
+}
+
+std::string TrialName(const TrialSpec& spec) {
+  return "trial (cell " + std::to_string(spec.cell_index) + ", trial " +
+         std::to_string(spec.trial_index) + ", " + std::string(ToString(spec.controller)) + ")";
+}
+
+}  // namespace
+}  // namespace internal
+
+std::string_view ToString(Controller controller) {
+  switch (controller) {
+    case Controller::kAdaptive:
+      return "adaptive";
+    case Controller::kNonAdaptive:
+      return "non_adaptive";
+  }
+  return "unknown";
+}
+
+Controller ControllerFromString(std::string_view text) {
+  for (Controller c : kBothControllers) {
+    if (text == ToString(c)) return c;
+  }
+  throw std::invalid_argument("controller '" + std::string(text) +
+                              "' is unknown, expected 'adaptive' or 'non_adaptive'");
+}
+
+void GridSpec::Validate() const {
+  using internal::Num;
+  auto check_range = [](double v, const char* field) {
+    if (!std::isfinite(v) || v < 0.0) {
+      throw std::invalid_argument("grid: " + std::string(field) + " = " + Num(v) +
+                                  ", must be finite and >= 0");
+    }
+  };
+  check_range(range_x_m, "range_x_m");
+  check_range(range_y_m, "range_y_m");
+  if (!std::isfinite(step_m) || step_m <= 0.0) {
+    throw std::invalid_argument("grid: step_m = " + Num(step_m) + ", must be finite and > 0");
+  }
+  const double nx = 2.0 * internal::StepsTo(range_x_m, step_m, "range_x_m") + 1.0;
+  const double ny = 2.0 * internal::StepsTo(range_y_m, step_m, "range_y_m") + 1.0;
+  if (yaw_rad.empty()) {
+    throw std::invalid_argument("grid: yaw_rad is empty, give at least one yaw (0 for none)");
+  }
+  for (std::size_t i = 0; i < yaw_rad.size(); ++i) {
+    if (!std::isfinite(yaw_rad[i])) {
+      throw std::invalid_argument("grid: yaw_rad[" + std::to_string(i) + "] = " + Num(yaw_rad[i]) +
+                                  ", must be finite");
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (yaw_rad[j] == yaw_rad[i]) {
+        throw std::invalid_argument("grid: yaw_rad[" + std::to_string(i) +
+                                    "] = " + Num(yaw_rad[i]) + " repeats yaw_rad[" +
+                                    std::to_string(j) + "], yaw values must be distinct");
+      }
+    }
+  }
+  if (nx * ny * static_cast<double>(yaw_rad.size()) > kMaxGridCells) {
+    throw std::invalid_argument("grid: " + Num(nx) + " x " + Num(ny) + " x " +
+                                std::to_string(yaw_rad.size()) + " cells exceed the limit of " +
+                                std::to_string(kMaxGridCells));
+  }
+  if (trials_per_cell < 1) {
+    throw std::invalid_argument("grid: trials_per_cell = " + std::to_string(trials_per_cell) +
+                                ", must be >= 1");
+  }
+}
+
+int GridSpec::cells_x() const { return 2 * static_cast<int>(std::round(range_x_m / step_m)) + 1; }
+int GridSpec::cells_y() const { return 2 * static_cast<int>(std::round(range_y_m / step_m)) + 1; }
+int GridSpec::cell_count() const {
+  return cells_x() * cells_y() * static_cast<int>(yaw_rad.size());
+}
+
+std::vector<Cell> MakeCells(const GridSpec& grid) {
+  grid.Validate();
+  const int nx = grid.cells_x();
+  const int ny = grid.cells_y();
+  const int hx = (nx - 1) / 2;
+  const int hy = (ny - 1) / 2;
+  std::vector<Cell> cells;
+  cells.reserve(static_cast<std::size_t>(grid.cell_count()));
+  for (int iyaw = 0; iyaw < static_cast<int>(grid.yaw_rad.size()); ++iyaw) {
+    for (int iy = 0; iy < ny; ++iy) {
+      for (int ix = 0; ix < nx; ++ix) {
+        Cell c;
+        c.index = static_cast<int>(cells.size());
+        c.ix = ix;
+        c.iy = iy;
+        c.iyaw = iyaw;
+        c.error_x_m = (ix - hx) * grid.step_m;
+        c.error_y_m = (iy - hy) * grid.step_m;
+        c.yaw_rad = grid.yaw_rad[static_cast<std::size_t>(iyaw)];
+        c.area_m2 = grid.step_m * grid.step_m;
+        cells.push_back(c);
+      }
+    }
+  }
+  return cells;
+}
+
+std::uint64_t SplitMix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+std::uint64_t TrialSeed(std::uint64_t base_seed, int cell_index, int trial_index) {
+  const std::uint64_t key = (static_cast<std::uint64_t>(cell_index) << 32) |
+                            static_cast<std::uint64_t>(static_cast<std::uint32_t>(trial_index));
+  return SplitMix64(base_seed + key);
+}
+
+std::vector<TrialSpec> EnumerateTrials(const std::string& plan_sha256, const GridSpec& grid) {
+  const bool hex =
+      plan_sha256.size() == 64 && std::all_of(plan_sha256.begin(), plan_sha256.end(), [](char ch) {
+        return (ch >= '0' && ch <= '9') || (ch >= 'a' && ch <= 'f');
+      });
+  if (!hex) {
+    throw std::invalid_argument("plan hash '" + plan_sha256 +
+                                "' is not a SHA-256 digest (64 lower-case hex digits)");
+  }
+  const std::vector<Cell> cells = MakeCells(grid);
+  std::vector<TrialSpec> specs;
+  specs.reserve(cells.size() * static_cast<std::size_t>(grid.trials_per_cell) * 2);
+  for (const Cell& cell : cells) {
+    for (int t = 0; t < grid.trials_per_cell; ++t) {
+      for (Controller controller : kBothControllers) {
+        TrialSpec s;
+        s.plan_sha256 = plan_sha256;
+        s.controller = controller;
+        s.error_x_m = cell.error_x_m;
+        s.error_y_m = cell.error_y_m;
+        s.yaw_rad = cell.yaw_rad;
+        s.seed = TrialSeed(grid.base_seed, cell.index, t);
+        s.cell_index = cell.index;
+        s.trial_index = t;
+        specs.push_back(std::move(s));
+      }
+    }
+  }
+  return specs;
+}
+
+void ValidateRecord(const TrialRecord& r) {
+  const std::string who = internal::TrialName(r.spec);
+  auto fail = [&](const std::string& what) { throw std::invalid_argument(who + ": " + what); };
+  if (std::find(std::begin(kTrialOutcomes), std::end(kTrialOutcomes), r.outcome) ==
+      std::end(kTrialOutcomes)) {
+    fail("outcome '" + r.outcome + "' is unknown");
+  }
+  if (r.success != (r.outcome == "success")) {
+    fail("success = " + std::string(r.success ? "true" : "false") + " contradicts outcome '" +
+         r.outcome + "'");
+  }
+  auto finite = [&](double v, const char* field) {
+    if (!std::isfinite(v)) fail(std::string(field) + " = " + internal::Num(v) + " is not finite");
+  };
+  auto non_negative = [&](double v, const char* field) {
+    finite(v, field);
+    if (v < 0.0) fail(std::string(field) + " = " + internal::Num(v) + ", must be >= 0");
+  };
+  finite(r.spec.error_x_m, "error_x_m");
+  finite(r.spec.error_y_m, "error_y_m");
+  finite(r.spec.yaw_rad, "yaw_rad");
+  if (r.spec.cell_index < 0 || r.spec.trial_index < 0) fail("cell and trial index must be >= 0");
+  if (r.first_contact_finger < -1) {
+    fail("first_contact_finger = " + std::to_string(r.first_contact_finger) + ", must be >= -1");
+  }
+  non_negative(r.first_contact_time_s, "first_contact_time_s");
+  non_negative(r.displacement_before_lift_m, "displacement_before_lift_m");
+  for (double f : r.peak_force_N) non_negative(f, "peak_force_N");
+  non_negative(r.sim_time_s, "sim_time_s");
+  non_negative(r.wall_time_s, "wall_time_s");
+  non_negative(r.friction, "friction");
+  non_negative(r.mass_kg, "mass_kg");
+  non_negative(r.sensor_noise_N_m, "sensor_noise_N_m");
+  non_negative(r.pose_noise_m, "pose_noise_m");
+}
+
+}  // namespace vsg::analysis

@@ -1,0 +1,128 @@
+#pragma once
+/// @file
+/// A coverage sweep (DESIGN.md "Coverage", paper Fig. 5): one grasp plan × both controllers ×
+/// a grid of object position errors × N seeded trials per cell, and the record of one trial.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace vsg::analysis {
+
+/// The controller a trial runs. Coverage always compares both on identical seeded trials.
+enum class Controller { kAdaptive, kNonAdaptive };
+
+/// Both controllers in the fixed order in which trials are enumerated.
+inline constexpr Controller kBothControllers[] = {Controller::kAdaptive, Controller::kNonAdaptive};
+
+/// "adaptive" or "non_adaptive".
+[[nodiscard]] std::string_view ToString(Controller controller);
+
+/// Inverse of ToString. @throws std::invalid_argument naming the text and the accepted values.
+[[nodiscard]] Controller ControllerFromString(std::string_view text);
+
+/// The error grid of a sweep. Cell centres run from −range to +range in steps of step_m along x
+/// and y (range_x_m and range_y_m must be whole multiples of step_m, so the zero-error cell is a
+/// cell centre), once per yaw value; every cell is a square of area step_m².
+struct GridSpec {
+  double range_x_m = 0.06;           ///< largest |error| along x of a cell centre [m], ≥ 0
+  double range_y_m = 0.06;           ///< largest |error| along y of a cell centre [m], ≥ 0
+  double step_m = 0.005;             ///< distance between cell centres [m], > 0
+  std::vector<double> yaw_rad{0.0};  ///< yaw errors [rad], at least one, distinct, finite
+  int trials_per_cell = 10;          ///< seeded trials per cell and controller, ≥ 1
+  std::uint64_t base_seed = 1;       ///< root of every trial seed
+
+  /// Checks every field. @throws std::invalid_argument naming the field and the rule.
+  void Validate() const;
+  /// Cells along x (2·range_x/step + 1). Precondition: Validate() passes.
+  [[nodiscard]] int cells_x() const;
+  /// Cells along y (2·range_y/step + 1). Precondition: Validate() passes.
+  [[nodiscard]] int cells_y() const;
+  /// cells_x() · cells_y() · yaw_rad.size().
+  [[nodiscard]] int cell_count() const;
+
+  friend bool operator==(const GridSpec&, const GridSpec&) = default;
+};
+
+/// Largest number of cells a grid may have (all yaw layers together).
+inline constexpr int kMaxGridCells = 1'000'000;
+
+/// One cell of the error grid.
+struct Cell {
+  int index = 0;  ///< position in MakeCells(): (iyaw · cells_y + iy) · cells_x + ix
+  int ix = 0;     ///< column, 0 … cells_x − 1 (error_x = (ix − (cells_x−1)/2)·step)
+  int iy = 0;     ///< row, 0 … cells_y − 1
+  int iyaw = 0;   ///< index into GridSpec::yaw_rad
+  double error_x_m = 0.0;  ///< object position error of the cell centre along x [m]
+  double error_y_m = 0.0;  ///< … along y [m]
+  double yaw_rad = 0.0;    ///< object yaw error [rad]
+  double area_m2 = 0.0;    ///< step_m² [m²]
+};
+
+/// The cells of a grid in index order (x fastest, then y, then yaw).
+/// @throws std::invalid_argument if grid.Validate() does.
+[[nodiscard]] std::vector<Cell> MakeCells(const GridSpec& grid);
+
+/// The inputs of one trial.
+struct TrialSpec {
+  std::string plan_sha256;  ///< SHA-256 (hex) of the grasp plan
+  Controller controller = Controller::kAdaptive;
+  double error_x_m = 0.0;  ///< object position error along x [m]
+  double error_y_m = 0.0;  ///< … along y [m]
+  double yaw_rad = 0.0;    ///< object yaw error [rad]
+  std::uint64_t seed = 0;  ///< seeds every perturbation of the trial
+  int cell_index = 0;      ///< Cell::index of the cell the trial belongs to
+  int trial_index = 0;     ///< 0 … trials_per_cell − 1 within the cell
+
+  friend bool operator==(const TrialSpec&, const TrialSpec&) = default;
+};
+
+/// splitmix64 finaliser (Steele, Lea, Flood 2014): a bijection on 64-bit integers.
+[[nodiscard]] std::uint64_t SplitMix64(std::uint64_t x);
+
+/// The seed of trial `trial_index` in cell `cell_index`:
+/// SplitMix64(base_seed + (cell_index << 32 | trial_index)). Because addition modulo 2⁶⁴ and
+/// SplitMix64 are bijections, distinct (cell, trial) pairs of one sweep always get distinct
+/// seeds. The controller is deliberately not an input: both controllers see identical trials.
+/// Preconditions: 0 ≤ cell_index, 0 ≤ trial_index < 2³².
+[[nodiscard]] std::uint64_t TrialSeed(std::uint64_t base_seed, int cell_index, int trial_index);
+
+/// Every trial of a sweep in a fixed order: cells in index order, then trial index, then the
+/// adaptive and the non-adaptive controller with the same seed.
+/// @throws std::invalid_argument if the grid is invalid or plan_sha256 is not 64 hex digits.
+[[nodiscard]] std::vector<TrialSpec> EnumerateTrials(const std::string& plan_sha256,
+                                                     const GridSpec& grid);
+
+/// The outcome names a TrialRecord may carry ("success" is the only successful one).
+inline constexpr std::string_view kTrialOutcomes[] = {
+    "success",  "dropped_on_lift", "tipped_over",     "pushed_away",
+    "no_grasp", "diverged",        "controller_fault"};
+
+/// Inputs and outcome of one finished trial, one row of the results store.
+struct TrialRecord {
+  TrialSpec spec;
+  std::string outcome = "no_grasp";         ///< one of kTrialOutcomes
+  bool success = false;                     ///< outcome == "success"
+  int first_contact_finger = -1;            ///< finger touching first, −1: no contact
+  double first_contact_time_s = 0.0;        ///< time of first contact [s] (0 without contact)
+  double displacement_before_lift_m = 0.0;  ///< object displacement before the lift [m]
+  std::vector<double> peak_force_N;         ///< peak contact force per finger [N]
+  double sim_time_s = 0.0;                  ///< simulated time [s]
+  double wall_time_s = 0.0;                 ///< wall-clock time of the trial [s]
+  double friction = 0.0;                    ///< perturbed Coulomb friction coefficient
+  double mass_kg = 0.0;                     ///< perturbed object mass [kg]
+  double sensor_noise_N_m = 0.0;            ///< joint torque sensor noise σ [N·m]
+  double pose_noise_m = 0.0;                ///< object pose noise drawn for the trial [m]
+  std::string software_version;             ///< vsgrasp version that ran the trial
+
+  friend bool operator==(const TrialRecord&, const TrialRecord&) = default;
+};
+
+/// Checks a record before it is stored: known outcome, success ⇔ outcome "success", every
+/// number finite, first_contact_finger ≥ −1, times, forces, friction, mass and noises ≥ 0.
+/// @throws std::invalid_argument naming the field, the value and the trial (cell, trial index,
+/// controller).
+void ValidateRecord(const TrialRecord& record);
+
+}  // namespace vsg::analysis

@@ -1,0 +1,201 @@
+#include "analysis/results_store.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <fstream>
+#include <stdexcept>
+
+#include "analysis_test_util.h"
+
+namespace vsg::analysis {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string OpenError(const std::filesystem::path& file) {
+  try {
+    ResultsStore store(file);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "<opened>";
+}
+
+void RawExec(const std::filesystem::path& file, const char* sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+  char* err = nullptr;
+  const int rc = sqlite3_exec(db, sql, nullptr, nullptr, &err);
+  EXPECT_EQ(rc, SQLITE_OK) << (err ? err : "");
+  sqlite3_free(err);
+  sqlite3_close(db);
+}
+
+SweepInfo SmallSweep() {
+  SweepInfo info;
+  info.plan_sha256 = test::kPlanHash;
+  info.grid.range_x_m = 0.01;
+  info.grid.range_y_m = 0.005;
+  info.grid.step_m = 0.005;
+  info.grid.yaw_rad = {0.0, -0.25, 1.0 / 3.0};
+  info.grid.trials_per_cell = 2;
+  info.grid.base_seed = 0xfedcba9876543210ULL;  // above 2^63: stored through int64
+  info.software_version = "0.1.0-test";
+  return info;
+}
+
+TEST(ResultsStoreTest, SweepAndEveryTrialFieldRoundTrip) {
+  test::TempDir dir("roundtrip");
+  const auto file = dir.path() / "sweep.sqlite";
+  SweepInfo info = SmallSweep();
+  std::vector<TrialRecord> written;
+  std::int64_t id = 0;
+  {
+    ResultsStore store(file);
+    id = store.CreateSweep(info);
+    for (const TrialSpec& s : EnumerateTrials(info.plan_sha256, info.grid)) {
+      TrialRecord r = test::FakeTrial(s);
+      if (s.cell_index == 1) r.peak_force_N.clear();  // an empty list round-trips too
+      ASSERT_TRUE(store.Insert(id, r));
+      written.push_back(r);
+    }
+  }
+  // Reopen from the file alone.
+  ResultsStore store(file);
+  const SweepInfo loaded = store.LoadSweep(id);
+  info.id = id;
+  EXPECT_FALSE(loaded.created_utc.empty());
+  info.created_utc = loaded.created_utc;
+  EXPECT_EQ(loaded, info);
+  EXPECT_EQ(store.ListSweeps(), std::vector<SweepInfo>{info});
+  const std::vector<TrialRecord> read = store.LoadTrials(id);
+  ASSERT_EQ(read.size(), written.size());
+  for (std::size_t k = 0; k < read.size(); ++k) {
+    EXPECT_EQ(read[k], written[k]) << "record " << k;  // bit-exact doubles, seed, strings
+  }
+  EXPECT_EQ(store.CountTrials(id), static_cast<std::int64_t>(written.size()));
+}
+
+TEST(ResultsStoreTest, UniqueKeyPreventsDuplicates) {
+  test::TempDir dir("unique");
+  ResultsStore store(dir.path() / "s.sqlite");
+  const SweepInfo info = SmallSweep();
+  const std::int64_t id = store.CreateSweep(info);
+  const std::vector<TrialSpec> specs = EnumerateTrials(info.plan_sha256, info.grid);
+  TrialRecord r = test::FakeTrial(specs[0]);
+  EXPECT_TRUE(store.Insert(id, r));
+  r.wall_time_s += 1.0;  // same trial, other outcome: still the same key
+  EXPECT_FALSE(store.Insert(id, r));
+  EXPECT_EQ(store.CountTrials(id), 1);
+  EXPECT_EQ(store.LoadTrials(id)[0].wall_time_s, test::FakeTrial(specs[0]).wall_time_s);
+  // The other controller on the same seed is a different row.
+  EXPECT_TRUE(store.Insert(id, test::FakeTrial(specs[1])));
+  // The same trial in another sweep is a different row too.
+  const std::int64_t id2 = store.CreateSweep(info);
+  EXPECT_TRUE(store.Insert(id2, test::FakeTrial(specs[0])));
+  // The constraint itself, bypassing INSERT OR IGNORE.
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((dir.path() / "s.sqlite").c_str(), &db), SQLITE_OK);
+  const int rc = sqlite3_exec(
+      db,
+      "INSERT INTO trials SELECT NULL, sweep_id, plan_sha256, controller, error_x_m, "
+      "error_y_m, yaw_rad, seed, cell_index, trial_index, outcome, success, "
+      "first_contact_finger, first_contact_time_s, displacement_before_lift_m, peak_force_N, "
+      "sim_time_s, wall_time_s, friction, mass_kg, sensor_noise_N_m, pose_noise_m, "
+      "software_version FROM trials WHERE id = 1",
+      nullptr, nullptr, nullptr);
+  EXPECT_EQ(rc, SQLITE_CONSTRAINT);
+  sqlite3_close(db);
+}
+
+TEST(ResultsStoreTest, PendingListsOnlyMissingTrialsInOrder) {
+  test::TempDir dir("pending");
+  ResultsStore store(dir.path() / "s.sqlite");
+  const SweepInfo info = SmallSweep();
+  const std::int64_t id = store.CreateSweep(info);
+  const std::vector<TrialSpec> specs = EnumerateTrials(info.plan_sha256, info.grid);
+  std::vector<TrialSpec> expected;
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    if (k % 3 == 0) {
+      ASSERT_TRUE(store.Insert(id, test::FakeTrial(specs[k])));
+    } else {
+      expected.push_back(specs[k]);
+    }
+  }
+  EXPECT_EQ(store.Pending(id, specs), expected);
+  EXPECT_EQ(store.Pending(id + 1, specs), specs);  // nothing stored for another sweep
+}
+
+TEST(ResultsStoreTest, InsertRejectsInvalidOrForeignRecords) {
+  test::TempDir dir("reject");
+  ResultsStore store(dir.path() / "s.sqlite");
+  const SweepInfo info = SmallSweep();
+  const std::int64_t id = store.CreateSweep(info);
+  TrialRecord r = test::FakeTrial(EnumerateTrials(info.plan_sha256, info.grid)[0]);
+  TrialRecord bad = r;
+  bad.friction = std::nan("");
+  EXPECT_THROW((void)store.Insert(id, bad), std::invalid_argument);
+  bad = r;
+  bad.spec.plan_sha256 = std::string(64, 'b');
+  try {
+    (void)store.Insert(id, bad);
+    ADD_FAILURE() << "foreign plan accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("does not belong to sweep"));
+  }
+  try {
+    (void)store.Insert(id + 5, r);
+    ADD_FAILURE() << "unknown sweep accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("has no sweep with id " + std::to_string(id + 5)));
+  }
+  EXPECT_EQ(store.CountTrials(id), 0);
+}
+
+TEST(ResultsStoreTest, SchemaMismatchNamesBothVersionsAndTheFile) {
+  test::TempDir dir("schema");
+  const auto file = dir.path() / "old.sqlite";
+  { ResultsStore store(file); }
+  RawExec(file, "UPDATE vsgrasp_schema SET version = 7");
+  const std::string msg = OpenError(file);
+  EXPECT_THAT(msg, HasSubstr("results store '" + file.string() +
+                             "' has schema version 7, "
+                             "this vsgrasp reads version 1"));
+}
+
+TEST(ResultsStoreTest, RejectsFilesThatAreNotStores) {
+  test::TempDir dir("notastore");
+  const auto text = dir.path() / "notes.txt";
+  std::ofstream(text) << "this is not a database, it is a text file long enough to be read\n"
+                      << std::string(200, 'x') << "\n";
+  EXPECT_THAT(OpenError(text),
+              HasSubstr("results store '" + text.string() +
+                        "' is not a vsgrasp results store (not an SQLite database)"));
+  const auto other = dir.path() / "other.sqlite";
+  RawExec(other, "CREATE TABLE cats (name TEXT)");
+  EXPECT_THAT(OpenError(other), HasSubstr("'" + other.string() +
+                                          "' is an SQLite database but not a vsgrasp results "
+                                          "store (no vsgrasp_schema table)"));
+  const auto missing = dir.path() / "no" / "such" / "dir" / "s.sqlite";
+  EXPECT_THAT(OpenError(missing),
+              HasSubstr("results store '" + missing.string() + "': cannot open or create"));
+}
+
+TEST(ResultsStoreTest, UsesWriteAheadLog) {
+  test::TempDir dir("wal");
+  const auto file = dir.path() / "s.sqlite";
+  ResultsStore store(file);
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, "PRAGMA journal_mode", -1, &st, nullptr), SQLITE_OK);
+  ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+  EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)), "wal");
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+}
+
+}  // namespace
+}  // namespace vsg::analysis
