@@ -43,4 +43,14 @@ int RunInspect(const InspectOptions& options, Io io);
 /// `vsgrasp demo`: the main job on the built-in default hand and object.
 int RunDemo(bool json, Io io);
 
+/// Options of `vsgrasp can-replay`.
+struct CanReplayOptions {
+  std::string log_path;  ///< a candump -l log (candump -l, or a session the driver recorded)
+  int device_id{0};      ///< Allegro device id 0..3
+  bool list{false};      ///< print every frame as a decoded message
+};
+/// Replays a CAN log through the Allegro V4 codec and prints a summary; kExitFailed when the
+/// session has over-cap torque, a status fault, or does not end with servo off.
+int RunCanReplay(const CanReplayOptions& options, Io io);
+
 }  // namespace vsg::cli

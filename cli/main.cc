@@ -79,6 +79,14 @@ int main(int argc, char** argv) {
   add_json(demo);
   demo->callback([&] { run = [&] { return vsg::cli::RunDemo(json, io); }; });
 
+  vsg::cli::CanReplayOptions replay;
+  CLI::App* rep = app.add_subcommand(
+      "can-replay", "Replay a candump -l log of an Allegro V4 session through the codec");
+  rep->add_option("log", replay.log_path, "candump -l log file")->required()->check(CLI::ExistingFile);
+  rep->add_option("--device", replay.device_id, "Allegro device id 0..3")->check(CLI::Range(0, 3));
+  rep->add_flag("--list", replay.list, "Print every frame as a decoded message");
+  rep->callback([&] { run = [&] { return vsg::cli::RunCanReplay(replay, io); }; });
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

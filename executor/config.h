@@ -1,0 +1,145 @@
+#pragma once
+/// @file
+/// ExecutorConfig: everything the grasp executor needs, with names resolved to indices, built
+/// from a GraspPlan and a Hand (BuildExecutorConfig) and checked in one place
+/// (ValidateExecutorConfig). Building and validating are not real-time safe; the executor
+/// copies the config at construction.
+
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "executor/hand_interface.h"
+#include "model/grasp_plan.h"
+#include "model/hand.h"
+#include "model/types.h"
+
+namespace vsg::executor {
+
+/// Which controller runs after the first contact.
+enum class Strategy : std::uint8_t {
+  /// The paper's adaptive compliant grasp: reactive control of the first finger in contact and
+  /// the virtual-spring frame for all fingers (phases 1–5).
+  kAdaptive,
+  /// The non-adaptive baseline (DESIGN.md): every finger keeps following its planned path to
+  /// the planned contact point (and the overshoot beyond it); contact detection only declares
+  /// completion.
+  kNonAdaptive,
+};
+
+/// Returns "adaptive" or "non_adaptive".
+std::string_view ToString(Strategy strategy);
+/// Parses "adaptive" / "non_adaptive". @throws std::invalid_argument naming the accepted values.
+Strategy StrategyFromString(std::string_view text);
+
+/// One participating finger.
+struct FingerConfig {
+  int finger{-1};  ///< index into Hand::fingers()
+  /// Fingertip-sphere-centre path in H; times strictly increasing from 0 (the approach start).
+  std::vector<model::PathPoint> approach_path;
+  /// Unit inward surface normal at the planned contact, in H (direction of the overshoot).
+  Eigen::Vector3d contact_normal_H{Eigen::Vector3d::UnitX()};
+};
+
+/// One virtual spring between two fingertip sphere centres a and b.
+/// Thumb springs (eq. 2–4): a is the thumb, b finger i; two-sided, rest length l_0.
+/// Collision springs (eq. 8–10): a, b adjacent non-thumb fingers; one-sided, acts only while
+/// ‖x_a − x_b‖ ≤ l_safe (= length_m).
+struct SpringConfig {
+  int finger_a{-1};                 ///< index into Hand::fingers()
+  int finger_b{-1};                 ///< index into Hand::fingers()
+  double length_m{0.05};            ///< l_0 (thumb spring) or l_safe (collision spring) [m]
+  double stiffness_N_per_m{220.0};  ///< K along the spring
+  double damping_N_s_per_m{100.0};  ///< D along the spring (used when damping_ratio is unset)
+  /// When set, the executor replaces damping_N_s_per_m at construction by
+  /// D = 2 ζ √(K m_eff), m_eff the effective mass along the spring at the preshape
+  /// (see GraspExecutor and virtual_springs.h for how this relates to double diagonalisation).
+  std::optional<double> damping_ratio;
+};
+
+/// Contact detection on the external joint torque (paper phase 2).
+struct ContactDetectionConfig {
+  /// |filtered τ_ext| threshold per coordinate [N·m] (hand.num_coordinates() entries; only the
+  /// participating fingers' entries are used). A finger is in contact when any of its joints
+  /// exceeds its threshold continuously for min_duration_s.
+  HandVector threshold_N_m;
+  double filter_cutoff_Hz{100.0};  ///< first-order low-pass (the observer bandwidth) [Hz]
+  double min_duration_s{0.002};    ///< [s], ≥ 0
+};
+
+/// Joint-space gains of the parts of the law that are not in the plan.
+struct JointGains {
+  /// Joint damping on every coordinate in every phase [N·m·s/rad]: damps the finger null space
+  /// (a 4-joint finger has one joint more than the 3-D fingertip task). ≥ 0.
+  double damping_N_m_s_per_rad{0.002};
+  /// Fingers not in the grasp hold the preshape with this joint impedance. > 0 and ≥ 0.
+  double idle_stiffness_N_m_per_rad{0.5};
+  double idle_damping_N_m_s_per_rad{0.01};
+  /// The first finger in contact (phase 3, q_d = q(t_c), k_p = 0) gets this joint damping. ≥ 0.
+  double reactive_damping_N_m_s_per_rad{0.01};
+};
+
+/// Safety limits inside the controller.
+struct SafetyConfig {
+  /// A joint further than this outside [lower, upper] of the hand model latches a fault [rad].
+  double joint_limit_margin_rad{0.05};
+  /// Commanded torques are clamped to this fraction of the model's effort limit, in (0, 1].
+  double effort_limit_fraction{1.0};
+};
+
+/// Everything the executor needs. Field names follow GraspPlan where they come from it.
+struct ExecutorConfig {
+  Strategy strategy{Strategy::kAdaptive};
+  /// The kind of torque the hand back end reports (HandInterface::torque_kind()). Every
+  /// HandState passed to Update must carry this kind.
+  TorqueKind torque_kind{TorqueKind::kJointTorqueSensor};
+  /// Participating fingers, thumb first (n ≥ 2).
+  std::vector<FingerConfig> fingers;
+  /// n − 1 springs thumb → finger i (finger_a = the thumb), one per non-thumb finger.
+  std::vector<SpringConfig> thumb_springs;
+  /// n − 2 springs between non-thumb participating fingers that are adjacent in the hand's
+  /// finger order.
+  std::vector<SpringConfig> collision_springs;
+  /// Preshape, every coordinate [rad]; the idle fingers hold it.
+  HandVector q_preshape;
+  /// Cartesian impedance of the approach (phase 1), isotropic.
+  model::ApproachImpedance impedance;
+  /// eq. 11 gain k_τ ≥ 1 per coordinate (hand.num_coordinates() entries); all 1 disables the
+  /// torque feedback. Must be all 1 for TorqueKind::kExternalEstimate.
+  HandVector k_tau;
+  ContactDetectionConfig contact_detection;
+  model::Completion completion;
+  JointGains joint_gains;
+  SafetyConfig safety;
+  /// The approach path is extended past its last point by this distance along the contact
+  /// normal, reached overshoot_duration_s after the path ends, for both strategies (so the
+  /// approach phase is identical and the baseline really pushes into where the object was
+  /// expected). ≥ 0.
+  double overshoot_m{0.01};
+  double overshoot_duration_s{0.1};  ///< > 0 when overshoot_m > 0
+  /// Gravity compensation g(θ) in every phase (eq. 1, 5).
+  bool gravity_compensation{true};
+};
+
+/// Builds the config for `hand` from `plan`: resolves finger and joint names to indices, copies
+/// springs, thresholds (one per coordinate), gains and the preshape, then validates the result
+/// with ValidateExecutorConfig. Fields the plan does not carry keep their defaults; change them
+/// on the result and construct the executor, which validates again.
+/// `source` names the plan in messages.
+/// @throws std::invalid_argument "plan 'SOURCE': FIELD: RULE" naming the plan field (e.g.
+///   `fingers[2].name`, `preshape[4]`) or the config field for value rules.
+/// @note not real-time safe
+ExecutorConfig BuildExecutorConfig(const model::GraspPlan& plan, const model::Hand& hand,
+                                   Strategy strategy = Strategy::kAdaptive,
+                                   TorqueKind torque_kind = TorqueKind::kJointTorqueSensor,
+                                   std::string_view source = "plan");
+
+/// Checks every rule of ExecutorConfig against `hand`: indices in range, thumb first, finger
+/// and spring topology (n − 1 thumb springs, n − 2 collision springs between adjacent fingers),
+/// finite and positive gains, path times, vector sizes, k_τ ≥ 1 (= 1 for an external-torque
+/// estimate), preshape within the joint limits.
+/// @throws std::invalid_argument "executor config: FIELD: RULE (got VALUE)".
+/// @note not real-time safe
+void ValidateExecutorConfig(const ExecutorConfig& config, const model::Hand& hand);
+
+}  // namespace vsg::executor

@@ -1,0 +1,90 @@
+#pragma once
+/// @file
+/// Contact detection per finger on the external joint torque (paper phase 2).
+///
+/// External torque estimate τ̂_ext, per coordinate:
+///  - TorqueKind::kJointTorqueSensor: a generalised-momentum observer on the link side. With
+///    p = M(q) q̇ the link obeys ṗ = τ_s + τ_g + τ_ext + C(q, q̇)ᵀ q̇, so
+///      raw_k = (p_k − p_{k−1}) / Δt − ½ [(τ_s + τ_g)_k + (τ_s + τ_g)_{k−1}]
+///    (the Coriolis term, quadratic in the small finger speeds and inertias, is neglected).
+///    Subtracting the previous torque command instead (τ_s − τ_cmd) would not work: in a
+///    quasi-static contact the drive delivers the command, τ_s ≈ τ_cmd, whatever the contact
+///    force, while the inertial torque M q̈ of a finger in free motion is not external.
+///  - TorqueKind::kExternalEstimate: the back end's estimate is used as raw_k.
+/// raw is low-passed by a first-order filter, τ̂_k = τ̂_{k−1} + α (raw_k − τ̂_{k−1}),
+/// α = 1 − exp(−2π f_c Δt) (exact for any Δt; for the sensor kind the pair is the classic
+/// momentum observer with gain 2π f_c).
+/// A monitored finger is in contact once any of its joints has |τ̂_ext| > threshold for at
+/// least min_duration_s without interruption; contact then latches until Reset().
+/// With σ = 0.005 N·m white sensor noise at 1 kHz and f_c = 100 Hz the filtered noise is
+/// about 0.0024 N·m (sensor kind) or 0.0028 N·m (estimate kind), peaking near 0.013 N·m over
+/// 10 s (measured in tests/executor/contact_detector_test.cc); so a threshold of 0.025 N·m
+/// never fires on noise and a 0.05 N·m (10 σ) step is declared 3–4 ms after it starts with
+/// min_duration_s = 2 ms. The plan default of 0.05 N·m needs steps of about 0.1 N·m.
+
+#include <vector>
+
+#include "executor/config.h"
+#include "executor/hand_interface.h"
+#include "model/hand.h"
+#include "model/types.h"
+
+namespace vsg::executor {
+
+/// Per-finger contact detector with its external-torque estimate. Construction sizes every
+/// buffer; Update() allocates nothing.
+class ContactDetector {
+ public:
+  /// `fingers`: indices into hand.fingers() to monitor. Preconditions: config validated
+  /// (threshold_N_m has hand.num_coordinates() entries). The Hand must outlive this object.
+  /// @note not real-time safe
+  ContactDetector(const model::Hand& hand, const ContactDetectionConfig& config, TorqueKind kind,
+                  const std::vector<int>& fingers);
+
+  /// Forgets every contact and the filter state.
+  /// @note real-time safe
+  void Reset() noexcept;
+
+  /// Takes one sample. momentum: the generalised momentum p = M(q) q̇ (used for the sensor
+  /// kind only); tau_g: the generalised gravity forces at q (what gravity exerts, as
+  /// model::HandKinematics::CalcGravityForces). The first sample after construction or Reset()
+  /// only initialises the observer.
+  /// Preconditions: t_s increases strictly from call to call; sizes match the hand.
+  /// @note real-time safe
+  void Update(double t_s, const Eigen::Ref<const model::HandVector>& momentum,
+              const Eigen::Ref<const model::HandVector>& tau_measured,
+              const Eigen::Ref<const model::HandVector>& tau_g) noexcept;
+
+  /// Filtered external torque estimate τ̂_ext [N·m], every coordinate.
+  const model::HandVector& tau_ext_N_m() const { return tau_ext_; }
+  /// Whether finger f (index into hand.fingers()) is in contact (latched).
+  bool in_contact(int finger) const { return in_contact_[finger]; }
+  /// Whether finger f changed to in-contact in the last Update().
+  bool new_contact(int finger) const { return new_contact_[finger]; }
+  /// Time the contact was declared, and time the threshold was first exceeded (its onset)
+  /// [s]; meaningful when in_contact(f).
+  double contact_time_s(int finger) const { return contact_time_s_[finger]; }
+  double onset_time_s(int finger) const { return above_since_s_[finger]; }
+  /// max_j |τ̂_ext,j| / threshold_j over finger f's joints, from the last Update().
+  double threshold_ratio(int finger) const { return ratio_[finger]; }
+
+ private:
+  const model::Hand* hand_;
+  ContactDetectionConfig config_;
+  TorqueKind kind_;
+  std::vector<bool> monitored_;
+  bool initialised_{false};
+  double t_prev_s_{0.0};
+  model::HandVector p_prev_;      // momentum M q̇ of the previous sample
+  model::HandVector drive_prev_;  // τ_s + τ_g of the previous sample
+  model::HandVector raw_;
+  model::HandVector tau_ext_;
+  std::vector<bool> in_contact_;
+  std::vector<bool> new_contact_;
+  std::vector<bool> above_;
+  std::vector<double> above_since_s_;
+  std::vector<double> contact_time_s_;
+  std::vector<double> ratio_;
+};
+
+}  // namespace vsg::executor

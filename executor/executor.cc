@@ -1,0 +1,379 @@
+#include "executor/executor.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "model/kinematics.h"
+
+namespace vsg::executor {
+namespace {
+
+// Validates the config and replaces every damping ratio by its damping value,
+// D = 2 ζ √(K m_eff) with m_eff along the spring at the preshape (virtual_springs.h).
+ExecutorConfig Resolve(const model::Hand& hand, ExecutorConfig config) {
+  ValidateExecutorConfig(config, hand);
+  model::HandKinematics kin(hand);
+  kin.Update(config.q_preshape);
+  model::HandMatrix M;
+  kin.CalcMassMatrix(&M);
+  auto resolve = [&](std::vector<SpringConfig>* springs, const char* name) {
+    for (std::size_t i = 0; i < springs->size(); ++i) {
+      SpringConfig& s = (*springs)[i];
+      if (!s.damping_ratio) continue;
+      const double m = EffectiveSpringMass(kin, M, s.finger_a, s.finger_b);
+      if (!(m > 0.0) || !std::isfinite(m)) {
+        throw std::invalid_argument(
+            std::string("executor config: ") + name + "[" + std::to_string(i) +
+            "].damping_ratio: the effective mass along the spring between '" +
+            hand.fingers()[s.finger_a].name + "' and '" + hand.fingers()[s.finger_b].name +
+            "' is undefined at the preshape (coincident fingertips, massless links or a "
+            "singular configuration); give damping_N_s_per_m instead");
+      }
+      s.damping_N_s_per_m = 2.0 * *s.damping_ratio * std::sqrt(s.stiffness_N_per_m * m);
+    }
+  };
+  resolve(&config.thumb_springs, "thumb_springs");
+  resolve(&config.collision_springs, "collision_springs");
+  return config;
+}
+
+std::vector<int> Participants(const ExecutorConfig& config) {
+  std::vector<int> p;
+  for (const FingerConfig& f : config.fingers) p.push_back(f.finger);
+  return p;
+}
+
+bool AllFinite(const model::HandVector& v) { return v.allFinite(); }
+
+}  // namespace
+
+std::string_view ToString(ExecutorStatus status) {
+  switch (status) {
+    case ExecutorStatus::kOk:
+      return "ok";
+    case ExecutorStatus::kTorqueLimited:
+      return "torque_limited";
+    case ExecutorStatus::kFaultInvalidState:
+      return "fault_invalid_state";
+    case ExecutorStatus::kFaultBadInputSize:
+      return "fault_bad_input_size";
+    case ExecutorStatus::kFaultTorqueKindMismatch:
+      return "fault_torque_kind_mismatch";
+    case ExecutorStatus::kFaultNonFiniteInput:
+      return "fault_non_finite_input";
+    case ExecutorStatus::kFaultTimeNotIncreasing:
+      return "fault_time_not_increasing";
+    case ExecutorStatus::kFaultJointLimit:
+      return "fault_joint_limit";
+    case ExecutorStatus::kFaultNonFiniteOutput:
+      return "fault_non_finite_output";
+  }
+  return "unknown";
+}
+
+std::string_view ToString(HandPhase phase) {
+  switch (phase) {
+    case HandPhase::kApproach:
+      return "approach";
+    case HandPhase::kAdaptive:
+      return "adaptive";
+    case HandPhase::kGraspComplete:
+      return "grasp_complete";
+    case HandPhase::kLift:
+      return "lift";
+    case HandPhase::kFault:
+      return "fault";
+  }
+  return "unknown";
+}
+
+std::string_view ToString(FingerPhase phase) {
+  switch (phase) {
+    case FingerPhase::kIdle:
+      return "idle";
+    case FingerPhase::kApproach:
+      return "approach";
+    case FingerPhase::kReactive:
+      return "reactive";
+    case FingerPhase::kAdaptive:
+      return "adaptive";
+    case FingerPhase::kContact:
+      return "contact";
+  }
+  return "unknown";
+}
+
+GraspExecutor::GraspExecutor(const model::Hand& hand, ExecutorConfig config)
+    : hand_(&hand),
+      config_(Resolve(hand, std::move(config))),
+      dyn_(hand),
+      frame_(hand, config_.thumb_springs, config_.collision_springs),
+      detector_(hand, config_.contact_detection, config_.torque_kind, Participants(config_)),
+      participants_(Participants(config_)),
+      slot_of_finger_(hand.fingers().size(), -1),
+      path_cursor_(config_.fingers.size(), 0),
+      finger_phase_(hand.fingers().size(), FingerPhase::kIdle),
+      joint_impedance_(hand.fingers().size(), false),
+      k_p_(hand.fingers().size(), 0.0),
+      d_p_(hand.fingers().size(), 0.0),
+      q_d_(hand.fingers().size()),
+      x_d_(hand.fingers().size(), Eigen::Vector3d::Zero()),
+      tip_speed_(hand.fingers().size(), 0.0) {
+  const int n = hand.num_coordinates();
+  for (std::size_t s = 0; s < participants_.size(); ++s) {
+    slot_of_finger_[participants_[s]] = static_cast<int>(s);
+    std::vector<model::PathPoint> path = config_.fingers[s].approach_path;
+    if (config_.overshoot_m > 0.0) {
+      model::PathPoint end = path.back();
+      end.t_s += config_.overshoot_duration_s;
+      end.p_H_m += config_.overshoot_m * config_.fingers[s].contact_normal_H;
+      path.push_back(end);
+    }
+    paths_.push_back(std::move(path));
+  }
+  effort_limit_ = hand.effort_limits() * config_.safety.effort_limit_fraction;
+  for (int f = 0; f < hand.num_fingers(); ++f) tips_.J_S[f] = &dyn_.J_S(f);
+  tau_gravity_.setZero(n);
+  tau_frame_.setZero(n);
+  tau_ctrl_.setZero(n);
+  tau_unclamped_.setZero(n);
+  Reset();
+}
+
+void GraspExecutor::Reset() noexcept {
+  started_ = false;
+  t0_s_ = 0.0;
+  t_prev_s_ = 0.0;
+  hand_phase_ = HandPhase::kApproach;
+  fault_ = ExecutorStatus::kOk;
+  fault_coordinate_ = -1;
+  first_contact_finger_ = -1;
+  first_contact_time_s_ = 0.0;
+  complete_time_s_ = 0.0;
+  rest_time_s_ = 0.0;
+  detector_.Reset();
+  std::fill(path_cursor_.begin(), path_cursor_.end(), 0);
+  for (int f = 0; f < hand_->num_fingers(); ++f) {
+    const model::Finger& finger = hand_->fingers()[f];
+    const int slot = slot_of_finger_[f];
+    tip_speed_[f] = 0.0;
+    if (slot < 0) {
+      finger_phase_[f] = FingerPhase::kIdle;
+      joint_impedance_[f] = true;
+      k_p_[f] = config_.joint_gains.idle_stiffness_N_m_per_rad;
+      d_p_[f] = config_.joint_gains.idle_damping_N_m_s_per_rad;
+      q_d_[f] = config_.q_preshape.segment(finger.first_coordinate, finger.num_coordinates);
+      x_d_[f].setZero();
+    } else {
+      finger_phase_[f] = FingerPhase::kApproach;
+      joint_impedance_[f] = false;
+      k_p_[f] = 0.0;
+      d_p_[f] = 0.0;
+      q_d_[f].setZero(finger.num_coordinates);
+      x_d_[f] = paths_[slot].front().p_H_m;
+    }
+  }
+  tau_gravity_.setZero();
+  tau_frame_.setZero();
+  tau_ctrl_.setZero();
+  tau_unclamped_.setZero();
+}
+
+bool GraspExecutor::RequestLift() noexcept {
+  if (hand_phase_ != HandPhase::kGraspComplete) return false;
+  hand_phase_ = HandPhase::kLift;
+  return true;
+}
+
+ExecutorStatus GraspExecutor::Fault(ExecutorStatus status, int coordinate,
+                                    model::HandVector* tau_cmd) noexcept {
+  fault_ = status;
+  fault_coordinate_ = coordinate;
+  hand_phase_ = HandPhase::kFault;
+  tau_cmd->setZero(hand_->num_coordinates());
+  return status;
+}
+
+ExecutorStatus GraspExecutor::CheckInput(const HandState& state) noexcept {
+  const int n = hand_->num_coordinates();
+  fault_coordinate_ = -1;
+  if (!state.valid) return ExecutorStatus::kFaultInvalidState;
+  if (state.q.size() != n || state.qd.size() != n || state.tau_measured.size() != n) {
+    return ExecutorStatus::kFaultBadInputSize;
+  }
+  if (state.tau_kind != config_.torque_kind) return ExecutorStatus::kFaultTorqueKindMismatch;
+  if (!std::isfinite(state.t_s) || !state.g_H.allFinite()) {
+    return ExecutorStatus::kFaultNonFiniteInput;
+  }
+  for (int k = 0; k < n; ++k) {
+    if (!std::isfinite(state.q[k]) || !std::isfinite(state.qd[k]) ||
+        !std::isfinite(state.tau_measured[k])) {
+      fault_coordinate_ = k;
+      return ExecutorStatus::kFaultNonFiniteInput;
+    }
+  }
+  if (started_ && !(state.t_s > t_prev_s_)) return ExecutorStatus::kFaultTimeNotIncreasing;
+  const double margin = config_.safety.joint_limit_margin_rad;
+  for (int k = 0; k < n; ++k) {
+    if (state.q[k] < hand_->lower_limits()[k] - margin ||
+        state.q[k] > hand_->upper_limits()[k] + margin) {
+      fault_coordinate_ = k;
+      return ExecutorStatus::kFaultJointLimit;
+    }
+  }
+  return ExecutorStatus::kOk;
+}
+
+Eigen::Vector3d GraspExecutor::DesiredTip(int slot, double t_path_s) noexcept {
+  const std::vector<model::PathPoint>& path = paths_[slot];
+  std::size_t& k = path_cursor_[slot];
+  while (k + 1 < path.size() && t_path_s >= path[k + 1].t_s) ++k;
+  if (k + 1 >= path.size() || t_path_s <= path[k].t_s) return path[k].p_H_m;
+  const double s = (t_path_s - path[k].t_s) / (path[k + 1].t_s - path[k].t_s);
+  return path[k].p_H_m + s * (path[k + 1].p_H_m - path[k].p_H_m);
+}
+
+void GraspExecutor::AdvancePhases(const HandState& state) noexcept {
+  const double t = state.t_s;
+  const double dt = t - t_prev_s_;
+  if (hand_phase_ == HandPhase::kApproach) {
+    int first = -1;
+    for (int f : participants_) {
+      if (detector_.new_contact(f) &&
+          (first < 0 || detector_.threshold_ratio(f) > detector_.threshold_ratio(first))) {
+        first = f;
+      }
+    }
+    if (first >= 0) {
+      first_contact_finger_ = first;
+      first_contact_time_s_ = t;
+      if (config_.strategy == Strategy::kAdaptive) {
+        // Phase 3: the first finger stays compliantly where it touched, q_d = q(t_c), k_p = 0.
+        const model::Finger& ff = hand_->fingers()[first];
+        q_d_[first] = state.q.segment(ff.first_coordinate, ff.num_coordinates);
+        k_p_[first] = 0.0;
+        d_p_[first] = config_.joint_gains.reactive_damping_N_m_s_per_rad;
+        joint_impedance_[first] = true;
+        for (int f : participants_) {
+          finger_phase_[f] = f == first                ? FingerPhase::kReactive
+                             : detector_.in_contact(f) ? FingerPhase::kContact
+                                                       : FingerPhase::kAdaptive;
+        }
+        hand_phase_ = HandPhase::kAdaptive;
+      }
+    }
+  }
+  for (int f : participants_) {
+    if (detector_.new_contact(f) && (finger_phase_[f] == FingerPhase::kApproach ||
+                                     finger_phase_[f] == FingerPhase::kAdaptive)) {
+      finger_phase_[f] = FingerPhase::kContact;
+    }
+  }
+  // Phase 5: every finger in contact and every fingertip at rest for the hold time.
+  if (hand_phase_ == HandPhase::kApproach || hand_phase_ == HandPhase::kAdaptive) {
+    bool settled = true;
+    for (int f : participants_) {
+      settled = settled && detector_.in_contact(f) &&
+                tip_speed_[f] < config_.completion.rest_speed_m_per_s;
+    }
+    rest_time_s_ = settled ? rest_time_s_ + dt : 0.0;
+    if (settled && rest_time_s_ >= config_.completion.hold_time_s - 1e-9) {
+      hand_phase_ = HandPhase::kGraspComplete;
+      complete_time_s_ = t;
+    }
+  }
+}
+
+void GraspExecutor::ComputeLaw(const HandState& state) noexcept {
+  const double t_path = state.t_s - t0_s_;
+  const bool springs_on =
+      config_.strategy == Strategy::kAdaptive && hand_phase_ != HandPhase::kApproach;
+  tau_ctrl_.setZero(hand_->num_coordinates());
+  frame_.Calc(tips_, &tau_frame_);
+  if (springs_on) {
+    tau_ctrl_ += tau_frame_;
+  } else {
+    tau_frame_.setZero();
+  }
+  const double K_c = config_.impedance.stiffness_N_per_m;
+  const double D_c = config_.impedance.damping_N_s_per_m;
+  for (int f = 0; f < hand_->num_fingers(); ++f) {
+    const model::Finger& finger = hand_->fingers()[f];
+    const int a = finger.first_coordinate;
+    const int m = finger.num_coordinates;
+    const int slot = slot_of_finger_[f];
+    if (slot >= 0) x_d_[f] = DesiredTip(slot, t_path);
+    if (joint_impedance_[f]) {
+      // Idle fingers (preshape) and the reactive finger (q_d = q(t_c), k_p = 0).
+      tau_ctrl_.segment(a, m) +=
+          k_p_[f] * (q_d_[f] - state.q.segment(a, m)) - d_p_[f] * state.qd.segment(a, m);
+    } else if (!springs_on) {
+      // Phase 1 Cartesian impedance along the planned path.
+      const model::FingerJacobian& J = dyn_.J_S(f);
+      const Eigen::Vector3d F = K_c * (x_d_[f] - dyn_.p_HS(f)) - D_c * dyn_.v_HS(f);
+      for (int k = 0; k < m; ++k) tau_ctrl_[a + k] += J.col(k).dot(F);
+    }
+  }
+  tau_ctrl_ -= config_.joint_gains.damping_N_m_s_per_rad * state.qd;
+  if (config_.gravity_compensation) {
+    tau_gravity_ = -dyn_.tau_g();
+    tau_ctrl_ += tau_gravity_;
+  } else {
+    tau_gravity_.setZero();
+  }
+}
+
+ExecutorStatus GraspExecutor::Update(const HandState& state, model::HandVector* tau_cmd) noexcept {
+  const int n = hand_->num_coordinates();
+  if (IsFault(fault_)) {
+    tau_cmd->setZero(n);
+    return fault_;
+  }
+  const ExecutorStatus input = CheckInput(state);
+  if (input != ExecutorStatus::kOk) return Fault(input, fault_coordinate_, tau_cmd);
+  if (!started_) {
+    started_ = true;
+    t0_s_ = state.t_s;
+    t_prev_s_ = state.t_s;
+  }
+
+  const bool sensor = config_.torque_kind == TorqueKind::kJointTorqueSensor;
+  dyn_.Update(state.q, state.qd, state.g_H, sensor, false);
+  for (int f = 0; f < hand_->num_fingers(); ++f) {
+    tips_.p_HS[f] = dyn_.p_HS(f);
+    tips_.v_HS[f] = dyn_.v_HS(f);
+    tip_speed_[f] = slot_of_finger_[f] >= 0 ? tips_.v_HS[f].norm() : 0.0;
+  }
+  detector_.Update(state.t_s, dyn_.momentum(), state.tau_measured, dyn_.tau_g());
+
+  AdvancePhases(state);
+  ComputeLaw(state);
+
+  // eq. 11: τ_m = K_τ τ + (I − K_τ) τ_s (k_τ = 1 for an external-torque estimate).
+  if (sensor) {
+    tau_unclamped_ = config_.k_tau.cwiseProduct(tau_ctrl_) +
+                     (1.0 - config_.k_tau.array()).matrix().cwiseProduct(state.tau_measured);
+  } else {
+    tau_unclamped_ = tau_ctrl_;
+  }
+  t_prev_s_ = state.t_s;
+  if (!AllFinite(tau_unclamped_)) {
+    int k = 0;
+    while (k < n && std::isfinite(tau_unclamped_[k])) ++k;
+    return Fault(ExecutorStatus::kFaultNonFiniteOutput, k, tau_cmd);
+  }
+  bool limited = false;
+  tau_cmd->resize(n);
+  for (int k = 0; k < n; ++k) {
+    const double lim = effort_limit_[k];
+    const double v = tau_unclamped_[k];
+    limited = limited || v > lim || v < -lim;
+    (*tau_cmd)[k] = std::clamp(v, -lim, lim);
+  }
+  return limited ? ExecutorStatus::kTorqueLimited : ExecutorStatus::kOk;
+}
+
+}  // namespace vsg::executor

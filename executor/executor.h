@@ -1,0 +1,218 @@
+#pragma once
+/// @file
+/// GraspExecutor: the virtual-spring adaptive compliant grasp controller of Chen, Ott and Lii
+/// (paper §2–3, eq. 1–11) and the non-adaptive baseline, behind one interface.
+///
+/// Phases (hand): kApproach → (first contact) kAdaptive → (all in contact, tips at rest for
+/// the hold time) kGraspComplete → (RequestLift) kLift. The baseline skips kAdaptive.
+/// Any fault → kFault, latched, zero torque from then on.
+///
+/// The law, per cycle, in actuated coordinates (coupling folded in by the model):
+///  - approach (phase 1), each participating finger on its planned path x_d(t) (piecewise
+///    linear in time, held at its end, extended by the overshoot):
+///      τ_i = J_iᵀ (K_c (x_d − x_i) − D_c ẋ_i)
+///  - reactive compliant control (phase 3), the first finger in contact, from t_c on:
+///      joint impedance with q_d = q(t_c), k_p = 0: τ_i = k_p (q_d − q_i) − d_r q̇_i
+///  - adaptive grasp (phase 4), from the first contact on, every participating finger:
+///      τ_frame = −∂V/∂θ − D(θ) θ̇, V = Σ V_1i + Σ V_ic (eq. 2–10, virtual_springs.h)
+///    (the first finger gets the frame torque on top of its reactive law: it is one end of
+///    the springs, which is what squeezes the object between it and the others).
+///  - fingers not in the grasp hold the preshape: τ = k_idle (q_pre − q) − d_idle q̇
+///  - every coordinate: joint damping −d_j q̇ and gravity compensation −τ_g(q) (eq. 1, 5).
+///  - torque feedback (eq. 11), for a joint torque sensor: τ_m = K_τ τ + (I − K_τ) τ_s.
+///  - clamp to the model's effort limits (status kTorqueLimited when it acts).
+/// The baseline runs the approach law on every participating finger in every phase.
+///
+/// Contact detection (phase 2) runs on every participating finger in every phase, on the
+/// external joint torque: for a joint torque sensor it comes from a momentum observer on τ_s
+/// (not from τ_s − τ_cmd, which stays near zero in a quasi-static contact), for a hand that
+/// reports an external-torque estimate that estimate is used; see contact_detector.h.
+/// Fingertip positions, Jacobians, gravity forces and the momentum come from
+/// internal::ChainDynamics (chain_dynamics.h), a one-pass recursion equal to
+/// model::HandKinematics (tested) and cheap enough for the 2 µs budget.
+
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "executor/chain_dynamics.h"
+#include "executor/config.h"
+#include "executor/contact_detector.h"
+#include "executor/hand_interface.h"
+#include "executor/virtual_springs.h"
+#include "model/hand.h"
+#include "model/types.h"
+
+namespace vsg::executor {
+
+/// Result of GraspExecutor::Update. The kFault* values latch: once returned, every later
+/// Update returns the same value and commands zero torque until Reset().
+enum class [[nodiscard]] ExecutorStatus : std::uint8_t{
+    kOk,
+    kTorqueLimited,            ///< at least one command was clamped to its effort limit
+    kFaultInvalidState,        ///< HandState::valid was false
+    kFaultBadInputSize,        ///< a HandState vector does not have n entries
+    kFaultTorqueKindMismatch,  ///< HandState::tau_kind differs from ExecutorConfig::torque_kind
+    kFaultNonFiniteInput,      ///< NaN or Inf in t_s, q, qd, tau_measured or g_H
+    kFaultTimeNotIncreasing,   ///< t_s did not increase since the last Update
+    kFaultJointLimit,          ///< a joint is outside its limits by more than the margin
+    kFaultNonFiniteOutput,     ///< the computed command was not finite
+};
+
+/// Returns "ok", "torque_limited", "fault_invalid_state", "fault_bad_input_size",
+/// "fault_torque_kind_mismatch", "fault_non_finite_input", "fault_time_not_increasing",
+/// "fault_joint_limit" or "fault_non_finite_output".
+std::string_view ToString(ExecutorStatus status);
+
+/// True for the kFault* values.
+constexpr bool IsFault(ExecutorStatus s) {
+  return s != ExecutorStatus::kOk && s != ExecutorStatus::kTorqueLimited;
+}
+
+/// Phase of the whole hand.
+enum class HandPhase : std::uint8_t {
+  kApproach,       ///< phase 1 (and 2: detection runs throughout)
+  kAdaptive,       ///< phases 3–4: the first contact was detected (adaptive strategy only)
+  kGraspComplete,  ///< phase 5: every finger in contact, tips at rest for the hold time
+  kLift,           ///< the caller reported the arm lifting / holding; springs stay on
+  kFault,          ///< latched fault, zero torque
+};
+
+/// Returns "approach", "adaptive", "grasp_complete", "lift" or "fault".
+std::string_view ToString(HandPhase phase);
+
+/// Phase of one finger.
+enum class FingerPhase : std::uint8_t {
+  kIdle,      ///< not in the grasp: holds the preshape
+  kApproach,  ///< following its planned path (and, in the baseline, after its contact too)
+  kReactive,  ///< the first finger in contact: q_d = q(t_c), k_p = 0 (phase 3), plus springs
+  kAdaptive,  ///< driven by the virtual springs, no contact yet (phase 4)
+  kContact,   ///< in contact (after the first finger), still under the spring law (adaptive)
+              ///< or the approach law (baseline)
+};
+
+/// Returns "idle", "approach", "reactive", "adaptive" or "contact".
+std::string_view ToString(FingerPhase phase);
+
+/// The executor. Construction (not real-time safe) validates the config, resolves damping
+/// ratios and sizes every buffer; Update() is real-time safe.
+class GraspExecutor {
+ public:
+  /// @throws std::invalid_argument from ValidateExecutorConfig, or "executor config:
+  ///   thumb_springs[i].damping_ratio: ..." when the effective mass along that spring is
+  ///   undefined at the preshape. The Hand must outlive the executor.
+  /// @note not real-time safe
+  GraspExecutor(const model::Hand& hand, ExecutorConfig config);
+
+  GraspExecutor(const GraspExecutor&) = delete;
+  GraspExecutor& operator=(const GraspExecutor&) = delete;
+
+  /// One control cycle: reads `state`, advances the phase machine and writes the joint torque
+  /// command (hand.num_coordinates() entries, [N·m]) to *tau_cmd. The first call after
+  /// construction or Reset() marks the start of the approach (path time 0). On a fault the
+  /// command is zero. Precondition: tau_cmd != nullptr.
+  /// Allocates nothing, takes no lock, logs nothing, never throws.
+  /// @note real-time safe
+  ExecutorStatus Update(const HandState& state, model::HandVector* tau_cmd) noexcept;
+
+  /// Tells the executor the arm starts lifting (phase kGraspComplete → kLift). The control
+  /// law is unchanged (the springs stay on). Returns false, and does nothing, in any other
+  /// phase.
+  /// @note real-time safe
+  bool RequestLift() noexcept;
+
+  /// Back to the state after construction (clears a latched fault too).
+  /// @note real-time safe
+  void Reset() noexcept;
+
+  // Observability, valid after Update(); none of these allocate.
+  const model::Hand& hand() const { return *hand_; }
+  const ExecutorConfig& config() const { return config_; }
+  Strategy strategy() const { return config_.strategy; }
+  HandPhase hand_phase() const { return hand_phase_; }
+  /// The latched fault (kOk while healthy) and the coordinate it concerns (-1 when none).
+  ExecutorStatus fault() const { return fault_; }
+  int fault_coordinate() const { return fault_coordinate_; }
+  /// Phase of finger f (index into hand.fingers()).
+  FingerPhase finger_phase(int finger) const { return finger_phase_[finger]; }
+  /// The first finger in contact (index into hand.fingers()) and its contact time t_c [s]
+  /// (HandState time), or -1 before any contact.
+  int first_contact_finger() const { return first_contact_finger_; }
+  double first_contact_time_s() const { return first_contact_time_s_; }
+  /// Time the grasp completed [s] (meaningful in kGraspComplete and kLift).
+  double grasp_complete_time_s() const { return complete_time_s_; }
+  /// Whether finger f runs a joint impedance law (idle fingers, the reactive finger), its
+  /// joint stiffness k_p [N·m/rad] and desired position q_d (its own coordinates).
+  bool has_joint_impedance(int finger) const { return joint_impedance_[finger]; }
+  double joint_stiffness_N_m_per_rad(int finger) const { return k_p_[finger]; }
+  const model::FingerVector& q_desired(int finger) const { return q_d_[finger]; }
+  /// Desired fingertip position of the approach law [m, H] (last value computed).
+  const Eigen::Vector3d& x_desired_H(int finger) const { return x_d_[finger]; }
+  /// The springs (with damping resolved) and their readings (length, spring force, damping
+  /// force, energy: the paper's Fig. 3 and 4 time series). The readings are evaluated every
+  /// cycle from the first Update on; the forces act only while springs_active().
+  const VirtualSpringFrame& springs() const { return frame_; }
+  /// Whether the spring frame drives the fingers (adaptive strategy, after the first contact).
+  bool springs_active() const {
+    return config_.strategy == Strategy::kAdaptive && first_contact_finger_ >= 0 &&
+           hand_phase_ != HandPhase::kFault;
+  }
+  /// Filtered external torque estimate and per-finger detection (contact_detector.h).
+  const ContactDetector& contact_detector() const { return detector_; }
+  /// The parts of the last command: the spring frame torque, the gravity compensation (−τ_g),
+  /// the command before eq. 11 (τ_adam + τ_col + the rest), and before clamping (after eq. 11).
+  const model::HandVector& tau_spring_frame() const { return tau_frame_; }
+  const model::HandVector& tau_gravity_compensation() const { return tau_gravity_; }
+  const model::HandVector& tau_before_feedback() const { return tau_ctrl_; }
+  const model::HandVector& tau_unclamped() const { return tau_unclamped_; }
+  /// Fingertip speed ‖ẋ_i‖ of finger f in the last Update [m/s].
+  double tip_speed_m_per_s(int finger) const { return tip_speed_[finger]; }
+  /// How long every participating finger has been in contact and at rest [s].
+  double rest_time_s() const { return rest_time_s_; }
+
+ private:
+  ExecutorStatus Fault(ExecutorStatus status, int coordinate, model::HandVector* tau_cmd) noexcept;
+  ExecutorStatus CheckInput(const HandState& state) noexcept;
+  void AdvancePhases(const HandState& state) noexcept;
+  void ComputeLaw(const HandState& state) noexcept;
+  Eigen::Vector3d DesiredTip(int slot, double t_path_s) noexcept;
+
+  const model::Hand* hand_;
+  ExecutorConfig config_;
+  internal::ChainDynamics dyn_;
+  VirtualSpringFrame frame_;
+  ContactDetector detector_;
+  std::vector<int> participants_;    // hand finger indices, thumb first
+  std::vector<int> slot_of_finger_;  // hand finger → index into participants_, or -1
+  std::vector<std::vector<model::PathPoint>> paths_;  // per participant, overshoot appended
+  std::vector<std::size_t> path_cursor_;              // per participant: current segment
+  model::HandVector effort_limit_;
+
+  // Phase machine.
+  bool started_{false};
+  double t0_s_{0.0};
+  double t_prev_s_{0.0};
+  HandPhase hand_phase_{HandPhase::kApproach};
+  ExecutorStatus fault_{ExecutorStatus::kOk};
+  int fault_coordinate_{-1};
+  std::vector<FingerPhase> finger_phase_;
+  int first_contact_finger_{-1};
+  double first_contact_time_s_{0.0};
+  double complete_time_s_{0.0};
+  double rest_time_s_{0.0};
+  std::vector<bool> joint_impedance_;
+  std::vector<double> k_p_;
+  std::vector<double> d_p_;
+  std::vector<model::FingerVector> q_d_;
+  std::vector<Eigen::Vector3d> x_d_;
+  std::vector<double> tip_speed_;
+
+  // Workspace.
+  Fingertips tips_;
+  model::HandVector tau_gravity_;
+  model::HandVector tau_frame_;
+  model::HandVector tau_ctrl_;
+  model::HandVector tau_unclamped_;
+};
+
+}  // namespace vsg::executor

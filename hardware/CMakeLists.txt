@@ -1,0 +1,24 @@
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SOCKETCAN REQUIRED IMPORTED_TARGET libsocketcan)
+find_package(Threads REQUIRED)
+
+# Transport, protocol, recording, the observer and the emulator (model only).
+set(hardware_sources
+  can_frame.cc can_bus.cc clock.cc allegro_codec.cc in_process_bus.cc socketcan_bus.cc
+  can_log.cc allegro_replay.cc momentum_observer.cc allegro_emulator.cc)
+set(hardware_headers
+  can_frame.h can_bus.h clock.h allegro_codec.h in_process_bus.h socketcan_bus.h can_log.h
+  allegro_replay.h momentum_observer.h allegro_emulator.h)
+set(hardware_public_deps vsgrasp::model)
+# The driver implements the executor's HandInterface.
+if(TARGET vsg_executor)
+  list(APPEND hardware_sources allegro_driver.cc rt_loop.cc)
+  list(APPEND hardware_headers allegro_driver.h rt_loop.h)
+  list(APPEND hardware_public_deps vsgrasp::executor)
+endif()
+
+vsg_add_module(hardware
+  SOURCES ${hardware_sources}
+  HEADERS ${hardware_headers}
+  PUBLIC_DEPS ${hardware_public_deps}
+  PRIVATE_DEPS PkgConfig::SOCKETCAN Threads::Threads)

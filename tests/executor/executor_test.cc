@@ -1,0 +1,656 @@
+// The executor's phase machine and control law with scripted inputs: the approach impedance
+// and the spring law against finite differences of their energies, the reactive finger
+// (q_d = q(t_c), k_p = 0), eq. 11, torque limits, latched faults, completion and lift, the
+// non-adaptive baseline on identical inputs, and the passivity of the adaptive controller.
+#include "executor/executor.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "test_support.h"
+
+namespace vsg::executor {
+namespace {
+
+using testing::BuiltinHand;
+using testing::FdDirectional;
+using testing::FdGradient;
+
+constexpr double kDt_s = 1e-3;
+
+// Builds states for one hand: q, qd, external torque, gravity; the measured torque is derived
+// from the external torque for the hand's torque kind as for a hand held still.
+struct Script {
+  explicit Script(const model::Hand& h, TorqueKind k) : hand(&h), kind(k) {
+    q = testing::MidRange(h);
+    qd = HandVector::Zero(h.num_coordinates());
+    tau_ext = HandVector::Zero(h.num_coordinates());
+  }
+  HandState At(double t) const {
+    HandState s = MakeHandState(hand->num_coordinates(), kind);
+    s.t_s = t;
+    s.q = q;
+    s.qd = qd;
+    s.g_H = g_H;
+    s.tau_measured = kind == TorqueKind::kJointTorqueSensor
+                         ? testing::StaticSensorTorque(*hand, q, g_H, tau_ext)
+                         : tau_ext;
+    s.valid = true;
+    return s;
+  }
+  // Puts a 0.05 N·m external torque on the flexion joint of `finger`.
+  void Push(std::string_view finger, double tau = 0.05) {
+    tau_ext[hand->fingers()[*hand->FindFinger(finger)].first_coordinate + 1] = tau;
+  }
+  const model::Hand* hand;
+  TorqueKind kind;
+  HandVector q, qd, tau_ext;
+  Eigen::Vector3d g_H{Eigen::Vector3d::Zero()};
+};
+
+// Runs cycles at 1 kHz from *t until pred() or max_cycles; a fault fails the test.
+template <typename Pred>
+void RunUntil(GraspExecutor* ex, const Script& s, double* t, int max_cycles, Pred pred,
+              HandVector* cmd) {
+  for (int i = 0; i < max_cycles && !pred(); ++i) {
+    const ExecutorStatus st = ex->Update(s.At(*t), cmd);
+    if (IsFault(st)) ADD_FAILURE() << "fault " << ToString(st) << " at t = " << *t;
+    *t += kDt_s;
+  }
+}
+
+void RunCycles(GraspExecutor* ex, const Script& s, double* t, int cycles, HandVector* cmd) {
+  RunUntil(
+      ex, s, t, cycles, [] { return false; }, cmd);
+}
+
+std::vector<SpringConfig> ThumbSprings(const GraspExecutor& ex) {
+  std::vector<SpringConfig> v;
+  for (int i = 0; i < ex.springs().num_thumb_springs(); ++i)
+    v.push_back(ex.springs().thumb_spring(i));
+  return v;
+}
+std::vector<SpringConfig> CollisionSprings(const GraspExecutor& ex) {
+  std::vector<SpringConfig> v;
+  for (int i = 0; i < ex.springs().num_collision_springs(); ++i) {
+    v.push_back(ex.springs().collision_spring(i));
+  }
+  return v;
+}
+
+// Linear interpolation of a path at t (held at the end), the oracle for DesiredTip.
+Eigen::Vector3d PathAt(const std::vector<model::PathPoint>& path, double t) {
+  if (t <= path.front().t_s) return path.front().p_H_m;
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    if (t < path[k + 1].t_s) {
+      const double s = (t - path[k].t_s) / (path[k + 1].t_s - path[k].t_s);
+      return (1.0 - s) * path[k].p_H_m + s * path[k + 1].p_H_m;
+    }
+  }
+  return path.back().p_H_m;
+}
+
+class ExecutorTest : public ::testing::TestWithParam<const char*> {
+ protected:
+  const model::Hand& hand() const { return BuiltinHand(GetParam()); }
+  TorqueKind kind() const { return testing::KindOf(GetParam()); }
+  ExecutorConfig Config(Strategy s = Strategy::kAdaptive) const {
+    return testing::MakeConfig(GetParam(), s);
+  }
+};
+
+INSTANTIATE_TEST_SUITE_P(BuiltinHands, ExecutorTest,
+                         ::testing::Values(testing::kDlr, testing::kAllegro));
+
+TEST_P(ExecutorTest, ApproachIsCartesianImpedanceAlongThePlannedPath) {
+  // With q̇ = 0 and no gravity the approach torque is −∂/∂q ½ K_c ‖x_d(t) − x(q)‖², x_d the
+  // path interpolated linearly in time and extended by the overshoot along the normal.
+  const model::Hand& h = hand();
+  const ExecutorConfig config = Config();
+  GraspExecutor ex(h, config);
+  Script s(h, kind());
+  std::mt19937 rng(17);
+  const double K_c = config.impedance.stiffness_N_per_m;
+  HandVector cmd;
+  for (double t : {0.0, 0.1, 0.3, 0.499, 0.55, 0.7, 2.0}) {
+    s.q = testing::RandomQ(h, rng, 0.2);
+    ASSERT_FALSE(IsFault(ex.Update(s.At(t), &cmd))) << "t = " << t;
+    double energy_check = 0.0;
+    for (std::size_t i = 0; i < config.fingers.size(); ++i) {
+      const FingerConfig& fc = config.fingers[i];
+      std::vector<model::PathPoint> path = fc.approach_path;
+      path.push_back({path.back().t_s + config.overshoot_duration_s,
+                      path.back().p_H_m + config.overshoot_m * fc.contact_normal_H});
+      const Eigen::Vector3d x_d = PathAt(path, t);
+      EXPECT_NEAR((ex.x_desired_H(fc.finger) - x_d).norm(), 0.0, 1e-12) << "t = " << t;
+      auto V = [&](const HandVector& qq) {
+        return 0.5 * K_c * (x_d - testing::Tips(h, qq)[fc.finger]).squaredNorm();
+      };
+      const HandVector grad = FdGradient(V, s.q);
+      const model::Finger& f = h.fingers()[fc.finger];
+      for (int j = 0; j < f.num_coordinates; ++j) {
+        const int k = f.first_coordinate + j;
+        EXPECT_NEAR(ex.tau_before_feedback()[k], -grad[k], 1e-6) << "t = " << t << " k = " << k;
+      }
+      energy_check += V(s.q);
+    }
+    EXPECT_GT(energy_check, 0.0);
+    EXPECT_EQ(ex.hand_phase(), HandPhase::kApproach);
+  }
+}
+
+TEST_P(ExecutorTest, FirstFingerInContactIsReactiveOthersFollowTheSprings) {
+  const model::Hand& h = hand();
+  GraspExecutor ex(h, Config());
+  Script s(h, kind());
+  double t = 0.0;
+  HandVector cmd;
+  RunCycles(&ex, s, &t, 100, &cmd);
+  ASSERT_EQ(ex.first_contact_finger(), -1);
+  for (int f = 0; f < h.num_fingers(); ++f) {
+    EXPECT_EQ(ex.finger_phase(f), FingerPhase::kApproach);
+    EXPECT_FALSE(ex.has_joint_impedance(f));
+  }
+  EXPECT_FALSE(ex.springs_active());
+
+  s.Push("middle");
+  const int middle = *h.FindFinger("middle");
+  const model::Finger& fm = h.fingers()[middle];
+  RunUntil(
+      &ex, s, &t, 20, [&] { return ex.first_contact_finger() >= 0; }, &cmd);
+  ASSERT_EQ(ex.first_contact_finger(), middle);
+  EXPECT_EQ(ex.hand_phase(), HandPhase::kAdaptive);
+  EXPECT_TRUE(ex.springs_active());
+  EXPECT_EQ(ex.finger_phase(middle), FingerPhase::kReactive);
+  EXPECT_TRUE(ex.has_joint_impedance(middle));
+  EXPECT_EQ(ex.joint_stiffness_N_m_per_rad(middle), 0.0);
+  const model::FingerVector q_tc = s.q.segment(fm.first_coordinate, fm.num_coordinates);
+  EXPECT_EQ(ex.q_desired(middle), q_tc);
+  for (int f = 0; f < h.num_fingers(); ++f) {
+    if (f != middle) {
+      EXPECT_EQ(ex.finger_phase(f), FingerPhase::kAdaptive) << h.fingers()[f].name;
+    }
+  }
+
+  // Move the hand anywhere: q_d stays frozen, and every finger's torque is the spring frame's
+  // −∂V/∂θ — the reactive finger has no pull back to q_d (k_p = 0), no finger follows its path.
+  std::mt19937 rng(23);
+  const std::vector<SpringConfig> thumb = ThumbSprings(ex), coll = CollisionSprings(ex);
+  for (int trial = 0; trial < 10; ++trial) {
+    s.q = testing::RandomQ(h, rng, 0.1);
+    RunCycles(&ex, s, &t, 3, &cmd);
+    EXPECT_EQ(ex.q_desired(middle), q_tc);
+    EXPECT_EQ(ex.joint_stiffness_N_m_per_rad(middle), 0.0);
+    const HandVector grad = FdGradient(
+        [&](const HandVector& qq) { return testing::SpringEnergy(h, thumb, coll, qq); }, s.q);
+    for (int k = 0; k < h.num_coordinates(); ++k) {
+      EXPECT_NEAR(ex.tau_before_feedback()[k], -grad[k], 1e-6 * (1.0 + grad.cwiseAbs().maxCoeff()))
+          << "trial " << trial << " coordinate " << k;
+    }
+  }
+  // Later contacts of other fingers keep the spring law.
+  s.Push("index");
+  const int index = *h.FindFinger("index");
+  RunUntil(
+      &ex, s, &t, 20, [&] { return ex.contact_detector().in_contact(index); }, &cmd);
+  EXPECT_EQ(ex.finger_phase(index), FingerPhase::kContact);
+  EXPECT_FALSE(ex.has_joint_impedance(index));
+  EXPECT_EQ(ex.first_contact_finger(), middle);
+}
+
+TEST_P(ExecutorTest, SpringDampingAndJointDampingOnlyRemoveEnergy) {
+  // Adaptive phase (thumb first in contact), g = 0, scripted motion of every joint:
+  // the power the controller puts in, τᵀq̇, never exceeds the decrease of the spring energy.
+  const model::Hand& h = hand();
+  ExecutorConfig config = Config();
+  for (SpringConfig& sp : config.thumb_springs) {
+    sp.stiffness_N_per_m = 20.0;
+    sp.damping_N_s_per_m = 1.0;
+  }
+  for (SpringConfig& sp : config.collision_springs) {
+    sp.stiffness_N_per_m = 20.0;
+    sp.damping_N_s_per_m = 1.0;
+    sp.length_m = 0.045;
+  }
+  GraspExecutor ex(h, config);
+  Script s(h, kind());
+  double t = 0.0;
+  HandVector cmd;
+  s.Push("thumb");
+  RunUntil(
+      &ex, s, &t, 50, [&] { return ex.first_contact_finger() >= 0; }, &cmd);
+  ASSERT_EQ(ex.first_contact_finger(), 0);
+  const std::vector<SpringConfig> thumb = ThumbSprings(ex), coll = CollisionSprings(ex);
+  std::mt19937 rng(31);
+  const HandVector q0 = s.q;
+  const HandVector amp = 0.25 * (h.upper_limits() - h.lower_limits());
+  const HandVector omega = testing::RandomVector(h.num_coordinates(), rng, 5.0);
+  const double t0 = t;
+  double worst = -1e300, injected = 0.0;
+  int active_collision_samples = 0;
+  for (int i = 0; i < 2000; ++i, t += kDt_s) {
+    const double tau_t = t - t0;
+    for (int k = 0; k < h.num_coordinates(); ++k) {
+      s.q[k] = q0[k] + amp[k] * std::sin(omega[k] * tau_t);
+      s.qd[k] = amp[k] * omega[k] * std::cos(omega[k] * tau_t);
+    }
+    const ExecutorStatus st = ex.Update(s.At(t), &cmd);
+    ASSERT_EQ(st, ExecutorStatus::kOk)
+        << ToString(st) << " at sample " << i << ": " << ex.tau_unclamped().transpose();
+    const double Vdot = FdDirectional(
+        [&](const HandVector& qq) { return testing::SpringEnergy(h, thumb, coll, qq); }, s.q, s.qd);
+    const double net = cmd.dot(s.qd) + Vdot;
+    worst = std::max(worst, net);
+    injected += net * kDt_s;
+    for (int c = 0; c < ex.springs().num_collision_springs(); ++c) {
+      active_collision_samples += ex.springs().collision_reading(c).active ? 1 : 0;
+    }
+  }
+  EXPECT_LE(worst, 1e-6);
+  EXPECT_LT(injected, 0.0);
+  if (h.num_fingers() > 2) {
+    EXPECT_GT(active_collision_samples, 0);
+  }
+}
+
+TEST_P(ExecutorTest, TorqueFeedbackFollowsEquation11) {
+  if (kind() != TorqueKind::kJointTorqueSensor) {
+    // eq. 11 needs τ_s: a hand reporting an external estimate must keep k_τ = 1.
+    ExecutorConfig config = Config();
+    config.k_tau[2] = 2.0;
+    try {
+      GraspExecutor ex(hand(), config);
+      FAIL() << "k_tau != 1 accepted with an external-torque estimate";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("k_tau[2]"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("must be 1 when the hand reports an external-torque "
+                                           "estimate"),
+                std::string::npos)
+          << e.what();
+    }
+    return;
+  }
+  const model::Hand& h = hand();
+  std::mt19937 rng(41);
+  ExecutorConfig with = Config();
+  std::uniform_real_distribution<double> gain(1.0, 4.0);
+  for (int k = 0; k < h.num_coordinates(); ++k) with.k_tau[k] = gain(rng);
+  GraspExecutor plain(h, Config()), fed(h, with);
+  Script s(h, kind());
+  s.g_H = Eigen::Vector3d(0.0, 0.0, -9.81);
+  HandVector cmd1, cmdK;
+  for (int i = 0; i < 200; ++i) {
+    const double t = i * kDt_s;
+    HandState st = s.At(t);
+    st.q = testing::MidRange(h) + testing::RandomVector(h.num_coordinates(), rng, 0.05);
+    st.qd = testing::RandomVector(h.num_coordinates(), rng, 0.2);
+    st.tau_measured += testing::RandomVector(h.num_coordinates(), rng, 0.02);
+    if (i == 100) s.Push("ring");
+    (void)plain.Update(st, &cmd1);
+    (void)fed.Update(st, &cmdK);
+    ASSERT_FALSE(IsFault(fed.fault()));
+    for (int k = 0; k < h.num_coordinates(); ++k) {
+      EXPECT_EQ(plain.tau_before_feedback()[k], fed.tau_before_feedback()[k]);
+      EXPECT_NEAR(plain.tau_unclamped()[k], plain.tau_before_feedback()[k], 1e-15);
+      const double expected = with.k_tau[k] * plain.tau_before_feedback()[k] +
+                              (1.0 - with.k_tau[k]) * st.tau_measured[k];
+      EXPECT_NEAR(fed.tau_unclamped()[k], expected, 1e-12);
+      EXPECT_EQ(cmdK[k], std::clamp(expected, -h.effort_limits()[k], h.effort_limits()[k]));
+    }
+  }
+}
+
+TEST_P(ExecutorTest, CommandsAreClampedToTheModelsEffortLimits) {
+  const model::Hand& h = hand();
+  for (double fraction : {1.0, 0.5}) {
+    ExecutorConfig config = Config();
+    config.impedance.stiffness_N_per_m = 2e4;  // far from the path: huge demands
+    config.safety.effort_limit_fraction = fraction;
+    GraspExecutor ex(h, config);
+    Script s(h, kind());
+    std::mt19937 rng(51);
+    s.q = testing::RandomQ(h, rng, 0.1);
+    HandVector cmd;
+    const ExecutorStatus st = ex.Update(s.At(0.3), &cmd);
+    EXPECT_EQ(st, ExecutorStatus::kTorqueLimited);
+    int clamped = 0;
+    for (int k = 0; k < h.num_coordinates(); ++k) {
+      const double lim = fraction * h.effort_limits()[k];
+      const double raw = ex.tau_unclamped()[k];
+      EXPECT_LE(std::abs(cmd[k]), lim);
+      if (std::abs(raw) > lim) {
+        EXPECT_EQ(cmd[k], raw > 0 ? lim : -lim);
+        ++clamped;
+      } else {
+        EXPECT_EQ(cmd[k], raw);
+      }
+    }
+    EXPECT_GT(clamped, 0);
+  }
+  // Ordinary gains at the preshape stay inside the limits.
+  GraspExecutor ex(h, Config());
+  Script s(h, kind());
+  HandVector cmd;
+  EXPECT_EQ(ex.Update(s.At(0.0), &cmd), ExecutorStatus::kOk);
+}
+
+struct FaultCase {
+  const char* name;
+  ExecutorStatus expected;
+  int coordinate;  // expected fault_coordinate(), -1 for none
+  std::function<void(HandState*, const model::Hand&, double t_prev)> corrupt;
+};
+
+TEST_P(ExecutorTest, FaultsLatchAndCommandZeroTorque) {
+  const model::Hand& h = hand();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const double margin = Config().safety.joint_limit_margin_rad;
+  const TorqueKind other = kind() == TorqueKind::kJointTorqueSensor
+                               ? TorqueKind::kExternalEstimate
+                               : TorqueKind::kJointTorqueSensor;
+  const std::vector<FaultCase> cases = {
+      {"nan q", ExecutorStatus::kFaultNonFiniteInput, 3,
+       [&](HandState* s, auto&, double) { s->q[3] = nan; }},
+      {"inf qd", ExecutorStatus::kFaultNonFiniteInput, 5,
+       [&](HandState* s, auto&, double) { s->qd[5] = -inf; }},
+      {"inf tau", ExecutorStatus::kFaultNonFiniteInput, 7,
+       [&](HandState* s, auto&, double) { s->tau_measured[7] = inf; }},
+      {"nan time", ExecutorStatus::kFaultNonFiniteInput, -1,
+       [&](HandState* s, auto&, double) { s->t_s = nan; }},
+      {"nan gravity", ExecutorStatus::kFaultNonFiniteInput, -1,
+       [&](HandState* s, auto&, double) { s->g_H.y() = nan; }},
+      {"invalid", ExecutorStatus::kFaultInvalidState, -1,
+       [&](HandState* s, auto&, double) { s->valid = false; }},
+      {"short q", ExecutorStatus::kFaultBadInputSize, -1,
+       [&](HandState* s, auto&, double) { s->q.conservativeResize(4); }},
+      {"kind", ExecutorStatus::kFaultTorqueKindMismatch, -1,
+       [&](HandState* s, auto&, double) { s->tau_kind = other; }},
+      {"time repeats", ExecutorStatus::kFaultTimeNotIncreasing, -1,
+       [&](HandState* s, auto&, double tp) { s->t_s = tp; }},
+      {"above limit", ExecutorStatus::kFaultJointLimit, 2,
+       [&](HandState* s, const model::Hand& hh, double) {
+         s->q[2] = hh.upper_limits()[2] + margin + 1e-3;
+       }},
+      {"below limit", ExecutorStatus::kFaultJointLimit, 6,
+       [&](HandState* s, const model::Hand& hh, double) {
+         s->q[6] = hh.lower_limits()[6] - margin - 1e-3;
+       }},
+  };
+  for (const FaultCase& c : cases) {
+    GraspExecutor ex(h, Config());
+    Script s(h, kind());
+    HandVector cmd;
+    double t = 0.0;
+    RunCycles(&ex, s, &t, 5, &cmd);
+    ASSERT_GT(cmd.norm(), 0.0) << c.name;
+    HandState bad = s.At(t);
+    c.corrupt(&bad, h, t - kDt_s);
+    EXPECT_EQ(ex.Update(bad, &cmd), c.expected) << c.name;
+    EXPECT_EQ(ex.fault(), c.expected) << c.name;
+    EXPECT_EQ(ex.fault_coordinate(), c.coordinate) << c.name;
+    EXPECT_EQ(ex.hand_phase(), HandPhase::kFault) << c.name;
+    ASSERT_EQ(cmd.size(), h.num_coordinates());
+    EXPECT_EQ(cmd.norm(), 0.0) << c.name;
+    // Latched: good input later still gets zero torque and the same status.
+    for (int i = 0; i < 3; ++i) {
+      t += kDt_s;
+      cmd.setOnes(h.num_coordinates());
+      EXPECT_EQ(ex.Update(s.At(t), &cmd), c.expected) << c.name;
+      EXPECT_EQ(cmd.norm(), 0.0) << c.name;
+    }
+    EXPECT_FALSE(ex.springs_active());
+    ex.Reset();
+    EXPECT_EQ(ex.fault(), ExecutorStatus::kOk);
+    EXPECT_EQ(ex.hand_phase(), HandPhase::kApproach);
+    EXPECT_FALSE(IsFault(ex.Update(s.At(t + 1.0), &cmd))) << c.name;
+  }
+
+  // Inside the margin is not a fault.
+  GraspExecutor ex(h, Config());
+  Script s(h, kind());
+  HandVector cmd;
+  s.q[2] = h.upper_limits()[2] + 0.5 * margin;
+  EXPECT_FALSE(IsFault(ex.Update(s.At(0.0), &cmd)));
+}
+
+TEST(ExecutorFaultTest, NonFiniteOutputLatches) {
+  // Finite but huge measured torque through eq. 11 with k_τ = 3 overflows the command.
+  const model::Hand& h = BuiltinHand(testing::kDlr);
+  ExecutorConfig config = testing::MakeConfig(testing::kDlr);
+  config.k_tau.setConstant(3.0);
+  GraspExecutor ex(h, config);
+  Script s(h, TorqueKind::kJointTorqueSensor);
+  HandVector cmd;
+  ASSERT_FALSE(IsFault(ex.Update(s.At(0.0), &cmd)));
+  HandState st = s.At(0.001);
+  st.tau_measured[4] = 1.5e308;
+  EXPECT_EQ(ex.Update(st, &cmd), ExecutorStatus::kFaultNonFiniteOutput);
+  EXPECT_EQ(ex.fault_coordinate(), 4);
+  EXPECT_EQ(cmd.norm(), 0.0);
+  EXPECT_EQ(ex.Update(s.At(0.002), &cmd), ExecutorStatus::kFaultNonFiniteOutput);
+  EXPECT_EQ(cmd.norm(), 0.0);
+}
+
+TEST_P(ExecutorTest, GraspCompletesWhenAllFingersRestInContactThenLifts) {
+  const model::Hand& h = hand();
+  const ExecutorConfig config = Config();
+  GraspExecutor ex(h, config);
+  Script s(h, kind());
+  double t = 0.0;
+  HandVector cmd;
+  EXPECT_FALSE(ex.RequestLift());
+  RunCycles(&ex, s, &t, 50, &cmd);
+  // Contacts one after the other, the last finger's tip still moving.
+  double last_contact = 0.0;
+  const int last = h.num_fingers() - 1;
+  for (int f = 0; f < h.num_fingers(); ++f) {
+    s.Push(h.fingers()[f].name);
+    if (f == last) {
+      const model::Finger& fl = h.fingers()[last];
+      s.qd.segment(fl.first_coordinate, fl.num_coordinates).setConstant(1.0);
+    }
+    RunUntil(
+        &ex, s, &t, 20, [&] { return ex.contact_detector().in_contact(f); }, &cmd);
+    ASSERT_TRUE(ex.contact_detector().in_contact(f)) << h.fingers()[f].name;
+    last_contact = ex.contact_detector().contact_time_s(f);
+  }
+  EXPECT_GT(ex.tip_speed_m_per_s(last), config.completion.rest_speed_m_per_s);
+  RunCycles(&ex, s, &t, 1000, &cmd);
+  EXPECT_EQ(ex.hand_phase(), HandPhase::kAdaptive) << "completed with a fingertip moving";
+  EXPECT_EQ(ex.rest_time_s(), 0.0);
+  // The moving finger stops: complete after the hold time.
+  s.qd.setZero();
+  const double stop = t;
+  RunUntil(
+      &ex, s, &t, 1000, [&] { return ex.hand_phase() == HandPhase::kGraspComplete; }, &cmd);
+  ASSERT_EQ(ex.hand_phase(), HandPhase::kGraspComplete);
+  EXPECT_NEAR(ex.grasp_complete_time_s() - stop, config.completion.hold_time_s, 1.5 * kDt_s);
+  EXPECT_GT(ex.grasp_complete_time_s(), last_contact);
+  const HandVector before_lift = ex.tau_before_feedback();
+  ASSERT_TRUE(ex.RequestLift());
+  EXPECT_EQ(ex.hand_phase(), HandPhase::kLift);
+  EXPECT_FALSE(ex.RequestLift());
+  (void)ex.Update(s.At(t), &cmd);
+  EXPECT_TRUE(ex.springs_active());
+  EXPECT_NEAR((ex.tau_before_feedback() - before_lift).norm(), 0.0, 1e-12)
+      << "the law changed at the lift";
+}
+
+TEST_P(ExecutorTest, BaselineKeepsFollowingThePathAfterContact) {
+  const model::Hand& h = hand();
+  GraspExecutor touched(h, Config(Strategy::kNonAdaptive));
+  GraspExecutor untouched(h, Config(Strategy::kNonAdaptive));
+  GraspExecutor adaptive(h, Config(Strategy::kAdaptive));
+  Script with(h, kind()), without(h, kind());
+  std::mt19937 rng(61);
+  HandVector c1, c2, c3;
+  const int index = *h.FindFinger("index");
+  bool differed = false;
+  for (int i = 0; i < 700; ++i) {
+    const double t = i * kDt_s;
+    if (i % 50 == 0) {
+      with.q = without.q = testing::RandomQ(h, rng, 0.2);
+      with.qd = without.qd = testing::RandomVector(h.num_coordinates(), rng, 0.1);
+    }
+    if (i == 200) with.Push("index");
+    ASSERT_FALSE(IsFault(touched.Update(with.At(t), &c1)));
+    ASSERT_FALSE(IsFault(untouched.Update(without.At(t), &c2)));
+    ASSERT_FALSE(IsFault(adaptive.Update(with.At(t), &c3)));
+    // The contact changes nothing in the baseline's law.
+    for (int k = 0; k < h.num_coordinates(); ++k) {
+      EXPECT_EQ(touched.tau_before_feedback()[k], untouched.tau_before_feedback()[k]) << "i " << i;
+    }
+    // Identical inputs: adaptive and baseline agree until the first contact.
+    if (adaptive.first_contact_finger() < 0) {
+      EXPECT_EQ((adaptive.tau_before_feedback() - touched.tau_before_feedback()).norm(), 0.0);
+    } else if ((adaptive.tau_before_feedback() - touched.tau_before_feedback()).norm() > 1e-6) {
+      differed = true;
+    }
+  }
+  EXPECT_TRUE(differed);
+  EXPECT_EQ(touched.first_contact_finger(), index);
+  EXPECT_EQ(touched.finger_phase(index), FingerPhase::kContact);
+  EXPECT_EQ(touched.hand_phase(), HandPhase::kApproach);
+  EXPECT_FALSE(touched.springs_active());
+  EXPECT_FALSE(touched.has_joint_impedance(index));
+  // Past the end of the path the target is the planned contact pushed in by the overshoot.
+  const ExecutorConfig& config = touched.config();
+  for (const FingerConfig& fc : config.fingers) {
+    const Eigen::Vector3d expected =
+        fc.approach_path.back().p_H_m + config.overshoot_m * fc.contact_normal_H;
+    EXPECT_NEAR((touched.x_desired_H(fc.finger) - expected).norm(), 0.0, 1e-12);
+  }
+}
+
+TEST_P(ExecutorTest, BaselineDeclaresCompletion) {
+  const model::Hand& h = hand();
+  const ExecutorConfig config = Config(Strategy::kNonAdaptive);
+  GraspExecutor ex(h, config);
+  Script s(h, kind());
+  double t = 0.0;
+  HandVector cmd;
+  for (const model::Finger& f : h.fingers()) s.Push(f.name);
+  RunUntil(
+      &ex, s, &t, 1000, [&] { return ex.hand_phase() == HandPhase::kGraspComplete; }, &cmd);
+  ASSERT_EQ(ex.hand_phase(), HandPhase::kGraspComplete);
+  for (int f = 0; f < h.num_fingers(); ++f) EXPECT_EQ(ex.finger_phase(f), FingerPhase::kContact);
+  EXPECT_FALSE(ex.springs_active());
+  EXPECT_TRUE(ex.RequestLift());
+}
+
+TEST(ExecutorConfigTest, IdleFingersHoldThePreshape) {
+  // A 3-finger grasp on the DLR/HIT II: ring and little hold the preshape with the idle joint
+  // impedance; with g = 0 and q̇ = 0 their torque is k_idle (q_pre − q).
+  const model::Hand& h = BuiltinHand(testing::kDlr);
+  model::GraspPlan plan = testing::MakePlan(h, {"thumb", "index", "middle"});
+  const ExecutorConfig config =
+      BuildExecutorConfig(plan, h, Strategy::kAdaptive, TorqueKind::kJointTorqueSensor);
+  GraspExecutor ex(h, config);
+  Script s(h, TorqueKind::kJointTorqueSensor);
+  std::mt19937 rng(71);
+  s.q = testing::RandomQ(h, rng, 0.1);
+  HandVector cmd;
+  ASSERT_FALSE(IsFault(ex.Update(s.At(0.0), &cmd)));
+  for (const char* name : {"ring", "little"}) {
+    const int f = *h.FindFinger(name);
+    const model::Finger& fi = h.fingers()[f];
+    EXPECT_EQ(ex.finger_phase(f), FingerPhase::kIdle);
+    EXPECT_TRUE(ex.has_joint_impedance(f));
+    for (int j = 0; j < fi.num_coordinates; ++j) {
+      const int k = fi.first_coordinate + j;
+      EXPECT_NEAR(cmd[k],
+                  config.joint_gains.idle_stiffness_N_m_per_rad * (config.q_preshape[k] - s.q[k]),
+                  1e-15);
+    }
+  }
+}
+
+TEST(ExecutorConfigTest, DampingRatioBecomesDampingAlongTheSpring) {
+  // D = 2 ζ √(K m_eff) with m_eff = 1 / (∇l M⁻¹ ∇lᵀ) at the preshape, ∇l by finite differences.
+  const model::Hand& h = BuiltinHand(testing::kDlr);
+  ExecutorConfig config = testing::MakeConfig(testing::kDlr);
+  config.thumb_springs[1].damping_ratio = 0.7;
+  config.collision_springs[0].damping_ratio = 1.0;
+  GraspExecutor ex(h, config);
+  model::HandKinematics kin(h);
+  kin.Update(config.q_preshape);
+  model::HandMatrix M;
+  kin.CalcMassMatrix(&M);
+  const Eigen::MatrixXd Mx = M;
+  auto expected_D = [&](const SpringConfig& sp, double zeta) {
+    const Eigen::VectorXd g = FdGradient(
+        [&](const HandVector& q) { return testing::TipDistance(h, sp.finger_a, sp.finger_b, q); },
+        config.q_preshape, 1e-7);
+    const double m_eff = 1.0 / g.dot(Mx.ldlt().solve(g));
+    return 2.0 * zeta * std::sqrt(sp.stiffness_N_per_m * m_eff);
+  };
+  const double D1 = expected_D(config.thumb_springs[1], 0.7);
+  EXPECT_NEAR(ex.springs().thumb_spring(1).damping_N_s_per_m, D1, 1e-6 * D1);
+  const double Dc = expected_D(config.collision_springs[0], 1.0);
+  EXPECT_NEAR(ex.springs().collision_spring(0).damping_N_s_per_m, Dc, 1e-6 * Dc);
+  // Springs without a ratio keep their value.
+  EXPECT_EQ(ex.springs().thumb_spring(0).damping_N_s_per_m,
+            config.thumb_springs[0].damping_N_s_per_m);
+}
+
+TEST(ExecutorConfigTest, DampingRatioNeedsAnInertia) {
+  const model::Hand& h = testing::DataHand("massless_two_finger.urdf");
+  model::GraspPlan plan = testing::MakePlan(h, {"thumb", "index"});
+  ExecutorConfig config = BuildExecutorConfig(plan, h);
+  config.thumb_springs[0].damping_ratio = 0.5;
+  try {
+    GraspExecutor ex(h, config);
+    FAIL() << "accepted a damping ratio without inertia";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "executor config: thumb_springs[0].damping_ratio: the effective mass along the "
+                 "spring between 'thumb' and 'index' is undefined at the preshape (coincident "
+                 "fingertips, massless links or a singular configuration); give "
+                 "damping_N_s_per_m instead");
+  }
+}
+
+TEST(HandInterfaceTest, ScriptedHandRunsTheCycle) {
+  const model::Hand& h = BuiltinHand(testing::kAllegro);
+  GraspExecutor ex(h, testing::MakeConfig(testing::kAllegro));
+  testing::ScriptedHand hand(h, TorqueKind::kExternalEstimate, [&](int cycle, HandState* s) {
+    s->t_s = cycle * kDt_s;
+    s->q = testing::MidRange(h);
+    s->tau_measured.setZero();
+    if (cycle >= 100) s->tau_measured[h.fingers()[1].first_coordinate + 2] = 0.06;
+  });
+  HandInterface& iface = hand;
+  HandState state = MakeHandState(iface.num_coordinates(), iface.torque_kind());
+  HandVector cmd;
+  for (int i = 0; i < 200; ++i) {
+    ASSERT_EQ(iface.Read(&state), HandIoStatus::kOk);
+    ASSERT_FALSE(IsFault(ex.Update(state, &cmd)));
+    ASSERT_EQ(iface.Write(cmd), HandIoStatus::kOk);
+  }
+  EXPECT_EQ(hand.writes(), 200);
+  EXPECT_EQ(hand.last_command(), cmd);
+  EXPECT_EQ(ex.first_contact_finger(), 1);
+  HandVector bad = cmd;
+  bad[0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(iface.Write(bad), HandIoStatus::kRejected);
+}
+
+TEST(EnumNamesTest, EveryValueHasAName) {
+  EXPECT_EQ(ToString(ExecutorStatus::kFaultJointLimit), "fault_joint_limit");
+  EXPECT_EQ(ToString(ExecutorStatus::kTorqueLimited), "torque_limited");
+  EXPECT_EQ(ToString(HandPhase::kGraspComplete), "grasp_complete");
+  EXPECT_EQ(ToString(FingerPhase::kReactive), "reactive");
+  EXPECT_EQ(ToString(TorqueKind::kExternalEstimate), "external_estimate");
+  EXPECT_EQ(ToString(HandIoStatus::kNoNewSample), "no_new_sample");
+  EXPECT_EQ(ToString(HandFault::kOverTemperature), "over_temperature");
+  for (Strategy s : {Strategy::kAdaptive, Strategy::kNonAdaptive}) {
+    EXPECT_EQ(StrategyFromString(ToString(s)), s);
+  }
+  EXPECT_FALSE(IsFault(ExecutorStatus::kTorqueLimited));
+  EXPECT_TRUE(IsFault(ExecutorStatus::kFaultNonFiniteOutput));
+}
+
+}  // namespace
+}  // namespace vsg::executor
