@@ -9,6 +9,7 @@
 #include <string>
 
 #include "cli/commands.h"
+#include "cli/quality_command.h"
 
 namespace {
 
@@ -86,6 +87,18 @@ int main(int argc, char** argv) {
   rep->add_option("--device", replay.device_id, "Allegro device id 0..3")->check(CLI::Range(0, 3));
   rep->add_flag("--list", replay.list, "Print every frame as a decoded message");
   rep->callback([&] { run = [&] { return vsg::cli::RunCanReplay(replay, io); }; });
+
+  std::string quality_path;
+  CLI::App* qual = app.add_subcommand(
+      "quality", "Ferrari-Canny epsilon (L1 grasp wrench space), hull volume and force closure of "
+                 "given contacts (JSON, SI units; format in cli/quality_command.h)");
+  // Not CLI::ExistingFile: a missing file is bad input (exit 3) with the file named, like every
+  // other input error, not a usage error.
+  qual->add_option("contacts", quality_path, "Contacts JSON file")->required();
+  add_json(qual);
+  qual->callback([&] {
+    run = [&] { return vsg::cli::RunQualityCommand(quality_path, json, std::cout, std::cerr); };
+  });
 
   try {
     app.parse(argc, argv);

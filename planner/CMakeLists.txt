@@ -1,0 +1,15 @@
+find_package(Qhull REQUIRED)
+find_package(CGAL REQUIRED)
+# CGAL is found in datasets/ first, so its module path is not set here: include by path.
+include(${CGAL_DIR}/CGAL_Eigen3_support.cmake)
+find_package(fcl REQUIRED)
+
+vsg_add_module(planner
+  SOURCES quality.cc quality_hull.cc quality_qhull.cc geometry.cc collision.cc ik.cc
+  HEADERS quality.h geometry.h collision.h ik.h
+  PUBLIC_DEPS vsgrasp::model
+  PRIVATE_DEPS Qhull::qhull_r CGAL::CGAL CGAL::Eigen3_support fcl)
+# The expanding polytope is the grasp planner's hot loop (DESIGN.md budget: >= 20,000 ε/s); its
+# small fixed-size loops gain ~10 % from -O3 over the project's -O2.
+set_source_files_properties(quality_hull.cc PROPERTIES
+  COMPILE_OPTIONS "$<$<OR:$<CONFIG:Release>,$<CONFIG:RelWithDebInfo>>:-O3>")
