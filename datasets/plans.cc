@@ -1,0 +1,171 @@
+#include "datasets/plans.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "model/sha256.h"
+
+namespace vsg::datasets {
+namespace internal {
+// Defined in the file generated from datasets/plans/**.json (embed_plans.cmake): pairs of
+// (name without the "builtin:" prefix, JSON text), sorted by name.
+const std::vector<std::pair<std::string_view, std::string_view>>& BuiltinPlanJsons();
+}  // namespace internal
+
+namespace {
+
+std::string Shortest(double value) {
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+std::string Short(double value) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.10g", value);
+  return buffer;
+}
+
+std::string Quote(std::string_view text) { return "\"" + std::string(text) + "\""; }
+
+bool IsPlainKey(std::string_view key) {
+  return !key.empty() && std::all_of(key.begin(), key.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-';
+  });
+}
+
+// The JSON path of a preshape entry, written as model::GraspPlanFromJson writes it.
+std::string PreshapePath(std::string_view joint) {
+  if (IsPlainKey(joint)) return "preshape." + std::string(joint);
+  return "preshape[" + Quote(joint) + "]";
+}
+
+[[noreturn]] void Fail(std::string_view source, const std::string& path, const std::string& rule) {
+  throw std::invalid_argument("plan '" + std::string(source) + "': " + path + ": " + rule);
+}
+
+std::string KnownPlans() {
+  std::string s;
+  for (const std::string& name : BuiltinPlanNames()) s += (s.empty() ? "" : ", ") + name;
+  return s;
+}
+
+std::string_view StripPrefix(std::string_view name) {
+  if (name.substr(0, kBuiltinPlanPrefix.size()) == kBuiltinPlanPrefix) {
+    name.remove_prefix(kBuiltinPlanPrefix.size());
+  }
+  return name;
+}
+
+}  // namespace
+
+std::vector<std::string> BuiltinPlanNames() {
+  std::vector<std::string> names;
+  for (const auto& [name, json] : internal::BuiltinPlanJsons()) {
+    names.push_back(std::string(kBuiltinPlanPrefix) + std::string(name));
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::string_view BuiltinPlanJson(std::string_view name) {
+  const std::string_view bare = StripPrefix(name);
+  for (const auto& [n, json] : internal::BuiltinPlanJsons()) {
+    if (n == bare) return json;
+  }
+  throw std::invalid_argument("plan '" + std::string(name) +
+                              "': no such built-in plan (built-in plans: " + KnownPlans() +
+                              "; or give the path of a plan JSON file)");
+}
+
+LoadedPlan LoadPlan(std::string_view name_or_path) {
+  if (name_or_path.substr(0, kBuiltinPlanPrefix.size()) == kBuiltinPlanPrefix) {
+    const std::string_view json = BuiltinPlanJson(name_or_path);
+    const std::string name(name_or_path);
+    return {model::GraspPlanFromJson(json, name), name, model::Sha256Hex(json)};
+  }
+  const std::filesystem::path path(name_or_path);
+  const std::string shown = path.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw std::invalid_argument("plan '" + shown +
+                                "': no such file (built-in plans: " + KnownPlans() + ")");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument("plan '" + shown + "': cannot open the file for reading");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw std::invalid_argument("plan '" + shown + "': read error");
+  return {model::GraspPlanFromJson(bytes, shown), shown, model::Sha256Hex(bytes)};
+}
+
+void CheckPlanAgainstHand(const model::GraspPlan& plan, const model::Hand& hand,
+                          std::string_view source) {
+  const std::string hand_name = "hand '" + hand.name() + "'";
+  for (std::size_t i = 0; i < plan.fingers.size(); ++i) {
+    const std::string& name = plan.fingers[i].name;
+    if (!hand.FindFinger(name)) {
+      std::string known;
+      for (const model::Finger& f : hand.fingers()) known += (known.empty() ? "" : ", ") + f.name;
+      Fail(source, "fingers[" + std::to_string(i) + "].name",
+           Quote(name) + " is not a finger of " + hand_name + " (its fingers: " + known + ")");
+    }
+  }
+  std::vector<bool> given(hand.num_coordinates(), false);
+  for (const auto& [joint_name, value] : plan.preshape) {
+    const std::string path = PreshapePath(joint_name);
+    const std::optional<int> joint_index = hand.FindJoint(joint_name);
+    if (!joint_index) Fail(source, path, "no joint " + Quote(joint_name) + " in " + hand_name);
+    const model::Joint& joint = hand.joints()[*joint_index];
+    if (joint.type == model::JointType::kFixed) {
+      Fail(source, path,
+           "joint " + Quote(joint_name) + " of " + hand_name +
+               " is fixed; the preshape gives actuated joints only");
+    }
+    if (joint.is_mimic) {
+      Fail(source, path,
+           "joint " + Quote(joint_name) + " of " + hand_name + " is coupled to " +
+               Quote(hand.coordinate_joint(joint.coordinate).name) +
+               " (mimic); the preshape gives actuated joints only");
+    }
+    const int k = joint.coordinate;
+    if (given[k]) Fail(source, path, "joint " + Quote(joint_name) + " is given twice");
+    given[k] = true;
+    if (!std::isfinite(value)) Fail(source, path, "must be finite, got " + Shortest(value));
+    if (value < hand.lower_limits()[k] || value > hand.upper_limits()[k]) {
+      Fail(source, path,
+           Shortest(value) + " is outside the limits [" + Short(hand.lower_limits()[k]) + ", " +
+               Short(hand.upper_limits()[k]) + "] of joint " + Quote(joint_name) + " of " +
+               hand_name);
+    }
+    for (const model::Joint& coupled : hand.joints()) {
+      if (!coupled.is_mimic || coupled.coordinate != k) continue;
+      const double theta = coupled.mimic_multiplier * value + coupled.mimic_offset;
+      if (theta < coupled.lower || theta > coupled.upper) {
+        Fail(source, path,
+             Shortest(value) + " puts the coupled joint " + Quote(coupled.name) + " at " +
+                 Shortest(theta) + ", outside its limits [" + Short(coupled.lower) + ", " +
+                 Short(coupled.upper) + "] (" + hand_name + ")");
+      }
+    }
+  }
+  for (int k = 0; k < hand.num_coordinates(); ++k) {
+    if (!given[k]) {
+      Fail(source, "preshape",
+           "actuated joint " + Quote(hand.coordinate_joint(k).name) + " of " + hand_name +
+               " is missing (the preshape must give every actuated joint)");
+    }
+  }
+}
+
+}  // namespace vsg::datasets

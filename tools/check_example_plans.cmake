@@ -1,0 +1,36 @@
+# Runs GENERATOR twice into WORK/run1 and WORK/run2 and checks that both runs wrote the same
+# files with the same bytes as the committed ones in COMMITTED.
+file(REMOVE_RECURSE "${WORK}")
+foreach(run run1 run2)
+  execute_process(COMMAND "${GENERATOR}" "${WORK}/${run}" RESULT_VARIABLE rc
+                  OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "${GENERATOR} ${WORK}/${run} failed (${rc}):\n${out}${err}")
+  endif()
+endforeach()
+message(STATUS "generator output:\n${out}")
+file(GLOB_RECURSE generated RELATIVE "${WORK}/run1" "${WORK}/run1/*.json")
+file(GLOB_RECURSE committed RELATIVE "${COMMITTED}" "${COMMITTED}/*.json")
+list(SORT generated)
+list(SORT committed)
+if(NOT generated STREQUAL committed)
+  message(FATAL_ERROR "the generator writes [${generated}] but ${COMMITTED} holds [${committed}]")
+endif()
+if(generated STREQUAL "")
+  message(FATAL_ERROR "the generator wrote no plan")
+endif()
+foreach(f ${generated})
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files "${WORK}/run1/${f}" "${WORK}/run2/${f}"
+                  RESULT_VARIABLE same_runs)
+  if(NOT same_runs EQUAL 0)
+    message(FATAL_ERROR "${f}: two runs of the generator wrote different bytes")
+  endif()
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files "${WORK}/run1/${f}" "${COMMITTED}/${f}"
+                  RESULT_VARIABLE same_committed)
+  if(NOT same_committed EQUAL 0)
+    message(FATAL_ERROR "${f}: the committed plan differs from the generator's output; run "
+                        "`cmake --build <build> --target vsgrasp_update_example_plans` and commit")
+  endif()
+endforeach()
+list(LENGTH generated count)
+message(STATUS "${count} example plans reproduced byte for byte")
