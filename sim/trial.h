@@ -1,0 +1,162 @@
+#pragma once
+/// @file
+/// The trial runner: one simulated grasp attempt, plan + controller + object pose error + seed →
+/// outcome.
+///
+/// Sequence (simulated time, 1 kHz control through SimHand):
+///  1. The object is placed at the pose the plan expects, X_WO = X_WH_grasp · X_HO, moved by
+///     the pose error (x, y in W; yaw about the vertical through the object origin) and by the
+///     seeded pose noise. The palm starts approach_distance_m back along the plan's approach
+///     direction, the fingers at the preshape.
+///  2. Arm approach (plan.arm.approach_duration_s): the fingers hold the preshape (joint PD with
+///     gravity compensation; the executor has not started).
+///  3. The executor runs (its path time 0 is the end of the arm approach) until the grasp is
+///     complete or grasp_timeout_s passes.
+///  4. Lift by plan.arm.lift_height_m in lift_duration_s, hold hold_duration_s, classify.
+/// A trial stops as soon as its outcome is settled (tipped over, pushed away, dropped, fault,
+/// divergence, no contact at the timeout).
+///
+/// Seeded perturbations (DrawPerturbation): friction and object mass scale factors, the torque
+/// sensor noise level and stream, a small object pose noise. The same seed gives the same trial,
+/// bit for bit; different seeds give different trials.
+
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "executor/config.h"
+#include "model/grasp_plan.h"
+#include "model/hand.h"
+#include "model/object.h"
+#include "sim/plant.h"
+
+namespace vsg::sim {
+
+/// How a trial ended.
+enum class TrialOutcome : std::uint8_t {
+  kSuccess,             ///< after lift and hold the object rose with the hand, held by the tips
+  kDroppedOnLift,       ///< the object did not follow the hand during lift or hold
+  kTippedOver,          ///< the object tilted past tip_angle_rad before the lift
+  kPushedAway,          ///< the object slid further than pushed_away_m before the lift
+  kNoGrasp,             ///< no finger touched the object by the grasp timeout
+  kSimulationDiverged,  ///< the integrator failed
+  kControllerFault,     ///< the executor latched a fault
+};
+
+/// Returns "success", "dropped_on_lift", "tipped_over", "pushed_away", "no_grasp",
+/// "simulation_diverged" or "controller_fault".
+std::string_view ToString(TrialOutcome outcome);
+/// Inverse of ToString. @throws std::invalid_argument naming the text and the accepted values.
+TrialOutcome TrialOutcomeFromString(std::string_view text);
+
+/// Seeded perturbation ranges and the classification thresholds.
+struct TrialConfig {
+  /// The plant (its noise_seed is replaced by one drawn from the trial seed; its friction, when
+  /// > 0, is scaled like the object's).
+  PlantConfig plant;
+  /// Torque kind the simulated hand reports (and the executor expects).
+  executor::TorqueKind torque_kind{executor::TorqueKind::kJointTorqueSensor};
+  /// Friction coefficient scale, uniform in [1 − s, 1 + s]. In [0, 1).
+  double friction_spread{0.1};
+  /// Object mass (and inertia) scale, uniform in [1 − s, 1 + s]. In [0, 1).
+  double mass_spread{0.1};
+  /// Torque sensor noise σ scale, uniform in [1 − s, 1 + s]. In [0, 1).
+  double sensor_noise_spread{0.2};
+  /// σ of the seeded object position noise along W x and y [m], ≥ 0 (truncated at 3σ).
+  double pose_noise_m{0.001};
+  /// σ of the seeded object yaw noise [rad], ≥ 0 (truncated at 3σ).
+  double yaw_noise_rad{0.01};
+  /// The executor gets this long (from its start) to complete the grasp; then the arm lifts
+  /// anyway if any finger touches the object, else the outcome is no_grasp. > 0 [s].
+  double grasp_timeout_s{3.0};
+  /// Joint PD that holds the preshape during the arm approach. > 0 and ≥ 0.
+  double preshape_stiffness_N_m_per_rad{1.0};
+  double preshape_damping_N_m_s_per_rad{0.02};
+  /// A finger touches the object when the object pushes on it with more than this [N]. > 0.
+  double contact_force_N{0.05};
+  /// Tipped over: the object's initial up axis tilts more than this before the lift. (0, π].
+  double tip_angle_rad{0.5};
+  /// Pushed away: the object origin moves more than this horizontally before the lift. > 0 [m].
+  double pushed_away_m{0.03};
+  /// Success: at the end of the hold the object rose by at least lift − this. > 0 [m].
+  double slip_tolerance_m{0.01};
+  /// Dropped (checked throughout lift and hold, the trial stops): hand rise − object rise above
+  /// this. > slip_tolerance_m [m].
+  double drop_lag_m{0.025};
+  /// Rows of the CSV log are written every this many seconds of simulated time. > 0 [s].
+  double log_period_s{0.01};
+  /// @throws std::invalid_argument "trial config: FIELD: RULE (got VALUE)".
+  void Validate() const;
+};
+
+/// The commanded part of a trial.
+struct TrialSpec {
+  double error_x_m{0.0};      ///< object position error along W x [m]
+  double error_y_m{0.0};      ///< object position error along W y [m]
+  double error_yaw_rad{0.0};  ///< object yaw error about W z [rad]
+  std::uint64_t seed{1};      ///< perturbation seed
+  /// @throws std::invalid_argument "trial spec: FIELD: must be finite (got VALUE)".
+  void Validate() const;
+};
+
+/// The seeded perturbation of one trial.
+struct TrialPerturbation {
+  double friction_scale{1.0};
+  double mass_scale{1.0};
+  double sensor_noise_scale{1.0};
+  double dx_m{0.0};  ///< pose noise along W x
+  double dy_m{0.0};  ///< pose noise along W y
+  double dyaw_rad{0.0};
+  std::uint64_t noise_seed{1};  ///< the plant's torque-noise stream
+};
+
+/// Draws the perturbation for `seed` (a std::mt19937_64 stream; deterministic across runs).
+/// Precondition: config.Validate() passes.
+TrialPerturbation DrawPerturbation(const TrialConfig& config, std::uint64_t seed);
+
+/// What happened in a trial. Times are plant (simulated) times from the trial start [s].
+struct TrialResult {
+  TrialOutcome outcome{TrialOutcome::kNoGrasp};
+  std::string detail;  ///< one line explaining the outcome (the fault, the measured value)
+  TrialPerturbation perturbation;
+  double friction{0.0};        ///< the friction coefficient in force
+  double object_mass_kg{0.0};  ///< the perturbed mass
+  /// First finger the executor detected in contact (index into hand.fingers(), −1 for none)
+  /// and the detection time.
+  int first_contact_finger{-1};
+  double first_contact_time_s{0.0};
+  /// First finger that physically touched the object (force above contact_force_N) and when.
+  int first_touch_finger{-1};
+  double first_touch_time_s{0.0};
+  bool grasp_completed{false};  ///< the executor reached kGraspComplete
+  double grasp_complete_time_s{0.0};
+  bool lifted{false};  ///< the lift started
+  double lift_start_time_s{0.0};
+  /// Horizontal displacement of the object origin from its placed pose at the lift start (or at
+  /// the end, when there was no lift) [m].
+  double displacement_before_lift_m{0.0};
+  double object_rise_m{0.0};  ///< object origin rise from the lift start to the end [m]
+  double tilt_rad{0.0};       ///< tilt of the object's initial up axis at the end [rad]
+  std::vector<double> peak_finger_force_N;   ///< per finger of the hand, over the whole trial
+  std::vector<double> final_finger_force_N;  ///< per finger at the end
+  double sim_time_s{0.0};
+  double wall_time_s{0.0};
+  PlantStats stats;
+};
+
+/// Runs one trial (see the file comment). `csv_log`, when given, receives a header and a row
+/// every config.log_period_s: t_s, phase, per finger of the hand tip_x/y/z (fingertip sphere
+/// centre in W, from the measured q) and contact (0/1, the executor's detection) and force_N,
+/// per thumb spring length_m, spring_N, damping_N, then the object pose (x, y, z, qw, qx, qy,
+/// qz in W).
+/// @throws std::invalid_argument for an invalid config or spec, a plan the executor rejects
+///         for this hand (BuildExecutorConfig), or a plant the Plant constructor rejects.
+/// @note not real-time safe
+TrialResult RunTrial(const model::Hand& hand, const model::Object& object,
+                     const model::GraspPlan& plan, executor::Strategy strategy,
+                     const TrialSpec& spec, const TrialConfig& config,
+                     std::ostream* csv_log = nullptr);
+
+}  // namespace vsg::sim
