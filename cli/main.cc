@@ -10,6 +10,7 @@
 
 #include "cli/commands.h"
 #include "cli/quality_command.h"
+#include "cli/simulate_command.h"
 
 namespace {
 
@@ -100,6 +101,7 @@ int main(int argc, char** argv) {
     run = [&] { return vsg::cli::RunQualityCommand(quality_path, json, std::cout, std::cerr); };
   });
 
+  vsg::cli::AddSimulateCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

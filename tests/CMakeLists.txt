@@ -13,6 +13,7 @@ function(vsg_add_test name)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main vsg_warnings)
+  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}")  # "tests/<module>/x.h"
   target_compile_definitions(${name} PRIVATE
     VSG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
   gtest_discover_tests(${name}

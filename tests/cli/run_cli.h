@@ -1,0 +1,53 @@
+#pragma once
+// Runs the real `vsgrasp` executable (VSG_CLI_PATH) for end-to-end CLI tests.
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace vsg::testing {
+
+struct CliResult {
+  int rc{-1};        ///< exit status, −1 when the process did not exit normally
+  std::string out;   ///< stdout
+  std::string err;   ///< stderr
+};
+
+inline std::string ReadWholeFile(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A fresh temporary folder for one test, named after the process and `tag`.
+inline std::filesystem::path TestDir(const std::string& tag) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("vsgrasp_" + tag + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+/// Runs `vsgrasp ARGS` (ARGS as a shell would split them) with stdout and stderr captured.
+inline CliResult RunCli(const std::string& args) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("vsgrasp_cli_run_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto out = dir / "out.txt", err = dir / "err.txt";
+  const std::string cmd = std::string(VSG_CLI_PATH) + " " + args + " >" + out.string() + " 2>" +
+                          err.string() + " </dev/null";
+  const int status = std::system(cmd.c_str());
+  CliResult r;
+  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = ReadWholeFile(out);
+  r.err = ReadWholeFile(err);
+  return r;
+}
+
+}  // namespace vsg::testing

@@ -1,0 +1,130 @@
+// End-to-end tests of `vsgrasp simulate` and `vsgrasp quality` through the real executable:
+// every bad input is refused before anything runs, with the flag or file named; a real trial
+// prints its outcome and writes its time series.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/cli/run_cli.h"
+
+namespace {
+
+using vsg::testing::CliResult;
+using vsg::testing::RunCli;
+
+constexpr const char* kPlan = "builtin:dlr-hit-ii/glue-stick/3-finger-top";
+
+TEST(SimulateCliTest, BadErrorFlagIsBadInputNamingTheFlag) {
+  for (const char* bad : {"3", "1,2,3", "x,1", "1,nan", "1,inf", ","}) {
+    const CliResult r =
+        RunCli(std::string("simulate --plan ") + kPlan + " --error-mm '" + bad + "'");
+    EXPECT_EQ(r.rc, 3) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("--error-mm"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << "nothing may run on bad input: " << r.out;
+  }
+}
+
+TEST(SimulateCliTest, UnknownControllerAndPlanAreNamed) {
+  CliResult r = RunCli(std::string("simulate --plan ") + kPlan + " --controller greedy");
+  EXPECT_EQ(r.rc, 3);
+  EXPECT_NE(r.err.find("--controller: 'greedy' is not one of: adaptive, non-adaptive"),
+            std::string::npos)
+      << r.err;
+  r = RunCli("simulate --plan builtin:dlr-hit-ii/glue-stick/7-finger-top");
+  EXPECT_EQ(r.rc, 3);
+  EXPECT_NE(r.err.find("7-finger-top"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("3-finger-top"), std::string::npos) << "known plans listed: " << r.err;
+  r = RunCli("simulate --plan /nonexistent/plan.json");
+  EXPECT_EQ(r.rc, 3);
+  EXPECT_NE(r.err.find("/nonexistent/plan.json"), std::string::npos) << r.err;
+  r = RunCli("simulate");
+  EXPECT_EQ(r.rc, 2) << "--plan is required: a usage error";
+}
+
+TEST(SimulateCliTest, UnwritableLogIsRefusedBeforeTheTrial) {
+  const CliResult r =
+      RunCli(std::string("simulate --plan ") + kPlan + " --log /nonexistent/dir/t.csv");
+  EXPECT_EQ(r.rc, 3);
+  EXPECT_NE(r.err.find("--log: cannot write '/nonexistent/dir/t.csv'"), std::string::npos)
+      << r.err;
+}
+
+TEST(SimulateCliTest, PlanForAnotherHandIsRefused) {
+  const CliResult r = RunCli(std::string("simulate --plan ") + kPlan + " --hand allegro-v4");
+  EXPECT_EQ(r.rc, 3) << r.err;
+  EXPECT_NE(r.err.find("allegro-v4"), std::string::npos) << r.err;
+}
+
+// A real trial: the object 150 mm away from where the plan expects it is out of every finger's
+// reach, so the fingers close on air: no_grasp, exit 4, and the log has one row per 10 ms of
+// simulated time with the documented columns.
+TEST(SimulateCliTest, ObjectOutOfReachIsNoGraspWithLogAndJson) {
+  const auto dir = vsg::testing::TestDir("simulate_cli");
+  const auto log = dir / "trial.csv";
+  const CliResult r = RunCli(std::string("simulate --plan ") + kPlan +
+                             " --error-mm 150,0 --controller non-adaptive --json --log " +
+                             log.string());
+  ASSERT_EQ(r.rc, 4) << r.out << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("outcome"), "no_grasp");
+  EXPECT_EQ(j.at("first_touch_finger"), "none");
+  EXPECT_DOUBLE_EQ(j.at("error_m")[0].get<double>(), 0.150);
+  EXPECT_GT(j.at("sim_time_s").get<double>(), 3.0) << "the grasp timeout is 3 s after approach";
+  EXPECT_NEAR(j.at("real_time_factor").get<double>(),
+              j.at("sim_time_s").get<double>() / j.at("wall_time_s").get<double>(), 1e-9);
+  std::stringstream csv(vsg::testing::ReadWholeFile(log));
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("t_s,phase,thumb_tip_x", 0), 0u) << header;
+  EXPECT_NE(header.find("spring0_damping_N"), std::string::npos);
+  int rows = 0;
+  double last_t = 0.0;
+  while (std::getline(csv, line)) {
+    ++rows;
+    last_t = std::stod(line.substr(0, line.find(',')));
+  }
+  EXPECT_NEAR(last_t, j.at("sim_time_s").get<double>(), 0.011);
+  EXPECT_NEAR(rows, last_t / 0.01, 2.0) << "one row per 10 ms";
+}
+
+TEST(QualityCliTest, MissingFileIsBadInputAndJsonIsValid) {
+  CliResult r = RunCli("quality /nonexistent/contacts.json");
+  EXPECT_EQ(r.rc, 3);
+  EXPECT_NE(r.err.find("/nonexistent/contacts.json"), std::string::npos) << r.err;
+  // Six frictional contacts on the axes of a sphere, pushing to its centre, hold any wrench.
+  const auto dir = vsg::testing::TestDir("quality_cli");
+  const auto path = dir / "c.json";
+  {
+    nlohmann::json j;
+    j["friction"] = 0.5;
+    j["cone_edges"] = 8;
+    j["torque_scale_m"] = 0.05;
+    j["center_of_mass_m"] = {0, 0, 0};
+    const double p[6][3] = {{0.05, 0, 0}, {-0.05, 0, 0}, {0, 0.05, 0},
+                            {0, -0.05, 0}, {0, 0, 0.05}, {0, 0, -0.05}};
+    const double t[6][3] = {{0, 1, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, 1}, {1, 0, 0}, {1, 0, 0}};
+    for (int i = 0; i < 6; ++i) {
+      j["contacts"].push_back({{"position_m", {p[i][0], p[i][1], p[i][2]}},
+                               {"normal", {-p[i][0] / 0.05, -p[i][1] / 0.05, -p[i][2] / 0.05}},
+                               {"tangent", {t[i][0], t[i][1], t[i][2]}}});
+    }
+    std::ofstream(path) << j.dump();
+  }
+  r = RunCli("quality --json " + path.string());
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto out = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(out.at("force_closure").get<bool>());
+  EXPECT_GT(out.at("epsilon").get<double>(), 0.0);
+  EXPECT_GT(out.at("volume").get<double>(), 0.0);
+  EXPECT_NE(out.at("convention").get<std::string>().find("rho=0.05"), std::string::npos);
+}
+
+}  // namespace
