@@ -19,6 +19,8 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "model/mesh_topology.h"
+
 namespace vsg::datasets {
 namespace {
 
@@ -26,6 +28,11 @@ using Kernel = CGAL::Simple_cartesian<double>;
 using Point = Kernel::Point_3;
 using Soup = std::vector<std::vector<std::size_t>>;
 using model::TriangleMesh;
+using model::internal::DisjointSets;
+using model::internal::EdgeKey;
+using model::internal::EdgeRange;
+using model::internal::EdgeUse;
+using model::internal::SortedEdgeUses;
 
 [[noreturn]] void Fail(const std::filesystem::path& path, const std::string& what) {
   throw std::invalid_argument("mesh '" + path.string() + "': " + what);
@@ -376,66 +383,6 @@ TriangleMesh SoupToMesh(const std::filesystem::path& path, const std::vector<Poi
 
 // ---------------------------------------------------------------------------------------------
 // Repair helpers (plain C++).
-
-struct EdgeUse {
-  std::uint64_t key;
-  int triangle;
-  bool forward;
-  bool operator<(const EdgeUse& o) const {
-    return key != o.key ? key < o.key : triangle < o.triangle;
-  }
-};
-
-std::uint64_t EdgeKey(int u, int v) {
-  return (static_cast<std::uint64_t>(std::min(u, v)) << 32) |
-         static_cast<std::uint64_t>(std::max(u, v));
-}
-
-std::vector<EdgeUse> SortedEdgeUses(const TriangleMesh& mesh) {
-  std::vector<EdgeUse> uses;
-  uses.reserve(3 * mesh.triangles.size());
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const auto& tri = mesh.triangles[t];
-    for (std::size_t k = 0; k < 3; ++k) {
-      const int u = tri[k];
-      const int v = tri[(k + 1) % 3];
-      uses.push_back({EdgeKey(u, v), static_cast<int>(t), u < v});
-    }
-  }
-  std::sort(uses.begin(), uses.end());
-  return uses;
-}
-
-// [begin, end) of the uses of one undirected edge.
-std::pair<std::size_t, std::size_t> EdgeRange(const std::vector<EdgeUse>& uses, std::uint64_t key) {
-  const auto lo = std::lower_bound(uses.begin(), uses.end(), EdgeUse{key, -1, false});
-  auto hi = lo;
-  while (hi != uses.end() && hi->key == key) ++hi;
-  return {static_cast<std::size_t>(lo - uses.begin()), static_cast<std::size_t>(hi - uses.begin())};
-}
-
-class DisjointSets {
- public:
-  explicit DisjointSets(std::size_t n) : parent_(n) {
-    std::iota(parent_.begin(), parent_.end(), 0);
-  }
-  int Find(int x) {
-    while (parent_[static_cast<std::size_t>(x)] != x) {
-      auto& p = parent_[static_cast<std::size_t>(x)];
-      p = parent_[static_cast<std::size_t>(p)];
-      x = p;
-    }
-    return x;
-  }
-  void Union(int a, int b) {
-    a = Find(a);
-    b = Find(b);
-    if (a != b) parent_[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-  }
-
- private:
-  std::vector<int> parent_;
-};
 
 bool Repeats(const std::array<int, 3>& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
 

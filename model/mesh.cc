@@ -8,8 +8,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "model/mesh_topology.h"
+
 namespace vsg::model {
 namespace {
+
+using internal::EdgeUse;
 
 constexpr double kDegenerateRatio = 1e-10;
 // A closed mesh whose |signed volume| is below this fraction of (largest extent)³ is flat.
@@ -27,46 +31,6 @@ std::string FormatNumber(double x) {
 
 std::string Plural(int n, const char* one, const char* many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
-}
-
-// Union-find with path halving.
-class DisjointSets {
- public:
-  explicit DisjointSets(int n) : parent_(static_cast<std::size_t>(n)) {
-    std::iota(parent_.begin(), parent_.end(), 0);
-  }
-  int Find(int x) {
-    while (parent_[static_cast<std::size_t>(x)] != x) {
-      auto& p = parent_[static_cast<std::size_t>(x)];
-      p = parent_[static_cast<std::size_t>(p)];
-      x = p;
-    }
-    return x;
-  }
-  void Union(int a, int b) {
-    a = Find(a);
-    b = Find(b);
-    if (a != b) parent_[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-  }
-
- private:
-  std::vector<int> parent_;
-};
-
-// One directed use of an undirected edge by a triangle.
-struct EdgeUse {
-  std::uint64_t key;  // (min vertex << 32) | max vertex
-  int triangle;
-  bool forward;  // the triangle traverses min → max
-  bool operator<(const EdgeUse& o) const {
-    return key != o.key ? key < o.key : triangle < o.triangle;
-  }
-};
-
-std::uint64_t EdgeKey(int u, int v) {
-  const auto lo = static_cast<std::uint64_t>(std::min(u, v));
-  const auto hi = static_cast<std::uint64_t>(std::max(u, v));
-  return (lo << 32) | hi;
 }
 
 bool WellIndexed(const std::array<int, 3>& t, int num_vertices) {
@@ -320,19 +284,9 @@ MeshReport ValidateMesh(const TriangleMesh& mesh) {
   }
 
   // Edges: sort the directed uses by undirected key and walk the groups.
-  std::vector<EdgeUse> uses;
-  uses.reserve(3 * static_cast<std::size_t>(nt));
-  for (int t = 0; t < nt; ++t) {
-    if (!good[static_cast<std::size_t>(t)]) continue;
-    const auto& tri = mesh.triangles[static_cast<std::size_t>(t)];
-    for (int k = 0; k < 3; ++k) {
-      const int u = tri[static_cast<std::size_t>(k)];
-      const int v = tri[static_cast<std::size_t>((k + 1) % 3)];
-      uses.push_back({EdgeKey(u, v), t, u < v});
-    }
-  }
-  std::sort(uses.begin(), uses.end());
-  DisjointSets shells(nt);
+  const std::vector<EdgeUse> uses =
+      internal::SortedEdgeUses(mesh, [&](std::size_t t) { return good[t] != 0; });
+  internal::DisjointSets shells(static_cast<std::size_t>(nt));
   std::uint64_t first_non_manifold = 0;
   int first_non_manifold_count = 0;
   for (std::size_t i = 0; i < uses.size();) {
