@@ -21,7 +21,7 @@ function(vsg_add_test name)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(module model datasets executor planner sim hardware analysis reports cli)
+foreach(module model datasets executor planner sim hardware analysis reports cli fuzz)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt")
     add_subdirectory(${module})
   endif()

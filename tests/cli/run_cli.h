@@ -6,9 +6,9 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
+
+#include "tests/test_files.h"
 
 namespace vsg::testing {
 
@@ -17,22 +17,6 @@ struct CliResult {
   std::string out;   ///< stdout
   std::string err;   ///< stderr
 };
-
-inline std::string ReadWholeFile(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-/// A fresh temporary folder for one test, named after the process and `tag`.
-inline std::filesystem::path TestDir(const std::string& tag) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("vsgrasp_" + tag + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 /// Runs `vsgrasp ARGS` (ARGS as a shell would split them) with stdout and stderr captured.
 inline CliResult RunCli(const std::string& args) {

@@ -1,0 +1,30 @@
+#pragma once
+// File helpers for tests of every module: read a whole file, make a fresh temporary folder.
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace vsg::testing {
+
+/// The whole content of `p` ("" when it cannot be read).
+inline std::string ReadWholeFile(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A fresh, empty temporary folder for one test, named after the process and `tag`.
+inline std::filesystem::path TestDir(const std::string& tag) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("vsgrasp_" + tag + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace vsg::testing
