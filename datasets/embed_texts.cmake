@@ -1,0 +1,20 @@
+# Script mode (cmake -P): writes OUT, a C++ file defining
+#   const std::vector<std::pair<std::string_view, std::string_view>>&
+#   vsg::datasets::internal::FUNCTION()
+# that returns (name, file text) for each of NAMES (sorted), the text of DIR/<name>EXT.
+set(names ${NAMES})
+list(SORT names)
+set(pair "std::pair<std::string_view, std::string_view>")
+set(body "#include <string_view>\n#include <utility>\n#include <vector>\n\n")
+string(APPEND body "namespace vsg::datasets::internal {\n\nconst std::vector<${pair}>& ${FUNCTION}() {\n")
+string(APPEND body "  static const std::vector<${pair}> kTexts = {\n")
+foreach(name ${names})
+  file(READ "${DIR}/${name}${EXT}" text)
+  string(FIND "${text}" ")vsgtext\"" clash)
+  if(NOT clash EQUAL -1)
+    message(FATAL_ERROR "${DIR}/${name}${EXT} contains the raw-string delimiter )vsgtext\"")
+  endif()
+  string(APPEND body "      {\"${name}\", R\"vsgtext(${text})vsgtext\"},\n")
+endforeach()
+string(APPEND body "  };\n  return kTexts;\n}\n\n}  // namespace vsg::datasets::internal\n")
+file(WRITE "${OUT}" "${body}")
