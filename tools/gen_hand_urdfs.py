@@ -129,6 +129,14 @@ DLR_LINK0_I = 2e-7  # solid sphere r = 10 mm, 5 g: 2/5 m r^2 = 2e-7 kg m^2
 DLR_TIP_R = 0.0093
 DLR_FINGER_R = 0.009  # link cylinders [estimate]
 DLR_VEL = 2 * math.pi  # [estimate] 360 deg/s, the DLR Hand II data-sheet figure
+# Lower limit of the flexion joints j1, j2 (= j3): 0, the straight finger, as in the other public
+# models (hands.md: "Other public models use 0...85 deg, 0...65 deg"), not the 5 deg printed in
+# [DH]. The paper's hand opens 120 mm between the thumb and the fingers (Chen, Ott and Lii, sec. 4);
+# in this model the thumb and index fingertip frames are 120.65 mm apart only with every joint at
+# 0 (the straight, fully open hand); at the 5 deg lower limits they are 91.8 mm apart (108 mm
+# with thumb and index abducted apart by 15 deg each), so the [DH] limits contradict the paper.
+DLR_FLEX_LOWER = 0.0
+DLR_FLEX_LIMIT_SRC = "0..%d deg (not [DH]'s 5 deg lower limit: see the header)"
 
 PALM_MASS = 1.15
 PALM_BOX = (0.035, 0.105, 0.085)
@@ -178,6 +186,13 @@ def dlr():
   there). Palm 1.15 kg (hands.md: "about 1.15 kg"), inertia of a uniform box of the palm's
   collision box, an estimate. Note: 1.15 kg + 5 fingers x 0.0947 kg = 1.62 kg, more than the
   "about 1.5 kg" of [IROS]; the palm figure is kept as hands.md gives it.
+
+  Joint limits: abduction j0 -15..+15 deg [DH]; flexion j1 0..85 deg, j2 = j3 0..65 deg. [DH]
+  prints 5..85 and 5..65 deg; the lower limits here are 0 (the straight finger), as in the other
+  public models of this hand, because the paper's hand opens 120 mm between thumb and fingers
+  (Chen, Ott and Lii, sec. 4) and this model reaches that only with the fingers straight: the
+  thumb and index fingertip frames are 120.65 mm apart with every joint at 0, but 91.8 mm at
+  the 5 deg lower limits (108 mm with thumb and index abducted apart by 15 deg each).
 
   Effort limits: derived from the 10 N fingertip force [IROS] times the lever arms, about
   1.15 N m (base joints j0, j1), 0.6 N m (proximal joint j2), 0.35 N m (distal joint j3):
@@ -238,14 +253,14 @@ def dlr():
         joints = [
             (1, f"{name}_link0", "0 0 0", f"{fmt(half_pi)} 0 0",
              "flexion, DH frame 1: alpha = pi/2 [DH] p.2",
-             fmt(5 * DEG), fmt(85 * DEG), "5..85 deg [DH]", "1.15", "base", None),
+             fmt(DLR_FLEX_LOWER), fmt(85 * DEG), DLR_FLEX_LIMIT_SRC % 85, "1.15", "base", None),
             (2, f"{name}_link1", "0.055 0 0", "0 0 0",
              "DH frame 2: a = 55 mm (proximal link) [DH] p.2",
-             fmt(5 * DEG), fmt(65 * DEG), "5..65 deg [DH]", "0.6", "proximal", None),
+             fmt(DLR_FLEX_LOWER), fmt(65 * DEG), DLR_FLEX_LIMIT_SRC % 65, "0.6", "proximal", None),
             (3, f"{name}_link2", "0.025 0 0", f"0 0 {fmt(-half_pi)}",
              "DH frame 3: a = 25 mm (medial link), phi = -pi/2 [DH] p.2",
-             fmt(5 * DEG), fmt(65 * DEG), "5..65 deg, = j2 [DH]", "0.35", "distal",
-             f"{name}_j2"),
+             fmt(DLR_FLEX_LOWER), fmt(65 * DEG), DLR_FLEX_LIMIT_SRC % 65 + ", = j2", "0.35",
+             "distal", f"{name}_j2"),
         ]
         for (i, parent, xyz, rpy_s, what, lo, up, lim_src, effort, effort_what, mimic) in joints:
             o.append(f"  <joint name=\"{name}_j{i}\" type=\"revolute\">\n"

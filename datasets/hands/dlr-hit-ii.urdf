@@ -38,6 +38,13 @@
   collision box, an estimate. Note: 1.15 kg + 5 fingers x 0.0947 kg = 1.62 kg, more than the
   "about 1.5 kg" of [IROS]; the palm figure is kept as hands.md gives it.
 
+  Joint limits: abduction j0 -15..+15 deg [DH]; flexion j1 0..85 deg, j2 = j3 0..65 deg. [DH]
+  prints 5..85 and 5..65 deg; the lower limits here are 0 (the straight finger), as in the other
+  public models of this hand, because the paper's hand opens 120 mm between thumb and fingers
+  (Chen, Ott and Lii, sec. 4) and this model reaches that only with the fingers straight: the
+  thumb and index fingertip frames are 120.65 mm apart with every joint at 0, but 91.8 mm at
+  the 5 deg lower limits (108 mm with thumb and index abducted apart by 15 deg each).
+
   Effort limits: derived from the 10 N fingertip force [IROS] times the lever arms, about
   1.15 N m (base joints j0, j1), 0.6 N m (proximal joint j2), 0.35 N m (distal joint j3):
   estimates. Velocity limits: estimate, 360 deg/s (the DLR Hand II data sheet's joint speed;
@@ -91,8 +98,8 @@
     <child link="thumb_link1"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <!-- limits 5..85 deg [DH]; effort 1.15 N m estimate (base); velocity estimate -->
-    <limit lower="0.08726646259971647" upper="1.4835298641951802" effort="1.15" velocity="6.283185307179586"/>
+    <!-- limits 0..85 deg (not [DH]'s 5 deg lower limit: see the header); effort 1.15 N m estimate (base); velocity estimate -->
+    <limit lower="0" upper="1.4835298641951802" effort="1.15" velocity="6.283185307179586"/>
   </joint>
   <link name="thumb_link1">
     <inertial>
@@ -113,8 +120,8 @@
     <child link="thumb_link2"/>
     <origin xyz="0.055 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <!-- limits 5..65 deg [DH]; effort 0.6 N m estimate (proximal); velocity estimate -->
-    <limit lower="0.08726646259971647" upper="1.1344640137963142" effort="0.6" velocity="6.283185307179586"/>
+    <!-- limits 0..65 deg (not [DH]'s 5 deg lower limit: see the header); effort 0.6 N m estimate (proximal); velocity estimate -->
+    <limit lower="0" upper="1.1344640137963142" effort="0.6" velocity="6.283185307179586"/>
   </joint>
   <link name="thumb_link2">
     <inertial>
@@ -137,8 +144,8 @@
     <axis xyz="0 0 1"/>
     <!-- coupled 1:1 to j2 by a steel wire [IROS] -->
     <mimic joint="thumb_j2" multiplier="1" offset="0"/>
-    <!-- limits 5..65 deg, = j2 [DH]; effort 0.35 N m estimate (distal); velocity estimate -->
-    <limit lower="0.08726646259971647" upper="1.1344640137963142" effort="0.35" velocity="6.283185307179586"/>
+    <!-- limits 0..65 deg (not [DH]'s 5 deg lower limit: see the header), = j2; effort 0.35 N m estimate (distal); velocity estimate -->
+    <limit lower="0" upper="1.1344640137963142" effort="0.35" velocity="6.283185307179586"/>
   </joint>
   <link name="thumb_link3">
     <inertial>
@@ -194,8 +201,8 @@
     <child link="index_link1"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <!-- limits 5..85 deg [DH]; effort 1.15 N m estimate (base); velocity estimate -->
-    <limit lower="0.08726646259971647" upper="1.4835298641951802" effort="1.15" velocity="6.283185307179586"/>
+    <!-- limits 0..85 deg (not [DH]'s 5 deg lower limit: see the header); effort 1.15 N m estimate (base); velocity estimate -->
+    <limit lower="0" upper="1.4835298641951802" effort="1.15" velocity="6.283185307179586"/>
   </joint>
   <link name="index_link1">
     <inertial>
@@ -216,8 +223,8 @@
     <child link="index_link2"/>
     <origin xyz="0.055 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <!-- limits 5..65 deg [DH]; effort 0.6 N m estimate (proximal); velocity estimate -->
-    <limit lower="0.08726646259971647" upper="1.1344640137963142" effort="0.6" velocity="6.283185307179586"/>
+    <!-- limits 0..65 deg (not [DH]'s 5 deg lower limit: see the header); effort 0.6 N m estimate (proximal); velocity estimate -->
+    <limit lower="0" upper="1.1344640137963142" effort="0.6" velocity="6.283185307179586"/>
   </joint>
   <link name="index_link2">
     <inertial>
@@ -240,8 +247,8 @@
     <axis xyz="0 0 1"/>
     <!-- coupled 1:1 to j2 by a steel wire [IROS] -->
     <mimic joint="index_j2" multiplier="1" offset="0"/>
-    <!-- limits 5..65 deg, = j2 [DH]; effort 0.35 N m estimate (distal); velocity estimate -->
-    <limit lower="0.08726646259971647" upper="1.1344640137963142" effort="0.35" velocity="6.283185307179586"/>
+    <!-- limits 0..65 deg (not [DH]'s 5 deg lower limit: see the header), = j2; effort 0.35 N m estimate (distal); velocity estimate -->
+    <limit lower="0" upper="1.1344640137963142" effort="0.35" velocity="6.283185307179586"/>
   </joint>
   <link name="index_link3">
     <inertial>
@@ -297,8 +304,8 @@
     <child link="middle_link1"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <!-- limits 5..85 deg [DH]; effort 1.15 N m estimate (base); velocity estimate -->
-    <limit lower="0.08726646259971647" upper="1.4835298641951802" effort="1.15" velocity="6.283185307179586"/>
+    <!-- limits 0..85 deg (not [DH]'s 5 deg lower limit: see the header); effort 1.15 N m estimate (base); velocity estimate -->
+    <limit lower="0" upper="1.4835298641951802" effort="1.15" velocity="6.283185307179586"/>
   </joint>
   <link name="middle_link1">
     <inertial>
@@ -319,8 +326,8 @@
     <child link="middle_link2"/>
     <origin xyz="0.055 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <!-- limits 5..65 deg [DH]; effort 0.6 N m estimate (proximal); velocity estimate -->
-    <limit lower="0.08726646259971647" upper="1.1344640137963142" effort="0.6" velocity="6.283185307179586"/>
+    <!-- limits 0..65 deg (not [DH]'s 5 deg lower limit: see the header); effort 0.6 N m estimate (proximal); velocity estimate -->
+    <limit lower="0" upper="1.1344640137963142" effort="0.6" velocity="6.283185307179586"/>
   </joint>
   <link name="middle_link2">
     <inertial>
@@ -343,8 +350,8 @@
     <axis xyz="0 0 1"/>
     <!-- coupled 1:1 to j2 by a steel wire [IROS] -->
     <mimic joint="middle_j2" multiplier="1" offset="0"/>
-    <!-- limits 5..65 deg, = j2 [DH]; effort 0.35 N m estimate (distal); velocity estimate -->
-    <limit lower="0.08726646259971647" upper="1.1344640137963142" effort="0.35" velocity="6.283185307179586"/>
+    <!-- limits 0..65 deg (not [DH]'s 5 deg lower limit: see the header), = j2; effort 0.35 N m estimate (distal); velocity estimate -->
+    <limit lower="0" upper="1.1344640137963142" effort="0.35" velocity="6.283185307179586"/>
   </joint>
   <link name="middle_link3">
     <inertial>
@@ -400,8 +407,8 @@
     <child link="ring_link1"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <!-- limits 5..85 deg [DH]; effort 1.15 N m estimate (base); velocity estimate -->
-    <limit lower="0.08726646259971647" upper="1.4835298641951802" effort="1.15" velocity="6.283185307179586"/>
+    <!-- limits 0..85 deg (not [DH]'s 5 deg lower limit: see the header); effort 1.15 N m estimate (base); velocity estimate -->
+    <limit lower="0" upper="1.4835298641951802" effort="1.15" velocity="6.283185307179586"/>
   </joint>
   <link name="ring_link1">
     <inertial>
@@ -422,8 +429,8 @@
     <child link="ring_link2"/>
     <origin xyz="0.055 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <!-- limits 5..65 deg [DH]; effort 0.6 N m estimate (proximal); velocity estimate -->
-    <limit lower="0.08726646259971647" upper="1.1344640137963142" effort="0.6" velocity="6.283185307179586"/>
+    <!-- limits 0..65 deg (not [DH]'s 5 deg lower limit: see the header); effort 0.6 N m estimate (proximal); velocity estimate -->
+    <limit lower="0" upper="1.1344640137963142" effort="0.6" velocity="6.283185307179586"/>
   </joint>
   <link name="ring_link2">
     <inertial>
@@ -446,8 +453,8 @@
     <axis xyz="0 0 1"/>
     <!-- coupled 1:1 to j2 by a steel wire [IROS] -->
     <mimic joint="ring_j2" multiplier="1" offset="0"/>
-    <!-- limits 5..65 deg, = j2 [DH]; effort 0.35 N m estimate (distal); velocity estimate -->
-    <limit lower="0.08726646259971647" upper="1.1344640137963142" effort="0.35" velocity="6.283185307179586"/>
+    <!-- limits 0..65 deg (not [DH]'s 5 deg lower limit: see the header), = j2; effort 0.35 N m estimate (distal); velocity estimate -->
+    <limit lower="0" upper="1.1344640137963142" effort="0.35" velocity="6.283185307179586"/>
   </joint>
   <link name="ring_link3">
     <inertial>
@@ -503,8 +510,8 @@
     <child link="little_link1"/>
     <origin xyz="0 0 0" rpy="1.5707963267948966 0 0"/>
     <axis xyz="0 0 1"/>
-    <!-- limits 5..85 deg [DH]; effort 1.15 N m estimate (base); velocity estimate -->
-    <limit lower="0.08726646259971647" upper="1.4835298641951802" effort="1.15" velocity="6.283185307179586"/>
+    <!-- limits 0..85 deg (not [DH]'s 5 deg lower limit: see the header); effort 1.15 N m estimate (base); velocity estimate -->
+    <limit lower="0" upper="1.4835298641951802" effort="1.15" velocity="6.283185307179586"/>
   </joint>
   <link name="little_link1">
     <inertial>
@@ -525,8 +532,8 @@
     <child link="little_link2"/>
     <origin xyz="0.055 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <!-- limits 5..65 deg [DH]; effort 0.6 N m estimate (proximal); velocity estimate -->
-    <limit lower="0.08726646259971647" upper="1.1344640137963142" effort="0.6" velocity="6.283185307179586"/>
+    <!-- limits 0..65 deg (not [DH]'s 5 deg lower limit: see the header); effort 0.6 N m estimate (proximal); velocity estimate -->
+    <limit lower="0" upper="1.1344640137963142" effort="0.6" velocity="6.283185307179586"/>
   </joint>
   <link name="little_link2">
     <inertial>
@@ -549,8 +556,8 @@
     <axis xyz="0 0 1"/>
     <!-- coupled 1:1 to j2 by a steel wire [IROS] -->
     <mimic joint="little_j2" multiplier="1" offset="0"/>
-    <!-- limits 5..65 deg, = j2 [DH]; effort 0.35 N m estimate (distal); velocity estimate -->
-    <limit lower="0.08726646259971647" upper="1.1344640137963142" effort="0.35" velocity="6.283185307179586"/>
+    <!-- limits 0..65 deg (not [DH]'s 5 deg lower limit: see the header), = j2; effort 0.35 N m estimate (distal); velocity estimate -->
+    <limit lower="0" upper="1.1344640137963142" effort="0.35" velocity="6.283185307179586"/>
   </joint>
   <link name="little_link3">
     <inertial>

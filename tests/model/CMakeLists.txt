@@ -3,3 +3,5 @@ vsg_add_test(model_kinematics_test SOURCES kinematics_test.cc LIBS vsgrasp::mode
 vsg_add_test(model_mesh_test SOURCES mesh_test.cc LIBS vsgrasp::model vsgrasp::datasets)
 vsg_add_test(model_grasp_plan_test SOURCES grasp_plan_test.cc LIBS vsgrasp::model nlohmann_json::nlohmann_json)
 vsg_add_test(model_sha256_test SOURCES sha256_test.cc LIBS vsgrasp::model)
+vsg_add_test(model_dlr_reach_test SOURCES dlr_reach_test.cc
+  LIBS vsgrasp::model vsgrasp::datasets vsgrasp::planner)

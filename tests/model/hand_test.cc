@@ -128,9 +128,12 @@ TEST(HandTest, DlrHitIiStructure) {
 
 TEST(HandTest, DlrHitIiLimitsAndEfforts) {
   const Hand hand = LoadBuiltin("dlr-hit-ii");
-  // [DH]: j0 -15..15 deg, j1 5..85 deg, j2 = j3 5..65 deg. Effort estimates 1.15, 1.15, 0.6
-  // (coordinates j0, j1, j2) and 0.35 N m for the coupled distal joint j3.
-  const double lower[3] = {-15 * kDeg, 5 * kDeg, 5 * kDeg};
+  // j0 -15..15 deg [DH]; j1 0..85 deg, j2 = j3 0..65 deg: the [DH] upper limits, with the lower
+  // flexion limits at 0 (the straight finger) as in the other public models, not [DH]'s 5 deg:
+  // the paper's 120 mm thumb-finger opening needs the straight fingers (dlr_reach_test.cc).
+  // Effort estimates 1.15, 1.15, 0.6 (coordinates j0, j1, j2) and 0.35 N m for the coupled
+  // distal joint j3.
+  const double lower[3] = {-15 * kDeg, 0.0, 0.0};
   const double upper[3] = {15 * kDeg, 85 * kDeg, 65 * kDeg};
   const double effort[3] = {1.15, 1.15, 0.6};
   for (int f = 0; f < 5; ++f) {
@@ -142,7 +145,7 @@ TEST(HandTest, DlrHitIiLimitsAndEfforts) {
       EXPECT_GT(hand.coordinate_joint(3 * f + k).velocity_limit, 0.0);
     }
     const Joint& j3 = JointNamed(hand, kDlrFingers[f] + "_j3");
-    EXPECT_NEAR(j3.lower, 5 * kDeg, 1e-15);
+    EXPECT_EQ(j3.lower, 0.0);
     EXPECT_NEAR(j3.upper, 65 * kDeg, 1e-15);
     EXPECT_DOUBLE_EQ(j3.effort_limit, 0.35);
   }
