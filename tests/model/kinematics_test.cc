@@ -26,39 +26,7 @@ namespace vsg::datasets::internal {
 const std::vector<std::pair<std::string_view, std::string_view>>& BuiltinHandUrdfs();
 }  // namespace vsg::datasets::internal
 
-// Heap accounting for the "no allocation" test: every malloc of the process goes through here
-// (the executable's definitions interpose glibc's for the shared libraries too). Eigen
-// allocates with malloc, not operator new, so counting operator new would not do. Left out
-// under AddressSanitizer, which owns malloc.
-#if defined(__SANITIZE_ADDRESS__)
-#define VSG_COUNT_MALLOC 0
-#else
-#define VSG_COUNT_MALLOC 1
-#endif
-
-namespace {
-std::atomic<long> g_malloc_calls{0};
-}  // namespace
-
-#if VSG_COUNT_MALLOC
-extern "C" {
-void* __libc_malloc(size_t size);
-void* __libc_calloc(size_t n, size_t size);
-void* __libc_realloc(void* p, size_t size);
-void* malloc(size_t size) {
-  g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(size_t n, size_t size) {
-  g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, size_t size) {
-  g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, size);
-}
-}
-#endif
+#include "tests/malloc_counter.h"
 
 namespace vsg::model {
 namespace {
@@ -587,18 +555,18 @@ TEST_P(HandFixture, UpdateAndCalcAllocateNothing) {
   FingerJacobian J;
   kin.Update(q1);  // warm-up
   const Eigen::Vector3d g(0, 0, -9.81);
-  const long before = g_malloc_calls.load();
+  const long before = vsg::testing::MallocCalls();
   kin.Update(q2);
   kin.CalcGravityForces(g, &tau);
   kin.CalcMassMatrix(&M);
   kin.CalcPointJacobian(0, hand.fingers()[0].tip_link, kin.p_HS(0), &J);
   kin.Update(q1);
-  const long after = g_malloc_calls.load();
+  const long after = vsg::testing::MallocCalls();
   EXPECT_EQ(after - before, 0);
   // The counter works: a heap vector is seen.
   std::vector<double>* v = new std::vector<double>(100);
   delete v;
-  EXPECT_GT(g_malloc_calls.load(), after);
+  EXPECT_GT(vsg::testing::MallocCalls(), after);
 #endif
 }
 

@@ -18,37 +18,7 @@
 #include "model/hand.h"
 #include "model/kinematics.h"
 
-// Heap accounting for the "Solve allocates nothing" test: every malloc of the process goes
-// through here (Eigen allocates with malloc). Left out under AddressSanitizer, which owns malloc.
-#if defined(__SANITIZE_ADDRESS__)
-#define VSG_COUNT_MALLOC 0
-#else
-#define VSG_COUNT_MALLOC 1
-#endif
-
-namespace {
-std::atomic<long> g_malloc_calls{0};
-}  // namespace
-
-#if VSG_COUNT_MALLOC
-extern "C" {
-void* __libc_malloc(size_t size);
-void* __libc_calloc(size_t n, size_t size);
-void* __libc_realloc(void* p, size_t size);
-void* malloc(size_t size) {
-  g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(size_t n, size_t size) {
-  g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, size_t size) {
-  g_malloc_calls.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, size);
-}
-}
-#endif
+#include "tests/malloc_counter.h"
 
 namespace vsg::planner {
 namespace {
@@ -309,10 +279,10 @@ TEST(IkTest, SolveAllocatesNothing) {
   for (int f = 0; f < 5; ++f) targets[f] = {f, fk.p_HS(f)};
   const HandVector seed = (ik.lower_limits() + ik.upper_limits()) / 2;
   (void)ik.Solve(targets, seed);
-  const long before = g_malloc_calls.load();
+  const long before = vsg::testing::MallocCalls();
   const IkResult r = ik.Solve(targets, seed);
   const IkResult u = ik.SolveFinger(1, Eigen::Vector3d(0.0, 0.0, 1.0), seed);
-  const long after = g_malloc_calls.load();
+  const long after = vsg::testing::MallocCalls();
   EXPECT_EQ(after - before, 0);
   EXPECT_EQ(r.status, IkStatus::kConverged);
   EXPECT_EQ(u.status, IkStatus::kUnreachable);
