@@ -106,52 +106,59 @@ ClosestFeature SphereVsRoundedBox(const Vec3& p, double r, const Vec3& e, double
   return f;
 }
 
-SphereFiniteCylinderTracker::SphereFiniteCylinderTracker(double half_height_m, double edge_radius_m)
-    : SimTK::ContactTracker(SimTK::ContactGeometry::Sphere::classTypeId(),
-                            SimTK::ContactGeometry::Cylinder::classTypeId()),
-      half_height_(half_height_m),
+SphereRoundedPrimitiveTracker::SphereRoundedPrimitiveTracker(
+    SimTK::ContactGeometryTypeId primitive, double edge_radius_m)
+    : SimTK::ContactTracker(SimTK::ContactGeometry::Sphere::classTypeId(), primitive),
       rho_(edge_radius_m) {}
 
-bool SphereFiniteCylinderTracker::trackContact(const SimTK::Contact& prior,
-                                               const SimTK::Transform& X_GS1,
-                                               const SimTK::ContactGeometry& surface1,
-                                               const SimTK::Transform& X_GS2,
-                                               const SimTK::ContactGeometry& surface2,
-                                               SimTK::Real cutoff, SimTK::Contact& current) const {
+bool SphereRoundedPrimitiveTracker::trackContact(const SimTK::Contact& prior,
+                                                 const SimTK::Transform& X_GS1,
+                                                 const SimTK::ContactGeometry& surface1,
+                                                 const SimTK::Transform& X_GS2,
+                                                 const SimTK::ContactGeometry& surface2,
+                                                 SimTK::Real cutoff,
+                                                 SimTK::Contact& current) const {
   const double r = SimTK::ContactGeometry::Sphere::getAs(surface1).getRadius();
-  const double R = SimTK::ContactGeometry::Cylinder::getAs(surface2).getRadius();
-  const Vec3 p_C = ~X_GS2 * X_GS1.p();
-  // Quick reject by the bounding sphere of the finite cylinder.
-  const double reach = r + std::sqrt(R * R + half_height_ * half_height_) + cutoff;
-  if (p_C.normSqr() > reach * reach) {
+  const Vec3 p_P = ~X_GS2 * X_GS1.p();
+  const double reach = r + Bound(surface2) + cutoff;
+  if (p_P.normSqr() > reach * reach) {
     current.clear();
     return true;
   }
-  return Emit(prior, X_GS1, r, X_GS2, R,
-              SphereVsRoundedCylinder(p_C, r, R, half_height_, rho_), cutoff, current);
+  return Emit(prior, X_GS1, r, X_GS2, SurfaceRadius(surface2), Feature(p_P, r, surface2), cutoff,
+              current);
+}
+
+SphereFiniteCylinderTracker::SphereFiniteCylinderTracker(double half_height_m, double edge_radius_m)
+    : SphereRoundedPrimitiveTracker(SimTK::ContactGeometry::Cylinder::classTypeId(),
+                                    edge_radius_m),
+      half_height_(half_height_m) {}
+
+double SphereFiniteCylinderTracker::SurfaceRadius(const SimTK::ContactGeometry& g) const {
+  return SimTK::ContactGeometry::Cylinder::getAs(g).getRadius();
+}
+double SphereFiniteCylinderTracker::Bound(const SimTK::ContactGeometry& g) const {
+  const double R = SurfaceRadius(g);
+  return std::sqrt(R * R + half_height_ * half_height_);
+}
+ClosestFeature SphereFiniteCylinderTracker::Feature(const Vec3& p_P, double r,
+                                                    const SimTK::ContactGeometry& g) const {
+  return SphereVsRoundedCylinder(p_P, r, SurfaceRadius(g), half_height_, rho());
 }
 
 SphereRoundedBoxTracker::SphereRoundedBoxTracker(double edge_radius_m)
-    : SimTK::ContactTracker(SimTK::ContactGeometry::Sphere::classTypeId(),
-                            SimTK::ContactGeometry::Brick::classTypeId()),
-      rho_(edge_radius_m) {}
+    : SphereRoundedPrimitiveTracker(SimTK::ContactGeometry::Brick::classTypeId(), edge_radius_m) {}
 
-bool SphereRoundedBoxTracker::trackContact(const SimTK::Contact& prior,
-                                           const SimTK::Transform& X_GS1,
-                                           const SimTK::ContactGeometry& surface1,
-                                           const SimTK::Transform& X_GS2,
-                                           const SimTK::ContactGeometry& surface2,
-                                           SimTK::Real cutoff, SimTK::Contact& current) const {
-  const double r = SimTK::ContactGeometry::Sphere::getAs(surface1).getRadius();
-  const Vec3 e = SimTK::ContactGeometry::Brick::getAs(surface2).getHalfLengths();
-  const Vec3 p_B = ~X_GS2 * X_GS1.p();
-  const double reach = r + e.norm() + cutoff;
-  if (p_B.normSqr() > reach * reach) {
-    current.clear();
-    return true;
-  }
-  return Emit(prior, X_GS1, r, X_GS2, SimTK::Infinity, SphereVsRoundedBox(p_B, r, e, rho_),
-              cutoff, current);
+double SphereRoundedBoxTracker::SurfaceRadius(const SimTK::ContactGeometry&) const {
+  return SimTK::Infinity;
+}
+double SphereRoundedBoxTracker::Bound(const SimTK::ContactGeometry& g) const {
+  return SimTK::ContactGeometry::Brick::getAs(g).getHalfLengths().norm();
+}
+ClosestFeature SphereRoundedBoxTracker::Feature(const Vec3& p_P, double r,
+                                                const SimTK::ContactGeometry& g) const {
+  return SphereVsRoundedBox(p_P, r, SimTK::ContactGeometry::Brick::getAs(g).getHalfLengths(),
+                            rho());
 }
 
 }  // namespace vsg::sim::internal

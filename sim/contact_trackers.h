@@ -14,32 +14,56 @@
 
 namespace vsg::sim::internal {
 
-/// Sphere (surface 1) against a finite cylinder (surface 2) represented by an (infinite)
-/// ContactGeometry::Cylinder of radius R with axis z; the tracker knows the half height.
-class SphereFiniteCylinderTracker : public SimTK::ContactTracker {
+struct ClosestFeature;
+
+/// Sphere (surface 1) against a rounded primitive (surface 2): the shared part of the trackers —
+/// the bounding-sphere reject, the change of frame and the CircularPointContact. A subclass
+/// gives the primitive's bounding radius and the closest feature.
+class SphereRoundedPrimitiveTracker : public SimTK::ContactTracker {
  public:
-  SphereFiniteCylinderTracker(double half_height_m, double edge_radius_m);
+  SphereRoundedPrimitiveTracker(SimTK::ContactGeometryTypeId primitive, double edge_radius_m);
   bool trackContact(const SimTK::Contact& prior, const SimTK::Transform& X_GS1,
                     const SimTK::ContactGeometry& surface1, const SimTK::Transform& X_GS2,
                     const SimTK::ContactGeometry& surface2, SimTK::Real cutoff,
                     SimTK::Contact& current) const override;
 
+ protected:
+  double rho() const { return rho_; }
+
  private:
-  double half_height_;
+  /// Bounding radius of the primitive about its frame origin.
+  virtual double Bound(const SimTK::ContactGeometry& primitive) const = 0;
+  /// Radius of the primitive surface for CircularPointContact (∞ for flat faces).
+  virtual double SurfaceRadius(const SimTK::ContactGeometry& primitive) const = 0;
+  virtual ClosestFeature Feature(const SimTK::Vec3& p_P, double r,
+                                 const SimTK::ContactGeometry& primitive) const = 0;
   double rho_;
 };
 
-/// Sphere (surface 1) against a box with rounded edges (ContactGeometry::Brick, surface 2).
-class SphereRoundedBoxTracker : public SimTK::ContactTracker {
+/// Sphere (surface 1) against a finite cylinder (surface 2) represented by an (infinite)
+/// ContactGeometry::Cylinder of radius R with axis z; the tracker knows the half height.
+class SphereFiniteCylinderTracker final : public SphereRoundedPrimitiveTracker {
  public:
-  explicit SphereRoundedBoxTracker(double edge_radius_m);
-  bool trackContact(const SimTK::Contact& prior, const SimTK::Transform& X_GS1,
-                    const SimTK::ContactGeometry& surface1, const SimTK::Transform& X_GS2,
-                    const SimTK::ContactGeometry& surface2, SimTK::Real cutoff,
-                    SimTK::Contact& current) const override;
+  SphereFiniteCylinderTracker(double half_height_m, double edge_radius_m);
 
  private:
-  double rho_;
+  double Bound(const SimTK::ContactGeometry& primitive) const override;
+  double SurfaceRadius(const SimTK::ContactGeometry& primitive) const override;
+  ClosestFeature Feature(const SimTK::Vec3& p_P, double r,
+                         const SimTK::ContactGeometry& primitive) const override;
+  double half_height_;
+};
+
+/// Sphere (surface 1) against a box with rounded edges (ContactGeometry::Brick, surface 2).
+class SphereRoundedBoxTracker final : public SphereRoundedPrimitiveTracker {
+ public:
+  explicit SphereRoundedBoxTracker(double edge_radius_m);
+
+ private:
+  double Bound(const SimTK::ContactGeometry& primitive) const override;
+  double SurfaceRadius(const SimTK::ContactGeometry& primitive) const override;
+  ClosestFeature Feature(const SimTK::Vec3& p_P, double r,
+                         const SimTK::ContactGeometry& primitive) const override;
 };
 
 /// Geometry of a sphere against a rounded convex primitive, in the primitive frame P.

@@ -3,8 +3,11 @@
 
 #include <SimTKsimbody.h>
 
+#include <Eigen/Cholesky>
+
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <optional>
 #include <random>
 #include <stdexcept>
@@ -12,6 +15,7 @@
 #include <utility>
 
 #include "model/kinematics.h"
+#include "sim/contact_model.h"
 #include "sim/contact_trackers.h"
 #include "sim/mesh_refine.h"
 
@@ -105,35 +109,59 @@ class ArmMotionImpl : public SimTK::Motion::Custom::Implementation {
 };
 
 // ---------------------------------------------------------------------------------------------
-// Drives: motor-side states z = [θ (n), θ̇ (n)] and the held torque command.
-struct DriveParams {
-  ActuatorConfig a;
-  std::vector<MobilizedBodyIndex> joint;  // mobilizer of each actuated coordinate
-  std::vector<double> effort;
+// Drives (rigid, with reflected rotor inertia) and the coupled-joint projection.
+//
+// Simbody has no joint armature. The hand's equations of motion with rotor inertia B (one
+// diagonal entry per actuated coordinate) and the coupling q_joint = G q_a (mimic joints follow
+// their lead, eq. of the model) are
+//   (Gᵀ M G + B) q̈_a = Gᵀ (τ − c(q, q̇) − M_fp a_palm),
+// while Simbody's forward dynamics solves M q̈₀ = τ − c − M_fp a_palm for the unconstrained
+// joints. Hence Gᵀ M q̈₀ is the right-hand side and the exact accelerations are
+//   q̈_joint = G (GᵀMG + B)⁻¹ Gᵀ M q̈₀,
+// one small dense solve per group of coupled joints (a finger; the prescribed palm decouples
+// the fingers). This subsystem is realised after the matter subsystem and replaces the hand's
+// udot with it. Runge–Kutta methods preserve linear invariants, so q_follower − m q_lead stays
+// at its initial value up to round-off: the coupling is exact without a constraint.
+// A Simbody constraint (kLinearConstraint, kCoordinateCoupler) adds forces in the null space of
+// Gᵀ, so the same formula holds with it. kElasticWire gives each mimic joint its own column
+// (no rotor inertia), coupled by the wire spring.
+struct JointBlock {
+  std::vector<MobilizedBodyIndex> mob;  // one mobility each
+  std::vector<int> column;              // column of G per mobility
+  std::vector<double> g;                // the G entry per mobility
+  std::vector<double> armature;         // B per column
 };
 
-class DriveGuts : public SimTK::Subsystem::Guts {
+// Discrete command, bristle states and the contact cache live here too.
+class HandGuts : public SimTK::Subsystem::Guts {
  public:
-  DriveGuts(const SimTK::SimbodyMatterSubsystem* matter, DriveParams p)
-      : SimTK::Subsystem::Guts("vsg drives", "1"), matter_(matter), p_(std::move(p)) {}
-  DriveGuts* cloneImpl() const override { return new DriveGuts(*this); }
+  HandGuts(const SimTK::SimbodyMatterSubsystem* matter, ActuatorConfig a,
+           std::vector<MobilizedBodyIndex> lead, std::vector<double> effort,
+           std::vector<JointBlock> blocks, int num_bristle_states)
+      : SimTK::Subsystem::Guts("vsg hand", "2"),
+        matter_(matter),
+        a_(a),
+        lead_(std::move(lead)),
+        effort_(std::move(effort)),
+        blocks_(std::move(blocks)),
+        num_z_(num_bristle_states) {
+    max_block_ = 0;
+    for (const JointBlock& b : blocks_) max_block_ = std::max(max_block_, int(b.mob.size()));
+  }
+  HandGuts* cloneImpl() const override { return new HandGuts(*this); }
 
-  int n() const { return static_cast<int>(p_.joint.size()); }
+  int n() const { return static_cast<int>(lead_.size()); }
 
   int realizeSubsystemTopologyImpl(State& s) const override {
-    auto* self = const_cast<DriveGuts*>(this);
-    self->z_ = allocateZ(s, Vector(2 * n(), 0.0));
+    auto* self = const_cast<HandGuts*>(this);
     self->tau_ = allocateDiscreteVariable(s, Stage::Dynamics,
                                           new SimTK::Value<Vector>(Vector(n(), 0.0)));
+    if (num_z_ > 0) self->z_ = allocateZ(s, Vector(num_z_, 0.0));
+    self->cache_ = allocateCacheEntry(s, Stage::Dynamics,
+                                      new SimTK::Value<internal::ContactCache>());
     return 0;
   }
 
-  double Theta(const State& s, int k) const { return getZ(s)[z_ + k]; }
-  double Omega(const State& s, int k) const { return getZ(s)[z_ + n() + k]; }
-  void SetMotor(State& s, int k, double theta, double omega) const {
-    updZ(s)[z_ + k] = theta;
-    updZ(s)[z_ + n() + k] = omega;
-  }
   const Vector& Command(const State& s) const {
     return SimTK::Value<Vector>::downcast(getDiscreteVariable(s, tau_));
   }
@@ -141,67 +169,176 @@ class DriveGuts : public SimTK::Subsystem::Guts {
     return SimTK::Value<Vector>::updDowncast(updDiscreteVariable(s, tau_));
   }
   double Saturated(const State& s, int k) const {
-    return std::clamp(Command(s)[k], -p_.effort[k], p_.effort[k]);
+    return std::clamp(Command(s)[k], -effort_[k], effort_[k]);
   }
-  double LinkQ(const State& s, int k) const {
-    return matter_->getMobilizedBody(p_.joint[k]).getOneQ(s, 0);
+  const MobilizedBody& Lead(int k) const { return matter_->getMobilizedBody(lead_[k]); }
+  double LinkQ(const State& s, int k) const { return Lead(k).getOneQ(s, 0); }
+  double LinkU(const State& s, int k) const { return Lead(k).getOneU(s, 0); }
+  // Drive torque on the link side of the gear before the rotor inertia: τ_m − b q̇ − τ_c(q̇).
+  double DriveTorque(double command, double w, int k) const {
+    return std::clamp(command, -effort_[k], effort_[k]) - a_.viscous_friction_N_m_s_per_rad * w -
+           a_.coulomb_friction_N_m * std::tanh(w / a_.coulomb_velocity_rad_per_s);
   }
-  double LinkU(const State& s, int k) const {
-    return matter_->getMobilizedBody(p_.joint[k]).getOneU(s, 0);
+  double DriveTorque(const State& s, int k) const {
+    return DriveTorque(Command(s)[k], LinkU(s, k), k);
   }
-  // τ_s = K (θ − q) + D (θ̇ − q̇): the torque the drive puts on the link.
-  double SensorTorque(const State& s, int k) const {
-    return p_.a.transmission_stiffness_N_m_per_rad * (Theta(s, k) - LinkQ(s, k)) +
-           p_.a.transmission_damping_N_m_s_per_rad * (Omega(s, k) - LinkU(s, k));
+  // The joint torque sensor: what the drive transmits to the link, τ_m − friction − B q̈, with
+  // q̈ the mean link acceleration over the last control period (the sensor averages over its
+  // sampling period; this also spares a derivative evaluation per tick).
+  double SensorTorque(const State& s, int k, double mean_qdd) const {
+    return DriveTorque(s, k) - a_.rotor_inertia_kg_m2 * mean_qdd;
   }
+  const MobilizedBodyIndex& lead(int k) const { return lead_[k]; }
+
+  const Vector& Z(const State& s) const {
+    static const Vector kEmpty;
+    return num_z_ > 0 ? getZ(s) : kEmpty;
+  }
+  const internal::ContactCache& Cache(const State& s) const {
+    return SimTK::Value<internal::ContactCache>::downcast(getCacheEntry(s, cache_));
+  }
+  internal::ContactCache& UpdCache(const State& s) const {
+    return SimTK::Value<internal::ContactCache>::updDowncast(updCacheEntry(s, cache_));
+  }
+  bool has_contact_model() const { return has_contact_model_; }
+  void set_has_contact_model(bool v) { has_contact_model_ = v; }
+
   int realizeSubsystemAccelerationImpl(const State& s) const override {
-    Vector& zd = updZDot(s);
-    const ActuatorConfig& a = p_.a;
-    for (int k = 0; k < n(); ++k) {
-      const double w = Omega(s, k);
-      const double friction = a.viscous_friction_N_m_s_per_rad * w +
-                              a.coulomb_friction_N_m * std::tanh(w / a.coulomb_velocity_rad_per_s);
-      zd[z_ + k] = w;
-      zd[z_ + n() + k] = (Saturated(s, k) - friction - SensorTorque(s, k)) / a.rotor_inertia_kg_m2;
+    ProjectAccelerations(s);
+    if (num_z_ > 0) {
+      Vector& zd = updZDot(s);
+      double* out = zd.updContiguousScalarData();
+      if (has_contact_model_) {
+        const internal::ContactCache& c = Cache(s);
+        std::copy(c.zdot.begin(), c.zdot.end(), out);
+      } else {
+        std::fill(out, out + num_z_, 0.0);
+      }
     }
     return 0;
   }
-  const MobilizedBodyIndex& joint(int k) const { return p_.joint[k]; }
 
  private:
+  void ProjectAccelerations(const State& s) const {
+    if (blocks_.empty()) return;
+    double* udot = s.updUDot().updContiguousScalarData();
+    double* qdotdot = s.updQDotDot().updContiguousScalarData();
+    const int nu = s.getNU();
+    if (x_.size() != nu) {
+      x_.resize(nu);
+      y_.resize(nu);
+      u_.clear();
+      for (const JointBlock& b : blocks_) {
+        std::vector<int> us;
+        for (const MobilizedBodyIndex& m : b.mob) {
+          us.push_back(matter_->getMobilizedBody(m).getFirstUIndex(s));
+        }
+        u_.push_back(us);
+      }
+    }
+    // The blocks of M, a few columns at a time (blocks are decoupled, so one product serves
+    // column c of every block).
+    m_.resize(blocks_.size());
+    for (std::size_t b = 0; b < blocks_.size(); ++b) {
+      const int k = static_cast<int>(blocks_[b].mob.size());
+      m_[b].resize(k, k);
+    }
+    for (int c = 0; c < max_block_; ++c) {
+      x_ = 0.0;
+      double* x = x_.updContiguousScalarData();
+      for (const std::vector<int>& us : u_) {
+        if (c < static_cast<int>(us.size())) x[us[c]] = 1.0;
+      }
+      matter_->multiplyByM(s, x_, y_);
+      const double* y = y_.getContiguousScalarData();
+      for (std::size_t bi = 0; bi < blocks_.size(); ++bi) {
+        const std::vector<int>& us = u_[bi];
+        if (c >= static_cast<int>(us.size())) continue;
+        for (int r = 0; r < static_cast<int>(us.size()); ++r) m_[bi](r, c) = y[us[r]];
+      }
+    }
+    for (std::size_t bi = 0; bi < blocks_.size(); ++bi) {
+      const JointBlock& b = blocks_[bi];
+      const int k = static_cast<int>(b.mob.size());
+      const int cols = static_cast<int>(b.armature.size());
+      Eigen::MatrixXd G = Eigen::MatrixXd::Zero(k, cols);
+      Eigen::VectorXd qdd0(k);
+      const std::vector<int>& us = u_[bi];
+      for (int r = 0; r < k; ++r) {
+        G(r, b.column[r]) = b.g[r];
+        qdd0[r] = udot[us[r]];
+      }
+      Eigen::MatrixXd A = G.transpose() * m_[bi] * G;
+      for (int c = 0; c < cols; ++c) A(c, c) += b.armature[c];
+      const Eigen::VectorXd rhs = G.transpose() * (m_[bi] * qdd0);
+      const Eigen::VectorXd qdd = G * A.llt().solve(rhs);
+      for (int r = 0; r < k; ++r) {
+        const int u = us[r];
+        udot[u] = qdd[r];
+        qdotdot[u] = qdd[r];  // Pin and Slider: q̇ = u
+      }
+    }
+  }
+
   const SimTK::SimbodyMatterSubsystem* matter_;
-  DriveParams p_;
-  SimTK::ZIndex z_;
+  ActuatorConfig a_;
+  std::vector<MobilizedBodyIndex> lead_;  // mobilizer of each actuated coordinate
+  std::vector<double> effort_;
+  std::vector<JointBlock> blocks_;
+  int num_z_{0};
+  int max_block_{0};
+  bool has_contact_model_{false};
   SimTK::DiscreteVariableIndex tau_;
+  SimTK::ZIndex z_;
+  SimTK::CacheEntryIndex cache_;
+  mutable Vector x_, y_;
+  mutable std::vector<std::vector<int>> u_;  // UIndex per block entry
+  mutable std::vector<Eigen::MatrixXd> m_;
 };
 
-class DriveSubsystem : public SimTK::Subsystem {
+class HandSubsystem : public SimTK::Subsystem {
  public:
-  DriveSubsystem(SimTK::MultibodySystem& system, DriveGuts* guts) {
+  HandSubsystem(SimTK::MultibodySystem& system, HandGuts* guts) {
     adoptSubsystemGuts(guts);
     system.adoptSubsystem(*this);
   }
-  const DriveGuts& guts() const { return static_cast<const DriveGuts&>(getSubsystemGuts()); }
+  const HandGuts& guts() const { return static_cast<const HandGuts&>(getSubsystemGuts()); }
+  HandGuts& upd_guts() { return static_cast<HandGuts&>(updSubsystemGuts()); }
 };
 
-// Joint forces: the drive torque τ_s on each actuated joint, and the elastic coupling wire.
+// Joint forces: the drive torque on each actuated joint, and the elastic coupling wire.
 struct Wire {
   MobilizedBodyIndex lead, follower;
   double multiplier{1.0}, offset{0.0};
 };
+// A joint-limit stop, the law of Simbody's MobilityLinearStop (f = −k x (1 + d q̇), never
+// pulling), evaluated in the same loop as the drives (one force element instead of one each).
+struct Stop {
+  MobilizedBodyIndex body;
+  double lower, upper;
+};
 
 class JointForceImpl : public SimTK::Force::Custom::Implementation {
  public:
-  JointForceImpl(const SimTK::SimbodyMatterSubsystem* matter, const DriveSubsystem* drives,
-                 std::vector<Wire> wires, double k_wire, double d_wire)
-      : matter_(matter), drives_(drives), wires_(std::move(wires)), k_(k_wire), d_(d_wire) {}
+  JointForceImpl(const SimTK::SimbodyMatterSubsystem* matter, const HandSubsystem* hand,
+                 std::vector<Wire> wires, double k_wire, double d_wire, std::vector<Stop> stops,
+                 double k_stop, double d_stop)
+      : matter_(matter),
+        hand_(hand),
+        wires_(std::move(wires)),
+        k_(k_wire),
+        d_(d_wire),
+        stops_(std::move(stops)),
+        k_stop_(k_stop),
+        d_stop_(d_stop) {}
 
   void calcForce(const State& s, SimTK::Vector_<SpatialVec>&, SimTK::Vector_<Vec3>&,
                  Vector& mobility) const override {
-    const DriveGuts& g = drives_->guts();
+    const HandGuts& g = hand_->guts();
+    const Vector& cmd = g.Command(s);
     for (int k = 0; k < g.n(); ++k) {
-      matter_->getMobilizedBody(g.joint(k)).applyOneMobilityForce(s, 0, g.SensorTorque(s, k),
-                                                                  mobility);
+      const MobilizedBody& lead = g.Lead(k);
+      lead.applyOneMobilityForce(s, 0, g.DriveTorque(cmd[k], lead.getOneU(s, 0), k), mobility);
     }
     for (const Wire& w : wires_) {
       const MobilizedBody& lead = matter_->getMobilizedBody(w.lead);
@@ -212,29 +349,80 @@ class JointForceImpl : public SimTK::Force::Custom::Implementation {
       fol.applyOneMobilityForce(s, 0, f, mobility);
       lead.applyOneMobilityForce(s, 0, -w.multiplier * f, mobility);
     }
+    for (const Stop& st : stops_) {
+      const MobilizedBody& mb = matter_->getMobilizedBody(st.body);
+      const double q = mb.getOneQ(s, 0);
+      if (q > st.upper) {
+        const double f = -k_stop_ * (q - st.upper) * (1.0 + d_stop_ * mb.getOneU(s, 0));
+        mb.applyOneMobilityForce(s, 0, std::min(f, 0.0), mobility);
+      } else if (q < st.lower) {
+        const double f = k_stop_ * (st.lower - q) * (1.0 - d_stop_ * mb.getOneU(s, 0));
+        mb.applyOneMobilityForce(s, 0, std::max(f, 0.0), mobility);
+      }
+    }
   }
   Real calcPotentialEnergy(const State& s) const override {
-    const DriveGuts& g = drives_->guts();
     double pe = 0.0;
-    for (int k = 0; k < g.n(); ++k) {
-      const double d = g.Theta(s, k) - g.LinkQ(s, k);
-      pe += 0.5 * drives_k_ * d * d;
-    }
     for (const Wire& w : wires_) {
       const double e = matter_->getMobilizedBody(w.follower).getOneQ(s, 0) -
                        w.multiplier * matter_->getMobilizedBody(w.lead).getOneQ(s, 0) - w.offset;
       pe += 0.5 * k_ * e * e;
     }
+    for (const Stop& st : stops_) {
+      const double q = matter_->getMobilizedBody(st.body).getOneQ(s, 0);
+      const double x = q > st.upper ? q - st.upper : q < st.lower ? st.lower - q : 0.0;
+      pe += 0.5 * k_stop_ * x * x;
+    }
     return pe;
   }
-  void set_drive_stiffness(double k) { drives_k_ = k; }
 
  private:
   const SimTK::SimbodyMatterSubsystem* matter_;
-  const DriveSubsystem* drives_;
+  const HandSubsystem* hand_;
   std::vector<Wire> wires_;
   double k_, d_;
-  double drives_k_{0.0};
+  std::vector<Stop> stops_;
+  double k_stop_, d_stop_;
+};
+
+// The plant's contact element (sim/contact_model.h); results go to the hand subsystem's cache.
+class ContactForceImpl : public SimTK::Force::Custom::Implementation {
+ public:
+  ContactForceImpl(const SimTK::SimbodyMatterSubsystem* matter, const HandSubsystem* hand,
+                   std::vector<internal::ContactPair> pairs, internal::FrictionParams friction)
+      : matter_(matter), hand_(hand), pairs_(std::move(pairs)), friction_(friction) {}
+
+  void calcForce(const State& s, SimTK::Vector_<SpatialVec>& F_G, SimTK::Vector_<Vec3>&,
+                 Vector&) const override {
+    const HandGuts& g = hand_->guts();
+    const int nb = matter_->getNumBodies();
+    X_.resize(nb);
+    V_.resize(nb);
+    for (SimTK::MobilizedBodyIndex b(0); b < nb; ++b) {
+      const MobilizedBody& mb = matter_->getMobilizedBody(b);
+      X_[b] = mb.getBodyTransform(s);
+      V_[b] = mb.getBodyVelocity(s);
+    }
+    internal::ContactCache& cache = g.UpdCache(s);
+    const Vector& z = g.Z(s);
+    cache.zdot.resize(z.size());
+    internal::EvalContacts(X_, V_, pairs_, friction_, z.size() > 0 ? &z[0] : nullptr, F_G,
+                           cache);
+  }
+  Real calcPotentialEnergy(const State& s) const override {
+    double pe = 0.0;
+    for (const internal::PairResult& r : hand_->guts().Cache(s).pairs) pe += r.potential_J;
+    return pe;
+  }
+  const std::vector<internal::ContactPair>& pairs() const { return pairs_; }
+
+ private:
+  const SimTK::SimbodyMatterSubsystem* matter_;
+  const HandSubsystem* hand_;
+  std::vector<internal::ContactPair> pairs_;
+  internal::FrictionParams friction_;
+  mutable std::vector<Transform> X_;
+  mutable std::vector<SpatialVec> V_;
 };
 
 // θ_follower = m θ_lead + offset as a holonomic constraint written directly on the two q's.
@@ -344,6 +532,7 @@ std::string_view ToString(CouplingModel model) {
     case CouplingModel::kCoordinateCoupler: return "coordinate_coupler";
     case CouplingModel::kLinearConstraint: return "linear_constraint";
     case CouplingModel::kElasticWire: return "elastic_wire";
+    case CouplingModel::kProjected: return "projected";
   }
   return "unknown";
 }
@@ -355,6 +544,9 @@ void ContactConfig::Validate() const {
   RequirePositive(support_modulus_Pa, "contact.support_modulus_Pa");
   RequireNonNegative(dissipation_s_per_m, "contact.dissipation_s_per_m");
   RequirePositive(transition_velocity_m_per_s, "contact.transition_velocity_m_per_s");
+  RequireNonNegative(tangential_stiffness_ratio, "contact.tangential_stiffness_ratio");
+  RequireNonNegative(tangential_damping_time_s, "contact.tangential_damping_time_s");
+  RequirePositive(friction_relaxation_time_s, "contact.friction_relaxation_time_s");
   if (!std::isfinite(friction)) Bad("contact.friction must be finite");
   RequirePositive(edge_radius_m, "contact.edge_radius_m");
   if (cylinder_rim_points < 3) {
@@ -366,14 +558,10 @@ void ContactConfig::Validate() const {
 }
 
 void ActuatorConfig::Validate() const {
-  RequirePositive(rotor_inertia_kg_m2, "actuator.rotor_inertia_kg_m2");
+  RequireNonNegative(rotor_inertia_kg_m2, "actuator.rotor_inertia_kg_m2");
   RequireNonNegative(viscous_friction_N_m_s_per_rad, "actuator.viscous_friction_N_m_s_per_rad");
   RequireNonNegative(coulomb_friction_N_m, "actuator.coulomb_friction_N_m");
   RequirePositive(coulomb_velocity_rad_per_s, "actuator.coulomb_velocity_rad_per_s");
-  RequirePositive(transmission_stiffness_N_m_per_rad,
-                  "actuator.transmission_stiffness_N_m_per_rad");
-  RequireNonNegative(transmission_damping_N_m_s_per_rad,
-                     "actuator.transmission_damping_N_m_s_per_rad");
   RequireNonNegative(torque_noise_N_m, "actuator.torque_noise_N_m");
   RequirePositive(observer_bandwidth_rad_per_s, "actuator.observer_bandwidth_rad_per_s");
 }
@@ -424,7 +612,7 @@ struct Plant::Impl {
   SimTK::GeneralForceSubsystem forces{system};
   SimTK::ContactTrackerSubsystem tracker{system};
   SimTK::CompliantContactSubsystem contact{system, tracker};
-  std::unique_ptr<DriveSubsystem> drives;
+  std::unique_ptr<HandSubsystem> drives;
   SimTK::Force::DiscreteForces external{forces, matter};
 
   // Simbody bodies: index 0 is the palm; link_body[l] maps a model link to one of them.
@@ -437,7 +625,20 @@ struct Plant::Impl {
   std::vector<std::pair<SurfaceKind, int>> surface_role;  // by ContactSurfaceIndex
   std::vector<std::vector<std::pair<SurfaceKind, int>>> pending_roles;  // by body index
 
-  std::unique_ptr<SimTK::CPodesIntegrator> integ;
+  std::unique_ptr<SimTK::Integrator> integ;
+  bool plant_contact{false};  // ContactEngine::kPlant in force for this object
+  ContactForceImpl* contact_force{nullptr};  // owned by the force subsystem
+  std::vector<internal::ContactPair> pairs;
+  // Who each pair's bodies are: (kind of body 1, finger of body 1, kind of body 2).
+  struct PairRole {
+    SurfaceKind kind1;
+    int finger1;
+    SurfaceKind kind2;
+  };
+  std::vector<PairRole> pair_roles;
+  void AddPlantContactPairs();
+  void SummarizeSimbody(SimTK::Vector_<SpatialVec>& F_hand);
+  void SummarizePlant(SimTK::Vector_<SpatialVec>& F_hand);
   long tick{0};
   long restarts{0};
   bool diverged{false};
@@ -569,6 +770,7 @@ void Plant::Impl::Build(const PlantInitialState& init) {
   //    orientation R_WH); each revolute joint is a Pin about its URDF axis, each prismatic joint
   //    a Slider along it.
   bodies.resize(num_bodies);
+  std::vector<Stop> stops;
   auto make_body = [&](int b) {
     double m = mass[b];
     Vec3 com(0);
@@ -615,9 +817,7 @@ void Plant::Impl::Build(const PlantInitialState& init) {
       bodies[b] = SimTK::MobilizedBody::Pin(bodies[pb], X_PF, make_body(b), X_BM);
     }
     if (joint.type != model::JointType::kContinuous) {
-      SimTK::Force::MobilityLinearStop(forces, bodies[b], MobilizerQIndex(0),
-                                       cfg.joint_limit_stiffness_N_m_per_rad,
-                                       cfg.joint_limit_dissipation, joint.lower, joint.upper);
+      stops.push_back({bodies[b].getMobilizedBodyIndex(), joint.lower, joint.upper});
     }
   }
 
@@ -649,50 +849,121 @@ void Plant::Impl::Build(const PlantInitialState& init) {
         wires.push_back({lead.getMobilizedBodyIndex(), fol.getMobilizedBodyIndex(),
                          joint.mimic_multiplier, joint.mimic_offset});
         break;
+      case CouplingModel::kProjected:  // by the hand subsystem's projection alone
+        break;
     }
   }
 
-  // 5. Drives, joint forces, gravity.
-  DriveParams dp;
-  dp.a = cfg.actuator;
+  // 5. Object, table and contact: the plant's element for primitives, Simbody's otherwise.
+  pending_roles.assign(num_bodies + 1, {});
+  {
+    const std::optional<model::Primitive>& prim = object.primitive;
+    plant_contact = cfg.contact.engine == ContactEngine::kPlant &&
+                    cfg.contact.object_model == ObjectContactModel::kAuto && prim &&
+                    prim->kind != model::Primitive::Kind::kCapsule;
+  }
+  AddObjectAndTable();
+  if (plant_contact) {
+    AddPlantContactPairs();
+  } else {
+    AddHandSurfaces();
+  }
+
+  // 6. Drives, the coupled-joint blocks, joint forces, gravity.
+  std::vector<MobilizedBodyIndex> lead;
+  std::vector<double> effort;
   for (int k = 0; k < n; ++k) {
     const int j = hand.FindJoint(hand.coordinate_joint(k).name).value();
-    dp.joint.push_back(bodies[joint_body[j]].getMobilizedBodyIndex());
-    dp.effort.push_back(hand.effort_limits()[k]);
+    lead.push_back(bodies[joint_body[j]].getMobilizedBodyIndex());
+    effort.push_back(hand.effort_limits()[k]);
   }
-  drives = std::make_unique<DriveSubsystem>(system, new DriveGuts(&matter, dp));
-  auto* jf = new JointForceImpl(&matter, drives.get(), wires, cfg.wire_stiffness_N_m_per_rad,
-                                cfg.wire_damping_N_m_s_per_rad);
-  jf->set_drive_stiffness(cfg.actuator.transmission_stiffness_N_m_per_rad);
-  SimTK::Force::Custom(forces, jf);
+  std::vector<JointBlock> blocks;
+  {
+    // Movable joints in the same finger chain, or coupled, share a block (union–find).
+    const int nj = static_cast<int>(joints.size());
+    std::vector<int> parent(nj);
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int a) {
+      while (parent[a] != a) a = parent[a] = parent[parent[a]];
+      return a;
+    };
+    auto join = [&](int a, int b) { parent[find(a)] = find(b); };
+    for (const model::Finger& f : hand.fingers()) {
+      int prev = -1;
+      for (int j : f.chain) {
+        if (joint_body[j] < 0) continue;
+        if (prev >= 0) join(prev, j);
+        prev = j;
+      }
+    }
+    for (int j = 0; j < nj; ++j) {
+      if (joint_body[j] < 0 || !joints[j].is_mimic) continue;
+      join(j, hand.FindJoint(hand.coordinate_joint(joints[j].coordinate).name).value());
+    }
+    std::vector<int> block_of(nj, -1);
+    std::vector<std::vector<int>> columns;  // per block: hand coordinate per column, −1 wire
+    for (int j = 0; j < nj; ++j) {
+      if (joint_body[j] < 0) continue;
+      const int root = find(j);
+      if (block_of[root] < 0) {
+        block_of[root] = static_cast<int>(blocks.size());
+        blocks.emplace_back();
+        columns.emplace_back();
+      }
+      const int b = block_of[root];
+      JointBlock& blk = blocks[b];
+      const model::Joint& joint = joints[j];
+      const bool own_column = joint.is_mimic && cfg.coupling == CouplingModel::kElasticWire;
+      int col = -1;
+      if (!own_column) {
+        for (int c = 0; c < static_cast<int>(columns[b].size()); ++c) {
+          if (columns[b][c] == joint.coordinate) col = c;
+        }
+      }
+      if (col < 0) {
+        col = static_cast<int>(columns[b].size());
+        columns[b].push_back(own_column ? -1 : joint.coordinate);
+        blk.armature.push_back(own_column ? 0.0 : cfg.actuator.rotor_inertia_kg_m2);
+      }
+      blk.mob.push_back(bodies[joint_body[j]].getMobilizedBodyIndex());
+      blk.column.push_back(col);
+      blk.g.push_back(own_column ? 1.0 : joint.mimic_multiplier);
+    }
+  }
+  const int num_z = plant_contact ? 3 * static_cast<int>(std::count_if(
+                                            pairs.begin(), pairs.end(),
+                                            [](const internal::ContactPair& p) {
+                                              return p.z_offset >= 0;
+                                            }))
+                                  : 0;
+  auto* guts = new HandGuts(&matter, cfg.actuator, lead, effort, blocks, num_z);
+  guts->set_has_contact_model(plant_contact);
+  drives = std::make_unique<HandSubsystem>(system, guts);
+  SimTK::Force::Custom(forces, new JointForceImpl(&matter, drives.get(), wires,
+                                                  cfg.wire_stiffness_N_m_per_rad,
+                                                  cfg.wire_damping_N_m_s_per_rad, stops,
+                                                  cfg.joint_limit_stiffness_N_m_per_rad,
+                                                  cfg.joint_limit_dissipation));
+  if (plant_contact) {
+    internal::FrictionParams fp;
+    fp.stiffness_ratio = cfg.contact.tangential_stiffness_ratio;
+    fp.damping_time_s = cfg.contact.tangential_damping_time_s;
+    fp.relaxation_time_s = cfg.contact.friction_relaxation_time_s;
+    contact_force = new ContactForceImpl(&matter, drives.get(), pairs, fp);
+    SimTK::Force::Custom(forces, contact_force);
+  }
   if (cfg.gravity_m_per_s2 > 0.0) {
     SimTK::Force::Gravity(forces, matter, -SimTK::ZAxis, cfg.gravity_m_per_s2);
   }
 
-  // 6. Object, table and contact surfaces.
-  pending_roles.assign(num_bodies + 1, {});
-  AddObjectAndTable();
-  AddHandSurfaces();
-
-  // 7. State: joints at q0, drives pre-loaded against gravity, object at X_WO.
+  // 7. State: joints at q0 at rest, object at X_WO.
   system.realizeTopology();
   State s = system.getDefaultState();
   SetJointQs(s, q0);
   object_body.setQToFitTransform(s, ToTransform(init.X_WO));
-  {
-    model::HandKinematics kin(hand);
-    kin.Update(q0);
-    model::HandVector tau_g;
-    const Eigen::Vector3d g_H = R_WH.transpose() * Eigen::Vector3d(0, 0, -cfg.gravity_m_per_s2);
-    kin.CalcGravityForces(g_H, &tau_g);
-    const DriveGuts& g = drives->guts();
-    for (int k = 0; k < n; ++k) {
-      g.SetMotor(s, k, q0[k] - tau_g[k] / cfg.actuator.transmission_stiffness_N_m_per_rad, 0.0);
-    }
-  }
   // Surface roles in the tracker's numbering: bodies in MobilizedBodyIndex order, then surfaces
   // in the order they were added.
-  {
+  if (!plant_contact) {
     std::vector<std::pair<int, int>> order;  // (mobilized body index, pending slot)
     for (int b = 0; b < num_bodies; ++b)
       order.emplace_back(static_cast<int>(bodies[b].getMobilizedBodyIndex()), b);
@@ -704,8 +975,26 @@ void Plant::Impl::Build(const PlantInitialState& init) {
       for (const auto& role : pending_roles[slot]) surface_role.push_back(role);
     }
   }
-  integ = std::make_unique<SimTK::CPodesIntegrator>(system, SimTK::CPodes::BDF,
-                                                    SimTK::CPodes::Newton);
+  IntegratorKind kind = cfg.integrator;
+  if (kind == IntegratorKind::kAuto) {
+    kind = plant_contact ? IntegratorKind::kRungeKutta3 : IntegratorKind::kCPodes;
+  }
+  switch (kind) {
+    case IntegratorKind::kRungeKuttaMerson:
+      integ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
+      break;
+    case IntegratorKind::kRungeKutta3:
+      integ = std::make_unique<SimTK::RungeKutta3Integrator>(system);
+      break;
+    case IntegratorKind::kSemiExplicitEuler2:
+      integ = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
+      break;
+    case IntegratorKind::kAuto:
+    case IntegratorKind::kCPodes:
+      integ = std::make_unique<SimTK::CPodesIntegrator>(system, SimTK::CPodes::BDF,
+                                                        SimTK::CPodes::Newton);
+      break;
+  }
   integ->setAccuracy(cfg.integrator_accuracy);
   integ->setAllowInterpolation(false);
   integ->initialize(s);
@@ -781,6 +1070,7 @@ void Plant::Impl::AddObjectAndTable() {
       SimTK::Inertia(SimTK::SymMat33(Is(0, 0), Is(1, 0), Is(1, 1), Is(2, 0), Is(2, 1), Is(2, 2)))));
   object_body = SimTK::MobilizedBody::Free(matter.Ground(), Transform(), body, Transform());
   const int ob = static_cast<int>(bodies.size());
+  if (plant_contact) return;  // the plant's element: AddPlantContactPairs
 
   // Table: a half-space filling z < table_height (Simbody's fills local x > 0).
   {
@@ -855,6 +1145,164 @@ void Plant::Impl::AddObjectAndTable() {
   contact.setTransitionVelocity(cfg.contact.transition_velocity_m_per_s);
 }
 
+void Plant::Impl::AddPlantContactPairs() {
+  const model::Primitive& prim = *object.primitive;
+  const double rho = cfg.contact.edge_radius_m;
+  const double E_hand_object =
+      internal::CombinedModulus(cfg.contact.hand_modulus_Pa, cfg.contact.object_modulus_Pa);
+  const double E_hand_table =
+      internal::CombinedModulus(cfg.contact.hand_modulus_Pa, cfg.contact.table_modulus_Pa);
+  const double E_hand_hand =
+      internal::CombinedModulus(cfg.contact.hand_modulus_Pa, cfg.contact.hand_modulus_Pa);
+  const double E_support =
+      internal::CombinedModulus(cfg.contact.support_modulus_Pa, cfg.contact.table_modulus_Pa);
+  const double c = cfg.contact.dissipation_s_per_m;
+  const MobilizedBodyIndex ground = matter.Ground().getMobilizedBodyIndex();
+  const MobilizedBodyIndex obx = object_body.getMobilizedBodyIndex();
+  int num_z = 0;
+  auto add = [&](internal::ContactPair p, SurfaceKind k1, int f1, SurfaceKind k2, bool friction) {
+    p.dissipation_s_per_m = c;
+    p.mu = friction ? mu : 0.0;
+    p.z_offset = friction ? num_z : -1;
+    if (friction) num_z += 3;
+    pairs.push_back(p);
+    pair_roles.push_back({k1, f1, k2});
+  };
+  // The object primitive as the second member of a pair.
+  internal::ContactPair object_pair;
+  object_pair.body2 = obx;
+  object_pair.modulus_Pa = E_hand_object;
+  switch (prim.kind) {
+    case model::Primitive::Kind::kCylinder: {
+      const double R = prim.radius_m, h = 0.5 * prim.height_m;
+      if (!(R > 2.0 * rho) || !(h > 2.0 * rho)) {
+        Bad("object '" + object.name + "': cylinder smaller than twice the edge radius");
+      }
+      object_pair.shape = internal::PairShape::kRoundedCylinder;
+      object_pair.r2 = R;
+      object_pair.half_height = h;
+      object_pair.edge_radius = rho;
+      object_pair.bound = std::sqrt(R * R + h * h);
+      break;
+    }
+    case model::Primitive::Kind::kBox: {
+      const Vec3 e = 0.5 * ToVec3(prim.box_size_m);
+      if (!(std::min({e[0], e[1], e[2]}) > 2.0 * rho)) {
+        Bad("object '" + object.name + "': box smaller than twice the edge radius");
+      }
+      object_pair.shape = internal::PairShape::kRoundedBox;
+      object_pair.half_lengths = e;
+      object_pair.edge_radius = rho;
+      object_pair.bound = e.norm();
+      break;
+    }
+    default:  // sphere (capsules take the mesh path)
+      object_pair.shape = internal::PairShape::kSphere;
+      object_pair.r2 = prim.radius_m;
+      object_pair.bound = prim.radius_m;
+      break;
+  }
+  // Hand spheres against the object and the table.
+  struct HandSphere {
+    MobilizedBodyIndex body;
+    Vec3 p_B;
+    double r;
+    SurfaceKind kind;
+    int finger;
+  };
+  std::vector<HandSphere> spheres;
+  for (int b = 0; b < static_cast<int>(bodies.size()); ++b) {
+    const int f = body_finger[b];
+    for (int l = 0; l < static_cast<int>(hand.links().size()); ++l) {
+      if (link_body[l] != b) continue;
+      for (const model::CollisionShape& cs : hand.links()[l].collisions) {
+        const bool tip = cs.name == "fingertip" &&
+                         cs.kind == model::CollisionShape::Kind::kSphere && f >= 0 &&
+                         hand.fingers()[f].tip_link == l;
+        if (!tip && !cfg.contact.link_contacts) continue;
+        const SurfaceKind kind = tip ? SurfaceKind::kFingertip
+                                 : f >= 0 ? SurfaceKind::kFingerLink
+                                          : SurfaceKind::kPalm;
+        for (const auto& [p_L, r] : SpheresForShape(cs)) {
+          spheres.push_back({bodies[b].getMobilizedBodyIndex(), X_BL[l] * p_L, r, kind, f});
+        }
+      }
+    }
+  }
+  for (const HandSphere& hs : spheres) {
+    internal::ContactPair p = object_pair;
+    p.body1 = hs.body;
+    p.p1_B = hs.p_B;
+    p.r1 = hs.r;
+    add(p, hs.kind, hs.finger, SurfaceKind::kObject, true);
+    const bool table = cfg.contact.fingertip_table_contact &&
+                       (hs.kind == SurfaceKind::kFingertip || cfg.contact.link_table_contact);
+    if (table) {
+      internal::ContactPair t;
+      t.body1 = hs.body;
+      t.p1_B = hs.p_B;
+      t.r1 = hs.r;
+      t.body2 = ground;
+      t.shape = internal::PairShape::kTablePlane;
+      t.plane_height = cfg.table_height_m;
+      t.modulus_Pa = E_hand_table;
+      add(t, hs.kind, hs.finger, SurfaceKind::kTable, true);
+    }
+  }
+  // Fingertips against the other fingers (frictionless).
+  for (std::size_t i = 0; i < spheres.size(); ++i) {
+    if (spheres[i].kind != SurfaceKind::kFingertip) continue;
+    for (std::size_t j = 0; j < spheres.size(); ++j) {
+      const HandSphere& o = spheres[j];
+      if (j == i || o.finger < 0 || o.finger == spheres[i].finger) continue;
+      if (o.kind == SurfaceKind::kFingertip && j < i) continue;  // each tip pair once
+      internal::ContactPair p;
+      p.body1 = spheres[i].body;
+      p.p1_B = spheres[i].p_B;
+      p.r1 = spheres[i].r;
+      p.body2 = o.body;
+      p.shape = internal::PairShape::kSphere;
+      p.p2_B = o.p_B;
+      p.r2 = o.r;
+      p.modulus_Pa = E_hand_hand;
+      add(p, SurfaceKind::kFingertip, spheres[i].finger, o.kind, false);
+    }
+  }
+  // The object on the table: rim rounding spheres (cylinder), corners (box), or the sphere.
+  auto support = [&](const Vec3& p_O, double r, double E) {
+    internal::ContactPair t;
+    t.body1 = obx;
+    t.p1_B = p_O;
+    t.r1 = r;
+    t.body2 = ground;
+    t.shape = internal::PairShape::kTablePlane;
+    t.plane_height = cfg.table_height_m;
+    t.modulus_Pa = E;
+    add(t, SurfaceKind::kObjectSupport, -1, SurfaceKind::kTable, true);
+  };
+  if (prim.kind == model::Primitive::Kind::kCylinder) {
+    const double R = prim.radius_m, h = 0.5 * prim.height_m;
+    const int k = cfg.contact.cylinder_rim_points;
+    for (int end = -1; end <= 1; end += 2) {
+      for (int i = 0; i < k; ++i) {
+        const double phi = 2.0 * SimTK::Pi * (i + 0.5) / k;
+        support(Vec3((R - rho) * std::cos(phi), (R - rho) * std::sin(phi), end * (h - rho)), rho,
+                E_support);
+      }
+    }
+  } else if (prim.kind == model::Primitive::Kind::kBox) {
+    const Vec3 e = 0.5 * ToVec3(prim.box_size_m);
+    for (int corner = 0; corner < 8; ++corner) {
+      support(Vec3((corner & 1 ? 1 : -1) * (e[0] - rho), (corner & 2 ? 1 : -1) * (e[1] - rho),
+                   (corner & 4 ? 1 : -1) * (e[2] - rho)),
+              rho, E_support);
+    }
+  } else {
+    support(Vec3(0), prim.radius_m,
+            internal::CombinedModulus(cfg.contact.object_modulus_Pa, cfg.contact.table_modulus_Pa));
+  }
+}
+
 void Plant::Impl::SetJointQs(State& s, const Eigen::Ref<const model::HandVector>& q) const {
   for (int j = 0; j < static_cast<int>(hand.joints().size()); ++j) {
     const model::Joint& joint = hand.joints()[j];
@@ -867,8 +1315,8 @@ void Plant::Impl::SetJointQs(State& s, const Eigen::Ref<const model::HandVector>
 
 void Plant::Impl::Sample() {
   const State& s = state();
-  system.realize(s, Stage::Velocity);
-  const DriveGuts& g = drives->guts();
+  system.realize(s, Stage::Dynamics);
+  const HandGuts& g = drives->guts();
   const int n = g.n();
   sample.t_s = s.getTime();
   sample.q.resize(n);
@@ -878,8 +1326,10 @@ void Plant::Impl::Sample() {
   const double sigma = cfg.actuator.torque_noise_N_m;
   for (int k = 0; k < n; ++k) {
     sample.q[k] = g.LinkQ(s, k);
+    const double qd_before = tick > 0 ? sample.qd[k] : g.LinkU(s, k);
     sample.qd[k] = g.LinkU(s, k);
-    sample.tau_sensor[k] = g.SensorTorque(s, k) + sigma * normal(rng);
+    const double mean_qdd = (sample.qd[k] - qd_before) / cfg.control_period_s;
+    sample.tau_sensor[k] = g.SensorTorque(s, k, mean_qdd) + sigma * normal(rng);
     sample.tau_applied[k] = g.Saturated(s, k);
   }
   Summarize();
@@ -893,17 +1343,83 @@ void Plant::Impl::Summarize() {
   summary = ContactSummary{};
   summary.finger_force_N.assign(hand.num_fingers(), 0.0);
   summary.finger_normal_force_N.assign(hand.num_fingers(), 0.0);
-  std::vector<Vec3> finger_sum(hand.num_fingers(), Vec3(0));
   SimTK::Vector_<SpatialVec> F_hand(matter.getNumBodies(), SpatialVec(Vec3(0), Vec3(0)));
+  if (plant_contact) {
+    SummarizePlant(F_hand);
+  } else {
+    SummarizeSimbody(F_hand);
+  }
+  for (const ExternalForce& e : external_forces) {
+    const MobilizedBody& mb = bodies[e.body];
+    const Vec3 r = mb.getBodyRotation(s) * e.p_B;
+    F_hand[mb.getMobilizedBodyIndex()] += SpatialVec(r % e.f_G, e.f_G);
+  }
+  // True external joint torque: Jᵀ F over all mobilities, folded into actuated coordinates.
+  Vector f_u;
+  matter.multiplyBySystemJacobianTranspose(s, F_hand, f_u);
+  const int n = hand.num_coordinates();
+  model::HandVector tau_ext = model::HandVector::Zero(n);
+  for (int j = 0; j < static_cast<int>(hand.joints().size()); ++j) {
+    if (joint_body[j] < 0) continue;
+    const model::Joint& joint = hand.joints()[j];
+    const MobilizedBody& mb = bodies[joint_body[j]];
+    tau_ext[joint.coordinate] += joint.mimic_multiplier * f_u[mb.getFirstUIndex(s)];
+  }
+  const double alpha = 1.0 - std::exp(-cfg.actuator.observer_bandwidth_rad_per_s *
+                                      cfg.control_period_s);
+  tau_ext_filtered += alpha * (tau_ext - tau_ext_filtered);
+}
+
+namespace {
+bool IsObject(SurfaceKind k) { return k == SurfaceKind::kObject || k == SurfaceKind::kObjectSupport; }
+bool IsHand(SurfaceKind k) {
+  return k == SurfaceKind::kFingertip || k == SurfaceKind::kFingerLink || k == SurfaceKind::kPalm;
+}
+}  // namespace
+
+void Plant::Impl::SummarizePlant(SimTK::Vector_<SpatialVec>& F_hand) {
+  const State& s = state();
+  const internal::ContactCache& cache = drives->guts().Cache(s);
+  std::vector<Vec3> finger_sum(hand.num_fingers(), Vec3(0));
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const internal::PairResult& r = cache.pairs[i];
+    if (!r.active) continue;
+    ++summary.num_contacts;
+    const internal::ContactPair& p = pairs[i];
+    const PairRole& role = pair_roles[i];
+    // Forces on hand bodies (for the external-torque observer): body 1, and body 2 if a hand.
+    auto on_hand = [&](MobilizedBodyIndex b, const Vec3& F) {
+      const Vec3 rr = r.p_G - matter.getMobilizedBody(b).getBodyOriginLocation(s);
+      F_hand[b] += SpatialVec(rr % F, F);
+    };
+    if (IsHand(role.kind1)) on_hand(p.body1, r.F1_G);
+    if (IsHand(role.kind2)) on_hand(p.body2, -r.F1_G);
+    if (role.kind2 == SurfaceKind::kObject) {  // hand sphere on the object: F1 is the object's push
+      if (role.kind1 == SurfaceKind::kPalm) {
+        summary.palm_force_N += r.F1_G.norm();
+      } else if (role.finger1 >= 0) {
+        finger_sum[role.finger1] += r.F1_G;
+        summary.finger_normal_force_N[role.finger1] += r.normal_N;
+      }
+    } else if (role.kind2 == SurfaceKind::kTable) {
+      if (IsObject(role.kind1)) {
+        summary.object_table_force_N += r.normal_N;
+      } else {
+        summary.hand_table_force_N += r.normal_N;
+      }
+    }
+  }
+  for (int f = 0; f < hand.num_fingers(); ++f) summary.finger_force_N[f] = finger_sum[f].norm();
+}
+
+void Plant::Impl::SummarizeSimbody(SimTK::Vector_<SpatialVec>& F_hand) {
+  const State& s = state();
+  std::vector<Vec3> finger_sum(hand.num_fingers(), Vec3(0));
   const SimTK::ContactSnapshot& snap = tracker.getActiveContacts(s);
   const int nf = contact.getNumContactForces(s);
   summary.num_contacts = nf;
-  auto is_object = [](SurfaceKind k) {
-    return k == SurfaceKind::kObject || k == SurfaceKind::kObjectSupport;
-  };
-  auto is_hand = [](SurfaceKind k) {
-    return k == SurfaceKind::kFingertip || k == SurfaceKind::kFingerLink || k == SurfaceKind::kPalm;
-  };
+  const auto is_object = IsObject;
+  const auto is_hand = IsHand;
   for (int i = 0; i < nf; ++i) {
     const SimTK::ContactForce& cf = contact.getContactForce(s, i);
     const SimTK::Contact& c = snap.getContactById(cf.getContactId());
@@ -950,25 +1466,6 @@ void Plant::Impl::Summarize() {
     }
   }
   for (int f = 0; f < hand.num_fingers(); ++f) summary.finger_force_N[f] = finger_sum[f].norm();
-  for (const ExternalForce& e : external_forces) {
-    const MobilizedBody& mb = bodies[e.body];
-    const Vec3 r = mb.getBodyRotation(s) * e.p_B;
-    F_hand[mb.getMobilizedBodyIndex()] += SpatialVec(r % e.f_G, e.f_G);
-  }
-  // True external joint torque: Jᵀ F over all mobilities, folded into actuated coordinates.
-  Vector f_u;
-  matter.multiplyBySystemJacobianTranspose(s, F_hand, f_u);
-  const int n = hand.num_coordinates();
-  model::HandVector tau_ext = model::HandVector::Zero(n);
-  for (int j = 0; j < static_cast<int>(hand.joints().size()); ++j) {
-    if (joint_body[j] < 0) continue;
-    const model::Joint& joint = hand.joints()[j];
-    const MobilizedBody& mb = bodies[joint_body[j]];
-    tau_ext[joint.coordinate] += joint.mimic_multiplier * f_u[mb.getFirstUIndex(s)];
-  }
-  const double alpha = 1.0 - std::exp(-cfg.actuator.observer_bandwidth_rad_per_s *
-                                      cfg.control_period_s);
-  tau_ext_filtered += alpha * (tau_ext - tau_ext_filtered);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1102,9 +1599,9 @@ std::vector<double> Plant::joint_positions() const {
 }
 
 model::HandVector Plant::drive_positions() const {
-  const DriveGuts& g = impl_->drives->guts();
+  const HandGuts& g = impl_->drives->guts();
   model::HandVector out(g.n());
-  for (int k = 0; k < g.n(); ++k) out[k] = g.Theta(impl_->state(), k);
+  for (int k = 0; k < g.n(); ++k) out[k] = g.LinkQ(impl_->state(), k);
   return out;
 }
 
@@ -1143,7 +1640,13 @@ void Plant::CalcFingertipKinematics(const Eigen::Ref<const model::HandVector>& q
 double Plant::CalcEnergy() const {
   const Impl& m = *impl_;
   m.system.realize(m.state(), Stage::Dynamics);
-  return m.system.calcEnergy(m.state());
+  double rotor = 0.0;
+  const HandGuts& g = m.drives->guts();
+  for (int k = 0; k < g.n(); ++k) {
+    const double w = g.LinkU(m.state(), k);
+    rotor += 0.5 * m.cfg.actuator.rotor_inertia_kg_m2 * w * w;
+  }
+  return m.system.calcEnergy(m.state()) + rotor;
 }
 
 PlantStats Plant::stats() const {

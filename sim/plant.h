@@ -7,23 +7,42 @@
 ///
 /// World frame W: z up, the table top is the plane z = table_height_m, gravity along −z.
 ///
-/// Drive model (one per actuated coordinate k, a flexible-joint model in the style of Spong; all
-/// numbers are estimates for the DLR/HIT II, see ActuatorConfig):
-///   B θ̈ = sat(τ_cmd) − b θ̇ − τ_c tanh(θ̇ / ω_c) − τ_s,        (motor side, output units)
-///   τ_s = K (θ − q) + D (θ̇ − q̇),                              (torque sensor, acts on the link)
-/// θ is the drive output angle, q the link (actuated joint) angle, B the rotor inertia reflected
-/// through the gear (I_rotor·N²), b and τ_c viscous and Coulomb friction, K and D the stiffness
-/// and damping of gear and sensor, sat() the URDF effort limit. The joint torque sensor reads τ_s
-/// plus white noise. This is the setting of the paper's eq. 11: with τ_m = K_τ τ_d + (I − K_τ) τ_s
-/// the apparent rotor inertia and friction scale by 1/K_τ.
+/// Drive model (one per actuated coordinate k; rigid gear, numbers are DLR/HIT II estimates, see
+/// ActuatorConfig):
+///   (Gᵀ M(q) G + B) q̈ = Gᵀ (τ_joint − c(q, q̇)) with, on coordinate k,
+///   τ_k = sat(τ_cmd,k) − b q̇_k − τ_c tanh(q̇_k / ω_c)                (drive torque),
+///   τ_s,k = τ_k − B q̄̈_k                                               (torque sensor),
+/// B the rotor inertia reflected through the gear (I_rotor·N², on the diagonal of the mass
+/// matrix, which Simbody lacks: the plant solves the equations above itself), G the coupling of
+/// mimic joints (q_joint = G q), b and τ_c viscous and Coulomb friction, sat() the URDF effort
+/// limit, q̄̈ the mean acceleration over the last control period. The sensor measures what the
+/// drive transmits to the link (commanded torque minus what the rotor inertia and the friction
+/// take) plus white noise: the setting of the paper's eq. 11,
+/// where τ_m = K_τ τ_d + (I − K_τ) τ_s makes the link see τ_s = τ_d − (B q̈ + friction)/K_τ, the
+/// apparent rotor inertia and friction scaled by 1/K_τ. (Before session 2 the drive was a
+/// flexible joint, B θ̈ = τ_m − friction − K(θ − q), K = 30 N·m/rad; that transmission mode,
+/// ≈ 270–1700 rad/s, made the system stiff, and a harmonic drive with a torque sensor is stiff
+/// enough that the rigid model changes the grasp dynamics very little.)
 ///
-/// Contact: compliant Hertz contact with Hunt–Crossley dissipation and Stribeck/Coulomb friction
-/// (Simbody CompliantContactSubsystem, HertzCircular). Hand geometry is a set of spheres: the
-/// fingertip spheres plus spheres filling each link collision shape (box, cylinder, sphere).
-/// Primitive objects use exact contact geometry with rounded edges (sphere against finite
-/// cylinder, box and sphere), their table contact a ring (cylinder) or the corners (box) of small
-/// rounding spheres; any other object (capsules too) is its triangle mesh, refined to
-/// mesh_cell_m, with elastic-foundation contact.
+/// Contact (ContactEngine::kPlant, the default for primitive objects): the plant's own force
+/// element, sim/contact_model.h — analytic sphere against rounded cylinder, box or sphere,
+/// rounding spheres of the object's rim (cylinder) or corners (box) and every hand sphere against
+/// the table plane; Hertz normal force with Hunt–Crossley dissipation (the moduli and dissipation
+/// below, combined as Simbody does), and Coulomb friction by an elasto-plastic bristle with
+/// Mindlin stiffness: true stiction below the cone (no creep), Coulomb sliding on it. Objects
+/// slide, tip and fall. Hand geometry is a set of spheres: the fingertip spheres plus spheres
+/// filling each link collision shape (box, cylinder, sphere). Fingertips against other fingers'
+/// spheres: frictionless Hertz.
+/// ContactEngine::kSimbody (and any mesh object, capsules too): Simbody's
+/// CompliantContactSubsystem with HertzCircular (custom trackers for sphere–finite cylinder and
+/// sphere–rounded box) or, for meshes, the triangle mesh refined to mesh_cell_m with elastic
+/// foundation; friction regularised with transition_velocity_m_per_s (creep, stiff).
+///
+/// Integration: explicit, error-controlled Runge–Kutta 3 (accuracy 1e-3; measured fastest on the
+/// 5-finger hold: 3.2 evaluations per 1 ms tick, Merson 5.1, SemiExplicitEuler2 5.3, CPodes 15)
+/// with the plant contact; CPodes BDF/Newton with Simbody's contact (its regularised friction is stiff). The
+/// integrator is not restarted at the 1 kHz ticks: the torque command is a discrete input the
+/// derivative reads from the state.
 
 #include <cstdint>
 #include <memory>
@@ -46,9 +65,12 @@ enum class CouplingModel {
   kCoordinateCoupler,  ///< Simbody Constraint::CoordinateCoupler (exact, slowest)
   kLinearConstraint,   ///< a hand-written linear holonomic constraint (exact)
   kElasticWire,        ///< a stiff spring–damper between the two joints (the steel wire)
+  /// The equations of motion projected onto the actuated coordinates (see the file comment):
+  /// exact, no constraint, no stiff spring; the fastest.
+  kProjected,
 };
 
-/// Returns "coordinate_coupler", "linear_constraint" or "elastic_wire".
+/// Returns "coordinate_coupler", "linear_constraint", "elastic_wire" or "projected".
 std::string_view ToString(CouplingModel model);
 
 /// Contact geometry choice for the object.
@@ -57,17 +79,33 @@ enum class ObjectContactModel {
   kMesh,  ///< always the mesh (elastic foundation)
 };
 
+/// Who computes contact forces (see the file comment).
+enum class ContactEngine {
+  kPlant,    ///< the plant's analytic element with bristle friction (primitive objects)
+  kSimbody,  ///< Simbody's CompliantContactSubsystem (always used for mesh objects)
+};
+
 /// Contact parameters. Moduli combine in series per Hertz pair (both 2e7 Pa give ≈ 7e6 Pa).
 struct ContactConfig {
   ObjectContactModel object_model{ObjectContactModel::kAuto};
+  ContactEngine engine{ContactEngine::kPlant};
   double hand_modulus_Pa{2.0e7};      ///< fingertip pads and links
   double object_modulus_Pa{2.0e7};
   double table_modulus_Pa{2.0e8};
-  /// The small rounding spheres an analytic object stands on (its rim or corners).
-  double support_modulus_Pa{2.0e8};
+  /// The small rounding spheres an analytic object stands on (its rim or corners). 5e7 Pa (was
+  /// 2e8): a 40 g glue stick on 16 rim points then bounces at ≈ 1.3 krad/s instead of 1.9, which
+  /// lets the explicit integrator take 1 ms steps; a 0.3 kg box on 4 corners sinks ≈ 70 µm.
+  double support_modulus_Pa{5.0e7};
   double dissipation_s_per_m{2.0};    ///< Hunt–Crossley c, all materials
-  /// Friction transition (creep) velocity: no true stiction, creep ≈ vt·(f_t / μ f_n).
+  /// kSimbody: friction transition (creep) velocity; no true stiction, creep ≈ vt·(f_t / μ f_n).
   double transition_velocity_m_per_s{1.0e-3};
+  /// kPlant bristle friction: tangential/normal Hertz–Mindlin stiffness ratio κ = 4G*/E*
+  /// (0.82 for ν = 0.3), the damping time t_d (c_t = k_t·t_d; 0.2 ms keeps c_t/m below
+  /// ≈ 1000 s⁻¹ for a 40 g object on its rim) and the relaxation time τ_r of the bristle onto
+  /// the friction cone and of a released contact.
+  double tangential_stiffness_ratio{0.82};
+  double tangential_damping_time_s{2.0e-4};
+  double friction_relaxation_time_s{1.0e-3};
   /// Coefficient of friction: object against hand and table. ≤ 0 means the object's own.
   double friction{0.0};
   double edge_radius_m{1.0e-3};       ///< rounding of primitive edges and corners
@@ -85,18 +123,16 @@ struct ContactConfig {
 /// Drive parameters, the same for every actuated coordinate (numbers: DLR/HIT II estimates,
 /// no public data sheet gives them). See the file comment for the model.
 struct ActuatorConfig {
-  /// B: a flat brushless motor rotor of ≈ 0.4 g·cm² through a 100:1 harmonic drive. [kg·m²]
+  /// B: a flat brushless motor rotor of ≈ 0.4 g·cm² through a 100:1 harmonic drive, reflected
+  /// to the joint. [kg·m²]
   double rotor_inertia_kg_m2{4.0e-4};
   /// b, at the output. [N·m·s/rad]
   double viscous_friction_N_m_s_per_rad{0.01};
   /// τ_c, ≈ 5 % of the 0.6 N·m joint limit, typical of a small harmonic drive. [N·m]
   double coulomb_friction_N_m{0.03};
-  /// ω_c of the tanh that smooths the Coulomb term. [rad/s]
-  double coulomb_velocity_rad_per_s{0.01};
-  /// K of gear plus torque sensor. [N·m/rad]
-  double transmission_stiffness_N_m_per_rad{30.0};
-  /// D of gear plus torque sensor. [N·m·s/rad]
-  double transmission_damping_N_m_s_per_rad{0.02};
+  /// ω_c of the tanh that smooths the Coulomb term (full τ_c above ≈ 2 ω_c; a smaller ω_c makes
+  /// the drive stiff for the explicit integrator: rate τ_c / (ω_c B)). [rad/s]
+  double coulomb_velocity_rad_per_s{0.1};
   /// σ of the white noise on each torque sensor reading (paper: < 0.01 N·m). [N·m]
   double torque_noise_N_m{0.005};
   /// Bandwidth of the ideal external-torque observer (a generalised-momentum observer with a
@@ -106,17 +142,21 @@ struct ActuatorConfig {
   void Validate() const;
 };
 
+/// Integrator. kAuto: kRungeKutta3 with ContactEngine::kPlant, kCPodes with Simbody's.
+enum class IntegratorKind { kAuto, kRungeKuttaMerson, kRungeKutta3, kSemiExplicitEuler2, kCPodes };
+
 /// Plant parameters.
 struct PlantConfig {
   ContactConfig contact;
   ActuatorConfig actuator;
-  CouplingModel coupling{CouplingModel::kElasticWire};
+  CouplingModel coupling{CouplingModel::kProjected};
+  IntegratorKind integrator{IntegratorKind::kAuto};
   double wire_stiffness_N_m_per_rad{200.0};   ///< kElasticWire
   double wire_damping_N_m_s_per_rad{0.02};    ///< kElasticWire
   double joint_limit_stiffness_N_m_per_rad{20.0};  ///< penalty stops at the URDF limits
   double joint_limit_dissipation{1.0};        ///< Simbody MobilityLinearStop dissipation
   double control_period_s{1.0e-3};            ///< torques are held for one period
-  double integrator_accuracy{1.0e-3};         ///< CPodes BDF/Newton relative accuracy
+  double integrator_accuracy{1.0e-3};         ///< relative accuracy of the integrator
   /// Restart the integrator at every tick (slow; only to check that not restarting is exact).
   bool restart_integrator_each_tick{false};
   double gravity_m_per_s2{model::kStandardGravity_m_per_s2};
@@ -221,7 +261,7 @@ class Plant {
   Eigen::Isometry3d X_WL(int link) const;
   /// All joint values (model joint order, fixed joints 0), from Simbody.
   std::vector<double> joint_positions() const;
-  /// Motor-side drive angles θ (actuated coordinates).
+  /// Drive output angles (actuated coordinates; the gear is rigid, so these are the link q).
   model::HandVector drive_positions() const;
   /// Gravity expressed in the palm frame H.
   Eigen::Vector3d g_H() const;
@@ -233,7 +273,7 @@ class Plant {
   void CalcFingertipKinematics(const Eigen::Ref<const model::HandVector>& q, int finger,
                                Eigen::Vector3d* p_HS, model::FingerJacobian* J_S) const;
 
-  /// Total mechanical energy of the multibody system (kinetic + gravity + springs) [J].
+  /// Total mechanical energy (link and rotor kinetic, gravity, springs, Hertz contact) [J].
   double CalcEnergy() const;
   PlantStats stats() const;
   /// Why the plant diverged (the integrator's message), empty while healthy.

@@ -47,7 +47,8 @@ void ExpectKinematicsMatch(const model::Hand& hand, const std::string& label) {
   // A tilted palm so the H/W conversion is exercised.
   init.X_WH.linear() =
       Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
-  for (CouplingModel coupling : {CouplingModel::kElasticWire, CouplingModel::kLinearConstraint}) {
+  for (CouplingModel coupling : {CouplingModel::kProjected, CouplingModel::kElasticWire,
+                                 CouplingModel::kLinearConstraint}) {
     PlantConfig cfg;
     cfg.coupling = coupling;
     Plant plant(hand, obj, cfg, init);
@@ -350,6 +351,82 @@ TEST(PlantTest, HeldTorquesWithoutRestartMatchRestartingInFreeMotion) {
   std::printf("free motion, max joint error vs accuracy 1e-5: no restart %.2g rad, restart %.2g "
               "rad, over a travel of %.2f rad\n",
               err_a, err_b, travel);
+}
+
+// The projected coupling has no constraint and no spring: the mimic joints must follow their
+// lead exactly (Runge–Kutta preserves the linear invariant) while the fingers move.
+TEST(PlantTest, ProjectedCouplingKeepsMimicJointsExact) {
+  const model::Hand hand = DlrLike();
+  const int n = hand.num_coordinates();
+  PlantConfig cfg;
+  ASSERT_EQ(cfg.coupling, CouplingModel::kProjected);
+  Plant plant(hand, MakeTestCylinder(0.025, 0.2, 0.35, 0.6), cfg, FarAway(0.1));
+  model::HandVector mid(n);
+  for (int k = 0; k < n; ++k) mid[k] = 0.5 * (hand.lower_limits()[k] + hand.upper_limits()[k]);
+  double worst = 0.0, travel = 0.0;
+  int mimics = 0;
+  const std::vector<double> j0 = plant.joint_positions();
+  for (int i = 0; i < 200; ++i) {
+    const model::HandVector target =
+        mid + model::HandVector::Constant(n, 0.3 * std::sin(15.0 * plant.time_s()));
+    ASSERT_TRUE(plant.SetTorqueCommand(2.0 * (target - plant.sample().q) - 0.05 * plant.sample().qd));
+    ASSERT_EQ(plant.Step(), StepStatus::kOk) << plant.last_error();
+    const std::vector<double> jq = plant.joint_positions();
+    mimics = 0;
+    for (std::size_t j = 0; j < jq.size(); ++j) {
+      const model::Joint& joint = hand.joints()[j];
+      if (!joint.is_mimic) continue;
+      ++mimics;
+      const double lead = plant.sample().q[joint.coordinate];
+      worst = std::max(worst, std::abs(jq[j] - (joint.mimic_multiplier * lead + joint.mimic_offset)));
+      travel = std::max(travel, std::abs(jq[j] - j0[j]));
+    }
+  }
+  EXPECT_GT(mimics, 0);
+  EXPECT_GT(travel, 0.1);
+  EXPECT_LT(worst, 1e-9);
+}
+
+// Rotor inertia is part of the dynamics: with no gravity, friction or contact, a constant drive
+// torque τ on one coordinate does work τ·Δq, which must equal the gain of the kinetic energy of
+// links and rotors (CalcEnergy counts ½ B q̇²). Without B in the dynamics the balance would miss
+// the rotor energy (here most of it). The torque sensor reads τ − B q̈.
+TEST(PlantTest, RotorInertiaEnergyBalanceAndSensor) {
+  const model::Hand hand = DlrLike();
+  const int n = hand.num_coordinates();
+  for (double B : {4e-4, 1e-5}) {
+    PlantConfig cfg;
+    cfg.gravity_m_per_s2 = 0.0;
+    cfg.actuator.rotor_inertia_kg_m2 = B;
+    cfg.actuator.viscous_friction_N_m_s_per_rad = 0.0;
+    cfg.actuator.coulomb_friction_N_m = 0.0;
+    cfg.actuator.torque_noise_N_m = 0.0;
+    cfg.integrator_accuracy = 1e-6;
+    // Fingertips only (at mid-range the thumb tip presses into the index finger's links).
+    cfg.contact.link_contacts = false;
+    Plant plant(hand, MakeTestCylinder(0.025, 0.2, 0.35, 0.6), cfg, FarAway(0.1));
+    const int k = hand.fingers()[1].first_coordinate + 1;  // index flexion (drives the coupling)
+    model::HandVector tau = model::HandVector::Zero(n);
+    tau[k] = 0.01;
+    const double E0 = plant.CalcEnergy();
+    const double q0 = plant.sample().q[k];
+    ASSERT_TRUE(plant.SetTorqueCommand(tau));
+    ASSERT_EQ(plant.AdvanceBy(0.02), StepStatus::kOk);
+    const double work = tau[k] * (plant.sample().q[k] - q0);
+    const double rotor = 0.5 * B * plant.sample().qd[k] * plant.sample().qd[k];
+    EXPECT_GT(plant.sample().q[k] - q0, 1e-3) << "B " << B;
+    EXPECT_NEAR(plant.CalcEnergy() - E0, work, 1e-3 * work) << "B " << B;
+    if (B > 1e-4) {
+      EXPECT_GT(rotor, 0.5 * work);  // the rotor takes most of the work
+    }
+    // Sensor: τ − B q̈ with the mean q̈ over the tick.
+    const double qd1 = plant.sample().qd[k];
+    ASSERT_EQ(plant.Step(), StepStatus::kOk);
+    const double sensed = plant.sample().tau_sensor[k];
+    const double qdd = (plant.sample().qd[k] - qd1) / cfg.control_period_s;
+    EXPECT_NEAR(sensed, tau[k] - B * qdd, 0.02 * B * std::abs(qdd) + 1e-6) << "B " << B;
+    EXPECT_LT(sensed, tau[k]);
+  }
 }
 
 // A palm-mounted sphere pushes a standing cylinder (μ = 0.5, R = 25 mm): above

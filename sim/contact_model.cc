@@ -1,0 +1,128 @@
+// The plant's contact force element. Compiled as C++17 without NDEBUG (see sim/CMakeLists.txt).
+#include "sim/contact_model.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/contact_trackers.h"
+
+namespace vsg::sim::internal {
+
+using SimTK::SpatialVec;
+using SimTK::Vec3;
+
+double CombinedModulus(double E1, double E2) {
+  // Simbody combines E^{2/3} in series: k = k1 k2 / (k1 + k2), E* = k^{3/2}.
+  const double k1 = std::cbrt(E1 * E1), k2 = std::cbrt(E2 * E2);
+  const double k = k1 * k2 / (k1 + k2);
+  return k * std::sqrt(k);
+}
+
+namespace {
+
+// Geometry of a pair: normal (primitive → sphere, in World), depth, effective radius.
+bool PairGeometry(const ContactPair& c, const Vec3& p1_G, const SimTK::Transform& X_G2,
+                  Vec3* n_G, double* depth, double* radius) {
+  switch (c.shape) {
+    case PairShape::kTablePlane: {
+      *depth = c.r1 - (p1_G[2] - c.plane_height);
+      if (*depth <= 0.0) return false;
+      *n_G = Vec3(0, 0, 1);
+      *radius = c.r1;
+      return true;
+    }
+    case PairShape::kSphere: {
+      const Vec3 d = p1_G - X_G2 * c.p2_B;
+      const double reach = c.r1 + c.r2;
+      const double dd = d.normSqr();
+      if (dd >= reach * reach) return false;
+      const double dist = std::sqrt(dd);
+      *depth = reach - dist;
+      *n_G = dist > 1e-15 ? d / dist : Vec3(0, 0, 1);
+      *radius = c.r1 * c.r2 / reach;
+      return true;
+    }
+    case PairShape::kRoundedCylinder:
+    case PairShape::kRoundedBox: {
+      const Vec3 p_P = ~X_G2 * p1_G;
+      const double reach = c.r1 + c.bound;
+      if (p_P.normSqr() >= reach * reach) return false;
+      const ClosestFeature f =
+          c.shape == PairShape::kRoundedCylinder
+              ? SphereVsRoundedCylinder(p_P, c.r1, c.r2, c.half_height, c.edge_radius)
+              : SphereVsRoundedBox(p_P, c.r1, c.half_lengths, c.edge_radius);
+      if (f.depth <= 0.0) return false;
+      *depth = f.depth;
+      *n_G = X_G2.R() * f.n_P;
+      *radius = f.radius;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+void EvalContacts(const std::vector<SimTK::Transform>& X_GB, const std::vector<SpatialVec>& V_GB,
+                  const std::vector<ContactPair>& pairs, const FrictionParams& fp,
+                  const double* z, SimTK::Vector_<SpatialVec>& F_G, ContactCache& cache) {
+  cache.pairs.resize(pairs.size());
+  const double inv_tau = 1.0 / fp.relaxation_time_s;
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    const ContactPair& c = pairs[i];
+    PairResult& out = cache.pairs[i];
+    out = PairResult{};
+    const SimTK::Transform& X_G1 = X_GB[c.body1];
+    const SimTK::Transform& X_G2 = X_GB[c.body2];
+    const Vec3 p1_G = X_G1 * c.p1_B;
+    Vec3 n(0);
+    double d = 0.0, R = 0.0;
+    const bool touching = PairGeometry(c, p1_G, X_G2, &n, &d, &R);
+    if (!touching) {
+      if (c.z_offset >= 0) {
+        for (int k = 0; k < 3; ++k) cache.zdot[c.z_offset + k] = -z[c.z_offset + k] * inv_tau;
+      }
+      continue;
+    }
+    // Contact point half-way into the overlap; velocities of both bodies' stations there.
+    const Vec3 p_G = p1_G - (c.r1 - 0.5 * d) * n;
+    const SpatialVec& V1 = V_GB[c.body1];
+    const SpatialVec& V2 = V_GB[c.body2];
+    const Vec3 r1 = p_G - X_G1.p(), r2 = p_G - X_G2.p();
+    const Vec3 v_rel = (V1[1] + V1[0] % r1) - (V2[1] + V2[0] % r2);  // sphere w.r.t. primitive
+    const double d_dot = -(~v_rel * n);
+    const double a2 = R * d;  // contact radius squared
+    const double fH = (4.0 / 3.0) * c.modulus_Pa * d * std::sqrt(a2);
+    const double fn = std::max(0.0, fH * (1.0 + 1.5 * c.dissipation_s_per_m * d_dot));
+    Vec3 F = fn * n;
+    if (c.z_offset >= 0) {
+      const Vec3 zv(z[c.z_offset], z[c.z_offset + 1], z[c.z_offset + 2]);
+      const double zn = ~zv * n;
+      const Vec3 z_t = zv - zn * n;
+      const Vec3 v_t = v_rel - (~v_rel * n) * n;
+      const double k_t = fp.stiffness_ratio * 2.0 * c.modulus_Pa * std::sqrt(a2);
+      const Vec3 trial = -k_t * z_t - (k_t * fp.damping_time_s) * v_t;
+      const double limit = c.mu * fn;
+      const double trial_norm = trial.norm();
+      const Vec3 f_t = trial_norm > limit && trial_norm > 0.0 ? (limit / trial_norm) * trial : trial;
+      F += f_t;
+      // Bristle rate: follow the slip, flow back onto the cone when stretched beyond it, and
+      // drop any normal component.
+      Vec3 zd = v_t - (zn * inv_tau) * n;
+      const double z_norm = z_t.norm();
+      const double z_max = k_t > 0.0 ? limit / k_t : 0.0;
+      if (z_norm > z_max && z_norm > 0.0) zd -= ((z_norm - z_max) * inv_tau / z_norm) * z_t;
+      for (int k = 0; k < 3; ++k) cache.zdot[c.z_offset + k] = zd[k];
+    }
+    out.active = true;
+    out.p_G = p_G;
+    out.n_G = n;
+    out.F1_G = F;
+    out.normal_N = fn;
+    out.potential_J = 0.4 * fH * d;
+    F_G[c.body1] += SpatialVec(r1 % F, F);
+    F_G[c.body2] -= SpatialVec(r2 % F, F);
+  }
+}
+
+}  // namespace vsg::sim::internal

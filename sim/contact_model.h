@@ -1,0 +1,95 @@
+#pragma once
+/// @file
+/// Internal to vsgrasp::sim (includes Simbody; not installed): the plant's own contact force
+/// element for analytic objects. Every candidate pair is a sphere (a hand sphere or a rounding
+/// sphere of an object's rim or corner) against a primitive (the object's rounded cylinder, box
+/// or sphere, another hand sphere, or the table plane); the pairs are fixed when the plant is
+/// built, so an evaluation is a loop with bounding-sphere rejects, no broad phase, no allocation.
+///
+/// Normal law (Hertz with Hunt–Crossley dissipation, as Simbody's HertzCircular):
+///   f_n = 4/3 · E* · √R · d^{3/2} · (1 + 3/2 · c · ḋ),  f_n ≥ 0,
+/// E* = (E₁^{−2/3} + E₂^{−2/3})^{−3/2}, c = the dissipations weighted like Simbody's, d the
+/// penetration, R the effective radius of the pair (sim/contact_trackers.h).
+///
+/// Friction (an elasto-plastic "bristle" model, true stiction, no creep): each frictional pair
+/// carries a tangential displacement state z (3 continuous states, World axes). With v_t the
+/// tangential slip velocity of the sphere relative to the primitive,
+///   trial force  f* = −k_t z_t − c_t v_t,   k_t = κ · 2 E* √(R d)   (Mindlin, κ = 4G*/E*),
+///                                           c_t = k_t · t_d,
+///   friction     f_t = f* when |f*| ≤ μ f_n, else μ f_n f*/|f*|   (Coulomb cone),
+///   ż = v_t − max(0, |z_t| − μ f_n/k_t)·ẑ_t / τ_r − (z·n) n / τ_r   in contact,
+///   ż = −z / τ_r                                                       out of contact.
+/// Below the cone the contact sticks (a spring of Mindlin stiffness); at the cone it slides with
+/// the Coulomb force and z relaxes onto the cone with time constant τ_r. Forces are continuous
+/// in the state, and the stiffest rates are √(k/m) and 1/τ_r, so an explicit integrator can take
+/// steps near the 1 ms control period (a velocity-regularised Coulomb law with transition
+/// velocity v_t has rate μ f_n / (m v_t), ≈ 10⁴–10⁵ s⁻¹ for a fingertip, and needs an implicit
+/// integrator).
+/// Hand–hand pairs (fingertips against other fingers) are frictionless and carry no state.
+
+#include <SimTKsimbody.h>
+
+#include <vector>
+
+namespace vsg::sim::internal {
+
+/// Effective modulus of two Hertz materials, combined as Simbody's HertzCircular does.
+double CombinedModulus(double E1_Pa, double E2_Pa);
+
+/// Shape of the second member of a pair (the first is always a sphere).
+enum class PairShape { kSphere, kRoundedCylinder, kRoundedBox, kTablePlane };
+
+/// One candidate pair. Body 1 carries the sphere (centre p1_B, radius r1), body 2 the primitive
+/// (its frame = body frame; for kTablePlane body 2 is Ground and the plane is z = height).
+struct ContactPair {
+  SimTK::MobilizedBodyIndex body1, body2;
+  SimTK::Vec3 p1_B{0.0};
+  double r1{0.0};
+  PairShape shape{PairShape::kSphere};
+  SimTK::Vec3 p2_B{0.0};     ///< kSphere: centre of sphere 2 in body 2
+  double r2{0.0};            ///< kSphere: radius; kRoundedCylinder: radius R
+  double half_height{0.0};   ///< kRoundedCylinder
+  SimTK::Vec3 half_lengths{0.0};  ///< kRoundedBox
+  double edge_radius{0.0};   ///< kRoundedCylinder, kRoundedBox
+  double plane_height{0.0};  ///< kTablePlane
+  double bound{0.0};         ///< bounding radius of the primitive about its frame origin
+  double modulus_Pa{0.0};    ///< E*, combined
+  double dissipation_s_per_m{0.0};
+  double mu{0.0};            ///< ≤ 0: frictionless, no state
+  int z_offset{-1};          ///< first of the 3 bristle states, −1 when frictionless
+  int tag{0};                ///< caller's bookkeeping (who touches whom)
+};
+
+/// Friction parameters shared by all pairs.
+struct FrictionParams {
+  double stiffness_ratio{0.82};  ///< κ
+  double damping_time_s{1.0e-3};  ///< t_d
+  double relaxation_time_s{1.0e-3};  ///< τ_r
+};
+
+/// What one pair does at one state.
+struct PairResult {
+  bool active{false};
+  SimTK::Vec3 p_G{0.0};   ///< contact point (World)
+  SimTK::Vec3 n_G{0.0};   ///< unit normal from the primitive towards the sphere
+  SimTK::Vec3 F1_G{0.0};  ///< total force on body 1 at p_G (on body 2: the opposite)
+  double normal_N{0.0};
+  double potential_J{0.0};
+};
+
+/// Per-evaluation results, kept in the State's cache (Stage::Dynamics).
+struct ContactCache {
+  std::vector<PairResult> pairs;
+  std::vector<double> zdot;
+};
+
+/// Computes every pair from the body poses X_GB and spatial velocities V_GB (World, indexed by
+/// MobilizedBodyIndex), adds the forces into F_G (one SpatialVec per mobilized body, about the
+/// body origin, World axes) and fills cache (results and the bristle state derivatives),
+/// reading z (the bristle states, 3 per frictional pair).
+void EvalContacts(const std::vector<SimTK::Transform>& X_GB,
+                  const std::vector<SimTK::SpatialVec>& V_GB,
+                  const std::vector<ContactPair>& pairs, const FrictionParams& friction,
+                  const double* z, SimTK::Vector_<SimTK::SpatialVec>& F_G, ContactCache& cache);
+
+}  // namespace vsg::sim::internal
