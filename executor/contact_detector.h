@@ -20,7 +20,9 @@
 /// about 0.0024 N·m (sensor kind) or 0.0028 N·m (estimate kind), peaking near 0.013 N·m over
 /// 10 s (measured in tests/executor/contact_detector_test.cc); so a threshold of 0.025 N·m
 /// never fires on noise and a 0.05 N·m (10 σ) step is declared 3–4 ms after it starts with
-/// min_duration_s = 2 ms. The plan default of 0.05 N·m needs steps of about 0.1 N·m.
+/// min_duration_s = 2 ms. The built-in plans use 0.025 N·m (5 σ) with f_c = 50 Hz and 5 ms:
+/// at 10 σ (0.05 N·m) a fingertip must press with about 1 N before it is detected, and a first
+/// light touch went unnoticed for 0.2 s in the simulated glue-stick grasp.
 
 #include <vector>
 

@@ -29,16 +29,21 @@
 //     along the segment: 5 points over 0.8 s with a smooth (3u² − 2u³) timing.
 //  4. Non-participating fingers are parked straight-open (flexion at the lower limits), abducted
 //     away from the object; the whole hand is checked against the object, the table and itself.
-//  5. Springs: thumb springs 220 N/m, 100 N·s/m (paper §4), rest length = thumb–finger sphere
-//     centre distance at the touch points − 10 mm, so each squeezes with about 2.2 N; collision
-//     springs 160 N/m, 80 N·s/m, safe distance 0.03 m (paper §4).
+//  5. Springs: thumb springs 220 N/m (paper §4), rest length = thumb–finger sphere centre
+//     distance at the touch points − 10 mm, so each squeezes with about 2.2 N; collision springs
+//     160 N/m, safe distance 0.03 m (paper §4). Damping is NOT the paper's 100 / 80 N·s/m but
+//     5 / 4 N·s/m (same ratio), for stability; see kThumbSpringDamping_N_s_per_m.
 //  6. Quality: planner::CalcGraspQuality of the planned contacts (μ of the object, 8-edge
 //     pyramids, ρ = largest distance of the surface from the centre of mass).
 //
 // The DLR/HIT II model limits all of this: its thumb points mostly along +z_H and meets the
-// flexed fingers only near z_H = 0.17 m, so the preshape opens to about 65 mm, not the paper's
-// 120 mm, and the 50 mm spray bottle cannot be grasped with thumb and fingers at one height
-// (no 5-finger set-up is written).
+// flexed fingers only near z_H = 0.17 m, so the glue-stick preshapes open to about 75 mm, not the
+// paper's 120 mm (the fully open hand spans 120 mm, but not at the contact height). The 5-finger
+// spray-bottle set-up of tests/model/dlr_reach_test.cc (thumb at azimuth 56°, fingers at 135 169
+// 204 240° or 130 169 204 240°, contacts 30 mm under the top) finds placements (axis at (77, 2)
+// mm in H, z_H 168 mm, joint margin 1.5°) and preshape openings of 82–120 mm, but its preshape
+// fails the 3 mm finger–finger clearance (index_link3 vs middle_tip 0.1 mm, or ring_tip vs
+// little_link3 1.3 mm), so no 5-finger set-up is written yet.
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -71,14 +76,30 @@ using Eigen::Isometry3d;
 using Eigen::Vector3d;
 using vsg::model::HandVector;
 
-constexpr char kGeneratorVersion[] = "vsgrasp tools/make_example_plans 1";
+constexpr char kGeneratorVersion[] = "vsgrasp tools/make_example_plans 2";
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Paper §4 (Chen, Ott and Lii) and the numbers.
 constexpr double kThumbSpringStiffness_N_per_m = 220.0;
-constexpr double kThumbSpringDamping_N_s_per_m = 100.0;
+// Spring damping: the paper's 100 N·s/m (thumb) and 80 N·s/m (collision) are not used. Along a
+// spring the fingertips' relative coordinate has an apparent mass of 0.035–0.042 kg at the
+// glue-stick preshapes (executor::EffectiveSpringMass of the link inertia, 0.009–0.013 kg, plus
+// the 4e-4 kg·m² rotor inertia per joint the simulated drive reflects, scaled down by k_τ = 1.5),
+// so 100 N·s/m is a damping ratio of about 17, and it acts through a flexible drive (gear + torque sensor) on the
+// link velocity, sampled at 1 kHz: in the simulated DLR/HIT II the thumb's damping force then
+// alternates by ±140–270 N within 10 ms and tips the object (the thumb carries the damping of
+// all n − 1 springs). Measured on the 3-finger glue-stick grasp: 10 N·s/m is stable, 20 N·s/m
+// is not. 5 N·s/m (damping ratio 0.8–0.9 for that mass) keeps a factor 2 margin to that limit; the collision springs keep the paper's ratio 80 / 100.
+constexpr double kThumbSpringDamping_N_s_per_m = 5.0;
 constexpr double kCollisionSpringStiffness_N_per_m = 160.0;
-constexpr double kCollisionSpringDamping_N_s_per_m = 80.0;
+constexpr double kCollisionSpringDamping_N_s_per_m = 4.0;
+// Contact detection on |τ_ext| at 5× the 0.005 N·m sensor noise σ after a 50 Hz low-pass
+// (filtered noise ≤ 0.0024 N·m, peaks ≈ 0.013 N·m over 10 s, executor/contact_detector.h) and
+// 5 ms above it: 10 σ (0.05 N·m) needs ≈ 1 N at the fingertip and let a touching thumb push the
+// object for 200 ms before the first detection.
+constexpr double kContactThreshold_N_m = 0.025;
+constexpr double kContactFilter_Hz = 50.0;
+constexpr double kContactMinDuration_s = 0.005;
 constexpr double kCollisionSafeDistance_m = 0.03;
 constexpr double kSqueeze_m = 0.010;        // rest length = contact distance − this
 constexpr double kTargetOpening_m = 0.120;  // paper: thumb–finger opening 120 mm
@@ -807,8 +828,7 @@ vsg::model::GraspPlan Generator::Make(std::ostream& log) {
                                       kCollisionSafeDistance_m, kCollisionSpringStiffness_N_per_m,
                                       kCollisionSpringDamping_N_s_per_m});
   }
-  // Contact detection on |τ_ext| at 10× the 0.005 N·m sensor noise; 50 Hz low-pass, 5 ms.
-  plan.contact_detection = {0.05, 50.0, 0.005};
+  plan.contact_detection = {kContactThreshold_N_m, kContactFilter_Hz, kContactMinDuration_s};
   // K_c = 300 N/m; D_c = 8 N·s/m, about critical for the ≈ 0.05 kg effective fingertip mass.
   plan.impedance = {300.0, 8.0};
   plan.torque_feedback = {1.5};
@@ -858,11 +878,14 @@ vsg::model::GraspPlan Generator::Make(std::ostream& log) {
       << Mm(opening_m_) << " mm (its thumb points mostly along +z_H and meets the flexed fingers "
       << "only near z_H = 0.17 m). ";
   why << "Approach paths: " << kPathPoints << " points over " << kPathDuration_s
-      << " s with smooth timing. Thumb springs 220 N/m, 100 N s/m (paper), rest length = contact "
+      << " s with smooth timing. Thumb springs 220 N/m (paper) and 5 N s/m (the paper's 100 N s/m "
+      << "is unstable with this hand's drives at 1 kHz; 10 is stable, 20 not), rest length = "
+      << "contact "
       << "distance - " << Mm(kSqueeze_m) << " mm so each squeezes with about "
       << kThumbSpringStiffness_N_per_m * kSqueeze_m << " N (" << springs.str() << ")";
   if (n > 2) {
-    why << "; collision springs 160 N/m, 80 N s/m, safe distance 30 mm (paper), idle at the "
+    why << "; collision springs 160 N/m, safe distance 30 mm (paper), 4 N s/m (the paper's "
+        << "80/100 ratio), idle at the "
         << "planned contacts";
   }
   why << ". ";
@@ -875,7 +898,8 @@ vsg::model::GraspPlan Generator::Make(std::ostream& log) {
     why << "Quality: two point contacts with friction cannot resist a torque about the line "
         << "through them, so epsilon is 0 in 6-D. ";
   }
-  why << "Contact threshold 0.05 N m = 10x the 0.005 N m torque noise; K_c 300 N/m, D_c 8 N s/m; "
+  why << "Contact threshold 0.025 N m = 5x the 0.005 N m torque noise, 50 Hz low-pass, 5 ms; "
+      << "K_c 300 N/m, D_c 8 N s/m; "
       << "k_tau 1.5. Arm: 50 mm descent in 0.5 s, lift 50 mm in 0.5 s, hold 1 s.";
   plan.rationale = why.str();
   vsg::model::ValidateGraspPlan(plan, setup_.file);

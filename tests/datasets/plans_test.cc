@@ -178,7 +178,9 @@ TEST(PlansTest, BuiltinPlansAreConsistentWithTheHandAndTheObject) {
       const Eigen::Vector3d p_O = X_OH * fk.p_HS(f);
       EXPECT_GT(std::hypot(p_O.x(), p_O.y()), r + rs + 0.01) << finger_name;
     }
-    // Springs: n − 1 thumb springs and n − 2 collision springs with the paper's numbers; the
+    // Springs: n − 1 thumb springs and n − 2 collision springs with the paper's stiffnesses and
+    // safe distance; damping 5 and 4 N·s/m instead of the paper's 100 and 80 (the paper's values
+    // are unstable with the simulated drives at 1 kHz, see tools/make_example_plans.cc); the
     // rest length 10 mm short of the thumb–finger distance at contact (rounded to 0.1 mm).
     const std::size_t n = plan.fingers.size();
     ASSERT_EQ(plan.thumb_springs.size(), n - 1);
@@ -187,14 +189,14 @@ TEST(PlansTest, BuiltinPlansAreConsistentWithTheHandAndTheObject) {
       const model::ThumbSpring& s = plan.thumb_springs[i];
       EXPECT_EQ(s.finger, plan.fingers[i + 1].name);
       EXPECT_EQ(s.stiffness_N_per_m, 220.0);
-      EXPECT_EQ(s.damping_N_s_per_m, 100.0);
+      EXPECT_EQ(s.damping_N_s_per_m, 5.0);
       EXPECT_NEAR(s.rest_length_m, (touch[0] - touch[i + 1]).norm() - 0.010, 0.5e-4);
     }
     for (std::size_t j = 0; j + 2 < n; ++j) {
       const model::CollisionSpring& s = plan.collision_springs[j];
       EXPECT_EQ(s.safe_distance_m, 0.03);
       EXPECT_EQ(s.stiffness_N_per_m, 160.0);
-      EXPECT_EQ(s.damping_N_s_per_m, 80.0);
+      EXPECT_EQ(s.damping_N_s_per_m, 4.0);
       // Idle at the planned grasp: the adjacent fingertips are farther apart than l_safe.
       EXPECT_GT((touch[j + 1] - touch[j + 2]).norm(), s.safe_distance_m);
     }
@@ -204,7 +206,10 @@ TEST(PlansTest, BuiltinPlansAreConsistentWithTheHandAndTheObject) {
     EXPECT_EQ(plan.arm.lift_height_m, 0.05);
     EXPECT_EQ(plan.arm.lift_duration_s, 0.5);
     EXPECT_EQ(plan.arm.hold_duration_s, 1.0);
-    EXPECT_EQ(plan.contact_detection.threshold_N_m, 0.05);
+    // 5 σ of the 0.005 N·m torque noise, low-passed at 50 Hz, 5 ms minimum duration.
+    EXPECT_EQ(plan.contact_detection.threshold_N_m, 0.025);
+    EXPECT_EQ(plan.contact_detection.filter_cutoff_Hz, 50.0);
+    EXPECT_EQ(plan.contact_detection.min_duration_s, 0.005);
     EXPECT_EQ(plan.impedance.stiffness_N_per_m, 300.0);
     EXPECT_GE(plan.torque_feedback.k_tau, 1.5);
     EXPECT_LE(plan.torque_feedback.k_tau, 2.0);
@@ -266,7 +271,7 @@ TEST(PlansTest, CheckPlanAgainstHandNamesTheField) {
                  "plan 'p.json': preshape.index_tip_joint: joint \"index_tip_joint\" of hand "
                  "'dlr-hit-ii' is fixed; the preshape gives actuated joints only");
   ExpectRejected([](model::GraspPlan& p) { SetPreshape(p, "index_j1", 1.6); },
-                 "plan 'p.json': preshape.index_j1: 1.6 is outside the limits [0.0872664626, "
+                 "plan 'p.json': preshape.index_j1: 1.6 is outside the limits [0, "
                  "1.483529864] of joint \"index_j1\" of hand 'dlr-hit-ii'");
   ExpectRejected([](model::GraspPlan& p) { SetPreshape(p, "ring_j0", -0.3); },
                  "plan 'p.json': preshape.ring_j0: -0.3 is outside the limits [-0.2617993878, "

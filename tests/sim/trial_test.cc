@@ -188,43 +188,96 @@ TEST(TrialTest, SameSeedSameResultDifferentSeedDifferentTrial) {
   EXPECT_NEAR(rows, a.sim_time_s / c.log_period_s, 2.0);
 }
 
-// The built-in 3-finger glue-stick plan at zero pose error: the controller lifts the glue
-// stick and holds it.
-void ExpectLiftsTheGlueStickAtZeroError(executor::Strategy strategy) {
-  const std::string json = BuiltinPlanText("3-finger-top.json");
-  if (json.empty())
-    GTEST_SKIP() << "datasets/plans/dlr-hit-ii/glue-stick/3-finger-top.json missing";
+// A built-in glue-stick plan at zero pose error: the controller lifts the glue stick and holds
+// it. Returns the result for further checks.
+TrialResult ExpectLiftsTheGlueStickAtZeroError(executor::Strategy strategy,
+                                               const std::string& setup) {
+  const std::string json = BuiltinPlanText(setup + ".json");
+  if (json.empty()) {
+    ADD_FAILURE() << "datasets/plans/dlr-hit-ii/glue-stick/" << setup << ".json missing";
+    return {};
+  }
   GlueStick g;
-  g.plan = model::GraspPlanFromJson(json, "builtin:dlr-hit-ii/glue-stick/3-finger-top");
+  g.plan = model::GraspPlanFromJson(json, "builtin:dlr-hit-ii/glue-stick/" + setup);
   const TrialResult r = RunTrial(g.hand, g.object, g.plan, strategy, TrialSpec{}, TrialConfig{});
   EXPECT_EQ(r.outcome, TrialOutcome::kSuccess) << ToString(r.outcome) << ": " << r.detail;
   EXPECT_TRUE(r.grasp_completed);
   EXPECT_TRUE(r.lifted);
   EXPECT_GE(r.first_contact_finger, 0);
   EXPECT_GE(r.first_touch_finger, 0);
-  // The torque-based detection cannot precede the physical touch.
+  // The torque-based detection cannot precede the physical touch, and with the 5 σ threshold
+  // it follows it within 0.4 s (the first touch is a light brush at well under 1 N).
   EXPECT_LE(r.first_touch_time_s, r.first_contact_time_s);
+  EXPECT_LT(r.first_contact_time_s, r.first_touch_time_s + 0.4);
   EXPECT_GT(r.lift_start_time_s, r.grasp_complete_time_s - 1e-9);
   EXPECT_NEAR(r.object_rise_m, g.plan.arm.lift_height_m, TrialConfig{}.slip_tolerance_m);
   EXPECT_LT(r.tilt_rad, 0.2);
   EXPECT_LT(r.displacement_before_lift_m, 0.01);
   std::printf(
-      "%s: %s; touch finger %d at %.3f s, detected finger %d at %.3f s, complete at "
-      "%.3f s, displacement %.4f m, rise %.4f m, sim %.2f s, wall %.1f s\n",
-      std::string(executor::ToString(strategy)).c_str(), r.detail.c_str(), r.first_touch_finger,
-      r.first_touch_time_s, r.first_contact_finger, r.first_contact_time_s, r.grasp_complete_time_s,
-      r.displacement_before_lift_m, r.object_rise_m, r.sim_time_s, r.wall_time_s);
+      "%s %s: %s; touch finger %d at %.3f s, detected finger %d at %.3f s, complete at "
+      "%.3f s, displacement %.4f m, rise %.4f m, tilt %.3f rad, peak forces",
+      setup.c_str(), std::string(executor::ToString(strategy)).c_str(), r.detail.c_str(),
+      r.first_touch_finger, r.first_touch_time_s, r.first_contact_finger, r.first_contact_time_s,
+      r.grasp_complete_time_s, r.displacement_before_lift_m, r.object_rise_m, r.tilt_rad);
+  for (double f : r.peak_finger_force_N) std::printf(" %.2f", f);
+  std::printf(" N, sim %.2f s, wall %.1f s\n", r.sim_time_s, r.wall_time_s);
+  return r;
 }
 
 TEST(TrialTest, NonAdaptiveLiftsTheGlueStickAtZeroError) {
-  ExpectLiftsTheGlueStickAtZeroError(executor::Strategy::kNonAdaptive);
+  (void)ExpectLiftsTheGlueStickAtZeroError(executor::Strategy::kNonAdaptive, "3-finger-top");
 }
 
-// Disabled: with the current executor and example plan the adaptive grasp tips the glue stick
-// over right after the first contact (the middle finger strikes it at ≈ 5 N); see the trial
-// helper's report. Enable once that is fixed.
-TEST(TrialTest, DISABLED_AdaptiveLiftsTheGlueStickAtZeroError) {
-  ExpectLiftsTheGlueStickAtZeroError(executor::Strategy::kAdaptive);
+// The adaptive grasp used to tip the glue stick here: with the paper's 100 N·s/m the spring
+// damping alternated by ±140–270 N every 10 ms once the frame switched on (a damping ratio of
+// about 17 through the flexible drives, sampled at 1 kHz) and the fingers struck the object at
+// up to 66 N. With the plan's 5 N·s/m (tools/make_example_plans.cc) the squeeze stays near the
+// springs' 2.2 N preload.
+TEST(TrialTest, AdaptiveLiftsTheGlueStickAtZeroError) {
+  const TrialResult r =
+      ExpectLiftsTheGlueStickAtZeroError(executor::Strategy::kAdaptive, "3-finger-top");
+  for (double f : r.peak_finger_force_N) EXPECT_LT(f, 15.0);
+}
+
+TEST(TrialTest, NonAdaptiveLiftsTheGlueStickAtZeroErrorWithTwoFingers) {
+  (void)ExpectLiftsTheGlueStickAtZeroError(executor::Strategy::kNonAdaptive, "2-finger-top");
+}
+
+TEST(TrialTest, AdaptiveLiftsTheGlueStickAtZeroErrorWithTwoFingers) {
+  const TrialResult r =
+      ExpectLiftsTheGlueStickAtZeroError(executor::Strategy::kAdaptive, "2-finger-top");
+  for (double f : r.peak_finger_force_N) EXPECT_LT(f, 15.0);
+}
+
+// Where the baseline and the adaptive grasp part ways is bounded here by the hand, not the
+// controller: the built-in 3-finger plan's preshape backs the thumb off only 22 mm and the index
+// and middle 12 mm from their contacts (the DLR/HIT II model's thumb meets the fingers only near
+// z_H = 0.17 m, see tools/make_example_plans.cc), so with a 30 mm error towards the thumb the
+// descending arm lands the thumb on the stick before either controller runs: the thumb is forced
+// past its joint limit, and both controllers latch the same fault the moment they start.
+// (A coarse scan, seed 1, on the previous hand model, whose preshape opened 66.5 mm instead of
+// 75 mm: both controllers lift the stick at x = −5, 0, +10, +15, +20 mm and y = +10, +15 mm;
+// both fail at x = −10 mm (the index lands on it in the descent, tipped), x = +30, +40 mm (as
+// here), y = +20 mm (only the thumb and the middle reach it, dropped on the lift) and y = −20 mm
+// (no grasp); no error separated the two controllers.)
+TEST(TrialTest, WithA30mmErrorTheThumbLandsOnTheGlueStickInTheArmDescentForBothControllers) {
+  GlueStick g;
+  TrialSpec spec;
+  spec.error_x_m = 0.03;
+  for (executor::Strategy strategy :
+       {executor::Strategy::kAdaptive, executor::Strategy::kNonAdaptive}) {
+    SCOPED_TRACE(std::string(executor::ToString(strategy)));
+    const TrialResult r = RunTrial(g.hand, g.object, g.plan, strategy, spec, TrialConfig{});
+    EXPECT_EQ(r.outcome, TrialOutcome::kControllerFault) << ToString(r.outcome) << ": " << r.detail;
+    EXPECT_NE(r.detail.find("fault_joint_limit"), std::string::npos) << r.detail;
+    // The thumb (finger 0) touched first, during the arm descent, hard.
+    EXPECT_EQ(r.first_touch_finger, 0);
+    EXPECT_LT(r.first_touch_time_s, g.plan.arm.approach_duration_s);
+    EXPECT_GT(r.peak_finger_force_N[0], 20.0);
+    // The executor faulted on its first cycle, before any contact detection.
+    EXPECT_EQ(r.first_contact_finger, -1);
+    EXPECT_NEAR(r.sim_time_s, g.plan.arm.approach_duration_s, 0.005);
+  }
 }
 
 }  // namespace
