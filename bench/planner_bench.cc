@@ -5,6 +5,11 @@
 //  BM_CollisionCheck / BM_MinimumDistance: the DLR/HIT II over the glue stick standing on the
 //    table, fingers half closed, fingertips 10 mm above the stick: every shape against the
 //    table and the object.
+//  BM_PlanYcb/i: planner::PlanGrasp (auto finger form, auto approach) of the DLR/HIT II for the
+//    i-th YCB mesh (file order by name; all have 16,384 triangles), everything included: mesh
+//    validation and geometry, fingertip workspaces, finger-form choice, contact synthesis, IK,
+//    FCL checks, fingertip paths, springs. Counters: solved (1/0), fingers, checked candidates.
+//  BM_PlanGlueStick: the same for the built-in glue stick, 3 fingers from above.
 // Budget (DESIGN.md): a preshape from a 16k-triangle mesh in ≤ 1 s; the geometry build is the
 // part of it that does not depend on the hand.
 #include <benchmark/benchmark.h>
@@ -23,6 +28,7 @@
 #include "model/kinematics.h"
 #include "planner/collision.h"
 #include "planner/geometry.h"
+#include "planner/plan.h"
 
 namespace {
 
@@ -134,5 +140,58 @@ void BM_MinimumDistance(benchmark::State& state) {
       1e3 * checker.CalcMinimumDistance(scene.q, scene.X_WH, scene.X_WO).distance_m;
 }
 BENCHMARK(BM_MinimumDistance)->Unit(benchmark::kMicrosecond);
+
+// The YCB meshes in file-name order (empty without VSG_YCB_DIR).
+const std::vector<std::filesystem::path>& YcbFiles() {
+  static const std::vector<std::filesystem::path> files = [] {
+    std::vector<std::filesystem::path> f;
+    const char* dir = std::getenv("VSG_YCB_DIR");
+    if (dir == nullptr || !std::filesystem::is_directory(dir)) return f;
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+      if (entry.path().extension() == ".ply") f.push_back(entry.path());
+    }
+    std::sort(f.begin(), f.end());
+    return f;
+  }();
+  return files;
+}
+
+void RunPlan(benchmark::State& state, const vsg::model::Hand& hand,
+             const vsg::model::Object& object, const vsg::planner::PlanRequest& request) {
+  vsg::planner::PlanResult result;
+  for (auto _ : state) {
+    result = vsg::planner::PlanGrasp(hand, object, request);
+    benchmark::DoNotOptimize(result.epsilon);
+  }
+  state.counters["solved"] = result.status == vsg::planner::PlanStatus::kSolved ? 1.0 : 0.0;
+  state.counters["fingers"] =
+      result.plan ? static_cast<double>(result.plan->fingers.size()) : 0.0;
+  state.counters["checked"] = result.candidates_checked;
+  state.SetLabel(std::string(vsg::planner::ToString(result.status)));
+}
+
+void BM_PlanYcb(benchmark::State& state) {
+  const auto& files = YcbFiles();
+  const auto i = static_cast<std::size_t>(state.range(0));
+  if (i >= files.size()) {
+    state.SkipWithError("VSG_YCB_DIR is unset or missing, or has fewer YCB meshes");
+    return;
+  }
+  static const vsg::model::Hand hand = vsg::datasets::LoadHand("dlr-hit-ii").hand;
+  const vsg::model::Object object = vsg::datasets::LoadObject(files[i].string()).object;
+  state.counters["triangles"] = static_cast<double>(object.mesh.triangles.size());
+  RunPlan(state, hand, object, vsg::planner::PlanRequest{});
+}
+BENCHMARK(BM_PlanYcb)->DenseRange(0, 11)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_PlanGlueStick(benchmark::State& state) {
+  static const vsg::model::Hand hand = vsg::datasets::LoadHand("dlr-hit-ii").hand;
+  const vsg::model::Object object = vsg::datasets::LoadObject("glue-stick").object;
+  vsg::planner::PlanRequest request;
+  request.fingers = vsg::planner::FingerForm::kThree;
+  request.approach = vsg::planner::ApproachSide::kTop;
+  RunPlan(state, hand, object, request);
+}
+BENCHMARK(BM_PlanGlueStick)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 }  // namespace

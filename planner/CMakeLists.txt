@@ -3,12 +3,16 @@ find_package(CGAL REQUIRED)
 # CGAL is found in datasets/ first, so its module path is not set here: include by path.
 include(${CGAL_DIR}/CGAL_Eigen3_support.cmake)
 find_package(fcl REQUIRED)
+find_package(ompl REQUIRED)
 
 vsg_add_module(planner
-  SOURCES quality.cc quality_hull.cc quality_qhull.cc geometry.cc collision.cc ik.cc
-  HEADERS quality.h geometry.h collision.h ik.h
+  SOURCES quality.cc quality_hull.cc quality_qhull.cc geometry.cc collision.cc ik.cc springs.cc
+          approach.cc plan.cc
+  HEADERS quality.h geometry.h collision.h ik.h springs.h approach.h plan.h
   PUBLIC_DEPS vsgrasp::model
-  PRIVATE_DEPS Qhull::qhull_r CGAL::CGAL CGAL::Eigen3_support fcl)
+  PRIVATE_DEPS Qhull::qhull_r CGAL::CGAL CGAL::Eigen3_support fcl ${OMPL_LIBRARIES})
+# OMPL 1.5's headers are not -Wpedantic clean: include them as system headers.
+target_include_directories(vsg_planner SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 # The expanding polytope is the grasp planner's hot loop (DESIGN.md budget: >= 20,000 ε/s); its
 # small fixed-size loops gain ~10 % from -O3 over the project's -O2.
 set_source_files_properties(quality_hull.cc PROPERTIES

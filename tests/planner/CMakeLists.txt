@@ -6,3 +6,15 @@ vsg_add_test(planner_quality_command_test
 vsg_add_test(planner_geometry_test SOURCES geometry_test.cc LIBS vsgrasp::planner vsgrasp::datasets)
 vsg_add_test(planner_collision_test SOURCES collision_test.cc LIBS vsgrasp::planner vsgrasp::datasets)
 vsg_add_test(planner_ik_test SOURCES ik_test.cc LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)
+vsg_add_test(planner_plan_test SOURCES plan_test.cc
+  LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::executor vsgrasp::model)
+vsg_add_test(planner_plan_ycb_test SOURCES plan_ycb_test.cc
+  LIBS vsgrasp::planner vsgrasp::datasets LABELS slow)
+# The `vsgrasp plan` command body, compiled into its test (the cli target is an executable).
+find_package(CLI11 REQUIRED)
+vsg_add_test(planner_plan_command_test
+  SOURCES plan_command_test.cc ${PROJECT_SOURCE_DIR}/cli/plan_command.cc
+  LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::executor nlohmann_json::nlohmann_json CLI11::CLI11)
+if(TARGET planner_plan_command_test)
+  target_compile_definitions(planner_plan_command_test PRIVATE VSG_VERSION="${PROJECT_VERSION}")
+endif()

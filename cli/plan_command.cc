@@ -1,0 +1,189 @@
+// `vsgrasp plan`: a precision grasp plan for a hand and an object.
+
+#include "cli/plan_command.h"
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "cli/commands.h"
+#include "datasets/catalogue.h"
+#include "model/grasp_plan.h"
+#include "planner/plan.h"
+
+namespace vsg::cli {
+namespace {
+
+std::string Fixed(double v, const char* format) {
+  char b[64];
+  std::snprintf(b, sizeof b, format, v);
+  return b;
+}
+
+nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+}  // namespace
+
+int RunPlanCommand(const PlanOptions& options, std::ostream& out) {
+  planner::PlanRequest request;
+  request.fingers = planner::FingerFormFromString(options.fingers);
+  request.approach = planner::ApproachSideFromString(options.approach);
+  if (options.friction) request.friction = *options.friction;
+  if (options.damping_ratio) request.springs.thumb_damping_ratio = *options.damping_ratio;
+  request.timeout_s = options.timeout_s;
+  datasets::ObjectOptions object_options;
+  if (options.friction) object_options.friction = *options.friction;
+  const datasets::LoadedHand hand = datasets::LoadHand(options.hand);
+  const datasets::LoadedObject object = datasets::LoadObject(options.object, object_options);
+  request.hand_asset = {hand.name, hand.sha256};
+  request.object_asset = {object.name, object.sha256};
+  request.planner_version = std::string("vsgrasp ") + VSG_VERSION;
+  request.Validate();
+  const planner::PlanResult result = planner::PlanGrasp(hand.hand, object.object, request);
+
+  if (result.plan && !options.output.empty()) {
+    const std::string text = model::ToJson(*result.plan);
+    std::ofstream file(options.output, std::ios::binary | std::ios::trunc);
+    file << text;
+    file.close();
+    if (!file) throw std::invalid_argument("plan output '" + options.output + "': cannot write");
+  }
+  if (options.json) {
+    nlohmann::json j;
+    j["status"] = std::string(planner::ToString(result.status));
+    j["message"] = result.message;
+    j["finger_form"] = {{"reason", result.finger_form.reason},
+                        {"object_width_m", result.finger_form.object_width_m},
+                        {"hand_opening_m", result.finger_form.hand_opening_m},
+                        {"order", result.finger_form.order}};
+    j["elapsed_s"] = result.elapsed_s;
+    j["cpu_s"] = result.cpu_s;
+    j["candidates_checked"] = result.candidates_checked;
+    if (result.plan) {
+      const model::GraspPlan& p = *result.plan;
+      j["approach"] = p.approach;
+      j["epsilon"] = p.quality.epsilon;
+      j["volume"] = p.quality.volume;
+      j["force_closure"] = p.quality.force_closure;
+      j["convention"] = p.quality.convention;
+      j["ik_residual_m"] = result.ik_residual_m;
+      j["cage_tolerance_m"] = result.cage_tolerance_m;
+      j["mean_cage_tolerance_m"] = result.mean_cage_tolerance_m;
+      j["preshape_opening_m"] = result.preshape_opening_m;
+      nlohmann::json fingers = nlohmann::json::array();
+      for (const model::PlannedFinger& f : p.fingers) {
+        fingers.push_back({{"name", f.name},
+                           {"contact_point_H_m", Vec(f.contact_point_H_m)},
+                           {"contact_normal_H", Vec(f.contact_normal_H)}});
+      }
+      j["fingers"] = fingers;
+      nlohmann::json springs = nlohmann::json::array();
+      for (std::size_t i = 0; i < p.thumb_springs.size(); ++i) {
+        const model::ThumbSpring& s = p.thumb_springs[i];
+        springs.push_back({{"finger", s.finger},
+                           {"rest_length_m", s.rest_length_m},
+                           {"stiffness_N_per_m", s.stiffness_N_per_m},
+                           {"damping_N_s_per_m", s.damping_N_s_per_m},
+                           {"damping_ratio", result.thumb_damping_ratio[i]},
+                           {"effective_mass_kg", result.effective_mass_kg[i]}});
+      }
+      j["thumb_springs"] = springs;
+      nlohmann::json col = nlohmann::json::array();
+      for (const model::CollisionSpring& s : p.collision_springs) {
+        col.push_back({{"finger_a", s.finger_a},
+                       {"finger_b", s.finger_b},
+                       {"safe_distance_m", s.safe_distance_m},
+                       {"stiffness_N_per_m", s.stiffness_N_per_m},
+                       {"damping_N_s_per_m", s.damping_N_s_per_m}});
+      }
+      j["collision_springs"] = col;
+      j["contact_threshold_N_m"] = p.contact_detection.threshold_N_m;
+      j["rationale"] = p.rationale;
+      if (!options.output.empty()) j["output"] = options.output;
+    } else {
+      nlohmann::json rej = nlohmann::json::array();
+      for (const auto& [why, count] : result.rejections)
+        rej.push_back({{"reason", why}, {"count", count}});
+      j["rejections"] = rej;
+    }
+    out << j.dump(2) << "\n";
+  } else {
+    out << "status: " << planner::ToString(result.status) << "\n" << result.message << "\n";
+    out << "finger form: " << result.finger_form.reason << "\n";
+    if (result.plan) {
+      const model::GraspPlan& p = *result.plan;
+      out << "approach: " << p.approach << "\n";
+      for (const model::PlannedFinger& f : p.fingers) {
+        out << "  " << f.name << ": contact (" << Fixed(1e3 * f.contact_point_H_m.x(), "%.1f")
+            << ", " << Fixed(1e3 * f.contact_point_H_m.y(), "%.1f") << ", "
+            << Fixed(1e3 * f.contact_point_H_m.z(), "%.1f") << ") mm in H, normal ("
+            << Fixed(f.contact_normal_H.x(), "%.3f") << ", "
+            << Fixed(f.contact_normal_H.y(), "%.3f") << ", "
+            << Fixed(f.contact_normal_H.z(), "%.3f") << ")\n";
+      }
+      out << "epsilon: " << p.quality.epsilon
+          << " (force closure: " << (p.quality.force_closure ? "yes" : "no") << "; "
+          << p.quality.convention << ")\n";
+      out << "IK residual " << Fixed(1e3 * result.ik_residual_m, "%.4f") << " mm; cage tolerance "
+          << Fixed(1e3 * result.cage_tolerance_m, "%.1f") << " mm (mean "
+          << Fixed(1e3 * result.mean_cage_tolerance_m, "%.1f") << " mm); preshape opening "
+          << Fixed(1e3 * result.preshape_opening_m, "%.1f") << " mm\n";
+      for (std::size_t i = 0; i < p.thumb_springs.size(); ++i) {
+        const model::ThumbSpring& s = p.thumb_springs[i];
+        out << "thumb spring thumb-" << s.finger << ": rest "
+            << Fixed(1e3 * s.rest_length_m, "%.1f") << " mm, K " << s.stiffness_N_per_m
+            << " N/m, D " << Fixed(s.damping_N_s_per_m, "%.3g") << " N s/m ("
+            << Fixed(result.thumb_damping_ratio[i], "%.3g") << " x critical)\n";
+      }
+      for (const model::CollisionSpring& s : p.collision_springs) {
+        out << "collision spring " << s.finger_a << "-" << s.finger_b << ": l_safe "
+            << Fixed(1e3 * s.safe_distance_m, "%.1f") << " mm, K " << s.stiffness_N_per_m
+            << " N/m, D " << Fixed(s.damping_N_s_per_m, "%.3g") << " N s/m\n";
+      }
+      out << "contact threshold " << p.contact_detection.threshold_N_m << " N m\n";
+      out << "why: " << p.rationale << "\n";
+      if (!options.output.empty()) out << "wrote " << options.output << "\n";
+    } else {
+      for (const auto& [why, count] : result.rejections)
+        out << "  " << count << " x " << why << "\n";
+    }
+    out << "planning time " << Fixed(result.cpu_s, "%.3f") << " s CPU, "
+        << Fixed(result.elapsed_s, "%.3f") << " s wall\n";
+  }
+  return result.status == planner::PlanStatus::kSolved ? kExitOk : kExitFailed;
+}
+
+void AddPlanCommand(CLI::App& app, std::function<int()>& run) {
+  auto options = std::make_shared<PlanOptions>();
+  auto friction = std::make_shared<double>(0.0);
+  auto zeta = std::make_shared<double>(0.0);
+  CLI::App* sub = app.add_subcommand(
+      "plan",
+      "Plan a precision grasp (contacts, preshape, approach paths, virtual springs) for a "
+      "hand and an object; prints the grasp, epsilon, the springs and why");
+  sub->add_option("--hand", options->hand, "Built-in hand name or URDF file")->required();
+  sub->add_option("--object", options->object, "Built-in object name or mesh file")->required();
+  sub->add_option("--fingers", options->fingers, "Finger form: auto, 2, 3 or 5")
+      ->check(CLI::IsMember({"auto", "2", "3", "5"}));
+  sub->add_option("--approach", options->approach, "Approach: auto, top or side")
+      ->check(CLI::IsMember({"auto", "top", "side"}));
+  sub->add_option("--friction", *friction, "Friction coefficient (default: the object's)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--damping-ratio", *zeta,
+                  "Thumb-spring damping ratio (default: the paper's fixed 100 N s/m)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--timeout-s", options->timeout_s,
+                  "Wall-clock planning budget [s] (default 10); then the status is timeout");
+  sub->add_option("-o,--output", options->output, "Write the GraspPlan JSON here");
+  sub->add_flag("--json", options->json, "Machine-readable JSON summary on stdout");
+  sub->callback([options, friction, zeta, sub, &run] {
+    if (sub->count("--friction") > 0) options->friction = *friction;
+    if (sub->count("--damping-ratio") > 0) options->damping_ratio = *zeta;
+    run = [options] { return RunPlanCommand(*options, std::cout); };
+  });
+}
+
+}  // namespace vsg::cli

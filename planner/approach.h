@@ -1,0 +1,71 @@
+#pragma once
+/// @file
+/// Approach paths of the fingertips from the preshape to the contacts, collision-checked with
+/// FCL (planner/collision.h), and their timing for the executor (GraspPlan approach paths).
+///
+/// A path is first tried as the straight line of every participating fingertip-sphere centre
+/// in H (what the executor's Cartesian impedance follows best), by IK continued point by point
+/// at `cartesian_step_m`. When that line leaves the workspace, jumps IK branch or makes a link
+/// touch the object or the table, the joint-space path of the participating fingers is planned
+/// with OMPL's RRT-Connect (J. J. Kuffner, S. M. LaValle, "RRT-connect: an efficient approach
+/// to single-query path planning", ICRA 2000) in the box of the joint limits, with FCL as the
+/// state validity checker, then shortcut-simplified (OMPL PathSimplifier). Either path is
+/// checked again at PathResolution samples before it is returned.
+///
+/// Timing: the path is sampled at `num_points` instants over its duration with the smooth
+/// profile s(u) = 3u² − 2u³ (zero speed at both ends); the duration is the longest fingertip
+/// path length divided by max_speed_m_per_s, at least min_duration_s.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "model/grasp_plan.h"
+#include "model/hand.h"
+#include "model/types.h"
+#include "planner/collision.h"
+#include "planner/ik.h"
+
+namespace vsg::planner {
+
+/// Parameters of PlanFingertipApproach.
+struct ApproachConfig {
+  double cartesian_step_m{0.001};      ///< > 0: IK step along the straight line
+  double max_joint_jump_rad{0.15};     ///< > 0: larger between two steps = another IK branch
+  double ompl_time_s{0.2};             ///< > 0: RRT-Connect time limit
+  std::uint32_t ompl_seed{20160101u};  ///< OMPL's global seed (set once per process)
+  PathResolution resolution;           ///< collision samples along the result
+  double max_speed_m_per_s{0.05};      ///< > 0: fingertip speed that sets the duration
+  double min_duration_s{0.5};          ///< > 0
+  int num_points{9};                   ///< ≥ 2 timed points per finger
+  /// @throws std::invalid_argument "ApproachConfig: FIELD = VALUE must be …".
+  void Validate() const;
+};
+
+/// The fingertip approach of the participating fingers.
+struct FingertipApproach {
+  bool solved{false};
+  bool straight{false};  ///< the straight-line path was used (else OMPL's)
+  /// Joint configurations along the path (all coordinates), start = preshape, end = contact.
+  std::vector<model::HandVector> q_path;
+  /// Per participating finger (request order), the timed sphere-centre path in H.
+  std::vector<std::vector<model::PathPoint>> paths;
+  double duration_s{0.0};
+  int samples_checked{0};
+  std::string message;  ///< why it failed, or which method succeeded
+};
+
+/// Plans the fingertip paths of `fingers` (indices into Hand::fingers()) from q_preshape to
+/// q_contact with the hand base at X_WH and the object at X_WO; the fingertip spheres of
+/// `fingers` may touch the object (within query.contact_tolerance_m). Coordinates of other
+/// fingers stay at q_preshape.
+/// @throws std::invalid_argument for an invalid config, wrong sizes or finger indices.
+FingertipApproach PlanFingertipApproach(HandCollisionChecker& checker, InverseKinematics& ik,
+                                        const std::vector<int>& fingers,
+                                        const model::HandVector& q_preshape,
+                                        const model::HandVector& q_contact,
+                                        const Eigen::Isometry3d& X_WH,
+                                        const Eigen::Isometry3d& X_WO,
+                                        const ApproachConfig& config = {});
+
+}  // namespace vsg::planner

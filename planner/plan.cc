@@ -1,0 +1,1296 @@
+#include "planner/plan.h"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <ctime>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+#include <utility>
+
+#include "model/kinematics.h"
+#include "model/sha256.h"
+#include "planner/collision.h"
+#include "planner/ik.h"
+#include "planner/quality.h"
+
+namespace vsg::planner {
+namespace {
+
+using Eigen::Isometry3d;
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using model::HandVector;
+using Clock = std::chrono::steady_clock;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kVoxel_m = 0.004;     // fingertip workspace voxels
+constexpr double kMaxCage_m = 0.06;    // cage tolerance cap (the paper's ±60 mm grid)
+constexpr double kCageScale_m = 0.02;  // tolerance that counts as much as the best ε
+constexpr double kMinFacing = 0.5;     // cos 60°: contact normal vs the finger's closing ray
+constexpr double kBackOffStep_m = 0.002;
+constexpr double kTouchGapTolerance_m = 0.001;
+constexpr int kPlacementsTried = 4;
+
+std::string Mm(double metres) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f", metres * 1000.0);
+  return b;
+}
+std::string Num(double v, const char* format = "%.3g") {
+  char b[48];
+  std::snprintf(b, sizeof b, format, v);
+  return b;
+}
+
+void RequirePositive(const char* field, double value) {
+  if (!std::isfinite(value) || value <= 0.0) {
+    std::ostringstream s;
+    s << "PlanRequest: " << field << " = " << value << " must be finite and positive";
+    throw std::invalid_argument(s.str());
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Fingertip workspaces, sampled on a grid of each finger's coordinates and voxelised.
+
+struct Workspace {
+  std::vector<Vector3d> p_H;
+  std::vector<HandVector> q;   // full vectors (other fingers at the mid configuration)
+  std::vector<double> margin;  // smallest normalised distance to a limit
+  std::unordered_map<std::int64_t, int> voxel;  // voxel → sample with the largest margin
+  std::vector<std::int64_t> keys;               // occupied voxels, in insertion order
+
+  static std::int64_t Key(int ix, int iy, int iz) {
+    return (static_cast<std::int64_t>(ix + (1 << 20)) << 42) |
+           (static_cast<std::int64_t>(iy + (1 << 20)) << 21) |
+           static_cast<std::int64_t>(iz + (1 << 20));
+  }
+  static std::array<int, 3> Cell(const Vector3d& p) {
+    return {static_cast<int>(std::floor(p.x() / kVoxel_m)),
+            static_cast<int>(std::floor(p.y() / kVoxel_m)),
+            static_cast<int>(std::floor(p.z() / kVoxel_m))};
+  }
+  static Vector3d Centre(std::int64_t key) {
+    const std::int64_t m = (1 << 21) - 1;
+    const int iz = static_cast<int>(key & m) - (1 << 20);
+    const int iy = static_cast<int>((key >> 21) & m) - (1 << 20);
+    const int ix = static_cast<int>((key >> 42) & m) - (1 << 20);
+    return kVoxel_m * Vector3d(ix + 0.5, iy + 0.5, iz + 0.5);
+  }
+  int Find(const Vector3d& p) const {
+    const auto c = Cell(p);
+    const auto it = voxel.find(Key(c[0], c[1], c[2]));
+    return it == voxel.end() ? -1 : it->second;
+  }
+  // The sample nearest to p among the voxel of p and its 26 neighbours, or −1.
+  int Nearest(const Vector3d& p) const {
+    const auto c = Cell(p);
+    int best = -1;
+    double best_d = std::numeric_limits<double>::infinity();
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          const auto it = voxel.find(Key(c[0] + dx, c[1] + dy, c[2] + dz));
+          if (it == voxel.end()) continue;
+          const double d = (p_H[static_cast<std::size_t>(it->second)] - p).squaredNorm();
+          if (d < best_d) {
+            best_d = d;
+            best = it->second;
+          }
+        }
+    return best;
+  }
+  int Count27(const Vector3d& p) const {
+    const auto c = Cell(p);
+    int n = 0;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) n += voxel.count(Key(c[0] + dx, c[1] + dy, c[2] + dz));
+    return n;
+  }
+};
+
+Workspace SampleWorkspace(const model::Hand& hand, model::HandKinematics& kin,
+                          const InverseKinematics& ik, int f, const HandVector& q_mid) {
+  const model::Finger& finger = hand.fingers()[static_cast<std::size_t>(f)];
+  const int n = finger.num_coordinates;
+  const int levels = n <= 3 ? 16 : 8;
+  int total = 1;
+  for (int i = 0; i < n; ++i) total *= levels;
+  Workspace w;
+  HandVector q = q_mid;
+  for (int s = 0; s < total; ++s) {
+    int rest = s;
+    double margin = 1.0;
+    for (int i = 0; i < n; ++i) {
+      const int k = finger.first_coordinate + i;
+      const int level = rest % levels;
+      rest /= levels;
+      const double u = (level + 0.5) / levels;
+      q[k] = ik.lower_limits()[k] + u * (ik.upper_limits()[k] - ik.lower_limits()[k]);
+      margin = std::min(margin, std::min(u, 1.0 - u));
+    }
+    kin.Update(q);
+    const int index = static_cast<int>(w.p_H.size());
+    w.p_H.push_back(kin.p_HS(f));
+    w.q.push_back(q);
+    w.margin.push_back(margin);
+    const auto c = Workspace::Cell(kin.p_HS(f));
+    const std::int64_t key = Workspace::Key(c[0], c[1], c[2]);
+    const auto [it, inserted] = w.voxel.emplace(key, index);
+    if (inserted) {
+      w.keys.push_back(key);
+    } else if (margin > w.margin[static_cast<std::size_t>(it->second)]) {
+      it->second = index;
+    }
+  }
+  return w;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+// Grasp frame G of the hand for a finger set, in H: z the palm normal (the mean direction the
+// non-thumb fingers extend in, base joint → fingertip sphere, with every coordinate at 0 clamped
+// into its limits, i.e. straight), x from the fingers' base joints to the thumb's, perpendicular
+// to z. (The workspaces' centroids or a mid configuration do not do: the thumb can cross over
+// the fingers there.)
+Matrix3d GraspFrameInHand(const model::Hand& hand, const InverseKinematics& ik,
+                          const std::vector<int>& fingers) {
+  model::HandKinematics kin(hand);
+  const HandVector q0 = HandVector::Zero(hand.num_coordinates())
+                            .cwiseMax(ik.lower_limits())
+                            .cwiseMin(ik.upper_limits());
+  kin.Update(q0);
+  auto base = [&](int f) {
+    const int j = hand.fingers()[static_cast<std::size_t>(f)].chain.front();
+    return Vector3d(kin.X_HL(hand.joints()[static_cast<std::size_t>(j)].child_link).translation());
+  };
+  Vector3d z = Vector3d::Zero(), p_f = Vector3d::Zero();
+  for (std::size_t i = 1; i < fingers.size(); ++i) {
+    z += (kin.p_HS(fingers[i]) - base(fingers[i])).normalized();
+    p_f += base(fingers[i]);
+  }
+  z.normalize();
+  p_f /= static_cast<double>(fingers.size() - 1);
+  Vector3d x = base(fingers[0]) - p_f;
+  x -= x.dot(z) * z;
+  if (x.norm() < 1e-9) x = z.unitOrthogonal();
+  x.normalize();
+  Matrix3d R;
+  R.col(0) = x;
+  R.col(1) = z.cross(x);
+  R.col(2) = z;
+  return R;
+}
+
+struct Candidate {
+  std::string approach;  // "top" / "side"
+  double yaw_rad{0.0};
+  double height_m{0.0};   // grasp centre height in W
+  double spread{0.0};     // azimuth spread [rad] (top) or finger spacing [m] (side)
+  double pitch_rad{0.0};  // hand tilt about y_G relative to the approach
+  Matrix3d R_WG{Matrix3d::Identity()};
+  Vector3d c_W{Vector3d::Zero()};
+  // Per plan finger (thumb first, hand order):
+  std::vector<Vector3d> contact_W, normal_out_W, touch_W;
+  double epsilon{0.0};
+  double antipodality{0.0};
+  double rank{0.0};
+};
+
+struct Feasible {
+  Candidate c;
+  Isometry3d X_WH{Isometry3d::Identity()};
+  HandVector q_touch, q_pre;
+  double ik_residual_m{0.0};
+  FingertipApproach paths;
+  double cage_min_m{0.0}, cage_mean_m{0.0};
+  double opening_m{0.0};
+  double clearance_m{0.0};
+  std::vector<double> back_off_m, tilt_deg;
+  std::vector<std::string> parked;
+  double score{0.0};
+};
+
+class Planner {
+ public:
+  Planner(const model::Hand& hand, const model::Object& object, const PlanRequest& request,
+          const ObjectGeometry& geometry, double width_m, std::vector<Workspace> workspace,
+          Clock::time_point start)
+      : width_m_(width_m),
+        hand_(hand),
+        object_(object),
+        request_(request),
+        geometry_(geometry),
+        start_(start),
+        kin_(hand),
+        ik_(hand, FastIk(request)),
+        march_(hand, MarchIk(request)),
+        checker_(hand, geometry) {
+    friction_ = request.friction.value_or(object.friction);
+    const Vector3d c_O = geometry.principal_axes().p_OCm_m;
+    X_WO_.translation() = Vector3d(-c_O.x(), -c_O.y(), -geometry.min_corner_m().z());
+    height_m_ = geometry.max_corner_m().z() - geometry.min_corner_m().z();
+    com_W_ = X_WO_ * c_O;
+    q_mid_ = 0.5 * (ik_.lower_limits() + ik_.upper_limits());
+    workspace_ = std::move(workspace);
+  }
+
+  const Isometry3d& X_WO() const { return X_WO_; }
+  double friction() const { return friction_; }
+  bool TimedOut() const {
+    return std::chrono::duration<double>(Clock::now() - start_).count() > request_.timeout_s;
+  }
+  int generated() const { return generated_; }
+  std::map<std::string, int>& rejections() { return rejections_; }
+  int checked() const { return checked_; }
+  int samples() const { return samples_; }
+  const std::vector<Workspace>& workspace() const { return workspace_; }
+  Matrix3d GraspFrame(const std::vector<int>& fingers) const {
+    return GraspFrameInHand(hand_, ik_, fingers);
+  }
+
+  static IkConfig MarchIk(const PlanRequest& r) {
+    IkConfig c = FastIk(r);
+    c.num_restarts = 0;
+    c.max_iterations = 40;
+    return c;
+  }
+  static IkConfig FastIk(const PlanRequest& r) {
+    IkConfig c;
+    c.tolerance_m = std::min(r.ik_tolerance_m, 1e-5);
+    c.max_iterations = 60;
+    c.num_restarts = 2;
+    return c;
+  }
+
+  // Fingers of an n-finger set: the thumb and the first n − 1 other fingers, hand order.
+  std::vector<int> FingerSet(int n) const {
+    std::vector<int> f{0};
+    for (int i = 1; i < hand_.num_fingers() && static_cast<int>(f.size()) < n; ++i) f.push_back(i);
+    return f;
+  }
+
+  std::vector<Candidate> Generate(const std::vector<int>& fingers, const std::string& approach,
+                                  const Matrix3d& R_HG);
+  std::optional<Feasible> Check(const Candidate& c, const std::vector<int>& fingers,
+                                const Matrix3d& R_HG, std::string* why);
+
+ private:
+  bool Ray(const Vector3d& origin_W, const Vector3d& dir_W, Vector3d* p_W, Vector3d* n_W) const;
+  void CageTolerance(Feasible* f, const std::vector<int>& fingers) const;
+
+  double width_m_;
+  const model::Hand& hand_;
+  const model::Object& object_;
+  const PlanRequest& request_;
+  const ObjectGeometry& geometry_;
+  Clock::time_point start_;
+  model::HandKinematics kin_;
+  InverseKinematics ik_;
+  InverseKinematics march_;  // continuation along paths: no random restarts
+  HandCollisionChecker checker_;
+  std::vector<Workspace> workspace_;
+  Isometry3d X_WO_{Isometry3d::Identity()};
+  Vector3d com_W_{Vector3d::Zero()};
+  HandVector q_mid_;
+  double height_m_{0.0};
+  double friction_{0.5};
+  int generated_{0}, checked_{0}, samples_{0};
+  std::map<std::string, int> rejections_;
+};
+
+bool Planner::Ray(const Vector3d& origin_W, const Vector3d& dir_W, Vector3d* p_W,
+                  Vector3d* n_W) const {
+  const Isometry3d X_OW = X_WO_.inverse();
+  const std::optional<RayHit> hit = geometry_.CastRay(X_OW * origin_W, X_OW.linear() * dir_W);
+  if (!hit || !hit->entering) return false;
+  *p_W = X_WO_ * hit->p_O_m;
+  *n_W = X_WO_.linear() * hit->normal_O;
+  return true;
+}
+
+std::vector<Candidate> Planner::Generate(const std::vector<int>& fingers,
+                                         const std::string& approach, const Matrix3d& R_HG) {
+  const int n = static_cast<int>(fingers.size());
+  const double reach = (geometry_.max_corner_m() - geometry_.min_corner_m()).norm() + 0.05;
+  const double r_max = [&] {
+    double r = 0.0;
+    for (int f : fingers)
+      r = std::max(r, hand_.fingers()[static_cast<std::size_t>(f)].sphere_radius_m);
+    return r;
+  }();
+  std::vector<double> heights;
+  std::vector<double> spreads;
+  if (approach == "top") {
+    for (double d : {0.015, 0.022, 0.030, 0.040}) {
+      if (d < 0.8 * height_m_) heights.push_back(height_m_ - d);
+    }
+    if (heights.empty()) heights.push_back(0.5 * height_m_);
+    // Neighbouring fingertips l_safe apart on a circle of radius width/2 + r: angular step Δ,
+    // the outermost fingers (m − 1) Δ / 2 from the opposite of the thumb.
+    const double l_safe = 2 * r_max + request_.springs.collision_margin_m;
+    const double r_eff = 0.5 * width_m_ + r_max;
+    const double step = 2 * std::asin(std::min(1.0, l_safe / (2 * r_eff)));
+    if (n == 2) spreads = {0.0};
+    for (double scale : {1.05, 1.2, 0.9}) {
+      if (n >= 3) spreads.push_back(std::min(80 * kDeg, scale * 0.5 * (n - 2) * step));
+    }
+  } else {
+    const double spacing0 = 2 * r_max + request_.springs.collision_margin_m + 0.002;
+    if (n == 2) spreads = {0.0};
+    if (n >= 3) spreads = {spacing0, spacing0 + 0.005};
+    for (double u : {0.5, 0.65, 0.35, 0.8}) {
+      const double z = u * height_m_;
+      const double half_stack = 0.5 * (n - 2) * (n >= 3 ? spreads.back() : 0.0);
+      if (z - half_stack > r_max + 0.01 && z + half_stack < height_m_ - 0.003) heights.push_back(z);
+    }
+  }
+  std::vector<Candidate> out;
+  for (double pitch : {0.0, 20 * kDeg, -20 * kDeg}) {
+    for (double spread : spreads) {
+      for (double h : heights) {
+        for (int k = 0; k < 12; ++k) {
+          Candidate c;
+          c.pitch_rad = pitch;
+          c.approach = approach;
+          c.yaw_rad = k * 30 * kDeg;
+          c.height_m = h;
+          c.spread = spread;
+          const Vector3d dir(std::cos(c.yaw_rad), std::sin(c.yaw_rad), 0.0);
+          if (approach == "top") {
+            c.R_WG.col(2) = Vector3d(0, 0, -1);
+            c.R_WG.col(0) = dir;
+          } else {
+            c.R_WG.col(2) = dir;
+            c.R_WG.col(0) = Vector3d(-dir.y(), dir.x(), 0.0);
+          }
+          c.R_WG.col(1) = c.R_WG.col(2).cross(c.R_WG.col(0));
+          c.c_W = Vector3d(com_W_.x(), com_W_.y(), h);
+          const Vector3d x = c.R_WG.col(0), y = c.R_WG.col(1);
+          // Slots: thumb, then the other fingers by decreasing y_G; each plan finger takes the slot
+          // of its rank in y_G at the mid configuration.
+          std::vector<std::pair<Vector3d, Vector3d>> slots;  // ray origin, direction
+          slots.emplace_back(c.c_W + reach * x, -x);
+          const int m = n - 1;
+          for (int s = 0; s < m; ++s) {
+            const double w = m == 1 ? 0.0 : 0.5 * (m - 1) - s;  // +… −, decreasing
+            if (approach == "top") {
+              const double a = std::numbers::pi - (m == 1 ? 0.0 : w / (0.5 * (m - 1))) * spread;
+              const Vector3d radial = std::cos(a) * x + std::sin(a) * y;
+              slots.emplace_back(c.c_W + reach * radial, -radial);
+            } else {
+              slots.emplace_back(c.c_W + w * spread * y - reach * x, x);
+            }
+          }
+          // Rank the non-thumb fingers by y_G (in H at the mid configuration).
+          kin_.Update(q_mid_);
+          std::vector<int> order(static_cast<std::size_t>(m));
+          for (int i = 0; i < m; ++i) order[static_cast<std::size_t>(i)] = i + 1;
+          std::sort(order.begin(), order.end(), [&](int a, int b) {
+            return R_HG.col(1).dot(kin_.p_HS(fingers[static_cast<std::size_t>(a)])) >
+                   R_HG.col(1).dot(kin_.p_HS(fingers[static_cast<std::size_t>(b)]));
+          });
+          std::vector<int> slot_of(static_cast<std::size_t>(n), 0);
+          for (int s = 0; s < m; ++s)
+            slot_of[static_cast<std::size_t>(order[static_cast<std::size_t>(s)])] = s + 1;
+          c.contact_W.resize(static_cast<std::size_t>(n));
+          c.normal_out_W.resize(static_cast<std::size_t>(n));
+          c.touch_W.resize(static_cast<std::size_t>(n));
+          bool ok = true;
+          for (int i = 0; i < n && ok; ++i) {
+            const auto& [o, d] =
+                slots[static_cast<std::size_t>(slot_of[static_cast<std::size_t>(i)])];
+            Vector3d p, nrm;
+            ok = Ray(o, d, &p, &nrm) && -d.dot(nrm) >= kMinFacing;
+            if (!ok) break;
+            const double r =
+                hand_.fingers()[static_cast<std::size_t>(fingers[static_cast<std::size_t>(i)])]
+                    .sphere_radius_m;
+            const Vector3d touch = p + r * nrm;
+            // The sphere must not cut into the surface elsewhere (concave parts).
+            const ClosestPoint cp = geometry_.FindClosestPoint(X_WO_.inverse() * touch);
+            ok = cp.signed_distance_m >= r - 2e-4 && touch.z() > r;
+            c.contact_W[static_cast<std::size_t>(i)] = p;
+            c.normal_out_W[static_cast<std::size_t>(i)] = nrm;
+            c.touch_W[static_cast<std::size_t>(i)] = touch;
+          }
+          ++generated_;
+          if (!ok) continue;
+          std::vector<ContactPoint> contacts;
+          for (int i = 0; i < n; ++i) {
+            const Vector3d nin = -c.normal_out_W[static_cast<std::size_t>(i)];
+            contacts.push_back(
+                {c.contact_W[static_cast<std::size_t>(i)], nin, nin.unitOrthogonal()});
+          }
+          QualityConfig qc;
+          qc.friction = friction_;
+          qc.torque_scale_m = geometry_.torque_scale_m();
+          qc.center_of_mass_m = com_W_;
+          qc.compute_volume = false;
+          c.epsilon = CalcGraspQuality(contacts, qc).epsilon;
+          double anti = 1.0;
+          for (int i = 1; i < n; ++i) {
+            const Vector3d line =
+                (c.contact_W[static_cast<std::size_t>(i)] - c.contact_W[0]).normalized();
+            anti = std::min({anti, -c.normal_out_W[0].dot(line),
+                             c.normal_out_W[static_cast<std::size_t>(i)].dot(line)});
+          }
+          c.antipodality = anti;
+          c.rank = n == 2 ? anti : c.epsilon + 1e-3 * anti;
+          // A rotated copy of a grasp already listed (a symmetric object) adds nothing.
+          bool duplicate = false;
+          for (const Candidate& o : out) {
+            if (o.pitch_rad != c.pitch_rad) continue;
+            double d = 0.0;
+            for (int i = 0; i < n; ++i) {
+              const auto ii = static_cast<std::size_t>(i);
+              d = std::max(d, (c.R_WG.transpose() * (c.touch_W[ii] - c.c_W) -
+                               o.R_WG.transpose() * (o.touch_W[ii] - o.c_W))
+                                  .norm());
+              d = std::max(d, (c.R_WG.transpose() * c.normal_out_W[ii] -
+                               o.R_WG.transpose() * o.normal_out_W[ii])
+                                      .norm() *
+                                  0.01);
+            }
+            if (d < 0.001) {
+              duplicate = true;
+              break;
+            }
+          }
+          if (!duplicate) out.push_back(std::move(c));
+        }
+      }
+    }
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.rank > b.rank + 1e-12; });
+  return out;
+}
+
+std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int>& fingers,
+                                       const Matrix3d& R_HG, std::string* why) {
+  ++checked_;
+  const int n = static_cast<int>(fingers.size());
+  const Matrix3d R_WH = c.R_WG *
+                        Eigen::AngleAxisd(c.pitch_rad, Vector3d::UnitY()).toRotationMatrix() *
+                        R_HG.transpose();
+  const Matrix3d R_HW = R_WH.transpose();
+  const Vector3d palm_H = -R_HG.col(2);
+  std::vector<Vector3d> d(static_cast<std::size_t>(n)), e(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const auto ii = static_cast<std::size_t>(i);
+    d[ii] = R_HW * (c.touch_W[ii] - c.c_W);
+    const Vector3d out_H = R_HW * c.normal_out_W[ii];
+    e[ii] = d[ii] + 0.012 * (out_H + 0.7 * palm_H).normalized();
+  }
+  // Hand base placement on the voxelised workspaces.
+  const Workspace& thumb = workspace_[static_cast<std::size_t>(fingers[0])];
+  std::vector<std::pair<double, Vector3d>> best;
+  for (std::int64_t key : thumb.keys) {
+    const Vector3d g = Workspace::Centre(key) - d[0];
+    bool ok = true;
+    for (int i = 1; i < n && ok; ++i) {
+      ok = workspace_[static_cast<std::size_t>(fingers[static_cast<std::size_t>(i)])].Count27(
+               g + d[static_cast<std::size_t>(i)]) > 0;
+    }
+    if (!ok) continue;
+    int touch_min = 27, back_min = 27;
+    for (int i = 0; i < n; ++i) {
+      const Workspace& w =
+          workspace_[static_cast<std::size_t>(fingers[static_cast<std::size_t>(i)])];
+      touch_min = std::min(touch_min, w.Count27(g + d[static_cast<std::size_t>(i)]));
+      back_min = std::min(back_min, w.Count27(g + e[static_cast<std::size_t>(i)]));
+    }
+    best.emplace_back(touch_min + back_min, g);
+  }
+  if (best.empty()) {
+    *why = "no hand placement puts every touch point and its back-off in the finger workspaces";
+    return std::nullopt;
+  }
+  std::stable_sort(best.begin(), best.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  // The best-scored placements, at least 3 mm apart.
+  std::vector<Vector3d> tries;
+  for (const auto& [score, g] : best) {
+    bool far = true;
+    for (const Vector3d& t : tries) far = far && (t - g).norm() >= 0.003;
+    if (far) tries.push_back(g);
+    if (static_cast<int>(tries.size()) >= kPlacementsTried) break;
+  }
+  for (const Vector3d& g : tries) {
+    Feasible f;
+    f.c = c;
+    f.q_touch = q_mid_;
+    double residual = 0.0;
+    bool reached = true;
+    for (int i = 0; i < n && reached; ++i) {
+      const int fi = fingers[static_cast<std::size_t>(i)];
+      const Workspace& w = workspace_[static_cast<std::size_t>(fi)];
+      const Vector3d target = g + d[static_cast<std::size_t>(i)];
+      const int s = w.Nearest(target);
+      HandVector seed = f.q_touch;
+      const model::Finger& fg = hand_.fingers()[static_cast<std::size_t>(fi)];
+      if (s >= 0) {
+        seed.segment(fg.first_coordinate, fg.num_coordinates) =
+            w.q[static_cast<std::size_t>(s)].segment(fg.first_coordinate, fg.num_coordinates);
+      }
+      const IkResult r = ik_.SolveFinger(fi, target, seed);
+      reached = r.status == IkStatus::kConverged;
+      residual = std::max(residual, r.residual_m);
+      f.q_touch.segment(fg.first_coordinate, fg.num_coordinates) =
+          r.q.segment(fg.first_coordinate, fg.num_coordinates);
+    }
+    if (!reached) {
+      *why = "the IK does not reach every touch point";
+      continue;
+    }
+    f.ik_residual_m = residual;
+    f.X_WH.linear() = R_WH;
+    f.X_WH.translation() = c.c_W - R_WH * g;
+    const Isometry3d X_HW = f.X_WH.inverse();
+    CollisionQuery touching;
+    for (int fi : fingers) touching.contact_fingers[static_cast<std::size_t>(fi)] = true;
+    touching.contact_tolerance_m = kTouchGapTolerance_m;
+    CollisionQuery none;
+    none.stop_at_first = true;
+    // Park the other fingers: the first option that leaves the touch configuration free.
+    std::vector<int> others;
+    for (int k = 0; k < hand_.num_fingers(); ++k) {
+      if (std::find(fingers.begin(), fingers.end(), k) == fingers.end()) others.push_back(k);
+    }
+    bool parked = others.empty();
+    for (int option = 0; option < 4 && !parked; ++option) {
+      HandVector q = f.q_touch;
+      for (int k : others) {
+        const model::Finger& fg = hand_.fingers()[static_cast<std::size_t>(k)];
+        const int k0 = fg.first_coordinate;
+        for (int j = k0; j < k0 + fg.num_coordinates; ++j) {
+          q[j] = option == 1 ? ik_.upper_limits()[j] : ik_.lower_limits()[j];
+        }
+        if (option == 1 || fg.num_coordinates < 2) continue;
+        if (option == 2) {
+          q[k0] = q_mid_[k0];
+          continue;
+        }
+        // Option 0: the abduction (first coordinate) at the limit that puts the sphere farther
+        // from the object's axis; option 3: at the other limit.
+        std::array<double, 2> dist{};
+        for (int side = 0; side < 2; ++side) {
+          HandVector qq = q;
+          qq[k0] = side == 0 ? ik_.lower_limits()[k0] : ik_.upper_limits()[k0];
+          const Vector3d p = f.X_WH * ik_.CalcSphereCentre(k, qq);
+          dist[static_cast<std::size_t>(side)] = std::hypot(p.x() - com_W_.x(), p.y() - com_W_.y());
+        }
+        const bool upper = (dist[1] > dist[0]) == (option == 0);
+        q[k0] = upper ? ik_.upper_limits()[k0] : ik_.lower_limits()[k0];
+      }
+      if (!checker_.CheckCollision(q, f.X_WH, X_WO_, touching).in_collision()) {
+        f.q_touch = q;
+        parked = true;
+        for (int k : others) f.parked.push_back(hand_.fingers()[static_cast<std::size_t>(k)].name);
+      }
+    }
+    if (!parked) {
+      const CollisionReport report = checker_.CheckCollision(f.q_touch, f.X_WH, X_WO_, touching);
+      *why = "at the contacts " + (report.pairs.empty() ? std::string("a parked finger collides")
+                                                        : Describe(hand_, report.pairs.front()));
+      continue;
+    }
+    {
+      CollisionQuery gaps = touching;
+      const CollisionReport report = checker_.CheckCollision(f.q_touch, f.X_WH, X_WO_, gaps);
+      bool gaps_ok = true;
+      for (int fi : fingers) {
+        gaps_ok = gaps_ok && std::abs(report.fingertip_gap_m[static_cast<std::size_t>(fi)]) <=
+                                 kTouchGapTolerance_m;
+      }
+      if (!gaps_ok) {
+        *why = "a fingertip sphere does not touch the mesh at its contact";
+        continue;
+      }
+    }
+    // Preshape: back off every participating fingertip.
+    f.q_pre = f.q_touch;
+    bool backed = true;
+    for (int i = 0; i < n && backed; ++i) {
+      const int fi = fingers[static_cast<std::size_t>(i)];
+      const model::Finger& fg = hand_.fingers()[static_cast<std::size_t>(fi)];
+      const Vector3d touch_H = X_HW * c.touch_W[static_cast<std::size_t>(i)];
+      const Vector3d out_H = X_HW.linear() * c.normal_out_W[static_cast<std::size_t>(i)];
+      double best_b = 0.0, best_t = 0.0;
+      HandVector best_q = f.q_touch;
+      for (double tilt : {30.0, 0.0, 50.0, 15.0}) {
+        const Vector3d dir =
+            (std::cos(tilt * kDeg) * out_H + std::sin(tilt * kDeg) * palm_H).normalized();
+        HandVector q = f.q_pre;
+        double reached_b = 0.0;
+        HandVector reached_q = q;
+        int step = 0;
+        for (double b = kBackOffStep_m; b <= request_.max_back_off_m + 1e-9; b += kBackOffStep_m) {
+          const IkResult r = march_.SolveFinger(fi, touch_H + b * dir, q);
+          if (r.status != IkStatus::kConverged) break;
+          const double jump =
+              (r.q - q).segment(fg.first_coordinate, fg.num_coordinates).cwiseAbs().maxCoeff();
+          if (jump > request_.fingertip_paths.max_joint_jump_rad) break;
+          q = r.q;
+          if (++step % 4 == 0 &&
+              checker_.CheckCollision(q, f.X_WH, X_WO_, touching).in_collision()) {
+            break;
+          }
+          reached_b = b;
+          reached_q = q;
+        }
+        while (reached_b > 0.0 &&
+               checker_.CheckCollision(reached_q, f.X_WH, X_WO_, touching).in_collision()) {
+          reached_b = 0.0;  // the last unchecked steps collided: give up this tilt
+        }
+        if (reached_b > best_b + 1e-9) {
+          best_b = reached_b;
+          best_t = tilt;
+          best_q = reached_q;
+        }
+        if (best_b >= request_.max_back_off_m - 1e-9) break;
+      }
+      if (best_b < request_.min_back_off_m) {
+        *why = "finger '" + fg.name + "' cannot back off " + Mm(request_.min_back_off_m) +
+               " mm from its contact";
+        backed = false;
+        break;
+      }
+      f.q_pre.segment(fg.first_coordinate, fg.num_coordinates) =
+          best_q.segment(fg.first_coordinate, fg.num_coordinates);
+      f.back_off_m.push_back(best_b);
+      f.tilt_deg.push_back(best_t);
+    }
+    if (!backed) continue;
+    // The preshaped hand at the grasp pose and along the arm's straight approach.
+    const Vector3d arm_dir_W = c.R_WG.col(2);
+    Isometry3d X_WH_start = f.X_WH;
+    X_WH_start.translation() -= request_.arm_approach_distance_m * arm_dir_W;
+    const std::array<HandWaypoint, 2> arm{HandWaypoint{f.q_pre, X_WH_start},
+                                          HandWaypoint{f.q_pre, f.X_WH}};
+    const PathCheckResult arm_check =
+        checker_.CheckPath(arm, X_WO_, none, request_.fingertip_paths.resolution);
+    samples_ += arm_check.samples_checked;
+    if (!arm_check.collision_free) {
+      *why = "the preshaped hand collides during the arm approach: " +
+             Describe(hand_, arm_check.report.pairs.front());
+      continue;
+    }
+    f.clearance_m = checker_.CalcMinimumDistance(f.q_pre, f.X_WH, X_WO_).distance_m;
+    f.paths = PlanFingertipApproach(checker_, march_, fingers, f.q_pre, f.q_touch, f.X_WH, X_WO_,
+                                    request_.fingertip_paths);
+    samples_ += f.paths.samples_checked;
+    if (!f.paths.solved) {
+      *why = f.paths.message;
+      continue;
+    }
+    f.opening_m = std::numeric_limits<double>::infinity();
+    for (int i = 1; i < n; ++i) {
+      f.opening_m = std::min(f.opening_m, (f.paths.paths[0].front().p_H_m -
+                                           f.paths.paths[static_cast<std::size_t>(i)].front().p_H_m)
+                                              .norm());
+    }
+    CageTolerance(&f, fingers);
+    return f;
+  }
+  return std::nullopt;
+}
+
+void Planner::CageTolerance(Feasible* f, const std::vector<int>& fingers) const {
+  const Isometry3d X_OW = X_WO_.inverse();
+  const Vector3d a = f->c.R_WG.col(2);  // arm travel direction
+  const Vector3d x = f->c.R_WG.col(0), y = f->c.R_WG.col(1);
+  double min_tol = kMaxCage_m, sum = 0.0;
+  for (int k = 0; k < 8; ++k) {
+    const double phi = 2 * std::numbers::pi * k / 8;
+    const Vector3d e = std::cos(phi) * x + std::sin(phi) * y;  // object shift direction
+    const Vector3d side = a.cross(e).normalized();
+    double tol = kMaxCage_m;
+    for (std::size_t i = 0; i < fingers.size(); ++i) {
+      const double r = hand_.fingers()[static_cast<std::size_t>(fingers[i])].sphere_radius_m;
+      const Vector3d s_W = f->X_WH * f->paths.paths[i].front().p_H_m;
+      for (int j = 0; j <= 4; ++j) {
+        const Vector3d p = s_W - (request_.arm_approach_distance_m * j / 4.0) * a;
+        const std::array<std::pair<Vector3d, double>, 3> rays{
+            std::pair{p, r}, std::pair{Vector3d(p + r * side), 0.0},
+            std::pair{Vector3d(p - r * side), 0.0}};
+        for (const auto& [o, shrink] : rays) {
+          const std::optional<RayHit> hit =
+              geometry_.CastRay(X_OW * o, X_OW.linear() * (-e), kMaxCage_m + r);
+          if (hit) tol = std::min(tol, std::max(0.0, hit->distance_m - shrink));
+        }
+      }
+    }
+    min_tol = std::min(min_tol, tol);
+    sum += tol;
+  }
+  f->cage_min_m = min_tol;
+  f->cage_mean_m = sum / 8;
+}
+
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+std::string HashHand(const model::Hand& hand) {
+  model::Sha256 h;
+  h.Update(hand.source());
+  h.Update("\n");
+  h.Update(hand.name());
+  return h.FinishHex();
+}
+
+std::string HashMesh(const model::TriangleMesh& mesh) {
+  model::Sha256 h;
+  for (const auto& v : mesh.vertices) {
+    h.Update(std::string_view(reinterpret_cast<const char*>(v.data()), 3 * sizeof(double)));
+  }
+  for (const auto& t : mesh.triangles) {
+    h.Update(std::string_view(reinterpret_cast<const char*>(t.data()), sizeof(t)));
+  }
+  return h.FinishHex();
+}
+
+double FingertipForceLimit(const model::Hand& hand, model::HandKinematics& kin,
+                           const HandVector& q_mid, int f) {
+  kin.Update(q_mid);
+  const model::Finger& fg = hand.fingers()[static_cast<std::size_t>(f)];
+  // τ = Jᵀ F: the largest F along the worst direction is min_k effort_k / ‖J column k‖.
+  double limit = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < fg.num_coordinates; ++i) {
+    const double lever = kin.J_S(f).col(i).norm();
+    if (lever > 1e-9)
+      limit = std::min(limit, hand.effort_limits()[fg.first_coordinate + i] / lever);
+  }
+  return limit;
+}
+
+}  // namespace
+
+std::string_view ToString(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kSolved:
+      return "solved";
+    case PlanStatus::kNoReachableGrasp:
+      return "no reachable grasp";
+    case PlanStatus::kObjectTooLarge:
+      return "object too large";
+    case PlanStatus::kObjectTooHeavy:
+      return "object too heavy";
+    case PlanStatus::kInvalidMesh:
+      return "invalid mesh";
+    case PlanStatus::kTimeout:
+      return "timeout";
+  }
+  return "unknown";
+}
+
+std::string_view ToString(FingerForm form) {
+  switch (form) {
+    case FingerForm::kAuto:
+      return "auto";
+    case FingerForm::kTwo:
+      return "2";
+    case FingerForm::kThree:
+      return "3";
+    case FingerForm::kFive:
+      return "5";
+  }
+  return "auto";
+}
+
+FingerForm FingerFormFromString(std::string_view text) {
+  for (FingerForm f :
+       {FingerForm::kAuto, FingerForm::kTwo, FingerForm::kThree, FingerForm::kFive}) {
+    if (text == ToString(f)) return f;
+  }
+  throw std::invalid_argument("finger form '" + std::string(text) +
+                              "': expected one of auto, 2, 3, 5");
+}
+
+std::string_view ToString(ApproachSide side) {
+  switch (side) {
+    case ApproachSide::kAuto:
+      return "auto";
+    case ApproachSide::kTop:
+      return "top";
+    case ApproachSide::kSide:
+      return "side";
+  }
+  return "auto";
+}
+
+ApproachSide ApproachSideFromString(std::string_view text) {
+  for (ApproachSide s : {ApproachSide::kAuto, ApproachSide::kTop, ApproachSide::kSide}) {
+    if (text == ToString(s)) return s;
+  }
+  throw std::invalid_argument("approach '" + std::string(text) +
+                              "': expected one of auto, top, side");
+}
+
+void PlanRequest::Validate() const {
+  if (friction) RequirePositive("friction", *friction);
+  if (!std::isfinite(max_opening_m) || max_opening_m < 0.0) {
+    throw std::invalid_argument("PlanRequest: max_opening_m = " + Num(max_opening_m) +
+                                " must be finite and non-negative (0: measured)");
+  }
+  springs.Validate();
+  fingertip_paths.Validate();
+  RequirePositive("ik_tolerance_m", ik_tolerance_m);
+  if (ik_tolerance_m > 0.001) {
+    throw std::invalid_argument("PlanRequest: ik_tolerance_m = " + Num(ik_tolerance_m) +
+                                " must be at most 0.001 (1 mm)");
+  }
+  RequirePositive("max_back_off_m", max_back_off_m);
+  RequirePositive("min_back_off_m", min_back_off_m);
+  if (min_back_off_m > max_back_off_m) {
+    throw std::invalid_argument("PlanRequest: min_back_off_m must not exceed max_back_off_m");
+  }
+  RequirePositive("arm_approach_distance_m", arm_approach_distance_m);
+  RequirePositive("arm_approach_duration_s", arm_approach_duration_s);
+  if (max_checked_candidates < 1 || feasible_candidates_compared < 1) {
+    throw std::invalid_argument(
+        "PlanRequest: max_checked_candidates and feasible_candidates_compared must be at least 1");
+  }
+  RequirePositive("timeout_s", timeout_s);
+  if (planner_version.empty()) throw std::invalid_argument("PlanRequest: planner_version is empty");
+}
+
+namespace {
+
+std::vector<Workspace> SampleWorkspaces(const model::Hand& hand) {
+  model::HandKinematics kin(hand);
+  const InverseKinematics ik(hand, IkConfig{});
+  const HandVector q_mid = 0.5 * (ik.lower_limits() + ik.upper_limits());
+  std::vector<Workspace> w;
+  for (int f = 0; f < hand.num_fingers(); ++f)
+    w.push_back(SampleWorkspace(hand, kin, ik, f, q_mid));
+  return w;
+}
+
+FingerFormChoice ChooseFingerFormWith(const model::Hand& hand, const model::Object& object,
+                                      const ObjectGeometry& geometry, const PlanRequest& request,
+                                      const std::vector<Workspace>& workspace) {
+  FingerFormChoice choice;
+  const int available = hand.num_fingers();
+  std::vector<int> forms;
+  for (int n : {2, 3, 5}) {
+    if (n <= available) forms.push_back(n);
+  }
+  if (available == 4) forms.push_back(4);  // a four-finger hand's widest form
+  if (request.fingers != FingerForm::kAuto) {
+    const int n = request.fingers == FingerForm::kTwo     ? 2
+                  : request.fingers == FingerForm::kThree ? 3
+                                                          : 5;
+    if (n > available) {
+      throw std::invalid_argument("finger form " + std::to_string(n) + ": hand '" + hand.name() +
+                                  "' has " + std::to_string(available) + " fingers");
+    }
+  }
+  // Width: line widths through the vertical centroid axis, horizontal directions every 15°, at
+  // the heights a grasp uses (upper part and middle).
+  const double z0 = geometry.min_corner_m().z(), z1 = geometry.max_corner_m().z();
+  const Vector3d c = geometry.principal_axes().p_OCm_m;
+  double width = std::numeric_limits<double>::infinity();
+  for (double u : {0.5, 0.65, 0.8}) {
+    for (int k = 0; k < 12; ++k) {
+      const double a = k * 15 * kDeg;
+      const CrossSection cs =
+          geometry.CalcCrossSection(Vector3d(c.x(), c.y(), z0 + u * (z1 - z0)),
+                                    Vector3d(std::cos(a), std::sin(a), 0), Vector3d::UnitZ());
+      if (cs.line_hit) width = std::min(width, cs.line_width_m);
+    }
+  }
+  if (!std::isfinite(width)) width = geometry.oriented_box().size_m.z();
+  choice.object_width_m = width;
+  // Hand opening: the widest thumb–index gap whose line lies within 30° of the opposition axis.
+  model::HandKinematics kin(hand);
+  IkConfig ikc;
+  const InverseKinematics ik(hand, ikc);
+  const HandVector q_mid = 0.5 * (ik.lower_limits() + ik.upper_limits());
+  const double r_t = hand.fingers()[0].sphere_radius_m;
+  const double r_i = hand.fingers()[1].sphere_radius_m;
+  if (request.max_opening_m > 0.0) {
+    choice.hand_opening_m = request.max_opening_m;
+  } else {
+    const Workspace& wt = workspace[0];
+    const Workspace& wi = workspace[1];
+    const Matrix3d R_HG = GraspFrameInHand(hand, ik, {0, 1});
+    double best = 0.0;
+    const double cos30 = std::cos(30 * kDeg);
+    for (std::size_t a = 0; a < wt.p_H.size(); a += 2) {
+      for (std::size_t b = 0; b < wi.p_H.size(); b += 2) {
+        const Vector3d v = wt.p_H[a] - wi.p_H[b];
+        const double bound = best + r_t + r_i;
+        if (v.squaredNorm() <= bound * bound) continue;
+        const double len = v.norm();
+        if (v.dot(R_HG.col(0)) >= cos30 * len) best = len - r_t - r_i;
+      }
+    }
+    choice.hand_opening_m = best;
+  }
+  // Weight against friction.
+  const double mu = request.friction.value_or(object.friction);
+  choice.weight_N = object.mass.mass_kg * model::kStandardGravity_m_per_s2;
+  double f_tip = std::numeric_limits<double>::infinity();
+  for (int f = 0; f < available; ++f)
+    f_tip = std::min(f_tip, FingertipForceLimit(hand, kin, q_mid, f));
+  choice.max_fingertip_force_N = f_tip;
+  const double need = request.springs.grip_safety_factor * choice.weight_N;
+  auto capacity = [&](int n) { return mu * 2.0 * (n - 1) * f_tip; };
+  std::ostringstream why;
+  why << "object width " << Mm(width) << " mm vs hand opening " << Mm(choice.hand_opening_m)
+      << " mm; weight " << Num(choice.weight_N) << " N x safety "
+      << request.springs.grip_safety_factor << " vs friction mu " << Num(mu)
+      << " x fingertip force <= " << Num(f_tip) << " N";
+  if (width > choice.hand_opening_m) {
+    choice.too_large = true;
+    why << ": too large for the hand";
+    choice.reason = why.str();
+    return choice;
+  }
+  std::vector<int> strong;
+  for (int n : forms) {
+    if (capacity(n) >= need) strong.push_back(n);
+  }
+  if (strong.empty()) {
+    choice.too_heavy = true;
+    why << ": too heavy, even " << forms.back() << " fingers hold only "
+        << Num(capacity(forms.back())) << " N";
+    choice.reason = why.str();
+    return choice;
+  }
+  int preferred = 3;
+  const double l_safe = 2 * r_i + request.springs.collision_margin_m;
+  if (request.fingers != FingerForm::kAuto) {
+    preferred = request.fingers == FingerForm::kTwo     ? 2
+                : request.fingers == FingerForm::kThree ? 3
+                                                        : 5;
+    why << "; " << preferred << " fingers as requested";
+  } else if (width > 0.4 * choice.hand_opening_m) {
+    preferred = forms.back();
+    why << "; wider than 40 % of the opening: " << preferred << " fingers spread the load";
+  } else if (2 * (width / 2 + r_i) * std::sin(50 * kDeg) < l_safe) {
+    preferred = 2;
+    why << "; too narrow for two fingertips side by side " << Mm(l_safe)
+        << " mm apart (the collision springs' safe distance): 2 fingers";
+  } else {
+    why << "; 3 fingers: the thumb opposes two fingers for force closure";
+  }
+  if (std::find(strong.begin(), strong.end(), preferred) == strong.end()) {
+    for (int n : strong) {
+      if (n > preferred) {
+        why << "; " << n << " fingers for the weight";
+        preferred = n;
+        break;
+      }
+    }
+  }
+  if (std::find(forms.begin(), forms.end(), preferred) == forms.end()) preferred = forms.back();
+  choice.order.push_back(preferred);
+  if (request.fingers == FingerForm::kAuto) {
+    std::vector<int> rest;
+    for (int n : strong) {
+      if (n != preferred) rest.push_back(n);
+    }
+    std::stable_sort(rest.begin(), rest.end(), [&](int a, int b) {
+      return std::abs(a - preferred) < std::abs(b - preferred) ||
+             (std::abs(a - preferred) == std::abs(b - preferred) && a > b);
+    });
+    for (int n : rest) choice.order.push_back(n);
+  }
+  choice.reason = why.str();
+  return choice;
+}
+
+}  // namespace
+
+FingerFormChoice ChooseFingerForm(const model::Hand& hand, const model::Object& object,
+                                  const ObjectGeometry& geometry, const PlanRequest& request) {
+  request.Validate();
+  return ChooseFingerFormWith(hand, object, geometry, request, SampleWorkspaces(hand));
+}
+
+PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
+                     const PlanRequest& request) {
+  request.Validate();
+  const Clock::time_point start = Clock::now();
+  const double cpu_start = ThreadCpuSeconds();
+  PlanResult result;
+  auto finish = [&](PlanStatus status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+    result.elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
+    result.cpu_s = ThreadCpuSeconds() - cpu_start;
+    return result;
+  };
+  std::optional<ObjectGeometry> geometry;
+  try {
+    geometry.emplace(object.mesh);
+  } catch (const std::invalid_argument& e) {
+    return finish(PlanStatus::kInvalidMesh, "object '" + object.name + "': " + e.what());
+  }
+  if (hand.num_fingers() < 2 || !hand.fingers()[0].is_thumb) {
+    throw std::invalid_argument("hand '" + hand.name() + "': needs a thumb and another finger");
+  }
+  std::vector<Workspace> workspace = SampleWorkspaces(hand);
+  result.finger_form = ChooseFingerFormWith(hand, object, *geometry, request, workspace);
+  if (result.finger_form.too_large) {
+    return finish(PlanStatus::kObjectTooLarge, "object too large: " + result.finger_form.reason);
+  }
+  if (result.finger_form.too_heavy) {
+    return finish(PlanStatus::kObjectTooHeavy, "object too heavy: " + result.finger_form.reason);
+  }
+  Planner planner(hand, object, request, *geometry, result.finger_form.object_width_m,
+                  std::move(workspace), start);
+  result.X_WO = planner.X_WO();
+  std::vector<std::string> approaches;
+  if (request.approach != ApproachSide::kSide) approaches.push_back("top");
+  if (request.approach != ApproachSide::kTop) approaches.push_back("side");
+  std::string last_why = "no candidate contacts on the surface";
+  std::optional<Feasible> chosen;
+  std::vector<int> chosen_fingers;
+  std::string tried;
+  for (int n : result.finger_form.order) {
+    const std::vector<int> fingers = planner.FingerSet(n);
+    const Matrix3d R_HG = planner.GraspFrame(fingers);
+    for (const std::string& approach : approaches) {
+      const std::vector<Candidate> candidates = planner.Generate(fingers, approach, R_HG);
+      std::vector<Feasible> feasible;
+      int checked = 0;
+      for (const Candidate& c : candidates) {
+        if (checked++ >= request.max_checked_candidates) break;
+        if (planner.TimedOut()) break;
+        std::string why;
+        std::optional<Feasible> f = planner.Check(c, fingers, R_HG, &why);
+        if (!f) {
+          last_why = why;
+          ++planner.rejections()[why];
+          continue;
+        }
+        feasible.push_back(std::move(*f));
+        if (static_cast<int>(feasible.size()) >= request.feasible_candidates_compared) break;
+      }
+      tried += (tried.empty() ? "" : "; ") + std::to_string(n) + "-finger " + approach + ": " +
+               std::to_string(candidates.size()) + " candidates, " +
+               std::to_string(std::min<int>(checked, static_cast<int>(candidates.size()))) +
+               " checked, " + std::to_string(feasible.size()) + " feasible";
+      if (!feasible.empty()) {
+        double best_rank = 0.0;
+        for (const Feasible& f : feasible) best_rank = std::max(best_rank, f.c.rank);
+        for (Feasible& f : feasible) {
+          f.score = (best_rank > 0 ? f.c.rank / best_rank : 0.0) + f.cage_mean_m / kCageScale_m;
+        }
+        chosen = *std::max_element(
+            feasible.begin(), feasible.end(),
+            [](const Feasible& a, const Feasible& b) { return a.score < b.score; });
+        chosen_fingers = fingers;
+        break;
+      }
+      if (planner.TimedOut()) break;
+    }
+    if (chosen || planner.TimedOut()) break;
+  }
+  result.candidates_generated = planner.generated();
+  result.candidates_checked = planner.checked();
+  result.collision_samples = planner.samples();
+  for (const auto& [why, count] : planner.rejections()) result.rejections.emplace_back(why, count);
+  std::stable_sort(result.rejections.begin(), result.rejections.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
+  if (!chosen) {
+    if (planner.TimedOut()) {
+      return finish(PlanStatus::kTimeout, "timeout after " + Num(request.timeout_s) + " s (" +
+                                              tried + "); last rejection: " + last_why);
+    }
+    return finish(PlanStatus::kNoReachableGrasp,
+                  "no reachable grasp (" + tried + "); last rejection: " + last_why);
+  }
+
+  // ------------------------------------------------------------------------------ the plan
+  const Feasible& f = *chosen;
+  const std::vector<int>& fingers = chosen_fingers;
+  const int n = static_cast<int>(fingers.size());
+  const Isometry3d X_HW = f.X_WH.inverse();
+  model::HandKinematics kin(hand);
+  kin.Update(f.q_touch);
+  model::GraspPlan plan;
+  plan.planner_version = request.planner_version;
+  plan.hand = {request.hand_asset.name.empty() ? hand.name() : request.hand_asset.name,
+               request.hand_asset.sha256.empty() ? HashHand(hand) : request.hand_asset.sha256};
+  plan.object = {
+      request.object_asset.name.empty() ? object.name : request.object_asset.name,
+      request.object_asset.sha256.empty() ? HashMesh(object.mesh) : request.object_asset.sha256};
+  plan.X_HO = X_HW * planner.X_WO();
+  plan.approach = f.c.approach;
+  plan.arm.X_WH_grasp = f.X_WH;
+  plan.arm.approach_direction_W = f.c.R_WG.col(2);
+  plan.arm.approach_distance_m = request.arm_approach_distance_m;
+  plan.arm.approach_duration_s = request.arm_approach_duration_s;
+  plan.arm.lift_height_m = 0.05;
+  plan.arm.lift_duration_s = 0.5;
+  plan.arm.hold_duration_s = 1.0;
+  std::vector<ContactPoint> contacts;
+  for (int i = 0; i < n; ++i) {
+    const auto ii = static_cast<std::size_t>(i);
+    model::PlannedFinger pf;
+    pf.name = hand.fingers()[static_cast<std::size_t>(fingers[ii])].name;
+    pf.contact_point_H_m = X_HW * f.c.contact_W[ii];
+    pf.contact_normal_H = -(X_HW.linear() * f.c.normal_out_W[ii]).normalized();
+    pf.approach_path = f.paths.paths[ii];
+    contacts.push_back(
+        {f.c.contact_W[ii], -f.c.normal_out_W[ii], (-f.c.normal_out_W[ii]).unitOrthogonal()});
+    plan.fingers.push_back(std::move(pf));
+  }
+  for (int k = 0; k < hand.num_coordinates(); ++k) {
+    plan.preshape.emplace_back(
+        hand.coordinate_joint(k).name,
+        std::clamp(f.q_pre[k], hand.lower_limits()[k], hand.upper_limits()[k]));
+  }
+  // Springs.
+  const SpringRequest& sr = request.springs;
+  result.grip_force_N = CalcGripForce(sr, n, planner.friction(), object.mass.mass_kg);
+  std::ostringstream springs;
+  for (int i = 1; i < n; ++i) {
+    const int fi = fingers[static_cast<std::size_t>(i)];
+    // The planned touch points (the IK reaches them within ik_tolerance_m).
+    const Vector3d x1 = X_HW * f.c.touch_W[0], xi = X_HW * f.c.touch_W[static_cast<std::size_t>(i)];
+    const double dist = (x1 - xi).norm();
+    const Vector3d u = (x1 - xi) / dist;
+    const double m1 = CalcEffectiveMass(kin, fingers[0], u), mi = CalcEffectiveMass(kin, fi, u);
+    const double m_eff = 1.0 / (1.0 / m1 + 1.0 / mi);
+    const double K = sr.thumb_stiffness_N_per_m;
+    const double D = sr.thumb_damping_ratio ? CalcDamping(*sr.thumb_damping_ratio, K, m_eff)
+                                            : sr.thumb_damping_N_s_per_m;
+    const double rest = CalcRestLength(dist, result.grip_force_N, K);
+    plan.thumb_springs.push_back({hand.fingers()[static_cast<std::size_t>(fi)].name, rest, K, D});
+    result.effective_mass_kg.push_back(m_eff);
+    result.thumb_damping_ratio.push_back(CalcDampingRatio(D, K, m_eff));
+    springs << (i > 1 ? "; " : "") << "thumb-" << hand.fingers()[static_cast<std::size_t>(fi)].name
+            << " " << Mm(dist) << " mm at contact, rest " << Mm(rest) << " mm, D " << Num(D)
+            << " N s/m = " << Num(result.thumb_damping_ratio.back()) << " x critical for m_eff "
+            << Num(m_eff * 1000) << " g";
+  }
+  std::ostringstream collision;
+  for (int i = 1; i + 1 < n; ++i) {
+    const int fa = fingers[static_cast<std::size_t>(i)],
+              fb = fingers[static_cast<std::size_t>(i + 1)];
+    const double r = std::max(hand.fingers()[static_cast<std::size_t>(fa)].sphere_radius_m,
+                              hand.fingers()[static_cast<std::size_t>(fb)].sphere_radius_m);
+    const double safe = 2 * r + sr.collision_margin_m;
+    const Vector3d v = kin.p_HS(fa) - kin.p_HS(fb);
+    const double K = sr.collision_stiffness_N_per_m;
+    double D = sr.collision_damping_N_s_per_m;
+    if (sr.collision_damping_ratio) {
+      const Vector3d u = v.normalized();
+      const double m_eff =
+          1.0 / (1.0 / CalcEffectiveMass(kin, fa, u) + 1.0 / CalcEffectiveMass(kin, fb, u));
+      D = CalcDamping(*sr.collision_damping_ratio, K, m_eff);
+    }
+    plan.collision_springs.push_back({hand.fingers()[static_cast<std::size_t>(fa)].name,
+                                      hand.fingers()[static_cast<std::size_t>(fb)].name, safe, K,
+                                      D});
+    collision << (i > 1 ? "; " : "") << plan.collision_springs.back().finger_a << "-"
+              << plan.collision_springs.back().finger_b << " " << Mm(v.norm())
+              << " mm apart at contact"
+              << (v.norm() < safe ? " (inside l_safe: the spring pushes them apart there)" : "");
+  }
+  plan.contact_detection = {sr.threshold_sigmas * sr.sensor_noise_N_m, 50.0, 0.005};
+  double m_sum = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const auto& path = plan.fingers[static_cast<std::size_t>(i)].approach_path;
+    Vector3d u = path.back().p_H_m - path.front().p_H_m;
+    u = u.norm() > 1e-9 ? Vector3d(u.normalized()) : Vector3d::UnitZ();
+    m_sum += CalcEffectiveMass(kin, fingers[static_cast<std::size_t>(i)], u);
+  }
+  const double m_tip = m_sum / n;
+  plan.impedance = {sr.impedance_stiffness_N_per_m,
+                    CalcDamping(sr.impedance_damping_ratio, sr.impedance_stiffness_N_per_m, m_tip)};
+  plan.torque_feedback = {1.5};
+  plan.completion = {0.005, 0.2};
+  QualityConfig qc;
+  qc.friction = planner.friction();
+  qc.torque_scale_m = geometry->torque_scale_m();
+  qc.center_of_mass_m = planner.X_WO() * geometry->principal_axes().p_OCm_m;
+  const GraspQuality quality = CalcGraspQuality(contacts, qc);
+  plan.quality = {quality.epsilon, quality.volume, quality.force_closure, quality.convention};
+
+  std::ostringstream why;
+  why << n << "-finger precision grasp from " << (f.c.approach == "top" ? "above" : "the side")
+      << " of '" << object.name << "'. Finger form: " << result.finger_form.reason << ". ";
+  why << "Contacts by ray casting on the mesh, "
+      << (f.c.approach == "top" ? "at yaw " : "approach yaw ") << Num(f.c.yaw_rad / kDeg, "%.0f")
+      << " deg, " << Mm(f.c.height_m) << " mm above the table, "
+      << "hand pitched " << Num(f.c.pitch_rad / kDeg, "%.0f") << " deg about the grasp frame's y";
+  if (n > 2) {
+    why << (f.c.approach == "top" ? ", fingers +-" : ", fingers stacked ")
+        << (f.c.approach == "top"
+                ? Num(f.c.spread / kDeg * (n > 3 ? 1.5 : 1.0), "%.0f") + " deg about the axis"
+                : Mm(f.c.spread) + " mm apart");
+  }
+  why << "; epsilon " << Num(quality.epsilon) << " (" << quality.convention << ")";
+  if (n == 2)
+    why << ", antipodality " << Num(f.c.antipodality)
+        << " (2 contacts cannot resist torque about their line)";
+  why << ". Chosen of " << result.candidates_checked
+      << " checked candidates by epsilon and the cage "
+      << "tolerance: the object may shift " << Mm(f.cage_min_m)
+      << " mm (worst of 8 directions, mean " << Mm(f.cage_mean_m)
+      << " mm) before it meets a preshaped fingertip during the approach. ";
+  why << "IK residual " << Num(f.ik_residual_m * 1000, "%.2g") << " mm; preshape back-offs";
+  for (int i = 0; i < n; ++i) {
+    why << " " << plan.fingers[static_cast<std::size_t>(i)].name << " "
+        << Mm(f.back_off_m[static_cast<std::size_t>(i)]) << " mm/"
+        << Num(f.tilt_deg[static_cast<std::size_t>(i)], "%.0f") << " deg";
+  }
+  why << ", opening " << Mm(f.opening_m) << " mm, clearance " << Mm(f.clearance_m)
+      << " mm (FCL, arm approach " << Mm(request.arm_approach_distance_m) << " mm checked); "
+      << "fingertip paths: " << f.paths.message << ", " << Num(f.paths.duration_s) << " s. ";
+  if (!f.parked.empty()) {
+    why << "Parked:";
+    for (const std::string& p : f.parked) why << " " << p;
+    why << ". ";
+  }
+  why << "Springs: grip force " << Num(result.grip_force_N) << " N per thumb spring (K "
+      << Num(sr.thumb_stiffness_N_per_m) << " N/m, squeeze "
+      << Mm(result.grip_force_N / sr.thumb_stiffness_N_per_m) << " mm): " << springs.str();
+  if (n > 2) {
+    why << ". Collision springs K " << Num(sr.collision_stiffness_N_per_m)
+        << " N/m, l_safe = 2 r + " << Mm(sr.collision_margin_m) << " mm: " << collision.str();
+  }
+  why << ". Contact threshold " << Num(plan.contact_detection.threshold_N_m)
+      << " N m = " << Num(sr.threshold_sigmas) << " x sigma " << Num(sr.sensor_noise_N_m)
+      << " N m; impedance " << Num(plan.impedance.stiffness_N_per_m) << " N/m, D_c "
+      << Num(plan.impedance.damping_N_s_per_m) << " N s/m (zeta " << Num(sr.impedance_damping_ratio)
+      << ", fingertip mass " << Num(m_tip * 1000) << " g).";
+  plan.rationale = why.str();
+  model::ValidateGraspPlan(plan, "planner");
+
+  result.plan = std::move(plan);
+  result.approach = f.c.approach;
+  result.epsilon = quality.epsilon;
+  result.ik_residual_m = f.ik_residual_m;
+  result.cage_tolerance_m = f.cage_min_m;
+  result.mean_cage_tolerance_m = f.cage_mean_m;
+  result.preshape_opening_m = f.opening_m;
+  result.preshape_clearance_m = f.clearance_m;
+  result.straight_fingertip_paths = f.paths.straight;
+  result.q_contact = f.q_touch;
+  return finish(PlanStatus::kSolved, std::to_string(n) + "-finger " + f.c.approach +
+                                         " grasp, epsilon " + Num(quality.epsilon) +
+                                         ", cage tolerance " + Mm(f.cage_min_m) + " mm (mean " +
+                                         Mm(f.cage_mean_m) + " mm)");
+}
+
+}  // namespace vsg::planner

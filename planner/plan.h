@@ -1,0 +1,173 @@
+#pragma once
+/// @file
+/// The grasp planner's entry point: a hand and an object in, a GraspPlan (model/grasp_plan.h)
+/// or a stated reason out (DESIGN.md "Data flow"; issue 5).
+///
+/// Pipeline (every number below is a PlanRequest field):
+///  1. Geometry (planner/geometry.h): the mesh is validated and analysed; it rests on the table
+///     (z = 0 of W) in its own orientation, its volume centroid over the origin of W's xy.
+///  2. Finger form (`auto`, ChooseFingerForm): the object's smallest width across the grasp
+///     against the hand's opening, its weight against the friction the fingertip forces can
+///     raise, and the room for two fingertips side by side; explained in the plan's rationale.
+///  3. Contact synthesis: the hand's approach geometry (its opposition axis thumb → fingers and
+///     its palm normal, from the model) is placed from above (`top`) or from the side (`side`)
+///     at a set of yaws and heights; each fingertip's contact is the first hit of a ray cast
+///     from outside towards the grasp axis (top: azimuths about the vertical axis through the
+///     centroid; side: fingers stacked vertically, closing horizontally) on the real surface.
+///     Candidates are ranked by the Ferrari–Canny ε (planner/quality.h; 2-finger grasps by the
+///     antipodality of the normals, their 6-D ε being 0).
+///  4. Reachability: the hand base position is found on voxelised fingertip workspaces (each
+///     touch point and a back-off point outside it inside every finger's workspace), then each
+///     fingertip-sphere centre is put one sphere radius out along the contact normal by the
+///     damped-least-squares IK (planner/ik.h), residual ≤ ik_tolerance_m.
+///  5. Preshape: each fingertip backs off along its outward normal tilted towards the palm as
+///     far as the IK, the joint limits and the links allow (up to max_back_off_m); the other
+///     fingers are parked; the preshape must be free of the object and the table (FCL,
+///     planner/collision.h) at the grasp pose and along the arm's straight approach.
+///  6. Fingertip paths preshape → contacts (planner/approach.h: straight lines or OMPL),
+///     collision-checked densely and timed.
+///  7. The fingertip cage's tolerance: the largest object shift in each of 8 directions
+///     perpendicular to the approach before the object meets a preshape fingertip while the
+///     hand descends (rays from the swept sphere centres, capped at 60 mm); the best of the
+///     first feasible candidates by ε (normalised) + tolerance / 20 mm is chosen.
+///  8. Springs (planner/springs.h): rest lengths from the grip force, damping from the paper's
+///     values or a damping ratio and the fingertip effective masses, safe distances, contact
+///     threshold from the sensor noise.
+/// Expected failures are PlanStatus values, never exceptions.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "model/grasp_plan.h"
+#include "model/hand.h"
+#include "model/object.h"
+#include "planner/approach.h"
+#include "planner/geometry.h"
+#include "planner/springs.h"
+
+namespace vsg::planner {
+
+/// Outcome of PlanGrasp.
+enum class [[nodiscard]] PlanStatus{
+    kSolved,            ///< PlanResult::plan holds a checked plan
+    kNoReachableGrasp,  ///< no candidate passed reachability, collision and path checks
+    kObjectTooLarge,    ///< the object is wider than the hand opens
+    kObjectTooHeavy,    ///< the fingertip forces cannot hold its weight by friction
+    kInvalidMesh,       ///< the mesh fails validation (open, non-manifold, non-finite, …)
+    kTimeout,           ///< PlanRequest::timeout_s passed before a grasp was found
+};
+
+/// "solved", "no reachable grasp", "object too large", "object too heavy", "invalid mesh",
+/// "timeout".
+std::string_view ToString(PlanStatus status);
+
+/// Which fingers to use: auto or 2, 3, 5 (the thumb and the first 1, 2, 4 other fingers).
+enum class FingerForm { kAuto, kTwo, kThree, kFive };
+/// Where the hand comes from.
+enum class ApproachSide { kAuto, kTop, kSide };
+
+/// "auto", "2", "3", "5" and back. @throws std::invalid_argument naming the accepted values.
+std::string_view ToString(FingerForm form);
+FingerForm FingerFormFromString(std::string_view text);
+/// "auto", "top", "side" and back. @throws std::invalid_argument naming the accepted values.
+std::string_view ToString(ApproachSide side);
+ApproachSide ApproachSideFromString(std::string_view text);
+
+/// What to plan; every field has a default.
+struct PlanRequest {
+  FingerForm fingers{FingerForm::kAuto};
+  ApproachSide approach{ApproachSide::kAuto};
+  /// Coulomb friction μ for ε and the grip force; default the object's.
+  std::optional<double> friction;
+  /// Thumb–finger opening of the hand [m] for the finger-form check; 0: measured on the model
+  /// (the largest gap between the thumb and index fingertip spheres over sampled joint angles).
+  double max_opening_m{0.0};
+  SpringRequest springs;
+  ApproachConfig fingertip_paths;
+  /// IK residual allowed at the contacts [m] (> 0, ≤ 0.001).
+  double ik_tolerance_m{1e-4};
+  /// Longest preshape back-off of a fingertip from its touch point [m] (> 0).
+  double max_back_off_m{0.04};
+  /// Shortest acceptable back-off [m] (> 0, ≤ max_back_off_m).
+  double min_back_off_m{0.008};
+  /// The arm's straight approach to the grasp pose [m] (> 0) and its duration [s] (> 0).
+  double arm_approach_distance_m{0.05};
+  double arm_approach_duration_s{0.5};
+  /// Candidates that get the full reachability / collision / path check (≥ 1), and how many
+  /// feasible ones are compared by their cage tolerance before choosing (≥ 1).
+  int max_checked_candidates{32};
+  int feasible_candidates_compared{3};
+  /// Wall-clock budget [s] (> 0).
+  double timeout_s{10.0};
+  /// Identity written into the plan. An empty sha256 is replaced by the SHA-256 of the hand's
+  /// source name and URDF-derived name (hand) or of the mesh's vertex and triangle bytes
+  /// (object); the CLI passes the files' hashes. An empty name: the hand / object name.
+  model::PlannedAsset hand_asset;
+  model::PlannedAsset object_asset;
+  /// Written to GraspPlan::planner_version.
+  std::string planner_version{"vsgrasp planner 0.1"};
+
+  /// @throws std::invalid_argument "PlanRequest: FIELD = VALUE must be …" at the first bad
+  ///         field (also the nested SpringRequest and ApproachConfig).
+  void Validate() const;
+};
+
+/// The finger-form decision and its reasons.
+struct FingerFormChoice {
+  /// Finger counts to try, preferred first (2, 3, 5 or fewer for a hand with fewer fingers).
+  std::vector<int> order;
+  double object_width_m{0.0};  ///< smallest width across the grasp at the grasp heights
+  double hand_opening_m{0.0};  ///< PlanRequest::max_opening_m or measured
+  double weight_N{0.0};
+  double max_fingertip_force_N{0.0};  ///< estimated from the effort limits
+  bool too_large{false};
+  bool too_heavy{false};
+  std::string reason;
+};
+
+/// Decides the finger form for `hand` and `object` (object width over the yaws and grasp
+/// heights of `approach`, computed on `geometry`). `requested` other than kAuto is kept first.
+/// @throws std::invalid_argument when the requested form needs more fingers than the hand has.
+FingerFormChoice ChooseFingerForm(const model::Hand& hand, const model::Object& object,
+                                  const ObjectGeometry& geometry, const PlanRequest& request);
+
+/// A plan or the reason there is none, with what the planner measured.
+struct PlanResult {
+  PlanStatus status{PlanStatus::kNoReachableGrasp};
+  /// One line: what was chosen, or why nothing was.
+  std::string message;
+  std::optional<model::GraspPlan> plan;
+  FingerFormChoice finger_form;
+  /// Of the chosen grasp (0 without a plan):
+  std::string approach;                     ///< "top" or "side"
+  double epsilon{0.0};                      ///< also plan->quality.epsilon
+  double ik_residual_m{0.0};                ///< largest fingertip residual at the contacts
+  double cage_tolerance_m{0.0};             ///< smallest over the 8 directions
+  double mean_cage_tolerance_m{0.0};        ///< mean over the 8 directions
+  double preshape_opening_m{0.0};           ///< smallest thumb–finger distance, preshape
+  double preshape_clearance_m{0.0};         ///< hand to object / table, preshape
+  bool straight_fingertip_paths{false};     ///< else OMPL's
+  std::vector<double> effective_mass_kg;    ///< per thumb spring, along it
+  std::vector<double> thumb_damping_ratio;  ///< the ratio the chosen damping amounts to
+  double grip_force_N{0.0};
+  model::HandVector q_contact;                            ///< configuration at the contacts
+  Eigen::Isometry3d X_WO{Eigen::Isometry3d::Identity()};  ///< object on the table
+  /// Why checked candidates were rejected, with counts, most frequent first.
+  std::vector<std::pair<std::string, int>> rejections;
+  int candidates_generated{0};
+  int candidates_checked{0};
+  int collision_samples{0};
+  double elapsed_s{0.0};  ///< wall-clock time [s]
+  double cpu_s{0.0};      ///< CPU time of the calling thread [s] (the budget is on one core)
+};
+
+/// Plans a precision grasp of `object` with `hand` (see the file comment).
+/// @throws std::invalid_argument only for an invalid request (bad field, a finger form the hand
+///         does not have); every planning failure is a PlanStatus.
+PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
+                     const PlanRequest& request = {});
+
+}  // namespace vsg::planner

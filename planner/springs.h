@@ -1,0 +1,92 @@
+#pragma once
+/// @file
+/// Virtual-spring parameters from the grasp geometry (DESIGN.md "Coverage"; Chen, Ott and Lii,
+/// eq. 2–4 thumb springs, eq. 8–10 collision springs), the fingertip effective mass they damp,
+/// and the contact-detection threshold from the torque-sensor noise.
+///
+/// - Thumb spring rest length: l₀ = d − F/K, d the thumb–finger sphere-centre distance at the
+///   planned contacts; at the contacts the spring then pulls the two fingertips together with
+///   F = K (d − l₀), the wanted grip force.
+/// - Damping: either a fixed D (the paper: 100 N·s/m thumb springs, 80 N·s/m collision springs)
+///   or D = 2 ζ √(K m_eff) from a damping ratio ζ and the effective mass along the spring,
+///   m_eff = (1/m_a + 1/m_b)⁻¹ with m_x = 1 / (uᵀ J M⁻¹ Jᵀ u) the fingertip's operational-space
+///   mass along u (O. Khatib, "A unified approach for motion and force control of robot
+///   manipulators: the operational space formulation", IEEE J. Robot. Autom. 1987, eq. 51).
+/// - Collision-spring safe distance: l_safe = 2 r + margin, r the fingertip-sphere radius.
+/// - Contact threshold: k_σ · σ, σ the torque-sensor noise.
+
+#include <optional>
+
+#include "model/hand.h"
+#include "model/kinematics.h"
+#include "model/types.h"
+
+namespace vsg::planner {
+
+/// What the spring choice is asked for. Stiffnesses and the safe distance are the paper's;
+/// the dampings and the detection threshold are the values the simulated 1 kHz loop is stable
+/// and timely with (the built-in plans use the same, tools/make_example_plans.cc says why).
+struct SpringRequest {
+  /// Thumb-spring stiffness K₁ᵢ [N/m] (> 0); the paper: 220.
+  double thumb_stiffness_N_per_m{220.0};
+  /// Fixed thumb-spring damping [N·s/m] (≥ 0), used when thumb_damping_ratio is unset. The
+  /// paper's 100 is 10–20 × critical for a DLR/HIT II fingertip (effective mass 10–40 g along
+  /// a spring) and makes the sampled 1 kHz loop unstable in simulation (measured: 10 stable,
+  /// 20 not); 5 is a damping ratio of about 0.85 with the rotor inertia included.
+  double thumb_damping_N_s_per_m{5.0};
+  /// When set, D₁ᵢ = 2 ζ √(K₁ᵢ m_eff) instead of the fixed damping (ζ > 0, finite).
+  std::optional<double> thumb_damping_ratio;
+  /// Collision-spring stiffness K_ic [N/m] (> 0); the paper: 160.
+  double collision_stiffness_N_per_m{160.0};
+  /// Fixed collision-spring damping [N·s/m] (≥ 0); the paper's 80 scaled like the thumb
+  /// springs' (80/100 of 5).
+  double collision_damping_N_s_per_m{4.0};
+  /// When set, D_ic = 2 ζ √(K_ic m_eff) (ζ > 0, finite).
+  std::optional<double> collision_damping_ratio;
+  /// l_safe = 2 r + this [m] (> 0). 0.0114 gives the paper's 0.03 m for the DLR/HIT II
+  /// fingertip (r = 9.3 mm).
+  double collision_margin_m{0.0114};
+  /// Smallest grip force of a thumb spring at the contacts [N] (> 0).
+  double min_grip_force_N{2.2};
+  /// Grip safety factor s (≥ 1): the springs' friction must carry s × the weight.
+  double grip_safety_factor{2.0};
+  /// Torque-sensor noise σ [N·m] (> 0); DESIGN.md: 0.005.
+  double sensor_noise_N_m{0.005};
+  /// Contact threshold = this × σ (> 0). 5σ with the detector's filter and minimum duration
+  /// never fired in 3 s of noise and detects a fingertip force of about 0.5 N; 10σ needed ~1 N.
+  double threshold_sigmas{5.0};
+  /// Approach-impedance stiffness K_c [N/m] (> 0) and its damping ratio ζ_c (> 0).
+  double impedance_stiffness_N_per_m{300.0};
+  double impedance_damping_ratio{1.0};
+
+  /// @throws std::invalid_argument "SpringRequest: FIELD = VALUE must be …" at the first bad
+  ///         field.
+  void Validate() const;
+};
+
+/// Grip force per thumb spring [N] that lets friction carry the weight: the n − 1 springs press
+/// the thumb with Σ F and each finger with F, so the friction available is μ · 2 (n − 1) F;
+/// F = max(min_grip_force_N, s m g / (2 μ (n − 1))).
+/// @throws std::invalid_argument for n < 2 or a non-positive / non-finite μ or mass.
+double CalcGripForce(const SpringRequest& request, int num_fingers, double friction,
+                     double mass_kg);
+
+/// l₀ = d − F / K. @throws std::invalid_argument when d, F or K is not finite and positive, or
+///         when l₀ ≤ 0 (the squeeze is longer than the contact distance).
+double CalcRestLength(double contact_distance_m, double grip_force_N, double stiffness_N_per_m);
+
+/// Operational-space mass [kg] of finger f's sphere centre along unit u_H at the configuration
+/// the kinematics were last updated with: 1 / (uᵀ J M_f⁻¹ Jᵀ u), M_f the finger's block of the
+/// mass matrix (links only).
+/// @throws std::invalid_argument for a bad finger index or a non-unit u; std::runtime_error
+///         when the finger's mass matrix is singular.
+double CalcEffectiveMass(const model::HandKinematics& kinematics, int finger,
+                         const Eigen::Vector3d& u_H);
+
+/// D = 2 ζ √(K m). @throws std::invalid_argument for non-finite or non-positive inputs.
+double CalcDamping(double damping_ratio, double stiffness_N_per_m, double mass_kg);
+
+/// ζ = D / (2 √(K m)), the ratio a fixed damping amounts to.
+double CalcDampingRatio(double damping_N_s_per_m, double stiffness_N_per_m, double mass_kg);
+
+}  // namespace vsg::planner

@@ -1,0 +1,432 @@
+// Tests of the grasp planner (planner/plan.h) and its spring choice (planner/springs.h).
+// Oracles: the analytic antipodal grasp of a cylinder, forward kinematics of the planned
+// configurations, an independent FCL re-check of the plan as written (preshape, arm approach,
+// fingertip paths re-solved by IK at 1 mm steps), the rest-length formula, the minimum kinetic
+// energy characterisation of the effective mass, and the plan's JSON round trip into the
+// executor config.
+
+#include "planner/plan.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <numbers>
+#include <random>
+#include <string>
+
+#include "datasets/catalogue.h"
+#include "datasets/primitives.h"
+#include "executor/config.h"
+#include "model/grasp_plan.h"
+#include "model/kinematics.h"
+#include "planner/collision.h"
+#include "planner/geometry.h"
+#include "planner/ik.h"
+#include "planner/springs.h"
+
+namespace vsg::planner {
+namespace {
+
+using Eigen::Isometry3d;
+using Eigen::Vector3d;
+using model::HandVector;
+
+struct Fixture {
+  datasets::LoadedHand hand = datasets::LoadHand("dlr-hit-ii");
+  datasets::LoadedObject object = datasets::LoadObject("glue-stick");
+};
+
+// Planning takes ~0.5 s in Release but 10-30x longer under the sanitizers; the default 10 s
+// wall-clock timeout is not what these tests are about (TimeoutIsAStatus tests it).
+constexpr double kTestTimeout_s = 600.0;
+
+PlanResult Plan(const Fixture& fx, FingerForm form, ApproachSide side = ApproachSide::kTop) {
+  PlanRequest r;
+  r.timeout_s = kTestTimeout_s;
+  r.fingers = form;
+  r.approach = side;
+  return PlanGrasp(fx.hand.hand, fx.object.object, r);
+}
+
+// The result of one plan per form, computed once (planning takes ~0.5 s).
+const PlanResult& Cached(FingerForm form) {
+  static const Fixture fx;
+  static const PlanResult two = Plan(fx, FingerForm::kTwo);
+  static const PlanResult three = Plan(fx, FingerForm::kThree);
+  return form == FingerForm::kTwo ? two : three;
+}
+
+HandVector Preshape(const model::Hand& hand, const model::GraspPlan& plan) {
+  HandVector q = HandVector::Zero(hand.num_coordinates());
+  for (const auto& [name, value] : plan.preshape) q[*hand.FindCoordinate(name)] = value;
+  return q;
+}
+
+Vector3d Touch(const model::Hand& hand, const model::PlannedFinger& f) {
+  const double r =
+      hand.fingers()[static_cast<std::size_t>(*hand.FindFinger(f.name))].sphere_radius_m;
+  return f.contact_point_H_m - r * f.contact_normal_H;
+}
+
+TEST(SpringsTest, RestLengthIsContactDistanceMinusSqueeze) {
+  EXPECT_DOUBLE_EQ(CalcRestLength(0.0474, 2.2, 220.0), 0.0474 - 0.01);
+  EXPECT_DOUBLE_EQ(CalcRestLength(0.05, 1.0, 100.0), 0.04);
+  try {
+    (void)CalcRestLength(0.005, 2.2, 220.0);
+    FAIL() << "a squeeze longer than the distance must throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("is not shorter than the contact distance"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(SpringsTest, GripForceCarriesTheWeightBySafetyFactor) {
+  SpringRequest r;
+  // 40 g, μ 0.5, 3 fingers: s m g / (2 μ (n − 1)) = 2 · 0.04 · 9.80665 / 2 = 0.39 N < 2.2 N.
+  EXPECT_DOUBLE_EQ(CalcGripForce(r, 3, 0.5, 0.04), 2.2);
+  // 1 kg: 2 · 9.80665 / (2 · 0.5 · 2) = 9.80665 N.
+  EXPECT_NEAR(CalcGripForce(r, 3, 0.5, 1.0), 9.80665, 1e-12);
+  EXPECT_THROW((void)CalcGripForce(r, 1, 0.5, 1.0), std::invalid_argument);
+}
+
+TEST(SpringsTest, DampingFromRatioAndBack) {
+  EXPECT_DOUBLE_EQ(CalcDamping(1.0, 220.0, 0.05), 2.0 * std::sqrt(11.0));
+  EXPECT_NEAR(CalcDampingRatio(CalcDamping(0.7, 160.0, 0.02), 160.0, 0.02), 0.7, 1e-15);
+  SpringRequest r;
+  r.thumb_damping_ratio = -1.0;
+  try {
+    r.Validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "SpringRequest: thumb_damping_ratio = -1 must be finite and positive");
+  }
+}
+
+// m_u = 1 / (uᵀ J M⁻¹ Jᵀ u) is the smallest kinetic energy ×2 of a joint motion that moves the
+// fingertip with unit speed along u; random such motions never go below it.
+TEST(SpringsTest, EffectiveMassIsMinimumKineticEnergy) {
+  const model::Hand hand = datasets::LoadHand("dlr-hit-ii").hand;
+  model::HandKinematics kin(hand);
+  HandVector q = 0.5 * (hand.lower_limits() + hand.upper_limits());
+  kin.Update(q);
+  model::HandMatrix M;
+  kin.CalcMassMatrix(&M);
+  const int f = 1;
+  const model::Finger& finger = hand.fingers()[1];
+  const Eigen::MatrixXd Mf = M.block(finger.first_coordinate, finger.first_coordinate,
+                                     finger.num_coordinates, finger.num_coordinates);
+  const Eigen::MatrixXd J = kin.J_S(f);
+  const Vector3d u = Vector3d(1, 2, -0.5).normalized();
+  const double m = CalcEffectiveMass(kin, f, u);
+  EXPECT_GT(m, 0.0);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n01;
+  for (int k = 0; k < 200; ++k) {
+    Eigen::VectorXd qd(finger.num_coordinates);
+    for (int i = 0; i < qd.size(); ++i) qd[i] = n01(rng);
+    const double speed = u.dot(J * qd);
+    if (std::abs(speed) < 1e-6) continue;
+    qd /= speed;  // unit fingertip speed along u
+    EXPECT_GE(qd.dot(Mf * qd), m * (1 - 1e-12));
+  }
+  const Eigen::VectorXd best = Mf.ldlt().solve(J.transpose() * u);
+  const Eigen::VectorXd qd = best / u.dot(J * best);
+  EXPECT_NEAR(qd.dot(Mf * qd), m, 1e-12 * m);
+}
+
+TEST(PlanTest, StatusAndFormNamesRoundTrip) {
+  for (FingerForm f : {FingerForm::kAuto, FingerForm::kTwo, FingerForm::kThree, FingerForm::kFive})
+    EXPECT_EQ(FingerFormFromString(ToString(f)), f);
+  for (ApproachSide s : {ApproachSide::kAuto, ApproachSide::kTop, ApproachSide::kSide})
+    EXPECT_EQ(ApproachSideFromString(ToString(s)), s);
+  EXPECT_EQ(ToString(PlanStatus::kObjectTooLarge), "object too large");
+  try {
+    (void)FingerFormFromString("4");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "finger form '4': expected one of auto, 2, 3, 5");
+  }
+}
+
+// Glue stick (cylinder φ30 mm), 2 fingers from above: the contacts are antipodal across the
+// diameter, at one height, on the surface.
+TEST(PlanTest, GlueStickTwoFingerTopIsAntipodal) {
+  const PlanResult& r = Cached(FingerForm::kTwo);
+  ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+  const model::GraspPlan& p = *r.plan;
+  ASSERT_EQ(p.fingers.size(), 2u);
+  EXPECT_EQ(p.fingers[0].name, "thumb");
+  EXPECT_EQ(p.fingers[1].name, "index");
+  const Isometry3d X_OH = p.X_HO.inverse();
+  const Vector3d a = X_OH * p.fingers[0].contact_point_H_m;
+  const Vector3d b = X_OH * p.fingers[1].contact_point_H_m;
+  const Vector3d na = X_OH.linear() * p.fingers[0].contact_normal_H;
+  const Vector3d nb = X_OH.linear() * p.fingers[1].contact_normal_H;
+  // The mesh is a prism over a regular N-gon of circumradius 15 mm: a ray towards the axis meets
+  // it between the apothem R cos(π/N) and R, with a facet normal within π/N of the radial line.
+  const model::TriangleMesh& mesh = Fixture{}.object.object.mesh;
+  int N = 0;  // vertices on the rim of the top face
+  for (const Vector3d& v : mesh.vertices) {
+    N += v.z() > 0.05 - 1e-9 && std::abs(std::hypot(v.x(), v.y()) - 0.015) < 1e-9;
+  }
+  ASSERT_GE(N, 16);
+  const double half = std::numbers::pi / N;
+  for (const Vector3d& c : {a, b}) {
+    EXPECT_GE(std::hypot(c.x(), c.y()), 0.015 * std::cos(half) - 1e-9);
+    EXPECT_LE(std::hypot(c.x(), c.y()), 0.015 + 1e-9);
+  }
+  EXPECT_NEAR(a.z(), b.z(), 1e-9);  // one height
+  // Across the diameter, through the axis (the rays are), normals opposite within the facets.
+  EXPECT_GE((a - b).head<2>().norm(), 0.030 * std::cos(half) - 1e-9);
+  EXPECT_LE((a - b).head<2>().norm(), 0.030 + 1e-9);
+  EXPECT_LT((0.5 * (a + b)).head<2>().norm(), 0.015 * (1 - std::cos(half)) + 1e-9);
+  EXPECT_LE((na + nb).norm(), 2 * std::sin(half) + 1e-9);
+  EXPECT_NEAR(na.z(), 0.0, 1e-9);  // horizontal (side wall)
+  EXPECT_NEAR(nb.z(), 0.0, 1e-9);
+  EXPECT_GE(std::abs(na.dot((b - a).normalized())), std::cos(half) - 1e-9);
+  EXPECT_GE(std::abs(nb.dot((b - a).normalized())), std::cos(half) - 1e-9);
+  EXPECT_EQ(p.approach, "top");
+  EXPECT_EQ(p.arm.approach_direction_W, Vector3d(0, 0, -1));
+  EXPECT_TRUE(p.collision_springs.empty());
+  EXPECT_EQ(p.quality.epsilon, 0.0);  // two point contacts: no torque about their line
+}
+
+TEST(PlanTest, ThreeFingerTopIsForceClosure) {
+  const PlanResult& r = Cached(FingerForm::kThree);
+  ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+  EXPECT_TRUE(r.plan->quality.force_closure);
+  EXPECT_GT(r.plan->quality.epsilon, 0.01);
+  EXPECT_EQ(r.plan->fingers.size(), 3u);
+  ASSERT_EQ(r.plan->collision_springs.size(), 1u);
+  EXPECT_EQ(r.plan->collision_springs[0].finger_a, "index");
+  EXPECT_EQ(r.plan->collision_springs[0].finger_b, "middle");
+  EXPECT_NEAR(r.plan->collision_springs[0].safe_distance_m, 0.03, 1e-12);  // 2 · 9.3 + 11.4 mm
+  EXPECT_NE(r.plan->rationale.find("3 fingers as requested"), std::string::npos);
+}
+
+// Every fingertip sphere touches its contact within 1 mm at the planned contact configuration,
+// and the approach paths start at the preshape and end at the touch points.
+TEST(PlanTest, IkResidualWithinOneMillimetre) {
+  const Fixture fx;
+  for (FingerForm form : {FingerForm::kTwo, FingerForm::kThree}) {
+    const PlanResult& r = Cached(form);
+    ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+    const model::Hand& hand = fx.hand.hand;
+    model::HandKinematics kin(hand);
+    kin.Update(r.q_contact);
+    const HandVector q_pre = Preshape(hand, *r.plan);
+    model::HandKinematics kin_pre(hand);
+    kin_pre.Update(q_pre);
+    EXPECT_LE(r.ik_residual_m, 1e-3);
+    for (const model::PlannedFinger& f : r.plan->fingers) {
+      const int i = *hand.FindFinger(f.name);
+      const Vector3d touch = Touch(hand, f);
+      EXPECT_LE((kin.p_HS(i) - touch).norm(), 1e-3) << f.name;
+      EXPECT_LE((f.approach_path.back().p_H_m - touch).norm(), 1e-3) << f.name;
+      EXPECT_LE((f.approach_path.front().p_H_m - kin_pre.p_HS(i)).norm(), 1e-6) << f.name;
+      EXPECT_EQ(f.approach_path.front().t_s, 0.0);
+    }
+  }
+}
+
+// The plan as written, re-checked with FCL: the preshape free of object and table at the grasp
+// pose and at 0.5 mm steps of the arm approach, and the fingertip paths free (fingertips may
+// touch the object) at 1 mm steps, re-solved by IK from the preshape.
+TEST(PlanTest, PreshapeAndApproachAreCollisionFree) {
+  const Fixture fx;
+  const model::Hand& hand = fx.hand.hand;
+  const ObjectGeometry geometry(fx.object.object.mesh);
+  for (FingerForm form : {FingerForm::kTwo, FingerForm::kThree}) {
+    const PlanResult& r = Cached(form);
+    ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+    const model::GraspPlan& p = *r.plan;
+    HandCollisionChecker checker(hand, geometry);
+    const Isometry3d X_WO = p.arm.X_WH_grasp * p.X_HO;
+    EXPECT_NEAR(X_WO.translation().z() + geometry.min_corner_m().z(), 0.0, 1e-9);  // on the table
+    const HandVector q_pre = Preshape(hand, p);
+    for (int k = 0; k <= 100; ++k) {
+      Isometry3d X_WH = p.arm.X_WH_grasp;
+      X_WH.translation() -= (p.arm.approach_distance_m * k / 100.0) * p.arm.approach_direction_W;
+      const CollisionReport c = checker.CheckCollision(q_pre, X_WH, X_WO);
+      ASSERT_FALSE(c.in_collision())
+          << "arm approach sample " << k << ": " << Describe(hand, c.pairs.front());
+    }
+    CollisionQuery touching;
+    for (const model::PlannedFinger& f : p.fingers)
+      touching.contact_fingers[static_cast<std::size_t>(*hand.FindFinger(f.name))] = true;
+    InverseKinematics ik(hand);
+    HandVector q = q_pre;
+    for (std::size_t s = 0; s + 1 < p.fingers[0].approach_path.size(); ++s) {
+      for (int k = 1; k <= 10; ++k) {
+        for (const model::PlannedFinger& f : p.fingers) {
+          const Vector3d a = f.approach_path[s].p_H_m, b = f.approach_path[s + 1].p_H_m;
+          const IkResult ikr =
+              ik.SolveFinger(*hand.FindFinger(f.name), a + (k / 10.0) * (b - a), q);
+          ASSERT_EQ(ikr.status, IkStatus::kConverged) << f.name;
+          q = ikr.q;
+        }
+        const CollisionReport c = checker.CheckCollision(q, p.arm.X_WH_grasp, X_WO, touching);
+        ASSERT_FALSE(c.in_collision()) << "fingertip path segment " << s << " step " << k << ": "
+                                       << Describe(hand, c.pairs.front());
+      }
+    }
+  }
+}
+
+// Rest length = thumb–finger sphere-centre distance at the contacts − F / K, F the grip force.
+TEST(PlanTest, RestLengthsFollowTheFormula) {
+  const Fixture fx;
+  const model::Hand& hand = fx.hand.hand;
+  const PlanResult& r = Cached(FingerForm::kThree);
+  ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+  const model::GraspPlan& p = *r.plan;
+  EXPECT_DOUBLE_EQ(r.grip_force_N, 2.2);  // 40 g is light: the minimum grip force
+  const Vector3d thumb = Touch(hand, p.fingers[0]);
+  for (const model::ThumbSpring& s : p.thumb_springs) {
+    const auto it = std::find_if(p.fingers.begin(), p.fingers.end(),
+                                 [&](const model::PlannedFinger& f) { return f.name == s.finger; });
+    ASSERT_NE(it, p.fingers.end());
+    const double d = (thumb - Touch(hand, *it)).norm();
+    EXPECT_NEAR(s.rest_length_m, d - 2.2 / 220.0, 2e-6) << s.finger;
+    EXPECT_EQ(s.stiffness_N_per_m, 220.0);
+    EXPECT_EQ(s.damping_N_s_per_m, 5.0);  // the stable fixed default (springs.h)
+  }
+  EXPECT_DOUBLE_EQ(p.contact_detection.threshold_N_m, 5 * 0.005);
+}
+
+TEST(PlanTest, DampingRatioSetsDampingFromEffectiveMass) {
+  const Fixture fx;
+  PlanRequest req;
+  req.timeout_s = kTestTimeout_s;
+  req.fingers = FingerForm::kThree;
+  req.approach = ApproachSide::kTop;
+  req.springs.thumb_damping_ratio = 1.0;
+  const PlanResult r = PlanGrasp(fx.hand.hand, fx.object.object, req);
+  ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+  ASSERT_EQ(r.effective_mass_kg.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_NEAR(r.plan->thumb_springs[i].damping_N_s_per_m,
+                2.0 * std::sqrt(220.0 * r.effective_mass_kg[i]), 1e-12);
+    EXPECT_NEAR(r.thumb_damping_ratio[i], 1.0, 1e-12);
+    EXPECT_GT(r.effective_mass_kg[i], 1e-3);  // grams, not zero
+    EXPECT_LT(r.effective_mass_kg[i], 0.5);
+  }
+  // The default fixed 5 N·s/m is near critical for these fingertips (link inertia only, so
+  // above the ~0.85 it is with the rotor inertia the simulation adds); the paper's 100 N·s/m
+  // would be 20 times that.
+  const double zeta = Cached(FingerForm::kThree).thumb_damping_ratio[0];
+  EXPECT_GT(zeta, 0.5);
+  EXPECT_LT(zeta, 3.0);
+  EXPECT_GT(CalcDampingRatio(100.0, 220.0, Cached(FingerForm::kThree).effective_mass_kg[0]), 10.0);
+}
+
+TEST(PlanTest, RoundTripsThroughJsonAndTheExecutorAcceptsIt) {
+  const Fixture fx;
+  for (FingerForm form : {FingerForm::kTwo, FingerForm::kThree}) {
+    const PlanResult& r = Cached(form);
+    ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+    const std::string json = model::ToJson(*r.plan);
+    const model::GraspPlan back = model::GraspPlanFromJson(json, "planned.json");
+    EXPECT_EQ(model::ToJson(back), json);
+    ASSERT_EQ(back.fingers.size(), r.plan->fingers.size());
+    for (std::size_t i = 0; i < back.fingers.size(); ++i) {
+      EXPECT_EQ(back.fingers[i].contact_point_H_m, r.plan->fingers[i].contact_point_H_m);
+    }
+    const executor::ExecutorConfig config = executor::BuildExecutorConfig(back, fx.hand.hand);
+    EXPECT_EQ(config.fingers.size(), back.fingers.size());
+    EXPECT_EQ(config.thumb_springs.size(), back.fingers.size() - 1);
+    EXPECT_NO_THROW(executor::ValidateExecutorConfig(config, fx.hand.hand));
+  }
+}
+
+TEST(PlanTest, TooLargeObjectIsReported) {
+  const Fixture fx;
+  const model::Object big = datasets::MakeSphereObject("ball-300mm", 0.15, 0.5, 0.5);
+  const PlanResult r = PlanGrasp(fx.hand.hand, big, PlanRequest{});
+  EXPECT_EQ(r.status, PlanStatus::kObjectTooLarge);
+  EXPECT_TRUE(r.finger_form.too_large);
+  EXPECT_FALSE(r.plan);
+  // The width at the grasp heights (0.5, 0.65, 0.8 of the height): the chord at 0.8,
+  // 2 √(0.15² − 0.09²) = 0.24 m, within the tessellation.
+  EXPECT_NEAR(r.finger_form.object_width_m, 0.24, 0.003);
+  EXPECT_GT(r.finger_form.object_width_m, r.finger_form.hand_opening_m);
+  EXPECT_EQ(r.message.rfind("object too large: object width 2", 0), 0u) << r.message;
+  EXPECT_NE(r.message.find(": too large for the hand"), std::string::npos) << r.message;
+}
+
+TEST(PlanTest, TooHeavyObjectIsReported) {
+  const Fixture fx;
+  datasets::ObjectOptions heavy;
+  heavy.mass_kg = 50.0;
+  const PlanResult r = PlanGrasp(fx.hand.hand, datasets::LoadObject("glue-stick", heavy).object);
+  EXPECT_EQ(r.status, PlanStatus::kObjectTooHeavy);
+  EXPECT_NE(r.message.find("too heavy"), std::string::npos) << r.message;
+}
+
+TEST(PlanTest, InvalidMeshIsAStatusNotACrash) {
+  const Fixture fx;
+  model::Object broken = fx.object.object;
+  broken.mesh.triangles.pop_back();  // a hole: the mesh is open
+  const PlanResult r = PlanGrasp(fx.hand.hand, broken);
+  EXPECT_EQ(r.status, PlanStatus::kInvalidMesh);
+  EXPECT_NE(r.message.find("object 'glue-stick': object geometry:"), std::string::npos)
+      << r.message;
+  EXPECT_NE(r.message.find("boundary edge"), std::string::npos) << r.message;
+}
+
+TEST(PlanTest, TimeoutIsReported) {
+  const Fixture fx;
+  PlanRequest req;
+  req.timeout_s = 1e-9;
+  const PlanResult r = PlanGrasp(fx.hand.hand, fx.object.object, req);
+  EXPECT_EQ(r.status, PlanStatus::kTimeout);
+  EXPECT_NE(r.message.find("timeout after"), std::string::npos) << r.message;
+}
+
+TEST(PlanTest, FingerFormChoiceExplainsItself) {
+  const Fixture fx;
+  const ObjectGeometry glue(fx.object.object.mesh);
+  const FingerFormChoice c = ChooseFingerForm(fx.hand.hand, fx.object.object, glue, PlanRequest{});
+  ASSERT_FALSE(c.order.empty());
+  EXPECT_EQ(c.order[0], 3);
+  EXPECT_NEAR(c.object_width_m, 0.030, 4e-4);
+  EXPECT_NE(c.reason.find("3 fingers: the thumb opposes two fingers"), std::string::npos)
+      << c.reason;
+  const datasets::LoadedObject bottle = datasets::LoadObject("spray-bottle");
+  const ObjectGeometry g(bottle.object.mesh);
+  const FingerFormChoice b = ChooseFingerForm(fx.hand.hand, bottle.object, g, PlanRequest{});
+  ASSERT_FALSE(b.order.empty());
+  EXPECT_EQ(b.order[0], 5);
+  EXPECT_NE(b.reason.find("wider than 40 % of the opening"), std::string::npos) << b.reason;
+  PlanRequest five;
+  five.fingers = FingerForm::kFive;
+  const model::Hand allegro = datasets::LoadHand("allegro-v4").hand;
+  try {
+    (void)ChooseFingerForm(allegro, fx.object.object, glue, five);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("has 4 fingers"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PlanTest, RejectsBadRequest) {
+  PlanRequest r;
+  r.ik_tolerance_m = 0.002;
+  try {
+    r.Validate();
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "PlanRequest: ik_tolerance_m = 0.002 must be at most 0.001 (1 mm)");
+  }
+  r = PlanRequest{};
+  r.friction = std::nan("");
+  EXPECT_THROW(r.Validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vsg::planner

@@ -1,0 +1,83 @@
+// Planner runs over every built-in object and the YCB meshes (VSG_YCB_DIR) with both built-in
+// hands: a plan (IK within 1 mm, ε > 0 for 3+ fingers) or a stated status; never an exception.
+// Prints one line per run with the status, the time and the reason.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "datasets/catalogue.h"
+#include "planner/plan.h"
+
+namespace vsg::planner {
+namespace {
+
+// Every built-in object with both built-in hands: a plan (then ε > 0 for 3+ fingers and the IK
+// within 1 mm) or a stated status with a reason; never an exception.
+TEST(PlanTest, BuiltinObjectsGetAPlanOrAReason) {
+  for (const char* h : {"dlr-hit-ii", "allegro-v4"}) {
+    const datasets::LoadedHand hand = datasets::LoadHand(h);
+    for (const datasets::CatalogueEntry& o : datasets::BuiltinObjects()) {
+      const datasets::LoadedObject object = datasets::LoadObject(o.name);
+      const PlanResult r = PlanGrasp(hand.hand, object.object);
+      EXPECT_FALSE(r.message.empty());
+      if (r.status == PlanStatus::kSolved) {
+        EXPECT_LE(r.ik_residual_m, 1e-3);
+        if (r.plan->fingers.size() >= 3) {
+          EXPECT_GT(r.plan->quality.epsilon, 0.0);
+        }
+      }
+      std::printf("%-12s %-14s %-20s %.3f s CPU  %s\n", h, o.name.c_str(),
+                  std::string(ToString(r.status)).c_str(), r.cpu_s, r.message.c_str());
+    }
+  }
+}
+
+std::filesystem::path YcbDir() {
+  const char* dir = std::getenv("VSG_YCB_DIR");
+  if (dir == nullptr || !std::filesystem::is_directory(dir)) return {};
+  return dir;
+}
+
+TEST(PlanTest, YcbMeshesGetAPlanOrAStatedStatus) {
+  if (YcbDir().empty()) GTEST_SKIP() << "VSG_YCB_DIR is unset or missing: no YCB meshes";
+  for (const char* h : {"dlr-hit-ii", "allegro-v4"}) {
+    const datasets::LoadedHand hand = datasets::LoadHand(h);
+    int total = 0, solved = 0, within_budget = 0, too_large = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(YcbDir())) {
+      if (entry.path().extension() != ".ply") continue;
+      const datasets::LoadedObject object = datasets::LoadObject(entry.path().string());
+      PlanRequest req;
+      req.timeout_s = 5.0;
+      const PlanResult r = PlanGrasp(hand.hand, object.object, req);
+      ++total;
+      EXPECT_FALSE(r.message.empty());
+      if (r.status == PlanStatus::kSolved) {
+        ++solved;
+        EXPECT_LE(r.ik_residual_m, 1e-3);
+        if (r.plan->fingers.size() >= 3) {
+          EXPECT_GT(r.plan->quality.epsilon, 0.0);
+        }
+      }
+      within_budget += r.cpu_s <= 1.0;
+      too_large += r.status == PlanStatus::kObjectTooLarge;
+      std::printf("%-12s %-24s %-20s %.3f s CPU  %s\n", h, entry.path().filename().c_str(),
+                  std::string(ToString(r.status)).c_str(), r.cpu_s, r.message.c_str());
+    }
+    std::printf("%s: %d of %d YCB meshes planned, %d within 1 s CPU\n", h, solved, total,
+                within_budget);
+    EXPECT_EQ(total, 12);
+    // The DLR/HIT II: a plan, or "too large" for what is wider than it opens, for most meshes
+    // (measured: 6 plans and 2 too large of 12; the CPU times are printed, the budget itself is
+    // BM_PlanYcb's).
+    if (std::string(h) == "dlr-hit-ii") {
+      EXPECT_GE(solved + too_large, 7);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vsg::planner
