@@ -1,8 +1,33 @@
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 
+set(vsg_analysis_sources sweep.cc results_store.cc metrics.cc runner.cc refine.cc coverage.cc
+                         scene.cc)
+set(vsg_analysis_headers sweep.h results_store.h metrics.h runner.h refine.h coverage.h scene.h)
+set(vsg_analysis_public_deps vsgrasp::model)
+if(TARGET vsg_sim AND TARGET vsg_executor)
+  list(APPEND vsg_analysis_sources sim_trial.cc)
+  list(APPEND vsg_analysis_headers sim_trial.h)
+  list(APPEND vsg_analysis_public_deps vsgrasp::sim vsgrasp::executor)
+endif()
+
 vsg_add_module(analysis
-  SOURCES sweep.cc results_store.cc metrics.cc runner.cc
-  HEADERS sweep.h results_store.h metrics.h runner.h
-  PUBLIC_DEPS vsgrasp::model
+  SOURCES ${vsg_analysis_sources}
+  HEADERS ${vsg_analysis_headers}
+  PUBLIC_DEPS ${vsg_analysis_public_deps}
   PRIVATE_DEPS SQLite::SQLite3 Threads::Threads)
+target_compile_definitions(vsg_analysis PRIVATE VSG_VERSION="${PROJECT_VERSION}")
+
+# MPI lives in its own small library so that only the programs that distribute sweeps link it.
+# Without MPI it still builds: MakeCluster() then gives a local cluster and refuses mpirun.
+# Only the C API is used (through the CXX component: the project enables no C compiler).
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX)
+vsg_add_module(analysis_mpi
+  SOURCES mpi_cluster.cc
+  HEADERS mpi_cluster.h
+  PUBLIC_DEPS vsgrasp::analysis)
+if(MPI_CXX_FOUND)
+  target_link_libraries(vsg_analysis_mpi PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(vsg_analysis_mpi PRIVATE VSG_ANALYSIS_WITH_MPI=1)
+endif()

@@ -7,6 +7,8 @@
 #include <tuple>
 #include <unordered_map>
 
+#include "analysis/refine.h"
+
 namespace vsg::analysis {
 namespace internal {
 namespace {
@@ -247,6 +249,20 @@ CoverageReport CalcCoverage(const GridSpec& grid, const std::vector<TrialRecord>
     }
   }
 
+  if (grid.refine_levels > 0) {
+    const RefinementState refined = AnalyseRefinement(grid, records, yaw_index);
+    for (int k = 0; k < layer; ++k) {
+      if (refined.state[static_cast<std::size_t>(k)] != CellState::kInferred) continue;
+      int c = 0;
+      for (ControllerCoverage* cov : {&report.adaptive, &report.non_adaptive}) {
+        CellRate& r = cov->cells[static_cast<std::size_t>(k)];
+        r.inferred = true;
+        r.inferred_rate = refined.rate[static_cast<std::size_t>(c++)][static_cast<std::size_t>(k)];
+        ++cov->inferred_cells;
+      }
+    }
+  }
+
   const double x0 = -((nx - 1) / 2) * grid.step_m;
   const double y0 = -((ny - 1) / 2) * grid.step_m;
   for (ControllerCoverage* c : {&report.adaptive, &report.non_adaptive}) {
@@ -255,7 +271,7 @@ CoverageReport CalcCoverage(const GridSpec& grid, const std::vector<TrialRecord>
       const CellRate& r = c->cells[static_cast<std::size_t>(k)];
       rate[static_cast<std::size_t>(k)] = r.rate();
       c->area_m2 += r.rate() * r.cell.area_m2;
-      c->missing_trials += grid.trials_per_cell - r.trials;
+      if (!r.inferred) c->missing_trials += grid.trials_per_cell - r.trials;
     }
     c->tolerated = CalcToleratedError(rate, nx, ny, grid.step_m);
     c->outline = CalcOutline(rate, nx, ny, x0, y0, grid.step_m);

@@ -21,8 +21,13 @@ struct CellRate {
   Cell cell;
   int trials = 0;
   int successes = 0;
-  /// successes / trials, 0 when the cell has no trial yet.
+  /// Set in an adaptively refined sweep (GridSpec::refine_levels > 0) for a cell whose rate is
+  /// inferred from its decided neighbourhood without trials (analysis/refine.h).
+  bool inferred = false;
+  double inferred_rate = 0.0;  ///< the inferred rate (0 or 1) when inferred
+  /// successes / trials; the inferred rate for inferred cells; 0 when the cell has no trial yet.
   [[nodiscard]] double rate() const {
+    if (inferred) return inferred_rate;
     return trials > 0 ? static_cast<double>(successes) / trials : 0.0;
   }
 };
@@ -52,6 +57,7 @@ struct ControllerCoverage {
   int trials = 0;                 ///< trials found on the layer
   int successes = 0;              ///< successful trials on the layer
   int missing_trials = 0;         ///< trials the grid asks for that have no record
+  int inferred_cells = 0;         ///< refined sweeps: cells whose rate is inferred
 };
 
 /// Both controllers on one yaw layer and their comparison.
@@ -70,7 +76,9 @@ struct CoverageReport {
 /// Computes the coverage metrics of yaw layer `yaw_index` from the records of one sweep.
 ///
 /// - Cell rate = successes / trials of the records of that cell and controller; a cell without
-///   records counts as rate 0 and its absent trials are counted in missing_trials.
+///   records counts as rate 0 and its absent trials are counted in missing_trials. In a refined
+///   sweep (grid.refine_levels > 0) the cells AnalyseRefinement infers take the inferred rate
+///   and ask for no trials.
 /// - Area = Σ rate × step² (paper Fig. 5).
 /// - Tolerated error along +x: walk the cells of the row y = 0 from the zero-error cell outwards;
 ///   the result is |error_x| of the farthest cell such that it and every cell between it and the

@@ -9,6 +9,8 @@
 #include <tuple>
 #include <utility>
 
+#include "model/sha256.h"
+
 namespace vsg::analysis {
 namespace internal {
 namespace {
@@ -137,7 +139,10 @@ CREATE TABLE sweeps (
   trials_per_cell INTEGER NOT NULL,
   base_seed INTEGER NOT NULL,
   created_utc TEXT NOT NULL,
-  software_version TEXT NOT NULL);
+  software_version TEXT NOT NULL,
+  plan_json TEXT NOT NULL DEFAULT '',
+  scene_json TEXT NOT NULL DEFAULT '',
+  refine_levels INTEGER NOT NULL DEFAULT 0);
 CREATE TABLE trials (
   id INTEGER PRIMARY KEY,
   sweep_id INTEGER NOT NULL REFERENCES sweeps(id),
@@ -163,6 +168,44 @@ CREATE TABLE trials (
   pose_noise_m REAL NOT NULL,
   software_version TEXT NOT NULL,
   UNIQUE (sweep_id, controller, error_x_m, error_y_m, yaw_rad, seed));
+CREATE TABLE time_series (
+  id INTEGER PRIMARY KEY,
+  sweep_id INTEGER NOT NULL REFERENCES sweeps(id),
+  plan_sha256 TEXT NOT NULL,
+  controller TEXT NOT NULL CHECK (controller IN ('adaptive', 'non_adaptive')),
+  error_x_m REAL NOT NULL,
+  error_y_m REAL NOT NULL,
+  yaw_rad REAL NOT NULL,
+  seed INTEGER NOT NULL,
+  cell_index INTEGER NOT NULL,
+  trial_index INTEGER NOT NULL,
+  csv TEXT NOT NULL,
+  UNIQUE (sweep_id, controller, error_x_m, error_y_m, yaw_rad, seed));
+COMMIT;
+)sql";
+
+// Version 1 → 2: the plan and scene JSON of a sweep, the time-series table, and the outcome
+// 'diverged' renamed to sim's 'simulation_diverged'.
+constexpr const char* kMigrate1To2 = R"sql(
+BEGIN IMMEDIATE;
+ALTER TABLE sweeps ADD COLUMN plan_json TEXT NOT NULL DEFAULT '';
+ALTER TABLE sweeps ADD COLUMN scene_json TEXT NOT NULL DEFAULT '';
+ALTER TABLE sweeps ADD COLUMN refine_levels INTEGER NOT NULL DEFAULT 0;
+CREATE TABLE time_series (
+  id INTEGER PRIMARY KEY,
+  sweep_id INTEGER NOT NULL REFERENCES sweeps(id),
+  plan_sha256 TEXT NOT NULL,
+  controller TEXT NOT NULL CHECK (controller IN ('adaptive', 'non_adaptive')),
+  error_x_m REAL NOT NULL,
+  error_y_m REAL NOT NULL,
+  yaw_rad REAL NOT NULL,
+  seed INTEGER NOT NULL,
+  cell_index INTEGER NOT NULL,
+  trial_index INTEGER NOT NULL,
+  csv TEXT NOT NULL,
+  UNIQUE (sweep_id, controller, error_x_m, error_y_m, yaw_rad, seed));
+UPDATE trials SET outcome = 'simulation_diverged' WHERE outcome = 'diverged';
+UPDATE vsgrasp_schema SET version = 2;
 COMMIT;
 )sql";
 
@@ -174,7 +217,7 @@ constexpr const char* kTrialColumns =
 
 constexpr const char* kSweepColumns =
     "id, plan_sha256, range_x_m, range_y_m, step_m, yaw_rad, trials_per_cell, base_seed, "
-    "created_utc, software_version";
+    "created_utc, software_version, plan_json, scene_json, refine_levels";
 
 SweepInfo ReadSweep(const Statement& s, const std::filesystem::path& file) {
   SweepInfo info;
@@ -188,6 +231,9 @@ SweepInfo ReadSweep(const Statement& s, const std::filesystem::path& file) {
   info.grid.base_seed = static_cast<std::uint64_t>(s.Int64(7));
   info.created_utc = s.Text(8);
   info.software_version = s.Text(9);
+  info.plan_json = s.Text(10);
+  info.scene_json = s.Text(11);
+  info.grid.refine_levels = s.Int(12);
   return info;
 }
 
@@ -244,7 +290,18 @@ ResultsStore::ResultsStore(const std::filesystem::path& file) : file_(file) {
       if (!s.Step()) {
         throw std::invalid_argument(Where(file) + ": the vsgrasp_schema table is empty");
       }
-      const int version = s.Int(0);
+      int version = s.Int(0);
+      if (version == 1) {
+        try {
+          internal::Exec(db_, internal::kMigrate1To2, file);
+        } catch (const std::runtime_error& e) {
+          sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+          throw std::invalid_argument(Where(file) +
+                                      ": cannot migrate schema version 1 to version 2: " +
+                                      e.what());
+        }
+        version = 2;
+      }
       if (version != kSchemaVersion) {
         throw std::invalid_argument(Where(file) + " has schema version " + std::to_string(version) +
                                     ", this vsgrasp reads version " +
@@ -262,10 +319,18 @@ ResultsStore::~ResultsStore() { sqlite3_close(db_); }
 
 std::int64_t ResultsStore::CreateSweep(const SweepInfo& info) {
   info.grid.Validate();
+  if (!info.plan_json.empty()) {
+    const std::string hash = model::Sha256Hex(info.plan_json);
+    if (hash != info.plan_sha256) {
+      throw std::invalid_argument(internal::Where(file_) + ": sweep plan_json has SHA-256 " +
+                                  hash + " but plan_sha256 is '" + info.plan_sha256 +
+                                  "'; plan_json must be the exact plan bytes");
+    }
+  }
   internal::Statement s(db_,
                         "INSERT INTO sweeps (plan_sha256, range_x_m, range_y_m, step_m, yaw_rad, "
-                        "trials_per_cell, base_seed, created_utc, software_version) "
-                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                        "trials_per_cell, base_seed, created_utc, software_version, plan_json, "
+                        "scene_json, refine_levels) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
                         file_);
   s.Bind(1, info.plan_sha256);
   s.Bind(2, info.grid.range_x_m);
@@ -276,6 +341,9 @@ std::int64_t ResultsStore::CreateSweep(const SweepInfo& info) {
   s.Bind(7, static_cast<std::int64_t>(info.grid.base_seed));
   s.Bind(8, info.created_utc.empty() ? internal::NowUtc() : info.created_utc);
   s.Bind(9, info.software_version);
+  s.Bind(10, info.plan_json);
+  s.Bind(11, info.scene_json);
+  s.Bind(12, info.grid.refine_levels);
   s.Step();
   return sqlite3_last_insert_rowid(db_);
 }
@@ -408,6 +476,68 @@ std::int64_t ResultsStore::CountTrials(std::int64_t sweep_id) const {
   s.Bind(1, sweep_id);
   s.Step();
   return s.Int64(0);
+}
+
+void ResultsStore::PutTimeSeries(std::int64_t sweep_id, const TrialSpec& spec,
+                                 const std::string& csv) {
+  const SweepInfo sweep = LoadSweep(sweep_id);
+  if (spec.plan_sha256 != sweep.plan_sha256) {
+    throw std::invalid_argument(internal::Where(file_) + ": time series for plan " +
+                                spec.plan_sha256 + " does not belong to sweep " +
+                                std::to_string(sweep_id) + " of plan " + sweep.plan_sha256);
+  }
+  const std::size_t eol = csv.find('\n');
+  if (csv.empty() || eol == std::string::npos || eol == 0) {
+    throw std::invalid_argument(internal::Where(file_) +
+                                ": time series CSV must start with a header row ended by a line "
+                                "break (got " +
+                                std::to_string(csv.size()) + " bytes)");
+  }
+  internal::Statement s(db_,
+                        "INSERT INTO time_series (sweep_id, plan_sha256, controller, "
+                        "error_x_m, error_y_m, yaw_rad, seed, cell_index, trial_index, csv) "
+                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?) "
+                        "ON CONFLICT (sweep_id, controller, error_x_m, error_y_m, yaw_rad, seed) "
+                        "DO UPDATE SET cell_index = excluded.cell_index, "
+                        "trial_index = excluded.trial_index, csv = excluded.csv",
+                        file_);
+  int i = 1;
+  s.Bind(i++, sweep_id);
+  s.Bind(i++, spec.plan_sha256);
+  s.Bind(i++, std::string(ToString(spec.controller)));
+  s.Bind(i++, spec.error_x_m);
+  s.Bind(i++, spec.error_y_m);
+  s.Bind(i++, spec.yaw_rad);
+  s.Bind(i++, static_cast<std::int64_t>(spec.seed));
+  s.Bind(i++, spec.cell_index);
+  s.Bind(i++, spec.trial_index);
+  s.Bind(i++, csv);
+  s.Step();
+}
+
+std::vector<std::pair<TrialSpec, std::string>> ResultsStore::GetTimeSeries(
+    std::int64_t sweep_id) const {
+  internal::Statement s(db_,
+                        "SELECT plan_sha256, controller, error_x_m, error_y_m, yaw_rad, seed, "
+                        "cell_index, trial_index, csv FROM time_series WHERE sweep_id = ? "
+                        "ORDER BY id",
+                        file_);
+  s.Bind(1, sweep_id);
+  std::vector<std::pair<TrialSpec, std::string>> out;
+  while (s.Step()) {
+    TrialSpec spec;
+    int i = 0;
+    spec.plan_sha256 = s.Text(i++);
+    spec.controller = ControllerFromString(s.Text(i++));
+    spec.error_x_m = s.Double(i++);
+    spec.error_y_m = s.Double(i++);
+    spec.yaw_rad = s.Double(i++);
+    spec.seed = static_cast<std::uint64_t>(s.Int64(i++));
+    spec.cell_index = s.Int(i++);
+    spec.trial_index = s.Int(i++);
+    out.emplace_back(std::move(spec), s.Text(i++));
+  }
+  return out;
 }
 
 }  // namespace vsg::analysis

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "analysis/sweep.h"
@@ -22,6 +23,12 @@ struct SweepInfo {
   GridSpec grid;                 ///< the error grid and seeding
   std::string created_utc;       ///< ISO-8601 UTC creation time (set by CreateSweep if empty)
   std::string software_version;  ///< vsgrasp version that created the sweep
+  /// The grasp plan's JSON text, exactly the bytes whose SHA-256 is plan_sha256 (empty: not
+  /// recorded). Lets a report or a rerun rebuild the sweep from the file alone.
+  std::string plan_json;
+  /// What a report draws, as JSON (empty: not recorded), see MakeSceneJson in analysis/scene.h:
+  /// {"hand", "object", "controllers", "object_footprint_m", "fingertips", "grid"}.
+  std::string scene_json;
 
   friend bool operator==(const SweepInfo&, const SweepInfo&) = default;
 };
@@ -33,13 +40,16 @@ struct SweepInfo {
 /// seed) makes a duplicate row impossible.
 class ResultsStore {
  public:
-  /// Schema version this build reads and writes.
-  static constexpr int kSchemaVersion = 1;
+  /// Schema version this build reads and writes. Version 1 files (no plan/scene JSON, no time
+  /// series, outcome "diverged" instead of "simulation_diverged") are migrated to version 2 in
+  /// place when opened.
+  static constexpr int kSchemaVersion = 2;
 
-  /// Opens `file`, creating it (and the schema) if it does not exist or is an empty database.
+  /// Opens `file`, creating it (and the schema) if it does not exist or is an empty database,
+  /// migrating a version-1 store to the current version (one transaction).
   /// @throws std::invalid_argument naming the file if it cannot be opened or created, is not an
-  /// SQLite database, is an SQLite database that is not a vsgrasp store, or has another schema
-  /// version (the message names both versions).
+  /// SQLite database, is an SQLite database that is not a vsgrasp store, or has a schema version
+  /// this build cannot read (the message names both versions).
   explicit ResultsStore(const std::filesystem::path& file);
   ~ResultsStore();
   ResultsStore(const ResultsStore&) = delete;
@@ -48,7 +58,8 @@ class ResultsStore {
   /// The file this store was opened on.
   [[nodiscard]] const std::filesystem::path& file() const { return file_; }
 
-  /// Adds a sweep and returns its id. @throws std::invalid_argument if the grid is invalid.
+  /// Adds a sweep and returns its id. @throws std::invalid_argument if the grid is invalid or
+  /// plan_json is given and its SHA-256 is not plan_sha256.
   std::int64_t CreateSweep(const SweepInfo& info);
 
   /// The sweep with `sweep_id`. @throws std::invalid_argument naming the file if there is none.
@@ -72,6 +83,18 @@ class ResultsStore {
 
   /// Number of trial rows of the sweep.
   [[nodiscard]] std::int64_t CountTrials(std::int64_t sweep_id) const;
+
+  /// Stores the time-series log of one trial of the sweep: `csv` exactly as sim::RunTrial
+  /// writes it (header row first). A second call for the same trial (same controller, errors
+  /// and seed) replaces the first.
+  /// @throws std::invalid_argument if the sweep does not exist, the spec's plan is not the
+  /// sweep's plan, or csv is empty or has no line break after its header;
+  /// std::runtime_error on an SQLite write error.
+  void PutTimeSeries(std::int64_t sweep_id, const TrialSpec& spec, const std::string& csv);
+
+  /// Every time series of the sweep, in the order they were first stored.
+  [[nodiscard]] std::vector<std::pair<TrialSpec, std::string>> GetTimeSeries(
+      std::int64_t sweep_id) const;
 
  private:
   std::filesystem::path file_;

@@ -90,6 +90,22 @@ void GridSpec::Validate() const {
                                 std::to_string(yaw_rad.size()) + " cells exceed the limit of " +
                                 std::to_string(kMaxGridCells));
   }
+  if (refine_levels < 0 || refine_levels > 8) {
+    throw std::invalid_argument("grid: refine_levels = " + std::to_string(refine_levels) +
+                                ", must be in 0 ... 8");
+  }
+  if (refine_levels > 0) {
+    const int unit = 1 << refine_levels;
+    const int hx = internal::StepsTo(range_x_m, step_m, "range_x_m");
+    const int hy = internal::StepsTo(range_y_m, step_m, "range_y_m");
+    if (hx % unit != 0 || hy % unit != 0) {
+      throw std::invalid_argument(
+          "grid: with refine_levels = " + std::to_string(refine_levels) +
+          " the ranges must be whole multiples of the coarse step " + Num(unit * step_m) +
+          " m (2^refine_levels x step_m), got range_x_m = " + Num(range_x_m) +
+          " m and range_y_m = " + Num(range_y_m) + " m");
+    }
+  }
   if (trials_per_cell < 1) {
     throw std::invalid_argument("grid: trials_per_cell = " + std::to_string(trials_per_cell) +
                                 ", must be >= 1");

@@ -32,6 +32,10 @@ struct GridSpec {
   std::vector<double> yaw_rad{0.0};  ///< yaw errors [rad], at least one, distinct, finite
   int trials_per_cell = 10;          ///< seeded trials per cell and controller, ≥ 1
   std::uint64_t base_seed = 1;       ///< root of every trial seed
+  /// Adaptive refinement (analysis/refine.h): 0 runs every cell (dense grid); L > 0 runs a
+  /// coarse pass on every 2^L-th cell, then L levels that run only cells whose neighbourhood
+  /// is undecided and infer the others. range/step must then be a multiple of 2^L. In 0 … 8.
+  int refine_levels = 0;
 
   /// Checks every field. @throws std::invalid_argument naming the field and the rule.
   void Validate() const;
@@ -94,10 +98,12 @@ struct TrialSpec {
 [[nodiscard]] std::vector<TrialSpec> EnumerateTrials(const std::string& plan_sha256,
                                                      const GridSpec& grid);
 
-/// The outcome names a TrialRecord may carry ("success" is the only successful one).
+/// The outcome names a TrialRecord may carry ("success" is the only successful one): exactly
+/// the names sim::ToString(sim::TrialOutcome) gives, in the same order, so one vocabulary runs
+/// from the simulator through the store to the reports.
 inline constexpr std::string_view kTrialOutcomes[] = {
-    "success",  "dropped_on_lift", "tipped_over",     "pushed_away",
-    "no_grasp", "diverged",        "controller_fault"};
+    "success",  "dropped_on_lift",     "tipped_over",     "pushed_away",
+    "no_grasp", "simulation_diverged", "controller_fault"};
 
 /// Inputs and outcome of one finished trial, one row of the results store.
 struct TrialRecord {

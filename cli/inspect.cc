@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/coverage_command.h"
 #include "cli/json_util.h"
 #include "datasets/catalogue.h"
 #include "datasets/mesh_io.h"
@@ -388,19 +389,9 @@ int RunInspect(const InspectOptions& options, Io io) {
 }
 
 int RunDemo(bool json_output, Io io) {
-  // The main job on the built-in default. Until planning and simulation land it inspects the
-  // default hand and object.
-  InspectOptions hand;
-  hand.target = std::string(datasets::kDefaultHand);
-  hand.json = json_output;
-  InspectOptions object;
-  object.target = std::string(datasets::kDefaultObject);
-  object.json = json_output;
-  if (!json_output) io.out << "vsgrasp demo: the default hand and object\n\n";
-  int rc = RunInspect(hand, io);
-  if (rc != kExitOk) return rc;
-  if (!json_output) io.out << "\n";
-  return RunInspect(object, io);
+  // The main job on the built-in default: plan (the built-in plan) → coarse coverage sweep of
+  // both controllers → metrics and the HTML report (cli/coverage_command.h).
+  return RunCoverageDemo(json_output, io.out, io.err);
 }
 
 }  // namespace vsg::cli

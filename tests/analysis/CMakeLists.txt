@@ -5,3 +5,12 @@ vsg_add_test(analysis_metrics_test SOURCES metrics_test.cc LIBS vsgrasp::analysi
 vsg_add_test(analysis_results_store_test SOURCES results_store_test.cc
              LIBS vsgrasp::analysis SQLite::SQLite3)
 vsg_add_test(analysis_runner_test SOURCES runner_test.cc LIBS vsgrasp::analysis)
+vsg_add_test(analysis_refine_test SOURCES refine_test.cc LIBS vsgrasp::analysis)
+vsg_add_test(analysis_coverage_test SOURCES coverage_test.cc LIBS vsgrasp::analysis)
+vsg_add_test(analysis_scene_test SOURCES scene_test.cc
+             LIBS vsgrasp::analysis vsgrasp::datasets nlohmann_json::nlohmann_json)
+if(TARGET vsg_analysis AND TARGET vsg_sim)
+  # Six real simulated trials (~20 s of CPU): label slow, not run under ASan.
+  vsg_add_test(analysis_sim_trial_test SOURCES sim_trial_test.cc
+               LIBS vsgrasp::analysis vsgrasp::datasets vsgrasp::sim LABELS slow)
+endif()

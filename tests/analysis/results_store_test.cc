@@ -7,6 +7,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "model/sha256.h"
+
 #include "analysis_test_util.h"
 
 namespace vsg::analysis {
@@ -162,7 +164,156 @@ TEST(ResultsStoreTest, SchemaMismatchNamesBothVersionsAndTheFile) {
   const std::string msg = OpenError(file);
   EXPECT_THAT(msg, HasSubstr("results store '" + file.string() +
                              "' has schema version 7, "
-                             "this vsgrasp reads version 1"));
+                             "this vsgrasp reads version 2"));
+}
+
+TEST(ResultsStoreTest, PlanAndSceneJsonRoundTripAndPlanHashIsChecked) {
+  test::TempDir dir("planjson");
+  const auto file = dir.path() / "s.sqlite";
+  SweepInfo info = SmallSweep();
+  info.plan_json = "{\"schema\": 1, \"name\": \"3-finger-top\"}\n";
+  info.plan_sha256 = model::Sha256Hex(info.plan_json);
+  info.scene_json = R"({"hand": "dlr-hit-ii", "object": "glue-stick"})";
+  info.grid.range_x_m = 0.02;
+  info.grid.range_y_m = 0.04;
+  info.grid.refine_levels = 2;
+  std::int64_t id = 0;
+  {
+    ResultsStore store(file);
+    id = store.CreateSweep(info);
+  }
+  ResultsStore store(file);
+  const SweepInfo loaded = store.LoadSweep(id);
+  EXPECT_EQ(loaded.plan_json, info.plan_json);
+  EXPECT_EQ(loaded.scene_json, info.scene_json);
+  EXPECT_EQ(loaded.grid, info.grid);  // refine_levels included
+  EXPECT_EQ(model::Sha256Hex(loaded.plan_json), loaded.plan_sha256);
+  SweepInfo wrong = info;
+  wrong.plan_json += " ";
+  try {
+    (void)store.CreateSweep(wrong);
+    ADD_FAILURE() << "plan_json with another hash accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("sweep plan_json has SHA-256 " +
+                                    model::Sha256Hex(wrong.plan_json) + " but plan_sha256 is '" +
+                                    info.plan_sha256 + "'"));
+  }
+  EXPECT_EQ(store.ListSweeps().size(), 1u);
+}
+
+TEST(ResultsStoreTest, TimeSeriesRoundTripReplaceAndReject) {
+  test::TempDir dir("timeseries");
+  const auto file = dir.path() / "s.sqlite";
+  const SweepInfo info = SmallSweep();
+  const std::vector<TrialSpec> specs = EnumerateTrials(info.plan_sha256, info.grid);
+  const std::string csv_a = "t_s,phase,f0_tip_x\n0,1,0.25\n0.01,1,0.2500000000000001\n";
+  const std::string csv_b = "t_s,phase\n0,2\n";
+  std::int64_t id = 0;
+  {
+    ResultsStore store(file);
+    id = store.CreateSweep(info);
+    const std::int64_t other = store.CreateSweep(info);
+    store.PutTimeSeries(id, specs[3], csv_a);
+    store.PutTimeSeries(id, specs[0], csv_b);
+    store.PutTimeSeries(other, specs[0], csv_a);
+  }
+  ResultsStore store(file);
+  auto series = store.GetTimeSeries(id);
+  ASSERT_EQ(series.size(), 2u);
+  EXPECT_EQ(series[0].first, specs[3]);
+  EXPECT_EQ(series[0].second, csv_a);  // byte-exact
+  EXPECT_EQ(series[1].first, specs[0]);
+  EXPECT_EQ(series[1].second, csv_b);
+  // The same trial again replaces its CSV and keeps its place.
+  store.PutTimeSeries(id, specs[3], csv_b);
+  series = store.GetTimeSeries(id);
+  ASSERT_EQ(series.size(), 2u);
+  EXPECT_EQ(series[0].first, specs[3]);
+  EXPECT_EQ(series[0].second, csv_b);
+  EXPECT_TRUE(store.GetTimeSeries(id + 7).empty());
+  auto message = [&](std::int64_t sweep, const TrialSpec& spec, const std::string& csv) {
+    try {
+      store.PutTimeSeries(sweep, spec, csv);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("<stored>");
+  };
+  EXPECT_THAT(message(id, specs[1], ""), HasSubstr("must start with a header row"));
+  EXPECT_THAT(message(id, specs[1], "t_s,phase"), HasSubstr("must start with a header row"));
+  EXPECT_THAT(message(id + 7, specs[1], csv_a),
+              HasSubstr("has no sweep with id " + std::to_string(id + 7)));
+  TrialSpec foreign = specs[1];
+  foreign.plan_sha256 = std::string(64, 'c');
+  EXPECT_THAT(message(id, foreign, csv_a), HasSubstr("does not belong to sweep"));
+  EXPECT_EQ(store.GetTimeSeries(id).size(), 2u);
+}
+
+// A version-1 file as the previous build wrote it (schema text copied from that build).
+void WriteVersion1Store(const std::filesystem::path& file) {
+  RawExec(file, R"sql(
+CREATE TABLE vsgrasp_schema (version INTEGER NOT NULL);
+INSERT INTO vsgrasp_schema VALUES (1);
+CREATE TABLE sweeps (id INTEGER PRIMARY KEY, plan_sha256 TEXT NOT NULL, range_x_m REAL NOT NULL,
+  range_y_m REAL NOT NULL, step_m REAL NOT NULL, yaw_rad TEXT NOT NULL,
+  trials_per_cell INTEGER NOT NULL, base_seed INTEGER NOT NULL, created_utc TEXT NOT NULL,
+  software_version TEXT NOT NULL);
+CREATE TABLE trials (id INTEGER PRIMARY KEY, sweep_id INTEGER NOT NULL REFERENCES sweeps(id),
+  plan_sha256 TEXT NOT NULL,
+  controller TEXT NOT NULL CHECK (controller IN ('adaptive', 'non_adaptive')),
+  error_x_m REAL NOT NULL, error_y_m REAL NOT NULL, yaw_rad REAL NOT NULL, seed INTEGER NOT NULL,
+  cell_index INTEGER NOT NULL, trial_index INTEGER NOT NULL, outcome TEXT NOT NULL,
+  success INTEGER NOT NULL, first_contact_finger INTEGER NOT NULL,
+  first_contact_time_s REAL NOT NULL, displacement_before_lift_m REAL NOT NULL,
+  peak_force_N TEXT NOT NULL, sim_time_s REAL NOT NULL, wall_time_s REAL NOT NULL,
+  friction REAL NOT NULL, mass_kg REAL NOT NULL, sensor_noise_N_m REAL NOT NULL,
+  pose_noise_m REAL NOT NULL, software_version TEXT NOT NULL,
+  UNIQUE (sweep_id, controller, error_x_m, error_y_m, yaw_rad, seed));
+INSERT INTO sweeps VALUES (1, 'aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa',
+  0.005, 0.005, 0.005, '0', 1, 9, '2026-12-14T10:00:00Z', '0.1.0-old');
+INSERT INTO trials VALUES (1, 1, 'aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa',
+  'adaptive', -0.005, -0.005, 0, 77, 0, 0, 'success', 1, 2, 0.5, 0.001, '1,2,3', 4, 0.2, 0.5,
+  0.12, 0.005, 0.0004, '0.1.0-old');
+INSERT INTO trials VALUES (2, 1, 'aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa',
+  'non_adaptive', -0.005, -0.005, 0, 77, 0, 0, 'diverged', 0, -1, 0, 0, '', 1, 0.2, 0.5,
+  0.12, 0.005, 0.0004, '0.1.0-old');
+)sql");
+}
+
+TEST(ResultsStoreTest, MigratesVersion1StoresInPlace) {
+  test::TempDir dir("migrate");
+  const auto file = dir.path() / "v1.sqlite";
+  WriteVersion1Store(file);
+  {
+    ResultsStore store(file);
+    const SweepInfo sweep = store.LoadSweep(1);
+    EXPECT_EQ(sweep.software_version, "0.1.0-old");
+    EXPECT_EQ(sweep.grid.base_seed, 9u);
+    EXPECT_TRUE(sweep.plan_json.empty());
+    EXPECT_TRUE(sweep.scene_json.empty());
+    const std::vector<TrialRecord> trials = store.LoadTrials(1);
+    ASSERT_EQ(trials.size(), 2u);
+    EXPECT_EQ(trials[0].spec.seed, 77u);
+    EXPECT_EQ(trials[1].outcome, "simulation_diverged");  // renamed to sim's vocabulary
+    EXPECT_NO_THROW(ValidateRecord(trials[1]));
+    EXPECT_EQ(trials[0].peak_force_N, (std::vector<double>{1.0, 2.0, 3.0}));
+    EXPECT_TRUE(store.GetTimeSeries(1).empty());
+    TrialSpec spec = trials[0].spec;
+    store.PutTimeSeries(1, spec, "t_s\n0\n");
+    EXPECT_EQ(store.GetTimeSeries(1).size(), 1u);
+  }
+  // The file now says version 2 and opens again without migrating.
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT version FROM vsgrasp_schema", -1, &st, nullptr),
+            SQLITE_OK);
+  ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+  EXPECT_EQ(sqlite3_column_int(st, 0), 2);
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  ResultsStore again(file);
+  EXPECT_EQ(again.CountTrials(1), 2);
 }
 
 TEST(ResultsStoreTest, RejectsFilesThatAreNotStores) {

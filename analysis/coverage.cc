@@ -1,0 +1,178 @@
+#include "analysis/coverage.h"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <tuple>
+#include <utility>
+
+#include "analysis/refine.h"
+
+namespace vsg::analysis {
+namespace internal {
+namespace {
+
+void RemoveStoreFiles(const std::filesystem::path& file) {
+  std::error_code ec;
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"}) {
+    std::filesystem::remove(file.string() + suffix, ec);
+  }
+}
+
+// Rank stores beside `store` ("<store>.rank<R>"), of any earlier cluster size.
+std::vector<std::filesystem::path> FindRankStores(const std::filesystem::path& store) {
+  std::vector<std::filesystem::path> out;
+  const std::filesystem::path dir =
+      store.has_parent_path() ? store.parent_path() : std::filesystem::path(".");
+  const std::string prefix = store.filename().string() + ".rank";
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string rest = name.substr(prefix.size());
+    if (rest.empty() || rest.find_first_not_of("0123456789") != std::string::npos) continue;
+    out.push_back(entry.path());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Merges every rank store into the main store and deletes it.
+void MergeRankStores(const std::filesystem::path& store_file, std::int64_t sweep_id) {
+  ResultsStore main(store_file);
+  for (const std::filesystem::path& file : FindRankStores(store_file)) {
+    {
+      ResultsStore rank(file);
+      for (const SweepInfo& s : rank.ListSweeps()) (void)MergeTrials(rank, s.id, main, sweep_id);
+    }
+    RemoveStoreFiles(file);
+  }
+}
+
+}  // namespace
+}  // namespace internal
+
+std::filesystem::path RankStorePath(const std::filesystem::path& store, int rank) {
+  return std::filesystem::path(store.string() + ".rank" + std::to_string(rank));
+}
+
+std::int64_t MergeTrials(const ResultsStore& from, std::int64_t from_sweep, ResultsStore& to,
+                         std::int64_t to_sweep) {
+  std::int64_t added = 0;
+  for (const TrialRecord& r : from.LoadTrials(from_sweep)) {
+    if (to.Insert(to_sweep, r)) ++added;
+  }
+  return added;
+}
+
+CoverageRunSummary RunCoverage(const std::filesystem::path& store_file, std::int64_t sweep_id,
+                               const std::function<TrialRecord(const TrialSpec&)>& run_trial,
+                               int jobs, ProgressSink* progress, Cluster* cluster) {
+  if (jobs < 1) {
+    throw std::invalid_argument("coverage: jobs = " + std::to_string(jobs) + ", must be >= 1");
+  }
+  LocalCluster local;
+  Cluster& world = cluster != nullptr ? *cluster : local;
+  const int rank = world.rank();
+  const int size = world.size();
+  CoverageRunSummary summary;
+
+  SweepInfo info;
+  {
+    if (rank == 0 && size > 1) internal::MergeRankStores(store_file, sweep_id);
+    world.Barrier();
+    ResultsStore store(store_file);
+    info = store.LoadSweep(sweep_id);
+    summary.skipped = store.CountTrials(sweep_id);
+  }
+
+  while (true) {
+    std::vector<TrialSpec> next;
+    {
+      const ResultsStore store(store_file);
+      next = NextTrials(info.plan_sha256, info.grid, store.LoadTrials(sweep_id));
+    }
+    if (next.empty()) break;
+    ++summary.rounds;
+    std::exception_ptr error;
+    if (size == 1) {
+      ResultsStore store(store_file);
+      summary.run += RunSweep(store, sweep_id, next, run_trial, jobs, progress).run;
+    } else {
+      std::vector<TrialSpec> mine;
+      for (std::size_t k = static_cast<std::size_t>(rank); k < next.size();
+           k += static_cast<std::size_t>(size)) {
+        mine.push_back(next[k]);
+      }
+      try {
+        const std::filesystem::path file = RankStorePath(store_file, rank);
+        internal::RemoveStoreFiles(file);
+        ResultsStore rank_store(file);
+        SweepInfo copy = info;
+        copy.id = 0;
+        const std::int64_t rank_sweep = rank_store.CreateSweep(copy);
+        const RunSummary s = RunSweep(rank_store, rank_sweep, mine, run_trial, jobs,
+                                      rank == 0 ? progress : nullptr);
+        if (rank != 0) summary.run += s.run;
+      } catch (...) {
+        error = std::current_exception();
+      }
+      const bool any_error = world.AnyTrue(error != nullptr);
+      world.Barrier();
+      if (rank == 0) {
+        const std::int64_t before = ResultsStore(store_file).CountTrials(sweep_id);
+        internal::MergeRankStores(store_file, sweep_id);
+        const std::int64_t after = ResultsStore(store_file).CountTrials(sweep_id);
+        summary.run += after - before;
+      }
+      world.Barrier();
+      if (error) std::rethrow_exception(error);
+      if (any_error) {
+        throw std::runtime_error("coverage: another rank failed; the finished trials are stored");
+      }
+    }
+  }
+  summary.total_in_store = ResultsStore(store_file).CountTrials(sweep_id);
+  return summary;
+}
+
+TrialSpec ChooseTimeSeriesTrial(const SweepInfo& sweep, const std::vector<TrialRecord>& records) {
+  using Key = std::tuple<int, int, std::uint64_t>;
+  std::map<Key, bool> non_adaptive;
+  for (const TrialRecord& r : records) {
+    if (r.spec.controller == Controller::kNonAdaptive) {
+      non_adaptive[{r.spec.cell_index, r.spec.trial_index, r.spec.seed}] = r.success;
+    }
+  }
+  const TrialRecord* best = nullptr;
+  double best_error = -1.0;
+  for (const TrialRecord& r : records) {
+    if (r.spec.controller != Controller::kAdaptive || !r.success) continue;
+    const auto twin = non_adaptive.find({r.spec.cell_index, r.spec.trial_index, r.spec.seed});
+    if (twin == non_adaptive.end() || twin->second) continue;
+    const double e = std::hypot(r.spec.error_x_m, r.spec.error_y_m);
+    const bool better =
+        best == nullptr || e > best_error ||
+        (e == best_error &&
+         std::tie(r.spec.cell_index, r.spec.trial_index) <
+             std::tie(best->spec.cell_index, best->spec.trial_index));
+    if (better) {
+      best = &r;
+      best_error = e;
+    }
+  }
+  if (best != nullptr) return best->spec;
+  const std::vector<TrialSpec> all = EnumerateTrials(sweep.plan_sha256, sweep.grid);
+  const int centre = (sweep.grid.cells_y() / 2) * sweep.grid.cells_x() + sweep.grid.cells_x() / 2;
+  for (const TrialSpec& s : all) {
+    if (s.cell_index == centre && s.trial_index == 0 && s.controller == Controller::kAdaptive) {
+      return s;
+    }
+  }
+  throw std::logic_error("coverage: the zero-error cell has no adaptive trial 0");
+}
+
+}  // namespace vsg::analysis

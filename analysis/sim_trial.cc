@@ -1,0 +1,87 @@
+#include "analysis/sim_trial.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#ifndef VSG_VERSION
+#error "VSG_VERSION must be defined by the build"
+#endif
+
+namespace vsg::analysis {
+
+std::string_view SoftwareVersion() { return VSG_VERSION; }
+
+executor::Strategy ToStrategy(Controller controller) {
+  return controller == Controller::kAdaptive ? executor::Strategy::kAdaptive
+                                             : executor::Strategy::kNonAdaptive;
+}
+
+sim::TrialSpec ToSimSpec(const TrialSpec& spec) {
+  sim::TrialSpec s;
+  s.error_x_m = spec.error_x_m;
+  s.error_y_m = spec.error_y_m;
+  s.error_yaw_rad = spec.yaw_rad;
+  s.seed = spec.seed;
+  return s;
+}
+
+TrialRecord MakeRecord(const TrialSpec& spec, const sim::TrialResult& result,
+                       const sim::TrialConfig& config, std::string_view software_version) {
+  TrialRecord r;
+  r.spec = spec;
+  r.outcome = std::string(sim::ToString(result.outcome));
+  r.success = result.outcome == sim::TrialOutcome::kSuccess;
+  r.first_contact_finger = result.first_contact_finger;
+  r.first_contact_time_s = result.first_contact_finger >= 0 ? result.first_contact_time_s : 0.0;
+  r.displacement_before_lift_m = result.displacement_before_lift_m;
+  r.peak_force_N = result.peak_finger_force_N;
+  r.sim_time_s = result.sim_time_s;
+  r.wall_time_s = result.wall_time_s;
+  r.friction = result.friction;
+  r.mass_kg = result.object_mass_kg;
+  r.sensor_noise_N_m = config.plant.actuator.torque_noise_N_m * result.perturbation.sensor_noise_scale;
+  r.pose_noise_m = std::hypot(result.perturbation.dx_m, result.perturbation.dy_m);
+  r.software_version = std::string(software_version);
+  ValidateRecord(r);
+  return r;
+}
+
+SimTrialRunner::SimTrialRunner(model::Hand hand, model::Object object, model::GraspPlan plan,
+                               std::string plan_sha256, sim::TrialConfig config)
+    : hand_(std::move(hand)),
+      object_(std::move(object)),
+      plan_(std::move(plan)),
+      plan_sha256_(std::move(plan_sha256)),
+      config_(std::move(config)) {
+  config_.Validate();
+  // EnumerateTrials checks the digest format; an empty grid of one cell is enough for that.
+  GridSpec one;
+  one.range_x_m = 0.0;
+  one.range_y_m = 0.0;
+  one.trials_per_cell = 1;
+  (void)EnumerateTrials(plan_sha256_, one);
+}
+
+TrialRecord SimTrialRunner::Run(const TrialSpec& spec, std::string* csv_log) const {
+  if (spec.plan_sha256 != plan_sha256_) {
+    throw std::invalid_argument("sim trial: the trial's plan " + spec.plan_sha256 +
+                                " is not the runner's plan " + plan_sha256_);
+  }
+  const sim::TrialSpec sim_spec = ToSimSpec(spec);
+  sim::TrialResult result;
+  if (csv_log != nullptr) {
+    std::ostringstream log;
+    result = sim::RunTrial(hand_, object_, plan_, ToStrategy(spec.controller), sim_spec, config_,
+                           &log);
+    *csv_log = log.str();
+  } else {
+    result =
+        sim::RunTrial(hand_, object_, plan_, ToStrategy(spec.controller), sim_spec, config_);
+  }
+  return MakeRecord(spec, result, config_, SoftwareVersion());
+}
+
+}  // namespace vsg::analysis

@@ -1,0 +1,68 @@
+#pragma once
+/// @file
+/// The adapter analysis → sim: runs an analysis::TrialSpec as a simulated grasp trial
+/// (sim::RunTrial) and turns its sim::TrialResult into the TrialRecord the results store keeps.
+
+#include <string>
+#include <string_view>
+
+#include "analysis/sweep.h"
+#include "executor/config.h"
+#include "model/grasp_plan.h"
+#include "model/hand.h"
+#include "model/object.h"
+#include "sim/trial.h"
+
+namespace vsg::analysis {
+
+/// The vsgrasp version this library was built as (CMake PROJECT_VERSION).
+[[nodiscard]] std::string_view SoftwareVersion();
+
+/// kAdaptive → executor::Strategy::kAdaptive, kNonAdaptive → kNonAdaptive.
+[[nodiscard]] executor::Strategy ToStrategy(Controller controller);
+
+/// The sim trial of an analysis trial: the same errors (yaw_rad → error_yaw_rad) and seed.
+[[nodiscard]] sim::TrialSpec ToSimSpec(const TrialSpec& spec);
+
+/// The record of `spec` from the simulator's result. outcome is sim::ToString(result.outcome)
+/// (the one vocabulary of kTrialOutcomes); first_contact_finger is the finger the executor
+/// detected first (index into the hand's fingers); peak_force_N per finger of the hand;
+/// friction and mass_kg as perturbed; sensor_noise_N_m = config.plant.actuator.torque_noise_N_m × the
+/// drawn scale; pose_noise_m = |(dx, dy)| of the drawn pose noise.
+/// @throws std::invalid_argument if the record fails ValidateRecord (e.g. a non-finite value).
+[[nodiscard]] TrialRecord MakeRecord(const TrialSpec& spec, const sim::TrialResult& result,
+                                     const sim::TrialConfig& config,
+                                     std::string_view software_version);
+
+/// Runs trials of one plan. Holds the hand, object, plan and config by value; Run is const and
+/// thread safe: every call builds its own plant (sim::RunTrial does), so any number of threads
+/// may share one runner.
+class SimTrialRunner {
+ public:
+  /// @throws std::invalid_argument if config.Validate() throws or plan_sha256 is not 64 hex
+  /// digits.
+  SimTrialRunner(model::Hand hand, model::Object object, model::GraspPlan plan,
+                 std::string plan_sha256, sim::TrialConfig config = {});
+
+  /// Runs `spec` (its plan_sha256 must be the runner's). `csv_log`, when given, receives the
+  /// trial's time series exactly as sim::RunTrial writes it.
+  /// @throws std::invalid_argument for a spec of another plan, and whatever sim::RunTrial
+  /// throws (a plan the executor rejects for the hand, …).
+  /// @note not real-time safe
+  [[nodiscard]] TrialRecord Run(const TrialSpec& spec, std::string* csv_log = nullptr) const;
+
+  [[nodiscard]] const model::Hand& hand() const { return hand_; }
+  [[nodiscard]] const model::Object& object() const { return object_; }
+  [[nodiscard]] const model::GraspPlan& plan() const { return plan_; }
+  [[nodiscard]] const std::string& plan_sha256() const { return plan_sha256_; }
+  [[nodiscard]] const sim::TrialConfig& config() const { return config_; }
+
+ private:
+  model::Hand hand_;
+  model::Object object_;
+  model::GraspPlan plan_;
+  std::string plan_sha256_;
+  sim::TrialConfig config_;
+};
+
+}  // namespace vsg::analysis

@@ -1,0 +1,47 @@
+#pragma once
+/// @file
+/// `vsgrasp benchmark`: an object-set benchmark like the paper's "231/240 vs 188/240": plan a
+/// grasp of each object, place the object at N random poses around the planned one, run both
+/// controllers on identical seeded trials, report success counts per object and in total.
+
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+#include <functional>
+#include <ostream>
+#include <string>
+
+namespace vsg::cli {
+
+/// Options of `vsgrasp benchmark`.
+struct BenchmarkOptions {
+  std::string hand{"dlr-hit-ii"};  ///< built-in hand name or URDF file
+  /// Comma-separated built-in object names or mesh files, or one folder of meshes
+  /// (.obj, .ply, .stl, .off; sorted by name).
+  std::string objects{"glue-stick"};
+  int poses{24};                 ///< random poses per object, ≥ 1
+  double max_error_mm{30.0};     ///< pose position error uniform in a disc of this radius [mm]
+  double max_yaw_deg{15.0};      ///< pose yaw error uniform in ±this [deg]
+  std::string db{"benchmark.sqlite"};  ///< results store
+  bool resume{false};            ///< continue matching benchmark sweeps of --db
+  int jobs{0};                   ///< threads; 0: all cores
+  std::uint64_t seed{1};         ///< base seed
+  double plan_timeout_s{10.0};   ///< planner budget per object [s]
+  bool json{false};
+  bool progress{true};
+};
+
+/// Runs the benchmark. For each object the planner (planner::PlanGrasp) plans a grasp; when it
+/// finds none, the object's built-in plan for the hand is used if there is one, else the
+/// object is reported as not planned (no trials). Poses: pose k of an object has the seed
+/// TrialSeed(seed, object index, k); its position error is uniform in the disc of
+/// max_error_mm and its yaw uniform in ±max_yaw_deg, both drawn from that seed. Each object is
+/// one sweep of the store (scene_json {"kind": "benchmark", …}).
+/// @return kExitOk; bad input throws std::invalid_argument naming the flag or file.
+/// @note not real-time safe
+int RunBenchmarkCommand(const BenchmarkOptions& options, std::ostream& out, std::ostream& err);
+
+/// Registers the `benchmark` subcommand; its callback sets `run`.
+void AddBenchmarkCommand(CLI::App& app, std::function<int()>& run);
+
+}  // namespace vsg::cli
