@@ -1,0 +1,19 @@
+find_package(ZLIB REQUIRED)
+find_package(CLI11 REQUIRED)
+
+vsg_add_test(reports_data_test SOURCES report_data_test.cc
+             LIBS vsgrasp::reports nlohmann_json::nlohmann_json ZLIB::ZLIB)
+vsg_add_test(reports_html_test SOURCES html_report_test.cc LIBS vsgrasp::reports ZLIB::ZLIB)
+vsg_add_test(reports_browser_test SOURCES browser_test.cc LIBS vsgrasp::reports ZLIB::ZLIB
+             LABELS browser)
+# The `report` subcommand in process (its source compiled in), and the installed-style binary
+# for the exit codes when it is built.
+vsg_add_test(reports_command_test SOURCES report_command_test.cc
+             "${PROJECT_SOURCE_DIR}/cli/report_command.cc"
+             LIBS vsgrasp::reports CLI11::CLI11 ZLIB::ZLIB)
+if(TARGET reports_command_test)
+  target_compile_definitions(reports_command_test PRIVATE VSG_VERSION="${PROJECT_VERSION}")
+  if(TARGET vsgrasp)
+    target_compile_definitions(reports_command_test PRIVATE VSG_CLI_PATH="$<TARGET_FILE:vsgrasp>")
+  endif()
+endif()
