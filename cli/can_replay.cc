@@ -1,4 +1,4 @@
-// `vsgrasp can-replay`: replays a candump -l log through the Allegro V4 codec.
+// `vsgrasp canlog` (alias `can-replay`): decodes a candump -l log through the Allegro V4 codec.
 
 #include <iostream>
 #include <string>

@@ -8,8 +8,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "cli/benchmark_command.h"
 #include "cli/commands.h"
+#include "cli/coverage_command.h"
+#include "cli/emulate_command.h"
+#include "cli/execute_command.h"
+#include "cli/plan_command.h"
 #include "cli/quality_command.h"
+#include "cli/report_command.h"
 #include "cli/simulate_command.h"
 
 namespace {
@@ -83,7 +89,8 @@ int main(int argc, char** argv) {
 
   vsg::cli::CanReplayOptions replay;
   CLI::App* rep = app.add_subcommand(
-      "can-replay", "Replay a candump -l log of an Allegro V4 session through the codec");
+      "canlog", "Decode a recorded CAN session (candump -l log) through the Allegro V4 codec");
+  rep->alias("can-replay");
   rep->add_option("log", replay.log_path, "candump -l log file")->required()->check(CLI::ExistingFile);
   rep->add_option("--device", replay.device_id, "Allegro device id 0..3")->check(CLI::Range(0, 3));
   rep->add_flag("--list", replay.list, "Print every frame as a decoded message");
@@ -102,6 +109,12 @@ int main(int argc, char** argv) {
   });
 
   vsg::cli::AddSimulateCommand(app, run);
+  vsg::cli::AddExecuteCommand(app, run);
+  vsg::cli::AddEmulateCommand(app, run);
+  vsg::cli::AddCoverageCommand(app, run);
+  vsg::cli::AddReportCommand(app, run);
+  vsg::cli::AddBenchmarkCommand(app, run);
+  vsg::cli::AddPlanCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

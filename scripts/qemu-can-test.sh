@@ -6,7 +6,12 @@
 #
 # Usage: scripts/qemu-can-test.sh [--cache DIR] [--timeout S] [--kvm | --host-clock]
 #            [--env NAME=VALUE ...] --test EXE [--test EXE ...]
-#            [--two-process DRIVER EMULATOR]
+#            [--two-process DRIVER EMULATOR] [--cli VSGRASP PLAN.json]
+#
+# --cli also runs the `vsgrasp` command itself on vcan0: `vsgrasp emulate --scripted` and
+# `vsgrasp execute --dry-run --plan PLAN.json` (an allegro-v4 plan, e.g. from
+# vsgrasp_make_allegro_plan) as two processes for 2.5 s with --record, then `vsgrasp canlog` on
+# the recorded session; it fails on any non-zero exit or a missed cycle.
 #
 # Guest time: by default the guest runs on qemu's instruction-counting clock (-icount
 # shift=0,sleep=off: 1 ns per instruction, idle time skipped; one vCPU), so a loaded host
@@ -29,6 +34,8 @@ tests=()
 envs=()
 driver=""
 emulator=""
+cli=""
+cli_plan=""
 
 die() { echo "qemu-can-test: $*" >&2; exit 1; }
 skip() { echo "qemu-can-test: SKIPPED: $*" >&2; exit 77; }
@@ -42,12 +49,15 @@ while (($#)); do
     --test) tests+=("$2"); shift 2 ;;
     --env) envs+=("$2"); shift 2 ;;  # exported in the guest, e.g. GTEST_FILTER=...
     --two-process) driver="$2"; emulator="$3"; shift 3 ;;
+    --cli) cli="$2"; cli_plan="$3"; shift 3 ;;
     -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
     *) die "unknown argument '$1' (see --help)" ;;
   esac
 done
-((${#tests[@]})) || [[ -n "$driver" ]] || die "nothing to run: give --test EXE or --two-process"
-for exe in "${tests[@]}" $driver $emulator; do
+((${#tests[@]})) || [[ -n "$driver" ]] || [[ -n "$cli" ]] ||
+  die "nothing to run: give --test EXE, --two-process or --cli"
+[[ -z "$cli" || -f "$cli_plan" ]] || die "--cli: plan '$cli_plan' missing (build vsgrasp_allegro_plan)"
+for exe in "${tests[@]}" $driver $emulator $cli; do
   [[ -x "$exe" ]] || die "test executable '$exe' missing or not executable (build it first)"
 done
 
@@ -135,6 +145,10 @@ copy_with_libs() {  # $1 = executable; copies it to /bin and its libraries to th
 names=()
 for exe in "${tests[@]}"; do copy_with_libs "$exe"; names+=("$(basename "$exe")"); done
 [[ -n "$driver" ]] && copy_with_libs "$driver" && copy_with_libs "$emulator"
+if [[ -n "$cli" ]]; then
+  copy_with_libs "$cli"
+  cp "$cli_plan" "$root/etc/vsg-allegro-plan.json"
+fi
 canplayer_note="canplayer not in the image: the replay test reads the log with the project's own reader"
 if command -v canplayer >/dev/null; then
   copy_with_libs "$(command -v canplayer)"
@@ -167,6 +181,18 @@ echo "qemu-can-test: $canplayer_note"
     echo "/bin/$d --interface vcan0 --duration 2.5; rc=\$?"
     echo "wait \$epid; erc=\$?"
     echo "echo \"=== VSG-RC two-process \$rc emulator \$erc\"; [ \$rc -eq 0 ] && [ \$erc -eq 0 ] || status=1"
+  fi
+  if [[ -n "$cli" ]]; then
+    c="/bin/$(basename "$cli")"
+    echo "echo '=== VSG-RUN cli: vsgrasp execute --dry-run against vsgrasp emulate --scripted'"
+    echo "$c emulate --hand allegro-v4 --can vcan0 --scripted --duration-s 6 & epid=\$!"
+    echo "sleep 1"
+    echo "$c execute --plan /etc/vsg-allegro-plan.json --hand allegro-v4 --can vcan0 --dry-run --duration-s 2.5 --record /tmp/vsg_cli.log >/tmp/vsg_cli.out 2>&1; rc=\$?"
+    echo "cat /tmp/vsg_cli.out"
+    echo "grep -q 'missed 0;' /tmp/vsg_cli.out || { echo 'cli: missed cycles'; rc=1; }"
+    echo "wait \$epid; erc=\$?"
+    echo "$c canlog /tmp/vsg_cli.log; lrc=\$?"
+    echo "echo \"=== VSG-RC cli execute \$rc emulate \$erc canlog \$lrc\"; [ \$rc -eq 0 ] && [ \$erc -eq 0 ] && [ \$lrc -eq 0 ] || status=1"
   fi
   echo 'echo "VSG-QEMU-EXIT $status"'
   echo 'poweroff -f'

@@ -6,11 +6,6 @@ include(GoogleTest)
 # VSG_YCB_DIR environment variable that CTest sets (tests skip, saying so, when it is absent).
 function(vsg_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
-  list(GET ARG_SOURCES 0 first)
-  if(NOT EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${first}")  # TEMPORARY while modules land
-    message(STATUS "vsgrasp: ${name} not yet written, skipped")
-    return()
-  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main vsg_warnings)
   target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}")  # "tests/<module>/x.h"

@@ -8,3 +8,34 @@ if(TARGET cli_simulate_test)
   target_compile_definitions(cli_simulate_test PRIVATE VSG_CLI_PATH="$<TARGET_FILE:vsgrasp>")
   add_dependencies(cli_simulate_test vsgrasp)
 endif()
+# Hardware in the loop: executor → Allegro driver → in-process bus → Simbody-backed emulator.
+vsg_add_test(cli_hil_test SOURCES hil_test.cc "${PROJECT_SOURCE_DIR}/cli/sim_emulator.cc"
+  "${PROJECT_SOURCE_DIR}/cli/execute_command.cc"
+  LIBS vsgrasp::hardware vsgrasp::sim vsgrasp::executor vsgrasp::planner vsgrasp::datasets
+)
+if(TARGET cli_hil_test)
+  target_compile_definitions(cli_hil_test PRIVATE VSG_CLI_PATH="$<TARGET_FILE:vsgrasp>")
+  add_dependencies(cli_hil_test vsgrasp)
+endif()
+# `vsgrasp coverage` end to end, one source in three executables (VSG_COVERAGE_PART): bad input
+# and SIGKILL + --resume; the 2-rank MPI sweep against threads (label mpi); the area direction on
+# the 3-finger plan (label slow).
+foreach(part 1 2 3)
+  if(part EQUAL 1)
+    set(name cli_coverage_test)
+    set(labels "")
+  elseif(part EQUAL 2)
+    set(name cli_coverage_mpi_test)
+    set(labels mpi)
+  else()
+    set(name cli_coverage_slow_test)
+    set(labels slow)
+  endif()
+  vsg_add_test(${name} SOURCES coverage_cli_test.cc
+               LIBS vsgrasp::analysis nlohmann_json::nlohmann_json LABELS ${labels})
+  if(TARGET ${name})
+    target_compile_definitions(${name} PRIVATE VSG_CLI_PATH="$<TARGET_FILE:vsgrasp>"
+                                               VSG_COVERAGE_PART=${part})
+    add_dependencies(${name} vsgrasp)
+  endif()
+endforeach()

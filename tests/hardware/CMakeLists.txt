@@ -29,6 +29,11 @@ if(TARGET hardware_socketcan_test)
     list(APPEND qemu_args
       --two-process "$<TARGET_FILE:hardware_vcan_driver>" "$<TARGET_FILE:hardware_vcan_emulator>")
   endif()
+  # The `vsgrasp` command itself: execute --dry-run against emulate --scripted, then canlog.
+  if(TARGET vsgrasp AND TARGET vsgrasp_allegro_plan)
+    list(APPEND qemu_args --timeout 560
+      --cli "$<TARGET_FILE:vsgrasp>" "${CMAKE_BINARY_DIR}/allegro-v4-glue-stick-pinch.json")
+  endif()
   add_test(NAME hardware_vcan_qemu
     COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/qemu-can-test.sh" ${qemu_args})
   set_tests_properties(hardware_vcan_qemu PROPERTIES
