@@ -350,7 +350,7 @@ int RunCoverageDemo(bool json_output, std::ostream& out, std::ostream& err) {
   write("coverage.json", j.dump(2) + "\n");
   write("coverage.csv", CoverageCsv(report));
 
-  // The HTML report (helper "report"'s reports module): the one place the demo writes it.
+  // The HTML report, from the results file alone.
   reports::LoadOptions load;
   load.sweep_id = sweep.id;
   load.generator_version = std::string(analysis::SoftwareVersion());

@@ -3,7 +3,7 @@
 #   1. Release build, warnings as errors, the whole CTest suite (unit, integration,
 #      install-consumer, real-kernel CAN under qemu, headless-browser report);
 #   2. an AddressSanitizer + UndefinedBehaviorSanitizer build running all tests but those
-#      labelled `slow`, `qemu`, `install`, `mpi` or `browser` (they run once, in step 1).
+#      labelled `slow`, `qemu`, `install`, `mpi`, `browser` or `tools` (they run once, in step 1).
 # Prints a closing line "tests: N passed, N failed".
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,7 +25,7 @@ cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 cmake --build build/asan -j"$jobs"
 rc2=0
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir build/asan --output-on-failure -j"$jobs" -LE 'slow|qemu|install|mpi|browser' \
+  ctest --test-dir build/asan --output-on-failure -j"$jobs" -LE 'slow|qemu|install|mpi|browser|tools' \
   --timeout 1500 --output-junit "$PWD/build/asan/ctest-junit.xml" || rc2=$?
 
 summary() {  # passed failed skipped from a JUnit file

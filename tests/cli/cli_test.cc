@@ -172,11 +172,4 @@ TEST(CliTest, YcbMeshInspects) {
   EXPECT_EQ(j["mesh"]["shells"], 1);
 }
 
-TEST(CliTest, DemoRuns) {
-  const Result r = RunCli("demo");
-  EXPECT_EQ(r.rc, 0) << r.err;
-  EXPECT_NE(r.out.find("dlr-hit-ii"), std::string::npos);
-  EXPECT_NE(r.out.find("glue-stick"), std::string::npos);
-}
-
 }  // namespace

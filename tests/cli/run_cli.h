@@ -18,14 +18,16 @@ struct CliResult {
   std::string err;   ///< stderr
 };
 
-/// Runs `vsgrasp ARGS` (ARGS as a shell would split them) with stdout and stderr captured.
-inline CliResult RunCli(const std::string& args) {
+/// Runs `vsgrasp ARGS` (ARGS as a shell would split them) with stdout and stderr captured, in
+/// the folder `cwd` when it is given.
+inline CliResult RunCli(const std::string& args, const std::filesystem::path& cwd = {}) {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("vsgrasp_cli_run_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const auto out = dir / "out.txt", err = dir / "err.txt";
-  const std::string cmd = std::string(VSG_CLI_PATH) + " " + args + " >" + out.string() + " 2>" +
-                          err.string() + " </dev/null";
+  const std::string cd = cwd.empty() ? "" : "cd '" + cwd.string() + "' && ";
+  const std::string cmd = cd + std::string(VSG_CLI_PATH) + " " + args + " >" + out.string() +
+                          " 2>" + err.string() + " </dev/null";
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -1,0 +1,46 @@
+// `vsgrasp demo`, the README's main job, end to end: the built-in default plan through a coarse
+// coverage sweep of both controllers to the report, in a fresh working folder. Label `slow`
+// (162 simulated trials, a few minutes in Release).
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/cli/run_cli.h"
+
+namespace {
+
+TEST(DemoCliTest, CoarseSweepOfBothControllersAndAReport) {
+  const auto dir = vsg::testing::TestDir("demo_cli");
+  const vsg::testing::CliResult r = vsg::testing::RunCli("demo --json", dir);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("plan"), "builtin:dlr-hit-ii/glue-stick/3-finger-top");
+  // ±40 mm in 10 mm steps: 9 × 9 cells, one seed each, for each controller.
+  for (const char* c : {"adaptive", "non_adaptive"}) {
+    EXPECT_EQ(j.at(c).at("trials").get<int>(), 81) << c;
+    EXPECT_EQ(j.at(c).at("missing_trials").get<int>(), 0) << c;
+    // The centre cell succeeds for both (TrialTest pins zero error), so the area is at least
+    // one 10 × 10 mm cell and at most the whole 90 × 90 mm grid.
+    EXPECT_GE(j.at(c).at("area_m2").get<double>(), 1e-4 - 1e-12) << c;
+    EXPECT_LE(j.at(c).at("area_m2").get<double>(), 0.09 * 0.09 + 1e-12) << c;
+    EXPECT_GE(j.at(c).at("successes").get<int>(), 1) << c;
+  }
+  for (const char* f : {"coverage.txt", "coverage.json", "coverage.csv", "report.html",
+                        "demo.sqlite"}) {
+    EXPECT_TRUE(std::filesystem::is_regular_file(dir / "vsgrasp-demo" / f)) << f;
+  }
+  const std::string html = vsg::testing::ReadWholeFile(dir / "vsgrasp-demo" / "report.html");
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_EQ(html.find("http://"), std::string::npos) << "the report must be self-contained";
+  // A second run finds the finished sweep and only reports: no trial runs again.
+  const vsg::testing::CliResult again = vsg::testing::RunCli("demo --json", dir);
+  ASSERT_EQ(again.rc, 0) << again.err;
+  EXPECT_EQ(nlohmann::json::parse(again.out).at("adaptive").at("area_m2"),
+            j.at("adaptive").at("area_m2"));
+}
+
+}  // namespace
