@@ -4,6 +4,11 @@ find_package(CLI11 REQUIRED)
 vsg_add_test(reports_data_test SOURCES report_data_test.cc
              LIBS vsgrasp::reports nlohmann_json::nlohmann_json ZLIB::ZLIB)
 vsg_add_test(reports_html_test SOURCES html_report_test.cc LIBS vsgrasp::reports ZLIB::ZLIB)
+if(VSG_SANITIZE)
+  # g++ 12 reports false -Wmaybe-uninitialized inside libstdc++'s std::regex when compiling with
+  # -fsanitize=address,undefined at -O1 (the same code is clean without sanitizers).
+  target_compile_options(reports_html_test PRIVATE -Wno-maybe-uninitialized)
+endif()
 vsg_add_test(reports_browser_test SOURCES browser_test.cc LIBS vsgrasp::reports ZLIB::ZLIB
              LABELS browser)
 # The `report` subcommand in process (its source compiled in), and the installed-style binary
