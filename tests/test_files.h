@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <system_error>
 
 namespace vsg::testing {
 
@@ -26,5 +27,21 @@ inline std::filesystem::path TestDir(const std::string& tag) {
   std::filesystem::create_directories(dir);
   return dir;
 }
+
+/// A fresh, empty temporary folder named after the process and `tag`, removed on destruction.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& tag) : path_(TestDir(tag)) {}
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path_, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 }  // namespace vsg::testing

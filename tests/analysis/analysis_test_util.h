@@ -8,6 +8,7 @@
 #include <string>
 
 #include "analysis/sweep.h"
+#include "tests/test_files.h"
 
 namespace vsg::analysis::test {
 
@@ -42,25 +43,6 @@ inline TrialRecord FakeTrial(const TrialSpec& spec) {
   return r;
 }
 
-// A fresh, empty folder under the system temp folder, removed on destruction.
-class TempDir {
- public:
-  explicit TempDir(const std::string& name)
-      : path_(std::filesystem::temp_directory_path() /
-              ("vsg_analysis_" + name + "_" + std::to_string(::getpid()))) {
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
+using TempDir = vsg::testing::TempDir;
 
 }  // namespace vsg::analysis::test
