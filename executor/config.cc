@@ -65,6 +65,7 @@ void ValidateSpring(const std::string& field, const SpringConfig& s, std::string
   RequirePositive(field + ".length_m (" + std::string(length_name) + ")", s.length_m);
   RequirePositive(field + ".stiffness_N_per_m", s.stiffness_N_per_m);
   RequireNonNegative(field + ".damping_N_s_per_m", s.damping_N_s_per_m);
+  RequireNonNegative(field + ".engage_speed_m_per_s", s.engage_speed_m_per_s);
   if (s.damping_ratio) RequireNonNegative(field + ".damping_ratio", *s.damping_ratio);
 }
 
@@ -287,6 +288,7 @@ ExecutorConfig BuildExecutorConfig(const model::GraspPlan& plan, const model::Ha
     s.length_m = ps.rest_length_m;
     s.stiffness_N_per_m = ps.stiffness_N_per_m;
     s.damping_N_s_per_m = ps.damping_N_s_per_m;
+    s.engage_speed_m_per_s = ps.engage_speed_m_per_s;
     c.thumb_springs.push_back(s);
   }
   for (std::size_t i = 0; i < plan.collision_springs.size(); ++i) {

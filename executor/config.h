@@ -61,6 +61,16 @@ struct SpringConfig {
   /// D = 2 ζ √(K m_eff), m_eff the effective mass along the spring at the preshape
   /// (see GraspExecutor and virtual_springs.h for how this relates to double diagonalisation).
   std::optional<double> damping_ratio;
+  /// Thumb springs only: how the spring engages when phase 4 starts [m/s], ≥ 0.
+  /// 0 is the paper's law as written: the rest length is l_0 from the first instant, so a
+  /// spring stretched by s from the preshape pulls with K s at once (about 15 N for the 70 mm
+  /// a 120 mm preshape opening leaves around a φ30 mm object at 220 N/m).
+  /// > 0 engages it without a force step (bumpless transfer): the rest length starts at the
+  /// thumb–finger distance at the first contact (never below l_0) and moves to l_0 at this
+  /// speed, so the free finger closes at about this speed and the finger in contact feels
+  /// only the small lag force instead of being yanked. The final law (rest length l_0) is the
+  /// paper's. Collision springs ignore it.
+  double engage_speed_m_per_s{0.0};
 };
 
 /// Contact detection on the external joint torque (paper phase 2).
@@ -125,6 +135,16 @@ struct ExecutorConfig {
   double overshoot_duration_s{0.1};  ///< > 0 when overshoot_m > 0
   /// Gravity compensation g(θ) in every phase (eq. 1, 5).
   bool gravity_compensation{true};
+  /// Adaptive strategy, from the first contact on: every participating fingertip keeps
+  /// following the vertical component (along −g, from HandState::g_H) of its planned path
+  /// with the approach impedance, and the centroid hold of a caged grasp acts only across it.
+  /// The object's position error lies in the table plane, so the springs adapt the grasp in
+  /// that plane, while the contact heights stay the planned ones: a finger that touched early
+  /// on a path rising from below slides up to its planned height as the baseline's does,
+  /// instead of the thumb springs pulling along a tilted line (which tilts the object and
+  /// slips the contacts). Off, or g_H = 0: the paper's law as written (springs only) and a
+  /// full 3-D centroid hold.
+  bool keep_planned_height{true};
 };
 
 /// Builds the config for `hand` from `plan`: resolves finger and joint names to indices, copies

@@ -148,6 +148,8 @@ void GraspExecutor::Reset() noexcept {
   t0_s_ = 0.0;
   t_prev_s_ = 0.0;
   hand_phase_ = HandPhase::kApproach;
+  caged_ = false;
+  x_centroid_hold_H_.setZero();
   fault_ = ExecutorStatus::kOk;
   fault_coordinate_ = -1;
   first_contact_finger_ = -1;
@@ -155,6 +157,7 @@ void GraspExecutor::Reset() noexcept {
   complete_time_s_ = 0.0;
   rest_time_s_ = 0.0;
   detector_.Reset();
+  frame_.ResetEngagement();
   std::fill(path_cursor_.begin(), path_cursor_.end(), 0);
   for (int f = 0; f < hand_->num_fingers(); ++f) {
     const model::Finger& finger = hand_->fingers()[f];
@@ -263,6 +266,7 @@ void GraspExecutor::AdvancePhases(const HandState& state) noexcept {
                                                        : FingerPhase::kAdaptive;
         }
         hand_phase_ = HandPhase::kAdaptive;
+        frame_.Engage(tips_);
       }
     }
   }
@@ -270,6 +274,18 @@ void GraspExecutor::AdvancePhases(const HandState& state) noexcept {
     if (detector_.new_contact(f) && (finger_phase_[f] == FingerPhase::kApproach ||
                                      finger_phase_[f] == FingerPhase::kAdaptive)) {
       finger_phase_[f] = FingerPhase::kContact;
+    }
+  }
+  if (!caged_ && hand_phase_ == HandPhase::kAdaptive) {
+    bool all = true;
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (int f : participants_) {
+      all = all && detector_.in_contact(f);
+      centroid += tips_.p_HS[f];
+    }
+    if (all) {
+      caged_ = true;
+      x_centroid_hold_H_ = centroid / static_cast<double>(participants_.size());
     }
   }
   // Phase 5: every finger in contact and every fingertip at rest for the hold time.
@@ -292,6 +308,7 @@ void GraspExecutor::ComputeLaw(const HandState& state) noexcept {
   const bool springs_on =
       config_.strategy == Strategy::kAdaptive && hand_phase_ != HandPhase::kApproach;
   tau_ctrl_.setZero(hand_->num_coordinates());
+  if (springs_on) frame_.AdvanceEngagement(state.t_s - t_prev_s_);
   frame_.Calc(tips_, &tau_frame_);
   if (springs_on) {
     tau_ctrl_ += tau_frame_;
@@ -315,6 +332,39 @@ void GraspExecutor::ComputeLaw(const HandState& state) noexcept {
       const model::FingerJacobian& J = dyn_.J_S(f);
       const Eigen::Vector3d F = K_c * (x_d_[f] - dyn_.p_HS(f)) - D_c * dyn_.v_HS(f);
       for (int k = 0; k < m; ++k) tau_ctrl_[a + k] += J.col(k).dot(F);
+    }
+  }
+  // The vertical in H (unit, along −g) when the planned heights are kept, else zero.
+  Eigen::Vector3d up_H = Eigen::Vector3d::Zero();
+  const double g_norm = state.g_H.norm();
+  if (springs_on && config_.keep_planned_height && g_norm > 0.0) up_H = -state.g_H / g_norm;
+  if (springs_on && !up_H.isZero()) {
+    for (int f : participants_) {
+      const model::Finger& finger = hand_->fingers()[f];
+      const model::FingerJacobian& J = dyn_.J_S(f);
+      const Eigen::Vector3d F_c = K_c * (x_d_[f] - dyn_.p_HS(f)) - D_c * dyn_.v_HS(f);
+      const Eigen::Vector3d F = up_H.dot(F_c) * up_H;
+      for (int k = 0; k < finger.num_coordinates; ++k) {
+        tau_ctrl_[finger.first_coordinate + k] += J.col(k).dot(F);
+      }
+    }
+  }
+  if (springs_on && caged_) {
+    const double n_inv = 1.0 / static_cast<double>(participants_.size());
+    Eigen::Vector3d x_bar = Eigen::Vector3d::Zero();
+    Eigen::Vector3d v_bar = Eigen::Vector3d::Zero();
+    for (int f : participants_) {
+      x_bar += n_inv * dyn_.p_HS(f);
+      v_bar += n_inv * dyn_.v_HS(f);
+    }
+    Eigen::Vector3d F = n_inv * (K_c * (x_centroid_hold_H_ - x_bar) - D_c * v_bar);
+    F -= up_H.dot(F) * up_H;  // across the vertical only, when the heights are kept
+    for (int f : participants_) {
+      const model::Finger& finger = hand_->fingers()[f];
+      const model::FingerJacobian& J = dyn_.J_S(f);
+      for (int k = 0; k < finger.num_coordinates; ++k) {
+        tau_ctrl_[finger.first_coordinate + k] += J.col(k).dot(F);
+      }
     }
   }
   tau_ctrl_ -= config_.joint_gains.damping_N_m_s_per_rad * state.qd;

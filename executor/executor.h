@@ -16,7 +16,21 @@
 ///  - adaptive grasp (phase 4), from the first contact on, every participating finger:
 ///      τ_frame = −∂V/∂θ − D(θ) θ̇, V = Σ V_1i + Σ V_ic (eq. 2–10, virtual_springs.h)
 ///    (the first finger gets the frame torque on top of its reactive law: it is one end of
-///    the springs, which is what squeezes the object between it and the others).
+///    the springs, which is what squeezes the object between it and the others). With
+///    SpringConfig::engage_speed_m_per_s > 0 a thumb spring's rest length starts at the
+///    distance of the first contact and moves to l_0 at that speed (no force step).
+///  - planned heights (adaptive, ExecutorConfig::keep_planned_height, from the first contact
+///    on): every participating finger tracks the vertical component of its path,
+///    τ_i += J_iᵀ û ûᵀ (K_c (x_d − x_i) − D_c ẋ_i), û = −g_H / ‖g_H‖.
+///  - caged (adaptive, from the first instant every participating finger is in contact on):
+///    the springs keep the squeeze, and the centroid x̄ of the participating fingertips is held
+///    where it was at that instant by the approach impedance, each finger getting
+///    τ_i += J_iᵀ (K_c (x̄_c − x̄) − D_c x̄̇) / n (its vertical component removed when the
+///    planned heights are kept). The spring frame only sets distances, so
+///    without it the whole caged grasp drifts under any imbalance and sags under the load in
+///    the lift; the centroid term leaves the squeeze (the relative motion) untouched. (The
+///    paper leaves the law after phase 4 open; the baseline keeps its approach law, which
+///    anchors every finger.)
 ///  - fingers not in the grasp hold the preshape: τ = k_idle (q_pre − q) − d_idle q̇
 ///  - every coordinate: joint damping −d_j q̇ and gravity compensation −τ_g(q) (eq. 1, 5).
 ///  - torque feedback (eq. 11), for a joint torque sensor: τ_m = K_τ τ + (I − K_τ) τ_s.
@@ -116,8 +130,8 @@ class GraspExecutor {
   ExecutorStatus Update(const HandState& state, model::HandVector* tau_cmd) noexcept;
 
   /// Tells the executor the arm starts lifting (phase kGraspComplete → kLift). The control
-  /// law is unchanged (the springs stay on). Returns false, and does nothing, in any other
-  /// phase.
+  /// law is unchanged (the springs and the centroid hold stay on). Returns false, and does
+  /// nothing, in any other phase.
   /// @note real-time safe
   bool RequestLift() noexcept;
 
@@ -152,6 +166,10 @@ class GraspExecutor {
   /// force, energy: the paper's Fig. 3 and 4 time series). The readings are evaluated every
   /// cycle from the first Update on; the forces act only while springs_active().
   const VirtualSpringFrame& springs() const { return frame_; }
+  /// Adaptive: every participating finger has been in contact at once (the centroid hold of
+  /// the file comment is on), and the fingertip centroid held then [m, H].
+  bool caged() const { return caged_; }
+  const Eigen::Vector3d& centroid_hold_H() const { return x_centroid_hold_H_; }
   /// Whether the spring frame drives the fingers (adaptive strategy, after the first contact).
   bool springs_active() const {
     return config_.strategy == Strategy::kAdaptive && first_contact_finger_ >= 0 &&
@@ -205,6 +223,8 @@ class GraspExecutor {
   std::vector<double> d_p_;
   std::vector<model::FingerVector> q_d_;
   std::vector<Eigen::Vector3d> x_d_;
+  bool caged_{false};  // adaptive: every participating finger has been in contact
+  Eigen::Vector3d x_centroid_hold_H_{Eigen::Vector3d::Zero()};  // fingertip centroid then
   std::vector<double> tip_speed_;
 
   // Workspace.

@@ -1,6 +1,7 @@
 #include "executor/virtual_springs.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -15,6 +16,7 @@ SpringReading EvalSpring(SpringKind kind, const SpringConfig& spring, const Eige
   if (r.length_m >= kMinSpringLength_m) r.u_ab = d / r.length_m;
   r.length_rate_m_per_s = r.u_ab.dot(xd_a - xd_b);
   const double stretch = r.length_m - spring.length_m;
+  r.rest_length_m = spring.length_m;
   r.active = kind == SpringKind::kThumb || r.length_m <= spring.length_m;
   if (!r.active) return r;
   r.spring_force_N = spring.stiffness_N_per_m * stretch;
@@ -30,7 +32,33 @@ VirtualSpringFrame::VirtualSpringFrame(const model::Hand& hand,
       thumb_(std::move(thumb_springs)),
       collision_(std::move(collision_springs)),
       thumb_readings_(thumb_.size()),
-      collision_readings_(collision_.size()) {}
+      collision_readings_(collision_.size()),
+      thumb_rest_m_(thumb_.size(), 0.0) {
+  ResetEngagement();
+}
+
+void VirtualSpringFrame::ResetEngagement() noexcept {
+  for (std::size_t i = 0; i < thumb_.size(); ++i) thumb_rest_m_[i] = thumb_[i].length_m;
+}
+
+void VirtualSpringFrame::Engage(const Fingertips& tips) noexcept {
+  for (std::size_t i = 0; i < thumb_.size(); ++i) {
+    const SpringConfig& s = thumb_[i];
+    thumb_rest_m_[i] = s.length_m;
+    if (!(s.engage_speed_m_per_s > 0.0)) continue;
+    const double l = (tips.p_HS[s.finger_a] - tips.p_HS[s.finger_b]).norm();
+    if (std::isfinite(l) && l > s.length_m) thumb_rest_m_[i] = l;
+  }
+}
+
+void VirtualSpringFrame::AdvanceEngagement(double dt_s) noexcept {
+  if (!(dt_s > 0.0)) return;
+  for (std::size_t i = 0; i < thumb_.size(); ++i) {
+    const SpringConfig& s = thumb_[i];
+    if (!(s.engage_speed_m_per_s > 0.0)) continue;
+    thumb_rest_m_[i] = std::max(s.length_m, thumb_rest_m_[i] - s.engage_speed_m_per_s * dt_s);
+  }
+}
 
 Fingertips FingertipsOf(const model::HandKinematics& kin,
                         const Eigen::Ref<const model::HandVector>& qd) noexcept {
@@ -44,11 +72,13 @@ Fingertips FingertipsOf(const model::HandKinematics& kin,
   return tips;
 }
 
-void VirtualSpringFrame::Apply(SpringKind kind, const SpringConfig& s, const Fingertips& tips,
-                               bool damping, SpringReading* reading,
+void VirtualSpringFrame::Apply(SpringKind kind, const SpringConfig& s, double length_m,
+                               const Fingertips& tips, bool damping, SpringReading* reading,
                                model::HandVector* tau) noexcept {
   const int a = s.finger_a, b = s.finger_b;
-  *reading = EvalSpring(kind, s, tips.p_HS[a], tips.p_HS[b], tips.v_HS[a], tips.v_HS[b]);
+  SpringConfig in_force = s;
+  in_force.length_m = length_m;
+  *reading = EvalSpring(kind, in_force, tips.p_HS[a], tips.p_HS[b], tips.v_HS[a], tips.v_HS[b]);
   if (!damping) reading->damping_force_N = 0.0;
   energy_J_ += reading->energy_J;
   if (!reading->active) return;
@@ -67,10 +97,12 @@ void VirtualSpringFrame::Calc(const Fingertips& tips, model::HandVector* tau,
   tau->setZero(hand_->num_coordinates());
   energy_J_ = 0.0;
   for (std::size_t i = 0; i < thumb_.size(); ++i) {
-    Apply(SpringKind::kThumb, thumb_[i], tips, damping, &thumb_readings_[i], tau);
+    Apply(SpringKind::kThumb, thumb_[i], thumb_rest_m_[i], tips, damping, &thumb_readings_[i],
+          tau);
   }
   for (std::size_t i = 0; i < collision_.size(); ++i) {
-    Apply(SpringKind::kCollision, collision_[i], tips, damping, &collision_readings_[i], tau);
+    Apply(SpringKind::kCollision, collision_[i], collision_[i].length_m, tips, damping,
+          &collision_readings_[i], tau);
   }
 }
 

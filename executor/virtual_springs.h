@@ -60,6 +60,9 @@ struct SpringReading {
   double spring_force_N{0.0};       ///< F (see the file comment for the sign)
   double damping_force_N{0.0};      ///< F_d = D l̇ while active, else 0
   double energy_J{0.0};             ///< V of eq. 2 or eq. 8
+  /// The rest length in force: l_0 (or l_safe), or the engaging one (SpringConfig::
+  /// engage_speed_m_per_s) [m].
+  double rest_length_m{0.0};
   bool active{false};               ///< thumb springs: always; collision springs: l ≤ l_safe
   Eigen::Vector3d u_ab{Eigen::Vector3d::Zero()};  ///< unit x_a − x_b (zero when l is ~0)
 };
@@ -101,6 +104,19 @@ class VirtualSpringFrame {
   /// @note real-time safe
   void Calc(const Fingertips& tips, model::HandVector* tau, bool damping = true) noexcept;
 
+  /// Starts the engagement of the thumb springs with engage_speed_m_per_s > 0: their rest
+  /// length becomes max(l_0, ‖x_1 − x_i‖) at `tips`. Springs with speed 0 keep l_0.
+  /// @note real-time safe
+  void Engage(const Fingertips& tips) noexcept;
+  /// Moves every engaging rest length towards l_0 by engage_speed_m_per_s · dt_s (dt_s ≥ 0).
+  /// @note real-time safe
+  void AdvanceEngagement(double dt_s) noexcept;
+  /// Back to the configured rest lengths (l_0).
+  /// @note real-time safe
+  void ResetEngagement() noexcept;
+  /// The rest length thumb spring i uses now [m].
+  double thumb_rest_length_m(int i) const { return thumb_rest_m_[i]; }
+
   int num_thumb_springs() const { return static_cast<int>(thumb_.size()); }
   int num_collision_springs() const { return static_cast<int>(collision_.size()); }
   const SpringConfig& thumb_spring(int i) const { return thumb_[i]; }
@@ -112,14 +128,15 @@ class VirtualSpringFrame {
   double energy_J() const { return energy_J_; }
 
  private:
-  void Apply(SpringKind kind, const SpringConfig& s, const Fingertips& tips, bool damping,
-             SpringReading* reading, model::HandVector* tau) noexcept;
+  void Apply(SpringKind kind, const SpringConfig& s, double length_m, const Fingertips& tips,
+             bool damping, SpringReading* reading, model::HandVector* tau) noexcept;
 
   const model::Hand* hand_;
   std::vector<SpringConfig> thumb_;
   std::vector<SpringConfig> collision_;
   std::vector<SpringReading> thumb_readings_;
   std::vector<SpringReading> collision_readings_;
+  std::vector<double> thumb_rest_m_;  // rest length in force per thumb spring
   double energy_J_{0.0};
 };
 

@@ -301,6 +301,7 @@ void ValidateSprings(const GraspPlan& plan, const Checker& c) {
     c.Positive(spring.rest_length_m, Member(path, "rest_length_m"));
     c.Positive(spring.stiffness_N_per_m, Member(path, "stiffness_N_per_m"));
     c.NonNegative(spring.damping_N_s_per_m, Member(path, "damping_N_s_per_m"));
+    c.NonNegative(spring.engage_speed_m_per_s, Member(path, "engage_speed_m_per_s"));
   }
 
   const std::size_t expected = n - 2;
@@ -453,6 +454,7 @@ Json PlanJson(const GraspPlan& plan) {
     s["rest_length_m"] = spring.rest_length_m;
     s["stiffness_N_per_m"] = spring.stiffness_N_per_m;
     s["damping_N_s_per_m"] = spring.damping_N_s_per_m;
+    if (spring.engage_speed_m_per_s > 0.0) s["engage_speed_m_per_s"] = spring.engage_speed_m_per_s;
     thumb_springs.push_back(std::move(s));
   }
   Json& collision_springs = j["collision_springs"] = Json::array();
@@ -711,14 +713,25 @@ class Reader {
   }
 
   // `j` must be an object with exactly the members `fields` (all required).
+  // Every field of `fields` is required; those of `optional_fields` may be absent. Any other
+  // field is an error.
   void ExpectFields(const Json& j, std::string_view path,
-                    std::initializer_list<std::string_view> fields) const {
+                    std::initializer_list<std::string_view> fields,
+                    std::initializer_list<std::string_view> optional_fields = {}) const {
     if (!j.is_object()) Fail(path, "expected an object, got " + Describe(j));
+    auto known = [&](const std::string& key) {
+      return std::find(fields.begin(), fields.end(), key) != fields.end() ||
+             std::find(optional_fields.begin(), optional_fields.end(), key) !=
+                 optional_fields.end();
+    };
     for (auto it = j.begin(); it != j.end(); ++it) {
-      if (std::find(fields.begin(), fields.end(), it.key()) == fields.end()) {
+      if (!known(it.key())) {
         std::string allowed;
         for (const std::string_view field : fields) {
           allowed += (allowed.empty() ? "" : ", ") + std::string(field);
+        }
+        for (const std::string_view field : optional_fields) {
+          allowed += ", " + std::string(field) + " (optional)";
         }
         Fail(Member(path, it.key()), "unknown field (expected: " + allowed + ")");
       }
@@ -823,12 +836,17 @@ PlannedFinger ReadFinger(const Reader& r, const Json& j, std::string_view path) 
 }
 
 ThumbSpring ReadThumbSpring(const Reader& r, const Json& j, std::string_view path) {
-  r.ExpectFields(j, path, {"finger", "rest_length_m", "stiffness_N_per_m", "damping_N_s_per_m"});
+  r.ExpectFields(j, path, {"finger", "rest_length_m", "stiffness_N_per_m", "damping_N_s_per_m"},
+                 {"engage_speed_m_per_s"});
   ThumbSpring s;
   s.finger = r.String(j.at("finger"), Member(path, "finger"));
   s.rest_length_m = r.Number(j.at("rest_length_m"), Member(path, "rest_length_m"));
   s.stiffness_N_per_m = r.Number(j.at("stiffness_N_per_m"), Member(path, "stiffness_N_per_m"));
   s.damping_N_s_per_m = r.Number(j.at("damping_N_s_per_m"), Member(path, "damping_N_s_per_m"));
+  if (j.contains("engage_speed_m_per_s")) {
+    s.engage_speed_m_per_s =
+        r.Number(j.at("engage_speed_m_per_s"), Member(path, "engage_speed_m_per_s"));
+  }
   return s;
 }
 

@@ -55,6 +55,12 @@ struct ThumbSpring {
   double rest_length_m{0.05};       ///< l_0
   double stiffness_N_per_m{220.0};  ///< K_1i
   double damping_N_s_per_m{100.0};  ///< D_1i along the spring
+  /// Engagement of the spring when phase 4 starts [m/s], ≥ 0 (JSON: optional, written only
+  /// when > 0). 0: the paper's law as written, the rest length is l_0 from the first instant.
+  /// > 0: the rest length starts at the thumb–finger distance of that instant (no force step)
+  /// and moves to l_0 at this speed, so the free fingers close at about this speed and the
+  /// finger in contact is not yanked (see executor::SpringConfig::engage_speed_m_per_s).
+  double engage_speed_m_per_s{0.0};
 };
 
 /// Collision-avoidance spring between adjacent non-thumb fingers (paper eq. 8–10).

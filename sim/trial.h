@@ -79,7 +79,10 @@ struct TrialConfig {
   /// Tipped over: the object's initial up axis tilts more than this before the lift. (0, π].
   double tip_angle_rad{0.5};
   /// Pushed away: the object origin moves more than this horizontally before the lift. > 0 [m].
-  double pushed_away_m{0.03};
+  /// The default is half the paper's 120 mm opening: an object pushed back into the hand and
+  /// then lifted counts as a success (the paper's criterion), one pushed this far is out of
+  /// the hand's reach.
+  double pushed_away_m{0.06};
   /// Success: at the end of the hold the object rose by at least lift − this. > 0 [m].
   double slip_tolerance_m{0.01};
   /// Dropped (checked throughout lift and hold, the trial stops): hand rise − object rise above

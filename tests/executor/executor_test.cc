@@ -238,8 +238,24 @@ TEST_P(ExecutorTest, SpringDampingAndJointDampingOnlyRemoveEnergy) {
     const ExecutorStatus st = ex.Update(s.At(t), &cmd);
     ASSERT_EQ(st, ExecutorStatus::kOk)
         << ToString(st) << " at sample " << i << ": " << ex.tau_unclamped().transpose();
+    // Once every finger has been in contact (the scripted motion triggers the detectors) the
+    // centroid hold ½ K_c ‖x̄ − x̄_c‖² is part of the stored energy too.
+    const bool caged = ex.caged();
+    const Eigen::Vector3d c_hold = ex.centroid_hold_H();
+    const double K_c = config.impedance.stiffness_N_per_m;
     const double Vdot = FdDirectional(
-        [&](const HandVector& qq) { return testing::SpringEnergy(h, thumb, coll, qq); }, s.q, s.qd);
+        [&](const HandVector& qq) {
+          double V = testing::SpringEnergy(h, thumb, coll, qq);
+          if (caged) {
+            const std::vector<Eigen::Vector3d> x = testing::Tips(h, qq);
+            Eigen::Vector3d c = Eigen::Vector3d::Zero();
+            for (const Eigen::Vector3d& xi : x) c += xi;
+            c /= static_cast<double>(x.size());
+            V += 0.5 * K_c * (c - c_hold).squaredNorm();
+          }
+          return V;
+        },
+        s.q, s.qd);
     const double net = cmd.dot(s.qd) + Vdot;
     worst = std::max(worst, net);
     injected += net * kDt_s;
@@ -650,6 +666,143 @@ TEST(EnumNamesTest, EveryValueHasAName) {
   }
   EXPECT_FALSE(IsFault(ExecutorStatus::kTorqueLimited));
   EXPECT_TRUE(IsFault(ExecutorStatus::kFaultNonFiniteOutput));
+}
+
+}  // namespace
+}  // namespace vsg::executor
+
+namespace vsg::executor {
+namespace {
+
+// Thumb springs that engage at 0.05 m/s (SpringConfig::engage_speed_m_per_s): at the first
+// contact the rest length jumps to the current thumb–finger distance (so the spring force is
+// only K v dt at that cycle instead of K (l − l_0)), then shrinks by v dt per cycle and stops
+// at l_0; the torque stays −∂V/∂θ of the frame with the rest lengths in force.
+TEST_P(ExecutorTest, EngagingSpringsStartAtTheContactDistanceAndReachTheRestLength) {
+  const model::Hand& h = hand();
+  constexpr double kSpeed = 0.05;
+  ExecutorConfig config = Config();
+  for (SpringConfig& sp : config.thumb_springs) {
+    sp.engage_speed_m_per_s = kSpeed;
+    sp.length_m = 0.02;
+  }
+  GraspExecutor ex(h, config);
+  Script s(h, kind());
+  double t = 0.0;
+  HandVector cmd;
+  s.Push("thumb");
+  RunUntil(
+      &ex, s, &t, 50, [&] { return ex.first_contact_finger() >= 0; }, &cmd);
+  ASSERT_EQ(ex.first_contact_finger(), 0);
+  const int n = ex.springs().num_thumb_springs();
+  ASSERT_GT(n, 0);
+  std::vector<double> l(n);
+  for (int i = 0; i < n; ++i) {
+    const SpringConfig& sp = ex.springs().thumb_spring(i);
+    l[i] = testing::TipDistance(h, sp.finger_a, sp.finger_b, s.q);
+    ASSERT_GT(l[i], sp.length_m + 0.01) << "the test needs stretched springs";
+    EXPECT_NEAR(ex.springs().thumb_rest_length_m(i), l[i] - kSpeed * kDt_s, 1e-12);
+    EXPECT_NEAR(ex.springs().thumb_reading(i).spring_force_N,
+                sp.stiffness_N_per_m * kSpeed * kDt_s, 1e-9);
+  }
+  // 100 more cycles at rest: each rest length is 101 v dt below the contact distance (or l_0).
+  RunCycles(&ex, s, &t, 100, &cmd);
+  std::vector<SpringConfig> thumb = ThumbSprings(ex);
+  for (int i = 0; i < n; ++i) {
+    const double expected = std::max(thumb[i].length_m, l[i] - 101 * kSpeed * kDt_s);
+    EXPECT_NEAR(ex.springs().thumb_rest_length_m(i), expected, 1e-9) << "spring " << i;
+    thumb[i].length_m = ex.springs().thumb_rest_length_m(i);
+  }
+  const HandVector grad = FdGradient(
+      [&](const HandVector& qq) {
+        return testing::SpringEnergy(h, thumb, CollisionSprings(ex), qq);
+      },
+      s.q);
+  // At rest with g = 0 the reactive finger's joint impedance (k_p = 0) and the joint damping
+  // give nothing; not every finger is in contact, so there is no centroid hold.
+  ASSERT_FALSE(ex.caged());
+  for (int k = 0; k < h.num_coordinates(); ++k) {
+    EXPECT_NEAR(ex.tau_before_feedback()[k], -grad[k], 1e-6 * (1.0 + grad.cwiseAbs().maxCoeff()))
+        << "coordinate " << k;
+  }
+  // Long enough: every spring at l_0, exactly.
+  RunCycles(&ex, s, &t, 3000, &cmd);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_EQ(ex.springs().thumb_rest_length_m(i), ex.springs().thumb_spring(i).length_m);
+  }
+}
+
+// Speed 0 is the paper's law as written: l_0 from the first contact on.
+TEST_P(ExecutorTest, SpringsWithoutEngagementUseTheRestLengthAtOnce) {
+  const model::Hand& h = hand();
+  GraspExecutor ex(h, Config());
+  Script s(h, kind());
+  double t = 0.0;
+  HandVector cmd;
+  s.Push("thumb");
+  RunUntil(
+      &ex, s, &t, 50, [&] { return ex.first_contact_finger() >= 0; }, &cmd);
+  ASSERT_EQ(ex.first_contact_finger(), 0);
+  for (int i = 0; i < ex.springs().num_thumb_springs(); ++i) {
+    EXPECT_EQ(ex.springs().thumb_rest_length_m(i), ex.springs().thumb_spring(i).length_m);
+  }
+}
+
+// Once every participating finger is in contact the adaptive controller holds the fingertip
+// centroid x̄ where it was: the torque is −∂/∂θ of V_springs + ½ K_c ‖x̄(θ) − x̄_c‖² (finite
+// differences of an independent energy), so moving all tips together is resisted with K_c and
+// the squeeze between them is left to the springs.
+TEST_P(ExecutorTest, CagedGraspHoldsTheFingertipCentroid) {
+  const model::Hand& h = hand();
+  const ExecutorConfig config = Config();
+  GraspExecutor ex(h, config);
+  Script s(h, kind());
+  double t = 0.0;
+  HandVector cmd;
+  for (int f = 0; f < h.num_fingers(); ++f) {
+    s.Push(h.fingers()[f].name);
+    RunUntil(
+        &ex, s, &t, 20, [&] { return ex.contact_detector().in_contact(f); }, &cmd);
+    ASSERT_TRUE(ex.contact_detector().in_contact(f)) << h.fingers()[f].name;
+    if (f + 1 < h.num_fingers()) {
+      EXPECT_FALSE(ex.caged()) << "caged before every finger touched";
+    }
+  }
+  RunCycles(&ex, s, &t, 1, &cmd);
+  ASSERT_TRUE(ex.caged());
+  Eigen::Vector3d c0 = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& x : testing::Tips(h, s.q)) c0 += x;
+  c0 /= static_cast<double>(h.num_fingers());
+  EXPECT_NEAR((ex.centroid_hold_H() - c0).norm(), 0.0, 1e-12);
+
+  const std::vector<SpringConfig> thumb = ThumbSprings(ex), coll = CollisionSprings(ex);
+  const double K_c = config.impedance.stiffness_N_per_m;
+  auto energy = [&](const HandVector& qq) {
+    const std::vector<Eigen::Vector3d> x = testing::Tips(h, qq);
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& xi : x) c += xi;
+    c /= static_cast<double>(x.size());
+    return testing::SpringEnergy(h, thumb, coll, qq) + 0.5 * K_c * (c - c0).squaredNorm();
+  };
+  std::mt19937 rng(41);
+  double largest_hold = 0.0;
+  for (int trial = 0; trial < 5; ++trial) {
+    s.q = testing::RandomQ(h, rng, 0.1);
+    RunCycles(&ex, s, &t, 1, &cmd);
+    const HandVector grad = FdGradient(energy, s.q);
+    const HandVector spring_only =
+        -FdGradient([&](const HandVector& qq) { return testing::SpringEnergy(h, thumb, coll, qq); },
+                    s.q);
+    largest_hold = std::max(largest_hold, (-grad - spring_only).cwiseAbs().maxCoeff());
+    for (int k = 0; k < h.num_coordinates(); ++k) {
+      EXPECT_NEAR(ex.tau_before_feedback()[k], -grad[k], 1e-6 * (1.0 + grad.cwiseAbs().maxCoeff()))
+          << "trial " << trial << " coordinate " << k;
+    }
+  }
+  EXPECT_GT(largest_hold, 1e-3) << "the configurations did not move the centroid";
+  // The baseline has no centroid hold (it keeps its approach law).
+  GraspExecutor base(h, testing::MakeConfig(GetParam(), Strategy::kNonAdaptive));
+  EXPECT_FALSE(base.caged());
 }
 
 }  // namespace

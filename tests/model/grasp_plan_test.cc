@@ -122,6 +122,7 @@ void ExpectPlansEqual(const GraspPlan& a, const GraspPlan& b, double rotation_to
     EXPECT_EQ(a.thumb_springs[j].rest_length_m, b.thumb_springs[j].rest_length_m);
     EXPECT_EQ(a.thumb_springs[j].stiffness_N_per_m, b.thumb_springs[j].stiffness_N_per_m);
     EXPECT_EQ(a.thumb_springs[j].damping_N_s_per_m, b.thumb_springs[j].damping_N_s_per_m);
+    EXPECT_EQ(a.thumb_springs[j].engage_speed_m_per_s, b.thumb_springs[j].engage_speed_m_per_s);
   }
   ASSERT_EQ(a.collision_springs.size(), b.collision_springs.size());
   for (std::size_t j = 0; j < a.collision_springs.size(); ++j) {
@@ -657,7 +658,26 @@ TEST(GraspPlanValidationTest, RejectsBadThumbSprings) {
        "thumb_springs[1].damping_N_s_per_m: must be >= 0, got -1.5"},
       {"rest length", [](Json& j) { j["thumb_springs"][1]["rest_length_m"] = -0.01; },
        "thumb_springs[1].rest_length_m: must be > 0, got -0.01"},
+      {"engage speed", [](Json& j) { j["thumb_springs"][0]["engage_speed_m_per_s"] = -0.05; },
+       "thumb_springs[0].engage_speed_m_per_s: must be >= 0, got -0.05"},
+      {"engage speed type", [](Json& j) { j["thumb_springs"][0]["engage_speed_m_per_s"] = "fast"; },
+       "thumb_springs[0].engage_speed_m_per_s: expected a number"},
+      {"unknown spring field", [](Json& j) { j["thumb_springs"][0]["engage"] = 1; },
+       "thumb_springs[0].engage: unknown field (expected: finger, rest_length_m, "
+       "stiffness_N_per_m, damping_N_s_per_m, engage_speed_m_per_s (optional))"},
   });
+  // The optional engagement speed: absent means 0 (the paper's law) and is not written; a
+  // positive value is read and written back.
+  const GraspPlan without = GraspPlanFromJson(FixtureText(), kFixture);
+  for (const ThumbSpring& spring : without.thumb_springs) {
+    EXPECT_EQ(spring.engage_speed_m_per_s, 0.0);
+  }
+  EXPECT_EQ(ToJson(without).find("engage_speed_m_per_s"), std::string::npos);
+  const GraspPlan with = GraspPlanFromJson(
+      Edited([](Json& j) { j["thumb_springs"][1]["engage_speed_m_per_s"] = 0.04; }), "p.json");
+  EXPECT_EQ(with.thumb_springs[1].engage_speed_m_per_s, 0.04);
+  EXPECT_EQ(with.thumb_springs[0].engage_speed_m_per_s, 0.0);
+  EXPECT_EQ(GraspPlanFromJson(ToJson(with), "again").thumb_springs[1].engage_speed_m_per_s, 0.04);
   // Any order of the non-thumb fingers, and zero damping, are fine.
   EXPECT_NO_THROW(GraspPlanFromJson(Edited([](Json& j) {
                                       std::swap(j["thumb_springs"][0], j["thumb_springs"][1]);
