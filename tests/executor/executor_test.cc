@@ -732,6 +732,51 @@ TEST_P(ExecutorTest, EngagingSpringsStartAtTheContactDistanceAndReachTheRestLeng
   }
 }
 
+// keep_planned_height: from the first contact on, every participating fingertip also tracks
+// the vertical (−g) component of its planned path. Oracle: two executors on identical inputs,
+// with and without it; the difference is Σ J_iᵀ û ûᵀ K_c (x_d − x_i) at rest, from the model's
+// own kinematics (and nothing at all before the first contact or with g = 0).
+TEST_P(ExecutorTest, KeepsThePlannedHeightsAfterTheFirstContact) {
+  const model::Hand& h = hand();
+  ExecutorConfig on = Config();
+  ExecutorConfig off = on;
+  off.keep_planned_height = false;
+  GraspExecutor ex_on(h, on), ex_off(h, off);
+  Script s(h, kind());
+  s.g_H = Eigen::Vector3d(1.0, -2.0, -9.5);  // any direction: the hand is tilted
+  const Eigen::Vector3d up = -s.g_H.normalized();
+  double t = 0.0;
+  HandVector cmd_on, cmd_off;
+  auto step = [&] {
+    (void)ex_on.Update(s.At(t), &cmd_on);
+    (void)ex_off.Update(s.At(t), &cmd_off);
+    t += kDt_s;
+  };
+  for (int i = 0; i < 50; ++i) step();
+  EXPECT_EQ(ex_on.tau_before_feedback(), ex_off.tau_before_feedback()) << "approach differs";
+  s.Push("index");
+  for (int i = 0; i < 30 && ex_on.first_contact_finger() < 0; ++i) step();
+  ASSERT_GE(ex_on.first_contact_finger(), 0);
+  ASSERT_EQ(ex_off.first_contact_finger(), ex_on.first_contact_finger());
+  std::mt19937 rng(43);
+  model::HandKinematics kin(h);
+  for (int trial = 0; trial < 5; ++trial) {
+    s.q = testing::RandomQ(h, rng, 0.1);
+    step();
+    kin.Update(s.q);
+    HandVector expected = HandVector::Zero(h.num_coordinates());
+    for (const FingerConfig& fc : on.fingers) {
+      const model::Finger& f = h.fingers()[fc.finger];
+      const Eigen::Vector3d F = up * up.dot(on.impedance.stiffness_N_per_m *
+                                            (ex_on.x_desired_H(fc.finger) - kin.p_HS(fc.finger)));
+      expected.segment(f.first_coordinate, f.num_coordinates) = kin.J_S(fc.finger).transpose() * F;
+    }
+    const HandVector diff = ex_on.tau_before_feedback() - ex_off.tau_before_feedback();
+    EXPECT_GT(expected.norm(), 1e-3);
+    EXPECT_LT((diff - expected).norm(), 1e-9 * (1.0 + expected.norm())) << "trial " << trial;
+  }
+}
+
 // Speed 0 is the paper's law as written: l_0 from the first contact on.
 TEST_P(ExecutorTest, SpringsWithoutEngagementUseTheRestLengthAtOnce) {
   const model::Hand& h = hand();
