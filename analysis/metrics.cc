@@ -190,18 +190,24 @@ double PolylineArea(const Polyline& p) {
   return 0.5 * twice;
 }
 
-CoverageReport CalcCoverage(const GridSpec& grid, const std::vector<TrialRecord>& records,
-                            int yaw_index) {
-  const std::vector<Cell> cells = MakeCells(grid);
+YawLayer MakeYawLayer(const GridSpec& grid, int yaw_index, std::string_view who) {
   if (yaw_index < 0 || yaw_index >= static_cast<int>(grid.yaw_rad.size())) {
-    throw std::invalid_argument("coverage: yaw_index " + std::to_string(yaw_index) +
+    throw std::invalid_argument(std::string(who) + ": yaw_index " + std::to_string(yaw_index) +
                                 " is outside the grid's " + std::to_string(grid.yaw_rad.size()) +
                                 " yaw values");
   }
-  const int nx = grid.cells_x();
-  const int ny = grid.cells_y();
-  const int layer = nx * ny;
-  const int first = yaw_index * layer;
+  YawLayer layer;
+  layer.cells_x = grid.cells_x();
+  layer.cells_y = grid.cells_y();
+  layer.cells = layer.cells_x * layer.cells_y;
+  layer.first_cell = yaw_index * layer.cells;
+  return layer;
+}
+
+CoverageReport CalcCoverage(const GridSpec& grid, const std::vector<TrialRecord>& records,
+                            int yaw_index) {
+  const std::vector<Cell> cells = MakeCells(grid);
+  const auto [nx, ny, layer, first] = MakeYawLayer(grid, yaw_index, "coverage");
 
   CoverageReport report;
   report.yaw_index = yaw_index;

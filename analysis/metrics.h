@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "analysis/sweep.h"
@@ -72,6 +73,20 @@ struct CoverageReport {
   /// (A_adaptive − A_non_adaptive) / A_non_adaptive × 100 [%]; std::nullopt when A_na = 0.
   std::optional<double> area_increase_percent;
 };
+
+/// One yaw layer of a grid: its cells are MakeCells() indices first_cell … first_cell + cells − 1,
+/// row-major with cells_x columns and cells_y rows.
+struct YawLayer {
+  int cells_x = 0;
+  int cells_y = 0;
+  int cells = 0;       ///< cells_x · cells_y
+  int first_cell = 0;  ///< yaw_index · cells
+};
+
+/// The cells of yaw layer `yaw_index` of `grid`. Precondition: grid.Validate() passes.
+/// @throws std::invalid_argument "<who>: yaw_index k is outside the grid's n yaw values" when
+/// yaw_index is not an index into grid.yaw_rad (`who` names the caller, e.g. "coverage").
+[[nodiscard]] YawLayer MakeYawLayer(const GridSpec& grid, int yaw_index, std::string_view who);
 
 /// Computes the coverage metrics of yaw layer `yaw_index` from the records of one sweep.
 ///

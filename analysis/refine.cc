@@ -5,20 +5,14 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "analysis/metrics.h"
+
 namespace vsg::analysis {
 
 RefinementState AnalyseRefinement(const GridSpec& grid, const std::vector<TrialRecord>& records,
                                   int yaw_index) {
   grid.Validate();
-  if (yaw_index < 0 || yaw_index >= static_cast<int>(grid.yaw_rad.size())) {
-    throw std::invalid_argument("refinement: yaw_index " + std::to_string(yaw_index) +
-                                " is outside the grid's " + std::to_string(grid.yaw_rad.size()) +
-                                " yaw values");
-  }
-  const int nx = grid.cells_x();
-  const int ny = grid.cells_y();
-  const int layer = nx * ny;
-  const int first = yaw_index * layer;
+  const auto [nx, ny, layer, first] = MakeYawLayer(grid, yaw_index, "refinement");
   const int total = grid.cell_count();
 
   std::array<std::vector<int>, 2> trials{std::vector<int>(layer, 0), std::vector<int>(layer, 0)};

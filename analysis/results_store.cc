@@ -126,8 +126,29 @@ void Exec(sqlite3* db, const char* sql, const std::filesystem::path& file) {
   }
 }
 
-constexpr const char* kCreateSchema = R"sql(
-BEGIN;
+// The columns that name one trial of a sweep, in every table of trials (after `id`).
+constexpr const char* kTrialKeyDdl = R"sql(
+  sweep_id INTEGER NOT NULL REFERENCES sweeps(id),
+  plan_sha256 TEXT NOT NULL,
+  controller TEXT NOT NULL CHECK (controller IN ('adaptive', 'non_adaptive')),
+  error_x_m REAL NOT NULL,
+  error_y_m REAL NOT NULL,
+  yaw_rad REAL NOT NULL,
+  seed INTEGER NOT NULL,
+  cell_index INTEGER NOT NULL,
+  trial_index INTEGER NOT NULL,)sql";
+
+// CREATE TABLE `name` with one row per trial of a sweep (at most one: the UNIQUE key): the
+// kTrialKeyDdl columns, then `columns` (each ended by a comma).
+std::string CreateTrialTable(const char* name, const char* columns) {
+  return std::string("CREATE TABLE ") + name + " (\n  id INTEGER PRIMARY KEY," + kTrialKeyDdl +
+         columns + "\n  UNIQUE (sweep_id, controller, error_x_m, error_y_m, yaw_rad, seed));\n";
+}
+
+// The tables of the current schema but the time series (CreateTimeSeriesTable), which
+// version 1 lacks; run inside one transaction with CreateTimeSeriesTable.
+std::string CreateTables() {
+  return R"sql(
 CREATE TABLE vsgrasp_schema (version INTEGER NOT NULL);
 CREATE TABLE sweeps (
   id INTEGER PRIMARY KEY,
@@ -143,17 +164,7 @@ CREATE TABLE sweeps (
   plan_json TEXT NOT NULL DEFAULT '',
   scene_json TEXT NOT NULL DEFAULT '',
   refine_levels INTEGER NOT NULL DEFAULT 0);
-CREATE TABLE trials (
-  id INTEGER PRIMARY KEY,
-  sweep_id INTEGER NOT NULL REFERENCES sweeps(id),
-  plan_sha256 TEXT NOT NULL,
-  controller TEXT NOT NULL CHECK (controller IN ('adaptive', 'non_adaptive')),
-  error_x_m REAL NOT NULL,
-  error_y_m REAL NOT NULL,
-  yaw_rad REAL NOT NULL,
-  seed INTEGER NOT NULL,
-  cell_index INTEGER NOT NULL,
-  trial_index INTEGER NOT NULL,
+)sql" + CreateTrialTable("trials", R"sql(
   outcome TEXT NOT NULL,
   success INTEGER NOT NULL,
   first_contact_finger INTEGER NOT NULL,
@@ -166,58 +177,76 @@ CREATE TABLE trials (
   mass_kg REAL NOT NULL,
   sensor_noise_N_m REAL NOT NULL,
   pose_noise_m REAL NOT NULL,
-  software_version TEXT NOT NULL,
-  UNIQUE (sweep_id, controller, error_x_m, error_y_m, yaw_rad, seed));
-CREATE TABLE time_series (
-  id INTEGER PRIMARY KEY,
-  sweep_id INTEGER NOT NULL REFERENCES sweeps(id),
-  plan_sha256 TEXT NOT NULL,
-  controller TEXT NOT NULL CHECK (controller IN ('adaptive', 'non_adaptive')),
-  error_x_m REAL NOT NULL,
-  error_y_m REAL NOT NULL,
-  yaw_rad REAL NOT NULL,
-  seed INTEGER NOT NULL,
-  cell_index INTEGER NOT NULL,
-  trial_index INTEGER NOT NULL,
-  csv TEXT NOT NULL,
-  UNIQUE (sweep_id, controller, error_x_m, error_y_m, yaw_rad, seed));
-COMMIT;
-)sql";
+  software_version TEXT NOT NULL,)sql");
+}
 
-// Version 1 → 2: the plan and scene JSON of a sweep, the time-series table, and the outcome
-// 'diverged' renamed to sim's 'simulation_diverged'.
+// The time-series table: part of a new store and added by the version 1 → 2 migration.
+std::string CreateTimeSeriesTable() {
+  return CreateTrialTable("time_series", "\n  csv TEXT NOT NULL,");
+}
+
+// Version 1 → 2 besides CreateTimeSeriesTable: the plan and scene JSON of a sweep and the outcome
+// 'diverged' renamed to sim's 'simulation_diverged' (kV1OutcomeColumn reads it the same way).
 constexpr const char* kMigrate1To2 = R"sql(
-BEGIN IMMEDIATE;
 ALTER TABLE sweeps ADD COLUMN plan_json TEXT NOT NULL DEFAULT '';
 ALTER TABLE sweeps ADD COLUMN scene_json TEXT NOT NULL DEFAULT '';
 ALTER TABLE sweeps ADD COLUMN refine_levels INTEGER NOT NULL DEFAULT 0;
-CREATE TABLE time_series (
-  id INTEGER PRIMARY KEY,
-  sweep_id INTEGER NOT NULL REFERENCES sweeps(id),
-  plan_sha256 TEXT NOT NULL,
-  controller TEXT NOT NULL CHECK (controller IN ('adaptive', 'non_adaptive')),
-  error_x_m REAL NOT NULL,
-  error_y_m REAL NOT NULL,
-  yaw_rad REAL NOT NULL,
-  seed INTEGER NOT NULL,
-  cell_index INTEGER NOT NULL,
-  trial_index INTEGER NOT NULL,
-  csv TEXT NOT NULL,
-  UNIQUE (sweep_id, controller, error_x_m, error_y_m, yaw_rad, seed));
 UPDATE trials SET outcome = 'simulation_diverged' WHERE outcome = 'diverged';
 UPDATE vsgrasp_schema SET version = 2;
-COMMIT;
 )sql";
 
-constexpr const char* kTrialColumns =
-    "plan_sha256, controller, error_x_m, error_y_m, yaw_rad, seed, cell_index, trial_index, "
-    "outcome, success, first_contact_finger, first_contact_time_s, displacement_before_lift_m, "
+// The columns of a TrialSpec (BindSpec / ReadSpec order), shared by trials and time_series.
+constexpr const char* kSpecColumns =
+    "plan_sha256, controller, error_x_m, error_y_m, yaw_rad, seed, cell_index, trial_index";
+
+// The trial columns after the spec and the outcome (Insert / LoadTrials order).
+constexpr const char* kResultColumns =
+    "success, first_contact_finger, first_contact_time_s, displacement_before_lift_m, "
     "peak_force_N, sim_time_s, wall_time_s, friction, mass_kg, sensor_noise_N_m, pose_noise_m, "
     "software_version";
+
+// A version-1 file read without migrating: its outcome as version 2 names it.
+constexpr const char* kV1OutcomeColumn =
+    "CASE outcome WHEN 'diverged' THEN 'simulation_diverged' ELSE outcome END";
 
 constexpr const char* kSweepColumns =
     "id, plan_sha256, range_x_m, range_y_m, step_m, yaw_rad, trials_per_cell, base_seed, "
     "created_utc, software_version, plan_json, scene_json, refine_levels";
+
+// A version-1 file read without migrating: the sweep columns it lacks, as the migration fills
+// them.
+constexpr const char* kV1SweepColumns =
+    "id, plan_sha256, range_x_m, range_y_m, step_m, yaw_rad, trials_per_cell, base_seed, "
+    "created_utc, software_version, '', '', 0";
+
+// The sweep columns (ReadSweep order) of a file of schema `version`.
+const char* SweepColumns(int version) { return version == 1 ? kV1SweepColumns : kSweepColumns; }
+
+// Binds the kSpecColumns of `spec` from parameter `i` on; returns the next parameter.
+int BindSpec(Statement& s, int i, const TrialSpec& spec) {
+  s.Bind(i++, spec.plan_sha256);
+  s.Bind(i++, std::string(ToString(spec.controller)));
+  s.Bind(i++, spec.error_x_m);
+  s.Bind(i++, spec.error_y_m);
+  s.Bind(i++, spec.yaw_rad);
+  s.Bind(i++, static_cast<std::int64_t>(spec.seed));
+  s.Bind(i++, spec.cell_index);
+  s.Bind(i++, spec.trial_index);
+  return i;
+}
+
+// Reads the kSpecColumns from column `i` on into *spec; returns the next column.
+int ReadSpec(const Statement& s, int i, TrialSpec* spec) {
+  spec->plan_sha256 = s.Text(i++);
+  spec->controller = ControllerFromString(s.Text(i++));
+  spec->error_x_m = s.Double(i++);
+  spec->error_y_m = s.Double(i++);
+  spec->yaw_rad = s.Double(i++);
+  spec->seed = static_cast<std::uint64_t>(s.Int64(i++));
+  spec->cell_index = s.Int(i++);
+  spec->trial_index = s.Int(i++);
+  return i;
+}
 
 SweepInfo ReadSweep(const Statement& s, const std::filesystem::path& file) {
   SweepInfo info;
@@ -240,15 +269,24 @@ SweepInfo ReadSweep(const Statement& s, const std::filesystem::path& file) {
 }  // namespace
 }  // namespace internal
 
-ResultsStore::ResultsStore(const std::filesystem::path& file) : file_(file) {
+ResultsStore::ResultsStore(const std::filesystem::path& file, StoreAccess access)
+    : file_(file), read_only_(access == StoreAccess::kReadOnly) {
   using internal::Where;
-  const int rc =
-      sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  std::error_code ec;
+  if (read_only_ && !std::filesystem::exists(file, ec)) {
+    throw std::invalid_argument(Where(file) +
+                                " does not exist (a read-only open never creates a store)");
+  }
+  const int flags = read_only_ ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  const int rc = sqlite3_open_v2(file.c_str(), &db_, flags, nullptr);
   if (rc != SQLITE_OK) {
     const std::string msg = db_ != nullptr ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
     sqlite3_close(db_);
     db_ = nullptr;
-    throw std::invalid_argument(Where(file) + ": cannot open or create the file: " + msg);
+    throw std::invalid_argument(Where(file) +
+                                (read_only_ ? ": cannot open the file for reading: "
+                                            : ": cannot open or create the file: ") +
+                                msg);
   }
   try {
     sqlite3_busy_timeout(db_, 10000);
@@ -271,42 +309,55 @@ ResultsStore::ResultsStore(const std::filesystem::path& file) : file_(file) {
         throw std::invalid_argument(Where(file) + ": cannot read the file: " + sqlite3_errmsg(db_));
       }
     }
-    internal::Exec(db_,
-                   "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;"
-                   " PRAGMA foreign_keys = ON;",
-                   file);
+    if (!read_only_) {
+      internal::Exec(db_,
+                     "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;"
+                     " PRAGMA foreign_keys = ON;",
+                     file);
+    }
     if (tables.empty()) {
-      internal::Exec(db_, internal::kCreateSchema, file);
+      if (read_only_) {
+        throw std::invalid_argument(Where(file) +
+                                    " is an empty database, not a vsgrasp results store (no "
+                                    "tables; `vsgrasp coverage --db` writes one)");
+      }
+      internal::Exec(db_, "BEGIN", file);
+      internal::Exec(db_, internal::CreateTables().c_str(), file);
+      internal::Exec(db_, internal::CreateTimeSeriesTable().c_str(), file);
+      internal::Exec(db_, "COMMIT", file);
       internal::Statement s(db_, "INSERT INTO vsgrasp_schema (version) VALUES (?)", file_);
       s.Bind(1, kSchemaVersion);
       s.Step();
-    } else {
-      if (tables.count("vsgrasp_schema") == 0) {
-        throw std::invalid_argument(
-            Where(file) +
-            " is an SQLite database but not a vsgrasp results store (no vsgrasp_schema table)");
+      return;
+    }
+    if (tables.count("vsgrasp_schema") == 0) {
+      throw std::invalid_argument(
+          Where(file) +
+          " is an SQLite database but not a vsgrasp results store (no vsgrasp_schema table)");
+    }
+    internal::Statement s(db_, "SELECT version FROM vsgrasp_schema", file_);
+    if (!s.Step()) {
+      throw std::invalid_argument(Where(file) + ": the vsgrasp_schema table is empty");
+    }
+    schema_version_ = s.Int(0);
+    if (schema_version_ == 1 && !read_only_) {
+      try {
+        internal::Exec(db_, "BEGIN IMMEDIATE", file);
+        internal::Exec(db_, internal::CreateTimeSeriesTable().c_str(), file);
+        internal::Exec(db_, internal::kMigrate1To2, file);
+        internal::Exec(db_, "COMMIT", file);
+      } catch (const std::runtime_error& e) {
+        sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+        throw std::invalid_argument(Where(file) +
+                                    ": cannot migrate schema version 1 to version 2: " + e.what());
       }
-      internal::Statement s(db_, "SELECT version FROM vsgrasp_schema", file_);
-      if (!s.Step()) {
-        throw std::invalid_argument(Where(file) + ": the vsgrasp_schema table is empty");
-      }
-      int version = s.Int(0);
-      if (version == 1) {
-        try {
-          internal::Exec(db_, internal::kMigrate1To2, file);
-        } catch (const std::runtime_error& e) {
-          sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-          throw std::invalid_argument(Where(file) +
-                                      ": cannot migrate schema version 1 to version 2: " +
-                                      e.what());
-        }
-        version = 2;
-      }
-      if (version != kSchemaVersion) {
-        throw std::invalid_argument(Where(file) + " has schema version " + std::to_string(version) +
-                                    ", this vsgrasp reads version " +
-                                    std::to_string(kSchemaVersion));
-      }
+      schema_version_ = 2;
+    }
+    if (schema_version_ != kSchemaVersion && !(read_only_ && schema_version_ == 1)) {
+      throw std::invalid_argument(Where(file) + " has schema version " +
+                                  std::to_string(schema_version_) +
+                                  ", this vsgrasp reads version " + std::to_string(kSchemaVersion) +
+                                  (read_only_ ? " (and version 1 read-only)" : ""));
     }
   } catch (...) {
     sqlite3_close(db_);
@@ -317,13 +368,21 @@ ResultsStore::ResultsStore(const std::filesystem::path& file) : file_(file) {
 
 ResultsStore::~ResultsStore() { sqlite3_close(db_); }
 
+void ResultsStore::RequireWritable(const char* what) const {
+  if (read_only_) {
+    throw std::logic_error(internal::Where(file_) + " is open read-only: " + what +
+                           " needs StoreAccess::kReadWrite");
+  }
+}
+
 std::int64_t ResultsStore::CreateSweep(const SweepInfo& info) {
+  RequireWritable("CreateSweep");
   info.grid.Validate();
   if (!info.plan_json.empty()) {
     const std::string hash = model::Sha256Hex(info.plan_json);
     if (hash != info.plan_sha256) {
-      throw std::invalid_argument(internal::Where(file_) + ": sweep plan_json has SHA-256 " +
-                                  hash + " but plan_sha256 is '" + info.plan_sha256 +
+      throw std::invalid_argument(internal::Where(file_) + ": sweep plan_json has SHA-256 " + hash +
+                                  " but plan_sha256 is '" + info.plan_sha256 +
                                   "'; plan_json must be the exact plan bytes");
     }
   }
@@ -349,9 +408,11 @@ std::int64_t ResultsStore::CreateSweep(const SweepInfo& info) {
 }
 
 SweepInfo ResultsStore::LoadSweep(std::int64_t sweep_id) const {
-  internal::Statement s(
-      db_, (std::string("SELECT ") + internal::kSweepColumns + " FROM sweeps WHERE id = ?").c_str(),
-      file_);
+  internal::Statement s(db_,
+                        (std::string("SELECT ") + internal::SweepColumns(schema_version_) +
+                         " FROM sweeps WHERE id = ?")
+                            .c_str(),
+                        file_);
   s.Bind(1, sweep_id);
   if (!s.Step()) {
     throw std::invalid_argument(internal::Where(file_) + " has no sweep with id " +
@@ -361,15 +422,18 @@ SweepInfo ResultsStore::LoadSweep(std::int64_t sweep_id) const {
 }
 
 std::vector<SweepInfo> ResultsStore::ListSweeps() const {
-  internal::Statement s(
-      db_, (std::string("SELECT ") + internal::kSweepColumns + " FROM sweeps ORDER BY id").c_str(),
-      file_);
+  internal::Statement s(db_,
+                        (std::string("SELECT ") + internal::SweepColumns(schema_version_) +
+                         " FROM sweeps ORDER BY id")
+                            .c_str(),
+                        file_);
   std::vector<SweepInfo> out;
   while (s.Step()) out.push_back(internal::ReadSweep(s, file_));
   return out;
 }
 
 bool ResultsStore::Insert(std::int64_t sweep_id, const TrialRecord& r) {
+  RequireWritable("Insert");
   ValidateRecord(r);
   const SweepInfo sweep = LoadSweep(sweep_id);
   if (r.spec.plan_sha256 != sweep.plan_sha256) {
@@ -379,21 +443,14 @@ bool ResultsStore::Insert(std::int64_t sweep_id, const TrialRecord& r) {
   }
   internal::Statement s(
       db_,
-      (std::string("INSERT OR IGNORE INTO trials (sweep_id, ") + internal::kTrialColumns +
-       ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-       "?)")
+      (std::string("INSERT OR IGNORE INTO trials (sweep_id, ") + internal::kSpecColumns +
+       ", outcome, " + internal::kResultColumns +
+       ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
           .c_str(),
       file_);
   int i = 1;
   s.Bind(i++, sweep_id);
-  s.Bind(i++, r.spec.plan_sha256);
-  s.Bind(i++, std::string(ToString(r.spec.controller)));
-  s.Bind(i++, r.spec.error_x_m);
-  s.Bind(i++, r.spec.error_y_m);
-  s.Bind(i++, r.spec.yaw_rad);
-  s.Bind(i++, static_cast<std::int64_t>(r.spec.seed));
-  s.Bind(i++, r.spec.cell_index);
-  s.Bind(i++, r.spec.trial_index);
+  i = internal::BindSpec(s, i, r.spec);
   s.Bind(i++, r.outcome);
   s.Bind(i++, r.success ? 1 : 0);
   s.Bind(i++, r.first_contact_finger);
@@ -435,7 +492,9 @@ std::vector<TrialSpec> ResultsStore::Pending(std::int64_t sweep_id,
 
 std::vector<TrialRecord> ResultsStore::LoadTrials(std::int64_t sweep_id) const {
   internal::Statement s(db_,
-                        (std::string("SELECT ") + internal::kTrialColumns +
+                        (std::string("SELECT ") + internal::kSpecColumns + ", " +
+                         (schema_version_ == 1 ? internal::kV1OutcomeColumn : "outcome") + ", " +
+                         internal::kResultColumns +
                          " FROM trials WHERE sweep_id = ? "
                          "ORDER BY cell_index, trial_index, controller, id")
                             .c_str(),
@@ -444,15 +503,7 @@ std::vector<TrialRecord> ResultsStore::LoadTrials(std::int64_t sweep_id) const {
   std::vector<TrialRecord> out;
   while (s.Step()) {
     TrialRecord r;
-    int i = 0;
-    r.spec.plan_sha256 = s.Text(i++);
-    r.spec.controller = ControllerFromString(s.Text(i++));
-    r.spec.error_x_m = s.Double(i++);
-    r.spec.error_y_m = s.Double(i++);
-    r.spec.yaw_rad = s.Double(i++);
-    r.spec.seed = static_cast<std::uint64_t>(s.Int64(i++));
-    r.spec.cell_index = s.Int(i++);
-    r.spec.trial_index = s.Int(i++);
+    int i = internal::ReadSpec(s, 0, &r.spec);
     r.outcome = s.Text(i++);
     r.success = s.Int(i++) != 0;
     r.first_contact_finger = s.Int(i++);
@@ -480,6 +531,7 @@ std::int64_t ResultsStore::CountTrials(std::int64_t sweep_id) const {
 
 void ResultsStore::PutTimeSeries(std::int64_t sweep_id, const TrialSpec& spec,
                                  const std::string& csv) {
+  RequireWritable("PutTimeSeries");
   const SweepInfo sweep = LoadSweep(sweep_id);
   if (spec.plan_sha256 != sweep.plan_sha256) {
     throw std::invalid_argument(internal::Where(file_) + ": time series for plan " +
@@ -493,49 +545,36 @@ void ResultsStore::PutTimeSeries(std::int64_t sweep_id, const TrialSpec& spec,
                                 "break (got " +
                                 std::to_string(csv.size()) + " bytes)");
   }
-  internal::Statement s(db_,
-                        "INSERT INTO time_series (sweep_id, plan_sha256, controller, "
-                        "error_x_m, error_y_m, yaw_rad, seed, cell_index, trial_index, csv) "
-                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?) "
-                        "ON CONFLICT (sweep_id, controller, error_x_m, error_y_m, yaw_rad, seed) "
-                        "DO UPDATE SET cell_index = excluded.cell_index, "
-                        "trial_index = excluded.trial_index, csv = excluded.csv",
-                        file_);
+  internal::Statement s(
+      db_,
+      (std::string("INSERT INTO time_series (sweep_id, ") + internal::kSpecColumns +
+       ", csv) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?) "
+       "ON CONFLICT (sweep_id, controller, error_x_m, error_y_m, yaw_rad, seed) "
+       "DO UPDATE SET cell_index = excluded.cell_index, "
+       "trial_index = excluded.trial_index, csv = excluded.csv")
+          .c_str(),
+      file_);
   int i = 1;
   s.Bind(i++, sweep_id);
-  s.Bind(i++, spec.plan_sha256);
-  s.Bind(i++, std::string(ToString(spec.controller)));
-  s.Bind(i++, spec.error_x_m);
-  s.Bind(i++, spec.error_y_m);
-  s.Bind(i++, spec.yaw_rad);
-  s.Bind(i++, static_cast<std::int64_t>(spec.seed));
-  s.Bind(i++, spec.cell_index);
-  s.Bind(i++, spec.trial_index);
+  i = internal::BindSpec(s, i, spec);
   s.Bind(i++, csv);
   s.Step();
 }
 
 std::vector<std::pair<TrialSpec, std::string>> ResultsStore::GetTimeSeries(
     std::int64_t sweep_id) const {
+  std::vector<std::pair<TrialSpec, std::string>> out;
+  if (schema_version_ == 1) return out;  // version 1 has no time series
   internal::Statement s(db_,
-                        "SELECT plan_sha256, controller, error_x_m, error_y_m, yaw_rad, seed, "
-                        "cell_index, trial_index, csv FROM time_series WHERE sweep_id = ? "
-                        "ORDER BY id",
+                        (std::string("SELECT ") + internal::kSpecColumns +
+                         ", csv FROM time_series WHERE sweep_id = ? ORDER BY id")
+                            .c_str(),
                         file_);
   s.Bind(1, sweep_id);
-  std::vector<std::pair<TrialSpec, std::string>> out;
   while (s.Step()) {
     TrialSpec spec;
-    int i = 0;
-    spec.plan_sha256 = s.Text(i++);
-    spec.controller = ControllerFromString(s.Text(i++));
-    spec.error_x_m = s.Double(i++);
-    spec.error_y_m = s.Double(i++);
-    spec.yaw_rad = s.Double(i++);
-    spec.seed = static_cast<std::uint64_t>(s.Int64(i++));
-    spec.cell_index = s.Int(i++);
-    spec.trial_index = s.Int(i++);
-    out.emplace_back(std::move(spec), s.Text(i++));
+    const int i = internal::ReadSpec(s, 0, &spec);
+    out.emplace_back(std::move(spec), s.Text(i));
   }
   return out;
 }

@@ -33,6 +33,19 @@ struct SweepInfo {
   friend bool operator==(const SweepInfo&, const SweepInfo&) = default;
 };
 
+/// How ResultsStore opens its file.
+enum class StoreAccess : std::uint8_t {
+  /// Read and write: creates the file and its schema when missing or empty, migrates a
+  /// version-1 store to the current version in place, switches the file to WAL mode.
+  kReadWrite,
+  /// Read only (SQLITE_OPEN_READONLY): never creates, migrates or writes the file, so a report
+  /// leaves a results file byte-identical. A version-1 store is read through a compatibility
+  /// path (no plan or scene JSON, refine_levels 0, no time series, outcome "diverged" read as
+  /// "simulation_diverged"). SQLite may leave empty `-wal`/`-shm` files beside a WAL-mode file
+  /// (it needs them to read safely while another process writes).
+  kReadOnly,
+};
+
 /// A results file. One object is one SQLite connection; it is not thread safe (guard it with a
 /// mutex, as RunSweep does). Several processes may read the file while one writes (WAL mode).
 /// Every trial row is committed in its own transaction with synchronous=NORMAL, so a crash or
@@ -42,15 +55,18 @@ class ResultsStore {
  public:
   /// Schema version this build reads and writes. Version 1 files (no plan/scene JSON, no time
   /// series, outcome "diverged" instead of "simulation_diverged") are migrated to version 2 in
-  /// place when opened.
+  /// place when opened for writing, and read as they are when opened read-only.
   static constexpr int kSchemaVersion = 2;
 
-  /// Opens `file`, creating it (and the schema) if it does not exist or is an empty database,
-  /// migrating a version-1 store to the current version (one transaction).
-  /// @throws std::invalid_argument naming the file if it cannot be opened or created, is not an
-  /// SQLite database, is an SQLite database that is not a vsgrasp store, or has a schema version
-  /// this build cannot read (the message names both versions).
-  explicit ResultsStore(const std::filesystem::path& file);
+  /// Opens `file`. With StoreAccess::kReadWrite (the default) it creates the file (and the
+  /// schema) if it does not exist or is an empty database and migrates a version-1 store to the
+  /// current version (one transaction). With StoreAccess::kReadOnly it changes nothing on disk.
+  /// @throws std::invalid_argument naming the file if it cannot be opened or created, does not
+  /// exist (read-only), is not an SQLite database, is an SQLite database that is not a vsgrasp
+  /// store (read-only: also an empty database), or has a schema version this build cannot read
+  /// (the message names both versions).
+  explicit ResultsStore(const std::filesystem::path& file,
+                        StoreAccess access = StoreAccess::kReadWrite);
   ~ResultsStore();
   ResultsStore(const ResultsStore&) = delete;
   ResultsStore& operator=(const ResultsStore&) = delete;
@@ -58,8 +74,15 @@ class ResultsStore {
   /// The file this store was opened on.
   [[nodiscard]] const std::filesystem::path& file() const { return file_; }
 
+  /// True when opened with StoreAccess::kReadOnly.
+  [[nodiscard]] bool read_only() const { return read_only_; }
+
+  /// The schema version of the file as this store reads it: kSchemaVersion, or 1 for a
+  /// version-1 file opened read-only.
+  [[nodiscard]] int schema_version() const { return schema_version_; }
+
   /// Adds a sweep and returns its id. @throws std::invalid_argument if the grid is invalid or
-  /// plan_json is given and its SHA-256 is not plan_sha256.
+  /// plan_json is given and its SHA-256 is not plan_sha256; std::logic_error if read_only().
   std::int64_t CreateSweep(const SweepInfo& info);
 
   /// The sweep with `sweep_id`. @throws std::invalid_argument naming the file if there is none.
@@ -71,7 +94,8 @@ class ResultsStore {
   /// Stores one finished trial in its own transaction. Returns false (and changes nothing) if
   /// the sweep already has a row with the same controller, errors and seed.
   /// @throws std::invalid_argument if the record fails ValidateRecord, its plan differs from the
-  /// sweep's plan or the sweep does not exist; std::runtime_error on an SQLite write error.
+  /// sweep's plan or the sweep does not exist; std::runtime_error on an SQLite write error;
+  /// std::logic_error if read_only().
   bool Insert(std::int64_t sweep_id, const TrialRecord& record);
 
   /// The specs of `all` that have no row in the sweep yet, in the order of `all` (for resume).
@@ -89,16 +113,22 @@ class ResultsStore {
   /// and seed) replaces the first.
   /// @throws std::invalid_argument if the sweep does not exist, the spec's plan is not the
   /// sweep's plan, or csv is empty or has no line break after its header;
-  /// std::runtime_error on an SQLite write error.
+  /// std::runtime_error on an SQLite write error; std::logic_error if read_only().
   void PutTimeSeries(std::int64_t sweep_id, const TrialSpec& spec, const std::string& csv);
 
-  /// Every time series of the sweep, in the order they were first stored.
+  /// Every time series of the sweep, in the order they were first stored (none in a version-1
+  /// file opened read-only).
   [[nodiscard]] std::vector<std::pair<TrialSpec, std::string>> GetTimeSeries(
       std::int64_t sweep_id) const;
 
  private:
+  // Throws std::logic_error naming the file and `what` when the store is read-only.
+  void RequireWritable(const char* what) const;
+
   std::filesystem::path file_;
   sqlite3* db_ = nullptr;
+  bool read_only_ = false;
+  int schema_version_ = kSchemaVersion;
 };
 
 }  // namespace vsg::analysis

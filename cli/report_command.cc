@@ -9,7 +9,6 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "analysis/results_store.h"
 #include "cli/commands.h"
 #include "reports/html_report.h"
 #include "reports/report_data.h"
@@ -58,12 +57,13 @@ int RunReport(const ReportOptions& options, std::ostream& out) {
                                      ? std::string(" as a regular file")
                                      : std::string()));
   }
-  const analysis::ResultsStore store(options.results);
   reports::LoadOptions load;
   load.sweep_id = options.sweep;
   load.series_index = options.trial;
   load.generator_version = VSG_VERSION;
-  const reports::ReportData data = reports::LoadReportData(store, load);
+  // Read-only: a report never creates, migrates or writes the results file.
+  const reports::ReportData data =
+      reports::LoadReportData(std::filesystem::path(options.results), load);
 
   std::ostringstream html;
   reports::WriteHtmlReport(data, html);

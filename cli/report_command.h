@@ -23,10 +23,13 @@ struct ReportOptions {
   std::string json;                   ///< JSON summary file; empty: none
 };
 
-/// Writes the report (and summaries) and prints one line per file written to `out`.
+/// Writes the report (and summaries) and prints one line per file written to `out`. The results
+/// file is opened read-only (reports::LoadReportData(path)): it stays byte-identical, and a
+/// version-1 store is reported without being migrated.
 /// @return kExitOk. @throws std::invalid_argument (exit 3 through main) naming the file when the
-/// results file does not exist or is not a vsgrasp store, the store has no sweep or no sweep
-/// with the id, the trial index is out of range, or an output file cannot be written.
+/// results file does not exist, is not a vsgrasp store or has a schema version this build cannot
+/// read, the store has no sweep or no sweep with the id, the trial index is out of range, or an
+/// output file cannot be written.
 /// @note not real-time safe
 int RunReport(const ReportOptions& options, std::ostream& out);
 

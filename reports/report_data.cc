@@ -273,6 +273,11 @@ ReportData LoadReportData(const analysis::ResultsStore& store, const LoadOptions
   return data;
 }
 
+ReportData LoadReportData(const std::filesystem::path& results_file, const LoadOptions& options) {
+  const analysis::ResultsStore store(results_file, analysis::StoreAccess::kReadOnly);
+  return LoadReportData(store, options);
+}
+
 std::string_view ToString(CellPaint paint) {
   switch (paint) {
     case CellPaint::kNone:

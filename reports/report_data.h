@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -104,6 +105,14 @@ struct LoadOptions {
 /// with the id, the id is a benchmark sweep, a series index out of range, or stored scene JSON /
 /// CSV that does not parse.
 [[nodiscard]] ReportData LoadReportData(const analysis::ResultsStore& store,
+                                        const LoadOptions& options = {});
+
+/// LoadReportData of the results file `results_file`, opened read-only
+/// (analysis::StoreAccess::kReadOnly): the file is never created, migrated or written, and a
+/// version-1 store is read as it is.
+/// @throws std::invalid_argument naming the file when it does not exist, is not a vsgrasp store
+/// or has a schema version this build cannot read, and as LoadReportData(store, options).
+[[nodiscard]] ReportData LoadReportData(const std::filesystem::path& results_file,
                                         const LoadOptions& options = {});
 
 /// How a map cell is painted (paper Fig. 5).

@@ -251,6 +251,38 @@ TEST(MetricsTest, YawLayersAreSeparate) {
   EXPECT_EQ(CalcCoverage(g, records, 1).yaw_rad, 0.5);
 }
 
+// The layer's cells against MakeCells, an independent enumeration: every cell of layer k has
+// iyaw = k and index first_cell + iy·cells_x + ix.
+TEST(MetricsTest, YawLayerMatchesMakeCellsAndNamesTheCaller) {
+  GridSpec g;
+  g.range_x_m = 0.02;  // 5 columns
+  g.range_y_m = 0.01;  // 3 rows
+  g.step_m = 0.01;
+  g.yaw_rad = {0.0, 0.25, -0.5};
+  const std::vector<Cell> cells = MakeCells(g);
+  for (int k = 0; k < 3; ++k) {
+    const YawLayer layer = MakeYawLayer(g, k, "test");
+    EXPECT_EQ(layer.cells_x, 5);
+    EXPECT_EQ(layer.cells_y, 3);
+    EXPECT_EQ(layer.cells, 15);
+    EXPECT_EQ(layer.first_cell, 15 * k);
+    for (int j = 0; j < layer.cells; ++j) {
+      const Cell& c = cells[static_cast<std::size_t>(layer.first_cell + j)];
+      EXPECT_EQ(c.iyaw, k);
+      EXPECT_EQ(c.iy * layer.cells_x + c.ix, j);
+    }
+  }
+  for (const int bad : {-1, 3}) {
+    try {
+      (void)MakeYawLayer(g, bad, "refinement");
+      ADD_FAILURE() << "yaw index " << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()), "refinement: yaw_index " + std::to_string(bad) +
+                                           " is outside the grid's 3 yaw values");
+    }
+  }
+}
+
 TEST(MetricsTest, ObjectSetCounts) {
   // Two objects: 3 of 4 vs 1 of 4, and 2 of 2 vs 2 of 2.
   std::vector<TrialRecord> records;

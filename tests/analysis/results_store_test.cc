@@ -7,9 +7,9 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "model/sha256.h"
-
 #include "analysis_test_util.h"
+#include "model/sha256.h"
+#include "tests/analysis/version1_store.h"
 
 namespace vsg::analysis {
 namespace {
@@ -25,15 +25,9 @@ std::string OpenError(const std::filesystem::path& file) {
   return "<opened>";
 }
 
-void RawExec(const std::filesystem::path& file, const char* sql) {
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
-  char* err = nullptr;
-  const int rc = sqlite3_exec(db, sql, nullptr, nullptr, &err);
-  EXPECT_EQ(rc, SQLITE_OK) << (err ? err : "");
-  sqlite3_free(err);
-  sqlite3_close(db);
-}
+using vsg::testing::RawExec;
+using vsg::testing::WriteVersion1Copy;
+using vsg::testing::WriteVersion1Store;
 
 SweepInfo SmallSweep() {
   SweepInfo info;
@@ -194,9 +188,9 @@ TEST(ResultsStoreTest, PlanAndSceneJsonRoundTripAndPlanHashIsChecked) {
     (void)store.CreateSweep(wrong);
     ADD_FAILURE() << "plan_json with another hash accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_THAT(e.what(), HasSubstr("sweep plan_json has SHA-256 " +
-                                    model::Sha256Hex(wrong.plan_json) + " but plan_sha256 is '" +
-                                    info.plan_sha256 + "'"));
+    EXPECT_THAT(e.what(),
+                HasSubstr("sweep plan_json has SHA-256 " + model::Sha256Hex(wrong.plan_json) +
+                          " but plan_sha256 is '" + info.plan_sha256 + "'"));
   }
   EXPECT_EQ(store.ListSweeps().size(), 1u);
 }
@@ -247,37 +241,6 @@ TEST(ResultsStoreTest, TimeSeriesRoundTripReplaceAndReject) {
   foreign.plan_sha256 = std::string(64, 'c');
   EXPECT_THAT(message(id, foreign, csv_a), HasSubstr("does not belong to sweep"));
   EXPECT_EQ(store.GetTimeSeries(id).size(), 2u);
-}
-
-// A version-1 file as the previous build wrote it (schema text copied from that build).
-void WriteVersion1Store(const std::filesystem::path& file) {
-  RawExec(file, R"sql(
-CREATE TABLE vsgrasp_schema (version INTEGER NOT NULL);
-INSERT INTO vsgrasp_schema VALUES (1);
-CREATE TABLE sweeps (id INTEGER PRIMARY KEY, plan_sha256 TEXT NOT NULL, range_x_m REAL NOT NULL,
-  range_y_m REAL NOT NULL, step_m REAL NOT NULL, yaw_rad TEXT NOT NULL,
-  trials_per_cell INTEGER NOT NULL, base_seed INTEGER NOT NULL, created_utc TEXT NOT NULL,
-  software_version TEXT NOT NULL);
-CREATE TABLE trials (id INTEGER PRIMARY KEY, sweep_id INTEGER NOT NULL REFERENCES sweeps(id),
-  plan_sha256 TEXT NOT NULL,
-  controller TEXT NOT NULL CHECK (controller IN ('adaptive', 'non_adaptive')),
-  error_x_m REAL NOT NULL, error_y_m REAL NOT NULL, yaw_rad REAL NOT NULL, seed INTEGER NOT NULL,
-  cell_index INTEGER NOT NULL, trial_index INTEGER NOT NULL, outcome TEXT NOT NULL,
-  success INTEGER NOT NULL, first_contact_finger INTEGER NOT NULL,
-  first_contact_time_s REAL NOT NULL, displacement_before_lift_m REAL NOT NULL,
-  peak_force_N TEXT NOT NULL, sim_time_s REAL NOT NULL, wall_time_s REAL NOT NULL,
-  friction REAL NOT NULL, mass_kg REAL NOT NULL, sensor_noise_N_m REAL NOT NULL,
-  pose_noise_m REAL NOT NULL, software_version TEXT NOT NULL,
-  UNIQUE (sweep_id, controller, error_x_m, error_y_m, yaw_rad, seed));
-INSERT INTO sweeps VALUES (1, 'aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa',
-  0.005, 0.005, 0.005, '0', 1, 9, '2026-12-14T10:00:00Z', '0.1.0-old');
-INSERT INTO trials VALUES (1, 1, 'aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa',
-  'adaptive', -0.005, -0.005, 0, 77, 0, 0, 'success', 1, 2, 0.5, 0.001, '1,2,3', 4, 0.2, 0.5,
-  0.12, 0.005, 0.0004, '0.1.0-old');
-INSERT INTO trials VALUES (2, 1, 'aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa',
-  'non_adaptive', -0.005, -0.005, 0, 77, 0, 0, 'diverged', 0, -1, 0, 0, '', 1, 0.2, 0.5,
-  0.12, 0.005, 0.0004, '0.1.0-old');
-)sql");
 }
 
 TEST(ResultsStoreTest, MigratesVersion1StoresInPlace) {
@@ -346,6 +309,175 @@ TEST(ResultsStoreTest, UsesWriteAheadLog) {
   EXPECT_STREQ(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)), "wal");
   sqlite3_finalize(st);
   sqlite3_close(db);
+}
+
+// The schema version a file states, read with plain SQLite.
+int FileSchemaVersion(const std::filesystem::path& file) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(file.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  int version = -1;
+  if (sqlite3_prepare_v2(db, "SELECT version FROM vsgrasp_schema", -1, &st, nullptr) == SQLITE_OK &&
+      sqlite3_step(st) == SQLITE_ROW) {
+    version = sqlite3_column_int(st, 0);
+  }
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return version;
+}
+
+std::string ReadOnlyOpenError(const std::filesystem::path& file) {
+  try {
+    ResultsStore store(file, StoreAccess::kReadOnly);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "<opened>";
+}
+
+// Beside a WAL-mode file a reader may leave -wal / -shm, but it must write nothing into them.
+void ExpectNoWalContent(const std::filesystem::path& file) {
+  const std::filesystem::path wal = file.string() + "-wal";
+  if (std::filesystem::exists(wal)) {
+    EXPECT_EQ(std::filesystem::file_size(wal), 0u) << wal;
+  }
+}
+
+// A version-2 store with every kind of row: a sweep with plan JSON, trials (one diverged), a
+// time series.
+std::int64_t WriteCurrentStore(const std::filesystem::path& file) {
+  ResultsStore store(file);
+  SweepInfo info = SmallSweep();
+  info.created_utc = "2026-12-14T11:00:00Z";
+  const std::int64_t id = store.CreateSweep(info);
+  const std::vector<TrialSpec> specs = EnumerateTrials(info.plan_sha256, info.grid);
+  for (std::size_t k = 0; k < specs.size(); k += 5) {
+    TrialRecord r = test::FakeTrial(specs[k]);
+    if (k == 10) {
+      r.success = false;
+      r.outcome = "simulation_diverged";
+    }
+    EXPECT_TRUE(store.Insert(id, r));
+  }
+  store.PutTimeSeries(id, specs[3], "t_s,phase\n0,approach\n");
+  return id;
+}
+
+TEST(ResultsStoreTest, ReadOnlyOpenReadsAVersion1FileAsTheMigrationWouldWithoutChangingIt) {
+  test::TempDir dir("readonly_v1");
+  const auto v2 = dir.path() / "v2.sqlite";
+  const std::int64_t id = WriteCurrentStore(v2);
+  for (const bool wal : {true, false}) {
+    SCOPED_TRACE(wal ? "WAL-mode file" : "rollback-journal file");
+    const auto v1 = dir.path() / (wal ? "v1_wal.sqlite" : "v1_journal.sqlite");
+    const auto migrated = dir.path() / (wal ? "m_wal.sqlite" : "m_journal.sqlite");
+    ASSERT_NO_FATAL_FAILURE(WriteVersion1Copy(v2, v1, wal));
+    ASSERT_NO_FATAL_FAILURE(WriteVersion1Copy(v2, migrated, wal));
+    const std::string before = vsg::testing::ReadWholeFile(v1);
+    ASSERT_FALSE(before.empty());
+    ASSERT_EQ(FileSchemaVersion(v1), 1);
+    {
+      const ResultsStore reader(v1, StoreAccess::kReadOnly);
+      const ResultsStore upgraded(migrated);  // the other path: migrate in place, then read
+      EXPECT_TRUE(reader.read_only());
+      EXPECT_EQ(reader.schema_version(), 1);
+      EXPECT_FALSE(upgraded.read_only());
+      EXPECT_EQ(upgraded.schema_version(), 2);
+      EXPECT_EQ(reader.ListSweeps(), upgraded.ListSweeps());
+      const SweepInfo sweep = reader.LoadSweep(id);
+      EXPECT_EQ(sweep, upgraded.LoadSweep(id));
+      EXPECT_EQ(sweep.created_utc, "2026-12-14T11:00:00Z");
+      EXPECT_EQ(sweep.grid.base_seed, SmallSweep().grid.base_seed);
+      EXPECT_TRUE(sweep.plan_json.empty());
+      const std::vector<TrialRecord> a = reader.LoadTrials(id);
+      const std::vector<TrialRecord> b = upgraded.LoadTrials(id);
+      ASSERT_EQ(a.size(), b.size());
+      ASSERT_FALSE(a.empty());
+      int diverged = 0;
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        EXPECT_EQ(a[k], b[k]) << k;
+        EXPECT_NO_THROW(ValidateRecord(a[k]));
+        diverged += a[k].outcome == "simulation_diverged" ? 1 : 0;
+      }
+      EXPECT_EQ(diverged, 1);  // read back under the version-2 name
+      EXPECT_EQ(reader.CountTrials(id), static_cast<std::int64_t>(a.size()));
+      const std::vector<TrialSpec> all = EnumerateTrials(sweep.plan_sha256, sweep.grid);
+      EXPECT_EQ(reader.Pending(id, all), upgraded.Pending(id, all));
+      EXPECT_TRUE(reader.GetTimeSeries(id).empty());
+    }
+    EXPECT_EQ(vsg::testing::ReadWholeFile(v1), before) << "the read-only open changed the file";
+    EXPECT_EQ(FileSchemaVersion(v1), 1);
+    EXPECT_EQ(FileSchemaVersion(migrated), 2);
+    ExpectNoWalContent(v1);
+  }
+}
+
+TEST(ResultsStoreTest, ReadOnlyOpenOfACurrentStoreReadsEverythingAndRefusesWrites) {
+  test::TempDir dir("readonly_v2");
+  const auto file = dir.path() / "s.sqlite";
+  const std::int64_t id = WriteCurrentStore(file);
+  const std::string before = vsg::testing::ReadWholeFile(file);
+  {
+    const ResultsStore writer_view(file);
+    ResultsStore reader(file, StoreAccess::kReadOnly);
+    EXPECT_EQ(reader.schema_version(), 2);
+    EXPECT_EQ(reader.LoadSweep(id), writer_view.LoadSweep(id));
+    EXPECT_EQ(reader.LoadTrials(id), writer_view.LoadTrials(id));
+    EXPECT_EQ(reader.GetTimeSeries(id), writer_view.GetTimeSeries(id));
+    ASSERT_EQ(reader.GetTimeSeries(id).size(), 1u);
+    auto logic_error = [&](auto&& write) -> std::string {
+      try {
+        write();
+      } catch (const std::logic_error& e) {
+        return e.what();
+      }
+      return "<written>";
+    };
+    const std::string where = "results store '" + file.string() + "' is open read-only: ";
+    EXPECT_EQ(logic_error([&] { reader.CreateSweep(SmallSweep()); }),
+              where + "CreateSweep needs StoreAccess::kReadWrite");
+    const TrialRecord r = test::FakeTrial(EnumerateTrials(test::kPlanHash, SmallSweep().grid)[1]);
+    EXPECT_EQ(logic_error([&] { reader.Insert(id, r); }),
+              where + "Insert needs StoreAccess::kReadWrite");
+    EXPECT_EQ(logic_error([&] { reader.PutTimeSeries(id, r.spec, "t_s\n0\n"); }),
+              where + "PutTimeSeries needs StoreAccess::kReadWrite");
+    EXPECT_EQ(reader.CountTrials(id), writer_view.CountTrials(id));
+  }
+  // Neither connection wrote: the bytes are what WriteCurrentStore left.
+  EXPECT_EQ(vsg::testing::ReadWholeFile(file), before);
+}
+
+TEST(ResultsStoreTest, ReadOnlyOpenRefusesMissingEmptyAndNewerFilesNamingThem) {
+  test::TempDir dir("readonly_bad");
+  const auto missing = dir.path() / "gone.sqlite";
+  EXPECT_EQ(ReadOnlyOpenError(missing),
+            "results store '" + missing.string() +
+                "' does not exist (a read-only open never creates a store)");
+  EXPECT_FALSE(std::filesystem::exists(missing));
+
+  const auto empty = dir.path() / "empty.sqlite";
+  std::ofstream(empty).close();
+  EXPECT_EQ(ReadOnlyOpenError(empty),
+            "results store '" + empty.string() +
+                "' is an empty database, not a vsgrasp results store (no tables; `vsgrasp "
+                "coverage --db` writes one)");
+  EXPECT_EQ(std::filesystem::file_size(empty), 0u);
+
+  const auto text = dir.path() / "notes.txt";
+  std::ofstream(text) << "not a database, a text file long enough to be read as a header\n"
+                      << std::string(200, 'x') << "\n";
+  EXPECT_THAT(ReadOnlyOpenError(text), HasSubstr("results store '" + text.string() +
+                                                 "' is not a vsgrasp results store (not an "
+                                                 "SQLite database)"));
+
+  const auto newer = dir.path() / "v3.sqlite";
+  { ResultsStore store(newer); }
+  ASSERT_NO_FATAL_FAILURE(RawExec(newer, "UPDATE vsgrasp_schema SET version = 3"));
+  const std::string bytes = vsg::testing::ReadWholeFile(newer);
+  EXPECT_EQ(ReadOnlyOpenError(newer), "results store '" + newer.string() +
+                                          "' has schema version 3, this vsgrasp reads version 2 "
+                                          "(and version 1 read-only)");
+  EXPECT_EQ(vsg::testing::ReadWholeFile(newer), bytes);
 }
 
 }  // namespace

@@ -9,21 +9,14 @@
 #include <stdexcept>
 
 #include "analysis_test_util.h"
+#include "tests/expect_throws.h"
 
 namespace vsg::analysis {
 namespace {
 
 using ::testing::HasSubstr;
 
-template <typename F>
-std::string ThrownMessage(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "<no std::invalid_argument thrown>";
-}
+using vsg::testing::ThrownMessage;
 
 TEST(SweepTest, ControllerNamesRoundTrip) {
   for (Controller c : kBothControllers) EXPECT_EQ(ControllerFromString(ToString(c)), c);

@@ -9,13 +9,11 @@
 
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -35,6 +33,7 @@
 #include "hardware/can_log.h"
 #include "hardware/in_process_bus.h"
 #include "hardware/rt_loop.h"
+#include "tests/cli/run_cli.h"
 
 namespace vsg::cli {
 namespace {
@@ -143,37 +142,61 @@ class GraspAndLift final : public hardware::CycleController {
   executor::HandPhase last_phase_ = executor::HandPhase::kApproach;
 };
 
+// What every grasp-in-the-loop test sets up: the Allegro pinch of the glue stick, a manual
+// clock, the bus with the driver's and the hand's node, every frame on the wire (stamped with
+// the clock when it was sent), the emulated hand on the Simbody plant, the driver's stepping
+// node, and the driver configuration whose momentum observer models the plant's drives.
+struct HilRig {
+  // Writes what MakeAllegroGraspPlan chose to `plan_log` if not null.
+  explicit HilRig(std::ostream* plan_log = nullptr)
+      : hand(datasets::LoadHand("allegro-v4")),
+        object(datasets::LoadObject("glue-stick")),
+        plan(MakeAllegroGraspPlan(hand.hand, hand.sha256, object.object, object.sha256, plan_log)),
+        host(bus.Open("can0")),
+        hand_node(bus.Open("can0")) {
+    bus.SetTap([this](const CanFrame& f) {
+      CanFrame g = f;
+      g.timestamp_ns = clock.now_ns();
+      wire.push_back(g);
+    });
+    sim = std::make_unique<SimEmulator>(hand_node.get(), hand.hand, object.object,
+                                        SimEmulatorConfigFromPlan(plan, hand.hand), &clock);
+    stepping = std::make_unique<SteppingBus>(host.get(), &clock, sim.get());
+    // The observer's model of the drives is the plant's (AllegroSimPlantConfig).
+    driver_config.observer.rotor_inertia_kg_m2 = sim->plant().config().actuator.rotor_inertia_kg_m2;
+    driver_config.observer.viscous_friction_N_m_s_per_rad =
+        sim->plant().config().actuator.viscous_friction_N_m_s_per_rad;
+    driver_config.g_H = plan.arm.X_WH_grasp.linear().transpose() *
+                        Eigen::Vector3d(0, 0, -sim->plant().config().gravity_m_per_s2);
+  }
+  HilRig(const HilRig&) = delete;
+  HilRig& operator=(const HilRig&) = delete;
+
+  const datasets::LoadedHand hand;
+  const datasets::LoadedObject object;
+  const model::GraspPlan plan;
+  hardware::ManualClock clock{1'000'000'000};
+  hardware::InProcessBus bus{hardware::InProcessBusOptions{4096, 1, &clock}};
+  std::unique_ptr<CanBus> host;
+  std::unique_ptr<CanBus> hand_node;
+  std::vector<CanFrame> wire;  ///< every frame sent, timestamp_ns = the clock at sending
+  std::unique_ptr<SimEmulator> sim;
+  std::unique_ptr<SteppingBus> stepping;
+  hardware::AllegroDriverConfig driver_config;
+};
+
 TEST(HardwareInTheLoop, ExecutorThroughAllegroDriverGraspsAndLiftsTheGlueStick) {
-  const datasets::LoadedHand hand = datasets::LoadHand("allegro-v4");
-  const datasets::LoadedObject object = datasets::LoadObject("glue-stick");
   std::ostringstream plan_log;
-  const model::GraspPlan plan =
-      MakeAllegroGraspPlan(hand.hand, hand.sha256, object.object, object.sha256, &plan_log);
+  HilRig rig(&plan_log);
   std::cout << plan_log.str();
+  const datasets::LoadedHand& hand = rig.hand;
+  const model::GraspPlan& plan = rig.plan;
+  hardware::ManualClock& clock = rig.clock;
+  SimEmulator& sim = *rig.sim;
+  const std::vector<CanFrame>& wire = rig.wire;
 
-  hardware::ManualClock clock(1'000'000'000);
-  hardware::InProcessBus bus(hardware::InProcessBusOptions{4096, 1, &clock});
-  std::unique_ptr<CanBus> host = bus.Open("can0");
-  std::unique_ptr<CanBus> hand_node = bus.Open("can0");
-  std::vector<CanFrame> wire;
-  bus.SetTap([&](const CanFrame& f) {
-    CanFrame g = f;
-    g.timestamp_ns = clock.now_ns();
-    wire.push_back(g);
-  });
-  SimEmulator sim(hand_node.get(), hand.hand, object.object,
-                  SimEmulatorConfigFromPlan(plan, hand.hand), &clock);
-  SteppingBus stepping(host.get(), &clock, &sim);
-
-  hardware::AllegroDriverConfig dc;
-  // The observer's model of the drives is the plant's (AllegroSimPlantConfig).
-  dc.observer.rotor_inertia_kg_m2 = sim.plant().config().actuator.rotor_inertia_kg_m2;
-  dc.observer.viscous_friction_N_m_s_per_rad =
-      sim.plant().config().actuator.viscous_friction_N_m_s_per_rad;
-  dc.g_H = plan.arm.X_WH_grasp.linear().transpose() *
-           Eigen::Vector3d(0, 0, -sim.plant().config().gravity_m_per_s2);
   std::vector<std::string> driver_log;
-  hardware::AllegroDriver driver(&stepping, hand.hand, dc, &clock,
+  hardware::AllegroDriver driver(rig.stepping.get(), hand.hand, rig.driver_config, &clock,
                                  [&](const std::string& l) { driver_log.push_back(l); });
   ASSERT_TRUE(driver.Configure().ok);
   const hardware::LifecycleResult activated = driver.Activate();
@@ -235,7 +258,6 @@ TEST(HardwareInTheLoop, ExecutorThroughAllegroDriverGraspsAndLiftsTheGlueStick) 
   EXPECT_GT(replay.torque_frames, 4u * 300u);
 }
 
-
 // The index finger's position frames stop in the middle of the grasp (a broken cable): the
 // driver's watchdog sends zero torque within one cycle of the 10 ms timeout, then servo off,
 // and the loop stops on the fault; the hand never gets a torque frame after that.
@@ -261,30 +283,13 @@ class SilenceIndexAfterContact final : public hardware::CycleController {
 };
 
 TEST(HardwareInTheLoop, SilentFingerMidGraspEndsInZeroTorqueThenServoOff) {
-  const datasets::LoadedHand hand = datasets::LoadHand("allegro-v4");
-  const datasets::LoadedObject object = datasets::LoadObject("glue-stick");
-  const model::GraspPlan plan =
-      MakeAllegroGraspPlan(hand.hand, hand.sha256, object.object, object.sha256);
-  hardware::ManualClock clock(1'000'000'000);
-  hardware::InProcessBus bus(hardware::InProcessBusOptions{4096, 1, &clock});
-  std::unique_ptr<CanBus> host = bus.Open("can0");
-  std::unique_ptr<CanBus> hand_node = bus.Open("can0");
-  struct Sent {
-    CanFrame frame;
-    int64_t t_ns;
-  };
-  std::vector<Sent> wire;
-  bus.SetTap([&](const CanFrame& f) { wire.push_back({f, clock.now_ns()}); });
-  SimEmulator sim(hand_node.get(), hand.hand, object.object,
-                  SimEmulatorConfigFromPlan(plan, hand.hand), &clock);
-  SteppingBus stepping(host.get(), &clock, &sim);
-  hardware::AllegroDriverConfig dc;
-  dc.observer.rotor_inertia_kg_m2 = sim.plant().config().actuator.rotor_inertia_kg_m2;
-  dc.observer.viscous_friction_N_m_s_per_rad =
-      sim.plant().config().actuator.viscous_friction_N_m_s_per_rad;
-  dc.g_H = plan.arm.X_WH_grasp.linear().transpose() *
-           Eigen::Vector3d(0, 0, -sim.plant().config().gravity_m_per_s2);
-  hardware::AllegroDriver driver(&stepping, hand.hand, dc, &clock);
+  HilRig rig;
+  const datasets::LoadedHand& hand = rig.hand;
+  const model::GraspPlan& plan = rig.plan;
+  hardware::ManualClock& clock = rig.clock;
+  SimEmulator& sim = *rig.sim;
+  const hardware::AllegroDriverConfig& dc = rig.driver_config;
+  hardware::AllegroDriver driver(rig.stepping.get(), hand.hand, dc, &clock);
   ASSERT_TRUE(driver.Configure().ok);
   ASSERT_TRUE(driver.Activate().ok);
   executor::GraspExecutor ex(
@@ -306,19 +311,19 @@ TEST(HardwareInTheLoop, SilentFingerMidGraspEndsInZeroTorqueThenServoOff) {
       static_cast<int64_t>((dc.watchdog_timeout_s + dc.cycle_deadline_s) * 1e9);
   int64_t last_nonzero_ns = -1;
   int64_t servo_off_ns = -1;
-  for (const Sent& w : wire) {
+  for (const CanFrame& w : rig.wire) {
     hardware::AllegroMessage m;
-    if (codec.Decode(w.frame, &m) != hardware::CodecStatus::kOk) continue;
+    if (codec.Decode(w, &m) != hardware::CodecStatus::kOk) continue;
     if (const auto* t = std::get_if<hardware::AllegroSetTorque>(&m)) {
       bool nonzero = false;
       for (int16_t c : t->pwm) nonzero = nonzero || c != 0;
       if (nonzero) {
         EXPECT_LT(servo_off_ns, 0) << "a torque frame after servo off";
-        last_nonzero_ns = w.t_ns;
+        last_nonzero_ns = w.timestamp_ns;
       }
-    } else if (std::holds_alternative<hardware::AllegroServoOff>(m) && w.t_ns > controller.silenced_ns_ &&
-               servo_off_ns < 0) {
-      servo_off_ns = w.t_ns;
+    } else if (std::holds_alternative<hardware::AllegroServoOff>(m) &&
+               w.timestamp_ns > controller.silenced_ns_ && servo_off_ns < 0) {
+      servo_off_ns = w.timestamp_ns;
     }
   }
   ASSERT_GT(servo_off_ns, 0);
@@ -360,34 +365,14 @@ TEST(DryRunBus, WithholdsServoOnAndZeroesTorque) {
   EXPECT_EQ(dry.torque_zeroed(), 1u);
 }
 
-struct CliResult {
-  int rc = -1;
-  std::string out, err;
-};
-
-std::string ReadAll(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using vsg::testing::CliResult;
+using vsg::testing::RunCli;
 
 std::filesystem::path ScratchDir() {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("vsgrasp_hil_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   return dir;
-}
-
-CliResult RunCli(const std::string& args) {
-  const auto dir = ScratchDir();
-  const auto out = dir / "out.txt", err = dir / "err.txt";
-  const std::string cmd = std::string(VSG_CLI_PATH) + " " + args + " >" + out.string() + " 2>" +
-                          err.string() + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  CliResult r;
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = ReadAll(out);
-  r.err = ReadAll(err);
-  return r;
 }
 
 // The Allegro pinch as a JSON file (what tools/make_allegro_plan writes).
@@ -413,7 +398,7 @@ TEST(ExecuteCommand, RefusesAPlanMadeForAnotherHand) {
 
 TEST(ExecuteCommand, RefusesAPlanForAChangedHandModel) {
   const auto path = AllegroPlanFile();
-  std::string json = ReadAll(path);
+  std::string json = vsg::testing::ReadWholeFile(path);
   const datasets::LoadedHand hand = datasets::LoadHand("allegro-v4");
   const std::size_t at = json.find(hand.sha256);
   ASSERT_NE(at, std::string::npos);

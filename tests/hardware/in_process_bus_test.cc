@@ -5,8 +5,10 @@
 #include <bit>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace vsg::hardware {
@@ -20,6 +22,9 @@ CanFrame Data(uint32_t id, uint8_t first = 0, uint8_t dlc = 8) {
   return f;
 }
 
+// The filter that matches standard frames with exactly identifier `id`.
+CanFilter Exactly(uint32_t id) { return CanFilter{id, 0x7FF, false}; }
+
 std::vector<CanFrame> Drain(CanBus& node) {
   std::vector<CanFrame> out;
   CanFrame f;
@@ -31,6 +36,12 @@ class InProcessBusTest : public ::testing::Test {
  protected:
   ManualClock clock_{1'000'000'000};
   InProcessBus bus_{InProcessBusOptions{64, 7, &clock_}};
+
+  // A sender and then a receiver on can0.
+  std::pair<std::unique_ptr<CanBus>, std::unique_ptr<CanBus>> OpenSenderAndReceiver() {
+    auto tx = bus_.Open("can0");
+    return {std::move(tx), bus_.Open("can0")};
+  }
 };
 
 TEST_F(InProcessBusTest, DeliversToOthersWithFiltersAndTimestamps) {
@@ -75,14 +86,8 @@ TEST_F(InProcessBusTest, RejectsMalformedFrames) {
 }
 
 TEST_F(InProcessBusTest, DropWithSkipAndCount) {
-  auto tx = bus_.Open("can0");
-  auto rx = bus_.Open("can0");
-  FaultRule r;
-  r.kind = FaultKind::kDrop;
-  r.match = CanFilter{0x088, 0x7FF, false};
-  r.skip = 2;
-  r.count = 3;
-  bus_.AddFault(r);
+  auto [tx, rx] = OpenSenderAndReceiver();
+  bus_.AddFault({.kind = FaultKind::kDrop, .match = Exactly(0x088), .skip = 2, .count = 3});
   for (int i = 0; i < 10; ++i) {
     ASSERT_EQ(tx->Send(Data(0x088, static_cast<uint8_t>(i))), BusStatus::kOk);
     ASSERT_EQ(tx->Send(Data(0x084, static_cast<uint8_t>(i))), BusStatus::kOk);
@@ -99,14 +104,9 @@ TEST_F(InProcessBusTest, DropWithSkipAndCount) {
 }
 
 TEST_F(InProcessBusTest, DelayHoldsUntilClockAdvances) {
-  auto tx = bus_.Open("can0");
-  auto rx = bus_.Open("can0");
-  FaultRule r;
-  r.kind = FaultKind::kDelay;
-  r.match = CanFilter{0x080, 0x7FF, false};
-  r.delay_ns = 5'000'000;
-  r.count = 1;
-  bus_.AddFault(r);
+  auto [tx, rx] = OpenSenderAndReceiver();
+  bus_.AddFault(
+      {.kind = FaultKind::kDelay, .match = Exactly(0x080), .count = 1, .delay_ns = 5'000'000});
   ASSERT_EQ(tx->Send(Data(0x080, 1)), BusStatus::kOk);
   ASSERT_EQ(tx->Send(Data(0x084, 2)), BusStatus::kOk);
   auto now = Drain(*rx);
@@ -122,21 +122,10 @@ TEST_F(InProcessBusTest, DelayHoldsUntilClockAdvances) {
 }
 
 TEST_F(InProcessBusTest, DuplicateCorruptWrongDlc) {
-  auto tx = bus_.Open("can0");
-  auto rx = bus_.Open("can0");
-  FaultRule dup;
-  dup.kind = FaultKind::kDuplicate;
-  dup.match = CanFilter{0x084, 0x7FF, false};
-  bus_.AddFault(dup);
-  FaultRule cor;
-  cor.kind = FaultKind::kCorrupt;
-  cor.match = CanFilter{0x088, 0x7FF, false};
-  bus_.AddFault(cor);
-  FaultRule dlc;
-  dlc.kind = FaultKind::kWrongDlc;
-  dlc.match = CanFilter{0x08C, 0x7FF, false};
-  dlc.dlc = 5;
-  bus_.AddFault(dlc);
+  auto [tx, rx] = OpenSenderAndReceiver();
+  bus_.AddFault({.kind = FaultKind::kDuplicate, .match = Exactly(0x084)});
+  bus_.AddFault({.kind = FaultKind::kCorrupt, .match = Exactly(0x088)});
+  bus_.AddFault({.kind = FaultKind::kWrongDlc, .match = Exactly(0x08C), .dlc = 5});
   const CanFrame original = Data(0x088, 0x10);
   ASSERT_EQ(tx->Send(Data(0x084)), BusStatus::kOk);
   ASSERT_EQ(tx->Send(original), BusStatus::kOk);
@@ -148,7 +137,8 @@ TEST_F(InProcessBusTest, DuplicateCorruptWrongDlc) {
   EXPECT_EQ(got[1].id, 0x084u);
   // Exactly one payload bit flipped.
   int flipped = 0;
-  for (int i = 0; i < 8; ++i) flipped += std::popcount(static_cast<unsigned>(got[2].data[i] ^ original.data[i]));
+  for (int i = 0; i < 8; ++i)
+    flipped += std::popcount(static_cast<unsigned>(got[2].data[i] ^ original.data[i]));
   EXPECT_EQ(flipped, 1);
   EXPECT_EQ(got[3].dlc, 5);
   EXPECT_EQ(got[3].data[5], 0);
@@ -157,11 +147,8 @@ TEST_F(InProcessBusTest, DuplicateCorruptWrongDlc) {
 }
 
 TEST_F(InProcessBusTest, CorruptingAnEmptyFrameChangesItsLength) {
-  auto tx = bus_.Open("can0");
-  auto rx = bus_.Open("can0");
-  FaultRule cor;
-  cor.kind = FaultKind::kCorrupt;
-  bus_.AddFault(cor);
+  auto [tx, rx] = OpenSenderAndReceiver();
+  bus_.AddFault({.kind = FaultKind::kCorrupt});
   CanFrame rtr = Data(0x200, 0, 0);
   rtr.rtr = true;
   ASSERT_EQ(tx->Send(rtr), BusStatus::kOk);
@@ -172,13 +159,8 @@ TEST_F(InProcessBusTest, CorruptingAnEmptyFrameChangesItsLength) {
 }
 
 TEST_F(InProcessBusTest, ReorderSwapsWithNextFrame) {
-  auto tx = bus_.Open("can0");
-  auto rx = bus_.Open("can0");
-  FaultRule r;
-  r.kind = FaultKind::kReorder;
-  r.match = CanFilter{0x080, 0x7FF, false};
-  r.count = 1;
-  bus_.AddFault(r);
+  auto [tx, rx] = OpenSenderAndReceiver();
+  bus_.AddFault({.kind = FaultKind::kReorder, .match = Exactly(0x080), .count = 1});
   ASSERT_EQ(tx->Send(Data(0x080)), BusStatus::kOk);
   EXPECT_TRUE(Drain(*rx).empty());
   ASSERT_EQ(tx->Send(Data(0x084)), BusStatus::kOk);
@@ -190,13 +172,8 @@ TEST_F(InProcessBusTest, ReorderSwapsWithNextFrame) {
 }
 
 TEST_F(InProcessBusTest, InjectsUnknownFramesAfterMatches) {
-  auto tx = bus_.Open("can0");
-  auto rx = bus_.Open("can0");
-  FaultRule r;
-  r.kind = FaultKind::kUnknownFrame;
-  r.match = CanFilter{0x080, 0x7FF, false};
-  r.inject_id = 0x555;
-  bus_.AddFault(r);
+  auto [tx, rx] = OpenSenderAndReceiver();
+  bus_.AddFault({.kind = FaultKind::kUnknownFrame, .match = Exactly(0x080), .inject_id = 0x555});
   ASSERT_EQ(tx->Send(Data(0x080)), BusStatus::kOk);
   const auto got = Drain(*rx);
   ASSERT_EQ(got.size(), 2u);
@@ -211,11 +188,7 @@ TEST_F(InProcessBusTest, ErrorFramesAndBusOff) {
   CanNodeOptions no_err;
   no_err.error_frames = false;
   auto quiet = bus_.Open("can0", no_err);
-  FaultRule pass;
-  pass.kind = FaultKind::kErrorFrame;
-  pass.state = CanErrorState::kPassive;
-  pass.count = 1;
-  bus_.AddFault(pass);
+  bus_.AddFault({.kind = FaultKind::kErrorFrame, .count = 1, .state = CanErrorState::kPassive});
   ASSERT_EQ(tx->Send(Data(0x080)), BusStatus::kOk);
   auto got = Drain(*tx);
   ASSERT_EQ(got.size(), 1u);
@@ -231,10 +204,7 @@ TEST_F(InProcessBusTest, ErrorFramesAndBusOff) {
   EXPECT_EQ(quiet->health().state, CanErrorState::kPassive);
 
   bus_.ClearFaults();
-  FaultRule off;
-  off.kind = FaultKind::kBusOff;
-  off.skip = 1;
-  bus_.AddFault(off);
+  bus_.AddFault({.kind = FaultKind::kBusOff, .skip = 1});
   ASSERT_EQ(tx->Send(Data(0x084)), BusStatus::kOk);
   ASSERT_EQ(tx->Send(Data(0x088)), BusStatus::kOk);  // goes out, then the bus is off
   EXPECT_EQ(tx->Send(Data(0x08C)), BusStatus::kBusOff);
@@ -264,8 +234,7 @@ TEST_F(InProcessBusTest, SetStateAndInjectErrorFrame) {
 }
 
 TEST_F(InProcessBusTest, QueueOverflowIsCounted) {
-  auto tx = bus_.Open("can0");
-  auto rx = bus_.Open("can0");  // capacity 64
+  auto [tx, rx] = OpenSenderAndReceiver();  // capacity 64
   for (int i = 0; i < 100; ++i) ASSERT_EQ(tx->Send(Data(0x080)), BusStatus::kOk);
   EXPECT_EQ(rx->health().rx_dropped, 36u);
   EXPECT_EQ(Drain(*rx).size(), 64u);
@@ -276,14 +245,8 @@ TEST_F(InProcessBusTest, TapSeesEveryFrameOnTheWire) {
   std::vector<uint32_t> seen;
   bus_.SetTap([&seen](const CanFrame& f) { seen.push_back(f.error ? 0xFFFFFFFF : f.id); });
   auto tx = bus_.Open("can0");
-  FaultRule dup;
-  dup.kind = FaultKind::kDuplicate;
-  dup.match = CanFilter{0x084, 0x7FF, false};
-  bus_.AddFault(dup);
-  FaultRule drop;
-  drop.kind = FaultKind::kDrop;
-  drop.match = CanFilter{0x088, 0x7FF, false};
-  bus_.AddFault(drop);
+  bus_.AddFault({.kind = FaultKind::kDuplicate, .match = Exactly(0x084)});
+  bus_.AddFault({.kind = FaultKind::kDrop, .match = Exactly(0x088)});
   ASSERT_EQ(tx->Send(Data(0x080)), BusStatus::kOk);
   ASSERT_EQ(tx->Send(Data(0x084)), BusStatus::kOk);
   ASSERT_EQ(tx->Send(Data(0x088)), BusStatus::kOk);
@@ -297,10 +260,7 @@ TEST(InProcessBusProbabilityTest, RateAndDeterminismFromSeed) {
     InProcessBus bus(InProcessBusOptions{20000, seed, &clock});
     auto tx = bus.Open("can0");
     auto rx = bus.Open("can0");
-    FaultRule r;
-    r.kind = FaultKind::kDrop;
-    r.probability = 0.2;
-    bus.AddFault(r);
+    bus.AddFault({.kind = FaultKind::kDrop, .probability = 0.2});
     for (int i = 0; i < 10000; ++i) {
       CanFrame f;
       f.id = 0x080;

@@ -1,5 +1,6 @@
 find_package(ZLIB REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(SQLite3 REQUIRED)
 
 vsg_add_test(reports_data_test SOURCES report_data_test.cc
              LIBS vsgrasp::reports nlohmann_json::nlohmann_json ZLIB::ZLIB)
@@ -15,7 +16,7 @@ vsg_add_test(reports_browser_test SOURCES browser_test.cc LIBS vsgrasp::reports 
 # for the exit codes when it is built.
 vsg_add_test(reports_command_test SOURCES report_command_test.cc
              "${PROJECT_SOURCE_DIR}/cli/report_command.cc"
-             LIBS vsgrasp::reports CLI11::CLI11 ZLIB::ZLIB)
+             LIBS vsgrasp::reports CLI11::CLI11 ZLIB::ZLIB SQLite::SQLite3)
 if(TARGET reports_command_test)
   target_compile_definitions(reports_command_test PRIVATE VSG_VERSION="${PROJECT_VERSION}")
   if(TARGET vsgrasp)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "tests/analysis/version1_store.h"
 #include "tests/reports/report_test_util.h"
 
 namespace vsg::cli {
@@ -89,7 +90,64 @@ TEST(ReportCommandTest, MissingFileAndMissingSweepAreNamed) {
   EXPECT_NE(e5.find("junk.sqlite"), std::string::npos) << e5;
 }
 
+// A results file of schema version 1 (before plan/scene JSON and time series): the report is
+// written from it as it is, the file stays byte-identical (no migration, no write), and its
+// per-cell summary is the one of the same sweep stored as version 2.
+TEST(ReportCommandTest, ReportsAVersion1StoreLeavingItByteIdentical) {
+  reports::test::TempDir dir("cmdv1");
+  const auto v2 = dir.path() / "v2.sqlite";
+  const auto v1 = dir.path() / "v1.sqlite";
+  const std::int64_t id = reports::test::WriteSyntheticStore(v2, /*with_extras=*/false);
+  ASSERT_NO_FATAL_FAILURE(vsg::testing::WriteVersion1Copy(v2, v1));
+  const std::string before = reports::test::ReadText(v1);
+  ASSERT_FALSE(before.empty());
+  auto report = [&](const std::filesystem::path& db, const std::string& tag) {
+    const auto html = dir.path() / (tag + ".html");
+    const auto csv = dir.path() / (tag + ".csv");
+    EXPECT_EQ(RunArgs({"report", db.string(), "-o", html.string(), "--csv", csv.string()}),
+              kExitOk);
+    const std::string text = reports::test::ReadText(html);
+    EXPECT_NE(text.find("id=\"coverage-map-0\""), std::string::npos) << tag;
+    EXPECT_EQ(reports::test::CheckTagBalance(text), "") << tag;
+    return reports::test::ReadText(csv);
+  };
+  const std::string csv_v1 = report(v1, "v1");
+  EXPECT_EQ(reports::test::ReadText(v1), before) << "the report changed the version-1 file";
+  const std::filesystem::path wal = v1.string() + "-wal";
+  if (std::filesystem::exists(wal)) {
+    EXPECT_EQ(std::filesystem::file_size(wal), 0u);
+  }
+  EXPECT_EQ(analysis::ResultsStore(v1, analysis::StoreAccess::kReadOnly).schema_version(), 1);
+  const std::string csv_v2 = report(v2, "v2");
+  EXPECT_EQ(csv_v1.substr(0, 10), "yaw_index,");
+  EXPECT_EQ(csv_v1, csv_v2);
+  EXPECT_EQ(analysis::ResultsStore(v1, analysis::StoreAccess::kReadOnly).CountTrials(id),
+            analysis::ResultsStore(v2, analysis::StoreAccess::kReadOnly).CountTrials(id));
+}
+
 #ifdef VSG_CLI_PATH
+// The installed-style binary on a version-1 file: exit 0, the report written, the file as it was.
+TEST(ReportCommandTest, BinaryReportsAVersion1StoreWithoutMigratingIt) {
+  if (!std::filesystem::exists(VSG_CLI_PATH)) {
+    GTEST_SKIP() << "the vsgrasp binary is not built (" << VSG_CLI_PATH << ")";
+  }
+  reports::test::TempDir dir("binv1");
+  const auto v2 = dir.path() / "v2.sqlite";
+  const auto v1 = dir.path() / "v1.sqlite";
+  reports::test::WriteSyntheticStore(v2, /*with_extras=*/false);
+  ASSERT_NO_FATAL_FAILURE(vsg::testing::WriteVersion1Copy(v2, v1));
+  const std::string before = reports::test::ReadText(v1);
+  const auto html = dir.path() / "r.html";
+  const std::string log = (dir.path() / "err.txt").string();
+  const std::string cmd = std::string("'") + VSG_CLI_PATH + "' report '" + v1.string() + "' -o '" +
+                          html.string() + "' > /dev/null 2> '" + log + "'";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), kExitOk) << reports::test::ReadText(log);
+  EXPECT_NE(reports::test::ReadText(html).find("id=\"coverage-map-0\""), std::string::npos);
+  EXPECT_EQ(reports::test::ReadText(v1), before) << "vsgrasp report changed the version-1 file";
+}
+
 TEST(ReportCommandTest, BinaryExitsThreeNamingTheFile) {
   if (!std::filesystem::exists(VSG_CLI_PATH)) {
     GTEST_SKIP() << "the vsgrasp binary is not built (" << VSG_CLI_PATH

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "reports/summary.h"
+#include "tests/expect_throws.h"
 #include "tests/reports/report_test_util.h"
 
 namespace vsg::reports {
@@ -27,14 +28,7 @@ LoadOptions SeriesOption(int k) {
   return o;
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "<no std::invalid_argument>";
-}
+using vsg::testing::ThrownMessage;
 
 TEST(ReportDataTest, LoadsSweepSceneSeriesAndLayersFromTheStore) {
   test::TempDir dir("load");
@@ -66,37 +60,37 @@ TEST(ReportDataTest, NamesTheFileWhenThereIsNoSweepOrSeries) {
   test::TempDir dir("empty");
   const std::filesystem::path db = dir.path() / "empty.sqlite";
   analysis::ResultsStore empty(db);
-  const std::string e1 = ErrorOf([&] { (void)LoadReportData(empty); });
+  const std::string e1 = ThrownMessage([&] { (void)LoadReportData(empty); });
   EXPECT_NE(e1.find("empty.sqlite"), std::string::npos) << e1;
   EXPECT_NE(e1.find("no sweep"), std::string::npos) << e1;
-  const std::string e2 = ErrorOf([&] { (void)LoadReportData(empty, SweepOption(4)); });
+  const std::string e2 = ThrownMessage([&] { (void)LoadReportData(empty, SweepOption(4)); });
   EXPECT_NE(e2.find("empty.sqlite"), std::string::npos) << e2;
 
   const std::filesystem::path full = dir.path() / "full.sqlite";
   test::WriteSyntheticStore(full);
   analysis::ResultsStore store(full);
-  const std::string e3 = ErrorOf([&] { (void)LoadReportData(store, SeriesOption(3)); });
+  const std::string e3 = ThrownMessage([&] { (void)LoadReportData(store, SeriesOption(3)); });
   EXPECT_NE(e3.find("time series 3 does not exist (1 stored)"), std::string::npos) << e3;
 }
 
 TEST(ReportDataTest, SceneParserNamesTheField) {
   const std::string what = "results 'r.sqlite' sweep 1";
-  EXPECT_NE(ErrorOf([&] { (void)ParseSceneJson("{", what); }).find("not valid JSON"),
+  EXPECT_NE(ThrownMessage([&] { (void)ParseSceneJson("{", what); }).find("not valid JSON"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] {
+  EXPECT_NE(ThrownMessage([&] {
               (void)ParseSceneJson(R"({"hand": "h"})", what);
             }).find("missing field 'object'"),
             std::string::npos);
   const std::string short_footprint =
       R"({"hand": "h", "object": "o", "object_footprint_m": [[0,0],[1,0]], "fingertips": []})";
-  EXPECT_NE(ErrorOf([&] {
+  EXPECT_NE(ThrownMessage([&] {
               (void)ParseSceneJson(short_footprint, what);
             }).find("scene.object_footprint_m must be an array of at least 3"),
             std::string::npos);
   const std::string bad_tip =
       R"({"hand": "h", "object": "o", "object_footprint_m": [[0,0],[1,0],[0,1]],
           "fingertips": [{"finger": "thumb", "contact_m": [0, "x", 0], "approach_m": [0,0,0]}]})";
-  const std::string e = ErrorOf([&] { (void)ParseSceneJson(bad_tip, what); });
+  const std::string e = ThrownMessage([&] { (void)ParseSceneJson(bad_tip, what); });
   EXPECT_NE(e.find("r.sqlite"), std::string::npos) << e;
   EXPECT_NE(e.find("scene.fingertips[0].contact_m[1] must be a number"), std::string::npos) << e;
 }
@@ -112,14 +106,16 @@ TEST(ReportDataTest, CsvParserReadsRunTrialColumnsAndRejectsBadRows) {
   EXPECT_EQ(s.spring_count(), 2);
   EXPECT_EQ(s.columns.size(), 15u + 6u + 7u);
 
-  const std::string e1 = ErrorOf([] { (void)ParseTrialCsv("t_s,phase,a\n0,x,1\n0.1,x\n", "log"); });
+  const std::string e1 =
+      ThrownMessage([] { (void)ParseTrialCsv("t_s,phase,a\n0,x,1\n0.1,x\n", "log"); });
   EXPECT_NE(e1.find("log: time series CSV line 3: 2 fields, the header has 3"), std::string::npos)
       << e1;
-  const std::string e2 = ErrorOf([] { (void)ParseTrialCsv("t_s,phase,a\n0,x,nan\n", "log"); });
+  const std::string e2 =
+      ThrownMessage([] { (void)ParseTrialCsv("t_s,phase,a\n0,x,nan\n", "log"); });
   EXPECT_NE(e2.find("line 2, column 'a': 'nan' is not a finite number"), std::string::npos) << e2;
-  const std::string e3 = ErrorOf([] { (void)ParseTrialCsv("phase,a\n", "log"); });
+  const std::string e3 = ThrownMessage([] { (void)ParseTrialCsv("phase,a\n", "log"); });
   EXPECT_NE(e3.find("no 't_s' column"), std::string::npos) << e3;
-  EXPECT_NE(ErrorOf([] { (void)ParseTrialCsv("", "log"); }).find("empty"), std::string::npos);
+  EXPECT_NE(ThrownMessage([] { (void)ParseTrialCsv("", "log"); }).find("empty"), std::string::npos);
   // Windows line ends are accepted.
   EXPECT_EQ(ParseTrialCsv("t_s,phase,a\r\n0,x,1\r\n", "log").Find("a")->values[0], 1.0);
 }
@@ -172,7 +168,7 @@ TEST(ReportDataTest, BenchmarkSweepsAreSkippedByDefaultAndRejectedByName) {
   const std::int64_t bench_id = store.CreateSweep(bench);
   ASSERT_GT(bench_id, coverage_id);
   EXPECT_EQ(LoadReportData(store).sweep.id, coverage_id);
-  const std::string e = ErrorOf([&] { (void)LoadReportData(store, SweepOption(bench_id)); });
+  const std::string e = ThrownMessage([&] { (void)LoadReportData(store, SweepOption(bench_id)); });
   EXPECT_NE(e.find("sweep " + std::to_string(bench_id) + " is an object-set benchmark"),
             std::string::npos)
       << e;
