@@ -13,6 +13,7 @@
 #include "datasets/mesh_io.h"
 #include "datasets/primitives.h"
 #include "model/sha256.h"
+#include "tests/expect_throws.h"
 
 namespace vsg::datasets {
 namespace {
@@ -31,15 +32,7 @@ std::string ReadBytes(const std::filesystem::path& p) {
   return ss.str();
 }
 
-template <typename F>
-std::string ThrownMessage(F&& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "(nothing thrown)";
-}
+using vsg::testing::ThrownMessage;
 
 TEST(CatalogueTest, BuiltinHandsLoadWithTheirCounts) {
   const auto hands = BuiltinHands();
