@@ -303,6 +303,18 @@ void GraspExecutor::AdvancePhases(const HandState& state) noexcept {
   }
 }
 
+Eigen::Vector3d GraspExecutor::ApproachForce(int finger) const noexcept {
+  return config_.impedance.stiffness_N_per_m * (x_d_[finger] - dyn_.p_HS(finger)) -
+         config_.impedance.damping_N_s_per_m * dyn_.v_HS(finger);
+}
+
+void GraspExecutor::AddTipForce(int finger, const Eigen::Vector3d& F_H) noexcept {
+  const model::Finger& f = hand_->fingers()[finger];
+  const model::FingerJacobian& J = dyn_.J_S(finger);
+  for (int k = 0; k < f.num_coordinates; ++k)
+    tau_ctrl_[f.first_coordinate + k] += J.col(k).dot(F_H);
+}
+
 void GraspExecutor::ComputeLaw(const HandState& state) noexcept {
   const double t_path = state.t_s - t0_s_;
   const bool springs_on =
@@ -315,8 +327,6 @@ void GraspExecutor::ComputeLaw(const HandState& state) noexcept {
   } else {
     tau_frame_.setZero();
   }
-  const double K_c = config_.impedance.stiffness_N_per_m;
-  const double D_c = config_.impedance.damping_N_s_per_m;
   for (int f = 0; f < hand_->num_fingers(); ++f) {
     const model::Finger& finger = hand_->fingers()[f];
     const int a = finger.first_coordinate;
@@ -328,26 +338,15 @@ void GraspExecutor::ComputeLaw(const HandState& state) noexcept {
       tau_ctrl_.segment(a, m) +=
           k_p_[f] * (q_d_[f] - state.q.segment(a, m)) - d_p_[f] * state.qd.segment(a, m);
     } else if (!springs_on) {
-      // Phase 1 Cartesian impedance along the planned path.
-      const model::FingerJacobian& J = dyn_.J_S(f);
-      const Eigen::Vector3d F = K_c * (x_d_[f] - dyn_.p_HS(f)) - D_c * dyn_.v_HS(f);
-      for (int k = 0; k < m; ++k) tau_ctrl_[a + k] += J.col(k).dot(F);
+      AddTipForce(f, ApproachForce(f));  // phase 1 Cartesian impedance along the planned path
     }
   }
   // The vertical in H (unit, along −g) when the planned heights are kept, else zero.
   Eigen::Vector3d up_H = Eigen::Vector3d::Zero();
   const double g_norm = state.g_H.norm();
   if (springs_on && config_.keep_planned_height && g_norm > 0.0) up_H = -state.g_H / g_norm;
-  if (springs_on && !up_H.isZero()) {
-    for (int f : participants_) {
-      const model::Finger& finger = hand_->fingers()[f];
-      const model::FingerJacobian& J = dyn_.J_S(f);
-      const Eigen::Vector3d F_c = K_c * (x_d_[f] - dyn_.p_HS(f)) - D_c * dyn_.v_HS(f);
-      const Eigen::Vector3d F = up_H.dot(F_c) * up_H;
-      for (int k = 0; k < finger.num_coordinates; ++k) {
-        tau_ctrl_[finger.first_coordinate + k] += J.col(k).dot(F);
-      }
-    }
+  if (!up_H.isZero()) {
+    for (int f : participants_) AddTipForce(f, up_H.dot(ApproachForce(f)) * up_H);
   }
   if (springs_on && caged_) {
     const double n_inv = 1.0 / static_cast<double>(participants_.size());
@@ -357,15 +356,11 @@ void GraspExecutor::ComputeLaw(const HandState& state) noexcept {
       x_bar += n_inv * dyn_.p_HS(f);
       v_bar += n_inv * dyn_.v_HS(f);
     }
+    const double K_c = config_.impedance.stiffness_N_per_m;
+    const double D_c = config_.impedance.damping_N_s_per_m;
     Eigen::Vector3d F = n_inv * (K_c * (x_centroid_hold_H_ - x_bar) - D_c * v_bar);
     F -= up_H.dot(F) * up_H;  // across the vertical only, when the heights are kept
-    for (int f : participants_) {
-      const model::Finger& finger = hand_->fingers()[f];
-      const model::FingerJacobian& J = dyn_.J_S(f);
-      for (int k = 0; k < finger.num_coordinates; ++k) {
-        tau_ctrl_[finger.first_coordinate + k] += J.col(k).dot(F);
-      }
-    }
+    for (int f : participants_) AddTipForce(f, F);
   }
   tau_ctrl_ -= config_.joint_gains.damping_N_m_s_per_rad * state.qd;
   if (config_.gravity_compensation) {

@@ -193,6 +193,10 @@ class GraspExecutor {
   ExecutorStatus CheckInput(const HandState& state) noexcept;
   void AdvancePhases(const HandState& state) noexcept;
   void ComputeLaw(const HandState& state) noexcept;
+  // The approach impedance force K_c (x_d − x) − D_c ẋ on a fingertip [N, H].
+  Eigen::Vector3d ApproachForce(int finger) const noexcept;
+  // τ += J_fᵀ F for a force F on the fingertip sphere centre of `finger`.
+  void AddTipForce(int finger, const Eigen::Vector3d& F_H) noexcept;
   Eigen::Vector3d DesiredTip(int slot, double t_path_s) noexcept;
 
   const model::Hand* hand_;

@@ -97,8 +97,7 @@ void VirtualSpringFrame::Calc(const Fingertips& tips, model::HandVector* tau,
   tau->setZero(hand_->num_coordinates());
   energy_J_ = 0.0;
   for (std::size_t i = 0; i < thumb_.size(); ++i) {
-    Apply(SpringKind::kThumb, thumb_[i], thumb_rest_m_[i], tips, damping, &thumb_readings_[i],
-          tau);
+    Apply(SpringKind::kThumb, thumb_[i], thumb_rest_m_[i], tips, damping, &thumb_readings_[i], tau);
   }
   for (std::size_t i = 0; i < collision_.size(); ++i) {
     Apply(SpringKind::kCollision, collision_[i], collision_[i].length_m, tips, damping,

@@ -63,7 +63,7 @@ struct SpringReading {
   /// The rest length in force: l_0 (or l_safe), or the engaging one (SpringConfig::
   /// engage_speed_m_per_s) [m].
   double rest_length_m{0.0};
-  bool active{false};               ///< thumb springs: always; collision springs: l ≤ l_safe
+  bool active{false};  ///< thumb springs: always; collision springs: l ≤ l_safe
   Eigen::Vector3d u_ab{Eigen::Vector3d::Zero()};  ///< unit x_a − x_b (zero when l is ~0)
 };
 

@@ -702,8 +702,8 @@ TEST_P(ExecutorTest, EngagingSpringsStartAtTheContactDistanceAndReachTheRestLeng
     l[i] = testing::TipDistance(h, sp.finger_a, sp.finger_b, s.q);
     ASSERT_GT(l[i], sp.length_m + 0.01) << "the test needs stretched springs";
     EXPECT_NEAR(ex.springs().thumb_rest_length_m(i), l[i] - kSpeed * kDt_s, 1e-12);
-    EXPECT_NEAR(ex.springs().thumb_reading(i).spring_force_N,
-                sp.stiffness_N_per_m * kSpeed * kDt_s, 1e-9);
+    EXPECT_NEAR(ex.springs().thumb_reading(i).spring_force_N, sp.stiffness_N_per_m * kSpeed * kDt_s,
+                1e-9);
   }
   // 100 more cycles at rest: each rest length is 101 v dt below the contact distance (or l_0).
   RunCycles(&ex, s, &t, 100, &cmd);
@@ -835,9 +835,8 @@ TEST_P(ExecutorTest, CagedGraspHoldsTheFingertipCentroid) {
     s.q = testing::RandomQ(h, rng, 0.1);
     RunCycles(&ex, s, &t, 1, &cmd);
     const HandVector grad = FdGradient(energy, s.q);
-    const HandVector spring_only =
-        -FdGradient([&](const HandVector& qq) { return testing::SpringEnergy(h, thumb, coll, qq); },
-                    s.q);
+    const HandVector spring_only = -FdGradient(
+        [&](const HandVector& qq) { return testing::SpringEnergy(h, thumb, coll, qq); }, s.q);
     largest_hold = std::max(largest_hold, (-grad - spring_only).cwiseAbs().maxCoeff());
     for (int k = 0; k < h.num_coordinates(); ++k) {
       EXPECT_NEAR(ex.tau_before_feedback()[k], -grad[k], 1e-6 * (1.0 + grad.cwiseAbs().maxCoeff()))
