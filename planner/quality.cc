@@ -86,9 +86,13 @@ const std::string& CachedConvention(const QualityConfig& config) {
   return text;
 }
 
+bool ForceClosure(const HullQuality& hull, const QualityConfig& config) {
+  return hull.origin_inside && hull.epsilon >= config.force_closure_threshold;
+}
+
 GraspQuality ToGraspQuality(const HullQuality& hull, const QualityConfig& config) {
   GraspQuality q;
-  q.force_closure = hull.origin_inside && hull.epsilon >= config.force_closure_threshold;
+  q.force_closure = ForceClosure(hull, config);
   q.epsilon = q.force_closure ? hull.epsilon : 0.0;
   q.volume = config.compute_volume ? hull.volume : std::numeric_limits<double>::quiet_NaN();
   q.convention = CachedConvention(config);
@@ -115,6 +119,26 @@ void CheckPoints(const Eigen::Ref<const Eigen::MatrixXd>& points) {
 
 HullQuality HullByQhull(const double* points, int d, int n) {
   return d == 1 ? internal::HullQuality1D(points, n) : internal::RunQhull(points, d, n);
+}
+
+/// The expanding polytope on the grasp's edge wrenches (input already checked), with the qhull
+/// fallback; records the counters. ε below the force-closure threshold is reported as 0, so
+/// without the volume the polytope may stop as soon as it proves that.
+HullQuality FastHull(std::span<const ContactPoint> contacts, const QualityConfig& config,
+                     bool volume) {
+  thread_local std::vector<double> wrenches;
+  FillWrenches(contacts, config, &wrenches);
+  const int d = SelectedDims(config);
+  const int n = static_cast<int>(wrenches.size()) / d;
+  HullQuality hull;
+  internal::HullStats stats;
+  if (internal::RunExpandingHull(wrenches.data(), d, n, volume, config.force_closure_threshold,
+                                 &hull, &stats) != internal::HullStatus::kOk) {
+    hull = HullByQhull(wrenches.data(), d, n);
+    stats.used_fallback = true;
+  }
+  internal::SetLastHullStats(stats);
+  return hull;
 }
 
 }  // namespace
@@ -207,19 +231,16 @@ std::string DescribeQualityConvention(const QualityConfig& config) {
 
 GraspQuality CalcGraspQuality(std::span<const ContactPoint> contacts, const QualityConfig& config) {
   CheckGraspInput(contacts, config);
-  thread_local std::vector<double> wrenches;
-  FillWrenches(contacts, config, &wrenches);
-  const int d = SelectedDims(config);
-  const int n = static_cast<int>(wrenches.size()) / d;
-  HullQuality hull;
-  internal::HullStats stats;
-  if (internal::RunExpandingHull(wrenches.data(), d, n, config.compute_volume, &hull, &stats) !=
-      internal::HullStatus::kOk) {
-    hull = HullByQhull(wrenches.data(), d, n);
-    stats.used_fallback = true;
-  }
-  internal::SetLastHullStats(stats);
-  return ToGraspQuality(hull, config);
+  return ToGraspQuality(FastHull(contacts, config, config.compute_volume), config);
+}
+
+EpsilonResult CalcEpsilon(std::span<const ContactPoint> contacts, const QualityConfig& config) {
+  CheckGraspInput(contacts, config);
+  const HullQuality hull = FastHull(contacts, config, false);
+  EpsilonResult result;
+  result.force_closure = ForceClosure(hull, config);
+  result.epsilon = result.force_closure ? hull.epsilon : 0.0;
+  return result;
 }
 
 GraspQuality CalcGraspQualityQhull(std::span<const ContactPoint> contacts,
@@ -241,7 +262,7 @@ HullQuality CalcHullQuality(const Eigen::Ref<const Eigen::MatrixXd>& points, boo
   const int n = static_cast<int>(copy.cols());
   HullQuality hull;
   internal::HullStats stats;
-  if (internal::RunExpandingHull(copy.data(), d, n, full_hull, &hull, &stats) !=
+  if (internal::RunExpandingHull(copy.data(), d, n, full_hull, 0.0, &hull, &stats) !=
       internal::HullStatus::kOk) {
     hull = HullByQhull(copy.data(), d, n);
     stats.used_fallback = true;

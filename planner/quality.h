@@ -51,8 +51,8 @@ struct QualityConfig {
   /// Which wrench coordinates span the task space (fx fy fz τx τy τz); at least one.
   std::array<bool, 6> wrench_dims{true, true, true, true, true, true};
   /// Compute the hull volume as well. ε alone needs only the hull near the origin, so turning
-  /// this off makes CalcGraspQuality ~15× faster (5 contacts × 8 edges); GraspQuality::volume is
-  /// then NaN.
+  /// this off makes CalcGraspQuality ~15–20× faster (5 contacts × 8 edges); GraspQuality::volume
+  /// is then NaN.
   bool compute_volume{true};
   /// A grasp with ε below this is reported as not force closure (ε = 0): 1e-6 absorbs the
   /// roundoff of a wrench set that lies in a hyperplane through the origin.
@@ -99,18 +99,37 @@ std::string DescribeQualityConvention(const QualityConfig& config);
 /// by a full-dimensional simplex of edge wrenches, grown towards the origin until it contains
 /// it, then growing only its facet nearest the origin by the support point of the wrench set in
 /// that facet's normal direction, until the support value equals the facet distance (relative
-/// tolerance 1e-12 of the largest wrench norm). Matches CalcGraspQualityQhull to ~1e-12. Should
-/// the polytope ever become numerically inconsistent (not seen in testing) the result comes from
-/// the qhull reference instead (internal::LastHullStats().used_fallback). Thread-safe (one
-/// workspace per thread, reused between calls).
+/// tolerance 1e-12 of the largest wrench norm). Matches CalcGraspQualityQhull to ~1e-12. Every
+/// support value bounds ε from above, so without the volume the run stops as soon as one is below
+/// config.force_closure_threshold (ε is then reported as 0, as it would be anyway; see
+/// internal::HullStats::stopped_below_floor). Should the polytope ever become numerically
+/// inconsistent (not seen in testing) the result comes from the qhull reference instead
+/// (internal::LastHullStats().used_fallback). Thread-safe (one workspace per thread, reused
+/// between calls).
 /// @note not real-time safe (the workspace grows on first use).
 /// @throws std::invalid_argument as ValidateQualityConfig and ValidateContacts;
 ///         std::runtime_error only from a qhull fallback that fails.
 GraspQuality CalcGraspQuality(std::span<const ContactPoint> contacts, const QualityConfig& config);
 
+/// ε and force closure alone: what the planner's inner loop needs.
+struct EpsilonResult {
+  /// Ferrari–Canny ε as GraspQuality::epsilon (0 when not force closure).
+  double epsilon{0.0};
+  /// As GraspQuality::force_closure.
+  bool force_closure{false};
+};
+
+/// CalcGraspQuality with config.compute_volume taken as false, without the convention string:
+/// the same ε and force closure, and no heap allocation once the calling thread's workspace has
+/// grown to the problem size (one warm-up call; a qhull fallback would allocate).
+/// @note not real-time safe (the workspace grows on first use).
+/// @throws std::invalid_argument as CalcGraspQuality; std::runtime_error only from a qhull
+///         fallback that fails.
+EpsilonResult CalcEpsilon(std::span<const ContactPoint> contacts, const QualityConfig& config);
+
 /// The reference: the full convex hull of the edge wrenches by qhull (default options: merged
 /// facets, Qx in 5-D and up), ε the smallest facet distance, the volume qhull's totvol. About
-/// 140× slower than CalcGraspQuality (ε only) for 5 contacts × 8 edges; use it in tests.
+/// 200× slower than CalcGraspQuality (ε only) for 5 contacts × 8 edges; use it in tests.
 /// @throws std::invalid_argument as CalcGraspQuality; std::runtime_error when qhull fails for a
 ///         reason other than a flat (not full-dimensional) wrench set.
 GraspQuality CalcGraspQualityQhull(std::span<const ContactPoint> contacts,
@@ -143,16 +162,19 @@ HullQuality CalcHullQualityQhull(const Eigen::Ref<const Eigen::MatrixXd>& points
 
 namespace internal {
 
-/// Counters of the last CalcHullQuality / CalcGraspQuality call on this thread (for tests and
-/// benchmarks).
+/// Counters of the last CalcHullQuality / CalcGraspQuality / CalcEpsilon call on this thread
+/// (for tests and benchmarks).
 struct HullStats {
-  int insertions{0};          ///< points added to the polytope
-  int facets_created{0};      ///< simplicial facets made
-  int support_queries{0};     ///< support-function evaluations
-  int seed_insertions{0};     ///< points added before the origin was inside (phase 1)
-  int qr_planes{0};           ///< facet hyperplanes fitted by QR (the rest come from the pencil)
-  bool used_fallback{false};  ///< the expanding polytope hit a numerical inconsistency and the
-                              ///< result came from qhull instead
+  int insertions{0};       ///< points added to the polytope
+  int facets_created{0};   ///< simplicial facets made
+  int support_queries{0};  ///< support-function evaluations
+  int seed_insertions{0};  ///< points added before the origin was inside (phase 1)
+  int qr_planes{0};        ///< facet hyperplanes fitted by QR (the rest come from the pencil)
+  /// ε only: a support value proved ε below the force-closure threshold (reported as 0), or the
+  /// origin not strictly inside, before the polytope was done.
+  bool stopped_below_floor{false};
+  /// The expanding polytope hit a numerical inconsistency and the result came from qhull.
+  bool used_fallback{false};
 };
 
 /// The counters of the last fast evaluation on the calling thread.

@@ -17,13 +17,16 @@
 /// live in a pool reused across calls; a new facet's hyperplane comes from the pencil of its two
 /// neighbours' hyperplanes in O(d) with a propagated bound on its roundoff (QR only when that
 /// bound or the measured distances exceed kPlaneRelTol); new facets are linked across ridges by
-/// exact vertex bit sets in a hash table (pivoting around (d−3)-faces above 64 points); and the
-/// search for the nearest facet skips facets beyond the best support value seen.
+/// exact vertex bit sets in a hash table (pivoting around (d−3)-faces above 64 points); the
+/// visibility tests and the ridge matching, whose outcomes are coin flips, select by masks
+/// instead of branching (mispredicted branches were most of the time); and the search for the
+/// nearest facet skips facets beyond the best support value seen.
 
 #include <Eigen/Core>
 #include <Eigen/LU>
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -50,6 +53,13 @@ inline double Dot(const Point<D>& a, const Point<D>& b) {
 /// inherits its parents' bounds (see PlaneFromPencil) and is refitted by QR beyond this.
 constexpr double kPlaneRelTol = 5e-13;
 
+/// Number of set bits of 0 … 63 (std::popcount is a library call without -mpopcnt).
+constexpr std::array<int8_t, 64> kBitCount = [] {
+  std::array<int8_t, 64> count{};
+  for (int i = 1; i < 64; ++i) count[i] = static_cast<int8_t>(count[i >> 1] + (i & 1));
+  return count;
+}();
+
 /// A simplicial facet: D vertices, the neighbour across the ridge opposite each vertex and the
 /// outward hyperplane normal · x = offset.
 template <int D>
@@ -70,23 +80,29 @@ struct Facet {
   uint64_t mask{0};
   /// back[q]: the position of this facet in facets[nb[q]].nb.
   std::array<int8_t, D> back{};
-  /// During an insertion, for a visible facet: the new facet built on the horizon ridge
-  /// opposite v[q] (only valid where nb[q] is not visible).
-  std::array<int, D> horizon_new{};
 };
 
-/// A hash-table slot for matching the ridges of new facets (valid when stamp is current).
+/// A hash-table slot for matching the ridges of new facets (valid when stamp is current):
+/// the ridge's vertex bit set and facet · 8 + position of the first facet on it (−1 once the
+/// second one has been linked to it).
 struct RidgeSlot {
   uint64_t key{0};
   int facet{-1};
-  int position{0};
   int stamp{0};
+};
+
+/// A new facet with unlinked ridges: bit k of `positions` is set when the ridge opposite its
+/// vertex k is still to be matched.
+struct OpenFacet {
+  int facet{0};
+  unsigned positions{0};
 };
 
 template <int D>
 class ExpandingHull {
  public:
-  HullStatus Run(const double* points, int n, bool full_hull, HullQuality* out, HullStats* stats) {
+  HullStatus Run(const double* points, int n, bool full_hull, double epsilon_floor,
+                 HullQuality* out, HullStats* stats) {
     stats_ = stats;
     pts_.resize(static_cast<size_t>(n));
     scale_ = 0.0;
@@ -99,6 +115,8 @@ class ExpandingHull {
     tol_ = kHullRelTol * scale_;
     roundoff_ = (D + 2) * std::numeric_limits<double>::epsilon() * scale_;
     num_facets_ = 0;
+    NewFacet();  // slot 0: never a facet, the target of discarded links (LinkByRidgeMasks)
+    alive_[0] = 0;
     inserted_.assign(static_cast<size_t>(n), 0);
     // Stamps keep growing over runs (new facets start at 0, table slots keep theirs), so
     // nothing needs clearing; restart them long before they could overflow.
@@ -108,6 +126,7 @@ class ExpandingHull {
       for (Facet<D>& f : facets_) f.visible_stamp = f.tested_stamp = 0;
     }
     use_masks_ = n <= 64;
+    if (!use_masks_) horizon_new_.resize(facets_.size());
     const double not_computed = std::numeric_limits<double>::quiet_NaN();
     *out = HullQuality{};
     out->volume = full_hull ? 0.0 : not_computed;
@@ -117,6 +136,12 @@ class ExpandingHull {
       return HullStatus::kOk;  // flat: origin not strictly inside, zero volume, no facets
     }
     if (!MakeInitialFacets(simplex)) return HullStatus::kNumericalFailure;
+
+    // Every support value h(u) = max_i u·w_i bounds ε from above: the hull lies in the half-space
+    // u·x ≤ h(u), whose boundary is at distance h(u) from the origin. So h(u) ≤ tol proves that the
+    // origin is not strictly inside, and (ε only) h(u) below the caller's floor that ε is.
+    const double floor = full_hull ? tol_ : std::max(tol_, epsilon_floor);
+    auto below_floor = [&](double h) { return h <= tol_ || h < floor; };
 
     // Phase 1: grow towards the origin until it is strictly inside.
     bool inside = false;
@@ -134,17 +159,25 @@ class ExpandingHull {
       double h = 0.0;
       const int p = Support(facets_[worst].normal, &h);
       if (h - facets_[worst].offset <= tol_) break;  // separating hyperplane: origin not inside
+      if (below_floor(h)) {
+        stats_->stopped_below_floor = true;
+        break;
+      }
       if (inserted_[p] || !Insert(p, worst)) return HullStatus::kNumericalFailure;
       ++stats_->seed_insertions;
     }
 
     // Phase 2: expand the facet nearest the origin until it is a facet of the full hull.
     if (inside) {
-      cand_offset_.clear();
-      cand_id_.clear();
+      num_candidates_ = 0;
       upper_bound_ = std::numeric_limits<double>::infinity();
+      ReserveCandidates(static_cast<size_t>(num_facets_));
       for (int f = 0; f < num_facets_; ++f) {
-        if (alive_[f]) AddCandidate(f);
+        if (alive_[f]) {
+          cand_id_[num_candidates_] = f;
+          cand_offset_[num_candidates_] = facets_[f].offset;
+          ++num_candidates_;
+        }
       }
       // Every support value is an upper bound on ε, and the loop ends at a facet no further
       // than ε, so facets beyond the smallest support value seen (plus the tolerance) need not
@@ -155,6 +188,10 @@ class ExpandingHull {
         double h = 0.0;
         const int p = Support(facets_[f].normal, &h);
         upper_bound_ = std::min(upper_bound_, h);
+        if (below_floor(upper_bound_)) {
+          stats_->stopped_below_floor = true;
+          break;
+        }
         // ε lies between this facet's distance (no facet of the polytope, which is inside the
         // hull, is nearer) and every support value seen.
         if (upper_bound_ - facets_[f].offset <= tol_) {
@@ -163,9 +200,7 @@ class ExpandingHull {
           break;
         }
         if (inserted_[p] || !Insert(p, f)) return HullStatus::kNumericalFailure;
-        for (const int g : created_) {
-          if (facets_[g].offset <= upper_bound_ + tol_) AddCandidate(g);
-        }
+        AddCandidates();
       }
     }
 
@@ -193,35 +228,62 @@ class ExpandingHull {
     if (num_facets_ == static_cast<int>(facets_.size())) {
       facets_.resize(std::max<size_t>(256, 2 * facets_.size()));
       alive_.resize(facets_.size());
+      if (!use_masks_) horizon_new_.resize(facets_.size());
     }
     alive_[num_facets_] = 1;
     return num_facets_++;
   }
 
-  void AddCandidate(int f) {
-    cand_offset_.push_back(facets_[f].offset);
-    cand_id_.push_back(f);
+  /// Room for `extra` more candidates after the first num_candidates_.
+  void ReserveCandidates(size_t extra) {
+    if (cand_id_.size() < num_candidates_ + extra) {
+      const size_t size = std::max({size_t{256}, 2 * cand_id_.size(), num_candidates_ + extra});
+      cand_id_.resize(size);
+      cand_offset_.resize(size);
+    }
   }
 
-  /// The live candidate facet nearest the origin (a linear scan that also drops dead facets;
-  /// cheaper than a heap here, where most facets die young). −1 when none is left.
+  /// Adds the facets made by the last insertion that are no further than the best support
+  /// value seen (appends unconditionally, keeps by a count: the test is a coin flip).
+  void AddCandidates() {
+    ReserveCandidates(created_.size());
+    size_t count = num_candidates_;
+    int* const id = cand_id_.data();
+    double* const offset = cand_offset_.data();
+    const double limit = upper_bound_ + tol_;
+    for (const int g : created_) {
+      const double o = facets_[g].offset;
+      id[count] = g;
+      offset[count] = o;
+      count += o <= limit ? 1 : 0;
+    }
+    num_candidates_ = count;
+  }
+
+  /// The live candidate facet nearest the origin (a linear scan that also drops dead facets and
+  /// those beyond the best support value; cheaper than a heap here, where most facets die
+  /// young, and written without data-dependent branches). −1 when none is left.
   int NearestCandidate() {
+    const double limit = upper_bound_ + tol_;
+    const size_t size = num_candidates_;
+    int* const id = cand_id_.data();
+    double* const offset = cand_offset_.data();
+    const uint8_t* const alive = alive_.data();
     size_t kept = 0;
     int best = -1;
-    double best_offset = 0.0;
-    for (size_t i = 0; i < cand_id_.size(); ++i) {
-      const int f = cand_id_[i];
-      if (!alive_[f] || cand_offset_[i] > upper_bound_ + tol_) continue;
-      cand_id_[kept] = f;
-      cand_offset_[kept] = cand_offset_[i];
-      if (best < 0 || cand_offset_[kept] < best_offset) {
-        best = f;
-        best_offset = cand_offset_[kept];
-      }
-      ++kept;
+    double best_offset = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < size; ++i) {
+      const int f = id[i];
+      const double o = offset[i];
+      const bool keep = (alive[f] != 0) & (o <= limit);
+      id[kept] = f;
+      offset[kept] = o;
+      kept += keep ? 1 : 0;
+      const bool better = keep & (o < best_offset);
+      best = better ? f : best;
+      best_offset = better ? o : best_offset;
     }
-    cand_id_.resize(kept);
-    cand_offset_.resize(kept);
+    num_candidates_ = kept;
     return best;
   }
 
@@ -301,6 +363,7 @@ class ExpandingHull {
     for (const int s : simplex) {
       for (int k = 0; k < D; ++k) interior_[k] += pts_[s][k] / (D + 1);
     }
+    const int first = num_facets_;  // the facets are first + 0 … first + D
     for (int j = 0; j <= D; ++j) {
       Facet<D>& f = facets_[NewFacet()];
       f.mask = 0;
@@ -308,7 +371,7 @@ class ExpandingHull {
       for (int i = 0; i <= D; ++i) {
         if (i == j) continue;
         f.v[q] = simplex[i];
-        f.nb[q] = i;  // the facet without simplex[i] is across the ridge opposite simplex[i]
+        f.nb[q] = first + i;  // the facet without simplex[i] is across the ridge opposite it
         // In facet i, this facet j is opposite simplex[j], at position j or j − 1.
         f.back[q] = static_cast<int8_t>(j < i ? j : j - 1);
         ++q;
@@ -429,7 +492,7 @@ class ExpandingHull {
   /// the (D−3)-face F, found by pivoting through the visible facets around F. Both ends of a
   /// link are set at once. Works for any number of points.
   bool LinkByPivoting() {
-    const int max_steps = static_cast<int>(visible_.size()) + 1;
+    const int max_steps = num_visible_ + 1;
     for (size_t c = 0; c < created_.size(); ++c) {
       const int gid = created_[c];
       const auto [vid, q] = created_from_[c];
@@ -444,7 +507,7 @@ class ExpandingHull {
           const Facet<D>& c_facet = facets_[cur];
           const int next = c_facet.nb[px];
           if (facets_[next].visible_stamp != stamp_) {
-            target = c_facet.horizon_new[px];
+            target = horizon_new_[cur][px];
             break;
           }
           const int z = facets_[next].v[c_facet.back[px]];
@@ -469,9 +532,10 @@ class ExpandingHull {
   /// The same by matching ridges: with at most 64 points a ridge is exactly the bit set of its
   /// vertices, and the two new facets sharing a ridge meet in a small hash table.
   bool LinkByRidgeMasks() {
-    const size_t bound = created_.size() * (D - 1);
+    if (num_facets_ > std::numeric_limits<int>::max() / 8) return false;  // facet · 8 + position
+    const size_t entries = open_entries_;
     int bits = 4;
-    while ((size_t{1} << bits) < 2 * bound) ++bits;
+    while ((size_t{1} << bits) < 4 * entries) ++bits;
     const size_t size = size_t{1} << bits;
     if (table_.size() < size) table_.resize(size);
     const size_t slot_mask = size - 1;
@@ -479,94 +543,120 @@ class ExpandingHull {
     const int stamp = stamp_;
     Facet<D>* const facets = facets_.data();
     RidgeSlot* const table = table_.data();
-    size_t entries = 0;
     size_t matched = 0;
-    for (const int gid : created_) {
-      Facet<D>& g = facets[gid];
+    bool bad = false;
+    for (const OpenFacet& e : open_) {
+      Facet<D>& g = facets[e.facet];
       const uint64_t mask = g.mask;
-      for (int k = 0; k < D; ++k) {
-        if (g.nb[k] >= 0) continue;
-        ++entries;
+      for (unsigned open = e.positions; open != 0; open &= open - 1) {
+        const int k = std::countr_zero(open);
         const uint64_t key = mask & ~(uint64_t{1} << g.v[k]);
         size_t slot = static_cast<size_t>((key * 0x9E3779B97F4A7C15ull) >> shift);
-        while (true) {
-          RidgeSlot& r = table[slot];
-          if (r.stamp != stamp) {
-            r.key = key;
-            r.facet = gid;
-            r.position = k;
-            r.stamp = stamp;
-            break;
-          }
-          if (r.key == key) {
-            if (r.facet < 0) return false;  // a third facet on one ridge
-            Facet<D>& other = facets[r.facet];
-            g.nb[k] = r.facet;
-            g.back[k] = static_cast<int8_t>(r.position);
-            other.nb[r.position] = gid;
-            other.back[r.position] = static_cast<int8_t>(k);
-            r.facet = -1;
-            ++matched;
-            break;
-          }
+        // A slot is free (stale stamp: its key reads as 0), holds this ridge, or holds another
+        // one: every key has exactly D − 1 bits (distinct vertices), so (other key & ~key) ≠ 0
+        // exactly then (rare: at most one slot in 8 is in use). Then selects by masks instead
+        // of branches that go either way half the time (first or second facet on a ridge):
+        // the first one's links go to facet slot 0, which is never a facet.
+        while ((table[slot].key &
+                (uint64_t{0} - static_cast<uint64_t>(table[slot].stamp == stamp)) & ~key) != 0) {
           slot = (slot + 1) & slot_mask;
         }
+        RidgeSlot& r = table[slot];
+        const int seen = static_cast<int>(r.stamp == stamp);
+        const int first = static_cast<int>(r.facet >= 0);
+        const int match = seen & first;
+        bad |= (seen & (first ^ 1)) != 0;  // a third facet on one ridge
+        const int m = -match;              // all ones when matched
+        const int other = std::max(r.facet, 0) >> 3;
+        const int other_position = r.facet & 7 & m;
+        g.nb[k] = (other & m) | ~m;
+        g.back[k] = static_cast<int8_t>(other_position);
+        Facet<D>* const target = facets + (other & m);  // slot 0 when not matched
+        target->nb[other_position] = e.facet;
+        target->back[other_position] = static_cast<int8_t>(k);
+        r.key = key;
+        r.stamp = stamp;
+        r.facet = ((e.facet * 8 + k) & ~m) | m;  // facet · 8 + position; −1 once matched
+        matched += static_cast<size_t>(match);
       }
     }
-    return 2 * matched == entries;
+    return !bad && 2 * matched == entries;
   }
 
   /// Adds point p, which facet `seed` sees. The visible facets (connected through `seed`) are
   /// replaced by the cone from p over their horizon ridges. False on an inconsistency.
   bool Insert(int p, int seed) {
     ++stamp_;
-    visible_.clear();
+    const int stamp = stamp_;
     created_.clear();
     created_from_.clear();
-    Facet<D>& s = facets_[seed];
-    s.visible_stamp = stamp_;
-    s.tested_stamp = stamp_;
-    s.test_distance = Distance(s, p);
-    visible_.push_back(seed);
+    open_.clear();
+    open_entries_ = 0;
+    // Each facet is listed at most once and new facets are never visited; the loop below
+    // writes one entry past the list before deciding whether to keep it.
+    if (visible_.size() <= static_cast<size_t>(num_facets_)) visible_.resize(num_facets_ + 1);
+    int* const visible = visible_.data();
+    int num_visible = 0;
+    {
+      Facet<D>& s = facets_[seed];
+      s.visible_stamp = stamp;
+      s.tested_stamp = stamp;
+      s.test_distance = Distance(s, p);
+    }
+    visible[num_visible++] = seed;
+    const double tol = tol_;
+    const Point<D> point = pts_[p];
     // Breadth-first over the visible facets; each horizon ridge (to a hidden neighbour) gets
     // its new facet as soon as it is found.
-    for (size_t i = 0; i < visible_.size(); ++i) {
-      const int vid = visible_[i];
+    for (int i = 0; i < num_visible; ++i) {
+      const int vid = visible[i];
+      // Test the neighbours without data-dependent branches (a repeated test gives the same
+      // distance): bit q of `hidden` is set when the neighbour across ridge q is not visible.
+      unsigned hidden = 0;
+      {
+        Facet<D>* const facets = facets_.data();
+        const Facet<D>& v = facets[vid];
+        for (int q = 0; q < D; ++q) {
+          Facet<D>& nb = facets[v.nb[q]];
+          const int tested = static_cast<int>(nb.tested_stamp == stamp);
+          const int was_visible = static_cast<int>(nb.visible_stamp == stamp);
+          const double distance = Dot<D>(nb.normal, point) - nb.offset;
+          const int beyond = static_cast<int>(distance > tol);
+          const int now_visible = (tested ^ 1) & beyond;
+          const int is_visible = (tested & was_visible) | now_visible;
+          nb.tested_stamp = stamp;
+          nb.test_distance = distance;
+          nb.visible_stamp = stamp & -is_visible;  // any other value means not visible
+          visible[num_visible] = v.nb[q];
+          num_visible += now_visible;
+          hidden |= static_cast<unsigned>(is_visible ^ 1) << q;
+        }
+      }
+      if (hidden == 0) continue;
       std::array<int, D> made_q;  // positions q of V with a new facet, and those facets
       std::array<int, D> made_id;
       int made = 0;
-      for (int q = 0; q < D; ++q) {
+      for (unsigned bits = hidden; bits != 0; bits &= bits - 1) {
+        const int q = std::countr_zero(bits);
         const int nid = facets_[vid].nb[q];
-        Facet<D>& nb = facets_[nid];
-        if (nb.tested_stamp != stamp_) {
-          nb.tested_stamp = stamp_;
-          nb.test_distance = Distance(nb, p);
-          if (nb.test_distance > tol_) {
-            nb.visible_stamp = stamp_;
-            visible_.push_back(nid);
-            continue;
-          }
-        } else if (nb.visible_stamp == stamp_) {
-          continue;
-        }
         const int gid = NewFacet();  // may move the pool: no references held across it
         Facet<D>& g = facets_[gid];
         const Facet<D>& v = facets_[vid];
-        Facet<D>& hidden = facets_[nid];
+        Facet<D>& nb = facets_[nid];
         g.v = v.v;
         g.v[q] = p;
         g.mask = (v.mask & ~(uint64_t{1} << (v.v[q] & 63))) | (uint64_t{1} << (p & 63));
         g.nb.fill(-1);
         g.nb[q] = nid;
         g.back[q] = v.back[q];
-        hidden.nb[v.back[q]] = gid;
-        if (!PlaneFromPencil(v, hidden, &g) && !ComputePlane(&g)) return false;
+        nb.nb[v.back[q]] = gid;
+        if (!PlaneFromPencil(v, nb, &g) && !ComputePlane(&g)) return false;
         made_q[made] = q;
         made_id[made] = gid;
         ++made;
         created_.push_back(gid);
         if (!use_masks_) {  // what LinkByPivoting needs
-          facets_[vid].horizon_new[q] = gid;
+          horizon_new_[vid][q] = gid;
           created_from_.emplace_back(vid, q);
         }
       }
@@ -584,10 +674,20 @@ class ExpandingHull {
           gb.back[qa] = static_cast<int8_t>(qb);
         }
       }
+      if (use_masks_) {
+        // Their other ridges are opposite V's vertices at the positions without a new facet;
+        // LinkByRidgeMasks matches them.
+        const unsigned open = ((1u << D) - 1) & ~hidden;
+        if (open != 0) {
+          for (int a = 0; a < made; ++a) open_.push_back(OpenFacet{made_id[a], open});
+          open_entries_ += static_cast<size_t>(made * kBitCount[open]);
+        }
+      }
     }
+    num_visible_ = num_visible;
     stats_->facets_created += static_cast<int>(created_.size());
     if (!(use_masks_ ? LinkByRidgeMasks() : LinkByPivoting())) return false;
-    for (const int vid : visible_) alive_[vid] = 0;
+    for (int i = 0; i < num_visible; ++i) alive_[visible[i]] = 0;
     inserted_[p] = 1;
     ++stats_->insertions;
     return true;
@@ -644,15 +744,23 @@ class ExpandingHull {
   std::vector<double> residual_norm2_;
   std::vector<Facet<D>> facets_;
   std::vector<uint8_t> alive_;  // per facet slot: 1 while it is a facet of the polytope
+  /// Per facet slot, used by LinkByPivoting during an insertion, for a visible facet: the new
+  /// facet built on the horizon ridge opposite v[q] (only valid where nb[q] is not visible).
+  std::vector<std::array<int, D>> horizon_new_;
   int num_facets_{0};
   std::vector<int> visible_;
   std::vector<int> created_;
   std::vector<std::pair<int, int>> created_from_;
   std::vector<char> inserted_;
   std::vector<RidgeSlot> table_;
+  std::vector<OpenFacet> open_;
+  size_t open_entries_{0};
+  int num_visible_{0};
   bool use_masks_{false};
+  /// Phase-2 candidate facets and their offsets: the first num_candidates_ entries.
   std::vector<double> cand_offset_;
   std::vector<int> cand_id_;
+  size_t num_candidates_{0};
   std::vector<int> parent_;
   Point<D> interior_{Point<D>::Zero()};
   double scale_{0.0};
@@ -666,14 +774,14 @@ class ExpandingHull {
 };
 
 template <int D>
-HullStatus RunWithWorkspace(const double* points, int n, bool full_hull, HullQuality* out,
-                            HullStats* stats) {
+HullStatus RunWithWorkspace(const double* points, int n, bool full_hull, double epsilon_floor,
+                            HullQuality* out, HullStats* stats) {
   // Reached through a pointer loaded once: in a shared library every use of a thread_local's
   // address may otherwise become a __tls_get_addr call inside the hot loops.
   thread_local std::unique_ptr<ExpandingHull<D>> workspace;
   if (!workspace) workspace = std::make_unique<ExpandingHull<D>>();
   ExpandingHull<D>* const hull = workspace.get();
-  return hull->Run(points, n, full_hull, out, stats);
+  return hull->Run(points, n, full_hull, epsilon_floor, out, stats);
 }
 
 thread_local HullStats last_stats;
@@ -701,8 +809,8 @@ HullQuality HullQuality1D(const double* points, int n) {
   return q;
 }
 
-HullStatus RunExpandingHull(const double* points, int d, int n, bool full_hull, HullQuality* out,
-                            HullStats* stats) {
+HullStatus RunExpandingHull(const double* points, int d, int n, bool full_hull,
+                            double epsilon_floor, HullQuality* out, HullStats* stats) {
   *stats = HullStats{};
   switch (d) {
     case 1:
@@ -713,15 +821,15 @@ HullStatus RunExpandingHull(const double* points, int d, int n, bool full_hull, 
       }
       return HullStatus::kOk;
     case 2:
-      return RunWithWorkspace<2>(points, n, full_hull, out, stats);
+      return RunWithWorkspace<2>(points, n, full_hull, epsilon_floor, out, stats);
     case 3:
-      return RunWithWorkspace<3>(points, n, full_hull, out, stats);
+      return RunWithWorkspace<3>(points, n, full_hull, epsilon_floor, out, stats);
     case 4:
-      return RunWithWorkspace<4>(points, n, full_hull, out, stats);
+      return RunWithWorkspace<4>(points, n, full_hull, epsilon_floor, out, stats);
     case 5:
-      return RunWithWorkspace<5>(points, n, full_hull, out, stats);
+      return RunWithWorkspace<5>(points, n, full_hull, epsilon_floor, out, stats);
     case 6:
-      return RunWithWorkspace<6>(points, n, full_hull, out, stats);
+      return RunWithWorkspace<6>(points, n, full_hull, epsilon_floor, out, stats);
     default:
       return HullStatus::kNumericalFailure;
   }

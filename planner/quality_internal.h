@@ -23,8 +23,11 @@ enum class HullStatus {
 /// Expanding-polytope ε (and, when `full_hull`, volume and facet count) of the convex hull of
 /// the `n` points stored column-major in `points` (d coordinates each, 1 ≤ d ≤ 6, n ≥ 1,
 /// all finite). Uses a per-thread workspace. Fills `stats`.
-HullStatus RunExpandingHull(const double* points, int d, int n, bool full_hull, HullQuality* out,
-                            HullStats* stats);
+/// Without `full_hull`, the run stops as soon as a support value (an upper bound on ε) is below
+/// `epsilon_floor`, and then reports the origin as not inside (ε = 0, stats->stopped_below_floor):
+/// exact for callers to whom ε below the floor means 0 (the force-closure threshold).
+HullStatus RunExpandingHull(const double* points, int d, int n, bool full_hull,
+                            double epsilon_floor, HullQuality* out, HullStats* stats);
 
 /// The qhull reference on the same input (d ≥ 2).
 /// @throws std::runtime_error when qhull fails for a reason other than flat input.

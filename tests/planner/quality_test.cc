@@ -5,13 +5,48 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <numbers>
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
+
+// Every operator new of this test program is counted (GraspQualityAllocation). Eigen's dynamic
+// matrices call malloc directly and are not counted; the ε path uses fixed sizes only.
+namespace {
+std::atomic<long> g_new_calls{0};
+
+void* CountedNew(std::size_t size) {
+  g_new_calls.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+
+void* CountedAlignedNew(std::size_t size, std::align_val_t alignment) {
+  g_new_calls.fetch_add(1, std::memory_order_relaxed);
+  const std::size_t a = static_cast<std::size_t>(alignment);
+  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
+  throw std::bad_alloc();
+}
+}  // namespace
+
+void* operator new(std::size_t size) { return CountedNew(size); }
+void* operator new[](std::size_t size) { return CountedNew(size); }
+void* operator new(std::size_t size, std::align_val_t a) { return CountedAlignedNew(size, a); }
+void* operator new[](std::size_t size, std::align_val_t a) { return CountedAlignedNew(size, a); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace vsg::planner {
 namespace {
@@ -230,6 +265,42 @@ TEST(GraspQualityOracle, SphereSixContacts) {
   }
 }
 
+// The ε-only run stops as soon as a support value, an upper bound on ε, is below the
+// force-closure threshold. Oracle row 5 with m = 4, ρ = r gives ε = μ/√3 exactly: with μ = 1e-5
+// (ε = 5.77e-6) a threshold of 1e-4 must give not force closure and ε = 0 (by the early stop,
+// as qhull does by the full hull), the default threshold 1e-6 the exact ε.
+TEST(GraspQualityOracle, EarlyStopBelowTheForceClosureThreshold) {
+  const double r = 0.05;
+  const double mu = 1e-5;
+  const std::vector<ContactPoint> contacts = SphereSixContacts(r);
+  QualityConfig config = Config(mu, 4, r);
+  config.compute_volume = false;
+  const GraspQuality exact = CalcGraspQuality(contacts, config);
+  EXPECT_FALSE(internal::LastHullStats().stopped_below_floor);
+  EXPECT_FALSE(internal::LastHullStats().used_fallback);
+  EXPECT_TRUE(exact.force_closure);
+  EXPECT_NEAR(exact.epsilon, mu / std::sqrt(3.0), 1e-12);
+  EXPECT_TRUE(CalcGraspQualityQhull(contacts, config).force_closure);
+
+  config.force_closure_threshold = 1e-4;
+  const GraspQuality cut = CalcGraspQuality(contacts, config);
+  const internal::HullStats stats = internal::LastHullStats();
+  EXPECT_TRUE(stats.stopped_below_floor);
+  EXPECT_FALSE(stats.used_fallback);
+  EXPECT_FALSE(cut.force_closure);
+  EXPECT_EQ(cut.epsilon, 0.0);
+  const GraspQuality ref = CalcGraspQualityQhull(contacts, config);
+  EXPECT_FALSE(ref.force_closure);
+  EXPECT_EQ(ref.epsilon, 0.0);
+  // The full hull (volume on) takes no shortcut and agrees.
+  config.compute_volume = true;
+  const GraspQuality full = CalcGraspQuality(contacts, config);
+  EXPECT_FALSE(internal::LastHullStats().stopped_below_floor);
+  EXPECT_FALSE(full.force_closure);
+  EXPECT_EQ(full.epsilon, 0.0);
+  EXPECT_NEAR(full.volume, ref.volume, 1e-9 * ref.volume);
+}
+
 // --- Random grasps on random convex shapes: fast against qhull --------------------------------
 
 struct RandomGrasp {
@@ -343,6 +414,70 @@ TEST(GraspQualityRandom, FastMatchesQhull) {
   EXPECT_LT(force_closure, kGrasps);
 }
 
+// Grasps that are not force closure (a third or more of the random ones): the ε-only run stops
+// early (a support value at or below the tolerance proves the origin outside, one below the
+// threshold proves ε < threshold) and must agree with the full qhull hull on force_closure =
+// false and ε = 0; the early stop must actually be taken.
+TEST(GraspQualityRandom, EarlyStopAgreesWithQhullOnNotForceClosure) {
+  std::mt19937_64 rng(8675309);
+  int not_force_closure = 0;
+  int stopped = 0;
+  const int kGrasps = 200;
+  for (int trial = 0; trial < kGrasps; ++trial) {
+    SCOPED_TRACE("grasp " + std::to_string(trial));
+    RandomGrasp g = MakeRandomGrasp(&rng);
+    g.config.compute_volume = false;
+    g.config.cone_edges = std::min(g.config.cone_edges, 8);  // qhull time (FastMatchesQhull has 16)
+    const GraspQuality fast = CalcGraspQuality(g.contacts, g.config);
+    const internal::HullStats stats = internal::LastHullStats();
+    const GraspQuality ref = CalcGraspQualityQhull(g.contacts, g.config);
+    EXPECT_FALSE(stats.used_fallback);
+    EXPECT_EQ(fast.force_closure, ref.force_closure);
+    EXPECT_NEAR(fast.epsilon, ref.epsilon, 1e-9);
+    if (!ref.force_closure) {
+      EXPECT_EQ(fast.epsilon, 0.0);
+      ++not_force_closure;
+    }
+    if (stats.stopped_below_floor) {
+      EXPECT_FALSE(fast.force_closure);
+      ++stopped;
+    }
+  }
+  EXPECT_GT(not_force_closure, kGrasps / 5);
+  EXPECT_GT(stopped, kGrasps / 10);
+}
+
+// Thresholds a hair above and below each force-closure grasp's ε (from qhull): the early stop
+// must report ε = 0 for the first and must not cut off the second, which keeps its exact ε.
+TEST(GraspQualityRandom, ThresholdJustAboveOrBelowEpsilon) {
+  std::mt19937_64 rng(31415);
+  int tested = 0;
+  for (int trial = 0; trial < 200 && tested < 40; ++trial) {
+    SCOPED_TRACE("grasp " + std::to_string(trial));
+    RandomGrasp g = MakeRandomGrasp(&rng);
+    g.config.compute_volume = false;
+    g.config.cone_edges = std::min(g.config.cone_edges, 8);  // qhull time (FastMatchesQhull has 16)
+    const GraspQuality ref = CalcGraspQualityQhull(g.contacts, g.config);
+    if (!ref.force_closure) continue;
+    ++tested;
+    QualityConfig above = g.config;
+    above.force_closure_threshold = ref.epsilon * (1.0 + 1e-6);
+    const GraspQuality cut = CalcGraspQuality(g.contacts, above);
+    EXPECT_TRUE(internal::LastHullStats().stopped_below_floor);
+    EXPECT_FALSE(cut.force_closure);
+    EXPECT_EQ(cut.epsilon, 0.0);
+    EXPECT_FALSE(CalcGraspQualityQhull(g.contacts, above).force_closure);
+    QualityConfig below = g.config;
+    below.force_closure_threshold = ref.epsilon * (1.0 - 1e-6);
+    const GraspQuality kept = CalcGraspQuality(g.contacts, below);
+    EXPECT_FALSE(internal::LastHullStats().stopped_below_floor);
+    EXPECT_FALSE(internal::LastHullStats().used_fallback);
+    EXPECT_TRUE(kept.force_closure);
+    EXPECT_NEAR(kept.epsilon, ref.epsilon, 1e-9);
+  }
+  EXPECT_EQ(tested, 40);
+}
+
 TEST(GraspQualityRandom, SubsetsOfWrenchCoordinatesMatchQhull) {
   std::mt19937_64 rng(77);
   for (int trial = 0; trial < 120; ++trial) {
@@ -448,6 +583,53 @@ TEST(GraspQualityFriction, MonotoneInFriction) {
   // Sphere: ε = μ/√3 is linear in μ (m = 4) until the forces limit.
   EXPECT_NEAR(CalcGraspQuality(sphere, Config(0.25, 4, 0.05)).epsilon, 0.25 / std::sqrt(3.0),
               1e-12);
+}
+
+// The planner's inner loop: CalcEpsilon on the benchmark's kind of grasp (5 contacts × 8 edges
+// at random points of a sphere, force closure or not) allocates nothing once the thread's
+// workspace has grown, and gives CalcGraspQuality's ε and force closure. The counter is checked
+// to see allocations (a `new` and CalcGraspQuality's convention string are counted).
+TEST(GraspQualityAllocation, CalcEpsilonAllocatesNothingAfterWarmUp) {
+  std::mt19937_64 rng(4242);
+  std::normal_distribution<double> gauss;
+  const double r = 0.05;
+  QualityConfig config = Config(0.5, 8, r);
+  config.compute_volume = false;
+  std::vector<std::vector<ContactPoint>> grasps;
+  for (int g = 0; g < 64; ++g) {
+    std::vector<ContactPoint> contacts;
+    for (int i = 0; i < 5; ++i) {
+      const Vector3d u = Vector3d(gauss(rng), gauss(rng), gauss(rng)).normalized();
+      const Vector3d t = Vector3d(gauss(rng), gauss(rng), gauss(rng)).cross(u).normalized();
+      contacts.push_back(Contact(r * u, -u, t));
+    }
+    grasps.push_back(contacts);
+  }
+  int force_closure = 0;
+  for (const auto& contacts : grasps) {  // warm-up, and the same answers as CalcGraspQuality
+    const EpsilonResult e = CalcEpsilon(contacts, config);
+    const GraspQuality q = CalcGraspQuality(contacts, config);
+    EXPECT_EQ(e.epsilon, q.epsilon);
+    EXPECT_EQ(e.force_closure, q.force_closure);
+    EXPECT_FALSE(internal::LastHullStats().used_fallback);
+    force_closure += e.force_closure ? 1 : 0;
+  }
+  EXPECT_GT(force_closure, 5);
+  EXPECT_LT(force_closure, 59);
+
+  const long before = g_new_calls.load();
+  double sum = 0.0;
+  for (const auto& contacts : grasps) sum += CalcEpsilon(contacts, config).epsilon;
+  const long during = g_new_calls.load() - before;
+  EXPECT_EQ(during, 0);
+  EXPECT_GT(sum, 0.0);
+
+  const long probe = g_new_calls.load();
+  delete new double(sum);  // NOLINT: the counter must see this
+  EXPECT_EQ(g_new_calls.load() - probe, 1);
+  const long string_copy = g_new_calls.load();
+  EXPECT_GT(CalcGraspQuality(grasps[0], config).convention.size(), 100u);
+  EXPECT_GE(g_new_calls.load() - string_copy, 1);
 }
 
 // Each thread has its own workspace: concurrent evaluations give the serial results.
