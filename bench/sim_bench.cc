@@ -1,6 +1,8 @@
 // Simulation speed. BM_SimTrial: sim::RunTrial with the built-in plans (adaptive controller, zero
 // pose error, seed 1), counter real_time_factor = simulated s / CPU s of the trial (DESIGN.md
-// budget ≥ 10), argument the IntegratorKind. BM_FiveFingerHold/<CouplingModel>/<IntegratorKind>:
+// budget ≥ 10), argument the IntegratorKind (at PlantConfig's default accuracy), counters also
+// derivative evaluations (Simbody realizations), accepted steps and rejected steps (error-test
+// failures) per 1 kHz tick. BM_FiveFingerHold/<CouplingModel>/<IntegratorKind>:
 // the five-finger DLR/HIT II hold of a φ50 × 200 mm cylinder with analytic
 // contact (close 0.4 s, lift 50 mm in 0.5 s, hold 1 s; 1.9 s simulated, executor-rate torques
 // from a joint-PD stand-in controller). Counters: simulated seconds per wall second and per
@@ -25,7 +27,7 @@ void BM_SimTrial(benchmark::State& state, const std::string& plan_name) {
   const vsg::model::Object object = vsg::datasets::LoadObject(loaded.plan.object.name).object;
   vsg::sim::TrialConfig config;
   config.plant.integrator = static_cast<vsg::sim::IntegratorKind>(state.range(0));
-  double sim_s = 0.0, cpu_s = 0.0, realizations = 0.0;
+  double sim_s = 0.0, cpu_s = 0.0, realizations = 0.0, steps = 0.0, failures = 0.0;
   std::string outcome;
   for (auto _ : state) {
     const std::clock_t c0 = std::clock();
@@ -35,12 +37,17 @@ void BM_SimTrial(benchmark::State& state, const std::string& plan_name) {
     cpu_s += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     sim_s += r.sim_time_s;
     realizations += static_cast<double>(r.stats.realizations);
+    steps += static_cast<double>(r.stats.steps);
+    failures += static_cast<double>(r.stats.error_test_failures);
     outcome = std::string(vsg::sim::ToString(r.outcome));
   }
   state.SetLabel(outcome);
   state.counters["real_time_factor"] = sim_s / cpu_s;
   state.counters["sim_s"] = sim_s / static_cast<double>(state.iterations());
-  state.counters["evals_per_tick"] = realizations / (sim_s / config.plant.control_period_s);
+  const double ticks = sim_s / config.plant.control_period_s;
+  state.counters["evals_per_tick"] = realizations / ticks;
+  state.counters["steps_per_tick"] = steps / ticks;
+  state.counters["rejects_per_tick"] = failures / ticks;
 }
 
 // Registers one benchmark per built-in DLR/HIT II plan that exists (the 5-finger spray-bottle
@@ -71,7 +78,8 @@ void BM_FiveFingerHold(benchmark::State& state) {
   vsg::sim::PlantConfig cfg;
   cfg.coupling = static_cast<vsg::sim::CouplingModel>(state.range(0));
   cfg.integrator = static_cast<vsg::sim::IntegratorKind>(state.range(1));
-  double sim_s = 0.0, wall_s = 0.0, cpu_s = 0.0, realizations = 0.0, ticks = 0.0, rise = 0.0;
+  double sim_s = 0.0, wall_s = 0.0, cpu_s = 0.0, realizations = 0.0, steps = 0.0, ticks = 0.0;
+  double rise = 0.0;
   for (auto _ : state) {
     const std::clock_t c0 = std::clock();
     const vsg::sim::testing::HoldResult r = vsg::sim::testing::RunFiveFingerHold(hand, cfg);
@@ -79,6 +87,7 @@ void BM_FiveFingerHold(benchmark::State& state) {
     sim_s += r.sim_s;
     wall_s += r.wall_s;
     realizations += static_cast<double>(r.stats.realizations);
+    steps += static_cast<double>(r.stats.steps);
     ticks += r.sim_s / cfg.control_period_s;
     rise = r.rise_m;
     if (!r.ok) state.SkipWithError("the plant diverged");
@@ -87,6 +96,7 @@ void BM_FiveFingerHold(benchmark::State& state) {
   state.counters["sim_per_wall"] = sim_s / wall_s;
   state.counters["sim_per_cpu"] = sim_s / cpu_s;
   state.counters["evals_per_tick"] = realizations / ticks;
+  state.counters["steps_per_tick"] = steps / ticks;
   state.counters["rise_mm"] = 1e3 * rise;
 }
 BENCHMARK(BM_FiveFingerHold)

@@ -63,65 +63,141 @@ bool PairGeometry(const ContactPair& c, const Vec3& p1_G, const SimTK::Transform
 
 }  // namespace
 
+std::vector<PairGroup> GroupPairs(const std::vector<ContactPair>& pairs) {
+  std::vector<PairGroup> groups;
+  for (int i = 0; i < static_cast<int>(pairs.size()); ++i) {
+    const ContactPair& c = pairs[i];
+    PairGroup* g = nullptr;
+    for (PairGroup& h : groups) {
+      if (h.body1 == c.body1 && h.body2 == c.body2 && h.shape == c.shape &&
+          (c.shape != PairShape::kTablePlane || h.plane_height == c.plane_height)) {
+        g = &h;
+      }
+    }
+    if (g == nullptr) {
+      groups.emplace_back();
+      g = &groups.back();
+      g->body1 = c.body1;
+      g->body2 = c.body2;
+      g->shape = c.shape;
+      g->plane_height = c.plane_height;
+    }
+    g->pairs.push_back(i);
+  }
+  // Bounds: the centroid of the member centres, the farthest sphere surface from it.
+  for (PairGroup& g : groups) {
+    Vec3 c1(0), c2(0);
+    for (int i : g.pairs) {
+      c1 += pairs[i].p1_B;
+      c2 += pairs[i].p2_B;
+    }
+    c1 /= static_cast<double>(g.pairs.size());
+    c2 /= static_cast<double>(g.pairs.size());
+    g.c1_B = c1;
+    g.r1 = 0.0;
+    for (int i : g.pairs) g.r1 = std::max(g.r1, (pairs[i].p1_B - c1).norm() + pairs[i].r1);
+    if (g.shape == PairShape::kSphere) {
+      g.c2_B = c2;
+      g.r2 = 0.0;
+      for (int i : g.pairs) g.r2 = std::max(g.r2, (pairs[i].p2_B - c2).norm() + pairs[i].r2);
+    } else {
+      g.c2_B = Vec3(0);
+      g.r2 = 0.0;
+      for (int i : g.pairs) g.r2 = std::max(g.r2, pairs[i].bound);
+    }
+  }
+  return groups;
+}
+
+namespace {
+
+// One pair (see EvalContacts).
+void EvalPair(const std::vector<SimTK::Transform>& X_GB, const std::vector<SpatialVec>& V_GB,
+              const ContactPair& c, const FrictionParams& fp, double inv_tau, const double* z,
+              SimTK::Vector_<SpatialVec>& F_G, PairResult& out, ContactCache& cache) {
+  out = PairResult{};
+  const SimTK::Transform& X_G1 = X_GB[c.body1];
+  const SimTK::Transform& X_G2 = X_GB[c.body2];
+  const Vec3 p1_G = X_G1 * c.p1_B;
+  Vec3 n(0);
+  double d = 0.0, R = 0.0;
+  const bool touching = PairGeometry(c, p1_G, X_G2, &n, &d, &R);
+  if (!touching) {
+    if (c.z_offset >= 0) {
+      for (int k = 0; k < 3; ++k) cache.zdot[c.z_offset + k] = -z[c.z_offset + k] * inv_tau;
+    }
+    return;
+  }
+  // Contact point half-way into the overlap; velocities of both bodies' stations there.
+  const Vec3 p_G = p1_G - (c.r1 - 0.5 * d) * n;
+  const SpatialVec& V1 = V_GB[c.body1];
+  const SpatialVec& V2 = V_GB[c.body2];
+  const Vec3 r1 = p_G - X_G1.p(), r2 = p_G - X_G2.p();
+  const Vec3 v_rel = (V1[1] + V1[0] % r1) - (V2[1] + V2[0] % r2);  // sphere w.r.t. primitive
+  const double d_dot = -(~v_rel * n);
+  const double a2 = R * d;  // contact radius squared
+  const double fH = (4.0 / 3.0) * c.modulus_Pa * d * std::sqrt(a2);
+  const double fn = std::max(0.0, fH * (1.0 + 1.5 * c.dissipation_s_per_m * d_dot));
+  Vec3 F = fn * n;
+  if (c.z_offset >= 0) {
+    const Vec3 zv(z[c.z_offset], z[c.z_offset + 1], z[c.z_offset + 2]);
+    const double zn = ~zv * n;
+    const Vec3 z_t = zv - zn * n;
+    const Vec3 v_t = v_rel - (~v_rel * n) * n;
+    const double k_t = fp.stiffness_ratio * 2.0 * c.modulus_Pa * std::sqrt(a2);
+    const Vec3 trial = -k_t * z_t - (k_t * fp.damping_time_s) * v_t;
+    const double limit = c.mu * fn;
+    const double trial_norm = trial.norm();
+    const Vec3 f_t = trial_norm > limit && trial_norm > 0.0 ? (limit / trial_norm) * trial : trial;
+    F += f_t;
+    // Bristle rate: follow the slip, flow back onto the cone when stretched beyond it, and
+    // drop any normal component.
+    Vec3 zd = v_t - (zn * inv_tau) * n;
+    const double z_norm = z_t.norm();
+    const double z_max = k_t > 0.0 ? limit / k_t : 0.0;
+    if (z_norm > z_max && z_norm > 0.0) zd -= ((z_norm - z_max) * inv_tau / z_norm) * z_t;
+    for (int k = 0; k < 3; ++k) cache.zdot[c.z_offset + k] = zd[k];
+  }
+  out.active = true;
+  out.p_G = p_G;
+  out.n_G = n;
+  out.F1_G = F;
+  out.normal_N = fn;
+  out.potential_J = 0.4 * fH * d;
+  F_G[c.body1] += SpatialVec(r1 % F, F);
+  F_G[c.body2] -= SpatialVec(r2 % F, F);
+}
+
+}  // namespace
+
 void EvalContacts(const std::vector<SimTK::Transform>& X_GB, const std::vector<SpatialVec>& V_GB,
-                  const std::vector<ContactPair>& pairs, const FrictionParams& fp,
-                  const double* z, SimTK::Vector_<SpatialVec>& F_G, ContactCache& cache) {
+                  const std::vector<ContactPair>& pairs, const std::vector<PairGroup>& groups,
+                  const FrictionParams& fp, const double* z, SimTK::Vector_<SpatialVec>& F_G,
+                  ContactCache& cache) {
   cache.pairs.resize(pairs.size());
   const double inv_tau = 1.0 / fp.relaxation_time_s;
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
-    const ContactPair& c = pairs[i];
-    PairResult& out = cache.pairs[i];
-    out = PairResult{};
-    const SimTK::Transform& X_G1 = X_GB[c.body1];
-    const SimTK::Transform& X_G2 = X_GB[c.body2];
-    const Vec3 p1_G = X_G1 * c.p1_B;
-    Vec3 n(0);
-    double d = 0.0, R = 0.0;
-    const bool touching = PairGeometry(c, p1_G, X_G2, &n, &d, &R);
-    if (!touching) {
-      if (c.z_offset >= 0) {
-        for (int k = 0; k < 3; ++k) cache.zdot[c.z_offset + k] = -z[c.z_offset + k] * inv_tau;
+  for (const PairGroup& g : groups) {
+    const Vec3 c1_G = X_GB[g.body1] * g.c1_B;
+    bool apart = false;
+    if (g.shape == PairShape::kTablePlane) {
+      apart = c1_G[2] - g.plane_height >= g.r1;
+    } else {
+      const double reach = g.r1 + g.r2;
+      apart = (c1_G - X_GB[g.body2] * g.c2_B).normSqr() >= reach * reach;
+    }
+    if (!apart) {
+      for (int i : g.pairs) {
+        EvalPair(X_GB, V_GB, pairs[i], fp, inv_tau, z, F_G, cache.pairs[i], cache);
       }
       continue;
     }
-    // Contact point half-way into the overlap; velocities of both bodies' stations there.
-    const Vec3 p_G = p1_G - (c.r1 - 0.5 * d) * n;
-    const SpatialVec& V1 = V_GB[c.body1];
-    const SpatialVec& V2 = V_GB[c.body2];
-    const Vec3 r1 = p_G - X_G1.p(), r2 = p_G - X_G2.p();
-    const Vec3 v_rel = (V1[1] + V1[0] % r1) - (V2[1] + V2[0] % r2);  // sphere w.r.t. primitive
-    const double d_dot = -(~v_rel * n);
-    const double a2 = R * d;  // contact radius squared
-    const double fH = (4.0 / 3.0) * c.modulus_Pa * d * std::sqrt(a2);
-    const double fn = std::max(0.0, fH * (1.0 + 1.5 * c.dissipation_s_per_m * d_dot));
-    Vec3 F = fn * n;
-    if (c.z_offset >= 0) {
-      const Vec3 zv(z[c.z_offset], z[c.z_offset + 1], z[c.z_offset + 2]);
-      const double zn = ~zv * n;
-      const Vec3 z_t = zv - zn * n;
-      const Vec3 v_t = v_rel - (~v_rel * n) * n;
-      const double k_t = fp.stiffness_ratio * 2.0 * c.modulus_Pa * std::sqrt(a2);
-      const Vec3 trial = -k_t * z_t - (k_t * fp.damping_time_s) * v_t;
-      const double limit = c.mu * fn;
-      const double trial_norm = trial.norm();
-      const Vec3 f_t = trial_norm > limit && trial_norm > 0.0 ? (limit / trial_norm) * trial : trial;
-      F += f_t;
-      // Bristle rate: follow the slip, flow back onto the cone when stretched beyond it, and
-      // drop any normal component.
-      Vec3 zd = v_t - (zn * inv_tau) * n;
-      const double z_norm = z_t.norm();
-      const double z_max = k_t > 0.0 ? limit / k_t : 0.0;
-      if (z_norm > z_max && z_norm > 0.0) zd -= ((z_norm - z_max) * inv_tau / z_norm) * z_t;
-      for (int k = 0; k < 3; ++k) cache.zdot[c.z_offset + k] = zd[k];
+    for (int i : g.pairs) {
+      cache.pairs[i] = PairResult{};
+      const ContactPair& c = pairs[i];
+      if (c.z_offset >= 0) {
+        for (int k = 0; k < 3; ++k) cache.zdot[c.z_offset + k] = -z[c.z_offset + k] * inv_tau;
+      }
     }
-    out.active = true;
-    out.p_G = p_G;
-    out.n_G = n;
-    out.F1_G = F;
-    out.normal_N = fn;
-    out.potential_J = 0.4 * fH * d;
-    F_G[c.body1] += SpatialVec(r1 % F, F);
-    F_G[c.body2] -= SpatialVec(r2 % F, F);
   }
 }
 

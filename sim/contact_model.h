@@ -4,7 +4,8 @@
 /// element for analytic objects. Every candidate pair is a sphere (a hand sphere or a rounding
 /// sphere of an object's rim or corner) against a primitive (the object's rounded cylinder, box
 /// or sphere, another hand sphere, or the table plane); the pairs are fixed when the plant is
-/// built, so an evaluation is a loop with bounding-sphere rejects, no broad phase, no allocation.
+/// built and grouped by their two bodies (GroupPairs), so an evaluation is a loop over the groups
+/// with one bounding-sphere reject per group and per pair, no broad phase, no allocation.
 ///
 /// Normal law (Hertz with Hunt–Crossley dissipation, as Simbody's HertzCircular):
 ///   f_n = 4/3 · E* · √R · d^{3/2} · (1 + 3/2 · c · ḋ),  f_n ≥ 0,
@@ -83,13 +84,34 @@ struct ContactCache {
   std::vector<double> zdot;
 };
 
+/// The pairs that share their two bodies and the kind of primitive, with bounding spheres: one
+/// around every body-1 sphere of the group (centre in body 1, radius reaching the far side of
+/// each sphere), and one around every body-2 member (kSphere: its spheres; a primitive: its
+/// bound about the body origin; kTablePlane: none). A group whose bounds do not overlap is
+/// skipped at once.
+struct PairGroup {
+  SimTK::MobilizedBodyIndex body1, body2;
+  PairShape shape{PairShape::kSphere};
+  SimTK::Vec3 c1_B{0.0};
+  double r1{0.0};
+  SimTK::Vec3 c2_B{0.0};
+  double r2{0.0};
+  double plane_height{0.0};  ///< kTablePlane
+  std::vector<int> pairs;    ///< indices into the pair list
+};
+
+/// Groups `pairs` (every pair in exactly one group; kTablePlane pairs group by plane height).
+std::vector<PairGroup> GroupPairs(const std::vector<ContactPair>& pairs);
+
 /// Computes every pair from the body poses X_GB and spatial velocities V_GB (World, indexed by
 /// MobilizedBodyIndex), adds the forces into F_G (one SpatialVec per mobilized body, about the
 /// body origin, World axes) and fills cache (results and the bristle state derivatives),
-/// reading z (the bristle states, 3 per frictional pair).
+/// reading z (the bristle states, 3 per frictional pair). Precondition: groups ==
+/// GroupPairs(pairs).
 void EvalContacts(const std::vector<SimTK::Transform>& X_GB,
                   const std::vector<SimTK::SpatialVec>& V_GB,
-                  const std::vector<ContactPair>& pairs, const FrictionParams& friction,
-                  const double* z, SimTK::Vector_<SimTK::SpatialVec>& F_G, ContactCache& cache);
+                  const std::vector<ContactPair>& pairs, const std::vector<PairGroup>& groups,
+                  const FrictionParams& friction, const double* z,
+                  SimTK::Vector_<SimTK::SpatialVec>& F_G, ContactCache& cache);
 
 }  // namespace vsg::sim::internal

@@ -38,11 +38,16 @@
 /// sphere–rounded box) or, for meshes, the triangle mesh refined to mesh_cell_m with elastic
 /// foundation; friction regularised with transition_velocity_m_per_s (creep, stiff).
 ///
-/// Integration: explicit, error-controlled Runge–Kutta 3 (accuracy 1e-3; measured fastest on the
+/// Integration: explicit, error-controlled Runge–Kutta 3 (accuracy 3e-3; measured fastest on the
 /// 5-finger hold: 3.2 evaluations per 1 ms tick, Merson 5.1, SemiExplicitEuler2 5.3, CPodes 15)
-/// with the plant contact; CPodes BDF/Newton with Simbody's contact (its regularised friction is stiff). The
+/// with the plant contact; CPodes BDF/Newton with Simbody's contact (its regularised friction is
+/// stiff). Accuracy 3e-3 (was 1e-3) takes 3.8 instead of 5.4 evaluations per tick in the 3-finger
+/// glue-stick trial with the same object trajectory within 5 µm of a 1e-5 reference; from 1e-2 on
+/// the trajectory parts from it by 0.6 mm (tests/sim/plant_test.cc checks 3e-3 against 1e-5). The
 /// integrator is not restarted at the 1 kHz ticks: the torque command is a discrete input the
-/// derivative reads from the state.
+/// derivative reads from the state. It enters at the acceleration stage (the drive torques are
+/// part of the projected accelerations, sim/plant_internal.h), so a new command costs no force
+/// re-evaluation.
 
 #include <cstdint>
 #include <memory>
@@ -156,7 +161,7 @@ struct PlantConfig {
   double joint_limit_stiffness_N_m_per_rad{20.0};  ///< penalty stops at the URDF limits
   double joint_limit_dissipation{1.0};        ///< Simbody MobilityLinearStop dissipation
   double control_period_s{1.0e-3};            ///< torques are held for one period
-  double integrator_accuracy{1.0e-3};         ///< relative accuracy of the integrator
+  double integrator_accuracy{3.0e-3};         ///< relative accuracy of the integrator
   /// Restart the integrator at every tick (slow; only to check that not restarting is exact).
   bool restart_integrator_each_tick{false};
   double gravity_m_per_s2{model::kStandardGravity_m_per_s2};

@@ -5,12 +5,16 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
+#include "datasets/catalogue.h"
+#include "datasets/plans.h"
 #include "model/kinematics.h"
+#include "sim/trial.h"
 #include "tests/sim/sim_test_util.h"
 
 namespace vsg::datasets::internal {
@@ -475,6 +479,76 @@ TEST(PlantTest, FiveFingerHoldLiftsTheCylinder) {
               r.sim_s, r.wall_s, r.sim_s / r.wall_s, 1e3 * r.rise_m, 1e3 * r.slip_m, r.tilt_rad,
               r.stats.steps, r.stats.realizations);
   for (double f : r.finger_force_N) std::printf("  finger force %.2f N\n", f);
+}
+
+// The default integrator settings (Runge–Kutta 3, accuracy 3e-3, chosen for speed) against a
+// tight-tolerance reference of the same model (accuracy 1e-5, about 4× the evaluations): the
+// 3-finger glue-stick trial at zero error, both controllers, must end the same way at the same
+// tick with the object trajectory (every 10 ms) within 0.5 mm. Measured: 5 µm.
+TEST(PlantIntegrationTest, DefaultAccuracyMatchesTightReferenceInGlueStickTrials) {
+  const datasets::LoadedPlan loaded =
+      datasets::LoadPlan("builtin:dlr-hit-ii/glue-stick/3-finger-top");
+  const model::Hand hand = datasets::LoadHand(loaded.plan.hand.name).hand;
+  const model::Object object = datasets::LoadObject(loaded.plan.object.name).object;
+  struct Run {
+    TrialResult result;
+    std::vector<Eigen::Vector3d> p_WO;
+  };
+  auto run = [&](executor::Strategy strategy, double accuracy) {
+    TrialConfig config;
+    if (accuracy > 0.0) config.plant.integrator_accuracy = accuracy;
+    std::ostringstream csv;
+    Run out;
+    out.result = RunTrial(hand, object, loaded.plan, strategy, TrialSpec{}, config, &csv);
+    std::istringstream in(csv.str());
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> header;
+    {
+      std::stringstream ss(line);
+      for (std::string c; std::getline(ss, c, ',');) header.push_back(c);
+    }
+    const auto col = std::find(header.begin(), header.end(), "obj_x") - header.begin();
+    EXPECT_LT(col + 2, static_cast<long>(header.size())) << "no obj_x column in the trial log";
+    while (std::getline(in, line)) {
+      std::vector<std::string> f;
+      std::stringstream ss(line);
+      for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+      if (col + 2 >= static_cast<long>(f.size())) break;
+      out.p_WO.emplace_back(std::stod(f[col]), std::stod(f[col + 1]), std::stod(f[col + 2]));
+    }
+    return out;
+  };
+  const double kDefault = 0.0;  // PlantConfig's own
+  ASSERT_DOUBLE_EQ(PlantConfig{}.integrator_accuracy, 3e-3);
+  for (executor::Strategy strategy :
+       {executor::Strategy::kAdaptive, executor::Strategy::kNonAdaptive}) {
+    const Run fast = run(strategy, kDefault);
+    const Run ref = run(strategy, 1e-5);
+    const char* name = strategy == executor::Strategy::kAdaptive ? "adaptive" : "non-adaptive";
+    EXPECT_EQ(ToString(fast.result.outcome), ToString(ref.result.outcome)) << name;
+    EXPECT_EQ(fast.result.outcome, TrialOutcome::kSuccess) << name << ": " << fast.result.detail;
+    EXPECT_NEAR(fast.result.sim_time_s, ref.result.sim_time_s, 1.5e-3) << name;
+    EXPECT_NEAR(fast.result.lift_start_time_s, ref.result.lift_start_time_s, 1.5e-3) << name;
+    ASSERT_GT(ref.p_WO.size(), 100u) << name;
+    ASSERT_EQ(fast.p_WO.size(), ref.p_WO.size()) << name;
+    double worst = 0.0, travel = 0.0;
+    for (std::size_t i = 0; i < ref.p_WO.size(); ++i) {
+      worst = std::max(worst, (fast.p_WO[i] - ref.p_WO[i]).norm());
+      travel = std::max(travel, (ref.p_WO[i] - ref.p_WO[0]).norm());
+    }
+    EXPECT_GT(travel, 0.04) << name << ": the comparison covers the lift";
+    EXPECT_LT(worst, 5e-4) << name;
+    EXPECT_NEAR(fast.result.object_rise_m, ref.result.object_rise_m, 5e-4) << name;
+    EXPECT_NEAR(fast.result.tilt_rad, ref.result.tilt_rad, 0.01) << name;
+    // The point of the default: fewer derivative evaluations.
+    EXPECT_LT(fast.result.stats.realizations, ref.result.stats.realizations / 2) << name;
+    std::printf("%s: object within %.3g mm of the 1e-5 reference over %.2f s; %.2f vs %.2f "
+                "evaluations per tick\n",
+                name, 1e3 * worst, ref.result.sim_time_s,
+                fast.result.stats.realizations / (1e3 * fast.result.sim_time_s),
+                ref.result.stats.realizations / (1e3 * ref.result.sim_time_s));
+  }
 }
 
 }  // namespace

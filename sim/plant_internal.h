@@ -1,0 +1,410 @@
+#pragma once
+/// @file
+/// Internal to vsgrasp::sim (includes Simbody; compiled as C++17 without NDEBUG, see
+/// sim/CMakeLists.txt): the Simbody elements of the plant (the prescribed arm, the drive and
+/// coupled-joint subsystem, joint forces, the plant's contact force element, a linear coupler
+/// constraint) and Plant::Impl, shared by sim/plant.cc (the public API and sensing),
+/// sim/plant_build.cc (building the Simbody system) and sim/plant_drives.cc (the elements).
+
+#include <SimTKsimbody.h>
+
+#include <Eigen/Core>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sim/contact_model.h"
+#include "sim/plant.h"
+
+namespace vsg::sim {
+namespace internal {
+
+using SimTK::ContactCliqueId;
+using SimTK::ContactGeometry;
+using SimTK::ContactMaterial;
+using SimTK::ContactSurface;
+using SimTK::MobilizedBody;
+using SimTK::MobilizedBodyIndex;
+using SimTK::MobilizerQIndex;
+using SimTK::Real;
+using SimTK::Rotation;
+using SimTK::SpatialVec;
+using SimTK::Stage;
+using SimTK::State;
+using SimTK::Transform;
+using SimTK::Vec3;
+using SimTK::Vector;
+
+inline Vec3 ToVec3(const Eigen::Vector3d& v) { return Vec3(v.x(), v.y(), v.z()); }
+inline Eigen::Vector3d ToEigen(const Vec3& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
+/// Re-orthonormalises.
+Rotation ToRotation(const Eigen::Matrix3d& R);
+Eigen::Matrix3d ToEigen(const Rotation& R);
+inline Transform ToTransform(const Eigen::Isometry3d& X) {
+  return Transform(ToRotation(X.linear()), ToVec3(X.translation()));
+}
+Eigen::Isometry3d ToIsometry(const Transform& X);
+bool AllFinite(const Vector& v);
+/// @throws std::invalid_argument with `what`.
+[[noreturn]] void Bad(const std::string& what);
+/// @throws std::invalid_argument "WHERE must be finite and > 0 (got V)".
+void RequirePositive(double v, const char* where);
+/// @throws std::invalid_argument "WHERE must be finite and >= 0 (got V)".
+void RequireNonNegative(double v, const char* where);
+
+/// Arm: prescribed translation of the palm along an ArmTrajectory.
+class ArmMotionImpl : public SimTK::Motion::Custom::Implementation {
+ public:
+  explicit ArmMotionImpl(const ArmTrajectory* arm) : arm_(arm) {}
+  Implementation* clone() const override { return new ArmMotionImpl(*this); }
+  SimTK::Motion::Level getLevel(const State&) const override { return SimTK::Motion::Position; }
+  void calcPrescribedPosition(const State& s, int nq, Real* q) const override;
+  void calcPrescribedPositionDot(const State& s, int nq, Real* qd) const override;
+  void calcPrescribedPositionDotDot(const State& s, int nq, Real* qdd) const override;
+
+ private:
+  const ArmTrajectory* arm_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Drives (rigid, with reflected rotor inertia) and the coupled-joint projection.
+//
+// Simbody has no joint armature. The hand's equations of motion with rotor inertia B (one
+// diagonal entry per actuated coordinate) and the coupling q_joint = G q_a (mimic joints follow
+// their lead, eq. of the model) are
+//   (Gᵀ M G + B) q̈_a = Gᵀ (τ − c(q, q̇) − M_fp a_palm),
+// while Simbody's forward dynamics solves M q̈₀ = τ₀ − c − M_fp a_palm for the unconstrained
+// joints, τ₀ every joint force but the drives (stops, wires, contact, gravity). Hence
+// Gᵀ M q̈₀ + τ_drive is the right-hand side and the exact accelerations are
+//   q̈_joint = G (GᵀMG + B)⁻¹ (Gᵀ M q̈₀ + τ_drive),
+// one small dense solve per group of coupled joints (a finger; the prescribed palm decouples
+// the fingers). The blocks of M are assembled from the bodies' mass properties, poses and
+// hinge columns (no multiplyByM). This subsystem is realised after the matter subsystem and
+// replaces the hand's udot with it. The drive torques enter only here, so the torque command
+// invalidates Stage::Acceleration and a new command at a tick re-uses the forces already
+// computed for the sample. Runge–Kutta methods preserve linear invariants, so
+// q_follower − m q_lead stays at its initial value up to round-off: the coupling is exact
+// without a constraint.
+// A Simbody constraint (kLinearConstraint, kCoordinateCoupler) adds forces in the null space of
+// Gᵀ, so the same formula holds with it. kElasticWire gives each mimic joint its own column
+// (no rotor inertia), coupled by the wire spring.
+struct JointBlock {
+  std::vector<MobilizedBodyIndex> mob;  // one mobility each
+  std::vector<int> column;              // column of G per mobility
+  std::vector<double> g;                // the G entry per mobility
+  std::vector<double> armature;         // B per column
+};
+
+
+/// The drive and coupled-joint subsystem: holds the torque command (a discrete variable that
+/// invalidates Stage::Acceleration only, so a new command at a tick costs no force
+/// re-evaluation), the bristle states z of the plant's contact element and its cache, and
+/// replaces the hand's udot with the projected accelerations (the drive torques enter there,
+/// as the right-hand side Gᵀ τ_drive).
+class HandGuts : public SimTK::Subsystem::Guts {
+ public:
+  HandGuts(const SimTK::SimbodyMatterSubsystem* matter, ActuatorConfig a,
+           std::vector<MobilizedBodyIndex> lead, std::vector<double> effort,
+           std::vector<JointBlock> blocks, int num_bristle_states);
+  HandGuts* cloneImpl() const override { return new HandGuts(*this); }
+
+  int n() const { return static_cast<int>(lead_.size()); }
+
+  int realizeSubsystemTopologyImpl(State& s) const override;
+  int realizeSubsystemAccelerationImpl(const State& s) const override;
+
+  const Vector& Command(const State& s) const {
+    return SimTK::Value<Vector>::downcast(getDiscreteVariable(s, tau_));
+  }
+  Vector& UpdCommand(State& s) const {
+    return SimTK::Value<Vector>::updDowncast(updDiscreteVariable(s, tau_));
+  }
+  double Saturated(const State& s, int k) const {
+    return std::clamp(Command(s)[k], -effort_[k], effort_[k]);
+  }
+  const MobilizedBody& Lead(int k) const { return matter_->getMobilizedBody(lead_[k]); }
+  double LinkQ(const State& s, int k) const { return Lead(k).getOneQ(s, 0); }
+  double LinkU(const State& s, int k) const { return Lead(k).getOneU(s, 0); }
+  /// Drive torque on the link side of the gear before the rotor inertia: τ_m − b q̇ − τ_c(q̇).
+  double DriveTorque(double command, double w, int k) const {
+    return std::clamp(command, -effort_[k], effort_[k]) - a_.viscous_friction_N_m_s_per_rad * w -
+           a_.coulomb_friction_N_m * std::tanh(w / a_.coulomb_velocity_rad_per_s);
+  }
+  double DriveTorque(const State& s, int k) const {
+    return DriveTorque(Command(s)[k], LinkU(s, k), k);
+  }
+  /// The joint torque sensor: what the drive transmits to the link, τ_m − friction − B q̈, with
+  /// q̈ the mean link acceleration over the last control period (the sensor averages over its
+  /// sampling period; this also spares a derivative evaluation per tick).
+  double SensorTorque(const State& s, int k, double mean_qdd) const {
+    return DriveTorque(s, k) - a_.rotor_inertia_kg_m2 * mean_qdd;
+  }
+  const MobilizedBodyIndex& lead(int k) const { return lead_[k]; }
+
+  const Vector& Z(const State& s) const {
+    static const Vector kEmpty;
+    return num_z_ > 0 ? getZ(s) : kEmpty;
+  }
+  const ContactCache& Cache(const State& s) const {
+    return SimTK::Value<ContactCache>::downcast(getCacheEntry(s, cache_));
+  }
+  ContactCache& UpdCache(const State& s) const {
+    return SimTK::Value<ContactCache>::updDowncast(updCacheEntry(s, cache_));
+  }
+  bool has_contact_model() const { return has_contact_model_; }
+  void set_has_contact_model(bool v) { has_contact_model_ = v; }
+
+ private:
+  void ProjectAccelerations(const State& s) const;
+  void AssembleMassBlocks(const State& s) const;
+  void IndexState(const State& s) const;
+
+  const SimTK::SimbodyMatterSubsystem* matter_;
+  ActuatorConfig a_;
+  std::vector<MobilizedBodyIndex> lead_;  // mobilizer of each actuated coordinate
+  std::vector<double> effort_;
+  std::vector<JointBlock> blocks_;
+  std::vector<int> drive_block_, drive_row_;  // where coordinate k's lead sits in the blocks
+  int num_z_{0};
+  bool has_contact_model_{false};
+  SimTK::DiscreteVariableIndex tau_;
+  SimTK::ZIndex z_;
+  SimTK::CacheEntryIndex cache_;
+  // Scratch, sized once (no allocation per evaluation).
+  mutable bool indexed_{false};
+  mutable std::vector<std::vector<int>> u_;  // UIndex per block entry
+  mutable std::vector<int> lead_u_;          // UIndex of each coordinate's lead
+  // The blocks of M are assembled from the bodies (M_rc = Σ_b S_rᵀ Φ_b S_c over the bodies b
+  // outboard of both joints r and c, S the velocity of b's mass centre per unit u): per body,
+  // its mass properties and the block rows whose joints move it.
+  struct BodyTerm {
+    MobilizedBodyIndex body;
+    double mass{0.0};
+    Vec3 com_B{0.0};
+    SimTK::Mat33 I_cm_B{0.0};
+    std::vector<std::pair<int, int>> rows;  // (block, row)
+  };
+  mutable std::vector<BodyTerm> terms_;
+  // Per block row: its H column (Simbody's H_PB_G) in its own body frame, constant for the
+  // Pin and Slider joints of the hand, and the term of its body.
+  mutable std::vector<std::vector<SpatialVec>> h_B_;
+  mutable std::vector<std::vector<int>> row_term_;
+  mutable std::vector<std::vector<SpatialVec>> h_;  // H column of each block row, in G
+  mutable std::vector<std::vector<Vec3>> p_joint_;  // origin of each block row's body, in G
+  mutable std::vector<const Transform*> X_term_;     // body pose of each term
+  mutable std::vector<Vec3> w_, v_;                 // per row of one body term
+  mutable std::vector<Eigen::MatrixXd> m_, a_mat_;
+  mutable std::vector<Eigen::VectorXd> rhs_, sol_, qdd0_;
+};
+
+class HandSubsystem : public SimTK::Subsystem {
+ public:
+  HandSubsystem(SimTK::MultibodySystem& system, HandGuts* guts) {
+    adoptSubsystemGuts(guts);
+    system.adoptSubsystem(*this);
+  }
+  const HandGuts& guts() const { return static_cast<const HandGuts&>(getSubsystemGuts()); }
+  HandGuts& upd_guts() { return static_cast<HandGuts&>(updSubsystemGuts()); }
+};
+
+/// The elastic coupling wire of a mimic joint (CouplingModel::kElasticWire).
+struct Wire {
+  MobilizedBodyIndex lead, follower;
+  double multiplier{1.0}, offset{0.0};
+};
+/// A joint-limit stop, the law of Simbody's MobilityLinearStop (f = −k x (1 + d q̇), never
+/// pulling), evaluated in one loop with the wires (one force element instead of one each).
+struct Stop {
+  MobilizedBodyIndex body;
+  double lower, upper;
+};
+
+/// Joint forces: the elastic coupling wires and the joint-limit stops (the drive torques are
+/// applied by HandGuts' projection).
+class JointForceImpl : public SimTK::Force::Custom::Implementation {
+ public:
+  JointForceImpl(const SimTK::SimbodyMatterSubsystem* matter, std::vector<Wire> wires,
+                 double k_wire, double d_wire, std::vector<Stop> stops, double k_stop,
+                 double d_stop)
+      : matter_(matter),
+        wires_(std::move(wires)),
+        k_(k_wire),
+        d_(d_wire),
+        stops_(std::move(stops)),
+        k_stop_(k_stop),
+        d_stop_(d_stop) {}
+  void calcForce(const State& s, SimTK::Vector_<SpatialVec>&, SimTK::Vector_<Vec3>&,
+                 Vector& mobility) const override;
+  Real calcPotentialEnergy(const State& s) const override;
+
+ private:
+  void IndexState(const State& s) const;
+
+  const SimTK::SimbodyMatterSubsystem* matter_;
+  std::vector<Wire> wires_;
+  double k_, d_;
+  std::vector<Stop> stops_;
+  double k_stop_, d_stop_;
+  // Q/U index of each wire's lead and follower and of each stop (single-mobility joints).
+  mutable bool indexed_{false};
+  mutable std::vector<int> wire_lead_, wire_follower_, stop_index_;
+};
+
+/// The plant's contact element (sim/contact_model.h); results go to the hand subsystem's cache.
+class ContactForceImpl : public SimTK::Force::Custom::Implementation {
+ public:
+  ContactForceImpl(const SimTK::SimbodyMatterSubsystem* matter, const HandSubsystem* hand,
+                   std::vector<ContactPair> pairs, FrictionParams friction);
+  void calcForce(const State& s, SimTK::Vector_<SpatialVec>& F_G, SimTK::Vector_<Vec3>&,
+                 Vector&) const override;
+  Real calcPotentialEnergy(const State& s) const override;
+  const std::vector<ContactPair>& pairs() const { return pairs_; }
+
+ private:
+  const SimTK::SimbodyMatterSubsystem* matter_;
+  const HandSubsystem* hand_;
+  std::vector<ContactPair> pairs_;
+  FrictionParams friction_;
+  std::vector<PairGroup> groups_;
+  mutable std::vector<Transform> X_;
+  mutable std::vector<SpatialVec> V_;
+};
+
+/// θ_follower = m θ_lead + offset as a holonomic constraint written directly on the two q's.
+class LinearCouplerImpl : public SimTK::Constraint::Custom::Implementation {
+ public:
+  LinearCouplerImpl(SimTK::SimbodyMatterSubsystem& matter, const MobilizedBody& lead,
+                    const MobilizedBody& follower, double multiplier, double offset);
+  Implementation* clone() const override { return new LinearCouplerImpl(*this); }
+  void calcPositionErrors(const State& s,
+                          const SimTK::Array_<Transform, SimTK::ConstrainedBodyIndex>&,
+                          const SimTK::Array_<Real, SimTK::ConstrainedQIndex>& q,
+                          SimTK::Array_<Real>& err) const override;
+  void calcPositionDotErrors(const State& s,
+                             const SimTK::Array_<SpatialVec, SimTK::ConstrainedBodyIndex>&,
+                             const SimTK::Array_<Real, SimTK::ConstrainedQIndex>& qd,
+                             SimTK::Array_<Real>& err) const override;
+  void calcPositionDotDotErrors(const State& s,
+                                const SimTK::Array_<SpatialVec, SimTK::ConstrainedBodyIndex>&,
+                                const SimTK::Array_<Real, SimTK::ConstrainedQIndex>& qdd,
+                                SimTK::Array_<Real>& err) const override;
+  void addInPositionConstraintForces(const State& s, const SimTK::Array_<Real>& lambda,
+                                     SimTK::Array_<SpatialVec, SimTK::ConstrainedBodyIndex>&,
+                                     SimTK::Array_<Real, SimTK::ConstrainedQIndex>& qf)
+      const override;
+
+ private:
+  double m_, o_;
+  SimTK::ConstrainedMobilizerIndex lead_, follower_;
+};
+
+/// Spheres that fill a URDF collision shape (the hand's contact geometry is all spheres).
+std::vector<std::pair<Vec3, double>> SpheresForShape(const model::CollisionShape& c);
+
+enum class SurfaceKind { kFingertip, kFingerLink, kPalm, kObject, kObjectSupport, kTable };
+inline bool IsObject(SurfaceKind k) {
+  return k == SurfaceKind::kObject || k == SurfaceKind::kObjectSupport;
+}
+inline bool IsHand(SurfaceKind k) {
+  return k == SurfaceKind::kFingertip || k == SurfaceKind::kFingerLink || k == SurfaceKind::kPalm;
+}
+
+}  // namespace internal
+
+/// The plant behind the pimpl (built in sim/plant_build.cc).
+struct Plant::Impl {
+  using ContactCliqueId = internal::ContactCliqueId;
+  using ContactGeometry = internal::ContactGeometry;
+  using ContactMaterial = internal::ContactMaterial;
+  using MobilizedBody = internal::MobilizedBody;
+  using SpatialVec = internal::SpatialVec;
+  using Stage = internal::Stage;
+  using State = internal::State;
+  using SurfaceKind = internal::SurfaceKind;
+  using Transform = internal::Transform;
+  using Vec3 = internal::Vec3;
+
+  Impl(const model::Hand& h, const model::Object& o, const PlantConfig& c,
+       const PlantInitialState& init);
+
+  void Build(const PlantInitialState& init);
+  void AddHandSurfaces();
+  void AddObjectAndTable();
+  void AddSurface(int body, const Transform& X_BS, const ContactGeometry& geo,
+                  const ContactMaterial& mat, SurfaceKind kind, int finger,
+                  const std::vector<ContactCliqueId>& cliques, double thickness = 1.0);
+  void SetJointQs(State& s, const Eigen::Ref<const model::HandVector>& q) const;
+  void Sample();
+  void Summarize();
+  const State& state() const { return integ->getState(); }
+  State& upd_state() { return integ->updAdvancedState(); }
+  void Restart(Stage stage) {
+    integ->reinitialize(stage, false);
+    ++restarts;
+  }
+
+  model::Hand hand;
+  model::Object object;
+  PlantConfig cfg;
+  double mu{0.5};
+  ArmTrajectory arm;
+  Eigen::Matrix3d R_WH{Eigen::Matrix3d::Identity()};
+
+  SimTK::MultibodySystem system;
+  SimTK::SimbodyMatterSubsystem matter{system};
+  SimTK::GeneralForceSubsystem forces{system};
+  SimTK::ContactTrackerSubsystem tracker{system};
+  SimTK::CompliantContactSubsystem contact{system, tracker};
+  std::unique_ptr<internal::HandSubsystem> drives;
+  SimTK::Force::DiscreteForces external{forces, matter};
+
+  // Simbody bodies: index 0 is the palm; link_body[l] maps a model link to one of them.
+  std::vector<MobilizedBody> bodies;
+  std::vector<int> body_finger;  // finger owning each body, -1 for the palm
+  std::vector<int> link_body;
+  std::vector<Transform> X_BL;
+  std::vector<int> joint_body;   // body a movable joint mobilises, -1 for fixed joints
+  MobilizedBody object_body;
+  std::vector<std::pair<SurfaceKind, int>> surface_role;  // by ContactSurfaceIndex
+  std::vector<std::vector<std::pair<SurfaceKind, int>>> pending_roles;  // by body index
+
+  std::unique_ptr<SimTK::Integrator> integ;
+  bool plant_contact{false};  // ContactEngine::kPlant in force for this object
+  internal::ContactForceImpl* contact_force{nullptr};  // owned by the force subsystem
+  std::vector<internal::ContactPair> pairs;
+  // Who each pair's bodies are: (kind of body 1, finger of body 1, kind of body 2).
+  struct PairRole {
+    SurfaceKind kind1;
+    int finger1;
+    SurfaceKind kind2;
+  };
+  std::vector<PairRole> pair_roles;
+  void AddPlantContactPairs();
+  void SummarizeSimbody(SimTK::Vector_<SpatialVec>& F_hand);
+  void SummarizePlant(SimTK::Vector_<SpatialVec>& F_hand);
+  long tick{0};
+  long restarts{0};
+  bool diverged{false};
+  std::string last_error;
+
+  std::mt19937_64 rng;
+  std::normal_distribution<double> normal{0.0, 1.0};
+  PlantSample sample;
+  ContactSummary summary;
+  model::HandVector tau_ext_filtered;
+  struct ExternalForce {
+    int body;
+    Vec3 p_B;
+    Vec3 f_G;
+  };
+  std::vector<ExternalForce> external_forces;
+  std::vector<ContactCliqueId> finger_cliques;
+  ContactCliqueId links_clique, table_exclusion_clique, no_table_clique;
+};
+
+}  // namespace vsg::sim
