@@ -135,8 +135,9 @@ struct ExecutorConfig {
   double overshoot_duration_s{0.1};  ///< > 0 when overshoot_m > 0
   /// Gravity compensation g(θ) in every phase (eq. 1, 5).
   bool gravity_compensation{true};
-  /// Adaptive strategy, from the first contact on: every participating fingertip keeps
-  /// following the vertical component (along −g, from HandState::g_H) of its planned path
+  /// Adaptive strategy, from the first contact on: every participating fingertip (the first
+  /// one in contact only once every finger touches) keeps following the vertical component
+  /// (along −g, from HandState::g_H) of its planned path
   /// with the approach impedance, and the centroid hold of a caged grasp acts only across it.
   /// The object's position error lies in the table plane, so the springs adapt the grasp in
   /// that plane, while the contact heights stay the planned ones: a finger that touched early

@@ -346,7 +346,10 @@ void GraspExecutor::ComputeLaw(const HandState& state) noexcept {
   const double g_norm = state.g_H.norm();
   if (springs_on && config_.keep_planned_height && g_norm > 0.0) up_H = -state.g_H / g_norm;
   if (!up_H.isZero()) {
-    for (int f : participants_) AddTipForce(f, up_H.dot(ApproachForce(f)) * up_H);
+    for (int f : participants_) {
+      if (f == first_contact_finger_ && !caged_) continue;
+      AddTipForce(f, up_H.dot(ApproachForce(f)) * up_H);
+    }
   }
   if (springs_on && caged_) {
     const double n_inv = 1.0 / static_cast<double>(participants_.size());

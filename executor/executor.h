@@ -21,7 +21,10 @@
 ///    distance of the first contact and moves to l_0 at that speed (no force step).
 ///  - planned heights (adaptive, ExecutorConfig::keep_planned_height, from the first contact
 ///    on): every participating finger tracks the vertical component of its path,
-///    τ_i += J_iᵀ û ûᵀ (K_c (x_d − x_i) − D_c ẋ_i), û = −g_H / ‖g_H‖.
+///    τ_i += J_iᵀ û ûᵀ (K_c (x_d − x_i) − D_c ẋ_i), û = −g_H / ‖g_H‖ — except the first
+///    finger in contact until the grasp is caged: phase 3 keeps it fully compliant where it
+///    touched (a finger that touched low on a path rising from below would otherwise drag the
+///    object up and along), and once every finger touches it too slides to its planned height.
 ///  - caged (adaptive, from the first instant every participating finger is in contact on):
 ///    the springs keep the squeeze, and the centroid x̄ of the participating fingertips is held
 ///    where it was at that instant by the approach impedance, each finger getting

@@ -732,10 +732,11 @@ TEST_P(ExecutorTest, EngagingSpringsStartAtTheContactDistanceAndReachTheRestLeng
   }
 }
 
-// keep_planned_height: from the first contact on, every participating fingertip also tracks
-// the vertical (−g) component of its planned path. Oracle: two executors on identical inputs,
-// with and without it; the difference is Σ J_iᵀ û ûᵀ K_c (x_d − x_i) at rest, from the model's
-// own kinematics (and nothing at all before the first contact or with g = 0).
+// keep_planned_height: from the first contact on, every participating fingertip but the first
+// in contact (until the grasp is caged) also tracks the vertical (−g) component of its planned
+// path. Oracle: two executors on identical inputs, with and without it; the difference is
+// Σ J_iᵀ û ûᵀ K_c (x_d − x_i) at rest, from the model's own kinematics (and nothing at all
+// before the first contact or with g = 0).
 TEST_P(ExecutorTest, KeepsThePlannedHeightsAfterTheFirstContact) {
   const model::Hand& h = hand();
   ExecutorConfig on = Config();
@@ -765,7 +766,9 @@ TEST_P(ExecutorTest, KeepsThePlannedHeightsAfterTheFirstContact) {
     step();
     kin.Update(s.q);
     HandVector expected = HandVector::Zero(h.num_coordinates());
+    ASSERT_FALSE(ex_on.caged());
     for (const FingerConfig& fc : on.fingers) {
+      if (fc.finger == ex_on.first_contact_finger()) continue;  // phase 3: fully compliant
       const model::Finger& f = h.fingers()[fc.finger];
       const Eigen::Vector3d F = up * up.dot(on.impedance.stiffness_N_per_m *
                                             (ex_on.x_desired_H(fc.finger) - kin.p_HS(fc.finger)));
@@ -775,6 +778,32 @@ TEST_P(ExecutorTest, KeepsThePlannedHeightsAfterTheFirstContact) {
     EXPECT_GT(expected.norm(), 1e-3);
     EXPECT_LT((diff - expected).norm(), 1e-9 * (1.0 + expected.norm())) << "trial " << trial;
   }
+  // Caged: every finger in contact, the first one tracks its height too.
+  for (const model::Finger& f : h.fingers()) s.Push(f.name);
+  for (int i = 0; i < 30 && !ex_on.caged(); ++i) step();
+  ASSERT_TRUE(ex_on.caged());
+  ASSERT_TRUE(ex_off.caged());
+  s.q = testing::RandomQ(h, rng, 0.1);
+  step();
+  kin.Update(s.q);
+  // With it on the centroid hold loses its vertical part, so the difference per finger is
+  // J_iᵀ û ûᵀ K_c ((x_d,i − x_i) − (x̄_c − x̄) / n), the first finger included.
+  const double n = static_cast<double>(on.fingers.size());
+  Eigen::Vector3d x_bar = Eigen::Vector3d::Zero();
+  for (const FingerConfig& fc : on.fingers) x_bar += kin.p_HS(fc.finger) / n;
+  const double K_c = on.impedance.stiffness_N_per_m;
+  HandVector expected = HandVector::Zero(h.num_coordinates());
+  for (const FingerConfig& fc : on.fingers) {
+    const model::Finger& f = h.fingers()[fc.finger];
+    const Eigen::Vector3d F =
+        up * up.dot(K_c * (ex_on.x_desired_H(fc.finger) - kin.p_HS(fc.finger)) -
+                    K_c * (ex_on.centroid_hold_H() - x_bar) / n);
+    expected.segment(f.first_coordinate, f.num_coordinates) = kin.J_S(fc.finger).transpose() * F;
+  }
+  const HandVector diff = ex_on.tau_before_feedback() - ex_off.tau_before_feedback();
+  const model::Finger& first = h.fingers()[ex_on.first_contact_finger()];
+  EXPECT_GT(expected.segment(first.first_coordinate, first.num_coordinates).norm(), 1e-4);
+  EXPECT_LT((diff - expected).norm(), 1e-9 * (1.0 + expected.norm()));
 }
 
 // Speed 0 is the paper's law as written: l_0 from the first contact on.
