@@ -2,6 +2,8 @@
 
 #include "cli/plan_command.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -34,6 +36,14 @@ int RunPlanCommand(const PlanOptions& options, std::ostream& out) {
   if (options.friction) request.friction = *options.friction;
   if (options.damping_ratio) request.springs.thumb_damping_ratio = *options.damping_ratio;
   request.timeout_s = options.timeout_s;
+  if (!std::isfinite(options.preshape_clearance_mm) || options.preshape_clearance_mm <= 0.0 ||
+      options.preshape_clearance_mm > 100.0) {
+    throw std::invalid_argument("--preshape-clearance-mm " +
+                                Fixed(options.preshape_clearance_mm, "%g") +
+                                ": must be in (0, 100] mm");
+  }
+  request.preshape_clearance_m = 1e-3 * options.preshape_clearance_mm;
+  request.min_back_off_m = std::min(request.min_back_off_m, request.preshape_clearance_m);
   datasets::ObjectOptions object_options;
   if (options.friction) object_options.friction = *options.friction;
   const datasets::LoadedHand hand = datasets::LoadHand(options.hand);
@@ -73,6 +83,11 @@ int RunPlanCommand(const PlanOptions& options, std::ostream& out) {
       j["cage_tolerance_m"] = result.cage_tolerance_m;
       j["mean_cage_tolerance_m"] = result.mean_cage_tolerance_m;
       j["preshape_opening_m"] = result.preshape_opening_m;
+      j["preshape_clearance_requested_m"] = request.preshape_clearance_m;
+      j["fingertip_clearance_m"] = result.fingertip_clearance_m;
+      j["fingertip_clearance_limit"] = result.fingertip_clearance_limit;
+      j["finger_clearance_m"] = result.finger_clearance_m;
+      j["fallbacks"] = result.fallbacks;
       nlohmann::json fingers = nlohmann::json::array();
       for (const model::PlannedFinger& f : p.fingers) {
         fingers.push_back({{"name", f.name},
@@ -113,6 +128,13 @@ int RunPlanCommand(const PlanOptions& options, std::ostream& out) {
   } else {
     out << "status: " << planner::ToString(result.status) << "\n" << result.message << "\n";
     out << "finger form: " << result.finger_form.reason << "\n";
+    for (const std::string& fallback : result.fallbacks) {
+      out << "  " << fallback
+          << (result.plan
+                  ? "; fell back to " + std::to_string(result.plan->fingers.size()) + " fingers"
+                  : std::string())
+          << "\n";
+    }
     if (result.plan) {
       const model::GraspPlan& p = *result.plan;
       out << "approach: " << p.approach << "\n";
@@ -131,6 +153,17 @@ int RunPlanCommand(const PlanOptions& options, std::ostream& out) {
           << Fixed(1e3 * result.cage_tolerance_m, "%.1f") << " mm (mean "
           << Fixed(1e3 * result.mean_cage_tolerance_m, "%.1f") << " mm); preshape opening "
           << Fixed(1e3 * result.preshape_opening_m, "%.1f") << " mm\n";
+      out << "preshape clearance (requested " << Fixed(1e3 * request.preshape_clearance_m, "%.1f")
+          << " mm):";
+      for (std::size_t i = 0; i < p.fingers.size(); ++i) {
+        out << " " << p.fingers[i].name << " "
+            << Fixed(1e3 * result.fingertip_clearance_m[i], "%.1f") << " mm";
+        if (!result.fingertip_clearance_limit[i].empty()) {
+          out << " (limited by " << result.fingertip_clearance_limit[i] << ")";
+        }
+      }
+      out << "; finger-finger clearance " << Fixed(1e3 * result.finger_clearance_m, "%.1f")
+          << " mm\n";
       for (std::size_t i = 0; i < p.thumb_springs.size(); ++i) {
         const model::ThumbSpring& s = p.thumb_springs[i];
         out << "thumb spring thumb-" << s.finger << ": rest "
@@ -177,6 +210,9 @@ void AddPlanCommand(CLI::App& app, std::function<int()>& run) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--timeout-s", options->timeout_s,
                   "Wall-clock planning budget [s] (default 10); then the status is timeout");
+  sub->add_option("--preshape-clearance-mm", options->preshape_clearance_mm,
+                  "How far each fingertip starts from its contact along the contact normal [mm] "
+                  "(default 35, the paper's opening; less where joint limits stop it, stated)");
   sub->add_option("-o,--output", options->output, "Write the GraspPlan JSON here");
   sub->add_flag("--json", options->json, "Machine-readable JSON summary on stdout");
   sub->callback([options, friction, zeta, sub, &run] {

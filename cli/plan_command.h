@@ -1,10 +1,11 @@
 #pragma once
 /// @file
 /// `vsgrasp plan --hand HAND --object NAME|FILE [--fingers auto|2|3|5] [--approach auto|top|side]
-/// [--friction MU] [--damping-ratio ZETA] [-o plan.json] [--json]`: plans a precision grasp
-/// (planner::PlanGrasp) and prints the chosen grasp, ε, the spring parameters and why; writes
-/// the GraspPlan JSON with -o. Exit codes: 0 solved, 4 no plan (the status and the reason are
-/// printed), 3 bad input (unknown hand / object, invalid flag value, unwritable output).
+/// [--friction MU] [--damping-ratio ZETA] [--preshape-clearance-mm MM] [-o plan.json] [--json]`:
+/// plans a precision grasp (planner::PlanGrasp) and prints the chosen grasp, ε, the spring
+/// parameters and why; writes the GraspPlan JSON with -o. Exit codes: 0 solved, 4 no plan (the
+/// status and the reason are printed), 3 bad input (unknown hand / object, invalid flag value,
+/// unwritable output).
 
 #include <CLI/CLI.hpp>
 #include <functional>
@@ -23,8 +24,10 @@ struct PlanOptions {
   std::optional<double> friction;       ///< μ, default the object's
   std::optional<double> damping_ratio;  ///< thumb-spring ζ instead of the fixed damping
   double timeout_s{10.0};               ///< wall-clock planning budget [s]
-  std::string output;                   ///< plan JSON file, empty: none
-  bool json{false};                     ///< print a JSON summary instead of text
+  /// PlanRequest::preshape_clearance_m in millimetres (> 0, ≤ 100).
+  double preshape_clearance_mm{35.0};
+  std::string output;  ///< plan JSON file, empty: none
+  bool json{false};    ///< print a JSON summary instead of text
 };
 
 /// Runs the planner and prints the result to `out`.

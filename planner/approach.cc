@@ -30,6 +30,16 @@ void RequirePositive(const char* field, double value) {
   }
 }
 
+// The joint box without OMPL's default projection: RRT-Connect and the path simplifier use
+// none, and the default one (a random linear projection) holds an Eigen matrix allocated inside
+// libompl whose destruction AddressSanitizer reports as a bad free (libompl and this library
+// disagree on Eigen's aligned allocation).
+class JointBox : public ob::RealVectorStateSpace {
+ public:
+  using ob::RealVectorStateSpace::RealVectorStateSpace;
+  void registerProjections() override {}
+};
+
 // The coordinates of the participating fingers, in order.
 std::vector<int> Coordinates(const model::Hand& hand, const std::vector<int>& fingers) {
   std::vector<int> k;
@@ -104,7 +114,7 @@ std::vector<model::HandVector> OmplPath(HandCollisionChecker& checker, InverseKi
   });
   const std::vector<int> k = Coordinates(ik.hand(), fingers);
   const unsigned dim = static_cast<unsigned>(k.size());
-  auto space = std::make_shared<ob::RealVectorStateSpace>(dim);
+  auto space = std::make_shared<JointBox>(dim);
   ob::RealVectorBounds bounds(dim);
   for (unsigned i = 0; i < dim; ++i) {
     bounds.setLow(i, ik.lower_limits()[k[i]]);

@@ -154,6 +154,20 @@ std::string Describe(const model::Hand& hand, const CollisionPair& pair) {
          std::string(ToString(pair.body));
 }
 
+std::string Describe(const model::Hand& hand, const FingerClearanceReport& report) {
+  auto shape = [&](const CollisionPair& p) {
+    if (p.link < 0) return std::string("nothing");
+    const model::Link& link = hand.links()[static_cast<std::size_t>(p.link)];
+    return "link '" + link.name + "' collision '" +
+           link.collisions[static_cast<std::size_t>(p.shape)].name + "'";
+  };
+  std::ostringstream s;
+  s.precision(2);
+  s << std::fixed << shape(report.a) << " vs " << shape(report.b) << " "
+    << report.distance_m * 1000.0 << " mm apart";
+  return s.str();
+}
+
 struct HandCollisionChecker::Impl {
   const model::Hand* hand;
   const ObjectGeometry* object;
@@ -409,6 +423,51 @@ DistanceReport HandCollisionChecker::CalcMinimumDistance(
       best.closest = pair_of(s, CollisionBody::kObject);
       best.p_W_hand_m = X_WO_ref * p_hand_O;
       best.p_W_other_m = X_WO_ref * p_other_O;
+    }
+  }
+  return best;
+}
+
+FingerClearanceReport HandCollisionChecker::CalcFingerClearance(
+    const Eigen::Ref<const model::HandVector>& q) {
+  Impl& m = *impl_;
+  m.Validate(q, Isometry3d::Identity(), Isometry3d::Identity(), CollisionQuery{},
+             "CalcFingerClearance");
+  m.Pose(q, Isometry3d::Identity(), Isometry3d::Identity());
+  FingerClearanceReport best;
+  std::vector<std::pair<double, std::pair<int, int>>> order;
+  const int n = static_cast<int>(m.shapes.size());
+  for (int i = 0; i < n; ++i) {
+    const Shape& a = m.shapes[static_cast<std::size_t>(i)];
+    if (a.finger < 0) continue;
+    for (int j = i + 1; j < n; ++j) {
+      const Shape& b = m.shapes[static_cast<std::size_t>(j)];
+      if (b.finger < 0 || b.finger == a.finger) continue;
+      order.emplace_back(a.fcl_object->getAABB().distance(b.fcl_object->getAABB()),
+                         std::pair{i, j});
+    }
+  }
+  std::sort(order.begin(), order.end());
+  auto pair_of = [](const Shape& s) {
+    return CollisionPair{s.link, s.shape, s.finger, s.fingertip, CollisionBody::kObject};
+  };
+  for (const auto& [lower_bound, ij] : order) {
+    if (lower_bound >= best.distance_m) break;
+    const Shape& a = m.shapes[static_cast<std::size_t>(ij.first)];
+    const Shape& b = m.shapes[static_cast<std::size_t>(ij.second)];
+    double d = 0.0;
+    fcl::CollisionRequestd creq;
+    fcl::CollisionResultd cres;
+    if (fcl::collide(a.fcl_object.get(), b.fcl_object.get(), creq, cres) == 0) {
+      fcl::DistanceRequestd request;
+      fcl::DistanceResultd result;
+      fcl::distance(a.fcl_object.get(), b.fcl_object.get(), request, result);
+      d = std::max(0.0, result.min_distance);
+    }
+    if (d < best.distance_m) {
+      best.distance_m = d;
+      best.a = pair_of(a);
+      best.b = pair_of(b);
     }
   }
   return best;

@@ -103,6 +103,20 @@ struct DistanceReport {
   Eigen::Vector3d p_W_other_m{Eigen::Vector3d::Zero()};
 };
 
+/// Result of HandCollisionChecker::CalcFingerClearance().
+struct FingerClearanceReport {
+  /// Smallest distance between two shapes on different fingers [m]; 0 when some pair
+  /// overlaps; +inf when the hand has fewer than two fingers with shapes.
+  double distance_m{std::numeric_limits<double>::infinity()};
+  /// The pair attaining it (CollisionPair::body is not used).
+  CollisionPair a;
+  CollisionPair b;
+};
+
+/// Describes a finger-finger pair: "link 'index_link3' collision 'distal' vs link
+/// 'middle_tip' collision 'fingertip' 0.1 mm apart".
+std::string Describe(const model::Hand& hand, const FingerClearanceReport& report);
+
 /// A point of a hand path: the actuated coordinates and the pose of the hand base H in W.
 struct HandWaypoint {
   model::HandVector q;
@@ -169,6 +183,13 @@ class HandCollisionChecker {
   DistanceReport CalcMinimumDistance(const Eigen::Ref<const model::HandVector>& q,
                                      const Eigen::Isometry3d& X_WH, const Eigen::Isometry3d& X_WO,
                                      const CollisionQuery& query = {});
+
+  /// Smallest distance between the shapes of two different fingers (fingertip spheres
+  /// included, palm shapes excluded) at coordinates q: the self-collision margin the
+  /// object and table checks leave out. Shape pairs are visited by ascending bounding-box
+  /// distance and skipped once that lower bound exceeds the best distance.
+  /// @throws std::invalid_argument if q has the wrong size or is not finite.
+  FingerClearanceReport CalcFingerClearance(const Eigen::Ref<const model::HandVector>& q);
 
   /// Checks the path through the waypoints (at least one) sampled at `resolution`, both ends
   /// included, in order, and reports the first colliding sample.

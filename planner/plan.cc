@@ -50,14 +50,6 @@ std::string Num(double v, const char* format = "%.3g") {
   return b;
 }
 
-void RequirePositive(const char* field, double value) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    std::ostringstream s;
-    s << "PlanRequest: " << field << " = " << value << " must be finite and positive";
-    throw std::invalid_argument(s.str());
-  }
-}
-
 // ---------------------------------------------------------------------------------------------
 // Fingertip workspaces, sampled on a grid of each finger's coordinates and voxelised.
 
@@ -90,23 +82,22 @@ struct Workspace {
     const auto it = voxel.find(Key(c[0], c[1], c[2]));
     return it == voxel.end() ? -1 : it->second;
   }
-  // The sample nearest to p among the voxel of p and its 26 neighbours, or −1.
-  int Nearest(const Vector3d& p) const {
+  // Up to k samples among the voxel of p and its 26 neighbours, nearest first.
+  std::vector<int> NearestK(const Vector3d& p, std::size_t k) const {
     const auto c = Cell(p);
-    int best = -1;
-    double best_d = std::numeric_limits<double>::infinity();
+    std::vector<std::pair<double, int>> found;
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dz = -1; dz <= 1; ++dz) {
           const auto it = voxel.find(Key(c[0] + dx, c[1] + dy, c[2] + dz));
           if (it == voxel.end()) continue;
-          const double d = (p_H[static_cast<std::size_t>(it->second)] - p).squaredNorm();
-          if (d < best_d) {
-            best_d = d;
-            best = it->second;
-          }
+          found.emplace_back((p_H[static_cast<std::size_t>(it->second)] - p).squaredNorm(),
+                             it->second);
         }
-    return best;
+    std::sort(found.begin(), found.end());
+    std::vector<int> out;
+    for (std::size_t i = 0; i < found.size() && i < k; ++i) out.push_back(found[i].second);
+    return out;
   }
   int Count27(const Vector3d& p) const {
     const auto c = Cell(p);
@@ -184,6 +175,24 @@ Matrix3d GraspFrameInHand(const model::Hand& hand, const InverseKinematics& ik,
   x -= x.dot(z) * z;
   if (x.norm() < 1e-9) x = z.unitOrthogonal();
   x.normalize();
+  // The side the fingers flex to (every coordinate but the first, abduction, 0.3 rad further
+  // within its limits): the thumb must oppose there. A thumb mounted behind or beside the palm
+  // (the Allegro's, whose base is 18 mm behind the palm's centre plane) is not on that side at
+  // rest, and the flexion side is the opposition axis instead.
+  Vector3d flex = Vector3d::Zero();
+  for (std::size_t i = 1; i < fingers.size(); ++i) {
+    const model::Finger& fg = hand.fingers()[static_cast<std::size_t>(fingers[i])];
+    HandVector q = q0;
+    for (int k = fg.first_coordinate + 1; k < fg.first_coordinate + fg.num_coordinates; ++k) {
+      q[k] = std::min(q0[k] + 0.3, ik.upper_limits()[k]);
+    }
+    kin.Update(q);
+    flex += kin.p_HS(fingers[i]);
+    kin.Update(q0);
+    flex -= kin.p_HS(fingers[i]);
+  }
+  flex -= flex.dot(z) * z;
+  if (flex.norm() > 1e-9 && flex.normalized().dot(x) < 0.0) x = flex.normalized();
   Matrix3d R;
   R.col(0) = x;
   R.col(1) = z.cross(x);
@@ -194,9 +203,12 @@ Matrix3d GraspFrameInHand(const model::Hand& hand, const InverseKinematics& ik,
 struct Candidate {
   std::string approach;  // "top" / "side"
   double yaw_rad{0.0};
-  double height_m{0.0};   // grasp centre height in W
-  double spread{0.0};     // azimuth spread [rad] (top) or finger spacing [m] (side)
-  double pitch_rad{0.0};  // hand tilt about y_G relative to the approach
+  double height_m{0.0};          // grasp centre height in W
+  double spread{0.0};            // azimuth spread [rad] (top) or finger spacing [m] (side)
+  double pitch_rad{0.0};         // hand tilt about y_G relative to the approach
+  double thumb_offset_rad{0.0};  // thumb azimuth from the opposition of the fingers (top)
+  double arc_shift_rad{0.0};     // the fingers' arc centred at π + this in G (top)
+  double ramp_m{0.0};            // each next non-thumb finger this much higher (top)
   Matrix3d R_WG{Matrix3d::Identity()};
   Vector3d c_W{Vector3d::Zero()};
   // Per plan finger (thumb first, hand order):
@@ -216,6 +228,8 @@ struct Feasible {
   double opening_m{0.0};
   double clearance_m{0.0};
   std::vector<double> back_off_m, tilt_deg;
+  std::vector<std::string> back_off_limit;  // what stopped a back-off short, "" if none
+  double finger_clearance_m{0.0};           // finger to finger, contacts and preshape
   std::vector<std::string> parked;
   double score{0.0};
 };
@@ -344,6 +358,14 @@ std::vector<Candidate> Planner::Generate(const std::vector<int>& fingers,
     for (double scale : {1.05, 1.2, 0.9}) {
       if (n >= 3) spreads.push_back(std::min(80 * kDeg, scale * 0.5 * (n - 2) * step));
     }
+    // Four fingers side by side (the DLR/HIT II's) cannot all be l_safe apart on a small
+    // circle: neighbours as close as the spheres and the finger clearance allow (the collision
+    // springs then hold them apart), the arc of the tests/model/dlr_reach_test.cc grasp.
+    if (n >= 4) {
+      const double gap = 2 * r_max + 0.004;
+      const double tight = 2 * std::asin(std::min(1.0, gap / (2 * r_eff)));
+      for (double scale : {1.0, 1.15, 0.9}) spreads.push_back(scale * 0.5 * (n - 2) * tight);
+    }
   } else {
     const double spacing0 = 2 * r_max + request_.springs.collision_margin_m + 0.002;
     if (n == 2) spreads = {0.0};
@@ -354,126 +376,165 @@ std::vector<Candidate> Planner::Generate(const std::vector<int>& fingers,
       if (z - half_stack > r_max + 0.01 && z + half_stack < height_m_ - 0.003) heights.push_back(z);
     }
   }
+  // A thumb that cannot oppose four fingers directly touches on the index side (the paper: the
+  // thumb "located in closest proximity to the index finger"; dlr_reach_test.cc: 49 deg off
+  // the opposition). Pairs (thumb offset from the opposition of the arc centre, arc centre
+  // shift from π) [deg]; the second is dlr_reach_test.cc's set-up in the grasp frame of the
+  // DLR/HIT II (thumb at 19 deg, fingers centred at 151 deg).
+  std::vector<std::pair<double, double>> arcs{{0.0, 0.0}};
+  if (approach == "top" && n >= 4) arcs = {{0.0, 0.0}, {48.0, -29.0}};
+  // Four side-by-side fingers whose tips cannot all be at one height without a link of one
+  // touching the next fingertip: each next finger (index → little) this much higher [m].
+  std::vector<double> ramps{0.0};
+  if (approach == "top" && n >= 4) ramps = {0.0, 0.008, 0.004};
   std::vector<Candidate> out;
-  for (double pitch : {0.0, 20 * kDeg, -20 * kDeg}) {
-    for (double spread : spreads) {
-      for (double h : heights) {
-        for (int k = 0; k < 12; ++k) {
-          Candidate c;
-          c.pitch_rad = pitch;
-          c.approach = approach;
-          c.yaw_rad = k * 30 * kDeg;
-          c.height_m = h;
-          c.spread = spread;
-          const Vector3d dir(std::cos(c.yaw_rad), std::sin(c.yaw_rad), 0.0);
-          if (approach == "top") {
-            c.R_WG.col(2) = Vector3d(0, 0, -1);
-            c.R_WG.col(0) = dir;
-          } else {
-            c.R_WG.col(2) = dir;
-            c.R_WG.col(0) = Vector3d(-dir.y(), dir.x(), 0.0);
-          }
-          c.R_WG.col(1) = c.R_WG.col(2).cross(c.R_WG.col(0));
-          c.c_W = Vector3d(com_W_.x(), com_W_.y(), h);
-          const Vector3d x = c.R_WG.col(0), y = c.R_WG.col(1);
-          // Slots: thumb, then the other fingers by decreasing y_G; each plan finger takes the slot
-          // of its rank in y_G at the mid configuration.
-          std::vector<std::pair<Vector3d, Vector3d>> slots;  // ray origin, direction
-          slots.emplace_back(c.c_W + reach * x, -x);
-          const int m = n - 1;
-          for (int s = 0; s < m; ++s) {
-            const double w = m == 1 ? 0.0 : 0.5 * (m - 1) - s;  // +… −, decreasing
-            if (approach == "top") {
-              const double a = std::numbers::pi - (m == 1 ? 0.0 : w / (0.5 * (m - 1))) * spread;
-              const Vector3d radial = std::cos(a) * x + std::sin(a) * y;
-              slots.emplace_back(c.c_W + reach * radial, -radial);
-            } else {
-              slots.emplace_back(c.c_W + w * spread * y - reach * x, x);
+  for (double pitch : {0.0, 20 * kDeg, -20 * kDeg, 45 * kDeg, -45 * kDeg})
+    for (const auto& [offset_deg, shift_deg] : arcs)
+      for (double ramp : ramps) {
+        const double thumb_offset = offset_deg * kDeg, arc_shift = shift_deg * kDeg;
+        // Ramps only with the offset thumb and the near-level pitches (where they were needed).
+        if (ramp != 0.0 && (offset_deg == 0.0 || std::abs(pitch) > 30 * kDeg)) continue;
+        for (double spread : spreads) {
+          for (double h : heights) {
+            for (int k = 0; k < 12; ++k) {
+              Candidate c;
+              c.thumb_offset_rad = thumb_offset;
+              c.arc_shift_rad = arc_shift;
+              c.ramp_m = ramp;
+              c.pitch_rad = pitch;
+              c.approach = approach;
+              c.yaw_rad = k * 30 * kDeg;
+              c.height_m = h;
+              c.spread = spread;
+              const Vector3d dir(std::cos(c.yaw_rad), std::sin(c.yaw_rad), 0.0);
+              if (approach == "top") {
+                c.R_WG.col(2) = Vector3d(0, 0, -1);
+                c.R_WG.col(0) = dir;
+              } else {
+                c.R_WG.col(2) = dir;
+                c.R_WG.col(0) = Vector3d(-dir.y(), dir.x(), 0.0);
+              }
+              c.R_WG.col(1) = c.R_WG.col(2).cross(c.R_WG.col(0));
+              c.c_W = Vector3d(com_W_.x(), com_W_.y(), h);
+              const Vector3d x = c.R_WG.col(0), y = c.R_WG.col(1);
+              // Slots: thumb, then the other fingers by decreasing y_G; each plan finger takes the
+              // slot of its rank in y_G at the mid configuration.
+              std::vector<std::pair<Vector3d, Vector3d>> slots;  // ray origin, direction
+              {
+                const double a = arc_shift + thumb_offset;
+                const Vector3d radial = std::cos(a) * x + std::sin(a) * y;
+                slots.emplace_back(c.c_W + reach * radial, -radial);
+              }
+              const int m = n - 1;
+              for (int s = 0; s < m; ++s) {
+                const double w = m == 1 ? 0.0 : 0.5 * (m - 1) - s;  // +… −, decreasing
+                if (approach == "top") {
+                  const double a =
+                      std::numbers::pi + arc_shift - (m == 1 ? 0.0 : w / (0.5 * (m - 1))) * spread;
+                  const Vector3d radial = std::cos(a) * x + std::sin(a) * y;
+                  slots.emplace_back(c.c_W + ramp * s * Vector3d::UnitZ() + reach * radial,
+                                     -radial);
+                } else {
+                  slots.emplace_back(c.c_W + w * spread * y - reach * x, x);
+                }
+              }
+              // Rank the non-thumb fingers by y_G (in H at the mid configuration).
+              kin_.Update(q_mid_);
+              std::vector<int> order(static_cast<std::size_t>(m));
+              for (int i = 0; i < m; ++i) order[static_cast<std::size_t>(i)] = i + 1;
+              std::sort(order.begin(), order.end(), [&](int a, int b) {
+                return R_HG.col(1).dot(kin_.p_HS(fingers[static_cast<std::size_t>(a)])) >
+                       R_HG.col(1).dot(kin_.p_HS(fingers[static_cast<std::size_t>(b)]));
+              });
+              std::vector<int> slot_of(static_cast<std::size_t>(n), 0);
+              for (int s = 0; s < m; ++s)
+                slot_of[static_cast<std::size_t>(order[static_cast<std::size_t>(s)])] = s + 1;
+              c.contact_W.resize(static_cast<std::size_t>(n));
+              c.normal_out_W.resize(static_cast<std::size_t>(n));
+              c.touch_W.resize(static_cast<std::size_t>(n));
+              bool ok = true;
+              for (int i = 0; i < n && ok; ++i) {
+                const auto& [o, d] =
+                    slots[static_cast<std::size_t>(slot_of[static_cast<std::size_t>(i)])];
+                Vector3d p, nrm;
+                ok = Ray(o, d, &p, &nrm) && -d.dot(nrm) >= kMinFacing;
+                if (!ok) break;
+                const double r =
+                    hand_.fingers()[static_cast<std::size_t>(fingers[static_cast<std::size_t>(i)])]
+                        .sphere_radius_m;
+                const Vector3d touch = p + r * nrm;
+                // The sphere must not cut into the surface elsewhere (concave parts).
+                const ClosestPoint cp = geometry_.FindClosestPoint(X_WO_.inverse() * touch);
+                ok = cp.signed_distance_m >= r - 2e-4 && touch.z() > r;
+                c.contact_W[static_cast<std::size_t>(i)] = p;
+                c.normal_out_W[static_cast<std::size_t>(i)] = nrm;
+                c.touch_W[static_cast<std::size_t>(i)] = touch;
+              }
+              ++generated_;
+              if (!ok) continue;
+              // A rotated copy of a grasp already listed (a symmetric object) adds nothing.
+              bool duplicate = false;
+              for (const Candidate& o : out) {
+                if (o.pitch_rad != c.pitch_rad || o.height_m != c.height_m) continue;
+                double d = 0.0;
+                for (int i = 0; i < n; ++i) {
+                  const auto ii = static_cast<std::size_t>(i);
+                  d = std::max(d, (c.R_WG.transpose() * (c.touch_W[ii] - c.c_W) -
+                                   o.R_WG.transpose() * (o.touch_W[ii] - o.c_W))
+                                      .norm());
+                  d = std::max(d, (c.R_WG.transpose() * c.normal_out_W[ii] -
+                                   o.R_WG.transpose() * o.normal_out_W[ii])
+                                          .norm() *
+                                      0.01);
+                }
+                if (d < 0.001) {
+                  duplicate = true;
+                  break;
+                }
+              }
+              if (duplicate) continue;
+              std::vector<ContactPoint> contacts;
+              for (int i = 0; i < n; ++i) {
+                const Vector3d nin = -c.normal_out_W[static_cast<std::size_t>(i)];
+                contacts.push_back(
+                    {c.contact_W[static_cast<std::size_t>(i)], nin, nin.unitOrthogonal()});
+              }
+              QualityConfig qc;
+              qc.friction = friction_;
+              qc.torque_scale_m = geometry_.torque_scale_m();
+              qc.center_of_mass_m = com_W_;
+              qc.compute_volume = false;
+              c.epsilon = CalcEpsilon(contacts, qc).epsilon;
+              double anti = 1.0;
+              for (int i = 1; i < n; ++i) {
+                const Vector3d line =
+                    (c.contact_W[static_cast<std::size_t>(i)] - c.contact_W[0]).normalized();
+                anti = std::min({anti, -c.normal_out_W[0].dot(line),
+                                 c.normal_out_W[static_cast<std::size_t>(i)].dot(line)});
+              }
+              c.antipodality = anti;
+              c.rank = n == 2 ? anti : c.epsilon + 1e-3 * anti;
+              out.push_back(std::move(c));
             }
           }
-          // Rank the non-thumb fingers by y_G (in H at the mid configuration).
-          kin_.Update(q_mid_);
-          std::vector<int> order(static_cast<std::size_t>(m));
-          for (int i = 0; i < m; ++i) order[static_cast<std::size_t>(i)] = i + 1;
-          std::sort(order.begin(), order.end(), [&](int a, int b) {
-            return R_HG.col(1).dot(kin_.p_HS(fingers[static_cast<std::size_t>(a)])) >
-                   R_HG.col(1).dot(kin_.p_HS(fingers[static_cast<std::size_t>(b)]));
-          });
-          std::vector<int> slot_of(static_cast<std::size_t>(n), 0);
-          for (int s = 0; s < m; ++s)
-            slot_of[static_cast<std::size_t>(order[static_cast<std::size_t>(s)])] = s + 1;
-          c.contact_W.resize(static_cast<std::size_t>(n));
-          c.normal_out_W.resize(static_cast<std::size_t>(n));
-          c.touch_W.resize(static_cast<std::size_t>(n));
-          bool ok = true;
-          for (int i = 0; i < n && ok; ++i) {
-            const auto& [o, d] =
-                slots[static_cast<std::size_t>(slot_of[static_cast<std::size_t>(i)])];
-            Vector3d p, nrm;
-            ok = Ray(o, d, &p, &nrm) && -d.dot(nrm) >= kMinFacing;
-            if (!ok) break;
-            const double r =
-                hand_.fingers()[static_cast<std::size_t>(fingers[static_cast<std::size_t>(i)])]
-                    .sphere_radius_m;
-            const Vector3d touch = p + r * nrm;
-            // The sphere must not cut into the surface elsewhere (concave parts).
-            const ClosestPoint cp = geometry_.FindClosestPoint(X_WO_.inverse() * touch);
-            ok = cp.signed_distance_m >= r - 2e-4 && touch.z() > r;
-            c.contact_W[static_cast<std::size_t>(i)] = p;
-            c.normal_out_W[static_cast<std::size_t>(i)] = nrm;
-            c.touch_W[static_cast<std::size_t>(i)] = touch;
-          }
-          ++generated_;
-          if (!ok) continue;
-          std::vector<ContactPoint> contacts;
-          for (int i = 0; i < n; ++i) {
-            const Vector3d nin = -c.normal_out_W[static_cast<std::size_t>(i)];
-            contacts.push_back(
-                {c.contact_W[static_cast<std::size_t>(i)], nin, nin.unitOrthogonal()});
-          }
-          QualityConfig qc;
-          qc.friction = friction_;
-          qc.torque_scale_m = geometry_.torque_scale_m();
-          qc.center_of_mass_m = com_W_;
-          qc.compute_volume = false;
-          c.epsilon = CalcGraspQuality(contacts, qc).epsilon;
-          double anti = 1.0;
-          for (int i = 1; i < n; ++i) {
-            const Vector3d line =
-                (c.contact_W[static_cast<std::size_t>(i)] - c.contact_W[0]).normalized();
-            anti = std::min({anti, -c.normal_out_W[0].dot(line),
-                             c.normal_out_W[static_cast<std::size_t>(i)].dot(line)});
-          }
-          c.antipodality = anti;
-          c.rank = n == 2 ? anti : c.epsilon + 1e-3 * anti;
-          // A rotated copy of a grasp already listed (a symmetric object) adds nothing.
-          bool duplicate = false;
-          for (const Candidate& o : out) {
-            if (o.pitch_rad != c.pitch_rad) continue;
-            double d = 0.0;
-            for (int i = 0; i < n; ++i) {
-              const auto ii = static_cast<std::size_t>(i);
-              d = std::max(d, (c.R_WG.transpose() * (c.touch_W[ii] - c.c_W) -
-                               o.R_WG.transpose() * (o.touch_W[ii] - o.c_W))
-                                  .norm());
-              d = std::max(d, (c.R_WG.transpose() * c.normal_out_W[ii] -
-                               o.R_WG.transpose() * o.normal_out_W[ii])
-                                      .norm() *
-                                  0.01);
-            }
-            if (d < 0.001) {
-              duplicate = true;
-              break;
-            }
-          }
-          if (!duplicate) out.push_back(std::move(c));
         }
       }
-    }
-  }
   std::stable_sort(out.begin(), out.end(),
                    [](const Candidate& a, const Candidate& b) { return a.rank > b.rank + 1e-12; });
-  return out;
+  // Which hand tilt suits a hand is not known in advance (the DLR/HIT II grasps nearly level,
+  // the Allegro's short thumb meets its fingers only with the hand pitched 45 deg): the
+  // checked candidates alternate, two of the 0 / ±20 deg pitches then one of ±45 deg, each
+  // group by rank.
+  std::vector<Candidate> level, steep, turns;
+  for (Candidate& c : out) {
+    (std::abs(c.pitch_rad) > 30 * kDeg ? steep : level).push_back(std::move(c));
+  }
+  std::size_t a = 0, b = 0;
+  while (a < level.size() || b < steep.size()) {
+    for (int k = 0; k < 2 && a < level.size(); ++k) turns.push_back(std::move(level[a++]));
+    if (b < steep.size()) turns.push_back(std::move(steep[b++]));
+  }
+  return turns;
 }
 
 std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int>& fingers,
@@ -526,42 +587,62 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
     if (far) tries.push_back(g);
     if (static_cast<int>(tries.size()) >= kPlacementsTried) break;
   }
+  CollisionQuery touching;
+  for (int fi : fingers) touching.contact_fingers[static_cast<std::size_t>(fi)] = true;
+  touching.contact_tolerance_m = kTouchGapTolerance_m;
+  CollisionQuery none;
+  none.stop_at_first = true;
   for (const Vector3d& g : tries) {
     Feasible f;
     f.c = c;
     f.q_touch = q_mid_;
+    f.X_WH.linear() = R_WH;
+    f.X_WH.translation() = c.c_W - R_WH * g;
+    const Isometry3d X_HW = f.X_WH.inverse();
     double residual = 0.0;
     bool reached = true;
     for (int i = 0; i < n && reached; ++i) {
       const int fi = fingers[static_cast<std::size_t>(i)];
       const Workspace& w = workspace_[static_cast<std::size_t>(fi)];
       const Vector3d target = g + d[static_cast<std::size_t>(i)];
-      const int s = w.Nearest(target);
-      HandVector seed = f.q_touch;
       const model::Finger& fg = hand_.fingers()[static_cast<std::size_t>(fi)];
-      if (s >= 0) {
-        seed.segment(fg.first_coordinate, fg.num_coordinates) =
-            w.q[static_cast<std::size_t>(s)].segment(fg.first_coordinate, fg.num_coordinates);
+      // A finger with more coordinates than its 3-D target has a family of solutions: IK from
+      // the nearest workspace samples in turn, the first whose links stay out of the object and
+      // the table wins (else the first that converged).
+      std::vector<int> seeds = w.NearestK(target, fg.num_coordinates > 3 ? 12 : 1);
+      if (seeds.empty()) seeds.push_back(-1);
+      std::optional<IkResult> first;
+      bool free = false;
+      for (int s : seeds) {
+        HandVector seed = f.q_touch;
+        if (s >= 0) {
+          seed.segment(fg.first_coordinate, fg.num_coordinates) =
+              w.q[static_cast<std::size_t>(s)].segment(fg.first_coordinate, fg.num_coordinates);
+        }
+        IkResult r = ik_.SolveFinger(fi, target, seed);
+        if (r.status != IkStatus::kConverged) continue;
+        if (seeds.size() == 1) {
+          first = std::move(r);
+          break;
+        }
+        CollisionQuery mine = touching;
+        const CollisionReport report = checker_.CheckCollision(r.q, f.X_WH, X_WO_, mine);
+        free = std::none_of(report.pairs.begin(), report.pairs.end(),
+                            [&](const CollisionPair& p) { return p.finger == fi; });
+        if (!first || free) first = std::move(r);
+        if (free) break;
       }
-      const IkResult r = ik_.SolveFinger(fi, target, seed);
-      reached = r.status == IkStatus::kConverged;
-      residual = std::max(residual, r.residual_m);
+      reached = first.has_value();
+      if (!reached) break;
+      residual = std::max(residual, first->residual_m);
       f.q_touch.segment(fg.first_coordinate, fg.num_coordinates) =
-          r.q.segment(fg.first_coordinate, fg.num_coordinates);
+          first->q.segment(fg.first_coordinate, fg.num_coordinates);
     }
     if (!reached) {
       *why = "the IK does not reach every touch point";
       continue;
     }
     f.ik_residual_m = residual;
-    f.X_WH.linear() = R_WH;
-    f.X_WH.translation() = c.c_W - R_WH * g;
-    const Isometry3d X_HW = f.X_WH.inverse();
-    CollisionQuery touching;
-    for (int fi : fingers) touching.contact_fingers[static_cast<std::size_t>(fi)] = true;
-    touching.contact_tolerance_m = kTouchGapTolerance_m;
-    CollisionQuery none;
-    none.stop_at_first = true;
     // Park the other fingers: the first option that leaves the touch configuration free.
     std::vector<int> others;
     for (int k = 0; k < hand_.num_fingers(); ++k) {
@@ -600,6 +681,43 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
       }
     }
     if (!parked) {
+      // Finger by finger from the workspace samples: the fingertip high above the table and far
+      // from the object's vertical axis first (a long straight finger would reach the table,
+      // a curled one the object), the first whose links stay free.
+      HandVector q = f.q_touch;
+      bool all = true;
+      for (int k : others) {
+        const model::Finger& fg = hand_.fingers()[static_cast<std::size_t>(k)];
+        const Workspace& w = workspace_[static_cast<std::size_t>(k)];
+        std::vector<std::pair<double, int>> order;
+        for (std::size_t i = 0; i < w.p_H.size(); ++i) {
+          const Vector3d p = f.X_WH * w.p_H[i];
+          order.emplace_back(-(p.z() + std::hypot(p.x() - com_W_.x(), p.y() - com_W_.y())),
+                             static_cast<int>(i));
+        }
+        const std::size_t keep = std::min<std::size_t>(order.size(), 12);
+        std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(keep),
+                          order.end());
+        bool ok = false;
+        for (std::size_t i = 0; i < keep && !ok; ++i) {
+          HandVector qq = q;
+          qq.segment(fg.first_coordinate, fg.num_coordinates) =
+              w.q[static_cast<std::size_t>(order[i].second)].segment(fg.first_coordinate,
+                                                                     fg.num_coordinates);
+          const CollisionReport report = checker_.CheckCollision(qq, f.X_WH, X_WO_, touching);
+          ok = std::none_of(report.pairs.begin(), report.pairs.end(),
+                            [&](const CollisionPair& p) { return p.finger == k; });
+          if (ok) q = qq;
+        }
+        all = all && ok;
+      }
+      if (all && !checker_.CheckCollision(q, f.X_WH, X_WO_, touching).in_collision()) {
+        f.q_touch = q;
+        parked = true;
+        for (int k : others) f.parked.push_back(hand_.fingers()[static_cast<std::size_t>(k)].name);
+      }
+    }
+    if (!parked) {
       const CollisionReport report = checker_.CheckCollision(f.q_touch, f.X_WH, X_WO_, touching);
       *why = "at the contacts " + (report.pairs.empty() ? std::string("a parked finger collides")
                                                         : Describe(hand_, report.pairs.front()));
@@ -618,7 +736,18 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
         continue;
       }
     }
-    // Preshape: back off every participating fingertip.
+    {
+      const FingerClearanceReport fc = checker_.CalcFingerClearance(f.q_touch);
+      if (fc.distance_m < request_.min_finger_clearance_m) {
+        *why = "at the contacts two fingers are closer than " +
+               Mm(request_.min_finger_clearance_m) + " mm (" + Describe(hand_, fc) + ")";
+        continue;
+      }
+      f.finger_clearance_m = fc.distance_m;
+    }
+    // Preshape: every participating fingertip sphere backs off from its touch point along the
+    // contact normal (tilted towards the palm only when the normal line is blocked) up to
+    // preshape_clearance_m, as far as the IK, the joint limits and the links allow.
     f.q_pre = f.q_touch;
     bool backed = true;
     for (int i = 0; i < n && backed; ++i) {
@@ -627,38 +756,52 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
       const Vector3d touch_H = X_HW * c.touch_W[static_cast<std::size_t>(i)];
       const Vector3d out_H = X_HW.linear() * c.normal_out_W[static_cast<std::size_t>(i)];
       double best_b = 0.0, best_t = 0.0;
+      std::string best_stop;
       HandVector best_q = f.q_touch;
-      for (double tilt : {30.0, 0.0, 50.0, 15.0}) {
+      const double target = request_.preshape_clearance_m;
+      for (double tilt : {0.0, 15.0, 30.0, 50.0}) {
         const Vector3d dir =
             (std::cos(tilt * kDeg) * out_H + std::sin(tilt * kDeg) * palm_H).normalized();
         HandVector q = f.q_pre;
         double reached_b = 0.0;
         HandVector reached_q = q;
+        std::string stop = "reached";
         int step = 0;
-        for (double b = kBackOffStep_m; b <= request_.max_back_off_m + 1e-9; b += kBackOffStep_m) {
+        const int steps = static_cast<int>(std::ceil(target / kBackOffStep_m - 1e-9));
+        for (int k = 1; k <= steps; ++k) {
+          const double b = std::min(target, k * kBackOffStep_m);
           const IkResult r = march_.SolveFinger(fi, touch_H + b * dir, q);
-          if (r.status != IkStatus::kConverged) break;
+          if (r.status != IkStatus::kConverged) {
+            stop = "joint limits";
+            break;
+          }
           const double jump =
               (r.q - q).segment(fg.first_coordinate, fg.num_coordinates).cwiseAbs().maxCoeff();
-          if (jump > request_.fingertip_paths.max_joint_jump_rad) break;
+          if (jump > request_.fingertip_paths.max_joint_jump_rad) {
+            stop = "an IK branch change";
+            break;
+          }
           q = r.q;
-          if (++step % 4 == 0 &&
+          if ((++step % 4 == 0 || k == steps) &&
               checker_.CheckCollision(q, f.X_WH, X_WO_, touching).in_collision()) {
+            stop = "a link meeting the object or the table";
             break;
           }
           reached_b = b;
           reached_q = q;
         }
-        while (reached_b > 0.0 &&
-               checker_.CheckCollision(reached_q, f.X_WH, X_WO_, touching).in_collision()) {
+        if (reached_b > 0.0 &&
+            checker_.CheckCollision(reached_q, f.X_WH, X_WO_, touching).in_collision()) {
           reached_b = 0.0;  // the last unchecked steps collided: give up this tilt
+          stop = "a link meeting the object or the table";
         }
         if (reached_b > best_b + 1e-9) {
           best_b = reached_b;
           best_t = tilt;
           best_q = reached_q;
+          best_stop = stop;
         }
-        if (best_b >= request_.max_back_off_m - 1e-9) break;
+        if (best_b >= target - 1e-9) break;
       }
       if (best_b < request_.min_back_off_m) {
         *why = "finger '" + fg.name + "' cannot back off " + Mm(request_.min_back_off_m) +
@@ -670,6 +813,16 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
           best_q.segment(fg.first_coordinate, fg.num_coordinates);
       f.back_off_m.push_back(best_b);
       f.tilt_deg.push_back(best_t);
+      f.back_off_limit.push_back(best_b >= target - 1e-9 ? "" : best_stop);
+    }
+    if (backed) {
+      const FingerClearanceReport fc = checker_.CalcFingerClearance(f.q_pre);
+      if (fc.distance_m < request_.min_finger_clearance_m) {
+        *why = "at the preshape two fingers are closer than " +
+               Mm(request_.min_finger_clearance_m) + " mm (" + Describe(hand_, fc) + ")";
+        continue;
+      }
+      f.finger_clearance_m = std::min(f.finger_clearance_m, fc.distance_m);
     }
     if (!backed) continue;
     // The preshaped hand at the grasp pose and along the arm's straight approach.
@@ -776,99 +929,6 @@ double FingertipForceLimit(const model::Hand& hand, model::HandKinematics& kin,
   }
   return limit;
 }
-
-}  // namespace
-
-std::string_view ToString(PlanStatus status) {
-  switch (status) {
-    case PlanStatus::kSolved:
-      return "solved";
-    case PlanStatus::kNoReachableGrasp:
-      return "no reachable grasp";
-    case PlanStatus::kObjectTooLarge:
-      return "object too large";
-    case PlanStatus::kObjectTooHeavy:
-      return "object too heavy";
-    case PlanStatus::kInvalidMesh:
-      return "invalid mesh";
-    case PlanStatus::kTimeout:
-      return "timeout";
-  }
-  return "unknown";
-}
-
-std::string_view ToString(FingerForm form) {
-  switch (form) {
-    case FingerForm::kAuto:
-      return "auto";
-    case FingerForm::kTwo:
-      return "2";
-    case FingerForm::kThree:
-      return "3";
-    case FingerForm::kFive:
-      return "5";
-  }
-  return "auto";
-}
-
-FingerForm FingerFormFromString(std::string_view text) {
-  for (FingerForm f :
-       {FingerForm::kAuto, FingerForm::kTwo, FingerForm::kThree, FingerForm::kFive}) {
-    if (text == ToString(f)) return f;
-  }
-  throw std::invalid_argument("finger form '" + std::string(text) +
-                              "': expected one of auto, 2, 3, 5");
-}
-
-std::string_view ToString(ApproachSide side) {
-  switch (side) {
-    case ApproachSide::kAuto:
-      return "auto";
-    case ApproachSide::kTop:
-      return "top";
-    case ApproachSide::kSide:
-      return "side";
-  }
-  return "auto";
-}
-
-ApproachSide ApproachSideFromString(std::string_view text) {
-  for (ApproachSide s : {ApproachSide::kAuto, ApproachSide::kTop, ApproachSide::kSide}) {
-    if (text == ToString(s)) return s;
-  }
-  throw std::invalid_argument("approach '" + std::string(text) +
-                              "': expected one of auto, top, side");
-}
-
-void PlanRequest::Validate() const {
-  if (friction) RequirePositive("friction", *friction);
-  if (!std::isfinite(max_opening_m) || max_opening_m < 0.0) {
-    throw std::invalid_argument("PlanRequest: max_opening_m = " + Num(max_opening_m) +
-                                " must be finite and non-negative (0: measured)");
-  }
-  springs.Validate();
-  fingertip_paths.Validate();
-  RequirePositive("ik_tolerance_m", ik_tolerance_m);
-  if (ik_tolerance_m > 0.001) {
-    throw std::invalid_argument("PlanRequest: ik_tolerance_m = " + Num(ik_tolerance_m) +
-                                " must be at most 0.001 (1 mm)");
-  }
-  RequirePositive("max_back_off_m", max_back_off_m);
-  RequirePositive("min_back_off_m", min_back_off_m);
-  if (min_back_off_m > max_back_off_m) {
-    throw std::invalid_argument("PlanRequest: min_back_off_m must not exceed max_back_off_m");
-  }
-  RequirePositive("arm_approach_distance_m", arm_approach_distance_m);
-  RequirePositive("arm_approach_duration_s", arm_approach_duration_s);
-  if (max_checked_candidates < 1 || feasible_candidates_compared < 1) {
-    throw std::invalid_argument(
-        "PlanRequest: max_checked_candidates and feasible_candidates_compared must be at least 1");
-  }
-  RequirePositive("timeout_s", timeout_s);
-  if (planner_version.empty()) throw std::invalid_argument("PlanRequest: planner_version is empty");
-}
-
-namespace {
 
 std::vector<Workspace> SampleWorkspaces(const model::Hand& hand) {
   model::HandKinematics kin(hand);
@@ -1063,15 +1123,22 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
   std::optional<Feasible> chosen;
   std::vector<int> chosen_fingers;
   std::string tried;
+  std::vector<std::pair<int, std::string>> failed_forms;  // finger count, why no plan
   for (int n : result.finger_form.order) {
     const std::vector<int> fingers = planner.FingerSet(n);
     const Matrix3d R_HG = planner.GraspFrame(fingers);
+    const std::map<std::string, int> rejections_before = planner.rejections();
+    const int budget =
+        request.fingers == FingerForm::kAuto
+            ? request.max_checked_candidates
+            : std::max(request.max_checked_candidates, request.requested_form_checked_candidates);
+    std::string form_tried;
     for (const std::string& approach : approaches) {
       const std::vector<Candidate> candidates = planner.Generate(fingers, approach, R_HG);
       std::vector<Feasible> feasible;
       int checked = 0;
       for (const Candidate& c : candidates) {
-        if (checked++ >= request.max_checked_candidates) break;
+        if (checked++ >= budget) break;
         if (planner.TimedOut()) break;
         std::string why;
         std::optional<Feasible> f = planner.Check(c, fingers, R_HG, &why);
@@ -1083,10 +1150,13 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
         feasible.push_back(std::move(*f));
         if (static_cast<int>(feasible.size()) >= request.feasible_candidates_compared) break;
       }
-      tried += (tried.empty() ? "" : "; ") + std::to_string(n) + "-finger " + approach + ": " +
-               std::to_string(candidates.size()) + " candidates, " +
-               std::to_string(std::min<int>(checked, static_cast<int>(candidates.size()))) +
-               " checked, " + std::to_string(feasible.size()) + " feasible";
+      const std::string line =
+          std::to_string(n) + "-finger " + approach + ": " + std::to_string(candidates.size()) +
+          " candidates, " +
+          std::to_string(std::min<int>(checked, static_cast<int>(candidates.size()))) +
+          " checked, " + std::to_string(feasible.size()) + " feasible";
+      tried += (tried.empty() ? "" : "; ") + line;
+      form_tried += (form_tried.empty() ? "" : "; ") + line;
       if (!feasible.empty()) {
         double best_rank = 0.0;
         for (const Feasible& f : feasible) best_rank = std::max(best_rank, f.c.rank);
@@ -1102,6 +1172,26 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
       if (planner.TimedOut()) break;
     }
     if (chosen || planner.TimedOut()) break;
+    // This form gave no plan: say so, with its most frequent rejection.
+    std::string top_why;
+    int top_count = 0;
+    for (const auto& [why, count] : planner.rejections()) {
+      const auto it = rejections_before.find(why);
+      const int here = count - (it == rejections_before.end() ? 0 : it->second);
+      if (here > top_count) {
+        top_count = here;
+        top_why = why;
+      }
+    }
+    failed_forms.emplace_back(n, form_tried.empty() ? std::string("no candidates") : form_tried);
+    if (top_count > 0) {
+      failed_forms.back().second +=
+          "; most often: " + top_why + " (" + std::to_string(top_count) + " x)";
+    }
+  }
+  for (const auto& [count, why] : failed_forms) {
+    result.fallbacks.push_back(std::to_string(count) + "-finger form: no reachable grasp (" + why +
+                               ")");
   }
   result.candidates_generated = planner.generated();
   result.candidates_checked = planner.checked();
@@ -1206,7 +1296,10 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
               << " mm apart at contact"
               << (v.norm() < safe ? " (inside l_safe: the spring pushes them apart there)" : "");
   }
-  plan.contact_detection = {sr.threshold_sigmas * sr.sensor_noise_N_m, 50.0, 0.005};
+  const TorqueSensing sensing = ResolveTorqueSensing(sr.torque_sensing, hand);
+  const bool sensor = sensing == TorqueSensing::kJointTorqueSensor;
+  const double noise = sensor ? sr.sensor_noise_N_m : sr.estimate_noise_N_m;
+  plan.contact_detection = {sr.threshold_sigmas * noise, 50.0, 0.005};
   double m_sum = 0.0;
   for (int i = 0; i < n; ++i) {
     const auto& path = plan.fingers[static_cast<std::size_t>(i)].approach_path;
@@ -1217,7 +1310,8 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
   const double m_tip = m_sum / n;
   plan.impedance = {sr.impedance_stiffness_N_per_m,
                     CalcDamping(sr.impedance_damping_ratio, sr.impedance_stiffness_N_per_m, m_tip)};
-  plan.torque_feedback = {1.5};
+  // Eq. 11 needs the measured joint torque: without torque sensors k_τ = 1 (no feedback).
+  plan.torque_feedback = {sensor ? 1.5 : 1.0};
   plan.completion = {0.005, 0.2};
   QualityConfig qc;
   qc.friction = planner.friction();
@@ -1229,6 +1323,8 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
   std::ostringstream why;
   why << n << "-finger precision grasp from " << (f.c.approach == "top" ? "above" : "the side")
       << " of '" << object.name << "'. Finger form: " << result.finger_form.reason << ". ";
+  for (const std::string& fallback : result.fallbacks) why << fallback << "; ";
+  if (!result.fallbacks.empty()) why << "fell back to " << n << " fingers. ";
   why << "Contacts by ray casting on the mesh, "
       << (f.c.approach == "top" ? "at yaw " : "approach yaw ") << Num(f.c.yaw_rad / kDeg, "%.0f")
       << " deg, " << Mm(f.c.height_m) << " mm above the table, "
@@ -1248,14 +1344,19 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
       << "tolerance: the object may shift " << Mm(f.cage_min_m)
       << " mm (worst of 8 directions, mean " << Mm(f.cage_mean_m)
       << " mm) before it meets a preshaped fingertip during the approach. ";
-  why << "IK residual " << Num(f.ik_residual_m * 1000, "%.2g") << " mm; preshape back-offs";
+  why << "IK residual " << Num(f.ik_residual_m * 1000, "%.2g") << " mm; preshape clearance "
+      << Mm(request.preshape_clearance_m) << " mm requested, fingertips start";
   for (int i = 0; i < n; ++i) {
-    why << " " << plan.fingers[static_cast<std::size_t>(i)].name << " "
-        << Mm(f.back_off_m[static_cast<std::size_t>(i)]) << " mm/"
-        << Num(f.tilt_deg[static_cast<std::size_t>(i)], "%.0f") << " deg";
+    const auto ii = static_cast<std::size_t>(i);
+    why << (i > 0 ? "," : "") << " " << plan.fingers[ii].name << " " << Mm(f.back_off_m[ii])
+        << " mm";
+    if (f.tilt_deg[ii] != 0.0) why << " at " << Num(f.tilt_deg[ii], "%.0f") << " deg to the palm";
+    if (!f.back_off_limit[ii].empty()) why << " (limited by " << f.back_off_limit[ii] << ")";
   }
-  why << ", opening " << Mm(f.opening_m) << " mm, clearance " << Mm(f.clearance_m)
-      << " mm (FCL, arm approach " << Mm(request.arm_approach_distance_m) << " mm checked); "
+  why << " from their contacts along the normals; finger-finger clearance "
+      << Mm(f.finger_clearance_m) << " mm; opening " << Mm(f.opening_m) << " mm, clearance "
+      << Mm(f.clearance_m) << " mm (FCL, arm approach " << Mm(request.arm_approach_distance_m)
+      << " mm checked); "
       << "fingertip paths: " << f.paths.message << ", " << Num(f.paths.duration_s) << " s. ";
   if (!f.parked.empty()) {
     why << "Parked:";
@@ -1269,9 +1370,12 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
     why << ". Collision springs K " << Num(sr.collision_stiffness_N_per_m)
         << " N/m, l_safe = 2 r + " << Mm(sr.collision_margin_m) << " mm: " << collision.str();
   }
-  why << ". Contact threshold " << Num(plan.contact_detection.threshold_N_m)
-      << " N m = " << Num(sr.threshold_sigmas) << " x sigma " << Num(sr.sensor_noise_N_m)
-      << " N m; impedance " << Num(plan.impedance.stiffness_N_per_m) << " N/m, D_c "
+  why << ". Torque sensing: " << ToString(sensing) << "; contact threshold "
+      << Num(plan.contact_detection.threshold_N_m) << " N m = " << Num(sr.threshold_sigmas)
+      << " x sigma " << Num(noise) << " N m"
+      << (sensor ? " (joint torque sensor noise)" : " (external-torque estimate noise)")
+      << ", torque feedback k_tau " << Num(plan.torque_feedback.k_tau) << "; impedance "
+      << Num(plan.impedance.stiffness_N_per_m) << " N/m, D_c "
       << Num(plan.impedance.damping_N_s_per_m) << " N s/m (zeta " << Num(sr.impedance_damping_ratio)
       << ", fingertip mass " << Num(m_tip * 1000) << " g).";
   plan.rationale = why.str();
@@ -1284,11 +1388,20 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
   result.cage_tolerance_m = f.cage_min_m;
   result.mean_cage_tolerance_m = f.cage_mean_m;
   result.preshape_opening_m = f.opening_m;
-  result.preshape_clearance_m = f.clearance_m;
+  result.preshape_hand_clearance_m = f.clearance_m;
+  result.fingertip_clearance_m = f.back_off_m;
+  result.fingertip_clearance_tilt_deg = f.tilt_deg;
+  result.fingertip_clearance_limit = f.back_off_limit;
+  result.finger_clearance_m = f.finger_clearance_m;
   result.straight_fingertip_paths = f.paths.straight;
   result.q_contact = f.q_touch;
-  return finish(PlanStatus::kSolved, std::to_string(n) + "-finger " + f.c.approach +
-                                         " grasp, epsilon " + Num(quality.epsilon) +
+  std::string fell_back;
+  if (!failed_forms.empty()) {
+    fell_back = " (fell back from the " + std::to_string(failed_forms.front().first) +
+                "-finger form: no reachable grasp)";
+  }
+  return finish(PlanStatus::kSolved, std::to_string(n) + "-finger " + f.c.approach + " grasp" +
+                                         fell_back + ", epsilon " + Num(quality.epsilon) +
                                          ", cage tolerance " + Mm(f.cage_min_m) + " mm (mean " +
                                          Mm(f.cage_mean_m) + " mm)");
 }

@@ -14,16 +14,26 @@
 ///     at a set of yaws and heights; each fingertip's contact is the first hit of a ray cast
 ///     from outside towards the grasp axis (top: azimuths about the vertical axis through the
 ///     centroid; side: fingers stacked vertically, closing horizontally) on the real surface.
+///     Four side-by-side fingers (5-finger form) also get arcs as tight as the fingertip
+///     spheres allow, the thumb 48 deg off the opposition on the index side (the
+///     tests/model/dlr_reach_test.cc set-up) and each next finger 4 or 8 mm higher, since at one
+///     height a distal link comes within 0.4 mm of the next fingertip on the φ50 mm bottle.
 ///     Candidates are ranked by the Ferrari–Canny ε (planner/quality.h; 2-finger grasps by the
-///     antipodality of the normals, their 6-D ε being 0).
+///     antipodality of the normals, their 6-D ε being 0); the checked ones alternate two of the
+///     0 / ±20 deg hand pitches and one of ±45 deg (the Allegro's short thumb needs −45).
 ///  4. Reachability: the hand base position is found on voxelised fingertip workspaces (each
 ///     touch point and a back-off point outside it inside every finger's workspace), then each
 ///     fingertip-sphere centre is put one sphere radius out along the contact normal by the
-///     damped-least-squares IK (planner/ik.h), residual ≤ ik_tolerance_m.
-///  5. Preshape: each fingertip backs off along its outward normal tilted towards the palm as
-///     far as the IK, the joint limits and the links allow (up to max_back_off_m); the other
-///     fingers are parked; the preshape must be free of the object and the table (FCL,
-///     planner/collision.h) at the grasp pose and along the arm's straight approach.
+///     damped-least-squares IK (planner/ik.h), residual ≤ ik_tolerance_m; a finger with more
+///     coordinates than 3 (the Allegro's) is solved from up to 12 nearby workspace samples, the
+///     first whose links stay free winning. The fingers must keep min_finger_clearance_m
+///     apart (FCL, HandCollisionChecker::CalcFingerClearance).
+///  5. Preshape: each fingertip backs off along its outward contact normal (tilted towards the
+///     palm only when that line is blocked) up to preshape_clearance_m, as far as the IK, the
+///     joint limits and the links allow, the achieved distance and what limited it reported;
+///     the other fingers are parked; the preshape must be free of the object and the table
+///     (FCL, planner/collision.h) at the grasp pose and along the arm's straight approach, and
+///     keep the finger clearance.
 ///  6. Fingertip paths preshape → contacts (planner/approach.h: straight lines or OMPL),
 ///     collision-checked densely and timed.
 ///  7. The fingertip cage's tolerance: the largest object shift in each of 8 directions
@@ -32,7 +42,12 @@
 ///     first feasible candidates by ε (normalised) + tolerance / 20 mm is chosen.
 ///  8. Springs (planner/springs.h): rest lengths from the grip force, damping from the paper's
 ///     values or a damping ratio and the fingertip effective masses, safe distances, contact
-///     threshold from the sensor noise.
+///     threshold from the noise of the hand's torque sensing (joint torque sensors or an
+///     external-torque estimate, SpringRequest::torque_sensing) and torque feedback k_τ 1.5
+///     with sensors, 1 without.
+/// With `auto`, finger forms are tried in FingerFormChoice::order; a form that gives no plan is
+/// named in PlanResult::fallbacks and in the rationale ("5-finger form: no reachable grasp
+/// (…); fell back to 3 fingers").
 /// Expected failures are PlanStatus values, never exceptions.
 
 #include <optional>
@@ -89,16 +104,28 @@ struct PlanRequest {
   ApproachConfig fingertip_paths;
   /// IK residual allowed at the contacts [m] (> 0, ≤ 0.001).
   double ik_tolerance_m{1e-4};
-  /// Longest preshape back-off of a fingertip from its touch point [m] (> 0).
-  double max_back_off_m{0.04};
-  /// Shortest acceptable back-off [m] (> 0, ≤ max_back_off_m).
+  /// Preshape opening: each fingertip sphere starts this far from its touch point [m] (> 0,
+  /// ≤ 0.1), along the contact normal, as far as the IK, the joint limits and the links allow
+  /// (tilted towards the palm by 15, 30 or 50 deg only when the normal line is blocked
+  /// earlier). The default 0.035 is the paper's: the hand opens 120 mm thumb–finger around the
+  /// φ30 mm glue stick, about 35 mm per side, so position errors along the fingertips' planned
+  /// paths are tolerated. The achieved value per finger is PlanResult::fingertip_clearance_m.
+  double preshape_clearance_m{0.035};
+  /// Shortest acceptable back-off [m] (> 0, ≤ preshape_clearance_m).
   double min_back_off_m{0.008};
+  /// Smallest distance between the links of two different fingers at the contacts and at the
+  /// preshape [m] (≥ 0, finite); the object and table checks do not cover self-collision.
+  double min_finger_clearance_m{0.003};
   /// The arm's straight approach to the grasp pose [m] (> 0) and its duration [s] (> 0).
   double arm_approach_distance_m{0.05};
   double arm_approach_duration_s{0.5};
   /// Candidates that get the full reachability / collision / path check (≥ 1), and how many
   /// feasible ones are compared by their cage tolerance before choosing (≥ 1).
-  int max_checked_candidates{32};
+  int max_checked_candidates{48};
+  /// The same budget when `fingers` names one form (not auto) [≥ 1]: that form is then the
+  /// only one tried, and its grasps may rank far down by ε (the 5-finger DLR/HIT II grasp of
+  /// the spray bottle is about the 800th of 900 candidates). The larger of the two is used.
+  int requested_form_checked_candidates{1000};
   int feasible_candidates_compared{3};
   /// Wall-clock budget [s] (> 0).
   double timeout_s{10.0};
@@ -142,13 +169,23 @@ struct PlanResult {
   std::optional<model::GraspPlan> plan;
   FingerFormChoice finger_form;
   /// Of the chosen grasp (0 without a plan):
-  std::string approach;                     ///< "top" or "side"
-  double epsilon{0.0};                      ///< also plan->quality.epsilon
-  double ik_residual_m{0.0};                ///< largest fingertip residual at the contacts
-  double cage_tolerance_m{0.0};             ///< smallest over the 8 directions
-  double mean_cage_tolerance_m{0.0};        ///< mean over the 8 directions
-  double preshape_opening_m{0.0};           ///< smallest thumb–finger distance, preshape
-  double preshape_clearance_m{0.0};         ///< hand to object / table, preshape
+  std::string approach;                   ///< "top" or "side"
+  double epsilon{0.0};                    ///< also plan->quality.epsilon
+  double ik_residual_m{0.0};              ///< largest fingertip residual at the contacts
+  double cage_tolerance_m{0.0};           ///< smallest over the 8 directions
+  double mean_cage_tolerance_m{0.0};      ///< mean over the 8 directions
+  double preshape_opening_m{0.0};         ///< smallest thumb–finger distance, preshape
+  double preshape_hand_clearance_m{0.0};  ///< hand to object / table, preshape (FCL)
+  /// Per plan finger: how far its fingertip sphere starts from its touch point [m] (the
+  /// achieved PlanRequest::preshape_clearance_m), the tilt of that line from the contact
+  /// normal towards the palm [deg], and what stopped it short ("" when it reached the request).
+  std::vector<double> fingertip_clearance_m;
+  std::vector<double> fingertip_clearance_tilt_deg;
+  std::vector<std::string> fingertip_clearance_limit;
+  double finger_clearance_m{0.0};  ///< smallest finger–finger distance, contacts and preshape
+  /// The finger forms tried before the chosen one, and why each gave no plan ("5-finger form:
+  /// no reachable grasp (…)"); empty when the first form was planned.
+  std::vector<std::string> fallbacks;
   bool straight_fingertip_paths{false};     ///< else OMPL's
   std::vector<double> effective_mass_kg;    ///< per thumb spring, along it
   std::vector<double> thumb_damping_ratio;  ///< the ratio the chosen damping amounts to

@@ -27,6 +27,33 @@ void RequireNonNegative(const char* field, double value) {
 
 }  // namespace
 
+std::string_view ToString(TorqueSensing sensing) {
+  switch (sensing) {
+    case TorqueSensing::kAuto:
+      return "auto";
+    case TorqueSensing::kJointTorqueSensor:
+      return "joint_torque_sensor";
+    case TorqueSensing::kExternalEstimate:
+      return "external_estimate";
+  }
+  return "auto";
+}
+
+TorqueSensing TorqueSensingFromString(std::string_view text) {
+  for (TorqueSensing s : {TorqueSensing::kAuto, TorqueSensing::kJointTorqueSensor,
+                          TorqueSensing::kExternalEstimate}) {
+    if (text == ToString(s)) return s;
+  }
+  throw std::invalid_argument("torque sensing '" + std::string(text) +
+                              "': expected one of auto, joint_torque_sensor, external_estimate");
+}
+
+TorqueSensing ResolveTorqueSensing(TorqueSensing sensing, const model::Hand& hand) {
+  if (sensing != TorqueSensing::kAuto) return sensing;
+  return hand.name() == "allegro-v4" ? TorqueSensing::kExternalEstimate
+                                     : TorqueSensing::kJointTorqueSensor;
+}
+
 void SpringRequest::Validate() const {
   RequirePositive("thumb_stiffness_N_per_m", thumb_stiffness_N_per_m);
   RequireNonNegative("thumb_damping_N_s_per_m", thumb_damping_N_s_per_m);
@@ -43,6 +70,7 @@ void SpringRequest::Validate() const {
     throw std::invalid_argument(s.str());
   }
   RequirePositive("sensor_noise_N_m", sensor_noise_N_m);
+  RequirePositive("estimate_noise_N_m", estimate_noise_N_m);
   RequirePositive("threshold_sigmas", threshold_sigmas);
   RequirePositive("impedance_stiffness_N_per_m", impedance_stiffness_N_per_m);
   RequirePositive("impedance_damping_ratio", impedance_damping_ratio);

@@ -16,12 +16,31 @@
 /// - Contact threshold: k_σ · σ, σ the torque-sensor noise.
 
 #include <optional>
+#include <string_view>
 
 #include "model/hand.h"
 #include "model/kinematics.h"
 #include "model/types.h"
 
 namespace vsg::planner {
+
+/// What the hand measures for contact detection; mirrors executor::TorqueKind (the planner
+/// may not depend on the executor), plus kAuto.
+enum class TorqueSensing {
+  kAuto,               ///< from the hand: see ResolveTorqueSensing
+  kJointTorqueSensor,  ///< joint torque sensors (the DLR/HIT II)
+  kExternalEstimate,   ///< an external-torque estimate from a momentum observer (the Allegro)
+};
+
+/// "auto", "joint_torque_sensor", "external_estimate" (executor::ToString(TorqueKind)'s names).
+std::string_view ToString(TorqueSensing sensing);
+/// The inverse of ToString. @throws std::invalid_argument naming the accepted values.
+TorqueSensing TorqueSensingFromString(std::string_view text);
+
+/// kAuto becomes kExternalEstimate for the built-in Allegro V4 (URDF robot name "allegro-v4":
+/// no joint torque sensors, shared/reference/hands.md) and kJointTorqueSensor for every other
+/// hand; other values are returned unchanged.
+TorqueSensing ResolveTorqueSensing(TorqueSensing sensing, const model::Hand& hand);
 
 /// What the spring choice is asked for. Stiffnesses and the safe distance are the paper's;
 /// the dampings and the detection threshold are the values the simulated 1 kHz loop is stable
@@ -52,6 +71,12 @@ struct SpringRequest {
   double grip_safety_factor{2.0};
   /// Torque-sensor noise σ [N·m] (> 0); DESIGN.md: 0.005.
   double sensor_noise_N_m{0.005};
+  /// How the hand senses torque (the threshold's σ and the torque feedback depend on it).
+  TorqueSensing torque_sensing{TorqueSensing::kAuto};
+  /// σ of an external-torque estimate [N·m] (> 0), used instead of sensor_noise_N_m without
+  /// torque sensors: 0.002 is the peak at rest of hardware/momentum_observer.h's estimate
+  /// (its standard deviation is 2.2e-4 N·m), so 5 × 0.002 = 0.01 N·m clears it.
+  double estimate_noise_N_m{0.002};
   /// Contact threshold = this × σ (> 0). 5σ with the detector's filter and minimum duration
   /// never fired in 3 s of noise and detects a fingertip force of about 0.5 N; 10σ needed ~1 N.
   double threshold_sigmas{5.0};

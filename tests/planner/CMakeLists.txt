@@ -18,3 +18,5 @@ vsg_add_test(planner_plan_command_test
 if(TARGET planner_plan_command_test)
   target_compile_definitions(planner_plan_command_test PRIVATE VSG_VERSION="${PROJECT_VERSION}")
 endif()
+vsg_add_test(planner_plan_form_test SOURCES plan_form_test.cc
+  LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::executor vsgrasp::model)

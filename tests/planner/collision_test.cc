@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <set>
@@ -478,6 +480,58 @@ TEST(HandCollisionCheckerTest, RejectsBadInputWithMessages) {
                                         fifth);
             }),
             "CollisionQuery: contact_fingers[4] is set but the hand has 4 fingers");
+}
+
+// The finger-finger clearance never exceeds the analytic gap between two fingertip spheres
+// (|c_a − c_b| − r_a − r_b), equals it when the closest pair it names is two fingertips, and is
+// 0 when two fingertip spheres overlap; random configurations from a fixed seed.
+TEST(HandCollisionCheckerTest, FingerClearanceBoundedBySphereGaps) {
+  const model::Hand hand = datasets::LoadHand("dlr-hit-ii").hand;
+  const model::Object glue = datasets::LoadObject("glue-stick").object;
+  const ObjectGeometry geometry(glue.mesh);
+  HandCollisionChecker checker(hand, geometry);
+  model::HandKinematics kin(hand);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  int sphere_pairs = 0, overlaps = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    model::HandVector q(hand.num_coordinates());
+    for (int k = 0; k < q.size(); ++k) {
+      q[k] = hand.lower_limits()[k] + u01(rng) * (hand.upper_limits()[k] - hand.lower_limits()[k]);
+    }
+    kin.Update(q);
+    double bound = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < hand.num_fingers(); ++a) {
+      for (int b = a + 1; b < hand.num_fingers(); ++b) {
+        const double gap = (kin.p_HS(a) - kin.p_HS(b)).norm() -
+                           hand.fingers()[static_cast<std::size_t>(a)].sphere_radius_m -
+                           hand.fingers()[static_cast<std::size_t>(b)].sphere_radius_m;
+        bound = std::min(bound, std::max(0.0, gap));
+      }
+    }
+    const FingerClearanceReport r = checker.CalcFingerClearance(q);
+    EXPECT_LE(r.distance_m, bound + 1e-9) << trial;
+    EXPECT_NE(r.a.finger, r.b.finger);
+    EXPECT_GE(r.a.finger, 0);
+    if (r.a.fingertip && r.b.fingertip) {
+      ++sphere_pairs;
+      EXPECT_NEAR(r.distance_m, bound, 1e-6) << trial;
+    }
+    if (bound == 0.0) {
+      ++overlaps;
+      EXPECT_EQ(r.distance_m, 0.0);
+    }
+  }
+  EXPECT_GT(sphere_pairs, 0);
+  std::printf("%d of 200 closest pairs are two fingertips, %d overlap\n", sphere_pairs, overlaps);
+  try {
+    (void)checker.CalcFingerClearance(model::HandVector::Zero(3));
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("HandCollisionChecker::CalcFingerClearance: q has 3"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -18,7 +18,9 @@
 #include "model/hand.h"
 #include "model/kinematics.h"
 
+#include "tests/expect_throws.h"
 #include "tests/malloc_counter.h"
+#include "tests/model/coupled_hand_urdf.h"
 
 namespace vsg::planner {
 namespace {
@@ -289,15 +291,7 @@ TEST(IkTest, SolveAllocatesNothing) {
 }
 #endif
 
-template <typename F>
-void ExpectThrowsWith(F&& f, const std::string& text) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception, expected one with: " << text;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-  }
-}
+using vsg::testing::ExpectThrowsWith;
 
 TEST(IkTest, RejectsBadInput) {
   const datasets::LoadedHand loaded = datasets::LoadHand("dlr-hit-ii");
@@ -349,35 +343,9 @@ TEST(IkTest, ConfigValidation) {
   EXPECT_EQ(ToString(IkStatus::kConverged), "converged");
 }
 
-// A two-finger hand whose thumb has a coupled joint with narrower limits than its actuated
-// joint: θ1 = 2 q0 with θ1 in [-0.5, 0.5] leaves q0 in [-0.25, 0.25].
-constexpr const char* kCoupledUrdf = R"(<?xml version="1.0"?>
-<robot name="coupled">
-  <link name="palm"><inertial><mass value="0.5"/><inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-3"/></inertial></link>
-  <joint name="thumb_j0" type="revolute"><parent link="palm"/><child link="thumb_a"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/>
-    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
-  <link name="thumb_a"><inertial><mass value="0.01"/><inertia ixx="1e-6" ixy="0" ixz="0" iyy="1e-6" iyz="0" izz="1e-6"/></inertial></link>
-  <joint name="thumb_j1" type="revolute"><parent link="thumb_a"/><child link="thumb_b"/>
-    <origin xyz="0 0 0.05" rpy="0 0 0"/><axis xyz="0 1 0"/>
-    <mimic joint="thumb_j0" multiplier="2" offset="0"/>
-    <limit lower="-0.5" upper="0.5" effort="1" velocity="1"/></joint>
-  <link name="thumb_b"><inertial><mass value="0.01"/><inertia ixx="1e-6" ixy="0" ixz="0" iyy="1e-6" iyz="0" izz="1e-6"/></inertial></link>
-  <joint name="thumb_tip_joint" type="fixed"><parent link="thumb_b"/><child link="thumb_tip"/>
-    <origin xyz="0 0 0.05" rpy="0 0 0"/></joint>
-  <link name="thumb_tip"><collision name="fingertip"><origin xyz="0 0 0"/><geometry><sphere radius="0.01"/></geometry></collision></link>
-  <joint name="index_j0" type="revolute"><parent link="palm"/><child link="index_a"/>
-    <origin xyz="0.1 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/>
-    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
-  <link name="index_a"><inertial><mass value="0.01"/><inertia ixx="1e-6" ixy="0" ixz="0" iyy="1e-6" iyz="0" izz="1e-6"/></inertial></link>
-  <joint name="index_tip_joint" type="fixed"><parent link="index_a"/><child link="index_tip"/>
-    <origin xyz="0 0 0.05" rpy="0 0 0"/></joint>
-  <link name="index_tip"><collision name="fingertip"><origin xyz="0 0 0"/><geometry><sphere radius="0.01"/></geometry></collision></link>
-</robot>
-)";
-
+// The coupled hand: θ1 = 2 q0 with θ1 in [-0.5, 0.5] leaves q0 in [-0.25, 0.25].
 TEST(IkTest, CoupledJointLimitsNarrowTheCoordinate) {
-  const model::Hand hand = model::Hand::FromUrdf(kCoupledUrdf, "coupled.urdf");
+  const model::Hand hand = model::Hand::FromUrdf(vsg::testing::kCoupledHandUrdf, "coupled.urdf");
   InverseKinematics ik(hand);
   const int k = *hand.FindCoordinate("thumb_j0");
   EXPECT_DOUBLE_EQ(ik.lower_limits()[k], -0.25);

@@ -128,5 +128,59 @@ TEST(PlanCommandTest, ParsesFlags) {
   EXPECT_THROW(app.parse(8, const_cast<char**>(argv)), CLI::ValidationError);
 }
 
+// --preshape-clearance-mm sets PlanRequest::preshape_clearance_m; the text states the request
+// and each fingertip's achieved start distance; `auto` says when and why it fell back.
+TEST(PlanCommandTest, PreshapeClearanceFlagAndFallbackAreReported) {
+  PlanOptions o;
+  o.timeout_s = 600.0;
+  o.hand = "dlr-hit-ii";
+  o.object = "glue-stick";
+  o.fingers = "3";
+  o.approach = "top";
+  o.preshape_clearance_mm = 20.0;
+  std::ostringstream out;
+  ASSERT_EQ(RunPlanCommand(o, out), kExitOk) << out.str();
+  EXPECT_NE(out.str().find("preshape clearance (requested 20.0 mm): thumb "), std::string::npos)
+      << out.str();
+  EXPECT_NE(out.str().find("preshape clearance 20.0 mm requested"), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("finger-finger clearance "), std::string::npos) << out.str();
+
+  o.preshape_clearance_mm = 0.0;
+  try {
+    (void)RunPlanCommand(o, out);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "--preshape-clearance-mm 0: must be in (0, 100] mm");
+  }
+
+  PlanOptions a;
+  a.timeout_s = 600.0;
+  a.hand = "dlr-hit-ii";
+  a.object = "spray-bottle";
+  a.approach = "top";
+  std::ostringstream auto_out;
+  ASSERT_EQ(RunPlanCommand(a, auto_out), kExitOk) << auto_out.str();
+  EXPECT_NE(auto_out.str().find("5 fingers spread the load"), std::string::npos);
+  EXPECT_NE(auto_out.str().find("\n  5-finger form: no reachable grasp (5-finger top: "),
+            std::string::npos)
+      << auto_out.str();
+  EXPECT_NE(auto_out.str().find("; fell back to 3 fingers\n"), std::string::npos) << auto_out.str();
+}
+
+// The command: `vsgrasp plan --hand dlr-hit-ii --object spray-bottle --fingers 5
+// --approach top` plans the paper's 5-finger grasp.
+TEST(PlanCommandTest, SprayBottleFiveFingersFromAbove) {
+  PlanOptions o;
+  o.timeout_s = 600.0;
+  o.hand = "dlr-hit-ii";
+  o.object = "spray-bottle";
+  o.fingers = "5";
+  o.approach = "top";
+  std::ostringstream out;
+  ASSERT_EQ(RunPlanCommand(o, out), kExitOk) << out.str();
+  EXPECT_NE(out.str().find("5-finger top grasp, epsilon "), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("collision spring ring-little"), std::string::npos) << out.str();
+}
+
 }  // namespace
 }  // namespace vsg::cli

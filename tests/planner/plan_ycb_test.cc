@@ -62,6 +62,30 @@ TEST(PlanTest, YcbMeshesGetAPlanOrAStatedStatus) {
           EXPECT_GT(r.plan->quality.epsilon, 0.0);
         }
       }
+      // A form tried first and not planned is named with its reason (the mustard bottle: 5
+      // fingers preferred, a 3-finger grasp returned).
+      if (r.status == PlanStatus::kSolved &&
+          static_cast<int>(r.plan->fingers.size()) != r.finger_form.order.front()) {
+        const std::string first =
+            std::to_string(r.finger_form.order.front()) + "-finger form: no reachable grasp (";
+        EXPECT_NE(r.plan->rationale.find(first), std::string::npos) << r.plan->rationale;
+        EXPECT_NE(r.plan->rationale.find("fell back to " + std::to_string(r.plan->fingers.size()) +
+                                         " fingers"),
+                  std::string::npos)
+            << r.plan->rationale;
+        EXPECT_NE(r.message.find("(fell back from the " +
+                                 std::to_string(r.finger_form.order.front()) + "-finger form"),
+                  std::string::npos)
+            << r.message;
+      }
+      if (entry.path().filename() == "006_mustard_bottle.ply" && std::string(h) == "dlr-hit-ii") {
+        ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+        EXPECT_EQ(r.finger_form.order.front(), 5);
+        EXPECT_NE(r.plan->rationale.find("5 fingers spread the load"), std::string::npos);
+        EXPECT_NE(r.plan->rationale.find("5-finger form: no reachable grasp (5-finger top: "),
+                  std::string::npos)
+            << r.plan->rationale;
+      }
       within_budget += r.cpu_s <= 1.0;
       too_large += r.status == PlanStatus::kObjectTooLarge;
       std::printf("%-12s %-24s %-20s %.3f s CPU  %s\n", h, entry.path().filename().c_str(),
@@ -70,11 +94,14 @@ TEST(PlanTest, YcbMeshesGetAPlanOrAStatedStatus) {
     std::printf("%s: %d of %d YCB meshes planned, %d within 1 s CPU\n", h, solved, total,
                 within_budget);
     EXPECT_EQ(total, 12);
-    // The DLR/HIT II: a plan, or "too large" for what is wider than it opens, for most meshes
-    // (measured: 6 plans and 2 too large of 12; the CPU times are printed, the budget itself is
-    // BM_PlanYcb's).
+    // The DLR/HIT II: a plan, or "too large" for what is wider than it opens (measured: 3-4
+    // plans and 2 too large of 12 with the 35 mm preshape clearance and the 3 mm finger-finger
+    // clearance; the CPU times are printed, the budget itself is BM_PlanYcb's).
     if (std::string(h) == "dlr-hit-ii") {
-      EXPECT_GE(solved + too_large, 7);
+      EXPECT_GE(solved + too_large, 5);
+    } else {
+      // The Allegro V4 (measured: 4 plans, 2 too large, 1 too heavy of 12).
+      EXPECT_GE(solved, 3);
     }
   }
 }

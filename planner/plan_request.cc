@@ -1,0 +1,131 @@
+// PlanRequest validation and the planner's enum names (planner/plan.h).
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "planner/plan.h"
+
+namespace vsg::planner {
+namespace {
+
+std::string Num(double v) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+void RequirePositive(const char* field, double value) {
+  if (!std::isfinite(value) || value <= 0.0) {
+    std::ostringstream s;
+    s << "PlanRequest: " << field << " = " << value << " must be finite and positive";
+    throw std::invalid_argument(s.str());
+  }
+}
+
+}  // namespace
+
+std::string_view ToString(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kSolved:
+      return "solved";
+    case PlanStatus::kNoReachableGrasp:
+      return "no reachable grasp";
+    case PlanStatus::kObjectTooLarge:
+      return "object too large";
+    case PlanStatus::kObjectTooHeavy:
+      return "object too heavy";
+    case PlanStatus::kInvalidMesh:
+      return "invalid mesh";
+    case PlanStatus::kTimeout:
+      return "timeout";
+  }
+  return "unknown";
+}
+
+std::string_view ToString(FingerForm form) {
+  switch (form) {
+    case FingerForm::kAuto:
+      return "auto";
+    case FingerForm::kTwo:
+      return "2";
+    case FingerForm::kThree:
+      return "3";
+    case FingerForm::kFive:
+      return "5";
+  }
+  return "auto";
+}
+
+FingerForm FingerFormFromString(std::string_view text) {
+  for (FingerForm f :
+       {FingerForm::kAuto, FingerForm::kTwo, FingerForm::kThree, FingerForm::kFive}) {
+    if (text == ToString(f)) return f;
+  }
+  throw std::invalid_argument("finger form '" + std::string(text) +
+                              "': expected one of auto, 2, 3, 5");
+}
+
+std::string_view ToString(ApproachSide side) {
+  switch (side) {
+    case ApproachSide::kAuto:
+      return "auto";
+    case ApproachSide::kTop:
+      return "top";
+    case ApproachSide::kSide:
+      return "side";
+  }
+  return "auto";
+}
+
+ApproachSide ApproachSideFromString(std::string_view text) {
+  for (ApproachSide s : {ApproachSide::kAuto, ApproachSide::kTop, ApproachSide::kSide}) {
+    if (text == ToString(s)) return s;
+  }
+  throw std::invalid_argument("approach '" + std::string(text) +
+                              "': expected one of auto, top, side");
+}
+
+void PlanRequest::Validate() const {
+  if (friction) RequirePositive("friction", *friction);
+  if (!std::isfinite(max_opening_m) || max_opening_m < 0.0) {
+    throw std::invalid_argument("PlanRequest: max_opening_m = " + Num(max_opening_m) +
+                                " must be finite and non-negative (0: measured)");
+  }
+  springs.Validate();
+  fingertip_paths.Validate();
+  RequirePositive("ik_tolerance_m", ik_tolerance_m);
+  if (ik_tolerance_m > 0.001) {
+    throw std::invalid_argument("PlanRequest: ik_tolerance_m = " + Num(ik_tolerance_m) +
+                                " must be at most 0.001 (1 mm)");
+  }
+  RequirePositive("preshape_clearance_m", preshape_clearance_m);
+  if (preshape_clearance_m > 0.1) {
+    throw std::invalid_argument("PlanRequest: preshape_clearance_m = " + Num(preshape_clearance_m) +
+                                " must be at most 0.1 (100 mm)");
+  }
+  RequirePositive("min_back_off_m", min_back_off_m);
+  if (min_back_off_m > preshape_clearance_m) {
+    throw std::invalid_argument(
+        "PlanRequest: min_back_off_m = " + Num(min_back_off_m) +
+        " must not exceed preshape_clearance_m = " + Num(preshape_clearance_m));
+  }
+  if (!std::isfinite(min_finger_clearance_m) || min_finger_clearance_m < 0.0) {
+    throw std::invalid_argument("PlanRequest: min_finger_clearance_m = " +
+                                Num(min_finger_clearance_m) + " must be finite and non-negative");
+  }
+  RequirePositive("arm_approach_distance_m", arm_approach_distance_m);
+  RequirePositive("arm_approach_duration_s", arm_approach_duration_s);
+  if (max_checked_candidates < 1 || feasible_candidates_compared < 1 ||
+      requested_form_checked_candidates < 1) {
+    throw std::invalid_argument(
+        "PlanRequest: max_checked_candidates, requested_form_checked_candidates and "
+        "feasible_candidates_compared must be at least 1");
+  }
+  RequirePositive("timeout_s", timeout_s);
+  if (planner_version.empty()) throw std::invalid_argument("PlanRequest: planner_version is empty");
+}
+
+}  // namespace vsg::planner
