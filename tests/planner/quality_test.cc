@@ -5,10 +5,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -16,37 +13,7 @@
 #include <thread>
 #include <vector>
 
-// Every operator new of this test program is counted (GraspQualityAllocation). Eigen's dynamic
-// matrices call malloc directly and are not counted; the ε path uses fixed sizes only.
-namespace {
-std::atomic<long> g_new_calls{0};
-
-void* CountedNew(std::size_t size) {
-  g_new_calls.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-
-void* CountedAlignedNew(std::size_t size, std::align_val_t alignment) {
-  g_new_calls.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(alignment);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-}  // namespace
-
-void* operator new(std::size_t size) { return CountedNew(size); }
-void* operator new[](std::size_t size) { return CountedNew(size); }
-void* operator new(std::size_t size, std::align_val_t a) { return CountedAlignedNew(size, a); }
-void* operator new[](std::size_t size, std::align_val_t a) { return CountedAlignedNew(size, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#include "tests/malloc_counter.h"
 
 namespace vsg::planner {
 namespace {
@@ -590,6 +557,7 @@ TEST(GraspQualityFriction, MonotoneInFriction) {
 // workspace has grown, and gives CalcGraspQuality's ε and force closure. The counter is checked
 // to see allocations (a `new` and CalcGraspQuality's convention string are counted).
 TEST(GraspQualityAllocation, CalcEpsilonAllocatesNothingAfterWarmUp) {
+  if (!VSG_COUNT_MALLOC) GTEST_SKIP() << "heap counting is off under AddressSanitizer";
   std::mt19937_64 rng(4242);
   std::normal_distribution<double> gauss;
   const double r = 0.05;
@@ -617,19 +585,20 @@ TEST(GraspQualityAllocation, CalcEpsilonAllocatesNothingAfterWarmUp) {
   EXPECT_GT(force_closure, 5);
   EXPECT_LT(force_closure, 59);
 
-  const long before = g_new_calls.load();
+  const long before = vsg::testing::MallocCalls();
   double sum = 0.0;
   for (const auto& contacts : grasps) sum += CalcEpsilon(contacts, config).epsilon;
-  const long during = g_new_calls.load() - before;
+  const long during = vsg::testing::MallocCalls() - before;
   EXPECT_EQ(during, 0);
   EXPECT_GT(sum, 0.0);
 
-  const long probe = g_new_calls.load();
-  delete new double(sum);  // NOLINT: the counter must see this
-  EXPECT_EQ(g_new_calls.load() - probe, 1);
-  const long string_copy = g_new_calls.load();
+  const long probe = vsg::testing::MallocCalls();
+  double* volatile probe_allocation = new double(sum);  // volatile: not elided
+  delete probe_allocation;
+  EXPECT_EQ(vsg::testing::MallocCalls() - probe, 1);
+  const long string_copy = vsg::testing::MallocCalls();
   EXPECT_GT(CalcGraspQuality(grasps[0], config).convention.size(), 100u);
-  EXPECT_GE(g_new_calls.load() - string_copy, 1);
+  EXPECT_GE(vsg::testing::MallocCalls() - string_copy, 1);
 }
 
 // Each thread has its own workspace: concurrent evaluations give the serial results.
