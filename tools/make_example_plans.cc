@@ -19,31 +19,33 @@
 //     face (deepest first); a placement counts when every touching finger (its sphere centre one
 //     sphere radius out along the normal) is reachable by planner IK at least kMinJointMargin_deg
 //     from its joint limits and its links (not the touching sphere) do not enter the object.
-//  3. Preshape: each participating fingertip sphere backs off from its touch point along a
-//     straight line in the vertical plane of the outward normal, tilted at most ±45° from the
-//     horizontal. For each tilt the farthest back-off (1 mm steps, IK continued point by point)
-//     whose whole segment stays within the joint limits, keeps the links out of the object and
-//     the table, and whose end clears the object while the arm descends is found. The tilts and
-//     distances that open the smallest thumb–finger distance most (up to the paper's 120 mm)
-//     are chosen, and the placement with the widest such opening wins. The approach path runs
-//     along the segment: 5 points over 0.8 s with a smooth (3u² − 2u³) timing.
+//  3. Preshape: each participating finger opens in joint space from its touch configuration
+//     towards straight (every flexion coordinate at its lower limit, the abduction kept), in
+//     2 % steps, as far as its links stay clear of the object and the table on the way back,
+//     its fingertip sphere stays clear of the object until the last tenth of the way, and the
+//     opened finger clears the object while the arm descends. The openings are then scaled
+//     back by one common factor until the smallest thumb-finger distance is at most the
+//     paper's 120 mm, and the placement with the widest such opening wins. The approach path
+//     is the fingertip sphere centre along that joint interpolation (9 points over 1.6 s,
+//     smooth 3u² − 2u³ timing): a curling finger's tip moves inwards and up, so the index and
+//     middle come from 30–45 mm under the contact height (this hand cannot back off
+//     horizontally at the contact height by more than 4–12 mm, its workspace ends there).
 //  4. Non-participating fingers are parked straight-open (flexion at the lower limits), abducted
 //     away from the object; the whole hand is checked against the object, the table and itself.
 //  5. Springs: thumb springs 220 N/m (paper §4), rest length = thumb–finger sphere centre
 //     distance at the touch points − 10 mm, so each squeezes with about 2.2 N; collision springs
 //     160 N/m, safe distance 0.03 m (paper §4). Damping is NOT the paper's 100 / 80 N·s/m but
-//     5 / 4 N·s/m (same ratio), for stability; see kThumbSpringDamping_N_s_per_m.
+//     5 / 4 N·s/m (same ratio), for stability; see kThumbSpringDamping_N_s_per_m. The thumb
+//     springs engage at 0.05 m/s (kSpringEngageSpeed_m_per_s).
 //  6. Quality: planner::CalcGraspQuality of the planned contacts (μ of the object, 8-edge
 //     pyramids, ρ = largest distance of the surface from the centre of mass).
 //
 // The DLR/HIT II model limits all of this: its thumb points mostly along +z_H and meets the
-// flexed fingers only near z_H = 0.17 m, so the glue-stick preshapes open to about 75 mm, not the
-// paper's 120 mm (the fully open hand spans 120 mm, but not at the contact height). The 5-finger
-// spray-bottle set-up of tests/model/dlr_reach_test.cc (thumb at azimuth 56°, fingers at 135 169
-// 204 240° or 130 169 204 240°, contacts 30 mm under the top) finds placements (axis at (77, 2)
-// mm in H, z_H 168 mm, joint margin 1.5°) and preshape openings of 82–120 mm, but its preshape
-// fails the 3 mm finger–finger clearance (index_link3 vs middle_tip 0.1 mm, or ring_tip vs
-// little_link3 1.3 mm), so no 5-finger set-up is written yet.
+// flexed fingers only near z_H = 0.17 m, where the fingers' workspace ends, so a preshape that
+// backs off horizontally at the contact height opens only to about 75 mm (generator version 2);
+// the joint-space opening reaches the paper's 120 mm at the price of fingertips that rise to the
+// contact height. The 5-finger spray-bottle set-up is written by `vsgrasp plan` (planner/), not
+// here: with this generator's fixed azimuths its preshape fails the 3 mm finger–finger clearance.
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -76,7 +78,7 @@ using Eigen::Isometry3d;
 using Eigen::Vector3d;
 using vsg::model::HandVector;
 
-constexpr char kGeneratorVersion[] = "vsgrasp tools/make_example_plans 2";
+constexpr char kGeneratorVersion[] = "vsgrasp tools/make_example_plans 3";
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 // Paper §4 (Chen, Ott and Lii) and the numbers.
@@ -91,6 +93,10 @@ constexpr double kThumbSpringStiffness_N_per_m = 220.0;
 // all n − 1 springs). Measured on the 3-finger glue-stick grasp: 10 N·s/m is stable, 20 N·s/m
 // is not. 5 N·s/m (damping ratio 0.8–0.9 for that mass) keeps a factor 2 margin to that limit; the collision springs keep the paper's ratio 80 / 100.
 constexpr double kThumbSpringDamping_N_s_per_m = 5.0;
+// Bumpless engagement of the thumb springs (executor::SpringConfig::engage_speed_m_per_s): the
+// rest length starts at the thumb-finger distance of the first contact and closes at this speed,
+// the gentle closing the paper's heavy damping gives the real hand.
+constexpr double kSpringEngageSpeed_m_per_s = 0.05;
 constexpr double kCollisionSpringStiffness_N_per_m = 160.0;
 constexpr double kCollisionSpringDamping_N_s_per_m = 4.0;
 // Contact detection on |τ_ext| at 5× the 0.005 N·m sensor noise σ after a 50 Hz low-pass
@@ -111,14 +117,16 @@ constexpr double kTouchClearance_m = 0.0;
 constexpr double kPreshapeClearance_m = 0.003;  // the whole preshaped hand during the descent
 constexpr double kTableClearance_m = 0.010;     // any collision shape vs the table top
 constexpr double kMinFingerGap_m = 0.003;       // between the collision shapes of two fingers
-constexpr double kPathDuration_s = 0.8;         // fingertip approach duration
-constexpr int kPathPoints = 5;
-constexpr double kMaxBackOff_m = 0.080;  // longest preshape back-off searched
-constexpr double kBackOffStep_m = 0.001;
-constexpr double kMaxTilt_deg = 45.0;
+// Fingertip approach duration. The paper gives no speed; the closing speed sets how far the
+// first finger pushes the object before its contact is detected (the glue stick, 40 g, slides
+// under about 0.2 N, about what the 0.025 N·m threshold needs at the fingertip). Measured on the
+// 3-finger glue-stick plan, 9 x 9 cells of 10 mm, seed 1: 0.8 s → adaptive 14 cells, non-adaptive
+// 16; 1.6 s → 17 vs 13; 2.4 s → 17 vs 14.
+constexpr double kPathDuration_s = 1.6;
+constexpr int kPathPoints = 9;
 constexpr double kArmDescent_m = 0.05;  // the arm's approach from above
-constexpr double kTiltStep_deg = 5.0;
-constexpr double kMaxJointJump_rad = 0.15;   // between IK solutions 1 mm apart on a path
+constexpr int kOpenSteps = 50;       // joint-space opening searched in 2 % steps
+constexpr int kOpenCheckSteps = 40;  // checks along the way back to the touch configuration
 constexpr double kMinJointMargin_deg = 1.0;  // at the touch configurations
 
 // One example set-up. Azimuths are about the object axis in H, 0 = +x_H (towards the thumb).
@@ -363,16 +371,6 @@ bool Reached(const vsg::planner::IkResult& r) {
   return r.status == vsg::planner::IkStatus::kConverged;
 }
 
-// A candidate preshape of one finger: the sphere centre backs off from the touch point by
-// back_off_m along direction.
-struct BackOff {
-  double tilt_deg{0.0};
-  double back_off_m{0.0};
-  Vector3d direction_H{Vector3d::Zero()};
-  Vector3d p_pre_H{Vector3d::Zero()};
-  HandVector q;  // IK solution at p_pre_H on the branch continued from the touch configuration
-};
-
 // Where the object axis is in H, how deep under the top face the contacts are, and the IK
 // solutions of the touching fingers.
 struct Placement {
@@ -388,8 +386,11 @@ struct FingerPlan {
   Vector3d normal_H{Vector3d::Zero()};  // inward
   Vector3d touch_H{Vector3d::Zero()};   // sphere centre when touching
   HandVector q_touch;
-  std::vector<BackOff> candidates;
-  BackOff chosen;
+  // Joint-space opening (the preshape method since generator version 3): the preshape is
+  // q_touch + alpha (q_open - q_touch), q_open = the touch configuration with every flexion
+  // coordinate at its lower limit (straight), and the approach runs back along that line.
+  double alpha{0.0};
+  HandVector q_pre;
 };
 
 class Generator {
@@ -420,11 +421,12 @@ class Generator {
   Isometry3d HandPoseFor(const Vector3d& p_HO) const;
   void PlaceContacts(std::ostream& log);
   void ApplyPlacement(const Placement& placement);
-  bool FindBackOffs(FingerPlan* fp, std::ostream* log);
-  double ChoosePreshape(std::ostream* log);
+  HandVector OpenConfig(const FingerPlan& fp, double alpha) const;
+  bool OpenFinger(FingerPlan* fp, std::ostream* log);
+  double ChooseOpenPreshape(std::ostream* log);
   void ParkOtherFingers(std::ostream& log);
   void CheckClearances(std::ostream& log);
-  std::vector<vsg::model::PathPoint> Path(const FingerPlan& fp) const;
+  std::vector<vsg::model::PathPoint> Path(const FingerPlan& fp);
 
   const SetUp& setup_;
   vsg::datasets::LoadedHand hand_;
@@ -551,112 +553,113 @@ void Generator::ApplyPlacement(const Placement& placement) {
     fp.contact_H = RoundTo(Vector3d(axis + radius() * radial), kPerMetre);
     fp.touch_H = fp.contact_H - hand().fingers()[fp.index].sphere_radius_m * fp.normal_H;
     fp.q_touch = placement.q_touch[i];
-    fp.candidates.clear();
   }
 }
 
-bool Generator::FindBackOffs(FingerPlan* fp, std::ostream* log) {
-  const Vector3d outward = -fp->normal_H;
-  std::ostringstream summary;
-  for (double tilt = -kMaxTilt_deg; tilt <= kMaxTilt_deg + 1e-9; tilt += kTiltStep_deg) {
-    const Vector3d dir =
-        std::cos(tilt * kDeg) * outward + std::sin(tilt * kDeg) * Vector3d::UnitZ();
-    HandVector q = fp->q_touch;
-    const char* stop = "";
-    double reached = 0.0;
-    for (double s = kBackOffStep_m; s <= kMaxBackOff_m + 1e-9; s += kBackOffStep_m) {
-      const Vector3d p = RoundTo(Vector3d(fp->touch_H + s * dir), kPerMetre);
-      const vsg::planner::IkResult res = ik_.SolveFinger(fp->index, p, q);
-      if (!Reached(res)) {
-        stop = "L";
-        break;
-      }
-      const vsg::model::Finger& f = hand().fingers()[fp->index];
-      const double jump =
-          (res.q - q).segment(f.first_coordinate, f.num_coordinates).cwiseAbs().maxCoeff();
-      if (jump > kMaxJointJump_rad) {  // the IK jumped to another branch: not a path
-        stop = "J";
-        break;
-      }
-      const EnvironmentClearance along =
-          scene_.ToEnvironment(res.q, X_WH_, {fp->index}, false, /*skip_fingertips=*/true);
-      if (!along.Ok(kTouchClearance_m)) {
-        stop = "C";
-        break;
-      }
-      q = res.q;
-      reached = s;
-      // The preshape must also stay clear while the arm descends onto the object.
-      bool clear = true;
-      for (double up = 0.0; up <= kArmDescent_m + 1e-9 && clear; up += 0.005) {
-        Isometry3d X_WH = X_WH_;
-        X_WH.translation().z() += up;
-        clear = scene_.ToEnvironment(q, X_WH, {fp->index}, false, false).Ok(kPreshapeClearance_m);
-      }
-      if (clear) fp->candidates.push_back({tilt, s, dir, p, q});
-    }
-    summary << " " << tilt << ":" << Mm(reached) << stop;
+HandVector Generator::OpenConfig(const FingerPlan& fp, double alpha) const {
+  const vsg::model::Finger& f = hand().fingers()[fp.index];
+  HandVector q = fp.q_touch;
+  for (int k = f.first_coordinate + 1; k < f.first_coordinate + f.num_coordinates; ++k) {
+    q[k] = fp.q_touch[k] + alpha * (ik_.lower_limits()[k] - fp.q_touch[k]);
   }
-  if (log) {
-    *log << "  " << hand().fingers()[fp->index].name
-         << " back-off per tilt [deg: mm, stopped by L joint limits, C clearance, J IK branch]:"
-         << summary.str() << "\n";
-  }
-  return !fp->candidates.empty();
+  return q;
 }
 
-double Generator::ChoosePreshape(std::ostream* log) {
-  for (FingerPlan& fp : fingers_) {
-    if (!FindBackOffs(&fp, log)) return -1.0;
-  }
-  // For every thumb candidate each finger takes the candidate farthest from it (up to the
-  // target opening; ties: the shorter back-off); the thumb candidate with the largest smallest
-  // thumb–finger distance wins (ties: the shorter back-off). Candidates are visited in a fixed
-  // order, so the choice is deterministic.
-  FingerPlan& thumb = fingers_[0];
-  double best = -1.0;
-  for (const BackOff& t : thumb.candidates) {
-    double smallest = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 1; i < fingers_.size(); ++i) {
-      double d_best = -1.0;
-      for (const BackOff& c : fingers_[i].candidates) {
-        d_best = std::max(d_best, std::min((t.p_pre_H - c.p_pre_H).norm(), kTargetOpening_m));
-      }
-      smallest = std::min(smallest, d_best);
-    }
-    if (smallest > best + 1e-12) {
-      best = smallest;
-      thumb.chosen = t;
-    }
-  }
-  for (std::size_t i = 1; i < fingers_.size(); ++i) {
-    double d_best = -1.0;
-    for (const BackOff& c : fingers_[i].candidates) {
-      const double d = std::min((thumb.chosen.p_pre_H - c.p_pre_H).norm(), kTargetOpening_m);
-      if (d > d_best + 1e-12) {
-        d_best = d;
-        fingers_[i].chosen = c;
+bool Generator::OpenFinger(FingerPlan* fp, std::ostream* log) {
+  const vsg::model::Finger& f = hand().fingers()[fp->index];
+  const double r_s = f.sphere_radius_m;
+  const char* stop = "none";
+  for (int step = kOpenSteps; step >= 0; --step) {
+    const double alpha = static_cast<double>(step) / kOpenSteps;
+    bool ok = true;
+    // The way back to the touch configuration: links clear of the object and the table, the
+    // fingertip sphere clear of the object until the last tenth of the path.
+    for (int k = 0; k <= kOpenCheckSteps && ok; ++k) {
+      const double u = static_cast<double>(k) / kOpenCheckSteps;
+      const HandVector q = OpenConfig(*fp, alpha * (1.0 - u));
+      ok = scene_.ToEnvironment(q, X_WH_, {fp->index}, false, true).Ok(kTouchClearance_m);
+      if (!ok) stop = "C";
+      if (ok && u < 0.9) {
+        const Vector3d p = ik_.CalcSphereCentre(fp->index, q);
+        const double gap = std::hypot(p.x() - p_HO_.x(), p.y() - p_HO_.y()) - radius() - r_s;
+        const bool above = p.z() < p_HO_.z() - height() / 2 - r_s;  // z_H points down
+        ok = above || gap > 0.0;
+        if (!ok) stop = "T";
       }
     }
+    // The preshape stays clear while the arm descends onto the object.
+    const HandVector q_pre = OpenConfig(*fp, alpha);
+    for (double up = 0.0; up <= kArmDescent_m + 1e-9 && ok; up += 0.005) {
+      Isometry3d X_WH = X_WH_;
+      X_WH.translation().z() += up;
+      ok = scene_.ToEnvironment(q_pre, X_WH, {fp->index}, false, false).Ok(kPreshapeClearance_m);
+      if (!ok) stop = "D";
+    }
+    if (ok) {
+      fp->alpha = alpha;
+      fp->q_pre = q_pre;
+      if (log) {
+        *log << "  " << f.name << ": opened " << 100.0 * alpha << " % of the way to straight";
+        if (step < kOpenSteps) *log << " (further: " << stop << ")";
+        *log << "\n";
+      }
+      return true;
+    }
   }
-  opening_m_ = best;
-  // The preshape configuration: IK of every participating finger at its back-off point, seeded
-  // from its touch configuration (the path was continued from there).
+  return false;
+}
+
+double Generator::ChooseOpenPreshape(std::ostream* log) {
   q_preshape_ = (ik_.lower_limits() + ik_.upper_limits()) / 2;
   for (FingerPlan& fp : fingers_) {
+    if (!OpenFinger(&fp, log)) return -1.0;
     const vsg::model::Finger& f = hand().fingers()[fp.index];
     q_preshape_.segment(f.first_coordinate, f.num_coordinates) =
-        fp.chosen.q.segment(f.first_coordinate, f.num_coordinates);
-    if (log) {
-      *log << "  " << f.name << ": preshape " << Mm(fp.chosen.back_off_m) << " mm back, tilted "
-           << fp.chosen.tilt_deg << " deg (" << fp.candidates.size() << " feasible back-offs)\n";
+        fp.q_pre.segment(f.first_coordinate, f.num_coordinates);
+  }
+  // No wider than the paper's opening: every finger's opening is scaled back by one common
+  // factor (2 % steps) until the smallest thumb-finger distance is at most kTargetOpening_m.
+  auto smallest_distance = [&] {
+    double d = std::numeric_limits<double>::infinity();
+    const Vector3d t = ik_.CalcSphereCentre(fingers_[0].index, fingers_[0].q_pre);
+    for (std::size_t i = 1; i < fingers_.size(); ++i) {
+      d = std::min(d, (t - ik_.CalcSphereCentre(fingers_[i].index, fingers_[i].q_pre)).norm());
+    }
+    return d;
+  };
+  const std::vector<double> alpha_max = [&] {
+    std::vector<double> a;
+    for (const FingerPlan& fp : fingers_) a.push_back(fp.alpha);
+    return a;
+  }();
+  for (int step = kOpenSteps; step > 0 && smallest_distance() > kTargetOpening_m; --step) {
+    for (std::size_t i = 0; i < fingers_.size(); ++i) {
+      FingerPlan& fp = fingers_[i];
+      fp.alpha = alpha_max[i] * (step - 1) / kOpenSteps;
+      fp.q_pre = OpenConfig(fp, fp.alpha);
+      const vsg::model::Finger& f = hand().fingers()[fp.index];
+      q_preshape_.segment(f.first_coordinate, f.num_coordinates) =
+          fp.q_pre.segment(f.first_coordinate, f.num_coordinates);
     }
   }
-  for (std::size_t i = 1; i < fingers_.size() && log; ++i) {
-    *log << "  thumb-" << hand().fingers()[fingers_[i].index].name << " preshape distance "
-         << Mm((thumb.chosen.p_pre_H - fingers_[i].chosen.p_pre_H).norm()) << " mm\n";
+  if (log) {
+    for (const FingerPlan& fp : fingers_) {
+      *log << "  " << hand().fingers()[fp.index].name << ": preshape at " << 100.0 * fp.alpha
+           << " % of the way to straight\n";
+    }
   }
-  return opening_m_;
+  double smallest = std::numeric_limits<double>::infinity();
+  const Vector3d thumb = ik_.CalcSphereCentre(fingers_[0].index, fingers_[0].q_pre);
+  for (std::size_t i = 1; i < fingers_.size(); ++i) {
+    const Vector3d p = ik_.CalcSphereCentre(fingers_[i].index, fingers_[i].q_pre);
+    smallest = std::min(smallest, (thumb - p).norm());
+    if (log) {
+      *log << "  thumb-" << hand().fingers()[fingers_[i].index].name << " preshape distance "
+           << Mm((thumb - p).norm()) << " mm\n";
+    }
+  }
+  opening_m_ = smallest;
+  return smallest;
 }
 
 void Generator::ParkOtherFingers(std::ostream& log) {
@@ -688,16 +691,14 @@ void Generator::ParkOtherFingers(std::ostream& log) {
   }
 }
 
-std::vector<vsg::model::PathPoint> Generator::Path(const FingerPlan& fp) const {
+std::vector<vsg::model::PathPoint> Generator::Path(const FingerPlan& fp) {
   std::vector<vsg::model::PathPoint> path;
   for (int k = 0; k < kPathPoints; ++k) {
     const double u = static_cast<double>(k) / (kPathPoints - 1);
     const double s = u * u * (3.0 - 2.0 * u);  // smooth start and stop
-    const Vector3d p =
-        k == 0 ? fp.chosen.p_pre_H
-               : (k == kPathPoints - 1
-                      ? fp.touch_H
-                      : Vector3d(fp.chosen.p_pre_H + s * (fp.touch_H - fp.chosen.p_pre_H)));
+    const Vector3d p = k == kPathPoints - 1
+                           ? fp.touch_H
+                           : ik_.CalcSphereCentre(fp.index, OpenConfig(fp, fp.alpha * (1.0 - s)));
     path.push_back({RoundTo(u * kPathDuration_s, 1e6), RoundTo(p, kPerMetre)});
   }
   return path;
@@ -723,14 +724,10 @@ void Generator::CheckClearances(std::ostream& log) {
   const int steps = 40;
   for (int k = 0; k <= steps; ++k) {
     for (const FingerPlan& fp : fingers_) {
-      const Vector3d p =
-          fp.chosen.p_pre_H + (static_cast<double>(k) / steps) * (fp.touch_H - fp.chosen.p_pre_H);
-      const vsg::planner::IkResult res = ik_.SolveFinger(fp.index, p, q);
-      if (!Reached(res)) {
-        Fail("the approach path of finger " + hand().fingers()[fp.index].name +
-             " leaves the workspace");
-      }
-      q = res.q;
+      const vsg::model::Finger& f = hand().fingers()[fp.index];
+      const HandVector qf = OpenConfig(fp, fp.alpha * (1.0 - static_cast<double>(k) / steps));
+      q.segment(f.first_coordinate, f.num_coordinates) =
+          qf.segment(f.first_coordinate, f.num_coordinates);
     }
     std::vector<int> others;
     for (int f : all) {
@@ -775,7 +772,7 @@ vsg::model::GraspPlan Generator::Make(std::ostream& log) {
   std::size_t best_index = 0;
   for (std::size_t i = 0; i < placements_.size(); ++i) {
     ApplyPlacement(placements_[i]);
-    const double opening = ChoosePreshape(nullptr);
+    const double opening = ChooseOpenPreshape(nullptr);
     if (opening > best + 1e-9) {
       best = opening;
       best_index = i;
@@ -788,7 +785,7 @@ vsg::model::GraspPlan Generator::Make(std::ostream& log) {
       << ") mm, contact height z_H " << Mm(placement.axis_H.z()) << " mm, " << Mm(placement.depth_m)
       << " mm under the top; smallest joint margin at the touch "
       << "configurations " << Deg(placement.margin_rad) << " deg\n";
-  ChoosePreshape(&log);
+  ChooseOpenPreshape(&log);
   ParkOtherFingers(log);
   CheckClearances(log);
 
@@ -818,7 +815,8 @@ vsg::model::GraspPlan Generator::Make(std::ostream& log) {
     const double d = (fingers_[0].touch_H - fingers_[i].touch_H).norm();
     const double rest = RoundTo(d - kSqueeze_m, 1e4);
     plan.thumb_springs.push_back({hand().fingers()[fingers_[i].index].name, rest,
-                                  kThumbSpringStiffness_N_per_m, kThumbSpringDamping_N_s_per_m});
+                                  kThumbSpringStiffness_N_per_m, kThumbSpringDamping_N_s_per_m,
+                                  kSpringEngageSpeed_m_per_s});
     springs << (i > 1 ? ", " : "") << "thumb-" << hand().fingers()[fingers_[i].index].name << " "
             << Mm(d) << " mm at contact, rest length " << Mm(rest) << " mm";
   }
@@ -870,19 +868,20 @@ vsg::model::GraspPlan Generator::Make(std::ostream& log) {
       << "widest preshape opening with every touching finger at least "
       << Deg(kMinJointMargin_deg * kDeg) << " deg from its joint limits and its links clear of "
       << "the object. ";
-  why << "Preshape: each fingertip sphere backs off from its touch point along a straight line "
-      << "within 45 deg of the horizontal outward normal, as far as the joint limits and a "
-      << "clearance of the finger links allow, choosing the "
-      << "back-offs that open the thumb-finger distance most, up to the paper's 120 mm; this hand "
-         "model reaches "
-      << Mm(opening_m_) << " mm (its thumb points mostly along +z_H and meets the flexed fingers "
-      << "only near z_H = 0.17 m). ";
+  why << "Preshape: each finger opens in joint space from its touch configuration towards "
+      << "straight, as far as its links clear the object and the table, scaled back to the "
+      << "paper's 120 mm thumb-finger opening; this hand model reaches " << Mm(opening_m_)
+      << " mm. The approach paths follow that joint interpolation, so curling fingertips rise "
+      << "to the contact height from below (this hand's workspace ends near the contact "
+      << "height: it cannot back off horizontally there). ";
   why << "Approach paths: " << kPathPoints << " points over " << kPathDuration_s
-      << " s with smooth timing. Thumb springs 220 N/m (paper) and 5 N s/m (the paper's 100 N s/m "
+      << " s with smooth timing (slow enough that the first contact is detected before the light "
+      << "object slides far). Thumb springs 220 N/m (paper) and 5 N s/m (the paper's 100 N s/m "
       << "is unstable with this hand's drives at 1 kHz; 10 is stable, 20 not), rest length = "
       << "contact "
       << "distance - " << Mm(kSqueeze_m) << " mm so each squeezes with about "
-      << kThumbSpringStiffness_N_per_m * kSqueeze_m << " N (" << springs.str() << ")";
+      << kThumbSpringStiffness_N_per_m * kSqueeze_m << " N (" << springs.str()
+      << "), engaging at " << kSpringEngageSpeed_m_per_s << " m/s";
   if (n > 2) {
     why << "; collision springs 160 N/m, safe distance 30 mm (paper), 4 N s/m (the paper's "
         << "80/100 ratio), idle at the "

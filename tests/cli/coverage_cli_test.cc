@@ -193,25 +193,32 @@ TEST(CoverageMpiTest, TwoRanksStoreTheRecordsOfAThreadedRun) {
 #endif  // VSG_COVERAGE_PART == 2
 
 #if VSG_COVERAGE_PART == 3
-// The paper's finding (issue 6). NOT REPRODUCED YET, so disabled rather than weakened: with the
-// current plant (rigid gear drives, bristle friction) and the regenerated built-in 3-finger plan
-// (preshape 75 mm thumb-finger) both controllers cover 11.2 cm^2 on this grid (ratio 1.0,
-// measured 2026-12-14). Above ~15 mm error the fingers land on the stick during the arm descent,
-// before either controller acts: the preshape is too narrow for the adaptive law to make a
-// difference. A wider preshape (the fully open hand spans 120 mm) is the next step.
-TEST(CoverageSlowTest, DISABLED_AdaptiveAreaExceedsNonAdaptiveOnTheThreeFingerPlan) {
+// The paper's finding (issue 6, Fig. 5): on the 3-finger glue-stick plan the adaptive grasp
+// covers a larger error area than the non-adaptive one. Measured 2026-12-15 on this grid (9 x 9
+// cells of 10 mm, 1 trial, seed 1): adaptive 17 cells (17 cm^2), non-adaptive 13 (ratio 1.31,
+// +31 %; the paper reports +391 % on the real hand). The adaptive grasp wins where the thumb
+// touches first (x = +20 … +30 mm: the baseline's thumb pushes the stick over, see
+// TrialTest.At25mmTowardsTheThumbOnlyTheAdaptiveGraspLiftsTheGlueStick) and loses nowhere on
+// this grid; both fail beyond about 20 mm towards the fingers and in y, where the index and
+// middle, rising to the contact height from below, push the light stick over before the first
+// contact is detected.
+TEST(CoverageSlowTest, AdaptiveAreaExceedsNonAdaptiveOnTheThreeFingerPlan) {
   const auto dir = vsg::testing::TestDir("coverage_area");
   const CliResult r = RunCli(std::string("coverage --plan ") + kPlan +
-                             " --range-mm 30 --step-mm 15 --trials 1 --no-progress --json --db " +
+                             " --range-mm 40 --step-mm 10 --trials 1 --no-progress --json --db " +
                              (dir / "area.sqlite").string());
   ASSERT_EQ(r.rc, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   const double a = j.at("adaptive").at("area_m2").get<double>();
   const double n = j.at("non_adaptive").at("area_m2").get<double>();
-  std::printf("3-finger glue stick, 5 x 5 cells of 15 mm, 1 trial: adaptive %.1f cm^2, "
+  std::printf("3-finger glue stick, 9 x 9 cells of 10 mm, 1 trial: adaptive %.1f cm^2, "
               "non-adaptive %.1f cm^2, ratio %s (paper: +391 %%)\n",
               a * 1e4, n * 1e4, j.at("area_ratio").dump().c_str());
   EXPECT_GT(a, n);
+  // Both succeed at zero error; the adaptive grasp tolerates more towards the thumb (+x).
+  EXPECT_GT(n, 0.0);
+  EXPECT_GT(j.at("adaptive").at("tolerated_m").at("plus_x").get<double>(),
+            j.at("non_adaptive").at("tolerated_m").at("plus_x").get<double>());
 }
 
 TEST(BenchmarkSlowTest, GlueStickAtTwoPosesCountsBothControllers) {

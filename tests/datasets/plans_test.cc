@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -128,40 +129,57 @@ TEST(PlansTest, BuiltinPlansAreConsistentWithTheHandAndTheObject) {
       // The path ends where the sphere touches the contact.
       const Eigen::Vector3d last = finger.approach_path.back().p_H_m;
       EXPECT_LT((last - (finger.contact_point_H_m - rs * finger.contact_normal_H)).norm(), 1e-6);
-      // 2 to 5 timed points over 0.6 … 1.0 s, on a straight line.
-      ASSERT_GE(finger.approach_path.size(), 2u);
-      EXPECT_LE(finger.approach_path.size(), 5u);
-      EXPECT_GE(finger.approach_path.back().t_s, 0.6);
-      EXPECT_LE(finger.approach_path.back().t_s, 1.0);
-      const Eigen::Vector3d first = finger.approach_path.front().p_H_m;
-      const Eigen::Vector3d dir = (last - first).normalized();
-      for (const model::PathPoint& point : finger.approach_path) {
-        const Eigen::Vector3d d = point.p_H_m - first;
-        EXPECT_LT((d - d.dot(dir) * dir).norm(), 1e-6);
-        // Every path point is reachable within the limits.
-        const planner::IkResult res = ik.SolveFinger(f, point.p_H_m, q_pre);
-        EXPECT_EQ(res.status, planner::IkStatus::kConverged);
-        EXPECT_LT(res.residual_m, 1e-3);
-        for (int k = 0; k < res.q.size(); ++k) {
-          EXPECT_GE(res.q[k], hand.hand.lower_limits()[k]);
-          EXPECT_LE(res.q[k], hand.hand.upper_limits()[k]);
+      // 9 timed points over 1.6 s (tools/make_example_plans.cc: the fingertip along the joint
+      // interpolation from the preshape to the touch configuration), closing in on the touch
+      // point monotonically, each reachable within the joint limits (IK continued from the
+      // previous point's solution, the first from the preshape).
+      ASSERT_EQ(finger.approach_path.size(), 9u);
+      EXPECT_EQ(finger.approach_path.front().t_s, 0.0);
+      EXPECT_EQ(finger.approach_path.back().t_s, 1.6);
+      HandVector seed = q_pre;
+      double previous_distance = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < finger.approach_path.size(); ++k) {
+        const model::PathPoint& point = finger.approach_path[k];
+        SCOPED_TRACE("path point " + std::to_string(k));
+        if (k > 0) {
+          EXPECT_GT(point.t_s, finger.approach_path[k - 1].t_s);
+        }
+        const double distance = (point.p_H_m - last).norm();
+        EXPECT_LT(distance, previous_distance + 1e-12);
+        previous_distance = distance;
+        const planner::IkResult res = ik.SolveFinger(f, point.p_H_m, seed);
+        // (Points are written to 0.1 µm, so the solver's 1 nm tolerance need not be met.)
+        EXPECT_LT(res.residual_m, 1e-6);
+        for (int c = 0; c < res.q.size(); ++c) {
+          EXPECT_GE(res.q[c], hand.hand.lower_limits()[c]);
+          EXPECT_LE(res.q[c], hand.hand.upper_limits()[c]);
+        }
+        seed = res.q;
+        // The sphere stays outside the object (or above its top face) over the first three
+        // quarters of the path; near the end it may graze the side just under the contact
+        // (the generator checks the fingertip only until the last tenth of the joint-space
+        // way), by at most 0.5 mm.
+        const Eigen::Vector3d p = X_OH * point.p_H_m;
+        const std::size_t n_points = finger.approach_path.size();
+        if (k + 1 < n_points) {
+          const double allowed = 4 * k < 3 * (n_points - 1) ? 0.0 : 0.5e-3;
+          EXPECT_TRUE(std::hypot(p.x(), p.y()) > r + rs - allowed || p.z() > h / 2 + rs)
+              << "sphere centre " << p.transpose() << " in O";
         }
       }
-      // The sphere does not start inside the object (it is outside it along the whole path,
-      // which runs outward from the touch point).
-      const Eigen::Vector3d first_O = X_OH * first;
-      EXPECT_GT(std::hypot(first_O.x(), first_O.y()), r + rs);
       touch.push_back(last);
       pre.push_back(fk.p_HS(f));
     }
-    // The preshape opens the hand: every thumb–finger distance grows from the contact distance
-    // and stays within the paper's 120 mm opening.
+    // The preshape opens the hand: every thumb–finger distance grows from the contact distance,
+    // and the smallest one is the paper's 120 mm opening.
+    double smallest_opening = std::numeric_limits<double>::infinity();
     for (std::size_t i = 1; i < plan.fingers.size(); ++i) {
       const double at_contact = (touch[0] - touch[i]).norm();
       const double opened = (pre[0] - pre[i]).norm();
       EXPECT_GT(opened, at_contact + 0.010) << plan.fingers[i].name;
-      EXPECT_LE(opened, 0.122) << plan.fingers[i].name;
+      smallest_opening = std::min(smallest_opening, opened);
     }
+    EXPECT_NEAR(smallest_opening, 0.120, 0.0025);
     // Non-participating fingers are parked away from the object.
     for (int f = 0; f < hand.hand.num_fingers(); ++f) {
       const std::string& finger_name = hand.hand.fingers()[f].name;
@@ -184,6 +202,7 @@ TEST(PlansTest, BuiltinPlansAreConsistentWithTheHandAndTheObject) {
       EXPECT_EQ(s.finger, plan.fingers[i + 1].name);
       EXPECT_EQ(s.stiffness_N_per_m, 220.0);
       EXPECT_EQ(s.damping_N_s_per_m, 5.0);
+      EXPECT_EQ(s.engage_speed_m_per_s, 0.05);
       EXPECT_NEAR(s.rest_length_m, (touch[0] - touch[i + 1]).norm() - 0.010, 0.5e-4);
     }
     for (std::size_t j = 0; j + 2 < n; ++j) {

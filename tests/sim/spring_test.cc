@@ -44,7 +44,13 @@ TEST(SpringTest, PushOnTheThumbSwitchesTheSpringsOnAndTheyReturnToTheirRestLengt
   const model::Hand hand = datasets::LoadHand("dlr-hit-ii").hand;
   const model::Object object = datasets::LoadObject("glue-stick").object;
   model::GraspPlan plan = datasets::LoadPlan("builtin:dlr-hit-ii/glue-stick/3-finger-top").plan;
-  for (model::ThumbSpring& s : plan.thumb_springs) s.rest_length_m = kRestLength_m;
+  // The paper's spring test: its 50 mm rest length and its law as written (no engagement ramp;
+  // the built-in plan's 0.05 m/s ramp from the 120 mm opening would outlast the push). The
+  // springs then switch on with a 15-18 N step at the detection, which the free hand absorbs.
+  for (model::ThumbSpring& s : plan.thumb_springs) {
+    s.rest_length_m = kRestLength_m;
+    s.engage_speed_m_per_s = 0.0;
+  }
   const executor::ExecutorConfig ecfg =
       executor::BuildExecutorConfig(plan, hand, executor::Strategy::kAdaptive);
 
@@ -143,13 +149,13 @@ TEST(SpringTest, PushOnTheThumbSwitchesTheSpringsOnAndTheyReturnToTheirRestLengt
   const double K = plan.thumb_springs[0].stiffness_N_per_m;
   for (int i = 0; i < num_springs; ++i) {
     SCOPED_TRACE("thumb spring " + std::to_string(i));
-    // Distances shrink from the preshape opening towards the rest length under the squeeze.
-    // (On the previous hand model, whose fingers stopped at 5° flexion, the 1.5 N squeeze then
-    // compressed both springs to 45 and 43 mm; with the 0° limits the fingers give way and the
-    // springs stay 1–4 mm above l_0, so compression is not asserted.)
+    // Distances shrink from the preshape opening to below the rest length under the squeeze,
+    // as in Fig. 3 (measured: 45.4 and 47.5 mm at the end of the push, the spring forces
+    // then pushing the fingertips apart).
     EXPECT_GT(detected.length_m[i], kRestLength_m + 0.01);
     EXPECT_LT(pushed.length_m[i], detected.length_m[i] - 0.015);
-    EXPECT_LT(pushed.length_m[i], kRestLength_m + 0.005);
+    EXPECT_LT(pushed.length_m[i], kRestLength_m);
+    EXPECT_LT(pushed.spring_N[i], 0.0);
     // Release: back at the rest length within the Coulomb-friction band (computed below).
     std::printf("spring %d: at detection %.2f mm %.2f N, end of push %.2f mm %.2f N, end %.2f mm "
                 "%.3f N\n",

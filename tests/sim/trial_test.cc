@@ -249,35 +249,50 @@ TEST(TrialTest, AdaptiveLiftsTheGlueStickAtZeroErrorWithTwoFingers) {
   for (double f : r.peak_finger_force_N) EXPECT_LT(f, 15.0);
 }
 
-// Where the baseline and the adaptive grasp part ways is bounded here by the hand, not the
-// controller: the built-in 3-finger plan's preshape backs the thumb off only 22 mm and the index
-// and middle 12 mm from their contacts (the DLR/HIT II model's thumb meets the fingers only near
-// z_H = 0.17 m, see tools/make_example_plans.cc), so with a 30 mm error towards the thumb the
-// descending arm lands the thumb on the stick before either controller runs: the thumb is forced
-// past its joint limit, and both controllers latch the same fault the moment they start.
-// (A coarse scan, seed 1, on the previous hand model, whose preshape opened 66.5 mm instead of
-// 75 mm: both controllers lift the stick at x = −5, 0, +10, +15, +20 mm and y = +10, +15 mm;
-// both fail at x = −10 mm (the index lands on it in the descent, tipped), x = +30, +40 mm (as
-// here), y = +20 mm (only the thumb and the middle reach it, dropped on the lift) and y = −20 mm
-// (no grasp); no error separated the two controllers.)
-TEST(TrialTest, WithA30mmErrorTheThumbLandsOnTheGlueStickInTheArmDescentForBothControllers) {
+// The paper's finding at one point (Chen, Ott and Lii, Fig. 1 and Fig. 5): the glue stick
+// 25 mm from where the plan expects it, towards the thumb (+x), 3-finger plan, seed 1. The thumb
+// touches the stick first, about 1.0 s into the trial, at its planned height (75 mm up the
+// 100 mm stick).
+//  - Non-adaptive: the thumb keeps following its planned path to a contact 25 mm inside the
+//    displaced stick, pushing it at a height where its table friction makes it tilt rather than
+//    slide (push height 75 mm > r / μ = 15 mm / 0.5): it tilts past 0.5 rad while the index and
+//    the middle are still rising towards it: tipped over.
+//  - Adaptive: the thumb stays compliant in contact (phase 3), the thumb springs draw the index
+//    and the middle across (phase 4) to the stick where it is; it moves a few mm, is caged and
+//    lifted.
+TEST(TrialTest, At25mmTowardsTheThumbOnlyTheAdaptiveGraspLiftsTheGlueStick) {
   GlueStick g;
   TrialSpec spec;
-  spec.error_x_m = 0.03;
-  for (executor::Strategy strategy :
-       {executor::Strategy::kAdaptive, executor::Strategy::kNonAdaptive}) {
-    SCOPED_TRACE(std::string(executor::ToString(strategy)));
-    const TrialResult r = RunTrial(g.hand, g.object, g.plan, strategy, spec, TrialConfig{});
-    EXPECT_EQ(r.outcome, TrialOutcome::kControllerFault) << ToString(r.outcome) << ": " << r.detail;
-    EXPECT_NE(r.detail.find("fault_joint_limit"), std::string::npos) << r.detail;
-    // The thumb (finger 0) touched first, during the arm descent, hard.
-    EXPECT_EQ(r.first_touch_finger, 0);
-    EXPECT_LT(r.first_touch_time_s, g.plan.arm.approach_duration_s);
-    EXPECT_GT(r.peak_finger_force_N[0], 20.0);
-    // The executor faulted on its first cycle, before any contact detection.
-    EXPECT_EQ(r.first_contact_finger, -1);
-    EXPECT_NEAR(r.sim_time_s, g.plan.arm.approach_duration_s, 0.005);
+  spec.error_x_m = 0.025;
+  const TrialResult adaptive =
+      RunTrial(g.hand, g.object, g.plan, executor::Strategy::kAdaptive, spec, TrialConfig{});
+  const TrialResult baseline =
+      RunTrial(g.hand, g.object, g.plan, executor::Strategy::kNonAdaptive, spec, TrialConfig{});
+  for (const TrialResult* r : {&adaptive, &baseline}) {
+    // Identical until the first detection: the same finger touches first, at the same time.
+    EXPECT_EQ(r->first_touch_finger, 0);  // the thumb
+    EXPECT_EQ(r->first_contact_finger, 0);
+    EXPECT_NEAR(r->first_touch_time_s, adaptive.first_touch_time_s, 1e-12);
+    EXPECT_GT(r->first_touch_time_s, g.plan.arm.approach_duration_s);  // not in the descent
   }
+  EXPECT_EQ(adaptive.outcome, TrialOutcome::kSuccess)
+      << ToString(adaptive.outcome) << ": " << adaptive.detail;
+  EXPECT_TRUE(adaptive.grasp_completed);
+  EXPECT_LT(adaptive.displacement_before_lift_m, 0.012);
+  EXPECT_NEAR(adaptive.object_rise_m, g.plan.arm.lift_height_m, TrialConfig{}.slip_tolerance_m);
+
+  EXPECT_EQ(baseline.outcome, TrialOutcome::kTippedOver)
+      << ToString(baseline.outcome) << ": " << baseline.detail;
+  EXPECT_FALSE(baseline.lifted);
+  // Pushed back towards the planned place by roughly the error while it tilted.
+  EXPECT_GT(baseline.displacement_before_lift_m, 0.015);
+  EXPECT_GT(baseline.tilt_rad, TrialConfig{}.tip_angle_rad);
+  std::printf("x = +25 mm: adaptive %s (displacement %.1f mm), non-adaptive %s (%.1f mm, tilt "
+              "%.2f rad)\n",
+              std::string(ToString(adaptive.outcome)).c_str(),
+              1000 * adaptive.displacement_before_lift_m,
+              std::string(ToString(baseline.outcome)).c_str(),
+              1000 * baseline.displacement_before_lift_m, baseline.tilt_rad);
 }
 
 }  // namespace
