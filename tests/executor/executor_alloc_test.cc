@@ -1,80 +1,40 @@
-// Proves that GraspExecutor::Update allocates nothing after one warm-up call: this binary
-// replaces the global operator new/delete with versions that count calls while counting is
-// switched on, then drives both built-in hands, both strategies, through every phase
-// (approach, contact, adaptive, completion, lift), a latched fault and a Reset.
+// Proves that GraspExecutor::Update allocates nothing after one warm-up call: the heap of the
+// whole process is counted (tests/malloc_counter.h: malloc, calloc and realloc, which operator
+// new, Eigen and the C++ library all use), then both built-in hands and both strategies are
+// driven through every phase (approach, contact, adaptive, completion, lift), a latched fault
+// and a Reset. Under AddressSanitizer, which owns malloc, the counting tests skip.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include <Eigen/Core>
+#include <limits>
+#include <random>
 #include <string>
+#include <vector>
 
 #include "test_support.h"
+#include "tests/malloc_counter.h"
 
 namespace {
 
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-
-void* CountedAlloc(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-
-void* CountedAlignedAlloc(std::size_t size, std::align_val_t align) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  const std::size_t a = static_cast<std::size_t>(align);
-  const std::size_t rounded = (size + a - 1) / a * a;
-  if (void* p = std::aligned_alloc(a, rounded == 0 ? a : rounded)) return p;
-  throw std::bad_alloc();
-}
-
-// Counts the allocations made while it is alive.
+// Counts the heap allocations of the process made while it is alive.
 class AllocationCounter {
  public:
-  AllocationCounter() {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  ~AllocationCounter() { g_counting = false; }
-  long count() const { return g_allocations.load(); }
+  AllocationCounter() : start_(vsg::testing::MallocCalls()) {}
+  long count() const { return vsg::testing::MallocCalls() - start_; }
+
+ private:
+  long start_;
 };
 
 }  // namespace
-
-void* operator new(std::size_t size) { return CountedAlloc(size); }
-void* operator new[](std::size_t size) { return CountedAlloc(size); }
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return CountedAlloc(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  try {
-    return CountedAlloc(size);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new(std::size_t size, std::align_val_t a) { return CountedAlignedAlloc(size, a); }
-void* operator new[](std::size_t size, std::align_val_t a) { return CountedAlignedAlloc(size, a); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace vsg::executor {
 namespace {
 
 TEST(AllocationCounterTest, CountsAllocations) {
-  // The counter is not vacuous: a vector growing inside the window is seen.
+  if (!VSG_COUNT_MALLOC) GTEST_SKIP() << "heap counting is off under AddressSanitizer";
+  // The counter is not vacuous: a vector growing inside the window and a dynamic-size Eigen
+  // vector (Eigen allocates with malloc, not operator new) are both seen.
   long seen = 0;
   {
     AllocationCounter counter;
@@ -84,6 +44,12 @@ TEST(AllocationCounterTest, CountsAllocations) {
     seen = counter.count();
   }
   EXPECT_GE(seen, 2);
+  {
+    AllocationCounter counter;
+    Eigen::VectorXd x = Eigen::VectorXd::Ones(16);
+    EXPECT_GE(counter.count(), 1);
+    EXPECT_EQ(x.sum(), 16.0);
+  }
 }
 
 struct Case {
@@ -106,6 +72,7 @@ INSTANTIATE_TEST_SUITE_P(HandsAndStrategies, NoAllocationTest,
                          });
 
 TEST_P(NoAllocationTest, UpdateAllocatesNothingAfterWarmUp) {
+  if (!VSG_COUNT_MALLOC) GTEST_SKIP() << "heap counting is off under AddressSanitizer";
   const Case c = GetParam();
   const model::Hand& h = testing::BuiltinHand(c.hand);
   const TorqueKind kind = testing::KindOf(c.hand);
