@@ -27,6 +27,34 @@ std::string Fixed(double v, const char* format) {
 
 nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
+// "A,B,C" → three finite numbers, or std::invalid_argument naming the flag.
+Eigen::Vector3d Triple(const std::string& text, const char* flag) {
+  Eigen::Vector3d v;
+  std::size_t start = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::size_t comma = text.find(',', start);
+    const std::string part =
+        text.substr(start, i < 2 ? comma - start : std::string::npos);
+    std::size_t used = 0;
+    double x = 0.0;
+    bool ok = (i < 2) == (comma != std::string::npos) && !part.empty();
+    if (ok) {
+      try {
+        x = std::stod(part, &used);
+      } catch (const std::exception&) {
+        ok = false;
+      }
+    }
+    if (!ok || used != part.size() || !std::isfinite(x)) {
+      throw std::invalid_argument(std::string(flag) + " '" + text +
+                                  "': expected three finite numbers A,B,C");
+    }
+    v[i] = x;
+    start = comma + 1;
+  }
+  return v;
+}
+
 }  // namespace
 
 int RunPlanCommand(const PlanOptions& options, std::ostream& out) {
@@ -44,6 +72,17 @@ int RunPlanCommand(const PlanOptions& options, std::ostream& out) {
   }
   request.preshape_clearance_m = 1e-3 * options.preshape_clearance_mm;
   request.min_back_off_m = std::min(request.min_back_off_m, request.preshape_clearance_m);
+  request.plan_arm_transit = !options.no_arm_transit;
+  if (!options.arm_start_m.empty()) {
+    request.arm_start_position_W_m = Triple(options.arm_start_m, "--arm-start-m");
+  }
+  if (!options.arm_start_rpy_deg.empty()) {
+    const Eigen::Vector3d rpy = Triple(options.arm_start_rpy_deg, "--arm-start-rpy-deg") *
+                                (std::acos(-1.0) / 180.0);
+    request.arm_start_orientation_W = Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+                                      Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+                                      Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX());
+  }
   datasets::ObjectOptions object_options;
   if (options.friction) object_options.friction = *options.friction;
   const datasets::LoadedHand hand = datasets::LoadHand(options.hand);
@@ -88,6 +127,13 @@ int RunPlanCommand(const PlanOptions& options, std::ostream& out) {
       j["fingertip_clearance_limit"] = result.fingertip_clearance_limit;
       j["finger_clearance_m"] = result.finger_clearance_m;
       j["fallbacks"] = result.fallbacks;
+      if (!p.arm.transit.empty()) {
+        j["arm_transit"] = {{"poses", p.arm.transit.size()},
+                            {"duration_s", p.arm.transit.back().t_s},
+                            {"straight", result.straight_arm_transit},
+                            {"clearance_m", result.arm_transit_clearance_m},
+                            {"how", result.arm_transit_message}};
+      }
       nlohmann::json fingers = nlohmann::json::array();
       for (const model::PlannedFinger& f : p.fingers) {
         fingers.push_back({{"name", f.name},
@@ -177,9 +223,20 @@ int RunPlanCommand(const PlanOptions& options, std::ostream& out) {
             << " N/m, D " << Fixed(s.damping_N_s_per_m, "%.3g") << " N s/m\n";
       }
       out << "contact threshold " << p.contact_detection.threshold_N_m << " N m\n";
+      if (!p.arm.transit.empty()) {
+        const model::ArmWaypoint& a = p.arm.transit.front();
+        out << "arm transit: from (" << Fixed(a.p_WH_m.x(), "%.3f") << ", "
+            << Fixed(a.p_WH_m.y(), "%.3f") << ", " << Fixed(a.p_WH_m.z(), "%.3f") << ") m, "
+            << p.arm.transit.size() << " poses over " << Fixed(p.arm.transit.back().t_s, "%.2f")
+            << " s, clearance " << Fixed(1e3 * result.arm_transit_clearance_m, "%.1f")
+            << " mm: " << result.arm_transit_message << "\n";
+      }
       out << "why: " << p.rationale << "\n";
       if (!options.output.empty()) out << "wrote " << options.output << "\n";
     } else {
+      if (!result.arm_transit_message.empty()) {
+        out << "arm transit: " << result.arm_transit_message << "\n";
+      }
       for (const auto& [why, count] : result.rejections)
         out << "  " << count << " x " << why << "\n";
     }
@@ -213,6 +270,14 @@ void AddPlanCommand(CLI::App& app, std::function<int()>& run) {
   sub->add_option("--preshape-clearance-mm", options->preshape_clearance_mm,
                   "How far each fingertip starts from its contact along the contact normal [mm] "
                   "(default 35, the paper's opening; less where joint limits stop it, stated)");
+  sub->add_option("--arm-start-m", options->arm_start_m,
+                  "Arm transit start: position X,Y,Z of the palm frame in W [m] (default: 0.2 m "
+                  "above the approach start)");
+  sub->add_option("--arm-start-rpy-deg", options->arm_start_rpy_deg,
+                  "Arm transit start: orientation ROLL,PITCH,YAW of the palm frame in W [deg] "
+                  "(default: the grasp orientation)");
+  sub->add_flag("--no-arm-transit", options->no_arm_transit,
+                "Plan no arm transit (the plan then starts at the approach start)");
   sub->add_option("-o,--output", options->output, "Write the GraspPlan JSON here");
   sub->add_flag("--json", options->json, "Machine-readable JSON summary on stdout");
   sub->callback([options, friction, zeta, sub, &run] {

@@ -220,6 +220,41 @@ std::string Count(std::size_t n, std::string_view noun) {
   return std::to_string(n) + " " + std::string(noun) + (n == 1 ? "" : "s");
 }
 
+void ValidateTransit(const ArmMotion& arm, const Checker& c) {
+  if (arm.transit.empty()) return;
+  if (arm.transit.size() < 2) c.Fail("arm.transit", "needs at least 2 waypoints, got 1");
+  for (std::size_t i = 0; i < arm.transit.size(); ++i) {
+    const ArmWaypoint& w = arm.transit[i];
+    const std::string path = Element("arm.transit", i);
+    c.Finite(w.t_s, Member(path, "t_s"));
+    if (i == 0 && w.t_s != 0.0) c.Fail(Member(path, "t_s"), "must be 0, got " + Num(w.t_s));
+    if (i > 0 && !(w.t_s > arm.transit[i - 1].t_s)) {
+      c.Fail(Member(path, "t_s"), "must be greater than the previous waypoint's " +
+                                      Num(arm.transit[i - 1].t_s) + ", got " + Num(w.t_s));
+    }
+    c.Finite(w.p_WH_m, Member(path, "position_m"));
+    const Eigen::Quaterniond q(w.q_WH_wxyz[0], w.q_WH_wxyz[1], w.q_WH_wxyz[2], w.q_WH_wxyz[3]);
+    const double norm = q.norm();
+    if (!(std::abs(norm - 1.0) <= kGraspPlanUnitTolerance)) {
+      c.Fail(Member(path, "quaternion_wxyz"),
+             "must be a unit quaternion [w, x, y, z] (norm within 1e-6 of 1), norm is " +
+                 Num(norm));
+    }
+  }
+  const ArmWaypoint& last = arm.transit.back();
+  const Eigen::Vector3d p_start =
+      arm.X_WH_grasp.translation() - arm.approach_distance_m * arm.approach_direction_W;
+  const double dp = (last.p_WH_m - p_start).norm();
+  const Eigen::Matrix3d R = last.X_WH().linear();
+  const double angle = Eigen::AngleAxisd(R.transpose() * arm.X_WH_grasp.linear()).angle();
+  if (!(dp <= 1e-6) || !(angle <= 1e-6)) {
+    c.Fail(Element("arm.transit", arm.transit.size() - 1),
+           "the last waypoint must be the approach start (X_WH_grasp moved approach_distance_m "
+           "back along approach_direction_W): " +
+               Num(dp * 1000) + " mm and " + Num(angle) + " rad away");
+  }
+}
+
 void ValidateFingers(const GraspPlan& plan, const Checker& c) {
   const std::size_t n = plan.fingers.size();
   if (n < 2) {
@@ -355,6 +390,7 @@ void ValidateGraspPlan(const GraspPlan& plan, std::string_view source) {
   c.Positive(arm.lift_height_m, "arm.lift_height_m");
   c.Positive(arm.lift_duration_s, "arm.lift_duration_s");
   c.Positive(arm.hold_duration_s, "arm.hold_duration_s");
+  ValidateTransit(arm, c);
 
   ValidateFingers(plan, c);
 
@@ -427,6 +463,17 @@ Json PlanJson(const GraspPlan& plan) {
   arm["lift_height_m"] = plan.arm.lift_height_m;
   arm["lift_duration_s"] = plan.arm.lift_duration_s;
   arm["hold_duration_s"] = plan.arm.hold_duration_s;
+  if (!plan.arm.transit.empty()) {
+    Json& transit = arm["transit"] = Json::array();
+    for (const ArmWaypoint& w : plan.arm.transit) {
+      Json p = Json::object();
+      p["t_s"] = w.t_s;
+      p["position_m"] = VectorJson(w.p_WH_m);
+      p["quaternion_wxyz"] =
+          Json::array({w.q_WH_wxyz[0], w.q_WH_wxyz[1], w.q_WH_wxyz[2], w.q_WH_wxyz[3]});
+      transit.push_back(std::move(p));
+    }
+  }
 
   Json& fingers = j["fingers"] = Json::array();
   for (const PlannedFinger& finger : plan.fingers) {
@@ -763,6 +810,9 @@ class Reader {
     const std::array<double, 3> v = Numbers<3>(j, path);
     return {v[0], v[1], v[2]};
   }
+  std::array<double, 4> Quaternion(const Json& j, std::string_view path) const {
+    return Numbers<4>(j, path);
+  }
   // A pose; `wxyz` receives the quaternion as written.
   Eigen::Isometry3d Pose(const Json& j, std::string_view path, Wxyz* wxyz) const {
     ExpectFields(j, path, {"position_m", "quaternion_wxyz"});
@@ -804,7 +854,8 @@ PlannedAsset ReadAsset(const Reader& r, const Json& j, std::string_view path) {
 ArmMotion ReadArm(const Reader& r, const Json& j, Wxyz* X_WH_grasp_wxyz) {
   r.ExpectFields(j, "arm",
                  {"X_WH_grasp", "approach_direction_W", "approach_distance_m",
-                  "approach_duration_s", "lift_height_m", "lift_duration_s", "hold_duration_s"});
+                  "approach_duration_s", "lift_height_m", "lift_duration_s", "hold_duration_s"},
+                 {"transit"});
   ArmMotion arm;
   arm.X_WH_grasp = r.Pose(j.at("X_WH_grasp"), "arm.X_WH_grasp", X_WH_grasp_wxyz);
   arm.approach_direction_W = r.Vector(j.at("approach_direction_W"), "arm.approach_direction_W");
@@ -813,6 +864,22 @@ ArmMotion ReadArm(const Reader& r, const Json& j, Wxyz* X_WH_grasp_wxyz) {
   arm.lift_height_m = r.Number(j.at("lift_height_m"), "arm.lift_height_m");
   arm.lift_duration_s = r.Number(j.at("lift_duration_s"), "arm.lift_duration_s");
   arm.hold_duration_s = r.Number(j.at("hold_duration_s"), "arm.hold_duration_s");
+  if (j.contains("transit")) {
+    const Json& transit = j.at("transit");
+    if (!transit.is_array()) {
+      r.Fail("arm.transit", "expected an array of waypoints, got " + Describe(transit));
+    }
+    for (std::size_t i = 0; i < transit.size(); ++i) {
+      const std::string path = Element("arm.transit", i);
+      const Json& p = transit[i];
+      r.ExpectFields(p, path, {"t_s", "position_m", "quaternion_wxyz"});
+      ArmWaypoint w;
+      w.t_s = r.Number(p.at("t_s"), Member(path, "t_s"));
+      w.p_WH_m = r.Vector(p.at("position_m"), Member(path, "position_m"));
+      w.q_WH_wxyz = r.Quaternion(p.at("quaternion_wxyz"), Member(path, "quaternion_wxyz"));
+      arm.transit.push_back(w);
+    }
+  }
   return arm;
 }
 
@@ -960,6 +1027,16 @@ GraspPlan GraspPlanFromJson(std::string_view json, std::string_view source) {
   GraspPlan plan = ReadPlan(reader, builder.root());
   ValidateGraspPlan(plan, source);
   return plan;
+}
+
+Eigen::Isometry3d ArmWaypoint::X_WH() const {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = p_WH_m;
+  X.linear() =
+      Eigen::Quaterniond(q_WH_wxyz[0], q_WH_wxyz[1], q_WH_wxyz[2], q_WH_wxyz[3])
+          .normalized()
+          .toRotationMatrix();
+  return X;
 }
 
 }  // namespace vsg::model

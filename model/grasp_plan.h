@@ -98,6 +98,17 @@ struct Completion {
 };
 
 /// The hand carried by the arm: pose at the grasp and the approach / lift motion in W.
+/// One pose of the palm on the arm's transit from its start pose to the start of the approach
+/// (ArmMotion::transit). Position and quaternion are kept as written, so a plan file reads back
+/// and writes out byte for byte.
+struct ArmWaypoint {
+  double t_s{0.0};                                   ///< from the transit start [s]
+  Eigen::Vector3d p_WH_m{Eigen::Vector3d::Zero()};   ///< origin of H in W [m]
+  std::array<double, 4> q_WH_wxyz{1.0, 0.0, 0.0, 0.0};  ///< H's orientation in W, unit [w, x, y, z]
+  /// The pose (the quaternion normalised).
+  Eigen::Isometry3d X_WH() const;
+};
+
 struct ArmMotion {
   /// Pose of H in W at the end of the approach (the grasp pose).
   Eigen::Isometry3d X_WH_grasp{Eigen::Isometry3d::Identity()};
@@ -109,6 +120,13 @@ struct ArmMotion {
   double lift_height_m{0.05};        ///< > 0 [m], along +z of W
   double lift_duration_s{0.5};       ///< > 0 [s]
   double hold_duration_s{1.0};       ///< > 0 [s], holding after the lift
+  /// Optional collision-free transit of the palm (the hand in its preshape) from the arm's
+  /// start pose to the approach start, X_WH_grasp moved approach_distance_m back along
+  /// approach_direction_W: for the arm's own controller, which interpolates linearly in
+  /// position and by slerp in orientation between waypoints. Empty: none planned. When given:
+  /// at least 2 waypoints, t_s from 0 strictly increasing, the last one at the approach start
+  /// (within 1e-6 m and 1e-6 rad). The simulation starts at the approach start.
+  std::vector<ArmWaypoint> transit;
 };
 
 /// Predicted grasp quality of the planned contacts.

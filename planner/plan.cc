@@ -1395,6 +1395,36 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
   result.finger_clearance_m = f.finger_clearance_m;
   result.straight_fingertip_paths = f.paths.straight;
   result.q_contact = f.q_touch;
+  if (request.plan_arm_transit) {
+    // The arm's transit from its start pose to the approach start, the hand in the preshape.
+    model::ArmMotion& arm = result.plan->arm;
+    Isometry3d X_goal = arm.X_WH_grasp;
+    X_goal.translation() -= arm.approach_distance_m * arm.approach_direction_W;
+    Isometry3d X_start = X_goal;
+    X_start.translation().z() += request.transit_rise_m;
+    if (request.arm_start_position_W_m) X_start.translation() = *request.arm_start_position_W_m;
+    if (request.arm_start_orientation_W) {
+      X_start.linear() = request.arm_start_orientation_W->normalized().toRotationMatrix();
+    }
+    const HandVector q_pre = f.q_pre.cwiseMax(hand.lower_limits()).cwiseMin(hand.upper_limits());
+    HandCollisionChecker transit_checker(hand, *geometry);
+    const ArmTransit transit = PlanArmTransit(transit_checker, q_pre, X_start, X_goal,
+                                              planner.X_WO(), request.arm_transit);
+    result.arm_transit_message = transit.message;
+    if (!transit.solved) {
+      result.plan.reset();
+      return finish(PlanStatus::kNoArmPath, "no collision-free arm transit from the start pose: " +
+                                                transit.message);
+    }
+    arm.transit = transit.waypoints;
+    result.arm_transit_clearance_m = transit.min_clearance_m;
+    result.straight_arm_transit = transit.straight;
+    result.plan->rationale += " Arm transit: " + std::to_string(transit.waypoints.size()) +
+                              " poses over " + Num(transit.duration_s) + " s, " + transit.message +
+                              ", clearance " + Mm(transit.min_clearance_m) + " mm (at least " +
+                              Mm(request.arm_transit.clearance_m) + ").";
+    model::ValidateGraspPlan(*result.plan, "planner");
+  }
   std::string fell_back;
   if (!failed_forms.empty()) {
     fell_back = " (fell back from the " + std::to_string(failed_forms.front().first) +

@@ -50,6 +50,7 @@
 /// (…); fell back to 3 fingers").
 /// Expected failures are PlanStatus values, never exceptions.
 
+#include <Eigen/Geometry>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -60,6 +61,7 @@
 #include "model/hand.h"
 #include "model/object.h"
 #include "planner/approach.h"
+#include "planner/arm_path.h"
 #include "planner/geometry.h"
 #include "planner/springs.h"
 
@@ -73,10 +75,11 @@ enum class [[nodiscard]] PlanStatus{
     kObjectTooHeavy,    ///< the fingertip forces cannot hold its weight by friction
     kInvalidMesh,       ///< the mesh fails validation (open, non-manifold, non-finite, …)
     kTimeout,           ///< PlanRequest::timeout_s passed before a grasp was found
+    kNoArmPath,         ///< no collision-free arm transit from the requested start pose
 };
 
 /// "solved", "no reachable grasp", "object too large", "object too heavy", "invalid mesh",
-/// "timeout".
+/// "timeout", "no arm path".
 std::string_view ToString(PlanStatus status);
 
 /// Which fingers to use: auto or 2, 3, 5 (the thumb and the first 1, 2, 4 other fingers).
@@ -119,6 +122,16 @@ struct PlanRequest {
   /// The arm's straight approach to the grasp pose [m] (> 0) and its duration [s] (> 0).
   double arm_approach_distance_m{0.05};
   double arm_approach_duration_s{0.5};
+  /// Plan the arm's transit (ArmMotion::transit, planner/arm_path.h) from arm_start_W to the
+  /// approach start, the hand in its preshape.
+  bool plan_arm_transit{true};
+  /// Start of the transit: position of H's origin in W [m] (finite; unset: the approach start
+  /// raised by transit_rise_m along +z of W, the arm coming down from above) and orientation
+  /// of H in W (a unit quaternion; unset: the grasp orientation).
+  std::optional<Eigen::Vector3d> arm_start_position_W_m;
+  std::optional<Eigen::Quaterniond> arm_start_orientation_W;
+  double transit_rise_m{0.2};  ///< > 0 [m]
+  ArmTransitConfig arm_transit;
   /// Candidates that get the full reachability / collision / path check (≥ 1), and how many
   /// feasible ones are compared by their cage tolerance before choosing (≥ 1).
   int max_checked_candidates{48};
@@ -187,6 +200,9 @@ struct PlanResult {
   /// no reachable grasp (…)"); empty when the first form was planned.
   std::vector<std::string> fallbacks;
   bool straight_fingertip_paths{false};     ///< else OMPL's
+  bool straight_arm_transit{false};         ///< else OMPL's (when a transit was planned)
+  double arm_transit_clearance_m{0.0};      ///< smallest hand distance along the transit
+  std::string arm_transit_message;          ///< how the transit was found, or why not
   std::vector<double> effective_mass_kg;    ///< per thumb spring, along it
   std::vector<double> thumb_damping_ratio;  ///< the ratio the chosen damping amounts to
   double grip_force_N{0.0};

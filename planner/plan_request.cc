@@ -41,6 +41,8 @@ std::string_view ToString(PlanStatus status) {
       return "invalid mesh";
     case PlanStatus::kTimeout:
       return "timeout";
+    case PlanStatus::kNoArmPath:
+      return "no arm path";
   }
   return "unknown";
 }
@@ -118,6 +120,16 @@ void PlanRequest::Validate() const {
   }
   RequirePositive("arm_approach_distance_m", arm_approach_distance_m);
   RequirePositive("arm_approach_duration_s", arm_approach_duration_s);
+  RequirePositive("transit_rise_m", transit_rise_m);
+  arm_transit.Validate();
+  if (arm_start_position_W_m && !arm_start_position_W_m->allFinite()) {
+    throw std::invalid_argument("PlanRequest: arm_start_position_W_m must be finite");
+  }
+  if (arm_start_orientation_W && (!arm_start_orientation_W->coeffs().allFinite() ||
+                                  std::abs(arm_start_orientation_W->norm() - 1.0) > 1e-6)) {
+    throw std::invalid_argument(
+        "PlanRequest: arm_start_orientation_W must be a unit quaternion (norm within 1e-6 of 1)");
+  }
   if (max_checked_candidates < 1 || feasible_candidates_compared < 1 ||
       requested_form_checked_candidates < 1) {
     throw std::invalid_argument(

@@ -20,3 +20,4 @@ if(TARGET planner_plan_command_test)
 endif()
 vsg_add_test(planner_plan_form_test SOURCES plan_form_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::executor vsgrasp::model)
+vsg_add_test(planner_arm_path_test SOURCES arm_path_test.cc LIBS vsgrasp::planner vsgrasp::datasets)
