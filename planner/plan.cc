@@ -211,6 +211,9 @@ struct Candidate {
   double ramp_m{0.0};            // each next non-thumb finger this much higher (top)
   Matrix3d R_WG{Matrix3d::Identity()};
   Vector3d c_W{Vector3d::Zero()};
+  // Side only: the grasp frame rolled 180 deg about the approach, y_G down instead of up, so the
+  // hand's unused fingers and the palm beyond them are above the grasp instead of below it.
+  bool rolled{false};
   // Per plan finger (thumb first, hand order):
   std::vector<Vector3d> contact_W, normal_out_W, touch_W;
   double epsilon{0.0};
@@ -387,6 +390,7 @@ std::vector<Candidate> Planner::Generate(const std::vector<int>& fingers,
   // touching the next fingertip: each next finger (index → little) this much higher [m].
   std::vector<double> ramps{0.0};
   if (approach == "top" && n >= 4) ramps = {0.0, 0.008, 0.004};
+  const int per_height = approach == "top" ? 12 : 24;
   std::vector<Candidate> out;
   for (double pitch : {0.0, 20 * kDeg, -20 * kDeg, 45 * kDeg, -45 * kDeg})
     for (const auto& [offset_deg, shift_deg] : arcs)
@@ -396,14 +400,16 @@ std::vector<Candidate> Planner::Generate(const std::vector<int>& fingers,
         if (ramp != 0.0 && (offset_deg == 0.0 || std::abs(pitch) > 30 * kDeg)) continue;
         for (double spread : spreads) {
           for (double h : heights) {
-            for (int k = 0; k < 12; ++k) {
+            for (int k = 0; k < per_height; ++k) {
               Candidate c;
+              // k: yaw (12 steps of 30 deg), then side only the same in the rolled frame.
+              c.rolled = k >= 12;
               c.thumb_offset_rad = thumb_offset;
               c.arc_shift_rad = arc_shift;
               c.ramp_m = ramp;
               c.pitch_rad = pitch;
               c.approach = approach;
-              c.yaw_rad = k * 30 * kDeg;
+              c.yaw_rad = (k % 12) * 30 * kDeg;
               c.height_m = h;
               c.spread = spread;
               const Vector3d dir(std::cos(c.yaw_rad), std::sin(c.yaw_rad), 0.0);
@@ -412,7 +418,7 @@ std::vector<Candidate> Planner::Generate(const std::vector<int>& fingers,
                 c.R_WG.col(0) = dir;
               } else {
                 c.R_WG.col(2) = dir;
-                c.R_WG.col(0) = Vector3d(-dir.y(), dir.x(), 0.0);
+                c.R_WG.col(0) = (c.rolled ? -1.0 : 1.0) * Vector3d(-dir.y(), dir.x(), 0.0);
               }
               c.R_WG.col(1) = c.R_WG.col(2).cross(c.R_WG.col(0));
               c.c_W = Vector3d(com_W_.x(), com_W_.y(), h);
@@ -475,7 +481,8 @@ std::vector<Candidate> Planner::Generate(const std::vector<int>& fingers,
               // A rotated copy of a grasp already listed (a symmetric object) adds nothing.
               bool duplicate = false;
               for (const Candidate& o : out) {
-                if (o.pitch_rad != c.pitch_rad || o.height_m != c.height_m) continue;
+                if (o.pitch_rad != c.pitch_rad || o.height_m != c.height_m || o.rolled != c.rolled)
+                  continue;
                 double d = 0.0;
                 for (int i = 0; i < n; ++i) {
                   const auto ii = static_cast<std::size_t>(i);
@@ -505,6 +512,9 @@ std::vector<Candidate> Planner::Generate(const std::vector<int>& fingers,
               qc.center_of_mass_m = com_W_;
               qc.compute_volume = false;
               c.epsilon = CalcEpsilon(contacts, qc).epsilon;
+              // Three or more contacts that are not force closure (ε = 0: e.g. side rays at 30 deg
+              // to a box face, outside the friction cone) are no precision grasp.
+              if (n >= 3 && c.epsilon <= 0.0) continue;
               double anti = 1.0;
               for (int i = 1; i < n; ++i) {
                 const Vector3d line =
@@ -574,7 +584,9 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
     best.emplace_back(touch_min + back_min, g);
   }
   if (best.empty()) {
-    *why = "no hand placement puts every touch point and its back-off in the finger workspaces";
+    *why =
+        "no hand placement puts every touch point and its back-off in the finger workspaces "
+        "(beyond the fingers' reach: a kinematic limit)";
     return std::nullopt;
   }
   std::stable_sort(best.begin(), best.end(),
@@ -862,12 +874,16 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
 void Planner::CageTolerance(Feasible* f, const std::vector<int>& fingers) const {
   const Isometry3d X_OW = X_WO_.inverse();
   const Vector3d a = f->c.R_WG.col(2);  // arm travel direction
-  const Vector3d x = f->c.R_WG.col(0), y = f->c.R_WG.col(1);
+  // The object's position errors are horizontal (it stands on the table): from above the
+  // directions perpendicular to the approach, from the side the grasp frame's horizontal x_G and
+  // the approach itself (y_G is vertical there).
+  const Vector3d x = f->c.R_WG.col(0);
+  const Vector3d y = f->c.approach == "side" ? a : Vector3d(f->c.R_WG.col(1));
   double min_tol = kMaxCage_m, sum = 0.0;
   for (int k = 0; k < 8; ++k) {
     const double phi = 2 * std::numbers::pi * k / 8;
-    const Vector3d e = std::cos(phi) * x + std::sin(phi) * y;  // object shift direction
-    const Vector3d side = a.cross(e).normalized();
+    const Vector3d e = std::cos(phi) * x + std::sin(phi) * y;       // object shift direction
+    const Vector3d side = Vector3d::UnitZ().cross(e).normalized();  // horizontal, across e
     double tol = kMaxCage_m;
     for (std::size_t i = 0; i < fingers.size(); ++i) {
       const double r = hand_.fingers()[static_cast<std::size_t>(fingers[i])].sphere_radius_m;
@@ -1329,6 +1345,10 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
       << (f.c.approach == "top" ? "at yaw " : "approach yaw ") << Num(f.c.yaw_rad / kDeg, "%.0f")
       << " deg, " << Mm(f.c.height_m) << " mm above the table, "
       << "hand pitched " << Num(f.c.pitch_rad / kDeg, "%.0f") << " deg about the grasp frame's y";
+  if (f.c.rolled) {
+    why << ", grasp frame rolled 180 deg about the approach (the fingers stacked downwards, the "
+           "unused ones and the palm beyond them above the grasp)";
+  }
   if (n > 2) {
     why << (f.c.approach == "top" ? ", fingers +-" : ", fingers stacked ")
         << (f.c.approach == "top"

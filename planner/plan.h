@@ -13,7 +13,10 @@
 ///     its palm normal, from the model) is placed from above (`top`) or from the side (`side`)
 ///     at a set of yaws and heights; each fingertip's contact is the first hit of a ray cast
 ///     from outside towards the grasp axis (top: azimuths about the vertical axis through the
-///     centroid; side: fingers stacked vertically, closing horizontally) on the real surface.
+///     centroid; side: fingers stacked vertically, closing horizontally, the grasp frame also
+///     rolled 180 deg about the approach so the unused fingers and the palm beyond them can be
+///     above the grasp instead of in the table) on the real surface; with 3 or more fingers only
+///     force-closure contacts (ε > 0) are candidates.
 ///     Four side-by-side fingers (5-finger form) also get arcs as tight as the fingertip
 ///     spheres allow, the thumb 48 deg off the opposition on the index side (the
 ///     tests/model/dlr_reach_test.cc set-up) and each next finger 4 or 8 mm higher, since at one
@@ -36,10 +39,11 @@
 ///     keep the finger clearance.
 ///  6. Fingertip paths preshape → contacts (planner/approach.h: straight lines or OMPL),
 ///     collision-checked densely and timed.
-///  7. The fingertip cage's tolerance: the largest object shift in each of 8 directions
-///     perpendicular to the approach before the object meets a preshape fingertip while the
-///     hand descends (rays from the swept sphere centres, capped at 60 mm); the best of the
-///     first feasible candidates by ε (normalised) + tolerance / 20 mm is chosen.
+///  7. The fingertip cage's tolerance: the largest object shift in each of 8 horizontal
+///     directions (from above: perpendicular to the approach; from the side: across and along
+///     it) before the object meets a preshape fingertip while the hand approaches (rays from
+///     the swept sphere centres, capped at 60 mm); the best of the first feasible candidates by
+///     ε (normalised) + tolerance / 20 mm is chosen.
 ///  8. Springs (planner/springs.h): rest lengths from the grip force, damping from the paper's
 ///     values or a damping ratio and the fingertip effective masses, safe distances, contact
 ///     threshold from the noise of the hand's torque sensing (joint torque sensors or an
