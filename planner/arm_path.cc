@@ -167,19 +167,21 @@ ArmTransit PlanArmTransit(HandCollisionChecker& checker, const model::HandVector
   const Quaterniond q0 = Canonical(Quaterniond(X_WH_start.linear()));
   Quaterniond q1 = Canonical(Quaterniond(X_WH_goal.linear()));
   if (q0.dot(q1) < 0.0) q1.coeffs() = -q1.coeffs();  // the short way round
-  const double clearance = config.clearance_m;
-
-  // Both ends must be clear.
+  // Both ends must be free; the motion keeps clearance_m, or as much as its ends have (a goal
+  // near the table, as in a side grasp, cannot be approached with more).
+  double clearance = config.clearance_m;
   for (const auto& [p, q, name] : {std::tuple{p0, q0, "start"}, std::tuple{p1, q1, "goal"}}) {
     check.ResetMinimum();
-    if (check.Distance(p, q) < clearance) {
-      out.message = std::string("the ") + name + " pose is " + Mm(check.min_m()) +
-                    " mm from the object or the table (" + check.min_what() + "), less than the " +
-                    Mm(clearance) + " mm clearance";
+    const double d = check.Distance(p, q);
+    if (!(d > 0.0)) {
+      out.message = std::string("the ") + name + " pose is in collision (" + check.min_what() +
+                    ")";
       out.samples_checked = check.samples();
       return out;
     }
+    clearance = std::min(clearance, d);
   }
+  out.required_clearance_m = clearance;
 
   std::vector<std::pair<Vector3d, Quaterniond>> poses{{p0, q0}, {p1, q1}};
   check.ResetMinimum();

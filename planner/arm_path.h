@@ -3,12 +3,16 @@
 /// The arm's transit: a collision-free motion of the palm, the hand held in its preshape, from
 /// the arm's start pose above the table to the start of the approach (model::ArmMotion::transit).
 ///
+/// Both ends must be free of collision. Every sample of the motion keeps the required
+/// clearance: `clearance_m`, or less when an end is closer than that to the object or the
+/// table (a side grasp's approach starts next to the table): then the smaller end distance.
+///
 /// First the straight motion is tried (position linear, orientation by slerp, what an arm's
-/// Cartesian controller does between two poses). When some sample of it comes closer than
-/// `clearance_m` to the object or the table, the pose path is planned with OMPL's RRT-Connect
+/// Cartesian controller does between two poses). When some sample of it comes closer than the
+/// required clearance to the object or the table, the pose path is planned with OMPL's RRT-Connect
 /// (Kuffner and LaValle, ICRA 2000) in SE(3): positions in a box around the start and the goal
 /// (above the table), orientations free, every state valid when the FCL minimum distance of
-/// the hand shapes to the object and the table is at least `clearance_m`; then shortcut-
+/// the hand shapes to the object and the table is at least the required clearance; then shortcut-
 /// simplified (OMPL PathSimplifier). Either result is checked again at PathResolution samples.
 ///
 /// Timing: each segment takes the longer of its length over max_speed_m_per_s and its turn
@@ -44,14 +48,14 @@ struct ArmTransit {
   std::vector<model::ArmWaypoint> waypoints;  ///< start first, the goal last
   double duration_s{0.0};
   double min_clearance_m{0.0};  ///< smallest distance to the object / table over the samples
+  double required_clearance_m{0.0};  ///< clearance_m, or the smaller end distance
   int samples_checked{0};
   std::string message;  ///< why it failed, or which method succeeded
 };
 
 /// Plans the palm's motion from X_WH_start to X_WH_goal with the hand at q_preshape and the
 /// object at X_WO (the checker's table, if any, included). Fails (solved = false, with the
-/// reason) when either end is closer than clearance_m to the object or the table, or OMPL
-/// finds no path within its time.
+/// reason) when either end is in collision, or OMPL finds no path within its time.
 /// @throws std::invalid_argument for an invalid config, a q of the wrong size or a pose that
 ///         is not a finite rigid transform.
 ArmTransit PlanArmTransit(HandCollisionChecker& checker, const model::HandVector& q_preshape,

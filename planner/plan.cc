@@ -1442,7 +1442,7 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
     result.plan->rationale += " Arm transit: " + std::to_string(transit.waypoints.size()) +
                               " poses over " + Num(transit.duration_s) + " s, " + transit.message +
                               ", clearance " + Mm(transit.min_clearance_m) + " mm (at least " +
-                              Mm(request.arm_transit.clearance_m) + ").";
+                              Mm(transit.required_clearance_m) + ").";
     model::ValidateGraspPlan(*result.plan, "planner");
   }
   std::string fell_back;

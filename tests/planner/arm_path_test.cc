@@ -137,10 +137,7 @@ TEST(ArmTransitTest, StartInCollisionFailsNamingTheShape) {
   const ArmTransit t = PlanArmTransit(s.checker, s.q, start, goal, s.X_WO);
   EXPECT_FALSE(t.solved);
   EXPECT_TRUE(t.waypoints.empty());
-  EXPECT_NE(t.message.find("the start pose is 0 mm from the object or the table (link '"),
-            std::string::npos)
-      << t.message;
-  EXPECT_NE(t.message.find("less than the 10 mm clearance"), std::string::npos) << t.message;
+  EXPECT_EQ(t.message.rfind("the start pose is in collision (link '", 0), 0u) << t.message;
 }
 
 TEST(ArmTransitTest, BadInputIsRejectedNamingTheField) {
@@ -182,6 +179,14 @@ TEST(ArmTransitTest, PlanGraspPutsTheTransitIntoThePlan) {
   EXPECT_LT((arm.transit.back().p_WH_m - approach_start).norm(), 1e-12);
   EXPECT_LT((arm.transit.front().p_WH_m - approach_start - Vector3d(0, 0, 0.2)).norm(), 1e-12);
   EXPECT_GE(r.arm_transit_clearance_m, request.arm_transit.clearance_m);
+  // A side grasp's approach starts next to the table: the transit keeps what its end has.
+  PlanRequest side = request;
+  side.approach = ApproachSide::kSide;
+  const PlanResult s = PlanGrasp(hand.hand, object.object, side);
+  ASSERT_EQ(s.status, PlanStatus::kSolved) << s.message;
+  ASSERT_FALSE(s.plan->arm.transit.empty());
+  EXPECT_LT(s.arm_transit_clearance_m, side.arm_transit.clearance_m);
+  EXPECT_GT(s.arm_transit_clearance_m, 0.0);
   EXPECT_NE(r.plan->rationale.find("Arm transit: 2 poses"), std::string::npos);
   const std::string json = model::ToJson(*r.plan);
   EXPECT_NE(json.find("\"transit\""), std::string::npos);
@@ -197,7 +202,7 @@ TEST(ArmTransitTest, PlanGraspPutsTheTransitIntoThePlan) {
   EXPECT_EQ(ToString(blocked.status), "no arm path");
   EXPECT_FALSE(blocked.plan.has_value());
   EXPECT_NE(blocked.message.find("no collision-free arm transit from the start pose: the start "
-                                 "pose is"),
+                                 "pose is in collision"),
             std::string::npos)
       << blocked.message;
 }
