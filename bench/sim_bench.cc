@@ -2,7 +2,8 @@
 // pose error, seed 1), counter real_time_factor = simulated s / CPU s of the trial (DESIGN.md
 // budget ≥ 10), argument the IntegratorKind (at PlantConfig's default accuracy), counters also
 // derivative evaluations (Simbody realizations), accepted steps and rejected steps (error-test
-// failures) per 1 kHz tick. BM_FiveFingerHold/<CouplingModel>/<IntegratorKind>:
+// failures) per 1 kHz tick, and the bristle friction states in the Simbody state (the lazy pool,
+// sim/plant.h). BM_FiveFingerHold/<CouplingModel>/<IntegratorKind>:
 // the five-finger DLR/HIT II hold of a φ50 × 200 mm cylinder with analytic
 // contact (close 0.4 s, lift 50 mm in 0.5 s, hold 1 s; 1.9 s simulated, executor-rate torques
 // from a joint-PD stand-in controller). Counters: simulated seconds per wall second and per
@@ -28,6 +29,7 @@ void BM_SimTrial(benchmark::State& state, const std::string& plan_name) {
   vsg::sim::TrialConfig config;
   config.plant.integrator = static_cast<vsg::sim::IntegratorKind>(state.range(0));
   double sim_s = 0.0, cpu_s = 0.0, realizations = 0.0, steps = 0.0, failures = 0.0;
+  int bristle_states = 0;
   std::string outcome;
   for (auto _ : state) {
     const std::clock_t c0 = std::clock();
@@ -39,6 +41,7 @@ void BM_SimTrial(benchmark::State& state, const std::string& plan_name) {
     realizations += static_cast<double>(r.stats.realizations);
     steps += static_cast<double>(r.stats.steps);
     failures += static_cast<double>(r.stats.error_test_failures);
+    bristle_states = r.stats.bristle_states;
     outcome = std::string(vsg::sim::ToString(r.outcome));
   }
   state.SetLabel(outcome);
@@ -48,6 +51,7 @@ void BM_SimTrial(benchmark::State& state, const std::string& plan_name) {
   state.counters["evals_per_tick"] = realizations / ticks;
   state.counters["steps_per_tick"] = steps / ticks;
   state.counters["rejects_per_tick"] = failures / ticks;
+  state.counters["bristle_states"] = bristle_states;
 }
 
 // Registers one benchmark per built-in DLR/HIT II plan that exists (the 5-finger spray-bottle

@@ -109,6 +109,35 @@ std::vector<PairGroup> GroupPairs(const std::vector<ContactPair>& pairs) {
   return groups;
 }
 
+double GroupGap(const std::vector<SimTK::Transform>& X_GB, const PairGroup& g) {
+  const Vec3 c1_G = X_GB[g.body1] * g.c1_B;
+  if (g.shape == PairShape::kTablePlane) return c1_G[2] - g.plane_height - g.r1;
+  return (c1_G - X_GB[g.body2] * g.c2_B).norm() - g.r1 - g.r2;
+}
+
+double PairGap(const std::vector<SimTK::Transform>& X_GB, const ContactPair& c) {
+  const Vec3 p1_G = X_GB[c.body1] * c.p1_B;
+  const SimTK::Transform& X_G2 = X_GB[c.body2];
+  switch (c.shape) {
+    case PairShape::kTablePlane:
+      return p1_G[2] - c.plane_height - c.r1;
+    case PairShape::kSphere:
+      return (p1_G - X_G2 * c.p2_B).norm() - c.r1 - c.r2;
+    case PairShape::kRoundedCylinder:
+    case PairShape::kRoundedBox: {
+      const Vec3 p_P = ~X_G2 * p1_G;
+      const double outside = p_P.norm() - c.r1 - c.bound;
+      if (outside > 0.0) return outside;
+      const ClosestFeature f =
+          c.shape == PairShape::kRoundedCylinder
+              ? SphereVsRoundedCylinder(p_P, c.r1, c.r2, c.half_height, c.edge_radius)
+              : SphereVsRoundedBox(p_P, c.r1, c.half_lengths, c.edge_radius);
+      return -f.depth;
+    }
+  }
+  return 0.0;
+}
+
 namespace {
 
 // One pair (see EvalContacts).
@@ -139,8 +168,10 @@ void EvalPair(const std::vector<SimTK::Transform>& X_GB, const std::vector<Spati
   const double fH = (4.0 / 3.0) * c.modulus_Pa * d * std::sqrt(a2);
   const double fn = std::max(0.0, fH * (1.0 + 1.5 * c.dissipation_s_per_m * d_dot));
   Vec3 F = fn * n;
-  if (c.z_offset >= 0) {
-    const Vec3 zv(z[c.z_offset], z[c.z_offset + 1], z[c.z_offset + 2]);
+  const bool has_z = c.z_offset >= 0;
+  if (c.mu > 0.0 && !has_z) ++cache.misses;  // touching without states: friction with z = 0
+  if (c.mu > 0.0) {
+    const Vec3 zv = has_z ? Vec3(z[c.z_offset], z[c.z_offset + 1], z[c.z_offset + 2]) : Vec3(0);
     const double zn = ~zv * n;
     const Vec3 z_t = zv - zn * n;
     const Vec3 v_t = v_rel - (~v_rel * n) * n;
@@ -156,7 +187,9 @@ void EvalPair(const std::vector<SimTK::Transform>& X_GB, const std::vector<Spati
     const double z_norm = z_t.norm();
     const double z_max = k_t > 0.0 ? limit / k_t : 0.0;
     if (z_norm > z_max && z_norm > 0.0) zd -= ((z_norm - z_max) * inv_tau / z_norm) * z_t;
-    for (int k = 0; k < 3; ++k) cache.zdot[c.z_offset + k] = zd[k];
+    if (has_z) {
+      for (int k = 0; k < 3; ++k) cache.zdot[c.z_offset + k] = zd[k];
+    }
   }
   out.active = true;
   out.p_G = p_G;
@@ -175,6 +208,8 @@ void EvalContacts(const std::vector<SimTK::Transform>& X_GB, const std::vector<S
                   const FrictionParams& fp, const double* z, SimTK::Vector_<SpatialVec>& F_G,
                   ContactCache& cache) {
   cache.pairs.resize(pairs.size());
+  std::fill(cache.zdot.begin(), cache.zdot.end(), 0.0);  // free pool slots stay at z = 0
+  cache.misses = 0;
   const double inv_tau = 1.0 / fp.relaxation_time_s;
   for (const PairGroup& g : groups) {
     const Vec3 c1_G = X_GB[g.body1] * g.c1_B;

@@ -57,7 +57,9 @@ struct ContactPair {
   double modulus_Pa{0.0};    ///< E*, combined
   double dissipation_s_per_m{0.0};
   double mu{0.0};            ///< ≤ 0: frictionless, no state
-  int z_offset{-1};          ///< first of the 3 bristle states, −1 when frictionless
+  /// First of the 3 bristle states; −1 when frictionless or, for a frictional pair with lazily
+  /// allocated states (PlantConfig::lazy_bristle_states), while it holds no slot of the pool.
+  int z_offset{-1};
   int tag{0};                ///< caller's bookkeeping (who touches whom)
 };
 
@@ -82,6 +84,10 @@ struct PairResult {
 struct ContactCache {
   std::vector<PairResult> pairs;
   std::vector<double> zdot;
+  /// Frictional pairs found touching without bristle states in this evaluation (their friction
+  /// is computed with z = 0). The lazy pool's margin makes this 0; a non-zero count is a gating
+  /// miss the plant reports (PlantStats::bristle_misses).
+  int misses{0};
 };
 
 /// The pairs that share their two bodies and the kind of primitive, with bounding spheres: one
@@ -103,11 +109,19 @@ struct PairGroup {
 /// Groups `pairs` (every pair in exactly one group; kTablePlane pairs group by plane height).
 std::vector<PairGroup> GroupPairs(const std::vector<ContactPair>& pairs);
 
+/// A lower bound of the separation of the group's bounding spheres (≤ every member pair's
+/// PairGap; negative when they overlap) [m].
+double GroupGap(const std::vector<SimTK::Transform>& X_GB, const PairGroup& g);
+/// The separation of a pair's surfaces (negative: penetration) where it is below the distance
+/// of the sphere from the primitive's bounding sphere, and that distance (a lower bound of the
+/// separation) beyond it [m].
+double PairGap(const std::vector<SimTK::Transform>& X_GB, const ContactPair& c);
+
 /// Computes every pair from the body poses X_GB and spatial velocities V_GB (World, indexed by
 /// MobilizedBodyIndex), adds the forces into F_G (one SpatialVec per mobilized body, about the
-/// body origin, World axes) and fills cache (results and the bristle state derivatives),
-/// reading z (the bristle states, 3 per frictional pair). Precondition: groups ==
-/// GroupPairs(pairs).
+/// body origin, World axes) and fills cache (results and the bristle state derivatives, zero
+/// for states no pair holds), reading z (the bristle states, 3 per frictional pair holding a
+/// slot; cache.zdot must have z's size). Precondition: groups == GroupPairs(pairs).
 void EvalContacts(const std::vector<SimTK::Transform>& X_GB,
                   const std::vector<SimTK::SpatialVec>& V_GB,
                   const std::vector<ContactPair>& pairs, const std::vector<PairGroup>& groups,

@@ -106,6 +106,9 @@ void PlantConfig::Validate() const {
   RequireNonNegative(joint_limit_dissipation, "joint_limit_dissipation");
   RequirePositive(control_period_s, "control_period_s");
   RequirePositive(integrator_accuracy, "integrator_accuracy");
+  if (bristle_pool_pairs < 1) {
+    Bad("bristle_pool_pairs must be >= 1 (got " + std::to_string(bristle_pool_pairs) + ")");
+  }
   RequireNonNegative(gravity_m_per_s2, "gravity_m_per_s2");
   if (!std::isfinite(table_height_m)) Bad("table_height_m must be finite");
 }
@@ -147,10 +150,15 @@ void Plant::Impl::Sample() {
 void Plant::Impl::Summarize() {
   const State& s = state();
   system.realize(s, Stage::Dynamics);
-  summary = ContactSummary{};
+  // Every tick: the buffers keep their sizes (no allocation after the first tick).
   summary.finger_force_N.assign(hand.num_fingers(), 0.0);
   summary.finger_normal_force_N.assign(hand.num_fingers(), 0.0);
-  SimTK::Vector_<SpatialVec> F_hand(matter.getNumBodies(), SpatialVec(Vec3(0), Vec3(0)));
+  summary.palm_force_N = summary.object_table_force_N = summary.hand_table_force_N = 0.0;
+  summary.num_contacts = 0;
+  SimTK::Vector_<SpatialVec>& F_hand = F_hand_scratch;
+  F_hand.resize(matter.getNumBodies());
+  F_hand.setToZero();
+  finger_sum_scratch.assign(hand.num_fingers(), Vec3(0));
   if (plant_contact) {
     SummarizePlant(F_hand);
   } else {
@@ -162,7 +170,7 @@ void Plant::Impl::Summarize() {
     F_hand[mb.getMobilizedBodyIndex()] += SpatialVec(r % e.f_G, e.f_G);
   }
   // True external joint torque: Jᵀ F over all mobilities, folded into actuated coordinates.
-  Vector f_u;
+  Vector& f_u = f_u_scratch;
   matter.multiplyBySystemJacobianTranspose(s, F_hand, f_u);
   const int n = hand.num_coordinates();
   model::HandVector tau_ext = model::HandVector::Zero(n);
@@ -181,7 +189,7 @@ void Plant::Impl::Summarize() {
 void Plant::Impl::SummarizePlant(SimTK::Vector_<SpatialVec>& F_hand) {
   const State& s = state();
   const internal::ContactCache& cache = drives->guts().Cache(s);
-  std::vector<Vec3> finger_sum(hand.num_fingers(), Vec3(0));
+  std::vector<Vec3>& finger_sum = finger_sum_scratch;
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const internal::PairResult& r = cache.pairs[i];
     if (!r.active) continue;
@@ -215,7 +223,7 @@ void Plant::Impl::SummarizePlant(SimTK::Vector_<SpatialVec>& F_hand) {
 
 void Plant::Impl::SummarizeSimbody(SimTK::Vector_<SpatialVec>& F_hand) {
   const State& s = state();
-  std::vector<Vec3> finger_sum(hand.num_fingers(), Vec3(0));
+  std::vector<Vec3>& finger_sum = finger_sum_scratch;
   const SimTK::ContactSnapshot& snap = tracker.getActiveContacts(s);
   const int nf = contact.getNumContactForces(s);
   summary.num_contacts = nf;
@@ -271,8 +279,109 @@ void Plant::Impl::SummarizeSimbody(SimTK::Vector_<SpatialVec>& F_hand) {
 
 // ---------------------------------------------------------------------------------------------
 Plant::Plant(const model::Hand& hand, const model::Object& object, const PlantConfig& config,
-             const PlantInitialState& initial)
-    : impl_(std::make_unique<Impl>(hand, object, config, initial)) {}
+             const PlantInitialState& initial) {
+  for (int pool = config.bristle_pool_pairs;; pool *= 2) {
+    impl_ = std::make_unique<Impl>(hand, object, config, initial, pool);
+    if (!impl_->pool_overflow) break;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+bool Plant::Impl::UpdateBristleSlots(const State& s, bool release) {
+  if (!lazy_z) return true;
+  system.realize(s, Stage::Velocity);  // a no-op after a step; needed after a restart
+  const int nb = matter.getNumBodies();
+  X_scratch.resize(nb);
+  speed_scratch.resize(nb);
+  for (MobilizedBodyIndex b(0); b < nb; ++b) {
+    const MobilizedBody& mb = matter.getMobilizedBody(b);
+    X_scratch[b] = mb.getBodyTransform(s);
+    const SpatialVec& V = mb.getBodyVelocity(s);
+    speed_scratch[b] = V[1].norm() + V[0].norm() * body_reach[b];
+  }
+  std::vector<internal::ContactPair>& ps = contact_force->upd_pairs();
+  const HandGuts& g = drives->guts();
+  const Vector& z = g.Z(s);
+  const double dt = cfg.control_period_s;
+  Vector* zs = nullptr;  // the integrator's z, once a released slot needs zeroing
+  for (const internal::PairGroup& grp : contact_force->groups()) {
+    const double group_gap = internal::GroupGap(X_scratch, grp);
+    for (int i : grp.pairs) {
+      internal::ContactPair& p = ps[i];
+      if (!(p.mu > 0.0)) continue;
+      // Reach within the next tick: 2 mm plus 3 ticks at the fastest point speed of both bodies.
+      const double margin = 2e-3 + 3.0 * dt * (speed_scratch[p.body1] + speed_scratch[p.body2]);
+      if (p.z_offset < 0) {
+        if (group_gap >= margin || internal::PairGap(X_scratch, p) >= margin) continue;
+        if (free_slots.empty()) return false;
+        p.z_offset = 3 * free_slots.back();  // a free slot holds z = 0
+        free_slots.pop_back();
+        ++bristle_assignments;
+      } else if (release && (group_gap > 2.0 * margin ||
+                             internal::PairGap(X_scratch, p) > 2.0 * margin)) {
+        double z_max = 0.0;
+        for (int k = 0; k < 3; ++k) z_max = std::max(z_max, std::abs(z[p.z_offset + k]));
+        if (z_max > 1e-12) continue;  // still relaxing
+        if (z_max > 0.0) {
+          // A free slot holds exactly 0 (the next pair to take it starts unstretched).
+          if (zs == nullptr) zs = &g.UpdZ(upd_state());
+          for (int k = 0; k < 3; ++k) (*zs)[p.z_offset + k] = 0.0;
+        }
+        free_slots.push_back(p.z_offset / 3);
+        p.z_offset = -1;
+      }
+    }
+  }
+  bristle_peak_pairs =
+      std::max(bristle_peak_pairs, pool_pairs - static_cast<int>(free_slots.size()));
+  return true;
+}
+
+void Plant::Impl::AdoptRunState(Impl& old) {
+  arm = old.arm;
+  // Slots: the old mapping, the new slots free.
+  std::vector<internal::ContactPair>& ps = contact_force->upd_pairs();
+  const std::vector<internal::ContactPair>& old_ps = old.contact_force->pairs();
+  for (std::size_t i = 0; i < ps.size(); ++i) ps[i].z_offset = old_ps[i].z_offset;
+  free_slots = old.free_slots;
+  for (int k = pool_pairs - 1; k >= old.pool_pairs; --k) free_slots.insert(free_slots.begin(), k);
+  // Simbody state: time, q, u, z, the torque command and the external forces.
+  const State& os = old.state();
+  State s = integ->getState();
+  s.updTime() = os.getTime();
+  s.updQ() = os.getQ();
+  s.updU() = os.getU();
+  Vector z(3 * pool_pairs, 0.0);
+  const Vector& oz = os.getZ();
+  for (int k = 0; k < oz.size(); ++k) z[k] = oz[k];
+  s.updZ() = z;
+  drives->guts().UpdCommand(s) = old.drives->guts().Command(os);
+  external_forces = old.external_forces;
+  external.clearAllBodyForces(s);
+  for (const ExternalForce& e : external_forces) {
+    external.addForceToBodyPoint(s, bodies[e.body], e.p_B, e.f_G);
+  }
+  integ->initialize(s);
+  // Counters and sensing.
+  tick = old.tick;
+  restarts = old.restarts + 1;
+  diverged = old.diverged;
+  last_error = old.last_error;
+  rng = old.rng;
+  normal = old.normal;
+  sample = old.sample;
+  summary = old.summary;
+  tau_ext_filtered = old.tau_ext_filtered;
+  bristle_assignments = old.bristle_assignments;
+  bristle_peak_pairs = old.bristle_peak_pairs;
+  bristle_pool_growths = old.bristle_pool_growths + 1;
+  base_steps = old.base_steps + old.integ->getNumStepsTaken();
+  base_realizations = old.base_realizations + old.integ->getNumRealizations();
+  base_error_test_failures = old.base_error_test_failures + old.integ->getNumErrorTestFailures();
+  base_convergence_failures =
+      old.base_convergence_failures + old.integ->getNumConvergenceTestFailures();
+  base_misses = old.base_misses + old.contact_force->misses();
+}
 
 Plant::~Plant() = default;
 
@@ -293,8 +402,23 @@ bool Plant::SetTorqueCommand(const Eigen::Ref<const model::HandVector>& tau_N_m)
 }
 
 StepStatus Plant::Step() {
+  if (impl_->diverged) return StepStatus::kDiverged;
+  if (impl_->lazy_z && !impl_->UpdateBristleSlots(impl_->state(), true)) {
+    // The pool ran out: build the plant again with twice the slots and carry the run over.
+    Impl& old = *impl_;
+    std::unique_ptr<Impl> grown;
+    for (int pool = 2 * old.pool_pairs; !grown || grown->pool_overflow; pool *= 2) {
+      grown = std::make_unique<Impl>(old.hand, old.object, old.cfg, old.initial, pool);
+    }
+    grown->AdoptRunState(old);
+    impl_ = std::move(grown);
+    if (!impl_->UpdateBristleSlots(impl_->state(), true)) {
+      impl_->last_error = "internal: the bristle pool cannot hold the pairs within reach";
+      impl_->diverged = true;
+      return StepStatus::kDiverged;
+    }
+  }
   Impl& m = *impl_;
-  if (m.diverged) return StepStatus::kDiverged;
   const double t_next = static_cast<double>(m.tick + 1) * m.cfg.control_period_s;
   try {
     // The first call after (re)initialisation only reports the start of a continuous interval.
@@ -453,11 +577,18 @@ double Plant::CalcEnergy() const {
 PlantStats Plant::stats() const {
   const Impl& m = *impl_;
   PlantStats st;
-  st.steps = m.integ->getNumStepsTaken();
-  st.realizations = m.integ->getNumRealizations();
-  st.error_test_failures = m.integ->getNumErrorTestFailures();
-  st.convergence_failures = m.integ->getNumConvergenceTestFailures();
+  st.steps = m.base_steps + m.integ->getNumStepsTaken();
+  st.realizations = m.base_realizations + m.integ->getNumRealizations();
+  st.error_test_failures = m.base_error_test_failures + m.integ->getNumErrorTestFailures();
+  st.convergence_failures =
+      m.base_convergence_failures + m.integ->getNumConvergenceTestFailures();
   st.restarts = m.restarts;
+  st.bristle_states = m.drives->guts().num_z();
+  st.bristle_pool_growths = m.bristle_pool_growths;
+  st.bristle_assignments = m.bristle_assignments;
+  st.bristle_peak_pairs = m.bristle_peak_pairs;
+  st.bristle_misses =
+      m.base_misses + (m.contact_force != nullptr ? m.contact_force->misses() : 0);
   return st;
 }
 

@@ -48,6 +48,21 @@
 /// derivative reads from the state. It enters at the acceleration stage (the drive torques are
 /// part of the projected accelerations, sim/plant_internal.h), so a new command costs no force
 /// re-evaluation.
+///
+/// Lazy bristle states (PlantConfig::lazy_bristle_states, the default): most of the ≈ 170
+/// frictional pairs of a DLR/HIT II hand (every link sphere against the object and the table)
+/// never touch in a trial, and their 3 states each, ≈ 90 % of the state vector, only cost
+/// integrator arithmetic. A pair out of contact with zero bristle stays at z = 0 exactly, so its
+/// states can be left out until it comes near: at every tick, before the step, each frictional
+/// pair without states whose surfaces are closer than a margin (2 mm plus 3 ticks of the two
+/// bodies' fastest point speed) takes a free slot of a pool (z = 0), and a pair farther than twice
+/// the margin whose bristle has relaxed below 1e-12 m gives its slot back (z set to 0). A pool
+/// that runs out doubles (the plant is rebuilt and the integrator restarted once). Simbody's
+/// error norm is the RMS over the z, so the z weights are sqrt(pool states / all frictional
+/// states): the norm, and with it the step sizes, are those of the always-on states. A pair
+/// found touching without states in an evaluation is a miss (counted in PlantStats; friction
+/// with z = 0 for it); tests/sim/speed_guard_test.cc checks trials have none and match the
+/// always-on states.
 
 #include <cstdint>
 #include <memory>
@@ -164,6 +179,13 @@ struct PlantConfig {
   double integrator_accuracy{3.0e-3};         ///< relative accuracy of the integrator
   /// Restart the integrator at every tick (slow; only to check that not restarting is exact).
   bool restart_integrator_each_tick{false};
+  /// ContactEngine::kPlant: frictional pairs take their 3 bristle states from a pool when they
+  /// come within reach (see the file comment) instead of holding them from the start; false
+  /// gives every frictional pair its own states (the reference for tests/sim/speed_guard_test).
+  bool lazy_bristle_states{true};
+  /// Initial size of that pool [pairs] (≥ 1; it doubles, with one integrator restart, when it
+  /// runs out).
+  int bristle_pool_pairs{48};
   double gravity_m_per_s2{model::kStandardGravity_m_per_s2};
   double table_height_m{0.0};
   std::uint64_t noise_seed{1};                ///< torque-sensor noise stream
@@ -210,6 +232,11 @@ struct PlantStats {
   long error_test_failures{0};
   long convergence_failures{0};
   long restarts{0};
+  int bristle_states{0};        ///< continuous bristle states in the Simbody state (3 per slot)
+  int bristle_pool_growths{0};  ///< times the lazy pool grew (each a plant rebuild and restart)
+  long bristle_assignments{0};  ///< slots handed to pairs coming within reach
+  int bristle_peak_pairs{0};    ///< most slots held at once
+  long bristle_misses{0};       ///< evaluations with a touching frictional pair holding no slot
 };
 
 /// The plant. Not copyable; one per trial; not thread safe (one thread per plant).

@@ -73,8 +73,10 @@ std::vector<std::pair<Vec3, double>> SpheresForShape(const model::CollisionShape
 using namespace internal;  // NOLINT: the Simbody names of plant_internal.h
 
 Plant::Impl::Impl(const model::Hand& h, const model::Object& o, const PlantConfig& c,
-                  const PlantInitialState& init)
+                  const PlantInitialState& init, int pool)
     : hand(h), object(o), cfg(c), arm(init.X_WH.translation()), rng(c.noise_seed) {
+  pool_pairs = pool;
+  initial = init;
   cfg.Validate();
   mu = cfg.contact.friction > 0.0 ? cfg.contact.friction : object.friction;
   RequirePositive(mu, "object friction");
@@ -343,12 +345,16 @@ void Plant::Impl::Build(const PlantInitialState& init) {
       blk.g.push_back(own_column ? 1.0 : joint.mimic_multiplier);
     }
   }
-  const int num_z = plant_contact ? 3 * static_cast<int>(std::count_if(
-                                            pairs.begin(), pairs.end(),
-                                            [](const internal::ContactPair& p) {
-                                              return p.z_offset >= 0;
-                                            }))
-                                  : 0;
+  num_frictional = static_cast<int>(std::count_if(
+      pairs.begin(), pairs.end(), [](const internal::ContactPair& p) { return p.mu > 0.0; }));
+  if (!plant_contact) num_frictional = 0;
+  lazy_z = plant_contact && cfg.lazy_bristle_states;
+  if (lazy_z) {
+    pool_pairs = std::clamp(pool_pairs, 1, std::max(1, num_frictional));
+    free_slots.clear();
+    for (int k = pool_pairs - 1; k >= 0; --k) free_slots.push_back(k);  // slot 0 first
+  }
+  const int num_z = lazy_z ? 3 * pool_pairs : 3 * num_frictional;
   auto* guts = new HandGuts(&matter, cfg.actuator, lead, effort, blocks, num_z);
   guts->set_has_contact_model(plant_contact);
   drives = std::make_unique<HandSubsystem>(system, guts);
@@ -361,10 +367,11 @@ void Plant::Impl::Build(const PlantInitialState& init) {
     fp.stiffness_ratio = cfg.contact.tangential_stiffness_ratio;
     fp.damping_time_s = cfg.contact.tangential_damping_time_s;
     fp.relaxation_time_s = cfg.contact.friction_relaxation_time_s;
-    contact_force = new ContactForceImpl(&matter, drives.get(), pairs, fp);
+    contact_force =
+        new ContactForceImpl(&matter, drives.get(), pairs, fp, cfg.gravity_m_per_s2);
     SimTK::Force::Custom(forces, contact_force);
   }
-  if (cfg.gravity_m_per_s2 > 0.0) {
+  if (cfg.gravity_m_per_s2 > 0.0 && !plant_contact) {  // the plant's element applies it itself
     SimTK::Force::Gravity(forces, matter, -SimTK::ZAxis, cfg.gravity_m_per_s2);
   }
 
@@ -373,6 +380,21 @@ void Plant::Impl::Build(const PlantInitialState& init) {
   State s = system.getDefaultState();
   SetJointQs(s, q0);
   object_body.setQToFitTransform(s, ToTransform(init.X_WO));
+  if (lazy_z) {
+    // How far each body's contact spheres (or its primitive) reach from its origin.
+    body_reach.assign(matter.getNumBodies(), 0.0);
+    for (const internal::ContactPair& p : pairs) {
+      body_reach[p.body1] = std::max(body_reach[p.body1], p.p1_B.norm() + p.r1);
+      const double r2 = p.shape == internal::PairShape::kSphere ? p.p2_B.norm() + p.r2 : p.bound;
+      if (p.shape != internal::PairShape::kTablePlane) {
+        body_reach[p.body2] = std::max(body_reach[p.body2], r2);
+      }
+    }
+    // Simbody's error norm is the RMS over z: weights sqrt(pool / all) give the norm of the
+    // always-on states (the states left out are exactly 0 and have no error).
+    s.updZWeights() = Vector(3 * pool_pairs, std::sqrt(static_cast<double>(pool_pairs) /
+                                                       static_cast<double>(num_frictional)));
+  }
   // Surface roles in the tracker's numbering: bodies in MobilizedBodyIndex order, then surfaces
   // in the order they were added.
   if (!plant_contact) {
@@ -409,6 +431,17 @@ void Plant::Impl::Build(const PlantInitialState& init) {
   }
   integ->setAccuracy(cfg.integrator_accuracy);
   integ->setAllowInterpolation(false);
+  if (lazy_z) {
+    // Slots for the pairs within reach at the start (the arm's prescribed motion applied).
+    system.realize(s, Stage::Time);
+    system.prescribeQ(s);
+    system.realize(s, Stage::Position);
+    system.prescribeU(s);
+    if (!UpdateBristleSlots(s, false)) {
+      pool_overflow = true;  // Plant's constructor builds again with a larger pool
+      return;
+    }
+  }
   integ->initialize(s);
   tau_ext_filtered.setZero(n);
   if (tracker.getNumSurfaces() != static_cast<int>(surface_role.size())) {
@@ -575,7 +608,8 @@ void Plant::Impl::AddPlantContactPairs() {
   auto add = [&](internal::ContactPair p, SurfaceKind k1, int f1, SurfaceKind k2, bool friction) {
     p.dissipation_s_per_m = c;
     p.mu = friction ? mu : 0.0;
-    p.z_offset = friction ? num_z : -1;
+    // Lazy states: slots are handed out by UpdateBristleSlots.
+    p.z_offset = friction && !cfg.lazy_bristle_states ? num_z : -1;
     if (friction) num_z += 3;
     pairs.push_back(p);
     pair_roles.push_back({k1, f1, k2});

@@ -365,12 +365,24 @@ Real JointForceImpl::calcPotentialEnergy(const State& s) const {
 // ---------------------------------------------------------------------------------------------
 ContactForceImpl::ContactForceImpl(const SimTK::SimbodyMatterSubsystem* matter,
                                    const HandSubsystem* hand, std::vector<ContactPair> pairs,
-                                   FrictionParams friction)
+                                   FrictionParams friction, double g_m_per_s2)
     : matter_(matter),
       hand_(hand),
       pairs_(std::move(pairs)),
       friction_(friction),
-      groups_(GroupPairs(pairs_)) {}
+      groups_(GroupPairs(pairs_)),
+      g_(g_m_per_s2) {}
+
+void ContactForceImpl::IndexMasses(const State& s) const {
+  const int nb = matter_->getNumBodies();
+  mass_.assign(nb, 0.0);
+  com_B_.assign(nb, Vec3(0));
+  for (SimTK::MobilizedBodyIndex b(1); b < nb; ++b) {
+    const SimTK::MassProperties& mp = matter_->getMobilizedBody(b).getBodyMassProperties(s);
+    mass_[b] = mp.getMass();
+    com_B_[b] = mp.getMassCenter();
+  }
+}
 
 void ContactForceImpl::calcForce(const State& s, SimTK::Vector_<SpatialVec>& F_G,
                                  SimTK::Vector_<Vec3>&, Vector&) const {
@@ -378,20 +390,31 @@ void ContactForceImpl::calcForce(const State& s, SimTK::Vector_<SpatialVec>& F_G
   const int nb = matter_->getNumBodies();
   X_.resize(nb);
   V_.resize(nb);
+  if (static_cast<int>(mass_.size()) != nb) IndexMasses(s);
   for (SimTK::MobilizedBodyIndex b(0); b < nb; ++b) {
     const MobilizedBody& mb = matter_->getMobilizedBody(b);
     X_[b] = mb.getBodyTransform(s);
     V_[b] = mb.getBodyVelocity(s);
+    if (b > 0 && g_ > 0.0) {  // gravity m g at the mass centre, as Simbody's Force::Gravity
+      const Vec3 f(0.0, 0.0, -mass_[b] * g_);
+      F_G[b] += SpatialVec((X_[b].R() * com_B_[b]) % f, f);
+    }
   }
   ContactCache& cache = g.UpdCache(s);
   const Vector& z = g.Z(s);
   cache.zdot.resize(z.size());
   EvalContacts(X_, V_, pairs_, groups_, friction_, z.size() > 0 ? &z[0] : nullptr, F_G, cache);
+  if (cache.misses > 0) ++misses_;
 }
 
 Real ContactForceImpl::calcPotentialEnergy(const State& s) const {
   double pe = 0.0;
   for (const PairResult& r : hand_->guts().Cache(s).pairs) pe += r.potential_J;
+  const int nb = matter_->getNumBodies();
+  if (static_cast<int>(mass_.size()) != nb) IndexMasses(s);
+  for (SimTK::MobilizedBodyIndex b(1); b < nb; ++b) {  // gravity, zero at z = 0
+    pe += mass_[b] * g_ * (matter_->getMobilizedBody(b).getBodyTransform(s) * com_B_[b])[2];
+  }
   return pe;
 }
 

@@ -150,6 +150,9 @@ class HandGuts : public SimTK::Subsystem::Guts {
     static const Vector kEmpty;
     return num_z_ > 0 ? getZ(s) : kEmpty;
   }
+  /// Precondition: num_z() > 0. Invalidates Stage::Dynamics of s.
+  Vector& UpdZ(State& s) const { return updZ(s); }
+  int num_z() const { return num_z_; }
   const ContactCache& Cache(const State& s) const {
     return SimTK::Value<ContactCache>::downcast(getCacheEntry(s, cache_));
   }
@@ -256,14 +259,21 @@ class JointForceImpl : public SimTK::Force::Custom::Implementation {
 };
 
 /// The plant's contact element (sim/contact_model.h); results go to the hand subsystem's cache.
+/// It also applies gravity (−z, g_m_per_s2) to every body, with the poses it reads anyway (one
+/// body loop per evaluation instead of Simbody's Force::Gravity).
 class ContactForceImpl : public SimTK::Force::Custom::Implementation {
  public:
   ContactForceImpl(const SimTK::SimbodyMatterSubsystem* matter, const HandSubsystem* hand,
-                   std::vector<ContactPair> pairs, FrictionParams friction);
+                   std::vector<ContactPair> pairs, FrictionParams friction, double g_m_per_s2);
   void calcForce(const State& s, SimTK::Vector_<SpatialVec>& F_G, SimTK::Vector_<Vec3>&,
                  Vector&) const override;
   Real calcPotentialEnergy(const State& s) const override;
   const std::vector<ContactPair>& pairs() const { return pairs_; }
+  /// The lazy bristle pool re-assigns the pairs' z_offset between ticks.
+  std::vector<ContactPair>& upd_pairs() { return pairs_; }
+  const std::vector<PairGroup>& groups() const { return groups_; }
+  /// Evaluations so far with a touching frictional pair holding no states.
+  long misses() const { return misses_; }
 
  private:
   const SimTK::SimbodyMatterSubsystem* matter_;
@@ -271,8 +281,14 @@ class ContactForceImpl : public SimTK::Force::Custom::Implementation {
   std::vector<ContactPair> pairs_;
   FrictionParams friction_;
   std::vector<PairGroup> groups_;
+  void IndexMasses(const State& s) const;
+
   mutable std::vector<Transform> X_;
   mutable std::vector<SpatialVec> V_;
+  mutable long misses_{0};
+  double g_;
+  mutable std::vector<double> mass_;  // per MobilizedBodyIndex (Ground 0)
+  mutable std::vector<Vec3> com_B_;
 };
 
 /// θ_follower = m θ_lead + offset as a holonomic constraint written directly on the two q's.
@@ -329,8 +345,9 @@ struct Plant::Impl {
   using Transform = internal::Transform;
   using Vec3 = internal::Vec3;
 
+  /// pool_pairs: slots of the lazy bristle pool (PlantConfig::lazy_bristle_states).
   Impl(const model::Hand& h, const model::Object& o, const PlantConfig& c,
-       const PlantInitialState& init);
+       const PlantInitialState& init, int pool_pairs);
 
   void Build(const PlantInitialState& init);
   void AddHandSurfaces();
@@ -385,6 +402,30 @@ struct Plant::Impl {
   };
   std::vector<PairRole> pair_roles;
   void AddPlantContactPairs();
+  // The lazy bristle pool (see plant.h). UpdateBristleSlots hands slots to frictional pairs
+  // within reach in s and, when `release`, takes them back from pairs far out of reach whose
+  // bristle has relaxed (zeroing it in the integrator's state); false when the pool ran out.
+  bool UpdateBristleSlots(const State& s, bool release);
+  // Takes over a running plant's state, slots and counters (this one built with a larger pool).
+  void AdoptRunState(Impl& old);
+  bool lazy_z{false};
+  int pool_pairs{0};
+  int num_frictional{0};
+  bool pool_overflow{false};  // the initial assignment did not fit
+  std::vector<int> free_slots;
+  std::vector<double> body_reach;  // per MobilizedBodyIndex: farthest contact surface [m]
+  std::vector<Transform> X_scratch;
+  std::vector<double> speed_scratch;
+  long bristle_assignments{0};
+  int bristle_peak_pairs{0};
+  int bristle_pool_growths{0};
+  long base_steps{0}, base_realizations{0}, base_error_test_failures{0},
+      base_convergence_failures{0}, base_misses{0};
+  PlantInitialState initial;
+  // Summarize's buffers.
+  SimTK::Vector_<SpatialVec> F_hand_scratch;
+  internal::Vector f_u_scratch;
+  std::vector<Vec3> finger_sum_scratch;
   void SummarizeSimbody(SimTK::Vector_<SpatialVec>& F_hand);
   void SummarizePlant(SimTK::Vector_<SpatialVec>& F_hand);
   long tick{0};

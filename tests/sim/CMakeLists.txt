@@ -9,3 +9,6 @@ if(TARGET vsg_executor)
   vsg_add_test(sim_side_trial_test SOURCES side_trial_test.cc
     LIBS vsgrasp::sim vsgrasp::planner vsgrasp::datasets)
 endif()
+if(TARGET vsg_executor)
+  vsg_add_test(sim_speed_guard_test SOURCES speed_guard_test.cc LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
+endif()

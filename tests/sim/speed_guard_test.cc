@@ -1,0 +1,169 @@
+// Pins what the simulation's speed relies on (sim/plant.h, "Lazy bristle states"): frictional
+// pairs that hold bristle states only while within reach give the trajectory of states held by
+// every pair from the start, no pair ever touches without its states, the error norm (and so
+// the step sequence) is unchanged, and a pool that runs out grows without changing the trial.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "datasets/catalogue.h"
+#include "datasets/plans.h"
+#include "sim/trial.h"
+
+namespace vsg::sim {
+namespace {
+
+struct LoggedRun {
+  TrialResult result;
+  std::vector<Eigen::Vector3d> p_WO;  // object origin every log period
+};
+
+LoggedRun RunLogged(const std::string& plan_name, executor::Strategy strategy,
+                    const TrialSpec& spec, const TrialConfig& config) {
+  const datasets::LoadedPlan loaded = datasets::LoadPlan(plan_name);
+  const model::Hand hand = datasets::LoadHand(loaded.plan.hand.name).hand;
+  const model::Object object = datasets::LoadObject(loaded.plan.object.name).object;
+  std::ostringstream csv;
+  LoggedRun out;
+  out.result = RunTrial(hand, object, loaded.plan, strategy, spec, config, &csv);
+  std::istringstream in(csv.str());
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  {
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) header.push_back(c);
+  }
+  const long col = std::find(header.begin(), header.end(), "obj_x") - header.begin();
+  EXPECT_LT(col + 2, static_cast<long>(header.size())) << "no obj_x column in the trial log";
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    if (col + 2 >= static_cast<long>(f.size())) break;
+    out.p_WO.emplace_back(std::stod(f[col]), std::stod(f[col + 1]), std::stod(f[col + 2]));
+  }
+  return out;
+}
+
+double WorstGap(const LoggedRun& a, const LoggedRun& b) {
+  EXPECT_EQ(a.p_WO.size(), b.p_WO.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < std::min(a.p_WO.size(), b.p_WO.size()); ++i) {
+    worst = std::max(worst, (a.p_WO[i] - b.p_WO[i]).norm());
+  }
+  return worst;
+}
+
+struct Case {
+  const char* plan;
+  executor::Strategy strategy;
+  double error_x_m, error_y_m;
+};
+
+std::string Name(const Case& c) {
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), "%s %s error %.0f,%.0f mm", c.plan,
+                c.strategy == executor::Strategy::kAdaptive ? "adaptive" : "non-adaptive",
+                1e3 * c.error_x_m, 1e3 * c.error_y_m);
+  return buf;
+}
+
+// Real trials: centred grasps, a push far off-centre, a diagonal error, both controllers.
+const std::vector<Case> kCases = {
+    {"builtin:dlr-hit-ii/glue-stick/3-finger-top", executor::Strategy::kAdaptive, 0.0, 0.0},
+    {"builtin:dlr-hit-ii/glue-stick/3-finger-top", executor::Strategy::kNonAdaptive, 0.0, 0.0},
+    {"builtin:dlr-hit-ii/glue-stick/3-finger-top", executor::Strategy::kAdaptive, 0.02, 0.02},
+    {"builtin:dlr-hit-ii/glue-stick/3-finger-top", executor::Strategy::kNonAdaptive, -0.035, 0.0},
+    {"builtin:dlr-hit-ii/glue-stick/2-finger-top", executor::Strategy::kAdaptive, 0.025, 0.0},
+};
+
+TEST(SpeedGuardTest, LazyBristleStatesMatchAlwaysOnStatesInRealTrials) {
+  for (const Case& c : kCases) {
+    TrialSpec spec;
+    spec.error_x_m = c.error_x_m;
+    spec.error_y_m = c.error_y_m;
+    TrialConfig lazy_cfg;
+    ASSERT_TRUE(lazy_cfg.plant.lazy_bristle_states) << "the default is the lazy pool";
+    TrialConfig always_cfg;
+    always_cfg.plant.lazy_bristle_states = false;
+    const LoggedRun lazy = RunLogged(c.plan, c.strategy, spec, lazy_cfg);
+    const LoggedRun always = RunLogged(c.plan, c.strategy, spec, always_cfg);
+    const std::string name = Name(c);
+    const TrialResult& a = lazy.result;
+    const TrialResult& b = always.result;
+    EXPECT_EQ(ToString(a.outcome), ToString(b.outcome)) << name;
+    EXPECT_EQ(a.first_contact_finger, b.first_contact_finger) << name;
+    EXPECT_EQ(a.first_touch_finger, b.first_touch_finger) << name;
+    EXPECT_NEAR(a.sim_time_s, b.sim_time_s, 1e-9) << name;
+    // No pair ever touched without its states, and the pool held what was within reach.
+    EXPECT_EQ(a.stats.bristle_misses, 0) << name;
+    EXPECT_EQ(a.stats.bristle_pool_growths, 0) << name;
+    EXPECT_GT(a.stats.bristle_assignments, 0) << name;
+    EXPECT_LT(a.stats.bristle_states, b.stats.bristle_states / 2) << name;
+    EXPECT_EQ(b.stats.bristle_assignments, 0) << name;
+    // Same error norm, hence the same steps: the z weights make up for the states left out.
+    EXPECT_EQ(a.stats.steps, b.stats.steps) << name;
+    EXPECT_EQ(a.stats.error_test_failures, b.stats.error_test_failures) << name;
+    EXPECT_EQ(a.stats.realizations, b.stats.realizations) << name;
+    // The same trajectory up to round-off (sums over z in another order).
+    ASSERT_GT(always.p_WO.size(), 20u) << name;
+    EXPECT_LT(WorstGap(lazy, always), 1e-7) << name;
+    EXPECT_NEAR(a.displacement_before_lift_m, b.displacement_before_lift_m, 1e-7) << name;
+    EXPECT_NEAR(a.object_rise_m, b.object_rise_m, 1e-7) << name;
+    for (std::size_t f = 0; f < a.peak_finger_force_N.size(); ++f) {
+      EXPECT_NEAR(a.peak_finger_force_N[f], b.peak_finger_force_N[f], 1e-4) << name;
+    }
+    std::printf(
+        "%s: %s, %d bristle states instead of %d, %ld slot hand-outs, object within "
+        "%.2g mm\n",
+        name.c_str(), std::string(ToString(a.outcome)).c_str(), a.stats.bristle_states,
+        b.stats.bristle_states, a.stats.bristle_assignments, 1e3 * WorstGap(lazy, always));
+  }
+}
+
+TEST(SpeedGuardTest, PoolThatRunsOutGrowsWithoutChangingTheTrial) {
+  // One slot to begin with: the plant is rebuilt with 2, 4, ... slots as pairs come within
+  // reach (the supports on the table at once, the fingers at the grasp), each time with one
+  // integrator restart, so the run agrees with the always-on states to the accuracy, not bit
+  // for bit.
+  const Case c = kCases[0];
+  TrialConfig tiny;
+  tiny.plant.bristle_pool_pairs = 1;
+  TrialConfig always;
+  always.plant.lazy_bristle_states = false;
+  const LoggedRun a = RunLogged(c.plan, c.strategy, TrialSpec{}, tiny);
+  const LoggedRun b = RunLogged(c.plan, c.strategy, TrialSpec{}, always);
+  EXPECT_GE(a.result.stats.bristle_pool_growths, 1);
+  EXPECT_EQ(a.result.stats.bristle_misses, 0);
+  EXPECT_EQ(ToString(a.result.outcome), ToString(b.result.outcome));
+  EXPECT_EQ(a.result.outcome, TrialOutcome::kSuccess) << a.result.detail;
+  EXPECT_EQ(a.result.first_contact_finger, b.result.first_contact_finger);
+  EXPECT_EQ(a.result.stats.restarts, b.result.stats.restarts + a.result.stats.bristle_pool_growths);
+  EXPECT_LT(WorstGap(a, b), 2e-4);
+  EXPECT_NEAR(a.result.object_rise_m, b.result.object_rise_m, 2e-4);
+  std::printf("pool of 1 grew %d times to %d states; object within %.3g mm of always-on\n",
+              a.result.stats.bristle_pool_growths, a.result.stats.bristle_states,
+              1e3 * WorstGap(a, b));
+}
+
+TEST(SpeedGuardTest, PoolSizeIsValidated) {
+  PlantConfig cfg;
+  cfg.bristle_pool_pairs = 0;
+  try {
+    cfg.Validate();
+    FAIL() << "a pool of 0 pairs was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bristle_pool_pairs must be >= 1 (got 0)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace vsg::sim
