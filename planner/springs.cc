@@ -1,10 +1,12 @@
 #include "planner/springs.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace vsg::planner {
 namespace {
@@ -87,6 +89,74 @@ double CalcGripForce(const SpringRequest& request, int num_fingers, double frict
   }
   const double needed = request.grip_safety_factor * mass_kg * model::kStandardGravity_m_per_s2 /
                         (2.0 * friction * (num_fingers - 1));
+  return std::max(request.min_grip_force_N, needed);
+}
+
+double CalcHoldCapacity(const std::vector<Eigen::Vector3d>& sphere_centres,
+                        const std::vector<Eigen::Vector3d>& normals_in, const Eigen::Vector3d& up,
+                        double friction) {
+  const std::size_t n = sphere_centres.size();
+  if (n < 2 || normals_in.size() != n) {
+    throw std::invalid_argument(
+        "CalcHoldCapacity: at least 2 sphere centres and one inward normal per centre");
+  }
+  if (!std::isfinite(friction) || friction <= 0.0) {
+    throw std::invalid_argument("CalcHoldCapacity: friction must be finite and positive");
+  }
+  auto unit = [](const Eigen::Vector3d& v) {
+    return v.allFinite() && std::abs(v.norm() - 1.0) <= 1e-6;
+  };
+  if (!unit(up)) throw std::invalid_argument("CalcHoldCapacity: up must be a unit vector");
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!sphere_centres[k].allFinite() || !unit(normals_in[k])) {
+      throw std::invalid_argument("CalcHoldCapacity: contact " + std::to_string(k) +
+                                  ": non-finite centre or non-unit normal");
+    }
+  }
+  std::vector<Eigen::Vector3d> f(n, Eigen::Vector3d::Zero());
+  for (std::size_t i = 1; i < n; ++i) {
+    const Eigen::Vector3d d = sphere_centres[0] - sphere_centres[i];
+    if (d.norm() < 1e-9) {
+      throw std::invalid_argument("CalcHoldCapacity: finger " + std::to_string(i) +
+                                  " sphere centre coincides with the thumb's");
+    }
+    const Eigen::Vector3d u = d.normalized();
+    // A tip whose spring line lies outside its friction cone (‖t‖ > μ a) slides along the
+    // surface until its spring relaxes: it then pushes neither the object nor the thumb.
+    const double a = u.dot(normals_in[i]);
+    if (a <= 0.0 || (u - a * normals_in[i]).norm() > friction * a) continue;
+    f[i] = u;
+    f[0] -= u;
+  }
+  double capacity = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double a = f[k].dot(normals_in[k]);
+    if (a <= 0.0) continue;  // pulled off the surface: no normal force, no friction
+    const Eigen::Vector3d t = f[k] - a * normals_in[k];
+    const double t_up = t.dot(up);
+    const double t_across_sq = (t - t_up * up).squaredNorm();
+    const double room = friction * friction * a * a - t_across_sq;
+    if (room <= 0.0) continue;
+    capacity += std::max(0.0, -t_up + std::sqrt(room));
+  }
+  return capacity;
+}
+
+double CalcHoldGripForce(const SpringRequest& request,
+                         const std::vector<Eigen::Vector3d>& sphere_centres,
+                         const std::vector<Eigen::Vector3d>& normals_in, const Eigen::Vector3d& up,
+                         double friction, double mass_kg) {
+  if (!std::isfinite(mass_kg) || mass_kg <= 0.0) {
+    throw std::invalid_argument("CalcHoldGripForce: mass_kg must be finite and positive");
+  }
+  const double capacity = CalcHoldCapacity(sphere_centres, normals_in, up, friction);
+  if (!(capacity > 1e-9)) {
+    throw std::invalid_argument(
+        "CalcHoldGripForce: the thumb springs cannot hold the object by friction at these "
+        "contacts (no contact can push it up)");
+  }
+  const double needed =
+      request.grip_safety_factor * mass_kg * model::kStandardGravity_m_per_s2 / capacity;
   return std::max(request.min_grip_force_N, needed);
 }
 

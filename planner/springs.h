@@ -17,6 +17,7 @@
 
 #include <optional>
 #include <string_view>
+#include <vector>
 
 #include "model/hand.h"
 #include "model/kinematics.h"
@@ -95,6 +96,35 @@ struct SpringRequest {
 /// @throws std::invalid_argument for n < 2 or a non-positive / non-finite μ or mass.
 double CalcGripForce(const SpringRequest& request, int num_fingers, double friction,
                      double mass_kg);
+
+/// Grip force per thumb spring [N] that lets friction at the planned contacts carry s × the
+/// weight (s = grip_safety_factor), from the spring geometry instead of CalcGripForce's
+/// "every spring force is normal" count. Thumb first. The springs pull finger i towards the
+/// thumb along u_i = (x_1 − x_i)/‖x_1 − x_i‖ with F each and the thumb with −F Σ u_i; per unit
+/// F the object gets f_1 = −Σ u_i at the thumb and f_i = u_i at finger i. At contact k
+/// (inward normal n_k) that is a normal force a_k = f_k · n_k (≤ 0: the spring pulls the tip
+/// off, nothing) and a tangential t_k = f_k − a_k n_k; friction φ_k must keep t_k + φ_k in the
+/// cone ‖t_k + φ_k‖ ≤ μ a_k, so the most it can push up along z (−g) is
+///   c_k = −t_k·z + √((μ a_k)² − ‖t_k − (t_k·z) z‖²)   (0 when the root is imaginary).
+/// A finger whose spring line is outside its own friction cone (‖t_i‖ > μ a_i, i.e. the line
+/// is more than atan μ off its normal) slides round the surface until its spring relaxes: it
+/// is left out, f_i = 0, and out of the thumb's sum.
+/// Hold condition Σ_k c_k F ≥ s m g (force balance; the moment about the centre of mass is
+/// left to the contact placement, e.g. all contacts at one height around an upright
+/// cylinder's axis): F = max(min_grip_force_N, s m g / Σ c_k).
+/// @throws std::invalid_argument for fewer than 2 contacts, mismatched sizes, non-finite or
+///         non-unit vectors, coincident sphere centres, a non-positive μ or mass, or when
+///         Σ c_k ≤ 0 (the springs cannot hold the object by friction at these contacts).
+double CalcHoldGripForce(const SpringRequest& request,
+                         const std::vector<Eigen::Vector3d>& sphere_centres,
+                         const std::vector<Eigen::Vector3d>& normals_in, const Eigen::Vector3d& up,
+                         double friction, double mass_kg);
+
+/// Σ_k c_k of CalcHoldGripForce: the vertical friction force [N] the contacts can give per
+/// newton of thumb-spring force (same preconditions; 0 allowed).
+double CalcHoldCapacity(const std::vector<Eigen::Vector3d>& sphere_centres,
+                        const std::vector<Eigen::Vector3d>& normals_in, const Eigen::Vector3d& up,
+                        double friction);
 
 /// l₀ = d − F / K. @throws std::invalid_argument when d, F or K is not finite and positive, or
 ///         when l₀ ≤ 0 (the squeeze is longer than the contact distance).

@@ -71,6 +71,7 @@
 #include "model/kinematics.h"
 #include "planner/ik.h"
 #include "planner/quality.h"
+#include "planner/springs.h"
 
 namespace {
 
@@ -87,11 +88,12 @@ constexpr double kThumbSpringStiffness_N_per_m = 220.0;
 // spring the fingertips' relative coordinate has an apparent mass of 0.035–0.042 kg at the
 // glue-stick preshapes (executor::EffectiveSpringMass of the link inertia, 0.009–0.013 kg, plus
 // the 4e-4 kg·m² rotor inertia per joint the simulated drive reflects, scaled down by k_τ = 1.5),
-// so 100 N·s/m is a damping ratio of about 17, and it acts through a flexible drive (gear + torque sensor) on the
-// link velocity, sampled at 1 kHz: in the simulated DLR/HIT II the thumb's damping force then
-// alternates by ±140–270 N within 10 ms and tips the object (the thumb carries the damping of
-// all n − 1 springs). Measured on the 3-finger glue-stick grasp: 10 N·s/m is stable, 20 N·s/m
-// is not. 5 N·s/m (damping ratio 0.8–0.9 for that mass) keeps a factor 2 margin to that limit; the collision springs keep the paper's ratio 80 / 100.
+// so 100 N·s/m is a damping ratio of about 17, and it acts through a flexible drive (gear + torque
+// sensor) on the link velocity, sampled at 1 kHz: in the simulated DLR/HIT II the thumb's damping
+// force then alternates by ±140–270 N within 10 ms and tips the object (the thumb carries the
+// damping of all n − 1 springs). Measured on the 3-finger glue-stick grasp: 10 N·s/m is stable, 20
+// N·s/m is not. 5 N·s/m (damping ratio 0.8–0.9 for that mass) keeps a factor 2 margin to that
+// limit; the collision springs keep the paper's ratio 80 / 100.
 constexpr double kThumbSpringDamping_N_s_per_m = 5.0;
 // Bumpless engagement of the thumb springs (executor::SpringConfig::engage_speed_m_per_s): the
 // rest length starts at the thumb-finger distance of the first contact and closes at this speed,
@@ -124,9 +126,9 @@ constexpr double kMinFingerGap_m = 0.003;       // between the collision shapes 
 // 16; 1.6 s → 17 vs 13; 2.4 s → 17 vs 14.
 constexpr double kPathDuration_s = 1.6;
 constexpr int kPathPoints = 9;
-constexpr double kArmDescent_m = 0.05;  // the arm's approach from above
-constexpr int kOpenSteps = 50;       // joint-space opening searched in 2 % steps
-constexpr int kOpenCheckSteps = 40;  // checks along the way back to the touch configuration
+constexpr double kArmDescent_m = 0.05;       // the arm's approach from above
+constexpr int kOpenSteps = 50;               // joint-space opening searched in 2 % steps
+constexpr int kOpenCheckSteps = 40;          // checks along the way back to the touch configuration
 constexpr double kMinJointMargin_deg = 1.0;  // at the touch configurations
 
 // One example set-up. Azimuths are about the object axis in H, 0 = +x_H (towards the thumb).
@@ -141,6 +143,11 @@ struct SetUp {
   // Search box of the object axis (x, y) in H and of the contact height z in H [m].
   double x_min, x_max, y_min, y_max;
   std::vector<double> z_candidates;
+  // Smallest gap between the collision shapes of two fingers along the approach [m].
+  double min_finger_gap_m;
+  // Rest lengths: false = contact distance − kSqueeze_m (the glue stick, 40 g, which any
+  // squeeze holds); true = from the hold rule planner::CalcHoldGripForce (see Squeeze()).
+  bool hold_rule;
 };
 
 // The paper's overhead set-ups with the DLR/HIT II. The search boxes hold the region where the
@@ -161,7 +168,9 @@ const std::vector<SetUp>& SetUps() {
        0.085,
        0.010,
        0.055,
-       kHeights},
+       kHeights,
+       kMinFingerGap_m,
+       false},
       // Index and middle side by side, 40° either side of the opposite of the thumb: their
       // sphere centres are 2 (r + r_s) sin 40° = 31.2 mm apart, just outside the 30 mm safe
       // distance of the collision spring, so it is idle at the planned grasp.
@@ -175,7 +184,33 @@ const std::vector<SetUp>& SetUps() {
        0.085,
        0.000,
        0.050,
-       kHeights},
+       kHeights,
+       kMinFingerGap_m,
+       false},
+      // The paper's 5-finger object, the one-height grasp of tests/model/dlr_reach_test.cc
+      // (bottle axis near (74, 6) mm in H, contacts 30 mm under the top at z_H ≈ 170 mm): the
+      // thumb at 56 deg (it reaches the bottle only on the index side, 49 deg off the
+      // opposition of the fingers' mean azimuth), the fingers at 135, 169, 204, 240 deg. Four
+      // side-by-side fingers on a φ50 mm bottle cannot be the 30 mm safe distance apart (their
+      // sphere centres, on a circle of 25 + 9.3 mm, are 20–21 mm apart at 34–36 deg): the
+      // collision springs push them apart with 160 × (0.030 − 0.020) ≈ 1.6 N each at the
+      // planned grasp. The azimuths are spaced 36-37 deg (not the reach test's 34-36 deg) so
+      // that the adjacent fingers' collision shapes stay apart along the approach (0.2 mm at
+      // the closest; at 34 deg the index and middle tips overlap by 1.5 mm); the placement is
+      // the widest-opening one whose participating fingers keep min_finger_gap_m (0.1 mm).
+      {"dlr-hit-ii/spray-bottle/5-finger-top",
+       "dlr-hit-ii",
+       "spray-bottle",
+       {"thumb", "index", "middle", "ring", "little"},
+       {56.0, 132.0, 168.0, 204.0, 241.0},
+       {0.030, 0.025, 0.020},
+       0.070,
+       0.078,
+       0.002,
+       0.010,
+       {0.166, 0.168, 0.170, 0.172},
+       0.0001,
+       true},
   };
   return kSetUps;
 }
@@ -427,6 +462,8 @@ class Generator {
   void ParkOtherFingers(std::ostream& log);
   void CheckClearances(std::ostream& log);
   std::vector<vsg::model::PathPoint> Path(const FingerPlan& fp);
+  double Squeeze(std::ostream& log);
+  double ParticipantGap();
 
   const SetUp& setup_;
   vsg::datasets::LoadedHand hand_;
@@ -442,6 +479,7 @@ class Generator {
   double opening_m_{0.0};
   double contact_below_top_m_{0.0};
   std::vector<std::string> parking_notes_;
+  std::string hold_note_;  // the hold rule's numbers, for the rationale
 };
 
 // R_HO = R_WH = diag(1, −1, −1): a half turn about x, so z_H points down when z_O points up.
@@ -704,6 +742,29 @@ std::vector<vsg::model::PathPoint> Generator::Path(const FingerPlan& fp) {
   return path;
 }
 
+// Smallest gap between the collision shapes of two participating fingers along the approach
+// (the joint interpolations of ChooseOpenPreshape, 40 steps).
+double Generator::ParticipantGap() {
+  double gap = std::numeric_limits<double>::infinity();
+  HandVector q = q_preshape_;
+  const int steps = 40;
+  for (int k = 0; k <= steps; ++k) {
+    for (const FingerPlan& fp : fingers_) {
+      const vsg::model::Finger& f = hand().fingers()[fp.index];
+      const HandVector qf = OpenConfig(fp, fp.alpha * (1.0 - static_cast<double>(k) / steps));
+      q.segment(f.first_coordinate, f.num_coordinates) =
+          qf.segment(f.first_coordinate, f.num_coordinates);
+    }
+    for (std::size_t a = 0; a < fingers_.size(); ++a) {
+      for (std::size_t b = a + 1; b < fingers_.size(); ++b) {
+        gap = std::min(gap,
+                       scene_.BetweenFingers(q, fingers_[a].index, fingers_[b].index).distance_m);
+      }
+    }
+  }
+  return gap;
+}
+
 void Generator::CheckClearances(std::ostream& log) {
   std::vector<int> all(hand().num_fingers());
   for (int f = 0; f < hand().num_fingers(); ++f) all[f] = f;
@@ -758,9 +819,47 @@ void Generator::CheckClearances(std::ostream& log) {
   if (!descent.Ok(kPreshapeClearance_m) || !approach.Ok(kTouchClearance_m)) {
     Fail("the hand comes too close to the object or the table");
   }
-  if (between.distance_m < kMinFingerGap_m) {
-    Fail("two fingers come closer than " + Mm(kMinFingerGap_m) + " mm: " + between.what);
+  if (between.distance_m < setup_.min_finger_gap_m) {
+    Fail("two fingers come closer than " + Mm(setup_.min_finger_gap_m) + " mm: " + between.what);
   }
+}
+
+// Thumb-spring squeeze d − l₀ [m]. Hold rule (SetUp::hold_rule): planner::CalcHoldGripForce
+// of the planned sphere centres and inward normals, the object's μ and mass, safety factor 2,
+// at least the glue-stick plans' 2.2 N; the squeeze F / K rounded up to 0.5 mm. Why the rule
+// and not the glue-stick 10 mm: for the spray bottle (0.35 kg, weight 3.43 N, μ 0.5) friction
+// must carry 2 × 3.43 = 6.9 N. The springs' lines run thumb → finger, not along the normals,
+// and the thumb reaches the bottle only 49 deg off the fingers' opposition: the thumb–index
+// and thumb–middle lines meet their normals at 52 and 34 deg, outside the friction cone
+// (atan 0.5 = 26.6 deg), so those tips slide round the bottle until their springs relax and
+// hold nothing; the thumb, ring (16 deg) and little (2.5 deg) give 1.84 N of upward friction
+// per newton of spring force, not the 2 μ (n − 1) = 4 N of planner::CalcGripForce's count, so
+// each spring must pull 3.72 N (17 mm at 220 N/m), not 1.72 N (the 2.2 N floor, 10 mm).
+double Generator::Squeeze(std::ostream& log) {
+  if (!setup_.hold_rule) return kSqueeze_m;
+  std::vector<Vector3d> centres, normals;
+  for (const FingerPlan& fp : fingers_) {
+    centres.push_back(fp.touch_H);
+    normals.push_back(fp.normal_H);
+  }
+  const Vector3d up_H(0.0, 0.0, -1.0);  // z_H points down at the grasp pose
+  const double mu = object_.object.friction;
+  const double mass = object_.object.mass.mass_kg;
+  vsg::planner::SpringRequest request;
+  request.thumb_stiffness_N_per_m = kThumbSpringStiffness_N_per_m;
+  request.min_grip_force_N = kThumbSpringStiffness_N_per_m * kSqueeze_m;
+  request.grip_safety_factor = 2.0;
+  const double capacity = vsg::planner::CalcHoldCapacity(centres, normals, up_H, mu);
+  const double force = vsg::planner::CalcHoldGripForce(request, centres, normals, up_H, mu, mass);
+  const double squeeze = std::ceil(force / kThumbSpringStiffness_N_per_m / 0.0005 - 1e-9) * 0.0005;
+  std::ostringstream note;
+  note << "the contacts give " << RoundTo(capacity, 1e3) << " N of upward friction per N of "
+       << "spring force (mu " << mu << "), so holding 2 x the " << RoundTo(mass, 1e3)
+       << " kg weight needs " << RoundTo(force, 1e3) << " N per spring (planner::"
+       << "CalcHoldGripForce), a squeeze of " << Mm(squeeze) << " mm at 220 N/m";
+  hold_note_ = note.str();
+  log << "  hold rule: " << hold_note_ << "\n";
+  return squeeze;
 }
 
 vsg::model::GraspPlan Generator::Make(std::ostream& log) {
@@ -773,7 +872,9 @@ vsg::model::GraspPlan Generator::Make(std::ostream& log) {
   for (std::size_t i = 0; i < placements_.size(); ++i) {
     ApplyPlacement(placements_[i]);
     const double opening = ChooseOpenPreshape(nullptr);
-    if (opening > best + 1e-9) {
+    // (Only a wider placement is checked; CheckClearances checks the chosen one again with
+    // every finger.)
+    if (opening > best + 1e-9 && ParticipantGap() >= setup_.min_finger_gap_m) {
       best = opening;
       best_index = i;
     }
@@ -810,10 +911,11 @@ vsg::model::GraspPlan Generator::Make(std::ostream& log) {
                                std::clamp(RoundTo(q_preshape_[k], kPerRadian),
                                           hand().lower_limits()[k], hand().upper_limits()[k]));
   }
+  const double squeeze = Squeeze(log);
   std::ostringstream springs;
   for (std::size_t i = 1; i < fingers_.size(); ++i) {
     const double d = (fingers_[0].touch_H - fingers_[i].touch_H).norm();
-    const double rest = RoundTo(d - kSqueeze_m, 1e4);
+    const double rest = RoundTo(d - squeeze, 1e4);
     plan.thumb_springs.push_back({hand().fingers()[fingers_[i].index].name, rest,
                                   kThumbSpringStiffness_N_per_m, kThumbSpringDamping_N_s_per_m,
                                   kSpringEngageSpeed_m_per_s});
@@ -879,13 +981,21 @@ vsg::model::GraspPlan Generator::Make(std::ostream& log) {
       << "object slides far). Thumb springs 220 N/m (paper) and 5 N s/m (the paper's 100 N s/m "
       << "is unstable with this hand's drives at 1 kHz; 10 is stable, 20 not), rest length = "
       << "contact "
-      << "distance - " << Mm(kSqueeze_m) << " mm so each squeezes with about "
-      << kThumbSpringStiffness_N_per_m * kSqueeze_m << " N (" << springs.str()
-      << "), engaging at " << kSpringEngageSpeed_m_per_s << " m/s";
+      << "distance - " << Mm(squeeze) << " mm so each squeezes with about "
+      << kThumbSpringStiffness_N_per_m * squeeze << " N";
+  if (!hold_note_.empty()) why << ": " << hold_note_;
+  why << " (" << springs.str() << "), engaging at " << kSpringEngageSpeed_m_per_s << " m/s";
   if (n > 2) {
+    bool idle = true;
+    for (std::size_t i = 1; i + 1 < fingers_.size(); ++i) {
+      idle =
+          idle && (fingers_[i].touch_H - fingers_[i + 1].touch_H).norm() > kCollisionSafeDistance_m;
+    }
     why << "; collision springs 160 N/m, safe distance 30 mm (paper), 4 N s/m (the paper's "
-        << "80/100 ratio), idle at the "
-        << "planned contacts";
+        << "80/100 ratio), "
+        << (idle ? "idle at the planned contacts"
+                 : "pushing the adjacent fingers apart at the planned contacts (four fingers "
+                   "side by side on this object cannot be 30 mm apart)");
   }
   why << ". ";
   if (!parking_notes_.empty()) {

@@ -18,6 +18,7 @@
 #include "model/kinematics.h"
 #include "model/sha256.h"
 #include "planner/ik.h"
+#include "planner/springs.h"
 #include "tests/expect_throws.h"
 #include "tests/model/coupled_hand_urdf.h"
 
@@ -29,6 +30,7 @@ using model::HandVector;
 const std::vector<std::string> kExpectedPlans = {
     "builtin:dlr-hit-ii/glue-stick/2-finger-top",
     "builtin:dlr-hit-ii/glue-stick/3-finger-top",
+    "builtin:dlr-hit-ii/spray-bottle/5-finger-top",
 };
 
 // The source tree's datasets/plans/ (VSG_TEST_DATA_DIR is tests/datasets/data).
@@ -193,8 +195,27 @@ TEST(PlansTest, BuiltinPlansAreConsistentWithTheHandAndTheObject) {
     // Springs: n − 1 thumb springs and n − 2 collision springs with the paper's stiffnesses and
     // safe distance; damping 5 and 4 N·s/m instead of the paper's 100 and 80 (the paper's values
     // are unstable with the simulated drives at 1 kHz, see tools/make_example_plans.cc); the
-    // rest length 10 mm short of the thumb–finger distance at contact (rounded to 0.1 mm).
+    // rest length one squeeze short of the thumb–finger distance at contact (rounded to
+    // 0.1 mm): 10 mm for the 40 g glue stick; for the 0.35 kg spray bottle the smallest multiple
+    // of 0.5 mm with which friction at the planned contacts carries twice the weight
+    // (planner::CalcHoldGripForce): K · squeeze · C ≥ 2 m g > K · (squeeze − 0.5 mm) · C, C
+    // the upward friction per newton of spring force.
     const std::size_t n = plan.fingers.size();
+    const bool glue_stick = plan.object.name == "glue-stick";
+    std::vector<Eigen::Vector3d> normals;
+    for (const model::PlannedFinger& finger : plan.fingers)
+      normals.push_back(finger.contact_normal_H);
+    const Eigen::Vector3d up_H =
+        plan.arm.X_WH_grasp.linear().transpose() * Eigen::Vector3d::UnitZ();
+    const double capacity = planner::CalcHoldCapacity(touch, normals, up_H, object.object.friction);
+    const double two_weights = 2.0 * object.object.mass.mass_kg * model::kStandardGravity_m_per_s2;
+    const double squeeze =
+        glue_stick ? 0.010 : std::ceil(two_weights / (220.0 * capacity) / 5e-4 - 1e-9) * 5e-4;
+    if (!glue_stick) {
+      EXPECT_GE(220.0 * squeeze * capacity, two_weights);
+      EXPECT_LT(220.0 * (squeeze - 5e-4) * capacity, two_weights);
+      EXPECT_GT(squeeze, 0.010) << "the glue stick's 10 mm would not hold it";
+    }
     ASSERT_EQ(plan.thumb_springs.size(), n - 1);
     EXPECT_EQ(plan.collision_springs.size(), n - 2);
     for (std::size_t i = 0; i + 1 < n; ++i) {
@@ -203,15 +224,21 @@ TEST(PlansTest, BuiltinPlansAreConsistentWithTheHandAndTheObject) {
       EXPECT_EQ(s.stiffness_N_per_m, 220.0);
       EXPECT_EQ(s.damping_N_s_per_m, 5.0);
       EXPECT_EQ(s.engage_speed_m_per_s, 0.05);
-      EXPECT_NEAR(s.rest_length_m, (touch[0] - touch[i + 1]).norm() - 0.010, 0.5e-4);
+      EXPECT_NEAR(s.rest_length_m, (touch[0] - touch[i + 1]).norm() - squeeze, 0.5e-4);
     }
     for (std::size_t j = 0; j + 2 < n; ++j) {
       const model::CollisionSpring& s = plan.collision_springs[j];
       EXPECT_EQ(s.safe_distance_m, 0.03);
       EXPECT_EQ(s.stiffness_N_per_m, 160.0);
       EXPECT_EQ(s.damping_N_s_per_m, 4.0);
-      // Idle at the planned grasp: the adjacent fingertips are farther apart than l_safe.
-      EXPECT_GT((touch[j + 1] - touch[j + 2]).norm(), s.safe_distance_m);
+      // Glue stick: idle at the planned grasp, the adjacent fingertips farther apart than
+      // l_safe. Four fingers side by side on the φ50 mm bottle cannot be 30 mm apart: there the
+      // spheres only must not overlap (the springs push them apart).
+      if (glue_stick) {
+        EXPECT_GT((touch[j + 1] - touch[j + 2]).norm(), s.safe_distance_m);
+      } else {
+        EXPECT_GT((touch[j + 1] - touch[j + 2]).norm(), 2 * rs);
+      }
     }
     // Arm motion and thresholds as the issue gives them.
     EXPECT_EQ(plan.arm.approach_distance_m, 0.05);

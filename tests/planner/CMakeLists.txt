@@ -23,3 +23,4 @@ vsg_add_test(planner_plan_form_test SOURCES plan_form_test.cc
 vsg_add_test(planner_arm_path_test SOURCES arm_path_test.cc LIBS vsgrasp::planner vsgrasp::datasets)
 vsg_add_test(planner_plan_side_test SOURCES plan_side_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::executor vsgrasp::model)
+vsg_add_test(planner_springs_test SOURCES springs_test.cc LIBS vsgrasp::planner vsgrasp::model)

@@ -8,6 +8,8 @@ if(TARGET vsg_executor)
   # The planner's side grasp simulated (2 trials, ~3 s in Release).
   vsg_add_test(sim_side_trial_test SOURCES side_trial_test.cc
     LIBS vsgrasp::sim vsgrasp::planner vsgrasp::datasets)
+  vsg_add_test(sim_five_finger_trial_test SOURCES five_finger_trial_test.cc
+    LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
 endif()
 if(TARGET vsg_executor)
   vsg_add_test(sim_speed_guard_test SOURCES speed_guard_test.cc LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)

@@ -1,0 +1,182 @@
+#include "planner/springs.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "model/types.h"
+#include "tests/expect_throws.h"
+
+namespace vsg::planner {
+namespace {
+
+using Eigen::Vector3d;
+using vsg::testing::ExpectThrowsWith;
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+const Vector3d kUp = Vector3d::UnitZ();
+
+// Sphere centre and inward normal of a fingertip touching an upright cylinder (axis z through
+// the origin, radius R, sphere radius r) at azimuth phi and height z.
+struct Tip {
+  Vector3d centre;
+  Vector3d normal_in;
+};
+Tip OnCylinder(double phi, double z, double R = 0.025, double r = 0.0093) {
+  const Vector3d out(std::cos(phi), std::sin(phi), 0.0);
+  return {(R + r) * out + z * kUp, -out};
+}
+
+double Capacity(const std::vector<Tip>& tips, double mu) {
+  std::vector<Vector3d> c, n;
+  for (const Tip& t : tips) {
+    c.push_back(t.centre);
+    n.push_back(t.normal_in);
+  }
+  return CalcHoldCapacity(c, n, kUp, mu);
+}
+
+// Two antipodal tips: both spring forces are normal, each contact gives μ per newton, and the
+// grip force equals CalcGripForce's count (the two rules agree where that count is exact).
+TEST(SpringsTest, AntipodalPairCapacityIsTwoMu) {
+  const std::vector<Tip> tips = {OnCylinder(0.0, 0.05), OnCylinder(std::numbers::pi, 0.05)};
+  EXPECT_NEAR(Capacity(tips, 0.5), 1.0, 1e-12);
+  SpringRequest r;
+  r.min_grip_force_N = 0.1;
+  const std::vector<Vector3d> c = {tips[0].centre, tips[1].centre};
+  const std::vector<Vector3d> n = {tips[0].normal_in, tips[1].normal_in};
+  EXPECT_NEAR(CalcHoldGripForce(r, c, n, kUp, 0.5, 0.35), CalcGripForce(r, 2, 0.5, 0.35), 1e-12);
+  // F = s m g / (2 μ) = 2 · 0.35 · 9.80665 / 1.
+  EXPECT_NEAR(CalcHoldGripForce(r, c, n, kUp, 0.5, 0.35), 0.7 * model::kStandardGravity_m_per_s2,
+              1e-12);
+}
+
+// A pair φ apart on the circle: the spring line (the chord) makes β = 90° − φ/2 with each
+// normal, so each contact has a = cos β normal and sin β horizontal tangential per newton, and
+// the friction left for the vertical is √(μ² cos² β − sin² β) — nothing once tan β > μ.
+TEST(SpringsTest, ChordPairCapacityFollowsTheFrictionCone) {
+  for (double phi_deg : {180.0, 170.0, 150.0, 130.0, 127.0}) {
+    SCOPED_TRACE(phi_deg);
+    const double beta = (90.0 - phi_deg / 2) * kDeg;
+    const double mu = 0.5;
+    const double expected = 2 * std::sqrt(std::max(0.0, mu * mu * std::cos(beta) * std::cos(beta) -
+                                                            std::sin(beta) * std::sin(beta)));
+    EXPECT_NEAR(Capacity({OnCylinder(0.3, 0.1), OnCylinder(0.3 + phi_deg * kDeg, 0.1)}, mu),
+                expected, 1e-12);
+  }
+  // tan β = tan 40° = 0.84 > μ: the tips slide along the surface, the springs cannot hold.
+  EXPECT_EQ(Capacity({OnCylinder(0.0, 0.1), OnCylinder(100 * kDeg, 0.1)}, 0.5), 0.0);
+  SpringRequest r;
+  const Tip a = OnCylinder(0.0, 0.1), b = OnCylinder(100 * kDeg, 0.1);
+  ExpectThrowsWith(
+      [&] {
+        (void)CalcHoldGripForce(r, {a.centre, b.centre}, {a.normal_in, b.normal_in}, kUp, 0.5,
+                                0.35);
+      },
+      "CalcHoldGripForce: the thumb springs cannot hold the object by friction at these "
+      "contacts");
+}
+
+// Contacts at different heights: the spring line tilts by h over the horizontal 2 (R + r);
+// its vertical part pushes the lower tip up and the upper one down by the same amount, so the
+// sum is μ times the two normal components, 2 μ · 2 (R + r) / L.
+TEST(SpringsTest, HeightDifferenceLeavesTheNormalShareOnly) {
+  const double h = 0.02, d = 2 * (0.025 + 0.0093);
+  const double L = std::hypot(d, h);
+  const double mu = 0.5;
+  EXPECT_NEAR(Capacity({OnCylinder(0.0, h), OnCylinder(std::numbers::pi, 0.0)}, mu), 2 * mu * d / L,
+              1e-12);
+}
+
+// A finger whose spring line is outside its friction cone slides until its spring relaxes: it
+// adds nothing and takes its pull off the thumb, so the capacity equals that of the grasp
+// without it (here: an antipodal pair plus a finger 90 deg from the thumb, β = 45 deg).
+TEST(SpringsTest, FingerOutsideItsConeIsLeftOut) {
+  const std::vector<Tip> pair = {OnCylinder(0.0, 0.1), OnCylinder(std::numbers::pi, 0.1)};
+  std::vector<Tip> three = pair;
+  three.push_back(OnCylinder(0.5 * std::numbers::pi, 0.1));
+  EXPECT_NEAR(Capacity(three, 0.5), Capacity(pair, 0.5), 1e-12);
+  EXPECT_NEAR(Capacity(three, 0.5), 1.0, 1e-12);
+  // With μ = 1.2 (> tan 45°) the third finger holds: it adds √(μ² − 1) / 2 (a = t = 1/√2) and
+  // turns the thumb's force by 45 deg: thumb a = 1 + 1/√2, t = 1/√2.
+  const double mu = 1.2;
+  const double third = std::sqrt(mu * mu * 0.5 - 0.5);
+  const double a1 = 1.0 + std::sqrt(0.5);
+  const double thumb = std::sqrt(mu * mu * a1 * a1 - 0.5);
+  EXPECT_NEAR(Capacity(three, mu), mu + third + thumb, 1e-12);
+}
+
+// The spray-bottle contacts of the built-in 5-finger plan (azimuths 56, 132, 168, 204, 241 deg,
+// one height): the thumb star's lines are far from the normals, so per newton the five
+// contacts give much less than the μ · 2 (n − 1) = 4 N of CalcGripForce's count; the index
+// and middle lines are outside their friction cones (β = 52° and 34° > atan μ = 26.6°): only
+// the thumb, the ring (β = 16°) and the little (β = 2.5°) hold, as the simulation shows
+// (tests/sim/five_finger_trial_test.cc).
+TEST(SpringsTest, SprayBottleFiveFingerCapacity) {
+  const std::vector<double> az = {56, 132, 168, 204, 241};
+  std::vector<Tip> tips;
+  for (double a : az) tips.push_back(OnCylinder(a * kDeg, 0.17));
+  const double c = Capacity(tips, 0.5);
+  EXPECT_GT(c, 1.0);
+  EXPECT_LT(c, 2.0);
+  // The same as the thumb, ring and little alone.
+  EXPECT_NEAR(c, Capacity({tips[0], tips[3], tips[4]}, 0.5), 1e-12);
+  // The index (thumb–index chord 76° → β = 52°) is outside its cone.
+  const Vector3d u_index = (tips[0].centre - tips[1].centre).normalized();
+  EXPECT_LT(u_index.dot(tips[1].normal_in), std::cos(std::atan(0.5)));
+  SpringRequest r;
+  r.min_grip_force_N = 2.2;
+  std::vector<Vector3d> centres, normals;
+  for (const Tip& t : tips) {
+    centres.push_back(t.centre);
+    normals.push_back(t.normal_in);
+  }
+  const double F = CalcHoldGripForce(r, centres, normals, kUp, 0.5, 0.35);
+  EXPECT_NEAR(F * c, 2 * 0.35 * model::kStandardGravity_m_per_s2, 1e-9);
+  // The old count would ask 1.72 N (→ the 2.2 N floor): 60 % of what these contacts need.
+  EXPECT_NEAR(CalcGripForce(r, 5, 0.5, 0.35), 2.2, 1e-12);
+  EXPECT_GT(F, 1.5 * 2.2);
+}
+
+TEST(SpringsTest, HoldCapacityRejectsBadInput) {
+  const Tip a = OnCylinder(0.0, 0.1), b = OnCylinder(std::numbers::pi, 0.1);
+  ExpectThrowsWith([&] { (void)CalcHoldCapacity({a.centre}, {a.normal_in}, kUp, 0.5); },
+                   "CalcHoldCapacity: at least 2 sphere centres and one inward normal per centre");
+  ExpectThrowsWith(
+      [&] {
+        (void)CalcHoldCapacity({a.centre, b.centre}, {a.normal_in}, kUp, 0.5);
+      },
+      "CalcHoldCapacity: at least 2 sphere centres and one inward normal per centre");
+  ExpectThrowsWith(
+      [&] {
+        (void)CalcHoldCapacity({a.centre, b.centre}, {a.normal_in, 2 * b.normal_in}, kUp, 0.5);
+      },
+      "CalcHoldCapacity: contact 1: non-finite centre or non-unit normal");
+  ExpectThrowsWith(
+      [&] {
+        (void)CalcHoldCapacity({a.centre, a.centre}, {a.normal_in, b.normal_in}, kUp, 0.5);
+      },
+      "CalcHoldCapacity: finger 1 sphere centre coincides with the thumb's");
+  ExpectThrowsWith(
+      [&] {
+        (void)CalcHoldCapacity({a.centre, b.centre}, {a.normal_in, b.normal_in}, kUp, 0.0);
+      },
+      "CalcHoldCapacity: friction must be finite and positive");
+  ExpectThrowsWith(
+      [&] {
+        (void)CalcHoldCapacity({a.centre, b.centre}, {a.normal_in, b.normal_in}, 2 * kUp, 0.5);
+      },
+      "CalcHoldCapacity: up must be a unit vector");
+  SpringRequest r;
+  ExpectThrowsWith(
+      [&] {
+        (void)CalcHoldGripForce(r, {a.centre, b.centre}, {a.normal_in, b.normal_in}, kUp, 0.5,
+                                -1.0);
+      },
+      "CalcHoldGripForce: mass_kg must be finite and positive");
+}
+
+}  // namespace
+}  // namespace vsg::planner
