@@ -21,6 +21,7 @@ endif()
 vsg_add_test(planner_plan_form_test SOURCES plan_form_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::executor vsgrasp::model)
 vsg_add_test(planner_arm_path_test SOURCES arm_path_test.cc LIBS vsgrasp::planner vsgrasp::datasets)
+# Every built-in object and hand from the side (14-43 s in Release): not under the sanitizers.
 vsg_add_test(planner_plan_side_test SOURCES plan_side_test.cc
-  LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::executor vsgrasp::model)
+  LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::executor vsgrasp::model LABELS slow)
 vsg_add_test(planner_springs_test SOURCES springs_test.cc LIBS vsgrasp::planner vsgrasp::model)

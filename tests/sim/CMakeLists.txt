@@ -7,7 +7,7 @@ if(TARGET vsg_executor)
   vsg_add_test(sim_spring_test SOURCES spring_test.cc LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
   # The planner's side grasp simulated (2 trials, ~3 s in Release).
   vsg_add_test(sim_side_trial_test SOURCES side_trial_test.cc
-    LIBS vsgrasp::sim vsgrasp::planner vsgrasp::datasets)
+    LIBS vsgrasp::sim vsgrasp::planner vsgrasp::datasets LABELS slow)
   vsg_add_test(sim_five_finger_trial_test SOURCES five_finger_trial_test.cc
     LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
 endif()
