@@ -1267,6 +1267,28 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
   // Springs.
   const SpringRequest& sr = request.springs;
   result.grip_force_N = CalcGripForce(sr, n, planner.friction(), object.mass.mass_kg);
+  // The hold rule at the planned contacts (springs.h CalcHoldGripForce): fingers whose spring
+  // line leaves their friction cone slide and hold nothing, so the others must squeeze harder.
+  std::string hold_note;
+  {
+    std::vector<Vector3d> centres, normals_in;
+    for (int i = 0; i < n; ++i) {
+      centres.push_back(f.c.touch_W[static_cast<std::size_t>(i)]);
+      normals_in.push_back(-f.c.normal_out_W[static_cast<std::size_t>(i)]);
+    }
+    try {
+      const double hold = CalcHoldGripForce(sr, centres, normals_in, Vector3d::UnitZ(),
+                                            planner.friction(), object.mass.mass_kg);
+      if (hold > result.grip_force_N) {
+        hold_note = " (raised from " + Num(result.grip_force_N) +
+                    " N by the friction-cone hold rule at these contacts)";
+        result.grip_force_N = hold;
+      }
+    } catch (const std::invalid_argument& e) {
+      hold_note = std::string(" (the friction-cone hold rule finds no hold at these contacts: ") +
+                  e.what() + ")";
+    }
+  }
   std::ostringstream springs;
   for (int i = 1; i < n; ++i) {
     const int fi = fingers[static_cast<std::size_t>(i)];
@@ -1383,7 +1405,8 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
     for (const std::string& p : f.parked) why << " " << p;
     why << ". ";
   }
-  why << "Springs: grip force " << Num(result.grip_force_N) << " N per thumb spring (K "
+  why << "Springs: grip force " << Num(result.grip_force_N) << " N per thumb spring" << hold_note
+      << " (K "
       << Num(sr.thumb_stiffness_N_per_m) << " N/m, squeeze "
       << Mm(result.grip_force_N / sr.thumb_stiffness_N_per_m) << " mm): " << springs.str();
   if (n > 2) {

@@ -24,6 +24,7 @@
 #include "planner/geometry.h"
 #include "planner/ik.h"
 #include "planner/plan.h"
+#include "planner/springs.h"
 
 namespace vsg::planner {
 namespace {
@@ -192,6 +193,26 @@ TEST(PlanFormTest, SprayBottleFiveFingerTopIsValid) {
   EXPECT_EQ(p.collision_springs.size(), 3u);
   ExpectPreshapeClearance(hand.hand, r, 0.035);
   EXPECT_NO_THROW((void)executor::BuildExecutorConfig(p, hand.hand));
+  // The springs hold the bottle by friction at the written contacts (in H, "up" = W's z): each
+  // thumb spring's squeeze K (d − l₀) times the contacts' vertical friction capacity per newton
+  // (springs.h CalcHoldCapacity, which leaves out the fingers whose spring line slides) covers
+  // the weight with the request's safety factor. The count-based rule alone (2.2 N) does not.
+  std::vector<Eigen::Vector3d> centres, normals;
+  for (const model::PlannedFinger& f : p.fingers) {
+    centres.push_back(Touch(hand.hand, f));
+    normals.push_back(f.contact_normal_H);
+  }
+  const Eigen::Vector3d up_H = p.arm.X_WH_grasp.linear().transpose() * Eigen::Vector3d::UnitZ();
+  const double capacity = CalcHoldCapacity(centres, normals, up_H, bottle.object.friction);
+  const double weight_N = bottle.object.mass.mass_kg * model::kStandardGravity_m_per_s2;
+  const double safety = PlanRequest{}.springs.grip_safety_factor;
+  for (std::size_t i = 0; i < p.thumb_springs.size(); ++i) {
+    const double d = (centres[0] - centres[i + 1]).norm();
+    const double F = p.thumb_springs[i].stiffness_N_per_m * (d - p.thumb_springs[i].rest_length_m);
+    EXPECT_GE(F * capacity, safety * weight_N * (1 - 1e-3)) << p.thumb_springs[i].finger;
+    EXPECT_GT(F, 2.2 + 0.5);
+  }
+  EXPECT_NE(p.rationale.find("raised from 2.2 N by the friction-cone hold rule"), std::string::npos);
 }
 
 // `auto` on the spray bottle prefers 5 fingers; within auto's budget (48 candidates per form
