@@ -457,6 +457,9 @@ class Generator {
   void PlaceContacts(std::ostream& log);
   void ApplyPlacement(const Placement& placement);
   HandVector OpenConfig(const FingerPlan& fp, double alpha) const;
+  // The hand at fraction u ∈ [0, 1] of the approach: every participating finger at
+  // OpenConfig(alpha (1 − u)), the others at the preshape.
+  HandVector ApproachConfig(double u) const;
   bool OpenFinger(FingerPlan* fp, std::ostream* log);
   double ChooseOpenPreshape(std::ostream* log);
   void ParkOtherFingers(std::ostream& log);
@@ -592,6 +595,17 @@ void Generator::ApplyPlacement(const Placement& placement) {
     fp.touch_H = fp.contact_H - hand().fingers()[fp.index].sphere_radius_m * fp.normal_H;
     fp.q_touch = placement.q_touch[i];
   }
+}
+
+HandVector Generator::ApproachConfig(double u) const {
+  HandVector q = q_preshape_;
+  for (const FingerPlan& fp : fingers_) {
+    const vsg::model::Finger& f = hand().fingers()[fp.index];
+    const HandVector qf = OpenConfig(fp, fp.alpha * (1.0 - u));
+    q.segment(f.first_coordinate, f.num_coordinates) =
+        qf.segment(f.first_coordinate, f.num_coordinates);
+  }
+  return q;
 }
 
 HandVector Generator::OpenConfig(const FingerPlan& fp, double alpha) const {
@@ -746,15 +760,9 @@ std::vector<vsg::model::PathPoint> Generator::Path(const FingerPlan& fp) {
 // (the joint interpolations of ChooseOpenPreshape, 40 steps).
 double Generator::ParticipantGap() {
   double gap = std::numeric_limits<double>::infinity();
-  HandVector q = q_preshape_;
   const int steps = 40;
   for (int k = 0; k <= steps; ++k) {
-    for (const FingerPlan& fp : fingers_) {
-      const vsg::model::Finger& f = hand().fingers()[fp.index];
-      const HandVector qf = OpenConfig(fp, fp.alpha * (1.0 - static_cast<double>(k) / steps));
-      q.segment(f.first_coordinate, f.num_coordinates) =
-          qf.segment(f.first_coordinate, f.num_coordinates);
-    }
+    const HandVector q = ApproachConfig(static_cast<double>(k) / steps);
     for (std::size_t a = 0; a < fingers_.size(); ++a) {
       for (std::size_t b = a + 1; b < fingers_.size(); ++b) {
         gap = std::min(gap,
@@ -781,15 +789,9 @@ void Generator::CheckClearances(std::ostream& log) {
   // of the participating fingers touch the object at the end by design and are left out.
   EnvironmentClearance approach;
   Clearance between;
-  HandVector q = q_preshape_;
   const int steps = 40;
   for (int k = 0; k <= steps; ++k) {
-    for (const FingerPlan& fp : fingers_) {
-      const vsg::model::Finger& f = hand().fingers()[fp.index];
-      const HandVector qf = OpenConfig(fp, fp.alpha * (1.0 - static_cast<double>(k) / steps));
-      q.segment(f.first_coordinate, f.num_coordinates) =
-          qf.segment(f.first_coordinate, f.num_coordinates);
-    }
+    const HandVector q = ApproachConfig(static_cast<double>(k) / steps);
     std::vector<int> others;
     for (int f : all) {
       if (std::none_of(fingers_.begin(), fingers_.end(),

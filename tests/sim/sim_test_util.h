@@ -177,6 +177,30 @@ class SqueezeController {
   double damping_;
 };
 
+// The object origin in W of every row of a trial's CSV log (sim/trial.h RunTrial: the columns
+// obj_x, obj_y, obj_z); empty when the log has no such columns.
+inline std::vector<Eigen::Vector3d> ObjectPositionsFromTrialCsv(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  {
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) header.push_back(c);
+  }
+  std::vector<Eigen::Vector3d> p_WO;
+  const long col = std::find(header.begin(), header.end(), "obj_x") - header.begin();
+  if (col + 2 >= static_cast<long>(header.size())) return p_WO;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
+    if (col + 2 >= static_cast<long>(f.size())) break;
+    p_WO.emplace_back(std::stod(f[col]), std::stod(f[col + 1]), std::stod(f[col + 2]));
+  }
+  return p_WO;
+}
+
 }  // namespace vsg::sim::testing
 
 namespace vsg::sim::testing {

@@ -14,6 +14,7 @@
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
 #include "sim/trial.h"
+#include "tests/sim/sim_test_util.h"
 
 namespace vsg::sim {
 namespace {
@@ -31,23 +32,8 @@ LoggedRun RunLogged(const std::string& plan_name, executor::Strategy strategy,
   std::ostringstream csv;
   LoggedRun out;
   out.result = RunTrial(hand, object, loaded.plan, strategy, spec, config, &csv);
-  std::istringstream in(csv.str());
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  {
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) header.push_back(c);
-  }
-  const long col = std::find(header.begin(), header.end(), "obj_x") - header.begin();
-  EXPECT_LT(col + 2, static_cast<long>(header.size())) << "no obj_x column in the trial log";
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) f.push_back(c);
-    if (col + 2 >= static_cast<long>(f.size())) break;
-    out.p_WO.emplace_back(std::stod(f[col]), std::stod(f[col + 1]), std::stod(f[col + 2]));
-  }
+  out.p_WO = testing::ObjectPositionsFromTrialCsv(csv.str());
+  EXPECT_FALSE(out.p_WO.empty()) << "no obj_x column in the trial log";
   return out;
 }
 
