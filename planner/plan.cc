@@ -262,6 +262,7 @@ class Planner {
   }
 
   const Isometry3d& X_WO() const { return X_WO_; }
+  HandCollisionChecker& checker() { return checker_; }
   double friction() const { return friction_; }
   bool TimedOut() const {
     return std::chrono::duration<double>(Clock::now() - start_).count() > request_.timeout_s;
@@ -1450,8 +1451,7 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
       X_start.linear() = request.arm_start_orientation_W->normalized().toRotationMatrix();
     }
     const HandVector q_pre = f.q_pre.cwiseMax(hand.lower_limits()).cwiseMin(hand.upper_limits());
-    HandCollisionChecker transit_checker(hand, *geometry);
-    const ArmTransit transit = PlanArmTransit(transit_checker, q_pre, X_start, X_goal,
+    const ArmTransit transit = PlanArmTransit(planner.checker(), q_pre, X_start, X_goal,
                                               planner.X_WO(), request.arm_transit);
     result.arm_transit_message = transit.message;
     if (!transit.solved) {
