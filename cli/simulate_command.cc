@@ -137,6 +137,11 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
     j["sim_time_s"] = result.sim_time_s;
     j["wall_time_s"] = result.wall_time_s;
     j["real_time_factor"] = rtf;
+    j["integrator"] = {{"steps", result.stats.steps},
+                       {"evaluations", result.stats.realizations},
+                       {"error_test_failures", result.stats.error_test_failures},
+                       {"restarts", result.stats.restarts},
+                       {"bristle_states", result.stats.bristle_states}};
     if (!options.log_path.empty()) j["log"] = options.log_path;
     out << j.dump(2) << "\n";
   } else {

@@ -398,4 +398,16 @@ TrialResult RunTrial(const model::Hand& hand, const model::Object& object,
   return r;
 }
 
+TrialPair RunTrialPair(const model::Hand& hand, const model::Object& object,
+                       const model::GraspPlan& plan, const TrialSpec& spec,
+                       const TrialConfig& config, std::ostream* csv_log_adaptive,
+                       std::ostream* csv_log_non_adaptive) {
+  TrialPair pair;
+  pair.adaptive = RunTrial(hand, object, plan, executor::Strategy::kAdaptive, spec, config,
+                           csv_log_adaptive);
+  pair.non_adaptive = RunTrial(hand, object, plan, executor::Strategy::kNonAdaptive, spec, config,
+                               csv_log_non_adaptive);
+  return pair;
+}
+
 }  // namespace vsg::sim

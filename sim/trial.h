@@ -162,4 +162,20 @@ TrialResult RunTrial(const model::Hand& hand, const model::Object& object,
                      const TrialSpec& spec, const TrialConfig& config,
                      std::ostream* csv_log = nullptr);
 
+/// Both controllers on the same trial.
+struct TrialPair {
+  TrialResult adaptive;
+  TrialResult non_adaptive;
+};
+
+/// Runs the adaptive and the non-adaptive trial of `spec`: the same as RunTrial with
+/// executor::Strategy::kAdaptive and with kNonAdaptive (field for field, trajectory for
+/// trajectory), the logs as RunTrial writes them.
+/// @throws what RunTrial throws.
+/// @note not real-time safe
+TrialPair RunTrialPair(const model::Hand& hand, const model::Object& object,
+                       const model::GraspPlan& plan, const TrialSpec& spec,
+                       const TrialConfig& config, std::ostream* csv_log_adaptive = nullptr,
+                       std::ostream* csv_log_non_adaptive = nullptr);
+
 }  // namespace vsg::sim
