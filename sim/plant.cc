@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -337,7 +339,7 @@ bool Plant::Impl::UpdateBristleSlots(const State& s, bool release) {
   return true;
 }
 
-void Plant::Impl::AdoptRunState(Impl& old) {
+void Plant::Impl::AdoptRunState(const Impl& old, bool pool_grown) {
   arm = old.arm;
   // Slots: the old mapping, the new slots free.
   std::vector<internal::ContactPair>& ps = contact_force->upd_pairs();
@@ -351,8 +353,9 @@ void Plant::Impl::AdoptRunState(Impl& old) {
   s.updTime() = os.getTime();
   s.updQ() = os.getQ();
   s.updU() = os.getU();
-  Vector z(3 * pool_pairs, 0.0);
+  Vector z(s.getZ().size(), 0.0);  // the lazy pool's slots (or every pair's states)
   const Vector& oz = os.getZ();
+  if (oz.size() > z.size()) Bad("internal: a plant cannot take over a larger bristle state");
   for (int k = 0; k < oz.size(); ++k) z[k] = oz[k];
   s.updZ() = z;
   drives->guts().UpdCommand(s) = old.drives->guts().Command(os);
@@ -374,7 +377,7 @@ void Plant::Impl::AdoptRunState(Impl& old) {
   tau_ext_filtered = old.tau_ext_filtered;
   bristle_assignments = old.bristle_assignments;
   bristle_peak_pairs = old.bristle_peak_pairs;
-  bristle_pool_growths = old.bristle_pool_growths + 1;
+  bristle_pool_growths = old.bristle_pool_growths + (pool_grown ? 1 : 0);
   base_steps = old.base_steps + old.integ->getNumStepsTaken();
   base_realizations = old.base_realizations + old.integ->getNumRealizations();
   base_error_test_failures = old.base_error_test_failures + old.integ->getNumErrorTestFailures();
@@ -383,7 +386,36 @@ void Plant::Impl::AdoptRunState(Impl& old) {
   base_misses = old.base_misses + old.contact_force->misses();
 }
 
+Plant::Plant(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
 Plant::~Plant() = default;
+
+std::unique_ptr<Plant> Plant::Fork() const {
+  const Impl& old = *impl_;
+  auto copy = std::make_unique<Impl>(old.hand, old.object, old.cfg, old.initial, old.pool_pairs);
+  copy->AdoptRunState(old, /*pool_grown=*/false);
+  return std::unique_ptr<Plant>(new Plant(std::move(copy)));
+}
+
+double Plant::CalcHandObjectGap() const {
+  const Impl& m = *impl_;
+  if (!m.plant_contact) return std::numeric_limits<double>::quiet_NaN();
+  const State& s = m.state();
+  m.system.realize(s, Stage::Position);
+  const int nb = m.matter.getNumBodies();
+  std::vector<Transform> X(nb);
+  for (SimTK::MobilizedBodyIndex b(0); b < nb; ++b) {
+    X[b] = m.matter.getMobilizedBody(b).getBodyTransform(s);
+  }
+  double gap = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < m.pairs.size(); ++i) {
+    const Impl::PairRole& role = m.pair_roles[i];
+    if (internal::IsHand(role.kind1) && internal::IsObject(role.kind2)) {
+      gap = std::min(gap, internal::PairGap(X, m.pairs[i]));
+    }
+  }
+  return gap;
+}
 
 const model::Hand& Plant::hand() const { return impl_->hand; }
 const PlantConfig& Plant::config() const { return impl_->cfg; }
@@ -410,7 +442,7 @@ StepStatus Plant::Step() {
     for (int pool = 2 * old.pool_pairs; !grown || grown->pool_overflow; pool *= 2) {
       grown = std::make_unique<Impl>(old.hand, old.object, old.cfg, old.initial, pool);
     }
-    grown->AdoptRunState(old);
+    grown->AdoptRunState(old, /*pool_grown=*/true);
     impl_ = std::move(grown);
     if (!impl_->UpdateBristleSlots(impl_->state(), true)) {
       impl_->last_error = "internal: the bristle pool cannot hold the pairs within reach";

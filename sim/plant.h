@@ -305,6 +305,17 @@ class Plant {
   void CalcFingertipKinematics(const Eigen::Ref<const model::HandVector>& q, int finger,
                                Eigen::Vector3d* p_HS, model::FingerJacobian* J_S) const;
 
+  /// An independent copy of this plant's run: the Simbody state (time, q, u, bristle states, the
+  /// torque command, external forces), the arm's queued moves, the bristle slots, the sensor
+  /// noise stream, the latest sample and the counters. The copy's integrator starts afresh from
+  /// that state (one restart in its stats; this plant is not changed), so two forks of one plant
+  /// given the same inputs run bit for bit alike — what RunTrialPair relies on.
+  /// @note not real-time safe (builds a Simbody system)
+  [[nodiscard]] std::unique_ptr<Plant> Fork() const;
+  /// Smallest gap between a contact surface of the hand and the object at the latest tick [m]
+  /// (negative when they overlap); NaN with ContactEngine::kSimbody (no pair list to measure).
+  double CalcHandObjectGap() const;
+
   /// Total mechanical energy (link and rotor kinetic, gravity, springs, Hertz contact) [J].
   double CalcEnergy() const;
   PlantStats stats() const;
@@ -315,6 +326,7 @@ class Plant {
 
  private:
   struct Impl;
+  explicit Plant(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 

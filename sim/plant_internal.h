@@ -406,8 +406,9 @@ struct Plant::Impl {
   // within reach in s and, when `release`, takes them back from pairs far out of reach whose
   // bristle has relaxed (zeroing it in the integrator's state); false when the pool ran out.
   bool UpdateBristleSlots(const State& s, bool release);
-  // Takes over a running plant's state, slots and counters (this one built with a larger pool).
-  void AdoptRunState(Impl& old);
+  // Takes over a running plant's state, slots and counters (this one built with the same or,
+  // when pool_grown, a larger pool) and starts its integrator from that state.
+  void AdoptRunState(const Impl& old, bool pool_grown);
   bool lazy_z{false};
   int pool_pairs{0};
   int num_frictional{0};

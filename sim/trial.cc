@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <memory>
 #include <ostream>
 #include <random>
 #include <stdexcept>
@@ -102,6 +104,10 @@ void TrialConfig::Validate() const {
   RequireNonNegative("pose_noise_m", pose_noise_m);
   RequireNonNegative("yaw_noise_rad", yaw_noise_rad);
   RequirePositive("grasp_timeout_s", grasp_timeout_s);
+  RequirePositive("rest_joint_speed_rad_per_s", rest_joint_speed_rad_per_s);
+  RequirePositive("rest_object_speed_m_per_s", rest_object_speed_m_per_s);
+  RequirePositive("rest_object_angular_speed_rad_per_s", rest_object_angular_speed_rad_per_s);
+  RequirePositive("no_grasp_clearance_m", no_grasp_clearance_m);
   RequirePositive("preshape_stiffness_N_m_per_rad", preshape_stiffness_N_m_per_rad);
   RequireNonNegative("preshape_damping_N_m_s_per_rad", preshape_damping_N_m_s_per_rad);
   RequirePositive("contact_force_N", contact_force_N);
@@ -152,261 +158,515 @@ void WriteCsvHeader(std::ostream& out, const model::Hand& hand, int num_thumb_sp
   out << ",obj_x,obj_y,obj_z,obj_qw,obj_qx,obj_qy,obj_qz\n";
 }
 
+
+bool SameBits(const model::HandVector& a, const model::HandVector& b) {
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+
+// An arm move a branch asks the plant for at this tick.
+struct ArmRequest {
+  bool move{false};
+  Eigen::Vector3d p_target_WH_m{Eigen::Vector3d::Zero()};
+  double duration_s{0.0};
+  bool operator==(const ArmRequest& o) const {
+    return move == o.move &&
+           (!move || (p_target_WH_m == o.p_target_WH_m && duration_s == o.duration_s));
+  }
+};
+
+// One controller's run. While the controllers give the plant the same inputs they share one
+// plant (Trials::Run); from the first tick where they would differ, each continues on its own
+// fork of it.
+struct Branch {
+  Branch(const model::Hand& hand, executor::ExecutorConfig config, std::ostream* csv_log,
+         bool keep)
+      : ecfg(std::move(config)), exec(hand, ecfg), log(csv_log), wanted(keep) {}
+  executor::ExecutorConfig ecfg;
+  executor::GraspExecutor exec;
+  std::ostream* log;
+  bool wanted;  // its result is returned (else it only shadows the other until they part)
+  bool active{true};
+  bool command_ready{false};  // tau holds this tick's command (computed before a fork)
+  TrialResult r;
+  Stage stage{Stage::kArmApproach};
+  double t_exec0{0.0};
+  double z_obj0{0.0};
+  double z_hand0{0.0};
+  double next_log_s{0.0};
+  std::shared_ptr<Plant> plant;
+  std::unique_ptr<SimHand> io;
+  executor::HandState state;
+  model::HandVector tau;
+  ArmRequest arm_request;
+  double wall_s{0.0};  // this branch's own part plus its share of the common part
+};
+
+// The trial runner for one or both controllers (see RunTrial and RunTrialPair).
+class Trials {
+ public:
+  Trials(const model::Hand& hand, const model::Object& object, const model::GraspPlan& plan,
+         const TrialSpec& spec, const TrialConfig& config);
+  // Adds a controller; `keep`: its result is wanted.
+  void Add(executor::Strategy strategy, std::ostream* csv_log, bool keep);
+  void Run();
+  TrialResult& result(int i) { return branches_[i]->r; }
+
+ private:
+  void Command(Branch& b);
+  void WriteAndAdvance(Branch& b);
+  void Monitor(Branch& b);
+  void ApplyArmRequest(Branch& b);
+  void Settle(Branch& b, TrialOutcome outcome, std::string detail);
+  void Finalize(Branch& b);
+  void Fork(const std::shared_ptr<Plant>& common);
+  bool NoGraspSettled(const Branch& b, double t, std::string* detail) const;
+  void WriteLogRow(Branch& b, double t, const Eigen::Isometry3d& X_WO);
+  std::vector<Branch*> Active() const;
+
+  const model::Hand& hand_;
+  const model::GraspPlan& plan_;
+  const TrialConfig& config_;
+  model::Object object_;
+  PlantConfig pcfg_;
+  TrialPerturbation pert_;
+  double friction_{0.0};
+  Eigen::Isometry3d X_WO0_;
+  Eigen::Vector3d up_O_;
+  PlantInitialState init_;
+  std::vector<std::unique_ptr<Branch>> branches_;
+  model::HandKinematics kin_;
+  model::HandVector tau_g_;
+  double dt_{0.0};
+  double t_max_{0.0};
+  double paths_end_s_{0.0};
+};
+
+Trials::Trials(const model::Hand& hand, const model::Object& object, const model::GraspPlan& plan,
+               const TrialSpec& spec, const TrialConfig& config)
+    : hand_(hand), plan_(plan), config_(config), object_(object), kin_(hand) {
+  config.Validate();
+  spec.Validate();
+  pert_ = DrawPerturbation(config, spec.seed);
+  // Perturbed object and plant.
+  object_.mass.mass_kg *= pert_.mass_scale;
+  object_.mass.I_Cm_kg_m2 *= pert_.mass_scale;
+  pcfg_ = config.plant;
+  if (pcfg_.contact.friction > 0.0) {
+    pcfg_.contact.friction *= pert_.friction_scale;
+    friction_ = pcfg_.contact.friction;
+  } else {
+    object_.friction *= pert_.friction_scale;
+    friction_ = object_.friction;
+  }
+  pcfg_.actuator.torque_noise_N_m *= pert_.sensor_noise_scale;
+  pcfg_.noise_seed = pert_.noise_seed;
+  // Poses: the plan's expected object pose, moved by the error and the noise.
+  const model::ArmMotion& arm = plan.arm;
+  const Eigen::Isometry3d X_WO_expected = arm.X_WH_grasp * plan.X_HO;
+  X_WO0_ = X_WO_expected;
+  X_WO0_.linear() =
+      Eigen::AngleAxisd(spec.error_yaw_rad + pert_.dyaw_rad, Eigen::Vector3d::UnitZ())
+          .toRotationMatrix() *
+      X_WO_expected.linear();
+  X_WO0_.translation() +=
+      Eigen::Vector3d(spec.error_x_m + pert_.dx_m, spec.error_y_m + pert_.dy_m, 0);
+  up_O_ = X_WO0_.linear().transpose() * Eigen::Vector3d::UnitZ();
+  init_.X_WH = arm.X_WH_grasp;
+  init_.X_WH.translation() -= arm.approach_distance_m * arm.approach_direction_W;
+  init_.X_WO = X_WO0_;
+  tau_g_.resize(hand.num_coordinates());
+  dt_ = pcfg_.control_period_s;
+  t_max_ = arm.approach_duration_s + config.grasp_timeout_s + arm.lift_duration_s +
+           arm.hold_duration_s + 1.0;
+}
+
+void Trials::Add(executor::Strategy strategy, std::ostream* csv_log, bool keep) {
+  executor::ExecutorConfig ecfg =
+      executor::BuildExecutorConfig(plan_, hand_, strategy, config_.torque_kind, "trial plan");
+  auto b = std::make_unique<Branch>(hand_, std::move(ecfg), csv_log, keep);
+  b->r.perturbation = pert_;
+  b->r.friction = friction_;
+  b->r.object_mass_kg = object_.mass.mass_kg;
+  b->r.peak_finger_force_N.assign(hand_.num_fingers(), 0.0);
+  b->state = executor::MakeHandState(hand_.num_coordinates(), config_.torque_kind);
+  b->tau = model::HandVector::Zero(hand_.num_coordinates());
+  // The executor's paths end (with the overshoot) this long after its start [s].
+  double end_s = 0.0;
+  for (const executor::FingerConfig& f : b->ecfg.fingers) {
+    if (!f.approach_path.empty()) end_s = std::max(end_s, f.approach_path.back().t_s);
+  }
+  if (b->ecfg.overshoot_m > 0.0) end_s += b->ecfg.overshoot_duration_s;
+  paths_end_s_ = std::max(paths_end_s_, end_s);
+  branches_.push_back(std::move(b));
+}
+
+std::vector<Branch*> Trials::Active() const {
+  std::vector<Branch*> out;
+  for (const auto& b : branches_) {
+    if (b->active) out.push_back(b.get());
+  }
+  return out;
+}
+
+void Trials::Settle(Branch& b, TrialOutcome outcome, std::string detail) {
+  b.r.outcome = outcome;
+  b.r.detail = std::move(detail);
+  Finalize(b);
+}
+
+void Trials::Finalize(Branch& b) {
+  b.active = false;
+  const Plant& plant = *b.plant;
+  const Eigen::Isometry3d X_WO = plant.X_WO();
+  if (X_WO.matrix().allFinite()) {
+    if (b.r.lifted) b.r.object_rise_m = X_WO.translation().z() - b.z_obj0;
+    b.r.tilt_rad = internal::TiltAngle(up_O_, X_WO);
+  }
+  b.r.final_finger_force_N = plant.contacts().finger_force_N;
+  b.r.sim_time_s = plant.time_s();
+  b.r.stats = plant.stats();
+}
+
+void Trials::Fork(const std::shared_ptr<Plant>& common) {
+  for (Branch* b : Active()) {
+    if (!b->wanted) {
+      b->active = false;  // a shadow ends where the controllers part
+      continue;
+    }
+    b->plant = std::shared_ptr<Plant>(common->Fork());
+    b->io = std::make_unique<SimHand>(*b->plant, config_.torque_kind);
+  }
+}
+
+void Trials::Command(Branch& b) {
+  Plant& plant = *b.plant;
+  if (b.stage == Stage::kArmApproach) {
+    // The fingers hold the preshape (joint PD with gravity compensation).
+    const PlantSample& s = plant.sample();
+    kin_.Update(s.q);
+    kin_.CalcGravityForces(plant.g_H(), &tau_g_);
+    b.tau = config_.preshape_stiffness_N_m_per_rad * (b.ecfg.q_preshape - s.q) -
+            config_.preshape_damping_N_m_s_per_rad * s.qd - tau_g_;
+    return;
+  }
+  (void)b.io->Read(&b.state);
+  const executor::ExecutorStatus st = b.exec.Update(b.state, &b.tau);
+  if (executor::IsFault(st)) {
+    Settle(b, TrialOutcome::kControllerFault,
+           "executor: " + std::string(executor::ToString(st)) + " (coordinate " +
+               std::to_string(b.exec.fault_coordinate()) + ")");
+  }
+}
+
+void Trials::WriteAndAdvance(Branch& b) {
+  // Every active branch on this plant ends the same way here.
+  std::vector<Branch*> on_plant;
+  for (Branch* o : Active()) {
+    if (o->plant == b.plant) on_plant.push_back(o);
+  }
+  const executor::HandIoStatus written = b.io->Write(b.tau);
+  if (b.stage != Stage::kArmApproach && written != executor::HandIoStatus::kOk) {
+    for (Branch* o : on_plant) {
+      Settle(*o, TrialOutcome::kControllerFault, "the simulated hand rejected the command");
+    }
+    return;
+  }
+  if (b.io->Advance() != StepStatus::kOk) {
+    const std::string why = "plant: " + b.plant->last_error();
+    for (Branch* o : on_plant) Settle(*o, TrialOutcome::kSimulationDiverged, why);
+    return;
+  }
+  if (!b.plant->X_WO().matrix().allFinite()) {
+    for (Branch* o : on_plant) {
+      Settle(*o, TrialOutcome::kSimulationDiverged, "non-finite object pose");
+    }
+  }
+}
+
+void Trials::WriteLogRow(Branch& b, double t, const Eigen::Isometry3d& X_WO) {
+  using internal::Num;
+  const Plant& plant = *b.plant;
+  const ContactSummary& c = plant.contacts();
+  std::ostream& out = *b.log;
+  out << Num(t) << ','
+      << (b.stage == Stage::kArmApproach ? std::string_view("arm_approach")
+                                         : executor::ToString(b.exec.hand_phase()));
+  kin_.Update(plant.sample().q);
+  const Eigen::Isometry3d X_WH = plant.X_WH();
+  for (int f = 0; f < hand_.num_fingers(); ++f) {
+    const Eigen::Vector3d p_W = X_WH * kin_.p_HS(f);
+    const bool detected =
+        b.stage != Stage::kArmApproach && b.exec.contact_detector().in_contact(f);
+    out << ',' << Num(p_W.x()) << ',' << Num(p_W.y()) << ',' << Num(p_W.z()) << ','
+        << (detected ? 1 : 0) << ',' << Num(c.finger_force_N[f]);
+  }
+  for (int i = 0; i < b.exec.springs().num_thumb_springs(); ++i) {
+    const executor::SpringReading& sr = b.exec.springs().thumb_reading(i);
+    out << ',' << Num(sr.length_m) << ',' << Num(sr.spring_force_N) << ','
+        << Num(sr.damping_force_N);
+  }
+  const Eigen::Quaterniond q_WO(X_WO.linear());
+  out << ',' << Num(X_WO.translation().x()) << ',' << Num(X_WO.translation().y()) << ','
+      << Num(X_WO.translation().z()) << ',' << Num(q_WO.w()) << ',' << Num(q_WO.x()) << ','
+      << Num(q_WO.y()) << ',' << Num(q_WO.z()) << '\n';
+}
+
+bool Trials::NoGraspSettled(const Branch& b, double t, std::string* detail) const {
+  using internal::Num;
+  const Plant& plant = *b.plant;
+  if (!config_.settle_no_grasp_at_rest || b.exec.first_contact_finger() >= 0 ||
+      t - b.t_exec0 < paths_end_s_) {
+    return false;
+  }
+  for (double f : plant.contacts().finger_force_N) {
+    if (f > 0.0) return false;
+  }
+  if (plant.contacts().palm_force_N > 0.0 ||
+      plant.sample().qd.cwiseAbs().maxCoeff() >= config_.rest_joint_speed_rad_per_s ||
+      plant.v_WO().norm() >= config_.rest_object_speed_m_per_s ||
+      plant.w_WO().norm() >= config_.rest_object_angular_speed_rad_per_s) {
+    return false;
+  }
+  const double gap_m = plant.CalcHandObjectGap();
+  if (!(gap_m > config_.no_grasp_clearance_m)) return false;  // NaN: not measurable
+  *detail = "no finger touches the object: the hand rests at the end of its paths " +
+            Num(gap_m * 1e3) + " mm from it (settled at " + Num(t) + " s, before the " +
+            Num(config_.grasp_timeout_s) + " s grasp timeout)";
+  return true;
+}
+
+void Trials::Monitor(Branch& b) {
+  using internal::Num;
+  b.arm_request = ArmRequest{};
+  const Plant& plant = *b.plant;
+  TrialResult& r = b.r;
+  const model::ArmMotion& arm = plan_.arm;
+  const double t = plant.time_s();
+  const Eigen::Isometry3d X_WO = plant.X_WO();
+  const ContactSummary& c = plant.contacts();
+  auto touching = [&](int f) { return c.finger_force_N[f] > config_.contact_force_N; };
+  for (int f = 0; f < hand_.num_fingers(); ++f) {
+    r.peak_finger_force_N[f] = std::max(r.peak_finger_force_N[f], c.finger_force_N[f]);
+    if (r.first_touch_finger < 0 && touching(f)) {
+      r.first_touch_finger = f;
+      r.first_touch_time_s = t;
+    }
+  }
+  if (r.first_contact_finger < 0 && b.exec.first_contact_finger() >= 0) {
+    r.first_contact_finger = b.exec.first_contact_finger();
+    r.first_contact_time_s = b.exec.first_contact_time_s();  // HandState time is plant time
+  }
+  if (b.log != nullptr && t + 0.5 * dt_ >= b.next_log_s) {
+    b.next_log_s += config_.log_period_s;
+    WriteLogRow(b, t, X_WO);
+  }
+
+  const double displacement_m = (X_WO.translation() - X_WO0_.translation()).head<2>().norm();
+  const double tilt_rad = internal::TiltAngle(up_O_, X_WO);
+  if (b.stage != Stage::kLift) {
+    r.displacement_before_lift_m = displacement_m;
+    if (tilt_rad > config_.tip_angle_rad) {
+      Settle(b, TrialOutcome::kTippedOver, "tilt " + Num(tilt_rad) + " rad");
+      return;
+    }
+    if (displacement_m > config_.pushed_away_m) {
+      Settle(b, TrialOutcome::kPushedAway, "displaced " + Num(displacement_m) + " m");
+      return;
+    }
+  }
+
+  if (b.stage == Stage::kArmApproach) {
+    if (!plant.arm_moving()) {
+      b.stage = Stage::kGrasp;
+      b.t_exec0 = t;
+    }
+  } else if (b.stage == Stage::kGrasp) {
+    bool lift = false;
+    std::string detail;
+    if (b.exec.hand_phase() == executor::HandPhase::kGraspComplete) {
+      r.grasp_completed = true;
+      r.grasp_complete_time_s = b.exec.grasp_complete_time_s();
+      (void)b.exec.RequestLift();
+      lift = true;
+    } else if (t - b.t_exec0 >= config_.grasp_timeout_s) {
+      bool any = false;
+      for (int f = 0; f < hand_.num_fingers(); ++f) any = any || touching(f);
+      if (!any) {
+        Settle(b, TrialOutcome::kNoGrasp,
+               "no finger touches the object after " + Num(config_.grasp_timeout_s) + " s");
+        return;
+      }
+      lift = true;
+    } else if (NoGraspSettled(b, t, &detail)) {
+      Settle(b, TrialOutcome::kNoGrasp, std::move(detail));
+      return;
+    }
+    if (lift) {
+      b.stage = Stage::kLift;
+      r.lifted = true;
+      r.lift_start_time_s = t;
+      b.z_obj0 = X_WO.translation().z();
+      b.z_hand0 = plant.X_WH().translation().z();
+      b.arm_request.move = true;
+      b.arm_request.p_target_WH_m =
+          plant.X_WH().translation() + arm.lift_height_m * Eigen::Vector3d::UnitZ();
+      b.arm_request.duration_s = arm.lift_duration_s;
+    }
+  } else {
+    const double hand_rise = plant.X_WH().translation().z() - b.z_hand0;
+    const double obj_rise = X_WO.translation().z() - b.z_obj0;
+    if (hand_rise - obj_rise > config_.drop_lag_m) {
+      Settle(b, TrialOutcome::kDroppedOnLift,
+             "object " + Num(hand_rise - obj_rise) + " m below the hand at t " + Num(t) + " s");
+      return;
+    }
+    if (t >= r.lift_start_time_s + arm.lift_duration_s + arm.hold_duration_s - 0.5 * dt_) {
+      // Classify: risen with the hand and held by the thumb and at least one other finger.
+      int thumb_touch = 0;
+      int other_touch = 0;
+      for (const executor::FingerConfig& fc : b.ecfg.fingers) {
+        if (!touching(fc.finger)) continue;
+        (hand_.fingers()[fc.finger].is_thumb ? thumb_touch : other_touch) += 1;
+      }
+      if (obj_rise < arm.lift_height_m - config_.slip_tolerance_m) {
+        Settle(b, TrialOutcome::kDroppedOnLift,
+               "object rose " + Num(obj_rise) + " m of " + Num(arm.lift_height_m) + " m");
+      } else if (thumb_touch == 0 || other_touch == 0) {
+        Settle(b, TrialOutcome::kDroppedOnLift, "not held between the thumb and a finger");
+      } else {
+        Settle(b, TrialOutcome::kSuccess, "object rose " + Num(obj_rise) + " m");
+      }
+    }
+  }
+}
+
+void Trials::ApplyArmRequest(Branch& b) {
+  if (b.active && b.arm_request.move) {
+    (void)b.plant->MoveArm(b.arm_request.p_target_WH_m, b.arm_request.duration_s);
+  }
+}
+
+void Trials::Run() {
+  using Clock = std::chrono::steady_clock;
+  auto t0 = Clock::now();
+  auto lap = [&t0]() {
+    const auto now = Clock::now();
+    const double s = std::chrono::duration<double>(now - t0).count();
+    t0 = now;
+    return s;
+  };
+  PlantInitialState init = init_;
+  init.q = branches_.front()->ecfg.q_preshape;
+  const auto common = std::make_shared<Plant>(hand_, object_, pcfg_, init);
+  for (const auto& b : branches_) {
+    b->plant = common;
+    b->io = std::make_unique<SimHand>(*common, config_.torque_kind);
+    if (b->log != nullptr) WriteCsvHeader(*b->log, hand_, b->exec.springs().num_thumb_springs());
+  }
+  (void)common->MoveArm(plan_.arm.X_WH_grasp.translation(), plan_.arm.approach_duration_s);
+
+  // Lock step on the common plant while every active branch gives it the same inputs (the
+  // same command bits, the same arm moves); at the first difference the plant is forked.
+  auto any_wanted = [this] {
+    for (const Branch* b : Active()) {
+      if (b->wanted) return true;
+    }
+    return false;
+  };
+  // Each tick's wall time goes in equal shares to the wanted branches running in it.
+  std::vector<Branch*> charged;  // the plant's construction: shared
+  for (const auto& b : branches_) {
+    if (b->wanted) charged.push_back(b.get());
+  }
+  auto charge = [&] {
+    const double s = lap();
+    for (Branch* b : charged) b->wall_s += s / static_cast<double>(charged.size());
+    charged.clear();
+  };
+  for (;;) {
+    charge();
+    std::vector<Branch*> act = Active();
+    if (!any_wanted() || common->time_s() >= t_max_) break;
+    for (Branch* b : act) {
+      if (b->wanted) charged.push_back(b);
+    }
+    bool shared = true;
+    for (Branch* b : act) shared = shared && b->plant == common;
+    if (!shared) break;
+    for (Branch* b : act) Command(*b);
+    act = Active();
+    if (act.empty()) break;
+    if (act.size() == 2 && !SameBits(act[0]->tau, act[1]->tau)) {
+      for (Branch* b : act) b->command_ready = true;
+      Fork(common);
+      break;
+    }
+    WriteAndAdvance(*act.front());
+    for (Branch* b : Active()) Monitor(*b);
+    act = Active();
+    if (act.size() == 2 && !(act[0]->arm_request == act[1]->arm_request)) {
+      Fork(common);
+      for (Branch* b : Active()) ApplyArmRequest(*b);
+      break;
+    }
+    if (!act.empty()) ApplyArmRequest(*act.front());
+  }
+  charge();
+  // Each wanted branch on its own plant (or the common one, if the other has ended) to its end;
+  // a shadow whose wanted branch has ended stops.
+  for (Branch* b : Active()) {
+    if (!b->wanted) {
+      b->active = false;
+      continue;
+    }
+    while (b->active && b->plant->time_s() < t_max_) {
+      if (!b->command_ready) Command(*b);
+      b->command_ready = false;
+      if (!b->active) break;
+      WriteAndAdvance(*b);
+      if (!b->active) break;
+      Monitor(*b);
+      ApplyArmRequest(*b);
+    }
+    if (b->active) {
+      b->r.outcome = TrialOutcome::kNoGrasp;
+      b->r.detail = "ran out of time (t_max " + internal::Num(t_max_) + " s)";
+      Finalize(*b);
+    }
+    b->wall_s += lap();
+  }
+  for (const auto& b : branches_) b->r.wall_time_s = b->wall_s;
+}
+
 }  // namespace
 
 TrialResult RunTrial(const model::Hand& hand, const model::Object& object,
                      const model::GraspPlan& plan, executor::Strategy strategy,
                      const TrialSpec& spec, const TrialConfig& config, std::ostream* csv_log) {
-  using internal::Num;
-  config.Validate();
-  spec.Validate();
-  const auto wall0 = std::chrono::steady_clock::now();
-  TrialResult r;
-  r.perturbation = DrawPerturbation(config, spec.seed);
-  const TrialPerturbation& pert = r.perturbation;
-
-  // Perturbed object and plant.
-  model::Object obj = object;
-  obj.mass.mass_kg *= pert.mass_scale;
-  obj.mass.I_Cm_kg_m2 *= pert.mass_scale;
-  PlantConfig pcfg = config.plant;
-  if (pcfg.contact.friction > 0.0) {
-    pcfg.contact.friction *= pert.friction_scale;
-    r.friction = pcfg.contact.friction;
-  } else {
-    obj.friction *= pert.friction_scale;
-    r.friction = obj.friction;
-  }
-  r.object_mass_kg = obj.mass.mass_kg;
-  pcfg.actuator.torque_noise_N_m *= pert.sensor_noise_scale;
-  pcfg.noise_seed = pert.noise_seed;
-
-  executor::ExecutorConfig ecfg =
-      executor::BuildExecutorConfig(plan, hand, strategy, config.torque_kind, "trial plan");
-
-  // Poses: the plan's expected object pose, moved by the error and the noise.
-  const model::ArmMotion& arm = plan.arm;
-  const Eigen::Isometry3d X_WO_expected = arm.X_WH_grasp * plan.X_HO;
-  Eigen::Isometry3d X_WO0 = X_WO_expected;
-  X_WO0.linear() = Eigen::AngleAxisd(spec.error_yaw_rad + pert.dyaw_rad, Eigen::Vector3d::UnitZ())
-                       .toRotationMatrix() *
-                   X_WO_expected.linear();
-  X_WO0.translation() += Eigen::Vector3d(spec.error_x_m + pert.dx_m, spec.error_y_m + pert.dy_m, 0);
-  PlantInitialState init;
-  init.X_WH = arm.X_WH_grasp;
-  init.X_WH.translation() -= arm.approach_distance_m * arm.approach_direction_W;
-  init.X_WO = X_WO0;
-  init.q = ecfg.q_preshape;
-
-  Plant plant(hand, obj, pcfg, init);
-  SimHand sim(plant, config.torque_kind);
-  executor::GraspExecutor exec(hand, ecfg);
-  const int n = hand.num_coordinates();
-  const int num_fingers = hand.num_fingers();
-  executor::HandState state = executor::MakeHandState(n, config.torque_kind);
-  model::HandVector tau = model::HandVector::Zero(n);
-  model::HandVector tau_g(n);
-  model::HandKinematics kin(hand);
-  r.peak_finger_force_N.assign(num_fingers, 0.0);
-
-  const Eigen::Vector3d up_O = X_WO0.linear().transpose() * Eigen::Vector3d::UnitZ();
-  const double dt = pcfg.control_period_s;
-  Stage stage = Stage::kArmApproach;
-  (void)plant.MoveArm(arm.X_WH_grasp.translation(), arm.approach_duration_s);
-  double t_exec0 = 0.0;
-  double z_obj0 = 0.0;
-  double z_hand0 = 0.0;
-  double next_log_s = 0.0;
-  const int num_springs = exec.springs().num_thumb_springs();
-  if (csv_log != nullptr) WriteCsvHeader(*csv_log, hand, num_springs);
-  const double t_max = arm.approach_duration_s + config.grasp_timeout_s + arm.lift_duration_s +
-                       arm.hold_duration_s + 1.0;
-  bool settled = false;
-  auto settle = [&](TrialOutcome outcome, std::string detail) {
-    r.outcome = outcome;
-    r.detail = std::move(detail);
-    settled = true;
-  };
-  auto touching = [&](int f) {
-    return plant.contacts().finger_force_N[f] > config.contact_force_N;
-  };
-
-  while (!settled && plant.time_s() < t_max) {
-    // Control.
-    if (stage == Stage::kArmApproach) {
-      const PlantSample& s = plant.sample();
-      kin.Update(s.q);
-      kin.CalcGravityForces(plant.g_H(), &tau_g);
-      tau = config.preshape_stiffness_N_m_per_rad * (ecfg.q_preshape - s.q) -
-            config.preshape_damping_N_m_s_per_rad * s.qd - tau_g;
-      (void)sim.Write(tau);
-    } else {
-      (void)sim.Read(&state);
-      const executor::ExecutorStatus st = exec.Update(state, &tau);
-      if (executor::IsFault(st)) {
-        settle(TrialOutcome::kControllerFault, "executor: " + std::string(executor::ToString(st)) +
-                                                   " (coordinate " +
-                                                   std::to_string(exec.fault_coordinate()) + ")");
-        break;
-      }
-      if (sim.Write(tau) != executor::HandIoStatus::kOk) {
-        settle(TrialOutcome::kControllerFault, "the simulated hand rejected the command");
-        break;
-      }
-    }
-    if (sim.Advance() != StepStatus::kOk) {
-      settle(TrialOutcome::kSimulationDiverged, "plant: " + plant.last_error());
-      break;
-    }
-    const double t = plant.time_s();
-    const Eigen::Isometry3d X_WO = plant.X_WO();
-    if (!X_WO.matrix().allFinite()) {
-      settle(TrialOutcome::kSimulationDiverged, "non-finite object pose");
-      break;
-    }
-
-    // Monitors.
-    const ContactSummary& c = plant.contacts();
-    for (int f = 0; f < num_fingers; ++f) {
-      r.peak_finger_force_N[f] = std::max(r.peak_finger_force_N[f], c.finger_force_N[f]);
-      if (r.first_touch_finger < 0 && touching(f)) {
-        r.first_touch_finger = f;
-        r.first_touch_time_s = t;
-      }
-    }
-    if (r.first_contact_finger < 0 && exec.first_contact_finger() >= 0) {
-      r.first_contact_finger = exec.first_contact_finger();
-      // HandState time is plant time.
-      r.first_contact_time_s = exec.first_contact_time_s();
-    }
-
-    if (csv_log != nullptr && t + 0.5 * dt >= next_log_s) {
-      next_log_s += config.log_period_s;
-      std::ostream& out = *csv_log;
-      out << internal::Num(t) << ','
-          << (stage == Stage::kArmApproach ? std::string_view("arm_approach")
-                                           : executor::ToString(exec.hand_phase()));
-      kin.Update(plant.sample().q);
-      const Eigen::Isometry3d X_WH = plant.X_WH();
-      for (int f = 0; f < num_fingers; ++f) {
-        const Eigen::Vector3d p_W = X_WH * kin.p_HS(f);
-        const bool detected = stage != Stage::kArmApproach && exec.contact_detector().in_contact(f);
-        out << ',' << internal::Num(p_W.x()) << ',' << internal::Num(p_W.y()) << ','
-            << internal::Num(p_W.z()) << ',' << (detected ? 1 : 0) << ','
-            << Num(c.finger_force_N[f]);
-      }
-      for (int i = 0; i < num_springs; ++i) {
-        const executor::SpringReading& sr = exec.springs().thumb_reading(i);
-        out << ',' << Num(sr.length_m) << ',' << Num(sr.spring_force_N) << ','
-            << Num(sr.damping_force_N);
-      }
-      const Eigen::Quaterniond q_WO(X_WO.linear());
-      out << ',' << Num(X_WO.translation().x()) << ',' << Num(X_WO.translation().y()) << ','
-          << Num(X_WO.translation().z()) << ',' << Num(q_WO.w()) << ',' << Num(q_WO.x()) << ','
-          << Num(q_WO.y()) << ',' << Num(q_WO.z()) << '\n';
-    }
-
-    const double displacement_m = (X_WO.translation() - X_WO0.translation()).head<2>().norm();
-    const double tilt_rad = internal::TiltAngle(up_O, X_WO);
-    if (stage != Stage::kLift) {
-      r.displacement_before_lift_m = displacement_m;
-      if (tilt_rad > config.tip_angle_rad) {
-        settle(TrialOutcome::kTippedOver, "tilt " + internal::Num(tilt_rad) + " rad");
-        break;
-      }
-      if (displacement_m > config.pushed_away_m) {
-        settle(TrialOutcome::kPushedAway, "displaced " + internal::Num(displacement_m) + " m");
-        break;
-      }
-    }
-
-    if (stage == Stage::kArmApproach) {
-      if (!plant.arm_moving()) {
-        stage = Stage::kGrasp;
-        t_exec0 = t;
-      }
-    } else if (stage == Stage::kGrasp) {
-      bool lift = false;
-      if (exec.hand_phase() == executor::HandPhase::kGraspComplete) {
-        r.grasp_completed = true;
-        r.grasp_complete_time_s = exec.grasp_complete_time_s();
-        (void)exec.RequestLift();
-        lift = true;
-      } else if (t - t_exec0 >= config.grasp_timeout_s) {
-        bool any = false;
-        for (int f = 0; f < num_fingers; ++f) any = any || touching(f);
-        if (!any) {
-          settle(TrialOutcome::kNoGrasp, "no finger touches the object after " +
-                                             internal::Num(config.grasp_timeout_s) + " s");
-          break;
-        }
-        lift = true;
-      }
-      if (lift) {
-        stage = Stage::kLift;
-        r.lifted = true;
-        r.lift_start_time_s = t;
-        z_obj0 = X_WO.translation().z();
-        z_hand0 = plant.X_WH().translation().z();
-        (void)plant.MoveArm(
-            plant.X_WH().translation() + arm.lift_height_m * Eigen::Vector3d::UnitZ(),
-            arm.lift_duration_s);
-      }
-    } else {
-      const double hand_rise = plant.X_WH().translation().z() - z_hand0;
-      const double obj_rise = X_WO.translation().z() - z_obj0;
-      if (hand_rise - obj_rise > config.drop_lag_m) {
-        settle(TrialOutcome::kDroppedOnLift, "object " + internal::Num(hand_rise - obj_rise) +
-                                                 " m below the hand at t " + internal::Num(t) +
-                                                 " s");
-        break;
-      }
-      if (t >= r.lift_start_time_s + arm.lift_duration_s + arm.hold_duration_s - 0.5 * dt) {
-        // Classify: risen with the hand and held by the thumb and at least one other finger.
-        int thumb_touch = 0;
-        int other_touch = 0;
-        for (const executor::FingerConfig& fc : ecfg.fingers) {
-          if (!touching(fc.finger)) continue;
-          (hand.fingers()[fc.finger].is_thumb ? thumb_touch : other_touch) += 1;
-        }
-        if (obj_rise < arm.lift_height_m - config.slip_tolerance_m) {
-          settle(TrialOutcome::kDroppedOnLift, "object rose " + internal::Num(obj_rise) + " m of " +
-                                                   internal::Num(arm.lift_height_m) + " m");
-        } else if (thumb_touch == 0 || other_touch == 0) {
-          settle(TrialOutcome::kDroppedOnLift, "not held between the thumb and a finger");
-        } else {
-          settle(TrialOutcome::kSuccess, "object rose " + internal::Num(obj_rise) + " m");
-        }
-        break;
-      }
-    }
-  }
-  if (!settled) {
-    r.outcome = TrialOutcome::kNoGrasp;
-    r.detail = "ran out of time (t_max " + internal::Num(t_max) + " s)";
-  }
-
-  const Eigen::Isometry3d X_WO = plant.X_WO();
-  if (X_WO.matrix().allFinite()) {
-    if (r.lifted) r.object_rise_m = X_WO.translation().z() - z_obj0;
-    r.tilt_rad = internal::TiltAngle(up_O, X_WO);
-  }
-  r.final_finger_force_N = plant.contacts().finger_force_N;
-  r.sim_time_s = plant.time_s();
-  r.stats = plant.stats();
-  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  return r;
+  // The other controller shadows this one until their inputs to the plant part, so that this
+  // trial takes the same course as in RunTrialPair (where the plant is forked there).
+  const executor::Strategy other = strategy == executor::Strategy::kAdaptive
+                                       ? executor::Strategy::kNonAdaptive
+                                       : executor::Strategy::kAdaptive;
+  Trials trials(hand, object, plan, spec, config);
+  trials.Add(strategy, csv_log, /*keep=*/true);
+  trials.Add(other, nullptr, /*keep=*/false);
+  trials.Run();
+  return std::move(trials.result(0));
 }
 
 TrialPair RunTrialPair(const model::Hand& hand, const model::Object& object,
                        const model::GraspPlan& plan, const TrialSpec& spec,
                        const TrialConfig& config, std::ostream* csv_log_adaptive,
                        std::ostream* csv_log_non_adaptive) {
+  Trials trials(hand, object, plan, spec, config);
+  trials.Add(executor::Strategy::kAdaptive, csv_log_adaptive, /*keep=*/true);
+  trials.Add(executor::Strategy::kNonAdaptive, csv_log_non_adaptive, /*keep=*/true);
+  trials.Run();
   TrialPair pair;
-  pair.adaptive = RunTrial(hand, object, plan, executor::Strategy::kAdaptive, spec, config,
-                           csv_log_adaptive);
-  pair.non_adaptive = RunTrial(hand, object, plan, executor::Strategy::kNonAdaptive, spec, config,
-                               csv_log_non_adaptive);
+  pair.adaptive = std::move(trials.result(0));
+  pair.non_adaptive = std::move(trials.result(1));
   return pair;
 }
 

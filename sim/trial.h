@@ -14,7 +14,14 @@
 ///     complete or grasp_timeout_s passes.
 ///  4. Lift by plan.arm.lift_height_m in lift_duration_s, hold hold_duration_s, classify.
 /// A trial stops as soon as its outcome is settled (tipped over, pushed away, dropped, fault,
-/// divergence, no contact at the timeout).
+/// divergence, no contact at the timeout or, earlier, with the hand at rest away from the
+/// object at the end of its paths: TrialConfig::settle_no_grasp_at_rest).
+///
+/// The two controllers run the same course until their commands to the plant first differ
+/// (the arm approach, the closing until a contact is detected; all of a trial where nothing is
+/// touched). RunTrialPair simulates that common part once and forks the plant there
+/// (Plant::Fork); RunTrial runs the other controller as a shadow up to that tick and forks
+/// there too, so both give the same trial bit for bit.
 ///
 /// Seeded perturbations (DrawPerturbation): friction and object mass scale factors, the torque
 /// sensor noise level and stream, a small object pose noise. The same seed gives the same trial,
@@ -71,6 +78,16 @@ struct TrialConfig {
   /// The executor gets this long (from its start) to complete the grasp; then the arm lifts
   /// anyway if any finger touches the object, else the outcome is no_grasp. > 0 [s].
   double grasp_timeout_s{3.0};
+  /// Settle no_grasp before the timeout once nothing can change any more: the executor's paths
+  /// (with the overshoot) have ended, it never detected a contact, nothing of the hand touches
+  /// the object, every hand joint and the object are at rest (below the speeds below) and the
+  /// hand is farther than no_grasp_clearance_m from the object (the targets are constant from
+  /// then on, so the timeout would find the same). Saves about a third of a no-grasp trial.
+  bool settle_no_grasp_at_rest{true};
+  double rest_joint_speed_rad_per_s{0.02};           ///< > 0
+  double rest_object_speed_m_per_s{1.0e-3};          ///< > 0
+  double rest_object_angular_speed_rad_per_s{0.02};  ///< > 0
+  double no_grasp_clearance_m{0.003};                ///< > 0
   /// Joint PD that holds the preshape during the arm approach. > 0 and ≥ 0.
   double preshape_stiffness_N_m_per_rad{1.0};
   double preshape_damping_N_m_s_per_rad{0.02};
