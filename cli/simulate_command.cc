@@ -134,6 +134,7 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
     j["peak_force_N"] = peaks;
     j["friction"] = result.friction;
     j["object_mass_kg"] = result.object_mass_kg;
+    j["controllers_part_time_s"] = result.controllers_part_time_s;
     j["sim_time_s"] = result.sim_time_s;
     j["wall_time_s"] = result.wall_time_s;
     j["real_time_factor"] = rtf;

@@ -330,6 +330,7 @@ void Trials::Finalize(Branch& b) {
 
 void Trials::Fork(const std::shared_ptr<Plant>& common) {
   for (Branch* b : Active()) {
+    b->r.controllers_part_time_s = common->time_s();
     if (!b->wanted) {
       b->active = false;  // a shadow ends where the controllers part
       continue;

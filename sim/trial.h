@@ -161,7 +161,12 @@ struct TrialResult {
   double tilt_rad{0.0};       ///< tilt of the object's initial up axis at the end [rad]
   std::vector<double> peak_finger_force_N;   ///< per finger of the hand, over the whole trial
   std::vector<double> final_finger_force_N;  ///< per finger at the end
+  /// When the two controllers' inputs to the plant first differed, so that the plant was
+  /// forked (see RunTrialPair) [s]; −1 when they never did while this trial ran (it settled in
+  /// the common part).
+  double controllers_part_time_s{-1.0};
   double sim_time_s{0.0};
+  /// This trial's wall time [s]; in a pair, each tick of the common part counts half to each.
   double wall_time_s{0.0};
   PlantStats stats;
 };

@@ -52,6 +52,7 @@ void ExpectSameTrial(const TrialResult& a, const TrialResult& b, const std::stri
   EXPECT_EQ(a.peak_finger_force_N, b.peak_finger_force_N);
   EXPECT_EQ(a.final_finger_force_N, b.final_finger_force_N);
   EXPECT_EQ(a.sim_time_s, b.sim_time_s);
+  EXPECT_EQ(a.controllers_part_time_s, b.controllers_part_time_s);
   EXPECT_EQ(a.friction, b.friction);
   EXPECT_EQ(a.object_mass_kg, b.object_mass_kg);
   EXPECT_EQ(a.stats.steps, b.stats.steps);
@@ -85,8 +86,14 @@ void ExpectPairEqualsSingles(double x_m, double y_m, std::uint64_t seed) {
 }
 
 TEST(TrialPairTest, AtZeroErrorThePairIsTheTwoSingleTrials) {
-  // Both lift the stick; the controllers part at the first detected contact.
+  // Both lift the stick; the controllers part at the first detected contact, when the adaptive
+  // one stops the first finger (its command changes there).
   ExpectPairEqualsSingles(0.0, 0.0, 1);
+  const Scene s(kThreeFinger);
+  const TrialPair p = RunTrialPair(s.hand, s.object, s.plan, TrialSpec{}, TrialConfig{});
+  ASSERT_GE(p.adaptive.first_contact_finger, 0);
+  EXPECT_EQ(p.adaptive.controllers_part_time_s, p.non_adaptive.controllers_part_time_s);
+  EXPECT_NEAR(p.adaptive.controllers_part_time_s, p.adaptive.first_contact_time_s, 1.5e-3);
 }
 
 TEST(TrialPairTest, WhereTheControllersDifferInOutcomeThePairIsTheTwoSingleTrials) {
@@ -98,6 +105,14 @@ TEST(TrialPairTest, WhereTheControllersDifferInOutcomeThePairIsTheTwoSingleTrial
 TEST(TrialPairTest, WithNothingTouchedThePairIsTheTwoSingleTrials) {
   // 60 mm off in both axes nothing touches the stick: the two trials are one course.
   ExpectPairEqualsSingles(0.06, -0.06, 3);
+  const Scene s(kThreeFinger);
+  TrialSpec spec;
+  spec.error_x_m = 0.06;
+  spec.error_y_m = -0.06;
+  spec.seed = 3;
+  const TrialPair p = RunTrialPair(s.hand, s.object, s.plan, spec, TrialConfig{});
+  EXPECT_EQ(p.adaptive.controllers_part_time_s, -1.0);
+  EXPECT_EQ(p.non_adaptive.controllers_part_time_s, -1.0);
 }
 
 // Advances a plant by `ticks` with a fixed command pattern that changes every tick (so the
