@@ -61,15 +61,17 @@ std::filesystem::path RankStorePath(const std::filesystem::path& store, int rank
 
 std::int64_t MergeTrials(const ResultsStore& from, std::int64_t from_sweep, ResultsStore& to,
                          std::int64_t to_sweep) {
-  std::int64_t added = 0;
-  for (const TrialRecord& r : from.LoadTrials(from_sweep)) {
-    if (to.Insert(to_sweep, r)) ++added;
-  }
-  return added;
+  return to.InsertBatch(to_sweep, from.LoadTrials(from_sweep));
 }
 
 CoverageRunSummary RunCoverage(const std::filesystem::path& store_file, std::int64_t sweep_id,
-                               const std::function<TrialRecord(const TrialSpec&)>& run_trial,
+                               const TrialFunction& run_trial, int jobs, ProgressSink* progress,
+                               Cluster* cluster) {
+  return RunCoverage(store_file, sweep_id, run_trial, PairFunction{}, jobs, progress, cluster);
+}
+
+CoverageRunSummary RunCoverage(const std::filesystem::path& store_file, std::int64_t sweep_id,
+                               const TrialFunction& run_trial, const PairFunction& run_pair,
                                int jobs, ProgressSink* progress, Cluster* cluster) {
   if (jobs < 1) {
     throw std::invalid_argument("coverage: jobs = " + std::to_string(jobs) + ", must be >= 1");
@@ -100,12 +102,20 @@ CoverageRunSummary RunCoverage(const std::filesystem::path& store_file, std::int
     std::exception_ptr error;
     if (size == 1) {
       ResultsStore store(store_file);
-      summary.run += RunSweep(store, sweep_id, next, run_trial, jobs, progress).run;
+      summary.run += RunSweep(store, sweep_id, next, run_trial, run_pair, jobs, progress).run;
     } else {
+      // Every rank groups the same list the same way and takes the tasks k ≡ rank (mod size);
+      // its RunSweep regroups its share into the same tasks (a pair is never split).
+      std::vector<SweepTask> tasks;
+      if (run_pair) {
+        tasks = GroupByTrialKey(next);
+      } else {
+        for (const TrialSpec& s : next) tasks.push_back(SweepTask{{s}});
+      }
       std::vector<TrialSpec> mine;
-      for (std::size_t k = static_cast<std::size_t>(rank); k < next.size();
+      for (std::size_t k = static_cast<std::size_t>(rank); k < tasks.size();
            k += static_cast<std::size_t>(size)) {
-        mine.push_back(next[k]);
+        for (const TrialSpec& s : tasks[k].specs) mine.push_back(s);
       }
       try {
         const std::filesystem::path file = RankStorePath(store_file, rank);
@@ -114,7 +124,7 @@ CoverageRunSummary RunCoverage(const std::filesystem::path& store_file, std::int
         SweepInfo copy = info;
         copy.id = 0;
         const std::int64_t rank_sweep = rank_store.CreateSweep(copy);
-        const RunSummary s = RunSweep(rank_store, rank_sweep, mine, run_trial, jobs,
+        const RunSummary s = RunSweep(rank_store, rank_sweep, mine, run_trial, run_pair, jobs,
                                       rank == 0 ? progress : nullptr);
         if (rank != 0) summary.run += s.run;
       } catch (...) {

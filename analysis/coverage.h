@@ -50,30 +50,41 @@ struct CoverageRunSummary {
 /// The per-rank store of a distributed run: "<store>.rank<R>" beside the main store.
 [[nodiscard]] std::filesystem::path RankStorePath(const std::filesystem::path& store, int rank);
 
-/// Copies every trial of sweep `from_sweep` of `from` into sweep `to_sweep` of `to` (rows
-/// already there are kept, never duplicated). Returns the number of rows added.
-/// @throws whatever ResultsStore::Insert throws (a record of another plan, …).
+/// Copies every trial of sweep `from_sweep` of `from` into sweep `to_sweep` of `to` in one
+/// transaction (rows already there are kept, never duplicated). Returns the number of rows
+/// added.
+/// @throws whatever ResultsStore::InsertBatch throws (a record of another plan, …).
 std::int64_t MergeTrials(const ResultsStore& from, std::int64_t from_sweep, ResultsStore& to,
                          std::int64_t to_sweep);
 
-/// Runs sweep `sweep_id` of the store at `store_file` to completion with `run_trial` on `jobs`
-/// threads per rank: round after round it asks NextTrials (refine.h) what is still needed —
-/// every missing trial of a dense grid, or the next refinement level — and runs it, so
-/// stopping at any point and calling again (resume) neither repeats nor loses a trial.
+/// Runs sweep `sweep_id` of the store at `store_file` to completion on `jobs` threads per rank:
+/// round after round it asks NextTrials (refine.h) what is still needed — every missing trial
+/// of a dense grid, or the next refinement level — and runs it with RunSweep (pair form: a
+/// trial key with both controllers missing is one `run_pair` call, a key missing one
+/// controller one `run_trial` call), so stopping at any point and calling again (resume)
+/// neither repeats nor loses a trial, and never leaves half of a pair task stored.
 ///
 /// Distributed (cluster.size() > 1): every rank opens the main store read-only in spirit
-/// (reads only), computes the same trial list, and runs the trials k with k mod size = rank,
-/// storing its records in its own store RankStorePath(store_file, rank) (a copy of the sweep
-/// row, id 1) as they finish. After each round rank 0 merges every rank store into the main
-/// store and deletes them; at the start rank 0 merges rank stores left by a killed run. The
-/// seeds depend only on the grid, so the results equal a local run's.
+/// (reads only), computes the same trial list and the same tasks (GroupByTrialKey), and runs
+/// the tasks k with k mod size = rank, storing its records in its own store
+/// RankStorePath(store_file, rank) (a copy of the sweep row, id 1) as they finish. After each
+/// round rank 0 merges every rank store into the main store (one transaction per rank store)
+/// and deletes them; at the start rank 0 merges rank stores left by a killed run. The seeds
+/// depend only on the grid, so the results equal a local run's.
 /// `progress` is only used on rank 0 (it sees rank 0's trials).
-/// @throws std::invalid_argument for a missing sweep or jobs < 1; whatever run_trial throws
+/// @throws std::invalid_argument for a missing sweep or jobs < 1; whatever the functions throw
 /// (on the rank where it threw; the other ranks stop after the round with std::runtime_error).
 CoverageRunSummary RunCoverage(const std::filesystem::path& store_file, std::int64_t sweep_id,
-                               const std::function<TrialRecord(const TrialSpec&)>& run_trial,
+                               const TrialFunction& run_trial, const PairFunction& run_pair,
                                int jobs, ProgressSink* progress = nullptr,
                                Cluster* cluster = nullptr);
+
+/// The per-trial form: every trial is a single task run with `run_trial` (the pair form with
+/// no pair function; distributed, trial k goes to rank k mod size).
+/// @throws as the pair form.
+CoverageRunSummary RunCoverage(const std::filesystem::path& store_file, std::int64_t sweep_id,
+                               const TrialFunction& run_trial, int jobs,
+                               ProgressSink* progress = nullptr, Cluster* cluster = nullptr);
 
 /// The trial whose time series a report shows: among the adaptive successes whose
 /// non-adaptive twin (same cell and seed) failed, the one with the largest error |(x, y)|

@@ -53,6 +53,7 @@ struct RefinementState {
 /// The trials still needed next: for every yaw layer the trials of its to_run cells (both
 /// controllers, every trial index, EnumerateTrials order) that have no record yet. Empty when
 /// the sweep is complete. For refine_levels = 0 these are all missing trials of the grid.
+/// RunCoverage runs a key listed with both controllers as one pair task (GroupByTrialKey).
 /// @throws std::invalid_argument as AnalyseRefinement and EnumerateTrials.
 [[nodiscard]] std::vector<TrialSpec> NextTrials(const std::string& plan_sha256,
                                                 const GridSpec& grid,

@@ -78,6 +78,12 @@ class Statement {
   Statement(const Statement&) = delete;
   Statement& operator=(const Statement&) = delete;
 
+  // Makes the statement ready to run again with new bindings.
+  void Reset() {
+    sqlite3_reset(stmt_);
+    sqlite3_clear_bindings(stmt_);
+  }
+
   void Bind(int i, double v) { Check(sqlite3_bind_double(stmt_, i, v)); }
   void Bind(int i, std::int64_t v) { Check(sqlite3_bind_int64(stmt_, i, v)); }
   void Bind(int i, int v) { Check(sqlite3_bind_int(stmt_, i, v)); }
@@ -434,38 +440,59 @@ std::vector<SweepInfo> ResultsStore::ListSweeps() const {
 
 bool ResultsStore::Insert(std::int64_t sweep_id, const TrialRecord& r) {
   RequireWritable("Insert");
-  ValidateRecord(r);
+  return InsertBatch(sweep_id, std::vector<TrialRecord>{r}) == 1;
+}
+
+std::int64_t ResultsStore::InsertBatch(std::int64_t sweep_id,
+                                       const std::vector<TrialRecord>& records) {
+  RequireWritable("InsertBatch");
+  for (const TrialRecord& r : records) ValidateRecord(r);
   const SweepInfo sweep = LoadSweep(sweep_id);
-  if (r.spec.plan_sha256 != sweep.plan_sha256) {
-    throw std::invalid_argument(internal::Where(file_) + ": record for plan " + r.spec.plan_sha256 +
-                                " does not belong to sweep " + std::to_string(sweep_id) +
-                                " of plan " + sweep.plan_sha256);
+  for (const TrialRecord& r : records) {
+    if (r.spec.plan_sha256 != sweep.plan_sha256) {
+      throw std::invalid_argument(internal::Where(file_) + ": record for plan " +
+                                  r.spec.plan_sha256 + " does not belong to sweep " +
+                                  std::to_string(sweep_id) + " of plan " + sweep.plan_sha256);
+    }
   }
-  internal::Statement s(
-      db_,
-      (std::string("INSERT OR IGNORE INTO trials (sweep_id, ") + internal::kSpecColumns +
-       ", outcome, " + internal::kResultColumns +
-       ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
-          .c_str(),
-      file_);
-  int i = 1;
-  s.Bind(i++, sweep_id);
-  i = internal::BindSpec(s, i, r.spec);
-  s.Bind(i++, r.outcome);
-  s.Bind(i++, r.success ? 1 : 0);
-  s.Bind(i++, r.first_contact_finger);
-  s.Bind(i++, r.first_contact_time_s);
-  s.Bind(i++, r.displacement_before_lift_m);
-  s.Bind(i++, internal::JoinDoubles(r.peak_force_N));
-  s.Bind(i++, r.sim_time_s);
-  s.Bind(i++, r.wall_time_s);
-  s.Bind(i++, r.friction);
-  s.Bind(i++, r.mass_kg);
-  s.Bind(i++, r.sensor_noise_N_m);
-  s.Bind(i++, r.pose_noise_m);
-  s.Bind(i++, r.software_version);
-  s.Step();
-  return sqlite3_changes(db_) == 1;
+  if (records.empty()) return 0;
+  internal::Exec(db_, "BEGIN IMMEDIATE", file_);
+  std::int64_t added = 0;
+  try {
+    internal::Statement s(
+        db_,
+        (std::string("INSERT OR IGNORE INTO trials (sweep_id, ") + internal::kSpecColumns +
+         ", outcome, " + internal::kResultColumns +
+         ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+            .c_str(),
+        file_);
+    for (const TrialRecord& r : records) {
+      s.Reset();
+      int i = 1;
+      s.Bind(i++, sweep_id);
+      i = internal::BindSpec(s, i, r.spec);
+      s.Bind(i++, r.outcome);
+      s.Bind(i++, r.success ? 1 : 0);
+      s.Bind(i++, r.first_contact_finger);
+      s.Bind(i++, r.first_contact_time_s);
+      s.Bind(i++, r.displacement_before_lift_m);
+      s.Bind(i++, internal::JoinDoubles(r.peak_force_N));
+      s.Bind(i++, r.sim_time_s);
+      s.Bind(i++, r.wall_time_s);
+      s.Bind(i++, r.friction);
+      s.Bind(i++, r.mass_kg);
+      s.Bind(i++, r.sensor_noise_N_m);
+      s.Bind(i++, r.pose_noise_m);
+      s.Bind(i++, r.software_version);
+      s.Step();
+      added += sqlite3_changes(db_) == 1 ? 1 : 0;
+    }
+    internal::Exec(db_, "COMMIT", file_);
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+  return added;
 }
 
 std::vector<TrialSpec> ResultsStore::Pending(std::int64_t sweep_id,

@@ -48,9 +48,9 @@ enum class StoreAccess : std::uint8_t {
 
 /// A results file. One object is one SQLite connection; it is not thread safe (guard it with a
 /// mutex, as RunSweep does). Several processes may read the file while one writes (WAL mode).
-/// Every trial row is committed in its own transaction with synchronous=NORMAL, so a crash or
-/// kill loses at most the trials in flight; UNIQUE(sweep, controller, error x, error y, yaw,
-/// seed) makes a duplicate row impossible.
+/// Every trial row (or batch of rows, InsertBatch) is committed in its own transaction with
+/// synchronous=NORMAL, so a crash or kill loses at most the trials in flight; UNIQUE(sweep,
+/// controller, error x, error y, yaw, seed) makes a duplicate row impossible.
 class ResultsStore {
  public:
   /// Schema version this build reads and writes. Version 1 files (no plan/scene JSON, no time
@@ -97,6 +97,13 @@ class ResultsStore {
   /// sweep's plan or the sweep does not exist; std::runtime_error on an SQLite write error;
   /// std::logic_error if read_only().
   bool Insert(std::int64_t sweep_id, const TrialRecord& record);
+
+  /// Stores several finished trials in ONE transaction: all of them or, on an error, none
+  /// (RunSweep stores both records of a pair task this way). Rows the sweep already has (same
+  /// controller, errors and seed) are skipped; returns the number of rows added. Every record
+  /// is checked before anything is written.
+  /// @throws as Insert, for the first offending record.
+  std::int64_t InsertBatch(std::int64_t sweep_id, const std::vector<TrialRecord>& records);
 
   /// The specs of `all` that have no row in the sweep yet, in the order of `all` (for resume).
   [[nodiscard]] std::vector<TrialSpec> Pending(std::int64_t sweep_id,

@@ -2,24 +2,109 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
+#include <utility>
 
 namespace vsg::analysis {
 
+namespace internal {
+namespace {
+
+std::string TaskName(const TrialSpec& spec) {
+  return "cell " + std::to_string(spec.cell_index) + ", trial " +
+         std::to_string(spec.trial_index) + ", " + std::string(ToString(spec.controller));
+}
+
+// The records of `task` from the function that runs it, checked against the task's specs.
+std::vector<TrialRecord> RunTask(const SweepTask& task, const TrialFunction& run_trial,
+                                 const PairFunction& run_pair) {
+  std::vector<TrialRecord> records;
+  if (task.is_pair()) {
+    RecordPair pair = run_pair(task.specs[0]);
+    records.push_back(std::move(pair.adaptive));
+    records.push_back(std::move(pair.non_adaptive));
+  } else {
+    records.push_back(run_trial(task.specs[0]));
+  }
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    if (!(records[k].spec == task.specs[k])) {
+      throw std::invalid_argument(
+          std::string("sweep: the ") + (task.is_pair() ? "pair" : "trial") +
+          " function returned a record for another trial (asked for " +
+          TaskName(task.specs[k]) + ")");
+    }
+  }
+  return records;
+}
+
+}  // namespace
+}  // namespace internal
+
+bool SameTrialKey(const TrialSpec& a, const TrialSpec& b) {
+  return a.plan_sha256 == b.plan_sha256 && a.error_x_m == b.error_x_m &&
+         a.error_y_m == b.error_y_m && a.yaw_rad == b.yaw_rad && a.seed == b.seed &&
+         a.cell_index == b.cell_index && a.trial_index == b.trial_index;
+}
+
+std::vector<SweepTask> GroupByTrialKey(const std::vector<TrialSpec>& pending) {
+  // Key: every field but the controller. Bit-exact doubles, as the store's UNIQUE key.
+  using Key = std::tuple<std::string, double, double, double, std::uint64_t, int, int>;
+  auto key_of = [](const TrialSpec& s) {
+    return Key{s.plan_sha256, s.error_x_m, s.error_y_m, s.yaw_rad,
+               s.seed,        s.cell_index, s.trial_index};
+  };
+  // First index of each (key, controller) in `pending`.
+  std::map<Key, std::array<std::size_t, 2>> first;
+  constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  for (std::size_t k = 0; k < pending.size(); ++k) {
+    const auto it =
+        first.try_emplace(key_of(pending[k]), std::array<std::size_t, 2>{kNone, kNone}).first;
+    std::size_t& slot = it->second[pending[k].controller == Controller::kAdaptive ? 0 : 1];
+    if (slot == kNone) slot = k;
+  }
+  std::vector<SweepTask> tasks;
+  tasks.reserve(pending.size());
+  std::vector<char> taken(pending.size(), 0);
+  for (std::size_t k = 0; k < pending.size(); ++k) {
+    if (taken[k] != 0) continue;
+    taken[k] = 1;
+    const std::array<std::size_t, 2>& slots = first.at(key_of(pending[k]));
+    const bool first_of_key = slots[0] == k || slots[1] == k;
+    if (first_of_key && slots[0] != kNone && slots[1] != kNone) {
+      const std::size_t twin = slots[0] == k ? slots[1] : slots[0];
+      taken[twin] = 1;
+      tasks.push_back(SweepTask{{pending[slots[0]], pending[slots[1]]}});
+    } else {
+      tasks.push_back(SweepTask{{pending[k]}});
+    }
+  }
+  return tasks;
+}
+
 RunSummary RunSweep(ResultsStore& store, std::int64_t sweep_id, const std::vector<TrialSpec>& specs,
-                    const std::function<TrialRecord(const TrialSpec&)>& run_trial, int jobs,
+                    const TrialFunction& run_trial, const PairFunction& run_pair, int jobs,
                     ProgressSink* progress) {
   if (jobs < 1) {
     throw std::invalid_argument("sweep: jobs = " + std::to_string(jobs) + ", must be >= 1");
   }
   const std::vector<TrialSpec> pending = store.Pending(sweep_id, specs);
+  std::vector<SweepTask> tasks;
+  if (run_pair) {
+    tasks = GroupByTrialKey(pending);
+  } else {
+    tasks.reserve(pending.size());
+    for (const TrialSpec& s : pending) tasks.push_back(SweepTask{{s}});
+  }
   RunSummary summary;
   summary.total = static_cast<std::int64_t>(specs.size());
   summary.skipped = summary.total - static_cast<std::int64_t>(pending.size());
@@ -31,6 +116,7 @@ RunSummary RunSweep(ResultsStore& store, std::int64_t sweep_id, const std::vecto
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
 
+  // Rate and ETA in trials (a pair task counts 2) per second of this run's wall time.
   auto make_progress = [&] {
     Progress p;
     p.total = summary.total;
@@ -45,18 +131,16 @@ RunSummary RunSweep(ResultsStore& store, std::int64_t sweep_id, const std::vecto
   auto worker = [&] {
     while (!stop.load()) {
       const std::size_t k = next.fetch_add(1);
-      if (k >= pending.size()) return;
+      if (k >= tasks.size()) return;
       try {
-        TrialRecord record = run_trial(pending[k]);
-        if (!(record.spec == pending[k])) {
-          throw std::invalid_argument(
-              "sweep: the trial function returned a record for another trial (asked for cell " +
-              std::to_string(pending[k].cell_index) + ", trial " +
-              std::to_string(pending[k].trial_index) + ", " +
-              std::string(ToString(pending[k].controller)) + ")");
-        }
+        const std::vector<TrialRecord> records =
+            internal::RunTask(tasks[k], run_trial, run_pair);
         std::lock_guard<std::mutex> lock(mutex);
-        if (store.Insert(sweep_id, record)) ++summary.run;
+        const std::int64_t added = records.size() == 1
+                                       ? (store.Insert(sweep_id, records[0]) ? 1 : 0)
+                                       : store.InsertBatch(sweep_id, records);
+        summary.run += added;
+        if (tasks[k].is_pair()) summary.run_in_pairs += added;
         if (progress != nullptr) progress->OnProgress(make_progress());
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
@@ -67,7 +151,7 @@ RunSummary RunSweep(ResultsStore& store, std::int64_t sweep_id, const std::vecto
   };
 
   const int threads = static_cast<int>(std::min<std::size_t>(
-      static_cast<std::size_t>(jobs), std::max<std::size_t>(pending.size(), 1)));
+      static_cast<std::size_t>(jobs), std::max<std::size_t>(tasks.size(), 1)));
   if (threads == 1) {
     worker();
   } else {
@@ -79,6 +163,11 @@ RunSummary RunSweep(ResultsStore& store, std::int64_t sweep_id, const std::vecto
   if (progress != nullptr) progress->OnFinish(make_progress());
   if (first_error) std::rethrow_exception(first_error);
   return summary;
+}
+
+RunSummary RunSweep(ResultsStore& store, std::int64_t sweep_id, const std::vector<TrialSpec>& specs,
+                    const TrialFunction& run_trial, int jobs, ProgressSink* progress) {
+  return RunSweep(store, sweep_id, specs, run_trial, PairFunction{}, jobs, progress);
 }
 
 std::string FormatDuration(double seconds) {

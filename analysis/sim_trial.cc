@@ -1,6 +1,7 @@
 #include "analysis/sim_trial.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -65,11 +66,15 @@ SimTrialRunner::SimTrialRunner(model::Hand hand, model::Object object, model::Gr
   (void)EnumerateTrials(plan_sha256_, one);
 }
 
-TrialRecord SimTrialRunner::Run(const TrialSpec& spec, std::string* csv_log) const {
+void SimTrialRunner::CheckPlan(const TrialSpec& spec) const {
   if (spec.plan_sha256 != plan_sha256_) {
     throw std::invalid_argument("sim trial: the trial's plan " + spec.plan_sha256 +
                                 " is not the runner's plan " + plan_sha256_);
   }
+}
+
+TrialRecord SimTrialRunner::Run(const TrialSpec& spec, std::string* csv_log) const {
+  CheckPlan(spec);
   const sim::TrialSpec sim_spec = ToSimSpec(spec);
   sim::TrialResult result;
   if (csv_log != nullptr) {
@@ -82,6 +87,40 @@ TrialRecord SimTrialRunner::Run(const TrialSpec& spec, std::string* csv_log) con
         sim::RunTrial(hand_, object_, plan_, ToStrategy(spec.controller), sim_spec, config_);
   }
   return MakeRecord(spec, result, config_, SoftwareVersion());
+}
+
+RecordPair SimTrialRunner::RunPair(const TrialSpec& spec, std::string* csv_adaptive,
+                                   std::string* csv_non_adaptive) const {
+  CheckPlan(spec);
+  TrialSpec adaptive = spec;
+  adaptive.controller = Controller::kAdaptive;
+  TrialSpec non_adaptive = spec;
+  non_adaptive.controller = Controller::kNonAdaptive;
+  std::ostringstream log_adaptive;
+  std::ostringstream log_non_adaptive;
+  const auto start = std::chrono::steady_clock::now();
+  const sim::TrialPair results = sim::RunTrialPair(
+      hand_, object_, plan_, ToSimSpec(spec), config_,
+      csv_adaptive != nullptr ? &log_adaptive : nullptr,
+      csv_non_adaptive != nullptr ? &log_non_adaptive : nullptr);
+  const double pair_wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (csv_adaptive != nullptr) *csv_adaptive = log_adaptive.str();
+  if (csv_non_adaptive != nullptr) *csv_non_adaptive = log_non_adaptive.str();
+
+  RecordPair out{MakeRecord(adaptive, results.adaptive, config_, SoftwareVersion()),
+                 MakeRecord(non_adaptive, results.non_adaptive, config_, SoftwareVersion())};
+  // The pair's wall time, split in proportion to the simulator's own figures (halves when it
+  // gives none), so the two records add up to the pair's cost.
+  const double wa = results.adaptive.wall_time_s;
+  const double wn = results.non_adaptive.wall_time_s;
+  const double share = std::isfinite(wa) && std::isfinite(wn) && wa >= 0.0 && wn >= 0.0 &&
+                               wa + wn > 0.0
+                           ? wa / (wa + wn)
+                           : 0.5;
+  out.adaptive.wall_time_s = pair_wall_s * share;
+  out.non_adaptive.wall_time_s = pair_wall_s - out.adaptive.wall_time_s;
+  return out;
 }
 
 }  // namespace vsg::analysis

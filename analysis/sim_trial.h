@@ -1,11 +1,13 @@
 #pragma once
 /// @file
 /// The adapter analysis → sim: runs an analysis::TrialSpec as a simulated grasp trial
-/// (sim::RunTrial) and turns its sim::TrialResult into the TrialRecord the results store keeps.
+/// (sim::RunTrial), or both controllers of one trial key (sim::RunTrialPair), and turns each
+/// sim::TrialResult into the TrialRecord the results store keeps.
 
 #include <string>
 #include <string_view>
 
+#include "analysis/runner.h"
 #include "analysis/sweep.h"
 #include "executor/config.h"
 #include "model/grasp_plan.h"
@@ -34,9 +36,9 @@ namespace vsg::analysis {
                                      const sim::TrialConfig& config,
                                      std::string_view software_version);
 
-/// Runs trials of one plan. Holds the hand, object, plan and config by value; Run is const and
-/// thread safe: every call builds its own plant (sim::RunTrial does), so any number of threads
-/// may share one runner.
+/// Runs trials of one plan. Holds the hand, object, plan and config by value; Run and RunPair
+/// are const and thread safe: every call builds its own plant (sim::RunTrial and
+/// sim::RunTrialPair do), so any number of threads may share one runner.
 class SimTrialRunner {
  public:
   /// @throws std::invalid_argument if config.Validate() throws or plan_sha256 is not 64 hex
@@ -51,6 +53,19 @@ class SimTrialRunner {
   /// @note not real-time safe
   [[nodiscard]] TrialRecord Run(const TrialSpec& spec, std::string* csv_log = nullptr) const;
 
+  /// Runs both controllers of the trial key of `spec` (its controller is not an input) with
+  /// one sim::RunTrialPair call, which shares the simulation the two trials have in common.
+  /// The records are those of Run for `spec` with Controller::kAdaptive and with kNonAdaptive,
+  /// field for field, except wall_time_s: the pair's wall time (measured around the one
+  /// RunTrialPair call) is split between the two records in proportion to the wall times the
+  /// simulator reports for them (halves if it reports none), so the two add up to what the pair
+  /// really cost and summed wall times, rates and ETAs stay honest. `csv_adaptive` and
+  /// `csv_non_adaptive`, when given, receive each trial's time series as Run writes it.
+  /// @throws as Run.
+  /// @note not real-time safe
+  [[nodiscard]] RecordPair RunPair(const TrialSpec& spec, std::string* csv_adaptive = nullptr,
+                                   std::string* csv_non_adaptive = nullptr) const;
+
   [[nodiscard]] const model::Hand& hand() const { return hand_; }
   [[nodiscard]] const model::Object& object() const { return object_; }
   [[nodiscard]] const model::GraspPlan& plan() const { return plan_; }
@@ -58,6 +73,9 @@ class SimTrialRunner {
   [[nodiscard]] const sim::TrialConfig& config() const { return config_; }
 
  private:
+  // @throws std::invalid_argument if spec's plan is not the runner's.
+  void CheckPlan(const TrialSpec& spec) const;
+
   model::Hand hand_;
   model::Object object_;
   model::GraspPlan plan_;

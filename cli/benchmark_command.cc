@@ -221,9 +221,11 @@ int RunBenchmarkCommand(const BenchmarkOptions& o, std::ostream& out, std::ostre
       }
       const analysis::SimTrialRunner runner(hand.hand, *op.object, *op.plan, sha);
       analysis::TerminalProgress progress(err, analysis::TerminalProgress::IsTerminal(stderr));
+      // Both controllers of a pose are one pair task (one shared simulation).
       (void)analysis::RunSweep(
           store, sweep_id, specs, [&](const analysis::TrialSpec& s) { return runner.Run(s); },
-          jobs, o.progress ? &progress : nullptr);
+          [&](const analysis::TrialSpec& s) { return runner.RunPair(s); }, jobs,
+          o.progress ? &progress : nullptr);
       count = analysis::CountByPlan(store.LoadTrials(sweep_id)).total;
       jo["sweep_id"] = sweep_id;
     }

@@ -256,7 +256,8 @@ int RunCoverageCommand(const CoverageOptions& o, std::ostream& out, std::ostream
         << std::flush;
   }
   const analysis::CoverageRunSummary summary = analysis::RunCoverage(
-      o.db, sweep_id, [&](const analysis::TrialSpec& s) { return runner.Run(s); }, jobs,
+      o.db, sweep_id, [&](const analysis::TrialSpec& s) { return runner.Run(s); },
+      [&](const analysis::TrialSpec& s) { return runner.RunPair(s); }, jobs,
       root && o.progress ? &progress : nullptr, cluster.get());
   if (!root) return kExitOk;
 

@@ -10,7 +10,7 @@ vsg_add_test(analysis_coverage_test SOURCES coverage_test.cc LIBS vsgrasp::analy
 vsg_add_test(analysis_scene_test SOURCES scene_test.cc
              LIBS vsgrasp::analysis vsgrasp::datasets nlohmann_json::nlohmann_json)
 if(TARGET vsg_analysis AND TARGET vsg_sim)
-  # Six real simulated trials (~20 s of CPU): label slow, not run under ASan.
+  # 21 real simulated trials (~1 min of CPU): label slow, not run under ASan.
   vsg_add_test(analysis_sim_trial_test SOURCES sim_trial_test.cc
                LIBS vsgrasp::analysis vsgrasp::datasets vsgrasp::sim LABELS slow)
 endif()

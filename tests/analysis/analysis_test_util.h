@@ -1,5 +1,6 @@
 #pragma once
-// Shared helpers of the analysis tests: a deterministic fake trial and temporary folders.
+// Shared helpers of the analysis tests: a deterministic fake trial (and pair) and temporary
+// folders.
 
 #include <unistd.h>
 
@@ -7,6 +8,7 @@
 #include <filesystem>
 #include <string>
 
+#include "analysis/runner.h"
 #include "analysis/sweep.h"
 #include "tests/test_files.h"
 
@@ -41,6 +43,15 @@ inline TrialRecord FakeTrial(const TrialSpec& spec) {
   r.pose_noise_m = 0.001 * Uniform(spec.seed, 12);
   r.software_version = "0.1.0-test";
   return r;
+}
+
+// Both controllers of the trial key of `spec`, as two FakeTrial calls would give them.
+inline RecordPair FakePair(const TrialSpec& spec) {
+  TrialSpec a = spec;
+  a.controller = Controller::kAdaptive;
+  TrialSpec n = spec;
+  n.controller = Controller::kNonAdaptive;
+  return RecordPair{FakeTrial(a), FakeTrial(n)};
 }
 
 using TempDir = vsg::testing::TempDir;

@@ -148,6 +148,88 @@ TEST(CoverageTest, RanksSplitTheTrialsAndGiveTheLocalResult) {
   }
 }
 
+// The pair form (both controllers of a key in one call): locally and over 3 ranks it stores
+// exactly the per-trial records, and ranks never split a pair (every call is a pair call).
+TEST(CoverageTest, PairFormLocallyAndOverRanksGivesThePerTrialRecords) {
+  test::TempDir dir("pair_ranks");
+  for (int levels : {0, 2}) {
+    const SweepInfo info = Sweep(levels);
+    const std::string tag = std::to_string(levels);
+    const auto single = dir.path() / ("single" + tag + ".sqlite");
+    const auto local = dir.path() / ("local" + tag + ".sqlite");
+    const auto dist = dir.path() / ("dist" + tag + ".sqlite");
+    const std::int64_t id_single = NewSweep(single, info);
+    const std::int64_t id_local = NewSweep(local, info);
+    const std::int64_t id_dist = NewSweep(dist, info);
+    (void)RunCoverage(single, id_single, test::FakeTrial, 1);
+    std::atomic<int> local_pairs{0};
+    std::atomic<int> singles{0};
+    auto count_single = [&](const TrialSpec& s) {
+      ++singles;
+      return test::FakeTrial(s);
+    };
+    const CoverageRunSummary ls = RunCoverage(
+        local, id_local, count_single,
+        [&](const TrialSpec& s) {
+          ++local_pairs;
+          return test::FakePair(s);
+        },
+        2);
+    EXPECT_EQ(ls.rounds, levels == 0 ? 1 : 3);
+    ThreadWorld world(3);
+    std::atomic<int> pairs_seen[3] = {0, 0, 0};
+    std::vector<std::int64_t> run(3);
+    std::vector<std::thread> ranks;
+    for (int r = 0; r < 3; ++r) {
+      ranks.emplace_back([&, r] {
+        ThreadCluster cluster(world, r);
+        auto pair = [&, r](const TrialSpec& spec) {
+          ++pairs_seen[r];
+          return test::FakePair(spec);
+        };
+        run[static_cast<std::size_t>(r)] =
+            RunCoverage(dist, id_dist, count_single, pair, 1, nullptr, &cluster).run;
+      });
+    }
+    for (auto& t : ranks) t.join();
+    const std::vector<TrialRecord> a = ResultsStore(single).LoadTrials(id_single);
+    const std::vector<TrialRecord> b = ResultsStore(local).LoadTrials(id_local);
+    const std::vector<TrialRecord> c = ResultsStore(dist).LoadTrials(id_dist);
+    EXPECT_EQ(a, b) << "levels " << levels;
+    EXPECT_EQ(a, c) << "levels " << levels;
+    EXPECT_EQ(singles.load(), 0);
+    EXPECT_EQ(2 * local_pairs.load(), static_cast<int>(a.size()));
+    EXPECT_EQ(2 * (pairs_seen[0] + pairs_seen[1] + pairs_seen[2]), static_cast<int>(a.size()));
+    for (int r = 0; r < 3; ++r) EXPECT_GT(pairs_seen[r].load(), 0) << "rank " << r;
+    EXPECT_EQ(run[0], static_cast<std::int64_t>(c.size()));
+    EXPECT_FALSE(std::filesystem::exists(RankStorePath(dist, 2)));
+  }
+}
+
+// A refined pair run that throws after some pairs, resumed: whole pairs only, and the result of
+// an uninterrupted run.
+TEST(CoverageTest, RefinedPairRunInterruptedAndResumedAgreesWithAnUninterruptedRun) {
+  test::TempDir dir("pair_refined");
+  const SweepInfo info = Sweep(2);
+  const auto whole = dir.path() / "whole.sqlite";
+  const std::int64_t id_whole = NewSweep(whole, info);
+  (void)RunCoverage(whole, id_whole, test::FakeTrial, test::FakePair, 2);
+  const auto broken = dir.path() / "broken.sqlite";
+  const std::int64_t id_broken = NewSweep(broken, info);
+  std::atomic<int> calls{0};
+  auto failing = [&](const TrialSpec& spec) {
+    if (calls.fetch_add(1) >= 30) throw std::runtime_error("trial crashed");
+    return test::FakePair(spec);
+  };
+  EXPECT_THROW((void)RunCoverage(broken, id_broken, test::FakeTrial, failing, 1),
+               std::runtime_error);
+  EXPECT_EQ(ResultsStore(broken).CountTrials(id_broken), 60);
+  const CoverageRunSummary resumed =
+      RunCoverage(broken, id_broken, test::FakeTrial, test::FakePair, 2);
+  EXPECT_EQ(resumed.skipped, 60);
+  EXPECT_EQ(ResultsStore(whole).LoadTrials(id_whole), ResultsStore(broken).LoadTrials(id_broken));
+}
+
 TEST(CoverageTest, LeftoverRankStoresAreMergedOnResume) {
   test::TempDir dir("leftover");
   const SweepInfo info = Sweep(0);

@@ -150,6 +150,57 @@ TEST(ResultsStoreTest, InsertRejectsInvalidOrForeignRecords) {
   EXPECT_EQ(store.CountTrials(id), 0);
 }
 
+// A batch is one transaction: all rows or none. A trigger that aborts on the batch's second
+// row (an SQLite-level failure after the first row was written) must leave nothing behind.
+TEST(ResultsStoreTest, InsertBatchStoresAllOrNothing) {
+  test::TempDir dir("batch");
+  const auto file = dir.path() / "s.sqlite";
+  const SweepInfo info = SmallSweep();
+  const std::vector<TrialSpec> specs = EnumerateTrials(info.plan_sha256, info.grid);
+  std::int64_t id = 0;
+  {
+    ResultsStore store(file);
+    id = store.CreateSweep(info);
+    EXPECT_EQ(store.InsertBatch(id, {}), 0);
+    // Two new rows, then the same two plus a third: only the third is added.
+    EXPECT_EQ(store.InsertBatch(id, {test::FakeTrial(specs[0]), test::FakeTrial(specs[1])}), 2);
+    EXPECT_EQ(store.InsertBatch(id, {test::FakeTrial(specs[0]), test::FakeTrial(specs[1]),
+                                     test::FakeTrial(specs[2])}),
+              1);
+    EXPECT_EQ(store.CountTrials(id), 3);
+    // A record that fails validation anywhere in the batch: nothing of the batch is written.
+    TrialRecord bad = test::FakeTrial(specs[4]);
+    bad.mass_kg = -1.0;
+    try {
+      (void)store.InsertBatch(id, {test::FakeTrial(specs[3]), bad});
+      ADD_FAILURE() << "invalid record accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), HasSubstr("mass_kg = -1, must be >= 0"));
+    }
+    TrialRecord foreign = test::FakeTrial(specs[4]);
+    foreign.spec.plan_sha256 = std::string(64, 'c');
+    EXPECT_THROW((void)store.InsertBatch(id, {test::FakeTrial(specs[3]), foreign}),
+                 std::invalid_argument);
+    EXPECT_EQ(store.CountTrials(id), 3);
+  }
+  RawExec(file, "CREATE TRIGGER refuse AFTER INSERT ON trials WHEN NEW.seed = " +
+                    std::to_string(static_cast<std::int64_t>(specs[5].seed)) +
+                    " AND NEW.controller = 'non_adaptive' BEGIN SELECT RAISE(ABORT, "
+                    "'refused by the test'); END;");
+  ResultsStore store(file);
+  ASSERT_EQ(specs[4].seed, specs[5].seed);  // one trial key, both controllers
+  try {
+    (void)store.InsertBatch(id, {test::FakeTrial(specs[4]), test::FakeTrial(specs[5])});
+    ADD_FAILURE() << "the trigger did not fire";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("refused by the test"));
+  }
+  EXPECT_EQ(store.CountTrials(id), 3) << "half of the batch was committed";
+  // The connection is usable after the rollback.
+  EXPECT_EQ(store.InsertBatch(id, {test::FakeTrial(specs[4])}), 1);
+  EXPECT_EQ(store.LoadTrials(id).back(), test::FakeTrial(specs[4]));
+}
+
 TEST(ResultsStoreTest, SchemaMismatchNamesBothVersionsAndTheFile) {
   test::TempDir dir("schema");
   const auto file = dir.path() / "old.sqlite";

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -89,6 +90,75 @@ TEST(SimTrialTest, ThreadsSharingOneRunnerGiveTheSequentialRecords) {
   ra.wall_time_s = sa.wall_time_s = rb.wall_time_s = sb.wall_time_s = 0.0;
   EXPECT_EQ(ra, sa);
   EXPECT_EQ(rb, sb);
+}
+
+// RunPair (one sim::RunTrialPair call) gives the records and time series of two Run calls,
+// field for field but the wall time, on a cell where no finger touches the stick (100 mm off),
+// the zero-error cell (contact, both succeed) and +25 mm towards the thumb, where the
+// non-adaptive grasp tips the stick over (TrialTest.At25mmTowardsTheThumb…). Once RunTrialPair
+// shares the common part of the two trials, this cross-checks the shared simulation.
+TEST(SimTrialTest, RunPairGivesTheRecordsOfTwoRuns) {
+  const SimTrialRunner runner = GlueStickRunner();
+  struct Case {
+    const char* name;
+    double ex;
+  };
+  const Case cases[] = {{"no contact", 0.1}, {"contact", 0.0}, {"failing", 0.025}};
+  bool saw_no_contact = false;
+  bool saw_contact = false;
+  bool saw_failure = false;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    // The controller of the key spec is not an input of RunPair.
+    TrialSpec key = Spec(runner, Controller::kNonAdaptive, c.ex, 0.0, 1);
+    key.cell_index = 7;
+    key.trial_index = 3;
+    std::string csv_a;
+    std::string csv_n;
+    const auto start = std::chrono::steady_clock::now();
+    RecordPair pair = runner.RunPair(key, &csv_a, &csv_n);
+    const double pair_wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    TrialSpec a = key;
+    a.controller = Controller::kAdaptive;
+    TrialSpec n = key;
+    n.controller = Controller::kNonAdaptive;
+    std::string run_csv_a;
+    std::string run_csv_n;
+    TrialRecord ra = runner.Run(a, &run_csv_a);
+    TrialRecord rn = runner.Run(n, &run_csv_n);
+    // The pair's wall time is split between its records: together at most the call's time.
+    EXPECT_GT(pair.adaptive.wall_time_s, 0.0);
+    EXPECT_GT(pair.non_adaptive.wall_time_s, 0.0);
+    EXPECT_LE(pair.adaptive.wall_time_s + pair.non_adaptive.wall_time_s, pair_wall_s);
+    pair.adaptive.wall_time_s = pair.non_adaptive.wall_time_s = 0.0;
+    ra.wall_time_s = rn.wall_time_s = 0.0;
+    EXPECT_EQ(pair.adaptive, ra);
+    EXPECT_EQ(pair.non_adaptive, rn);
+    EXPECT_EQ(pair.adaptive.spec, a);
+    EXPECT_EQ(pair.non_adaptive.spec, n);
+    EXPECT_EQ(csv_a, run_csv_a);
+    EXPECT_EQ(csv_n, run_csv_n);
+    EXPECT_EQ(csv_a.substr(0, 4), "t_s,");
+    for (const TrialRecord* r : {&ra, &rn}) {
+      saw_no_contact = saw_no_contact || (r->first_contact_finger < 0 && r->outcome == "no_grasp");
+      saw_contact = saw_contact || r->first_contact_finger >= 0;
+      saw_failure = saw_failure || (r->first_contact_finger >= 0 && !r->success);
+    }
+  }
+  // The three kinds of cell really were covered.
+  EXPECT_TRUE(saw_no_contact);
+  EXPECT_TRUE(saw_contact);
+  EXPECT_TRUE(saw_failure);
+  // Without logs it gives the same records.
+  TrialSpec key = Spec(runner, Controller::kAdaptive, 0.1, 0.0, 1);
+  RecordPair quiet = runner.RunPair(key);
+  TrialRecord ra = runner.Run(key);
+  quiet.adaptive.wall_time_s = ra.wall_time_s = 0.0;
+  EXPECT_EQ(quiet.adaptive, ra);
+  TrialSpec foreign = key;
+  foreign.plan_sha256 = std::string(64, 'e');
+  EXPECT_THROW((void)runner.RunPair(foreign), std::invalid_argument);
 }
 
 TEST(SimTrialTest, RejectsAnotherPlansTrial) {

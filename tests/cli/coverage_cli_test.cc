@@ -1,7 +1,8 @@
 // End-to-end tests of `vsgrasp coverage` through the real executable: bad input is refused
-// naming the flag; a sweep killed with SIGKILL mid-run resumes without a missing or duplicated
-// trial; a 2-rank MPI sweep stores the same records as a threaded run; and (label slow) the
-// adaptive controller covers a larger area than the non-adaptive one on the 3-finger plan.
+// naming the flag; a sweep killed with SIGKILL mid-run leaves whole pairs (both controllers of
+// a seed) only and resumes without a missing or duplicated trial; a 2-rank MPI sweep stores
+// the same records as a threaded run; and (label slow) the adaptive controller covers a larger
+// area than the non-adaptive one on the 3-finger plan.
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -94,6 +95,18 @@ TEST(CoverageCliTest, SigkillMidSweepThenResumeLosesAndRepeatsNothing) {
   const std::int64_t after_kill = CountRows(db);
   ASSERT_GE(after_kill, 2);
   ASSERT_LT(after_kill, 8) << "the sweep finished before it was killed";
+  {
+    // Both controllers of a seed run as one pair task, stored in one transaction: the kill
+    // leaves whole pairs only.
+    vsg::analysis::ResultsStore store(db);
+    std::set<int> adaptive;
+    std::set<int> non_adaptive;
+    for (const auto& rec : store.LoadTrials(store.ListSweeps().at(0).id)) {
+      (rec.spec.controller == vsg::analysis::Controller::kAdaptive ? adaptive : non_adaptive)
+          .insert(rec.spec.trial_index);
+    }
+    EXPECT_EQ(adaptive, non_adaptive) << "a pair task left one controller's row only";
+  }
 
   const CliResult r = RunCli(args + " --resume --json");
   ASSERT_EQ(r.rc, 0) << r.err << r.out;
