@@ -12,7 +12,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -20,6 +22,11 @@ namespace vsg::planner {
 namespace {
 
 namespace ob = ompl::base;
+
+// A march continued from the preshape that ends this close to the contact configuration
+// (every coordinate) arrived in its posture [rad]; 3-coordinate fingers end within the IK
+// tolerance of it.
+constexpr double kSameBranch_rad = 0.01;
 namespace og = ompl::geometric;
 
 void RequirePositive(const char* field, double value) {
@@ -57,12 +64,95 @@ CollisionQuery ContactQuery(const std::vector<int>& fingers, bool stop_at_first)
   return q;
 }
 
-// Straight fingertip lines by IK continued step by step; empty on failure.
+// Largest change of a coordinate of `fingers` between a and b [rad or m].
+double JointStep(const model::Hand& hand, const std::vector<int>& fingers,
+                 const model::HandVector& a, const model::HandVector& b) {
+  double step = 0.0;
+  for (int f : fingers) {
+    const model::Finger& finger = hand.fingers()[static_cast<std::size_t>(f)];
+    step = std::max(
+        step,
+        (b - a).segment(finger.first_coordinate, finger.num_coordinates).cwiseAbs().maxCoeff());
+  }
+  return step;
+}
+
+// One march along the straight fingertip lines a → b in `steps` steps, each finger's IK
+// continued from its previous point (and, with `blend`, first seeded from the joint-space blend
+// (1 − u) q_pre + u q_contact, which ends in the contact configuration's IK branch); empty on
+// failure, with the reason. The last point is the contact configuration, accepted only when
+// the step to it from the one before is within max_joint_jump_rad (else `other_branch`).
+std::vector<model::HandVector> March(InverseKinematics& ik, const std::vector<int>& fingers,
+                                     const std::vector<Eigen::Vector3d>& a,
+                                     const std::vector<Eigen::Vector3d>& b, int steps, bool blend,
+                                     double snap_rad, const model::HandVector& q_pre,
+                                     const model::HandVector& q_contact,
+                                     const ApproachConfig& config, std::string* why,
+                                     bool* other_branch) {
+  const model::Hand& hand = ik.hand();
+  *other_branch = false;
+  std::vector<model::HandVector> path{q_pre};
+  model::HandVector q = q_pre;
+  for (int s = 1; s <= steps; ++s) {
+    const double u = static_cast<double>(s) / steps;
+    for (std::size_t i = 0; i < fingers.size(); ++i) {
+      const int f = fingers[i];
+      const model::Finger& finger = hand.fingers()[static_cast<std::size_t>(f)];
+      const int k0 = finger.first_coordinate, nk = finger.num_coordinates;
+      const Eigen::Vector3d target = a[i] + u * (b[i] - a[i]);
+      auto jump = [&](const IkResult& r) {
+        return (r.q - q).segment(k0, nk).cwiseAbs().maxCoeff();
+      };
+      std::optional<IkResult> r;
+      if (blend) {
+        model::HandVector seed = q;
+        seed.segment(k0, nk) = (1.0 - u) * q_pre.segment(k0, nk) + u * q_contact.segment(k0, nk);
+        r = ik.SolveFinger(f, target, seed);
+        if (r->status != IkStatus::kConverged || jump(*r) > config.max_joint_jump_rad) r.reset();
+      }
+      if (!r) r = ik.SolveFinger(f, target, q);
+      if (r->status != IkStatus::kConverged) {
+        *why = "the straight line of finger '" + finger.name + "' leaves its workspace";
+        return {};
+      }
+      if (jump(*r) > config.max_joint_jump_rad) {
+        *why = "the straight line of finger '" + finger.name + "' jumps IK branch";
+        return {};
+      }
+      q.segment(k0, nk) = r->q.segment(k0, nk);
+    }
+    path.push_back(q);
+  }
+  // End exactly at the contact configuration (the IK there is the planner's) if the march
+  // arrived in its posture: within `snap_rad` of it, and the last step to it within
+  // max_joint_jump_rad.
+  const double snap = JointStep(hand, fingers, path.back(), q_contact);
+  const double last = JointStep(hand, fingers, path[path.size() - 2], q_contact);
+  if (snap > snap_rad || last > config.max_joint_jump_rad) {
+    char b[96];
+    std::snprintf(b, sizeof b,
+                  "%.3f rad from it at the end, a %.3f rad joint step in the last %.1f mm", snap,
+                  last, 1000.0 * config.cartesian_step_m);
+    *why = std::string(
+               "the straight fingertip lines arrive in another IK branch than the contact "
+               "configuration (") +
+           b + ")";
+    *other_branch = true;
+    return {};
+  }
+  path.back() = q_contact;
+  return path;
+}
+
+// Straight fingertip lines by IK continued step by step; empty on failure. A finger with more
+// coordinates than its 3-D line fixes (the Allegro's 4) can arrive, continued from the preshape,
+// in another posture of the same fingertip position than the contact configuration: the march
+// is then repeated seeded from the joint-space blend of the two, which ends in the contact
+// configuration's branch.
 std::vector<model::HandVector> StraightPath(InverseKinematics& ik, const std::vector<int>& fingers,
                                             const model::HandVector& q_pre,
                                             const model::HandVector& q_contact,
                                             const ApproachConfig& config, std::string* why) {
-  const model::Hand& hand = ik.hand();
   std::vector<Eigen::Vector3d> a, b;
   double longest = 0.0;
   for (int f : fingers) {
@@ -71,33 +161,33 @@ std::vector<model::HandVector> StraightPath(InverseKinematics& ik, const std::ve
     longest = std::max(longest, (b.back() - a.back()).norm());
   }
   const int steps = std::max(1, static_cast<int>(std::ceil(longest / config.cartesian_step_m)));
-  std::vector<model::HandVector> path{q_pre};
-  model::HandVector q = q_pre;
-  for (int s = 1; s <= steps; ++s) {
-    const double u = static_cast<double>(s) / steps;
-    for (std::size_t i = 0; i < fingers.size(); ++i) {
-      const int f = fingers[i];
-      const IkResult r = ik.SolveFinger(f, a[i] + u * (b[i] - a[i]), q);
-      if (r.status != IkStatus::kConverged) {
-        *why = "the straight line of finger '" + hand.fingers()[static_cast<std::size_t>(f)].name +
-               "' leaves its workspace";
-        return {};
-      }
-      const model::Finger& finger = hand.fingers()[static_cast<std::size_t>(f)];
-      const double jump =
-          (r.q - q).segment(finger.first_coordinate, finger.num_coordinates).cwiseAbs().maxCoeff();
-      if (jump > config.max_joint_jump_rad) {
-        *why = "the straight line of finger '" + finger.name + "' jumps IK branch";
-        return {};
-      }
-      q.segment(finger.first_coordinate, finger.num_coordinates) =
-          r.q.segment(finger.first_coordinate, finger.num_coordinates);
-    }
-    path.push_back(q);
+  bool other_branch = false;
+  std::vector<model::HandVector> path = March(ik, fingers, a, b, steps, false, kSameBranch_rad,
+                                              q_pre, q_contact, config, why, &other_branch);
+  if (!other_branch) return path;
+  std::string blended_why;
+  path = March(ik, fingers, a, b, steps, true, config.max_joint_jump_rad, q_pre, q_contact, config,
+               &blended_why, &other_branch);
+  if (path.empty()) {
+    *why += "; seeded from the joint-space blend to the contact configuration, " + blended_why;
   }
-  // End exactly at the contact configuration (the IK there is the planner's).
-  path.back() = q_contact;
   return path;
+}
+
+// The path with straight joint-space segments subdivided so that no coordinate changes by more
+// than max_step between consecutive configurations.
+std::vector<model::HandVector> Densify(const std::vector<model::HandVector>& path,
+                                       double max_step) {
+  std::vector<model::HandVector> out{path.front()};
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const double step = (path[i] - path[i - 1]).cwiseAbs().maxCoeff();
+    const int pieces = std::max(1, static_cast<int>(std::ceil(step / max_step - 1e-9)));
+    for (int k = 1; k < pieces; ++k) {
+      out.push_back(path[i - 1] + (static_cast<double>(k) / pieces) * (path[i] - path[i - 1]));
+    }
+    out.push_back(path[i]);
+  }
+  return out;
 }
 
 std::vector<model::HandVector> OmplPath(HandCollisionChecker& checker, InverseKinematics& ik,
@@ -155,7 +245,8 @@ std::vector<model::HandVector> OmplPath(HandCollisionChecker& checker, InverseKi
   for (std::size_t i = 0; i < path.getStateCount(); ++i) out.push_back(to_q(path.getState(i)));
   out.front() = q_pre;
   out.back() = q_contact;
-  return out;
+  // RRT-Connect's states are far apart; the path between them is straight in joint space.
+  return Densify(out, config.max_joint_jump_rad);
 }
 
 // Cumulative joint-space lengths (max-norm) along the path, normalised to [0, 1].
@@ -246,6 +337,20 @@ FingertipApproach PlanFingertipApproach(
     if (!check.collision_free) {
       result.message = why + "; the OMPL path collides at dense samples: " +
                        Describe(hand, check.report.pairs.front());
+      return result;
+    }
+  }
+  // The path is one continuous joint motion (the march and the subdivision make it so; a
+  // violation is a rejection, never a written jump).
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const double step = JointStep(hand, fingers, path[i - 1], path[i]);
+    if (step > config.max_joint_jump_rad) {
+      char b[160];
+      std::snprintf(b, sizeof b,
+                    "the fingertip path has a %.3f rad joint step between points %zu and %zu, "
+                    "more than %.3f rad",
+                    step, i - 1, i, config.max_joint_jump_rad);
+      result.message = b;
       return result;
     }
   }

@@ -5,12 +5,20 @@
 ///
 /// A path is first tried as the straight line of every participating fingertip-sphere centre
 /// in H (what the executor's Cartesian impedance follows best), by IK continued point by point
-/// at `cartesian_step_m`. When that line leaves the workspace, jumps IK branch or makes a link
-/// touch the object or the table, the joint-space path of the participating fingers is planned
+/// at `cartesian_step_m`. The path must be one continuous joint motion ending in q_contact: no
+/// coordinate may move more than `max_joint_jump_rad` between two points, the last one
+/// included. A finger with more coordinates than the 3-D line fixes (the Allegro's 4) can
+/// arrive, continued from the preshape, in another posture of the same fingertip position than
+/// q_contact; the line is then marched again with each step's IK seeded first from the
+/// joint-space blend (1 − u) q_preshape + u q_contact, which ends in q_contact's posture. When
+/// the line leaves the workspace, jumps IK branch, arrives in another branch than q_contact or
+/// makes a link touch the object or the table, the joint-space path of the participating
+/// fingers is planned
 /// with OMPL's RRT-Connect (J. J. Kuffner, S. M. LaValle, "RRT-connect: an efficient approach
 /// to single-query path planning", ICRA 2000) in the box of the joint limits, with FCL as the
-/// state validity checker, then shortcut-simplified (OMPL PathSimplifier). Either path is
-/// checked again at PathResolution samples before it is returned.
+/// state validity checker, then shortcut-simplified (OMPL PathSimplifier) and its straight
+/// joint-space segments subdivided to `max_joint_jump_rad`. Either path is checked again at
+/// PathResolution samples before it is returned.
 ///
 /// Timing: the path is sampled at `num_points` instants over its duration with the smooth
 /// profile s(u) = 3u² − 2u³ (zero speed at both ends); the duration is the longest fingertip
@@ -31,7 +39,9 @@ namespace vsg::planner {
 /// Parameters of PlanFingertipApproach.
 struct ApproachConfig {
   double cartesian_step_m{0.001};      ///< > 0: IK step along the straight line
-  double max_joint_jump_rad{0.15};     ///< > 0: larger between two steps = another IK branch
+  /// > 0: the largest change of a coordinate between two consecutive path points; larger
+  /// between two IK steps = another IK branch.
+  double max_joint_jump_rad{0.15};
   double ompl_time_s{0.2};             ///< > 0: RRT-Connect time limit
   std::uint32_t ompl_seed{20160101u};  ///< OMPL's global seed (set once per process)
   PathResolution resolution;           ///< collision samples along the result
@@ -46,7 +56,8 @@ struct ApproachConfig {
 struct FingertipApproach {
   bool solved{false};
   bool straight{false};  ///< the straight-line path was used (else OMPL's)
-  /// Joint configurations along the path (all coordinates), start = preshape, end = contact.
+  /// Joint configurations along the path (all coordinates), start = preshape, end = contact;
+  /// no coordinate of two consecutive ones more than ApproachConfig::max_joint_jump_rad apart.
   std::vector<model::HandVector> q_path;
   /// Per participating finger (request order), the timed sphere-centre path in H.
   std::vector<std::vector<model::PathPoint>> paths;

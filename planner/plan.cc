@@ -1067,6 +1067,15 @@ FingerFormChoice ChooseFingerFormWith(const model::Hand& hand, const model::Obje
     why << "; 3 fingers: the thumb opposes two fingers for force closure";
   }
   if (std::find(strong.begin(), strong.end(), preferred) == strong.end()) {
+    // A requested form is that form or nothing: never silently more fingers.
+    if (request.fingers != FingerForm::kAuto) {
+      choice.too_heavy = true;
+      why << ": too heavy for the " << preferred << " fingers requested, they hold only "
+          << Num(capacity(preferred)) << " N by friction (" << Num(need) << " N needed; "
+          << strong.front() << " fingers hold " << Num(capacity(strong.front())) << " N)";
+      choice.reason = why.str();
+      return choice;
+    }
     for (int n : strong) {
       if (n > preferred) {
         why << "; " << n << " fingers for the weight";
@@ -1439,6 +1448,7 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
   result.finger_clearance_m = f.finger_clearance_m;
   result.straight_fingertip_paths = f.paths.straight;
   result.q_contact = f.q_touch;
+  result.approach_q_path = f.paths.q_path;
   if (request.plan_arm_transit) {
     // The arm's transit from its start pose to the approach start, the hand in the preshape.
     model::ArmMotion& arm = result.plan->arm;

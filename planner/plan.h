@@ -38,7 +38,7 @@
 ///     (FCL, planner/collision.h) at the grasp pose and along the arm's straight approach, and
 ///     keep the finger clearance.
 ///  6. Fingertip paths preshape → contacts (planner/approach.h: straight lines or OMPL),
-///     collision-checked densely and timed.
+///     continuous in joint space (no IK branch change), collision-checked densely and timed.
 ///  7. The fingertip cage's tolerance: the largest object shift in each of 8 horizontal
 ///     directions (from above: perpendicular to the approach; from the side: across and along
 ///     it) before the object meets a preshape fingertip while the hand approaches (rays from
@@ -51,7 +51,8 @@
 ///     with sensors, 1 without.
 /// With `auto`, finger forms are tried in FingerFormChoice::order; a form that gives no plan is
 /// named in PlanResult::fallbacks and in the rationale ("5-finger form: no reachable grasp
-/// (…); fell back to 3 fingers").
+/// (…); fell back to 3 fingers"). A requested form is planned with exactly its fingers or
+/// gives a status (kObjectTooHeavy when its fingers cannot hold the weight by friction).
 /// Expected failures are PlanStatus values, never exceptions.
 
 #include <Eigen/Geometry>
@@ -173,7 +174,10 @@ struct FingerFormChoice {
 };
 
 /// Decides the finger form for `hand` and `object` (object width over the yaws and grasp
-/// heights of `approach`, computed on `geometry`). `requested` other than kAuto is kept first.
+/// heights of `approach`, computed on `geometry`). A requested form (not kAuto) is the only one
+/// in `order`, never replaced by another: when its fingers cannot hold the weight (the rule
+/// μ · 2 (n − 1) · max_fingertip_force_N ≥ grip_safety_factor · weight_N), too_heavy is set and
+/// the reason says "too heavy for the N fingers requested" (PlanGrasp: kObjectTooHeavy).
 /// @throws std::invalid_argument when the requested form needs more fingers than the hand has.
 FingerFormChoice ChooseFingerForm(const model::Hand& hand, const model::Object& object,
                                   const ObjectGeometry& geometry, const PlanRequest& request);
@@ -211,6 +215,11 @@ struct PlanResult {
   std::vector<double> thumb_damping_ratio;  ///< the ratio the chosen damping amounts to
   double grip_force_N{0.0};
   model::HandVector q_contact;                            ///< configuration at the contacts
+  /// The joint path of the fingertip approach (all coordinates), preshape (as written, within
+  /// the joint limits) → q_contact: one continuous motion, no coordinate of two consecutive
+  /// configurations more than fingertip_paths.max_joint_jump_rad apart (planner/approach.h);
+  /// the plan's fingertip paths are its forward kinematics. Empty when no grasp was chosen.
+  std::vector<model::HandVector> approach_q_path;
   Eigen::Isometry3d X_WO{Eigen::Isometry3d::Identity()};  ///< object on the table
   /// Why checked candidates were rejected, with counts, most frequent first.
   std::vector<std::pair<std::string, int>> rejections;

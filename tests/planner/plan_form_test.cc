@@ -25,6 +25,7 @@
 #include "planner/ik.h"
 #include "planner/plan.h"
 #include "planner/springs.h"
+#include "tests/planner/approach_continuity.h"
 
 namespace vsg::planner {
 namespace {
@@ -192,6 +193,7 @@ TEST(PlanFormTest, SprayBottleFiveFingerTopIsValid) {
   EXPECT_GE(fc_pre.distance_m, 0.003) << Describe(hand.hand, fc_pre);
   EXPECT_EQ(p.collision_springs.size(), 3u);
   ExpectPreshapeClearance(hand.hand, r, 0.035);
+  test::ExpectContinuousApproach("dlr-hit-ii/spray-bottle/5/top", hand.hand, r);
   EXPECT_NO_THROW((void)executor::BuildExecutorConfig(p, hand.hand));
   // The springs hold the bottle by friction at the written contacts (in H, "up" = W's z): each
   // thumb spring's squeeze K (d − l₀) times the contacts' vertical friction capacity per newton
@@ -365,6 +367,14 @@ TEST(PlanFormTest, OmplFallbackGoesAroundAnObstacleOnTheStraightLine) {
   ASSERT_GE(approach.q_path.size(), 2u);
   EXPECT_EQ(approach.q_path.front(), q_pre);
   EXPECT_EQ(approach.q_path.back(), q_contact);
+  // RRT-Connect's states, far apart in joint space, are subdivided: no coordinate moves more
+  // than max_joint_jump_rad between consecutive configurations.
+  EXPECT_GT(approach.q_path.size(), 2u);
+  for (std::size_t i = 1; i < approach.q_path.size(); ++i) {
+    EXPECT_LE((approach.q_path[i] - approach.q_path[i - 1]).cwiseAbs().maxCoeff(),
+              config.max_joint_jump_rad + 1e-12)
+        << "configurations " << i - 1 << " and " << i;
+  }
   std::vector<HandWaypoint> waypoints;
   for (const HandVector& q : approach.q_path) waypoints.push_back({q, X_WH});
   PathResolution fine;

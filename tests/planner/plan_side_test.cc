@@ -28,6 +28,7 @@
 #include "planner/ik.h"
 #include "planner/plan.h"
 #include "planner/quality.h"
+#include "tests/planner/approach_continuity.h"
 
 namespace vsg::planner {
 namespace {
@@ -220,6 +221,8 @@ void ExpectValidSidePlan(const std::string& label, const model::Hand& hand,
     EXPECT_LE((f.approach_path.front().p_H_m - kin_pre.p_HS(fi)).norm(), 1e-3) << f.name;
     EXPECT_LE((f.approach_path.back().p_H_m - centre_H).norm(), 1e-3) << f.name;
   }
+  // One continuous joint motion from the preshape to the contacts (no IK branch change).
+  test::ExpectContinuousApproach(label, hand, r);
   for (int k = 0; k < hand.num_coordinates(); ++k) {
     EXPECT_GE(q_pre[k], hand.lower_limits()[k] - 1e-12);
     EXPECT_LE(q_pre[k], hand.upper_limits()[k] + 1e-12);

@@ -1,0 +1,177 @@
+// Every built-in hand and object with 2 and 3 requested fingers, from above and from the side
+// (planner/plan.h; issue 5): a requested finger form is what the plan has, or the planner says
+// why there is none; and every fingertip approach the planner writes is one continuous joint
+// motion (no IK branch change), its fingertip positions continuous
+// (tests/planner/approach_continuity.h states the oracles).
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "datasets/catalogue.h"
+#include "model/grasp_plan.h"
+#include "planner/plan.h"
+#include "tests/planner/approach_continuity.h"
+
+namespace vsg::planner {
+namespace {
+
+using test::ExpectContinuousApproach;
+
+constexpr double kTestTimeout_s = 600.0;  // sanitizer builds plan 10-30x slower
+
+struct Loaded {
+  datasets::LoadedHand hand;
+  datasets::LoadedObject object;
+};
+
+const Loaded& Load(const std::string& hand, const std::string& object) {
+  static std::map<std::string, Loaded> cache;
+  const std::string key = hand + "/" + object;
+  auto it = cache.find(key);
+  if (it == cache.end()) {
+    it = cache.emplace(key, Loaded{datasets::LoadHand(hand), datasets::LoadObject(object)}).first;
+  }
+  return it->second;
+}
+
+struct Case {
+  std::string hand, object;
+  int fingers{2};
+  ApproachSide approach{ApproachSide::kTop};
+  std::string label() const {
+    return hand + "/" + object + "/" + std::to_string(fingers) + "/" +
+           std::string(ToString(approach));
+  }
+};
+
+std::vector<Case> AllCases() {
+  std::vector<Case> out;
+  for (const datasets::CatalogueEntry& h : datasets::BuiltinHands())
+    for (const datasets::CatalogueEntry& o : datasets::BuiltinObjects())
+      for (int n : {2, 3})
+        for (ApproachSide a : {ApproachSide::kTop, ApproachSide::kSide})
+          out.push_back({h.name, o.name, n, a});
+  return out;
+}
+
+// Each plan once (0.1-10 s each).
+const PlanResult& Plan(const Case& c) {
+  static std::map<std::string, PlanResult> cache;
+  auto it = cache.find(c.label());
+  if (it == cache.end()) {
+    const Loaded& l = Load(c.hand, c.object);
+    PlanRequest r;
+    r.timeout_s = kTestTimeout_s;
+    r.fingers = c.fingers == 2 ? FingerForm::kTwo : FingerForm::kThree;
+    r.approach = c.approach;
+    it = cache.emplace(c.label(), PlanGrasp(l.hand.hand, l.object.object, r)).first;
+  }
+  return it->second;
+}
+
+// The reason a requested form has no plan is one of the planner's statuses, with the rule.
+void ExpectStatedReason(const Case& c, const PlanResult& r) {
+  SCOPED_TRACE(c.label());
+  EXPECT_FALSE(r.plan.has_value());
+  const std::string n = std::to_string(c.fingers);
+  switch (r.status) {
+    case PlanStatus::kObjectTooHeavy:
+      EXPECT_EQ(r.message.rfind("object too heavy: ", 0), 0u) << r.message;
+      EXPECT_NE(r.message.find("too heavy for the " + n + " fingers requested"), std::string::npos)
+          << r.message;
+      EXPECT_TRUE(r.finger_form.too_heavy);
+      break;
+    case PlanStatus::kNoReachableGrasp:
+      EXPECT_EQ(r.message.rfind("no reachable grasp (" + n + "-finger " +
+                                    std::string(ToString(c.approach)) + ": ",
+                                0),
+                0u)
+          << r.message;
+      EXPECT_NE(r.message.find("; last rejection: "), std::string::npos) << r.message;
+      // Checked candidates were rejected for stated reasons, or there were none to check.
+      EXPECT_TRUE(!r.rejections.empty() ||
+                  r.message.find(" 0 candidates, 0 checked") != std::string::npos)
+          << r.message;
+      break;
+    case PlanStatus::kObjectTooLarge:
+      EXPECT_EQ(r.message.rfind("object too large: ", 0), 0u) << r.message;
+      break;
+    case PlanStatus::kNoArmPath:
+      EXPECT_EQ(r.message.rfind("no collision-free arm transit", 0), 0u) << r.message;
+      break;
+    default:
+      ADD_FAILURE() << "unexpected status " << ToString(r.status) << ": " << r.message;
+  }
+}
+
+// A requested 2 or 3 fingers: a plan with exactly that many, from the requested side, with no
+// fallback, or a non-solved status that names the rule.
+TEST(PlanMatrixTest, RequestedFingerCountIsPlannedOrRefusedWithAReason) {
+  int solved = 0;
+  for (const Case& c : AllCases()) {
+    const PlanResult& r = Plan(c);
+    if (r.status == PlanStatus::kSolved) {
+      ++solved;
+      ASSERT_TRUE(r.plan.has_value()) << c.label();
+      EXPECT_EQ(r.plan->fingers.size(), static_cast<std::size_t>(c.fingers))
+          << c.label() << ": " << r.message;
+      EXPECT_TRUE(r.fallbacks.empty()) << c.label();
+      EXPECT_EQ(r.plan->approach, std::string(ToString(c.approach))) << c.label();
+      EXPECT_EQ(r.message.rfind(std::to_string(c.fingers) + "-finger " +
+                                    std::string(ToString(c.approach)) + " grasp",
+                                0),
+                0u)
+          << c.label() << ": " << r.message;
+    } else {
+      ExpectStatedReason(c, r);
+    }
+  }
+  EXPECT_GE(solved, 19);  // measured: 19 of the 32 (DLR/HIT II 7, Allegro 12)
+}
+
+// The defect this test was written for: the spray bottle (0.35 kg) with 2 Allegro fingers from
+// the side gave a 3-finger plan without saying so. Two fingers cannot hold it by the planner's
+// friction rule, and the status says that; with `auto` the planner still grasps it with 3.
+TEST(PlanMatrixTest, TooHeavyForTheRequestedFingersIsAStatus) {
+  const Case c{"allegro-v4", "spray-bottle", 2, ApproachSide::kSide};
+  const PlanResult& r = Plan(c);
+  ASSERT_EQ(r.status, PlanStatus::kObjectTooHeavy) << r.message;
+  EXPECT_FALSE(r.plan.has_value());
+  EXPECT_NE(r.message.find("too heavy for the 2 fingers requested"), std::string::npos)
+      << r.message;
+  // The rule as stated (plan.h ChooseFingerForm): μ · 2 (n − 1) · fingertip force against the
+  // weight times the grip safety factor.
+  const PlanRequest defaults;
+  const double weight_N = 0.350 * model::kStandardGravity_m_per_s2;
+  EXPECT_NEAR(r.finger_form.weight_N, weight_N, 1e-9);
+  EXPECT_LT(0.5 * 2.0 * r.finger_form.max_fingertip_force_N,
+            defaults.springs.grip_safety_factor * weight_N);
+  EXPECT_GE(0.5 * 4.0 * r.finger_form.max_fingertip_force_N,
+            defaults.springs.grip_safety_factor * weight_N);
+  const Loaded& l = Load(c.hand, c.object);
+  PlanRequest any;
+  any.timeout_s = kTestTimeout_s;
+  any.approach = ApproachSide::kSide;
+  const PlanResult a = PlanGrasp(l.hand.hand, l.object.object, any);
+  ASSERT_EQ(a.status, PlanStatus::kSolved) << a.message;
+  EXPECT_EQ(a.plan->fingers.size(), 3u);
+}
+
+// Every solved plan of the matrix: one continuous joint motion from the preshape to the
+// contacts (see ExpectContinuousApproach).
+TEST(PlanMatrixTest, FingertipApproachesAreContinuousInJointSpace) {
+  int checked = 0;
+  for (const Case& c : AllCases()) {
+    const PlanResult& r = Plan(c);
+    if (r.status != PlanStatus::kSolved) continue;
+    ++checked;
+    ExpectContinuousApproach(c.label(), Load(c.hand, c.object).hand.hand, r);
+  }
+  EXPECT_GE(checked, 19);
+}
+
+}  // namespace
+}  // namespace vsg::planner
