@@ -109,13 +109,13 @@ std::vector<PairGroup> GroupPairs(const std::vector<ContactPair>& pairs) {
   return groups;
 }
 
-double GroupGap(const std::vector<SimTK::Transform>& X_GB, const PairGroup& g) {
+double GroupGap(const SimTK::Transform* X_GB, const PairGroup& g) {
   const Vec3 c1_G = X_GB[g.body1] * g.c1_B;
   if (g.shape == PairShape::kTablePlane) return c1_G[2] - g.plane_height - g.r1;
   return (c1_G - X_GB[g.body2] * g.c2_B).norm() - g.r1 - g.r2;
 }
 
-double PairGap(const std::vector<SimTK::Transform>& X_GB, const ContactPair& c) {
+double PairGap(const SimTK::Transform* X_GB, const ContactPair& c) {
   const Vec3 p1_G = X_GB[c.body1] * c.p1_B;
   const SimTK::Transform& X_G2 = X_GB[c.body2];
   switch (c.shape) {
@@ -141,9 +141,9 @@ double PairGap(const std::vector<SimTK::Transform>& X_GB, const ContactPair& c) 
 namespace {
 
 // One pair (see EvalContacts).
-void EvalPair(const std::vector<SimTK::Transform>& X_GB, const std::vector<SpatialVec>& V_GB,
-              const ContactPair& c, const FrictionParams& fp, double inv_tau, const double* z,
-              SimTK::Vector_<SpatialVec>& F_G, PairResult& out, ContactCache& cache) {
+void EvalPair(const SimTK::Transform* X_GB, const SpatialVec* V_GB, const ContactPair& c,
+              const FrictionParams& fp, double inv_tau, const double* z, SpatialVec* F_G,
+              PairResult& out, ContactCache& cache) {
   out = PairResult{};
   const SimTK::Transform& X_G1 = X_GB[c.body1];
   const SimTK::Transform& X_G2 = X_GB[c.body2];
@@ -203,9 +203,9 @@ void EvalPair(const std::vector<SimTK::Transform>& X_GB, const std::vector<Spati
 
 }  // namespace
 
-void EvalContacts(const std::vector<SimTK::Transform>& X_GB, const std::vector<SpatialVec>& V_GB,
+void EvalContacts(const SimTK::Transform* X_GB, const SpatialVec* V_GB,
                   const std::vector<ContactPair>& pairs, const std::vector<PairGroup>& groups,
-                  const FrictionParams& fp, const double* z, SimTK::Vector_<SpatialVec>& F_G,
+                  const FrictionParams& fp, const double* z, SpatialVec* F_G,
                   ContactCache& cache) {
   cache.pairs.resize(pairs.size());
   std::fill(cache.zdot.begin(), cache.zdot.end(), 0.0);  // free pool slots stay at z = 0

@@ -109,23 +109,23 @@ struct PairGroup {
 /// Groups `pairs` (every pair in exactly one group; kTablePlane pairs group by plane height).
 std::vector<PairGroup> GroupPairs(const std::vector<ContactPair>& pairs);
 
+/// X_GB: the body poses, an array indexed by MobilizedBodyIndex.
 /// A lower bound of the separation of the group's bounding spheres (≤ every member pair's
 /// PairGap; negative when they overlap) [m].
-double GroupGap(const std::vector<SimTK::Transform>& X_GB, const PairGroup& g);
+double GroupGap(const SimTK::Transform* X_GB, const PairGroup& g);
 /// The separation of a pair's surfaces (negative: penetration) where it is below the distance
 /// of the sphere from the primitive's bounding sphere, and that distance (a lower bound of the
 /// separation) beyond it [m].
-double PairGap(const std::vector<SimTK::Transform>& X_GB, const ContactPair& c);
+double PairGap(const SimTK::Transform* X_GB, const ContactPair& c);
 
-/// Computes every pair from the body poses X_GB and spatial velocities V_GB (World, indexed by
-/// MobilizedBodyIndex), adds the forces into F_G (one SpatialVec per mobilized body, about the
-/// body origin, World axes) and fills cache (results and the bristle state derivatives, zero
+/// Computes every pair from the body poses X_GB and spatial velocities V_GB (World, arrays
+/// indexed by MobilizedBodyIndex), adds the forces into F_G (one SpatialVec per mobilized body,
+/// about the body origin, World axes) and fills cache (results and the bristle state derivatives, zero
 /// for states no pair holds), reading z (the bristle states, 3 per frictional pair holding a
 /// slot; cache.zdot must have z's size). Precondition: groups == GroupPairs(pairs).
-void EvalContacts(const std::vector<SimTK::Transform>& X_GB,
-                  const std::vector<SimTK::SpatialVec>& V_GB,
+void EvalContacts(const SimTK::Transform* X_GB, const SimTK::SpatialVec* V_GB,
                   const std::vector<ContactPair>& pairs, const std::vector<PairGroup>& groups,
-                  const FrictionParams& friction, const double* z,
-                  SimTK::Vector_<SimTK::SpatialVec>& F_G, ContactCache& cache);
+                  const FrictionParams& friction, const double* z, SimTK::SpatialVec* F_G,
+                  ContactCache& cache);
 
 }  // namespace vsg::sim::internal

@@ -136,13 +136,21 @@ void Plant::Impl::Sample() {
   sample.tau_sensor.resize(n);
   sample.tau_applied.resize(n);
   const double sigma = cfg.actuator.torque_noise_N_m;
+  // The state's contiguous q, u and command (one lookup each, not one per coordinate).
+  const double* q_all = s.getQ().getContiguousScalarData();
+  const double* u_all = s.getU().getContiguousScalarData();
+  const double* cmd = g.Command(s).getContiguousScalarData();
   for (int k = 0; k < n; ++k) {
-    sample.q[k] = g.LinkQ(s, k);
-    const double qd_before = tick > 0 ? sample.qd[k] : g.LinkU(s, k);
-    sample.qd[k] = g.LinkU(s, k);
-    const double mean_qdd = (sample.qd[k] - qd_before) / cfg.control_period_s;
-    sample.tau_sensor[k] = g.SensorTorque(s, k, mean_qdd) + sigma * normal(rng);
-    sample.tau_applied[k] = g.Saturated(s, k);
+    const double q = g.indexed() ? q_all[g.lead_q(k)] : g.LinkQ(s, k);
+    const double u = g.indexed() ? u_all[g.lead_u(k)] : g.LinkU(s, k);
+    sample.q[k] = q;
+    const double qd_before = tick > 0 ? sample.qd[k] : u;
+    sample.qd[k] = u;
+    const double mean_qdd = (u - qd_before) / cfg.control_period_s;
+    // The sensor: g.SensorTorque with the values read above.
+    sample.tau_sensor[k] = g.DriveTorque(cmd[k], u, k) -
+                           cfg.actuator.rotor_inertia_kg_m2 * mean_qdd + sigma * normal(rng);
+    sample.tau_applied[k] = g.Saturate(cmd[k], k);
   }
   Summarize();
   sample.tau_ext_estimate.resize(n);
@@ -192,6 +200,7 @@ void Plant::Impl::SummarizePlant(SimTK::Vector_<SpatialVec>& F_hand) {
   const State& s = state();
   const internal::ContactCache& cache = drives->guts().Cache(s);
   std::vector<Vec3>& finger_sum = finger_sum_scratch;
+  const Transform* X = internal::BodyTransforms(matter, s);
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const internal::PairResult& r = cache.pairs[i];
     if (!r.active) continue;
@@ -200,7 +209,8 @@ void Plant::Impl::SummarizePlant(SimTK::Vector_<SpatialVec>& F_hand) {
     const PairRole& role = pair_roles[i];
     // Forces on hand bodies (for the external-torque observer): body 1, and body 2 if a hand.
     auto on_hand = [&](MobilizedBodyIndex b, const Vec3& F) {
-      const Vec3 rr = r.p_G - matter.getMobilizedBody(b).getBodyOriginLocation(s);
+      const Vec3 rr = r.p_G - (X != nullptr ? X[b].p()
+                                            : matter.getMobilizedBody(b).getBodyOriginLocation(s));
       F_hand[b] += SpatialVec(rr % F, F);
     };
     if (IsHand(role.kind1)) on_hand(p.body1, r.F1_G);
@@ -293,13 +303,21 @@ bool Plant::Impl::UpdateBristleSlots(const State& s, bool release) {
   if (!lazy_z) return true;
   system.realize(s, Stage::Velocity);  // a no-op after a step; needed after a restart
   const int nb = matter.getNumBodies();
-  X_scratch.resize(nb);
   speed_scratch.resize(nb);
-  for (MobilizedBodyIndex b(0); b < nb; ++b) {
-    const MobilizedBody& mb = matter.getMobilizedBody(b);
-    X_scratch[b] = mb.getBodyTransform(s);
-    const SpatialVec& V = mb.getBodyVelocity(s);
-    speed_scratch[b] = V[1].norm() + V[0].norm() * body_reach[b];
+  const Transform* X = internal::BodyTransforms(matter, s);
+  const SpatialVec* V = internal::BodyVelocities(matter, s);
+  if (X == nullptr || V == nullptr) {  // not one array each: copy body by body
+    X_scratch.resize(nb);
+    V_scratch.resize(nb);
+    for (MobilizedBodyIndex b(0); b < nb; ++b) {
+      X_scratch[b] = matter.getMobilizedBody(b).getBodyTransform(s);
+      V_scratch[b] = matter.getMobilizedBody(b).getBodyVelocity(s);
+    }
+    X = X_scratch.data();
+    V = V_scratch.data();
+  }
+  for (int b = 0; b < nb; ++b) {
+    speed_scratch[b] = V[b][1].norm() + V[b][0].norm() * body_reach[b];
   }
   std::vector<internal::ContactPair>& ps = contact_force->upd_pairs();
   const HandGuts& g = drives->guts();
@@ -307,20 +325,20 @@ bool Plant::Impl::UpdateBristleSlots(const State& s, bool release) {
   const double dt = cfg.control_period_s;
   Vector* zs = nullptr;  // the integrator's z, once a released slot needs zeroing
   for (const internal::PairGroup& grp : contact_force->groups()) {
-    const double group_gap = internal::GroupGap(X_scratch, grp);
+    const double group_gap = internal::GroupGap(X, grp);
     for (int i : grp.pairs) {
       internal::ContactPair& p = ps[i];
       if (!(p.mu > 0.0)) continue;
       // Reach within the next tick: 2 mm plus 3 ticks at the fastest point speed of both bodies.
       const double margin = 2e-3 + 3.0 * dt * (speed_scratch[p.body1] + speed_scratch[p.body2]);
       if (p.z_offset < 0) {
-        if (group_gap >= margin || internal::PairGap(X_scratch, p) >= margin) continue;
+        if (group_gap >= margin || internal::PairGap(X, p) >= margin) continue;
         if (free_slots.empty()) return false;
         p.z_offset = 3 * free_slots.back();  // a free slot holds z = 0
         free_slots.pop_back();
         ++bristle_assignments;
       } else if (release && (group_gap > 2.0 * margin ||
-                             internal::PairGap(X_scratch, p) > 2.0 * margin)) {
+                             internal::PairGap(X, p) > 2.0 * margin)) {
         double z_max = 0.0;
         for (int k = 0; k < 3; ++k) z_max = std::max(z_max, std::abs(z[p.z_offset + k]));
         if (z_max > 1e-12) continue;  // still relaxing

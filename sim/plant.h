@@ -63,6 +63,29 @@
 /// found touching without states in an evaluation is a miss (counted in PlantStats; friction
 /// with z = 0 for it); tests/sim/speed_guard_test.cc checks trials have none and match the
 /// always-on states.
+///
+/// Speed (session 5; callgrind instruction counts of `vsgrasp simulate`, 5-finger spray-bottle
+/// trial at zero error, 5 s simulated, the same 5002 steps and 15030 evaluations before and
+/// after: 8.76e9 → 7.93e9, −9.5 %; 3-finger glue stick at (0, 60) mm: 584k → 532k per
+/// evaluation, −8.9 %):
+/// - Locked hand (PlantConfig::prescribe_hand_accelerations): Simbody's forward dynamics of the
+///   hand was computed and then replaced by the projection; the hand's mobilizers are now locked
+///   at zero acceleration and the projection takes Simbody's prescribed-motion forces τ_p
+///   (= τ₀ − c − M_fp a_palm, the same right-hand side; sim/plant_internal.h). Simbody's
+///   articulated-body pass shrinks to composite-inertia shifts: −8.1 %. Trials agree with the
+///   free hand to round-off (tests/sim/speed_guard_test.cc).
+/// - One lookup per evaluation for the bodies' pose and velocity arrays (BodyTransforms,
+///   BodyVelocities: each per-body getter costs two downcasts in this Simbody build), contiguous
+///   q/u/command data in the sensor sample, plain doubles in the mass-block assembly: −1.5 %.
+/// What remains per evaluation is mostly Simbody's: position and velocity kinematics of the 22
+/// bodies (≈ 25 %), the locked articulated-body and acceleration passes (≈ 16 %), and the
+/// integrator's vector arithmetic and error norm over the ≈ 200 states (≈ 20 %, non-inlined
+/// element access). Error-test failures of the 3-finger glue-stick trials (≈ 1 per 3–4 steps,
+/// 1131 in the (0, 60) mm trial) come from the glue stick resting on its 16 rim supports
+/// (support_modulus_Pa 5e7: the ≈ 1.3 krad/s bounce mode sits at RK3's limit for 1 ms steps),
+/// not from finger–finger contact (frictionless tip pairs with zero modulus fail as often);
+/// 1e7 Pa removes all of them (3500 steps, 10502 instead of ≈ 15900 evaluations) but changes the
+/// object–table contact, so it is not the default.
 
 #include <cstdint>
 #include <memory>
@@ -186,6 +209,11 @@ struct PlantConfig {
   /// Initial size of that pool [pairs] (≥ 1; it doubles, with one integrator restart, when it
   /// runs out).
   int bristle_pool_pairs{48};
+  /// CouplingModel::kProjected and kElasticWire: lock the hand's mobilizers at zero acceleration
+  /// in Simbody and form the projection's right-hand side from Simbody's prescribed-motion forces
+  /// (see the file comment, "Speed"); false takes it from Simbody's forward dynamics of the
+  /// unlocked hand (the reference for tests/sim/speed_guard_test.cc). The same equations.
+  bool prescribe_hand_accelerations{true};
   double gravity_m_per_s2{model::kStandardGravity_m_per_s2};
   double table_height_m{0.0};
   std::uint64_t noise_seed{1};                ///< torque-sensor noise stream

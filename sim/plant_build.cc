@@ -357,6 +357,12 @@ void Plant::Impl::Build(const PlantInitialState& init) {
   const int num_z = lazy_z ? 3 * pool_pairs : 3 * num_frictional;
   auto* guts = new HandGuts(&matter, cfg.actuator, lead, effort, blocks, num_z);
   guts->set_has_contact_model(plant_contact);
+  // Without a Simbody constraint on the hand its forward dynamics is replaced anyway: lock the
+  // hand at zero acceleration and take the prescribed-motion forces (sim/plant_internal.h).
+  const bool lock_hand = cfg.prescribe_hand_accelerations &&
+                         (cfg.coupling == CouplingModel::kProjected ||
+                          cfg.coupling == CouplingModel::kElasticWire);
+  guts->set_hand_locked(lock_hand);
   drives = std::make_unique<HandSubsystem>(system, guts);
   SimTK::Force::Custom(forces, new JointForceImpl(&matter, wires, cfg.wire_stiffness_N_m_per_rad,
                                                   cfg.wire_damping_N_m_s_per_rad, stops,
@@ -378,6 +384,9 @@ void Plant::Impl::Build(const PlantInitialState& init) {
   // 7. State: joints at q0 at rest, object at X_WO.
   system.realizeTopology();
   State s = system.getDefaultState();
+  if (lock_hand) {
+    for (std::size_t b = 1; b < bodies.size(); ++b) bodies[b].lock(s, SimTK::Motion::Acceleration);
+  }
   SetJointQs(s, q0);
   object_body.setQToFitTransform(s, ToTransform(init.X_WO));
   if (lazy_z) {

@@ -9,6 +9,34 @@
 namespace vsg::sim::internal {
 
 // ---------------------------------------------------------------------------------------------
+const Transform* BodyTransforms(const SimTK::SimbodyMatterSubsystem& matter, const State& s) {
+  const int nb = matter.getNumBodies();
+  const Transform* first = &matter.getMobilizedBody(MobilizedBodyIndex(0)).getBodyTransform(s);
+  const Transform* last =
+      &matter.getMobilizedBody(MobilizedBodyIndex(nb - 1)).getBodyTransform(s);
+  return last == first + (nb - 1) ? first : nullptr;
+}
+
+const SpatialVec* BodyVelocities(const SimTK::SimbodyMatterSubsystem& matter, const State& s) {
+  const int nb = matter.getNumBodies();
+  const SpatialVec* first = &matter.getMobilizedBody(MobilizedBodyIndex(0)).getBodyVelocity(s);
+  const SpatialVec* last =
+      &matter.getMobilizedBody(MobilizedBodyIndex(nb - 1)).getBodyVelocity(s);
+  return last == first + (nb - 1) ? first : nullptr;
+}
+
+bool BodyArraysContiguous(const SimTK::SimbodyMatterSubsystem& matter, const State& s) {
+  const Transform* X = BodyTransforms(matter, s);
+  const SpatialVec* V = BodyVelocities(matter, s);
+  if (X == nullptr || V == nullptr) return false;
+  for (MobilizedBodyIndex b(0); b < matter.getNumBodies(); ++b) {
+    const MobilizedBody& mb = matter.getMobilizedBody(b);
+    if (&mb.getBodyTransform(s) != X + b || &mb.getBodyVelocity(s) != V + b) return false;
+  }
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
 void ArmMotionImpl::calcPrescribedPosition(const State& s, int nq, Real* q) const {
   const Eigen::Vector3d p = arm_->Evaluate(s.getTime()).p_WH_m;
   for (int i = 0; i < nq; ++i) q[i] = p[i];
@@ -132,8 +160,10 @@ void HandGuts::IndexState(const State& s) const {
     p_joint_.emplace_back(k);
   }
   lead_u_.clear();
+  lead_q_.clear();
   for (const MobilizedBodyIndex& m : lead_) {
     lead_u_.push_back(matter_->getMobilizedBody(m).getFirstUIndex(s));
+    lead_q_.push_back(matter_->getMobilizedBody(m).getFirstQIndex(s));
   }
   // Every body moved by a block joint (its own or an outboard one).
   terms_.clear();
@@ -157,6 +187,10 @@ void HandGuts::IndexState(const State& s) const {
     t.mass = mp.getMass();
     t.com_B = mp.getMassCenter();
     t.I_cm_B = mp.calcCentralInertia().toMat33();
+    for (int i = 0; i < 3; ++i) {
+      t.c[i] = t.com_B[i];
+      for (int j = 0; j < 3; ++j) t.I[3 * i + j] = t.I_cm_B(i, j);
+    }
     max_rows = std::max(max_rows, t.rows.size());
     terms_.push_back(std::move(t));
   }
@@ -183,59 +217,75 @@ void HandGuts::IndexState(const State& s) const {
       row_term_[bi].push_back(term);
     }
   }
+  contiguous_ = BodyArraysContiguous(*matter_, s);
+  {
+    // AssembleMassBlocks reads rotations as 9 doubles: SimTK's Mat33 is column-major.
+    const SimTK::Mat33& R = matter_->getMobilizedBody(MobilizedBodyIndex(0)).getBodyRotation(s)
+                                .asMat33();
+    if (&R(1, 0) != &R(0, 0) + 1 || &R(0, 1) != &R(0, 0) + 3 || &R(2, 2) != &R(0, 0) + 8) {
+      Bad("internal: unexpected SimTK::Mat33 layout");
+    }
+  }
   indexed_ = true;
 }
 
 void HandGuts::AssembleMassBlocks(const State& s) const {
+  const Transform* X = contiguous_ ? BodyTransforms(*matter_, s) : nullptr;
   for (std::size_t t = 0; t < terms_.size(); ++t) {
-    X_term_[t] = &matter_->getMobilizedBody(terms_[t].body).getBodyTransform(s);
+    X_term_[t] = X != nullptr ? X + terms_[t].body
+                              : &matter_->getMobilizedBody(terms_[t].body).getBodyTransform(s);
   }
+  // Plain arithmetic on doubles (SimTK's small-matrix element access is not inlined in this
+  // build; rotations are column-major, checked at IndexState): this runs at every evaluation.
+  auto rot = [](const Transform& X_GB) { return &X_GB.R().asMat33()(0, 0); };
   // H_G = R_GB H_B for Pin and Slider (H_FM constant in M; the hand's joints are these).
   for (std::size_t bi = 0; bi < blocks_.size(); ++bi) {
     m_[bi].setZero();
     for (std::size_t r = 0; r < blocks_[bi].mob.size(); ++r) {
       const Transform& X_GB = *X_term_[row_term_[bi][r]];
-      const SpatialVec& H_B = h_B_[bi][r];
-      h_[bi][r] = SpatialVec(X_GB.R() * H_B[0], X_GB.R() * H_B[1]);
-      p_joint_[bi][r] = X_GB.p();
+      const double* R = rot(X_GB);  // R(i, j) = R[i + 3 j]
+      const double* hb = &h_B_[bi][r][0][0];  // (w_B, v_B)
+      double* h = &h_[bi][r][0][0];
+      for (int i = 0; i < 3; ++i) {
+        h[i] = R[i] * hb[0] + R[i + 3] * hb[1] + R[i + 6] * hb[2];
+        h[3 + i] = R[i] * hb[3] + R[i + 3] * hb[4] + R[i + 6] * hb[5];
+      }
+      const double* p = &X_GB.p()[0];
+      double* pj = &p_joint_[bi][r][0];
+      for (int i = 0; i < 3; ++i) pj[i] = p[i];
     }
   }
-  // Plain arithmetic on doubles: this runs at every derivative evaluation and the Simbody
-  // small-matrix operators are not inlined in this build.
   for (std::size_t ti = 0; ti < terms_.size(); ++ti) {
     const BodyTerm& t = terms_[ti];
     const Transform& X_GB = *X_term_[ti];
-    const SimTK::Mat33& R = X_GB.R().asMat33();
-    double Rm[3][3], I[3][3], c_B[3], p_com[3];
+    const double* R = rot(X_GB);
+    const double* p = &X_GB.p()[0];
+    const double* I = t.I;
+    const double* c_B = t.c;
+    double p_com[3];
     for (int i = 0; i < 3; ++i) {
-      c_B[i] = t.com_B[i];
-      for (int j = 0; j < 3; ++j) {
-        Rm[i][j] = R(i, j);
-        I[i][j] = t.I_cm_B(i, j);
-      }
-    }
-    for (int i = 0; i < 3; ++i) {
-      p_com[i] = X_GB.p()[i] + Rm[i][0] * c_B[0] + Rm[i][1] * c_B[1] + Rm[i][2] * c_B[2];
+      p_com[i] = p[i] + R[i] * c_B[0] + R[i + 3] * c_B[1] + R[i + 6] * c_B[2];
     }
     const int nr = static_cast<int>(t.rows.size());
     for (int k = 0; k < nr; ++k) {
       const auto [bi, r] = t.rows[k];
-      const SpatialVec& H = h_[bi][r];
-      const Vec3& pj = p_joint_[bi][r];
-      const double w[3] = {H[0][0], H[0][1], H[0][2]};
+      const double* H = &h_[bi][r][0][0];
+      const double* pj = &p_joint_[bi][r][0];
+      const double* w = H;
       const double d[3] = {p_com[0] - pj[0], p_com[1] - pj[1], p_com[2] - pj[2]};
-      // Mass-centre velocity per unit u (World), angular velocity in the body frame.
-      v_[k] = Vec3(H[1][0] + w[1] * d[2] - w[2] * d[1], H[1][1] + w[2] * d[0] - w[0] * d[2],
-                   H[1][2] + w[0] * d[1] - w[1] * d[0]);
-      w_[k] = Vec3(Rm[0][0] * w[0] + Rm[1][0] * w[1] + Rm[2][0] * w[2],
-                   Rm[0][1] * w[0] + Rm[1][1] * w[1] + Rm[2][1] * w[2],
-                   Rm[0][2] * w[0] + Rm[1][2] * w[1] + Rm[2][2] * w[2]);
+      // Mass-centre velocity per unit u (World), angular velocity in the body frame (Rᵀ w).
+      double* v = &v_[k][0];
+      v[0] = H[3] + w[1] * d[2] - w[2] * d[1];
+      v[1] = H[4] + w[2] * d[0] - w[0] * d[2];
+      v[2] = H[5] + w[0] * d[1] - w[1] * d[0];
+      double* wb = &w_[k][0];
+      for (int i = 0; i < 3; ++i) wb[i] = R[3 * i] * w[0] + R[3 * i + 1] * w[1] + R[3 * i + 2] * w[2];
     }
     for (int i = 0; i < nr; ++i) {
       const double* wi = &w_[i][0];
-      const double Iw[3] = {I[0][0] * wi[0] + I[0][1] * wi[1] + I[0][2] * wi[2],
-                            I[1][0] * wi[0] + I[1][1] * wi[1] + I[1][2] * wi[2],
-                            I[2][0] * wi[0] + I[2][1] * wi[1] + I[2][2] * wi[2]};
+      const double Iw[3] = {I[0] * wi[0] + I[1] * wi[1] + I[2] * wi[2],
+                            I[3] * wi[0] + I[4] * wi[1] + I[5] * wi[2],
+                            I[6] * wi[0] + I[7] * wi[1] + I[8] * wi[2]};
       const double* vi = &v_[i][0];
       for (int j = 0; j <= i; ++j) {
         if (t.rows[j].first != t.rows[i].first) continue;
@@ -257,22 +307,31 @@ void HandGuts::ProjectAccelerations(const State& s) const {
   double* udot = s.updUDot().updContiguousScalarData();
   double* qdotdot = s.updQDotDot().updContiguousScalarData();
   AssembleMassBlocks(s);
-  // Right-hand sides Gᵀ M q̈₀ (Simbody's accelerations carry every force but the drives) plus
-  // the drive torques Gᵀ e_lead τ_k.
+  // Right-hand sides Gᵀ M q̈₀ (Simbody's accelerations carry every force but the drives), or
+  // Gᵀ τ_p for a locked hand (the same, see above), plus the drive torques Gᵀ e_lead τ_k.
+  const double* tau_p = nullptr;
+  if (hand_locked_) {
+    matter_->findMotionForces(s, motion_forces_);
+    tau_p = motion_forces_.getContiguousScalarData();
+  }
   for (std::size_t bi = 0; bi < blocks_.size(); ++bi) {
     const JointBlock& b = blocks_[bi];
     const std::vector<int>& us = u_[bi];
     const int k = static_cast<int>(b.mob.size());
-    Eigen::VectorXd& qdd0 = qdd0_[bi];
-    for (int r = 0; r < k; ++r) qdd0[r] = udot[us[r]];
     Eigen::VectorXd& rhs = rhs_[bi];
     Eigen::MatrixXd& A = a_mat_[bi];
     rhs.setZero();
     A.setZero();
     const Eigen::MatrixXd& M = m_[bi];
+    if (tau_p != nullptr) {
+      for (int r = 0; r < k; ++r) rhs[b.column[r]] += b.g[r] * tau_p[us[r]];
+    } else {
+      Eigen::VectorXd& qdd0 = qdd0_[bi];
+      for (int r = 0; r < k; ++r) qdd0[r] = udot[us[r]];
+      for (int r = 0; r < k; ++r) rhs[b.column[r]] += b.g[r] * M.row(r).dot(qdd0);
+    }
     for (int r = 0; r < k; ++r) {
       const int cr = b.column[r];
-      rhs[cr] += b.g[r] * M.row(r).dot(qdd0);
       for (int r2 = 0; r2 < k; ++r2) A(cr, b.column[r2]) += b.g[r] * b.g[r2] * M(r, r2);
     }
     for (int c = 0; c < static_cast<int>(b.armature.size()); ++c) A(c, c) += b.armature[c];
@@ -382,28 +441,39 @@ void ContactForceImpl::IndexMasses(const State& s) const {
     mass_[b] = mp.getMass();
     com_B_[b] = mp.getMassCenter();
   }
+  contiguous_ = BodyArraysContiguous(*matter_, s);
 }
 
 void ContactForceImpl::calcForce(const State& s, SimTK::Vector_<SpatialVec>& F_G,
                                  SimTK::Vector_<Vec3>&, Vector&) const {
   const HandGuts& g = hand_->guts();
   const int nb = matter_->getNumBodies();
-  X_.resize(nb);
-  V_.resize(nb);
   if (static_cast<int>(mass_.size()) != nb) IndexMasses(s);
-  for (SimTK::MobilizedBodyIndex b(0); b < nb; ++b) {
-    const MobilizedBody& mb = matter_->getMobilizedBody(b);
-    X_[b] = mb.getBodyTransform(s);
-    V_[b] = mb.getBodyVelocity(s);
-    if (b > 0 && g_ > 0.0) {  // gravity m g at the mass centre, as Simbody's Force::Gravity
+  const Transform* X = contiguous_ ? BodyTransforms(*matter_, s) : nullptr;
+  const SpatialVec* V = contiguous_ ? BodyVelocities(*matter_, s) : nullptr;
+  if (X == nullptr || V == nullptr) {
+    X_.resize(nb);
+    V_.resize(nb);
+    for (SimTK::MobilizedBodyIndex b(0); b < nb; ++b) {
+      const MobilizedBody& mb = matter_->getMobilizedBody(b);
+      X_[b] = mb.getBodyTransform(s);
+      V_[b] = mb.getBodyVelocity(s);
+    }
+    X = X_.data();
+    V = V_.data();
+  }
+  SpatialVec* F = ContiguousData(F_G);
+  if (F == nullptr) Bad("internal: the body force vector is not contiguous");
+  if (g_ > 0.0) {  // gravity m g at the mass centre, as Simbody's Force::Gravity
+    for (int b = 1; b < nb; ++b) {
       const Vec3 f(0.0, 0.0, -mass_[b] * g_);
-      F_G[b] += SpatialVec((X_[b].R() * com_B_[b]) % f, f);
+      F[b] += SpatialVec((X[b].R() * com_B_[b]) % f, f);
     }
   }
   ContactCache& cache = g.UpdCache(s);
   const Vector& z = g.Z(s);
   cache.zdot.resize(z.size());
-  EvalContacts(X_, V_, pairs_, groups_, friction_, z.size() > 0 ? &z[0] : nullptr, F_G, cache);
+  EvalContacts(X, V, pairs_, groups_, friction_, z.size() > 0 ? &z[0] : nullptr, F, cache);
   if (cache.misses > 0) ++misses_;
 }
 

@@ -57,6 +57,22 @@ void RequirePositive(double v, const char* where);
 /// @throws std::invalid_argument "WHERE must be finite and >= 0 (got V)".
 void RequireNonNegative(double v, const char* where);
 
+/// Simbody keeps the bodies' poses X_GB and spatial velocities V_GB of a State each in one array
+/// indexed by MobilizedBodyIndex. These return the start of that array in s (Stage::Position,
+/// Stage::Velocity), checked by the address of the last body's entry, or nullptr when it is not
+/// laid out so (callers then use the per-body getters). One lookup instead of one per body: each
+/// getter costs a subsystem and a cache-entry downcast in this Simbody build.
+const Transform* BodyTransforms(const SimTK::SimbodyMatterSubsystem& matter, const State& s);
+const SpatialVec* BodyVelocities(const SimTK::SimbodyMatterSubsystem& matter, const State& s);
+/// True when BodyTransforms and BodyVelocities give every body's entry (checked body by body).
+bool BodyArraysContiguous(const SimTK::SimbodyMatterSubsystem& matter, const State& s);
+/// The contiguous SpatialVec elements of v, or nullptr.
+inline SpatialVec* ContiguousData(SimTK::Vector_<SpatialVec>& v) {
+  return v.size() > 0 && v.hasContiguousData()
+             ? reinterpret_cast<SpatialVec*>(v.updContiguousScalarData())
+             : nullptr;
+}
+
 /// Arm: prescribed translation of the palm along an ArmTrajectory.
 class ArmMotionImpl : public SimTK::Motion::Custom::Implementation {
  public:
@@ -93,6 +109,14 @@ class ArmMotionImpl : public SimTK::Motion::Custom::Implementation {
 // A Simbody constraint (kLinearConstraint, kCoordinateCoupler) adds forces in the null space of
 // Gᵀ, so the same formula holds with it. kElasticWire gives each mimic joint its own column
 // (no rotor inertia), coupled by the wire spring.
+// Locked hand (PlantConfig::prescribe_hand_accelerations, kProjected and kElasticWire): Simbody's
+// forward dynamics of the hand is thrown away, so every hand mobilizer is locked at zero
+// acceleration (MobilizedBody::lock, Motion::Acceleration: q and u stay free states). Simbody then
+// solves only the object and returns, for the locked joints, the prescribed-motion forces of
+// its equations M u̇ + τ_p = f (SimbodyMatterSubsystem: "M udot + tau = f"), with q̈_hand = 0
+//   τ_p = τ₀ − c − M_fp a_palm              (its inverse dynamics),
+// so Gᵀ M q̈₀ = Gᵀ τ_p: the same right-hand side, without the articulated-body factorisation
+// of the hand (a composite-inertia shift per body instead).
 struct JointBlock {
   std::vector<MobilizedBodyIndex> mob;  // one mobility each
   std::vector<int> column;              // column of G per mobility
@@ -117,6 +141,10 @@ class HandGuts : public SimTK::Subsystem::Guts {
 
   int realizeSubsystemTopologyImpl(State& s) const override;
   int realizeSubsystemAccelerationImpl(const State& s) const override;
+  /// The hand's mobilizers are locked at zero acceleration (see above): the right-hand side
+  /// comes from Simbody's prescribed-motion forces instead of its accelerations.
+  void set_hand_locked(bool v) { hand_locked_ = v; }
+  bool hand_locked() const { return hand_locked_; }
 
   const Vector& Command(const State& s) const {
     return SimTK::Value<Vector>::downcast(getDiscreteVariable(s, tau_));
@@ -124,9 +152,15 @@ class HandGuts : public SimTK::Subsystem::Guts {
   Vector& UpdCommand(State& s) const {
     return SimTK::Value<Vector>::updDowncast(updDiscreteVariable(s, tau_));
   }
-  double Saturated(const State& s, int k) const {
-    return std::clamp(Command(s)[k], -effort_[k], effort_[k]);
+  double Saturated(const State& s, int k) const { return Saturate(Command(s)[k], k); }
+  double Saturate(double command, int k) const {
+    return std::clamp(command, -effort_[k], effort_[k]);
   }
+  /// Once the first evaluation has indexed the state (indexed()): the Q and U index of
+  /// coordinate k's lead mobilizer, for reading the state's contiguous q and u.
+  bool indexed() const { return indexed_; }
+  int lead_q(int k) const { return lead_q_[k]; }
+  int lead_u(int k) const { return lead_u_[k]; }
   const MobilizedBody& Lead(int k) const { return matter_->getMobilizedBody(lead_[k]); }
   double LinkQ(const State& s, int k) const { return Lead(k).getOneQ(s, 0); }
   double LinkU(const State& s, int k) const { return Lead(k).getOneU(s, 0); }
@@ -175,6 +209,7 @@ class HandGuts : public SimTK::Subsystem::Guts {
   std::vector<int> drive_block_, drive_row_;  // where coordinate k's lead sits in the blocks
   int num_z_{0};
   bool has_contact_model_{false};
+  bool hand_locked_{false};
   SimTK::DiscreteVariableIndex tau_;
   SimTK::ZIndex z_;
   SimTK::CacheEntryIndex cache_;
@@ -182,6 +217,7 @@ class HandGuts : public SimTK::Subsystem::Guts {
   mutable bool indexed_{false};
   mutable std::vector<std::vector<int>> u_;  // UIndex per block entry
   mutable std::vector<int> lead_u_;          // UIndex of each coordinate's lead
+  mutable std::vector<int> lead_q_;          // QIndex of each coordinate's lead
   // The blocks of M are assembled from the bodies (M_rc = Σ_b S_rᵀ Φ_b S_c over the bodies b
   // outboard of both joints r and c, S the velocity of b's mass centre per unit u): per body,
   // its mass properties and the block rows whose joints move it.
@@ -190,6 +226,8 @@ class HandGuts : public SimTK::Subsystem::Guts {
     double mass{0.0};
     Vec3 com_B{0.0};
     SimTK::Mat33 I_cm_B{0.0};
+    double I[9]{};  // I_cm_B row-major, and com_B, as plain doubles for the per-evaluation loop
+    double c[3]{};
     std::vector<std::pair<int, int>> rows;  // (block, row)
   };
   mutable std::vector<BodyTerm> terms_;
@@ -203,6 +241,8 @@ class HandGuts : public SimTK::Subsystem::Guts {
   mutable std::vector<Vec3> w_, v_;                 // per row of one body term
   mutable std::vector<Eigen::MatrixXd> m_, a_mat_;
   mutable std::vector<Eigen::VectorXd> rhs_, sol_, qdd0_;
+  mutable Vector motion_forces_;  // τ_p in u-space (locked hand)
+  mutable bool contiguous_{false};  // BodyArraysContiguous, checked at IndexState
 };
 
 class HandSubsystem : public SimTK::Subsystem {
@@ -283,8 +323,9 @@ class ContactForceImpl : public SimTK::Force::Custom::Implementation {
   std::vector<PairGroup> groups_;
   void IndexMasses(const State& s) const;
 
-  mutable std::vector<Transform> X_;
+  mutable std::vector<Transform> X_;  // per-body copies when the arrays are not contiguous
   mutable std::vector<SpatialVec> V_;
+  mutable bool contiguous_{false};    // BodyArraysContiguous, checked at IndexMasses
   mutable long misses_{0};
   double g_;
   mutable std::vector<double> mass_;  // per MobilizedBodyIndex (Ground 0)
@@ -416,6 +457,7 @@ struct Plant::Impl {
   std::vector<int> free_slots;
   std::vector<double> body_reach;  // per MobilizedBodyIndex: farthest contact surface [m]
   std::vector<Transform> X_scratch;
+  std::vector<SpatialVec> V_scratch;
   std::vector<double> speed_scratch;
   long bristle_assignments{0};
   int bristle_peak_pairs{0};

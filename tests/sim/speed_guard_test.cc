@@ -138,6 +138,61 @@ TEST(SpeedGuardTest, PoolThatRunsOutGrowsWithoutChangingTheTrial) {
               1e3 * WorstGap(a, b));
 }
 
+TEST(SpeedGuardTest, LockedHandGivesTheForwardDynamicsOfTheFreeHand) {
+  // PlantConfig::prescribe_hand_accelerations: the hand locked at zero acceleration, the
+  // projection's right-hand side from Simbody's prescribed-motion forces, against Simbody's
+  // forward dynamics of the free hand (two independent routes to Gᵀ (τ₀ − c − M_fp a_palm)).
+  // They agree to round-off, so trials take the same steps and the object the same path, except
+  // where round-off tips an error test the other way (then the two runs agree to the
+  // integrator's accuracy: the glue stick resting on its rim at the explicit integrator's
+  // stability limit fails every third tick or so, see plant.h).
+  struct LockCase {
+    Case c;
+    bool same_steps;  // measured: the step sequences agree exactly
+    CouplingModel coupling{CouplingModel::kProjected};
+  };
+  const std::vector<LockCase> cases = {
+      {{"builtin:dlr-hit-ii/spray-bottle/5-finger-top", executor::Strategy::kAdaptive, 0.0, 0.0},
+       true},
+      {kCases[0], false},  // measured 4628 vs 4638 steps, object within 0.2 µm
+      {kCases[3], true},
+      {kCases[3], false, CouplingModel::kElasticWire},  // the wire: an applied joint force
+  };
+  for (const LockCase& lc : cases) {
+    const Case& c = lc.c;
+    TrialSpec spec;
+    spec.error_x_m = c.error_x_m;
+    spec.error_y_m = c.error_y_m;
+    TrialConfig locked;
+    ASSERT_TRUE(locked.plant.prescribe_hand_accelerations) << "the default locks the hand";
+    locked.plant.coupling = lc.coupling;
+    TrialConfig free_hand = locked;
+    free_hand.plant.prescribe_hand_accelerations = false;
+    const LoggedRun a = RunLogged(c.plan, c.strategy, spec, locked);
+    const LoggedRun b = RunLogged(c.plan, c.strategy, spec, free_hand);
+    const std::string name = Name(c) + " " + std::string(ToString(lc.coupling));
+    EXPECT_EQ(ToString(a.result.outcome), ToString(b.result.outcome)) << name;
+    EXPECT_EQ(a.result.first_contact_finger, b.result.first_contact_finger) << name;
+    ASSERT_GT(b.p_WO.size(), 20u) << name;
+    const double gap = WorstGap(a, b);
+    if (lc.same_steps) {
+      EXPECT_EQ(a.result.stats.steps, b.result.stats.steps) << name;
+      EXPECT_EQ(a.result.stats.realizations, b.result.stats.realizations) << name;
+      EXPECT_LT(gap, 1e-9) << name;
+      EXPECT_NEAR(a.result.object_rise_m, b.result.object_rise_m, 1e-9) << name;
+    } else {
+      // Each run is within ≈ 5 µm of a 1e-5-accuracy reference (tests/sim/plant_test.cc), so
+      // two runs at the default accuracy are within 10 µm of each other.
+      EXPECT_LT(gap, 1e-5) << name;
+      EXPECT_NEAR(a.result.object_rise_m, b.result.object_rise_m, 1e-5) << name;
+    }
+    std::printf("%s: %s, %ld/%ld steps, %ld/%ld evaluations, object within %.3g mm\n",
+                name.c_str(), std::string(ToString(a.result.outcome)).c_str(),
+                a.result.stats.steps, b.result.stats.steps, a.result.stats.realizations,
+                b.result.stats.realizations, 1e3 * gap);
+  }
+}
+
 TEST(SpeedGuardTest, PoolSizeIsValidated) {
   PlantConfig cfg;
   cfg.bristle_pool_pairs = 0;
