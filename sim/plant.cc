@@ -429,7 +429,7 @@ double Plant::CalcHandObjectGap() const {
   for (std::size_t i = 0; i < m.pairs.size(); ++i) {
     const Impl::PairRole& role = m.pair_roles[i];
     if (internal::IsHand(role.kind1) && internal::IsObject(role.kind2)) {
-      gap = std::min(gap, internal::PairGap(X, m.pairs[i]));
+      gap = std::min(gap, internal::PairGap(X.data(), m.pairs[i]));
     }
   }
   return gap;
