@@ -84,8 +84,9 @@
 /// 1131 in the (0, 60) mm trial) come from the glue stick resting on its 16 rim supports
 /// (support_modulus_Pa 5e7: the ≈ 1.3 krad/s bounce mode sits at RK3's limit for 1 ms steps),
 /// not from finger–finger contact (frictionless tip pairs with zero modulus fail as often);
-/// 1e7 Pa removes all of them (3500 steps, 10502 instead of ≈ 15900 evaluations) but changes the
-/// object–table contact, so it is not the default.
+/// 3.5e7 Pa (the default since) removes all of them in the resting phases (3500 steps, 10502
+/// instead of ≈ 15900 evaluations at (0, 60) mm) and keeps the guard trials' outcomes; 1e7 Pa
+/// changed one (the baseline at +25 mm no longer tipped the stick).
 
 #include <cstdint>
 #include <memory>
@@ -135,10 +136,14 @@ struct ContactConfig {
   double hand_modulus_Pa{2.0e7};      ///< fingertip pads and links
   double object_modulus_Pa{2.0e7};
   double table_modulus_Pa{2.0e8};
-  /// The small rounding spheres an analytic object stands on (its rim or corners). 5e7 Pa (was
-  /// 2e8): a 40 g glue stick on 16 rim points then bounces at ≈ 1.3 krad/s instead of 1.9, which
-  /// lets the explicit integrator take 1 ms steps; a 0.3 kg box on 4 corners sinks ≈ 70 µm.
-  double support_modulus_Pa{5.0e7};
+  /// The small rounding spheres an analytic object stands on (its rim or corners). 3.5e7 Pa
+  /// (was 2e8, then 5e7): a 40 g glue stick on its 16 rim points bounces at ≈ 1.15 krad/s, which
+  /// lets the explicit integrator take 1 ms steps without rejections (at 5e7 Pa, ≈ 1.3 krad/s,
+  /// one step in three or four failed its error test while the stick merely stood on the
+  /// table: ≈ 15,900 instead of 10,500 evaluations in a 3.5 s trial); a 0.3 kg box on 4
+  /// corners sinks ≈ 90 µm (PlantTest bounds it by 0.1 mm; 3e7 Pa gives 101 µm). The guard
+  /// trials keep their outcomes (tests/sim).
+  double support_modulus_Pa{3.5e7};
   double dissipation_s_per_m{2.0};    ///< Hunt–Crossley c, all materials
   /// kSimbody: friction transition (creep) velocity; no true stiction, creep ≈ vt·(f_t / μ f_n).
   double transition_velocity_m_per_s{1.0e-3};

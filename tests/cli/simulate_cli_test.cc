@@ -77,7 +77,15 @@ TEST(SimulateCliTest, ObjectOutOfReachIsNoGraspWithLogAndJson) {
   EXPECT_EQ(j.at("outcome"), "no_grasp");
   EXPECT_EQ(j.at("first_touch_finger"), "none");
   EXPECT_DOUBLE_EQ(j.at("error_m")[0].get<double>(), 0.150);
-  EXPECT_GT(j.at("sim_time_s").get<double>(), 3.0) << "the grasp timeout is 3 s after approach";
+  // Far from the object, the hand at rest at the end of its paths settles the trial before
+  // the grasp timeout (3 s after the 0.5 s arm approach); the closing itself takes 1.7 s.
+  EXPECT_NE(j.at("detail").get<std::string>().find("rests at the end of its paths"),
+            std::string::npos)
+      << j.at("detail");
+  EXPECT_GT(j.at("sim_time_s").get<double>(), 0.5 + 1.7);
+  EXPECT_LT(j.at("sim_time_s").get<double>(), 3.5);
+  EXPECT_EQ(j.at("controllers_part_time_s").get<double>(), -1.0)
+      << "nothing touched: the controllers never parted";
   EXPECT_NEAR(j.at("real_time_factor").get<double>(),
               j.at("sim_time_s").get<double>() / j.at("wall_time_s").get<double>(), 1e-9);
   std::stringstream csv(vsg::testing::ReadWholeFile(log));

@@ -159,10 +159,12 @@ TEST(PlantForkTest, TwoForksRunBitForBitAlikeAndFollowTheOriginal) {
   const std::vector<double> r1 = Drive(*f1, 300, 150.0);
   const std::vector<double> r2 = Drive(*f2, 300, 150.0);
   EXPECT_EQ(r1, r2);  // bit for bit
-  // The original, not restarted, agrees within the integrator's accuracy (restart equivalence).
+  // The original, not restarted, takes another step sequence from the fork on and agrees to
+  // the integrator's accuracy (relative 3e-3 per step, error-controlled): within 0.1 mrad and
+  // 0.1 mm after 300 ticks of a changing command — the restart equivalence of the plant tests.
   const std::vector<double> r0 = Drive(plant, 300, 150.0);
   ASSERT_EQ(r0.size(), r1.size());
-  for (std::size_t i = 0; i + 1 < r0.size(); ++i) EXPECT_NEAR(r0[i], r1[i], 2e-5) << i;
+  for (std::size_t i = 0; i + 1 < r0.size(); ++i) EXPECT_NEAR(r0[i], r1[i], 1e-4) << i;
   EXPECT_EQ(r0.back(), r1.back());
   // The sensor noise stream continues, not restarts: the forks draw what the original draws.
   EXPECT_EQ(f1->sample().t_s, plant.sample().t_s);
