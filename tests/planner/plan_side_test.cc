@@ -29,6 +29,7 @@
 #include "planner/plan.h"
 #include "planner/quality.h"
 #include "tests/planner/approach_continuity.h"
+#include "tests/planner/plan_scene_cache.h"
 
 namespace vsg::planner {
 namespace {
@@ -37,22 +38,9 @@ using Eigen::Isometry3d;
 using Eigen::Vector3d;
 using model::HandVector;
 
-constexpr double kTestTimeout_s = 600.0;  // sanitizer builds plan 10-30x slower
-
-struct Loaded {
-  datasets::LoadedHand hand;
-  datasets::LoadedObject object;
-};
-
-const Loaded& Load(const std::string& hand, const std::string& object) {
-  static std::map<std::string, Loaded> cache;
-  const std::string key = hand + "/" + object;
-  auto it = cache.find(key);
-  if (it == cache.end()) {
-    it = cache.emplace(key, Loaded{datasets::LoadHand(hand), datasets::LoadObject(object)}).first;
-  }
-  return it->second;
-}
+using test::kTestTimeout_s;
+using test::Load;
+using test::Loaded;
 
 // One side plan per hand, object and finger form, computed once (each takes 0.2-7 s).
 const PlanResult& SidePlan(const std::string& hand, const std::string& object,
