@@ -420,16 +420,19 @@ double Plant::CalcHandObjectGap() const {
   if (!m.plant_contact) return std::numeric_limits<double>::quiet_NaN();
   const State& s = m.state();
   m.system.realize(s, Stage::Position);
-  const int nb = m.matter.getNumBodies();
-  std::vector<Transform> X(nb);
-  for (SimTK::MobilizedBodyIndex b(0); b < nb; ++b) {
-    X[b] = m.matter.getMobilizedBody(b).getBodyTransform(s);
+  const Transform* X = internal::BodyTransforms(m.matter, s);
+  std::vector<Transform> copy;
+  if (X == nullptr) {  // not one array: copy body by body
+    for (SimTK::MobilizedBodyIndex b(0); b < m.matter.getNumBodies(); ++b) {
+      copy.push_back(m.matter.getMobilizedBody(b).getBodyTransform(s));
+    }
+    X = copy.data();
   }
   double gap = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < m.pairs.size(); ++i) {
     const Impl::PairRole& role = m.pair_roles[i];
     if (internal::IsHand(role.kind1) && internal::IsObject(role.kind2)) {
-      gap = std::min(gap, internal::PairGap(X.data(), m.pairs[i]));
+      gap = std::min(gap, internal::PairGap(X, m.pairs[i]));
     }
   }
   return gap;
