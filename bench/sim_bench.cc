@@ -1,6 +1,7 @@
 // Simulation speed. BM_SimTrial: sim::RunTrial with the built-in plans (adaptive controller, zero
 // pose error, seed 1), counter real_time_factor = simulated s / CPU s of the trial (DESIGN.md
-// budget ≥ 10), argument the IntegratorKind (at PlantConfig's default accuracy), counters also
+// budget ≥ 10), argument the IntegratorKind (at PlantConfig's default accuracy; 5 is the
+// default, the plant's own Runge–Kutta 3, 2 Simbody's Runge–Kutta 3), counters also
 // derivative evaluations (Simbody realizations), accepted steps and rejected steps (error-test
 // failures) per 1 kHz tick, and the bristle friction states in the Simbody state (the lazy pool,
 // sim/plant.h). BM_FiveFingerHold/<CouplingModel>/<IntegratorKind>:
@@ -66,6 +67,7 @@ const bool kSimTrialsRegistered = [] {
     benchmark::RegisterBenchmark(("BM_SimTrial/" + std::string(name).substr(8)).c_str(),
                                  [name](benchmark::State& st) { BM_SimTrial(st, name); })
         ->ArgName("integrator")
+        ->Arg(static_cast<int>(vsg::sim::IntegratorKind::kPlantRungeKutta3))
         ->Arg(static_cast<int>(vsg::sim::IntegratorKind::kRungeKutta3))
         ->Arg(static_cast<int>(vsg::sim::IntegratorKind::kRungeKuttaMerson))
         ->Iterations(1)
@@ -108,6 +110,7 @@ BENCHMARK(BM_FiveFingerHold)
     ->Args({static_cast<int>(vsg::sim::CouplingModel::kProjected), 2})
     ->Args({static_cast<int>(vsg::sim::CouplingModel::kProjected), 3})
     ->Args({static_cast<int>(vsg::sim::CouplingModel::kProjected), 4})
+    ->Args({static_cast<int>(vsg::sim::CouplingModel::kProjected), 5})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 

@@ -367,7 +367,7 @@ void Plant::Impl::AdoptRunState(const Impl& old, bool pool_grown) {
   for (int k = pool_pairs - 1; k >= old.pool_pairs; --k) free_slots.insert(free_slots.begin(), k);
   // Simbody state: time, q, u, z, the torque command and the external forces.
   const State& os = old.state();
-  State s = integ->getState();
+  State s = state();
   s.updTime() = os.getTime();
   s.updQ() = os.getQ();
   s.updU() = os.getU();
@@ -382,7 +382,9 @@ void Plant::Impl::AdoptRunState(const Impl& old, bool pool_grown) {
   for (const ExternalForce& e : external_forces) {
     external.addForceToBodyPoint(s, bodies[e.body], e.p_B, e.f_G);
   }
-  integ->initialize(s);
+  InitializeIntegrator(s);
+  // The step size carries over: a fork continues as the original would.
+  if (stepper && old.stepper) stepper->set_step_size_s(old.stepper->step_size_s());
   // Counters and sensing.
   tick = old.tick;
   restarts = old.restarts + 1;
@@ -396,11 +398,10 @@ void Plant::Impl::AdoptRunState(const Impl& old, bool pool_grown) {
   bristle_assignments = old.bristle_assignments;
   bristle_peak_pairs = old.bristle_peak_pairs;
   bristle_pool_growths = old.bristle_pool_growths + (pool_grown ? 1 : 0);
-  base_steps = old.base_steps + old.integ->getNumStepsTaken();
-  base_realizations = old.base_realizations + old.integ->getNumRealizations();
-  base_error_test_failures = old.base_error_test_failures + old.integ->getNumErrorTestFailures();
-  base_convergence_failures =
-      old.base_convergence_failures + old.integ->getNumConvergenceTestFailures();
+  base_steps = old.base_steps + old.IntegratorSteps();
+  base_realizations = old.base_realizations + old.IntegratorEvaluations();
+  base_error_test_failures = old.base_error_test_failures + old.IntegratorErrorTestFailures();
+  base_convergence_failures = old.base_convergence_failures + old.IntegratorConvergenceFailures();
   base_misses = old.base_misses + old.contact_force->misses();
 }
 
@@ -474,9 +475,14 @@ StepStatus Plant::Step() {
   Impl& m = *impl_;
   const double t_next = static_cast<double>(m.tick + 1) * m.cfg.control_period_s;
   try {
-    // The first call after (re)initialisation only reports the start of a continuous interval.
-    for (int i = 0; i < 8 && m.integ->getTime() < t_next - 1e-12; ++i) {
-      m.integ->stepTo(t_next, t_next);
+    if (m.stepper) {
+      m.stepper->StepTo(t_next);
+    } else {
+      // The first call after (re)initialisation only reports the start of a continuous
+      // interval.
+      for (int i = 0; i < 8 && m.integ->getTime() < t_next - 1e-12; ++i) {
+        m.integ->stepTo(t_next, t_next);
+      }
     }
   } catch (const std::exception& e) {
     m.last_error = e.what();
@@ -627,14 +633,36 @@ double Plant::CalcEnergy() const {
   return m.system.calcEnergy(m.state()) + rotor;
 }
 
+Eigen::VectorXd Plant::CalcStateDerivative(Derivative how) const {
+  const Impl& m = *impl_;
+  State s = m.state();
+  Eigen::VectorXd ydot(s.getNY());
+  if (how == Derivative::kSimbodyForwardDynamics) {
+    m.system.realize(s, Stage::Acceleration);
+    const Vector& yd = s.getYDot();
+    for (int i = 0; i < yd.size(); ++i) ydot[i] = yd[i];
+    return ydot;
+  }
+  if (!m.drives->guts().hand_locked()) {
+    internal::Bad("Plant::CalcStateDerivative: the inverse-dynamics derivative needs the locked "
+                  "hand (PlantConfig::prescribe_hand_accelerations with coupling projected or "
+                  "elastic_wire)");
+  }
+  internal::PlantStepper stepper(m.system, m.matter, m.drives->guts(), m.arm,
+                                 m.bodies[0].getMobilizedBodyIndex(),
+                                 m.object_body.getMobilizedBodyIndex(), m.cfg.integrator_accuracy);
+  stepper.Initialize(s, m.cfg.control_period_s);
+  stepper.CalcDerivatives(s, ydot.data());
+  return ydot;
+}
+
 PlantStats Plant::stats() const {
   const Impl& m = *impl_;
   PlantStats st;
-  st.steps = m.base_steps + m.integ->getNumStepsTaken();
-  st.realizations = m.base_realizations + m.integ->getNumRealizations();
-  st.error_test_failures = m.base_error_test_failures + m.integ->getNumErrorTestFailures();
-  st.convergence_failures =
-      m.base_convergence_failures + m.integ->getNumConvergenceTestFailures();
+  st.steps = m.base_steps + m.IntegratorSteps();
+  st.realizations = m.base_realizations + m.IntegratorEvaluations();
+  st.error_test_failures = m.base_error_test_failures + m.IntegratorErrorTestFailures();
+  st.convergence_failures = m.base_convergence_failures + m.IntegratorConvergenceFailures();
   st.restarts = m.restarts;
   st.bristle_states = m.drives->guts().num_z();
   st.bristle_pool_growths = m.bristle_pool_growths;

@@ -47,7 +47,9 @@
 /// integrator is not restarted at the 1 kHz ticks: the torque command is a discrete input the
 /// derivative reads from the state. It enters at the acceleration stage (the drive torques are
 /// part of the projected accelerations, sim/plant_internal.h), so a new command costs no force
-/// re-evaluation.
+/// re-evaluation. With the plant contact and the locked hand (the defaults) the Runge–Kutta 3 is
+/// the plant's own (IntegratorKind::kPlantRungeKutta3; Simbody's tableau and step control) on a
+/// derivative formed without Simbody's forward dynamics, see "Speed".
 ///
 /// Lazy bristle states (PlantConfig::lazy_bristle_states, the default): most of the ≈ 170
 /// frictional pairs of a DLR/HIT II hand (every link sphere against the object and the table)
@@ -63,6 +65,20 @@
 /// found touching without states in an evaluation is a miss (counted in PlantStats; friction
 /// with z = 0 for it); tests/sim/speed_guard_test.cc checks trials have none and match the
 /// always-on states.
+///
+/// Speed, the plant's own integrator (IntegratorKind::kPlantRungeKutta3, sim/plant_internal.h
+/// PlantStepper): with the hand locked, the only free body Simbody's forward dynamics solves is
+/// the object, yet its articulated-body inertias and acceleration passes ran over all 22 bodies
+/// (≈ 25 % of a trial's samples under perf) and its integrator's non-inlined vector arithmetic,
+/// error norm and per-step bookkeeping took ≈ 18 % more. The own stepper realizes only
+/// Stage::Dynamics per evaluation and forms the accelerations from one inverse-dynamics pass
+/// (r = M u̇* + c − f with the hand's u̇* = 0 and the palm's prescribed): the object's from its
+/// 6×6 spatial inertia, the hand's from τ_p = −r through the same projection. Its derivative
+/// equals Simbody's realize(Stage::Acceleration) to 1e-13 relative along a grasp and lift, and
+/// its trajectory is as close to a 1e-6 reference as Simbody's RungeKutta3Integrator's
+/// (tests/sim/plant_stepper_test.cc). BM_SimTrial medians (session 6): 5-finger spray bottle
+/// 13.8× real time (8.5× with Simbody's Runge–Kutta 3), 3-finger glue stick 14.0× (8.5×),
+/// 2-finger 13.5× (8.2×); the same steps and evaluations.
 ///
 /// Speed (session 5; callgrind instruction counts of `vsgrasp simulate`, 5-finger spray-bottle
 /// trial at zero error, 5 s simulated, the same 5002 steps and 15030 evaluations before and
@@ -190,8 +206,20 @@ struct ActuatorConfig {
   void Validate() const;
 };
 
-/// Integrator. kAuto: kRungeKutta3 with ContactEngine::kPlant, kCPodes with Simbody's.
-enum class IntegratorKind { kAuto, kRungeKuttaMerson, kRungeKutta3, kSemiExplicitEuler2, kCPodes };
+/// Integrator. kAuto: kPlantRungeKutta3 with ContactEngine::kPlant and the locked hand
+/// (PlantConfig::prescribe_hand_accelerations), Simbody's kRungeKutta3 with ContactEngine::kPlant
+/// otherwise, kCPodes with Simbody's contact. kPlantRungeKutta3 is the plant's own integrator:
+/// the same Runge–Kutta 3 tableau and step control as Simbody's, on a derivative formed from
+/// Simbody's kinematics, forces and inverse dynamics without its forward dynamics (see the file
+/// comment, "Speed"); it needs the locked hand.
+enum class IntegratorKind {
+  kAuto,
+  kRungeKuttaMerson,
+  kRungeKutta3,
+  kSemiExplicitEuler2,
+  kCPodes,
+  kPlantRungeKutta3,
+};
 
 /// Plant parameters.
 struct PlantConfig {
@@ -340,14 +368,26 @@ class Plant {
 
   /// An independent copy of this plant's run: the Simbody state (time, q, u, bristle states, the
   /// torque command, external forces), the arm's queued moves, the bristle slots, the sensor
-  /// noise stream, the latest sample and the counters. The copy's integrator starts afresh from
-  /// that state (one restart in its stats; this plant is not changed), so two forks of one plant
-  /// given the same inputs run bit for bit alike — what RunTrialPair relies on.
+  /// noise stream, the latest sample and the counters. The copy's integrator starts from that
+  /// state (one restart in its stats; this plant is not changed; kPlantRungeKutta3 carries the
+  /// step size over, so the copy continues as the original would; Simbody's integrators start
+  /// afresh), so two forks of one plant given the same inputs run bit for bit alike — what
+  /// RunTrialPair relies on.
   /// @note not real-time safe (builds a Simbody system)
   [[nodiscard]] std::unique_ptr<Plant> Fork() const;
   /// Smallest gap between a contact surface of the hand and the object at the latest tick [m]
   /// (negative when they overlap); NaN with ContactEngine::kSimbody (no pair list to measure).
   double CalcHandObjectGap() const;
+
+  /// How CalcStateDerivative forms the accelerations.
+  enum class Derivative {
+    kSimbodyForwardDynamics,  ///< Simbody's realize(Stage::Acceleration)
+    kInverseDynamics,         ///< IntegratorKind::kPlantRungeKutta3's (needs the locked hand)
+  };
+  /// ẏ = (q̇, u̇, ż) of the Simbody state at the latest tick (Simbody's y order: q, u, z), on a
+  /// copy of the state. For tests that check one formulation against the other.
+  /// @throws std::invalid_argument for kInverseDynamics without the locked hand.
+  Eigen::VectorXd CalcStateDerivative(Derivative how) const;
 
   /// Total mechanical energy (link and rotor kinetic, gravity, springs, Hertz contact) [J].
   double CalcEnergy() const;

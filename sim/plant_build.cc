@@ -72,6 +72,14 @@ std::vector<std::pair<Vec3, double>> SpheresForShape(const model::CollisionShape
 
 using namespace internal;  // NOLINT: the Simbody names of plant_internal.h
 
+void Plant::Impl::InitializeIntegrator(const State& s) {
+  if (stepper) {
+    stepper->Initialize(s, cfg.control_period_s);
+  } else {
+    integ->initialize(s);
+  }
+}
+
 Plant::Impl::Impl(const model::Hand& h, const model::Object& o, const PlantConfig& c,
                   const PlantInitialState& init, int pool)
     : hand(h), object(o), cfg(c), arm(init.X_WH.translation()), rng(c.noise_seed) {
@@ -420,9 +428,20 @@ void Plant::Impl::Build(const PlantInitialState& init) {
   }
   IntegratorKind kind = cfg.integrator;
   if (kind == IntegratorKind::kAuto) {
-    kind = plant_contact ? IntegratorKind::kRungeKutta3 : IntegratorKind::kCPodes;
+    kind = !plant_contact ? IntegratorKind::kCPodes
+           : lock_hand    ? IntegratorKind::kPlantRungeKutta3
+                          : IntegratorKind::kRungeKutta3;
+  }
+  if (kind == IntegratorKind::kPlantRungeKutta3 && !lock_hand) {
+    Bad("PlantConfig.integrator: plant_runge_kutta_3 needs the locked hand "
+        "(prescribe_hand_accelerations with coupling projected or elastic_wire)");
   }
   switch (kind) {
+    case IntegratorKind::kPlantRungeKutta3:
+      stepper = std::make_unique<internal::PlantStepper>(
+          system, matter, drives->guts(), arm, bodies[0].getMobilizedBodyIndex(),
+          object_body.getMobilizedBodyIndex(), cfg.integrator_accuracy);
+      break;
     case IntegratorKind::kRungeKuttaMerson:
       integ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
       break;
@@ -438,8 +457,10 @@ void Plant::Impl::Build(const PlantInitialState& init) {
                                                         SimTK::CPodes::Newton);
       break;
   }
-  integ->setAccuracy(cfg.integrator_accuracy);
-  integ->setAllowInterpolation(false);
+  if (integ) {
+    integ->setAccuracy(cfg.integrator_accuracy);
+    integ->setAllowInterpolation(false);
+  }
   if (lazy_z) {
     // Slots for the pairs within reach at the start (the arm's prescribed motion applied).
     system.realize(s, Stage::Time);
@@ -451,7 +472,7 @@ void Plant::Impl::Build(const PlantInitialState& init) {
       return;
     }
   }
-  integ->initialize(s);
+  InitializeIntegrator(s);
   tau_ext_filtered.setZero(n);
   if (tracker.getNumSurfaces() != static_cast<int>(surface_role.size())) {
     Bad("internal: contact surface bookkeeping mismatch");

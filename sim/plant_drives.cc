@@ -304,16 +304,24 @@ void HandGuts::AssembleMassBlocks(const State& s) const {
 void HandGuts::ProjectAccelerations(const State& s) const {
   if (blocks_.empty()) return;
   if (!indexed_) IndexState(s);
-  double* udot = s.updUDot().updContiguousScalarData();
-  double* qdotdot = s.updQDotDot().updContiguousScalarData();
-  AssembleMassBlocks(s);
   // Right-hand sides Gᵀ M q̈₀ (Simbody's accelerations carry every force but the drives), or
-  // Gᵀ τ_p for a locked hand (the same, see above), plus the drive torques Gᵀ e_lead τ_k.
+  // Gᵀ τ_p for a locked hand (the same, see above).
   const double* tau_p = nullptr;
   if (hand_locked_) {
     matter_->findMotionForces(s, motion_forces_);
     tau_p = motion_forces_.getContiguousScalarData();
   }
+  Project(s, tau_p, 1.0, s.updUDot().updContiguousScalarData(),
+          s.updQDotDot().updContiguousScalarData());
+}
+
+void HandGuts::Project(const State& s, const double* tau_p, double tau_sign, double* udot,
+                       double* qdotdot) const {
+  if (blocks_.empty()) return;
+  if (!indexed_) IndexState(s);
+  AssembleMassBlocks(s);
+  // Right-hand sides Gᵀ τ_p, or Gᵀ M q̈₀ from the udot given, plus the drive torques
+  // Gᵀ e_lead τ_k.
   for (std::size_t bi = 0; bi < blocks_.size(); ++bi) {
     const JointBlock& b = blocks_[bi];
     const std::vector<int>& us = u_[bi];
@@ -324,7 +332,7 @@ void HandGuts::ProjectAccelerations(const State& s) const {
     A.setZero();
     const Eigen::MatrixXd& M = m_[bi];
     if (tau_p != nullptr) {
-      for (int r = 0; r < k; ++r) rhs[b.column[r]] += b.g[r] * tau_p[us[r]];
+      for (int r = 0; r < k; ++r) rhs[b.column[r]] += b.g[r] * tau_sign * tau_p[us[r]];
     } else {
       Eigen::VectorXd& qdd0 = qdd0_[bi];
       for (int r = 0; r < k; ++r) qdd0[r] = udot[us[r]];
@@ -350,7 +358,7 @@ void HandGuts::ProjectAccelerations(const State& s) const {
     for (int r = 0; r < static_cast<int>(b.mob.size()); ++r) {
       const double qdd = b.g[r] * sol_[bi][b.column[r]];
       udot[us[r]] = qdd;
-      qdotdot[us[r]] = qdd;  // Pin and Slider: q̇ = u
+      if (qdotdot != nullptr) qdotdot[us[r]] = qdd;  // Pin and Slider: q̇ = u
     }
   }
 }

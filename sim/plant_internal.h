@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "sim/arm_motion.h"
 #include "sim/contact_model.h"
 #include "sim/plant.h"
 
@@ -196,6 +197,16 @@ class HandGuts : public SimTK::Subsystem::Guts {
   bool has_contact_model() const { return has_contact_model_; }
   void set_has_contact_model(bool v) { has_contact_model_ = v; }
 
+  /// The projected accelerations of the hand's coordinates, written to udot (and qdotdot when
+  /// not null; both indexed by UIndex, the other entries untouched). With tau_p, the right-hand
+  /// side is Gᵀ (tau_sign · tau_p) + the drive torques, tau_p indexed by UIndex (the locked
+  /// hand's prescribed-motion forces, or minus the residual of an inverse dynamics with the
+  /// hand's udot = 0); without, Gᵀ M udot₀ + the drive torques with udot₀ read from udot
+  /// (Simbody's forward dynamics of the free hand). s at Stage::Position or later (the command
+  /// and the link speeds are read from it).
+  void Project(const State& s, const double* tau_p, double tau_sign, double* udot,
+               double* qdotdot) const;
+
  private:
   void ProjectAccelerations(const State& s) const;
   void AssembleMassBlocks(const State& s) const;
@@ -253,6 +264,97 @@ class HandSubsystem : public SimTK::Subsystem {
   }
   const HandGuts& guts() const { return static_cast<const HandGuts&>(getSubsystemGuts()); }
   HandGuts& upd_guts() { return static_cast<HandGuts&>(updSubsystemGuts()); }
+};
+
+/// The plant's own integrator (IntegratorKind::kPlantRungeKutta3): Kutta's third-order
+/// Runge–Kutta method (the tableau of Simbody's RungeKutta3Integrator, with its embedded
+/// second-order midpoint estimate for step control and local extrapolation) over the
+/// contiguous state y = (q, u, z), on a derivative that never realizes Stage::Acceleration.
+///
+/// Why: with the hand locked (HandGuts::hand_locked) the only free body Simbody's forward
+/// dynamics solves is the object, yet its articulated-body pass runs over every body of the
+/// hand; it and the integrator's own vector arithmetic were about 40 % of an evaluation. Here
+/// each evaluation realizes Stage::Dynamics (kinematics and forces, the arm prescribed) and
+/// forms the accelerations from one inverse-dynamics pass instead:
+///   r = M u̇* + c − f   (SimbodyMatterSubsystem::calcResidualForceIgnoringConstraints, O(n))
+/// with u̇* = 0 for the hand, the arm's prescribed acceleration for the palm and 0 for the
+/// object. The hand and the object hang from Ground in separate subtrees, so M is block
+/// diagonal between them and
+///   u̇_object = −M_oo⁻¹ r_object   (M_oo: the object's spatial inertia about its origin in G,
+///                                  the free mobilizer's u being (ω, v) in G),
+///   τ_p = −r_hand                  (what Simbody's locked hand reports as its motion forces),
+/// which HandGuts::Project turns into the hand's accelerations. q̇ is Simbody's (realized at
+/// Stage::Velocity), ż the contact element's. tests/sim/plant_stepper_test.cc checks this
+/// derivative against Simbody's realize(Acceleration) and the trajectories against Simbody's
+/// RungeKutta3Integrator.
+///
+/// Step control: the error estimate |y₁ − y₁^(2)| is measured per part as an RMS — q with unit
+/// weights, u and z scaled by their weights or 1/|value| when that is smaller (frozen at the
+/// step start) — and the largest of the three is compared with the accuracy; a step is
+/// accepted when it is within it. The next step is 0.9 h (accuracy/error)^(1/3), grown only
+/// by 1.2× or more (at most 5×), shrunk to at most 0.9 h (at least 0.1 h) on a rejection, and
+/// stretched to the end of the interval when within 5 % of it. The step size is carried across
+/// intervals (and into a fork). The derivative at the end of a step is the next step's first
+/// stage (first same as last): 3 evaluations per accepted step. The free body's quaternion is
+/// normalised after each step.
+class PlantStepper {
+ public:
+  PlantStepper(const SimTK::MultibodySystem& system, const SimTK::SimbodyMatterSubsystem& matter,
+               const HandGuts& hand, const ArmTrajectory& arm, MobilizedBodyIndex palm,
+               MobilizedBodyIndex object, double accuracy);
+
+  /// Takes s (realized to Stage::Instance or later) as the current state; step_hint_s > 0 is the
+  /// first step to try.
+  void Initialize(const State& s, double step_hint_s);
+  const State& state() const { return s_; }
+  /// The current state, for changing discrete inputs (command, external forces) or z between
+  /// steps: the next StepTo re-reads y and re-evaluates the derivative when the change
+  /// invalidated Stage::Dynamics, and otherwise re-forms only the hand's accelerations (a new
+  /// command enters there).
+  State& upd_state() { return s_; }
+  /// The derivative at the current state is re-evaluated in full before the next step (the
+  /// arm's trajectory or the system changed).
+  void Invalidate() { f0_valid_ = false; }
+  /// Advances to t_end_s (> time). @throws std::runtime_error when the step size collapses or
+  /// the state stops being finite.
+  void StepTo(double t_end_s);
+  double step_size_s() const { return h_; }
+  void set_step_size_s(double h) { h_ = h; }
+  long steps() const { return steps_; }
+  long evaluations() const { return evaluations_; }
+  long error_test_failures() const { return failures_; }
+
+  /// ẏ = (q̇, u̇, ż) at s, into ydot (size nq + nu + nz). s is realized through Stage::Dynamics
+  /// by this call (its q and u as they are: nothing is prescribed).
+  void CalcDerivatives(const State& s, double* ydot) const;
+
+ private:
+  // Sets s_ to (t, y), prescribes the arm, realizes Stage::Dynamics and writes ẏ.
+  void Evaluate(double t, const double* y, double* ydot);
+  double ErrorNorm() const;
+  // Keeps the residual of the evaluation at the current state (for re-forming the hand's
+  // accelerations under a new command).
+  void SaveResidual();
+
+  const SimTK::MultibodySystem* system_;
+  const SimTK::SimbodyMatterSubsystem* matter_;
+  const HandGuts* hand_;
+  const ArmTrajectory* arm_;
+  MobilizedBodyIndex palm_, object_;
+  double accuracy_;
+  State s_;
+  int nq_{0}, nu_{0}, nz_{0}, ny_{0};
+  int palm_u_{0}, object_u_{0}, object_q_{0};
+  // The object's mass properties in its body frame: mass, mass centre, inertia about the origin.
+  double mass_{0.0};
+  Eigen::Vector3d com_B_{Eigen::Vector3d::Zero()};
+  Eigen::Matrix3d I_o_B_{Eigen::Matrix3d::Zero()};
+  double t_{0.0}, h_{1e-3};
+  bool f0_valid_{false};
+  long steps_{0}, evaluations_{0}, failures_{0};
+  // Scratch, sized at Initialize (no allocation per step).
+  std::vector<double> y0_, f0_, f1_, f2_, y_, err_, u_scale_, z_scale_, residual0_;
+  mutable Vector known_udot_, residual_;
 };
 
 /// The elastic coupling wire of a mimic joint (CouplingModel::kElasticWire).
@@ -399,11 +501,29 @@ struct Plant::Impl {
   void SetJointQs(State& s, const Eigen::Ref<const model::HandVector>& q) const;
   void Sample();
   void Summarize();
-  const State& state() const { return integ->getState(); }
-  State& upd_state() { return integ->updAdvancedState(); }
+  const State& state() const { return stepper ? stepper->state() : integ->getState(); }
+  State& upd_state() { return stepper ? stepper->upd_state() : integ->updAdvancedState(); }
   void Restart(Stage stage) {
-    integ->reinitialize(stage, false);
+    if (stepper) {
+      stepper->Invalidate();
+    } else {
+      integ->reinitialize(stage, false);
+    }
     ++restarts;
+  }
+  // The integrator in use (stepper, or Simbody's integ): start from s, its counters.
+  void InitializeIntegrator(const State& s);
+  long IntegratorSteps() const {
+    return stepper ? stepper->steps() : integ->getNumStepsTaken();
+  }
+  long IntegratorEvaluations() const {
+    return stepper ? stepper->evaluations() : integ->getNumRealizations();
+  }
+  long IntegratorErrorTestFailures() const {
+    return stepper ? stepper->error_test_failures() : integ->getNumErrorTestFailures();
+  }
+  long IntegratorConvergenceFailures() const {
+    return stepper ? 0 : integ->getNumConvergenceTestFailures();
   }
 
   model::Hand hand;
@@ -431,7 +551,8 @@ struct Plant::Impl {
   std::vector<std::pair<SurfaceKind, int>> surface_role;  // by ContactSurfaceIndex
   std::vector<std::vector<std::pair<SurfaceKind, int>>> pending_roles;  // by body index
 
-  std::unique_ptr<SimTK::Integrator> integ;
+  std::unique_ptr<SimTK::Integrator> integ;           // Simbody's, or
+  std::unique_ptr<internal::PlantStepper> stepper;    // the plant's own (kPlantRungeKutta3)
   bool plant_contact{false};  // ContactEngine::kPlant in force for this object
   internal::ContactForceImpl* contact_force{nullptr};  // owned by the force subsystem
   std::vector<internal::ContactPair> pairs;

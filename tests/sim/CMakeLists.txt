@@ -15,5 +15,8 @@ if(TARGET vsg_executor)
     LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
 endif()
 if(TARGET vsg_executor)
+  # The plant's own integrator against Simbody's forward dynamics and RungeKutta3Integrator.
+  vsg_add_test(sim_plant_stepper_test SOURCES plant_stepper_test.cc
+    LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
   vsg_add_test(sim_speed_guard_test SOURCES speed_guard_test.cc LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
 endif()

@@ -96,7 +96,11 @@ TEST(SpeedGuardTest, LazyBristleStatesMatchAlwaysOnStatesInRealTrials) {
     // Same error norm, hence the same steps: the z weights make up for the states left out.
     EXPECT_EQ(a.stats.steps, b.stats.steps) << name;
     EXPECT_EQ(a.stats.error_test_failures, b.stats.error_test_failures) << name;
-    EXPECT_EQ(a.stats.realizations, b.stats.realizations) << name;
+    // A released slot whose bristle is not exactly 0 is zeroed, which makes the integrator
+    // evaluate the derivative once more at the next step's start: at most one extra
+    // evaluation per slot hand-out.
+    EXPECT_GE(a.stats.realizations, b.stats.realizations) << name;
+    EXPECT_LE(a.stats.realizations - b.stats.realizations, a.stats.bristle_assignments) << name;
     // The same trajectory up to round-off (sums over z in another order).
     ASSERT_GT(always.p_WO.size(), 20u) << name;
     EXPECT_LT(WorstGap(lazy, always), 1e-7) << name;
@@ -166,6 +170,9 @@ TEST(SpeedGuardTest, LockedHandGivesTheForwardDynamicsOfTheFreeHand) {
     TrialConfig locked;
     ASSERT_TRUE(locked.plant.prescribe_hand_accelerations) << "the default locks the hand";
     locked.plant.coupling = lc.coupling;
+    // Both through Simbody's integrator (the free hand cannot use the plant's own, whose
+    // derivative tests/sim/plant_stepper_test.cc checks against this forward dynamics).
+    locked.plant.integrator = IntegratorKind::kRungeKutta3;
     TrialConfig free_hand = locked;
     free_hand.plant.prescribe_hand_accelerations = false;
     const LoggedRun a = RunLogged(c.plan, c.strategy, spec, locked);

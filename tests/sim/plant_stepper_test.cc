@@ -1,0 +1,216 @@
+// The plant's own integrator (IntegratorKind::kPlantRungeKutta3, sim/plant_internal.h
+// PlantStepper) against Simbody's: its derivative, formed from one inverse-dynamics pass
+// without Simbody's forward dynamics, equals Simbody's realize(Stage::Acceleration) at states of
+// a real approach (arm accelerating, fingers pressing on the glue stick, the stick moving, a push
+// on the thumb); and the trajectory it integrates follows Simbody's RungeKutta3Integrator on the
+// same plant to the integrator's accuracy.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "datasets/catalogue.h"
+#include "datasets/plans.h"
+#include "executor/executor.h"
+#include "sim/plant.h"
+#include "sim/sim_hand.h"
+
+namespace vsg::sim {
+namespace {
+
+struct Scene {
+  explicit Scene(const std::string& plan_name)
+      : plan(datasets::LoadPlan(plan_name).plan),
+        hand(datasets::LoadHand(plan.hand.name).hand),
+        object(datasets::LoadObject(plan.object.name).object) {}
+  model::GraspPlan plan;
+  model::Hand hand;
+  model::Object object;
+};
+
+// The 3-finger plan executed with the adaptive controller at the grasp pose (the arm already
+// there, the joints at the preshape): the fingers close along their paths onto the stick and
+// squeeze it, then the arm lifts 50 mm in 0.5 s from 2.0 s on. visit(plant, tick) runs after
+// every tick.
+template <class Visit>
+void RunGrasp(const Scene& s, const PlantConfig& cfg, int ticks, Visit visit) {
+  const executor::ExecutorConfig ecfg =
+      executor::BuildExecutorConfig(s.plan, s.hand, executor::Strategy::kAdaptive);
+  PlantInitialState init;
+  init.X_WH = s.plan.arm.X_WH_grasp;
+  init.X_WO = s.plan.arm.X_WH_grasp * s.plan.X_HO;
+  init.q = ecfg.q_preshape;
+  Plant plant(s.hand, s.object, cfg, init);
+  SimHand sim(plant);
+  executor::GraspExecutor exec(s.hand, ecfg);
+  executor::HandState state = executor::MakeHandState(s.hand.num_coordinates(), sim.torque_kind());
+  model::HandVector tau(s.hand.num_coordinates());
+  for (int i = 0; i < ticks; ++i) {
+    if (i == 2000) {
+      (void)plant.MoveArm(s.plan.arm.X_WH_grasp.translation() + Eigen::Vector3d(0.0, 0.0, 0.05),
+                          0.5);
+    }
+    ASSERT_EQ(sim.Read(&state), executor::HandIoStatus::kOk);
+    ASSERT_FALSE(executor::IsFault(exec.Update(state, &tau))) << "tick " << i;
+    ASSERT_EQ(sim.Write(tau), executor::HandIoStatus::kOk);
+    ASSERT_EQ(sim.Advance(), StepStatus::kOk) << "tick " << i << ": " << plant.last_error();
+    visit(plant, i);
+  }
+}
+
+double FingerForce(const Plant& p) {
+  const std::vector<double>& f = p.contacts().finger_force_N;
+  return std::accumulate(f.begin(), f.end(), 0.0);
+}
+
+constexpr const char* kThreeFinger = "builtin:dlr-hit-ii/glue-stick/3-finger-top";
+constexpr int kTicks = 2800;  // closing, squeezing, the lift and 0.3 s of hold
+
+// Compares the two derivatives every 20 ticks of RunGrasp on scene s.
+void ExpectDerivativesAgree(const Scene& s) {
+  PlantConfig cfg;
+  ASSERT_EQ(cfg.integrator, IntegratorKind::kAuto);  // the own integrator, by default
+  int compared = 0, touching = 0, object_moving = 0;
+  double worst = 0.0;
+  RunGrasp(s, cfg, kTicks, [&](Plant& plant, int i) {
+    if (i == 1200) {  // a push on the thumb tip, as in the spring test
+      plant.SetExternalForce(s.hand.fingers()[0].tip_link, Eigen::Vector3d::Zero(),
+                             Eigen::Vector3d(0.0, 0.4, 0.3));
+    }
+    if (i == 1500) plant.ClearExternalForces();
+    if (i % 20 != 0) return;
+    const Eigen::VectorXd fd =
+        plant.CalcStateDerivative(Plant::Derivative::kSimbodyForwardDynamics);
+    const Eigen::VectorXd id = plant.CalcStateDerivative(Plant::Derivative::kInverseDynamics);
+    ASSERT_EQ(fd.size(), id.size());
+    for (Eigen::Index j = 0; j < fd.size(); ++j) {
+      // Round-off of two O(n) recursions (articulated-body forward dynamics against
+      // Newton–Euler inverse dynamics and a 6×6 solve) over 22 bodies.
+      ASSERT_NEAR(id[j], fd[j], 1e-10 * (1.0 + std::abs(fd[j]))) << "tick " << i << ", y " << j;
+      worst = std::max(worst, std::abs(id[j] - fd[j]) / (1.0 + std::abs(fd[j])));
+    }
+    ++compared;
+    if (FingerForce(plant) > 0.2) ++touching;
+    if (plant.v_WO().norm() > 1e-3) ++object_moving;
+  });
+  EXPECT_EQ(compared, kTicks / 20);
+  // The comparison covered the fingers pressing on the stick and the stick carried up.
+  EXPECT_GE(touching, 40) << "the fingers hardly pressed on the stick: the test lost its point";
+  EXPECT_GE(object_moving, 10) << "the stick hardly moved";
+  std::printf("%d states compared, %d with the fingers pressing, %d with the stick moving; "
+              "worst relative difference %.2g\n",
+              compared, touching, object_moving, worst);
+}
+
+TEST(PlantStepperTest, DerivativeEqualsSimbodysForwardDynamics) {
+  const Scene s(kThreeFinger);
+  ExpectDerivativesAgree(s);
+}
+
+TEST(PlantStepperTest, DerivativeEqualsSimbodysWithTheMassCentreOffTheObjectOrigin) {
+  // The glue stick's mass centre is at its origin: move it, so the coupling of the object's
+  // angular and linear accelerations through m [p]× is exercised too.
+  Scene s(kThreeFinger);
+  ASSERT_LT(s.object.mass.p_OCm_m.norm(), 1e-9);
+  s.object.mass.p_OCm_m = Eigen::Vector3d(0.004, -0.003, 0.012);
+  ExpectDerivativesAgree(s);
+}
+
+// Object and drive positions every tick.
+std::vector<Eigen::VectorXd> Trajectory(const Scene& s, const PlantConfig& cfg, double* rise_m) {
+  std::vector<Eigen::VectorXd> out;
+  double z0 = 0.0;
+  RunGrasp(s, cfg, kTicks, [&](Plant& plant, int i) {
+    const model::HandVector q = plant.drive_positions();
+    Eigen::VectorXd y(3 + q.size());
+    y << plant.X_WO().translation(), q;
+    out.push_back(y);
+    if (i == 0) z0 = y.z();
+    *rise_m = y.z() - z0;
+  });
+  return out;
+}
+
+double WorstDifference(const std::vector<Eigen::VectorXd>& a, const std::vector<Eigen::VectorXd>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    worst = std::max(worst, (a[i] - b[i]).cwiseAbs().maxCoeff());
+  }
+  return worst;
+}
+
+TEST(PlantStepperTest, TrajectoryIsAsAccurateAsSimbodysRungeKutta3) {
+  const Scene s(kThreeFinger);
+  // The reference: Simbody's Runge–Kutta 3 at accuracy 1e-6.
+  PlantConfig reference;
+  reference.integrator = IntegratorKind::kRungeKutta3;
+  reference.integrator_accuracy = 1e-6;
+  PlantConfig own;
+  own.integrator = IntegratorKind::kPlantRungeKutta3;
+  PlantConfig simbody;
+  simbody.integrator = IntegratorKind::kRungeKutta3;
+  double rise_ref = 0.0, rise_own = 0.0, rise_simbody = 0.0;
+  const std::vector<Eigen::VectorXd> ref = Trajectory(s, reference, &rise_ref);
+  const std::vector<Eigen::VectorXd> a = Trajectory(s, own, &rise_own);
+  const std::vector<Eigen::VectorXd> b = Trajectory(s, simbody, &rise_simbody);
+  EXPECT_GT(rise_ref, 0.04) << "the stick was not lifted with the hand";
+  const double err_own = WorstDifference(a, ref);
+  const double err_simbody = WorstDifference(b, ref);
+  // Both at the default accuracy 3e-3 stay within 0.1 mm / 0.1 mrad of the reference over
+  // the grasp and the lift, and the own integrator is no less accurate than Simbody's.
+  EXPECT_LT(err_own, 1e-4);
+  EXPECT_LT(err_simbody, 1e-4);
+  EXPECT_LE(err_own, 2.0 * err_simbody + 1e-6);
+  EXPECT_NEAR(rise_own, rise_ref, 1e-4);
+  RecordProperty("worst_own", std::to_string(err_own));
+  RecordProperty("worst_simbody", std::to_string(err_simbody));
+  std::printf("worst difference from the 1e-6 reference: own %.3g, Simbody's %.3g\n", err_own,
+              err_simbody);
+}
+
+TEST(PlantStepperTest, ThreeEvaluationsPerStepLikeSimbodys) {
+  const Scene s(kThreeFinger);
+  long steps = 0, evaluations = 0, failures = 0;
+  PlantConfig cfg;
+  RunGrasp(s, cfg, kTicks, [&](Plant& plant, int) {
+    const PlantStats st = plant.stats();
+    steps = st.steps;
+    evaluations = st.realizations;
+    failures = st.error_test_failures;
+  });
+  // At least one step per 1 ms tick; the derivative at a step's end is the next one's first
+  // stage, so an accepted step costs 2 new evaluations + the end one, a rejected one 2; a new
+  // command re-forms only the hand's accelerations; an external force or an arm move makes the
+  // next step start with a full evaluation.
+  EXPECT_GE(steps, kTicks);
+  EXPECT_LE(evaluations, 3 * steps + 2 * failures + 1 + 4);
+  EXPECT_GE(evaluations, 3 * steps + 2 * failures);
+}
+
+TEST(PlantStepperTest, NeedsTheLockedHand) {
+  const Scene s(kThreeFinger);
+  PlantConfig cfg;
+  cfg.integrator = IntegratorKind::kPlantRungeKutta3;
+  cfg.prescribe_hand_accelerations = false;
+  PlantInitialState init;
+  init.X_WH = s.plan.arm.X_WH_grasp;
+  init.X_WO = s.plan.arm.X_WH_grasp * s.plan.X_HO;
+  try {
+    Plant plant(s.hand, s.object, cfg, init);
+    FAIL() << "built a plant with the own integrator on a free hand";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("plant_runge_kutta_3 needs the locked hand"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace vsg::sim
