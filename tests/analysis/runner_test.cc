@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <filesystem>
 #include <map>
 #include <random>
 #include <set>
@@ -131,6 +132,52 @@ TEST(RunnerTest, RejectsBadJobsAndWrongRecords) {
   EXPECT_EQ(store.CountTrials(id), 0);
 }
 
+// Runs sweep(store) in a child process on the store `file`, polls that store every `poll` until
+// it holds `min_rows` trials of sweep `id` (60 s at most), calling watch(rows) at each poll,
+// then kills the child with SIGKILL and checks that it died of it.
+template <class Sweep, class Watch>
+void SweepInChildAndKill(const std::filesystem::path& file, std::int64_t id, Sweep sweep,
+                         std::int64_t min_rows, std::chrono::microseconds poll, Watch watch) {
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    try {
+      ResultsStore store(file);
+      sweep(store);
+    } catch (...) {
+      _exit(3);
+    }
+    _exit(0);
+  }
+  ResultsStore watcher(file);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  std::int64_t seen = 0;
+  while ((seen = watcher.CountTrials(id)) < min_rows &&
+         std::chrono::steady_clock::now() < deadline) {
+    watch(seen);
+    std::this_thread::sleep_for(poll);
+  }
+  ASSERT_EQ(kill(child, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the child finished before it was killed";
+  EXPECT_EQ(WTERMSIG(status), SIGKILL);
+}
+
+// Every spec has exactly one stored row, and each row is what the fake trial gives.
+void ExpectEveryTrialOnceAndIntact(ResultsStore& store, std::int64_t id,
+                                   const std::vector<TrialSpec>& specs) {
+  const std::vector<TrialRecord> rows = store.LoadTrials(id);
+  ASSERT_EQ(rows.size(), specs.size());
+  std::set<std::tuple<int, int, Controller>> keys;
+  for (const TrialRecord& r : rows) {
+    EXPECT_TRUE(keys.emplace(r.spec.cell_index, r.spec.trial_index, r.spec.controller).second)
+        << "duplicate row: cell " << r.spec.cell_index << " trial " << r.spec.trial_index;
+    EXPECT_EQ(r, test::FakeTrial(r.spec));  // rows written before the kill are intact
+  }
+  EXPECT_TRUE(store.Pending(id, specs).empty());
+}
+
 // A sweep in a child process killed with SIGKILL mid-way, then resumed here: every trial is
 // stored exactly once.
 TEST(RunnerTest, ResumeAfterSigkillLosesAndDuplicatesNothing) {
@@ -147,28 +194,11 @@ TEST(RunnerTest, ResumeAfterSigkillLosesAndDuplicatesNothing) {
     std::this_thread::sleep_for(std::chrono::milliseconds(3));
     return test::FakeTrial(s);
   };
-  const pid_t child = fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    try {
-      ResultsStore store(file);
-      (void)RunSweep(store, id, specs, slow, 2);
-    } catch (...) {
-      _exit(3);
-    }
-    _exit(0);
-  }
-  // Wait until the child has stored a good part of the sweep, then kill it.
-  ResultsStore watcher(file);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (watcher.CountTrials(id) < 60 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  ASSERT_EQ(kill(child, SIGKILL), 0);
-  int status = 0;
-  ASSERT_EQ(waitpid(child, &status, 0), child);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the child finished before it was killed";
-  EXPECT_EQ(WTERMSIG(status), SIGKILL);
+  // Killed once the child has stored a good part of the sweep.
+  SweepInChildAndKill(
+      file, id, [&](ResultsStore& store) { (void)RunSweep(store, id, specs, slow, 2); }, 60,
+      std::chrono::milliseconds(2), [](std::int64_t) {});
+  if (HasFatalFailure()) return;
 
   ResultsStore store(file);
   const std::int64_t before = store.CountTrials(id);
@@ -177,16 +207,7 @@ TEST(RunnerTest, ResumeAfterSigkillLosesAndDuplicatesNothing) {
   const RunSummary resumed = RunSweep(store, id, specs, test::FakeTrial, 2);
   EXPECT_EQ(resumed.skipped, before);
   EXPECT_EQ(resumed.run, static_cast<std::int64_t>(specs.size()) - before);
-
-  const std::vector<TrialRecord> rows = store.LoadTrials(id);
-  ASSERT_EQ(rows.size(), specs.size());
-  std::set<std::tuple<int, int, Controller>> keys;
-  for (const TrialRecord& r : rows) {
-    EXPECT_TRUE(keys.emplace(r.spec.cell_index, r.spec.trial_index, r.spec.controller).second)
-        << "duplicate row: cell " << r.spec.cell_index << " trial " << r.spec.trial_index;
-    EXPECT_EQ(r, test::FakeTrial(r.spec));  // rows written before the kill are intact
-  }
-  EXPECT_TRUE(store.Pending(id, specs).empty());
+  ExpectEveryTrialOnceAndIntact(store, id, specs);
 }
 
 // --- Pair tasks (GroupByTrialKey and the pair form of RunSweep), on synthetic specs with fake
@@ -423,29 +444,14 @@ TEST(RunnerPairTest, SigkillMidPairSweepNeverLeavesHalfAPair) {
     std::this_thread::sleep_for(std::chrono::milliseconds(6));
     return test::FakePair(s);
   };
-  const pid_t child = fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    try {
-      ResultsStore store(file);
-      (void)RunSweep(store, id, specs, test::FakeTrial, slow, 2);
-    } catch (...) {
-      _exit(3);
-    }
-    _exit(0);
-  }
-  ResultsStore watcher(file);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  std::int64_t seen = 0;
   int odd_counts = 0;
-  while ((seen = watcher.CountTrials(id)) < 120 && std::chrono::steady_clock::now() < deadline) {
-    if (seen % 2 != 0) ++odd_counts;
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
-  }
-  ASSERT_EQ(kill(child, SIGKILL), 0);
-  int status = 0;
-  ASSERT_EQ(waitpid(child, &status, 0), child);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the child finished before it was killed";
+  SweepInChildAndKill(
+      file, id,
+      [&](ResultsStore& store) { (void)RunSweep(store, id, specs, test::FakeTrial, slow, 2); },
+      120, std::chrono::microseconds(200), [&](std::int64_t seen) {
+        if (seen % 2 != 0) ++odd_counts;
+      });
+  if (HasFatalFailure()) return;
   EXPECT_EQ(odd_counts, 0) << "a reader saw half a pair";
 
   ResultsStore store(file);
@@ -462,14 +468,7 @@ TEST(RunnerPairTest, SigkillMidPairSweepNeverLeavesHalfAPair) {
   EXPECT_EQ(fakes.trials.load(), 0);
   EXPECT_EQ(2 * fakes.pairs.load(), static_cast<int>(specs.size() - before));
   EXPECT_EQ(resumed.skipped, before);
-  const std::vector<TrialRecord> all_rows = store.LoadTrials(id);
-  ASSERT_EQ(all_rows.size(), specs.size());
-  std::set<RowKey> keys;
-  for (const TrialRecord& r : all_rows) {
-    EXPECT_TRUE(keys.emplace(r.spec.cell_index, r.spec.trial_index, r.spec.controller).second)
-        << "duplicate row: cell " << r.spec.cell_index << " trial " << r.spec.trial_index;
-    EXPECT_EQ(r, test::FakeTrial(r.spec));
-  }
+  ExpectEveryTrialOnceAndIntact(store, id, specs);
 }
 
 TEST(RunnerTest, FormatsProgress) {

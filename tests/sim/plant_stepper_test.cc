@@ -19,20 +19,13 @@
 #include "datasets/plans.h"
 #include "executor/executor.h"
 #include "sim/plant.h"
+#include "tests/sim/plan_scene.h"
 #include "sim/sim_hand.h"
 
 namespace vsg::sim {
 namespace {
 
-struct Scene {
-  explicit Scene(const std::string& plan_name)
-      : plan(datasets::LoadPlan(plan_name).plan),
-        hand(datasets::LoadHand(plan.hand.name).hand),
-        object(datasets::LoadObject(plan.object.name).object) {}
-  model::GraspPlan plan;
-  model::Hand hand;
-  model::Object object;
-};
+using Scene = testing::PlanScene;
 
 // The 3-finger plan executed with the adaptive controller at the grasp pose (the arm already
 // there, the joints at the preshape): the fingers close along their paths onto the stick and

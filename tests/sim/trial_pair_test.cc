@@ -17,19 +17,12 @@
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
 #include "sim/trial.h"
+#include "tests/sim/plan_scene.h"
 
 namespace vsg::sim {
 namespace {
 
-struct Scene {
-  explicit Scene(const std::string& plan_name)
-      : plan(datasets::LoadPlan(plan_name).plan),
-        hand(datasets::LoadHand(plan.hand.name).hand),
-        object(datasets::LoadObject(plan.object.name).object) {}
-  model::GraspPlan plan;
-  model::Hand hand;
-  model::Object object;
-};
+using Scene = testing::PlanScene;
 
 constexpr const char* kThreeFinger = "builtin:dlr-hit-ii/glue-stick/3-finger-top";
 
