@@ -644,9 +644,10 @@ Eigen::VectorXd Plant::CalcStateDerivative(Derivative how) const {
     return ydot;
   }
   if (!m.drives->guts().hand_locked()) {
-    internal::Bad("Plant::CalcStateDerivative: the inverse-dynamics derivative needs the locked "
-                  "hand (PlantConfig::prescribe_hand_accelerations with coupling projected or "
-                  "elastic_wire)");
+    internal::Bad(
+        "Plant::CalcStateDerivative: the inverse-dynamics derivative needs the locked "
+        "hand (PlantConfig::prescribe_hand_accelerations with coupling projected or "
+        "elastic_wire)");
   }
   internal::PlantStepper stepper(m.system, m.matter, m.drives->guts(), m.arm,
                                  m.bodies[0].getMobilizedBodyIndex(),

@@ -9,7 +9,6 @@
 #include <SimTKsimbody.h>
 
 #include <Eigen/Core>
-
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -513,9 +512,7 @@ struct Plant::Impl {
   }
   // The integrator in use (stepper, or Simbody's integ): start from s, its counters.
   void InitializeIntegrator(const State& s);
-  long IntegratorSteps() const {
-    return stepper ? stepper->steps() : integ->getNumStepsTaken();
-  }
+  long IntegratorSteps() const { return stepper ? stepper->steps() : integ->getNumStepsTaken(); }
   long IntegratorEvaluations() const {
     return stepper ? stepper->evaluations() : integ->getNumRealizations();
   }
@@ -551,8 +548,8 @@ struct Plant::Impl {
   std::vector<std::pair<SurfaceKind, int>> surface_role;  // by ContactSurfaceIndex
   std::vector<std::vector<std::pair<SurfaceKind, int>>> pending_roles;  // by body index
 
-  std::unique_ptr<SimTK::Integrator> integ;           // Simbody's, or
-  std::unique_ptr<internal::PlantStepper> stepper;    // the plant's own (kPlantRungeKutta3)
+  std::unique_ptr<SimTK::Integrator> integ;         // Simbody's, or
+  std::unique_ptr<internal::PlantStepper> stepper;  // the plant's own (kPlantRungeKutta3)
   bool plant_contact{false};  // ContactEngine::kPlant in force for this object
   internal::ContactForceImpl* contact_force{nullptr};  // owned by the force subsystem
   std::vector<internal::ContactPair> pairs;

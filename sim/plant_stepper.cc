@@ -1,11 +1,10 @@
 // The plant's own Runge–Kutta 3 integrator on Simbody's inverse dynamics (sim/plant_internal.h,
 // PlantStepper). Compiled as C++17 without NDEBUG (see sim/CMakeLists.txt).
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
-
-#include <Eigen/Cholesky>
 
 #include "sim/plant_internal.h"
 
@@ -171,8 +170,8 @@ void PlantStepper::StepTo(double t_end_s) {
       const bool last = 1.05 * h_ >= remaining;
       const double h = last ? remaining : h_;
       if (!(h > 1e-12)) {
-        throw std::runtime_error("PlantStepper: the step size fell below 1e-12 s at t = " +
-                                 std::to_string(t_) + " s");
+        throw std::runtime_error(
+            "PlantStepper: the step size fell below 1e-12 s at t = " + std::to_string(t_) + " s");
       }
       for (int i = 0; i < ny_; ++i) y_[i] = y0_[i] + 0.5 * h * f0_[i];
       Evaluate(t_ + 0.5 * h, y_.data(), f1_.data());
@@ -195,8 +194,8 @@ void PlantStepper::StepTo(double t_end_s) {
       }
       // Accepted: normalise the object's quaternion, evaluate at the end (the next first stage).
       double* quat = y_.data() + object_q_;
-      const double norm = std::sqrt(quat[0] * quat[0] + quat[1] * quat[1] + quat[2] * quat[2] +
-                                    quat[3] * quat[3]);
+      const double norm =
+          std::sqrt(quat[0] * quat[0] + quat[1] * quat[1] + quat[2] * quat[2] + quat[3] * quat[3]);
       if (!(norm > 0.0) || !std::isfinite(norm)) {
         throw std::runtime_error("PlantStepper: the object's orientation is not finite at t = " +
                                  std::to_string(t1) + " s");

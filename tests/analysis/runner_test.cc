@@ -447,8 +447,9 @@ TEST(RunnerPairTest, SigkillMidPairSweepNeverLeavesHalfAPair) {
   int odd_counts = 0;
   SweepInChildAndKill(
       file, id,
-      [&](ResultsStore& store) { (void)RunSweep(store, id, specs, test::FakeTrial, slow, 2); },
-      120, std::chrono::microseconds(200), [&](std::int64_t seen) {
+      [&](ResultsStore& store) { (void)RunSweep(store, id, specs, test::FakeTrial, slow, 2); }, 120,
+      std::chrono::microseconds(200),
+      [&](std::int64_t seen) {
         if (seen % 2 != 0) ++odd_counts;
       });
   if (HasFatalFailure()) return;

@@ -1,4 +1,7 @@
 vsg_add_test(sim_plant_test SOURCES plant_test.cc LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
+# The same, short, for the sanitizer build (which skips the slow tests).
+vsg_add_test(sim_plant_stepper_quick_test SOURCES plant_stepper_quick_test.cc
+  LIBS vsgrasp::sim vsgrasp::datasets)
 vsg_add_test(sim_arm_motion_test SOURCES arm_motion_test.cc LIBS vsgrasp::sim)
 vsg_add_test(sim_mesh_refine_test SOURCES mesh_refine_test.cc LIBS vsgrasp::sim)
 if(TARGET vsg_executor)

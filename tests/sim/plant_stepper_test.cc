@@ -19,8 +19,8 @@
 #include "datasets/plans.h"
 #include "executor/executor.h"
 #include "sim/plant.h"
-#include "tests/sim/plan_scene.h"
 #include "sim/sim_hand.h"
+#include "tests/sim/plan_scene.h"
 
 namespace vsg::sim {
 namespace {
@@ -96,9 +96,10 @@ void ExpectDerivativesAgree(const Scene& s) {
   // The comparison covered the fingers pressing on the stick and the stick carried up.
   EXPECT_GE(touching, 40) << "the fingers hardly pressed on the stick: the test lost its point";
   EXPECT_GE(object_moving, 10) << "the stick hardly moved";
-  std::printf("%d states compared, %d with the fingers pressing, %d with the stick moving; "
-              "worst relative difference %.2g\n",
-              compared, touching, object_moving, worst);
+  std::printf(
+      "%d states compared, %d with the fingers pressing, %d with the stick moving; "
+      "worst relative difference %.2g\n",
+      compared, touching, object_moving, worst);
 }
 
 TEST(PlantStepperTest, DerivativeEqualsSimbodysForwardDynamics) {
@@ -130,7 +131,8 @@ std::vector<Eigen::VectorXd> Trajectory(const Scene& s, const PlantConfig& cfg, 
   return out;
 }
 
-double WorstDifference(const std::vector<Eigen::VectorXd>& a, const std::vector<Eigen::VectorXd>& b) {
+double WorstDifference(const std::vector<Eigen::VectorXd>& a,
+                       const std::vector<Eigen::VectorXd>& b) {
   EXPECT_EQ(a.size(), b.size());
   double worst = 0.0;
   for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
