@@ -348,7 +348,7 @@ class PlantStepper {
   double mass_{0.0};
   Eigen::Vector3d com_B_{Eigen::Vector3d::Zero()};
   Eigen::Matrix3d I_o_B_{Eigen::Matrix3d::Zero()};
-  double t_{0.0}, h_{1e-3};
+  double h_{1e-3};  // the next step to try [s]
   bool f0_valid_{false};
   long steps_{0}, evaluations_{0}, failures_{0};
   // Scratch, sized at Initialize (no allocation per step).

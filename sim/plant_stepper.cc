@@ -54,7 +54,6 @@ void PlantStepper::Initialize(const State& s, double step_hint_s) {
   known_udot_.resize(nu_);
   residual_.resize(nu_);
   residual0_.assign(nu_, 0.0);
-  t_ = s_.getTime();
   h_ = step_hint_s;
   f0_valid_ = false;
 }
@@ -144,15 +143,16 @@ void PlantStepper::StepTo(double t_end_s) {
   // stale, else only the hand's accelerations (a new command enters there).
   const double* ys = s_.getY().getContiguousScalarData();
   std::copy(ys, ys + ny_, y0_.begin());
-  if (!f0_valid_ || s_.getSystemStage() < Stage::Dynamics || s_.getTime() != t_) {
-    t_ = s_.getTime();
-    Evaluate(t_, y0_.data(), f0_.data());
+  // (Setting the time, q, u or z, or a force input, invalidates Stage::Dynamics.)
+  double t = s_.getTime();
+  if (!f0_valid_ || s_.getSystemStage() < Stage::Dynamics) {
+    Evaluate(t, y0_.data(), f0_.data());
     SaveResidual();
     f0_valid_ = true;
   } else {
     hand_->Project(s_, residual0_.data(), -1.0, f0_.data() + nq_, nullptr);
   }
-  while (t_ < t_end_s) {
+  while (t < t_end_s) {
     // Scales frozen for the step: the weight, or 1/|value| when that is smaller.
     const Vector& wu = s_.getUWeights();
     const Vector& wz = s_.getZWeights();
@@ -166,17 +166,17 @@ void PlantStepper::StepTo(double t_end_s) {
     }
     bool accepted = false;
     while (!accepted) {
-      const double remaining = t_end_s - t_;
+      const double remaining = t_end_s - t;
       const bool last = 1.05 * h_ >= remaining;
       const double h = last ? remaining : h_;
       if (!(h > 1e-12)) {
         throw std::runtime_error(
-            "PlantStepper: the step size fell below 1e-12 s at t = " + std::to_string(t_) + " s");
+            "PlantStepper: the step size fell below 1e-12 s at t = " + std::to_string(t) + " s");
       }
       for (int i = 0; i < ny_; ++i) y_[i] = y0_[i] + 0.5 * h * f0_[i];
-      Evaluate(t_ + 0.5 * h, y_.data(), f1_.data());
+      Evaluate(t + 0.5 * h, y_.data(), f1_.data());
       for (int i = 0; i < ny_; ++i) y_[i] = y0_[i] + h * (2.0 * f1_[i] - f0_[i]);
-      const double t1 = last ? t_end_s : t_ + h;
+      const double t1 = last ? t_end_s : t + h;
       Evaluate(t1, y_.data(), f2_.data());
       // Third-order result; the embedded second-order one is the midpoint rule y0 + h f1.
       for (int i = 0; i < ny_; ++i) {
@@ -206,7 +206,7 @@ void PlantStepper::StepTo(double t_end_s) {
       // The state after prescription (the arm's q and u exactly on its trajectory).
       ys = s_.getY().getContiguousScalarData();
       std::copy(ys, ys + ny_, y0_.begin());
-      t_ = t1;
+      t = t1;
       ++steps_;
       accepted = true;
       const bool limited = last && remaining < h_;
