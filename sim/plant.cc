@@ -643,17 +643,9 @@ Eigen::VectorXd Plant::CalcStateDerivative(Derivative how) const {
     for (int i = 0; i < yd.size(); ++i) ydot[i] = yd[i];
     return ydot;
   }
-  if (!m.drives->guts().hand_locked()) {
-    internal::Bad(
-        "Plant::CalcStateDerivative: the inverse-dynamics derivative needs the locked "
-        "hand (PlantConfig::prescribe_hand_accelerations with coupling projected or "
-        "elastic_wire)");
-  }
-  internal::PlantStepper stepper(m.system, m.matter, m.drives->guts(), m.arm,
-                                 m.bodies[0].getMobilizedBodyIndex(),
-                                 m.object_body.getMobilizedBodyIndex(), m.cfg.integrator_accuracy);
-  stepper.Initialize(s, m.cfg.control_period_s);
-  stepper.CalcDerivatives(s, ydot.data());
+  const std::unique_ptr<internal::PlantStepper> stepper = m.MakeStepper();
+  stepper->Initialize(s, m.cfg.control_period_s);
+  stepper->CalcDerivatives(s, ydot.data());
   return ydot;
 }
 

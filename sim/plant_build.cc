@@ -80,6 +80,17 @@ void Plant::Impl::InitializeIntegrator(const State& s) {
   }
 }
 
+std::unique_ptr<internal::PlantStepper> Plant::Impl::MakeStepper() const {
+  if (!drives->guts().hand_locked()) {
+    Bad("PlantConfig.integrator kPlantRungeKutta3 (and its inverse-dynamics derivative) needs "
+        "the locked hand: prescribe_hand_accelerations with coupling projected or "
+        "elastic_wire");
+  }
+  return std::make_unique<internal::PlantStepper>(
+      system, matter, drives->guts(), arm, bodies[0].getMobilizedBodyIndex(),
+      object_body.getMobilizedBodyIndex(), cfg.integrator_accuracy);
+}
+
 Plant::Impl::Impl(const model::Hand& h, const model::Object& o, const PlantConfig& c,
                   const PlantInitialState& init, int pool)
     : hand(h), object(o), cfg(c), arm(init.X_WH.translation()), rng(c.noise_seed) {
@@ -432,15 +443,9 @@ void Plant::Impl::Build(const PlantInitialState& init) {
            : lock_hand    ? IntegratorKind::kPlantRungeKutta3
                           : IntegratorKind::kRungeKutta3;
   }
-  if (kind == IntegratorKind::kPlantRungeKutta3 && !lock_hand) {
-    Bad("PlantConfig.integrator: plant_runge_kutta_3 needs the locked hand "
-        "(prescribe_hand_accelerations with coupling projected or elastic_wire)");
-  }
   switch (kind) {
     case IntegratorKind::kPlantRungeKutta3:
-      stepper = std::make_unique<internal::PlantStepper>(
-          system, matter, drives->guts(), arm, bodies[0].getMobilizedBodyIndex(),
-          object_body.getMobilizedBodyIndex(), cfg.integrator_accuracy);
+      stepper = MakeStepper();
       break;
     case IntegratorKind::kRungeKuttaMerson:
       integ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);

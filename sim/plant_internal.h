@@ -512,6 +512,8 @@ struct Plant::Impl {
   }
   // The integrator in use (stepper, or Simbody's integ): start from s, its counters.
   void InitializeIntegrator(const State& s);
+  // A PlantStepper on this system. @throws std::invalid_argument without the locked hand.
+  std::unique_ptr<internal::PlantStepper> MakeStepper() const;
   long IntegratorSteps() const { return stepper ? stepper->steps() : integ->getNumStepsTaken(); }
   long IntegratorEvaluations() const {
     return stepper ? stepper->evaluations() : integ->getNumRealizations();

@@ -201,7 +201,7 @@ TEST(PlantStepperTest, NeedsTheLockedHand) {
     Plant plant(s.hand, s.object, cfg, init);
     FAIL() << "built a plant with the own integrator on a free hand";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("plant_runge_kutta_3 needs the locked hand"),
+    EXPECT_NE(std::string(e.what()).find("kPlantRungeKutta3 (and its inverse-dynamics derivative) needs the locked hand"),
               std::string::npos)
         << e.what();
   }
