@@ -132,6 +132,12 @@ TEST(RunnerTest, RejectsBadJobsAndWrongRecords) {
   EXPECT_EQ(store.CountTrials(id), 0);
 }
 
+// Creates the sweep `info` in a new store `file`; returns its id.
+std::int64_t CreateSweepIn(const std::filesystem::path& file, const SweepInfo& info) {
+  ResultsStore store(file);
+  return store.CreateSweep(info);
+}
+
 // Runs sweep(store) in a child process on the store `file`, polls that store every `poll` until
 // it holds `min_rows` trials of sweep `id` (60 s at most), calling watch(rows) at each poll,
 // then kills the child with SIGKILL and checks that it died of it.
@@ -185,11 +191,7 @@ TEST(RunnerTest, ResumeAfterSigkillLosesAndDuplicatesNothing) {
   const auto file = dir.path() / "s.sqlite";
   const SweepInfo info = Sweep(8);  // 25 cells × 8 trials × 2 controllers = 400 trials
   const std::vector<TrialSpec> specs = EnumerateTrials(info.plan_sha256, info.grid);
-  std::int64_t id = 0;
-  {
-    ResultsStore store(file);
-    id = store.CreateSweep(info);
-  }
+  const std::int64_t id = CreateSweepIn(file, info);
   auto slow = [](const TrialSpec& s) {
     std::this_thread::sleep_for(std::chrono::milliseconds(3));
     return test::FakeTrial(s);
@@ -435,11 +437,7 @@ TEST(RunnerPairTest, SigkillMidPairSweepNeverLeavesHalfAPair) {
   const auto file = dir.path() / "s.sqlite";
   const SweepInfo info = Sweep(8);  // 200 keys, 400 trials
   const std::vector<TrialSpec> specs = EnumerateTrials(info.plan_sha256, info.grid);
-  std::int64_t id = 0;
-  {
-    ResultsStore store(file);
-    id = store.CreateSweep(info);
-  }
+  const std::int64_t id = CreateSweepIn(file, info);
   auto slow = [](const TrialSpec& s) {
     std::this_thread::sleep_for(std::chrono::milliseconds(6));
     return test::FakePair(s);

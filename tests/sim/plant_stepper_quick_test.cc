@@ -6,8 +6,10 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <string>
 
 #include "sim/plant.h"
+#include "tests/sim/derivative_check.h"
 #include "tests/sim/plan_scene.h"
 
 namespace vsg::sim {
@@ -38,14 +40,7 @@ TEST(PlantStepperQuickTest, DerivativeEqualsSimbodysOnAShortDescent) {
     }
     if (i == 150) plant.ClearExternalForces();
     ASSERT_EQ(plant.Step(), StepStatus::kOk) << "tick " << i;
-    if (i % 25 != 0) continue;
-    const Eigen::VectorXd fd =
-        plant.CalcStateDerivative(Plant::Derivative::kSimbodyForwardDynamics);
-    const Eigen::VectorXd id = plant.CalcStateDerivative(Plant::Derivative::kInverseDynamics);
-    ASSERT_EQ(fd.size(), id.size());
-    for (Eigen::Index j = 0; j < fd.size(); ++j) {
-      ASSERT_NEAR(id[j], fd[j], 1e-10 * (1.0 + std::abs(fd[j]))) << "tick " << i << ", y " << j;
-    }
+    if (i % 25 == 0) (void)testing::CompareStateDerivatives(plant, "tick " + std::to_string(i));
   }
   // The palm is where the 0.3 s minimum-jerk move puts it (its prescribed q, not integrated),
   // and the run took one step per tick at least.

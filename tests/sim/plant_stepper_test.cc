@@ -20,6 +20,7 @@
 #include "executor/executor.h"
 #include "sim/plant.h"
 #include "sim/sim_hand.h"
+#include "tests/sim/derivative_check.h"
 #include "tests/sim/plan_scene.h"
 
 namespace vsg::sim {
@@ -78,16 +79,7 @@ void ExpectDerivativesAgree(const Scene& s) {
     }
     if (i == 1500) plant.ClearExternalForces();
     if (i % 20 != 0) return;
-    const Eigen::VectorXd fd =
-        plant.CalcStateDerivative(Plant::Derivative::kSimbodyForwardDynamics);
-    const Eigen::VectorXd id = plant.CalcStateDerivative(Plant::Derivative::kInverseDynamics);
-    ASSERT_EQ(fd.size(), id.size());
-    for (Eigen::Index j = 0; j < fd.size(); ++j) {
-      // Round-off of two O(n) recursions (articulated-body forward dynamics against
-      // Newton–Euler inverse dynamics and a 6×6 solve) over 22 bodies.
-      ASSERT_NEAR(id[j], fd[j], 1e-10 * (1.0 + std::abs(fd[j]))) << "tick " << i << ", y " << j;
-      worst = std::max(worst, std::abs(id[j] - fd[j]) / (1.0 + std::abs(fd[j])));
-    }
+    worst = std::max(worst, testing::CompareStateDerivatives(plant, "tick " + std::to_string(i)));
     ++compared;
     if (FingerForce(plant) > 0.2) ++touching;
     if (plant.v_WO().norm() > 1e-3) ++object_moving;
@@ -201,7 +193,8 @@ TEST(PlantStepperTest, NeedsTheLockedHand) {
     Plant plant(s.hand, s.object, cfg, init);
     FAIL() << "built a plant with the own integrator on a free hand";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("kPlantRungeKutta3 (and its inverse-dynamics derivative) needs the locked hand"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "kPlantRungeKutta3 (and its inverse-dynamics derivative) needs the locked hand"),
               std::string::npos)
         << e.what();
   }
