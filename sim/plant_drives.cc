@@ -303,7 +303,6 @@ void HandGuts::AssembleMassBlocks(const State& s) const {
 
 void HandGuts::ProjectAccelerations(const State& s) const {
   if (blocks_.empty()) return;
-  if (!indexed_) IndexState(s);
   // Right-hand sides Gᵀ M q̈₀ (Simbody's accelerations carry every force but the drives), or
   // Gᵀ τ_p for a locked hand (the same, see above).
   const double* tau_p = nullptr;
