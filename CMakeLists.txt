@@ -25,9 +25,13 @@ option(VSG_BUILD_BENCH "Build vsgrasp_bench (Google Benchmark)" ON)
 set(VSG_YCB_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/datasets/ycb" CACHE PATH
     "Folder of the YCB meshes used by tests (tests skip when it is absent)")
 
+# ccache serves every checkout of the project, wherever it lies: paths under the source tree are
+# rewritten relative to the build folder (base_dir) and the working folder is left out of the
+# hash (hash_dir), so a fresh clone in another folder hits what the working tree compiled.
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CMAKE_COMMAND}" -E env "CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}"
+      CCACHE_NOHASHDIR=1 "${CCACHE_PROGRAM}")
 endif()
 
 add_library(vsg_warnings INTERFACE)
