@@ -27,7 +27,7 @@ set(VSG_BUILTIN_PLANS dlr-hit-ii/glue-stick/2-finger-top dlr-hit-ii/glue-stick/3
 vsg_embed_texts(plans_cc BuiltinPlanJsons "${CMAKE_CURRENT_SOURCE_DIR}/plans" .json ${VSG_BUILTIN_PLANS})
 
 vsg_add_module(datasets
-  SOURCES catalogue.cc mesh_io.cc primitives.cc "${embed_cc}" plans.cc "${plans_cc}"
-  HEADERS catalogue.h mesh_io.h primitives.h plans.h
+  SOURCES catalogue.cc mesh_clean.cc mesh_io.cc primitives.cc "${embed_cc}" plans.cc "${plans_cc}"
+  HEADERS catalogue.h mesh_clean.h mesh_io.h primitives.h plans.h
   PUBLIC_DEPS vsgrasp::model
   PRIVATE_DEPS CGAL::CGAL)

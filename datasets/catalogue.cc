@@ -1,10 +1,13 @@
 #include "datasets/catalogue.h"
 
+#include "datasets/mesh_clean.h"
+
 #include <fstream>
 #include <iterator>
 #include <sstream>
 #include <stdexcept>
 
+#include "datasets/mesh_clean.h"
 #include "datasets/mesh_io.h"
 #include "datasets/primitives.h"
 #include "model/sha256.h"
@@ -168,6 +171,11 @@ LoadedObject LoadObject(std::string_view name_or_path, const ObjectOptions& opti
   model::Object object =
       model::MakeObject(inspection.name, inspection.mesh, options.mass_kg.value_or(0.0),
                         options.density_kg_per_m3, options.friction.value_or(0.5));
+  // Zero-area triangles (scans have a few) have no normal: removed for contact and planning,
+  // the mass properties kept from the validated mesh.
+  CleanedMesh cleaned = RemoveDegenerateTriangles(object.mesh);
+  object.mesh = std::move(cleaned.mesh);
+  for (std::string& c : cleaned.changes) inspection.repairs.push_back(std::move(c));
   return {std::move(object), inspection.name, inspection.sha256, inspection.report,
           inspection.repairs};
 }

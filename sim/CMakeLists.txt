@@ -16,7 +16,7 @@ target_include_directories(vsg_sim_simbody SYSTEM PRIVATE ${Simbody_INCLUDE_DIR}
 target_link_libraries(vsg_sim_simbody PRIVATE Eigen3::Eigen vsg_warnings)
 
 set(vsg_sim_public_deps vsgrasp::model)
-set(vsg_sim_sources arm_motion.cc mesh_refine.cc)
+set(vsg_sim_sources arm_motion.cc mesh_proximity.cc mesh_refine.cc)
 set(vsg_sim_headers arm_motion.h plant.h)
 if(TARGET vsg_executor)
   list(APPEND vsg_sim_public_deps vsgrasp::executor)

@@ -2,7 +2,9 @@
 #include "sim/contact_model.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 
 #include "sim/contact_trackers.h"
 
@@ -57,6 +59,8 @@ bool PairGeometry(const ContactPair& c, const Vec3& p1_G, const SimTK::Transform
       *radius = f.radius;
       return true;
     }
+    case PairShape::kMesh:  // several touches: MeshTouches
+      return false;
   }
   return false;
 }
@@ -134,13 +138,55 @@ double PairGap(const SimTK::Transform* X_GB, const ContactPair& c) {
               : SphereVsRoundedBox(p_P, c.r1, c.half_lengths, c.edge_radius);
       return -f.depth;
     }
+    case PairShape::kMesh: {
+      const Vec3 p_P = ~X_G2 * p1_G;
+      const double outside = p_P.norm() - c.r1 - c.bound;
+      if (outside > 0.0) return outside;
+      MeshProximity::Nearest q;
+      const Eigen::Vector3d p(p_P[0], p_P[1], p_P[2]);
+      if (!c.mesh->FindNearest(p, std::numeric_limits<double>::infinity(), &q)) return 0.0;
+      return (q.inside ? -q.distance_m : q.distance_m) - c.r1;
+    }
   }
   return 0.0;
 }
 
 namespace {
 
-// One pair (see EvalContacts).
+// The touching points of one pair: one for the analytic shapes, up to
+// MeshProximity::kMaxContacts for a mesh (one per wall of a concave corner).
+struct Touch {
+  Vec3 n_G{0};  // unit, primitive → sphere
+  double depth{0.0}, radius{0.0};
+};
+
+// kMesh: the sphere's contacts with the mesh (see contact_model.h); false when apart. The last
+// query's distance bounds the next from below (the distance is 1-Lipschitz), which spares the
+// query while the sphere is farther than its radius.
+int MeshTouches(const ContactPair& c, const Vec3& p1_G, const SimTK::Transform& X_G2,
+                Touch* touches) {
+  const Vec3 p_P = ~X_G2 * p1_G;
+  const double reach = c.r1 + c.bound;
+  if (p_P.normSqr() >= reach * reach) return 0;
+  if (c.mesh_last_m >= 0.0 && c.mesh_last_m - (p_P - c.mesh_last_P).norm() >= c.r1) return 0;
+  std::array<MeshProximity::Contact, MeshProximity::kMaxContacts> mc;
+  double nearest = 0.0;
+  const int n = c.mesh->FindContacts(Eigen::Vector3d(p_P[0], p_P[1], p_P[2]), c.r1, mc.data(),
+                                     &nearest);
+  c.mesh_last_P = p_P;
+  c.mesh_last_m = n > 0 ? 0.0 : nearest;
+  for (int i = 0; i < n; ++i) {
+    touches[i].n_G = X_G2.R() * Vec3(mc[i].normal[0], mc[i].normal[1], mc[i].normal[2]);
+    touches[i].depth = mc[i].depth_m;
+    touches[i].radius = c.r1;
+  }
+  return n;
+}
+
+// One pair (see EvalContacts). Each touching point gets its Hertz–Hunt–Crossley normal force
+// at the middle of its overlap; the pair's friction is one bristle on the plane normal to the
+// resultant of the normal forces, at their centre, with the touches' tangential stiffnesses in
+// parallel and the cone μ Σ f_n (with one touch: the single-point law of the file comment).
 void EvalPair(const SimTK::Transform* X_GB, const SpatialVec* V_GB, const ContactPair& c,
               const FrictionParams& fp, double inv_tau, const double* z, SpatialVec* F_G,
               PairResult& out, ContactCache& cache) {
@@ -148,39 +194,77 @@ void EvalPair(const SimTK::Transform* X_GB, const SpatialVec* V_GB, const Contac
   const SimTK::Transform& X_G1 = X_GB[c.body1];
   const SimTK::Transform& X_G2 = X_GB[c.body2];
   const Vec3 p1_G = X_G1 * c.p1_B;
-  Vec3 n(0);
-  double d = 0.0, R = 0.0;
-  const bool touching = PairGeometry(c, p1_G, X_G2, &n, &d, &R);
-  if (!touching) {
+  std::array<Touch, MeshProximity::kMaxContacts> touch;
+  int nt = 0;
+  if (c.shape == PairShape::kMesh) {
+    nt = MeshTouches(c, p1_G, X_G2, touch.data());
+  } else if (PairGeometry(c, p1_G, X_G2, &touch[0].n_G, &touch[0].depth, &touch[0].radius)) {
+    nt = 1;
+  }
+  if (nt == 0) {
     if (c.z_offset >= 0) {
       for (int k = 0; k < 3; ++k) cache.zdot[c.z_offset + k] = -z[c.z_offset + k] * inv_tau;
     }
     return;
   }
-  // Contact point half-way into the overlap; velocities of both bodies' stations there.
-  const Vec3 p_G = p1_G - (c.r1 - 0.5 * d) * n;
   const SpatialVec& V1 = V_GB[c.body1];
   const SpatialVec& V2 = V_GB[c.body2];
+  Vec3 F_normal(0), p_sum(0), n_sum(0);
+  double fn_sum = 0.0, potential = 0.0, sqrt_a2_sum = 0.0;
+  for (int i = 0; i < nt; ++i) {
+    const Vec3& n = touch[i].n_G;
+    const double d = touch[i].depth;
+    // Contact point half-way into the overlap; velocities of both bodies' stations there.
+    const Vec3 p_G = p1_G - (c.r1 - 0.5 * d) * n;
+    const Vec3 r1 = p_G - X_G1.p(), r2 = p_G - X_G2.p();
+    const Vec3 v_rel = (V1[1] + V1[0] % r1) - (V2[1] + V2[0] % r2);  // sphere w.r.t. primitive
+    const double d_dot = -(~v_rel * n);
+    const double a2 = touch[i].radius * d;  // contact radius squared
+    const double fH = (4.0 / 3.0) * c.modulus_Pa * d * std::sqrt(a2);
+    const double fn = std::max(0.0, fH * (1.0 + 1.5 * c.dissipation_s_per_m * d_dot));
+    const Vec3 F = fn * n;
+    if (nt > 1) {  // one touch: applied with the friction below, in one sum as before
+      F_G[c.body1] += SpatialVec(r1 % F, F);
+      F_G[c.body2] -= SpatialVec(r2 % F, F);
+    }
+    F_normal += F;
+    fn_sum += fn;
+    potential += 0.4 * fH * d;
+    sqrt_a2_sum += std::sqrt(a2);
+    if (nt == 1) {
+      p_sum = p_G;
+      n_sum = n;
+    } else {
+      p_sum += fn * p_G;
+      n_sum += F;
+    }
+  }
+  // The friction point and plane.
+  Vec3 p_G = p_sum, n = n_sum;
+  if (nt > 1) {
+    p_G = fn_sum > 0.0 ? p_sum / fn_sum : p1_G - (c.r1 - 0.5 * touch[0].depth) * touch[0].n_G;
+    const double len = n_sum.norm();
+    n = len > 0.0 ? n_sum / len : touch[0].n_G;
+  }
   const Vec3 r1 = p_G - X_G1.p(), r2 = p_G - X_G2.p();
-  const Vec3 v_rel = (V1[1] + V1[0] % r1) - (V2[1] + V2[0] % r2);  // sphere w.r.t. primitive
-  const double d_dot = -(~v_rel * n);
-  const double a2 = R * d;  // contact radius squared
-  const double fH = (4.0 / 3.0) * c.modulus_Pa * d * std::sqrt(a2);
-  const double fn = std::max(0.0, fH * (1.0 + 1.5 * c.dissipation_s_per_m * d_dot));
-  Vec3 F = fn * n;
+  Vec3 F_t(0);
   const bool has_z = c.z_offset >= 0;
   if (c.mu > 0.0 && !has_z) ++cache.misses;  // touching without states: friction with z = 0
   if (c.mu > 0.0) {
+    const Vec3 v_rel = (V1[1] + V1[0] % r1) - (V2[1] + V2[0] % r2);
     const Vec3 zv = has_z ? Vec3(z[c.z_offset], z[c.z_offset + 1], z[c.z_offset + 2]) : Vec3(0);
     const double zn = ~zv * n;
     const Vec3 z_t = zv - zn * n;
     const Vec3 v_t = v_rel - (~v_rel * n) * n;
-    const double k_t = fp.stiffness_ratio * 2.0 * c.modulus_Pa * std::sqrt(a2);
+    const double k_t = fp.stiffness_ratio * 2.0 * c.modulus_Pa * sqrt_a2_sum;
     const Vec3 trial = -k_t * z_t - (k_t * fp.damping_time_s) * v_t;
-    const double limit = c.mu * fn;
+    const double limit = c.mu * fn_sum;
     const double trial_norm = trial.norm();
-    const Vec3 f_t = trial_norm > limit && trial_norm > 0.0 ? (limit / trial_norm) * trial : trial;
-    F += f_t;
+    F_t = trial_norm > limit && trial_norm > 0.0 ? (limit / trial_norm) * trial : trial;
+    if (nt > 1) {
+      F_G[c.body1] += SpatialVec(r1 % F_t, F_t);
+      F_G[c.body2] -= SpatialVec(r2 % F_t, F_t);
+    }
     // Bristle rate: follow the slip, flow back onto the cone when stretched beyond it, and
     // drop any normal component.
     Vec3 zd = v_t - (zn * inv_tau) * n;
@@ -191,14 +275,17 @@ void EvalPair(const SimTK::Transform* X_GB, const SpatialVec* V_GB, const Contac
       for (int k = 0; k < 3; ++k) cache.zdot[c.z_offset + k] = zd[k];
     }
   }
+  const Vec3 F = F_normal + F_t;
+  if (nt == 1) {
+    F_G[c.body1] += SpatialVec(r1 % F, F);
+    F_G[c.body2] -= SpatialVec(r2 % F, F);
+  }
   out.active = true;
   out.p_G = p_G;
   out.n_G = n;
   out.F1_G = F;
-  out.normal_N = fn;
-  out.potential_J = 0.4 * fH * d;
-  F_G[c.body1] += SpatialVec(r1 % F, F);
-  F_G[c.body2] -= SpatialVec(r2 % F, F);
+  out.normal_N = fn_sum;
+  out.potential_J = potential;
 }
 
 }  // namespace

@@ -32,13 +32,24 @@
 
 #include <vector>
 
+#include "sim/mesh_proximity.h"
+
 namespace vsg::sim::internal {
 
 /// Effective modulus of two Hertz materials, combined as Simbody's HertzCircular does.
 double CombinedModulus(double E1_Pa, double E2_Pa);
 
 /// Shape of the second member of a pair (the first is always a sphere).
-enum class PairShape { kSphere, kRoundedCylinder, kRoundedBox, kTablePlane };
+/// kMesh: the object's closed triangle mesh (MeshProximity::FindContacts). The sphere touches
+/// the mesh at each local minimum of its centre's distance within r1 (one on a flat or convex
+/// part, one per wall in a concave corner: a single nearest point would jump between the walls
+/// and the force with it): depth = r1 − distance (r1 + distance when the centre is inside), the
+/// normal along the centre's offset from that point (continuous in the sphere's position, also
+/// across edges and vertices), and the Hertz radius r1, the sphere against a locally flat face
+/// (the mesh carries no curvature; on a convex part the real patch is smaller and stiffer).
+/// The touches' normal forces act at their own points; the pair keeps one bristle (below) on
+/// the plane normal to their resultant, with the cone μ Σ f_n.
+enum class PairShape { kSphere, kRoundedCylinder, kRoundedBox, kTablePlane, kMesh };
 
 /// One candidate pair. Body 1 carries the sphere (centre p1_B, radius r1), body 2 the primitive
 /// (its frame = body frame; for kTablePlane body 2 is Ground and the plane is z = height).
@@ -61,6 +72,13 @@ struct ContactPair {
   /// allocated states (PlantConfig::lazy_bristle_states), while it holds no slot of the pool.
   int z_offset{-1};
   int tag{0};                ///< caller's bookkeeping (who touches whom)
+  const MeshProximity* mesh{nullptr};  ///< kMesh: the object's mesh (outlives the pair)
+  /// kMesh: the last exact query, a bound for the next one. The distance to a surface is
+  /// 1-Lipschitz, so at a point p the distance is at least mesh_last_m − |p − mesh_last_P|: when
+  /// that exceeds r1 the pair is apart without a query. A pure cache (the result never depends
+  /// on it); mutable because the contact element's evaluation is const.
+  mutable SimTK::Vec3 mesh_last_P{0.0};
+  mutable double mesh_last_m{-1.0};
 };
 
 /// Friction parameters shared by all pairs.

@@ -86,6 +86,10 @@ void ContactConfig::Validate() const {
     Bad("contact.cylinder_rim_points must be >= 3 (got " + std::to_string(cylinder_rim_points) +
         ")");
   }
+  if (mesh_support_directions < 4) {
+    Bad("contact.mesh_support_directions must be >= 4 (got " +
+        std::to_string(mesh_support_directions) + ")");
+  }
   RequirePositive(mesh_cell_m, "contact.mesh_cell_m");
   RequirePositive(mesh_thickness_m, "contact.mesh_thickness_m");
 }
@@ -359,10 +363,14 @@ bool Plant::Impl::UpdateBristleSlots(const State& s, bool release) {
 
 void Plant::Impl::AdoptRunState(const Impl& old, bool pool_grown) {
   arm = old.arm;
-  // Slots: the old mapping, the new slots free.
-  std::vector<internal::ContactPair>& ps = contact_force->upd_pairs();
-  const std::vector<internal::ContactPair>& old_ps = old.contact_force->pairs();
-  for (std::size_t i = 0; i < ps.size(); ++i) ps[i].z_offset = old_ps[i].z_offset;
+  // Slots: the old mapping, the new slots free (the plant's contact element only: Simbody's
+  // contact keeps no slots).
+  if (contact_force != nullptr && old.contact_force != nullptr) {
+    std::vector<internal::ContactPair>& ps = contact_force->upd_pairs();
+    const std::vector<internal::ContactPair>& old_ps = old.contact_force->pairs();
+    if (ps.size() != old_ps.size()) Bad("internal: a fork built a different set of pairs");
+    for (std::size_t i = 0; i < ps.size(); ++i) ps[i].z_offset = old_ps[i].z_offset;
+  }
   free_slots = old.free_slots;
   for (int k = pool_pairs - 1; k >= old.pool_pairs; --k) free_slots.insert(free_slots.begin(), k);
   // Simbody state: time, q, u, z, the torque command and the external forces.
@@ -402,7 +410,8 @@ void Plant::Impl::AdoptRunState(const Impl& old, bool pool_grown) {
   base_realizations = old.base_realizations + old.IntegratorEvaluations();
   base_error_test_failures = old.base_error_test_failures + old.IntegratorErrorTestFailures();
   base_convergence_failures = old.base_convergence_failures + old.IntegratorConvergenceFailures();
-  base_misses = old.base_misses + old.contact_force->misses();
+  base_misses =
+      old.base_misses + (old.contact_force != nullptr ? old.contact_force->misses() : 0);
 }
 
 Plant::Plant(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}

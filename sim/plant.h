@@ -174,6 +174,11 @@ struct ContactConfig {
   double friction{0.0};
   double edge_radius_m{1.0e-3};       ///< rounding of primitive edges and corners
   int cylinder_rim_points{16};        ///< table-contact spheres per cylinder end (≥ 3)
+  /// Mesh objects: the table-contact spheres sit at the hull vertices extreme in this many
+  /// evenly spread directions (repeats merged; ≥ 4). 128 gives a flat-bottomed can about as
+  /// many points on its rim as half the directions (the lower hemisphere's), the order of the
+  /// cylinder's 16 per end times two, and costs one plane test each per evaluation.
+  int mesh_support_directions{128};
   bool link_contacts{true};           ///< finger link and palm shapes touch the object/table
   bool fingertip_table_contact{true}; ///< fingertip spheres touch the table
   /// Finger link and palm spheres touch the table too.

@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "sim/contact_trackers.h"
+#include "sim/mesh_proximity.h"
 #include "sim/mesh_refine.h"
 #include "sim/plant_internal.h"
 
@@ -292,9 +293,11 @@ void Plant::Impl::Build(const PlantInitialState& init) {
   pending_roles.assign(num_bodies + 1, {});
   {
     const std::optional<model::Primitive>& prim = object.primitive;
+    (void)prim;
+    // Any object: analytic shapes for the primitives, the triangle mesh (MeshProximity) for
+    // the rest and for capsules.
     plant_contact = cfg.contact.engine == ContactEngine::kPlant &&
-                    cfg.contact.object_model == ObjectContactModel::kAuto && prim &&
-                    prim->kind != model::Primitive::Kind::kCapsule;
+                    cfg.contact.object_model == ObjectContactModel::kAuto;
   }
   AddObjectAndTable();
   if (plant_contact) {
@@ -626,7 +629,10 @@ void Plant::Impl::AddObjectAndTable() {
 }
 
 void Plant::Impl::AddPlantContactPairs() {
-  const model::Primitive& prim = *object.primitive;
+  const bool analytic =
+      object.primitive && object.primitive->kind != model::Primitive::Kind::kCapsule;
+  const model::Primitive prim = analytic ? *object.primitive : model::Primitive{};
+  if (!analytic) mesh_proximity = internal::SharedMeshProximity(object.mesh);
   const double rho = cfg.contact.edge_radius_m;
   const double E_hand_object =
       internal::CombinedModulus(cfg.contact.hand_modulus_Pa, cfg.contact.object_modulus_Pa);
@@ -653,7 +659,12 @@ void Plant::Impl::AddPlantContactPairs() {
   internal::ContactPair object_pair;
   object_pair.body2 = obx;
   object_pair.modulus_Pa = E_hand_object;
-  switch (prim.kind) {
+  switch (analytic ? prim.kind : model::Primitive::Kind::kCapsule) {
+    case model::Primitive::Kind::kCapsule:  // the mesh
+      object_pair.shape = internal::PairShape::kMesh;
+      object_pair.mesh = mesh_proximity.get();
+      object_pair.bound = mesh_proximity->bound_radius_m();
+      break;
     case model::Primitive::Kind::kCylinder: {
       const double R = prim.radius_m, h = 0.5 * prim.height_m;
       if (!(R > 2.0 * rho) || !(h > 2.0 * rho)) {
@@ -761,7 +772,17 @@ void Plant::Impl::AddPlantContactPairs() {
     t.modulus_Pa = E;
     add(t, SurfaceKind::kObjectSupport, -1, SurfaceKind::kTable, true);
   };
-  if (prim.kind == model::Primitive::Kind::kCylinder) {
+  if (!analytic) {
+    // A mesh stands on the vertices of its convex hull: the extreme vertex in each of
+    // mesh_support_directions directions (each a hull vertex), a rounding sphere of the edge
+    // radius tangent inside it (centre moved in along the vertex's pseudo-normal), as the
+    // primitives stand on their rim and corner spheres.
+    for (int v : mesh_proximity->SupportVertices(cfg.contact.mesh_support_directions)) {
+      const Eigen::Vector3d c =
+          object.mesh.vertices[v] - rho * mesh_proximity->vertex_normal(v);
+      support(ToVec3(c), rho, E_support);
+    }
+  } else if (prim.kind == model::Primitive::Kind::kCylinder) {
     const double R = prim.radius_m, h = 0.5 * prim.height_m;
     const int k = cfg.contact.cylinder_rim_points;
     for (int end = -1; end <= 1; end += 2) {

@@ -554,6 +554,9 @@ struct Plant::Impl {
   std::unique_ptr<internal::PlantStepper> stepper;  // the plant's own (kPlantRungeKutta3)
   bool plant_contact{false};  // ContactEngine::kPlant in force for this object
   internal::ContactForceImpl* contact_force{nullptr};  // owned by the force subsystem
+  /// Mesh objects (and capsules) with the plant contact: the mesh's nearest-point structure,
+  /// shared by every plant of the same mesh.
+  std::shared_ptr<const internal::MeshProximity> mesh_proximity;
   std::vector<internal::ContactPair> pairs;
   // Who each pair's bodies are: (kind of body 1, finger of body 1, kind of body 2).
   struct PairRole {

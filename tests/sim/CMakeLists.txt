@@ -4,6 +4,8 @@ vsg_add_test(sim_plant_stepper_quick_test SOURCES plant_stepper_quick_test.cc
   LIBS vsgrasp::sim vsgrasp::datasets)
 vsg_add_test(sim_arm_motion_test SOURCES arm_motion_test.cc LIBS vsgrasp::sim)
 vsg_add_test(sim_mesh_refine_test SOURCES mesh_refine_test.cc LIBS vsgrasp::sim)
+vsg_add_test(sim_mesh_proximity_test SOURCES mesh_proximity_test.cc
+  LIBS vsgrasp::sim vsgrasp::datasets)
 if(TARGET vsg_executor)
   vsg_add_test(sim_hand_test SOURCES sim_hand_test.cc LIBS vsgrasp::sim)
   vsg_add_test(sim_trial_test SOURCES trial_test.cc LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
