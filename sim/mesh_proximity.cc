@@ -362,6 +362,15 @@ int MeshProximity::FindContacts(const Vector3d& p, double r, Contact* out,
   return nc;
 }
 
+Vector3d MeshProximity::InscribedCentre(int v, double rho) const {
+  const Vector3d& n = vertex_normal_[v];
+  double c = 1.0;
+  for (int j = vertex_first_[v]; j < vertex_first_[v + 1]; ++j) {
+    c = std::min(c, n.dot(face_normal_[vertex_faces_[j]]));
+  }
+  return mesh_.vertices[v] - (rho / std::max(c, 0.25)) * n;
+}
+
 std::vector<int> MeshProximity::SupportVertices(int directions) const {
   std::vector<char> used(mesh_.vertices.size(), 0);
   for (int t : faces_) {

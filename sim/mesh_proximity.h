@@ -76,6 +76,13 @@ class MeshProximity {
   const Eigen::Vector3d& face_normal(int t) const { return face_normal_[t]; }
   const model::TriangleMesh& mesh() const { return mesh_; }
 
+  /// The centre of a sphere of radius rho rounding vertex v from inside: moved in along the
+  /// vertex's pseudo-normal n until it is rho inside the plane of every face around v, i.e. by
+  /// rho / min_f (n · n_f) (a box corner: rho √3, to (e − rho) on each axis, as the analytic
+  /// box's corner spheres; a smooth vertex: rho). The divisor is at least 0.25 (a spike's
+  /// sphere sits at most 4 rho in).
+  Eigen::Vector3d InscribedCentre(int v, double rho) const;
+
   /// The mesh vertices that are extreme in `directions` evenly spread directions (a
   /// Fibonacci sphere): each one a vertex of the convex hull, without repeats.
   std::vector<int> SupportVertices(int directions) const;

@@ -774,13 +774,11 @@ void Plant::Impl::AddPlantContactPairs() {
   };
   if (!analytic) {
     // A mesh stands on the vertices of its convex hull: the extreme vertex in each of
-    // mesh_support_directions directions (each a hull vertex), a rounding sphere of the edge
-    // radius tangent inside it (centre moved in along the vertex's pseudo-normal), as the
-    // primitives stand on their rim and corner spheres.
+    // mesh_support_directions directions (each a hull vertex), rounded from inside by a sphere
+    // of the edge radius (MeshProximity::InscribedCentre), as the primitives stand on their rim
+    // and corner spheres.
     for (int v : mesh_proximity->SupportVertices(cfg.contact.mesh_support_directions)) {
-      const Eigen::Vector3d c =
-          object.mesh.vertices[v] - rho * mesh_proximity->vertex_normal(v);
-      support(ToVec3(c), rho, E_support);
+      support(ToVec3(mesh_proximity->InscribedCentre(v, rho)), rho, E_support);
     }
   } else if (prim.kind == model::Primitive::Kind::kCylinder) {
     const double R = prim.radius_m, h = 0.5 * prim.height_m;

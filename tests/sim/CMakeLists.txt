@@ -6,6 +6,8 @@ vsg_add_test(sim_arm_motion_test SOURCES arm_motion_test.cc LIBS vsgrasp::sim)
 vsg_add_test(sim_mesh_refine_test SOURCES mesh_refine_test.cc LIBS vsgrasp::sim)
 vsg_add_test(sim_mesh_proximity_test SOURCES mesh_proximity_test.cc
   LIBS vsgrasp::sim vsgrasp::datasets)
+vsg_add_test(sim_mesh_contact_test SOURCES mesh_contact_test.cc
+  LIBS vsgrasp::sim vsgrasp::datasets)
 if(TARGET vsg_executor)
   vsg_add_test(sim_hand_test SOURCES sim_hand_test.cc LIBS vsgrasp::sim)
   vsg_add_test(sim_trial_test SOURCES trial_test.cc LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
@@ -15,6 +17,9 @@ if(TARGET vsg_executor)
     LIBS vsgrasp::sim vsgrasp::planner vsgrasp::datasets LABELS slow)
   # Both controllers in one shared simulation, the plant fork, the early no-grasp settle.
   vsg_add_test(sim_trial_pair_test SOURCES trial_pair_test.cc
+    LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
+  # A grasp on a mesh object against the same on its analytic primitive.
+  vsg_add_test(sim_mesh_trial_test SOURCES mesh_trial_test.cc
     LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
   vsg_add_test(sim_five_finger_trial_test SOURCES five_finger_trial_test.cc
     LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)

@@ -183,11 +183,15 @@ TEST(MeshProximityTest, SupportVerticesOfABoxAreItsCorners) {
   }
   EXPECT_EQ(corners.size(), 8u);
   EXPECT_EQ(sv.size(), 8u);
-  // Corner pseudo-normals point out along the diagonal's octant.
+  // Corner pseudo-normals point out along the diagonal's octant, and the rounding sphere of a
+  // corner sits at (e − rho) on each axis, tangent to the three faces (the analytic box's).
+  const double rho = 1e-3;
   for (int v : sv) {
     const Vector3d n = mp.vertex_normal(v);
     EXPECT_NEAR(n.norm(), 1.0, 1e-12);
     for (int k = 0; k < 3; ++k) EXPECT_GT(n[k] * box.vertices[v][k], 0.0);
+    const Vector3d c = mp.InscribedCentre(v, rho);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::abs(c[k]), e[k] - rho, 1e-12);
   }
 }
 
