@@ -8,16 +8,20 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
+#include <chrono>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "datasets/catalogue.h"
 #include "planner/plan.h"
+#include "sim/mesh_proximity.h"
 #include "sim/trial.h"
 
 namespace {
@@ -98,5 +102,74 @@ const bool kYcbTrialsRegistered = [] {
   }
   return true;
 }();
+
+}  // namespace
+
+// BM_MeshContacts/<subdivisions>: MeshProximity::FindContacts of an 8 mm fingertip sphere
+// touching the YCB banana (16,384 triangles), and the same surface with every triangle split
+// into 4 (65,536) and 16 (262,144): the cost of a large scan's contact query, to decide whether
+// scans need simplifying for contact speed. Query points: 1,000 surface points, the sphere centre
+// 7.5 mm out along the normal (0.5 mm deep).
+namespace {
+
+vsg::model::TriangleMesh Split4(const vsg::model::TriangleMesh& m) {
+  vsg::model::TriangleMesh out;
+  out.vertices = m.vertices;
+  std::map<std::pair<int, int>, int> mid;
+  auto midpoint = [&](int a, int b) {
+    const auto key = std::minmax(a, b);
+    auto [it, fresh] = mid.try_emplace(key, static_cast<int>(out.vertices.size()));
+    if (fresh) out.vertices.push_back(0.5 * (m.vertices[a] + m.vertices[b]));
+    return it->second;
+  };
+  for (const auto& t : m.triangles) {
+    const int ab = midpoint(t[0], t[1]), bc = midpoint(t[1], t[2]), ca = midpoint(t[2], t[0]);
+    out.triangles.push_back({t[0], ab, ca});
+    out.triangles.push_back({ab, t[1], bc});
+    out.triangles.push_back({ca, bc, t[2]});
+    out.triangles.push_back({ab, bc, ca});
+  }
+  return out;
+}
+
+void BM_MeshContacts(benchmark::State& state) {
+  const char* dir = std::getenv("VSG_YCB_DIR");
+  const std::filesystem::path path =
+      dir != nullptr ? std::filesystem::path(dir) / "011_banana.ply" : std::filesystem::path();
+  if (dir == nullptr || !std::filesystem::exists(path)) {
+    state.SkipWithError("VSG_YCB_DIR without 011_banana.ply");
+    for (auto _ : state) {
+    }
+    return;
+  }
+  vsg::model::TriangleMesh mesh = vsg::datasets::LoadObject(path.string()).object.mesh;
+  for (int i = 0; i < state.range(0); ++i) mesh = Split4(mesh);
+  const auto t0 = std::chrono::steady_clock::now();
+  const vsg::sim::internal::MeshProximity mp(mesh);
+  const double build_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<Eigen::Vector3d> centres;
+  for (int i = 0; i < 1000; ++i) {
+    const auto& t = mesh.triangles[(static_cast<std::size_t>(i) * 7919) % mesh.triangles.size()];
+    const Eigen::Vector3d c =
+        (mesh.vertices[t[0]] + mesh.vertices[t[1]] + mesh.vertices[t[2]]) / 3.0;
+    const Eigen::Vector3d n = (mesh.vertices[t[1]] - mesh.vertices[t[0]])
+                                  .cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    centres.push_back(c + 0.0075 * n.normalized());
+  }
+  std::array<vsg::sim::internal::MeshProximity::Contact, 4> out;
+  double nearest = 0.0;
+  int touches = 0;
+  for (auto _ : state) {
+    for (const Eigen::Vector3d& p : centres)
+      touches += mp.FindContacts(p, 0.008, out.data(), &nearest);
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(centres.size()));
+  state.counters["triangles"] = static_cast<double>(mesh.triangles.size());
+  state.counters["build_ms"] = 1e3 * build_s;
+  state.counters["touches_per_query"] =
+      touches / static_cast<double>(state.iterations() * centres.size());
+}
+BENCHMARK(BM_MeshContacts)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

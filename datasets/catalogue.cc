@@ -176,6 +176,10 @@ LoadedObject LoadObject(std::string_view name_or_path, const ObjectOptions& opti
   CleanedMesh cleaned = RemoveDegenerateTriangles(object.mesh);
   object.mesh = std::move(cleaned.mesh);
   for (std::string& c : cleaned.changes) inspection.repairs.push_back(std::move(c));
+  // Scans finer than contact needs are simplified, the geometric error stated.
+  SimplifiedMesh simplified = SimplifyForContact(object.mesh);
+  object.mesh = std::move(simplified.mesh);
+  for (std::string& c : simplified.changes) inspection.repairs.push_back(std::move(c));
   return {std::move(object), inspection.name, inspection.sha256, inspection.report,
           inspection.repairs};
 }

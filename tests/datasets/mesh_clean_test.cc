@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <algorithm>
 #include <filesystem>
+#include <map>
 
 #include "datasets/catalogue.h"
 #include "datasets/mesh_io.h"
@@ -96,6 +98,68 @@ TEST(MeshCleanTest, YcbScansLoseTheirZeroAreaTrianglesAndKeepTheirMass) {
     ++checked;
   }
   EXPECT_GT(checked, 0);
+}
+
+}  // namespace
+}  // namespace vsg::datasets
+
+namespace vsg::datasets {
+namespace {
+
+// Every triangle split into four at its edge midpoints: the same surface, 4× the triangles.
+model::TriangleMesh Split4(const model::TriangleMesh& m) {
+  model::TriangleMesh out;
+  out.vertices = m.vertices;
+  std::map<std::pair<int, int>, int> mid;
+  auto midpoint = [&](int a, int b) {
+    auto [it, fresh] = mid.try_emplace(std::minmax(a, b), static_cast<int>(out.vertices.size()));
+    if (fresh) out.vertices.push_back(0.5 * (m.vertices[a] + m.vertices[b]));
+    return it->second;
+  };
+  for (const auto& t : m.triangles) {
+    const int ab = midpoint(t[0], t[1]), bc = midpoint(t[1], t[2]), ca = midpoint(t[2], t[0]);
+    out.triangles.push_back({t[0], ab, ca});
+    out.triangles.push_back({ab, t[1], bc});
+    out.triangles.push_back({ca, bc, t[2]});
+    out.triangles.push_back({ab, bc, ca});
+  }
+  return out;
+}
+
+TEST(MeshSimplifyTest, AMeshWithinTheBudgetIsUnchanged) {
+  const model::TriangleMesh s = MakeSphereMesh(0.04, 0.004);
+  ASSERT_LT(static_cast<int>(s.triangles.size()), kContactTriangleBudget);
+  const SimplifiedMesh r = SimplifyForContact(s);
+  EXPECT_FALSE(r.simplified);
+  EXPECT_EQ(r.mesh.triangles, s.triangles);
+  EXPECT_TRUE(r.changes.empty());
+}
+
+TEST(MeshSimplifyTest, AFineSphereIsSimplifiedWithItsErrorMeasured) {
+  // A sphere of 81,920 triangles: every vertex on the sphere, so the simplified surface's
+  // distance from the sphere bounds the error from above, and a chord's sagitta from below.
+  const double R = 0.04;
+  model::TriangleMesh s = MakeSphereMesh(R, 0.0012);
+  while (static_cast<int>(s.triangles.size()) <= kContactTriangleBudget) s = Split4(s);
+  for (Eigen::Vector3d& v : s.vertices) v *= R / v.norm();
+  const SimplifiedMesh r = SimplifyForContact(s);
+  ASSERT_TRUE(r.simplified) << (r.changes.empty() ? "" : r.changes[0]);
+  EXPECT_NEAR(r.triangles_after, kContactTriangleTarget, 0.05 * kContactTriangleTarget);
+  const model::MeshReport rep = model::ValidateMesh(r.mesh);
+  EXPECT_TRUE(rep.ok());
+  // The farthest simplified vertex from the sphere bounds the error of the vertices; a face's
+  // middle can lie further in (its sagitta) — the Hausdorff distance is at least the vertices'.
+  double worst_vertex = 0.0;
+  for (const Eigen::Vector3d& v : r.mesh.vertices) {
+    worst_vertex = std::max(worst_vertex, std::abs(v.norm() - R));
+  }
+  EXPECT_GE(r.hausdorff_m, 0.9 * worst_vertex);
+  EXPECT_LT(r.hausdorff_m, 2e-4);  // a 20k-triangle sphere of 40 mm: sagitta ~ 0.04 mm
+  const double v0 = model::CalcMassPropertiesFromDensity(s, 1.0).volume_m3;
+  const double v1 = model::CalcMassPropertiesFromDensity(r.mesh, 1.0).volume_m3;
+  EXPECT_NEAR(v1, v0, 2e-3 * v0);
+  ASSERT_EQ(r.changes.size(), 1u);
+  EXPECT_NE(r.changes[0].find("geometric error"), std::string::npos) << r.changes[0];
 }
 
 }  // namespace
