@@ -366,11 +366,16 @@ int RunInspect(const InspectOptions& options, Io io) {
     const datasets::MeshInspection inspection = datasets::InspectMeshFile(target, options.repair);
     valid = inspection.report.ok();
     if (valid) {
-      const model::Object object =
-          model::MakeObject(inspection.name, inspection.mesh, options.mass_kg.value_or(0.0),
-                            options.density_kg_per_m3, 0.5);
+      // As the planner and the simulation load it: zero-area triangles removed and a scan too
+      // fine for contact simplified (both listed under repairs, with the geometric error).
+      datasets::ObjectOptions object_options;
+      object_options.mass_kg = options.mass_kg;
+      object_options.density_kg_per_m3 = options.density_kg_per_m3;
+      object_options.friction = 0.5;
+      object_options.repair = options.repair;
+      const datasets::LoadedObject loaded = datasets::LoadObject(target, object_options);
       j = ObjectJson(inspection.name, inspection.format, inspection.sha256, inspection.report,
-                     inspection.repairs, &object);
+                     loaded.repairs, &loaded.object);
     } else {
       j = ObjectJson(inspection.name, inspection.format, inspection.sha256, inspection.report,
                      inspection.repairs, nullptr);

@@ -127,7 +127,7 @@ SimplifiedMesh SimplifyForContact(const model::TriangleMesh& mesh, int budget, i
   out.simplified = true;
   out.triangles_after = static_cast<int>(out.mesh.triangles.size());
   char err[64];
-  std::snprintf(err, sizeof err, "%.3f mm", 1e3 * out.hausdorff_m);
+  std::snprintf(err, sizeof err, "%.1f um", 1e6 * out.hausdorff_m);
   out.changes.push_back("simplified for contact speed: " + std::to_string(out.triangles_before) +
                         " -> " + std::to_string(out.triangles_after) +
                         " triangles by edge collapse (CGAL, Lindstrom-Turk), geometric error " +
