@@ -4,13 +4,25 @@ include(GoogleTest)
 # vsg_add_test(NAME SOURCES ... LIBS ... [LABELS ...])
 # Test data beside the tests is reached through VSG_TEST_DATA_DIR; the YCB meshes through the
 # VSG_YCB_DIR environment variable that CTest sets (tests skip, saying so, when it is absent).
+# Absolute paths live in vsg_test_paths alone (tests/test_paths.h): the test objects are the same
+# in any clone of the project, so ccache serves a fresh clone from the working tree's cache.
+add_library(vsg_test_paths STATIC test_paths.cc)
+target_include_directories(vsg_test_paths PRIVATE "${PROJECT_SOURCE_DIR}")
+target_compile_definitions(vsg_test_paths PRIVATE VSG_SOURCE_DIR_ABS="${PROJECT_SOURCE_DIR}")
+if(TARGET vsgrasp)
+  target_compile_definitions(vsg_test_paths PRIVATE VSG_CLI_PATH_ABS="$<TARGET_FILE:vsgrasp>")
+endif()
+target_link_libraries(vsg_test_paths PRIVATE vsg_warnings)
+
 function(vsg_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main vsg_warnings)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main vsg_warnings
+                        vsg_test_paths)
   target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}")  # "tests/<module>/x.h"
-  target_compile_definitions(${name} PRIVATE
-    VSG_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  file(RELATIVE_PATH data_rel "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/data")
+  target_compile_options(${name} PRIVATE -include "${PROJECT_SOURCE_DIR}/tests/test_paths.h")
+  target_compile_definitions(${name} PRIVATE VSG_TEST_DATA_REL="${data_rel}")
   gtest_discover_tests(${name}
     PROPERTIES ENVIRONMENT "VSG_YCB_DIR=${VSG_YCB_DIR}" LABELS "${ARG_LABELS}"
     DISCOVERY_TIMEOUT 60)

@@ -1,11 +1,11 @@
 vsg_add_test(cli_test SOURCES cli_test.cc LIBS nlohmann_json::nlohmann_json Eigen3::Eigen)
 if(TARGET cli_test)
-  target_compile_definitions(cli_test PRIVATE VSG_CLI_PATH="$<TARGET_FILE:vsgrasp>")
+  target_compile_definitions(cli_test PRIVATE VSG_WANT_CLI_PATH=1)
   add_dependencies(cli_test vsgrasp)
 endif()
 vsg_add_test(cli_simulate_test SOURCES simulate_cli_test.cc LIBS nlohmann_json::nlohmann_json)
 if(TARGET cli_simulate_test)
-  target_compile_definitions(cli_simulate_test PRIVATE VSG_CLI_PATH="$<TARGET_FILE:vsgrasp>")
+  target_compile_definitions(cli_simulate_test PRIVATE VSG_WANT_CLI_PATH=1)
   add_dependencies(cli_simulate_test vsgrasp)
 endif()
 # Hardware in the loop: executor → Allegro driver → in-process bus → Simbody-backed emulator.
@@ -14,7 +14,7 @@ vsg_add_test(cli_hil_test SOURCES hil_test.cc "${PROJECT_SOURCE_DIR}/cli/sim_emu
   LIBS vsgrasp::hardware vsgrasp::sim vsgrasp::executor vsgrasp::planner vsgrasp::datasets
 )
 if(TARGET cli_hil_test)
-  target_compile_definitions(cli_hil_test PRIVATE VSG_CLI_PATH="$<TARGET_FILE:vsgrasp>")
+  target_compile_definitions(cli_hil_test PRIVATE VSG_WANT_CLI_PATH=1)
   add_dependencies(cli_hil_test vsgrasp)
 endif()
 # `vsgrasp coverage` end to end, one source in three executables (VSG_COVERAGE_PART): bad input
@@ -34,11 +34,11 @@ foreach(part 1 2 3)
   vsg_add_test(${name} SOURCES coverage_cli_test.cc
                LIBS vsgrasp::analysis nlohmann_json::nlohmann_json LABELS ${labels})
   if(TARGET ${name})
-    target_compile_definitions(${name} PRIVATE VSG_CLI_PATH="$<TARGET_FILE:vsgrasp>"
+    target_compile_definitions(${name} PRIVATE VSG_WANT_CLI_PATH=1
                                                VSG_COVERAGE_PART=${part})
     add_dependencies(${name} vsgrasp)
   endif()
 endforeach()
 vsg_add_test(cli_demo_test SOURCES demo_cli_test.cc LIBS nlohmann_json::nlohmann_json LABELS slow)
-target_compile_definitions(cli_demo_test PRIVATE VSG_CLI_PATH="$<TARGET_FILE:vsgrasp>")
+target_compile_definitions(cli_demo_test PRIVATE VSG_WANT_CLI_PATH=1)
 add_dependencies(cli_demo_test vsgrasp)

@@ -26,7 +26,7 @@ using Edit = std::function<void(Json&)>;
 // Rotation matrix → quaternion → rotation matrix loses a few units in the last place.
 constexpr double kRotationRoundTripTolerance = 5e-15;
 
-constexpr char kFixture[] = VSG_TEST_DATA_DIR "/plan_three_finger_glue_stick.json";
+const std::string kFixture = std::string(VSG_TEST_DATA_DIR) + "/plan_three_finger_glue_stick.json";
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -302,7 +302,7 @@ TEST(GraspPlanTest, FixtureIsCanonicalToJsonOutput) {
 
 // docs/grasp-plan.md shows the fixture as its example; the two must not drift apart.
 TEST(GraspPlanTest, DocumentationExampleIsTheFixture) {
-  const std::string doc = ReadFile(VSG_TEST_DATA_DIR "/../../../docs/grasp-plan.md");
+  const std::string doc = ReadFile(std::string(VSG_TEST_DATA_DIR) + "/../../../docs/grasp-plan.md");
   const std::string open = "```json\n";
   const std::size_t begin = doc.find(open);
   ASSERT_NE(begin, std::string::npos);

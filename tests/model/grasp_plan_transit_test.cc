@@ -15,7 +15,7 @@
 namespace vsg::model {
 namespace {
 
-constexpr char kFixture[] = VSG_TEST_DATA_DIR "/plan_three_finger_glue_stick.json";
+const std::string kFixture = std::string(VSG_TEST_DATA_DIR) + "/plan_three_finger_glue_stick.json";
 
 GraspPlan Fixture() {
   std::ifstream in(kFixture);

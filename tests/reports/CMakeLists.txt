@@ -20,6 +20,6 @@ vsg_add_test(reports_command_test SOURCES report_command_test.cc
 if(TARGET reports_command_test)
   target_compile_definitions(reports_command_test PRIVATE VSG_VERSION="${PROJECT_VERSION}")
   if(TARGET vsgrasp)
-    target_compile_definitions(reports_command_test PRIVATE VSG_CLI_PATH="$<TARGET_FILE:vsgrasp>")
+    target_compile_definitions(reports_command_test PRIVATE VSG_WANT_CLI_PATH=1)
   endif()
 endif()
