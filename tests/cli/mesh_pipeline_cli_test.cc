@@ -1,0 +1,134 @@
+// The user's path on objects the project has not seen, through the real executable: plan a
+// grasp of a mesh file, then simulate that plan from another folder at zero position error with
+// the adaptive controller, and expect the object lifted. VSG_MESH_PIPELINE_PART 1 (fast): a
+// φ66 × 110 mm can and a 70 × 70 × 90 mm box the test writes as OFF files (the household
+// shapes that fit the hand's opening); part 2 (slow): every
+// YCB mesh in $VSG_YCB_DIR with both built-in hands (≥ 11 of the 12 planned per hand, each
+// planned one lifted).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/cli/run_cli.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using vsg::testing::CliResult;
+using vsg::testing::RunCli;
+
+fs::path FreshDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() /
+                     ("vsgrasp_mesh_pipeline_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// A closed polygonal prism (n sides, corners at radius R from half a side's angle on, height h,
+// base on z = 0) as an OFF file; n = 4 is an axis-aligned square box of side R √2.
+void WritePrismOff(const fs::path& path, double R, double h, int n) {
+  std::ofstream o(path);
+  o << "OFF\n" << 2 * n + 2 << " " << 4 * n << " 0\n";
+  for (double z : {0.0, h}) {
+    for (int i = 0; i < n; ++i) {
+      const double a = 2.0 * std::numbers::pi * (i + 0.5) / n;
+      o << R * std::cos(a) << " " << R * std::sin(a) << " " << z << "\n";
+    }
+  }
+  o << "0 0 0\n0 0 " << h << "\n";
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    o << "3 " << i << " " << j << " " << n + j << "\n";
+    o << "3 " << i << " " << n + j << " " << n + i << "\n";
+    o << "3 " << 2 * n << " " << j << " " << i << "\n";
+    o << "3 " << 2 * n + 1 << " " << n + i << " " << n + j << "\n";
+  }
+}
+
+// Plans `mesh` with `hand` into plans/ (beside the meshes), simulates the plan from another
+// folder; returns "" when planned and lifted, else why not. `planned` says whether it planned.
+std::string PlanAndLift(const std::string& hand, const fs::path& mesh, const fs::path& work,
+                        bool* planned) {
+  const fs::path plan = work / "plans" / (hand + "-" + mesh.stem().string() + ".json");
+  fs::create_directories(plan.parent_path());
+  const CliResult p = RunCli("plan --hand " + hand + " --object '" + mesh.string() + "' -o '" +
+                             plan.string() + "'");
+  *planned = p.rc == 0;
+  if (p.rc != 0) return "not planned (exit " + std::to_string(p.rc) + "): " + p.out + p.err;
+  const fs::path elsewhere = work / "elsewhere";
+  fs::create_directories(elsewhere);
+  const CliResult s = RunCli("simulate --plan '" + plan.string() +
+                                 "' --error-mm 0,0 --controller adaptive --json",
+                             elsewhere);
+  if (s.rc != 0 && s.rc != 4) return "simulate exit " + std::to_string(s.rc) + ": " + s.err;
+  const nlohmann::json j = nlohmann::json::parse(s.out, nullptr, false);
+  if (j.is_discarded()) return "simulate printed no JSON: " + s.out;
+  if (j.value("outcome", "") != "success") {
+    return "not lifted: " + j.value("outcome", "?") + " (" + j.value("detail", "") + ")";
+  }
+  return "";
+}
+
+#if VSG_MESH_PIPELINE_PART == 1
+
+TEST(MeshPipelineCliTest, ACanAndABoxThePlannerHasNotSeenArePlannedAndLifted) {
+  const fs::path work = FreshDir("shapes");
+  const fs::path meshes = work / "meshes";
+  fs::create_directories(meshes);
+  WritePrismOff(meshes / "can.off", 0.033, 0.110, 48);
+  WritePrismOff(meshes / "box.off", 0.035 * std::numbers::sqrt2, 0.090, 4);
+  for (const char* hand : {"dlr-hit-ii", "allegro-v4"}) {
+    for (const char* name : {"can.off", "box.off"}) {
+      SCOPED_TRACE(std::string(hand) + " " + name);
+      bool planned = false;
+      EXPECT_EQ(PlanAndLift(hand, meshes / name, work, &planned), "");
+    }
+  }
+  fs::remove_all(work);
+}
+
+#else
+
+TEST(YcbPipelineCliTest, EveryHandPlansElevenOfTheTwelveAndLiftsEachPlannedOne) {
+  const char* dir = std::getenv("VSG_YCB_DIR");
+  if (dir == nullptr || !fs::is_directory(dir)) {
+    GTEST_SKIP() << "VSG_YCB_DIR not set or not a folder: the YCB meshes are not here";
+  }
+  std::vector<fs::path> meshes;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() == ".ply") meshes.push_back(e.path());
+  }
+  std::sort(meshes.begin(), meshes.end());
+  ASSERT_EQ(meshes.size(), 12u);
+  const fs::path work = FreshDir("ycb");
+  for (const char* hand : {"dlr-hit-ii", "allegro-v4"}) {
+    int planned_count = 0;
+    for (const fs::path& mesh : meshes) {
+      SCOPED_TRACE(std::string(hand) + " " + mesh.filename().string());
+      bool planned = false;
+      const std::string why = PlanAndLift(hand, mesh, work, &planned);
+      planned_count += planned;
+      if (planned) {
+        EXPECT_EQ(why, "");
+      } else {
+        std::cout << "[ note ] " << hand << " " << mesh.filename().string() << ": " << why << "\n";
+      }
+    }
+    EXPECT_GE(planned_count, 11) << hand;
+  }
+  fs::remove_all(work);
+}
+
+#endif
+
+}  // namespace
