@@ -2,8 +2,9 @@ find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 
 set(vsg_analysis_sources sweep.cc results_store.cc metrics.cc runner.cc refine.cc coverage.cc
-                         scene.cc)
-set(vsg_analysis_headers sweep.h results_store.h metrics.h runner.h refine.h coverage.h scene.h)
+                         scene.cc isolate.cc)
+set(vsg_analysis_headers sweep.h results_store.h metrics.h runner.h refine.h coverage.h scene.h
+                         isolate.h)
 set(vsg_analysis_public_deps vsgrasp::model)
 if(TARGET vsg_sim AND TARGET vsg_executor)
   list(APPEND vsg_analysis_sources sim_trial.cc)

@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <charconv>
+#include <cmath>
 #include <ctime>
 #include <set>
 #include <stdexcept>
@@ -191,6 +192,26 @@ std::string CreateTimeSeriesTable() {
   return CreateTrialTable("time_series", "\n  csv TEXT NOT NULL,");
 }
 
+// The benchmark objects table: part of a new store and added by the version 2 → 3 migration.
+constexpr const char* kCreateBenchmarkObjectsTable = R"sql(
+CREATE TABLE benchmark_objects (
+  id INTEGER PRIMARY KEY,
+  run_json TEXT NOT NULL,
+  object_index INTEGER NOT NULL,
+  object TEXT NOT NULL,
+  source TEXT NOT NULL,
+  status TEXT NOT NULL,
+  message TEXT NOT NULL,
+  plan_source TEXT NOT NULL,
+  sweep_id INTEGER REFERENCES sweeps (id),
+  updated_utc TEXT NOT NULL,
+  wall_time_s REAL NOT NULL,
+  UNIQUE (run_json, object_index));
+)sql";
+
+// Version 2 → 3 besides kCreateBenchmarkObjectsTable.
+constexpr const char* kMigrate2To3 = "UPDATE vsgrasp_schema SET version = 3;";
+
 // Version 1 → 2 besides CreateTimeSeriesTable: the plan and scene JSON of a sweep and the outcome
 // 'diverged' renamed to sim's 'simulation_diverged' (kV1OutcomeColumn reads it the same way).
 constexpr const char* kMigrate1To2 = R"sql(
@@ -330,6 +351,7 @@ ResultsStore::ResultsStore(const std::filesystem::path& file, StoreAccess access
       internal::Exec(db_, "BEGIN", file);
       internal::Exec(db_, internal::CreateTables().c_str(), file);
       internal::Exec(db_, internal::CreateTimeSeriesTable().c_str(), file);
+      internal::Exec(db_, internal::kCreateBenchmarkObjectsTable, file);
       internal::Exec(db_, "COMMIT", file);
       internal::Statement s(db_, "INSERT INTO vsgrasp_schema (version) VALUES (?)", file_);
       s.Bind(1, kSchemaVersion);
@@ -359,11 +381,25 @@ ResultsStore::ResultsStore(const std::filesystem::path& file, StoreAccess access
       }
       schema_version_ = 2;
     }
-    if (schema_version_ != kSchemaVersion && !(read_only_ && schema_version_ == 1)) {
+    if (schema_version_ == 2 && !read_only_) {
+      try {
+        internal::Exec(db_, "BEGIN IMMEDIATE", file);
+        internal::Exec(db_, internal::kCreateBenchmarkObjectsTable, file);
+        internal::Exec(db_, internal::kMigrate2To3, file);
+        internal::Exec(db_, "COMMIT", file);
+      } catch (const std::runtime_error& e) {
+        sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+        throw std::invalid_argument(Where(file) +
+                                    ": cannot migrate schema version 2 to version 3: " + e.what());
+      }
+      schema_version_ = 3;
+    }
+    if (schema_version_ != kSchemaVersion &&
+        !(read_only_ && (schema_version_ == 1 || schema_version_ == 2))) {
       throw std::invalid_argument(Where(file) + " has schema version " +
                                   std::to_string(schema_version_) +
                                   ", this vsgrasp reads version " + std::to_string(kSchemaVersion) +
-                                  (read_only_ ? " (and version 1 read-only)" : ""));
+                                  (read_only_ ? " (and versions 1 and 2 read-only)" : ""));
     }
   } catch (...) {
     sqlite3_close(db_);
@@ -602,6 +638,74 @@ std::vector<std::pair<TrialSpec, std::string>> ResultsStore::GetTimeSeries(
     TrialSpec spec;
     const int i = internal::ReadSpec(s, 0, &spec);
     out.emplace_back(std::move(spec), s.Text(i));
+  }
+  return out;
+}
+
+std::int64_t ResultsStore::PutBenchmarkObject(const BenchmarkObjectRecord& r) {
+  RequireWritable("PutBenchmarkObject");
+  const std::string where = internal::Where(file_) + ": benchmark object " +
+                            std::to_string(r.object_index) + " ('" + r.object + "')";
+  if (r.run_json.empty()) throw std::invalid_argument(where + ": run_json must not be empty");
+  if (r.object.empty()) throw std::invalid_argument(where + ": object must not be empty");
+  if (r.status.empty()) throw std::invalid_argument(where + ": status must not be empty");
+  if (!std::isfinite(r.wall_time_s) || r.wall_time_s < 0.0) {
+    throw std::invalid_argument(where + ": wall_time_s must be finite and >= 0");
+  }
+  if (r.sweep_id >= 0) (void)LoadSweep(r.sweep_id);  // throws naming the missing sweep
+  internal::Statement s(db_,
+                        "INSERT INTO benchmark_objects (run_json, object_index, object, source, "
+                        "status, message, plan_source, sweep_id, updated_utc, wall_time_s) "
+                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?) "
+                        "ON CONFLICT (run_json, object_index) DO UPDATE SET "
+                        "object = excluded.object, source = excluded.source, "
+                        "status = excluded.status, message = excluded.message, "
+                        "plan_source = excluded.plan_source, sweep_id = excluded.sweep_id, "
+                        "updated_utc = excluded.updated_utc, wall_time_s = excluded.wall_time_s",
+                        file_);
+  s.Bind(1, r.run_json);
+  s.Bind(2, r.object_index);
+  s.Bind(3, r.object);
+  s.Bind(4, r.source);
+  s.Bind(5, r.status);
+  s.Bind(6, r.message);
+  s.Bind(7, r.plan_source);
+  if (r.sweep_id >= 0) {
+    s.Bind(8, r.sweep_id);
+  }  // else NULL (left unbound)
+  s.Bind(9, internal::NowUtc());
+  s.Bind(10, r.wall_time_s);
+  s.Step();
+  internal::Statement id(
+      db_, "SELECT id FROM benchmark_objects WHERE run_json = ? AND object_index = ?", file_);
+  id.Bind(1, r.run_json);
+  id.Bind(2, r.object_index);
+  if (!id.Step()) throw std::runtime_error(where + ": the row was not stored");
+  return id.Int64(0);
+}
+
+std::vector<BenchmarkObjectRecord> ResultsStore::ListBenchmarkObjects() const {
+  std::vector<BenchmarkObjectRecord> out;
+  if (schema_version_ < 3) return out;  // versions 1 and 2 have no benchmark_objects table
+  internal::Statement s(db_,
+                        "SELECT id, run_json, object_index, object, source, status, message, "
+                        "plan_source, IFNULL(sweep_id, -1), updated_utc, wall_time_s "
+                        "FROM benchmark_objects ORDER BY id",
+                        file_);
+  while (s.Step()) {
+    BenchmarkObjectRecord r;
+    r.id = s.Int64(0);
+    r.run_json = s.Text(1);
+    r.object_index = s.Int(2);
+    r.object = s.Text(3);
+    r.source = s.Text(4);
+    r.status = s.Text(5);
+    r.message = s.Text(6);
+    r.plan_source = s.Text(7);
+    r.sweep_id = s.Int64(8);
+    r.updated_utc = s.Text(9);
+    r.wall_time_s = s.Double(10);
+    out.push_back(std::move(r));
   }
   return out;
 }

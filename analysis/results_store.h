@@ -33,6 +33,28 @@ struct SweepInfo {
   friend bool operator==(const SweepInfo&, const SweepInfo&) = default;
 };
 
+/// The state of one object of an object-set benchmark run (`vsgrasp benchmark`): whether it
+/// was loaded, planned and simulated, and why not. Trials themselves are rows of its sweep.
+struct BenchmarkObjectRecord {
+  std::int64_t id = 0;  ///< assigned by the store
+  /// The run's settings as JSON (hand, poses, error bounds, seed): the objects of one run share
+  /// it, and a resumed run finds its rows by it.
+  std::string run_json;
+  int object_index = 0;  ///< position of the object in the run's object list
+  std::string object;    ///< object name (a mesh's file name)
+  std::string source;    ///< the object as given: a built-in name or a mesh file path
+  /// "ok" (planned and simulated), "not_loaded", "not_planned", "planning_failed",
+  /// "simulation_failed" or "crashed" (see the benchmark command).
+  std::string status;
+  std::string message;         ///< why, for any status but "ok" (and notes for "ok")
+  std::string plan_source;     ///< "planner", a built-in plan's name, …; empty when none
+  std::int64_t sweep_id = -1;  ///< the object's sweep, −1 when it has none (not planned)
+  std::string updated_utc;     ///< ISO-8601 UTC time of the last PutBenchmarkObject (set by it)
+  double wall_time_s = 0.0;    ///< wall time of the object (load, plan and trials) [s]
+
+  friend bool operator==(const BenchmarkObjectRecord&, const BenchmarkObjectRecord&) = default;
+};
+
 /// How ResultsStore opens its file.
 enum class StoreAccess : std::uint8_t {
   /// Read and write: creates the file and its schema when missing or empty, migrates a
@@ -53,10 +75,11 @@ enum class StoreAccess : std::uint8_t {
 /// controller, error x, error y, yaw, seed) makes a duplicate row impossible.
 class ResultsStore {
  public:
-  /// Schema version this build reads and writes. Version 1 files (no plan/scene JSON, no time
-  /// series, outcome "diverged" instead of "simulation_diverged") are migrated to version 2 in
-  /// place when opened for writing, and read as they are when opened read-only.
-  static constexpr int kSchemaVersion = 2;
+  /// Schema version this build reads and writes. Older files are migrated in place when opened
+  /// for writing, and read as they are when opened read-only: version 1 (no plan/scene JSON, no
+  /// time series, outcome "diverged" instead of "simulation_diverged"), version 2 (no
+  /// benchmark_objects table: ListBenchmarkObjects gives none).
+  static constexpr int kSchemaVersion = 3;
 
   /// Opens `file`. With StoreAccess::kReadWrite (the default) it creates the file (and the
   /// schema) if it does not exist or is an empty database and migrates a version-1 store to the
@@ -127,6 +150,17 @@ class ResultsStore {
   /// file opened read-only).
   [[nodiscard]] std::vector<std::pair<TrialSpec, std::string>> GetTimeSeries(
       std::int64_t sweep_id) const;
+
+  /// Stores the state of a benchmark object, replacing the row of the same run_json and
+  /// object_index (id kept); returns the row id. updated_utc is set to now.
+  /// @throws std::invalid_argument if run_json, object or status is empty, or sweep_id ≥ 0
+  /// names no sweep; std::runtime_error on an SQLite write error; std::logic_error if
+  /// read_only().
+  std::int64_t PutBenchmarkObject(const BenchmarkObjectRecord& record);
+
+  /// Every benchmark object row in id order (none in a file of schema version 1 or 2 opened
+  /// read-only: those record benchmark objects only as sweeps).
+  [[nodiscard]] std::vector<BenchmarkObjectRecord> ListBenchmarkObjects() const;
 
  private:
   // Throws std::logic_error naming the file and `what` when the store is read-only.

@@ -27,17 +27,26 @@ struct BenchmarkOptions {
   int jobs{0};                   ///< threads; 0: all cores
   std::uint64_t seed{1};         ///< base seed
   double plan_timeout_s{10.0};   ///< planner budget per object [s]
+  std::string html;              ///< when set, write the HTML benchmark report here
+  /// Each object in a child process of its own, so that a crash ends only that object.
+  bool isolate{true};
   bool json{false};
   bool progress{true};
 };
 
 /// Runs the benchmark. For each object the planner (planner::PlanGrasp) plans a grasp; when it
 /// finds none, the object's built-in plan for the hand is used if there is one, else the
-/// object is reported as not planned (no trials). Poses: pose k of an object has the seed
+/// object is reported as not planned (no trials). Each object runs in a child process of its
+/// own (unless !isolate): an object that cannot be loaded, planned or simulated — an exception
+/// or a crash — gets a status ("not_loaded", "not_planned", "planning_failed",
+/// "simulation_failed", "crashed"; "ok" otherwise) and its reason, printed and stored
+/// (analysis::BenchmarkObjectRecord), and the run goes on; trials finished before a failure
+/// are kept and counted. Poses: pose k of an object has the seed
 /// TrialSeed(seed, object index, k); its position error is uniform in the disc of
 /// max_error_mm and its yaw uniform in ±max_yaw_deg, both drawn from that seed. Each object is
 /// one sweep of the store (scene_json {"kind": "benchmark", …}).
-/// @return kExitOk; bad input throws std::invalid_argument naming the flag or file.
+/// @return kExitOk, whatever happens to the objects; bad flags (and an unusable hand or store)
+///         throw std::invalid_argument naming the flag or file.
 /// @note not real-time safe
 int RunBenchmarkCommand(const BenchmarkOptions& options, std::ostream& out, std::ostream& err);
 

@@ -208,7 +208,7 @@ int RunCoverageCommand(const CoverageOptions& o, std::ostream& out, std::ostream
   const std::string plan_text = ReadPlanText(loaded, o.plan);
   const datasets::LoadedHand hand = datasets::LoadHand(loaded.plan.hand.name);
   datasets::CheckPlanAgainstHand(loaded.plan, hand.hand, loaded.name);
-  const datasets::LoadedObject object = datasets::LoadObject(loaded.plan.object.name);
+  const datasets::LoadedObject object = datasets::LoadPlanObject(loaded);
   const analysis::SimTrialRunner runner(hand.hand, object.object, loaded.plan, loaded.sha256);
 
   std::unique_ptr<analysis::Cluster> cluster = analysis::MakeCluster();

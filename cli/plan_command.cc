@@ -13,6 +13,7 @@
 
 #include "cli/commands.h"
 #include "datasets/catalogue.h"
+#include "datasets/plans.h"
 #include "model/grasp_plan.h"
 #include "planner/plan.h"
 
@@ -91,9 +92,12 @@ int RunPlanCommand(const PlanOptions& options, std::ostream& out) {
   request.object_asset = {object.name, object.sha256};
   request.planner_version = std::string("vsgrasp ") + VSG_VERSION;
   request.Validate();
-  const planner::PlanResult result = planner::PlanGrasp(hand.hand, object.object, request);
+  planner::PlanResult result = planner::PlanGrasp(hand.hand, object.object, request);
 
   if (result.plan && !options.output.empty()) {
+    // The object record: a mesh file by its path relative to the plan file, so the plan
+    // travels (datasets::LoadPlanObject finds and checks it from any working folder).
+    result.plan->object = datasets::PlanObjectRecord(object, options.output);
     const std::string text = model::ToJson(*result.plan);
     std::ofstream file(options.output, std::ios::binary | std::ios::trunc);
     file << text;

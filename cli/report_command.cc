@@ -9,7 +9,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "analysis/results_store.h"
 #include "cli/commands.h"
+#include "reports/benchmark_report.h"
 #include "reports/html_report.h"
 #include "reports/report_data.h"
 #include "reports/summary.h"
@@ -57,6 +59,34 @@ int RunReport(const ReportOptions& options, std::ostream& out) {
                                      ? std::string(" as a regular file")
                                      : std::string()));
   }
+  bool benchmark = options.benchmark;
+  if (!benchmark && !options.sweep) {
+    // A store of benchmark runs only gets the benchmark report.
+    const analysis::ResultsStore store(options.results, analysis::StoreAccess::kReadOnly);
+    bool coverage = false;
+    for (const analysis::SweepInfo& s : store.ListSweeps()) {
+      coverage = coverage || s.scene_json.find("\"kind\": \"benchmark\"") == std::string::npos;
+    }
+    benchmark = !coverage && (!store.ListBenchmarkObjects().empty() || !store.ListSweeps().empty());
+  }
+  if (benchmark) {
+    if (!options.csv.empty() || !options.json.empty() || options.sweep || options.trial) {
+      throw std::invalid_argument(
+          "report: --csv, --json, --sweep and --trial are for coverage reports, not the "
+          "benchmark report");
+    }
+    const analysis::ResultsStore store(options.results, analysis::StoreAccess::kReadOnly);
+    reports::BenchmarkReportData data = reports::LoadBenchmarkReportData(store);
+    data.generator_version = VSG_VERSION;
+    std::ostringstream html;
+    reports::WriteBenchmarkHtml(data, html);
+    WriteFile(options.output, html.str(), "report");
+    std::size_t objects = 0;
+    for (const reports::BenchmarkRunReport& run : data.runs) objects += run.objects.size();
+    out << "report: benchmark, " << data.runs.size() << " run(s), " << objects << " object(s) -> "
+        << options.output << "\n";
+    return kExitOk;
+  }
   reports::LoadOptions load;
   load.sweep_id = options.sweep;
   load.series_index = options.trial;
@@ -101,6 +131,8 @@ void AddReportCommand(CLI::App& app, std::function<int()>& run) {
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--csv", options->csv, "Also write the per-cell CSV summary to this file");
   sub->add_option("--json", options->json, "Also write the JSON summary to this file");
+  sub->add_flag("--benchmark", options->benchmark,
+                "The object-set benchmark report (default when the store holds only benchmarks)");
   sub->callback([&run, options] { run = [options] { return RunReport(*options, std::cout); }; });
 }
 

@@ -21,6 +21,9 @@ struct ReportOptions {
   std::optional<int> trial;           ///< index of the stored time series to plot
   std::string csv;                    ///< CSV summary file; empty: none
   std::string json;                   ///< JSON summary file; empty: none
+  /// The object-set benchmark report (reports::WriteBenchmarkHtml) instead of a coverage
+  /// report; also chosen when the store has benchmark runs and no coverage sweep.
+  bool benchmark{false};
 };
 
 /// Writes the report (and summaries) and prints one line per file written to `out`. The results

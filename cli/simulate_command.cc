@@ -82,8 +82,9 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
         << "…; re-plan if its geometry changed\n";
   }
   datasets::CheckPlanAgainstHand(plan, hand.hand, loaded.name);
+  // The plan's own object is found relative to the plan file and checked by hash.
   const datasets::LoadedObject object =
-      datasets::LoadObject(options.object.value_or(plan.object.name));
+      options.object ? datasets::LoadObject(*options.object) : datasets::LoadPlanObject(loaded);
 
   std::ofstream log;
   if (!options.log_path.empty()) {

@@ -145,7 +145,8 @@ LoadedObject LoadObject(std::string_view name_or_path, const ObjectOptions& opti
       }
       throw std::logic_error("unhandled primitive");
     }();
-    LoadedObject out{std::move(object), name, model::Sha256Hex(CanonicalDescription(o)), {}, {}};
+    LoadedObject out{
+        std::move(object), name, model::Sha256Hex(CanonicalDescription(o)), {}, {}, {}};
     out.report = model::ValidateMesh(out.object.mesh);
     return out;
   }
@@ -168,8 +169,8 @@ LoadedObject LoadObject(std::string_view name_or_path, const ObjectOptions& opti
   model::Object object =
       model::MakeObject(inspection.name, inspection.mesh, options.mass_kg.value_or(0.0),
                         options.density_kg_per_m3, options.friction.value_or(0.5));
-  return {std::move(object), inspection.name, inspection.sha256, inspection.report,
-          inspection.repairs};
+  return {std::move(object), inspection.name,   inspection.sha256, path,
+          inspection.report, inspection.repairs};
 }
 
 }  // namespace vsg::datasets

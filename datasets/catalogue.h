@@ -72,6 +72,7 @@ struct LoadedObject {
   model::Object object;
   std::string name;
   std::string sha256;  ///< of the mesh file bytes; of the canonical description for built-ins
+  std::filesystem::path file{};  ///< the mesh file as given; empty for a built-in object
   model::MeshReport report;
   std::vector<std::string> repairs;
 };

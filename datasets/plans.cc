@@ -106,7 +106,114 @@ LoadedPlan LoadPlan(std::string_view name_or_path) {
   if (!in) throw std::invalid_argument("plan '" + shown + "': cannot open the file for reading");
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw std::invalid_argument("plan '" + shown + "': read error");
-  return {model::GraspPlanFromJson(bytes, shown), shown, model::Sha256Hex(bytes)};
+  return {model::GraspPlanFromJson(bytes, shown), shown, model::Sha256Hex(bytes), path};
+}
+
+namespace {
+
+bool IsBuiltinObject(std::string_view name) {
+  for (const CatalogueEntry& e : BuiltinObjects()) {
+    if (e.name == name) return true;
+  }
+  return false;
+}
+
+std::string FileSha256(const std::filesystem::path& path, std::string_view plan,
+                       std::string_view field) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    Fail(plan, std::string(field),
+         "mesh '" + path.string() + "': cannot open the file for reading");
+  }
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) Fail(plan, std::string(field), "mesh '" + path.string() + "': read error");
+  return model::Sha256Hex(bytes);
+}
+
+// The mesh file `mesh` checked against the plan's hash, then loaded.
+LoadedObject LoadCheckedMesh(const LoadedPlan& loaded, const std::filesystem::path& mesh,
+                             const std::string& field, const std::string& how,
+                             const ObjectOptions& options) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(mesh, ec)) {
+    Fail(loaded.name, field, "mesh '" + mesh.string() + "': no such file (" + how + ")");
+  }
+  const std::string& planned = loaded.plan.object.sha256;
+  const std::string actual = FileSha256(mesh, loaded.name, field);
+  if (actual != planned) {
+    Fail(loaded.name, "object.sha256",
+         "mesh '" + mesh.string() + "' has SHA-256 " + actual.substr(0, 16) +
+             "…, the plan was made for " + planned.substr(0, 16) +
+             "… (the mesh changed since planning: re-plan, or give the mesh explicitly)");
+  }
+  LoadedObject object = LoadObject(mesh.string(), options);
+  if (object.sha256 != planned) {  // changed between the check and the load
+    Fail(loaded.name, "object.sha256", "mesh '" + mesh.string() + "' changed while loading");
+  }
+  return object;
+}
+
+}  // namespace
+
+LoadedObject LoadPlanObject(const LoadedPlan& loaded, const ObjectOptions& options) {
+  const model::PlannedAsset& asset = loaded.plan.object;
+  // The plan's folder with symbolic links resolved, as PlanObjectRecord computed the path.
+  std::error_code canonical_ec;
+  std::filesystem::path folder =
+      loaded.file.empty() ? std::filesystem::path()
+                          : std::filesystem::weakly_canonical(
+                                std::filesystem::absolute(loaded.file, canonical_ec), canonical_ec)
+                                .parent_path();
+  if (canonical_ec) folder = loaded.file.parent_path();
+  if (!asset.path.empty()) {
+    const std::filesystem::path relative(asset.path);
+    const std::filesystem::path mesh =
+        relative.is_absolute() ? relative : (folder / relative).lexically_normal();
+    return LoadCheckedMesh(
+        loaded, mesh, "object.path",
+        relative.is_absolute()
+            ? std::string("the plan's object.path")
+            : "the plan's object.path " + Quote(asset.path) +
+                  (loaded.file.empty() ? std::string(", relative to the working folder")
+                                       : ", relative to the plan's folder"),
+        options);
+  }
+  if (IsBuiltinObject(asset.name)) return LoadObject(asset.name, options);
+  // Version 1: a mesh named by its file name only.
+  std::error_code ec;
+  if (!loaded.file.empty()) {
+    const std::filesystem::path beside = folder / asset.name;
+    if (std::filesystem::is_regular_file(beside, ec)) {
+      return LoadCheckedMesh(loaded, beside, "object.name", "beside the plan", options);
+    }
+  }
+  return LoadCheckedMesh(
+      loaded, asset.name, "object.name",
+      "a version-1 plan names its mesh by file name only; looked beside the plan and in the "
+      "working folder; re-plan with `vsgrasp plan -o` to record the mesh's path, or give "
+      "--object",
+      options);
+}
+
+model::PlannedAsset PlanObjectRecord(const LoadedObject& object,
+                                     const std::filesystem::path& plan_file) {
+  model::PlannedAsset record{object.name, object.sha256, {}};
+  if (object.file.empty()) return record;
+  // Symbolic links resolved first, so the relative path holds for the file system, not only
+  // lexically (LoadPlanObject resolves it from the plan's canonical folder).
+  std::error_code ec;
+  // (absolute first: weakly_canonical leaves a relative path of a file not yet written as is)
+  const std::filesystem::path mesh =
+      std::filesystem::weakly_canonical(std::filesystem::absolute(object.file, ec), ec);
+  const std::filesystem::path folder =
+      std::filesystem::weakly_canonical(std::filesystem::absolute(plan_file, ec), ec).parent_path();
+  std::filesystem::path relative = mesh.lexically_relative(folder);
+  if (ec || mesh.empty() || folder.empty()) {
+    record.path = std::filesystem::absolute(object.file).lexically_normal().generic_string();
+  } else {
+    record.path = relative.empty() ? mesh.generic_string() : relative.generic_string();
+  }
+  return record;
 }
 
 void CheckPlanAgainstHand(const model::GraspPlan& plan, const model::Hand& hand,

@@ -8,10 +8,12 @@
 /// "builtin:dlr-hit-ii/glue-stick/3-finger-top": the file datasets/plans/<hand>/<object>/
 /// <set-up>.json of the source tree. tools/make_example_plans.cc writes those files.
 
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "datasets/catalogue.h"
 #include "model/grasp_plan.h"
 #include "model/hand.h"
 
@@ -33,6 +35,7 @@ struct LoadedPlan {
   model::GraspPlan plan;
   std::string name;    ///< the built-in name ("builtin:…"), or the path as given
   std::string sha256;  ///< lowercase hex SHA-256 of the JSON bytes
+  std::filesystem::path file{};  ///< the plan file as given; empty for a built-in plan
 };
 
 /// Loads a built-in plan ("builtin:<hand>/<object>/<set-up>") or a plan JSON file, and checks
@@ -40,6 +43,24 @@ struct LoadedPlan {
 /// @throws std::invalid_argument "plan 'NAME': …" for an unknown built-in (listing the known
 ///         ones), a missing or unreadable file, and every schema violation (naming the field).
 LoadedPlan LoadPlan(std::string_view name_or_path);
+
+/// The object a loaded plan was made for, found from any working folder and checked by hash:
+/// - `object.path` (schema version 2): the mesh at that path, relative to the folder of the
+///   plan file (of the working folder for a built-in plan);
+/// - else a built-in object named `object.name`;
+/// - else (a version-1 plan naming a mesh file) `object.name` beside the plan file, then
+///   relative to the working folder.
+/// A mesh file's SHA-256 must equal `object.sha256`. `options` as for LoadObject.
+/// @throws std::invalid_argument naming the plan and the mesh path: "plan 'P': object.path:
+///         mesh 'M': no such file (…)", "plan 'P': object.sha256: mesh 'M' has SHA-256 …, the
+///         plan was made for …", and LoadObject's messages for an invalid mesh.
+LoadedObject LoadPlanObject(const LoadedPlan& plan, const ObjectOptions& options = {});
+
+/// The object record a plan written to `plan_file` keeps for `object`: its name and hash, and
+/// for a mesh file its path relative to the folder of `plan_file` ('/'-separated; absolute
+/// when the two share no root).
+model::PlannedAsset PlanObjectRecord(const LoadedObject& object,
+                                     const std::filesystem::path& plan_file);
 
 /// Checks what model::ValidateGraspPlan cannot without the hand: every planned finger is a
 /// finger of `hand`; every preshape entry names an actuated joint of `hand` (not a coupled or

@@ -377,6 +377,8 @@ void ValidateGraspPlan(const GraspPlan& plan, std::string_view source) {
   c.Hash(plan.hand.sha256, "hand.sha256");
   c.Name(plan.object.name, "object.name");
   c.Hash(plan.object.sha256, "object.sha256");
+  c.Text(plan.object.path, "object.path");
+  if (!plan.hand.path.empty()) c.Fail("hand.path", "a hand is named by `name` only");
   c.Pose(plan.X_HO, "X_HO");
   if (plan.approach != "top" && plan.approach != "side") {
     c.Fail("approach", "must be \"top\" or \"side\", got " + Quote(plan.approach));
@@ -443,12 +445,14 @@ Json AssetJson(const PlannedAsset& asset) {
   Json j = Json::object();
   j["name"] = asset.name;
   j["sha256"] = asset.sha256;
+  if (!asset.path.empty()) j["path"] = asset.path;
   return j;
 }
 
 Json PlanJson(const GraspPlan& plan) {
   Json j = Json::object();
-  j["schema"] = std::string(kGraspPlanSchema);
+  // The lowest version that holds the plan: version 1 has no object path.
+  j["schema"] = std::string(plan.object.path.empty() ? kGraspPlanSchemaV1 : kGraspPlanSchema);
   j["planner_version"] = plan.planner_version;
   j["hand"] = AssetJson(plan.hand);
   j["object"] = AssetJson(plan.object);
@@ -845,10 +849,27 @@ class Reader {
   std::string_view source_;
 };
 
-PlannedAsset ReadAsset(const Reader& r, const Json& j, std::string_view path) {
-  r.ExpectFields(j, path, {"name", "sha256"});
-  return {r.String(j.at("name"), Member(path, "name")),
-          r.String(j.at("sha256"), Member(path, "sha256"))};
+// `with_path`: the asset may carry a `path` (objects, schema version 2).
+PlannedAsset ReadAsset(const Reader& r, const Json& j, std::string_view path, bool with_path) {
+  if (!with_path && path == "object" && j.is_object() && j.contains("path")) {
+    r.Fail("object.path", "unknown field in schema " + Quote(kGraspPlanSchemaV1) +
+                              " (an object path needs schema " + Quote(kGraspPlanSchema) + ")");
+  }
+  if (with_path) {
+    r.ExpectFields(j, path, {"name", "sha256"}, {"path"});
+  } else {
+    r.ExpectFields(j, path, {"name", "sha256"});
+  }
+  PlannedAsset asset{r.String(j.at("name"), Member(path, "name")),
+                     r.String(j.at("sha256"), Member(path, "sha256")),
+                     {}};
+  if (with_path && j.contains("path")) {
+    asset.path = r.String(j.at("path"), Member(path, "path"));
+    if (asset.path.empty()) {
+      r.Fail(Member(path, "path"), "must not be empty (leave the field out for no path)");
+    }
+  }
+  return asset;
 }
 
 ArmMotion ReadArm(const Reader& r, const Json& j, Wxyz* X_WH_grasp_wxyz) {
@@ -932,22 +953,24 @@ CollisionSpring ReadCollisionSpring(const Reader& r, const Json& j, std::string_
 
 GraspPlan ReadPlan(const Reader& r, const Json& root) {
   if (!root.is_object()) r.Fail("", "expected a JSON object, got " + Describe(root));
-  const std::string supported = "supported: " + Quote(kGraspPlanSchema);
+  const std::string supported =
+      "supported: " + Quote(kGraspPlanSchemaV1) + ", " + Quote(kGraspPlanSchema);
   const auto schema = root.find("schema");
   if (schema == root.end()) r.Fail("schema", "missing required field; " + supported);
   if (!schema->is_string()) r.Fail("schema", "expected a string, got " + Describe(*schema));
-  if (schema->get_ref<const std::string&>() != kGraspPlanSchema) {
-    r.Fail("schema",
-           "unsupported schema " + Quote(schema->get_ref<const std::string&>()) + "; " + supported);
+  const std::string& version = schema->get_ref<const std::string&>();
+  if (version != kGraspPlanSchema && version != kGraspPlanSchemaV1) {
+    r.Fail("schema", "unsupported schema " + Quote(version) + "; " + supported);
   }
+  const bool v2 = version == kGraspPlanSchema;
   r.ExpectFields(root, "",
                  {"schema", "planner_version", "hand", "object", "X_HO", "approach", "arm",
                   "fingers", "preshape", "thumb_springs", "collision_springs", "contact_detection",
                   "impedance", "torque_feedback", "completion", "quality", "rationale"});
   GraspPlan plan;
   plan.planner_version = r.String(root.at("planner_version"), "planner_version");
-  plan.hand = ReadAsset(r, root.at("hand"), "hand");
-  plan.object = ReadAsset(r, root.at("object"), "object");
+  plan.hand = ReadAsset(r, root.at("hand"), "hand", false);
+  plan.object = ReadAsset(r, root.at("object"), "object", v2);
   plan.X_HO = r.Pose(root.at("X_HO"), "X_HO", &plan.quaternions_as_read.X_HO_wxyz);
   plan.approach = r.String(root.at("approach"), "approach");
   plan.arm = ReadArm(r, root.at("arm"), &plan.quaternions_as_read.X_WH_grasp_wxyz);

@@ -19,8 +19,12 @@
 
 namespace vsg::model {
 
-/// Schema identifier written to and required in the `schema` field.
-inline constexpr std::string_view kGraspPlanSchema = "vsgrasp.grasp_plan/1";
+/// Schema identifier of the current version: `object.path` (a mesh found relative to the plan
+/// file). ToJson writes it for a plan that records an object path, else kGraspPlanSchemaV1, so
+/// a plan without one reads back and writes out byte for byte as version 1.
+inline constexpr std::string_view kGraspPlanSchema = "vsgrasp.grasp_plan/2";
+/// The first version, still read and written (for plans without `object.path`).
+inline constexpr std::string_view kGraspPlanSchemaV1 = "vsgrasp.grasp_plan/1";
 
 /// Tolerance on the norm of unit vectors and quaternions: |‖v‖ − 1| ≤ this.
 inline constexpr double kGraspPlanUnitTolerance = 1e-6;
@@ -29,6 +33,11 @@ inline constexpr double kGraspPlanUnitTolerance = 1e-6;
 struct PlannedAsset {
   std::string name;    ///< catalogue name ("dlr-hit-ii") or file name
   std::string sha256;  ///< lowercase hex SHA-256 of the URDF / mesh bytes (64 characters)
+  /// Objects only (schema version 2, optional): the mesh file relative to the folder of the
+  /// plan file, '/'-separated (an absolute path is allowed). Empty: none (a built-in object,
+  /// or a version-1 plan, which names its mesh by `name` only). datasets::LoadPlanObject
+  /// resolves it and checks `sha256`.
+  std::string path{};
 };
 
 /// A timed waypoint of a fingertip sphere centre in H.

@@ -133,14 +133,30 @@ mkdir -p "$root"/{bin,dev,proc,sys,tmp,modules,etc}
 cp "$busybox" "$root/bin/busybox"
 for m in "${modules[@]}"; do cp "$kdir/$(basename "$m")" "$root/modules/"; done
 
-copy_with_libs() {  # $1 = executable; copies it to /bin and its libraries to their paths
+# Shared libraries go to one folder of the image, /vsglib, found through LD_LIBRARY_PATH
+# (searched before a binary's RUNPATH), not to the paths they have on the host: a build tree
+# under /tmp, /dev, /proc or /sys would be hidden by what the guest mounts there. Only the
+# dynamic loader keeps its host path (PT_INTERP names it; it lives in /lib64 or /lib).
+libdir=/vsglib
+mkdir -p "$root$libdir"
+copy_with_libs() {  # $1 = executable; copies it to /bin and its libraries to $libdir
   cp -L "$1" "$root/bin/$(basename "$1")"
-  local lib
-  while read -r lib; do
+  local kind lib dest
+  # ldd lists libraries as "name => /path (addr)" and the dynamic loader as "/path (addr)".
+  while read -r kind lib; do
     [[ -n "$lib" && -f "$lib" ]] || continue
-    mkdir -p "$root$(dirname "$lib")"
-    [[ -f "$root$lib" ]] || cp -L "$lib" "$root$lib"
-  done < <(ldd "$1" 2>/dev/null | awk '/=> \//{print $3} /^[ \t]*\/[^ ]+ \(/{print $1}')
+    if [[ "$kind" == loader ]]; then
+      dest="$root$lib"
+      mkdir -p "$(dirname "$dest")"
+    else
+      dest="$root$libdir/$(basename "$lib")"
+      if [[ -f "$dest" ]] && ! cmp -s "$lib" "$dest"; then
+        die "two different libraries named $(basename "$lib") (one is $lib): cannot share $libdir"
+      fi
+    fi
+    [[ -f "$dest" ]] || cp -L "$lib" "$dest"
+  done < <(ldd "$1" 2>/dev/null |
+           awk '/=> \//{print "lib", $3} /^[ \t]*\/[^ ]+ \(/{print "loader", $1}')
 }
 names=()
 for exe in "${tests[@]}"; do copy_with_libs "$exe"; names+=("$(basename "$exe")"); done
@@ -164,6 +180,7 @@ echo "qemu-can-test: $canplayer_note"
   echo 'mount -t tmpfs tmp /tmp'
   echo 'for m in can can-dev vcan can-raw; do insmod /modules/$m.ko || echo "VSG-INSMOD-FAILED $m"; done'
   echo 'ip link add dev vcan0 type vcan && ip link set dev vcan0 up || echo "VSG-VCAN-FAILED"'
+  echo "export LD_LIBRARY_PATH=$libdir"
   echo 'export VSG_REQUIRE_SOCKETCAN=1 VSG_VCAN=vcan0 HOME=/tmp TMPDIR=/tmp'
   [[ -x "$root/bin/canplayer" ]] && echo 'export VSG_CANPLAYER=/bin/canplayer'
   for e in "${envs[@]}"; do printf "export '%s'\n" "$e"; done

@@ -5,6 +5,7 @@ vsg_add_test(analysis_metrics_test SOURCES metrics_test.cc LIBS vsgrasp::analysi
 vsg_add_test(analysis_results_store_test SOURCES results_store_test.cc
              LIBS vsgrasp::analysis SQLite::SQLite3)
 vsg_add_test(analysis_runner_test SOURCES runner_test.cc LIBS vsgrasp::analysis)
+vsg_add_test(analysis_isolate_test SOURCES isolate_test.cc LIBS vsgrasp::analysis)
 vsg_add_test(analysis_refine_test SOURCES refine_test.cc LIBS vsgrasp::analysis)
 vsg_add_test(analysis_coverage_test SOURCES coverage_test.cc LIBS vsgrasp::analysis)
 vsg_add_test(analysis_scene_test SOURCES scene_test.cc

@@ -209,7 +209,7 @@ TEST(ResultsStoreTest, SchemaMismatchNamesBothVersionsAndTheFile) {
   const std::string msg = OpenError(file);
   EXPECT_THAT(msg, HasSubstr("results store '" + file.string() +
                              "' has schema version 7, "
-                             "this vsgrasp reads version 2"));
+                             "this vsgrasp reads version 3"));
 }
 
 TEST(ResultsStoreTest, PlanAndSceneJsonRoundTripAndPlanHashIsChecked) {
@@ -316,14 +316,14 @@ TEST(ResultsStoreTest, MigratesVersion1StoresInPlace) {
     store.PutTimeSeries(1, spec, "t_s\n0\n");
     EXPECT_EQ(store.GetTimeSeries(1).size(), 1u);
   }
-  // The file now says version 2 and opens again without migrating.
+  // The file now says version 3 (1 → 2 → 3) and opens again without migrating.
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
   sqlite3_stmt* st = nullptr;
   ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT version FROM vsgrasp_schema", -1, &st, nullptr),
             SQLITE_OK);
   ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
-  EXPECT_EQ(sqlite3_column_int(st, 0), 2);
+  EXPECT_EQ(sqlite3_column_int(st, 0), 3);
   sqlite3_finalize(st);
   sqlite3_close(db);
   ResultsStore again(file);
@@ -433,7 +433,7 @@ TEST(ResultsStoreTest, ReadOnlyOpenReadsAVersion1FileAsTheMigrationWouldWithoutC
       EXPECT_TRUE(reader.read_only());
       EXPECT_EQ(reader.schema_version(), 1);
       EXPECT_FALSE(upgraded.read_only());
-      EXPECT_EQ(upgraded.schema_version(), 2);
+      EXPECT_EQ(upgraded.schema_version(), 3);
       EXPECT_EQ(reader.ListSweeps(), upgraded.ListSweeps());
       const SweepInfo sweep = reader.LoadSweep(id);
       EXPECT_EQ(sweep, upgraded.LoadSweep(id));
@@ -458,7 +458,7 @@ TEST(ResultsStoreTest, ReadOnlyOpenReadsAVersion1FileAsTheMigrationWouldWithoutC
     }
     EXPECT_EQ(vsg::testing::ReadWholeFile(v1), before) << "the read-only open changed the file";
     EXPECT_EQ(FileSchemaVersion(v1), 1);
-    EXPECT_EQ(FileSchemaVersion(migrated), 2);
+    EXPECT_EQ(FileSchemaVersion(migrated), 3);
     ExpectNoWalContent(v1);
   }
 }
@@ -471,7 +471,7 @@ TEST(ResultsStoreTest, ReadOnlyOpenOfACurrentStoreReadsEverythingAndRefusesWrite
   {
     const ResultsStore writer_view(file);
     ResultsStore reader(file, StoreAccess::kReadOnly);
-    EXPECT_EQ(reader.schema_version(), 2);
+    EXPECT_EQ(reader.schema_version(), 3);
     EXPECT_EQ(reader.LoadSweep(id), writer_view.LoadSweep(id));
     EXPECT_EQ(reader.LoadTrials(id), writer_view.LoadTrials(id));
     EXPECT_EQ(reader.GetTimeSeries(id), writer_view.GetTimeSeries(id));
@@ -521,14 +521,105 @@ TEST(ResultsStoreTest, ReadOnlyOpenRefusesMissingEmptyAndNewerFilesNamingThem) {
                                                  "' is not a vsgrasp results store (not an "
                                                  "SQLite database)"));
 
-  const auto newer = dir.path() / "v3.sqlite";
+  const auto newer = dir.path() / "v4.sqlite";
   { ResultsStore store(newer); }
-  ASSERT_NO_FATAL_FAILURE(RawExec(newer, "UPDATE vsgrasp_schema SET version = 3"));
+  ASSERT_NO_FATAL_FAILURE(RawExec(newer, "UPDATE vsgrasp_schema SET version = 4"));
   const std::string bytes = vsg::testing::ReadWholeFile(newer);
   EXPECT_EQ(ReadOnlyOpenError(newer), "results store '" + newer.string() +
-                                          "' has schema version 3, this vsgrasp reads version 2 "
-                                          "(and version 1 read-only)");
+                                          "' has schema version 4, this vsgrasp reads version 3 "
+                                          "(and versions 1 and 2 read-only)");
   EXPECT_EQ(vsg::testing::ReadWholeFile(newer), bytes);
+}
+
+BenchmarkObjectRecord SomeObject(std::int64_t sweep_id, int index, std::string status) {
+  BenchmarkObjectRecord r;
+  r.run_json = R"({"hand": "dlr-hit-ii", "poses": 24})";
+  r.object_index = index;
+  r.object = "banana.ply";
+  r.source = "/data/ycb/banana.ply";
+  r.status = std::move(status);
+  r.message = "SimTK Exception: Face 105598 is degenerate";
+  r.plan_source = "planner";
+  r.sweep_id = sweep_id;
+  r.wall_time_s = 12.5;
+  return r;
+}
+
+TEST(ResultsStoreTest, BenchmarkObjectsRoundTripAndAreReplacedByRunAndIndex) {
+  test::TempDir dir("bench_objects");
+  const auto file = dir.path() / "b.sqlite";
+  ResultsStore store(file);
+  const std::int64_t sweep = store.CreateSweep(SmallSweep());
+  BenchmarkObjectRecord a = SomeObject(sweep, 0, "crashed");
+  BenchmarkObjectRecord b = SomeObject(-1, 1, "not_loaded");
+  b.object = "notes.obj";
+  const std::int64_t id_a = store.PutBenchmarkObject(a);
+  const std::int64_t id_b = store.PutBenchmarkObject(b);
+  EXPECT_NE(id_a, id_b);
+  std::vector<BenchmarkObjectRecord> rows = store.ListBenchmarkObjects();
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].id, id_a);
+  EXPECT_FALSE(rows[0].updated_utc.empty());
+  a.id = id_a;
+  a.updated_utc = rows[0].updated_utc;
+  EXPECT_EQ(rows[0], a);
+  EXPECT_EQ(rows[1].sweep_id, -1) << "no sweep is stored as NULL and read as -1";
+  // A rerun of the same object of the same run replaces its row (same id).
+  a.status = "ok";
+  a.message.clear();
+  EXPECT_EQ(store.PutBenchmarkObject(a), id_a);
+  rows = store.ListBenchmarkObjects();
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].status, "ok");
+  EXPECT_EQ(rows[0].message, "");
+  // Another run keeps its own rows.
+  a.run_json = R"({"hand": "allegro-v4", "poses": 24})";
+  EXPECT_NE(store.PutBenchmarkObject(a), id_a);
+  EXPECT_EQ(store.ListBenchmarkObjects().size(), 3u);
+  // Bad rows are refused, naming the rule.
+  BenchmarkObjectRecord bad = SomeObject(sweep + 100, 5, "ok");
+  EXPECT_THROW((void)store.PutBenchmarkObject(bad), std::invalid_argument);
+  bad = SomeObject(-1, 5, "");
+  try {
+    (void)store.PutBenchmarkObject(bad);
+    ADD_FAILURE() << "an empty status was stored";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("status must not be empty"));
+  }
+  EXPECT_EQ(store.ListBenchmarkObjects().size(), 3u);
+}
+
+TEST(ResultsStoreTest, VersionTwoStoreIsMigratedToThreeKeepingItsSweepsAndReadOnlyAsItIs) {
+  test::TempDir dir("v2_to_v3");
+  const auto file = dir.path() / "v2.sqlite";
+  std::int64_t sweep = 0;
+  {
+    ResultsStore store(file);
+    sweep = store.CreateSweep(SmallSweep());
+  }
+  // A version-2 file: the version-2 schema is this one less the benchmark_objects table (the
+  // version 2 → 3 change adds only that table).
+  RawExec(file, "DROP TABLE benchmark_objects; UPDATE vsgrasp_schema SET version = 2");
+  ASSERT_EQ(FileSchemaVersion(file), 2);
+  const std::string before = vsg::testing::ReadWholeFile(file);
+  {
+    const ResultsStore reader(file, StoreAccess::kReadOnly);
+    EXPECT_EQ(reader.schema_version(), 2);
+    EXPECT_TRUE(reader.ListBenchmarkObjects().empty());
+    EXPECT_EQ(reader.ListSweeps().size(), 1u);
+  }
+  EXPECT_EQ(vsg::testing::ReadWholeFile(file), before) << "a read-only open changed the file";
+  {
+    ResultsStore store(file);  // migrates
+    EXPECT_EQ(store.schema_version(), 3);
+    EXPECT_EQ(store.ListSweeps().size(), 1u);
+    EXPECT_TRUE(store.ListBenchmarkObjects().empty());
+    (void)store.PutBenchmarkObject(SomeObject(sweep, 0, "ok"));
+  }
+  EXPECT_EQ(FileSchemaVersion(file), 3);
+  const ResultsStore again(file, StoreAccess::kReadOnly);
+  ASSERT_EQ(again.ListBenchmarkObjects().size(), 1u);
+  EXPECT_EQ(again.ListBenchmarkObjects()[0].sweep_id, sweep);
 }
 
 }  // namespace

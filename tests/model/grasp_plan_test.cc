@@ -555,9 +555,9 @@ TEST(GraspPlanSchemaTest, RejectsDuplicateFields) {
 }
 
 TEST(GraspPlanSchemaTest, RejectsWrongSchemaVersionSayingWhichIsSupported) {
-  ExpectEditRejected([](Json& j) { j["schema"] = "vsgrasp.grasp_plan/2"; },
-                     "schema: unsupported schema \"vsgrasp.grasp_plan/2\"; supported: "
-                     "\"vsgrasp.grasp_plan/1\"");
+  ExpectEditRejected([](Json& j) { j["schema"] = "vsgrasp.grasp_plan/0"; },
+                     "schema: unsupported schema \"vsgrasp.grasp_plan/0\"; supported: "
+                     "\"vsgrasp.grasp_plan/1\", \"vsgrasp.grasp_plan/2\"");
   // The version is checked before the fields: a newer plan with new fields reports its version.
   ExpectEditRejected(
       [](Json& j) {
@@ -566,8 +566,57 @@ TEST(GraspPlanSchemaTest, RejectsWrongSchemaVersionSayingWhichIsSupported) {
       },
       "schema: unsupported schema \"vsgrasp.grasp_plan/3\"");
   ExpectEditRejected([](Json& j) { j.erase("schema"); },
-                     "schema: missing required field; supported: \"vsgrasp.grasp_plan/1\"");
+                     "schema: missing required field; supported: \"vsgrasp.grasp_plan/1\", "
+                     "\"vsgrasp.grasp_plan/2\"");
   ExpectEditRejected([](Json& j) { j["schema"] = 1; }, "schema: expected a string, got a number");
+}
+
+// Version 2: version 1 plus an optional object path; still strict about everything else.
+TEST(GraspPlanSchemaTest, VersionTwoAddsAnOptionalObjectPathAndNothingElse) {
+  Json j = Json::parse(FixtureText());
+  j["schema"] = "vsgrasp.grasp_plan/2";
+  j["object"]["path"] = "../meshes/glue stick.obj";
+  const GraspPlan plan = GraspPlanFromJson(j.dump(), "v2");
+  EXPECT_EQ(plan.object.path, "../meshes/glue stick.obj");
+  EXPECT_TRUE(plan.hand.path.empty());
+  // Written as version 2 (it has a path), and read back to the same plan and bytes.
+  const std::string text = ToJson(plan);
+  EXPECT_NE(text.find("\"schema\": \"vsgrasp.grasp_plan/2\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"path\": \"../meshes/glue stick.obj\""), std::string::npos) << text;
+  EXPECT_EQ(ToJson(GraspPlanFromJson(text, "again")), text);
+  // A version-2 document without a path reads; it is written as version 1, the lowest version
+  // that holds it, byte for byte the version-1 fixture.
+  Json no_path = Json::parse(FixtureText());
+  no_path["schema"] = "vsgrasp.grasp_plan/2";
+  EXPECT_EQ(ToJson(GraspPlanFromJson(no_path.dump(2), "v2 without path")), FixtureText());
+  // The path only in version 2, only for the object, never empty; other fields still unknown.
+  ExpectEditRejected([](Json& p) { p["object"]["path"] = "m.obj"; },
+                     "object.path: unknown field in schema \"vsgrasp.grasp_plan/1\" (an object "
+                     "path needs schema \"vsgrasp.grasp_plan/2\")");
+  ExpectEditRejected(
+      [](Json& p) {
+        p["schema"] = "vsgrasp.grasp_plan/2";
+        p["hand"]["path"] = "hand.urdf";
+      },
+      "hand.path: unknown field (expected: name, sha256)");
+  ExpectEditRejected(
+      [](Json& p) {
+        p["schema"] = "vsgrasp.grasp_plan/2";
+        p["object"]["path"] = "";
+      },
+      "object.path: must not be empty");
+  ExpectEditRejected(
+      [](Json& p) {
+        p["schema"] = "vsgrasp.grasp_plan/2";
+        p["object"]["path"] = 3;
+      },
+      "object.path: expected a string, got a number");
+  ExpectEditRejected(
+      [](Json& p) {
+        p["schema"] = "vsgrasp.grasp_plan/2";
+        p["object"]["url"] = "x";
+      },
+      "object.url: unknown field (expected: name, sha256, path (optional))");
 }
 
 // Line and column (1-based) of byte `offset` in `text`.
