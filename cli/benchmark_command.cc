@@ -276,15 +276,19 @@ ObjectResult ResultFromChild(const std::string& name, const analysis::ChildOutco
   std::string line;
   bool have_result = false;
   while (std::getline(lines, line)) {
-    if (line.rfind("stage ", 0) == 0) {
-      stage = line.substr(6);
-      if (stage.rfind("simulating ", 0) == 0) {
-        result.sweep_id = std::stoll(stage.substr(11));
-        stage = "simulating";
+    try {
+      if (line.rfind("stage ", 0) == 0) {
+        stage = line.substr(6);
+        if (stage.rfind("simulating ", 0) == 0) {
+          result.sweep_id = std::stoll(stage.substr(11));
+          stage = "simulating";
+        }
+      } else if (line.rfind("result ", 0) == 0) {
+        result = ObjectResultFromJson(nlohmann::json::parse(line.substr(7)));
+        have_result = true;
       }
-    } else if (line.rfind("result ", 0) == 0) {
-      result = ObjectResultFromJson(nlohmann::json::parse(line.substr(7)));
-      have_result = true;
+    } catch (const std::exception& e) {  // a message cut short by the crash: not a result
+      stage += " (unreadable message from the object's process: " + std::string(e.what()) + ")";
     }
   }
   if (have_result && child.exited && child.exit_code == 0) return result;

@@ -5,6 +5,12 @@ find_package(SQLite3 REQUIRED)
 vsg_add_test(reports_data_test SOURCES report_data_test.cc
              LIBS vsgrasp::reports nlohmann_json::nlohmann_json ZLIB::ZLIB)
 vsg_add_test(reports_html_test SOURCES html_report_test.cc LIBS vsgrasp::reports ZLIB::ZLIB)
+vsg_add_test(reports_benchmark_test SOURCES benchmark_report_test.cc
+             LIBS vsgrasp::reports nlohmann_json::nlohmann_json ZLIB::ZLIB)
+if(TARGET reports_benchmark_test)
+  target_compile_definitions(reports_benchmark_test PRIVATE
+    VSG_PLAN_FIXTURE="${PROJECT_SOURCE_DIR}/tests/model/data/plan_three_finger_glue_stick.json")
+endif()
 if(VSG_SANITIZE)
   # g++ 12 reports false -Wmaybe-uninitialized inside libstdc++'s std::regex when compiling with
   # -fsanitize=address,undefined at -O1 (the same code is clean without sanitizers).
