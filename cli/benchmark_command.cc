@@ -107,14 +107,7 @@ std::string ShownName(const std::string& name_or_path) {
   return p.has_filename() ? p.filename().string() : name_or_path;
 }
 
-// What one object's work reports back (from the child process, as JSON).
-struct ObjectResult {
-  std::string object;
-  std::string status;  // see analysis::BenchmarkObjectRecord::status
-  std::string message;
-  std::string plan_source;
-  std::int64_t sweep_id = -1;
-};
+using internal::ObjectResult;
 
 nlohmann::json ToJson(const ObjectResult& r) {
   return {{"object", r.object},
@@ -144,8 +137,9 @@ struct RunContext {
 
 // Loads, plans and simulates object `i` (`name`), storing its sweep in its own connection to
 // the store. Reports its stage as it goes ("stage loading", "stage planning", "stage
-// simulating <sweep id>") and its result ("result <json>") through `send`. Every exception of
-// a stage becomes that stage's status; only a crash leaves without a result.
+// simulating <sweep id>"), the plan's source ("plan <source>") and its result ("result
+// <json>") through `send`. Every exception of a stage becomes that stage's status; only a
+// crash leaves without a result.
 void RunObject(const RunContext& ctx, int i, const std::string& name,
                const analysis::ChildSend& send) {
   const BenchmarkOptions& o = ctx.o;
@@ -232,6 +226,7 @@ void RunObject(const RunContext& ctx, int i, const std::string& name,
     sweep_id = store.CreateSweep(info);
   }
   result.sweep_id = sweep_id;
+  send("plan " + result.plan_source);  // kept by the parent should the simulation crash
   send("stage simulating " + std::to_string(sweep_id));
   std::vector<analysis::TrialSpec> specs;
   const double r_max = o.max_error_mm * 1e-3;
@@ -267,7 +262,18 @@ void RunObject(const RunContext& ctx, int i, const std::string& name,
   finish("ok", "");
 }
 
-// The result of an object from what its child process sent and how it ended.
+std::string Rate(int successes, int trials) {
+  if (trials <= 0) return "   -  ";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(1) << std::setw(5)
+    << 100.0 * successes / static_cast<double>(trials) << "%";
+  return s.str();
+}
+
+}  // namespace
+
+namespace internal {
+
 ObjectResult ResultFromChild(const std::string& name, const analysis::ChildOutcome& child) {
   ObjectResult result;
   result.object = ShownName(name);
@@ -283,6 +289,8 @@ ObjectResult ResultFromChild(const std::string& name, const analysis::ChildOutco
           result.sweep_id = std::stoll(stage.substr(11));
           stage = "simulating";
         }
+      } else if (line.rfind("plan ", 0) == 0) {
+        result.plan_source = line.substr(5);
       } else if (line.rfind("result ", 0) == 0) {
         result = ObjectResultFromJson(nlohmann::json::parse(line.substr(7)));
         have_result = true;
@@ -297,15 +305,7 @@ ObjectResult ResultFromChild(const std::string& name, const analysis::ChildOutco
   return result;
 }
 
-std::string Rate(int successes, int trials) {
-  if (trials <= 0) return "   -  ";
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(1) << std::setw(5)
-    << 100.0 * successes / static_cast<double>(trials) << "%";
-  return s.str();
-}
-
-}  // namespace
+}  // namespace internal
 
 int RunBenchmarkCommand(const BenchmarkOptions& o, std::ostream& out, std::ostream& err) {
   if (o.poses < 1) {
@@ -367,7 +367,7 @@ int RunBenchmarkCommand(const BenchmarkOptions& o, std::ostream& out, std::ostre
           analysis::RunInChildProcess([&](const analysis::ChildSend& send) {
             RunObject(ctx, static_cast<int>(i), names[i], send);
           });
-      r = ResultFromChild(names[i], child);
+      r = internal::ResultFromChild(names[i], child);
     } else {
       std::string messages;
       try {
@@ -377,13 +377,13 @@ int RunBenchmarkCommand(const BenchmarkOptions& o, std::ostream& out, std::ostre
         same.exited = true;
         same.exit_code = 0;
         same.messages = messages;
-        r = ResultFromChild(names[i], same);
+        r = internal::ResultFromChild(names[i], same);
       } catch (const std::exception& e) {
         analysis::ChildOutcome threw;
         threw.exited = true;
         threw.exit_code = 70;
         threw.messages = messages + "exception: " + e.what() + "\n";
-        r = ResultFromChild(names[i], threw);
+        r = internal::ResultFromChild(names[i], threw);
       }
     }
     const double wall_s =

@@ -5,11 +5,12 @@
 /// controllers on identical seeded trials, report success counts per object and in total.
 
 #include <CLI/CLI.hpp>
-
 #include <cstdint>
 #include <functional>
 #include <ostream>
 #include <string>
+
+#include "analysis/isolate.h"
 
 namespace vsg::cli {
 
@@ -49,6 +50,22 @@ struct BenchmarkOptions {
 ///         throw std::invalid_argument naming the flag or file.
 /// @note not real-time safe
 int RunBenchmarkCommand(const BenchmarkOptions& options, std::ostream& out, std::ostream& err);
+
+namespace internal {
+/// What one object's work reports back (from its child process).
+struct ObjectResult {
+  std::string object;
+  std::string status;  ///< see analysis::BenchmarkObjectRecord::status
+  std::string message;
+  std::string plan_source;
+  std::int64_t sweep_id = -1;
+};
+/// The result of object `name` from the messages its process sent ("stage …", "plan …",
+/// "result <json>") and how it ended: the sent result when it exited 0 after sending one,
+/// else status "crashed" with how the process ended and the stage it was in, keeping the
+/// plan source and sweep id it had reported.
+ObjectResult ResultFromChild(const std::string& name, const analysis::ChildOutcome& child);
+}  // namespace internal
 
 /// Registers the `benchmark` subcommand; its callback sets `run`.
 void AddBenchmarkCommand(CLI::App& app, std::function<int()>& run);
