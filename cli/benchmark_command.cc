@@ -430,7 +430,14 @@ int RunBenchmarkCommand(const BenchmarkOptions& o, std::ostream& out, std::ostre
           << count.non_adaptive_trials << std::right << " " << std::fixed << std::setprecision(1)
           << std::setw(7) << wall_s << " s";
       if (!r.plan_source.empty()) out << "  plan: " << r.plan_source;
-      if (!r.message.empty()) out << "\n    " << r.message;
+      if (!r.message.empty()) {
+        std::string indented = r.message;  // a multi-line reason (a SimTK exception) indented
+        for (std::size_t at = indented.find('\n'); at != std::string::npos;
+             at = indented.find('\n', at + 1)) {
+          indented.insert(at + 1, "    ");
+        }
+        out << "\n    " << indented;
+      }
       out << "\n" << std::flush;
     }
   }
