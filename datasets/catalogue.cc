@@ -148,7 +148,8 @@ LoadedObject LoadObject(std::string_view name_or_path, const ObjectOptions& opti
       }
       throw std::logic_error("unhandled primitive");
     }();
-    LoadedObject out{std::move(object), name, model::Sha256Hex(CanonicalDescription(o)), {}, {}};
+    LoadedObject out{
+        std::move(object), name, model::Sha256Hex(CanonicalDescription(o)), {}, {}, {}};
     out.report = model::ValidateMesh(out.object.mesh);
     return out;
   }
@@ -180,8 +181,8 @@ LoadedObject LoadObject(std::string_view name_or_path, const ObjectOptions& opti
   SimplifiedMesh simplified = SimplifyForContact(object.mesh);
   object.mesh = std::move(simplified.mesh);
   for (std::string& c : simplified.changes) inspection.repairs.push_back(std::move(c));
-  return {std::move(object), inspection.name, inspection.sha256, inspection.report,
-          inspection.repairs};
+  return {std::move(object), inspection.name,   inspection.sha256, path,
+          inspection.report, inspection.repairs};
 }
 
 }  // namespace vsg::datasets
