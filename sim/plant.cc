@@ -179,6 +179,7 @@ void Plant::Impl::Summarize() {
     SummarizeSimbody(F_hand);
   }
   for (const ExternalForce& e : external_forces) {
+    if (e.body < 0) continue;  // on the object: not a force on the hand
     const MobilizedBody& mb = bodies[e.body];
     const Vec3 r = mb.getBodyRotation(s) * e.p_B;
     F_hand[mb.getMobilizedBodyIndex()] += SpatialVec(r % e.f_G, e.f_G);
@@ -388,7 +389,7 @@ void Plant::Impl::AdoptRunState(const Impl& old, bool pool_grown) {
   external_forces = old.external_forces;
   external.clearAllBodyForces(s);
   for (const ExternalForce& e : external_forces) {
-    external.addForceToBodyPoint(s, bodies[e.body], e.p_B, e.f_G);
+    external.addForceToBodyPoint(s, e.body < 0 ? object_body : bodies[e.body], e.p_B, e.f_G);
   }
   InitializeIntegrator(s);
   // The step size carries over: a fork continues as the original would.
@@ -550,7 +551,26 @@ void Plant::SetExternalForce(int link, const Eigen::Vector3d& p_L_m,
   State& s = m.upd_state();
   m.external.clearAllBodyForces(s);
   for (const Impl::ExternalForce& e : m.external_forces) {
-    m.external.addForceToBodyPoint(s, m.bodies[e.body], e.p_B, e.f_G);
+    m.external.addForceToBodyPoint(s, e.body < 0 ? m.object_body : m.bodies[e.body], e.p_B,
+                                   e.f_G);
+  }
+  if (m.cfg.restart_integrator_each_tick) m.Restart(Stage::Dynamics);
+}
+
+void Plant::SetObjectForce(const Eigen::Vector3d& f_W_N) {
+  Impl& m = *impl_;
+  if (!f_W_N.allFinite()) Bad("object force: the force must be finite");
+  m.external_forces.erase(std::remove_if(m.external_forces.begin(), m.external_forces.end(),
+                                         [](const Impl::ExternalForce& e) { return e.body < 0; }),
+                          m.external_forces.end());
+  if (f_W_N.norm() > 0.0) {
+    m.external_forces.push_back({-1, ToVec3(m.object.mass.p_OCm_m), ToVec3(f_W_N)});
+  }
+  State& s = m.upd_state();
+  m.external.clearAllBodyForces(s);
+  for (const Impl::ExternalForce& e : m.external_forces) {
+    m.external.addForceToBodyPoint(s, e.body < 0 ? m.object_body : m.bodies[e.body], e.p_B,
+                                   e.f_G);
   }
   if (m.cfg.restart_integrator_each_tick) m.Restart(Stage::Dynamics);
 }

@@ -346,7 +346,11 @@ class Plant {
   /// frame), until cleared or replaced. Several links may carry forces at once.
   /// @throws std::invalid_argument for an unknown link or non-finite input.
   void SetExternalForce(int link, const Eigen::Vector3d& p_L_m, const Eigen::Vector3d& f_W_N);
-  /// Removes every external force.
+  /// Applies a constant force f_W [N] (world axes) at the object's mass centre, until replaced
+  /// (a zero force removes it) or cleared: the disturbance of a held object.
+  /// @throws std::invalid_argument for non-finite input.
+  void SetObjectForce(const Eigen::Vector3d& f_W_N);
+  /// Removes every external force (on the hand and on the object).
   void ClearExternalForces();
 
   /// Palm pose in W (the prescribed arm).

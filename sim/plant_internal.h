@@ -605,7 +605,7 @@ struct Plant::Impl {
   ContactSummary summary;
   model::HandVector tau_ext_filtered;
   struct ExternalForce {
-    int body;
+    int body;  // index into bodies, or −1: the object
     Vec3 p_B;
     Vec3 f_G;
   };

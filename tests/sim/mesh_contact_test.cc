@@ -97,6 +97,41 @@ TEST(MeshContactTest, AScannedObjectStandsOnTheTable) {
   EXPECT_NEAR(m.table_force_N, can.mass.mass_kg * kG, 0.02 * can.mass.mass_kg * kG);
 }
 
+TEST(MeshContactTest, AForceOnTheObjectSticksBelowFrictionAndSlidesAboveIt) {
+  // A flat 0.3 kg box (μ 0.5, too wide to tip: half-width / half-height 2.5 > μ) on the table,
+  // pushed at its mass centre (Plant::SetObjectForce): below μ m g it sticks, above it slides
+  // with a = (F − μ m g) / m.
+  const Eigen::Vector3d size(0.1, 0.1, 0.04);
+  const double m = 0.3, mu = 0.5;
+  const model::Object box = AsMesh(datasets::MakeBoxObject("box", size, m, mu));
+  {
+    Plant plant(Mixed(), box, PlantConfig{}, FarAway(0.5 * size.z()));
+    ASSERT_EQ(plant.AdvanceBy(0.1), StepStatus::kOk) << plant.last_error();
+    const Eigen::Vector3d p0 = plant.X_WO().translation();
+    plant.SetObjectForce(Eigen::Vector3d(0.8 * mu * m * kG, 0, 0));
+    ASSERT_EQ(plant.AdvanceBy(0.5), StepStatus::kOk) << plant.last_error();
+    EXPECT_LT((plant.X_WO().translation() - p0).norm(), 1e-4);
+  }
+  {
+    Plant plant(Mixed(), box, PlantConfig{}, FarAway(0.5 * size.z()));
+    ASSERT_EQ(plant.AdvanceBy(0.1), StepStatus::kOk) << plant.last_error();
+    const double F = 2.0 * mu * m * kG;
+    plant.SetObjectForce(Eigen::Vector3d(F, 0, 0));
+    ASSERT_EQ(plant.AdvanceBy(0.05), StepStatus::kOk);  // past the stick-to-slip transient
+    const double x0 = plant.X_WO().translation().x(), v0 = plant.v_WO().x();
+    const double T = 0.2;
+    ASSERT_EQ(plant.AdvanceBy(T), StepStatus::kOk) << plant.last_error();
+    const double a = (F - mu * m * kG) / m;
+    EXPECT_NEAR(plant.X_WO().translation().x() - x0, v0 * T + 0.5 * a * T * T,
+                0.03 * 0.5 * a * T * T);
+    EXPECT_LT(Tilt(plant.X_WO()), 1e-2);
+    plant.SetObjectForce(Eigen::Vector3d::Zero());  // removed: it decelerates at μ g
+    const double v1 = plant.v_WO().x();
+    ASSERT_EQ(plant.AdvanceBy(0.05), StepStatus::kOk);
+    EXPECT_NEAR(plant.v_WO().x(), v1 - mu * kG * 0.05, 0.05 * mu * kG * 0.05);
+  }
+}
+
 TEST(MeshContactTest, ADroppedMeshLosesEnergyAtEveryBounce) {
   // A mesh box dropped flat from 20 mm: the height of each apex in flight is below the previous
   // one (the contact is dissipative and the integrator must not add energy). Once it no longer
