@@ -33,8 +33,7 @@ Eigen::Vector3d Triple(const std::string& text, const char* flag) {
   std::size_t start = 0;
   for (int i = 0; i < 3; ++i) {
     const std::size_t comma = text.find(',', start);
-    const std::string part =
-        text.substr(start, i < 2 ? comma - start : std::string::npos);
+    const std::string part = text.substr(start, i < 2 ? comma - start : std::string::npos);
     std::size_t used = 0;
     double x = 0.0;
     bool ok = (i < 2) == (comma != std::string::npos) && !part.empty();
@@ -77,8 +76,8 @@ int RunPlanCommand(const PlanOptions& options, std::ostream& out) {
     request.arm_start_position_W_m = Triple(options.arm_start_m, "--arm-start-m");
   }
   if (!options.arm_start_rpy_deg.empty()) {
-    const Eigen::Vector3d rpy = Triple(options.arm_start_rpy_deg, "--arm-start-rpy-deg") *
-                                (std::acos(-1.0) / 180.0);
+    const Eigen::Vector3d rpy =
+        Triple(options.arm_start_rpy_deg, "--arm-start-rpy-deg") * (std::acos(-1.0) / 180.0);
     request.arm_start_orientation_W = Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
                                       Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
                                       Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX());
@@ -170,6 +169,7 @@ int RunPlanCommand(const PlanOptions& options, std::ostream& out) {
         rej.push_back({{"reason", why}, {"count", count}});
       j["rejections"] = rej;
     }
+    j["form_rejections"] = result.form_rejections;
     out << j.dump(2) << "\n";
   } else {
     out << "status: " << planner::ToString(result.status) << "\n" << result.message << "\n";
@@ -237,6 +237,7 @@ int RunPlanCommand(const PlanOptions& options, std::ostream& out) {
       if (!result.arm_transit_message.empty()) {
         out << "arm transit: " << result.arm_transit_message << "\n";
       }
+      for (const std::string& form : result.form_rejections) out << "  " << form << "\n";
       for (const auto& [why, count] : result.rejections)
         out << "  " << count << " x " << why << "\n";
     }

@@ -732,4 +732,90 @@ CrossSection ObjectGeometry::CalcCrossSection(const Eigen::Vector3d& p_O,
   return out;
 }
 
+std::vector<GraspLine> ObjectGeometry::FindGraspLines(const GraspLineQuery& query) const {
+  if (query.samples < 1) {
+    throw std::invalid_argument("GraspLineQuery: samples = " + std::to_string(query.samples) +
+                                " must be at least 1");
+  }
+  if (!(query.min_width_m >= 0.0) || !(query.max_width_m >= query.min_width_m) ||
+      !std::isfinite(query.max_width_m)) {
+    throw std::invalid_argument("GraspLineQuery: widths " + FormatNumber(query.min_width_m) +
+                                " .. " + FormatNumber(query.max_width_m) +
+                                " m must be finite with 0 <= min_width_m <= max_width_m");
+  }
+  if (!(query.max_cone_angle_rad > 0.0) || !(query.max_cone_angle_rad < std::numbers::pi / 2)) {
+    throw std::invalid_argument("GraspLineQuery: max_cone_angle_rad = " +
+                                FormatNumber(query.max_cone_angle_rad) + " must be in (0, pi/2)");
+  }
+  const model::TriangleMesh& mesh = impl_->mesh;
+  // Cumulative areas of the non-degenerate triangles, for area-weighted sampling.
+  std::vector<double> cumulative;
+  std::vector<std::size_t> index;
+  double total = 0.0;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    const Vector3d a = mesh.vertices[static_cast<std::size_t>(tri[0])];
+    const Vector3d b = mesh.vertices[static_cast<std::size_t>(tri[1])];
+    const Vector3d c = mesh.vertices[static_cast<std::size_t>(tri[2])];
+    const double area = 0.5 * (b - a).cross(c - a).norm();
+    if (!(area > 1e-14)) continue;
+    total += area;
+    cumulative.push_back(total);
+    index.push_back(t);
+  }
+  std::vector<GraspLine> out;
+  if (cumulative.empty()) return out;
+  const double cos_max = std::cos(query.max_cone_angle_rad);
+  // A 64-bit linear congruential generator (Knuth's MMIX constants): the same samples on
+  // every platform, unlike the standard library's distributions.
+  std::uint64_t state = 0x9E3779B97F4A7C15ull ^ query.seed;
+  auto uniform = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) * (1.0 / 9007199254740992.0);
+  };
+  constexpr double kInside_m = 1e-6;
+  for (int s = 0; s < query.samples; ++s) {
+    const double pick = uniform() * total;
+    const std::size_t k = static_cast<std::size_t>(
+        std::lower_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin());
+    const auto& tri = mesh.triangles[index[std::min(k, index.size() - 1)]];
+    const Vector3d a = mesh.vertices[static_cast<std::size_t>(tri[0])];
+    const Vector3d b = mesh.vertices[static_cast<std::size_t>(tri[1])];
+    const Vector3d c = mesh.vertices[static_cast<std::size_t>(tri[2])];
+    double u = uniform(), v = uniform();
+    if (u + v > 1.0) {
+      u = 1.0 - u;
+      v = 1.0 - v;
+    }
+    const Vector3d p = a + u * (b - a) + v * (c - a);
+    const Vector3d n = (b - a).cross(c - a).normalized();
+    std::array<Vector3d, 2> dirs{-n, Vector3d(-n.x(), -n.y(), 0.0)};
+    for (int j = 0; j < 2; ++j) {
+      Vector3d d = dirs[static_cast<std::size_t>(j)];
+      if (j == 1 && (d.norm() < 0.2 || std::abs(n.z()) < 1e-9)) continue;  // none, or = −n
+      d.normalize();
+      if (-d.dot(n) < cos_max) continue;
+      const std::optional<RayHit> hit = CastRay(p + kInside_m * d, d, query.max_width_m);
+      if (!hit || hit->entering) continue;
+      const double width = hit->distance_m + kInside_m;
+      if (width < query.min_width_m || width > query.max_width_m) continue;
+      const double cos_exit = hit->normal_O.dot(d);
+      if (cos_exit < cos_max) continue;
+      GraspLine line;
+      line.entry_O_m = p;
+      line.entry_normal_O = n;
+      line.exit_O_m = hit->p_O_m;
+      line.exit_normal_O = hit->normal_O;
+      line.direction_O = d;
+      line.width_m = width;
+      line.cone_angle_rad = std::acos(std::clamp(std::min(-d.dot(n), cos_exit), -1.0, 1.0));
+      out.push_back(line);
+    }
+  }
+  std::stable_sort(out.begin(), out.end(), [](const GraspLine& x, const GraspLine& y) {
+    return x.cone_angle_rad < y.cone_angle_rad;
+  });
+  return out;
+}
+
 }  // namespace vsg::planner

@@ -131,6 +131,36 @@ struct CrossSection {
   double line_width_m{0.0};
 };
 
+/// A straight line on which two opposing fingertips can pinch the object (an antipodal pair
+/// within the friction cones, Nguyen 1988): it enters the surface at `entry` and leaves it at
+/// `exit`, and the line makes at most GraspLineQuery::max_cone_angle_rad with the inward normal
+/// at both ends, so equal and opposite fingertip forces along it hold by friction.
+struct GraspLine {
+  Eigen::Vector3d entry_O_m{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d entry_normal_O{Eigen::Vector3d::UnitX()};  ///< outward unit normal
+  Eigen::Vector3d exit_O_m{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d exit_normal_O{-Eigen::Vector3d::UnitX()};  ///< outward unit normal
+  Eigen::Vector3d direction_O{-Eigen::Vector3d::UnitX()};    ///< unit, entry → exit
+  double width_m{0.0};                                       ///< ‖exit − entry‖ [m]
+  double cone_angle_rad{0.0};  ///< the larger angle of the line to an inward normal [rad]
+};
+
+/// Where FindGraspLines looks.
+struct GraspLineQuery {
+  /// Surface points sampled, area-weighted, from a seeded generator (≥ 1).
+  int samples{1500};
+  /// Widths kept [m]: min_width_m ≤ width ≤ max_width_m.
+  double min_width_m{0.002};
+  double max_width_m{0.1};
+  /// Largest angle between the line and either inward normal [rad] (0 < angle < π/2); for a
+  /// friction coefficient μ the cone half-angle is atan μ.
+  double max_cone_angle_rad{0.4};
+  /// From each sample two lines are tried: along the inward normal, and along its horizontal
+  /// part (−n with n_z removed, for fingers closing level above a table: the chord of a lying
+  /// cylinder above its axis). +z of O is taken as up.
+  std::uint32_t seed{20260101u};
+};
+
 /// Geometry analysis of one closed triangle mesh. Degenerate (zero-area) triangles are skipped
 /// by every surface query; they add nothing to the surface.
 class ObjectGeometry {
@@ -189,6 +219,13 @@ class ObjectGeometry {
   ///         u and the normal are not perpendicular (|û·n̂| > 1e-6).
   CrossSection CalcCrossSection(const Eigen::Vector3d& p_O, const Eigen::Vector3d& u_O,
                                 const Eigen::Vector3d& plane_normal_O) const;
+
+  /// Pinch lines of the object (see GraspLine): each sampled surface point p with outward
+  /// normal n is the entry of a line along −n and of one along −n's horizontal part; the line's
+  /// exit is the next surface point (a ray cast from just inside). Lines outside the width range
+  /// or the cone angle are dropped. Sorted by ascending cone angle. Not real-time (≈ 2 ray casts
+  /// per sample). @throws std::invalid_argument for an invalid query (names the field).
+  std::vector<GraspLine> FindGraspLines(const GraspLineQuery& query) const;
 
   static constexpr double kUnlimited = std::numeric_limits<double>::infinity();
 

@@ -99,13 +99,24 @@ struct Workspace {
     for (std::size_t i = 0; i < found.size() && i < k; ++i) out.push_back(found[i].second);
     return out;
   }
+  // Occupied voxels among the 27 around p's (one lookup in `depth`, filled by FillDepth).
   int Count27(const Vector3d& p) const {
     const auto c = Cell(p);
-    int n = 0;
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) n += voxel.count(Key(c[0] + dx, c[1] + dy, c[2] + dz));
-    return n;
+    const auto it = depth.find(Key(c[0], c[1], c[2]));
+    return it == depth.end() ? 0 : it->second;
+  }
+  std::unordered_map<std::int64_t, int> depth;
+  void FillDepth() {
+    depth.clear();
+    const std::int64_t m = (1 << 21) - 1;
+    for (std::int64_t key : keys) {
+      const int iz = static_cast<int>(key & m) - (1 << 20);
+      const int iy = static_cast<int>((key >> 21) & m) - (1 << 20);
+      const int ix = static_cast<int>((key >> 42) & m) - (1 << 20);
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) ++depth[Key(ix + dx, iy + dy, iz + dz)];
+    }
   }
 };
 
@@ -143,6 +154,7 @@ Workspace SampleWorkspace(const model::Hand& hand, model::HandKinematics& kin,
       it->second = index;
     }
   }
+  w.FillDepth();
   return w;
 }
 
@@ -219,6 +231,13 @@ struct Candidate {
   double epsilon{0.0};
   double antipodality{0.0};
   double rank{0.0};
+  // From a pinch line of the object (ObjectGeometry::FindGraspLines) instead of rays towards
+  // the vertical axis through the centroid: the line's width and the approach's tilt from
+  // straight down [deg].
+  bool local{false};
+  double line_width_m{0.0};
+  double tilt_deg{0.0};
+  int line{-1};  // index of the pinch line
 };
 
 struct Feasible {
@@ -259,6 +278,15 @@ class Planner {
     com_W_ = X_WO_ * c_O;
     q_mid_ = 0.5 * (ik_.lower_limits() + ik_.upper_limits());
     workspace_ = std::move(workspace);
+    // The palm's reference points: the hand frame's origin and every finger's base joint (its
+    // first joint's child frame, fixed in the palm).
+    kin_.Update(q_mid_);
+    palm_points_H_.push_back(Vector3d::Zero());
+    for (const model::Finger& f : hand.fingers()) {
+      const int j = f.chain.front();
+      palm_points_H_.push_back(
+          kin_.X_HL(hand.joints()[static_cast<std::size_t>(j)].child_link).translation());
+    }
   }
 
   const Isometry3d& X_WO() const { return X_WO_; }
@@ -299,8 +327,30 @@ class Planner {
 
   std::vector<Candidate> Generate(const std::vector<int>& fingers, const std::string& approach,
                                   const Matrix3d& R_HG);
-  std::optional<Feasible> Check(const Candidate& c, const std::vector<int>& fingers,
-                                const Matrix3d& R_HG, std::string* why);
+  // Candidates from the object's pinch lines (set by SetLines), from above, tilted or from the
+  // side, for any part of the object whose width fits the opening.
+  std::vector<Candidate> GenerateLocal(const std::vector<int>& fingers, const std::string& approach,
+                                       const Matrix3d& R_HG);
+  void SetLines(const std::vector<GraspLine>& lines_O);
+  int lines() const { return static_cast<int>(lines_W_.size()); }
+  // Of the last GenerateLocal: candidates dropped because a finger's touch point lies farther
+  // from the thumb's than the sampled workspaces reach, and the smallest such miss [m].
+  int reach_rejected() const { return reach_rejected_; }
+  double reach_miss_m() const { return reach_miss_m_; }
+  // On rejection *why is the rule (a fixed text, counted) and *detail, when given, the numbers
+  // of this candidate's failure (the IK's miss, where).
+  std::optional<Feasible> Check(
+      const Candidate& c, const std::vector<int>& fingers, const Matrix3d& R_HG, std::string* why,
+      std::string* detail = nullptr,
+      const std::vector<std::pair<double, Vector3d>>* placements = nullptr);
+  // The hand positions (the grasp centre in H) at which every touch point and its back-off lie
+  // in the fingers' voxelised workspaces, with their depth scores; empty: beyond reach.
+  std::vector<std::pair<double, Vector3d>> Placements(const Candidate& c,
+                                                      const std::vector<int>& fingers,
+                                                      const Matrix3d& R_HG) const;
+  std::vector<std::pair<double, Vector3d>> Placements(const std::vector<int>& fingers,
+                                                      const std::vector<Vector3d>& d,
+                                                      const std::vector<Vector3d>& e) const;
 
  private:
   bool Ray(const Vector3d& origin_W, const Vector3d& dir_W, Vector3d* p_W, Vector3d* n_W) const;
@@ -324,7 +374,67 @@ class Planner {
   double friction_{0.5};
   int generated_{0}, checked_{0}, samples_{0};
   std::map<std::string, int> rejections_;
+  // Pinch lines in W, best first, at most one per 8 mm and 20 deg.
+  std::vector<GraspLine> lines_W_;
+  std::vector<Vector3d> palm_points_H_;
+  // Per finger: thumb-to-fingertip displacements the workspaces allow (coarse voxels of
+  // kReachVoxel_m → number of sample pairs), built on first use.
+  std::vector<std::unordered_map<std::int64_t, int>> reach_;
+  int ReachCount(int finger, const Vector3d& v_H, double* miss_m);
+  int reach_rejected_{0};
+  double reach_miss_m_{0.0};
 };
+
+constexpr double kReachVoxel_m = 0.008;
+
+std::int64_t CoarseKey(const Vector3d& p) {
+  return Workspace::Key(static_cast<int>(std::floor(p.x() / kReachVoxel_m)),
+                        static_cast<int>(std::floor(p.y() / kReachVoxel_m)),
+                        static_cast<int>(std::floor(p.z() / kReachVoxel_m)));
+}
+
+int Planner::ReachCount(int finger, const Vector3d& v_H, double* miss_m) {
+  if (reach_.empty()) reach_.resize(static_cast<std::size_t>(hand_.num_fingers()));
+  auto& map = reach_[static_cast<std::size_t>(finger)];
+  if (map.empty()) {
+    // The coarse cells each fingertip occupies, then every thumb-cell to finger-cell difference.
+    auto cells = [&](int f) {
+      std::unordered_map<std::int64_t, Vector3d> c;
+      for (const Vector3d& p : workspace_[static_cast<std::size_t>(f)].p_H)
+        c.emplace(CoarseKey(p), p);
+      std::vector<Vector3d> out;
+      for (const auto& [k, p] : c) out.push_back(p);
+      return out;
+    };
+    const std::vector<Vector3d> a = cells(0), b = cells(finger);
+    for (const Vector3d& pa : a)
+      for (const Vector3d& pb : b) ++map[CoarseKey(pb - pa)];
+  }
+  const int ix = static_cast<int>(std::floor(v_H.x() / kReachVoxel_m));
+  const int iy = static_cast<int>(std::floor(v_H.y() / kReachVoxel_m));
+  const int iz = static_cast<int>(std::floor(v_H.z() / kReachVoxel_m));
+  int count = 0;
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dz = -1; dz <= 1; ++dz) {
+        const auto it = map.find(Workspace::Key(ix + dx, iy + dy, iz + dz));
+        if (it != map.end()) count += it->second;
+      }
+  if (count == 0 && miss_m != nullptr) {
+    // How far the nearest allowed displacement is (search the cells within 5 voxels).
+    double best = std::numeric_limits<double>::infinity();
+    for (int dx = -5; dx <= 5; ++dx)
+      for (int dy = -5; dy <= 5; ++dy)
+        for (int dz = -5; dz <= 5; ++dz) {
+          if (map.count(Workspace::Key(ix + dx, iy + dy, iz + dz)) == 0) continue;
+          best = std::min(
+              best,
+              kReachVoxel_m * std::max(0.0, std::sqrt(double(dx * dx + dy * dy + dz * dz)) - 1.0));
+        }
+    *miss_m = best;
+  }
+  return count;
+}
 
 bool Planner::Ray(const Vector3d& origin_W, const Vector3d& dir_W, Vector3d* p_W,
                   Vector3d* n_W) const {
@@ -548,22 +658,222 @@ std::vector<Candidate> Planner::Generate(const std::vector<int>& fingers,
   return turns;
 }
 
-std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int>& fingers,
-                                       const Matrix3d& R_HG, std::string* why) {
-  ++checked_;
-  const int n = static_cast<int>(fingers.size());
-  const Matrix3d R_WH = c.R_WG *
-                        Eigen::AngleAxisd(c.pitch_rad, Vector3d::UnitY()).toRotationMatrix() *
-                        R_HG.transpose();
-  const Matrix3d R_HW = R_WH.transpose();
-  const Vector3d palm_H = -R_HG.col(2);
-  std::vector<Vector3d> d(static_cast<std::size_t>(n)), e(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    const auto ii = static_cast<std::size_t>(i);
-    d[ii] = R_HW * (c.touch_W[ii] - c.c_W);
-    const Vector3d out_H = R_HW * c.normal_out_W[ii];
-    e[ii] = d[ii] + 0.012 * (out_H + 0.7 * palm_H).normalized();
+void Planner::SetLines(const std::vector<GraspLine>& lines_O) {
+  // Only lines whose fingertip spheres (the hand's largest) stay 1 mm above the table at both
+  // ends. Best first: the line's grip margin (the cone angle it leaves unused) and its distance
+  // from the centre of mass in units of the torque scale ρ (gravity's torque about the grip
+  // line); then at most one line per 8 mm of midpoint and 20 deg of direction.
+  double r_max = 0.0;
+  for (const model::Finger& f : hand_.fingers()) r_max = std::max(r_max, f.sphere_radius_m);
+  const double rho = geometry_.torque_scale_m();
+  std::vector<std::pair<double, GraspLine>> scored;
+  for (const GraspLine& l : lines_O) {
+    GraspLine w = l;
+    w.entry_O_m = X_WO_ * l.entry_O_m;
+    w.exit_O_m = X_WO_ * l.exit_O_m;
+    if ((w.entry_O_m + r_max * w.entry_normal_O).z() < r_max + 0.001 ||
+        (w.exit_O_m + r_max * w.exit_normal_O).z() < r_max + 0.001)
+      continue;
+    const Vector3d mid = 0.5 * (w.entry_O_m + w.exit_O_m);
+    scored.emplace_back(std::cos(l.cone_angle_rad) - 0.5 * (mid - com_W_).norm() / rho, w);
   }
+  std::stable_sort(scored.begin(), scored.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  lines_W_.clear();
+  const double cos20 = std::cos(20 * kDeg);
+  for (const auto& [score, l] : scored) {
+    const Vector3d mid = 0.5 * (l.entry_O_m + l.exit_O_m);
+    bool near = false;
+    for (const GraspLine& k : lines_W_) {
+      near = (0.5 * (k.entry_O_m + k.exit_O_m) - mid).norm() < 0.008 &&
+             std::abs(k.direction_O.dot(l.direction_O)) > cos20;
+      if (near) break;
+    }
+    if (!near) lines_W_.push_back(l);
+    if (lines_W_.size() >= 96) break;
+  }
+}
+
+std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
+                                              const std::string& approach, const Matrix3d& R_HG) {
+  const int n = static_cast<int>(fingers.size());
+  const int m = n - 1;
+  reach_rejected_ = 0;
+  reach_miss_m_ = std::numeric_limits<double>::infinity();
+  std::vector<Candidate> out;
+  double r_max = 0.0;
+  for (int f : fingers)
+    r_max = std::max(r_max, hand_.fingers()[static_cast<std::size_t>(f)].sphere_radius_m);
+  // Side by side fingers on the finger end, l_safe + 2 mm apart (the collision springs'
+  // safe distance: PlanRequest::springs.collision_margin_m beyond touching spheres).
+  const double spacing = 2 * r_max + request_.springs.collision_margin_m + 0.002;
+  // The approach turned about the pinch line from straight down: from above within 45 deg
+  // (top), beyond it to level (side). The hand's own tilt relative to that (pitch about y_G)
+  // is searched as in Generate.
+  const std::vector<double> tilts = approach == "top"
+                                        ? std::vector<double>{0.0, 30.0, -30.0}
+                                        : std::vector<double>{90.0, -90.0, 60.0, -60.0};
+  const std::array<double, 5> pitches{0.0, 20 * kDeg, -20 * kDeg, 45 * kDeg, -45 * kDeg};
+  // Rank fingers by y_G at the mid configuration (as in Generate).
+  kin_.Update(q_mid_);
+  std::vector<int> order(static_cast<std::size_t>(m));
+  for (int i = 0; i < m; ++i) order[static_cast<std::size_t>(i)] = i + 1;
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return R_HG.col(1).dot(kin_.p_HS(fingers[static_cast<std::size_t>(a)])) >
+           R_HG.col(1).dot(kin_.p_HS(fingers[static_cast<std::size_t>(b)]));
+  });
+  std::vector<int> slot_of(static_cast<std::size_t>(n), 0);
+  for (int s = 0; s < m; ++s)
+    slot_of[static_cast<std::size_t>(order[static_cast<std::size_t>(s)])] = s + 1;
+  const Isometry3d X_OW = X_WO_.inverse();
+  for (std::size_t li = 0; li < lines_W_.size(); ++li) {
+    const GraspLine& line = lines_W_[li];
+    for (int thumb_at_exit = 0; thumb_at_exit < 2; ++thumb_at_exit) {
+      const Vector3d p_t = thumb_at_exit ? line.exit_O_m : line.entry_O_m;
+      const Vector3d n_t = thumb_at_exit ? line.exit_normal_O : line.entry_normal_O;
+      const Vector3d p_f = thumb_at_exit ? line.entry_O_m : line.exit_O_m;
+      const Vector3d n_f = thumb_at_exit ? line.entry_normal_O : line.exit_normal_O;
+      const Vector3d x = (p_t - p_f).normalized();  // fingers → thumb
+      const Vector3d mid = 0.5 * (p_t + p_f);
+      const Vector3d down(0, 0, -1);
+      Vector3d z0 = down - down.dot(x) * x;
+      if (z0.norm() < 0.3) continue;  // a near-vertical line: one end faces the table
+      z0.normalize();
+      const Vector3d w0 = x.cross(z0);
+      for (double tilt : tilts) {
+        const Vector3d z = std::cos(tilt * kDeg) * z0 + std::sin(tilt * kDeg) * w0;
+        if (z.z() > 0.05) continue;  // never from below the table
+        const bool from_above = -z.z() >= std::cos(45 * kDeg);
+        if (from_above != (approach == "top")) continue;
+        Matrix3d R;
+        R.col(0) = x;
+        R.col(2) = z;
+        R.col(1) = z.cross(x);
+        for (double pitch : pitches) {
+          Candidate c;
+          c.local = true;
+          c.line = static_cast<int>(li);
+          c.approach = approach;
+          c.line_width_m = line.width_m;
+          c.tilt_deg = std::acos(std::clamp(-z.z(), -1.0, 1.0)) / kDeg;
+          c.yaw_rad = std::atan2(x.y(), x.x());
+          c.height_m = mid.z();
+          c.spread = spacing;
+          c.pitch_rad = pitch;
+          c.R_WG = R;
+          c.c_W = mid;
+          c.contact_W.resize(static_cast<std::size_t>(n));
+          c.normal_out_W.resize(static_cast<std::size_t>(n));
+          c.touch_W.resize(static_cast<std::size_t>(n));
+          bool ok = true;
+          for (int i = 0; i < n && ok; ++i) {
+            const auto ii = static_cast<std::size_t>(i);
+            const int slot = slot_of[ii];
+            Vector3d p, nrm;
+            if (slot == 0) {
+              p = p_t;
+              nrm = n_t;
+            } else if (m == 1) {
+              p = p_f;
+              nrm = n_f;
+            } else {
+              const double w = 0.5 * (m - 1) - (slot - 1);  // +… −, decreasing y_G
+              const Vector3d o = mid + w * spacing * R.col(1) - (0.5 * line.width_m + 0.02) * x;
+              ok = Ray(o, x, &p, &nrm) && nrm.dot(-x) >= kMinFacing &&
+                   (p - o).dot(x) < 0.5 * line.width_m + 0.02 + 0.25 * line.width_m;
+              if (!ok) break;
+            }
+            const double r = hand_.fingers()[static_cast<std::size_t>(fingers[ii])].sphere_radius_m;
+            const Vector3d touch = p + r * nrm;
+            const ClosestPoint cp = geometry_.FindClosestPoint(X_OW * touch);
+            // The sphere clear of the surface elsewhere and of the table (1 mm).
+            ok = cp.signed_distance_m >= r - 2e-4 && touch.z() > r + 0.001;
+            c.contact_W[ii] = p;
+            c.normal_out_W[ii] = nrm;
+            c.touch_W[ii] = touch;
+          }
+          ++generated_;
+          if (!ok) continue;
+          // The fingers' reach: each touch point as seen from the thumb's, in the hand frame.
+          const Matrix3d R_HW =
+              (R * Eigen::AngleAxisd(pitch, Vector3d::UnitY()).toRotationMatrix() *
+               R_HG.transpose())
+                  .transpose();
+          int reach = std::numeric_limits<int>::max();
+          double miss = 0.0;
+          for (int i = 1; i < n; ++i) {
+            const auto ii = static_cast<std::size_t>(i);
+            double mi = 0.0;
+            reach = std::min(reach,
+                             ReachCount(fingers[ii], R_HW * (c.touch_W[ii] - c.touch_W[0]), &mi));
+            if (reach == 0) {
+              miss = mi;
+              break;
+            }
+          }
+          if (reach == 0) {
+            ++reach_rejected_;
+            reach_miss_m_ = std::min(reach_miss_m_, miss);
+            continue;
+          }
+          std::vector<ContactPoint> contacts;
+          for (int i = 0; i < n; ++i) {
+            const Vector3d nin = -c.normal_out_W[static_cast<std::size_t>(i)];
+            contacts.push_back(
+                {c.contact_W[static_cast<std::size_t>(i)], nin, nin.unitOrthogonal()});
+          }
+          double anti = 1.0;
+          for (int i = 1; i < n; ++i) {
+            const Vector3d l =
+                (c.contact_W[static_cast<std::size_t>(i)] - c.contact_W[0]).normalized();
+            anti = std::min({anti, -c.normal_out_W[0].dot(l),
+                             c.normal_out_W[static_cast<std::size_t>(i)].dot(l)});
+          }
+          c.antipodality = anti;
+          const double rho = geometry_.torque_scale_m();
+          const double off_com = (mid - com_W_).norm() / rho;
+          if (n >= 3) {
+            QualityConfig qc;
+            qc.friction = friction_;
+            qc.torque_scale_m = rho;
+            qc.center_of_mass_m = com_W_;
+            qc.compute_volume = false;
+            c.epsilon = CalcEpsilon(contacts, qc).epsilon;
+            if (c.epsilon <= 0.0) continue;
+            c.rank = c.epsilon + 1e-3 * anti - 0.05 * off_com;
+          } else {
+            c.rank = anti - 0.5 * off_com;
+          }
+          // More ways to reach the pair (workspace sample pairs) rank a little higher: a
+          // placement well inside the workspaces rather than at their edge.
+          c.rank += 0.02 * std::min(1.0, reach / 200.0);
+          out.push_back(std::move(c));
+        }
+      }
+    }
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.rank > b.rank + 1e-12; });
+  // Coarse to fine over the lines: the best two variants (tilt, pitch, thumb end) of every line
+  // before the next two of any, so a line that fails for a reason of its own (a palm in the
+  // object) does not use up the checks.
+  std::vector<int> seen(lines_W_.size(), 0);
+  std::vector<std::pair<int, std::size_t>> keyed;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    keyed.emplace_back(seen[static_cast<std::size_t>(out[i].line)]++ / 2, i);
+  }
+  std::stable_sort(keyed.begin(), keyed.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Candidate> turns;
+  turns.reserve(out.size());
+  for (const auto& [round, i] : keyed) turns.push_back(std::move(out[i]));
+  return turns;
+}
+
+std::vector<std::pair<double, Vector3d>> Planner::Placements(const std::vector<int>& fingers,
+                                                             const std::vector<Vector3d>& d,
+                                                             const std::vector<Vector3d>& e) const {
+  const int n = static_cast<int>(fingers.size());
   // Hand base placement on the voxelised workspaces.
   const Workspace& thumb = workspace_[static_cast<std::size_t>(fingers[0])];
   std::vector<std::pair<double, Vector3d>> best;
@@ -584,6 +894,47 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
     }
     best.emplace_back(touch_min + back_min, g);
   }
+  return best;
+}
+
+std::vector<std::pair<double, Vector3d>> Planner::Placements(const Candidate& c,
+                                                             const std::vector<int>& fingers,
+                                                             const Matrix3d& R_HG) const {
+  const int n = static_cast<int>(fingers.size());
+  const Matrix3d R_HW =
+      (c.R_WG * Eigen::AngleAxisd(c.pitch_rad, Vector3d::UnitY()).toRotationMatrix() *
+       R_HG.transpose())
+          .transpose();
+  const Vector3d palm_H = -R_HG.col(2);
+  std::vector<Vector3d> d(static_cast<std::size_t>(n)), e(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const auto ii = static_cast<std::size_t>(i);
+    d[ii] = R_HW * (c.touch_W[ii] - c.c_W);
+    const Vector3d out_H = R_HW * c.normal_out_W[ii];
+    e[ii] = d[ii] + 0.012 * (out_H + 0.7 * palm_H).normalized();
+  }
+  return Placements(fingers, d, e);
+}
+
+std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int>& fingers,
+                                       const Matrix3d& R_HG, std::string* why, std::string* detail,
+                                       const std::vector<std::pair<double, Vector3d>>* placements) {
+  ++checked_;
+  const int n = static_cast<int>(fingers.size());
+  const Matrix3d R_WH = c.R_WG *
+                        Eigen::AngleAxisd(c.pitch_rad, Vector3d::UnitY()).toRotationMatrix() *
+                        R_HG.transpose();
+  const Matrix3d R_HW = R_WH.transpose();
+  const Vector3d palm_H = -R_HG.col(2);
+  std::vector<Vector3d> d(static_cast<std::size_t>(n)), e(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const auto ii = static_cast<std::size_t>(i);
+    d[ii] = R_HW * (c.touch_W[ii] - c.c_W);
+    const Vector3d out_H = R_HW * c.normal_out_W[ii];
+    e[ii] = d[ii] + 0.012 * (out_H + 0.7 * palm_H).normalized();
+  }
+  std::vector<std::pair<double, Vector3d>> best =
+      placements != nullptr ? *placements : Placements(fingers, d, e);
   if (best.empty()) {
     *why =
         "no hand placement puts every touch point and its back-off in the finger workspaces "
@@ -592,20 +943,47 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
   }
   std::stable_sort(best.begin(), best.end(),
                    [](const auto& a, const auto& b) { return a.first > b.first; });
-  // The best-scored placements, at least 3 mm apart.
+  // The best-scored placements, at least 3 mm apart, whose palm is above the table and out of
+  // the object (its finger base joints and the hand frame's origin: a necessary condition,
+  // checked before any IK).
   std::vector<Vector3d> tries;
+  int palm_blocked = 0;
+  const Isometry3d X_OW = X_WO_.inverse();
   for (const auto& [score, g] : best) {
     bool far = true;
     for (const Vector3d& t : tries) far = far && (t - g).norm() >= 0.003;
-    if (far) tries.push_back(g);
+    if (!far) continue;
+    const Vector3d origin_W = c.c_W - R_WH * g;
+    bool palm_ok = true;
+    for (const Vector3d& b_H : palm_points_H_) {
+      const Vector3d b_W = origin_W + R_WH * b_H;
+      palm_ok = b_W.z() > 0.0 && !geometry_.Contains(X_OW * b_W);
+      if (!palm_ok) break;
+    }
+    if (!palm_ok) {
+      if (++palm_blocked >= 4 * kPlacementsTried) break;
+      continue;
+    }
+    tries.push_back(g);
     if (static_cast<int>(tries.size()) >= kPlacementsTried) break;
+  }
+  if (tries.empty()) {
+    *why =
+        "every hand placement that reaches the touch points puts the palm in the table or "
+        "the object";
+    return std::nullopt;
   }
   CollisionQuery touching;
   for (int fi : fingers) touching.contact_fingers[static_cast<std::size_t>(fi)] = true;
   touching.contact_tolerance_m = kTouchGapTolerance_m;
   CollisionQuery none;
   none.stop_at_first = true;
-  for (const Vector3d& g : tries) {
+  // A placement whose IK misses one fingertip by a few millimetres is tried once more moved by
+  // that miss (the other fingers usually have the slack): the workspace voxels are coarser than
+  // the reach.
+  std::vector<bool> nudged(tries.size(), false);
+  for (std::size_t ti = 0; ti < tries.size(); ++ti) {
+    const Vector3d g = tries[ti];
     Feasible f;
     f.c = c;
     f.q_touch = q_mid_;
@@ -614,6 +992,9 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
     const Isometry3d X_HW = f.X_WH.inverse();
     double residual = 0.0;
     bool reached = true;
+    double miss_m = std::numeric_limits<double>::infinity();
+    int miss_finger = -1;
+    Vector3d miss_H = Vector3d::Zero();
     for (int i = 0; i < n && reached; ++i) {
       const int fi = fingers[static_cast<std::size_t>(i)];
       const Workspace& w = workspace_[static_cast<std::size_t>(fi)];
@@ -633,7 +1014,14 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
               w.q[static_cast<std::size_t>(s)].segment(fg.first_coordinate, fg.num_coordinates);
         }
         IkResult r = ik_.SolveFinger(fi, target, seed);
-        if (r.status != IkStatus::kConverged) continue;
+        if (r.status != IkStatus::kConverged) {
+          if (r.residual_m < miss_m) {
+            miss_m = r.residual_m;
+            miss_finger = fi;
+            miss_H = ik_.CalcSphereCentre(fi, r.q) - target;
+          }
+          continue;
+        }
         if (seeds.size() == 1) {
           first = std::move(r);
           break;
@@ -652,7 +1040,18 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
           first->q.segment(fg.first_coordinate, fg.num_coordinates);
     }
     if (!reached) {
+      if (miss_finger >= 0 && miss_m < 0.006 && !nudged[ti]) {
+        // g is the grasp centre in H: moving it by the miss moves every target by it.
+        tries.push_back(g + miss_H);
+        nudged.push_back(true);
+      }
       *why = "the IK does not reach every touch point";
+      if (detail != nullptr && miss_finger >= 0) {
+        *detail = "IK miss " + Mm(miss_m) + " mm for the " +
+                  hand_.fingers()[static_cast<std::size_t>(miss_finger)].name + " at yaw " +
+                  Num(c.yaw_rad / kDeg, "%.0f") + " deg, pitch " + Num(c.pitch_rad / kDeg, "%.0f") +
+                  " deg, " + Mm(c.height_m) + " mm high";
+      }
       continue;
     }
     f.ik_residual_m = residual;
@@ -957,9 +1356,22 @@ std::vector<Workspace> SampleWorkspaces(const model::Hand& hand) {
   return w;
 }
 
+// The pinch lines a hand with this opening can use: no wider than the opening less the
+// shortest back-off on both sides, the line within 3/4 of the friction cone (atan μ) at both
+// ends so that a small error in the contact still holds.
+std::vector<GraspLine> FindPinchLines(const ObjectGeometry& geometry, const PlanRequest& request,
+                                      double opening_m, double mu) {
+  GraspLineQuery q;
+  q.max_width_m = std::max(0.0, opening_m - 2 * request.min_back_off_m);
+  q.min_width_m = std::min(0.002, q.max_width_m);
+  q.max_cone_angle_rad = 0.75 * std::atan(mu);
+  return geometry.FindGraspLines(q);
+}
+
 FingerFormChoice ChooseFingerFormWith(const model::Hand& hand, const model::Object& object,
                                       const ObjectGeometry& geometry, const PlanRequest& request,
-                                      const std::vector<Workspace>& workspace) {
+                                      const std::vector<Workspace>& workspace,
+                                      std::vector<GraspLine>* lines_out = nullptr) {
   FingerFormChoice choice;
   const int available = hand.num_fingers();
   std::vector<int> forms;
@@ -1032,11 +1444,31 @@ FingerFormChoice ChooseFingerFormWith(const model::Hand& hand, const model::Obje
       << " mm; weight " << Num(choice.weight_N) << " N x safety "
       << request.springs.grip_safety_factor << " vs friction mu " << Num(mu)
       << " x fingertip force <= " << Num(f_tip) << " N";
+  const std::vector<GraspLine> lines =
+      mu > 0.0 ? FindPinchLines(geometry, request, choice.hand_opening_m, mu)
+               : std::vector<GraspLine>{};
+  choice.pinch_lines = static_cast<int>(lines.size());
+  if (!lines.empty()) {
+    choice.narrowest_pinch_m =
+        std::min_element(lines.begin(), lines.end(), [](const auto& a, const auto& b) {
+          return a.width_m < b.width_m;
+        })->width_m;
+  }
+  if (lines_out != nullptr) *lines_out = lines;
   if (width > choice.hand_opening_m) {
-    choice.too_large = true;
-    why << ": too large for the hand";
-    choice.reason = why.str();
-    return choice;
+    if (lines.empty()) {
+      choice.too_large = true;
+      why << ": too large for the hand (no part of it either: no pinch line up to "
+          << Mm(std::max(0.0, choice.hand_opening_m - 2 * request.min_back_off_m))
+          << " mm, the opening less two " << Mm(request.min_back_off_m)
+          << " mm back-offs, within the friction cone)";
+      choice.reason = why.str();
+      return choice;
+    }
+    choice.part_grasp = true;
+    why << ": wider than the opening across its centre, grasped at a part that fits ("
+        << choice.pinch_lines << " pinch lines from " << Mm(choice.narrowest_pinch_m)
+        << " mm wide)";
   }
   std::vector<int> strong;
   for (int n : forms) {
@@ -1056,6 +1488,9 @@ FingerFormChoice ChooseFingerFormWith(const model::Hand& hand, const model::Obje
                 : request.fingers == FingerForm::kThree ? 3
                                                         : 5;
     why << "; " << preferred << " fingers as requested";
+  } else if (choice.part_grasp) {
+    preferred = 2;
+    why << "; 2 fingers pinch the part";
   } else if (width > 0.4 * choice.hand_opening_m) {
     preferred = forms.back();
     why << "; wider than 40 % of the opening: " << preferred << " fingers spread the load";
@@ -1132,7 +1567,8 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
     throw std::invalid_argument("hand '" + hand.name() + "': needs a thumb and another finger");
   }
   std::vector<Workspace> workspace = SampleWorkspaces(hand);
-  result.finger_form = ChooseFingerFormWith(hand, object, *geometry, request, workspace);
+  std::vector<GraspLine> lines;
+  result.finger_form = ChooseFingerFormWith(hand, object, *geometry, request, workspace, &lines);
   if (result.finger_form.too_large) {
     return finish(PlanStatus::kObjectTooLarge, "object too large: " + result.finger_form.reason);
   }
@@ -1142,6 +1578,7 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
   Planner planner(hand, object, request, *geometry, result.finger_form.object_width_m,
                   std::move(workspace), start);
   result.X_WO = planner.X_WO();
+  planner.SetLines(lines);
   std::vector<std::string> approaches;
   if (request.approach != ApproachSide::kSide) approaches.push_back("top");
   if (request.approach != ApproachSide::kTop) approaches.push_back("side");
@@ -1160,17 +1597,47 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
             : std::max(request.max_checked_candidates, request.requested_form_checked_candidates);
     std::string form_tried;
     for (const std::string& approach : approaches) {
-      const std::vector<Candidate> candidates = planner.Generate(fingers, approach, R_HG);
+      // Candidates about the vertical axis through the centroid (none for a part grasp) and
+      // from the object's pinch lines, alternating, each list best first.
+      const std::vector<Candidate> axis = result.finger_form.part_grasp
+                                              ? std::vector<Candidate>{}
+                                              : planner.Generate(fingers, approach, R_HG);
+      const std::vector<Candidate> local = planner.GenerateLocal(fingers, approach, R_HG);
+      std::vector<const Candidate*> candidates;
+      for (std::size_t i = 0; i < std::max(axis.size(), local.size()); ++i) {
+        if (i < axis.size()) candidates.push_back(&axis[i]);
+        if (i < local.size()) candidates.push_back(&local[i]);
+      }
       std::vector<Feasible> feasible;
-      int checked = 0;
-      for (const Candidate& c : candidates) {
-        if (checked++ >= budget) break;
+      std::map<std::string, int> form_why;
+      std::map<std::string, std::string> form_detail;
+      int checked = 0, unplaced = 0;
+      for (const Candidate* c : candidates) {
+        if (checked >= budget) break;
         if (planner.TimedOut()) break;
-        std::string why;
-        std::optional<Feasible> f = planner.Check(c, fingers, R_HG, &why);
-        if (!f) {
+        std::string why, detail;
+        // The workspace placement first (cheap, about 0.1 ms): a candidate beyond the fingers'
+        // reach does not use up the budget of full checks (IK, collisions, paths), up to 20
+        // times that budget.
+        const std::vector<std::pair<double, Vector3d>> placements =
+            planner.Placements(*c, fingers, R_HG);
+        if (placements.empty()) {
+          why =
+              "no hand placement puts every touch point and its back-off in the finger "
+              "workspaces (beyond the fingers' reach: a kinematic limit)";
           last_why = why;
           ++planner.rejections()[why];
+          ++form_why[why];
+          if (++unplaced >= 20 * budget) break;
+          continue;
+        }
+        ++checked;
+        std::optional<Feasible> f = planner.Check(*c, fingers, R_HG, &why, &detail, &placements);
+        if (!f) {
+          last_why = detail.empty() ? why : why + " (" + detail + ")";
+          ++planner.rejections()[why];
+          ++form_why[why];
+          if (!detail.empty()) form_detail[why] = detail;
           continue;
         }
         feasible.push_back(std::move(*f));
@@ -1181,6 +1648,42 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
           " candidates, " +
           std::to_string(std::min<int>(checked, static_cast<int>(candidates.size()))) +
           " checked, " + std::to_string(feasible.size()) + " feasible";
+      if (feasible.empty()) {
+        std::string rule = std::to_string(n) + "-finger " + approach + ": ";
+        if (candidates.empty()) {
+          rule += "no candidates: ";
+          if (planner.lines() == 0) {
+            rule +=
+                "no pinch line up to the opening less the back-offs within the friction "
+                "cone";
+          } else if (planner.reach_rejected() > 0) {
+            rule += std::to_string(planner.reach_rejected()) +
+                    " pinch candidates with touch points farther apart than the fingers reach "
+                    "(nearest miss " +
+                    Mm(planner.reach_miss_m()) + " mm)";
+          } else {
+            rule +=
+                "no contacts in force closure with the fingertip spheres clear of the "
+                "surface and the table";
+          }
+          if (!result.finger_form.part_grasp) rule += "; none about the centroid axis either";
+        } else {
+          rule += std::to_string(candidates.size()) + " candidates (" +
+                  std::to_string(axis.size()) + " about the centroid axis, " +
+                  std::to_string(local.size()) + " from pinch lines), " +
+                  std::to_string(std::min<int>(checked, static_cast<int>(candidates.size()))) +
+                  " checked, 0 feasible";
+          const auto top =
+              std::max_element(form_why.begin(), form_why.end(),
+                               [](const auto& a, const auto& b) { return a.second < b.second; });
+          if (top != form_why.end()) {
+            rule += "; most often: " + top->first + " (" + std::to_string(top->second) + " x)";
+            const auto d = form_detail.find(top->first);
+            if (d != form_detail.end()) rule += ", e.g. " + d->second;
+          }
+        }
+        result.form_rejections.push_back(rule);
+      }
       tried += (tried.empty() ? "" : "; ") + line;
       form_tried += (form_tried.empty() ? "" : "; ") + line;
       if (!feasible.empty()) {
@@ -1373,15 +1876,25 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
       << " of '" << object.name << "'. Finger form: " << result.finger_form.reason << ". ";
   for (const std::string& fallback : result.fallbacks) why << fallback << "; ";
   if (!result.fallbacks.empty()) why << "fell back to " << n << " fingers. ";
-  why << "Contacts by ray casting on the mesh, "
-      << (f.c.approach == "top" ? "at yaw " : "approach yaw ") << Num(f.c.yaw_rad / kDeg, "%.0f")
-      << " deg, " << Mm(f.c.height_m) << " mm above the table, "
-      << "hand pitched " << Num(f.c.pitch_rad / kDeg, "%.0f") << " deg about the grasp frame's y";
+  if (f.c.local) {
+    why << "Contacts on a pinch line of the mesh " << Mm(f.c.line_width_m)
+        << " mm wide (within the friction cone at both ends), thumb-finger axis at yaw "
+        << Num(f.c.yaw_rad / kDeg, "%.0f") << " deg, " << Mm(f.c.height_m)
+        << " mm above the table, approach tilted " << Num(f.c.tilt_deg, "%.0f")
+        << " deg from straight down, hand pitched " << Num(f.c.pitch_rad / kDeg, "%.0f")
+        << " deg about the grasp frame's y";
+    if (n > 2) why << ", fingers side by side " << Mm(f.c.spread) << " mm apart";
+  } else {
+    why << "Contacts by ray casting on the mesh, "
+        << (f.c.approach == "top" ? "at yaw " : "approach yaw ") << Num(f.c.yaw_rad / kDeg, "%.0f")
+        << " deg, " << Mm(f.c.height_m) << " mm above the table, "
+        << "hand pitched " << Num(f.c.pitch_rad / kDeg, "%.0f") << " deg about the grasp frame's y";
+  }
   if (f.c.rolled) {
     why << ", grasp frame rolled 180 deg about the approach (the fingers stacked downwards, the "
            "unused ones and the palm beyond them above the grasp)";
   }
-  if (n > 2) {
+  if (n > 2 && !f.c.local) {
     why << (f.c.approach == "top" ? ", fingers +-" : ", fingers stacked ")
         << (f.c.approach == "top"
                 ? Num(f.c.spread / kDeg * (n > 3 ? 1.5 : 1.0), "%.0f") + " deg about the axis"
@@ -1416,8 +1929,7 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
     why << ". ";
   }
   why << "Springs: grip force " << Num(result.grip_force_N) << " N per thumb spring" << hold_note
-      << " (K "
-      << Num(sr.thumb_stiffness_N_per_m) << " N/m, squeeze "
+      << " (K " << Num(sr.thumb_stiffness_N_per_m) << " N/m, squeeze "
       << Mm(result.grip_force_N / sr.thumb_stiffness_N_per_m) << " mm): " << springs.str();
   if (n > 2) {
     why << ". Collision springs K " << Num(sr.collision_stiffness_N_per_m)
@@ -1466,8 +1978,8 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
     result.arm_transit_message = transit.message;
     if (!transit.solved) {
       result.plan.reset();
-      return finish(PlanStatus::kNoArmPath, "no collision-free arm transit from the start pose: " +
-                                                transit.message);
+      return finish(PlanStatus::kNoArmPath,
+                    "no collision-free arm transit from the start pose: " + transit.message);
     }
     arm.transit = transit.waypoints;
     result.arm_transit_clearance_m = transit.min_clearance_m;

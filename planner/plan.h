@@ -170,6 +170,12 @@ struct FingerFormChoice {
   double max_fingertip_force_N{0.0};  ///< estimated from the effort limits
   bool too_large{false};
   bool too_heavy{false};
+  /// Wider than the opening across its centre, but some part of it fits: grasped there (a
+  /// mug's handle or rim, a bowl's rim) by the pinch lines of ObjectGeometry::FindGraspLines.
+  bool part_grasp{false};
+  /// Pinch lines found with a width up to the opening less both back-offs, and the narrowest.
+  int pinch_lines{0};
+  double narrowest_pinch_m{0.0};
   std::string reason;
 };
 
@@ -214,13 +220,18 @@ struct PlanResult {
   std::vector<double> effective_mass_kg;    ///< per thumb spring, along it
   std::vector<double> thumb_damping_ratio;  ///< the ratio the chosen damping amounts to
   double grip_force_N{0.0};
-  model::HandVector q_contact;                            ///< configuration at the contacts
+  model::HandVector q_contact;  ///< configuration at the contacts
   /// The joint path of the fingertip approach (all coordinates), preshape (as written, within
   /// the joint limits) → q_contact: one continuous motion, no coordinate of two consecutive
   /// configurations more than fingertip_paths.max_joint_jump_rad apart (planner/approach.h);
   /// the plan's fingertip paths are its forward kinematics. Empty when no grasp was chosen.
   std::vector<model::HandVector> approach_q_path;
   Eigen::Isometry3d X_WO{Eigen::Isometry3d::Identity()};  ///< object on the table
+  /// Per grasp form tried without a plan (finger count x approach): the rule that failed,
+  /// e.g. "3-finger top: 40 candidates (12 about the axis, 28 from pinch lines), 40 checked,
+  /// 0 feasible; most often: the IK does not reach every touch point (31 x), e.g. IK miss
+  /// 4.2 mm for the thumb at yaw 30 deg, …" or "2-finger side: no candidates: …".
+  std::vector<std::string> form_rejections;
   /// Why checked candidates were rejected, with counts, most frequent first.
   std::vector<std::pair<std::string, int>> rejections;
   int candidates_generated{0};

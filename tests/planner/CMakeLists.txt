@@ -29,3 +29,7 @@ vsg_add_test(planner_springs_test SOURCES springs_test.cc LIBS vsgrasp::planner 
 # or a stated status, and joint-continuous fingertip approaches (slow: 32 plans).
 vsg_add_test(planner_plan_matrix_test SOURCES plan_matrix_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model LABELS slow)
+# Everyday shapes the test writes as mesh files (a can, a lying box, a cup wider than the
+# opening), both hands, with the physical checks of plan_checks.h.
+vsg_add_test(planner_plan_everyday_test SOURCES plan_everyday_test.cc
+  LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)

@@ -1,0 +1,169 @@
+// Everyday shapes the planner had not seen, written by the test as mesh files and loaded the way
+// a user's file is (datasets::LoadObject): a φ66 mm can, a 140 × 70 × 70 mm box lying on its
+// long face, and a φ130 mm cup, wider than either hand opens, grasped at its 4 mm rim. Each
+// must be planned with both built-in hands, and each plan passes the checks an engineer makes
+// (tests/planner/plan_checks.h): the fingertips on the mesh surface by an independent
+// closest-point computation, opposing normals, the preshape clear of the object and the table.
+// Before the pinch-line candidates (planner/geometry.h FindGraspLines) the can and the box got
+// "no reachable grasp" and the cup "object too large" (issue 15).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "datasets/catalogue.h"
+#include "datasets/mesh_io.h"
+#include "datasets/primitives.h"
+#include "model/mesh.h"
+#include "planner/geometry.h"
+#include "planner/plan.h"
+#include "tests/planner/plan_checks.h"
+#include "tests/planner/plan_scene_cache.h"
+
+namespace vsg::planner {
+namespace {
+
+using Eigen::Vector3d;
+
+// A solid of revolution about z from a closed profile (r, z) listed counter-clockwise in the
+// (r, z) half-plane, whose first and last points lie on the axis (r = 0): a closed,
+// outward-oriented triangle mesh with `segments` sectors.
+model::TriangleMesh Revolve(const std::vector<std::pair<double, double>>& profile, int segments) {
+  model::TriangleMesh mesh;
+  // Vertex indices per profile point: one on the axis, else one per sector.
+  std::vector<std::vector<int>> ring;
+  for (const auto& [r, z] : profile) {
+    std::vector<int> ids;
+    if (r == 0.0) {
+      ids.push_back(static_cast<int>(mesh.vertices.size()));
+      mesh.vertices.emplace_back(0.0, 0.0, z);
+    } else {
+      for (int k = 0; k < segments; ++k) {
+        const double a = 2 * std::numbers::pi * k / segments;
+        ids.push_back(static_cast<int>(mesh.vertices.size()));
+        mesh.vertices.emplace_back(r * std::cos(a), r * std::sin(a), z);
+      }
+    }
+    ring.push_back(ids);
+  }
+  auto at = [&](std::size_t i, int k) {
+    return ring[i].size() == 1 ? ring[i][0] : ring[i][static_cast<std::size_t>(k % segments)];
+  };
+  for (std::size_t i = 0; i + 1 < profile.size(); ++i) {
+    for (int k = 0; k < segments; ++k) {
+      const int a = at(i, k), b = at(i, k + 1), c = at(i + 1, k + 1), d = at(i + 1, k);
+      // Counter-clockwise in (r, z), outward is to the right of the profile's direction t:
+      // (b − a) × (c − a) ≈ e_φ × t, which is that side.
+      if (a != b) mesh.triangles.push_back({a, b, c});
+      if (c != d) mesh.triangles.push_back({a, c, d});
+    }
+  }
+  return mesh;
+}
+
+struct Shape {
+  std::string file;
+  model::TriangleMesh mesh;
+  double mass_kg;
+};
+
+std::vector<Shape> Shapes() {
+  std::vector<Shape> out;
+  // A φ66 mm, 115 mm can (a soda can's size), 350 g.
+  out.push_back({"can-66mm.off", datasets::MakeCylinderMesh(0.033, 0.115, 0.006), 0.35});
+  // A 140 × 70 × 70 mm box lying on a long face, 250 g.
+  out.push_back(
+      {"box-lying-140x70x70mm.off", datasets::MakeBoxMesh(Vector3d(0.14, 0.07, 0.07), 0.01), 0.25});
+  // A φ130 mm, 80 mm tall cup: 4 mm wall, 5 mm bottom, 150 g. Profile from the bottom centre,
+  // out along the bottom, up the outside, over the rim, down the inside, back to the axis.
+  out.push_back(
+      {"cup-130mm.off",
+       Revolve(
+           {{0.0, 0.0}, {0.065, 0.0}, {0.065, 0.080}, {0.061, 0.080}, {0.061, 0.005}, {0.0, 0.005}},
+           96),
+       0.15});
+  return out;
+}
+
+class PlanEverydayTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PlanEverydayTest, EveryShapeIsPlannedWithPhysicallyValidContacts) {
+  const datasets::LoadedHand hand = datasets::LoadHand(GetParam());
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("vsg_plan_everyday_" + GetParam());
+  std::filesystem::create_directories(dir);
+  for (const Shape& shape : Shapes()) {
+    SCOPED_TRACE(GetParam() + " / " + shape.file);
+    const std::filesystem::path file = dir / shape.file;
+    datasets::WriteMesh(file, shape.mesh, datasets::MeshFormat::kOff);
+    datasets::ObjectOptions options;
+    options.mass_kg = shape.mass_kg;
+    const datasets::LoadedObject object = datasets::LoadObject(file.string(), options);
+    PlanRequest request;
+    request.timeout_s = test::kTestTimeout_s;
+    const PlanResult r = PlanGrasp(hand.hand, object.object, request);
+    std::printf("%-12s %-28s %-18s %.3f s CPU  %s\n", GetParam().c_str(), shape.file.c_str(),
+                std::string(ToString(r.status)).c_str(), r.cpu_s, r.message.c_str());
+    ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+    test::ExpectPhysicallyValidPlan(hand.hand, object.object, r);
+    if (shape.file.rfind("cup", 0) == 0) {
+      // Wider than the opening: not refused, grasped at the rim (a 4 mm pinch line).
+      EXPECT_GT(r.finger_form.object_width_m, r.finger_form.hand_opening_m);
+      EXPECT_TRUE(r.finger_form.part_grasp);
+      EXPECT_NEAR(r.finger_form.narrowest_pinch_m, 0.004, 0.0005);
+      for (const model::PlannedFinger& f : r.plan->fingers) {
+        const Vector3d p_W = r.plan->arm.X_WH_grasp * f.contact_point_H_m;
+        EXPECT_GT(
+            std::hypot(p_W.x() - r.X_WO.translation().x(), p_W.y() - r.X_WO.translation().y()),
+            0.060)
+            << "a contact off the rim wall";
+      }
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothHands, PlanEverydayTest,
+                         ::testing::Values(std::string("dlr-hit-ii"), std::string("allegro-v4")));
+
+// FindGraspLines on a box: every line is across one of its three widths (a line along the inward
+// normal of a face meets the opposite face), and the horizontal lines of a lying cylinder are
+// chords above or below the axis whose ends are symmetric.
+TEST(GraspLinesTest, BoxLinesSpanItsWidthsAndCylinderChordsAreSymmetric) {
+  const ObjectGeometry box(datasets::MakeBoxMesh(Vector3d(0.06, 0.04, 0.02), 0.01));
+  GraspLineQuery q;
+  q.max_width_m = 0.1;
+  q.max_cone_angle_rad = 0.3;
+  const std::vector<GraspLine> lines = box.FindGraspLines(q);
+  ASSERT_GT(lines.size(), 100u);
+  for (const GraspLine& l : lines) {
+    const double w = l.width_m;
+    EXPECT_TRUE(std::abs(w - 0.06) < 1e-9 || std::abs(w - 0.04) < 1e-9 || std::abs(w - 0.02) < 1e-9)
+        << w;
+    EXPECT_NEAR((l.exit_O_m - l.entry_O_m).norm(), w, 1e-9);
+    EXPECT_NEAR(l.entry_normal_O.dot(l.exit_normal_O), -1.0, 1e-9);
+  }
+  // A lying φ20 mm cylinder (axis along x): horizontal chords across it at height h above the
+  // axis have width 2 √(r² − h²), and the normals at both ends tilt by asin(h / r).
+  model::TriangleMesh cyl = datasets::MakeCylinderMesh(0.010, 0.1, 0.001);
+  for (Vector3d& v : cyl.vertices) v = Vector3d(v.z(), v.y(), -v.x());  // axis z → x
+  const ObjectGeometry lying(cyl);
+  q.max_cone_angle_rad = 0.45;
+  int horizontal = 0;
+  for (const GraspLine& l : lying.FindGraspLines(q)) {
+    if (std::abs(l.direction_O.z()) > 1e-9 || std::abs(l.direction_O.x()) > 1e-6) continue;
+    ++horizontal;
+    const double h = 0.5 * (l.entry_O_m.z() + l.exit_O_m.z());
+    EXPECT_NEAR(l.entry_O_m.z(), l.exit_O_m.z(), 1e-9);
+    EXPECT_NEAR(l.width_m, 2 * std::sqrt(0.010 * 0.010 - h * h), 2e-4);  // tessellation
+    EXPECT_LE(l.cone_angle_rad, 0.45 + 1e-12);
+  }
+  EXPECT_GT(horizontal, 20);
+}
+
+}  // namespace
+}  // namespace vsg::planner
