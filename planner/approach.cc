@@ -231,6 +231,16 @@ std::vector<model::HandVector> OmplPath(HandCollisionChecker& checker, InverseKi
     start[i] = q_pre[k[i]];
     goal[i] = q_contact[k[i]];
   }
+  // An invalid start or goal cannot be connected: say so at once (RRT-Connect would wait for
+  // a valid goal sample until its time limit, idle).
+  if (!setup.getSpaceInformation()->isValid(start.get())) {
+    *why += "; no joint-space path: the preshape configuration collides";
+    return {};
+  }
+  if (!setup.getSpaceInformation()->isValid(goal.get())) {
+    *why += "; no joint-space path: the contact configuration collides";
+    return {};
+  }
   setup.setStartAndGoalStates(start, goal);
   setup.setPlanner(std::make_shared<og::RRTConnect>(setup.getSpaceInformation()));
   const ob::PlannerStatus status = setup.solve(config.ompl_time_s);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <limits>
 #include <map>
@@ -237,7 +238,8 @@ struct Candidate {
   bool local{false};
   double line_width_m{0.0};
   double tilt_deg{0.0};
-  int line{-1};  // index of the pinch line
+  int line{-1};     // index of the pinch line
+  int variant{-1};  // orientation class about the line: thumb end, tilt, pitch
 };
 
 struct Feasible {
@@ -713,7 +715,6 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
   const std::vector<double> tilts = approach == "top"
                                         ? std::vector<double>{0.0, 30.0, -30.0}
                                         : std::vector<double>{90.0, -90.0, 60.0, -60.0};
-  const std::array<double, 5> pitches{0.0, 20 * kDeg, -20 * kDeg, 45 * kDeg, -45 * kDeg};
   // Rank fingers by y_G at the mid configuration (as in Generate).
   kin_.Update(q_mid_);
   std::vector<int> order(static_cast<std::size_t>(m));
@@ -740,7 +741,7 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
       if (z0.norm() < 0.3) continue;  // a near-vertical line: one end faces the table
       z0.normalize();
       const Vector3d w0 = x.cross(z0);
-      for (double tilt : tilts) {
+      for (const double& tilt : tilts) {
         const Vector3d z = std::cos(tilt * kDeg) * z0 + std::sin(tilt * kDeg) * w0;
         if (z.z() > 0.05) continue;  // never from below the table
         const bool from_above = -z.z() >= std::cos(45 * kDeg);
@@ -749,7 +750,8 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
         R.col(0) = x;
         R.col(2) = z;
         R.col(1) = z.cross(x);
-        for (double pitch : pitches) {
+        Candidate base;
+        {
           Candidate c;
           c.local = true;
           c.line = static_cast<int>(li);
@@ -759,7 +761,6 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
           c.yaw_rad = std::atan2(x.y(), x.x());
           c.height_m = mid.z();
           c.spread = spacing;
-          c.pitch_rad = pitch;
           c.R_WG = R;
           c.c_W = mid;
           c.contact_W.resize(static_cast<std::size_t>(n));
@@ -794,6 +795,41 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
           }
           ++generated_;
           if (!ok) continue;
+          base = std::move(c);
+        }
+        // The hand's pitch about y_G from its workspaces: every 5 deg within +-60 deg, the
+        // fingers' displacement from the thumb looked up in the sampled thumb-to-finger
+        // displacements; the two best-supported pitches (at least 15 deg apart) are kept.
+        std::vector<std::pair<int, double>> support;
+        for (int k = -12; k <= 12; ++k) {
+          const double pitch = 5.0 * k * kDeg;
+          const Matrix3d R_HW =
+              (R * Eigen::AngleAxisd(pitch, Vector3d::UnitY()).toRotationMatrix() *
+               R_HG.transpose())
+                  .transpose();
+          int reach = std::numeric_limits<int>::max();
+          for (int i = 1; i < n && reach > 0; ++i) {
+            const auto ii = static_cast<std::size_t>(i);
+            reach = std::min(
+                reach,
+                ReachCount(fingers[ii], R_HW * (base.touch_W[ii] - base.touch_W[0]), nullptr));
+          }
+          support.emplace_back(reach, pitch);
+        }
+        std::stable_sort(support.begin(), support.end(),
+                         [](const auto& u, const auto& v) { return u.first > v.first; });
+        std::vector<double> pitches;
+        for (const auto& [count, pitch] : support) {
+          bool apart = true;
+          for (double q : pitches) apart = apart && std::abs(q - pitch) >= 15 * kDeg - 1e-9;
+          if (apart && (count > 0 || pitches.empty())) pitches.push_back(pitch);
+          if (pitches.size() >= 2) break;
+        }
+        for (std::size_t pi = 0; pi < pitches.size(); ++pi) {
+          const double pitch = pitches[pi];
+          Candidate c = base;
+          c.pitch_rad = pitch;
+          c.variant = static_cast<int>(100 * thumb_at_exit + 10 * (&tilt - tilts.data()) + pi);
           // The fingers' reach: each touch point as seen from the thumb's, in the hand frame.
           const Matrix3d R_HW =
               (R * Eigen::AngleAxisd(pitch, Vector3d::UnitY()).toRotationMatrix() *
@@ -854,13 +890,14 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
   }
   std::stable_sort(out.begin(), out.end(),
                    [](const Candidate& a, const Candidate& b) { return a.rank > b.rank + 1e-12; });
-  // Coarse to fine over the lines: the best two variants (tilt, pitch, thumb end) of every line
-  // before the next two of any, so a line that fails for a reason of its own (a palm in the
-  // object) does not use up the checks.
-  std::vector<int> seen(lines_W_.size(), 0);
+  // Coarse to fine: which hand orientation about a line suits a hand (the thumb's end, the
+  // approach's tilt, the hand's pitch) is not known in advance, and on a symmetric object every
+  // line is alike. So the checks take the best line of every orientation class first, then the
+  // second best of each, and so on.
+  std::map<int, int> seen;
   std::vector<std::pair<int, std::size_t>> keyed;
   for (std::size_t i = 0; i < out.size(); ++i) {
-    keyed.emplace_back(seen[static_cast<std::size_t>(out[i].line)]++ / 2, i);
+    keyed.emplace_back(seen[out[i].variant]++, i);
   }
   std::stable_sort(keyed.begin(), keyed.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -978,10 +1015,9 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
   touching.contact_tolerance_m = kTouchGapTolerance_m;
   CollisionQuery none;
   none.stop_at_first = true;
-  // A placement whose IK misses one fingertip by a few millimetres is tried once more moved by
-  // that miss (the other fingers usually have the slack): the workspace voxels are coarser than
-  // the reach.
-  std::vector<bool> nudged(tries.size(), false);
+  // A placement whose IK misses one fingertip by a few millimetres is tried again moved by that
+  // miss (the other fingers usually have the slack): the workspace voxels are coarser than the
+  // reach. At most 3 x kPlacementsTried placements in all.
   for (std::size_t ti = 0; ti < tries.size(); ++ti) {
     const Vector3d g = tries[ti];
     Feasible f;
@@ -1014,7 +1050,9 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
               w.q[static_cast<std::size_t>(s)].segment(fg.first_coordinate, fg.num_coordinates);
         }
         IkResult r = ik_.SolveFinger(fi, target, seed);
-        if (r.status != IkStatus::kConverged) {
+        // The solver aims 10x tighter than the request; a residual within the request's
+        // ik_tolerance_m is a reached touch point.
+        if (r.status != IkStatus::kConverged && r.residual_m > request_.ik_tolerance_m) {
           if (r.residual_m < miss_m) {
             miss_m = r.residual_m;
             miss_finger = fi;
@@ -1040,10 +1078,9 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
           first->q.segment(fg.first_coordinate, fg.num_coordinates);
     }
     if (!reached) {
-      if (miss_finger >= 0 && miss_m < 0.006 && !nudged[ti]) {
+      if (miss_finger >= 0 && miss_m < 0.006 && tries.size() < 3 * kPlacementsTried) {
         // g is the grasp centre in H: moving it by the miss moves every target by it.
         tries.push_back(g + miss_H);
-        nudged.push_back(true);
       }
       *why = "the IK does not reach every touch point";
       if (detail != nullptr && miss_finger >= 0) {
@@ -1633,6 +1670,13 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
         }
         ++checked;
         std::optional<Feasible> f = planner.Check(*c, fingers, R_HG, &why, &detail, &placements);
+        if (std::getenv("VSG_PLAN_DEBUG") != nullptr)
+          std::fprintf(
+              stderr,
+              "check %s n%d local%d var%d yaw%.0f tilt%.0f pitch%.0f h%.1f w%.1f: %s | %s\n",
+              approach.c_str(), n, c->local, c->variant, c->yaw_rad / kDeg, c->tilt_deg,
+              c->pitch_rad / kDeg, c->height_m * 1e3, c->line_width_m * 1e3, f ? "OK" : why.c_str(),
+              detail.c_str());
         if (!f) {
           last_why = detail.empty() ? why : why + " (" + detail + ")";
           ++planner.rejections()[why];
