@@ -950,7 +950,31 @@ std::vector<std::pair<double, Vector3d>> Planner::Placements(const Candidate& c,
     const Vector3d out_H = R_HW * c.normal_out_W[ii];
     e[ii] = d[ii] + 0.012 * (out_H + 0.7 * palm_H).normalized();
   }
-  return Placements(fingers, d, e);
+  std::vector<std::pair<double, Vector3d>> best = Placements(fingers, d, e);
+  std::stable_sort(best.begin(), best.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  // Only placements whose palm is above the table and out of the object (as in Check), the
+  // best 4 x kPlacementsTried of them, giving up after as many blocked ones.
+  const Matrix3d R_WH = R_HW.transpose();
+  const Isometry3d X_OW = X_WO_.inverse();
+  std::vector<std::pair<double, Vector3d>> kept;
+  int blocked = 0;
+  for (const auto& [score, g] : best) {
+    const Vector3d origin_W = c.c_W - R_WH * g;
+    bool palm_ok = true;
+    for (const Vector3d& b_H : palm_points_H_) {
+      const Vector3d b_W = origin_W + R_WH * b_H;
+      palm_ok = b_W.z() > 0.0 && !geometry_.Contains(X_OW * b_W);
+      if (!palm_ok) break;
+    }
+    if (palm_ok) {
+      kept.emplace_back(score, g);
+      if (static_cast<int>(kept.size()) >= 4 * kPlacementsTried) break;
+    } else if (++blocked >= 4 * kPlacementsTried) {
+      break;
+    }
+  }
+  return kept;
 }
 
 std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int>& fingers,
@@ -1661,7 +1685,8 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
         if (placements.empty()) {
           why =
               "no hand placement puts every touch point and its back-off in the finger "
-              "workspaces (beyond the fingers' reach: a kinematic limit)";
+              "workspaces (beyond the fingers' reach: a kinematic limit) with the palm out of "
+              "the table and the object";
           last_why = why;
           ++planner.rejections()[why];
           ++form_why[why];
@@ -1736,9 +1761,31 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
         for (Feasible& f : feasible) {
           f.score = (best_rank > 0 ? f.c.rank / best_rank : 0.0) + f.cage_mean_m / kCageScale_m;
         }
-        chosen = *std::max_element(
-            feasible.begin(), feasible.end(),
-            [](const Feasible& a, const Feasible& b) { return a.score < b.score; });
+        std::stable_sort(feasible.begin(), feasible.end(),
+                         [](const Feasible& a, const Feasible& b) { return a.score > b.score; });
+        chosen = feasible.front();
+        // The best by score whose arm transit exists (checked again, the same, below).
+        if (request.plan_arm_transit) {
+          for (const Feasible& f : feasible) {
+            Isometry3d X_goal = f.X_WH;
+            X_goal.translation() -= request.arm_approach_distance_m * f.c.R_WG.col(2);
+            Isometry3d X_start = X_goal;
+            X_start.translation().z() += request.transit_rise_m;
+            if (request.arm_start_position_W_m)
+              X_start.translation() = *request.arm_start_position_W_m;
+            if (request.arm_start_orientation_W) {
+              X_start.linear() = request.arm_start_orientation_W->normalized().toRotationMatrix();
+            }
+            const HandVector q_pre =
+                f.q_pre.cwiseMax(hand.lower_limits()).cwiseMin(hand.upper_limits());
+            if (PlanArmTransit(planner.checker(), q_pre, X_start, X_goal, planner.X_WO(),
+                               request.arm_transit)
+                    .solved) {
+              chosen = f;
+              break;
+            }
+          }
+        }
         chosen_fingers = fingers;
         break;
       }
@@ -1858,7 +1905,20 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
     const double K = sr.thumb_stiffness_N_per_m;
     const double D = sr.thumb_damping_ratio ? CalcDamping(*sr.thumb_damping_ratio, K, m_eff)
                                             : sr.thumb_damping_N_s_per_m;
-    const double rest = CalcRestLength(dist, result.grip_force_N, K);
+    double rest = 0.0;
+    try {
+      rest = CalcRestLength(dist, result.grip_force_N, K);
+    } catch (const std::invalid_argument& e) {
+      // The springs cannot make the grip force at this grasp: the squeeze F / K is longer than
+      // the thumb-finger distance (a heavy object for K).
+      result.plan.reset();
+      return finish(PlanStatus::kObjectTooHeavy,
+                    "object too heavy for the thumb springs: grip force " +
+                        Num(result.grip_force_N) + " N per spring at K " + Num(K) +
+                        " N/m needs a squeeze of " + Mm(result.grip_force_N / K) +
+                        " mm, the thumb-" + hand.fingers()[static_cast<std::size_t>(fi)].name +
+                        " distance at contact is " + Mm(dist) + " mm (" + e.what() + ")");
+    }
     plan.thumb_springs.push_back({hand.fingers()[static_cast<std::size_t>(fi)].name, rest, K, D});
     result.effective_mass_kg.push_back(m_eff);
     result.thumb_damping_ratio.push_back(CalcDampingRatio(D, K, m_eff));

@@ -33,3 +33,7 @@ vsg_add_test(planner_plan_matrix_test SOURCES plan_matrix_test.cc
 # opening), both hands, with the physical checks of plan_checks.h.
 vsg_add_test(planner_plan_everyday_test SOURCES plan_everyday_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)
+# The 12 YCB meshes x both hands: >= 11 of 12 planned per hand, every plan physically checked
+# (tests/planner/plan_checks.h); about 30 s in Release.
+vsg_add_test(planner_plan_ycb_matrix_test SOURCES plan_ycb_matrix_test.cc
+  LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model LABELS slow)

@@ -108,7 +108,8 @@ TEST_P(PlanEverydayTest, EveryShapeIsPlannedWithPhysicallyValidContacts) {
     const PlanResult r = PlanGrasp(hand.hand, object.object, request);
     std::printf("%-12s %-28s %-18s %.3f s CPU  %s\n", GetParam().c_str(), shape.file.c_str(),
                 std::string(ToString(r.status)).c_str(), r.cpu_s, r.message.c_str());
-    ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+    EXPECT_EQ(r.status, PlanStatus::kSolved) << r.message;
+    if (r.status != PlanStatus::kSolved) continue;
     test::ExpectPhysicallyValidPlan(hand.hand, object.object, r);
     if (shape.file.rfind("cup", 0) == 0) {
       // Wider than the opening: not refused, grasped at the rim (a 4 mm pinch line).

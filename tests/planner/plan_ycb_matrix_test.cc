@@ -1,0 +1,81 @@
+// The 12 YCB meshes (VSG_YCB_DIR) with both built-in hands, auto finger form and approach: at
+// least 11 of 12 planned per hand (issue 15's target), and every plan passes the physical checks
+// of tests/planner/plan_checks.h (fingertips on the mesh by an independent brute-force closest
+// point, opposing contacts, approach and preshape clear of the object and the table). Skipped
+// without VSG_YCB_DIR.
+//
+// Masses as `vsgrasp plan` and the pipeline give them: a mesh file has density 500 kg/m^3 x its
+// closed volume (datasets::ObjectOptions). With the published masses (Calli et al., IEEE RAM
+// 2015) the bleach, windex, drill and mustard bottle are too heavy for the Allegro's fingertip
+// forces or for 220 N/m thumb springs; that is the mass model's question, not this test's.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "datasets/catalogue.h"
+#include "planner/plan.h"
+#include "tests/planner/plan_checks.h"
+
+namespace vsg::planner {
+namespace {
+
+std::vector<std::string> YcbFiles() {
+  return {"003_cracker_box.ply",
+          "006_mustard_bottle.ply",
+          "010_potted_meat_can.ply",
+          "011_banana.ply",
+          "013_apple.ply",
+          "019_pitcher_base.ply",
+          "021_bleach_cleanser.ply",
+          "022_windex_bottle.ply",
+          "024_bowl.ply",
+          "025_mug.ply",
+          "035_power_drill.ply",
+          "040_large_marker.ply"};
+}
+
+class PlanYcbMatrixTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PlanYcbMatrixTest, ElevenOfTwelvePlannedAndEveryPlanPhysicallyValid) {
+  const char* dir = std::getenv("VSG_YCB_DIR");
+  if (dir == nullptr || !std::filesystem::is_directory(dir)) {
+    GTEST_SKIP() << "VSG_YCB_DIR is unset or missing: no YCB meshes";
+  }
+  const datasets::LoadedHand hand = datasets::LoadHand(GetParam());
+  int total = 0, solved = 0;
+  for (const std::string& file : YcbFiles()) {
+    const std::filesystem::path path = std::filesystem::path(dir) / file;
+    ASSERT_TRUE(std::filesystem::exists(path)) << path;
+    SCOPED_TRACE(GetParam() + " / " + file);
+    const datasets::LoadedObject object = datasets::LoadObject(path.string());
+    PlanRequest request;
+    request.timeout_s = 60.0;  // the budget is measured by BM_PlanYcb, not here
+    const PlanResult r = PlanGrasp(hand.hand, object.object, request);
+    ++total;
+    std::printf("%-12s %-26s %-18s %.3f s CPU  %s\n", GetParam().c_str(), file.c_str(),
+                std::string(ToString(r.status)).c_str(), r.cpu_s, r.message.c_str());
+    for (const std::string& form : r.form_rejections) std::printf("    %s\n", form.c_str());
+    if (r.status != PlanStatus::kSolved) {
+      // A failure names, per grasp form tried, the rule that failed.
+      EXPECT_FALSE(r.form_rejections.empty() && r.status == PlanStatus::kNoReachableGrasp)
+          << r.message;
+      continue;
+    }
+    ++solved;
+    test::ExpectPhysicallyValidPlan(hand.hand, object.object, r);
+  }
+  std::printf("%s: %d of %d YCB meshes planned\n", GetParam().c_str(), solved, total);
+  EXPECT_EQ(total, 12);
+  EXPECT_GE(solved, 11);
+}
+
+INSTANTIATE_TEST_SUITE_P(BothHands, PlanYcbMatrixTest,
+                         ::testing::Values(std::string("dlr-hit-ii"), std::string("allegro-v4")));
+
+}  // namespace
+}  // namespace vsg::planner
