@@ -9,6 +9,9 @@
 //    i-th YCB mesh (file order by name; all have 16,384 triangles), everything included: mesh
 //    validation and geometry, fingertip workspaces, finger-form choice, contact synthesis, IK,
 //    FCL checks, fingertip paths, springs. Counters: solved (1/0), fingers, checked candidates.
+//  BM_PlanYcbMedian/h: every YCB mesh planned once per iteration by hand h (0 dlr-hit-ii,
+//    1 allegro-v4); counters: median_cpu_s and max_cpu_s over the meshes (the planner's own
+//    thread CPU time, PlanResult::cpu_s; the DESIGN budget is the median ≤ 1 s), solved.
 //  BM_PlanGlueStick: the same for the built-in glue stick, 3 fingers from above.
 // Budget (DESIGN.md): a preshape from a 16k-triangle mesh in ≤ 1 s; the geometry build is the
 // part of it that does not depend on the hand.
@@ -164,8 +167,7 @@ void RunPlan(benchmark::State& state, const vsg::model::Hand& hand,
     benchmark::DoNotOptimize(result.epsilon);
   }
   state.counters["solved"] = result.status == vsg::planner::PlanStatus::kSolved ? 1.0 : 0.0;
-  state.counters["fingers"] =
-      result.plan ? static_cast<double>(result.plan->fingers.size()) : 0.0;
+  state.counters["fingers"] = result.plan ? static_cast<double>(result.plan->fingers.size()) : 0.0;
   state.counters["checked"] = result.candidates_checked;
   state.SetLabel(std::string(vsg::planner::ToString(result.status)));
 }
@@ -183,6 +185,37 @@ void BM_PlanYcb(benchmark::State& state) {
   RunPlan(state, hand, object, vsg::planner::PlanRequest{});
 }
 BENCHMARK(BM_PlanYcb)->DenseRange(0, 11)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_PlanYcbMedian(benchmark::State& state) {
+  const auto& files = YcbFiles();
+  if (files.empty()) {
+    state.SkipWithError("VSG_YCB_DIR is unset or missing: no YCB meshes");
+    return;
+  }
+  const char* name = state.range(0) == 0 ? "dlr-hit-ii" : "allegro-v4";
+  const vsg::model::Hand hand = vsg::datasets::LoadHand(name).hand;
+  std::vector<vsg::model::Object> objects;
+  for (const auto& f : files) objects.push_back(vsg::datasets::LoadObject(f.string()).object);
+  std::vector<double> cpu;
+  int solved = 0;
+  for (auto _ : state) {
+    cpu.clear();
+    solved = 0;
+    for (const vsg::model::Object& object : objects) {
+      const vsg::planner::PlanResult r = vsg::planner::PlanGrasp(hand, object, {});
+      cpu.push_back(r.cpu_s);
+      solved += r.status == vsg::planner::PlanStatus::kSolved;
+    }
+  }
+  std::sort(cpu.begin(), cpu.end());
+  const std::size_t n = cpu.size();
+  state.counters["median_cpu_s"] = n % 2 == 1 ? cpu[n / 2] : 0.5 * (cpu[n / 2 - 1] + cpu[n / 2]);
+  state.counters["max_cpu_s"] = cpu.back();
+  state.counters["solved"] = solved;
+  state.counters["meshes"] = static_cast<double>(n);
+  state.SetLabel(name);
+}
+BENCHMARK(BM_PlanYcbMedian)->DenseRange(0, 1)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 void BM_PlanGlueStick(benchmark::State& state) {
   static const vsg::model::Hand hand = vsg::datasets::LoadHand("dlr-hit-ii").hand;

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <ctime>
 #include <limits>
 #include <map>
@@ -219,6 +218,7 @@ struct Candidate {
   double height_m{0.0};          // grasp centre height in W
   double spread{0.0};            // azimuth spread [rad] (top) or finger spacing [m] (side)
   double pitch_rad{0.0};         // hand tilt about y_G relative to the approach
+  double hand_yaw_rad{0.0};      // then turned about z_G (the approach axis); pinch lines only
   double thumb_offset_rad{0.0};  // thumb azimuth from the opposition of the fingers (top)
   double arc_shift_rad{0.0};     // the fingers' arc centred at π + this in G (top)
   double ramp_m{0.0};            // each next non-thumb finger this much higher (top)
@@ -241,6 +241,13 @@ struct Candidate {
   int line{-1};     // index of the pinch line
   int variant{-1};  // orientation class about the line: thumb end, tilt, pitch
 };
+
+// The hand's orientation in W for a candidate: the grasp frame, turned about the approach axis
+// z_G by hand_yaw_rad, pitched about y_G by pitch_rad, then the hand's own grasp frame.
+Matrix3d HandInWorld(const Candidate& c, const Matrix3d& R_HG) {
+  return c.R_WG * Eigen::AngleAxisd(c.hand_yaw_rad, Vector3d::UnitZ()).toRotationMatrix() *
+         Eigen::AngleAxisd(c.pitch_rad, Vector3d::UnitY()).toRotationMatrix() * R_HG.transpose();
+}
 
 struct Feasible {
   Candidate c;
@@ -383,6 +390,10 @@ class Planner {
   // kReachVoxel_m → number of sample pairs), built on first use.
   std::vector<std::unordered_map<std::int64_t, int>> reach_;
   int ReachCount(int finger, const Vector3d& v_H, double* miss_m);
+  // Per finger: the hand's opening thumb-to-finger by direction, the largest sphere-centre
+  // distance of the sampled workspaces along each 3-deg direction bin in H, built on first use.
+  std::vector<std::vector<float>> opening_;
+  double OpeningSlack(int finger, const Vector3d& v_H);
   int reach_rejected_{0};
   double reach_miss_m_{0.0};
 };
@@ -393,6 +404,48 @@ std::int64_t CoarseKey(const Vector3d& p) {
   return Workspace::Key(static_cast<int>(std::floor(p.x() / kReachVoxel_m)),
                         static_cast<int>(std::floor(p.y() / kReachVoxel_m)),
                         static_cast<int>(std::floor(p.z() / kReachVoxel_m)));
+}
+
+constexpr int kOpeningBinsTheta = 60, kOpeningBinsPhi = 120;  // 3 deg
+
+int OpeningBin(const Vector3d& u) {
+  const double theta = std::acos(std::clamp(u.z(), -1.0, 1.0));
+  const double phi = std::atan2(u.y(), u.x()) + std::numbers::pi;
+  const int it = std::min(kOpeningBinsTheta - 1,
+                          static_cast<int>(theta / std::numbers::pi * kOpeningBinsTheta));
+  const int ip = std::min(kOpeningBinsPhi - 1,
+                          static_cast<int>(phi / (2 * std::numbers::pi) * kOpeningBinsPhi));
+  return it * kOpeningBinsPhi + ip;
+}
+
+// How much farther than |v_H| the finger's sphere centre can be from the thumb's along v_H's
+// direction [m] (negative: the hand does not open that wide that way).
+double Planner::OpeningSlack(int finger, const Vector3d& v_H) {
+  if (opening_.empty()) opening_.resize(static_cast<std::size_t>(hand_.num_fingers()));
+  auto& table = opening_[static_cast<std::size_t>(finger)];
+  if (table.empty()) {
+    table.assign(static_cast<std::size_t>(kOpeningBinsTheta * kOpeningBinsPhi), 0.0f);
+    // One sample per occupied workspace voxel of each finger (its largest-margin one).
+    auto reps = [&](int f) {
+      const Workspace& w = workspace_[static_cast<std::size_t>(f)];
+      std::vector<Vector3d> out;
+      for (std::int64_t key : w.keys)
+        out.push_back(w.p_H[static_cast<std::size_t>(w.voxel.at(key))]);
+      return out;
+    };
+    const std::vector<Vector3d> a = reps(0), b = reps(finger);
+    for (const Vector3d& pa : a)
+      for (const Vector3d& pb : b) {
+        const Vector3d v = pb - pa;
+        const double len = v.norm();
+        if (len < 1e-9) continue;
+        float& m = table[static_cast<std::size_t>(OpeningBin(v / len))];
+        m = std::max(m, static_cast<float>(len));
+      }
+  }
+  const double len = v_H.norm();
+  if (len < 1e-9) return 0.0;
+  return table[static_cast<std::size_t>(OpeningBin(v_H / len))] - len;
 }
 
 int Planner::ReachCount(int finger, const Vector3d& v_H, double* miss_m) {
@@ -800,41 +853,49 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
         // The hand's pitch about y_G from its workspaces: every 5 deg within +-60 deg, the
         // fingers' displacement from the thumb looked up in the sampled thumb-to-finger
         // displacements; the two best-supported pitches (at least 15 deg apart) are kept.
-        std::vector<std::pair<int, double>> support;
-        for (int k = -12; k <= 12; ++k) {
-          const double pitch = 5.0 * k * kDeg;
-          const Matrix3d R_HW =
-              (R * Eigen::AngleAxisd(pitch, Vector3d::UnitY()).toRotationMatrix() *
-               R_HG.transpose())
-                  .transpose();
-          int reach = std::numeric_limits<int>::max();
-          for (int i = 1; i < n && reach > 0; ++i) {
-            const auto ii = static_cast<std::size_t>(i);
-            reach = std::min(
-                reach,
-                ReachCount(fingers[ii], R_HW * (base.touch_W[ii] - base.touch_W[0]), nullptr));
+        // The hand is also turned about the approach axis by 0, +-15 or +-30 deg.
+        std::vector<std::pair<int, std::pair<double, double>>> support;
+        for (int yk = -2; yk <= 2; ++yk) {
+          for (int k = -12; k <= 12; ++k) {
+            Candidate t = base;
+            t.pitch_rad = 5.0 * k * kDeg;
+            t.hand_yaw_rad = 15.0 * yk * kDeg;
+            const Matrix3d R_HW = HandInWorld(t, R_HG).transpose();
+            int reach = std::numeric_limits<int>::max();
+            double slack = std::numeric_limits<double>::infinity();
+            for (int i = 1; i < n && reach > 0; ++i) {
+              const auto ii = static_cast<std::size_t>(i);
+              const Vector3d v = R_HW * (base.touch_W[ii] - base.touch_W[0]);
+              reach = std::min(reach, ReachCount(fingers[ii], v, nullptr));
+              slack = std::min(slack, OpeningSlack(fingers[ii], v));
+            }
+            // Ranked by the opening left along the thumb-finger lines (the preshape backs off
+            // along them), in 0.1 mm, among the orientations the reach map supports.
+            if (reach > 0 && slack > 0.0) {
+              support.push_back({static_cast<int>(slack * 1e4), {t.pitch_rad, t.hand_yaw_rad}});
+            }
           }
-          support.emplace_back(reach, pitch);
         }
         std::stable_sort(support.begin(), support.end(),
                          [](const auto& u, const auto& v) { return u.first > v.first; });
-        std::vector<double> pitches;
-        for (const auto& [count, pitch] : support) {
+        std::vector<std::pair<double, double>> pitches;  // (pitch, hand yaw)
+        for (const auto& [count, py] : support) {
           bool apart = true;
-          for (double q : pitches) apart = apart && std::abs(q - pitch) >= 15 * kDeg - 1e-9;
-          if (apart && (count > 0 || pitches.empty())) pitches.push_back(pitch);
+          for (const auto& q : pitches) {
+            apart =
+                apart && std::hypot(q.first - py.first, q.second - py.second) >= 15 * kDeg - 1e-9;
+          }
+          if (apart) pitches.push_back(py);
           if (pitches.size() >= 2) break;
         }
         for (std::size_t pi = 0; pi < pitches.size(); ++pi) {
-          const double pitch = pitches[pi];
+          const double pitch = pitches[pi].first;
           Candidate c = base;
           c.pitch_rad = pitch;
+          c.hand_yaw_rad = pitches[pi].second;
           c.variant = static_cast<int>(100 * thumb_at_exit + 10 * (&tilt - tilts.data()) + pi);
           // The fingers' reach: each touch point as seen from the thumb's, in the hand frame.
-          const Matrix3d R_HW =
-              (R * Eigen::AngleAxisd(pitch, Vector3d::UnitY()).toRotationMatrix() *
-               R_HG.transpose())
-                  .transpose();
+          const Matrix3d R_HW = HandInWorld(c, R_HG).transpose();
           int reach = std::numeric_limits<int>::max();
           double miss = 0.0;
           for (int i = 1; i < n; ++i) {
@@ -880,6 +941,9 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
           } else {
             c.rank = anti - 0.5 * off_com;
           }
+          // From above, a contact deep below the object's top puts the finger links along its
+          // side: the depth below the top, in units of ρ, counts against it.
+          if (approach == "top") c.rank -= 0.3 * (height_m_ - mid.z()) / rho;
           // More ways to reach the pair (workspace sample pairs) rank a little higher: a
           // placement well inside the workspaces rather than at their edge.
           c.rank += 0.02 * std::min(1.0, reach / 200.0);
@@ -938,10 +1002,7 @@ std::vector<std::pair<double, Vector3d>> Planner::Placements(const Candidate& c,
                                                              const std::vector<int>& fingers,
                                                              const Matrix3d& R_HG) const {
   const int n = static_cast<int>(fingers.size());
-  const Matrix3d R_HW =
-      (c.R_WG * Eigen::AngleAxisd(c.pitch_rad, Vector3d::UnitY()).toRotationMatrix() *
-       R_HG.transpose())
-          .transpose();
+  const Matrix3d R_HW = HandInWorld(c, R_HG).transpose();
   const Vector3d palm_H = -R_HG.col(2);
   std::vector<Vector3d> d(static_cast<std::size_t>(n)), e(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
@@ -982,9 +1043,7 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
                                        const std::vector<std::pair<double, Vector3d>>* placements) {
   ++checked_;
   const int n = static_cast<int>(fingers.size());
-  const Matrix3d R_WH = c.R_WG *
-                        Eigen::AngleAxisd(c.pitch_rad, Vector3d::UnitY()).toRotationMatrix() *
-                        R_HG.transpose();
+  const Matrix3d R_WH = HandInWorld(c, R_HG);
   const Matrix3d R_HW = R_WH.transpose();
   const Vector3d palm_H = -R_HG.col(2);
   std::vector<Vector3d> d(static_cast<std::size_t>(n)), e(static_cast<std::size_t>(n));
@@ -1695,13 +1754,6 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
         }
         ++checked;
         std::optional<Feasible> f = planner.Check(*c, fingers, R_HG, &why, &detail, &placements);
-        if (std::getenv("VSG_PLAN_DEBUG") != nullptr)
-          std::fprintf(
-              stderr,
-              "check %s n%d local%d var%d yaw%.0f tilt%.0f pitch%.0f h%.1f w%.1f: %s | %s\n",
-              approach.c_str(), n, c->local, c->variant, c->yaw_rad / kDeg, c->tilt_deg,
-              c->pitch_rad / kDeg, c->height_m * 1e3, c->line_width_m * 1e3, f ? "OK" : why.c_str(),
-              detail.c_str());
         if (!f) {
           last_why = detail.empty() ? why : why + " (" + detail + ")";
           ++planner.rejections()[why];
@@ -1985,8 +2037,10 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
         << " mm wide (within the friction cone at both ends), thumb-finger axis at yaw "
         << Num(f.c.yaw_rad / kDeg, "%.0f") << " deg, " << Mm(f.c.height_m)
         << " mm above the table, approach tilted " << Num(f.c.tilt_deg, "%.0f")
-        << " deg from straight down, hand pitched " << Num(f.c.pitch_rad / kDeg, "%.0f")
-        << " deg about the grasp frame's y";
+        << " deg from straight down, hand turned " << Num(f.c.hand_yaw_rad / kDeg, "%.0f")
+        << " deg about the approach and pitched " << Num(f.c.pitch_rad / kDeg, "%.0f")
+        << " deg about the grasp frame's y (the best supported by the sampled thumb-to-finger "
+           "displacements)";
     if (n > 2) why << ", fingers side by side " << Mm(f.c.spread) << " mm apart";
   } else {
     why << "Contacts by ray casting on the mesh, "

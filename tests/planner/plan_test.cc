@@ -180,10 +180,12 @@ TEST(PlanTest, GlueStickTwoFingerTopIsAntipodal) {
     EXPECT_LE(std::hypot(c.x(), c.y()), 0.015 + 1e-9);
   }
   EXPECT_NEAR(a.z(), b.z(), 1e-9);  // one height
-  // Across the diameter, through the axis (the rays are), normals opposite within the facets.
+  // Across the diameter, normals opposite within the facets: through the axis (the axis
+  // generator's rays) or a pinch line (planner/geometry.h FindGraspLines) whose facet normals
+  // are antipodal within π/N, so its midpoint is off the axis by at most R sin(π/N).
   EXPECT_GE((a - b).head<2>().norm(), 0.030 * std::cos(half) - 1e-9);
   EXPECT_LE((a - b).head<2>().norm(), 0.030 + 1e-9);
-  EXPECT_LT((0.5 * (a + b)).head<2>().norm(), 0.015 * (1 - std::cos(half)) + 1e-9);
+  EXPECT_LT((0.5 * (a + b)).head<2>().norm(), 0.015 * std::sin(half) + 1e-9);
   EXPECT_LE((na + nb).norm(), 2 * std::sin(half) + 1e-9);
   EXPECT_NEAR(na.z(), 0.0, 1e-9);  // horizontal (side wall)
   EXPECT_NEAR(nb.z(), 0.0, 1e-9);
