@@ -762,12 +762,10 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
   // Side by side fingers on the finger end, l_safe + 2 mm apart (the collision springs'
   // safe distance: PlanRequest::springs.collision_margin_m beyond touching spheres).
   const double spacing = 2 * r_max + request_.springs.collision_margin_m + 0.002;
-  // The approach turned about the pinch line from straight down: from above within 45 deg
-  // (top), beyond it to level (side). The hand's own tilt relative to that (pitch about y_G)
-  // is searched as in Generate.
-  const std::vector<double> tilts = approach == "top"
-                                        ? std::vector<double>{0.0, 30.0, -30.0}
-                                        : std::vector<double>{90.0, -90.0, 60.0, -60.0};
+  // The approach turned about the pinch line from straight down: from above or tilted by 30
+  // deg (top), or level (side: the arm moves horizontally, as the side approach's contract).
+  const std::vector<double> tilts =
+      approach == "top" ? std::vector<double>{0.0, 30.0, -30.0} : std::vector<double>{90.0, -90.0};
   // Rank fingers by y_G at the mid configuration (as in Generate).
   kin_.Update(q_mid_);
   std::vector<int> order(static_cast<std::size_t>(m));
@@ -816,6 +814,8 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
           c.spread = spacing;
           c.R_WG = R;
           c.c_W = mid;
+          // From the side, y_G down: the unused fingers and the palm beyond them are above.
+          c.rolled = approach == "side" && R.col(1).z() < 0.0;
           c.contact_W.resize(static_cast<std::size_t>(n));
           c.normal_out_W.resize(static_cast<std::size_t>(n));
           c.touch_W.resize(static_cast<std::size_t>(n));
@@ -1761,6 +1761,31 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
           if (!detail.empty()) form_detail[why] = detail;
           continue;
         }
+        if (request.plan_arm_transit) {
+          // A grasp the arm cannot get to is no grasp: the transit (as planned below) first.
+          Isometry3d X_goal = f->X_WH;
+          X_goal.translation() -= request.arm_approach_distance_m * f->c.R_WG.col(2);
+          Isometry3d X_start = X_goal;
+          X_start.translation().z() += request.transit_rise_m;
+          if (request.arm_start_position_W_m) {
+            X_start.translation() = *request.arm_start_position_W_m;
+          }
+          if (request.arm_start_orientation_W) {
+            X_start.linear() = request.arm_start_orientation_W->normalized().toRotationMatrix();
+          }
+          const HandVector q_pre =
+              f->q_pre.cwiseMax(hand.lower_limits()).cwiseMin(hand.upper_limits());
+          const ArmTransit transit = PlanArmTransit(planner.checker(), q_pre, X_start, X_goal,
+                                                    planner.X_WO(), request.arm_transit);
+          if (!transit.solved) {
+            why = "no collision-free arm transit to the approach start";
+            last_why = why + " (" + transit.message + ")";
+            ++planner.rejections()[why];
+            ++form_why[why];
+            form_detail[why] = transit.message;
+            continue;
+          }
+        }
         feasible.push_back(std::move(*f));
         if (static_cast<int>(feasible.size()) >= request.feasible_candidates_compared) break;
       }
@@ -1816,28 +1841,6 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
         std::stable_sort(feasible.begin(), feasible.end(),
                          [](const Feasible& a, const Feasible& b) { return a.score > b.score; });
         chosen = feasible.front();
-        // The best by score whose arm transit exists (checked again, the same, below).
-        if (request.plan_arm_transit) {
-          for (const Feasible& f : feasible) {
-            Isometry3d X_goal = f.X_WH;
-            X_goal.translation() -= request.arm_approach_distance_m * f.c.R_WG.col(2);
-            Isometry3d X_start = X_goal;
-            X_start.translation().z() += request.transit_rise_m;
-            if (request.arm_start_position_W_m)
-              X_start.translation() = *request.arm_start_position_W_m;
-            if (request.arm_start_orientation_W) {
-              X_start.linear() = request.arm_start_orientation_W->normalized().toRotationMatrix();
-            }
-            const HandVector q_pre =
-                f.q_pre.cwiseMax(hand.lower_limits()).cwiseMin(hand.upper_limits());
-            if (PlanArmTransit(planner.checker(), q_pre, X_start, X_goal, planner.X_WO(),
-                               request.arm_transit)
-                    .solved) {
-              chosen = f;
-              break;
-            }
-          }
-        }
         chosen_fingers = fingers;
         break;
       }

@@ -145,7 +145,8 @@ TEST(PlanMatrixTest, TooHeavyForTheRequestedFingersIsAStatus) {
   any.approach = ApproachSide::kSide;
   const PlanResult a = PlanGrasp(l.hand.hand, l.object.object, any);
   ASSERT_EQ(a.status, PlanStatus::kSolved) << a.message;
-  EXPECT_EQ(a.plan->fingers.size(), 3u);
+  // Enough fingers to hold it by the same rule: 3, or 4 since the pinch-line candidates.
+  EXPECT_GE(a.plan->fingers.size(), 3u);
 }
 
 // Every solved plan of the matrix: one continuous joint motion from the preshape to the
