@@ -1731,9 +1731,12 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
       std::vector<Feasible> feasible;
       std::map<std::string, int> form_why;
       std::map<std::string, std::string> form_detail;
-      int checked = 0, unplaced = 0;
+      int checked = 0, checked_axis = 0, checked_local = 0, unplaced = 0, transit_failures = 0;
       for (const Candidate* c : candidates) {
-        if (checked >= budget) break;
+        // The axis candidates and the pinch-line ones each have the budget of full checks (the
+        // axis candidates' search is the one before the pinch lines, unchanged).
+        if (checked_axis >= budget && checked_local >= budget) break;
+        if ((c->local ? checked_local : checked_axis) >= budget) continue;
         if (planner.TimedOut()) break;
         std::string why, detail;
         // The workspace placement first (cheap, about 0.1 ms): a candidate beyond the fingers'
@@ -1753,6 +1756,7 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
           continue;
         }
         ++checked;
+        ++(c->local ? checked_local : checked_axis);
         std::optional<Feasible> f = planner.Check(*c, fingers, R_HG, &why, &detail, &placements);
         if (!f) {
           last_why = detail.empty() ? why : why + " (" + detail + ")";
@@ -1778,6 +1782,11 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
           const ArmTransit transit = PlanArmTransit(planner.checker(), q_pre, X_start, X_goal,
                                                     planner.X_WO(), request.arm_transit);
           if (!transit.solved) {
+            // Each failed transit costs OMPL its time limit: after as many failures as
+            // feasible grasps are compared, this form and approach stop here.
+            if (++transit_failures >= request.feasible_candidates_compared) {
+              checked_axis = checked_local = budget;
+            }
             why = "no collision-free arm transit to the approach start";
             last_why = why + " (" + transit.message + ")";
             ++planner.rejections()[why];

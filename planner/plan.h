@@ -137,8 +137,10 @@ struct PlanRequest {
   std::optional<Eigen::Quaterniond> arm_start_orientation_W;
   double transit_rise_m{0.2};  ///< > 0 [m]
   ArmTransitConfig arm_transit;
-  /// Candidates that get the full reachability / collision / path check (≥ 1), and how many
-  /// feasible ones are compared by their cage tolerance before choosing (≥ 1).
+  /// Candidates that get the full reachability / collision / path check (≥ 1) per finger form
+  /// and approach, for each of the two candidate sources (rays towards the centroid axis, the
+  /// object's pinch lines; a candidate beyond the workspaces' reach is not counted), and how
+  /// many feasible ones are compared by their cage tolerance before choosing (≥ 1).
   int max_checked_candidates{48};
   /// The same budget when `fingers` names one form (not auto) [≥ 1]: that form is then the
   /// only one tried, and its grasps may rank far down by ε (the 5-finger DLR/HIT II grasp of
