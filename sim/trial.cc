@@ -121,6 +121,17 @@ void TrialConfig::Validate() const {
         drop_lag_m);
   }
   RequirePositive("log_period_s", log_period_s);
+  RequirePositive("disturb_weights", disturb_weights);
+  RequirePositive("disturb_hold_s", disturb_hold_s);
+  RequirePositive("disturb_max_displacement_m", disturb_max_displacement_m);
+}
+
+std::array<Eigen::Vector3d, kNumDisturbances> DisturbanceForces(double mass_kg,
+                                                                double gravity_m_per_s2,
+                                                                double weights) {
+  const double f = weights * mass_kg * gravity_m_per_s2;
+  return {Eigen::Vector3d(f, 0, 0),  Eigen::Vector3d(-f, 0, 0), Eigen::Vector3d(0, f, 0),
+          Eigen::Vector3d(0, -f, 0), Eigen::Vector3d(0, 0, f),  Eigen::Vector3d(0, 0, -f)};
 }
 
 void TrialSpec::Validate() const {
@@ -158,7 +169,6 @@ void WriteCsvHeader(std::ostream& out, const model::Hand& hand, int num_thumb_sp
   out << ",obj_x,obj_y,obj_z,obj_qw,obj_qx,obj_qy,obj_qz\n";
 }
 
-
 bool SameBits(const model::HandVector& a, const model::HandVector& b) {
   return a.size() == b.size() &&
          std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
@@ -179,8 +189,7 @@ struct ArmRequest {
 // plant (Trials::Run); from the first tick where they would differ, each continues on its own
 // fork of it.
 struct Branch {
-  Branch(const model::Hand& hand, executor::ExecutorConfig config, std::ostream* csv_log,
-         bool keep)
+  Branch(const model::Hand& hand, executor::ExecutorConfig config, std::ostream* csv_log, bool keep)
       : ecfg(std::move(config)), exec(hand, ecfg), log(csv_log), wanted(keep) {}
   executor::ExecutorConfig ecfg;
   executor::GraspExecutor exec;
@@ -219,6 +228,8 @@ class Trials {
   void ApplyArmRequest(Branch& b);
   void Settle(Branch& b, TrialOutcome outcome, std::string detail);
   void Finalize(Branch& b);
+  void Disturb(Branch& b);
+  bool HeldByThumbAndFinger(const Branch& b, const Plant& plant) const;
   void Fork(const std::shared_ptr<Plant>& common);
   bool NoGraspSettled(const Branch& b, double t, std::string* detail) const;
   void WriteLogRow(Branch& b, double t, const Eigen::Isometry3d& X_WO);
@@ -265,10 +276,9 @@ Trials::Trials(const model::Hand& hand, const model::Object& object, const model
   const model::ArmMotion& arm = plan.arm;
   const Eigen::Isometry3d X_WO_expected = arm.X_WH_grasp * plan.X_HO;
   X_WO0_ = X_WO_expected;
-  X_WO0_.linear() =
-      Eigen::AngleAxisd(spec.error_yaw_rad + pert_.dyaw_rad, Eigen::Vector3d::UnitZ())
-          .toRotationMatrix() *
-      X_WO_expected.linear();
+  X_WO0_.linear() = Eigen::AngleAxisd(spec.error_yaw_rad + pert_.dyaw_rad, Eigen::Vector3d::UnitZ())
+                        .toRotationMatrix() *
+                    X_WO_expected.linear();
   X_WO0_.translation() +=
       Eigen::Vector3d(spec.error_x_m + pert_.dx_m, spec.error_y_m + pert_.dy_m, 0);
   up_O_ = X_WO0_.linear().transpose() * Eigen::Vector3d::UnitZ();
@@ -326,6 +336,97 @@ void Trials::Finalize(Branch& b) {
   b.r.final_finger_force_N = plant.contacts().finger_force_N;
   b.r.sim_time_s = plant.time_s();
   b.r.stats = plant.stats();
+}
+
+bool Trials::HeldByThumbAndFinger(const Branch& b, const Plant& plant) const {
+  const ContactSummary& c = plant.contacts();
+  int thumb_touch = 0;
+  int other_touch = 0;
+  for (const executor::FingerConfig& fc : b.ecfg.fingers) {
+    if (!(c.finger_force_N[fc.finger] > config_.contact_force_N)) continue;
+    (hand_.fingers()[fc.finger].is_thumb ? thumb_touch : other_touch) += 1;
+  }
+  return thumb_touch > 0 && other_touch > 0;
+}
+
+// The disturbance test (see TrialDisturbance): on a fork of the branch's plant, its executor in
+// the loop, the six forces in turn. The branch has settled; its plant is not changed.
+void Trials::Disturb(Branch& b) {
+  using internal::Num;
+  TrialDisturbance& d = b.r.disturbance;
+  d = TrialDisturbance{};
+  d.tested = true;
+  const std::unique_ptr<Plant> plant = b.plant->Fork();
+  SimHand io(*plant, config_.torque_kind);
+  const double t0 = plant->time_s();
+  // From the branch's plant: a fresh fork's Simbody state is not realised until its first
+  // step (its X_WO() throws "cache entry out of date"), and the two states are the same.
+  const Eigen::Vector3d p_held = b.plant->X_WO().translation();
+  const auto forces =
+      DisturbanceForces(object_.mass.mass_kg, pcfg_.gravity_m_per_s2, config_.disturb_weights);
+  d.force_N = forces[0].norm();
+  const long ticks = std::max(1L, std::lround(config_.disturb_hold_s / dt_));
+  std::string failure;
+  // One control tick of the controller on the fork (see tick).
+  auto step_once = [&](const std::string& name) {
+    (void)io.Read(&b.state);
+    const executor::ExecutorStatus st = b.exec.Update(b.state, &b.tau);
+    if (executor::IsFault(st)) {
+      failure = name + ": executor " + std::string(executor::ToString(st));
+    } else if (io.Write(b.tau) != executor::HandIoStatus::kOk) {
+      failure = name + ": the simulated hand rejected the command";
+    } else if (io.Advance() != StepStatus::kOk) {
+      failure = name + ": plant: " + plant->last_error();
+    } else if (!plant->X_WO().matrix().allFinite()) {
+      failure = name + ": non-finite object pose";
+    }
+    return failure.empty();
+  };
+  auto tick = [&](const std::string& name) {
+    try {
+      return step_once(name);
+    } catch (const std::exception& e) {
+      // Plant::Step rebuilds the plant when the bristle pool grows (Plant::Impl::AdoptRunState),
+      // which throws while an object force is set (its Simbody state not realised); a plant
+      // error ends the test (not held, the error named) instead of losing the trial's result.
+      std::string what = e.what();
+      std::replace(what.begin(), what.end(), '\n', ' ');
+      failure = name + ": plant error: " + what;
+      return false;
+    }
+  };
+  // One control tick before the first force: Plant::Fork leaves the copy's Simbody state
+  // unrealised until it steps, and SetObjectForce needs the object's pose (Simbody's
+  // applyForceToBodyPoint throws "cache entry out of date" on a fresh fork). 1 ms of the
+  // controller holding the grasp as it did in the hold; the forces then act their full time.
+  (void)tick(std::string(kDisturbanceNames[0]));
+  for (int k = 0; k < kNumDisturbances && failure.empty(); ++k) {
+    const std::string name(kDisturbanceNames[static_cast<std::size_t>(k)]);
+    double max_m = 0.0;
+    try {
+      plant->SetObjectForce(forces[static_cast<std::size_t>(k)]);
+    } catch (const std::exception& e) {
+      failure = name + ": plant error: " + e.what();
+    }
+    for (long i = 0; i < ticks && failure.empty(); ++i) {
+      if (tick(name)) {
+        max_m = std::max(max_m, (plant->X_WO().translation() - p_held).norm());
+        if (max_m >= config_.disturb_max_displacement_m) {
+          failure = name + ": the object moved " + Num(max_m) + " m from the held pose at t " +
+                    Num(plant->time_s() - t0) + " s of the test";
+        }
+      }
+    }
+    d.displacement_m[static_cast<std::size_t>(k)] = max_m;
+    if (failure.empty() && !HeldByThumbAndFinger(b, *plant)) {
+      failure = name + ": not held between the thumb and a finger after " +
+                Num(config_.disturb_hold_s) + " s (moved " + Num(max_m) + " m)";
+    }
+    d.held[static_cast<std::size_t>(k)] = failure.empty();
+  }
+  d.passed = failure.empty();
+  d.detail = d.passed ? "held under all six forces of " + Num(d.force_N) + " N" : failure;
+  d.sim_time_s = plant->time_s() - t0;
 }
 
 void Trials::Fork(const std::shared_ptr<Plant>& common) {
@@ -397,8 +498,7 @@ void Trials::WriteLogRow(Branch& b, double t, const Eigen::Isometry3d& X_WO) {
   const Eigen::Isometry3d X_WH = plant.X_WH();
   for (int f = 0; f < hand_.num_fingers(); ++f) {
     const Eigen::Vector3d p_W = X_WH * kin_.p_HS(f);
-    const bool detected =
-        b.stage != Stage::kArmApproach && b.exec.contact_detector().in_contact(f);
+    const bool detected = b.stage != Stage::kArmApproach && b.exec.contact_detector().in_contact(f);
     out << ',' << Num(p_W.x()) << ',' << Num(p_W.y()) << ',' << Num(p_W.z()) << ','
         << (detected ? 1 : 0) << ',' << Num(c.finger_force_N[f]);
   }
@@ -524,19 +624,14 @@ void Trials::Monitor(Branch& b) {
     }
     if (t >= r.lift_start_time_s + arm.lift_duration_s + arm.hold_duration_s - 0.5 * dt_) {
       // Classify: risen with the hand and held by the thumb and at least one other finger.
-      int thumb_touch = 0;
-      int other_touch = 0;
-      for (const executor::FingerConfig& fc : b.ecfg.fingers) {
-        if (!touching(fc.finger)) continue;
-        (hand_.fingers()[fc.finger].is_thumb ? thumb_touch : other_touch) += 1;
-      }
       if (obj_rise < arm.lift_height_m - config_.slip_tolerance_m) {
         Settle(b, TrialOutcome::kDroppedOnLift,
                "object rose " + Num(obj_rise) + " m of " + Num(arm.lift_height_m) + " m");
-      } else if (thumb_touch == 0 || other_touch == 0) {
+      } else if (!HeldByThumbAndFinger(b, plant)) {
         Settle(b, TrialOutcome::kDroppedOnLift, "not held between the thumb and a finger");
       } else {
         Settle(b, TrialOutcome::kSuccess, "object rose " + Num(obj_rise) + " m");
+        if (config_.disturb && b.wanted) Disturb(b);
       }
     }
   }

@@ -27,6 +27,7 @@
 /// sensor noise level and stream, a small object pose noise. The same seed gives the same trial,
 /// bit for bit; different seeds give different trials.
 
+#include <array>
 #include <cstdint>
 #include <iosfwd>
 #include <string>
@@ -107,6 +108,20 @@ struct TrialConfig {
   double drop_lag_m{0.025};
   /// Rows of the CSV log are written every this many seconds of simulated time. > 0 [s].
   double log_period_s{0.01};
+  /// The stricter success test after a successful lift (off by default): DexGraspBench's
+  /// disturbance protocol (Chen et al., "BODex"/DexGraspBench: six forces along ±x, ±y, ±z of
+  /// W, each 10 × the object's weight, held 2 s at its mass centre; held when the object moves
+  /// less than 10 cm). See TrialDisturbance and RunTrial. Only successful lifts are disturbed;
+  /// the lift result (outcome, rise, forces, sim_time_s) is the same with the test on or off.
+  bool disturb{false};
+  /// Force magnitude in object weights (perturbed mass × plant.gravity_m_per_s2). > 0.
+  /// DexGraspBench: 10.
+  double disturb_weights{10.0};
+  /// Each force is held this long [s]. > 0. DexGraspBench: 2 s.
+  double disturb_hold_s{2.0};
+  /// Held: the object origin stays closer than this to its held pose [m]. > 0. DexGraspBench:
+  /// 0.1 m.
+  double disturb_max_displacement_m{0.10};
   /// @throws std::invalid_argument "trial config: FIELD: RULE (got VALUE)".
   void Validate() const;
 };
@@ -135,6 +150,49 @@ struct TrialPerturbation {
 /// Draws the perturbation for `seed` (a std::mt19937_64 stream; deterministic across runs).
 /// Precondition: config.Validate() passes.
 TrialPerturbation DrawPerturbation(const TrialConfig& config, std::uint64_t seed);
+
+/// The directions of the disturbance test, in the order they are applied.
+inline constexpr int kNumDisturbances = 6;
+/// "+x", "-x", "+y", "-y", "+z", "-z" (W axes).
+inline constexpr std::array<std::string_view, kNumDisturbances> kDisturbanceNames{"+x", "-x", "+y",
+                                                                                  "-y", "+z", "-z"};
+/// The six disturbance forces [N, W]: weights × mass_kg × gravity_m_per_s2 along +x, −x, +y,
+/// −y, +z, −z.
+std::array<Eigen::Vector3d, kNumDisturbances> DisturbanceForces(double mass_kg,
+                                                                double gravity_m_per_s2,
+                                                                double weights);
+
+/// The disturbance test of one trial (TrialConfig::disturb).
+///
+/// Protocol as simulated: at the end of the lift's hold the plant is forked (the trial's own
+/// plant, and so its lift result, is left as it was), the trial's controller keeps running on
+/// the fork (its executor, still in kLift, holding the grasp; the arm at rest), and the six
+/// forces act one after another at the object's mass centre, each for disturb_hold_s, with no
+/// pause between. Sequential on one fork rather than one fork per direction: the executor is
+/// the controller under test and is not copyable (its filters, contact detector and spring
+/// state are its memory), so a fork per direction would have to run the hand without it (the
+/// last torque held, which is not the controller). The displacement is always measured from the
+/// held pose (the object pose at the end of the lift's hold), so the sequence is the stricter
+/// of the two: drift left by one direction counts against the next.
+///
+/// A direction is held when, throughout its disturb_hold_s, the object origin stays closer
+/// than disturb_max_displacement_m to the held pose, and at its end the object is still between
+/// the fingers: touched (force > contact_force_N) by the thumb and another finger of the plan,
+/// the lift's own success rule. The second rule is needed because the table lies only about
+/// 5 cm below the lifted object: an object dropped by the hand lands within 10 cm of where it
+/// was held and the displacement alone would call it held. After a direction fails the object
+/// is lost, so the test stops (later directions: held false, displacement −1).
+struct TrialDisturbance {
+  bool tested{false};   ///< the test ran (config.disturb and the lift succeeded)
+  bool passed{false};   ///< held under all six directions
+  double force_N{0.0};  ///< the magnitude applied [N]
+  std::array<bool, kNumDisturbances> held{};  ///< per direction (kDisturbanceNames order)
+  /// Largest distance of the object origin from the held pose during each direction [m]; −1
+  /// for a direction not applied.
+  std::array<double, kNumDisturbances> displacement_m{-1.0, -1.0, -1.0, -1.0, -1.0, -1.0};
+  std::string detail;      ///< the first failure (direction, measured value) or "held"
+  double sim_time_s{0.0};  ///< simulated time of the test [s]
+};
 
 /// What happened in a trial. Times are plant (simulated) times from the trial start [s].
 struct TrialResult {
@@ -169,6 +227,8 @@ struct TrialResult {
   /// This trial's wall time [s]; in a pair, each tick of the common part counts half to each.
   double wall_time_s{0.0};
   PlantStats stats;
+  /// The disturbance test (config.disturb; tested only after a success).
+  TrialDisturbance disturbance;
 };
 
 /// Runs one trial (see the file comment). `csv_log`, when given, receives a header and a row

@@ -30,3 +30,9 @@ if(TARGET vsg_executor)
     LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
   vsg_add_test(sim_speed_guard_test SOURCES speed_guard_test.cc LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
 endif()
+if(TARGET vsg_executor)
+  # The disturbance protocol's forces and config rules (fast) and the test simulated (slow).
+  vsg_add_test(sim_disturb_forces_test SOURCES disturb_forces_test.cc LIBS vsgrasp::sim)
+  vsg_add_test(sim_disturb_trial_test SOURCES disturb_trial_test.cc
+    LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
+endif()
