@@ -184,7 +184,12 @@ CREATE TABLE sweeps (
   mass_kg REAL NOT NULL,
   sensor_noise_N_m REAL NOT NULL,
   pose_noise_m REAL NOT NULL,
-  software_version TEXT NOT NULL,)sql");
+  software_version TEXT NOT NULL,
+  disturb_tested INTEGER NOT NULL DEFAULT 0,
+  disturb_passed INTEGER NOT NULL DEFAULT 0,
+  disturb_held_mask INTEGER NOT NULL DEFAULT 0,
+  disturb_displacement_m TEXT NOT NULL DEFAULT '',
+  disturb_detail TEXT NOT NULL DEFAULT '',)sql");
 }
 
 // The time-series table: part of a new store and added by the version 1 → 2 migration.
@@ -209,6 +214,17 @@ CREATE TABLE benchmark_objects (
   UNIQUE (run_json, object_index));
 )sql";
 
+// Version 3 → 4: the disturbance test's columns of a trial (TrialRecord::disturb_*); the trials
+// already stored were not disturbed (the defaults say so).
+constexpr const char* kMigrate3To4 = R"sql(
+ALTER TABLE trials ADD COLUMN disturb_tested INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE trials ADD COLUMN disturb_passed INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE trials ADD COLUMN disturb_held_mask INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE trials ADD COLUMN disturb_displacement_m TEXT NOT NULL DEFAULT '';
+ALTER TABLE trials ADD COLUMN disturb_detail TEXT NOT NULL DEFAULT '';
+UPDATE vsgrasp_schema SET version = 4;
+)sql";
+
 // Version 2 → 3 besides kCreateBenchmarkObjectsTable.
 constexpr const char* kMigrate2To3 = "UPDATE vsgrasp_schema SET version = 3;";
 
@@ -230,7 +246,15 @@ constexpr const char* kSpecColumns =
 constexpr const char* kResultColumns =
     "success, first_contact_finger, first_contact_time_s, displacement_before_lift_m, "
     "peak_force_N, sim_time_s, wall_time_s, friction, mass_kg, sensor_noise_N_m, pose_noise_m, "
-    "software_version";
+    "software_version, disturb_tested, disturb_passed, disturb_held_mask, "
+    "disturb_displacement_m, disturb_detail";
+
+// A file before version 4 read without migrating: the disturbance columns it lacks, as the
+// migration fills them.
+constexpr const char* kV3ResultColumns =
+    "success, first_contact_finger, first_contact_time_s, displacement_before_lift_m, "
+    "peak_force_N, sim_time_s, wall_time_s, friction, mass_kg, sensor_noise_N_m, pose_noise_m, "
+    "software_version, 0, 0, 0, '', ''";
 
 // A version-1 file read without migrating: its outcome as version 2 names it.
 constexpr const char* kV1OutcomeColumn =
@@ -394,12 +418,24 @@ ResultsStore::ResultsStore(const std::filesystem::path& file, StoreAccess access
       }
       schema_version_ = 3;
     }
+    if (schema_version_ == 3 && !read_only_) {
+      try {
+        internal::Exec(db_, "BEGIN IMMEDIATE", file);
+        internal::Exec(db_, internal::kMigrate3To4, file);
+        internal::Exec(db_, "COMMIT", file);
+      } catch (const std::runtime_error& e) {
+        sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+        throw std::invalid_argument(Where(file) +
+                                    ": cannot migrate schema version 3 to version 4: " + e.what());
+      }
+      schema_version_ = 4;
+    }
     if (schema_version_ != kSchemaVersion &&
-        !(read_only_ && (schema_version_ == 1 || schema_version_ == 2))) {
+        !(read_only_ && schema_version_ >= 1 && schema_version_ < kSchemaVersion)) {
       throw std::invalid_argument(Where(file) + " has schema version " +
                                   std::to_string(schema_version_) +
                                   ", this vsgrasp reads version " + std::to_string(kSchemaVersion) +
-                                  (read_only_ ? " (and versions 1 and 2 read-only)" : ""));
+                                  (read_only_ ? " (and versions 1 to 3 read-only)" : ""));
     }
   } catch (...) {
     sqlite3_close(db_);
@@ -499,7 +535,8 @@ std::int64_t ResultsStore::InsertBatch(std::int64_t sweep_id,
         db_,
         (std::string("INSERT OR IGNORE INTO trials (sweep_id, ") + internal::kSpecColumns +
          ", outcome, " + internal::kResultColumns +
-         ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+         ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+         "?)")
             .c_str(),
         file_);
     for (const TrialRecord& r : records) {
@@ -520,6 +557,11 @@ std::int64_t ResultsStore::InsertBatch(std::int64_t sweep_id,
       s.Bind(i++, r.sensor_noise_N_m);
       s.Bind(i++, r.pose_noise_m);
       s.Bind(i++, r.software_version);
+      s.Bind(i++, r.disturb_tested ? 1 : 0);
+      s.Bind(i++, r.disturb_passed ? 1 : 0);
+      s.Bind(i++, r.disturb_held_mask);
+      s.Bind(i++, internal::JoinDoubles(r.disturb_displacement_m));
+      s.Bind(i++, r.disturb_detail);
       s.Step();
       added += sqlite3_changes(db_) == 1 ? 1 : 0;
     }
@@ -554,14 +596,15 @@ std::vector<TrialSpec> ResultsStore::Pending(std::int64_t sweep_id,
 }
 
 std::vector<TrialRecord> ResultsStore::LoadTrials(std::int64_t sweep_id) const {
-  internal::Statement s(db_,
-                        (std::string("SELECT ") + internal::kSpecColumns + ", " +
-                         (schema_version_ == 1 ? internal::kV1OutcomeColumn : "outcome") + ", " +
-                         internal::kResultColumns +
-                         " FROM trials WHERE sweep_id = ? "
-                         "ORDER BY cell_index, trial_index, controller, id")
-                            .c_str(),
-                        file_);
+  internal::Statement s(
+      db_,
+      (std::string("SELECT ") + internal::kSpecColumns + ", " +
+       (schema_version_ == 1 ? internal::kV1OutcomeColumn : "outcome") + ", " +
+       (schema_version_ < 4 ? internal::kV3ResultColumns : internal::kResultColumns) +
+       " FROM trials WHERE sweep_id = ? "
+       "ORDER BY cell_index, trial_index, controller, id")
+          .c_str(),
+      file_);
   s.Bind(1, sweep_id);
   std::vector<TrialRecord> out;
   while (s.Step()) {
@@ -580,6 +623,12 @@ std::vector<TrialRecord> ResultsStore::LoadTrials(std::int64_t sweep_id) const {
     r.sensor_noise_N_m = s.Double(i++);
     r.pose_noise_m = s.Double(i++);
     r.software_version = s.Text(i++);
+    r.disturb_tested = s.Int(i++) != 0;
+    r.disturb_passed = s.Int(i++) != 0;
+    r.disturb_held_mask = s.Int(i++);
+    r.disturb_displacement_m =
+        internal::SplitDoubles(s.Text(i++), file_, "trials.disturb_displacement_m");
+    r.disturb_detail = s.Text(i++);
     out.push_back(std::move(r));
   }
   return out;

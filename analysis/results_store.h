@@ -78,8 +78,9 @@ class ResultsStore {
   /// Schema version this build reads and writes. Older files are migrated in place when opened
   /// for writing, and read as they are when opened read-only: version 1 (no plan/scene JSON, no
   /// time series, outcome "diverged" instead of "simulation_diverged"), version 2 (no
-  /// benchmark_objects table: ListBenchmarkObjects gives none).
-  static constexpr int kSchemaVersion = 3;
+  /// benchmark_objects table: ListBenchmarkObjects gives none), version 3 (no disturbance
+  /// columns: every trial reads as not disturbed, TrialRecord::disturb_tested false).
+  static constexpr int kSchemaVersion = 4;
 
   /// Opens `file`. With StoreAccess::kReadWrite (the default) it creates the file (and the
   /// schema) if it does not exist or is an empty database and migrates a version-1 store to the
@@ -100,8 +101,8 @@ class ResultsStore {
   /// True when opened with StoreAccess::kReadOnly.
   [[nodiscard]] bool read_only() const { return read_only_; }
 
-  /// The schema version of the file as this store reads it: kSchemaVersion, or 1 for a
-  /// version-1 file opened read-only.
+  /// The schema version of the file as this store reads it: kSchemaVersion, or 1, 2 or 3 for
+  /// such a file opened read-only.
   [[nodiscard]] int schema_version() const { return schema_version_; }
 
   /// Adds a sweep and returns its id. @throws std::invalid_argument if the grid is invalid or

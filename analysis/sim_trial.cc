@@ -46,6 +46,16 @@ TrialRecord MakeRecord(const TrialSpec& spec, const sim::TrialResult& result,
   r.sensor_noise_N_m = config.plant.actuator.torque_noise_N_m * result.perturbation.sensor_noise_scale;
   r.pose_noise_m = std::hypot(result.perturbation.dx_m, result.perturbation.dy_m);
   r.software_version = std::string(software_version);
+  const sim::TrialDisturbance& d = result.disturbance;
+  if (d.tested) {
+    r.disturb_tested = true;
+    r.disturb_passed = d.passed;
+    for (int k = 0; k < sim::kNumDisturbances; ++k) {
+      if (d.held[static_cast<std::size_t>(k)]) r.disturb_held_mask |= 1 << k;
+    }
+    r.disturb_displacement_m.assign(d.displacement_m.begin(), d.displacement_m.end());
+    r.disturb_detail = d.detail;
+  }
   ValidateRecord(r);
   return r;
 }

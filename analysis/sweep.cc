@@ -223,6 +223,34 @@ void ValidateRecord(const TrialRecord& r) {
   non_negative(r.mass_kg, "mass_kg");
   non_negative(r.sensor_noise_N_m, "sensor_noise_N_m");
   non_negative(r.pose_noise_m, "pose_noise_m");
+  constexpr int kAllHeld = (1 << 6) - 1;
+  if (!r.disturb_tested) {
+    if (r.disturb_passed || r.disturb_held_mask != 0 || !r.disturb_displacement_m.empty()) {
+      fail(
+          "disturb_passed, disturb_held_mask and disturb_displacement_m must be empty when "
+          "disturb_tested is false");
+    }
+    return;
+  }
+  if (!r.success)
+    fail("disturb_tested is true but the trial did not succeed (outcome '" + r.outcome +
+         "'): only successful lifts are disturbed");
+  if (r.disturb_displacement_m.size() != 6) {
+    fail("disturb_displacement_m has " + std::to_string(r.disturb_displacement_m.size()) +
+         " entries, expected 6 (+x, -x, +y, -y, +z, -z)");
+  }
+  for (double d : r.disturb_displacement_m) {
+    finite(d, "disturb_displacement_m");
+    if (d < 0.0 && d != -1.0) {
+      fail("disturb_displacement_m = " + internal::Num(d) + ", must be >= 0 or -1 (not applied)");
+    }
+  }
+  if (r.disturb_held_mask < 0 || r.disturb_held_mask > kAllHeld) {
+    fail("disturb_held_mask = " + std::to_string(r.disturb_held_mask) + ", must be in [0, 63]");
+  }
+  if (r.disturb_passed != (r.disturb_held_mask == kAllHeld)) {
+    fail("disturb_passed contradicts disturb_held_mask = " + std::to_string(r.disturb_held_mask));
+  }
 }
 
 }  // namespace vsg::analysis

@@ -121,12 +121,26 @@ struct TrialRecord {
   double sensor_noise_N_m = 0.0;            ///< joint torque sensor noise σ [N·m]
   double pose_noise_m = 0.0;                ///< object pose noise drawn for the trial [m]
   std::string software_version;             ///< vsgrasp version that ran the trial
+  /// The stricter success test after the lift (sim::TrialConfig::disturb, DexGraspBench's six
+  /// forces of 10 × the object's weight along ±x, ±y, ±z of W, 2 s each): whether it ran (only
+  /// after a success, and only when asked for), whether the object was held under all six,
+  /// which directions held (bit k for direction k in the order +x, −x, +y, −y, +z, −z), the
+  /// largest distance from the held pose per direction [m] (6 entries when tested, −1 for a
+  /// direction not applied after an earlier one lost the object; empty when not tested) and
+  /// the first failure. Stores before schema version 4 read as not tested.
+  bool disturb_tested = false;
+  bool disturb_passed = false;
+  int disturb_held_mask = 0;
+  std::vector<double> disturb_displacement_m;
+  std::string disturb_detail;
 
   friend bool operator==(const TrialRecord&, const TrialRecord&) = default;
 };
 
 /// Checks a record before it is stored: known outcome, success ⇔ outcome "success", every
-/// number finite, first_contact_finger ≥ −1, times, forces, friction, mass and noises ≥ 0.
+/// number finite, the disturbance fields consistent (tested only after a success; when tested 6
+/// displacements each ≥ 0 or −1, the mask within 6 bits, passed ⇔ all six held; when not
+/// tested all empty), first_contact_finger ≥ −1, times, forces, friction, mass and noises ≥ 0.
 /// @throws std::invalid_argument naming the field, the value and the trial (cell, trial index,
 /// controller).
 void ValidateRecord(const TrialRecord& record);

@@ -15,3 +15,5 @@ if(TARGET vsg_analysis AND TARGET vsg_sim)
   vsg_add_test(analysis_sim_trial_test SOURCES sim_trial_test.cc
                LIBS vsgrasp::analysis vsgrasp::datasets vsgrasp::sim LABELS slow)
 endif()
+vsg_add_test(analysis_results_store_disturb_test SOURCES results_store_disturb_test.cc
+             LIBS vsgrasp::analysis SQLite::SQLite3)
