@@ -295,16 +295,20 @@ ObjectSetCounts CountByPlan(const std::vector<TrialRecord>& records) {
   for (const TrialRecord& r : records) {
     PlanCount& p = out.per_plan[r.spec.plan_sha256];
     const int s = r.success ? 1 : 0;
-    if (r.spec.controller == Controller::kAdaptive) {
-      p.adaptive_successes += s;
-      ++p.adaptive_trials;
-      out.total.adaptive_successes += s;
-      ++out.total.adaptive_trials;
-    } else {
-      p.non_adaptive_successes += s;
-      ++p.non_adaptive_trials;
-      out.total.non_adaptive_successes += s;
-      ++out.total.non_adaptive_trials;
+    const int tested = r.disturb_tested ? 1 : 0;
+    const int held = r.disturb_tested && r.disturb_passed ? 1 : 0;
+    for (PlanCount* c : {&p, &out.total}) {
+      if (r.spec.controller == Controller::kAdaptive) {
+        c->adaptive_successes += s;
+        ++c->adaptive_trials;
+        c->adaptive_disturbed += tested;
+        c->adaptive_held += held;
+      } else {
+        c->non_adaptive_successes += s;
+        ++c->non_adaptive_trials;
+        c->non_adaptive_disturbed += tested;
+        c->non_adaptive_held += held;
+      }
     }
   }
   return out;

@@ -129,10 +129,16 @@ struct YawLayer {
 
 /// Successes and trials of one plan (object) per controller.
 struct PlanCount {
-  int adaptive_successes = 0;
+  int adaptive_successes = 0;  ///< lifted (the paper's count)
   int adaptive_trials = 0;
   int non_adaptive_successes = 0;
   int non_adaptive_trials = 0;
+  /// Successes that went through the disturbance test (TrialRecord::disturb_tested) and, of
+  /// those, the ones held under all six forces: "lifted and held under disturbance".
+  int adaptive_disturbed = 0;
+  int adaptive_held = 0;
+  int non_adaptive_disturbed = 0;
+  int non_adaptive_held = 0;
 };
 
 /// Success counts over an object set, the paper's "231/240 vs 188/240".
@@ -141,7 +147,8 @@ struct ObjectSetCounts {
   PlanCount total;
 };
 
-/// Counts successes and trials per plan and controller, and in total.
+/// Counts successes and trials per plan and controller, and in total (and the disturbance
+/// test's tested and held trials).
 [[nodiscard]] ObjectSetCounts CountByPlan(const std::vector<TrialRecord>& records);
 
 }  // namespace vsg::analysis

@@ -164,7 +164,7 @@ void RunObject(const RunContext& ctx, int i, const std::string& name,
         << ", \"poses\": " << o.poses
         << ", \"max_error_m\": " << analysis::JsonNumber(o.max_error_mm * 1e-3)
         << ", \"max_yaw_rad\": " << analysis::JsonNumber(o.max_yaw_deg * std::numbers::pi / 180)
-        << "}";
+        << (o.disturb ? ", \"disturb\": true" : "") << "}";
   const std::string scene_json = scene.str();
   analysis::ResultsStore store(o.db);  // this process's own connection
 
@@ -249,7 +249,9 @@ void RunObject(const RunContext& ctx, int i, const std::string& name,
     }
   }
   try {
-    const analysis::SimTrialRunner runner(ctx.hand.hand, object->object, *plan, sha);
+    sim::TrialConfig config;
+    config.disturb = o.disturb;  // DexGraspBench's defaults (sim/trial.h)
+    const analysis::SimTrialRunner runner(ctx.hand.hand, object->object, *plan, sha, config);
     analysis::TerminalProgress progress(ctx.err, analysis::TerminalProgress::IsTerminal(stderr));
     // Both controllers of a pose are one pair task (one shared simulation).
     (void)analysis::RunSweep(
@@ -260,6 +262,21 @@ void RunObject(const RunContext& ctx, int i, const std::string& name,
     return finish("simulation_failed", e.what());
   }
   finish("ok", "");
+}
+
+// One controller's counts for the JSON output: successes (lifted) and trials, and with the
+// disturbance test the lifts that went through it and those held under it.
+nlohmann::ordered_json Counts(const analysis::PlanCount& c, Controller controller, bool disturb) {
+  const bool a = controller == Controller::kAdaptive;
+  nlohmann::ordered_json j;
+  j["successes"] = a ? c.adaptive_successes : c.non_adaptive_successes;
+  j["trials"] = a ? c.adaptive_trials : c.non_adaptive_trials;
+  if (disturb) {
+    j["lifted"] = a ? c.adaptive_successes : c.non_adaptive_successes;
+    j["disturbed"] = a ? c.adaptive_disturbed : c.non_adaptive_disturbed;
+    j["held_under_disturbance"] = a ? c.adaptive_held : c.non_adaptive_held;
+  }
+  return j;
 }
 
 std::string Rate(int successes, int trials) {
@@ -332,14 +349,17 @@ int RunBenchmarkCommand(const BenchmarkOptions& o, std::ostream& out, std::ostre
   grid.trials_per_cell = o.poses;
   grid.base_seed = o.seed;
   grid.Validate();
-  const std::string run_json = nlohmann::json{
-      {"kind", "benchmark_run"},
-      {"hand", hand.name},
-      {"hand_sha256", hand.sha256},
-      {"poses", o.poses},
-      {"max_error_m", o.max_error_mm * 1e-3},
-      {"max_yaw_rad", o.max_yaw_deg * std::numbers::pi / 180.0},
-      {"seed", o.seed}}.dump();
+  nlohmann::json run_settings{{"kind", "benchmark_run"},
+                              {"hand", hand.name},
+                              {"hand_sha256", hand.sha256},
+                              {"poses", o.poses},
+                              {"max_error_m", o.max_error_mm * 1e-3},
+                              {"max_yaw_rad", o.max_yaw_deg * std::numbers::pi / 180.0},
+                              {"seed", o.seed}};
+  // A run with the disturbance test is another run (its trials carry more); without it the
+  // settings are those of the runs before the test existed, so --resume still finds them.
+  if (o.disturb) run_settings["disturb"] = true;
+  const std::string run_json = run_settings.dump();
   const RunContext ctx{o, hand, grid, jobs, err};
 
   nlohmann::ordered_json j_objects = nlohmann::ordered_json::array();
@@ -410,6 +430,10 @@ int RunBenchmarkCommand(const BenchmarkOptions& o, std::ostream& out, std::ostre
     total.adaptive_trials += count.adaptive_trials;
     total.non_adaptive_successes += count.non_adaptive_successes;
     total.non_adaptive_trials += count.non_adaptive_trials;
+    total.adaptive_disturbed += count.adaptive_disturbed;
+    total.adaptive_held += count.adaptive_held;
+    total.non_adaptive_disturbed += count.non_adaptive_disturbed;
+    total.non_adaptive_held += count.non_adaptive_held;
     nlohmann::ordered_json jo;
     jo["object"] = r.object;
     jo["source"] = names[i];
@@ -417,9 +441,8 @@ int RunBenchmarkCommand(const BenchmarkOptions& o, std::ostream& out, std::ostre
     jo["message"] = r.message;
     jo["plan_source"] = r.plan_source;
     if (r.sweep_id >= 0) jo["sweep_id"] = r.sweep_id;
-    jo["adaptive"] = {{"successes", count.adaptive_successes}, {"trials", count.adaptive_trials}};
-    jo["non_adaptive"] = {{"successes", count.non_adaptive_successes},
-                          {"trials", count.non_adaptive_trials}};
+    jo["adaptive"] = Counts(count, Controller::kAdaptive, o.disturb);
+    jo["non_adaptive"] = Counts(count, Controller::kNonAdaptive, o.disturb);
     jo["wall_time_s"] = wall_s;
     j_objects.push_back(jo);
     if (!o.json) {
@@ -429,6 +452,11 @@ int RunBenchmarkCommand(const BenchmarkOptions& o, std::ostream& out, std::ostre
           << count.non_adaptive_successes << "/" << std::left << std::setw(4)
           << count.non_adaptive_trials << std::right << " " << std::fixed << std::setprecision(1)
           << std::setw(7) << wall_s << " s";
+      if (o.disturb) {
+        out << "  held under disturbance: adaptive " << count.adaptive_held << "/"
+            << count.adaptive_trials << " non-adaptive " << count.non_adaptive_held << "/"
+            << count.non_adaptive_trials;
+      }
       if (!r.plan_source.empty()) out << "  plan: " << r.plan_source;
       if (!r.message.empty()) {
         std::string indented = r.message;  // a multi-line reason (a SimTK exception) indented
@@ -453,10 +481,9 @@ int RunBenchmarkCommand(const BenchmarkOptions& o, std::ostream& out, std::ostre
     j["skipped"] = list.skipped;
     j["objects_planned"] = planned;
     j["status_counts"] = by_status;
-    j["total"] = {
-        {"adaptive", {{"successes", total.adaptive_successes}, {"trials", total.adaptive_trials}}},
-        {"non_adaptive",
-         {{"successes", total.non_adaptive_successes}, {"trials", total.non_adaptive_trials}}}};
+    j["disturb"] = o.disturb;
+    j["total"] = {{"adaptive", Counts(total, Controller::kAdaptive, o.disturb)},
+                  {"non_adaptive", Counts(total, Controller::kNonAdaptive, o.disturb)}};
     j["paper"] = {
         {"objects", paper.objects},
         {"adaptive", {{"successes", paper.adaptive_successes}, {"trials", paper.trials}}},
@@ -471,6 +498,17 @@ int RunBenchmarkCommand(const BenchmarkOptions& o, std::ostream& out, std::ostre
         << paper.objects << " objects: " << paper.adaptive_successes << "/" << paper.trials << " ("
         << Rate(paper.adaptive_successes, paper.trials) << ") vs " << paper.non_adaptive_successes
         << "/" << paper.trials << " (" << Rate(paper.non_adaptive_successes, paper.trials) << ")\n";
+    if (o.disturb) {
+      out << "total lifted and held under disturbance (DexGraspBench: 6 forces of 10 x weight, "
+             "2 s each, < 10 cm): adaptive "
+          << total.adaptive_held << "/" << total.adaptive_trials << " ("
+          << Rate(total.adaptive_held, total.adaptive_trials) << ") vs non-adaptive "
+          << total.non_adaptive_held << "/" << total.non_adaptive_trials << " ("
+          << Rate(total.non_adaptive_held, total.non_adaptive_trials) << "); lifted: adaptive "
+          << total.adaptive_successes << " vs non-adaptive " << total.non_adaptive_successes
+          << " (the paper's " << paper.adaptive_successes << "/" << paper.trials << " vs "
+          << paper.non_adaptive_successes << "/" << paper.trials << " counts lifts)\n";
+    }
     out << planned << " of " << names.size() << " objects planned;";
     for (const auto& [status, n] : by_status) out << " " << status << " " << n << ";";
     out << " wall time " << std::fixed << std::setprecision(1) << run_wall_s << " s\n";
@@ -518,6 +556,10 @@ void AddBenchmarkCommand(CLI::App& app, std::function<int()>& run) {
                 "Run every object in this process (a crash then ends the run; for debugging)");
   sub->add_flag("--json", options->json, "Machine-readable JSON output on stdout");
   sub->add_flag("!--no-progress", options->progress, "No progress on stderr");
+  sub->add_flag("--disturb", options->disturb,
+                "After each lift, DexGraspBench's disturbance test (six forces of 10 x the "
+                "object's weight along +-x, +-y, +-z, 2 s each, held if it moves < 10 cm); "
+                "counts 'lifted and held under disturbance' beside the lifts");
   sub->callback([options, &run] {
     run = [options] { return RunBenchmarkCommand(*options, std::cout, std::cerr); };
   });

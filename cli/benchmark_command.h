@@ -20,19 +20,22 @@ struct BenchmarkOptions {
   /// Comma-separated built-in object names or mesh files, or one folder of meshes
   /// (.obj, .ply, .stl, .off; sorted by name).
   std::string objects{"glue-stick"};
-  int poses{24};                 ///< random poses per object, ≥ 1
-  double max_error_mm{30.0};     ///< pose position error uniform in a disc of this radius [mm]
-  double max_yaw_deg{15.0};      ///< pose yaw error uniform in ±this [deg]
+  int poses{24};              ///< random poses per object, ≥ 1
+  double max_error_mm{30.0};  ///< pose position error uniform in a disc of this radius [mm]
+  double max_yaw_deg{15.0};   ///< pose yaw error uniform in ±this [deg]
   std::string db{"benchmark.sqlite"};  ///< results store
-  bool resume{false};            ///< continue matching benchmark sweeps of --db
-  int jobs{0};                   ///< threads; 0: all cores
-  std::uint64_t seed{1};         ///< base seed
-  double plan_timeout_s{10.0};   ///< planner budget per object [s]
-  std::string html;              ///< when set, write the HTML benchmark report here
+  bool resume{false};                  ///< continue matching benchmark sweeps of --db
+  int jobs{0};                         ///< threads; 0: all cores
+  std::uint64_t seed{1};               ///< base seed
+  double plan_timeout_s{10.0};         ///< planner budget per object [s]
+  std::string html;                    ///< when set, write the HTML benchmark report here
   /// Each object in a child process of its own, so that a crash ends only that object.
   bool isolate{true};
   bool json{false};
   bool progress{true};
+  /// After each successful lift, DexGraspBench's disturbance test (sim::TrialConfig::disturb):
+  /// "lifted and held under disturbance" is counted beside the lifts.
+  bool disturb{false};
 };
 
 /// Runs the benchmark. For each object the planner (planner::PlanGrasp) plans a grasp; when it

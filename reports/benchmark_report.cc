@@ -66,6 +66,10 @@ void Add(analysis::PlanCount* total, const analysis::PlanCount& c) {
   total->adaptive_trials += c.adaptive_trials;
   total->non_adaptive_successes += c.non_adaptive_successes;
   total->non_adaptive_trials += c.non_adaptive_trials;
+  total->adaptive_disturbed += c.adaptive_disturbed;
+  total->adaptive_held += c.adaptive_held;
+  total->non_adaptive_disturbed += c.non_adaptive_disturbed;
+  total->non_adaptive_held += c.non_adaptive_held;
 }
 
 std::string Outcomes(const std::map<std::string, int>& outcomes) {
@@ -90,6 +94,13 @@ tr.total td { font-weight: 600; background: #fafafa; }
 .note { color: #555; font-size: 13px; max-width: 980px; }
 .msg { color: #555; font-size: 12px; max-width: 420px; word-break: break-word; }
 )css";
+
+// "Lifted and held under disturbance": held of trials, beside the lifted count.
+void HeldCells(std::ostream& out, int held, int lifted, int trials) {
+  out << "<td class=\"num disturb\" data-held=\"" << held << "\" data-lifted=\"" << lifted
+      << "\" data-trials=\"" << trials << "\">" << held << "/" << trials << " ("
+      << Percent(held, trials) << ")</td>";
+}
 
 void CountCells(std::ostream& out, int successes, int trials) {
   out << "<td class=\"num\" data-successes=\"" << successes << "\" data-trials=\"" << trials
@@ -180,7 +191,15 @@ void WriteBenchmarkHtml(const BenchmarkReportData& data, std::ostream& out) {
     out << "<table id=\"benchmark-run-" << k << "\">\n<tr><th>#</th><th>object</th><th>status"
         << "</th><th>plan</th><th>fingers</th><th>approach</th><th>planned contacts in H "
         << "[mm]</th><th>\u03b5</th><th>adaptive</th><th>non-adaptive</th><th>adaptive "
-        << "outcomes</th><th>non-adaptive outcomes</th><th>wall [s]</th></tr>\n";
+        << "outcomes</th><th>non-adaptive outcomes</th><th>wall [s]</th>";
+    // The disturbance test (DexGraspBench: six forces of 10 x the weight along +-x, +-y, +-z,
+    // 2 s each, < 10 cm), shown for a run that ran it.
+    const bool disturbed = run.total.adaptive_disturbed + run.total.non_adaptive_disturbed > 0;
+    if (disturbed) {
+      out << "<th>adaptive lifted and held under disturbance</th><th>non-adaptive lifted and "
+          << "held under disturbance</th>";
+    }
+    out << "</tr>\n";
     for (const BenchmarkObjectRow& row : run.objects) {
       const analysis::BenchmarkObjectRecord& r = row.record;
       out << "<tr class=\"object " << EscapeXml(r.status) << "\" data-object=\""
@@ -209,7 +228,14 @@ void WriteBenchmarkHtml(const BenchmarkReportData& data, std::ostream& out) {
       CountCells(out, row.count.non_adaptive_successes, row.count.non_adaptive_trials);
       out << "<td class=\"msg\">" << EscapeXml(Outcomes(row.adaptive_outcomes))
           << "</td><td class=\"msg\">" << EscapeXml(Outcomes(row.non_adaptive_outcomes))
-          << "</td><td class=\"num\">" << Fixed(r.wall_time_s, 1) << "</td></tr>\n";
+          << "</td><td class=\"num\">" << Fixed(r.wall_time_s, 1) << "</td>";
+      if (disturbed) {
+        HeldCells(out, row.count.adaptive_held, row.count.adaptive_successes,
+                  row.count.adaptive_trials);
+        HeldCells(out, row.count.non_adaptive_held, row.count.non_adaptive_successes,
+                  row.count.non_adaptive_trials);
+      }
+      out << "</tr>\n";
     }
     int ok = 0;
     for (const BenchmarkObjectRow& row : run.objects) ok += row.record.status == "ok" ? 1 : 0;
@@ -218,7 +244,20 @@ void WriteBenchmarkHtml(const BenchmarkReportData& data, std::ostream& out) {
         << " ok</td><td></td><td></td><td></td><td></td><td></td>";
     CountCells(out, run.total.adaptive_successes, run.total.adaptive_trials);
     CountCells(out, run.total.non_adaptive_successes, run.total.non_adaptive_trials);
-    out << "<td></td><td></td><td></td></tr>\n</table>\n";
+    out << "<td></td><td></td><td></td>";
+    if (disturbed) {
+      HeldCells(out, run.total.adaptive_held, run.total.adaptive_successes,
+                run.total.adaptive_trials);
+      HeldCells(out, run.total.non_adaptive_held, run.total.non_adaptive_successes,
+                run.total.non_adaptive_trials);
+    }
+    out << "</tr>\n</table>\n";
+    if (disturbed) {
+      out << "<p class=\"note\">Held under disturbance: of the lifted trials, those that kept "
+          << "the object within 10 cm of its held pose, between the thumb and a finger, under "
+          << "six forces of 10 \u00d7 its weight along \u00b1x, \u00b1y, \u00b1z, each 2 s "
+          << "(DexGraspBench's protocol; the paper counts lifts only).</p>\n";
+    }
   }
   out << "<p class=\"note\">Written by vsgrasp " << EscapeXml(data.generator_version)
       << ".</p>\n</body>\n</html>\n";

@@ -8,7 +8,9 @@
 /// Element ids a reader (or a test) can rely on: `benchmark-run-<k>` (the table of run k),
 /// `benchmark-total-<k>` (its totals row), `paper-object-set`. Object rows are
 /// `<tr class="object <status>" data-object="<name>">`; count cells carry `data-successes`
-/// and `data-trials`.
+/// and `data-trials`. A run that ran the disturbance test (`benchmark --disturb`) has two more
+/// columns, "lifted and held under disturbance" per controller: cells of class `disturb`
+/// with `data-held`, `data-lifted` and `data-trials`.
 
 #include <array>
 #include <map>

@@ -92,3 +92,10 @@ vsg_add_test(cli_benchmark_crash_test SOURCES benchmark_crash_test.cc
 if(TARGET cli_benchmark_crash_test)
   target_compile_definitions(cli_benchmark_crash_test PRIVATE VSG_VERSION="${PROJECT_VERSION}")
 endif()
+# `benchmark --disturb` on the glue stick with 2 poses (4 trials and their disturbance tests).
+vsg_add_test(cli_benchmark_disturb_test SOURCES benchmark_disturb_cli_test.cc
+             LIBS vsgrasp::analysis nlohmann_json::nlohmann_json LABELS slow)
+if(TARGET cli_benchmark_disturb_test)
+  target_compile_definitions(cli_benchmark_disturb_test PRIVATE VSG_WANT_CLI_PATH=1)
+  add_dependencies(cli_benchmark_disturb_test vsgrasp)
+endif()
