@@ -109,10 +109,10 @@ struct TrialConfig {
   /// Rows of the CSV log are written every this many seconds of simulated time. > 0 [s].
   double log_period_s{0.01};
   /// The stricter success test after a successful lift (off by default): DexGraspBench's
-  /// disturbance protocol (Chen et al., "BODex"/DexGraspBench: six forces along ±x, ±y, ±z of
-  /// W, each 10 × the object's weight, held 2 s at its mass centre; held when the object moves
-  /// less than 10 cm). See TrialDisturbance and RunTrial. Only successful lifts are disturbed;
-  /// the lift result (outcome, rise, forces, sim_time_s) is the same with the test on or off.
+  /// disturbance protocol, as issue 15 states it: six forces along ±x, ±y, ±z of W, each 10 ×
+  /// the object's weight, held 2 s at its mass centre; held when the object moves less than
+  /// 10 cm. See TrialDisturbance. Only successful lifts are disturbed; the lift result
+  /// (outcome, rise, forces, sim_time_s) is the same with the test on or off.
   bool disturb{false};
   /// Force magnitude in object weights (perturbed mass × plant.gravity_m_per_s2). > 0.
   /// DexGraspBench: 10.
