@@ -387,11 +387,15 @@ void Plant::Impl::AdoptRunState(const Impl& old, bool pool_grown) {
   s.updZ() = z;
   drives->guts().UpdCommand(s) = old.drives->guts().Command(os);
   external_forces = old.external_forces;
+  // A force on a body point is re-expressed through the body's pose: Stage::Position first.
+  system.realize(s, Stage::Position);
   external.clearAllBodyForces(s);
   for (const ExternalForce& e : external_forces) {
     external.addForceToBodyPoint(s, e.body < 0 ? object_body : bodies[e.body], e.p_B, e.f_G);
   }
   InitializeIntegrator(s);
+  // A fresh fork answers pose queries and takes forces before its first step.
+  system.realize(state(), Stage::Position);
   // The step size carries over: a fork continues as the original would.
   if (stepper && old.stepper) stepper->set_step_size_s(old.stepper->step_size_s());
   // Counters and sensing.
@@ -468,18 +472,25 @@ bool Plant::SetTorqueCommand(const Eigen::Ref<const model::HandVector>& tau_N_m)
 StepStatus Plant::Step() {
   if (impl_->diverged) return StepStatus::kDiverged;
   if (impl_->lazy_z && !impl_->UpdateBristleSlots(impl_->state(), true)) {
-    // The pool ran out: build the plant again with twice the slots and carry the run over.
-    Impl& old = *impl_;
-    std::unique_ptr<Impl> grown;
-    for (int pool = 2 * old.pool_pairs; !grown || grown->pool_overflow; pool *= 2) {
-      grown = std::make_unique<Impl>(old.hand, old.object, old.cfg, old.initial, pool);
-    }
-    grown->AdoptRunState(old, /*pool_grown=*/true);
-    impl_ = std::move(grown);
-    if (!impl_->UpdateBristleSlots(impl_->state(), true)) {
-      impl_->last_error = "internal: the bristle pool cannot hold the pairs within reach";
-      impl_->diverged = true;
-      return StepStatus::kDiverged;
+    // The pool ran out: build the plant again with twice the slots and carry the run over,
+    // doubling until the pairs within reach fit (more than twice the pool can come within
+    // reach in one tick: an object dropped onto its corners).
+    const int all_pairs = static_cast<int>(impl_->pairs.size());
+    bool fits = false;
+    while (!fits) {
+      Impl& old = *impl_;
+      if (old.pool_pairs >= all_pairs) {
+        old.last_error = "internal: the bristle pool cannot hold the pairs within reach";
+        old.diverged = true;
+        return StepStatus::kDiverged;
+      }
+      std::unique_ptr<Impl> grown;
+      for (int pool = 2 * old.pool_pairs; !grown || grown->pool_overflow; pool *= 2) {
+        grown = std::make_unique<Impl>(old.hand, old.object, old.cfg, old.initial, pool);
+      }
+      grown->AdoptRunState(old, /*pool_grown=*/true);
+      impl_ = std::move(grown);
+      fits = impl_->UpdateBristleSlots(impl_->state(), true);
     }
   }
   Impl& m = *impl_;

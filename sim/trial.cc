@@ -359,9 +359,7 @@ void Trials::Disturb(Branch& b) {
   const std::unique_ptr<Plant> plant = b.plant->Fork();
   SimHand io(*plant, config_.torque_kind);
   const double t0 = plant->time_s();
-  // From the branch's plant: a fresh fork's Simbody state is not realised until its first
-  // step (its X_WO() throws "cache entry out of date"), and the two states are the same.
-  const Eigen::Vector3d p_held = b.plant->X_WO().translation();
+  const Eigen::Vector3d p_held = plant->X_WO().translation();
   const auto forces =
       DisturbanceForces(object_.mass.mass_kg, pcfg_.gravity_m_per_s2, config_.disturb_weights);
   d.force_N = forces[0].norm();
@@ -386,20 +384,14 @@ void Trials::Disturb(Branch& b) {
     try {
       return step_once(name);
     } catch (const std::exception& e) {
-      // Plant::Step rebuilds the plant when the bristle pool grows (Plant::Impl::AdoptRunState),
-      // which throws while an object force is set (its Simbody state not realised); a plant
-      // error ends the test (not held, the error named) instead of losing the trial's result.
+      // A plant error ends the test (not held, the error named) instead of losing the trial's
+      // result.
       std::string what = e.what();
       std::replace(what.begin(), what.end(), '\n', ' ');
       failure = name + ": plant error: " + what;
       return false;
     }
   };
-  // One control tick before the first force: Plant::Fork leaves the copy's Simbody state
-  // unrealised until it steps, and SetObjectForce needs the object's pose (Simbody's
-  // applyForceToBodyPoint throws "cache entry out of date" on a fresh fork). 1 ms of the
-  // controller holding the grasp as it did in the hold; the forces then act their full time.
-  (void)tick(std::string(kDisturbanceNames[0]));
   for (int k = 0; k < kNumDisturbances && failure.empty(); ++k) {
     const std::string name(kDisturbanceNames[static_cast<std::size_t>(k)]);
     double max_m = 0.0;

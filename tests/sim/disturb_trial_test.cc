@@ -71,7 +71,7 @@ TEST(DisturbTrialTest, TheGlueStickHeldByTheBaselineHoldsUnderOneWeight) {
   EXPECT_TRUE(d.passed) << d.detail;
   // 1 × the perturbed mass × g.
   EXPECT_NEAR(d.force_N, r.object_mass_kg * 9.80665, 1e-12);
-  EXPECT_NEAR(d.sim_time_s, 6 * 2.0 + 1e-3, 1e-6);  // + the one tick that realises the fork
+  EXPECT_NEAR(d.sim_time_s, 6 * 2.0, 1e-6);  // six forces of 2 s each
   for (int k = 0; k < kNumDisturbances; ++k) {
     EXPECT_TRUE(d.held[static_cast<std::size_t>(k)]) << kDisturbanceNames[k];
     const double x = d.displacement_m[static_cast<std::size_t>(k)];

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include "datasets/catalogue.h"
@@ -130,6 +131,25 @@ TEST(MeshContactTest, AForceOnTheObjectSticksBelowFrictionAndSlidesAboveIt) {
     ASSERT_EQ(plant.AdvanceBy(0.05), StepStatus::kOk);
     EXPECT_NEAR(plant.v_WO().x(), v1 - mu * kG * 0.05, 0.05 * mu * kG * 0.05);
   }
+}
+
+TEST(MeshContactTest, AFreshForkTakesAnObjectForceAndGrowsItsPoolUnderIt) {
+  // Plant::Fork and the bristle pool's growth carry external forces over (AdoptRunState): a
+  // fresh fork answers pose queries and takes an object force before its first step, and a
+  // plant whose pool must grow while the force acts keeps running.
+  const Eigen::Vector3d size(0.1, 0.1, 0.04);
+  const model::Object box = AsMesh(datasets::MakeBoxObject("box", size, 0.3, 0.5));
+  PlantConfig cfg;
+  cfg.bristle_pool_pairs = 1;  // dropped from 30 mm onto four corners: the pool must grow
+  Plant plant(Mixed(), box, cfg, FarAway(0.5 * size.z() + 0.03));
+  plant.SetObjectForce(Eigen::Vector3d(0, 0, 0.1));
+  ASSERT_EQ(plant.AdvanceBy(0.3), StepStatus::kOk) << plant.last_error();
+  EXPECT_GE(plant.stats().bristle_pool_growths, 1);
+  const std::unique_ptr<Plant> fork = plant.Fork();
+  EXPECT_EQ(fork->X_WO().translation(), plant.X_WO().translation());
+  fork->SetObjectForce(Eigen::Vector3d(0, 0, 2.0 * 0.3 * kG));  // lifts it off the table
+  ASSERT_EQ(fork->AdvanceBy(0.1), StepStatus::kOk) << fork->last_error();
+  EXPECT_GT(fork->X_WO().translation().z(), plant.X_WO().translation().z() + 0.01);
 }
 
 TEST(MeshContactTest, ADroppedMeshLosesEnergyAtEveryBounce) {
