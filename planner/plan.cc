@@ -1703,6 +1703,9 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
   if (request.approach != ApproachSide::kSide) approaches.push_back("top");
   if (request.approach != ApproachSide::kTop) approaches.push_back("side");
   std::string last_why = "no candidate contacts on the surface";
+  // A requested arm start pose that is itself in collision fails every grasp's transit: that
+  // is the answer (kNoArmPath), not "no reachable grasp".
+  std::string start_pose_blocked;
   std::optional<Feasible> chosen;
   std::vector<int> chosen_fingers;
   std::string tried;
@@ -1789,6 +1792,9 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
             }
             why = "no collision-free arm transit to the approach start";
             last_why = why + " (" + transit.message + ")";
+            if (transit.message.find("the start pose is in collision") != std::string::npos) {
+              start_pose_blocked = transit.message;
+            }
             ++planner.rejections()[why];
             ++form_why[why];
             form_detail[why] = transit.message;
@@ -1887,6 +1893,10 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
     if (planner.TimedOut()) {
       return finish(PlanStatus::kTimeout, "timeout after " + Num(request.timeout_s) + " s (" +
                                               tried + "); last rejection: " + last_why);
+    }
+    if (!start_pose_blocked.empty()) {
+      return finish(PlanStatus::kNoArmPath,
+                    "no collision-free arm transit from the start pose: " + start_pose_blocked);
     }
     return finish(PlanStatus::kNoReachableGrasp,
                   "no reachable grasp (" + tried + "); last rejection: " + last_why);
