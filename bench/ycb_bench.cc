@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "datasets/catalogue.h"
+#include "datasets/primitives.h"
 #include "planner/plan.h"
 #include "sim/mesh_proximity.h"
 #include "sim/trial.h"
@@ -112,26 +113,6 @@ const bool kYcbTrialsRegistered = [] {
 // 7.5 mm out along the normal (0.5 mm deep).
 namespace {
 
-vsg::model::TriangleMesh Split4(const vsg::model::TriangleMesh& m) {
-  vsg::model::TriangleMesh out;
-  out.vertices = m.vertices;
-  std::map<std::pair<int, int>, int> mid;
-  auto midpoint = [&](int a, int b) {
-    const auto key = std::minmax(a, b);
-    auto [it, fresh] = mid.try_emplace(key, static_cast<int>(out.vertices.size()));
-    if (fresh) out.vertices.push_back(0.5 * (m.vertices[a] + m.vertices[b]));
-    return it->second;
-  };
-  for (const auto& t : m.triangles) {
-    const int ab = midpoint(t[0], t[1]), bc = midpoint(t[1], t[2]), ca = midpoint(t[2], t[0]);
-    out.triangles.push_back({t[0], ab, ca});
-    out.triangles.push_back({ab, t[1], bc});
-    out.triangles.push_back({ca, bc, t[2]});
-    out.triangles.push_back({ab, bc, ca});
-  }
-  return out;
-}
-
 void BM_MeshContacts(benchmark::State& state) {
   const char* dir = std::getenv("VSG_YCB_DIR");
   const std::filesystem::path path =
@@ -143,7 +124,7 @@ void BM_MeshContacts(benchmark::State& state) {
     return;
   }
   vsg::model::TriangleMesh mesh = vsg::datasets::LoadObject(path.string()).object.mesh;
-  for (int i = 0; i < state.range(0); ++i) mesh = Split4(mesh);
+  for (int i = 0; i < state.range(0); ++i) mesh = vsg::datasets::SubdivideMesh(mesh);
   const auto t0 = std::chrono::steady_clock::now();
   const vsg::sim::internal::MeshProximity mp(mesh);
   const double build_s =

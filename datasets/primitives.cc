@@ -420,4 +420,24 @@ model::Object MakeCapsuleObject(std::string name, double radius_m, double cylind
                 p);
 }
 
+model::TriangleMesh SubdivideMesh(const model::TriangleMesh& m) {
+  model::TriangleMesh out;
+  out.vertices = m.vertices;
+  std::map<std::pair<int, int>, int> mid;
+  auto midpoint = [&](int a, int b) {
+    auto [it, fresh] = mid.try_emplace(std::minmax(a, b), static_cast<int>(out.vertices.size()));
+    if (fresh) out.vertices.push_back(0.5 * (m.vertices[a] + m.vertices[b]));
+    return it->second;
+  };
+  out.triangles.reserve(4 * m.triangles.size());
+  for (const auto& t : m.triangles) {
+    const int ab = midpoint(t[0], t[1]), bc = midpoint(t[1], t[2]), ca = midpoint(t[2], t[0]);
+    out.triangles.push_back({t[0], ab, ca});
+    out.triangles.push_back({ab, t[1], bc});
+    out.triangles.push_back({ca, bc, t[2]});
+    out.triangles.push_back({ab, bc, ca});
+  }
+  return out;
+}
+
 }  // namespace vsg::datasets

@@ -38,6 +38,9 @@ model::TriangleMesh MakeSphereMesh(double radius_m, double max_edge_m = kDefault
 /// @throws std::invalid_argument as MakeCylinderMesh().
 model::TriangleMesh MakeCapsuleMesh(double radius_m, double cylinder_height_m,
                                     double max_edge_m = kDefaultMaxEdge_m);
+/// The same surface with every triangle split into four at its edge midpoints (shared edges
+/// split once, orientation kept): 4× the triangles, for tests and benchmarks of fine meshes.
+model::TriangleMesh SubdivideMesh(const model::TriangleMesh& mesh);
 
 /// Objects whose model::Object::primitive is set and whose mass properties are the exact ones
 /// of the analytic solid of the given mass.

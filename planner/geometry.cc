@@ -20,6 +20,8 @@
 #include <unordered_map>
 #include <utility>
 
+#include "model/closest_point.h"
+
 namespace vsg::planner {
 namespace {
 
@@ -73,47 +75,6 @@ Vector3d AnyPerpendicular(const Vector3d& a) {
   return a.cross(helper).normalized();
 }
 
-// Closest point on triangle abc to p (C. Ericson, "Real-Time Collision Detection", 2005,
-// §5.1.5). `region` is 0 inside the face, 1..3 at vertex a, b, c, 4..6 on edge ab, bc, ca.
-Vector3d ClosestOnTriangle(const Vector3d& p, const Vector3d& a, const Vector3d& b,
-                           const Vector3d& c, int* region) {
-  const Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0.0 && d2 <= 0.0) {
-    *region = 1;
-    return a;
-  }
-  const Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0.0 && d4 <= d3) {
-    *region = 2;
-    return b;
-  }
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) {
-    *region = 4;
-    return a + (d1 / (d1 - d3)) * ab;
-  }
-  const Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0.0 && d5 <= d6) {
-    *region = 3;
-    return c;
-  }
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) {
-    *region = 6;
-    return a + (d2 / (d2 - d6)) * ac;
-  }
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {
-    *region = 5;
-    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-  }
-  const double denom = 1.0 / (va + vb + vc);
-  *region = 0;
-  return a + ab * (vb * denom) + ac * (vc * denom);
-}
 
 // Signed distance from a point to the surface of primitive solids in their own frame (P).
 double CylinderSurfaceDistance(const Vector3d& p_P, double radius, double half_height) {
@@ -644,7 +605,8 @@ ClosestPoint ObjectGeometry::FindClosestPoint(const Eigen::Vector3d& p_O) const 
   const int kept = m.Kept(nearest.second);
   int region = 0;
   ClosestPoint out;
-  out.p_O_m = ClosestOnTriangle(p_O, m.V(kept, 0), m.V(kept, 1), m.V(kept, 2), &region);
+  out.p_O_m =
+      model::ClosestPointOnTriangle(p_O, m.V(kept, 0), m.V(kept, 1), m.V(kept, 2), &region);
   const auto& tri =
       m.mesh.triangles[static_cast<std::size_t>(m.source[static_cast<std::size_t>(kept)])];
   if (region == 0) {

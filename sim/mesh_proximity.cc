@@ -15,6 +15,8 @@
 #include <unordered_map>
 #include <utility>
 
+#include "model/closest_point.h"
+
 namespace vsg::sim::internal {
 namespace {
 
@@ -23,46 +25,14 @@ using Eigen::Vector3d;
 constexpr int kLeafFaces = 4;
 constexpr int kMaxDepth = 64;
 
-// The closest point of triangle (a, b, c) to p by its Voronoi regions. `feature`: 0-2 the
-// vertex a, b, c; 3-5 the edge ab, bc, ca; 6 the interior.
+// The closest point of triangle (a, b, c) to p (model::ClosestPointOnTriangle). `feature`:
+// 0-2 the vertex a, b, c; 3-5 the edge ab, bc, ca; 6 the interior.
 Vector3d ClosestOnTriangle(const Vector3d& p, const Vector3d& a, const Vector3d& b,
                            const Vector3d& c, int* feature) {
-  const Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0.0 && d2 <= 0.0) {
-    *feature = 0;
-    return a;
-  }
-  const Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0.0 && d4 <= d3) {
-    *feature = 1;
-    return b;
-  }
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) {
-    *feature = 3;
-    return a + (d1 / (d1 - d3)) * ab;
-  }
-  const Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0.0 && d5 <= d6) {
-    *feature = 2;
-    return c;
-  }
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) {
-    *feature = 5;
-    return a + (d2 / (d2 - d6)) * ac;
-  }
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0) {
-    *feature = 4;
-    return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
-  }
-  const double inv = 1.0 / (va + vb + vc);
-  *feature = 6;
-  return a + (vb * inv) * ab + (vc * inv) * ac;
+  int region = 0;
+  const Vector3d q = model::ClosestPointOnTriangle(p, a, b, c, &region);
+  *feature = region == 0 ? 6 : region - 1;
+  return q;
 }
 
 double BoxDistanceSq(const Vector3d& p, const Vector3d& lo, const Vector3d& hi) {

@@ -65,8 +65,10 @@ std::string PlanAndLift(const std::string& hand, const fs::path& mesh, const fs:
                         bool* planned) {
   const fs::path plan = work / "plans" / (hand + "-" + mesh.stem().string() + ".json");
   fs::create_directories(plan.parent_path());
-  const CliResult p = RunCli("plan --hand " + hand + " --object '" + mesh.string() + "' -o '" +
-                             plan.string() + "'");
+  // The planning budget is measured by BM_PlanYcb, not here: under the sanitizers the planner
+  // runs about ten times slower than its 10 s default wall budget allows.
+  const CliResult p = RunCli("plan --hand " + hand + " --object '" + mesh.string() +
+                             "' --timeout-s 600 -o '" + plan.string() + "'");
   *planned = p.rc == 0;
   if (p.rc != 0) return "not planned (exit " + std::to_string(p.rc) + "): " + p.out + p.err;
   const fs::path elsewhere = work / "elsewhere";

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 
@@ -106,26 +106,6 @@ TEST(MeshCleanTest, YcbScansLoseTheirZeroAreaTrianglesAndKeepTheirMass) {
 namespace vsg::datasets {
 namespace {
 
-// Every triangle split into four at its edge midpoints: the same surface, 4× the triangles.
-model::TriangleMesh Split4(const model::TriangleMesh& m) {
-  model::TriangleMesh out;
-  out.vertices = m.vertices;
-  std::map<std::pair<int, int>, int> mid;
-  auto midpoint = [&](int a, int b) {
-    auto [it, fresh] = mid.try_emplace(std::minmax(a, b), static_cast<int>(out.vertices.size()));
-    if (fresh) out.vertices.push_back(0.5 * (m.vertices[a] + m.vertices[b]));
-    return it->second;
-  };
-  for (const auto& t : m.triangles) {
-    const int ab = midpoint(t[0], t[1]), bc = midpoint(t[1], t[2]), ca = midpoint(t[2], t[0]);
-    out.triangles.push_back({t[0], ab, ca});
-    out.triangles.push_back({ab, t[1], bc});
-    out.triangles.push_back({ca, bc, t[2]});
-    out.triangles.push_back({ab, bc, ca});
-  }
-  return out;
-}
-
 TEST(MeshSimplifyTest, AMeshWithinTheBudgetIsUnchanged) {
   const model::TriangleMesh s = MakeSphereMesh(0.04, 0.004);
   ASSERT_LT(static_cast<int>(s.triangles.size()), kContactTriangleBudget);
@@ -140,7 +120,7 @@ TEST(MeshSimplifyTest, AFineSphereIsSimplifiedWithItsErrorMeasured) {
   // distance from the sphere bounds the error from above, and a chord's sagitta from below.
   const double R = 0.04;
   model::TriangleMesh s = MakeSphereMesh(R, 0.0012);
-  while (static_cast<int>(s.triangles.size()) <= kContactTriangleBudget) s = Split4(s);
+  while (static_cast<int>(s.triangles.size()) <= kContactTriangleBudget) s = SubdivideMesh(s);
   for (Eigen::Vector3d& v : s.vertices) v *= R / v.norm();
   const SimplifiedMesh r = SimplifyForContact(s);
   ASSERT_TRUE(r.simplified) << (r.changes.empty() ? "" : r.changes[0]);
