@@ -140,6 +140,12 @@ MeshProximity::MeshProximity(const model::TriangleMesh& mesh) : mesh_(mesh) {
   centroid_.shrink_to_fit();
 }
 
+Vector3d MeshProximity::ClosestOnFace(const Vector3d& p, int t, int* feature) const {
+  const std::array<int, 3>& f = mesh_.triangles[t];
+  return ClosestOnTriangle(p, mesh_.vertices[f[0]], mesh_.vertices[f[1]], mesh_.vertices[f[2]],
+                           feature);
+}
+
 int MeshProximity::Build(int first, int count) {
   const int index = static_cast<int>(nodes_.size());
   nodes_.emplace_back();
@@ -188,10 +194,8 @@ bool MeshProximity::FindNearest(const Vector3d& p, double max_distance_m, Neares
     if (n.left < 0) {
       for (int i = n.first; i < n.first + n.count; ++i) {
         const int t = faces_[i];
-        const std::array<int, 3>& f = mesh_.triangles[t];
         int feature = 0;
-        const Vector3d c = ClosestOnTriangle(p, mesh_.vertices[f[0]], mesh_.vertices[f[1]],
-                                             mesh_.vertices[f[2]], &feature);
+        const Vector3d c = ClosestOnFace(p, t, &feature);
         const double d2 = (p - c).squaredNorm();
         if (d2 < best) {
           best = d2;
@@ -254,10 +258,8 @@ int MeshProximity::FindContacts(const Vector3d& p, double r, Contact* out,
     }
     for (int i = n.first; i < n.first + n.count; ++i) {
       const int t = faces_[i];
-      const std::array<int, 3>& f = mesh_.triangles[t];
       int feature = 0;
-      const Vector3d c = ClosestOnTriangle(p, mesh_.vertices[f[0]], mesh_.vertices[f[1]],
-                                           mesh_.vertices[f[2]], &feature);
+      const Vector3d c = ClosestOnFace(p, t, &feature);
       const double d2 = (p - c).squaredNorm();
       if (d2 >= r2) continue;
       nearest2 = std::min(nearest2, d2);
@@ -276,10 +278,8 @@ int MeshProximity::FindContacts(const Vector3d& p, double r, Contact* out,
   // that feature have their closest point there too (else one of them is nearer inside).
   constexpr double kSame = 1e-9;  // [m]
   auto closest_on = [&](int t) {
-    const std::array<int, 3>& f = mesh_.triangles[t];
     int feature = 0;
-    return ClosestOnTriangle(p, mesh_.vertices[f[0]], mesh_.vertices[f[1]], mesh_.vertices[f[2]],
-                             &feature);
+    return ClosestOnFace(p, t, &feature);
   };
   std::array<Contact, kMaxHits> minima;
   std::array<double, kMaxHits> dist;

@@ -94,6 +94,8 @@ class MeshProximity {
     int left{-1}, right{-1};
   };
   int Build(int first, int count);
+  // The closest point of kept face t to p, and its feature (see the .cc).
+  Eigen::Vector3d ClosestOnFace(const Eigen::Vector3d& p, int t, int* feature) const;
 
   model::TriangleMesh mesh_;
   std::vector<int> faces_;  // kept faces (indices into mesh_.triangles), in tree order

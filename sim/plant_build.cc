@@ -289,16 +289,11 @@ void Plant::Impl::Build(const PlantInitialState& init) {
     }
   }
 
-  // 5. Object, table and contact: the plant's element for primitives, Simbody's otherwise.
+  // 5. Object, table and contact: the plant's element (analytic shapes for the primitives, the
+  // triangle mesh, MeshProximity, for the rest and for capsules), Simbody's when asked for.
   pending_roles.assign(num_bodies + 1, {});
-  {
-    const std::optional<model::Primitive>& prim = object.primitive;
-    (void)prim;
-    // Any object: analytic shapes for the primitives, the triangle mesh (MeshProximity) for
-    // the rest and for capsules.
-    plant_contact = cfg.contact.engine == ContactEngine::kPlant &&
-                    cfg.contact.object_model == ObjectContactModel::kAuto;
-  }
+  plant_contact = cfg.contact.engine == ContactEngine::kPlant &&
+                  cfg.contact.object_model == ObjectContactModel::kAuto;
   AddObjectAndTable();
   if (plant_contact) {
     AddPlantContactPairs();
