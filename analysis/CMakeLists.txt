@@ -25,7 +25,7 @@ vsg_add_module(analysis
   SOURCES ${vsg_analysis_sources}
   HEADERS ${vsg_analysis_headers}
   PUBLIC_DEPS ${vsg_analysis_public_deps}
-  PRIVATE_DEPS SQLite::SQLite3 Threads::Threads NLopt::nlopt)
+  PRIVATE_DEPS SQLite::SQLite3 Threads::Threads NLopt::nlopt nlohmann_json::nlohmann_json)
 target_compile_definitions(vsg_analysis PRIVATE VSG_VERSION="${PROJECT_VERSION}")
 
 # MPI lives in its own small library so that only the programs that distribute sweeps link it.

@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
+
 #include "analysis/scene.h"
 
 namespace vsg::analysis {
@@ -20,9 +22,27 @@ namespace {
 
 constexpr std::array kParameters{
     PhysicsParameter{"contact.friction", "1", 0.0, 2.0,
-                     "Coulomb coefficient of the object against the fingertips, links and the "
-                     "table; 0 = the object's own (plan or object file, 0.5 for meshes)",
+                     "Coulomb coefficient of every contact pair not set by its own parameter "
+                     "below (the single coefficient before the split; alone it sets them all, "
+                     "as it did); 0 = the object's own",
                      VSG_FIELD(plant.contact.friction)},
+    PhysicsParameter{"contact.finger_object_friction", "1", 0.0, 2.0,
+                     "Coulomb coefficient of the fingertips, finger links and palm against the "
+                     "object; 0 = contact.friction, else the object's own (plan object.friction, "
+                     "else 0.5: the previous single coefficient, an estimate for fingertip "
+                     "rubber on plastic, not a measurement; no source gives the DLR/HIT II "
+                     "fingertip material)",
+                     VSG_FIELD(plant.contact.finger_object_friction)},
+    PhysicsParameter{"contact.object_table_friction", "1", 0.0, 2.0,
+                     "Coulomb coefficient of the object against the table; 0 = contact.friction, "
+                     "else the object's own (plan object.friction, else 0.5: the previous single "
+                     "coefficient, not a measurement)",
+                     VSG_FIELD(plant.contact.object_table_friction)},
+    PhysicsParameter{"contact.hand_table_friction", "1", 0.0, 2.0,
+                     "Coulomb coefficient of the fingertips, links and palm against the table; "
+                     "0 = contact.friction, else the object's own (as before the split; 0.5 for "
+                     "built-ins, not a measurement)",
+                     VSG_FIELD(plant.contact.hand_table_friction)},
     PhysicsParameter{"contact.hand_modulus_Pa", "Pa", 1e5, 1e10,
                      "Hertz modulus of the fingertip pads and links; 2e7 Pa, in series with the object's "
                      "about 7e6 Pa (a modelling choice, not measured on the hand)",
@@ -140,6 +160,37 @@ std::string PhysicsJson(const sim::TrialConfig& config) {
          JsonNumber(p.get(config));
   }
   return j + "}";
+}
+
+sim::TrialConfig PhysicsFromJson(std::string_view json, std::string_view source) {
+  sim::TrialConfig config;
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(json);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::invalid_argument(std::string(source) + ": not JSON: " + e.what());
+  }
+  if (!j.is_object()) {
+    throw std::invalid_argument(std::string(source) +
+                                ": expected a JSON object {\"NAME\": number, ...}");
+  }
+  for (const auto& [name, value] : j.items()) {
+    if (!value.is_number()) {
+      throw std::invalid_argument(std::string(source) + ": " + name +
+                                  ": expected a number, got " + value.dump());
+    }
+    SetPhysicsParameter(config, name, value.get<double>(), source);
+  }
+  return config;
+}
+
+bool SameStoredPhysics(std::string_view stored_json, const sim::TrialConfig& config) {
+  if (stored_json.empty()) return PhysicsChanges(config).empty();
+  try {
+    return PhysicsJson(PhysicsFromJson(stored_json, "stored physics")) == PhysicsJson(config);
+  } catch (const std::invalid_argument&) {
+    return false;  // a name this version does not know: not the same physics
+  }
 }
 
 std::string PhysicsChanges(const sim::TrialConfig& config) {

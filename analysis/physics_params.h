@@ -46,6 +46,19 @@ void ApplyPhysicsAssignment(sim::TrialConfig& config, std::string_view assignmen
 /// round-trip form: what a sweep ran with (stored with it, compared on resume).
 [[nodiscard]] std::string PhysicsJson(const sim::TrialConfig& config);
 
+/// A configuration from a JSON object {"NAME": number, …} (a `--physics` file or a stored
+/// sweep's PhysicsJson): the defaults, then each named parameter set in the file's order
+/// (SetPhysicsParameter's checks). Names left out keep their defaults, so the JSON of an older
+/// version (fewer parameters, e.g. `contact.friction` before the per-pair coefficients) reads
+/// as the configuration it ran. @throws std::invalid_argument "SOURCE: …" (not JSON, not an
+/// object, a value not a number, an unknown name, a value out of bounds).
+[[nodiscard]] sim::TrialConfig PhysicsFromJson(std::string_view json, std::string_view source);
+
+/// Whether a sweep stored with `stored_json` (its PhysicsJson, empty for a store from before
+/// the physics were recorded: the defaults) ran with `config`: compared as configurations, not
+/// as text, so a sweep stored by an older version with fewer parameters matches.
+[[nodiscard]] bool SameStoredPhysics(std::string_view stored_json, const sim::TrialConfig& config);
+
 /// The parameters whose value differs from the default configuration's, "NAME=VALUE" joined
 /// by ", " (empty when none): for reports and progress lines.
 [[nodiscard]] std::string PhysicsChanges(const sim::TrialConfig& config);

@@ -226,11 +226,10 @@ int RunCoverageCommand(const CoverageOptions& o, std::ostream& out, std::ostream
       analysis::ResultsStore store(o.db);
       if (o.resume) {
         for (const analysis::SweepInfo& s : store.ListSweeps()) {
-          // The same physics, or a sweep stored before they were recorded and run now with
-          // the defaults (they were its defaults).
-          const bool same_physics =
-              s.physics_json == physics_json ||
-              (s.physics_json.empty() && analysis::PhysicsChanges(physics).empty());
+          // The same physics (compared as configurations: a sweep stored by a version with
+          // fewer parameters, e.g. the single contact.friction, reads with the defaults of the
+          // rest), or a sweep stored before they were recorded, run now with the defaults.
+          const bool same_physics = analysis::SameStoredPhysics(s.physics_json, physics);
           if (s.plan_sha256 == loaded.sha256 && s.grid == grid && same_physics) sweep_id = s.id;
         }
         if (sweep_id < 0) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -81,6 +82,9 @@ void ContactConfig::Validate() const {
   RequireNonNegative(tangential_damping_time_s, "contact.tangential_damping_time_s");
   RequirePositive(friction_relaxation_time_s, "contact.friction_relaxation_time_s");
   if (!std::isfinite(friction)) Bad("contact.friction must be finite");
+  if (!std::isfinite(finger_object_friction)) Bad("contact.finger_object_friction must be finite");
+  if (!std::isfinite(object_table_friction)) Bad("contact.object_table_friction must be finite");
+  if (!std::isfinite(hand_table_friction)) Bad("contact.hand_table_friction must be finite");
   RequirePositive(edge_radius_m, "contact.edge_radius_m");
   if (cylinder_rim_points < 3) {
     Bad("contact.cylinder_rim_points must be >= 3 (got " + std::to_string(cylinder_rim_points) +
@@ -92,6 +96,55 @@ void ContactConfig::Validate() const {
   }
   RequirePositive(mesh_cell_m, "contact.mesh_cell_m");
   RequirePositive(mesh_thickness_m, "contact.mesh_thickness_m");
+}
+
+PairFrictions PairFriction(const ContactConfig& contact, double object_friction) {
+  const double fallback = contact.friction > 0.0 ? contact.friction : object_friction;
+  auto pick = [&](double own) { return own > 0.0 ? own : fallback; };
+  PairFrictions p;
+  p.finger_object = pick(contact.finger_object_friction);
+  p.object_table = pick(contact.object_table_friction);
+  p.hand_table = pick(contact.hand_table_friction);
+  RequirePositive(p.finger_object, "finger-object friction (contact or object friction)");
+  RequirePositive(p.object_table, "object-table friction (contact or object friction)");
+  RequirePositive(p.hand_table, "hand-table friction (contact or object friction)");
+  return p;
+}
+
+SurfaceFrictions SimbodySurfaceFrictions(const PairFrictions& pairs, bool separate_support) {
+  // x = 1/μ per surface; each pair asks x₁ + x₂ = 2/μ₁₂.
+  const double a = 2.0 / pairs.finger_object;  // x_hand + x_object
+  const double b = 2.0 / pairs.object_table;   // x_support + x_table
+  const double c = 2.0 / pairs.hand_table;     // x_hand + x_table
+  double x_hand = 0.0;
+  if (separate_support) {
+    // x_object = a − x_hand > 0, x_table = c − x_hand > 0, x_support = b − c + x_hand > 0.
+    const double lo = std::max(0.0, c - b), hi = std::min(a, c);
+    x_hand = 0.5 * (lo + hi);
+    if (!(hi > lo)) x_hand = -1.0;
+  } else {
+    // Three surfaces, three pairs (object = support): the unique solution.
+    x_hand = 0.5 * (a + c - b);
+  }
+  SurfaceFrictions s;
+  const double x_object = a - x_hand, x_table = c - x_hand;
+  const double x_support = separate_support ? b - x_table : x_object;
+  if (!(x_hand > 0.0) || !(x_object > 0.0) || !(x_table > 0.0) || !(x_support > 0.0)) {
+    std::ostringstream m;
+    m << "contact friction: Simbody's contact (ContactEngine::kSimbody) combines the two "
+         "surfaces' coefficients of a pair as 2 mu1 mu2 / (mu1 + mu2), and no positive "
+         "per-surface coefficients give finger-object "
+      << pairs.finger_object << ", object-table " << pairs.object_table << ", hand-table "
+      << pairs.hand_table
+      << (separate_support ? "" : " (the object touches the hand and the table with one surface)")
+      << "; use the plant's contact or closer values";
+    Bad(m.str());
+  }
+  s.hand = 1.0 / x_hand;
+  s.object = 1.0 / x_object;
+  s.support = 1.0 / x_support;
+  s.table = 1.0 / x_table;
+  return s;
 }
 
 void ActuatorConfig::Validate() const {

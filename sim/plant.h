@@ -170,8 +170,25 @@ struct ContactConfig {
   double tangential_stiffness_ratio{0.82};
   double tangential_damping_time_s{2.0e-4};
   double friction_relaxation_time_s{1.0e-3};
-  /// Coefficient of friction: object against hand and table. ≤ 0 means the object's own.
+  /// Coulomb coefficients of friction, one per pair of materials (issue 16 asks for the
+  /// sensitivity to "friction object–table and finger–object" separately). Each pair takes,
+  /// in this order, its own field when > 0, else `friction` when > 0, else the object's own
+  /// (model::Object::friction: a plan's `object.friction`, else the catalogue's 0.5 for
+  /// built-ins and mesh files, "a typical fingertip-rubber-on-plastic value (an estimate)" —
+  /// no project file or hand source gives the DLR/HIT II fingertip material, so all pairs
+  /// default to that one previous coefficient, not to a measurement). See PairFriction.
+  ///
+  /// `friction`: every pair not set by its own field (the single coefficient of sessions
+  /// 1–8; a physics file or stored sweep with `contact.friction` alone behaves as before).
   double friction{0.0};
+  /// The hand (fingertips, finger links, palm) against the object. ≤ 0: see above.
+  double finger_object_friction{0.0};
+  /// The object (its rim, corner or support spheres; a sphere or mesh object itself) against
+  /// the table. ≤ 0: see above.
+  double object_table_friction{0.0};
+  /// The hand's spheres against the table. ≤ 0: see above (the object's friction, as before
+  /// the split: the pair existed with the single coefficient).
+  double hand_table_friction{0.0};
   double edge_radius_m{1.0e-3};       ///< rounding of primitive edges and corners
   int cylinder_rim_points{16};        ///< table-contact spheres per cylinder end (≥ 3)
   /// Mesh objects: the table-contact spheres sit at the hull vertices extreme in this many
@@ -188,6 +205,35 @@ struct ContactConfig {
   /// @throws std::invalid_argument naming the field and its rule.
   void Validate() const;
 };
+
+/// The friction coefficient in force for each pair of materials.
+struct PairFrictions {
+  double finger_object{0.0};  ///< hand (tips, links, palm) – object
+  double object_table{0.0};   ///< object – table
+  double hand_table{0.0};     ///< hand spheres – table
+};
+/// The coefficients `contact` gives with an object of friction `object_friction` (the
+/// precedence of ContactConfig::friction). @throws std::invalid_argument when one is not
+/// finite and > 0.
+PairFrictions PairFriction(const ContactConfig& contact, double object_friction);
+
+/// Simbody's CompliantContactSubsystem combines the two surfaces' coefficients of a pair by
+/// μ = 2 μ₁ μ₂ / (μ₁ + μ₂) (Simbody 3.7, CompliantContactSubsystem.cpp, Hertz and elastic
+/// foundation alike). The per-surface coefficients that make each pair's combination the
+/// wanted one (ContactEngine::kSimbody): with x = 1/μ the rule is x₁ + x₂ = 2/μ₁₂, linear.
+struct SurfaceFrictions {
+  double hand{0.0};
+  double object{0.0};   ///< the object surface the hand touches
+  double support{0.0};  ///< the object's table-contact spheres (== object when it has none)
+  double table{0.0};
+};
+/// `separate_support`: the object touches the table through its own support spheres
+/// (cylinder, box: four surfaces, three pairs, one free choice: x_hand is put in the middle of
+/// the interval that keeps every coefficient positive, which gives all four equal when the
+/// pairs are) or with the same surface the hand touches (sphere, mesh: the unique solution).
+/// @throws std::invalid_argument when no positive per-surface coefficients exist (e.g. a
+/// sphere object with object–table friction far below both others), naming the three values.
+SurfaceFrictions SimbodySurfaceFrictions(const PairFrictions& pairs, bool separate_support);
 
 /// Drive parameters, the same for every actuated coordinate (numbers: DLR/HIT II estimates,
 /// no public data sheet gives them). See the file comment for the model.

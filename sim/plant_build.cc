@@ -98,8 +98,7 @@ Plant::Impl::Impl(const model::Hand& h, const model::Object& o, const PlantConfi
   pool_pairs = pool;
   initial = init;
   cfg.Validate();
-  mu = cfg.contact.friction > 0.0 ? cfg.contact.friction : object.friction;
-  RequirePositive(mu, "object friction");
+  mu = PairFriction(cfg.contact, object.friction);
   RequirePositive(object.mass.mass_kg, "object mass_kg");
   if (!object.mass.p_OCm_m.allFinite() || !object.mass.I_Cm_kg_m2.allFinite()) {
     Bad("object '" + object.name + "': mass properties must be finite");
@@ -499,8 +498,9 @@ void Plant::Impl::AddSurface(int body, const Transform& X_BS, const ContactGeome
 }
 
 void Plant::Impl::AddHandSurfaces() {
-  const ContactMaterial mat(cfg.contact.hand_modulus_Pa, cfg.contact.dissipation_s_per_m, mu, mu,
-                            0.0);
+  const double mu_h = surface_mu.hand;
+  const ContactMaterial mat(cfg.contact.hand_modulus_Pa, cfg.contact.dissipation_s_per_m, mu_h,
+                            mu_h, 0.0);
   for (int b = 0; b < static_cast<int>(bodies.size()); ++b) {
     const int f = body_finger[b];
     std::vector<ContactCliqueId> cliques;
@@ -555,21 +555,32 @@ void Plant::Impl::AddObjectAndTable() {
   const int ob = static_cast<int>(bodies.size());
   if (plant_contact) return;  // the plant's element: AddPlantContactPairs
 
+  // Per-surface coefficients whose pairwise combinations are the pair values: a cylinder or
+  // box touches the table with its own support spheres, a sphere or mesh with its surface.
+  {
+    const std::optional<model::Primitive>& p = object.primitive;
+    const bool supports = cfg.contact.object_model == ObjectContactModel::kAuto && p &&
+                          (p->kind == model::Primitive::Kind::kCylinder ||
+                           p->kind == model::Primitive::Kind::kBox);
+    surface_mu = SimbodySurfaceFrictions(mu, supports);
+  }
+  const double mu_t = surface_mu.table, mu_o = surface_mu.object, mu_s = surface_mu.support;
+
   // Table: a half-space filling z < table_height (Simbody's fills local x > 0).
   {
     ContactSurface table(ContactGeometry::HalfSpace(),
                          ContactMaterial(cfg.contact.table_modulus_Pa,
-                                         cfg.contact.dissipation_s_per_m, mu, mu, 0.0));
+                                         cfg.contact.dissipation_s_per_m, mu_t, mu_t, 0.0));
     table.joinClique(table_exclusion_clique);
     table.joinClique(no_table_clique);
     matter.Ground().updBody().addContactSurface(
         Transform(Rotation(SimTK::Pi / 2, SimTK::YAxis), Vec3(0, 0, cfg.table_height_m)), table);
   }
 
-  const ContactMaterial mat(cfg.contact.object_modulus_Pa, cfg.contact.dissipation_s_per_m, mu, mu,
-                            0.0);
+  const ContactMaterial mat(cfg.contact.object_modulus_Pa, cfg.contact.dissipation_s_per_m, mu_o,
+                            mu_o, 0.0);
   const ContactMaterial support_mat(cfg.contact.support_modulus_Pa,
-                                    cfg.contact.dissipation_s_per_m, mu, mu, 0.0);
+                                    cfg.contact.dissipation_s_per_m, mu_s, mu_s, 0.0);
   const double rho = cfg.contact.edge_radius_m;
   const std::vector<ContactCliqueId>& support_cliques = finger_cliques;  // table only
   const std::optional<model::Primitive>& prim = object.primitive;
@@ -621,7 +632,7 @@ void Plant::Impl::AddObjectAndTable() {
     // Elastic foundation: pressure = E·depth/thickness per face; the modulus here is chosen so
     // a fingertip pressed by a few newtons sinks a few tenths of a millimetre, as with Hertz.
     const ContactMaterial mesh_mat(cfg.contact.object_modulus_Pa, cfg.contact.dissipation_s_per_m,
-                                   mu, mu, 0.0);
+                                   mu_o, mu_o, 0.0);
     AddSurface(ob, Transform(), ContactGeometry::TriangleMesh(pm), mesh_mat, SurfaceKind::kObject,
                -1, {}, cfg.contact.mesh_thickness_m);
   }
@@ -646,12 +657,13 @@ void Plant::Impl::AddPlantContactPairs() {
   const MobilizedBodyIndex ground = matter.Ground().getMobilizedBodyIndex();
   const MobilizedBodyIndex obx = object_body.getMobilizedBodyIndex();
   int num_z = 0;
-  auto add = [&](internal::ContactPair p, SurfaceKind k1, int f1, SurfaceKind k2, bool friction) {
+  // friction: the pair's coefficient, 0 for a frictionless pair (no state).
+  auto add = [&](internal::ContactPair p, SurfaceKind k1, int f1, SurfaceKind k2, double friction) {
     p.dissipation_s_per_m = c;
-    p.mu = friction ? mu : 0.0;
+    p.mu = friction;
     // Lazy states: slots are handed out by UpdateBristleSlots.
-    p.z_offset = friction && !cfg.lazy_bristle_states ? num_z : -1;
-    if (friction) num_z += 3;
+    p.z_offset = friction > 0.0 && !cfg.lazy_bristle_states ? num_z : -1;
+    if (friction > 0.0) num_z += 3;
     pairs.push_back(p);
     pair_roles.push_back({k1, f1, k2});
   };
@@ -726,7 +738,7 @@ void Plant::Impl::AddPlantContactPairs() {
     p.body1 = hs.body;
     p.p1_B = hs.p_B;
     p.r1 = hs.r;
-    add(p, hs.kind, hs.finger, SurfaceKind::kObject, true);
+    add(p, hs.kind, hs.finger, SurfaceKind::kObject, mu.finger_object);
     const bool table = cfg.contact.fingertip_table_contact &&
                        (hs.kind == SurfaceKind::kFingertip || cfg.contact.link_table_contact);
     if (table) {
@@ -738,7 +750,7 @@ void Plant::Impl::AddPlantContactPairs() {
       t.shape = internal::PairShape::kTablePlane;
       t.plane_height = cfg.table_height_m;
       t.modulus_Pa = E_hand_table;
-      add(t, hs.kind, hs.finger, SurfaceKind::kTable, true);
+      add(t, hs.kind, hs.finger, SurfaceKind::kTable, mu.hand_table);
     }
   }
   // Fingertips against the other fingers (frictionless).
@@ -757,7 +769,7 @@ void Plant::Impl::AddPlantContactPairs() {
       p.p2_B = o.p_B;
       p.r2 = o.r;
       p.modulus_Pa = E_hand_hand;
-      add(p, SurfaceKind::kFingertip, spheres[i].finger, o.kind, false);
+      add(p, SurfaceKind::kFingertip, spheres[i].finger, o.kind, 0.0);
     }
   }
   // The object on the table: rim rounding spheres (cylinder), corners (box), or the sphere.
@@ -770,7 +782,7 @@ void Plant::Impl::AddPlantContactPairs() {
     t.shape = internal::PairShape::kTablePlane;
     t.plane_height = cfg.table_height_m;
     t.modulus_Pa = E;
-    add(t, SurfaceKind::kObjectSupport, -1, SurfaceKind::kTable, true);
+    add(t, SurfaceKind::kObjectSupport, -1, SurfaceKind::kTable, mu.object_table);
   };
   if (!analytic) {
     // A mesh stands on the vertices of its convex hull: the extreme vertex in each of

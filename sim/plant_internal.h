@@ -539,7 +539,10 @@ struct Plant::Impl {
   model::Hand hand;
   model::Object object;
   PlantConfig cfg;
-  double mu{0.5};
+  /// The friction coefficient of each pair (PairFriction) and, for Simbody's contact, of each
+  /// surface (SimbodySurfaceFrictions).
+  PairFrictions mu;
+  SurfaceFrictions surface_mu;
   ArmTrajectory arm;
   Eigen::Matrix3d R_WH{Eigen::Matrix3d::Identity()};
 

@@ -273,13 +273,14 @@ Trials::Trials(const model::Hand& hand, const model::Object& object, const model
   object_.mass.mass_kg *= pert_.mass_scale;
   object_.mass.I_Cm_kg_m2 *= pert_.mass_scale;
   pcfg_ = config.plant;
-  if (pcfg_.contact.friction > 0.0) {
-    pcfg_.contact.friction *= pert_.friction_scale;
-    friction_ = pcfg_.contact.friction;
-  } else {
-    object_.friction *= pert_.friction_scale;
-    friction_ = object_.friction;
-  }
+  // Every pair's coefficient scaled by the one seeded factor (the pairs resolved first, so a
+  // pair that takes the object's or the common coefficient is scaled once).
+  const PairFrictions mu = PairFriction(pcfg_.contact, object_.friction);
+  object_.friction *= pert_.friction_scale;
+  pcfg_.contact.finger_object_friction = mu.finger_object * pert_.friction_scale;
+  pcfg_.contact.object_table_friction = mu.object_table * pert_.friction_scale;
+  pcfg_.contact.hand_table_friction = mu.hand_table * pert_.friction_scale;
+  friction_ = pcfg_.contact.finger_object_friction;
   pcfg_.actuator.torque_noise_N_m *= pert_.sensor_noise_scale;
   pcfg_.noise_seed = pert_.noise_seed;
   // Poses: the plan's expected object pose, moved by the error and the noise.

@@ -70,8 +70,8 @@ TrialOutcome TrialOutcomeFromString(std::string_view text);
 
 /// Seeded perturbation ranges and the classification thresholds.
 struct TrialConfig {
-  /// The plant (its noise_seed is replaced by one drawn from the trial seed; its friction, when
-  /// > 0, is scaled like the object's).
+  /// The plant (its noise_seed is replaced by one drawn from the trial seed; every pair's
+  /// friction coefficient, sim::PairFriction, is scaled by the trial's friction factor).
   PlantConfig plant;
   /// Torque kind the simulated hand reports (and the executor expects).
   executor::TorqueKind torque_kind{executor::TorqueKind::kJointTorqueSensor};
@@ -231,7 +231,9 @@ struct TrialResult {
   TrialOutcome outcome{TrialOutcome::kNoGrasp};
   std::string detail;  ///< one line explaining the outcome (the fault, the measured value)
   TrialPerturbation perturbation;
-  double friction{0.0};        ///< the friction coefficient in force
+  /// The finger–object friction coefficient in force (perturbed; the object–table and
+  /// hand–table ones are their PairFriction values times perturbation.friction_scale).
+  double friction{0.0};
   double object_mass_kg{0.0};  ///< the perturbed mass
   /// First finger the executor detected in contact (index into hand.fingers(), −1 for none)
   /// and the detection time.

@@ -26,6 +26,9 @@ using vsg::testing::ThrownMessage;
 // Every field the table reaches, read directly (the second, independent path to the fields).
 std::vector<double> Fields(const sim::TrialConfig& c) {
   return {c.plant.contact.friction,
+          c.plant.contact.finger_object_friction,
+          c.plant.contact.object_table_friction,
+          c.plant.contact.hand_table_friction,
           c.plant.contact.hand_modulus_Pa,
           c.plant.contact.object_modulus_Pa,
           c.plant.contact.dissipation_s_per_m,
