@@ -156,5 +156,76 @@ TEST(PhysicsParamsTest, TheStoreKeepsTheSweepsPhysicsAndMigratesAVersion4File) {
   EXPECT_EQ(store.LoadSweep(id2).physics_json, info.physics_json);
 }
 
+// FILE.json → configuration → the JSON stored with the sweep → the same configuration, with the
+// per-pair friction coefficients among the values.
+TEST(PhysicsParamsTest, AFileRoundTripsThroughTheStoreWithThePairFrictions) {
+  test::TempDir dir("physics_roundtrip");
+  const std::string file_text =
+      R"({"contact.finger_object_friction": 0.8, "contact.object_table_friction": 0.3,
+          "contact.hand_table_friction": 0.6, "actuator.rotor_inertia_kg_m2": 1.6e-3})";
+  const sim::TrialConfig c = PhysicsFromJson(file_text, "physics 'f.json'");
+  EXPECT_EQ(c.plant.contact.finger_object_friction, 0.8);
+  EXPECT_EQ(c.plant.contact.object_table_friction, 0.3);
+  EXPECT_EQ(c.plant.contact.hand_table_friction, 0.6);
+  EXPECT_EQ(c.plant.contact.friction, 0.0);
+  SweepInfo info;
+  info.plan_sha256 = test::kPlanHash;
+  info.grid.range_x_m = info.grid.range_y_m = 0.0;
+  info.grid.step_m = 0.005;
+  info.grid.yaw_rad = {0.0};
+  info.grid.trials_per_cell = 1;
+  info.software_version = "0.1.0-test";
+  info.physics_json = PhysicsJson(c);
+  ResultsStore store(dir.path() / "s.sqlite");
+  const std::string stored = store.LoadSweep(store.CreateSweep(info)).physics_json;
+  const sim::TrialConfig back = PhysicsFromJson(stored, "stored");
+  EXPECT_EQ(Fields(back), Fields(c));
+  EXPECT_EQ(PhysicsJson(back), PhysicsJson(c));
+  EXPECT_TRUE(SameStoredPhysics(stored, c));
+  sim::TrialConfig other = c;
+  other.plant.contact.object_table_friction = 0.31;
+  EXPECT_FALSE(SameStoredPhysics(stored, other));
+  // Refused input names the source.
+  EXPECT_EQ(ThrownMessage([] { (void)PhysicsFromJson("[1]", "physics 'f.json'"); }),
+            "physics 'f.json': expected a JSON object {\"NAME\": number, ...}");
+  EXPECT_EQ(ThrownMessage([] {
+              (void)PhysicsFromJson(R"({"contact.object_table_friction": "high"})", "physics 'f.json'");
+            }),
+            "physics 'f.json': contact.object_table_friction: expected a number, got \"high\"");
+  EXPECT_EQ(ThrownMessage([] {
+              (void)PhysicsFromJson(R"({"contact.finger_object_friction": 2.5})", "physics 'f.json'");
+            }),
+            "physics 'f.json': contact.finger_object_friction = 2.5 1 is outside [0, 2]");
+}
+
+// Inputs from before the split: a physics file or a stored sweep with the single
+// contact.friction (and none of the per-pair names) still loads, means the same trials (every
+// pair takes it: sim::PairFriction), and a stored sweep of that version is resumable with it.
+TEST(PhysicsParamsTest, TheSingleFrictionOfOlderFilesAndStoresStillSetsEveryPair) {
+  const sim::TrialConfig c = PhysicsFromJson(R"({"contact.friction": 0.7})", "old.json");
+  const sim::PairFrictions p = sim::PairFriction(c.plant.contact, 0.5);
+  EXPECT_EQ(p.finger_object, 0.7);
+  EXPECT_EQ(p.object_table, 0.7);
+  EXPECT_EQ(p.hand_table, 0.7);
+  // The JSON a session-8 sweep stored: the fifteen parameters of then, no pair names.
+  std::string old_json = PhysicsJson(c);
+  for (const char* name : {"contact.finger_object_friction", "contact.object_table_friction",
+                           "contact.hand_table_friction"}) {
+    const std::string key = std::string(", \"") + name + "\": 0";
+    const std::size_t at = old_json.find(key);
+    ASSERT_NE(at, std::string::npos) << name;
+    old_json.erase(at, key.size());
+  }
+  ASSERT_EQ(nlohmann::json::parse(old_json).size(), PhysicsParameters().size() - 3);
+  EXPECT_NE(old_json, PhysicsJson(c));  // different text ...
+  EXPECT_TRUE(SameStoredPhysics(old_json, c));  // ... the same physics: --resume finds it
+  sim::TrialConfig split = c;
+  split.plant.contact.finger_object_friction = 0.3;
+  EXPECT_FALSE(SameStoredPhysics(old_json, split));
+  // A store from before the physics were recorded: the defaults only.
+  EXPECT_TRUE(SameStoredPhysics("", sim::TrialConfig{}));
+  EXPECT_FALSE(SameStoredPhysics("", c));
+}
+
 }  // namespace
 }  // namespace vsg::analysis

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -74,6 +75,20 @@ TEST(SimulateCliTest, PhysicsFromAFileAndSetFlagsReachTheTrial) {
   EXPECT_NE(bad.err.find("--set: actuator.rotor_inertia_kg_m2 = -1 kg m^2 is outside"),
             std::string::npos)
       << bad.err;
+  // The friction pairs: contact.friction alone sets every pair as before the split (the trial
+  // reports the finger-object coefficient in force; no spread, so exactly the value), a pair's
+  // own value wins over it.
+  for (const auto& [text, want] :
+       std::vector<std::pair<std::string, double>>{
+           {R"({"contact.friction": 0.7, "trial.friction_spread": 0})", 0.7},
+           {R"({"contact.friction": 0.7, "contact.finger_object_friction": 0.3,
+                "trial.friction_spread": 0})", 0.3}}) {
+    std::ofstream(file) << text;
+    const CliResult f = RunCli(std::string("simulate --plan ") + kPlan + " --physics '" +
+                               file.string() + "' --json");
+    ASSERT_TRUE(f.rc == 0 || f.rc == 4) << f.err;
+    EXPECT_EQ(nlohmann::json::parse(f.out).at("friction").get<double>(), want) << text;
+  }
   std::ofstream(file) << R"({"actuator.rotor_inertia": 1e-4})";
   const CliResult unknown =
       RunCli(std::string("simulate --plan ") + kPlan + " --physics '" + file.string() + "'");

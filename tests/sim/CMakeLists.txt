@@ -48,3 +48,5 @@ endif()
 # The joint-limit stops hold a joint within the executor's fault margin of its limit.
 vsg_add_test(sim_joint_stop_test SOURCES joint_stop_test.cc LIBS vsgrasp::sim vsgrasp::datasets
   vsgrasp::executor)
+# The friction of each contact pair measured from motion (both contact engines).
+vsg_add_test(sim_plant_friction_pair_test SOURCES friction_pair_test.cc LIBS vsgrasp::sim)
