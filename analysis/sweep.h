@@ -124,7 +124,7 @@ struct TrialRecord {
   std::vector<double> peak_force_N;         ///< peak contact force per finger [N]
   double sim_time_s = 0.0;                  ///< simulated time [s]
   double wall_time_s = 0.0;                 ///< wall-clock time of the trial [s]
-  double friction = 0.0;                    ///< perturbed Coulomb friction coefficient
+  double friction = 0.0;                    ///< perturbed finger-object Coulomb coefficient
   double mass_kg = 0.0;                     ///< perturbed object mass [kg]
   double sensor_noise_N_m = 0.0;            ///< joint torque sensor noise σ [N·m]
   double pose_noise_m = 0.0;                ///< object pose noise drawn for the trial [m]

@@ -43,7 +43,7 @@ struct Object {
   std::string name;
   TriangleMesh mesh;                   ///< in O, metres
   MassProperties mass;                 ///< of the analytic shape for primitives, else the mesh
-  double friction{0.5};                ///< Coulomb coefficient against fingertips and table
+  double friction{0.5};                ///< Coulomb coefficient against fingertips and table (the simulation: the default of every contact pair, sim::ContactConfig)
   std::optional<Primitive> primitive;  ///< set for built-in primitives
 };
 
