@@ -81,7 +81,19 @@ else
   plan_file="$plan"
   [[ -f "$plan_file" ]] || die "--plan $plan: no such file"
 fi
-cp "$plan_file" "$out/plan.json"
+# The copy keeps a mesh object's relative object.path working: made absolute against the folder
+# of the original plan (the mesh's sha256 in the plan still checks the file).
+python3 - "$plan_file" "$out/plan.json" <<'EOF'
+import json, os, sys
+src, dst = sys.argv[1], sys.argv[2]
+text = open(src).read()
+p = json.loads(text)
+path = p.get("object", {}).get("path")
+if path and not os.path.isabs(path):
+    p["object"]["path"] = os.path.realpath(os.path.join(os.path.dirname(os.path.abspath(src)), path))
+    text = json.dumps(p, indent=2)
+open(dst, "w").write(text)
+EOF
 
 # Object mass of the plan (for the mass variants): the plan's own, else the built-in's.
 object_mass_kg() {
@@ -210,6 +222,24 @@ for name in order:
     rows.append("| %s | %s | %.1f | %.1f | %s | %s | %s | %s |" % (
         name, what[name], a["area_m2"] * 1e4, n["area_m2"] * 1e4,
         "-" if inc is None else "%+.0f %%" % inc, tol(a), tol(n), wall))
+# Why the trials failed: the outcomes of the failed trials per controller, from each store.
+import sqlite3
+rows += ["", "| run | adaptive failures by outcome | non-adaptive failures by outcome |",
+         "|---|---|---|"]
+for name in order:
+    db = os.path.join(out, name + ".sqlite")
+    if not os.path.exists(os.path.join(out, name + ".json")) or not os.path.exists(db):
+        continue
+    con = sqlite3.connect("file:" + db + "?mode=ro", uri=True)
+    cells = []
+    for ctrl in ("adaptive", "non_adaptive"):
+        counts = con.execute(
+            "SELECT outcome, COUNT(*) FROM trials WHERE controller = ? AND success = 0 "
+            "AND sweep_id = (SELECT MAX(id) FROM sweeps) GROUP BY outcome ORDER BY COUNT(*) DESC",
+            (ctrl,)).fetchall()
+        cells.append(", ".join("%s %d" % (o, n) for o, n in counts) or "none")
+    con.close()
+    rows.append("| %s | %s | %s |" % (name, cells[0], cells[1]))
 text = "\n".join(rows) + "\n"
 open(os.path.join(out, "summary.md"), "w").write(text)
 sys.stdout.write(text)
