@@ -176,8 +176,8 @@ sim::TrialConfig PhysicsFromJson(std::string_view json, std::string_view source)
   }
   for (const auto& [name, value] : j.items()) {
     if (!value.is_number()) {
-      throw std::invalid_argument(std::string(source) + ": " + name +
-                                  ": expected a number, got " + value.dump());
+      throw std::invalid_argument(std::string(source) + ": " + name + ": expected a number, got " +
+                                  value.dump());
     }
     SetPhysicsParameter(config, name, value.get<double>(), source);
   }

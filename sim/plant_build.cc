@@ -559,9 +559,9 @@ void Plant::Impl::AddObjectAndTable() {
   // box touches the table with its own support spheres, a sphere or mesh with its surface.
   {
     const std::optional<model::Primitive>& p = object.primitive;
-    const bool supports = cfg.contact.object_model == ObjectContactModel::kAuto && p &&
-                          (p->kind == model::Primitive::Kind::kCylinder ||
-                           p->kind == model::Primitive::Kind::kBox);
+    const bool supports =
+        cfg.contact.object_model == ObjectContactModel::kAuto && p &&
+        (p->kind == model::Primitive::Kind::kCylinder || p->kind == model::Primitive::Kind::kBox);
     surface_mu = SimbodySurfaceFrictions(mu, supports);
   }
   const double mu_t = surface_mu.table, mu_o = surface_mu.object, mu_s = surface_mu.support;
@@ -579,8 +579,8 @@ void Plant::Impl::AddObjectAndTable() {
 
   const ContactMaterial mat(cfg.contact.object_modulus_Pa, cfg.contact.dissipation_s_per_m, mu_o,
                             mu_o, 0.0);
-  const ContactMaterial support_mat(cfg.contact.support_modulus_Pa,
-                                    cfg.contact.dissipation_s_per_m, mu_s, mu_s, 0.0);
+  const ContactMaterial support_mat(cfg.contact.support_modulus_Pa, cfg.contact.dissipation_s_per_m,
+                                    mu_s, mu_s, 0.0);
   const double rho = cfg.contact.edge_radius_m;
   const std::vector<ContactCliqueId>& support_cliques = finger_cliques;  // table only
   const std::optional<model::Primitive>& prim = object.primitive;

@@ -189,11 +189,13 @@ TEST(PhysicsParamsTest, AFileRoundTripsThroughTheStoreWithThePairFrictions) {
   EXPECT_EQ(ThrownMessage([] { (void)PhysicsFromJson("[1]", "physics 'f.json'"); }),
             "physics 'f.json': expected a JSON object {\"NAME\": number, ...}");
   EXPECT_EQ(ThrownMessage([] {
-              (void)PhysicsFromJson(R"({"contact.object_table_friction": "high"})", "physics 'f.json'");
+              (void)PhysicsFromJson(R"({"contact.object_table_friction": "high"})",
+                                    "physics 'f.json'");
             }),
             "physics 'f.json': contact.object_table_friction: expected a number, got \"high\"");
   EXPECT_EQ(ThrownMessage([] {
-              (void)PhysicsFromJson(R"({"contact.finger_object_friction": 2.5})", "physics 'f.json'");
+              (void)PhysicsFromJson(R"({"contact.finger_object_friction": 2.5})",
+                                    "physics 'f.json'");
             }),
             "physics 'f.json': contact.finger_object_friction = 2.5 1 is outside [0, 2]");
 }
@@ -217,7 +219,7 @@ TEST(PhysicsParamsTest, TheSingleFrictionOfOlderFilesAndStoresStillSetsEveryPair
     old_json.erase(at, key.size());
   }
   ASSERT_EQ(nlohmann::json::parse(old_json).size(), PhysicsParameters().size() - 3);
-  EXPECT_NE(old_json, PhysicsJson(c));  // different text ...
+  EXPECT_NE(old_json, PhysicsJson(c));          // different text ...
   EXPECT_TRUE(SameStoredPhysics(old_json, c));  // ... the same physics: --resume finds it
   sim::TrialConfig split = c;
   split.plant.contact.finger_object_friction = 0.3;

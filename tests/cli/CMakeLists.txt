@@ -117,3 +117,10 @@ foreach(part 1 2)
     add_dependencies(${name} vsgrasp)
   endif()
 endforeach()
+# tools/reproduction-study.sh (the sensitivity driver) end to end on a one-cell grid.
+vsg_add_test(cli_reproduction_study_test SOURCES reproduction_study_test.cc
+  LIBS nlohmann_json::nlohmann_json LABELS slow)
+if(TARGET cli_reproduction_study_test)
+  target_compile_definitions(cli_reproduction_study_test PRIVATE VSG_WANT_CLI_PATH=1)
+  add_dependencies(cli_reproduction_study_test vsgrasp)
+endif()

@@ -78,11 +78,11 @@ TEST(SimulateCliTest, PhysicsFromAFileAndSetFlagsReachTheTrial) {
   // The friction pairs: contact.friction alone sets every pair as before the split (the trial
   // reports the finger-object coefficient in force; no spread, so exactly the value), a pair's
   // own value wins over it.
-  for (const auto& [text, want] :
-       std::vector<std::pair<std::string, double>>{
+  for (const auto& [text, want] : std::vector<std::pair<std::string, double>>{
            {R"({"contact.friction": 0.7, "trial.friction_spread": 0})", 0.7},
            {R"({"contact.friction": 0.7, "contact.finger_object_friction": 0.3,
-                "trial.friction_spread": 0})", 0.3}}) {
+                "trial.friction_spread": 0})",
+            0.3}}) {
     std::ofstream(file) << text;
     const CliResult f = RunCli(std::string("simulate --plan ") + kPlan + " --physics '" +
                                file.string() + "' --json");

@@ -211,8 +211,7 @@ TEST(PlantFrictionPairTest, NothingSetTakesTheObjectsOwnFrictionForEveryPair) {
   double moved = 0.0;
   EXPECT_NEAR(MeasureSlidingFriction(hand, block, cfg, OnTable(), 0.45, 1.25, &moved), 0.45,
               0.0045);
-  EXPECT_NEAR(MeasureSlidingFriction(hand, block, cfg, OnPalm(), 0.45, 1.25, &moved), 0.45,
-              0.0045);
+  EXPECT_NEAR(MeasureSlidingFriction(hand, block, cfg, OnPalm(), 0.45, 1.25, &moved), 0.45, 0.0045);
   EXPECT_LT(std::abs(ThumbAngleUnderTorque(cfg, 0.9, 0.45)), 2e-3);
   EXPECT_GT(std::abs(ThumbAngleUnderTorque(cfg, 1.1, 0.45)), 0.2);
 }
@@ -252,8 +251,9 @@ TEST(PlantFrictionPairTest, PairResolutionAndSimbodySurfaceCoefficients) {
   EXPECT_EQ(same.support, 0.5);
   EXPECT_EQ(same.table, 0.5);
   // No positive solution: refused with the three values named.
-  const std::string m = vsg::testing::ThrownMessage(
-      [] { (void)SimbodySurfaceFrictions({1.0, 0.2, 1.0}, false); });
+  const std::string m = vsg::testing::ThrownMessage([] {
+    (void)SimbodySurfaceFrictions({1.0, 0.2, 1.0}, false);
+  });
   EXPECT_NE(m.find("no positive per-surface coefficients give finger-object 1, object-table 0.2, "
                    "hand-table 1"),
             std::string::npos)
