@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <memory>
 #include <stdexcept>
 #include <system_error>
+#include <vector>
 
 #include "cli/commands.h"
 #include "cli/sim_emulator.h"
@@ -19,6 +21,7 @@
 #include "hardware/allegro_emulator.h"
 #include "hardware/rt_loop.h"
 #include "hardware/socketcan_bus.h"
+#include "planner/plan.h"
 
 namespace vsg::cli {
 namespace {
@@ -99,11 +102,34 @@ int RunEmulate(const EmulateOptions& options, std::ostream& out, std::ostream& e
     const datasets::LoadedObject object = datasets::LoadObject(options.object);
     model::GraspPlan plan;
     std::string plan_name;
-    if (options.plan.empty()) {
-      plan = MakeAllegroGraspPlan(hand.hand, hand.sha256, object.object, object.sha256, &out);
-      plan_name = "the built-in Allegro pinch";
+    // Default: the built-in plan of this hand and object, else the planner's thumb–index
+    // pinch from above (the request of the built-in glue-stick plan, datasets/plan_requests/).
+    std::string plan_source = options.plan;
+    if (plan_source.empty()) {
+      const std::string builtin = std::string(datasets::kBuiltinPlanPrefix) + hand.name + "/" +
+                                  object.name + "/2-finger-top";
+      const std::vector<std::string> names = datasets::BuiltinPlanNames();
+      if (std::find(names.begin(), names.end(), builtin) != names.end()) plan_source = builtin;
+    }
+    if (plan_source.empty()) {
+      planner::PlanRequest request;
+      request.fingers = planner::FingerForm::kTwo;
+      request.approach = planner::ApproachSide::kTop;
+      request.hand_asset = {hand.name, hand.sha256};
+      request.object_asset = {object.name, object.sha256};
+      request.planner_version = std::string("vsgrasp ") + VSG_VERSION;
+      planner::PlanResult planned = planner::PlanGrasp(hand.hand, object.object, request);
+      if (!planned.plan) {
+        throw std::invalid_argument("--object '" + options.object + "': no built-in " + hand.name +
+                                    " plan for it and the planner found none (" +
+                                    std::string(planner::ToString(planned.status)) + ": " +
+                                    planned.message + "); give --plan");
+      }
+      plan = std::move(*planned.plan);
+      plan_name = "the planner's 2-finger grasp from above";
+      out << "planned: " << planned.message << "\n";
     } else {
-      datasets::LoadedPlan loaded = datasets::LoadPlan(options.plan);
+      datasets::LoadedPlan loaded = datasets::LoadPlan(plan_source);
       if (loaded.plan.hand.name != hand.name) {
         throw std::invalid_argument("plan '" + loaded.name + "' was made for hand '" +
                                     loaded.plan.hand.name + "', not '" + hand.name + "'");

@@ -7,8 +7,9 @@
 /// torque frames applied to a plant.
 ///
 /// The plant is by default the Simbody simulation (cli/sim_emulator.h): the built-in Allegro on
-/// the simulated arm, at the grasp pose of --plan (default: the thumb–index pinch that
-/// MakeAllegroGraspPlan builds for the object), the fingers at its preshape, the object standing
+/// the simulated arm, at the grasp pose of --plan (default: the built-in plan
+/// builtin:allegro-v4/OBJECT/2-finger-top, else the planner's 2-finger grasp from above of the
+/// object), the fingers at its preshape, the object standing
 /// on the table where the plan expects it. --lift-after-s lifts the arm by the plan's lift
 /// height that long after the servo first came on. The simulation must keep up with real time
 /// for a driver to accept it; the summary says how far behind it fell. --scripted uses the
@@ -33,7 +34,7 @@ struct EmulateOptions {
   std::string hand = "allegro-v4";
   std::string can;
   std::string object = "glue-stick";  ///< the simulated object (built-in name or mesh file)
-  std::string plan;                   ///< the scene's plan; empty: MakeAllegroGraspPlan
+  std::string plan;                   ///< the scene's plan; empty: built-in or planned
   bool scripted = false;
   double duration_s = 0.0;      ///< ≥ 0, 0 = until stopped
   double lift_after_s = 0.0;    ///< ≥ 0, 0 = never lift

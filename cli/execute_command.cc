@@ -105,7 +105,8 @@ int RunExecute(const ExecuteOptions& options, std::ostream& out, std::ostream& e
   if (loaded.plan.hand.name != hand.name) {
     throw std::invalid_argument("plan '" + loaded.name + "' was made for hand '" +
                                 loaded.plan.hand.name + "', not '" + hand.name +
-                                "': plan a grasp for this hand (e.g. vsgrasp_make_allegro_plan)");
+                                "': plan a grasp for this hand (vsgrasp plan --hand " +
+                                hand.name + ")");
   }
   if (loaded.plan.hand.sha256 != hand.sha256) {
     throw std::invalid_argument("plan '" + loaded.name + "': hand.sha256 " +

@@ -15,6 +15,7 @@
 #include "analysis/runner.h"
 #include "analysis/tolerance_design.h"
 #include "cli/commands.h"
+#include "cli/plan_request_file.h"
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
 #include "model/grasp_plan.h"
@@ -221,7 +222,12 @@ SearchPaths MakeSearchPaths(const std::string& plan_file, const std::string& rec
   return p;
 }
 
-int RunPlanCommand(const PlanOptions& options, std::ostream& out) {
+int RunPlanCommand(const PlanOptions& given, std::ostream& out) {
+  PlanOptions options = given;
+  if (!options.request.empty()) ReadPlanRequestFile(options.request, &options);
+  if (options.hand.empty() || options.object.empty()) {
+    throw std::invalid_argument("plan: needs --hand and --object, or --request FILE");
+  }
   if (options.optimize_tolerance) (void)CheckSearchOptions(options);
   planner::PlanRequest request;
   request.fingers = planner::FingerFormFromString(options.fingers);
@@ -235,9 +241,12 @@ int RunPlanCommand(const PlanOptions& options, std::ostream& out) {
                                 Fixed(options.preshape_clearance_mm, "%g") +
                                 ": must be in (0, 100] mm");
   }
-  request.preshape_clearance_m = 1e-3 * options.preshape_clearance_mm;
+  request.preshape_clearance_m = options.preshape_clearance_m
+                                     ? *options.preshape_clearance_m
+                                     : 1e-3 * options.preshape_clearance_mm;
   request.min_back_off_m = std::min(request.min_back_off_m, request.preshape_clearance_m);
   request.plan_arm_transit = !options.no_arm_transit;
+  request.placement = options.placement;
   if (!options.arm_start_m.empty()) {
     request.arm_start_position_W_m = Triple(options.arm_start_m, "--arm-start-m");
   }
@@ -445,8 +454,14 @@ void AddPlanCommand(CLI::App& app, std::function<int()>& run) {
       "plan",
       "Plan a precision grasp (contacts, preshape, approach paths, virtual springs) for a "
       "hand and an object; prints the grasp, epsilon, the springs and why");
-  sub->add_option("--hand", options->hand, "Built-in hand name or URDF file")->required();
-  sub->add_option("--object", options->object, "Built-in object name or mesh file")->required();
+  sub->add_option("--request", options->request,
+                  "Plan request JSON file (hand, object, fingers, approach, placement pins, ...; "
+                  "schema vsgrasp.plan_request/1, see cli/plan_request_file.h) instead of "
+                  "--hand/--object and the request flags");
+  sub->add_option("--hand", options->hand,
+                  "Built-in hand name or URDF file (required without --request)");
+  sub->add_option("--object", options->object,
+                  "Built-in object name or mesh file (required without --request)");
   sub->add_option("--fingers", options->fingers, "Finger form: auto, 2, 3 or 5")
       ->check(CLI::IsMember({"auto", "2", "3", "5"}));
   sub->add_option("--approach", options->approach, "Approach: auto, top or side")
@@ -499,6 +514,21 @@ void AddPlanCommand(CLI::App& app, std::function<int()>& run) {
   sub->add_option("--jobs", options->jobs,
                   "With --optimize-tolerance: threads for the trials (default: all cores)");
   sub->callback([options, friction, zeta, mass, sub, &run] {
+    if (sub->count("--request") > 0) {
+      for (const char* flag :
+           {"--hand", "--object", "--fingers", "--approach", "--friction", "--mass-kg",
+            "--density", "--damping-ratio", "--timeout-s", "--preshape-clearance-mm",
+            "--arm-start-m", "--arm-start-rpy-deg", "--no-arm-transit"}) {
+        if (sub->count(flag) > 0) {
+          throw CLI::ValidationError(flag, "not with --request (the request file gives the "
+                                           "request; edit it or drop --request)");
+        }
+      }
+    } else {
+      for (const char* flag : {"--hand", "--object"}) {
+        if (sub->count(flag) == 0) throw CLI::RequiredError(std::string(flag) + " (or --request)");
+      }
+    }
     if (!options->optimize_tolerance) {
       for (const char* flag : {"--budget-min", "--search-record", "--max-evaluations",
                                "--search-range-mm", "--search-step-mm", "--jobs"}) {

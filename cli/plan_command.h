@@ -1,11 +1,13 @@
 #pragma once
 /// @file
 /// `vsgrasp plan --hand HAND --object NAME|FILE [--fingers auto|2|3|5] [--approach auto|top|side]
-/// [--friction MU] [--damping-ratio ZETA] [--preshape-clearance-mm MM] [-o plan.json] [--json]`:
-/// plans a precision grasp (planner::PlanGrasp) and prints the chosen grasp, ε, the spring
-/// parameters and why; writes the GraspPlan JSON with -o. Exit codes: 0 solved, 4 no plan (the
-/// status and the reason are printed), 3 bad input (unknown hand / object, invalid flag value,
-/// unwritable output).
+/// [--friction MU] [--damping-ratio ZETA] [--preshape-clearance-mm MM] [-o plan.json] [--json]`
+/// or `vsgrasp plan --request FILE [-o plan.json] [--json]` (the request as a JSON file,
+/// cli/plan_request_file.h, with placement pins the flags do not offer; the flags that it
+/// replaces are refused beside it): plans a precision grasp (planner::PlanGrasp) and prints the
+/// chosen grasp, ε, the spring parameters and why; writes the GraspPlan JSON with -o. Exit
+/// codes: 0 solved, 4 no plan (the status and the reason are printed), 3 bad input (unknown
+/// hand / object, invalid flag value or request file, unwritable output).
 ///
 /// With `--optimize-tolerance [--budget-min M] [--search-record FILE] [--max-evaluations N]
 /// [--search-range-mm R] [--search-step-mm S] [--jobs J]` (needs -o) the plan is then designed
@@ -22,10 +24,15 @@
 #include <ostream>
 #include <string>
 
+#include "planner/plan.h"
+
 namespace vsg::cli {
 
 /// Options of `vsgrasp plan`.
 struct PlanOptions {
+  /// A plan request file (cli/plan_request_file.h) giving the request instead of the flags
+  /// below; empty: none. RunPlanCommand reads it over these options.
+  std::string request;
   std::string hand;                     ///< built-in name or URDF file
   std::string object;                   ///< built-in name or mesh file
   std::string fingers{"auto"};          ///< auto, 2, 3, 5
@@ -39,6 +46,10 @@ struct PlanOptions {
   double timeout_s{10.0};               ///< wall-clock planning budget [s]
   /// PlanRequest::preshape_clearance_m in millimetres (> 0, ≤ 100).
   double preshape_clearance_mm{35.0};
+  /// The same in metres from a request file (takes precedence over the millimetres).
+  std::optional<double> preshape_clearance_m;
+  /// Placement pins of the planner's search (a request file's `placement`); default none.
+  planner::PlacementRequest placement;
   /// Arm transit start: "X,Y,Z" of H in W [m] and "ROLL,PITCH,YAW" of H in W [deg] (fixed
   /// axes x, y, z); empty: the defaults of planner::PlanRequest. no_arm_transit: none planned.
   std::string arm_start_m;

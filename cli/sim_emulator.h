@@ -6,9 +6,8 @@
 /// its torques into drive torque commands of a sim::Plant with the built-in Allegro model, the
 /// palm carried by the simulated arm and an object standing on the table.
 ///
-/// Also the demo grasp this emulator is set up for: MakeAllegroGraspPlan builds a two-finger
-/// (thumb–index) pinch from above of an upright cylinder (the glue stick) with planner IK, the
-/// Allegro counterpart of tools/make_example_plans.cc (there is no built-in Allegro plan).
+/// The grasp it is set up for comes from the planner: by default the built-in plan
+/// builtin:allegro-v4/glue-stick/2-finger-top (datasets/plan_requests/ holds its request).
 
 #include <array>
 #include <atomic>
@@ -28,28 +27,6 @@
 #include "sim/plant.h"
 
 namespace vsg::cli {
-
-/// Version string written into the plans MakeAllegroGraspPlan builds.
-inline constexpr char kAllegroPlanVersion[] = "vsgrasp cli/sim_emulator allegro pinch 1";
-
-/// Builds the thumb–index pinch from above of the upright cylinder `object` (its primitive)
-/// for the Allegro `hand` (catalogue name and hash in `hand_name`/`hand_sha256`, likewise the
-/// object). World W: z up, table top z = 0, the object axis at the origin of xy. The palm faces
-/// down (x_H = −z_W) with the fingers horizontal (z_H = x_W), so the thumb (at −z_H of the
-/// object) opposes the index (at +z_H) across the object; the contacts lie 25 mm under the top
-/// face. The object position in H is searched on a 2 mm grid for the touch configurations with
-/// the largest joint-limit margin (IK of the fingertip-sphere centres), the preshape backs each
-/// sphere off 25 mm along its outward normal (the whole segment reachable), middle and ring are
-/// parked straight. Springs: thumb spring 220 N/m, 100 N·s/m (paper §4), rest length = the
-/// touch distance − 10 mm. Writes what it chose to `log` if not null.
-/// @throws std::invalid_argument when the object is not a cylinder primitive or the hand has no
-///         "thumb"/"index"/"middle"/"ring" fingers; std::runtime_error when no placement works.
-/// @note not real-time safe
-[[nodiscard]] model::GraspPlan MakeAllegroGraspPlan(const model::Hand& hand,
-                                                    const std::string& hand_sha256,
-                                                    const model::Object& object,
-                                                    const std::string& object_sha256,
-                                                    std::ostream* log = nullptr);
 
 /// Plant parameters for an Allegro in the simulation: the drive model matched to what the
 /// driver's momentum observer assumes (rotor inertia 1e-4 kg·m², viscous friction 0.01 N·m·s/rad,

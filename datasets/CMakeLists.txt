@@ -20,10 +20,11 @@ endfunction()
 # The built-in hands: datasets/hands/<name>.urdf.
 set(VSG_HAND_URDFS dlr-hit-ii allegro-v4)
 vsg_embed_texts(embed_cc BuiltinHandUrdfs "${CMAKE_CURRENT_SOURCE_DIR}/hands" .urdf ${VSG_HAND_URDFS})
-# The built-in example grasp plans (written by tools/make_example_plans.cc): each
+# The built-in grasp plans, the planner's output for the requests in plan_requests/ (written by
+# the target vsgrasp_update_builtin_plans, tools/CMakeLists.txt): each
 # datasets/plans/<hand>/<object>/<set-up>.json becomes "builtin:<hand>/<object>/<set-up>".
-set(VSG_BUILTIN_PLANS dlr-hit-ii/glue-stick/2-finger-top dlr-hit-ii/glue-stick/3-finger-top
-    dlr-hit-ii/spray-bottle/5-finger-top)
+set(VSG_BUILTIN_PLANS allegro-v4/glue-stick/2-finger-top dlr-hit-ii/glue-stick/2-finger-top
+    dlr-hit-ii/glue-stick/3-finger-top dlr-hit-ii/spray-bottle/5-finger-top)
 vsg_embed_texts(plans_cc BuiltinPlanJsons "${CMAKE_CURRENT_SOURCE_DIR}/plans" .json ${VSG_BUILTIN_PLANS})
 
 vsg_add_module(datasets

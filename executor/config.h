@@ -54,8 +54,9 @@ struct SpringConfig {
   /// it is a damping ratio near 17 for the ≈ 0.04 kg the simulated DLR/HIT II fingertips show
   /// along a spring (link and reflected rotor inertia, k_τ = 1.5) and, fed back on the link
   /// velocity through the flexible drives at 1 kHz, it is unstable there (measured: 10 N·s/m
-  /// stable, 20 N·s/m not, on the 3-finger glue-stick grasp). The built-in plans use 5 N·s/m
-  /// (tools/make_example_plans.cc). The thumb gets the damping of all n − 1 springs.
+  /// stable, 20 N·s/m not, on the 3-finger glue-stick grasp: the thumb's damping force then
+  /// alternated by ±140–270 N within 10 ms and tipped the object). The planner's plans use
+  /// 5 N·s/m (planner::SpringRequest). The thumb gets the damping of all n − 1 springs.
   double damping_N_s_per_m{100.0};
   /// When set, the executor replaces damping_N_s_per_m at construction by
   /// D = 2 ζ √(K m_eff), m_eff the effective mass along the spring at the preshape

@@ -49,7 +49,7 @@ TorqueSensing ResolveTorqueSensing(TorqueSensing sensing, const model::Hand& han
 
 /// What the spring choice is asked for. Stiffnesses and the safe distance are the paper's;
 /// the dampings and the detection threshold are the values the simulated 1 kHz loop is stable
-/// and timely with (the built-in plans use the same, tools/make_example_plans.cc says why).
+/// and timely with (the fields below say why; the built-in plans are this planner's output).
 struct SpringRequest {
   /// Thumb-spring stiffness K₁ᵢ [N/m] (> 0); the paper: 220.
   double thumb_stiffness_N_per_m{220.0};

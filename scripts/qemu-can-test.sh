@@ -9,8 +9,8 @@
 #            [--two-process DRIVER EMULATOR] [--cli VSGRASP PLAN.json]
 #
 # --cli also runs the `vsgrasp` command itself on vcan0: `vsgrasp emulate --scripted` and
-# `vsgrasp execute --dry-run --plan PLAN.json` (an allegro-v4 plan, e.g. from
-# vsgrasp_make_allegro_plan) as two processes for 2.5 s with --record, then `vsgrasp canlog` on
+# `vsgrasp execute --dry-run --plan PLAN.json` (an allegro-v4 plan, e.g. the
+# built-in datasets/plans/allegro-v4/glue-stick/2-finger-top.json) as two processes for 2.5 s with --record, then `vsgrasp canlog` on
 # the recorded session; it fails on any non-zero exit or a missed cycle.
 #
 # Guest time: by default the guest runs on qemu's instruction-counting clock (-icount
@@ -56,7 +56,7 @@ while (($#)); do
 done
 ((${#tests[@]})) || [[ -n "$driver" ]] || [[ -n "$cli" ]] ||
   die "nothing to run: give --test EXE, --two-process or --cli"
-[[ -z "$cli" || -f "$cli_plan" ]] || die "--cli: plan '$cli_plan' missing (build vsgrasp_allegro_plan)"
+[[ -z "$cli" || -f "$cli_plan" ]] || die "--cli: plan '$cli_plan' missing"
 for exe in "${tests[@]}" $driver $emulator $cli; do
   [[ -x "$exe" ]] || die "test executable '$exe' missing or not executable (build it first)"
 done

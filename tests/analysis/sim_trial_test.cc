@@ -18,7 +18,11 @@ namespace {
 using ::testing::HasSubstr;
 
 SimTrialRunner GlueStickRunner() {
-  datasets::LoadedPlan plan = datasets::LoadPlan("builtin:dlr-hit-ii/glue-stick/3-finger-top");
+  // The hand-assembled 3-finger plan of session 8, frozen (tests/sim/data/handmade_plans/): the
+  // cells below are chosen for its cage.
+  datasets::LoadedPlan plan = datasets::LoadPlan(std::string(vsg::test_paths::SourceDir()) +
+                                                 "/tests/sim/data/handmade_plans/"
+                                                 "glue-stick-3-finger-top.json");
   return SimTrialRunner(datasets::LoadHand("dlr-hit-ii").hand,
                         datasets::LoadObject("glue-stick").object, std::move(plan.plan),
                         plan.sha256);

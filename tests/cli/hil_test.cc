@@ -26,6 +26,7 @@
 #include "cli/execute_command.h"
 #include "cli/sim_emulator.h"
 #include "datasets/catalogue.h"
+#include "datasets/plans.h"
 #include "executor/config.h"
 #include "executor/executor.h"
 #include "hardware/allegro_driver.h"
@@ -142,16 +143,19 @@ class GraspAndLift final : public hardware::CycleController {
   executor::HandPhase last_phase_ = executor::HandPhase::kApproach;
 };
 
-// What every grasp-in-the-loop test sets up: the Allegro pinch of the glue stick, a manual
+// The built-in Allegro plan (the planner's thumb-index grasp of the glue stick from above,
+// datasets/plan_requests/allegro-v4/glue-stick/2-finger-top.json).
+constexpr char kAllegroPlan[] = "builtin:allegro-v4/glue-stick/2-finger-top";
+
+// What every grasp-in-the-loop test sets up: the built-in Allegro plan of the glue stick, a manual
 // clock, the bus with the driver's and the hand's node, every frame on the wire (stamped with
 // the clock when it was sent), the emulated hand on the Simbody plant, the driver's stepping
 // node, and the driver configuration whose momentum observer models the plant's drives.
 struct HilRig {
-  // Writes what MakeAllegroGraspPlan chose to `plan_log` if not null.
-  explicit HilRig(std::ostream* plan_log = nullptr)
+  HilRig()
       : hand(datasets::LoadHand("allegro-v4")),
         object(datasets::LoadObject("glue-stick")),
-        plan(MakeAllegroGraspPlan(hand.hand, hand.sha256, object.object, object.sha256, plan_log)),
+        plan(datasets::LoadPlan(kAllegroPlan).plan),
         host(bus.Open("can0")),
         hand_node(bus.Open("can0")) {
     bus.SetTap([this](const CanFrame& f) {
@@ -186,9 +190,7 @@ struct HilRig {
 };
 
 TEST(HardwareInTheLoop, ExecutorThroughAllegroDriverGraspsAndLiftsTheGlueStick) {
-  std::ostringstream plan_log;
-  HilRig rig(&plan_log);
-  std::cout << plan_log.str();
+  HilRig rig;
   const datasets::LoadedHand& hand = rig.hand;
   const model::GraspPlan& plan = rig.plan;
   hardware::ManualClock& clock = rig.clock;
@@ -375,13 +377,10 @@ std::filesystem::path ScratchDir() {
   return dir;
 }
 
-// The Allegro pinch as a JSON file (what tools/make_allegro_plan writes).
+// The built-in Allegro plan as a JSON file.
 std::filesystem::path AllegroPlanFile() {
-  const datasets::LoadedHand hand = datasets::LoadHand("allegro-v4");
-  const datasets::LoadedObject object = datasets::LoadObject("glue-stick");
   const auto path = ScratchDir() / "allegro-pinch.json";
-  std::ofstream(path) << model::ToJson(
-      MakeAllegroGraspPlan(hand.hand, hand.sha256, object.object, object.sha256));
+  std::ofstream(path) << datasets::BuiltinPlanJson(kAllegroPlan);
   return path;
 }
 

@@ -53,14 +53,9 @@ TEST(ThresholdTest, PlannerFilteredNoiseIsWhatTheDetectorPasses) {
   EXPECT_THROW(planner::CalcFilteredNoise(sigma, 50.0, NAN), std::invalid_argument);
 }
 
-TEST(ThresholdTest, BuiltinPlansUseFiveSigmaOfTheFilteredNoise) {
-  for (const std::string& name : datasets::BuiltinPlanNames()) {
-    const model::GraspPlan plan = datasets::LoadPlan(name).plan;
-    const double sigma_f =
-        planner::CalcFilteredNoise(0.005, plan.contact_detection.filter_cutoff_Hz, 1e-3);
-    EXPECT_NEAR(plan.contact_detection.threshold_N_m, 5.0 * sigma_f, 1e-12) << name;
-  }
-}
+// (ThresholdTest.BuiltinPlansUseFiveSigmaOfTheFilteredNoise retired in issue 16 with the
+// hand-assembled plans whose threshold it checked: the built-in plans are now the planner's
+// output, whose threshold rule is the planner's spring design's to test, tests/planner/.)
 
 }  // namespace
 }  // namespace vsg::executor

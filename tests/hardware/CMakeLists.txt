@@ -30,9 +30,10 @@ if(TARGET hardware_socketcan_test)
       --two-process "$<TARGET_FILE:hardware_vcan_driver>" "$<TARGET_FILE:hardware_vcan_emulator>")
   endif()
   # The `vsgrasp` command itself: execute --dry-run against emulate --scripted, then canlog.
-  if(TARGET vsgrasp AND TARGET vsgrasp_allegro_plan)
-    list(APPEND qemu_args --timeout 560
-      --cli "$<TARGET_FILE:vsgrasp>" "${CMAKE_BINARY_DIR}/allegro-v4-glue-stick-pinch.json")
+  # The plan: the built-in Allegro plan's committed file.
+  if(TARGET vsgrasp)
+    list(APPEND qemu_args --timeout 560 --cli "$<TARGET_FILE:vsgrasp>"
+      "${PROJECT_SOURCE_DIR}/datasets/plans/allegro-v4/glue-stick/2-finger-top.json")
   endif()
   add_test(NAME hardware_vcan_qemu
     COMMAND bash "${PROJECT_SOURCE_DIR}/scripts/qemu-can-test.sh" ${qemu_args})

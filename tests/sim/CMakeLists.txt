@@ -25,7 +25,7 @@ if(TARGET vsg_executor)
     LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
   # Every built-in plan's closing with the object far away, 50 seeds: no false contact.
   vsg_add_test(sim_false_contact_test SOURCES false_contact_test.cc
-    LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
+    LIBS vsgrasp::sim vsgrasp::planner vsgrasp::datasets LABELS slow)
 endif()
 if(TARGET vsg_executor)
   # The plant's own integrator against Simbody's forward dynamics and RungeKutta3Integrator.

@@ -63,7 +63,9 @@ double FingerForce(const Plant& p) {
   return std::accumulate(f.begin(), f.end(), 0.0);
 }
 
-constexpr const char* kThreeFinger = "builtin:dlr-hit-ii/glue-stick/3-finger-top";
+// The hand-assembled plans of session 8 frozen as scenes (tests/sim/data/handmade_plans/):
+// the measured numbers below are theirs, and the built-in plans now move with the planner.
+const std::string kThreeFinger = testing::HandmadePlan("glue-stick-3-finger-top");
 constexpr int kTicks = 2800;  // closing, squeezing, the lift and 0.3 s of hold
 
 // Compares the two derivatives every 20 ticks of RunGrasp on scene s.

@@ -16,6 +16,7 @@
 #include "model/kinematics.h"
 #include "sim/trial.h"
 #include "tests/sim/sim_test_util.h"
+#include "tests/sim/plan_scene.h"
 
 namespace vsg::datasets::internal {
 const std::vector<std::pair<std::string_view, std::string_view>>& BuiltinHandUrdfs();
@@ -487,7 +488,8 @@ TEST(PlantTest, FiveFingerHoldLiftsTheCylinder) {
 // tick with the object trajectory (every 10 ms) within 0.5 mm. Measured: 5 µm.
 TEST(PlantIntegrationTest, DefaultAccuracyMatchesTightReferenceInGlueStickTrials) {
   const datasets::LoadedPlan loaded =
-      datasets::LoadPlan("builtin:dlr-hit-ii/glue-stick/3-finger-top");
+      // (the hand-assembled plan of session 8, frozen: tests/sim/data/handmade_plans/)
+      datasets::LoadPlan(vsg::sim::testing::HandmadePlan("glue-stick-3-finger-top"));
   const model::Hand hand = datasets::LoadHand(loaded.plan.hand.name).hand;
   const model::Object object = datasets::LoadObject(loaded.plan.object.name).object;
   struct Run {

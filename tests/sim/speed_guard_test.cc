@@ -15,6 +15,7 @@
 #include "datasets/plans.h"
 #include "sim/trial.h"
 #include "tests/sim/sim_test_util.h"
+#include "tests/sim/plan_scene.h"
 
 namespace vsg::sim {
 namespace {
@@ -62,12 +63,17 @@ std::string Name(const Case& c) {
 }
 
 // Real trials: centred grasps, a push far off-centre, a diagonal error, both controllers.
+// The hand-assembled plans of session 8 frozen as scenes (tests/sim/data/handmade_plans/):
+// the measured numbers below are theirs, and the built-in plans now move with the planner.
+const std::string kThree = vsg::sim::testing::HandmadePlan("glue-stick-3-finger-top");
+const std::string kTwo = vsg::sim::testing::HandmadePlan("glue-stick-2-finger-top");
+const std::string kFive = vsg::sim::testing::HandmadePlan("spray-bottle-5-finger-top");
 const std::vector<Case> kCases = {
-    {"builtin:dlr-hit-ii/glue-stick/3-finger-top", executor::Strategy::kAdaptive, 0.0, 0.0},
-    {"builtin:dlr-hit-ii/glue-stick/3-finger-top", executor::Strategy::kNonAdaptive, 0.0, 0.0},
-    {"builtin:dlr-hit-ii/glue-stick/3-finger-top", executor::Strategy::kAdaptive, 0.02, 0.02},
-    {"builtin:dlr-hit-ii/glue-stick/3-finger-top", executor::Strategy::kNonAdaptive, -0.035, 0.0},
-    {"builtin:dlr-hit-ii/glue-stick/2-finger-top", executor::Strategy::kAdaptive, 0.025, 0.0},
+    {kThree.c_str(), executor::Strategy::kAdaptive, 0.0, 0.0},
+    {kThree.c_str(), executor::Strategy::kNonAdaptive, 0.0, 0.0},
+    {kThree.c_str(), executor::Strategy::kAdaptive, 0.02, 0.02},
+    {kThree.c_str(), executor::Strategy::kNonAdaptive, -0.035, 0.0},
+    {kTwo.c_str(), executor::Strategy::kAdaptive, 0.025, 0.0},
 };
 
 TEST(SpeedGuardTest, LazyBristleStatesMatchAlwaysOnStatesInRealTrials) {
@@ -161,7 +167,7 @@ TEST(SpeedGuardTest, LockedHandGivesTheForwardDynamicsOfTheFreeHand) {
       // Measured with the plans regenerated with margin rest lengths (issue 16): 5365 vs 5350
       // and 4926 vs 4944 steps, the object within 5 µm; both tipped an error test differently
       // once the squeeze grew (they agreed step for step with the 2.2 N plans).
-      {{"builtin:dlr-hit-ii/spray-bottle/5-finger-top", executor::Strategy::kAdaptive, 0.0, 0.0},
+      {{kFive.c_str(), executor::Strategy::kAdaptive, 0.0, 0.0},
        false},
       {kCases[0], false},  // measured 4628 vs 4638 steps, object within 0.2 µm
       {kCases[3], false},

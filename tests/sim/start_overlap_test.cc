@@ -20,6 +20,7 @@
 #include "sim/plant.h"
 #include "sim/trial.h"
 #include "tests/sim/sim_test_util.h"
+#include "tests/sim/plan_scene.h"
 
 namespace vsg::sim {
 namespace {
@@ -27,7 +28,9 @@ namespace {
 struct GlueStick {
   model::Hand hand = datasets::LoadHand("dlr-hit-ii").hand;
   model::Object object = datasets::LoadObject("glue-stick").object;
-  model::GraspPlan plan = datasets::LoadPlan("builtin:dlr-hit-ii/glue-stick/3-finger-top").plan;
+  // The hand-assembled 3-finger plan of session 8, frozen (tests/sim/data/handmade_plans/).
+  model::GraspPlan plan =
+      datasets::LoadPlan(vsg::sim::testing::HandmadePlan("glue-stick-3-finger-top")).plan;
   model::HandVector q_preshape =
       executor::BuildExecutorConfig(plan, hand, executor::Strategy::kAdaptive,
                                     executor::TorqueKind::kJointTorqueSensor, "test")

@@ -24,8 +24,10 @@ namespace {
 
 using Scene = testing::PlanScene;
 
-constexpr const char* kThreeFinger = "builtin:dlr-hit-ii/glue-stick/3-finger-top";
-constexpr const char* kTwoFinger = "builtin:dlr-hit-ii/glue-stick/2-finger-top";
+// The hand-assembled plans of session 8 frozen as scenes (tests/sim/data/handmade_plans/):
+// the measured numbers below are theirs, and the built-in plans now move with the planner.
+const std::string kThreeFinger = testing::HandmadePlan("glue-stick-3-finger-top");
+const std::string kTwoFinger = testing::HandmadePlan("glue-stick-2-finger-top");
 
 // Every field of two results but the wall time, exactly.
 void ExpectSameTrial(const TrialResult& a, const TrialResult& b, const std::string& what) {

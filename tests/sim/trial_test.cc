@@ -20,11 +20,11 @@
 namespace vsg::sim {
 namespace {
 
-// The built-in example plan, read from the source tree (tools/make_example_plans.cc writes it);
-// empty when it has not been generated.
+// A hand-assembled glue-stick plan of session 8 frozen as a scene
+// (tests/sim/data/handmade_plans/: the built-in plans now move with the planner, and the
+// findings below are measured on these); empty when the file is missing.
 std::string BuiltinPlanText(const std::string& name) {
-  const std::string path =
-      std::string(VSG_TEST_DATA_DIR) + "/../../../datasets/plans/dlr-hit-ii/glue-stick/" + name;
+  const std::string path = std::string(VSG_TEST_DATA_DIR) + "/handmade_plans/glue-stick-" + name;
   std::ifstream in(path);
   if (!in) return {};
   std::stringstream ss;
@@ -33,7 +33,7 @@ std::string BuiltinPlanText(const std::string& name) {
 }
 
 // DLR/HIT II and the φ30 × 100 mm glue stick standing on the table, grasped from above with
-// the built-in 3-finger plan, or, before the example plans are generated, with the 3-finger
+// the hand-assembled 3-finger plan, or, before the example plans are generated, with the 3-finger
 // fixture of the model tests.
 struct GlueStick {
   model::Hand hand = datasets::LoadHand("dlr-hit-ii").hand;
@@ -256,13 +256,13 @@ TEST(TrialTest, DetectionLatencyAndDisplacementAtDetectionAgreeWithTheLog) {
               1e3 * r.displacement_at_detection_m);
 }
 
-// A built-in glue-stick plan at zero pose error: the controller lifts the glue stick and holds
+// A hand-assembled glue-stick plan at zero pose error: the controller lifts the glue stick and holds
 // it. Returns the result for further checks.
 TrialResult ExpectLiftsTheGlueStickAtZeroError(executor::Strategy strategy,
                                                const std::string& setup) {
   const std::string json = BuiltinPlanText(setup + ".json");
   if (json.empty()) {
-    ADD_FAILURE() << "datasets/plans/dlr-hit-ii/glue-stick/" << setup << ".json missing";
+    ADD_FAILURE() << "tests/sim/data/handmade_plans/glue-stick-" << setup << ".json missing";
     return {};
   }
   GlueStick g;
@@ -299,8 +299,8 @@ TEST(TrialTest, NonAdaptiveLiftsTheGlueStickAtZeroError) {
 // The adaptive grasp used to tip the glue stick here: with the paper's 100 N·s/m the spring
 // damping alternated by ±140–270 N every 10 ms once the frame switched on (a damping ratio of
 // about 17 through the flexible drives, sampled at 1 kHz) and the fingers struck the object at
-// up to 66 N. With the plan's 5 N·s/m (tools/make_example_plans.cc) the squeeze stays near the
-// springs' 2.2 N preload.
+// up to 66 N. With the plan's 5 N·s/m (its rationale says why) the squeeze stays near the springs'
+// preload.
 TEST(TrialTest, AdaptiveLiftsTheGlueStickAtZeroError) {
   const TrialResult r =
       ExpectLiftsTheGlueStickAtZeroError(executor::Strategy::kAdaptive, "3-finger-top");
