@@ -6,7 +6,8 @@
 ///
 /// Built-in names have the form "builtin:<hand>/<object>/<set-up>", e.g.
 /// "builtin:dlr-hit-ii/glue-stick/3-finger-top": the file datasets/plans/<hand>/<object>/
-/// <set-up>.json of the source tree. tools/make_example_plans.cc writes those files.
+/// <set-up>.json of the source tree: the planner's output for the requests in
+/// datasets/plan_requests/ (the target vsgrasp_update_builtin_plans writes those files).
 
 #include <filesystem>
 #include <string>
