@@ -20,6 +20,7 @@
 #include "model/kinematics.h"
 #include "model/sha256.h"
 #include "planner/collision.h"
+#include "planner/hold.h"
 #include "planner/ik.h"
 #include "planner/plan_internal.h"
 #include "planner/quality.h"
@@ -341,6 +342,7 @@ class Planner {
   }
 
   const Isometry3d& X_WO() const { return X_WO_; }
+  const Vector3d& com_W() const { return com_W_; }
   HandCollisionChecker& checker() { return checker_; }
   double friction() const { return friction_; }
   bool TimedOut() const {
@@ -1070,8 +1072,29 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
               if (!ok) break;
             }
             const double r = hand_.fingers()[static_cast<std::size_t>(fingers[ii])].sphere_radius_m;
-            const Vector3d touch = p + r * nrm;
-            const ClosestPoint cp = geometry_.FindClosestPoint(X_OW * touch);
+            Vector3d touch = p + r * nrm;
+            ClosestPoint cp = geometry_.FindClosestPoint(X_OW * touch);
+            // A scan's facets: the sphere placed along one facet's normal can cut a neighbour
+            // by a fraction of a millimetre (measured on the YCB marker: 0.3 mm, every line end
+            // of the lying marker). Moved out along the normal until it clears (by at most
+            // 1 mm), it touches the mesh at its closest point, which is then the contact, when
+            // the normal there is within 10 deg of the facet's (facet noise; at an edge, where
+            // the normal turns further, the candidate is dropped as before: measured, the
+            // potted meat can's lid edge then gave a grasp that tilted 25 deg in the lift).
+            if (cp.signed_distance_m < r - 2e-4 && cp.signed_distance_m > r - 0.001) {
+              Vector3d moved = touch;
+              for (int it = 0; it < 3 && cp.signed_distance_m < r - 2e-5; ++it) {
+                moved += (r - cp.signed_distance_m) * nrm;
+                cp = geometry_.FindClosestPoint(X_OW * moved);
+              }
+              const Vector3d p_new = X_WO_ * cp.p_O_m;
+              const Vector3d n_new = (moved - p_new).normalized();
+              if (n_new.dot(nrm) >= std::cos(10 * kDeg)) {
+                touch = moved;
+                p = p_new;
+                nrm = n_new;
+              }
+            }
             // The sphere clear of the surface elsewhere and of the table (1 mm).
             ok = cp.signed_distance_m >= r - 2e-4 && touch.z() > r + 0.001;
             c.contact_W[ii] = p;
@@ -1740,6 +1763,96 @@ void Planner::CageTolerance(Feasible* f, const std::vector<int>& fingers) const 
   f->cage_mean_m = sum / 8;
 }
 
+// The grip a candidate's springs give (the plan's: the larger of CalcGripForce and the
+// friction-cone hold rule CalcHoldGripForce, springs.h) and whether it holds the weight with
+// its moment about the centre of mass (hold.h): the normal force at each contact is the
+// springs' pull along its normal (per newton of spring force the thumb gets −Σ u_i, finger i
+// u_i, a finger whose spring line leaves its friction cone slides off and gets none, as in
+// CalcHoldCapacity), times that grip. Two contacts leave the object free to turn about their
+// line. Returns the hold factor (≥ 1: held), 0 when the springs push no contact up.
+struct HoldCheck {
+  double factor{0.0};
+  double grip_N{0.0};
+};
+HoldCheck CheckHold(const std::vector<Vector3d>& touch_W, const std::vector<Vector3d>& contact_W,
+                    const std::vector<Vector3d>& normal_out_W, const SpringRequest& sr,
+                    double mu, double mass_kg, const Vector3d& com_W) {
+  const std::size_t n = touch_W.size();
+  std::vector<Vector3d> normals_in(n);
+  for (std::size_t k = 0; k < n; ++k) normals_in[k] = -normal_out_W[k];
+  HoldCheck out;
+  try {
+    out.grip_N = std::max(CalcGripForce(sr, static_cast<int>(n), mu, mass_kg),
+                          CalcHoldGripForce(sr, touch_W, normals_in, Vector3d::UnitZ(), mu,
+                                            mass_kg));
+  } catch (const std::invalid_argument&) {
+    return out;  // no contact can push the object up
+  }
+  std::vector<Vector3d> f(n, Vector3d::Zero());
+  for (std::size_t i = 1; i < n; ++i) {
+    const Vector3d u = (touch_W[0] - touch_W[i]).normalized();
+    const double a = u.dot(normals_in[i]);
+    if (a <= 0.0 || (u - a * normals_in[i]).norm() > mu * a) continue;
+    f[i] = u;
+    f[0] -= u;
+  }
+  HoldQuery q;
+  q.points_m = contact_W;
+  q.normals_in = normals_in;
+  for (std::size_t k = 0; k < n; ++k) {
+    q.max_normal_N.push_back(std::max(0.0, f[k].dot(normals_in[k])) * out.grip_N);
+  }
+  q.center_of_mass_m = com_W;
+  q.weight_N = mass_kg * model::kStandardGravity_m_per_s2;
+  q.friction = mu;
+  out.factor = CalcHoldFactor(q).factor;
+  return out;
+}
+
+// A 2-finger pinch's largest turn about its line [deg]: two point contacts (no torsional
+// friction) let the object turn about the line through them until its centre of mass hangs
+// below it; the turn is the angle of the centre of mass, seen from the line, from straight
+// down (180 deg with the centre of mass straight above the line).
+constexpr double kMaxPinchTurn_deg = 20.0;  // a chosen limit (see HoldRule), not a physical one
+
+// The planner's hold rules for a candidate: "" when it passes, else the rule (a fixed text) and
+// in *detail its numbers.
+std::string HoldRule(const Candidate& c, const SpringRequest& sr, double mu, double mass_kg,
+                     const Vector3d& com_W, std::string* detail) {
+  const std::size_t n = c.contact_W.size();
+  if (n == 2) {
+    // The turn of the object about the pinch line until its centre of mass hangs below it. A
+    // lying object pinched across at its centre's height turns up to 90 deg (the lying marker,
+    // measured: it swung 60 deg into the table in the lift, the DLR/HIT II's arm stalled), an
+    // object whose centre of mass lies above the line turns over. The limit is the planner's
+    // choice of what a lift may shake the object by.
+    const Vector3d u = (c.contact_W[1] - c.contact_W[0]).normalized();
+    Vector3d r = com_W - c.contact_W[0];
+    r -= r.dot(u) * u;  // from the line to the centre of mass, across the line
+    Vector3d down(0, 0, -1);
+    down -= down.dot(u) * u;
+    if (down.norm() > 1e-6 && r.norm() > 1e-4) {
+      const double turn =
+          std::acos(std::clamp(r.normalized().dot(down.normalized()), -1.0, 1.0)) / kDeg;
+      if (turn > kMaxPinchTurn_deg) {
+        *detail = "the centre of mass lies " + Mm(r.norm()) + " mm from the line, " +
+                  Num(turn, "%.0f") + " deg from straight below it, more than " +
+                  Num(kMaxPinchTurn_deg, "%.0f") + " deg";
+        return "a 2-finger pinch whose line is not above the centre of mass: the object turns "
+               "about the line (point contacts)";
+      }
+    }
+  }
+  const HoldCheck h = CheckHold(c.touch_W, c.contact_W, c.normal_out_W, sr, mu, mass_kg, com_W);
+  if (h.factor < 1.0) {
+    *detail = "friction holds " + Num(h.factor, "%.2f") + " x the weight at the grip " +
+              Num(h.grip_N) + " N per thumb spring";
+    return "the grip does not hold the weight with its moment about the centre of mass at "
+           "these contacts (friction cones)";
+  }
+  return "";
+}
+
 double ThreadCpuSeconds() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
@@ -2047,7 +2160,8 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
       std::vector<Feasible> feasible;
       std::map<std::string, int> form_why;
       std::map<std::string, std::string> form_detail;
-      int checked = 0, checked_axis = 0, checked_local = 0, unplaced = 0, transit_failures = 0;
+      int checked = 0, checked_axis = 0, checked_local = 0, unplaced = 0, unheld = 0;
+      int transit_failures = 0;
       int primary_feasible = 0;
       // The arm's transit to a grasp (a grasp the arm cannot get to is no grasp), counting
       // the failures.
@@ -2109,6 +2223,22 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
           ++form_why[why];
           if (++unplaced >= 20 * budget) break;
           continue;
+        }
+        // The hold with the moment (CheckHold; cheap, a small linear program): contacts whose
+        // friction cannot carry the weight and its moment about the centre of mass at the
+        // springs' grip are no grasp, and a 2-finger pinch must hang the object below its line.
+        {
+          std::string hold_why = HoldRule(*c, request.springs, planner.friction(),
+                                          object.mass.mass_kg, planner.com_W(), &detail);
+          if (!hold_why.empty()) {
+            last_why = hold_why + " (" + detail + ")";
+            ++planner.rejections()[hold_why];
+            ++form_why[hold_why];
+            form_detail[hold_why] = detail;
+            detail.clear();
+            if (++unheld >= 20 * budget) break;
+            continue;
+          }
         }
         ++checked;
         ++(c->local ? checked_local : checked_axis);

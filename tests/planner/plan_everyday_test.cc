@@ -122,11 +122,28 @@ TEST_P(PlanEverydayTest, EveryShapeIsPlannedWithPhysicallyValidContacts) {
       }
       continue;
     }
+    // The cup's rim (a 4 mm wall 63 mm from the centre of mass) is found and fits, but no
+    // grip of it holds the cup's weight with its moment (planner/hold.h: friction holds 0.02-0.03
+    // x the weight there, as at the YCB bowl's rim, whose pinch dropped in simulation): refused
+    // with that rule named per form (before the moment rule this test took the rim pinch).
+    if (shape.file.rfind("cup", 0) == 0) {
+      EXPECT_EQ(r.status, PlanStatus::kNoReachableGrasp) << r.message;
+      EXPECT_GT(r.finger_form.object_width_m, r.finger_form.hand_opening_m);
+      EXPECT_TRUE(r.finger_form.part_grasp);
+      EXPECT_NEAR(r.finger_form.narrowest_pinch_m, 0.004, 0.0005);
+      bool named = false;
+      for (const std::string& f : r.form_rejections) {
+        named = named || f.find("the grip does not hold the weight with its moment") !=
+                             std::string::npos;
+      }
+      EXPECT_TRUE(named) << r.message;
+      if (r.status != PlanStatus::kSolved) continue;
+    }
     EXPECT_EQ(r.status, PlanStatus::kSolved) << r.message;
     if (r.status != PlanStatus::kSolved) continue;
     test::ExpectPhysicallyValidPlan(hand.hand, object.object, r);
     if (shape.file.rfind("cup", 0) == 0) {
-      // Wider than the opening: not refused, grasped at the rim (a 4 mm pinch line).
+      // Wider than the opening: grasped at the rim (a 4 mm pinch line).
       EXPECT_GT(r.finger_form.object_width_m, r.finger_form.hand_opening_m);
       EXPECT_TRUE(r.finger_form.part_grasp);
       EXPECT_NEAR(r.finger_form.narrowest_pinch_m, 0.004, 0.0005);
@@ -139,6 +156,49 @@ TEST_P(PlanEverydayTest, EveryShapeIsPlannedWithPhysicallyValidContacts) {
       }
     }
   }
+  std::filesystem::remove_all(dir);
+}
+
+// A lying φ18 mm, 120 mm cylinder (a marker's size), 16 g. A 2-finger pinch across it lies at
+// its centre's height: with point contacts the object turns about the pinch line until its
+// centre of mass hangs below (the YCB marker swung 60 deg into the table in the lift, the arm
+// stalled). So no plan is a 2-finger pinch; with 3 fingers (the thumb against two fingers side
+// by side along it) the contacts hold it; where no such grasp fits the rule is named. Before the
+// pinch-turn rule both hands returned the 2-finger pinch.
+TEST_P(PlanEverydayTest, ALyingCylinderIsNotPinchedAcrossByTwoFingers) {
+  const datasets::LoadedHand hand = datasets::LoadHand(GetParam());
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("vsg_plan_lying_" + GetParam());
+  std::filesystem::create_directories(dir);
+  model::TriangleMesh mesh = datasets::MakeCylinderMesh(0.009, 0.12, 0.004);
+  for (Vector3d& v : mesh.vertices) v = Vector3d(v.x(), v.z(), -v.y());  // axis along y
+  const std::filesystem::path file = dir / "lying-cylinder-18x120mm.off";
+  datasets::WriteMesh(file, mesh, datasets::MeshFormat::kOff);
+  datasets::ObjectOptions options;
+  options.mass_kg = 0.016;
+  const datasets::LoadedObject object = datasets::LoadObject(file.string(), options);
+  PlanRequest request;
+  request.timeout_s = test::kTestTimeout_s;
+  const PlanResult r = PlanGrasp(hand.hand, object.object, request);
+  std::printf("%-12s lying cylinder %-18s %.3f s CPU  %s\n", GetParam().c_str(),
+              std::string(ToString(r.status)).c_str(), r.cpu_s, r.message.c_str());
+  if (r.status == PlanStatus::kSolved) {
+    EXPECT_GE(r.plan->fingers.size(), 3u) << r.plan->rationale;
+    test::ExpectPhysicallyValidPlan(hand.hand, object.object, r);
+  } else {
+    EXPECT_EQ(r.status, PlanStatus::kNoReachableGrasp) << r.message;
+  }
+  // Per 2-finger approach: the turn rule named, or no candidate at all (the Allegro's φ28 mm
+  // fingertips cannot pinch a φ18 mm cylinder 1 mm clear of the table: no pinch line).
+  int two_finger = 0;
+  for (const std::string& f : r.form_rejections) {
+    if (f.rfind("2-finger", 0) != 0) continue;
+    ++two_finger;
+    EXPECT_TRUE(f.find("the object turns about the line") != std::string::npos ||
+                f.find("no candidates: ") != std::string::npos)
+        << f;
+  }
+  EXPECT_EQ(two_finger, 2) << r.message;
   std::filesystem::remove_all(dir);
 }
 

@@ -1,0 +1,67 @@
+#pragma once
+/// @file
+/// Whether a grasp's contacts can hold the object's weight and its moment about the centre of
+/// mass with the normal forces the grip gives them: a linear program over the friction
+/// pyramids (the quality.h pyramid: m edges f_k = n + μ (cos θ_k t1 + sin θ_k t2), the normal
+/// part 1 per unit coefficient).
+///
+/// Why the moment: CalcHoldGripForce (springs.h) balances the weight by friction force alone
+/// ("the moment about the centre of mass is left to the contact placement"). Measured on the
+/// YCB meshes (session 9): a 2-finger pinch of the bowl's 4 mm rim 80 mm from its centre of
+/// mass and a 3-finger grasp of the mug's handle met that rule and dropped on the lift, the
+/// object turning about the grasp.
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace vsg::planner {
+
+/// The grasp to check. All vectors in one frame (e.g. W), gravity along −up.
+struct HoldQuery {
+  /// Contact points on the object surface [m] and unit inward normals (one per contact).
+  std::vector<Eigen::Vector3d> points_m;
+  std::vector<Eigen::Vector3d> normals_in;
+  /// The largest normal force each contact gets [N] (≥ 0): 0 leaves the contact out.
+  std::vector<double> max_normal_N;
+  Eigen::Vector3d center_of_mass_m{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d up{Eigen::Vector3d::UnitZ()};
+  double weight_N{0.0};    ///< > 0
+  double friction{0.5};    ///< Coulomb μ > 0
+  int cone_edges{8};       ///< pyramid edges per contact, ≥ 3
+  /// Two point contacts cannot resist a torque about the line through them (no torsional
+  /// friction): when true and there are exactly two contacts, the object is free to turn about
+  /// that line and only the other five wrench components are balanced. (Whether it hangs
+  /// stably after turning is the caller's question: the centre of mass below the line.)
+  bool free_about_two_contact_line{true};
+};
+
+/// The result of CalcHoldFactor.
+struct HoldResult {
+  /// The largest s for which contact forces in the pyramids, with normal parts at most
+  /// max_normal_N, balance s × the weight (force and moment about the centre of mass): the
+  /// grasp holds the object iff s ≥ 1. 0 when no contact force can push the object up.
+  double factor{0.0};
+  /// The wrench components balanced (6, or 5 for a two-contact line).
+  int components{6};
+};
+
+/// Solves the linear program  max s  s.t.  Σ_ik λ_ik w_ik = s (−w_g),  λ ≥ 0,
+/// Σ_k λ_ik ≤ max_normal_N_i, with w_ik = (f_ik, (p_i − c) × f_ik) and w_g = (−W up, 0) the
+/// weight's wrench about the centre of mass c: by a dense tableau simplex in double precision
+/// with Bland's rule (measured about 6 µs for three contacts of 8 edges), or with `reference` by CGAL's exact
+/// solver (Gmpzf; about 3 ms; for tests).
+/// @throws std::invalid_argument for fewer than 1 contact, mismatched sizes, non-finite or
+///         non-unit vectors, a negative or non-finite normal bound, a non-positive weight or
+///         friction, or fewer than 3 cone edges (naming the field).
+HoldResult CalcHoldFactor(const HoldQuery& query, bool reference = false);
+
+namespace internal {
+/// max x_last s.t. eq x = 0, bound x ≤ limit, x ≥ 0 (limit ≥ 0): the fast simplex and the exact
+/// CGAL reference.
+double MaxLastVariable(const Eigen::MatrixXd& eq, const Eigen::MatrixXd& bound,
+                       const Eigen::VectorXd& limit);
+double MaxLastVariableExact(const Eigen::MatrixXd& eq, const Eigen::MatrixXd& bound,
+                            const Eigen::VectorXd& limit);
+}  // namespace internal
+
+}  // namespace vsg::planner

@@ -1,0 +1,137 @@
+// CalcHoldFactor against hand-derived statics.
+
+#include "planner/hold.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+
+namespace vsg::planner {
+namespace {
+
+// Two contacts on the x axis at ±d/2 pressing inwards with N each, the centre of mass at
+// (a, 0, −h), weight W along −z. The contacts' vertical friction forces v1 (x = −d/2) and
+// v2 (x = +d/2) must give v1 + v2 = s W and balance the moment s a W about y:
+// v2 − v1 = 2 s a W / d, so the larger is s W (1/2 + |a|/d). With the pyramid's first edge
+// along ±z (t1 = n.unitOrthogonal() is ±z for n = ±x) a vertical friction force of up to μ N
+// is exactly inside it, so s* = μ N / (W (1/2 + |a| / d)).
+HoldQuery Pinch(double d, double a, double h, double N, double W, double mu) {
+  HoldQuery q;
+  q.points_m = {Eigen::Vector3d(-d / 2, 0, 0), Eigen::Vector3d(d / 2, 0, 0)};
+  q.normals_in = {Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX()};
+  q.max_normal_N = {N, N};
+  q.center_of_mass_m = Eigen::Vector3d(a, 0, -h);
+  q.weight_N = W;
+  q.friction = mu;
+  return q;
+}
+
+TEST(HoldTest, TwoContactPinchMatchesTheStaticsAcrossTheLine) {
+  // The unit tangents the pyramid uses for n = ±x: the oracle needs one edge vertical.
+  ASSERT_NEAR(std::abs(Eigen::Vector3d::UnitX().unitOrthogonal().z()) +
+                  std::abs(Eigen::Vector3d::UnitX().unitOrthogonal().y()),
+              1.0, 1e-12);
+  for (double a : {0.0, 0.004, 0.02, -0.03}) {
+    const double d = 0.02, N = 3.0, W = 1.2, mu = 0.5;
+    const HoldResult r = CalcHoldFactor(Pinch(d, a, 0.03, N, W, mu));
+    const double expected = mu * N / (W * (0.5 + std::abs(a) / d));
+    EXPECT_NEAR(r.factor, expected, 1e-9 * expected) << "a = " << a;
+    EXPECT_EQ(r.components, 5);
+  }
+}
+
+TEST(HoldTest, ACentreOfMassBesideTheLineIsFreeForTwoContactsButNotForThree) {
+  // Offset across the line (y): two point contacts let the object turn about the line (the
+  // moment about x is not balanced), so the factor is the one of a = 0.
+  HoldQuery q = Pinch(0.02, 0.0, 0.03, 3.0, 1.2, 0.5);
+  q.center_of_mass_m.y() = 0.05;
+  EXPECT_NEAR(CalcHoldFactor(q).factor, 0.5 * 3.0 / (1.2 * 0.5), 1e-9);
+  // Not free: the moment W · 0.05 about x needs forces across the line at the contacts, which
+  // lie on it: nothing can balance it.
+  q.free_about_two_contact_line = false;
+  EXPECT_NEAR(CalcHoldFactor(q).factor, 0.0, 1e-12);
+}
+
+TEST(HoldTest, ThreeContactsAroundACylinderHoldByForceAlone) {
+  // Three contacts 120 deg apart at the centre of mass's height around a vertical axis: the
+  // vertical friction forces are equal, μ N each at the limit: s* = 3 μ N / W. (The pyramid's
+  // tangents: n horizontal, so t1 = n.unitOrthogonal() is horizontal or vertical; the
+  // oracle holds only when each pyramid has a vertical edge, checked here.)
+  HoldQuery q;
+  const double R = 0.03, N = 2.0, W = 3.0, mu = 0.4;
+  for (int k = 0; k < 3; ++k) {
+    const double th = 2 * 3.14159265358979323846 * k / 3;
+    const Eigen::Vector3d p(R * std::cos(th), R * std::sin(th), 0.0);
+    q.points_m.push_back(p);
+    q.normals_in.push_back(-p.normalized());
+    q.max_normal_N.push_back(N);
+  }
+  q.weight_N = W;
+  q.friction = mu;
+  q.cone_edges = 4;
+  bool vertical_edges = true;
+  for (const Eigen::Vector3d& n : q.normals_in) {
+    const Eigen::Vector3d t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+    vertical_edges = vertical_edges && (std::abs(std::abs(t1.z()) - 1) < 1e-12 ||
+                                        std::abs(std::abs(t2.z()) - 1) < 1e-12);
+  }
+  ASSERT_TRUE(vertical_edges);
+  const HoldResult r = CalcHoldFactor(q);
+  EXPECT_EQ(r.components, 6);
+  EXPECT_NEAR(r.factor, 3 * mu * N / W, 1e-9);
+  // The centre of mass 40 mm beside the axis: the moment W · 0.04 must come from unequal
+  // vertical forces, so less weight is held.
+  q.center_of_mass_m = Eigen::Vector3d(0.04, 0, 0);
+  EXPECT_LT(CalcHoldFactor(q).factor, 3 * mu * N / W - 0.05);
+}
+
+// Two independent solvers agree: the double-precision simplex and CGAL's exact one, on random
+// grasps of 2 to 5 contacts (contacts on a sphere, inward normals tilted up to 30 deg, random
+// normal bounds, centres of mass inside), with and without the two-contact line freedom.
+TEST(HoldTest, FastSimplexAgreesWithTheExactSolver) {
+  std::srand(7);
+  auto u = [] { return std::rand() / static_cast<double>(RAND_MAX); };
+  int nonzero = 0, zero = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    HoldQuery q;
+    const int n = 2 + trial % 4;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d d = Eigen::Vector3d(u() - 0.5, u() - 0.5, u() - 0.5).normalized();
+      q.points_m.push_back(0.04 * d);
+      const Eigen::Vector3d tilt = Eigen::Vector3d(u() - 0.5, u() - 0.5, u() - 0.5) * 0.6;
+      q.normals_in.push_back((-d + tilt - tilt.dot(d) * d).normalized());
+      q.max_normal_N.push_back(trial % 7 == 0 && i == 1 ? 0.0 : 0.5 + 5 * u());
+    }
+    q.center_of_mass_m = 0.02 * Eigen::Vector3d(u() - 0.5, u() - 0.5, u() - 0.5);
+    q.weight_N = 0.5 + 10 * u();
+    q.friction = 0.2 + 0.8 * u();
+    q.cone_edges = 4 + trial % 5;
+    q.free_about_two_contact_line = trial % 2 == 0;
+    const double fast = CalcHoldFactor(q).factor;
+    const double exact = CalcHoldFactor(q, true).factor;
+    EXPECT_NEAR(fast, exact, 1e-7 * std::max(1.0, exact)) << "trial " << trial;
+    (exact > 1e-9 ? nonzero : zero)++;
+  }
+  // Both kinds of answer occur.
+  EXPECT_GT(nonzero, 50);
+  EXPECT_GT(zero, 20);
+}
+
+TEST(HoldTest, InvalidInputsNameTheRule) {
+  HoldQuery q = Pinch(0.02, 0.0, 0.03, 3.0, 1.2, 0.5);
+  q.weight_N = 0.0;
+  EXPECT_THROW(CalcHoldFactor(q), std::invalid_argument);
+  q = Pinch(0.02, 0.0, 0.03, 3.0, 1.2, 0.5);
+  q.normals_in[1] *= 2.0;
+  EXPECT_THROW(CalcHoldFactor(q), std::invalid_argument);
+  q = Pinch(0.02, 0.0, 0.03, 3.0, 1.2, 0.5);
+  q.max_normal_N.pop_back();
+  EXPECT_THROW(CalcHoldFactor(q), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vsg::planner
