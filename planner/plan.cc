@@ -1072,29 +1072,8 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
               if (!ok) break;
             }
             const double r = hand_.fingers()[static_cast<std::size_t>(fingers[ii])].sphere_radius_m;
-            Vector3d touch = p + r * nrm;
-            ClosestPoint cp = geometry_.FindClosestPoint(X_OW * touch);
-            // A scan's facets: the sphere placed along one facet's normal can cut a neighbour
-            // by a fraction of a millimetre (measured on the YCB marker: 0.3 mm, every line end
-            // of the lying marker). Moved out along the normal until it clears (by at most
-            // 1 mm), it touches the mesh at its closest point, which is then the contact, when
-            // the normal there is within 10 deg of the facet's (facet noise; at an edge, where
-            // the normal turns further, the candidate is dropped as before: measured, the
-            // potted meat can's lid edge then gave a grasp that tilted 25 deg in the lift).
-            if (cp.signed_distance_m < r - 2e-4 && cp.signed_distance_m > r - 0.001) {
-              Vector3d moved = touch;
-              for (int it = 0; it < 3 && cp.signed_distance_m < r - 2e-5; ++it) {
-                moved += (r - cp.signed_distance_m) * nrm;
-                cp = geometry_.FindClosestPoint(X_OW * moved);
-              }
-              const Vector3d p_new = X_WO_ * cp.p_O_m;
-              const Vector3d n_new = (moved - p_new).normalized();
-              if (n_new.dot(nrm) >= std::cos(10 * kDeg)) {
-                touch = moved;
-                p = p_new;
-                nrm = n_new;
-              }
-            }
+            const Vector3d touch = p + r * nrm;
+            const ClosestPoint cp = geometry_.FindClosestPoint(X_OW * touch);
             // The sphere clear of the surface elsewhere and of the table (1 mm).
             ok = cp.signed_distance_m >= r - 2e-4 && touch.z() > r + 0.001;
             c.contact_W[ii] = p;
@@ -1843,6 +1822,13 @@ std::string HoldRule(const Candidate& c, const SpringRequest& sr, double mu, dou
       }
     }
   }
+  // The moment with 3+ fingers only for the pinch-line candidates, which lie anywhere on the
+  // object (a mug's handle: measured, the 3-finger handle grasp met the force rule, held 0.65 x
+  // the weight with its moment and dropped); the candidates about the vertical centroid axis
+  // surround it, and their hold stays the force rule's (the paper's 5-finger spray-bottle grasp,
+  // fingers 8 mm apart in height, lifts in simulation though this model of the springs' normal
+  // forces gives it 0.09-0.3).
+  if (n >= 3 && !c.local) return "";
   const HoldCheck h = CheckHold(c.touch_W, c.contact_W, c.normal_out_W, sr, mu, mass_kg, com_W);
   if (h.factor < 1.0) {
     *detail = "friction holds " + Num(h.factor, "%.2f") + " x the weight at the grip " +

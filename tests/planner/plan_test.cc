@@ -543,7 +543,7 @@ TEST(PlanTest, RejectsBadPlacement) {
   EXPECT_THROW(r.Validate(), std::invalid_argument);
 }
 
-// A placement the planner's own search does not visit (contact height 31 mm, yaw 15 deg, the
+// A placement the planner's own search does not visit (contact height 65 mm, yaw 15 deg, the
 // hand 3 mm closer than the unconstrained choice's standoff): the plan as written puts the contacts
 // at that height, the thumb-finger axis at that azimuth and the hand's origin that far above the
 // contact height (read back from the plan's poses, not from the planner's report).
@@ -555,7 +555,10 @@ TEST(PlanTest, PlacementRequestFixesTheHandPlacement) {
   r.timeout_s = kTestTimeout_s;
   r.fingers = FingerForm::kTwo;
   r.approach = ApproachSide::kTop;
-  r.placement.contact_height_m = 0.031;
+  // 65 mm: above the 100 mm stick's centre of mass (a 2-finger pinch below it would turn the
+  // stick over about the pinch line, planner/hold.h; this test used 31 mm before that rule),
+  // and between the heights the search visits (85, 78, 70, 60 mm).
+  r.placement.contact_height_m = 0.065;
   r.placement.yaw_rad = 15 * std::numbers::pi / 180;
   r.placement.pitch_rad = free.placement.pitch_rad;
   r.placement.standoff_m = free.placement.standoff_m - 0.003;
@@ -566,7 +569,7 @@ TEST(PlanTest, PlacementRequestFixesTheHandPlacement) {
   std::vector<Vector3d> c_W;
   for (const model::PlannedFinger& f : p.fingers) c_W.push_back(X_WH * f.contact_point_H_m);
   ASSERT_EQ(c_W.size(), 2u);
-  for (const Vector3d& c : c_W) EXPECT_NEAR(c.z(), 0.031, r.placement.height_tolerance_m);
+  for (const Vector3d& c : c_W) EXPECT_NEAR(c.z(), 0.065, r.placement.height_tolerance_m);
   const Vector3d axis = c_W[0] - c_W[1];  // fingers -> thumb
   const double yaw = std::atan2(axis.y(), axis.x());
   // The axis through the contacts is within the N-gon's facet half-angle of the yaw
@@ -575,7 +578,7 @@ TEST(PlanTest, PlacementRequestFixesTheHandPlacement) {
             std::numbers::pi / 16 + 1e-6);
   const double c_z = 0.5 * (c_W[0].z() + c_W[1].z());
   EXPECT_NEAR(X_WH.translation().z() - c_z, *r.placement.standoff_m, 1e-6);
-  EXPECT_NEAR(res.placement.contact_height_m, 0.031, r.placement.height_tolerance_m);
+  EXPECT_NEAR(res.placement.contact_height_m, 0.065, r.placement.height_tolerance_m);
   EXPECT_NEAR(res.placement.standoff_m, *r.placement.standoff_m, 1e-9);
   EXPECT_NEAR(res.placement.pitch_rad, *r.placement.pitch_rad, 1e-12);
 }

@@ -71,13 +71,18 @@ TEST_P(PlanYcbMatrixTest, PlannedCountHeldAndEveryPlanPhysicallyValid) {
   }
   std::printf("%s: %d of %d YCB meshes planned\n", GetParam().c_str(), solved, total);
   EXPECT_EQ(total, 12);
-  // Issue 15's target is 11 of 12 for both hands. Measured with the published masses:
-  // dlr-hit-ii 8 (the mustard bottle, the windex bottle and the drill need more grip than 220 N/m
-  // springs give at their 54-65 mm chords; the bleach needs 5 fingers, for which no placement
-  // reaches), allegro-v4
-  // 8 (bleach, windex, drill heavier than 4 fingertips at 6.5 N and mu 0.5 hold with safety 2;
-  // no reachable grasp of the pitcher's handle). The test holds what is reached (a floor).
-  EXPECT_GE(solved, GetParam() == "dlr-hit-ii" ? 8 : 8);
+  // Issue 15's target is 11 of 12 for both hands. Measured with the published masses and the
+  // hold rules (planner/hold.h: a 2-finger pinch must hang the object below its line and hold
+  // its weight with the moment across the line; so must a 3+-finger pinch-line grasp):
+  // dlr-hit-ii 8 (the mustard and windex bottles now at contacts that hold them, where the grip
+  // needed elsewhere overran the springs; not the bleach, 5 fingers, no placement reaches; the
+  // bowl, whose rim holds 0.03 x its weight; the drill, whose contacts hold 0.25 x; the lying
+  // marker: its 2-finger pinches turn about their line, its 3-finger ones lie at its ends),
+  // allegro-v4 6 (bleach and windex too heavy for 4 fingertips at 6.5 N and mu 0.5 with safety
+  // 2; the drill's contacts do not hold it; no reachable grasp of the pitcher; the bowl and the
+  // lying marker as above; both dropped in simulation before the rules). The test holds what is
+  // reached (a floor).
+  EXPECT_GE(solved, GetParam() == "dlr-hit-ii" ? 8 : 6);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothHands, PlanYcbMatrixTest,
