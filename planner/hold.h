@@ -48,8 +48,8 @@ struct HoldResult {
 /// Solves the linear program  max s  s.t.  Σ_ik λ_ik w_ik = s (−w_g),  λ ≥ 0,
 /// Σ_k λ_ik ≤ max_normal_N_i, with w_ik = (f_ik, (p_i − c) × f_ik) and w_g = (−W up, 0) the
 /// weight's wrench about the centre of mass c: by a dense tableau simplex in double precision
-/// with Bland's rule (measured about 6 µs for three contacts of 8 edges), or with `reference` by CGAL's exact
-/// solver (Gmpzf; about 3 ms; for tests).
+/// with Bland's rule (measured about 6 µs for three contacts of 8 edges), or with `reference`
+/// by CGAL's exact solver (Gmpzf; about 3 ms; for tests).
 /// @throws std::invalid_argument for fewer than 1 contact, mismatched sizes, non-finite or
 ///         non-unit vectors, a negative or non-finite normal bound, a non-positive weight or
 ///         friction, or fewer than 3 cone edges (naming the field).
