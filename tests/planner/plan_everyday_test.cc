@@ -164,7 +164,8 @@ TEST_P(PlanEverydayTest, EveryShapeIsPlannedWithPhysicallyValidContacts) {
 // centre of mass hangs below (the YCB marker swung 60 deg into the table in the lift, the arm
 // stalled). So no plan is a 2-finger pinch; with 3 fingers (the thumb against two fingers side
 // by side along it) the contacts hold it; where no such grasp fits the rule is named. Before the
-// pinch-turn rule both hands returned the 2-finger pinch.
+// pinch-turn rule the DLR/HIT II returned the 2-finger pinch (checked by lifting the rule's
+// limit: this test then fails for it); the Allegro has no pinch line on it either way.
 TEST_P(PlanEverydayTest, ALyingCylinderIsNotPinchedAcrossByTwoFingers) {
   const datasets::LoadedHand hand = datasets::LoadHand(GetParam());
   const std::filesystem::path dir =
