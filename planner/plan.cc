@@ -2320,39 +2320,114 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
                   e.what() + ")";
     }
   }
-  std::ostringstream springs;
+  // Thumb springs designed for the tolerated errors (springs.h ChooseThumbStiffness): the
+  // stiffness from the grip force and the squeeze bound, the rest lengths with margin for the
+  // chords the object's shifts produce (CalcMarginRestLengths' model on the mesh's signed
+  // distance), the damping following K within the sampled loop's bounds.
+  const Matrix3d R_HW = X_HW.linear();
+  std::vector<std::vector<Vector3d>> sphere_paths;
+  std::vector<double> radii;
+  SpringBodies bodies;
+  for (int i = 0; i < n; ++i) {
+    const auto ii = static_cast<std::size_t>(i);
+    std::vector<Vector3d> path;
+    for (const model::PathPoint& pp : plan.fingers[ii].approach_path) path.push_back(pp.p_H_m);
+    sphere_paths.push_back(std::move(path));
+    radii.push_back(hand.fingers()[static_cast<std::size_t>(fingers[ii])].sphere_radius_m);
+  }
+  std::vector<double> dists;
   for (int i = 1; i < n; ++i) {
     const int fi = fingers[static_cast<std::size_t>(i)];
     // The planned touch points (the IK reaches them within ik_tolerance_m).
     const Vector3d x1 = X_HW * f.c.touch_W[0], xi = X_HW * f.c.touch_W[static_cast<std::size_t>(i)];
     const double dist = (x1 - xi).norm();
     const Vector3d u = (x1 - xi) / dist;
+    dists.push_back(dist);
     const double m1 = CalcEffectiveMass(kin, fingers[0], u), mi = CalcEffectiveMass(kin, fi, u);
-    const double m_eff = 1.0 / (1.0 / m1 + 1.0 / mi);
-    const double K = sr.thumb_stiffness_N_per_m;
-    const double D = sr.thumb_damping_ratio ? CalcDamping(*sr.thumb_damping_ratio, K, m_eff)
-                                            : sr.thumb_damping_N_s_per_m;
-    double rest = 0.0;
-    try {
-      rest = CalcRestLength(dist, result.grip_force_N, K);
-    } catch (const std::invalid_argument& e) {
-      // The springs cannot make the grip force at this grasp: the squeeze F / K is longer than
-      // the thumb-finger distance (a heavy object for K).
-      result.plan.reset();
-      return finish(PlanStatus::kObjectTooHeavy,
-                    "object too heavy for the thumb springs: grip force " +
-                        Num(result.grip_force_N) + " N per spring at K " + Num(K) +
-                        " N/m needs a squeeze of " + Mm(result.grip_force_N / K) +
-                        " mm, the thumb-" + hand.fingers()[static_cast<std::size_t>(fi)].name +
-                        " distance at contact is " + Mm(dist) + " mm (" + e.what() + ")");
-    }
+    bodies.thumb_mass_kg.push_back(m1);
+    bodies.finger_mass_kg.push_back(mi);
+    bodies.reduced_mass_kg.push_back(1.0 / (1.0 / m1 + 1.0 / mi));
+    bodies.finger_force_limit_N.push_back(CalcFingertipForceLimit(kin, fi, u));
+    bodies.spring_unit_H.push_back(u);
+  }
+  {
+    Vector3d pull = Vector3d::Zero();
+    for (const Vector3d& u : bodies.spring_unit_H) pull += u;
+    bodies.thumb_force_limit_N =
+        pull.norm() > 1e-9 ? CalcFingertipForceLimit(kin, fingers[0], pull.normalized())
+                           : std::numeric_limits<double>::infinity();
+  }
+  // The object's signed distance in H from the mesh (ObjectGeometry's AABB tree and
+  // pseudo-normals), the plan's pose of the object.
+  const Isometry3d X_OH = plan.X_HO.inverse();
+  const ObjectGeometry& geom = *geometry;
+  const ObjectDistance distance = [&geom, X_OH](const Vector3d& p_H) {
+    return geom.FindClosestPoint(X_OH * p_H).signed_distance_m;
+  };
+  // The tolerated errors: the cage in horizontal directions (SpringRequest::margin_*).
+  const int margin_directions = sr.margin_directions, margin_rings = sr.margin_rings;
+  const double max_shift_m = sr.max_margin_shift_m;
+  MarginChords chords;
+  std::string margin_note;
+  double force_cap = std::numeric_limits<double>::infinity();
+  for (double lim : bodies.finger_force_limit_N) force_cap = std::min(force_cap, lim);
+  try {
+    const std::vector<Vector3d> errors =
+        ToleratedErrors(sphere_paths, radii, distance, R_HW * Vector3d::UnitX(),
+                        R_HW * Vector3d::UnitY(), max_shift_m, margin_directions, margin_rings);
+    chords = CalcMarginChords(sr, sphere_paths, radii, distance, errors, R_HW * Vector3d::UnitZ(),
+                              planner.friction(), object.mass.mass_kg,
+                              std::isfinite(force_cap) ? force_cap : 1e9);
+    // The plan's grip force stays the larger of the two hold rules (CalcGripForce's count, the
+    // friction cone at the planned contacts): the model's own force at e = 0 is raised to it.
+    chords.planned_force_N = std::max(chords.planned_force_N, result.grip_force_N);
+  } catch (const std::invalid_argument& e) {
+    // No margin model at this grasp (e.g. the hold rule on the mesh finds no hold within the
+    // force limits): the planned chords alone, with the plan's grip force.
+    chords = MarginChords{};
+    chords.planned_chord_m = dists;
+    chords.planned_force_N = result.grip_force_N;
+    for (int i = 1; i < n; ++i) chords.contact_radius_sum_m.push_back(radii[0] + radii[i]);
+    margin_note = std::string(" (no rest-length margin: ") + e.what() + ")";
+  }
+  const StiffnessChoice stiffness = ChooseThumbStiffness(sr, chords, bodies);
+  if (!stiffness.ok) {
+    result.plan.reset();
+    return finish(PlanStatus::kObjectTooHeavy,
+                  "object too heavy for the thumb springs: " + stiffness.why + hold_note);
+  }
+  const double K = stiffness.stiffness_N_per_m;
+  result.grip_force_N = stiffness.rest.planned_grip_force_N;
+  std::ostringstream springs;
+  for (int i = 1; i < n; ++i) {
+    const auto ii = static_cast<std::size_t>(i - 1);
+    const int fi = fingers[static_cast<std::size_t>(i)];
+    const double m_eff = bodies.reduced_mass_kg[ii];
+    const double D = stiffness.damping_N_s_per_m[ii];
+    const double rest = stiffness.rest.rest_length_m[ii];
     plan.thumb_springs.push_back({hand.fingers()[static_cast<std::size_t>(fi)].name, rest, K, D});
     result.effective_mass_kg.push_back(m_eff);
     result.thumb_damping_ratio.push_back(CalcDampingRatio(D, K, m_eff));
     springs << (i > 1 ? "; " : "") << "thumb-" << hand.fingers()[static_cast<std::size_t>(fi)].name
-            << " " << Mm(dist) << " mm at contact, rest " << Mm(rest) << " mm, D " << Num(D)
+            << " " << Mm(dists[ii]) << " mm at contact (down to " << Mm(stiffness.rest.min_chord_m[ii])
+            << " mm over the counted errors), rest " << Mm(rest) << " mm, "
+            << Num(stiffness.rest.planned_force_N[ii]) << " N at the planned chord (fingertip limit "
+            << Num(bodies.finger_force_limit_N[ii]) << " N), D " << Num(D)
             << " N s/m = " << Num(result.thumb_damping_ratio.back()) << " x critical for m_eff "
             << Num(m_eff * 1000) << " g";
+  }
+  springs << "; rest lengths with margin at " << stiffness.rest.errors_counted << " of "
+          << chords.errors_given << " tolerated object shifts (cage in " << margin_directions
+          << " directions x " << margin_rings << " rings, each rest length the smallest chord "
+          << "less the force the hold rule needs there, at least " << Num(sr.min_grip_force_N)
+          << " N, over K)" << margin_note << ". Stiffness: " << stiffness.why
+          << ". The thumb pushes with " << Num(stiffness.thumb_push_N)
+          << " N (the sum of the spring pulls), its fingertip force limit along it "
+          << Num(stiffness.thumb_force_limit_N) << " N";
+  if (stiffness.thumb_push_N > stiffness.thumb_force_limit_N) {
+    springs << ": its drives saturate, and the hold's safety factor is "
+            << Num(sr.grip_safety_factor * stiffness.thumb_force_limit_N / stiffness.thumb_push_N)
+            << " instead of " << Num(sr.grip_safety_factor);
   }
   std::ostringstream collision;
   for (int i = 1; i + 1 < n; ++i) {
@@ -2380,8 +2455,12 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
   }
   const TorqueSensing sensing = ResolveTorqueSensing(sr.torque_sensing, hand);
   const bool sensor = sensing == TorqueSensing::kJointTorqueSensor;
-  const double noise = sensor ? sr.sensor_noise_N_m : sr.estimate_noise_N_m;
-  plan.contact_detection = {sr.threshold_sigmas * noise, 50.0, 0.005};
+  // σ_f: the joint torque sensors' noise after the momentum observer's low-pass
+  // (CalcFilteredNoise, 5 σ_f: springs.h); an external-torque estimate's own noise as it is.
+  const double noise = sensor ? CalcFilteredNoise(sr.sensor_noise_N_m, sr.contact_filter_cutoff_Hz,
+                                                  sr.control_period_s, true)
+                              : sr.estimate_noise_N_m;
+  plan.contact_detection = {sr.threshold_sigmas * noise, sr.contact_filter_cutoff_Hz, 0.005};
   double m_sum = 0.0;
   for (int i = 0; i < n; ++i) {
     const auto& path = plan.fingers[static_cast<std::size_t>(i)].approach_path;
@@ -2462,8 +2541,8 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
     why << ". ";
   }
   why << "Springs: grip force " << Num(result.grip_force_N) << " N per thumb spring" << hold_note
-      << " (K " << Num(sr.thumb_stiffness_N_per_m) << " N/m, squeeze "
-      << Mm(result.grip_force_N / sr.thumb_stiffness_N_per_m) << " mm): " << springs.str();
+      << " (K " << Num(K) << " N/m, squeeze " << Mm(result.grip_force_N / K)
+      << " mm at the planned chord without margin): " << springs.str();
   if (n > 2) {
     why << ". Collision springs K " << Num(sr.collision_stiffness_N_per_m)
         << " N/m, l_safe = 2 r + " << Mm(sr.collision_margin_m) << " mm: " << collision.str();
@@ -2471,7 +2550,9 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
   why << ". Torque sensing: " << ToString(sensing) << "; contact threshold "
       << Num(plan.contact_detection.threshold_N_m) << " N m = " << Num(sr.threshold_sigmas)
       << " x sigma " << Num(noise) << " N m"
-      << (sensor ? " (joint torque sensor noise)" : " (external-torque estimate noise)")
+      << (sensor ? " (joint torque sensor noise " + Num(sr.sensor_noise_N_m) + " N m after the " +
+                       Num(sr.contact_filter_cutoff_Hz) + " Hz low-pass of the momentum observer)"
+                 : std::string(" (external-torque estimate noise)"))
       << ", torque feedback k_tau " << Num(plan.torque_feedback.k_tau) << "; impedance "
       << Num(plan.impedance.stiffness_N_per_m) << " N/m, D_c "
       << Num(plan.impedance.damping_N_s_per_m) << " N s/m (zeta " << Num(sr.impedance_damping_ratio)

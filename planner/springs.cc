@@ -80,6 +80,19 @@ void SpringRequest::Validate() const {
   RequirePositive("threshold_sigmas", threshold_sigmas);
   RequirePositive("impedance_stiffness_N_per_m", impedance_stiffness_N_per_m);
   RequirePositive("impedance_damping_ratio", impedance_damping_ratio);
+  RequirePositive("control_period_s", control_period_s);
+  RequirePositive("max_margin_shift_m", max_margin_shift_m);
+  if (margin_directions < 1 || margin_rings < 1) {
+    throw std::invalid_argument("SpringRequest: margin_directions and margin_rings must be >= 1");
+  }
+  RequirePositive("contact_filter_cutoff_Hz", contact_filter_cutoff_Hz);
+  if (!std::isfinite(max_squeeze_fraction) || !(max_squeeze_fraction > 0.0) ||
+      !(max_squeeze_fraction < 1.0)) {
+    std::ostringstream s;
+    s << "SpringRequest: max_squeeze_fraction = " << max_squeeze_fraction
+      << " must be in (0, 1)";
+    throw std::invalid_argument(s.str());
+  }
 }
 
 double CalcGripForce(const SpringRequest& request, int num_fingers, double friction,
@@ -342,11 +355,13 @@ std::vector<Eigen::Vector3d> ToleratedErrors(
   return errors;
 }
 
-MarginRestLengths CalcMarginRestLengths(
-    const SpringRequest& request, const std::vector<std::vector<Eigen::Vector3d>>& sphere_paths_H,
-    const std::vector<double>& sphere_radii_m, const ObjectDistance& distance,
-    const std::vector<Eigen::Vector3d>& errors_H, const Eigen::Vector3d& up_H, double friction,
-    double mass_kg, double max_force_N) {
+MarginChords CalcMarginChords(const SpringRequest& request,
+                              const std::vector<std::vector<Eigen::Vector3d>>& sphere_paths_H,
+                              const std::vector<double>& sphere_radii_m,
+                              const ObjectDistance& distance,
+                              const std::vector<Eigen::Vector3d>& errors_H,
+                              const Eigen::Vector3d& up_H, double friction, double mass_kg,
+                              double max_force_N) {
   request.Validate();
   CheckPaths("CalcMarginRestLengths", sphere_paths_H, sphere_radii_m, 2);
   for (double v : {friction, mass_kg, max_force_N}) {
@@ -356,7 +371,6 @@ MarginRestLengths CalcMarginRestLengths(
     }
   }
   const std::size_t n = sphere_paths_H.size();
-  const double K = request.thumb_stiffness_N_per_m;
   const double weight_N = request.grip_safety_factor * mass_kg * model::kStandardGravity_m_per_s2;
   constexpr double kReach_m = 0.12;  // the paper's thumb–finger opening: no farther
   std::vector<std::optional<Eigen::Vector3d>> touch(n);
@@ -404,50 +418,240 @@ MarginRestLengths CalcMarginRestLengths(
     const double capacity = CalcHoldCapacity(centres, normals_in, up_H, friction);
     return capacity > 1e-9 ? weight_N / capacity : std::numeric_limits<double>::infinity();
   };
-  MarginRestLengths out;
+  auto chords = [&] {
+    std::vector<double> L;
+    for (std::size_t i = 1; i < n; ++i) L.push_back((*touch[0] - *touch[i]).norm());
+    return L;
+  };
+  MarginChords out;
+  out.errors_given = static_cast<int>(errors_H.size());
+  for (std::size_t i = 1; i < n; ++i) {
+    out.contact_radius_sum_m.push_back(sphere_radii_m[0] + sphere_radii_m[i]);
+  }
   if (!touches(Eigen::Vector3d::Zero())) {
     throw std::invalid_argument(
         "CalcMarginRestLengths: the fingertips do not all touch the object at zero error");
   }
-  out.planned_grip_force_N = needed_force(Eigen::Vector3d::Zero());
-  if (!(out.planned_grip_force_N <= max_force_N)) {
+  out.planned_force_N = needed_force(Eigen::Vector3d::Zero());
+  if (!(out.planned_force_N <= max_force_N)) {
     throw std::invalid_argument(
         "CalcMarginRestLengths: the planned contacts cannot hold the object within the force "
         "limit");
   }
-  for (std::size_t i = 1; i < n; ++i) {
-    const double d = (*touch[0] - *touch[i]).norm();
-    out.planned_chord_m.push_back(d);
-    out.min_chord_m.push_back(d);
-    out.rest_length_m.push_back(d - out.planned_grip_force_N / K);
-  }
-  out.errors_counted = 0;
+  out.planned_chord_m = chords();
   for (const Eigen::Vector3d& e : errors_H) {
     if (!touches(e)) continue;
     const double F = needed_force(e);
     if (!(F <= max_force_N)) continue;
+    out.chord_m.push_back(chords());
+    out.force_N.push_back(F);
+  }
+  return out;
+}
+
+MarginRestLengths MarginRestLengthsAt(const MarginChords& chords, double stiffness_N_per_m,
+                                      double min_force_N,
+                                      const std::vector<double>& max_planned_force_N) {
+  const double K = stiffness_N_per_m;
+  const std::size_t m = chords.planned_chord_m.size();
+  MarginRestLengths out;
+  out.planned_grip_force_N = std::max(chords.planned_force_N, min_force_N);
+  out.planned_chord_m = chords.planned_chord_m;
+  out.min_chord_m = chords.planned_chord_m;
+  for (std::size_t i = 0; i < m; ++i) {
+    out.rest_length_m.push_back(chords.planned_chord_m[i] - out.planned_grip_force_N / K);
+  }
+  auto within = [&](const std::vector<double>& rest) {
+    if (max_planned_force_N.empty()) return true;
+    for (std::size_t i = 0; i < m; ++i) {
+      if (K * (chords.planned_chord_m[i] - rest[i]) > max_planned_force_N[i]) return false;
+    }
+    return true;
+  };
+  for (std::size_t j = 0; j < chords.chord_m.size(); ++j) {
+    const std::vector<double>& L = chords.chord_m[j];
+    const double F = std::max(chords.force_N[j], min_force_N);
     // A rest length under r_1 + r_i would press the fingertips onto each other once the object
     // slips out: such an error is beyond what these springs (K) can hold.
     bool reachable = true;
-    for (std::size_t i = 1; i < n; ++i) {
-      reachable = reachable && (*touch[0] - *touch[i]).norm() - F / K >=
-                                   sphere_radii_m[0] + sphere_radii_m[i];
+    for (std::size_t i = 0; i < m; ++i) {
+      reachable = reachable && L[i] - F / K >= chords.contact_radius_sum_m[i];
     }
     if (!reachable) continue;
+    std::vector<double> rest = out.rest_length_m;
+    for (std::size_t i = 0; i < m; ++i) rest[i] = std::min(rest[i], L[i] - F / K);
+    if (!within(rest)) continue;
+    out.rest_length_m = std::move(rest);
     ++out.errors_counted;
-    for (std::size_t i = 1; i < n; ++i) {
-      const double L = (*touch[0] - *touch[i]).norm();
-      out.min_chord_m[i - 1] = std::min(out.min_chord_m[i - 1], L);
-      out.rest_length_m[i - 1] = std::min(out.rest_length_m[i - 1], L - F / K);
-    }
+    for (std::size_t i = 0; i < m; ++i) out.min_chord_m[i] = std::min(out.min_chord_m[i], L[i]);
   }
-  for (std::size_t i = 0; i + 1 < n; ++i) {
+  for (std::size_t i = 0; i < m; ++i) {
     if (!(out.rest_length_m[i] > 0.0)) {
-      throw std::invalid_argument("CalcMarginRestLengths: spring " + std::to_string(i) +
-                                  " would need a rest length <= 0");
+      out.rest_length_m.clear();
+      out.planned_force_N.clear();
+      return out;
     }
     out.planned_force_N.push_back(K * (out.planned_chord_m[i] - out.rest_length_m[i]));
   }
+  return out;
+}
+
+MarginRestLengths CalcMarginRestLengths(
+    const SpringRequest& request, const std::vector<std::vector<Eigen::Vector3d>>& sphere_paths_H,
+    const std::vector<double>& sphere_radii_m, const ObjectDistance& distance,
+    const std::vector<Eigen::Vector3d>& errors_H, const Eigen::Vector3d& up_H, double friction,
+    double mass_kg, double max_force_N) {
+  const MarginChords chords = CalcMarginChords(request, sphere_paths_H, sphere_radii_m, distance,
+                                               errors_H, up_H, friction, mass_kg, max_force_N);
+  MarginRestLengths out = MarginRestLengthsAt(chords, request.thumb_stiffness_N_per_m, 0.0);
+  if (out.rest_length_m.empty()) {
+    for (std::size_t i = 0; i < chords.planned_chord_m.size(); ++i) {
+      throw std::invalid_argument("CalcMarginRestLengths: spring " + std::to_string(i) +
+                                  " would need a rest length <= 0");
+    }
+  }
+  return out;
+}
+
+double CalcFingertipForceLimit(const model::HandKinematics& kinematics, int finger,
+                               const Eigen::Vector3d& u_H) {
+  const model::Hand& hand = kinematics.hand();
+  if (finger < 0 || finger >= hand.num_fingers()) {
+    throw std::invalid_argument("CalcFingertipForceLimit: finger index out of range");
+  }
+  if (!u_H.allFinite() || std::abs(u_H.norm() - 1.0) > 1e-6) {
+    throw std::invalid_argument("CalcFingertipForceLimit: u_H must be a unit vector");
+  }
+  const model::Finger& f = hand.fingers()[static_cast<std::size_t>(finger)];
+  const Eigen::VectorXd Jtu = kinematics.J_S(finger).transpose() * u_H;
+  double limit = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < f.num_coordinates; ++k) {
+    const double lever = std::abs(Jtu[k]);
+    if (lever > 1e-9) {
+      limit = std::min(limit, hand.effort_limits()[f.first_coordinate + k] / lever);
+    }
+  }
+  return limit;
+}
+
+StiffnessChoice ChooseThumbStiffness(const SpringRequest& request, const MarginChords& chords,
+                                     const SpringBodies& bodies) {
+  request.Validate();
+  const std::size_t m = chords.planned_chord_m.size();
+  if (m == 0 || bodies.thumb_mass_kg.size() != m || bodies.finger_mass_kg.size() != m ||
+      bodies.reduced_mass_kg.size() != m || bodies.finger_force_limit_N.size() != m ||
+      bodies.spring_unit_H.size() != m) {
+    throw std::invalid_argument("ChooseThumbStiffness: one mass, limit and unit per spring");
+  }
+  const double dt = request.control_period_s;
+  const double K_req = request.thumb_stiffness_N_per_m;
+  const double springs_on_thumb = static_cast<double>(m);
+  std::ostringstream why;
+  auto num = [](double v) {
+    std::ostringstream s;
+    s.precision(3);
+    s << v;
+    return s.str();
+  };
+  StiffnessChoice out;
+  out.min_stiffness_N_per_m = K_req;
+  // Damping of spring i at stiffness K (header comment) and its cap.
+  std::vector<double> cap(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    cap[i] = std::min(bodies.thumb_mass_kg[i] / (springs_on_thumb * dt),
+                      bodies.finger_mass_kg[i] / dt);
+  }
+  auto damping = [&](std::size_t i, double K) {
+    const double base = request.thumb_damping_ratio
+                            ? CalcDamping(*request.thumb_damping_ratio, K_req,
+                                          bodies.reduced_mass_kg[i])
+                            : request.thumb_damping_N_s_per_m;
+    return std::max(base, std::min(base * std::sqrt(K / K_req), cap[i]));
+  };
+  auto stable = [&](double K) {
+    for (std::size_t i = 0; i < m; ++i) {
+      if (K > damping(i, K) / dt) return false;
+    }
+    return true;
+  };
+  // The force per spring at e = 0 against the fingertip force limits: the named rule first.
+  const double F0 = std::max(chords.planned_force_N, request.min_grip_force_N);
+  Eigen::Vector3d pull = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < m; ++i) pull += bodies.spring_unit_H[i];
+  for (std::size_t i = 0; i < m; ++i) {
+    if (F0 > bodies.finger_force_limit_N[i]) {
+      out.why = "grip force " + num(F0) + " N per spring exceeds the fingertip force limit " +
+                num(bodies.finger_force_limit_N[i]) + " N of finger " + std::to_string(i + 1) +
+                " along its spring at the contact configuration (joint effort limits)";
+      return out;
+    }
+  }
+  // The thumb pushes with the sum of the spring pulls: above its limit its drives saturate and
+  // the grip falls short of the plan in proportion (reported, not refused: see the header).
+  out.thumb_push_N = F0 * pull.norm();
+  out.thumb_force_limit_N = bodies.thumb_force_limit_N;
+  // The largest stable K on the grid (the bound grows with the capped damping).
+  double K_max = K_req;
+  while (stable(K_max * 1.05) && K_max < 1e6) K_max *= 1.05;
+  out.max_stiffness_N_per_m = K_max;
+  // Per spring the planned-force limit: finger i's own.
+  const std::vector<double>& limit = bodies.finger_force_limit_N;
+  std::string last;
+  for (double K = K_req; K <= K_max * (1 + 1e-12); K *= 1.05) {
+    MarginRestLengths rest = MarginRestLengthsAt(chords, K, request.min_grip_force_N, limit);
+    if (rest.rest_length_m.empty()) {
+      last = "a rest length <= 0 at K " + num(K) + " N/m";
+      continue;
+    }
+    bool fits = true;
+    for (std::size_t i = 0; i < m && fits; ++i) {
+      // The squeeze that makes the grip force at the planned chord, F / K (the margin's
+      // d − L_min on top is the chords' spread, which no K changes).
+      const double squeeze = rest.planned_grip_force_N / K;
+      if (squeeze > request.max_squeeze_fraction * rest.planned_chord_m[i] + 1e-12) {
+        fits = false;
+        last = "spring " + std::to_string(i + 1) + " squeezes " + num(1000 * squeeze) +
+               " mm at K " + num(K) + " N/m, more than " + num(request.max_squeeze_fraction) +
+               " x its " + num(1000 * rest.planned_chord_m[i]) + " mm chord";
+      } else if (rest.rest_length_m[i] < chords.contact_radius_sum_m[i]) {
+        fits = false;
+        last = "spring " + std::to_string(i + 1) + " rest length " +
+               num(1000 * rest.rest_length_m[i]) + " mm at K " + num(K) +
+               " N/m is below the two fingertip radii " +
+               num(1000 * chords.contact_radius_sum_m[i]) + " mm";
+      } else if (rest.planned_force_N[i] > limit[i] * (1 + 1e-9)) {
+        fits = false;
+        last = "spring " + std::to_string(i + 1) + " pulls " + num(rest.planned_force_N[i]) +
+               " N at its planned chord, above the fingertip limit " + num(limit[i]) + " N";
+      }
+    }
+    if (!fits) continue;
+    out.ok = true;
+    out.stiffness_N_per_m = K;
+    for (std::size_t i = 0; i < m; ++i) out.damping_N_s_per_m.push_back(damping(i, K));
+    out.thumb_push_N = 0.0;
+    {
+      Eigen::Vector3d push = Eigen::Vector3d::Zero();
+      for (std::size_t i = 0; i < m; ++i) push += rest.planned_force_N[i] * bodies.spring_unit_H[i];
+      out.thumb_push_N = push.norm();
+    }
+    out.rest = std::move(rest);
+    why << "K " << num(K) << " N/m: the smallest from the paper's " << num(K_req)
+        << " N/m up (5 % steps) whose squeeze F/K stays within "
+        << num(request.max_squeeze_fraction)
+        << " of each planned chord, every rest length at least the two fingertip radii and the planned "
+           "forces within the fingertip force limits; at most "
+        << num(K_max)
+        << " N/m, where the sampled 1 kHz loop needs K dt <= D (half the zero-order-hold "
+           "limit 2 D/dt) with D capped at half of 2 m/dt (the thumb's links-only mass shared "
+           "by its "
+        << m << " springs); D follows K as sqrt(K/" << num(K_req) << ")";
+    out.why = why.str();
+    return out;
+  }
+  out.why = "no thumb-spring stiffness from " + num(K_req) + " to " + num(K_max) +
+            " N/m (the sampled-loop bound) meets the squeeze, rest-length and force rules (at " +
+            num(K_max) + " N/m: " + last + ")";
   return out;
 }
 

@@ -19,7 +19,9 @@
 ///   force of 0.32–0.37 N, twice what slides the 40 g glue stick.
 
 #include <functional>
+#include <limits>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -87,9 +89,27 @@ struct SpringRequest {
   /// a one-sided exceedance probability of 3e-7 per independent filtered sample (≈ every
   /// 3.2 ms at 50 Hz), and the 5 ms minimum duration asks for it twice in a row.
   double threshold_sigmas{5.0};
+  /// The tolerated errors the rest lengths are designed for (ToleratedErrors): directions and
+  /// rings of the cage, at most max_margin_shift_m (the paper's ±60 mm grid). 8 × 2 keeps the
+  /// mesh distance queries of a YCB scan within the planning budget (tools/make_example_plans.cc
+  /// uses 16 × 4 on its analytic cylinders).
+  int margin_directions{8};
+  int margin_rings{2};
+  double max_margin_shift_m{0.06};
   /// Approach-impedance stiffness K_c [N/m] (> 0) and its damping ratio ζ_c (> 0).
   double impedance_stiffness_N_per_m{300.0};
   double impedance_damping_ratio{1.0};
+  /// The executor's control period Δt [s] (> 0): DESIGN.md's 1 kHz loop. It sets the filtered
+  /// noise (CalcFilteredNoise) and the sampled-loop bounds of ChooseThumbStiffness.
+  double control_period_s{1e-3};
+  /// Cut-off of the executor's contact filter [Hz] (> 0), written into the plan: 50 Hz.
+  double contact_filter_cutoff_Hz{50.0};
+  /// Largest squeeze of a thumb spring as a fraction of its planned chord (0 < β < 1), the
+  /// squeeze d − l₀ the rest length with margin gives. A design choice, not a physical
+  /// parameter: a spring whose object slips out closes its fingertips by the squeeze and
+  /// releases ½ F s of energy, so at a given grip force F a stiffer spring with a short squeeze
+  /// snaps less; 0.5 keeps the fingertips at least half the chord apart then.
+  double max_squeeze_fraction{0.5};
 
   /// @throws std::invalid_argument "SpringRequest: FIELD = VALUE must be …" at the first bad
   ///         field.
@@ -220,6 +240,103 @@ double CalcRestLength(double contact_distance_m, double grip_force_N, double sti
 ///         when the finger's mass matrix is singular.
 double CalcEffectiveMass(const model::HandKinematics& kinematics, int finger,
                          const Eigen::Vector3d& u_H);
+
+/// Largest force [N] fingertip sphere centre f can exert along unit u_H at the configuration the
+/// kinematics were last updated with, from the joint effort limits alone: τ = Jᵀ u F on each
+/// coordinate k of the finger, |τ_k| ≤ effort_k, so F ≤ min_k effort_k / |J_kᵀ u| (a coordinate
+/// whose column is orthogonal to u carries none of it; +inf when none does).
+/// @throws std::invalid_argument for a bad finger index or a non-unit u.
+double CalcFingertipForceLimit(const model::HandKinematics& kinematics, int finger,
+                               const Eigen::Vector3d& u_H);
+
+/// The geometry of the thumb springs with margin, computed once (the expensive part of
+/// CalcMarginRestLengths: every fingertip's touch on the shifted object) so that the rest
+/// lengths for many stiffnesses cost nothing (MarginRestLengthsAt).
+struct MarginChords {
+  std::vector<double> planned_chord_m;  ///< d_i at e = 0, per thumb spring
+  double planned_force_N{0.0};          ///< s m g / C(0), the hold rule at e = 0 (no floor)
+  /// Per error where every fingertip touches and the hold rule holds within max_force_N: the
+  /// chords L_i(e) and the force F(e) = s m g / C(e), in the order of errors_H.
+  std::vector<std::vector<double>> chord_m;
+  std::vector<double> force_N;
+  std::vector<double> contact_radius_sum_m;  ///< r_1 + r_i per spring
+  int errors_given{0};
+};
+
+/// The touches of CalcMarginRestLengths' model (same arguments, same throws except the rest
+/// length ones).
+MarginChords CalcMarginChords(const SpringRequest& request,
+                              const std::vector<std::vector<Eigen::Vector3d>>& sphere_paths_H,
+                              const std::vector<double>& sphere_radii_m,
+                              const ObjectDistance& distance,
+                              const std::vector<Eigen::Vector3d>& errors_H,
+                              const Eigen::Vector3d& up_H, double friction, double mass_kg,
+                              double max_force_N);
+
+/// CalcMarginRestLengths' rest lengths for stiffness K [N/m] from the chords, with the force at
+/// every error at least min_force_N (0: the hold rule's force alone; the planner passes the
+/// request's min_grip_force_N, the paper's 2.2 N). An error counts when every rest length
+/// L_i(e) − F/K stays at least r_1 + r_i and, when max_planned_force_N is given (per spring),
+/// the planned force K (d_i − l₀,ᵢ) it implies stays within it: the errors are taken in their
+/// order (ToleratedErrors lists the inner rings first per direction), so the force limit cuts
+/// the outer ones. l₀,ᵢ ≤ 0 leaves an empty rest_length_m.
+MarginRestLengths MarginRestLengthsAt(const MarginChords& chords, double stiffness_N_per_m,
+                                      double min_force_N,
+                                      const std::vector<double>& max_planned_force_N = {});
+
+/// The thumb-spring stiffness and damping the planner chooses (ChooseThumbStiffness).
+struct StiffnessChoice {
+  bool ok{false};
+  double stiffness_N_per_m{0.0};
+  std::vector<double> damping_N_s_per_m;  ///< per spring
+  MarginRestLengths rest;                 ///< at the chosen K
+  double min_stiffness_N_per_m{0.0};      ///< the request's K (the paper's 220 N/m)
+  double max_stiffness_N_per_m{0.0};      ///< the sampled-loop bound
+  /// The thumb's push at the planned chords, ‖Σ_i K (d_i − l₀,ᵢ) u_i‖ [N], and its fingertip force
+  /// limit along it: above the limit the thumb's drives saturate and the grip is that much
+  /// short of the plan (the hold's safety factor s × limit / push instead of s).
+  double thumb_push_N{0.0};
+  double thumb_force_limit_N{std::numeric_limits<double>::infinity()};
+  std::string why;                        ///< how K was chosen, or the rule that failed
+};
+
+/// What ChooseThumbStiffness needs beyond the chords: per thumb spring i (finger i + 1), the
+/// links-only operational-space masses of the thumb and the finger along the spring
+/// (CalcEffectiveMass), the fingertip force limits along it (CalcFingertipForceLimit), and the
+/// thumb's limit along the sum of the spring pulls per newton |Σ u_i| (its direction).
+struct SpringBodies {
+  std::vector<double> thumb_mass_kg, finger_mass_kg, reduced_mass_kg;
+  std::vector<double> finger_force_limit_N;
+  double thumb_force_limit_N{std::numeric_limits<double>::infinity()};
+  std::vector<Eigen::Vector3d> spring_unit_H;  ///< u_i = (x_1 − x_i)/‖x_1 − x_i‖
+};
+
+/// The thumb-spring design: K the smallest stiffness on a 5 % geometric grid from the request's
+/// K (the paper's 220 N/m, chosen there for a 40 g glue stick: never less) for which the squeeze
+/// F/K that makes the grip force F at the planned chords is at most max_squeeze_fraction × d_i,
+/// and, with the rest lengths with margin (MarginRestLengthsAt, force floor
+/// min_grip_force_N; their d_i − L_min on top of F/K is the chords' spread over the tolerated
+/// errors, which no K changes), every rest length at least r_1 + r_i (the
+/// fingertips do not press onto each other once the object is gone), and its planned forces
+/// within the fingertip force limits: each finger K (d_i − l₀,ᵢ) ≤ its limit. The thumb's push
+/// ‖Σ_i K (d_i − l₀,ᵢ) u_i‖ is reported against its limit (thumb_push_N), not refused: with the
+/// n − 1 springs all reacted by the thumb, the hold rule's friction is bounded by about
+/// 2 μ × the thumb's limit whatever n, and refusing above it would refuse the paper's own
+/// 5-finger spray-bottle grasp (0.35 kg) at s = 2 on the DLR/HIT II (13.8 N against 10.6 N).
+/// Damping follows K: D_i(K) = max(D, min(D √(K/K_req), D_cap,i)), D the request's fixed damping
+/// (or 2 ζ √(K m_i,red) when thumb_damping_ratio is set, ζ kept as K grows), so the damping
+/// ratio a fixed D gives at K_req is kept up to the cap. Bounds of the sampled loop (zero-order
+/// hold of K x_k + D v_k on a mass m, period Δt: stable iff K Δt / 2 < D < 2 m / Δt), each with a
+/// factor 2 margin and the links-only masses (the conservative side: the reflected rotor
+/// inertia makes the masses larger; the measured limit on the 3-finger glue stick, 10 N·s/m
+/// stable and 20 not with m ≈ 16 g, lies within a factor 1.6 of 2 m / ((n − 1) Δt)):
+///  - D_cap,i = min(m_1,i / ((n − 1) Δt), m_i / Δt): the thumb carries the damping of all n − 1
+///    springs;
+///  - K ≤ min_i D_i(K) / Δt: the spring must not outrun its sampled damping.
+/// ok false (why names the rule) when the hold rule's force at e = 0 exceeds a finger's
+/// fingertip force limit along its spring, or no K up to the bound meets the squeeze, rest-length and force rules.
+StiffnessChoice ChooseThumbStiffness(const SpringRequest& request, const MarginChords& chords,
+                                     const SpringBodies& bodies);
 
 /// D = 2 ζ √(K m). @throws std::invalid_argument for non-finite or non-positive inputs.
 double CalcDamping(double damping_ratio, double stiffness_N_per_m, double mass_kg);

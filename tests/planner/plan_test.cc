@@ -10,9 +10,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <string>
 
@@ -317,25 +319,186 @@ TEST(PlanTest, PreshapeOpensWideAlongTheClosingDirection) {
   }
 }
 
-// Rest length = thumb–finger sphere-centre distance at the contacts − F / K, F the grip force.
-TEST(PlanTest, RestLengthsFollowTheFormula) {
+// Rest lengths with margin on the planner's own plan (issue 16, "grip without margin"), checked
+// against the glue stick's analytic geometry (a φ30 mm × 100 mm cylinder about O's z; the planner
+// used its triangle mesh): for each tolerated object shift e (the cage, ToleratedErrors, as the
+// planner samples it), each fingertip sphere moves along its planned straight path and touches
+// where its centre first lies R + r from the shifted axis (a quadratic per segment), the
+// inward normals are radial, and the hold rule (CalcHoldCapacity) gives the force F(e) the
+// springs must make there, at least the 2.2 N minimum. The spring must pull with ≥ F(e) at the
+// chord L(e): K (L_i(e) − l₀,ᵢ) ≥ F(e) at every shift where the grasp holds within the 10 N
+// fingertip limit and the fingertips stay apart. Before (main fa7830b) the rest length was
+// d − 2.2 N / K at the planned chord d: the test checks that rule would fail at one of these
+// shifts, so the margin is what makes it pass. The threshold is 5 σ_f, σ_f the 0.005 N·m sensor
+// noise after the 50 Hz first-order low-pass at 1 kHz of the momentum observer, in closed form
+// σ √(α/2), α = 1 − exp(−2π f_c Δt) (was 5 × the raw σ = 0.025 N·m).
+TEST(PlanTest, MarginRestLengthsHoldAtEveryToleratedShiftOfTheCylinder) {
   const Fixture fx;
   const model::Hand& hand = fx.hand.hand;
   const PlanResult& r = Cached(FingerForm::kThree);
   ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
   const model::GraspPlan& p = *r.plan;
-  EXPECT_DOUBLE_EQ(r.grip_force_N, 2.2);  // 40 g is light: the minimum grip force
-  const Vector3d thumb = Touch(hand, p.fingers[0]);
-  for (const model::ThumbSpring& s : p.thumb_springs) {
-    const auto it = std::find_if(p.fingers.begin(), p.fingers.end(),
-                                 [&](const model::PlannedFinger& f) { return f.name == s.finger; });
-    ASSERT_NE(it, p.fingers.end());
-    const double d = (thumb - Touch(hand, *it)).norm();
-    EXPECT_NEAR(s.rest_length_m, d - 2.2 / 220.0, 2e-6) << s.finger;
-    EXPECT_EQ(s.stiffness_N_per_m, 220.0);
-    EXPECT_EQ(s.damping_N_s_per_m, 5.0);  // the stable fixed default (springs.h)
+  constexpr double R = 0.015, half = 0.05, mu = 0.5, m = 0.04, s = 2.0, f_min = 2.2;
+  const Isometry3d X_OH = p.X_HO.inverse();
+  const ObjectDistance cylinder = [&](const Vector3d& p_H) {
+    const Vector3d q = X_OH * p_H;
+    const double radial = std::hypot(q.x(), q.y()) - R, axial = std::abs(q.z()) - half;
+    if (radial > 0.0 && axial > 0.0) return std::hypot(radial, axial);
+    return std::max(radial, axial);
+  };
+  std::vector<std::vector<Vector3d>> paths;
+  std::vector<double> radii;
+  for (const model::PlannedFinger& f : p.fingers) {
+    std::vector<Vector3d> path;
+    for (const model::PathPoint& pp : f.approach_path) path.push_back(pp.p_H_m);
+    paths.push_back(path);
+    radii.push_back(hand.fingers()[static_cast<std::size_t>(*hand.FindFinger(f.name))]
+                        .sphere_radius_m);
   }
-  EXPECT_DOUBLE_EQ(p.contact_detection.threshold_N_m, 5 * 0.005);
+  const Eigen::Matrix3d R_HW = p.arm.X_WH_grasp.linear().transpose();
+  const Vector3d up_H = R_HW * Vector3d::UnitZ();
+  const SpringRequest defaults;
+  std::vector<Vector3d> errors =
+      ToleratedErrors(paths, radii, cylinder, R_HW * Vector3d::UnitX(), R_HW * Vector3d::UnitY(),
+                      defaults.max_margin_shift_m, defaults.margin_directions,
+                      defaults.margin_rings);
+  errors.insert(errors.begin(), Vector3d::Zero());
+  // First touch of sphere k on the straight segments of a polyline with the axis shifted by e.
+  auto touch_on = [&](const std::vector<Vector3d>& path, std::size_t k,
+                      const Vector3d& e) -> std::optional<Vector3d> {
+    const double c = R + radii[k];
+    for (std::size_t j = 1; j < path.size(); ++j) {
+      const Vector3d a = X_OH * (path[j - 1] - e), b = X_OH * (path[j] - e);
+      const Eigen::Vector2d a2 = a.head<2>(), d2 = (b - a).head<2>();
+      // |a2 + t d2|² = c², the smallest t in [0, 1].
+      const double A = d2.squaredNorm(), B = 2 * a2.dot(d2), C = a2.squaredNorm() - c * c;
+      if (C <= 0.0) return path[j - 1];
+      const double disc = B * B - 4 * A * C;
+      if (A < 1e-18 || disc < 0.0) continue;
+      const double t = (-B - std::sqrt(disc)) / (2 * A);
+      if (t >= 0.0 && t <= 1.0) return path[j - 1] + t * (path[j] - path[j - 1]);
+    }
+    return std::nullopt;
+  };
+  // The model's touches (springs.h CalcMarginRestLengths): on the path, else on along the
+  // spring's pull from the path's end for up to 0.12 m — the thumb towards the mean of the
+  // fingers' points, a finger towards the thumb's touch.
+  auto along = [&](std::size_t k, const Vector3d& to, const Vector3d& e) {
+    const Vector3d from = paths[k].back();
+    return touch_on({from, from + 0.12 * (to - from).normalized()}, k, e);
+  };
+  int checked = 0, old_rule_fails = 0;
+  for (const Vector3d& e : errors) {
+    std::vector<std::optional<Vector3d>> x(paths.size());
+    for (std::size_t k = 0; k < paths.size(); ++k) x[k] = touch_on(paths[k], k, e);
+    if (!x[0]) {
+      Vector3d mean = Vector3d::Zero();
+      for (std::size_t i = 1; i < paths.size(); ++i) mean += x[i] ? *x[i] : paths[i].back();
+      x[0] = along(0, mean / static_cast<double>(paths.size() - 1), e);
+    }
+    if (!x[0]) continue;
+    for (std::size_t i = 1; i < paths.size(); ++i) {
+      if (!x[i]) x[i] = along(i, *x[0], e);
+    }
+    std::vector<Vector3d> centres, normals_in;
+    for (std::size_t k = 0; k < paths.size() && x[k]; ++k) {
+      const Vector3d q = X_OH * (*x[k] - e);
+      if (std::abs(q.z()) > half) break;  // over the end face: not the wall's analytic case
+      centres.push_back(*x[k]);
+      normals_in.push_back(-(X_OH.linear().transpose() * Vector3d(q.x(), q.y(), 0).normalized()));
+    }
+    if (centres.size() != paths.size()) continue;
+    bool clear = true;  // two overlapping thumb–finger spheres: no grasp (the model's rule too)
+    for (std::size_t i = 1; i < centres.size(); ++i) {
+      clear = clear && (centres[0] - centres[i]).norm() >= radii[0] + radii[i];
+    }
+    if (!clear) continue;
+    const double capacity = CalcHoldCapacity(centres, normals_in, up_H, mu);
+    if (!(capacity > 1e-9)) continue;
+    const double F = std::max(f_min, s * m * model::kStandardGravity_m_per_s2 / capacity);
+    if (F > 10.0) continue;
+    bool apart = true;
+    for (std::size_t i = 1; i < centres.size(); ++i) {
+      apart = apart && (centres[0] - centres[i]).norm() - F / p.thumb_springs[i - 1].stiffness_N_per_m >=
+                           radii[0] + radii[i];
+    }
+    if (!apart) continue;
+    ++checked;
+    bool old_ok = true;
+    for (std::size_t i = 1; i < centres.size(); ++i) {
+      const model::ThumbSpring& spring = p.thumb_springs[i - 1];
+      const double K = spring.stiffness_N_per_m;
+      const double L = (centres[0] - centres[i]).norm();
+      // 0.03 N: the mesh's facets (the planner's chords) against the true cylinder.
+      EXPECT_GE(K * (L - spring.rest_length_m), F - 0.03) << spring.finger << " at " << e.transpose();
+      const double d = (Touch(hand, p.fingers[0]) - Touch(hand, p.fingers[i])).norm();
+      old_ok = old_ok && 220.0 * (L - (d - 2.2 / 220.0)) >= F - 0.03;
+    }
+    if (!old_ok) ++old_rule_fails;
+  }
+  std::printf("margin check: %d of %zu shifts checked, the rest length without margin fails at %d\n",
+              checked, errors.size(), old_rule_fails);
+  EXPECT_GE(checked, 3) << "the check must not be vacuous";
+  EXPECT_GE(old_rule_fails, 1) << "the rest length without margin would hold at every shift";
+  const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * 50.0 * 1e-3);
+  EXPECT_NEAR(p.contact_detection.threshold_N_m, 5 * 0.005 * std::sqrt(alpha / 2), 1e-12);
+  EXPECT_NEAR(p.contact_detection.filter_cutoff_Hz, 50.0, 0.0);
+}
+
+// A heavy object (the glue stick at 0.4 kg instead of 40 g): the planner chooses a stiffness
+// above the paper's 220 N/m so that the squeeze F / K stays within half of each chord
+// (SpringRequest::max_squeeze_fraction), the rest lengths above the two fingertip radii, and the
+// damping follows K (D = 5 √(K / 220) N·s/m, the default ratio kept) within the sampled-loop
+// bound K Δt ≤ D. Before (main fa7830b) K was 220 N/m for every object.
+TEST(PlanTest, HeavyObjectGetsAStifferSpringWithinTheSqueezeBound) {
+  const Fixture fx;
+  datasets::ObjectOptions heavy;
+  heavy.mass_kg = 0.4;
+  PlanRequest req;
+  req.timeout_s = kTestTimeout_s;
+  req.fingers = FingerForm::kThree;
+  req.approach = ApproachSide::kTop;
+  const PlanResult r =
+      PlanGrasp(fx.hand.hand, datasets::LoadObject("glue-stick", heavy).object, req);
+  ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+  const model::GraspPlan& p = *r.plan;
+  const model::Hand& hand = fx.hand.hand;
+  // The hold rule's force is at least CalcGripForce's count: s m g / (2 μ (n − 1)) = 3.92 N.
+  EXPECT_GE(r.grip_force_N, 2.0 * 0.4 * model::kStandardGravity_m_per_s2 / (2 * 0.5 * 2) - 1e-9);
+  const Vector3d thumb = Touch(hand, p.fingers[0]);
+  for (std::size_t i = 0; i < p.thumb_springs.size(); ++i) {
+    const model::ThumbSpring& s = p.thumb_springs[i];
+    const double d = (thumb - Touch(hand, p.fingers[i + 1])).norm();
+    EXPECT_GT(s.stiffness_N_per_m, 220.0) << s.finger;
+    EXPECT_LE(r.grip_force_N / s.stiffness_N_per_m, 0.5 * d + 1e-9) << s.finger;
+    // The smallest K on the 5 % grid: one step softer would break the squeeze bound.
+    EXPECT_GT(r.grip_force_N / (s.stiffness_N_per_m / 1.05), 0.5 * d - 1e-9) << s.finger;
+    EXPECT_GE(s.rest_length_m, 2 * 0.0093 - 1e-9) << s.finger;
+    // 1 mN: d from the contact points, the planner's from the IK touch (µm apart).
+    EXPECT_GE(s.stiffness_N_per_m * (d - s.rest_length_m), r.grip_force_N - 1e-3) << s.finger;
+    EXPECT_NEAR(s.damping_N_s_per_m, 5.0 * std::sqrt(s.stiffness_N_per_m / 220.0), 1e-9);
+    EXPECT_LE(s.stiffness_N_per_m * 1e-3, s.damping_N_s_per_m);
+  }
+  EXPECT_NE(p.rationale.find("Stiffness: K "), std::string::npos) << p.rationale;
+}
+
+// A grip force per spring above a finger's fingertip force limit (the joint effort limits along
+// the spring at the contact configuration; DLR/HIT II about 10 N) is refused by its named rule,
+// before the squeeze (main fa7830b said only that the squeeze was longer than the chord).
+TEST(PlanTest, GripForceAboveTheFingertipLimitIsRefusedByName) {
+  const Fixture fx;
+  datasets::ObjectOptions heavy;
+  // 1 kg passes the finger-form count (μ 2 (n − 1) f_tip = 22 N ≥ 2 m g = 19.6 N) but the hold
+  // rule at the planned contacts needs about 13 N per spring, above the index's ≈ 11.6 N.
+  heavy.mass_kg = 1.0;
+  PlanRequest req;
+  req.timeout_s = kTestTimeout_s;
+  req.fingers = FingerForm::kThree;
+  req.approach = ApproachSide::kTop;
+  const PlanResult r =
+      PlanGrasp(fx.hand.hand, datasets::LoadObject("glue-stick", heavy).object, req);
+  ASSERT_EQ(r.status, PlanStatus::kObjectTooHeavy) << r.message;
+  EXPECT_NE(r.message.find("exceeds the fingertip force limit"), std::string::npos) << r.message;
 }
 
 TEST(PlanTest, DampingRatioSetsDampingFromEffectiveMass) {

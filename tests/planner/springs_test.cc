@@ -270,3 +270,106 @@ TEST(MarginRestLengthsTest, ToleratedErrorsAreTheShiftsThatKeepThePreshapeClear)
 
 }  // namespace
 }  // namespace vsg::planner
+
+namespace vsg::planner {
+namespace {
+
+// ChooseThumbStiffness on hand-made chords, against the closed forms of its rules. One spring,
+// planned chord 50 mm, fingertip radii 9.3 mm, links-only masses 16 g, fingertip limits 10 N.
+MarginChords OneChord(double force_N) {
+  MarginChords c;
+  c.planned_chord_m = {0.05};
+  c.planned_force_N = force_N;
+  c.contact_radius_sum_m = {2 * 0.0093};
+  return c;
+}
+
+SpringBodies OneSpring(double limit_N) {
+  SpringBodies b;
+  b.thumb_mass_kg = {0.016};
+  b.finger_mass_kg = {0.016};
+  b.reduced_mass_kg = {0.008};
+  b.finger_force_limit_N = {limit_N};
+  b.thumb_force_limit_N = limit_N;
+  b.spring_unit_H = {Eigen::Vector3d::UnitX()};
+  return b;
+}
+
+// 6 N at a 50 mm chord: 220 N/m would squeeze 27.3 mm, more than half the chord; the smallest K
+// on the 5 % grid with 6 / K ≤ 25 mm (K ≥ 240 N/m) is 220 × 1.05² = 242.55 N/m. The damping
+// follows K, 5 √(K / 220) N·s/m, below its cap min(m_1 / ((n − 1) Δt), m_i / Δt) = 16 N·s/m;
+// the stiffness bound is where K Δt = D(K): D reaches the cap at 220 (16 / 5)² = 2253 N/m, so
+// K_max is the last grid point ≤ 16 / 1e-3 = 16000 N/m.
+TEST(ChooseThumbStiffnessTest, SmallestGridStiffnessWithinTheSqueezeBoundAndTheDampingFollows) {
+  const SpringRequest request;
+  const StiffnessChoice c = ChooseThumbStiffness(request, OneChord(6.0), OneSpring(10.0));
+  ASSERT_TRUE(c.ok) << c.why;
+  EXPECT_NEAR(c.stiffness_N_per_m, 220.0 * 1.05 * 1.05, 1e-9);
+  EXPECT_LE(6.0 / c.stiffness_N_per_m, 0.025);
+  EXPECT_GT(6.0 / (c.stiffness_N_per_m / 1.05), 0.025);
+  ASSERT_EQ(c.damping_N_s_per_m.size(), 1u);
+  EXPECT_NEAR(c.damping_N_s_per_m[0], 5.0 * 1.05, 1e-12);
+  EXPECT_LE(c.max_stiffness_N_per_m, 16000.0);
+  EXPECT_GT(c.max_stiffness_N_per_m * 1.05, 16000.0);
+  ASSERT_EQ(c.rest.rest_length_m.size(), 1u);
+  EXPECT_NEAR(c.rest.rest_length_m[0], 0.05 - 6.0 / c.stiffness_N_per_m, 1e-12);
+  EXPECT_NEAR(c.thumb_push_N, 6.0, 1e-9);
+  // A light object keeps the paper's 220 N/m and the fixed 5 N·s/m; the force floor is 2.2 N.
+  const StiffnessChoice light = ChooseThumbStiffness(request, OneChord(0.5), OneSpring(10.0));
+  ASSERT_TRUE(light.ok) << light.why;
+  EXPECT_EQ(light.stiffness_N_per_m, 220.0);
+  EXPECT_EQ(light.damping_N_s_per_m[0], 5.0);
+  EXPECT_NEAR(light.rest.rest_length_m[0], 0.05 - 2.2 / 220.0, 1e-12);
+}
+
+// A counted error with a 44 mm chord and 3 N: the margin rest length is
+// min(50 mm − F0/K, 44 mm − 3/K); the spring then pulls ≥ 3 N there and ≥ F0 at the plan.
+TEST(ChooseThumbStiffnessTest, MarginRestLengthsGiveTheForceAtEveryCountedChord) {
+  MarginChords c = OneChord(2.5);
+  c.chord_m = {{0.044}, {0.048}};
+  c.force_N = {3.0, 2.0};
+  const MarginRestLengths m = MarginRestLengthsAt(c, 220.0, 2.2);
+  ASSERT_EQ(m.rest_length_m.size(), 1u);
+  EXPECT_EQ(m.errors_counted, 2);
+  EXPECT_NEAR(m.rest_length_m[0], std::min(0.05 - 2.5 / 220.0, 0.044 - 3.0 / 220.0), 1e-12);
+  EXPECT_GE(220.0 * (0.044 - m.rest_length_m[0]), 3.0 - 1e-12);
+  EXPECT_GE(220.0 * (0.048 - m.rest_length_m[0]), 2.2 - 1e-12);
+  EXPECT_NEAR(m.min_chord_m[0], 0.044, 1e-12);
+  // A planned-force limit of 4 N cuts the 44 mm chord (it would need 220 (50 − 30.4) mm =
+  // 4.3 N at the plan) and keeps the 48 mm one.
+  const MarginRestLengths cut = MarginRestLengthsAt(c, 220.0, 2.2, {4.0});
+  EXPECT_EQ(cut.errors_counted, 1);
+  EXPECT_NEAR(cut.rest_length_m[0], std::min(0.05 - 2.5 / 220.0, 0.048 - 2.2 / 220.0), 1e-12);
+  EXPECT_LE(cut.planned_force_N[0], 4.0 + 1e-12);
+}
+
+// The named rules: a grip force above a finger's fingertip force limit is refused before any
+// squeeze is computed; a thumb that pushes with the sum of two spring pulls above its limit is
+// reported (saturation), not refused.
+TEST(ChooseThumbStiffnessTest, FingertipForceLimitIsARuleAndTheThumbSumIsReported) {
+  const SpringRequest request;
+  const StiffnessChoice over = ChooseThumbStiffness(request, OneChord(12.0), OneSpring(10.0));
+  EXPECT_FALSE(over.ok);
+  EXPECT_NE(over.why.find("exceeds the fingertip force limit 10 N"), std::string::npos)
+      << over.why;
+  MarginChords two;
+  two.planned_chord_m = {0.05, 0.05};
+  two.planned_force_N = 6.0;
+  two.contact_radius_sum_m = {0.0186, 0.0186};
+  SpringBodies b;
+  b.thumb_mass_kg = b.finger_mass_kg = {0.016, 0.016};
+  b.reduced_mass_kg = {0.008, 0.008};
+  b.finger_force_limit_N = {10.0, 10.0};
+  b.thumb_force_limit_N = 10.0;
+  const double c30 = std::cos(std::numbers::pi / 6), s30 = std::sin(std::numbers::pi / 6);
+  b.spring_unit_H = {{c30, s30, 0.0}, {c30, -s30, 0.0}};
+  const StiffnessChoice sum = ChooseThumbStiffness(request, two, b);
+  ASSERT_TRUE(sum.ok) << sum.why;
+  EXPECT_NEAR(sum.thumb_push_N, 2 * c30 * 6.0, 1e-9);  // 10.4 N > 10 N: saturates
+  EXPECT_GT(sum.thumb_push_N, sum.thumb_force_limit_N);
+  // The thumb carries both springs' damping: cap m_1 / (2 Δt) = 8 N·s/m.
+  EXPECT_LE(sum.damping_N_s_per_m[0], 8.0);
+}
+
+}  // namespace
+}  // namespace vsg::planner
