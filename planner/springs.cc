@@ -451,7 +451,9 @@ MarginChords CalcMarginChords(const SpringRequest& request,
 
 MarginRestLengths MarginRestLengthsAt(const MarginChords& chords, double stiffness_N_per_m,
                                       double min_force_N,
-                                      const std::vector<double>& max_planned_force_N) {
+                                      const std::vector<double>& max_planned_force_N,
+                                      const std::vector<Eigen::Vector3d>& spring_unit_H,
+                                      double max_thumb_push_N) {
   const double K = stiffness_N_per_m;
   const std::size_t m = chords.planned_chord_m.size();
   MarginRestLengths out;
@@ -461,12 +463,23 @@ MarginRestLengths MarginRestLengthsAt(const MarginChords& chords, double stiffne
   for (std::size_t i = 0; i < m; ++i) {
     out.rest_length_m.push_back(chords.planned_chord_m[i] - out.planned_grip_force_N / K);
   }
+  auto push = [&](const std::vector<double>& rest) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < m && i < spring_unit_H.size(); ++i) {
+      sum += K * (chords.planned_chord_m[i] - rest[i]) * spring_unit_H[i];
+    }
+    return sum.norm();
+  };
+  // The thumb's push may not grow past its limit, nor past what the plan itself needs when
+  // that is already more (the errors then add none).
+  const double thumb_cap = spring_unit_H.size() == m
+                               ? std::max(max_thumb_push_N, push(out.rest_length_m))
+                               : std::numeric_limits<double>::infinity();
   auto within = [&](const std::vector<double>& rest) {
-    if (max_planned_force_N.empty()) return true;
-    for (std::size_t i = 0; i < m; ++i) {
+    for (std::size_t i = 0; i < m && i < max_planned_force_N.size(); ++i) {
       if (K * (chords.planned_chord_m[i] - rest[i]) > max_planned_force_N[i]) return false;
     }
-    return true;
+    return !(push(rest) > thumb_cap * (1 + 1e-12));
   };
   for (std::size_t j = 0; j < chords.chord_m.size(); ++j) {
     const std::vector<double>& L = chords.chord_m[j];
@@ -598,7 +611,9 @@ StiffnessChoice ChooseThumbStiffness(const SpringRequest& request, const MarginC
   const std::vector<double>& limit = bodies.finger_force_limit_N;
   std::string last;
   for (double K = K_req; K <= K_max * (1 + 1e-12); K *= 1.05) {
-    MarginRestLengths rest = MarginRestLengthsAt(chords, K, request.min_grip_force_N, limit);
+    MarginRestLengths rest = MarginRestLengthsAt(chords, K, request.min_grip_force_N, limit,
+                                                 bodies.spring_unit_H,
+                                                 bodies.thumb_force_limit_N);
     if (rest.rest_length_m.empty()) {
       last = "a rest length <= 0 at K " + num(K) + " N/m";
       continue;

@@ -280,9 +280,17 @@ MarginChords CalcMarginChords(const SpringRequest& request,
 /// the planned force K (d_i − l₀,ᵢ) it implies stays within it: the errors are taken in their
 /// order (ToleratedErrors lists the inner rings first per direction), so the force limit cuts
 /// the outer ones. l₀,ᵢ ≤ 0 leaves an empty rest_length_m.
+/// With spring_unit_H (u_i per spring) the thumb's push ‖Σ_i K (d_i − l₀,ᵢ) u_i‖ at the planned
+/// chords is held within max_thumb_push_N the same way (or within the push at e = 0 when that
+/// is already more): a thumb past its limit saturates while the fingers keep pulling, and the
+/// grip shoves the object towards the thumb (measured on the Allegro potted-meat can: 22 N
+/// against 8.2 N, pushed away).
 MarginRestLengths MarginRestLengthsAt(const MarginChords& chords, double stiffness_N_per_m,
                                       double min_force_N,
-                                      const std::vector<double>& max_planned_force_N = {});
+                                      const std::vector<double>& max_planned_force_N = {},
+                                      const std::vector<Eigen::Vector3d>& spring_unit_H = {},
+                                      double max_thumb_push_N =
+                                          std::numeric_limits<double>::infinity());
 
 /// The thumb-spring stiffness and damping the planner chooses (ChooseThumbStiffness).
 struct StiffnessChoice {

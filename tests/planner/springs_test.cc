@@ -343,6 +343,29 @@ TEST(ChooseThumbStiffnessTest, MarginRestLengthsGiveTheForceAtEveryCountedChord)
   EXPECT_LE(cut.planned_force_N[0], 4.0 + 1e-12);
 }
 
+// The thumb's push bounds the margin: two springs 30 deg either side of x (the thumb pushes with
+// 2 cos 30° = 1.732 × the mean pull). Planned chords 50 mm, F0 2.2 N (push 3.81 N); an error with
+// 40 mm chords would set the rest lengths to 30 mm (4.4 N each, push 7.62 N). A thumb limit of
+// 6 N cuts it (the Allegro potted-meat can: a margin push of 22 N against 8.2 N shoved the
+// object away); 8 N keeps it.
+TEST(ChooseThumbStiffnessTest, ThumbPushLimitCutsTheMarginErrors) {
+  MarginChords c;
+  c.planned_chord_m = {0.05, 0.05};
+  c.planned_force_N = 2.2;
+  c.contact_radius_sum_m = {0.0186, 0.0186};
+  c.chord_m = {{0.04, 0.04}};
+  c.force_N = {2.2};
+  const double c30 = std::cos(std::numbers::pi / 6), s30 = std::sin(std::numbers::pi / 6);
+  const std::vector<Eigen::Vector3d> u = {{c30, s30, 0.0}, {c30, -s30, 0.0}};
+  const MarginRestLengths cut = MarginRestLengthsAt(c, 220.0, 2.2, {10.0, 10.0}, u, 6.0);
+  EXPECT_EQ(cut.errors_counted, 0);
+  EXPECT_NEAR(cut.rest_length_m[0], 0.05 - 0.01, 1e-12);
+  const MarginRestLengths kept = MarginRestLengthsAt(c, 220.0, 2.2, {10.0, 10.0}, u, 8.0);
+  EXPECT_EQ(kept.errors_counted, 1);
+  EXPECT_NEAR(kept.rest_length_m[0], 0.04 - 0.01, 1e-12);
+  EXPECT_NEAR(kept.planned_force_N[0], 4.4, 1e-9);
+}
+
 // The named rules: a grip force above a finger's fingertip force limit is refused before any
 // squeeze is computed; a thumb that pushes with the sum of two spring pulls above its limit is
 // reported (saturation), not refused.
