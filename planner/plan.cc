@@ -2349,6 +2349,7 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
     bodies.reduced_mass_kg.push_back(1.0 / (1.0 / m1 + 1.0 / mi));
     bodies.finger_force_limit_N.push_back(CalcFingertipForceLimit(kin, fi, u));
     bodies.spring_unit_H.push_back(u);
+    bodies.finger_names.push_back(hand.fingers()[static_cast<std::size_t>(fi)].name);
   }
   {
     Vector3d pull = Vector3d::Zero();
@@ -2372,6 +2373,7 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
   double force_cap = std::numeric_limits<double>::infinity();
   for (double lim : bodies.finger_force_limit_N) force_cap = std::min(force_cap, lim);
   try {
+    if (!sr.margin_rest_lengths) throw std::invalid_argument("not requested");
     const std::vector<Vector3d> errors =
         ToleratedErrors(sphere_paths, radii, distance, R_HW * Vector3d::UnitX(),
                         R_HW * Vector3d::UnitY(), max_shift_m, margin_directions, margin_rings);
@@ -2388,7 +2390,9 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
     chords.planned_chord_m = dists;
     chords.planned_force_N = result.grip_force_N;
     for (int i = 1; i < n; ++i) chords.contact_radius_sum_m.push_back(radii[0] + radii[i]);
-    margin_note = std::string(" (no rest-length margin: ") + e.what() + ")";
+    margin_note = sr.margin_rest_lengths
+                      ? std::string(" (no rest-length margin: ") + e.what() + ")"
+                      : std::string(" (margin not requested: the planned chords alone)");
   }
   const StiffnessChoice stiffness = ChooseThumbStiffness(sr, chords, bodies);
   if (!stiffness.ok) {

@@ -51,11 +51,16 @@
 ///     smallest fingertip back-off (the travel along the paths that accommodates a position
 ///     error) and the smallest cage shift; the best of the first feasible candidates by
 ///     ε (normalised to the best) + predicted tolerance / 10 mm is chosen.
-///  8. Springs (planner/springs.h): rest lengths from the grip force, damping from the paper's
-///     values or a damping ratio and the fingertip effective masses, safe distances, contact
-///     threshold from the noise of the hand's torque sensing (joint torque sensors or an
-///     external-torque estimate, SpringRequest::torque_sensing) and torque feedback k_τ 1.5
-///     with sensors, 1 without.
+///  8. Springs (planner/springs.h): the grip force (the larger of CalcGripForce's count and the
+///     friction-cone hold rule at the contacts), refused by name above a finger's fingertip
+///     force limit along its spring (joint efforts at the contact configuration); the
+///     stiffness from it (ChooseThumbStiffness: ≥ the paper's 220 N/m, squeeze F/K ≤ half the
+///     chord, within the sampled 1 kHz loop's bound, the damping following K); rest lengths
+///     with margin for the tolerated shifts (CalcMarginChords on the mesh's signed distance,
+///     the thumb's push kept within its limit); safe distances; contact threshold 5 σ of the
+///     filtered noise of the hand's torque sensing (CalcFilteredNoise for joint torque sensors,
+///     the estimate's own noise for an external-torque estimate,
+///     SpringRequest::torque_sensing) and torque feedback k_τ 1.5 with sensors, 1 without.
 /// With `auto`, finger forms are tried in FingerFormChoice::order; a form that gives no plan is
 /// named in PlanResult::fallbacks and in the rationale ("5-finger form: no reachable grasp
 /// (…); fell back to 3 fingers"). A requested form is planned with exactly its fingers or
@@ -277,7 +282,7 @@ struct PlanResult {
   std::string arm_transit_message;          ///< how the transit was found, or why not
   std::vector<double> effective_mass_kg;    ///< per thumb spring, along it
   std::vector<double> thumb_damping_ratio;  ///< the ratio the chosen damping amounts to
-  double grip_force_N{0.0};
+  double grip_force_N{0.0};  ///< per thumb spring at e = 0, at least min_grip_force_N [N]
   model::HandVector q_contact;  ///< configuration at the contacts
   /// The joint path of the fingertip approach (all coordinates), preshape (as written, within
   /// the joint limits) → q_contact: one continuous motion, no coordinate of two consecutive

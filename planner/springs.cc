@@ -594,7 +594,9 @@ StiffnessChoice ChooseThumbStiffness(const SpringRequest& request, const MarginC
   for (std::size_t i = 0; i < m; ++i) {
     if (F0 > bodies.finger_force_limit_N[i]) {
       out.why = "grip force " + num(F0) + " N per spring exceeds the fingertip force limit " +
-                num(bodies.finger_force_limit_N[i]) + " N of finger " + std::to_string(i + 1) +
+                num(bodies.finger_force_limit_N[i]) + " N of " +
+                (i < bodies.finger_names.size() ? "the " + bodies.finger_names[i]
+                                                : "finger " + std::to_string(i + 1)) +
                 " along its spring at the contact configuration (joint effort limits)";
       return out;
     }

@@ -53,9 +53,12 @@ TorqueSensing ResolveTorqueSensing(TorqueSensing sensing, const model::Hand& han
 /// the dampings and the detection threshold are the values the simulated 1 kHz loop is stable
 /// and timely with (the built-in plans use the same, tools/make_example_plans.cc says why).
 struct SpringRequest {
-  /// Thumb-spring stiffness K₁ᵢ [N/m] (> 0); the paper: 220.
+  /// Thumb-spring stiffness K₁ᵢ [N/m] (> 0); the paper: 220, chosen there for a 40 g glue stick.
+  /// The planner takes it as the smallest it uses and stiffens the springs for a heavy object
+  /// (ChooseThumbStiffness); CalcMarginRestLengths uses it as given.
   double thumb_stiffness_N_per_m{220.0};
-  /// Fixed thumb-spring damping [N·s/m] (≥ 0), used when thumb_damping_ratio is unset. The
+  /// Fixed thumb-spring damping [N·s/m] (≥ 0) at thumb_stiffness_N_per_m, used when
+  /// thumb_damping_ratio is unset (the planner scales it with √K for a stiffer spring). The
   /// paper's 100 is 10–20 × critical for a DLR/HIT II fingertip (effective mass 10–40 g along
   /// a spring) and makes the sampled 1 kHz loop unstable in simulation (measured: 10 stable,
   /// 20 not); 5 is a damping ratio of about 0.85 with the rotor inertia included.
@@ -93,6 +96,16 @@ struct SpringRequest {
   /// rings of the cage, at most max_margin_shift_m (the paper's ±60 mm grid). 8 × 2 keeps the
   /// mesh distance queries of a YCB scan within the planning budget (tools/make_example_plans.cc
   /// uses 16 × 4 on its analytic cylinders).
+  /// Whether the planner designs the rest lengths with margin for the tolerated errors
+  /// (CalcMarginChords, MarginRestLengthsAt) or at the planned chord alone (l₀ = d − F/K).
+  /// Off by default: measured at zero error (pipeline-smoke, adaptive controller), the margin
+  /// turned three lifts into drops — the Allegro banana (index 4.7 N at the plan instead of
+  /// 2.2 N), the DLR/HIT II 50 mm box (8.4 N on the middle against 2.3 N on the index; with
+  /// both raised to one 4.0 N, tried, dropped too) — each lifted with the same plan's rest
+  /// lengths without margin. The margin's
+  /// gain off the plan (issue 16: +67 % area with a 20 mm squeeze on the built-in glue stick)
+  /// is not measured for planner plans yet.
+  bool margin_rest_lengths{false};
   int margin_directions{8};
   int margin_rings{2};
   double max_margin_shift_m{0.06};
@@ -317,6 +330,7 @@ struct SpringBodies {
   std::vector<double> finger_force_limit_N;
   double thumb_force_limit_N{std::numeric_limits<double>::infinity()};
   std::vector<Eigen::Vector3d> spring_unit_H;  ///< u_i = (x_1 − x_i)/‖x_1 − x_i‖
+  std::vector<std::string> finger_names;       ///< for the messages (else "finger i")
 };
 
 /// The thumb-spring design: K the smallest stiffness on a 5 % geometric grid from the request's

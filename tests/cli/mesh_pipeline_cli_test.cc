@@ -105,8 +105,8 @@ TEST(MeshPipelineCliTest, CansAndBoxesThePlannerHasNotSeenArePlannedAndLifted) {
     // Measured, not reached: the Allegro plans the 70 mm box (3 fingers pitched -55 deg, the
     // placement chosen for fingertip travel) but both controllers drop it in the lift (tilted
     // 0.41 rad): the planner's thumb springs give 2.3 N at the planned 100 mm chords (grip force
-    // = the hold rule at e = 0; the margin rest lengths of planner::CalcMarginRestLengths are
-    // used by the built-in plans, not yet by the planner). A physical outcome, planned.
+    // = the hold rule at e = 0; the planner's rest lengths with margin,
+    // SpringRequest::margin_rest_lengths, are off by default). A physical outcome, planned.
     bool planned = false;
     const std::string why = PlanAndLift("allegro-v4", meshes / "box70.off", work, &planned);
     EXPECT_TRUE(planned) << why;

@@ -335,7 +335,12 @@ TEST(PlanTest, PreshapeOpensWideAlongTheClosingDirection) {
 TEST(PlanTest, MarginRestLengthsHoldAtEveryToleratedShiftOfTheCylinder) {
   const Fixture fx;
   const model::Hand& hand = fx.hand.hand;
-  const PlanResult& r = Cached(FingerForm::kThree);
+  PlanRequest req;
+  req.timeout_s = kTestTimeout_s;
+  req.fingers = FingerForm::kThree;
+  req.approach = ApproachSide::kTop;
+  req.springs.margin_rest_lengths = true;
+  const PlanResult r = PlanGrasp(hand, fx.object.object, req);
   ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
   const model::GraspPlan& p = *r.plan;
   constexpr double R = 0.015, half = 0.05, mu = 0.5, m = 0.04, s = 2.0, f_min = 2.2;
