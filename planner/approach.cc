@@ -376,11 +376,20 @@ FingertipApproach PlanFingertipApproach(
   }
   result.duration_s = std::max(config.min_duration_s, longest / config.max_speed_m_per_s);
   result.paths.assign(fingers.size(), {});
-  for (int p = 0; p < config.num_points; ++p) {
-    const double u = static_cast<double>(p) / (config.num_points - 1);
+  // A joint-space path moves the fingertips on arcs, and the executor follows the written
+  // points by straight segments: write one point per 2 mm of the longest fingertip path (at
+  // least num_points), so a segment's chord stays within ~0.05 mm of the arc for the fingers'
+  // ≥ 10 mm radii of curvature (sagitta = c²/8R) and the segments stay in the workspace.
+  constexpr double kJointPathSpacing_m = 0.002;
+  const int num_points =
+      result.straight ? config.num_points
+                      : std::max(config.num_points,
+                                 1 + static_cast<int>(std::ceil(longest / kJointPathSpacing_m)));
+  for (int p = 0; p < num_points; ++p) {
+    const double u = static_cast<double>(p) / (num_points - 1);
     const double s = u * u * (3.0 - 2.0 * u);
     const model::HandVector q =
-        p == config.num_points - 1 ? path.back() : Interpolate(path, fractions, s);
+        p == num_points - 1 ? path.back() : Interpolate(path, fractions, s);
     for (std::size_t i = 0; i < fingers.size(); ++i) {
       result.paths[i].push_back({u * result.duration_s, ik.CalcSphereCentre(fingers[i], q)});
     }

@@ -20,7 +20,8 @@
 /// joint-space segments subdivided to `max_joint_jump_rad`. Either path is checked again at
 /// PathResolution samples before it is returned.
 ///
-/// Timing: the path is sampled at `num_points` instants over its duration with the smooth
+/// Timing: the path is sampled at `num_points` instants (a joint-space path at one instant per
+/// 2 mm of the longest fingertip path, if that is more) over its duration with the smooth
 /// profile s(u) = 3u² − 2u³ (zero speed at both ends); the duration is the longest fingertip
 /// path length divided by max_speed_m_per_s, at least min_duration_s.
 
@@ -47,7 +48,7 @@ struct ApproachConfig {
   PathResolution resolution;           ///< collision samples along the result
   double max_speed_m_per_s{0.05};      ///< > 0: fingertip speed that sets the duration
   double min_duration_s{0.5};          ///< > 0
-  int num_points{9};                   ///< ≥ 2 timed points per finger
+  int num_points{9};                   ///< ≥ 2 timed points per finger (straight paths)
   /// @throws std::invalid_argument "ApproachConfig: FIELD = VALUE must be …".
   void Validate() const;
 };

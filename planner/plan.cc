@@ -300,6 +300,13 @@ struct Feasible {
   double score{0.0};
 };
 
+// A finger opened in joint space from its contact (Planner::OpenFingerInJointSpace).
+struct JointOpening {
+  HandVector q;             // the hand with the finger opened
+  double back_off_m{0.0};   // fingertip sphere centre to its touch point [m]
+  std::string stop;         // what stopped it short of the target, "" if it reached it
+};
+
 // min(smallest fingertip back-off, smallest cage tolerance) [m].
 double PredictedTolerance(const Feasible& f) {
   double t = f.cage_min_m;
@@ -413,6 +420,12 @@ class Planner {
   // y_G (in H at the mid configuration), slot 1 the largest.
   std::vector<int> FingerSlots(const std::vector<int>& fingers, const Matrix3d& R_HG);
   bool Ray(const Vector3d& origin_W, const Vector3d& dir_W, Vector3d* p_W, Vector3d* n_W) const;
+  // Opens finger fi from q (its fingertip at touch_H) in joint space until its fingertip is
+  // target_m from touch_H, see Check.
+  // up_H: the world's up direction in H.
+  JointOpening OpenFingerInJointSpace(int fi, const HandVector& q, const Vector3d& touch_H,
+                                      const Vector3d& out_H, const Vector3d& up_H,
+                                      double target_m);
   void CageTolerance(Feasible* f, const std::vector<int>& fingers) const;
 
   double width_m_;
@@ -1637,6 +1650,25 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
         }
         if (best_b >= target - 1e-9) break;
       }
+      if (best_b < target - 1e-9) {
+        // The straight normal line leaves the finger's workspace within a few millimetres
+        // when the finger works near the edge of its abduction range: the fingertip can only
+        // move along its flexion arcs there. Open the finger in joint space instead: steps
+        // along J_Sᵀ u (u the outward direction from the contact, blended with the direction
+        // the fingertip has already moved), joints at a limit held, as a hand opens before a
+        // grasp. The back-off is the fingertip's distance from its touch point; the opening
+        // stops when the fingertip no longer moves mostly outwards (its displacement more than
+        // 60 deg from the contact normal), so the object still lies ahead of the fingertip.
+        const JointOpening open = OpenFingerInJointSpace(
+            fi, f.q_pre, touch_H, out_H, f.X_WH.linear().transpose() * Vector3d::UnitZ(), target);
+        if (open.back_off_m > best_b + 1e-9 &&
+            !checker_.CheckCollision(open.q, f.X_WH, X_WO_, touching).in_collision()) {
+          best_b = open.back_off_m;
+          best_t = -1.0;  // joint-space opening, no straight line
+          best_q = open.q;
+          best_stop = open.stop;
+        }
+      }
       if (best_b < request_.min_back_off_m) {
         *why = "finger '" + fg.name + "' cannot back off " + Mm(request_.min_back_off_m) +
                " mm from its contact";
@@ -1763,6 +1795,84 @@ std::string HashMesh(const model::TriangleMesh& mesh) {
     h.Update(std::string_view(reinterpret_cast<const char*>(t.data()), sizeof(t)));
   }
   return h.FinishHex();
+}
+
+JointOpening Planner::OpenFingerInJointSpace(int fi, const HandVector& q0,
+                                             const Vector3d& touch_H, const Vector3d& out_H,
+                                             const Vector3d& up_H, double target_m) {
+  // 0.01 rad: the largest coordinate change per step, well inside the paths' 0.15 rad
+  // max_joint_jump_rad, so the opening is one continuous joint motion; 400 steps span 4 rad.
+  constexpr double kStep_rad = 0.01;
+  constexpr int kMaxSteps = 400;
+  // cos 60 deg: the fingertip's displacement must stay within 60 deg of the outward normal.
+  constexpr double kMinOutward = 0.5;
+  // How far below its contact height a fingertip may start: half its sphere radius, so the
+  // closing path sweeps at about the contact height, rising less than r/2 over the back-off
+  // (4.7 mm over 35 mm, 8 deg, on the DLR/HIT II) instead of touching low and lifting the
+  // object's edge (PlanTest.PreshapeOpensWideAlongTheClosingDirection).
+  const double kMaxBelow_m = 0.5 * hand_.fingers()[static_cast<std::size_t>(fi)].sphere_radius_m;
+  const model::Finger& fg = hand_.fingers()[static_cast<std::size_t>(fi)];
+  const int c0 = fg.first_coordinate, nc = fg.num_coordinates;
+  const HandVector& lo = ik_.lower_limits();
+  const HandVector& hi = ik_.upper_limits();
+  JointOpening r{q0, 0.0, "joint limits"};
+  HandVector q = q0;
+  for (int k = 0; k < kMaxSteps; ++k) {
+    kin_.Update(q);
+    const Vector3d d = kin_.p_HS(fi) - touch_H;
+    const double b = d.norm();
+    Vector3d u = b > 1e-6 ? (out_H + d / b).normalized() : out_H;
+    // Never from below the contact: the closing path is to sweep at the contact height (a
+    // fingertip rising to its contact touches low and lifts the object's edge). Below it,
+    // the downward part of u is dropped and an upward one added.
+    if (d.dot(up_H) < 0.0) u = (u - std::min(0.0, u.dot(up_H)) * up_H + 0.5 * up_H).normalized();
+    Eigen::VectorXd g = kin_.J_S(fi).transpose() * u;
+    for (int j = 0; j < nc; ++j) {
+      const int cj = c0 + j;
+      if ((q[cj] <= lo[cj] + 1e-9 && g[j] < 0.0) || (q[cj] >= hi[cj] - 1e-9 && g[j] > 0.0))
+        g[j] = 0.0;
+    }
+    const double g_max = g.cwiseAbs().maxCoeff();
+    if (g_max < 1e-9) break;  // every useful joint at a limit
+    HandVector qn = q;
+    for (int j = 0; j < nc; ++j) {
+      const int cj = c0 + j;
+      qn[cj] = std::clamp(q[cj] + kStep_rad * g[j] / g_max, lo[cj], hi[cj]);
+    }
+    kin_.Update(qn);
+    const Vector3d dn = kin_.p_HS(fi) - touch_H;
+    const double bn = dn.norm();
+    if (bn <= b + 1e-7) break;  // no further outwards within the limits
+    if (dn.dot(up_H) < -kMaxBelow_m) {
+      r.stop = "the fingertip going below the contact height";
+      break;
+    }
+    if (out_H.dot(dn) < kMinOutward * bn) {
+      r.stop = "the fingertip turning more than 60 deg from the contact normal";
+      break;
+    }
+    if (bn >= target_m) {
+      // Land on the target: bisect the step (the distance grows along it) and keep the end
+      // at or just beyond target_m (40 halvings of a ~1 mm fingertip step: < 1e-12 m).
+      double lo_s = 0.0, hi_s = 1.0;
+      for (int it = 0; it < 40; ++it) {
+        const double mid = 0.5 * (lo_s + hi_s);
+        HandVector qm = q;
+        qm.segment(c0, nc) += mid * (qn - q).segment(c0, nc);
+        kin_.Update(qm);
+        ((kin_.p_HS(fi) - touch_H).norm() >= target_m ? hi_s : lo_s) = mid;
+      }
+      r.q = q;
+      r.q.segment(c0, nc) += hi_s * (qn - q).segment(c0, nc);
+      r.back_off_m = target_m;
+      r.stop.clear();
+      break;
+    }
+    q = qn;
+    r.q = q;
+    r.back_off_m = bn;
+  }
+  return r;
 }
 
 double FingertipForceLimit(const model::Hand& hand, model::HandKinematics& kin,
@@ -2448,10 +2558,14 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
     const auto ii = static_cast<std::size_t>(i);
     why << (i > 0 ? "," : "") << " " << plan.fingers[ii].name << " " << Mm(f.back_off_m[ii])
         << " mm";
-    if (f.tilt_deg[ii] != 0.0) why << " at " << Num(f.tilt_deg[ii], "%.0f") << " deg to the palm";
+    if (f.tilt_deg[ii] < 0.0)
+      why << " opened in joint space";
+    else if (f.tilt_deg[ii] != 0.0)
+      why << " at " << Num(f.tilt_deg[ii], "%.0f") << " deg to the palm";
     if (!f.back_off_limit[ii].empty()) why << " (limited by " << f.back_off_limit[ii] << ")";
   }
-  why << " from their contacts along the normals; finger-finger clearance "
+  why << " from their contacts (along the normals unless opened in joint space); finger-finger "
+         "clearance "
       << Mm(f.finger_clearance_m) << " mm; opening " << Mm(f.opening_m) << " mm, clearance "
       << Mm(f.clearance_m) << " mm (FCL, arm approach " << Mm(request.arm_approach_distance_m)
       << " mm checked); "

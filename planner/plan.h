@@ -263,7 +263,9 @@ struct PlanResult {
   double preshape_hand_clearance_m{0.0};  ///< hand to object / table, preshape (FCL)
   /// Per plan finger: how far its fingertip sphere starts from its touch point [m] (the
   /// achieved PlanRequest::preshape_clearance_m), the tilt of that line from the contact
-  /// normal towards the palm [deg], and what stopped it short ("" when it reached the request).
+  /// normal towards the palm [deg] (−1: no straight line, the finger opened in joint space
+  /// along its Jacobian-transpose direction), and what stopped it short ("" when it reached the
+  /// request).
   std::vector<double> fingertip_clearance_m;
   std::vector<double> fingertip_clearance_tilt_deg;
   std::vector<std::string> fingertip_clearance_limit;

@@ -105,6 +105,29 @@ TEST(PlanFormTest, GlueStickPreshapeStartsAtTheRequestedClearance) {
   for (double c : small.fingertip_clearance_m) EXPECT_GE(c, 0.008);  // min_back_off_m
 }
 
+// The paper's hand opens 120 mm thumb to fingers around the φ30 mm stick. The straight
+// normal lines of this model's fingertips leave their workspaces after 14 mm (the thumb) and
+// 28 mm (index, middle) at the chosen placement, near the edge of the abduction range; opened
+// in joint space, along the flexion arcs, every fingertip starts the requested 35 mm from its
+// contact, so the object may shift about that far before it meets a preshaped fingertip.
+TEST(PlanFormTest, GlueStickPreshapeOpensWideInJointSpace) {
+  const datasets::LoadedHand hand = datasets::LoadHand("dlr-hit-ii");
+  const datasets::LoadedObject glue = datasets::LoadObject("glue-stick");
+  for (FingerForm form : {FingerForm::kTwo, FingerForm::kThree}) {
+    const PlanResult r = Plan(hand.hand, glue.object, form);
+    ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+    ExpectPreshapeClearance(hand.hand, r, 0.035);
+    for (std::size_t i = 0; i < r.fingertip_clearance_m.size(); ++i) {
+      EXPECT_GE(r.fingertip_clearance_m[i], 0.035 - 1e-9) << r.plan->fingers[i].name;
+      EXPECT_TRUE(r.fingertip_clearance_limit[i].empty()) << r.fingertip_clearance_limit[i];
+    }
+    // 30 mm + 2 x (9.3 mm sphere + 35 mm) = 119 mm if the fingertips backed off head on; the
+    // arcs and the fingers' spread give a little less.
+    EXPECT_GE(r.preshape_opening_m, 0.100);
+    EXPECT_GE(r.cage_tolerance_m, 0.030);
+  }
+}
+
 TEST(PlanFormTest, RejectsBadPreshapeClearance) {
   PlanRequest r;
   r.preshape_clearance_m = 0.2;

@@ -269,7 +269,12 @@ TEST(PlanTest, PreshapeAndApproachAreCollisionFree) {
           const Vector3d a = f.approach_path[s].p_H_m, b = f.approach_path[s + 1].p_H_m;
           const IkResult ikr =
               ik.SolveFinger(*hand.FindFinger(f.name), a + (k / 10.0) * (b - a), q);
-          ASSERT_EQ(ikr.status, IkStatus::kConverged) << f.name;
+          // Reachable within 0.01 mm (a preshape opened in joint space holds a joint at its
+          // limit, where the damped least squares converge slowly: the status may say the
+          // iterations ran out with the residual far below the executor's tracking error).
+          ASSERT_LE(ikr.residual_m, 1e-5)
+              << f.name << " at segment " << s << " step " << k << ": status "
+              << static_cast<int>(ikr.status);
           q = ikr.q;
         }
         const CollisionReport c = checker.CheckCollision(q, p.arm.X_WH_grasp, X_WO, touching);
@@ -284,13 +289,14 @@ TEST(PlanTest, PreshapeAndApproachAreCollisionFree) {
 // grasp from above starts every fingertip sphere far from its touch point, measured from the
 // written plan (forward kinematics of the preshape against the contact, not the planner's
 // report). Before the placement was chosen for the fingertip travel the smallest back-off was
-// 10 mm (DLR/HIT II, the joint limits) and 24 mm (Allegro); the fingertips start at or above
-// the contact height, not below it.
+// 10 mm (DLR/HIT II, the joint limits) and 24 mm (Allegro); with the placement alone 14 mm
+// (the DLR/HIT II thumb's straight normal line leaves its workspace); opened in joint space
+// 35 mm, the request. The fingertips start at about the contact height, not far below it.
 TEST(PlanTest, PreshapeOpensWideAlongTheClosingDirection) {
   const Fixture fx;
   const datasets::LoadedHand allegro = datasets::LoadHand("allegro-v4");
   for (const auto& [hand, least_m] :
-       {std::pair<const model::Hand*, double>{&fx.hand.hand, 0.014}, {&allegro.hand, 0.030}}) {
+       {std::pair<const model::Hand*, double>{&fx.hand.hand, 0.030}, {&allegro.hand, 0.030}}) {
     PlanRequest r;
     r.timeout_s = kTestTimeout_s;
     r.fingers = FingerForm::kThree;
@@ -305,10 +311,13 @@ TEST(PlanTest, PreshapeOpensWideAlongTheClosingDirection) {
       const int fi = *hand->FindFinger(f.name);
       const Vector3d pre_W = X_WH * kin.p_HS(fi);
       const Vector3d touch_W = X_WH * Touch(*hand, f);
-      // At least least_m horizontally, towards the object, never from below the contact.
+      // At least least_m horizontally, towards the object, never more than half the fingertip
+      // radius below the contact (a finger opened in joint space moves on an arc; the planner's
+      // bound, so that the closing path sweeps at about the contact height).
+      const double r_tip = hand->fingers()[static_cast<std::size_t>(fi)].sphere_radius_m;
       EXPECT_GE((pre_W - touch_W).head<2>().norm(), least_m - 1e-4)
           << hand->name() << " " << f.name;
-      EXPECT_GE(pre_W.z(), touch_W.z() - 1e-3) << hand->name() << " " << f.name;
+      EXPECT_GE(pre_W.z(), touch_W.z() - 0.5 * r_tip - 1e-6) << hand->name() << " " << f.name;
     }
     EXPECT_GE(res.cage_tolerance_m, least_m - 1e-4) << hand->name();
     double least_back_off = res.cage_tolerance_m;
