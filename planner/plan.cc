@@ -1813,8 +1813,17 @@ JointOpening Planner::OpenFingerInJointSpace(int fi, const HandVector& q0,
   const double kMaxBelow_m = 0.5 * hand_.fingers()[static_cast<std::size_t>(fi)].sphere_radius_m;
   const model::Finger& fg = hand_.fingers()[static_cast<std::size_t>(fi)];
   const int c0 = fg.first_coordinate, nc = fg.num_coordinates;
-  const HandVector& lo = ik_.lower_limits();
-  const HandVector& hi = ik_.upper_limits();
+  // The opening keeps 0.03 rad inside the joint limits (or where the contact configuration
+  // already is, if nearer): a path along a limit lies on the workspace boundary, where the
+  // executor's Cartesian tracking and the IK that checks the written path are ill-conditioned
+  // (the chords of the written points leave the workspace).
+  constexpr double kLimitMargin_rad = 0.03;
+  HandVector lo = ik_.lower_limits(), hi = ik_.upper_limits();
+  for (int j = 0; j < nc; ++j) {
+    const int cj = c0 + j;
+    lo[cj] = std::min(lo[cj] + kLimitMargin_rad, q0[cj]);
+    hi[cj] = std::max(hi[cj] - kLimitMargin_rad, q0[cj]);
+  }
   JointOpening r{q0, 0.0, "joint limits"};
   HandVector q = q0;
   for (int k = 0; k < kMaxSteps; ++k) {

@@ -156,7 +156,7 @@ inline void ExpectContinuousApproach(const std::string& label, const model::Hand
   // contact configuration; a finger whose coordinates the 3-D path fixes (3 or fewer) arrives
   // in the other end's configuration.
   IkConfig march;
-  march.tolerance_m = 1e-6;  // near a joint limit 1e-5 m of the tip leaves 0.01 rad open
+  march.tolerance_m = 1e-5;
   march.max_iterations = 200;  // a preshape joint at its limit converges slowly
   march.num_restarts = 0;
   InverseKinematics ik(hand, march);
