@@ -2644,7 +2644,12 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
     const double m_eff = bodies.reduced_mass_kg[ii];
     const double D = stiffness.damping_N_s_per_m[ii];
     const double rest = stiffness.rest.rest_length_m[ii];
-    plan.thumb_springs.push_back({hand.fingers()[static_cast<std::size_t>(fi)].name, rest, K, D});
+    // Bumpless engagement at the planned fingertip speed: when phase 4 starts the free fingers
+    // go on closing at the speed of their phase-1 paths instead of being pulled by K times the
+    // whole remaining stretch (about 15 N from a wide preshape), which yanks the finger in
+    // contact and pushes a light object over.
+    plan.thumb_springs.push_back({hand.fingers()[static_cast<std::size_t>(fi)].name, rest, K, D,
+                                  request.fingertip_paths.max_speed_m_per_s});
     result.effective_mass_kg.push_back(m_eff);
     result.thumb_damping_ratio.push_back(CalcDampingRatio(D, K, m_eff));
     springs << (i > 1 ? "; " : "") << "thumb-" << hand.fingers()[static_cast<std::size_t>(fi)].name
