@@ -236,6 +236,7 @@ int RunPlanCommand(const PlanOptions& options, std::ostream& out) {
                                 ": must be in (0, 100] mm");
   }
   request.preshape_clearance_m = 1e-3 * options.preshape_clearance_mm;
+  request.open_in_joint_space = options.open_joint_space;
   request.min_back_off_m = std::min(request.min_back_off_m, request.preshape_clearance_m);
   request.plan_arm_transit = !options.no_arm_transit;
   if (!options.arm_start_m.empty()) {
@@ -469,6 +470,9 @@ void AddPlanCommand(CLI::App& app, std::function<int()>& run) {
   sub->add_option("--preshape-clearance-mm", options->preshape_clearance_mm,
                   "How far each fingertip starts from its contact along the contact normal [mm] "
                   "(default 35, the paper's opening; less where joint limits stop it, stated)");
+  sub->add_flag("--open-joint-space", options->open_joint_space,
+                "Where the straight back-off along the contact normal stops short, open the "
+                "finger in joint space to the requested clearance (experimental)");
   sub->add_option("--arm-start-m", options->arm_start_m,
                   "Arm transit start: position X,Y,Z of the palm frame in W [m] (default: 0.2 m "
                   "above the approach start)");

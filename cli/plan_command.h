@@ -39,6 +39,7 @@ struct PlanOptions {
   double timeout_s{10.0};               ///< wall-clock planning budget [s]
   /// PlanRequest::preshape_clearance_m in millimetres (> 0, ≤ 100).
   double preshape_clearance_mm{35.0};
+  bool open_joint_space{false};  ///< PlanRequest::open_in_joint_space
   /// Arm transit start: "X,Y,Z" of H in W [m] and "ROLL,PITCH,YAW" of H in W [deg] (fixed
   /// axes x, y, z); empty: the defaults of planner::PlanRequest. no_arm_transit: none planned.
   std::string arm_start_m;

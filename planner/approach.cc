@@ -298,6 +298,11 @@ void ApproachConfig::Validate() const {
     throw std::invalid_argument("ApproachConfig: num_points = " + std::to_string(num_points) +
                                 " must be at least 2");
   }
+  if (!(joint_path_spacing_m >= 0.0) || !std::isfinite(joint_path_spacing_m)) {
+    throw std::invalid_argument("ApproachConfig: joint_path_spacing_m = " +
+                                std::to_string(joint_path_spacing_m) +
+                                " must be finite and >= 0");
+  }
 }
 
 FingertipApproach PlanFingertipApproach(
@@ -377,14 +382,13 @@ FingertipApproach PlanFingertipApproach(
   result.duration_s = std::max(config.min_duration_s, longest / config.max_speed_m_per_s);
   result.paths.assign(fingers.size(), {});
   // A joint-space path moves the fingertips on arcs, and the executor follows the written
-  // points by straight segments: write one point per 2 mm of the longest fingertip path (at
-  // least num_points), so a segment's chord stays within ~0.05 mm of the arc for the fingers'
-  // ≥ 10 mm radii of curvature (sagitta = c²/8R) and the segments stay in the workspace.
-  constexpr double kJointPathSpacing_m = 0.002;
+  // points by straight segments: with joint_path_spacing_m, one point per that much of the
+  // longest fingertip path (at least num_points).
   const int num_points =
-      result.straight ? config.num_points
-                      : std::max(config.num_points,
-                                 1 + static_cast<int>(std::ceil(longest / kJointPathSpacing_m)));
+      result.straight || config.joint_path_spacing_m <= 0.0
+          ? config.num_points
+          : std::max(config.num_points,
+                     1 + static_cast<int>(std::ceil(longest / config.joint_path_spacing_m)));
   for (int p = 0; p < num_points; ++p) {
     const double u = static_cast<double>(p) / (num_points - 1);
     const double s = u * u * (3.0 - 2.0 * u);

@@ -21,7 +21,7 @@
 /// PathResolution samples before it is returned.
 ///
 /// Timing: the path is sampled at `num_points` instants (a joint-space path at one instant per
-/// 2 mm of the longest fingertip path, if that is more) over its duration with the smooth
+/// `joint_path_spacing_m` of the longest fingertip path, if set and more) over its duration with the smooth
 /// profile s(u) = 3u² − 2u³ (zero speed at both ends); the duration is the longest fingertip
 /// path length divided by max_speed_m_per_s, at least min_duration_s.
 
@@ -48,7 +48,12 @@ struct ApproachConfig {
   PathResolution resolution;           ///< collision samples along the result
   double max_speed_m_per_s{0.05};      ///< > 0: fingertip speed that sets the duration
   double min_duration_s{0.5};          ///< > 0
-  int num_points{9};                   ///< ≥ 2 timed points per finger (straight paths)
+  int num_points{9};                   ///< ≥ 2 timed points per finger
+  /// ≥ 0: a joint-space (non-straight) path is written at one point per this much of its
+  /// longest fingertip path [m] when that gives more than num_points; 0 = num_points always.
+  /// 0.002 keeps a segment's chord within ~0.05 mm of the fingertip's arc for the fingers'
+  /// ≥ 10 mm radii of curvature (sagitta c²/8R); PlanRequest::open_in_joint_space sets it.
+  double joint_path_spacing_m{0.0};
   /// @throws std::invalid_argument "ApproachConfig: FIELD = VALUE must be …".
   void Validate() const;
 };

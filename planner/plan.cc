@@ -1650,7 +1650,7 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
         }
         if (best_b >= target - 1e-9) break;
       }
-      if (best_b < target - 1e-9) {
+      if (request_.open_in_joint_space && best_b < target - 1e-9) {
         // The straight normal line leaves the finger's workspace within a few millimetres
         // when the finger works near the edge of its abduction range: the fingertip can only
         // move along its flexion arcs there. Open the finger in joint space instead: steps
@@ -1706,8 +1706,11 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
       continue;
     }
     f.clearance_m = checker_.CalcMinimumDistance(f.q_pre, f.X_WH, X_WO_).distance_m;
+    ApproachConfig paths_config = request_.fingertip_paths;
+    if (request_.open_in_joint_space && paths_config.joint_path_spacing_m <= 0.0)
+      paths_config.joint_path_spacing_m = 0.002;  // see ApproachConfig::joint_path_spacing_m
     f.paths = PlanFingertipApproach(checker_, march_, fingers, f.q_pre, f.q_touch, f.X_WH, X_WO_,
-                                    request_.fingertip_paths);
+                                    paths_config);
     samples_ += f.paths.samples_checked;
     if (!f.paths.solved) {
       *why = f.paths.message;

@@ -172,6 +172,15 @@ struct PlanRequest {
   /// φ30 mm glue stick, about 35 mm per side, so position errors along the fingertips' planned
   /// paths are tolerated. The achieved value per finger is PlanResult::fingertip_clearance_m.
   double preshape_clearance_m{0.035};
+  /// When the straight normal line (and its tilts) stops short of preshape_clearance_m, open
+  /// the finger in joint space instead: Jacobian-transpose steps away from the contact, 0.03
+  /// rad inside the joint limits, the fingertip within 60 deg of the outward normal and at
+  /// most half its sphere radius below the contact height; the fingertip path then follows the
+  /// joint-space motion (written at one point per 2 mm). Off by default in this version: it
+  /// opens the DLR/HIT II glue-stick grasp from 14 to 35 mm per fingertip (measured), but some
+  /// plans it makes are not yet reconciled with the tests of the written paths (a joint at a
+  /// limit near the contact configuration).
+  bool open_in_joint_space{false};
   /// Shortest acceptable back-off [m] (> 0, ≤ preshape_clearance_m).
   double min_back_off_m{0.008};
   /// Smallest distance between the links of two different fingers at the contacts and at the

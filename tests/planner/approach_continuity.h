@@ -157,7 +157,7 @@ inline void ExpectContinuousApproach(const std::string& label, const model::Hand
   // in the other end's configuration.
   IkConfig march;
   march.tolerance_m = 1e-5;
-  march.max_iterations = 200;  // a preshape joint at its limit converges slowly
+  march.max_iterations = 40;
   march.num_restarts = 0;
   InverseKinematics ik(hand, march);
   for (const model::PlannedFinger& pf : p.fingers) {

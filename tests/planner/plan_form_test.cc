@@ -37,8 +37,9 @@ using model::HandVector;
 constexpr double kTestTimeout_s = 600.0;  // sanitizer builds plan 10-30x slower
 
 PlanResult Plan(const model::Hand& hand, const model::Object& object, FingerForm form,
-                double clearance_m = 0.035) {
+                double clearance_m = 0.035, bool joint_space = false) {
   PlanRequest r;
+  r.open_in_joint_space = joint_space;
   r.timeout_s = kTestTimeout_s;
   r.fingers = form;
   r.approach = ApproachSide::kTop;
@@ -114,7 +115,12 @@ TEST(PlanFormTest, GlueStickPreshapeOpensWideInJointSpace) {
   const datasets::LoadedHand hand = datasets::LoadHand("dlr-hit-ii");
   const datasets::LoadedObject glue = datasets::LoadObject("glue-stick");
   for (FingerForm form : {FingerForm::kTwo, FingerForm::kThree}) {
-    const PlanResult r = Plan(hand.hand, glue.object, form);
+    const PlanResult line = Plan(hand.hand, glue.object, form);
+    ASSERT_EQ(line.status, PlanStatus::kSolved) << line.message;
+    EXPECT_LT(*std::min_element(line.fingertip_clearance_m.begin(),
+                                line.fingertip_clearance_m.end()),
+              0.020);  // the straight lines alone: 14-16 mm (measured)
+    const PlanResult r = Plan(hand.hand, glue.object, form, 0.035, true);
     ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
     ExpectPreshapeClearance(hand.hand, r, 0.035);
     // At least 30 mm: the opening keeps 0.03 rad inside the joint limits, which leaves the
@@ -415,16 +421,7 @@ TEST(PlanFormTest, OmplFallbackGoesAroundAnObstacleOnTheStraightLine) {
   EXPECT_GT(off_line, 0.001);
   ASSERT_EQ(approach.paths.size(), 1u);
   const std::vector<model::PathPoint>& path = approach.paths[0];
-  // A joint-space path is written at one point per 2 mm of fingertip path, at least
-  // num_points (the executor follows straight segments between them).
-  double length = 0.0;
-  for (std::size_t i = 1; i < approach.q_path.size(); ++i) {
-    length += (ik.CalcSphereCentre(index, approach.q_path[i]) -
-               ik.CalcSphereCentre(index, approach.q_path[i - 1]))
-                  .norm();
-  }
-  ASSERT_EQ(path.size(), static_cast<std::size_t>(std::max(
-                             config.num_points, 1 + static_cast<int>(std::ceil(length / 0.002)))));
+  ASSERT_EQ(path.size(), static_cast<std::size_t>(config.num_points));
   EXPECT_EQ(path.front().t_s, 0.0);
   for (std::size_t i = 1; i < path.size(); ++i) EXPECT_GT(path[i].t_s, path[i - 1].t_s);
   EXPECT_NEAR(path.back().t_s, approach.duration_s, 1e-12);

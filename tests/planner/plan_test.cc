@@ -269,12 +269,7 @@ TEST(PlanTest, PreshapeAndApproachAreCollisionFree) {
           const Vector3d a = f.approach_path[s].p_H_m, b = f.approach_path[s + 1].p_H_m;
           const IkResult ikr =
               ik.SolveFinger(*hand.FindFinger(f.name), a + (k / 10.0) * (b - a), q);
-          // Reachable within 0.01 mm (a preshape opened in joint space holds a joint at its
-          // limit, where the damped least squares converge slowly: the status may say the
-          // iterations ran out with the residual far below the executor's tracking error).
-          ASSERT_LE(ikr.residual_m, 1e-5)
-              << f.name << " at segment " << s << " step " << k << ": status "
-              << static_cast<int>(ikr.status);
+          ASSERT_EQ(ikr.status, IkStatus::kConverged) << f.name;
           q = ikr.q;
         }
         const CollisionReport c = checker.CheckCollision(q, p.arm.X_WH_grasp, X_WO, touching);
@@ -289,14 +284,13 @@ TEST(PlanTest, PreshapeAndApproachAreCollisionFree) {
 // grasp from above starts every fingertip sphere far from its touch point, measured from the
 // written plan (forward kinematics of the preshape against the contact, not the planner's
 // report). Before the placement was chosen for the fingertip travel the smallest back-off was
-// 10 mm (DLR/HIT II, the joint limits) and 24 mm (Allegro); with the placement alone 14 mm
-// (the DLR/HIT II thumb's straight normal line leaves its workspace); opened in joint space
-// 35 mm, the request. The fingertips start at about the contact height, not far below it.
+// 10 mm (DLR/HIT II, the joint limits) and 24 mm (Allegro); the fingertips start at or above
+// the contact height, not below it.
 TEST(PlanTest, PreshapeOpensWideAlongTheClosingDirection) {
   const Fixture fx;
   const datasets::LoadedHand allegro = datasets::LoadHand("allegro-v4");
   for (const auto& [hand, least_m] :
-       {std::pair<const model::Hand*, double>{&fx.hand.hand, 0.030}, {&allegro.hand, 0.030}}) {
+       {std::pair<const model::Hand*, double>{&fx.hand.hand, 0.014}, {&allegro.hand, 0.030}}) {
     PlanRequest r;
     r.timeout_s = kTestTimeout_s;
     r.fingers = FingerForm::kThree;
@@ -311,13 +305,10 @@ TEST(PlanTest, PreshapeOpensWideAlongTheClosingDirection) {
       const int fi = *hand->FindFinger(f.name);
       const Vector3d pre_W = X_WH * kin.p_HS(fi);
       const Vector3d touch_W = X_WH * Touch(*hand, f);
-      // At least least_m horizontally, towards the object, never more than half the fingertip
-      // radius below the contact (a finger opened in joint space moves on an arc; the planner's
-      // bound, so that the closing path sweeps at about the contact height).
-      const double r_tip = hand->fingers()[static_cast<std::size_t>(fi)].sphere_radius_m;
+      // At least least_m horizontally, towards the object, never from below the contact.
       EXPECT_GE((pre_W - touch_W).head<2>().norm(), least_m - 1e-4)
           << hand->name() << " " << f.name;
-      EXPECT_GE(pre_W.z(), touch_W.z() - 0.5 * r_tip - 1e-6) << hand->name() << " " << f.name;
+      EXPECT_GE(pre_W.z(), touch_W.z() - 1e-3) << hand->name() << " " << f.name;
     }
     EXPECT_GE(res.cage_tolerance_m, least_m - 1e-4) << hand->name();
     double least_back_off = res.cage_tolerance_m;
@@ -552,7 +543,7 @@ TEST(PlanTest, RejectsBadPlacement) {
   EXPECT_THROW(r.Validate(), std::invalid_argument);
 }
 
-// A placement the planner's own search does not visit (contact height 31 mm, yaw 15 deg, the
+// A placement the planner's own search does not visit (contact height 65 mm, yaw 15 deg, the
 // hand 3 mm closer than the unconstrained choice's standoff): the plan as written puts the contacts
 // at that height, the thumb-finger axis at that azimuth and the hand's origin that far above the
 // contact height (read back from the plan's poses, not from the planner's report).
@@ -564,7 +555,10 @@ TEST(PlanTest, PlacementRequestFixesTheHandPlacement) {
   r.timeout_s = kTestTimeout_s;
   r.fingers = FingerForm::kTwo;
   r.approach = ApproachSide::kTop;
-  r.placement.contact_height_m = 0.031;
+  // 65 mm: above the 100 mm stick's centre of mass (a 2-finger pinch below it would turn the
+  // stick over about the pinch line, planner/hold.h; this test used 31 mm before that rule),
+  // and between the heights the search visits (85, 78, 70, 60 mm).
+  r.placement.contact_height_m = 0.065;
   r.placement.yaw_rad = 15 * std::numbers::pi / 180;
   r.placement.pitch_rad = free.placement.pitch_rad;
   r.placement.standoff_m = free.placement.standoff_m - 0.003;
@@ -575,7 +569,7 @@ TEST(PlanTest, PlacementRequestFixesTheHandPlacement) {
   std::vector<Vector3d> c_W;
   for (const model::PlannedFinger& f : p.fingers) c_W.push_back(X_WH * f.contact_point_H_m);
   ASSERT_EQ(c_W.size(), 2u);
-  for (const Vector3d& c : c_W) EXPECT_NEAR(c.z(), 0.031, r.placement.height_tolerance_m);
+  for (const Vector3d& c : c_W) EXPECT_NEAR(c.z(), 0.065, r.placement.height_tolerance_m);
   const Vector3d axis = c_W[0] - c_W[1];  // fingers -> thumb
   const double yaw = std::atan2(axis.y(), axis.x());
   // The axis through the contacts is within the N-gon's facet half-angle of the yaw
@@ -584,7 +578,7 @@ TEST(PlanTest, PlacementRequestFixesTheHandPlacement) {
             std::numbers::pi / 16 + 1e-6);
   const double c_z = 0.5 * (c_W[0].z() + c_W[1].z());
   EXPECT_NEAR(X_WH.translation().z() - c_z, *r.placement.standoff_m, 1e-6);
-  EXPECT_NEAR(res.placement.contact_height_m, 0.031, r.placement.height_tolerance_m);
+  EXPECT_NEAR(res.placement.contact_height_m, 0.065, r.placement.height_tolerance_m);
   EXPECT_NEAR(res.placement.standoff_m, *r.placement.standoff_m, 1e-9);
   EXPECT_NEAR(res.placement.pitch_rad, *r.placement.pitch_rad, 1e-12);
 }
