@@ -113,7 +113,11 @@ void SearchAndReproduce(int range_mm, int evaluations) {
   for (const nlohmann::json& p : params) {
     EXPECT_EQ(evals[0].at("parameters").at(p.at("name").get<std::string>()), p.at("start"));
   }
-  EXPECT_EQ(evals[0].at("parameters").at("contact_threshold_N_m"), 0.025);  // the planner's
+  // The planner's threshold: 5 sigma of the 0.005 N m sensor noise after the momentum
+  // observer's 50 Hz filter at 1 kHz, 0.00918 N m (PlanTest checks the formula; 0.025, 5 x the
+  // raw sigma, before session 9).
+  EXPECT_NEAR(evals[0].at("parameters").at("contact_threshold_N_m").get<double>(), 0.00918,
+              1e-5);
   // The best is the first evaluation with the largest adaptive area.
   const int best = rec.at("best_index");
   ASSERT_GE(best, 0);

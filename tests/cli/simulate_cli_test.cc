@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "datasets/plans.h"
 #include "tests/cli/run_cli.h"
 
 namespace {
@@ -135,11 +136,16 @@ TEST(SimulateCliTest, ObjectOutOfReachIsNoGraspWithLogAndJson) {
   EXPECT_EQ(j.at("first_touch_finger"), "none");
   EXPECT_DOUBLE_EQ(j.at("error_m")[0].get<double>(), 0.150);
   // Far from the object, the hand at rest at the end of its paths settles the trial before
-  // the grasp timeout (3 s after the 0.5 s arm approach); the closing itself takes 1.7 s.
+  // the grasp timeout (3 s after the arm approach), after the arm approach and the closing of
+  // the plan's fingertip paths.
   EXPECT_NE(j.at("detail").get<std::string>().find("rests at the end of its paths"),
             std::string::npos)
       << j.at("detail");
-  EXPECT_GT(j.at("sim_time_s").get<double>(), 0.5 + 1.7);
+  const auto plan = nlohmann::json::parse(
+      vsg::datasets::BuiltinPlanJson("builtin:dlr-hit-ii/glue-stick/2-finger-top"));
+  const double closing_s = plan.at("fingers")[0].at("approach_path").back().at("t_s");
+  EXPECT_GT(j.at("sim_time_s").get<double>(),
+            plan.at("arm").at("approach_duration_s").get<double>() + closing_s);
   EXPECT_LT(j.at("sim_time_s").get<double>(), 3.5);
   EXPECT_EQ(j.at("controllers_part_time_s").get<double>(), -1.0)
       << "nothing touched: the controllers never parted";

@@ -42,9 +42,9 @@ const std::vector<std::string> kExpectedPlans = {
 // rest lengths with their two-radii floor (planner::CalcMarginRestLengths, which the hand-made
 // plans used) are moving into the planner (issue 16); when the regenerated plan meets the
 // floor, the check below fails and asks for this entry to go.
-const std::vector<std::string> kKnownShortRestLengths = {
-    "builtin:dlr-hit-ii/spray-bottle/5-finger-top thumb-index",
-};
+// (The spray bottle's thumb-index, 17.7 mm, was fixed by the planner's rest-length floor of the
+// two fingertip radii, planner::ChooseThumbStiffness.)
+const std::vector<std::string> kKnownShortRestLengths = {};
 
 // The source tree's datasets/plans/ (VSG_TEST_DATA_DIR is tests/datasets/data).
 std::filesystem::path CommittedPlanFile(const std::string& name) {
