@@ -6,15 +6,11 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "model/polygon2d.h"
+
 namespace vsg::analysis {
 namespace internal {
 namespace {
-
-using Point2 = std::array<double, 2>;
-
-double Cross(const Point2& o, const Point2& a, const Point2& b) {
-  return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-}
 
 std::string Vec(const Eigen::Vector3d& v) {
   return "[" + JsonNumber(v.x()) + ", " + JsonNumber(v.y()) + ", " + JsonNumber(v.z()) + "]";
@@ -22,26 +18,6 @@ std::string Vec(const Eigen::Vector3d& v) {
 
 }  // namespace
 }  // namespace internal
-
-std::vector<std::array<double, 2>> ConvexHull2d(std::vector<std::array<double, 2>> points) {
-  using internal::Cross;
-  std::sort(points.begin(), points.end());
-  points.erase(std::unique(points.begin(), points.end()), points.end());
-  if (points.size() < 3) return points;
-  std::vector<std::array<double, 2>> hull(2 * points.size());
-  std::size_t k = 0;
-  for (const auto& p : points) {  // lower hull
-    while (k >= 2 && Cross(hull[k - 2], hull[k - 1], p) <= 0.0) --k;
-    hull[k++] = p;
-  }
-  const std::size_t lower = k + 1;
-  for (std::size_t i = points.size() - 1; i-- > 0;) {  // upper hull
-    while (k >= lower && Cross(hull[k - 2], hull[k - 1], points[i]) <= 0.0) --k;
-    hull[k++] = points[i];
-  }
-  hull.resize(k - 1);  // the last point repeats the first
-  return hull;
-}
 
 std::string JsonNumber(double value) {
   if (!std::isfinite(value)) {
@@ -102,7 +78,7 @@ std::string MakeSceneJson(const model::GraspPlan& plan, const model::Object& obj
     const Eigen::Vector3d d = X_WO * v_O - p_WO;
     projected.push_back({d.x(), d.y()});
   }
-  const auto hull = ConvexHull2d(std::move(projected));
+  const auto hull = model::ConvexHull2d(std::move(projected));
   std::string out = "{\"hand\": " + JsonString(plan.hand.name) +
                     ", \"object\": " + JsonString(plan.object.name) +
                     ", \"controllers\": [\"adaptive\", \"non_adaptive\"], "

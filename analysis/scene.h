@@ -14,12 +14,6 @@
 
 namespace vsg::analysis {
 
-/// Convex hull of points in the plane (Andrew's monotone chain), counter-clockwise, starting at
-/// the lowest-x (then lowest-y) point, first point not repeated; collinear points dropped.
-/// Fewer than three distinct points come back as they are (deduplicated).
-[[nodiscard]] std::vector<std::array<double, 2>> ConvexHull2d(
-    std::vector<std::array<double, 2>> points);
-
 /// The scene JSON of a sweep of `plan` on `object` over `grid`:
 /// `{"hand": NAME, "object": NAME, "controllers": ["adaptive","non_adaptive"],
 ///   "object_footprint_m": [[x,y],...], "fingertips": [{"finger": NAME, "contact_m": [x,y,z],

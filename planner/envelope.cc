@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/polygon2d.h"
+
 namespace vsg::planner {
 namespace {
 
@@ -14,28 +16,19 @@ using Eigen::Isometry3d;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 
+// Twice the signed area of o, a, b: > 0 when o -> a -> b turns left.
 double Cross(const Vector2d& o, const Vector2d& a, const Vector2d& b) {
   return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
 }
 
-// Convex hull of points in the plane, counter-clockwise (Andrew's monotone chain).
-std::vector<Vector2d> Hull(std::vector<Vector2d> p) {
-  std::sort(p.begin(), p.end(), [](const Vector2d& a, const Vector2d& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  if (p.size() < 3) return p;
-  std::vector<Vector2d> h(2 * p.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && Cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (std::size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && Cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  h.resize(k - 1);
-  return h;
+// Convex hull of points in the plane, counter-clockwise.
+std::vector<Vector2d> Hull(const std::vector<Vector2d>& points) {
+  std::vector<std::array<double, 2>> p;
+  p.reserve(points.size());
+  for (const Vector2d& v : points) p.push_back({v.x(), v.y()});
+  std::vector<Vector2d> hull;
+  for (const auto& q : model::ConvexHull2d(std::move(p))) hull.emplace_back(q[0], q[1]);
+  return hull;
 }
 
 double SegmentDistance(const Vector2d& p, const Vector2d& a, const Vector2d& b) {

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numbers>
-#include <random>
 
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
@@ -22,28 +21,6 @@ double ShoelaceArea(const std::vector<std::array<double, 2>>& p) {
     twice += a[0] * b[1] - b[0] * a[1];
   }
   return 0.5 * twice;
-}
-
-TEST(SceneTest, ConvexHullOfASquareWithInteriorAndEdgePoints) {
-  std::vector<std::array<double, 2>> pts{{0, 0}, {1, 0}, {1, 1}, {0, 1}, {0.5, 0.5},
-                                         {0.5, 0},  {1, 0.25}, {0.2, 0.7}, {0, 0}};
-  const auto hull = ConvexHull2d(pts);
-  const std::vector<std::array<double, 2>> expected{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
-  EXPECT_EQ(hull, expected);  // counter-clockwise from the lowest x, collinear points dropped
-  // Random points in a disc: every point inside the hull (on the left of every edge).
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::vector<std::array<double, 2>> cloud;
-  for (int i = 0; i < 500; ++i) cloud.push_back({u(rng), u(rng)});
-  const auto h = ConvexHull2d(cloud);
-  ASSERT_GE(h.size(), 3u);
-  for (const auto& p : cloud) {
-    for (std::size_t i = 0; i < h.size(); ++i) {
-      const auto& a = h[i];
-      const auto& b = h[(i + 1) % h.size()];
-      EXPECT_GE((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]), -1e-12);
-    }
-  }
 }
 
 TEST(SceneTest, GlueStickSceneHasTheCylinderFootprintAndUnitApproaches) {
