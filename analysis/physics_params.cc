@@ -93,6 +93,15 @@ constexpr std::array kParameters{
                      "time the executor gets to complete the grasp before the arm lifts anyway (or "
                      "no_grasp), 3 s",
                      VSG_FIELD(grasp_timeout_s)},
+    PhysicsParameter{"trial.slip_tolerance_m", "m", 1e-4, 0.05,
+                     "success: the object rose at least lift - this at the end of the hold, "
+                     "10 mm (a definition without a source; held YCB grasps settle 0.4-20 mm in "
+                     "the fingers; < trial.drop_lag_m)",
+                     VSG_FIELD(slip_tolerance_m)},
+    PhysicsParameter{"trial.drop_lag_m", "m", 1e-4, 0.05,
+                     "dropped, the trial stops: the object lags the hand by more than this in the "
+                     "lift or hold, 25 mm (half the 50 mm lift)",
+                     VSG_FIELD(drop_lag_m)},
 };
 
 #undef VSG_FIELD

@@ -716,13 +716,16 @@ void Trials::Monitor(Branch& b) {
     }
     if (t >= r.lift_start_time_s + arm.lift_duration_s + arm.hold_duration_s - 0.5 * dt_) {
       // Classify: risen with the hand and held by the thumb and at least one other finger.
+      const std::string rose = "object rose " + Num(obj_rise) + " m of " +
+                               Num(arm.lift_height_m) + " m (settled " +
+                               Num(hand_rise - obj_rise) + " m in the fingers)";
       if (obj_rise < arm.lift_height_m - config_.slip_tolerance_m) {
         Settle(b, TrialOutcome::kDroppedOnLift,
-               "object rose " + Num(obj_rise) + " m of " + Num(arm.lift_height_m) + " m");
+               rose + ", more than the slip tolerance " + Num(config_.slip_tolerance_m) + " m");
       } else if (!HeldByThumbAndFinger(b, plant)) {
-        Settle(b, TrialOutcome::kDroppedOnLift, "not held between the thumb and a finger");
+        Settle(b, TrialOutcome::kDroppedOnLift, rose + ", not held between the thumb and a finger");
       } else {
-        Settle(b, TrialOutcome::kSuccess, "object rose " + Num(obj_rise) + " m");
+        Settle(b, TrialOutcome::kSuccess, rose);
         if (config_.disturb && b.wanted) Disturb(b);
       }
     }

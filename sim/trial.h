@@ -111,6 +111,11 @@ struct TrialConfig {
   /// the hand's reach.
   double pushed_away_m{0.06};
   /// Success: at the end of the hold the object rose by at least lift − this. > 0 [m].
+  /// A definition without a source: the paper counts a trial "grasped and stably lifted up"
+  /// (§4). It decides counts: held YCB grasps settle 0.4–20 mm in the fingers as the lift loads
+  /// them (measured in session 11 on the planner's plans, both hands, both controllers; the
+  /// detail of each outcome says how far), and a 0.2 s rest test does not separate them (held
+  /// objects wobble 0.1–1.6 mm there). Settable for a study; README, status.
   double slip_tolerance_m{0.01};
   /// Dropped (checked throughout lift and hold, the trial stops): hand rise − object rise above
   /// this. > slip_tolerance_m [m].

@@ -42,7 +42,9 @@ std::vector<double> Fields(const sim::TrialConfig& c) {
           c.sensor_noise_spread,
           c.pose_noise_m,
           c.yaw_noise_rad,
-          c.grasp_timeout_s};
+          c.grasp_timeout_s,
+          c.slip_tolerance_m,
+          c.drop_lag_m};
 }
 
 TEST(PhysicsParamsTest, EachNameSetsExactlyItsOwnField) {
