@@ -26,6 +26,7 @@
 #include "planner/plan_internal.h"
 #include "planner/quality.h"
 #include "planner/thin_parts.h"
+#include "planner/wall_pinch.h"
 
 namespace vsg::planner {
 namespace {
@@ -2654,6 +2655,25 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
                         " reachable grasps, the fingertips' joint torque limits hold at most " +
                         Num(best_joint_hold, "%.2f") + " x the weight at their contacts (" +
                         tried + "); last rejection: " + last_why);
+    }
+    // A vessel wider than the opening whose only parts that fit are its walls: whether any
+    // pinch of them can hold it at all (planner/wall_pinch.h), the reason when none can.
+    if (result.finger_form.part_grasp && planner.friction() > 0.0) {
+      double r_max = 0.0;
+      for (const model::Finger& finger : hand.fingers()) {
+        r_max = std::max(r_max, finger.sphere_radius_m);
+      }
+      WallPinchQuery wq;
+      wq.max_thickness_m =
+          (2 * r_max + request.springs.collision_margin_m) / planner.friction();
+      wq.max_normal_force_N = result.finger_form.max_fingertip_force_N;
+      wq.friction = planner.friction();
+      wq.weight_N = object.mass.mass_kg * model::kStandardGravity_m_per_s2;
+      const std::string wall = DescribeWallPinchRefusal(BoundWallPinchHold(*geometry, wq), wq);
+      if (!wall.empty()) {
+        return finish(PlanStatus::kNoReachableGrasp, "no reachable grasp: " + wall + " (" +
+                                                         tried + "); last rejection: " + last_why);
+      }
     }
     return finish(PlanStatus::kNoReachableGrasp,
                   "no reachable grasp (" + tried + "); last rejection: " + last_why);

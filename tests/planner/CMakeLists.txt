@@ -47,6 +47,10 @@ vsg_add_test(planner_contact_support_test SOURCES contact_support_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets)
 vsg_add_test(planner_thin_parts_test SOURCES thin_parts_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)
+# The most a pinch across a vessel's thin wall holds (a straight wall worked out by hand, the
+# moment bound of two contacts) and the planner's refusal of a flared thin bowl, both hands.
+vsg_add_test(planner_wall_pinch_test SOURCES wall_pinch_test.cc
+  LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)
 # Both hands x every built-in object x 2 / 3 requested fingers x top / side: the requested form
 # or a stated status, and joint-continuous fingertip approaches (slow: 32 plans).
 vsg_add_test(planner_plan_matrix_test SOURCES plan_matrix_test.cc
