@@ -43,10 +43,12 @@ WallPinchBound BoundWallPinchHold(const ObjectGeometry& geometry, const WallPinc
   const double reach = (geometry.max_corner_m() - geometry.min_corner_m()).norm() + 0.01;
   // A step off a hit point along the ray, so the next cast starts past its triangle [m].
   constexpr double kPast_m = 1e-7;
+  int heights = 0;
   for (int k = 0;; ++k) {
     const double h = (k + 1) * query.height_step_m;
     if (z0 + h >= z1) break;
     const Vector3d o(c.x(), c.y(), z0 + h);
+    ++heights;
     // The axis point must lie in the open (a vessel's inside), not in the material.
     if (geometry.FindClosestPoint(o).signed_distance_m <= 0.0) continue;
     for (int a = 0; a < query.azimuth_steps; ++a) {
@@ -91,11 +93,16 @@ WallPinchBound BoundWallPinchHold(const ObjectGeometry& geometry, const WallPinc
       }
     }
   }
+  if (heights > 0) {
+    out.coverage = out.crossings / (static_cast<double>(heights) * query.azimuth_steps);
+  }
   return out;
 }
 
+bool IsVessel(const WallPinchBound& bound) { return bound.crossings > 0 && bound.coverage >= 0.5; }
+
 std::string DescribeWallPinchRefusal(const WallPinchBound& bound, const WallPinchQuery& query) {
-  if (bound.crossings == 0 || bound.hold_factor >= 1.0) return "";
+  if (!IsVessel(bound) || bound.hold_factor >= 1.0) return "";
   auto mm = [](double m) {
     std::ostringstream o;
     o.precision(m < 0.01 ? 2 : 3);
@@ -114,10 +121,13 @@ std::string DescribeWallPinchRefusal(const WallPinchBound& bound, const WallPinc
     << " x the weight with its moment (" << bound.crossings << " crossings; the best "
     << mm(bound.thickness_m) << " mm thick, " << mm(bound.com_distance_m) << " mm out, "
     << mm(bound.height_m) << " mm up) at " << query.max_normal_force_N << " N per fingertip, mu "
-    << query.friction << ": "
-    << (bound.hold_factor > 0.0 ? query.max_normal_force_N / bound.hold_factor
-                                : std::numeric_limits<double>::infinity())
-    << " N per fingertip would hold the weight";
+    << query.friction;
+  if (bound.hold_factor > 0.0) {
+    o << ": " << query.max_normal_force_N / bound.hold_factor
+      << " N per fingertip would hold the weight";
+  } else {
+    o << ": no fingertip force holds it there";
+  }
   return o.str();
 }
 

@@ -54,6 +54,9 @@ struct WallPinchQuery {
 /// (a solid object, or an axis inside the material).
 struct WallPinchBound {
   int crossings{0};
+  /// crossings / (azimuth_steps x the heights sampled): how much of the object's height and
+  /// circumference thin walls surround its axis (0-1).
+  double coverage{0.0};
   double min_thickness_m{std::numeric_limits<double>::infinity()};  ///< over the crossings [m]
   double max_thickness_m{0.0};                                      ///< over the crossings [m]
   /// The largest hold factor over the crossings (1: the weight with its moment held exactly)
@@ -73,8 +76,13 @@ struct WallPinchBound {
 /// the file comment). @throws std::invalid_argument for an invalid query (names the field).
 WallPinchBound BoundWallPinchHold(const ObjectGeometry& geometry, const WallPinchQuery& query);
 
+/// Whether the walls surround the axis as a vessel's do: coverage at least 0.5 (the YCB bowl
+/// 0.95; the YCB pitcher, a closed scan whose axis lies in its material but for a recess under
+/// its base, 0.01).
+bool IsVessel(const WallPinchBound& bound);
+
 /// Why no pinch of the walls holds the object, with the numbers of `bound` and `query`: "" when
-/// no crossing was found or one holds the weight (hold_factor >= 1).
+/// the walls are no vessel's (IsVessel) or one crossing holds the weight (hold_factor >= 1).
 std::string DescribeWallPinchRefusal(const WallPinchBound& bound, const WallPinchQuery& query);
 
 }  // namespace vsg::planner

@@ -68,6 +68,10 @@ TEST(WallPinchTest, StraightWallHoldsTheFrictionCouple) {
   q.max_thickness_m = 0.02;
   const WallPinchBound b = BoundWallPinchHold(g, q);
   ASSERT_GT(b.crossings, 0);
+  // Walls all round, from the bottom's top (4 mm) to the rim: the heights 2 mm apart from 2 mm
+  // to 58 mm, 28 of them, 27 above the bottom, at every azimuth.
+  EXPECT_NEAR(b.coverage, 27.0 / 29.0, 0.04);
+  EXPECT_TRUE(IsVessel(b));
   EXPECT_NEAR(b.min_thickness_m, kW, 1e-5);
   EXPECT_NEAR(b.max_thickness_m, kW, 1e-5);
   // The midpoints lie on the wall's mid-surface, up to the 192-gon's sagitta (0.009 mm).
@@ -94,6 +98,7 @@ TEST(WallPinchTest, ASolidObjectHasNoWall) {
   const ObjectGeometry g(datasets::MakeCylinderMesh(0.03, 0.1, 0.005));
   const WallPinchBound b = BoundWallPinchHold(g, WallPinchQuery{});
   EXPECT_EQ(b.crossings, 0);
+  EXPECT_FALSE(IsVessel(b));
   EXPECT_EQ(DescribeWallPinchRefusal(b, WallPinchQuery{}), "");
 }
 
