@@ -9,14 +9,24 @@
 /// presses on the object without slipping only when that line lies in the friction cone at its
 /// contact. Across a wall of thickness w that is the finger straight opposite the thumb: a second
 /// finger beside it, s = 2 r + the collision margin away along the wall, is pulled atan(s / w)
-/// off its normal (87 deg for the YCB bowl's 1 mm wall and the DLR/HIT II's 9.3 mm fingertips),
+/// off its normal (88 deg for the YCB bowl's 1 mm wall and the DLR/HIT II's 9.3 mm fingertips),
 /// far outside any friction cone, as is any finger on the thumb's side. So the grip of a wall is
 /// two point contacts about w apart, and the weight's moment about them, W d with d the
 /// horizontal distance from the contacts to the centre of mass, must be balanced by their
 /// friction couple over w: with equal and opposite friction forces of at most μ F at a vertical
 /// wall (normal force F), s W (1/2 + d / w) ≤ μ F, i.e. the largest weight factor held is
 /// s* = 2 μ F w / (W (w + 2 d)). For the bowl (w ≈ 1 mm, d ≈ 51–72 mm, W = 1.44 N, μ = 0.5,
-/// F = 11.1 N) that is 0.03–0.05: the fingertips would need 20–40 times the force the hand has.
+/// F = 11.1 N) that is 0.05–0.08: the fingertips would need 13–20 times the force the hand has.
+/// Measured with BoundWallPinchHold on the YCB bowl (2026-12-24): 592 crossings 0.5–3.3 mm thick,
+/// at most 0.115 x the weight (at its rolled lip, 3.3 mm thick and 78.5 mm out) with the DLR/HIT
+/// II's 11.1 N, 0.067 x with the Allegro's 6.49 N.
+///
+/// What a different grip could do (measured with CalcHoldFactor on the YCB bowl, 2026-12-24,
+/// forces free in the cones, 11.1 N per contact): the thumb inside the wall 46 mm up and two
+/// fingers outside it 6 mm up, 43 mm either side, would hold 10 x the weight, the normals of the
+/// flared wall meeting above the centre of mass; but each thumb-finger line there is 60-78 deg off
+/// the fingers' normals, so the springs would slide the fingertips along the wall: it needs
+/// fingertip forces that are not along the springs, which the executor does not make.
 ///
 /// BoundWallPinchHold finds the walls around the vertical axis through the centre of mass (a
 /// horizontal ray from a point of that axis in the open enters the material once and leaves it
@@ -76,9 +86,9 @@ struct WallPinchBound {
 /// the file comment). @throws std::invalid_argument for an invalid query (names the field).
 WallPinchBound BoundWallPinchHold(const ObjectGeometry& geometry, const WallPinchQuery& query);
 
-/// Whether the walls surround the axis as a vessel's do: coverage at least 0.5 (the YCB bowl
-/// 0.95; the YCB pitcher, a closed scan whose axis lies in its material but for a recess under
-/// its base, 0.01).
+/// Whether the walls surround the axis as a vessel's do: coverage at least 0.5 (measured: the
+/// YCB bowl 0.91, the mug 0.94; the YCB pitcher, a closed scan whose axis lies in its material
+/// but for a recess under its base, 0.002; the power drill 0.17).
 bool IsVessel(const WallPinchBound& bound);
 
 /// Why no pinch of the walls holds the object, with the numbers of `bound` and `query`: "" when
