@@ -21,6 +21,7 @@
 #include "model/sha256.h"
 #include "planner/collision.h"
 #include "planner/contact_support.h"
+#include "planner/grip_fit.h"
 #include "planner/hold.h"
 #include "planner/ik.h"
 #include "planner/plan_internal.h"
@@ -1969,6 +1970,29 @@ bool JointHoldRule(const model::Hand& hand, const std::vector<int>& fingers, dou
   return false;
 }
 
+// The thumb springs' rule at a reachable grasp (grip_fit.h FitThumbSprings): the grip the plan
+// would give these contacts must fit the fingertips' force limits along the springs at the
+// contact configuration (ChooseThumbStiffness's rule, the one the plan's spring design applies),
+// asked of every reachable grasp instead of the chosen one alone. false with the rule and its
+// numbers when it fails.
+bool SpringsFitRule(const model::Hand& hand, const std::vector<int>& fingers,
+                    const SpringRequest& sr, double mass_kg, double mu, const Feasible& f,
+                    std::string* why, std::string* detail) {
+  GripFitQuery q;
+  q.fingers = fingers;
+  q.q_touch = f.q_touch;
+  q.X_WH = f.X_WH;
+  q.touch_W = f.c.touch_W;
+  q.normals_out_W = f.c.normal_out_W;
+  q.friction = mu;
+  q.mass_kg = mass_kg;
+  const GripFit fit = FitThumbSprings(hand, sr, q);
+  if (fit.stiffness.ok) return true;
+  *why = "the thumb springs' grip does not fit the fingertip force limits at these contacts";
+  *detail = fit.stiffness.why;
+  return false;
+}
+
 double ThreadCpuSeconds() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
@@ -2286,10 +2310,17 @@ FingerFormChoice ChooseFingerFormWith(const model::Hand& hand, const model::Obje
       return std::abs(a - preferred) < std::abs(b - preferred) ||
              (std::abs(a - preferred) == std::abs(b - preferred) && a > b);
     });
-    // Forms the count finds short of the margin are left out while another one meets it (they
-    // would spend the planning budget on grasps held with less margin); with none meeting it
-    // every form is tried, the most fingers first (strong holds them then).
+    // Forms the count finds short of the margin come after those that meet it, the most fingers
+    // first: tried only when those give no plan (the count is an estimate, the joint torque
+    // limits at each grasp's contacts decide). Measured: the DLR/HIT II on the YCB bleach
+    // bottle, the count 22.1 N for 3 fingers against 22.2 N, the 5-finger form reaching no
+    // grasp and no other form tried, where 3-finger grasps hold 1.09 x the weight with its
+    // moment within the joint torques. With none meeting it every form is in `strong` already.
     for (int n : rest) choice.order.push_back(n);
+    for (auto it = forms.rbegin(); it != forms.rend(); ++it) {
+      if (std::find(choice.order.begin(), choice.order.end(), *it) == choice.order.end())
+        choice.order.push_back(*it);
+    }
   }
   choice.reason = why.str();
   return choice;
@@ -2360,6 +2391,9 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
   // them held: all refused so, the object is too heavy for the hand where it can reach it.
   int joint_refused = 0;
   double best_joint_hold = 0.0;
+  // Grasps the joints hold whose thumb springs do not fit (SpringsFitRule), and the first's rule.
+  int springs_refused = 0;
+  std::string springs_refusal;
   std::optional<Feasible> chosen;
   std::vector<int> chosen_fingers;
   std::string tried;
@@ -2488,6 +2522,15 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
           best_joint_hold = std::max(best_joint_hold, f->joint_hold_factor);
           continue;
         }
+        if (!SpringsFitRule(hand, fingers, request.springs, object.mass.mass_kg,
+                            planner.friction(), *f, &why, &detail)) {
+          last_why = why + " (" + detail + ")";
+          ++planner.rejections()[why];
+          ++form_why[why];
+          form_detail[why] = detail;
+          if (springs_refused++ == 0) springs_refusal = detail;
+          continue;
+        }
         if (!arm_reaches(*f)) {
           // Fingers opened in joint space can make another placement of the hand the best
           // (Check) and the arm may not get there: the candidate again with the back-offs
@@ -2502,7 +2545,9 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
           if (!f || !arm_reaches(*f)) continue;
           // The same contacts: the joint hold as above, on the re-checked placement.
           if (!JointHoldRule(hand, fingers, object.mass.mass_kg, planner.friction(),
-                             planner.com_W(), &*f, &why, &detail)) {
+                             planner.com_W(), &*f, &why, &detail) ||
+              !SpringsFitRule(hand, fingers, request.springs, object.mass.mass_kg,
+                              planner.friction(), *f, &why, &detail)) {
             continue;
           }
         }
@@ -2534,6 +2579,8 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
             if (g &&
                 JointHoldRule(hand, fingers, object.mass.mass_kg, planner.friction(),
                               planner.com_W(), &*g, &swhy, &sdetail) &&
+                SpringsFitRule(hand, fingers, request.springs, object.mass.mass_kg,
+                               planner.friction(), *g, &swhy, &sdetail) &&
                 arm_reaches(*g)) {
               feasible.push_back(std::move(*g));
             }
@@ -2641,12 +2688,36 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
                    [](const auto& a, const auto& b) { return a.second > b.second; });
   if (!chosen) {
     if (planner.TimedOut()) {
+      std::string heavy;
+      if (springs_refused > 0) {
+        heavy = "; " + std::to_string(springs_refused) +
+                " reachable grasps the joint torque limits hold had thumb springs that do not fit "
+                "the fingertip force limits (the first: " + springs_refusal + ")";
+      }
+      if (joint_refused > 0) {
+        heavy += "; " + std::to_string(joint_refused) +
+                 " reachable grasps refused by the fingertips' joint torque limits (at most " +
+                 Num(best_joint_hold, "%.2f") + " x the weight)";
+      }
       return finish(PlanStatus::kTimeout, "timeout after " + Num(request.timeout_s) + " s (" +
-                                              tried + "); last rejection: " + last_why);
+                                              tried + "); last rejection: " + last_why + heavy);
     }
     if (!start_pose_blocked.empty()) {
       return finish(PlanStatus::kNoArmPath,
                     "no collision-free arm transit from the start pose: " + start_pose_blocked);
+    }
+    if (springs_refused > 0) {
+      return finish(PlanStatus::kObjectTooHeavy,
+                    "object too heavy for the thumb springs: " + std::to_string(springs_refused) +
+                        " reachable grasps the joint torque limits hold, none whose springs fit "
+                        "the fingertip force limits (the first: " +
+                        springs_refusal + "; " + tried + ")" +
+                        (joint_refused > 0
+                             ? "; " + std::to_string(joint_refused) +
+                                   " more refused by the fingertips' joint torque limits (at "
+                                   "most " +
+                                   Num(best_joint_hold, "%.2f") + " x the weight)"
+                             : std::string()));
     }
     if (joint_refused > 0) {
       return finish(PlanStatus::kObjectTooHeavy,

@@ -85,7 +85,7 @@ void WriteLyingPrismOff(const fs::path& path, double R, double length, int n) {
 
 #endif
 
-#if VSG_MESH_PIPELINE_PART == 3
+#if VSG_MESH_PIPELINE_PART == 1 || VSG_MESH_PIPELINE_PART == 3
 // A box of sides a x b x c, base on z = 0, as an OFF file.
 void WriteBoxOff(const fs::path& path, double a, double b, double c) {
   std::ofstream o(path);
@@ -100,7 +100,9 @@ void WriteBoxOff(const fs::path& path, double a, double b, double c) {
     o << "3 " << f << "\n";
   }
 }
+#endif
 
+#if VSG_MESH_PIPELINE_PART == 3
 // A UV sphere of radius r (16 rings x 32 segments) resting on z = 0, as an OFF file.
 void WriteSphereOff(const fs::path& path, double r) {
   constexpr int kRings = 16, kSegments = 32;
@@ -131,14 +133,15 @@ void WriteSphereOff(const fs::path& path, double r) {
 
 // Plans `mesh` with `hand` into plans/ (beside the meshes), simulates the plan from another
 // folder; returns "" when planned and lifted, else why not. `planned` says whether it planned.
+// `plan_args` are added to the plan command (e.g. a mass).
 std::string PlanAndLift(const std::string& hand, const fs::path& mesh, const fs::path& work,
-                        bool* planned) {
+                        bool* planned, const std::string& plan_args = "") {
   const fs::path plan = work / "plans" / (hand + "-" + mesh.stem().string() + ".json");
   fs::create_directories(plan.parent_path());
   // The planning budget is measured by BM_PlanYcb, not here: under the sanitizers the planner
   // runs about ten times slower than its 10 s default wall budget allows.
   const CliResult p = RunCli("plan --hand " + hand + " --object '" + mesh.string() +
-                             "' --timeout-s 600 -o '" + plan.string() + "'");
+                             "' --timeout-s 600 " + plan_args + " -o '" + plan.string() + "'");
   *planned = p.rc == 0;
   if (p.rc != 0) return "not planned (exit " + std::to_string(p.rc) + "): " + p.out + p.err;
   const fs::path elsewhere = work / "elsewhere";
@@ -246,6 +249,30 @@ TEST(MeshPipelineCliTest, ALyingCylinderIsPinchedAcrossItsMiddleAndLifted) {
     EXPECT_TRUE(planned) << why;
     EXPECT_TRUE(why.empty() || why.find("dropped_on_lift") != std::string::npos) << why;
   }
+  fs::remove_all(work);
+}
+
+// A heavy narrow bottle-like box: 48 x 70 x 200 mm with the YCB bleach cleanser's published
+// mass 1.131 kg (Calli et al. 2015; the bleach bottle is 48 mm thick, 250 mm tall). The
+// DLR/HIT II's 5-finger form reaches no grasp of it (no placement puts the four stacked or
+// side-by-side fingertips and the thumb in the workspaces); the fingertip-force count puts the
+// 3-finger form at 22.1 N against the 22.2 N margin, and before the forms short of the count
+// were tried after the others the planner stopped at "no reachable grasp". 3 fingers from the
+// side hold 1.08 x the weight with its moment within the joint torque limits (hold.h), and the
+// object is lifted (measured: it rose 41.0 mm of the 50 mm lift, sliding about 9 mm in the
+// fingers). The Allegro V4 reaches grasps of it but its fingertips' joint torque limits hold at
+// most 0.99 x the weight at any of them: refused as too heavy, with that number.
+TEST(MeshPipelineCliTest, AHeavyNarrowBottleIsPlannedWithFewerFingersAndLifted) {
+  const fs::path work = FreshDir("heavy");
+  const fs::path mesh = work / "meshes" / "bottle48x70x200.off";
+  fs::create_directories(mesh.parent_path());
+  WriteBoxOff(mesh, 0.048, 0.070, 0.200);
+  bool planned = false;
+  EXPECT_EQ(PlanAndLift("dlr-hit-ii", mesh, work, &planned, "--mass-kg 1.131"), "");
+  const std::string why = PlanAndLift("allegro-v4", mesh, work, &planned, "--mass-kg 1.131");
+  EXPECT_FALSE(planned);
+  EXPECT_NE(why.find("object too heavy"), std::string::npos) << why;
+  EXPECT_NE(why.find("joint torque limits hold at most"), std::string::npos) << why;
   fs::remove_all(work);
 }
 

@@ -59,3 +59,7 @@ vsg_add_test(planner_plan_everyday_test SOURCES plan_everyday_test.cc
 # (tests/planner/plan_checks.h); about 30 s in Release.
 vsg_add_test(planner_plan_ycb_matrix_test SOURCES plan_ycb_matrix_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model LABELS slow)
+# The heavy narrow bottle (issue 15's YCB bleach cleanser): finger forms short of the count tried
+# after the others, the joint hold with the moment, the thumb springs fitted per grasp.
+vsg_add_test(planner_heavy_narrow_test SOURCES heavy_narrow_test.cc
+  LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)
