@@ -345,7 +345,9 @@ TEST(HouseholdPipelineCliTest, EveryPlannedShapeSimulatesAndTheLiftedOnesAreCoun
 // load of 9 on 2 cores, with main's binary too).
 // Since the shape hold of a caged grasp (executor/config.h hold_grasp_shape) the adaptive grasp
 // keeps what it caged in the lift (the pitcher base and the windex bottle on dlr-hit-ii, with
-// the ramp). The floor below holds what is reached (measured after the session-10 merges); the
+// the ramp). Session 11: dlr-hit-ii plans the bleach (3 fingers at its cap, 235 mm high, the
+// joints holding 1.09 x the weight with its moment) and both controllers drop it: 10 planned,
+// 8 lifted. The floor below holds what is reached (measured after the session-10 merges); the
 // outcomes are printed.
 TEST(YcbPipelineCliTest, EveryPlannedObjectSimulatesAndTheLiftedOnesAreCounted) {
   const char* dir = std::getenv("VSG_YCB_DIR");
@@ -360,7 +362,7 @@ TEST(YcbPipelineCliTest, EveryPlannedObjectSimulatesAndTheLiftedOnesAreCounted) 
   ASSERT_EQ(meshes.size(), 12u);
   const fs::path work = FreshDir("ycb");
   for (const auto& [hand, min_planned, min_lifted] :
-       {std::tuple{"dlr-hit-ii", 9, 8}, std::tuple{"allegro-v4", 8, 6}}) {
+       {std::tuple{"dlr-hit-ii", 10, 8}, std::tuple{"allegro-v4", 8, 6}}) {
     ExpectPlannedAndLifted(hand, meshes, work, min_planned, min_lifted);
   }
   fs::remove_all(work);

@@ -85,9 +85,11 @@ TEST_P(PlanYcbMatrixTest, PlannedCountHeldAndEveryPlanPhysicallyValid) {
   // fingertip limits, 1.34 and 1.84 x; the drill's contacts do not hold it; no reachable grasp
   // of the pitcher; the bowl and the lying marker as above; both dropped in simulation before
   // the rules). Since the pinch lines straight above a lying object's centre of mass
-  // (planner/thin_parts.h) both hands plan the marker too. The test holds what is reached (a
-  // floor).
-  EXPECT_GE(solved, GetParam() == "dlr-hit-ii" ? 9 : 8);
+  // (planner/thin_parts.h) both hands plan the marker too. Session 11: dlr-hit-ii plans the
+  // bleach with 3 fingers at its cap (the forms short of the fingertip-force count are tried
+  // after the 5-finger one reaches nothing; its joints hold 1.56 x the weight, 1.09 with the
+  // moment), 10. The test holds what is reached (a floor).
+  EXPECT_GE(solved, GetParam() == "dlr-hit-ii" ? 10 : 8);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothHands, PlanYcbMatrixTest,
