@@ -21,8 +21,10 @@
 #include "model/sha256.h"
 #include "planner/collision.h"
 #include "planner/contact_support.h"
+#include "planner/fingertip_touch.h"
 #include "planner/hold.h"
 #include "planner/ik.h"
+#include "planner/placement_centre.h"
 #include "planner/plan_internal.h"
 #include "planner/quality.h"
 #include "planner/thin_parts.h"
@@ -405,6 +407,24 @@ class Planner {
   // side, for any part of the object whose width fits the opening.
   std::vector<Candidate> GenerateLocal(const std::vector<int>& fingers, const std::string& approach,
                                        const Matrix3d& R_HG);
+  // What GenerateCentreOfMass found: the chords above the table and their widths [m], and why
+  // touch points were dropped (GenerateLocal with touch_contacts_).
+  struct CentreAccount {
+    int chords{0};
+    double min_width_m{0.0}, max_width_m{0.0};
+    int unrested{0};     // no rest: the closing sphere starts in the object or misses it
+    int off_line{0};     // the rest normal faces the closing line at more than 60 deg, or the
+                         // sphere is on the table
+    int unsupported{0};  // the face too short above the contact for the lift's sag (Supported)
+    int unclosed{0};     // the contacts not in force closure (epsilon <= 0)
+    int beyond_reach{0};  // touch points farther apart than the fingers reach
+  };
+  // GenerateLocal's candidates (3+ fingers) on the chords through the centre of mass
+  // (placement_centre.h) up to max_width_m, the fingertips at rest on the surface
+  // (fingertip_touch.h), and what became of them.
+  std::vector<Candidate> GenerateCentreOfMass(const std::vector<int>& fingers,
+                                              const std::string& approach, const Matrix3d& R_HG,
+                                              double max_width_m, CentreAccount* account);
   // first_O: lines listed before all others, without the spacing rule, for 2-finger pinches
   // only (FindCentrePinchLines); the others as before (at most 96, spaced).
   void SetLines(const std::vector<GraspLine>& lines_O, const std::vector<GraspLine>& first_O = {});
@@ -476,6 +496,10 @@ class Planner {
   std::vector<GraspLine> lines_W_;
   // The first centre_lines_ of lines_W_ are SetLines' first_O (2-finger pinches only).
   std::size_t centre_lines_{0};
+  // GenerateLocal's contacts where the fingertip spheres come to rest (fingertip_touch.h)
+  // instead of at the line's ends and ray hits with their facet normals: GenerateCentreOfMass.
+  bool touch_contacts_{false};
+  CentreAccount touch_account_;
   std::vector<Vector3d> palm_points_H_;
   // Per finger: thumb-to-fingertip displacements the workspaces allow (coarse voxels of
   // kReachVoxel_m → number of sample pairs), built on first use.
@@ -1129,26 +1153,65 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
           for (int i = 0; i < n && ok; ++i) {
             const auto ii = static_cast<std::size_t>(i);
             const int slot = slot_of[ii];
-            Vector3d p, nrm;
-            if (slot == 0) {
-              p = p_t;
-              nrm = n_t;
-            } else if (m == 1) {
-              p = p_f;
-              nrm = n_f;
-            } else {
-              const double w = 0.5 * (m - 1) - (slot - 1);  // +… −, decreasing y_G
-              const Vector3d o = mid + w * spacing * R.col(1) - (0.5 * line.width_m + 0.02) * x;
-              ok = Ray(o, x, &p, &nrm) && nrm.dot(-x) >= kMinFacing &&
-                   (p - o).dot(x) < 0.5 * line.width_m + 0.02 + 0.25 * line.width_m;
-              if (!ok) break;
-            }
             const double r = hand_.fingers()[static_cast<std::size_t>(fingers[ii])].sphere_radius_m;
-            const Vector3d touch = p + r * nrm;
-            const ClosestPoint cp = geometry_.FindClosestPoint(X_OW * touch);
-            // The sphere clear of the surface elsewhere and of the table (1 mm).
-            ok = cp.signed_distance_m >= r - 2e-4 && touch.z() > r + 0.001;
-            if (ok) ok = Supported(p, nrm, r);
+            Vector3d p, nrm, touch;
+            if (touch_contacts_) {
+              // Each fingertip sphere closes along the line (the thumb along -x, the fingers
+              // along +x, side by side fingers on parallel lines) and rests where it first
+              // touches the surface, with the normal it meets there (fingertip_touch.h). The
+              // line's ends start 5 mm beyond the sphere's radius; the side by side fingers as
+              // the rays below.
+              Vector3d from, dir;
+              double travel;
+              if (slot == 0 || m == 1) {
+                const Vector3d& end = slot == 0 ? p_t : p_f;
+                dir = slot == 0 ? Vector3d(-x) : x;
+                from = end - (r + 0.005) * dir;
+                travel = r + 0.005 + 0.25 * line.width_m;
+              } else {
+                const double w = 0.5 * (m - 1) - (slot - 1);  // +… −, decreasing y_G
+                const double out = 0.5 * line.width_m + r + request_.preshape_clearance_m;
+                from = mid + w * spacing * R.col(1) - out * x;
+                dir = x;
+                travel = out + 0.25 * line.width_m;
+              }
+              const std::optional<FingertipTouch> rest =
+                  TouchFingertip(geometry_, X_OW * from, X_OW.linear() * dir, r, travel);
+              ok = rest.has_value();
+              if (!ok) {
+                ++touch_account_.unrested;
+                break;
+              }
+              p = X_WO_ * rest->contact_O_m;
+              nrm = X_WO_.linear() * rest->normal_out_O;
+              touch = X_WO_ * rest->centre_O_m;
+              // Facing the closing finger, the sphere clear of the table (1 mm).
+              ok = nrm.dot(-dir) >= kMinFacing && touch.z() > r + 0.001;
+              if (!ok) ++touch_account_.off_line;
+              if (ok) {
+                ok = Supported(p, nrm, r);
+                if (!ok) ++touch_account_.unsupported;
+              }
+            } else {
+              if (slot == 0) {
+                p = p_t;
+                nrm = n_t;
+              } else if (m == 1) {
+                p = p_f;
+                nrm = n_f;
+              } else {
+                const double w = 0.5 * (m - 1) - (slot - 1);  // +… −, decreasing y_G
+                const Vector3d o = mid + w * spacing * R.col(1) - (0.5 * line.width_m + 0.02) * x;
+                ok = Ray(o, x, &p, &nrm) && nrm.dot(-x) >= kMinFacing &&
+                     (p - o).dot(x) < 0.5 * line.width_m + 0.02 + 0.25 * line.width_m;
+                if (!ok) break;
+              }
+              touch = p + r * nrm;
+              const ClosestPoint cp = geometry_.FindClosestPoint(X_OW * touch);
+              // The sphere clear of the surface elsewhere and of the table (1 mm).
+              ok = cp.signed_distance_m >= r - 2e-4 && touch.z() > r + 0.001;
+              if (ok) ok = Supported(p, nrm, r);
+            }
             c.contact_W[ii] = p;
             c.normal_out_W[ii] = nrm;
             c.touch_W[ii] = touch;
@@ -1254,7 +1317,10 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
             qc.center_of_mass_m = com_W_;
             qc.compute_volume = false;
             c.epsilon = CalcEpsilon(contacts, qc).epsilon;
-            if (c.epsilon <= 0.0) continue;
+            if (c.epsilon <= 0.0) {
+              if (touch_contacts_) ++touch_account_.unclosed;
+              continue;
+            }
             c.rank = c.epsilon + 1e-3 * anti - 0.05 * off_com;
           } else {
             c.rank = anti - 0.5 * off_com;
@@ -1287,6 +1353,54 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
   turns.reserve(out.size());
   for (const auto& [round, i] : keyed) turns.push_back(std::move(out[i]));
   return turns;
+}
+
+std::vector<Candidate> Planner::GenerateCentreOfMass(const std::vector<int>& fingers,
+                                                     const std::string& approach,
+                                                     const Matrix3d& R_HG, double max_width_m,
+                                                     CentreAccount* account) {
+  double r_max = 0.0;
+  for (int f : fingers)
+    r_max = std::max(r_max, hand_.fingers()[static_cast<std::size_t>(f)].sphere_radius_m);
+  CentreOfMassChordQuery q;
+  q.sphere_radius_m = r_max;
+  q.max_width_m = std::max(1e-3, max_width_m);
+  q.min_width_m = std::min(0.002, q.max_width_m);
+  q.max_cone_angle_rad = 0.75 * std::atan(friction_);  // as FindPinchLines
+  const Isometry3d X_OW = X_WO_.inverse();
+  std::vector<GraspLine> lines_W;
+  for (const GraspLine& l : FindCentreOfMassChords(geometry_, X_OW * com_W_, q)) {
+    GraspLine w = l;
+    w.entry_O_m = X_WO_ * l.entry_O_m;
+    w.exit_O_m = X_WO_ * l.exit_O_m;
+    w.entry_normal_O = X_WO_.linear() * l.entry_normal_O;
+    w.exit_normal_O = X_WO_.linear() * l.exit_normal_O;
+    w.direction_O = X_WO_.linear() * l.direction_O;
+    // The fingertip spheres 1 mm above the table at both ends (as SetLines).
+    if ((w.entry_O_m + r_max * w.entry_normal_O).z() >= r_max + 0.001 &&
+        (w.exit_O_m + r_max * w.exit_normal_O).z() >= r_max + 0.001) {
+      lines_W.push_back(w);
+    }
+  }
+  // GenerateLocal on these lines alone, with the contacts at rest.
+  lines_W_.swap(lines_W);
+  const std::size_t centre_lines = centre_lines_;
+  centre_lines_ = 0;
+  touch_contacts_ = true;
+  touch_account_ = CentreAccount{};
+  touch_account_.chords = static_cast<int>(lines_W_.size());
+  for (const GraspLine& l : lines_W_) {
+    const bool first = touch_account_.min_width_m == 0.0;
+    touch_account_.min_width_m = first ? l.width_m : std::min(touch_account_.min_width_m, l.width_m);
+    touch_account_.max_width_m = std::max(touch_account_.max_width_m, l.width_m);
+  }
+  std::vector<Candidate> out = GenerateLocal(fingers, approach, R_HG);
+  touch_account_.beyond_reach = reach_rejected_;
+  *account = touch_account_;
+  touch_contacts_ = false;
+  centre_lines_ = centre_lines;
+  lines_W_.swap(lines_W);
+  return out;
 }
 
 std::vector<Placement> Planner::Placements(const std::vector<int>& fingers,
@@ -1852,6 +1966,7 @@ void Planner::CageTolerance(Feasible* f, const std::vector<int>& fingers) const 
 struct HoldCheck {
   double factor{0.0};
   double grip_N{0.0};
+  int sliding{0};  // fingers whose spring line leaves their friction cone (they hold nothing)
 };
 HoldCheck CheckHold(const std::vector<Vector3d>& touch_W, const std::vector<Vector3d>& contact_W,
                     const std::vector<Vector3d>& normal_out_W, const SpringRequest& sr,
@@ -1860,6 +1975,11 @@ HoldCheck CheckHold(const std::vector<Vector3d>& touch_W, const std::vector<Vect
   std::vector<Vector3d> normals_in(n);
   for (std::size_t k = 0; k < n; ++k) normals_in[k] = -normal_out_W[k];
   HoldCheck out;
+  for (std::size_t i = 1; i < n; ++i) {
+    const Vector3d u = (touch_W[0] - touch_W[i]).normalized();
+    const double a = u.dot(normals_in[i]);
+    if (a <= 0.0 || (u - a * normals_in[i]).norm() > mu * a) ++out.sliding;
+  }
   try {
     out.grip_N = std::max(CalcGripForce(sr, static_cast<int>(n), mu, mass_kg),
                           CalcHoldGripForce(sr, touch_W, normals_in, Vector3d::UnitZ(), mu,
@@ -1931,8 +2051,17 @@ std::string HoldRule(const Candidate& c, const SpringRequest& sr, double mu, dou
   if (n >= 3 && !c.local) return "";
   const HoldCheck h = CheckHold(c.touch_W, c.contact_W, c.normal_out_W, sr, mu, mass_kg, com_W);
   if (h.factor < 1.0) {
-    *detail = "friction holds " + Num(h.factor, "%.2f") + " x the weight at the grip " +
-              Num(h.grip_N) + " N per thumb spring";
+    const std::string sliding = std::to_string(h.sliding) + " of " + std::to_string(n - 1) +
+                                " fingers' spring lines to the thumb outside their friction cones";
+    if (!(h.grip_N > 0.0)) {
+      // CalcHoldGripForce found no grip that holds: not a grip of 0 N.
+      *detail = "no grip holds: the springs push no contact up by friction (" + sliding +
+                ": those tips slide off and push nothing)";
+    } else {
+      *detail = "friction holds " + Num(h.factor, "%.2f") + " x the weight at the grip " +
+                Num(h.grip_N) + " N per thumb spring" +
+                (h.sliding > 0 ? " (" + sliding + ")" : std::string());
+    }
     return "the grip does not hold the weight with its moment about the centre of mass at "
            "these contacts (friction cones)";
   }
@@ -2150,7 +2279,12 @@ FingerFormChoice ChooseFingerFormWith(const model::Hand& hand, const model::Obje
       const CrossSection cs =
           geometry.CalcCrossSection(Vector3d(c.x(), c.y(), z0 + u * (z1 - z0)),
                                     Vector3d(std::cos(a), std::sin(a), 0), Vector3d::UnitZ());
-      if (cs.line_hit) width = std::min(width, cs.line_width_m);
+      // A line whose surface points all lie on one side of the axis closes on a part beside
+      // it, not across the object (the lying power drill at 0.8 of its height: the axis passes
+      // above the handle and the line meets only a 13 mm ridge of the body beside it).
+      if (cs.line_hit && cs.line_min_m < 0.0 && cs.line_max_m > 0.0) {
+        width = std::min(width, cs.line_width_m);
+      }
     }
   }
   if (!std::isfinite(width)) width = geometry.oriented_box().size_m.z();
@@ -2303,6 +2437,49 @@ FingerFormChoice ChooseFingerForm(const model::Hand& hand, const model::Object& 
   return ChooseFingerFormWith(hand, object, geometry, request, SampleWorkspaces(hand));
 }
 
+// The account of a form's pass through the centre of mass (Planner::GenerateCentreOfMass):
+// its chords, then why no touch point made a candidate, or how its candidates were rejected (the
+// form's rejections after the pass less those before it).
+std::string CentreAccountText(const Planner::CentreAccount& a, std::size_t candidates,
+                              const std::map<std::string, int>& why_before,
+                              const std::map<std::string, int>& why_after) {
+  std::string t = "through the centre of mass: ";
+  if (a.chords == 0) {
+    return t +
+           "no chord across the part that holds it within the opening less the back-offs and "
+           "the friction cone";
+  }
+  t += std::to_string(a.chords) + (a.chords == 1 ? " chord " : " chords ") +
+       (a.chords == 1 ? Mm(a.min_width_m) : Mm(a.min_width_m) + "-" + Mm(a.max_width_m)) +
+       " mm across the part that holds it, " + std::to_string(candidates) + " candidates";
+  if (candidates == 0) {
+    std::string parts;
+    auto add = [&parts](int count, const char* what) {
+      if (count > 0) parts += (parts.empty() ? "" : ", ") + std::to_string(count) + " x " + what;
+    };
+    add(a.unrested, "a fingertip sphere closing along the chord starts in the object or misses it");
+    add(a.off_line, "a fingertip rests on a face turned more than 60 deg from its closing line "
+                    "or on the table");
+    add(a.unsupported, "a fingertip's face too short above its contact for the lift's sag");
+    add(a.unclosed, "the contacts not in force closure");
+    add(a.beyond_reach, "touch points farther apart than the fingers reach");
+    if (!parts.empty()) t += " (" + parts + ")";
+    return t;
+  }
+  std::string top;
+  int top_count = 0;
+  for (const auto& [why, count] : why_after) {
+    const auto it = why_before.find(why);
+    const int here = count - (it == why_before.end() ? 0 : it->second);
+    if (here > top_count) {
+      top = why;
+      top_count = here;
+    }
+  }
+  if (top_count > 0) t += ", most often: " + top + " (" + std::to_string(top_count) + " x)";
+  return t;
+}
+
 PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
                      const PlanRequest& request) {
   request.Validate();
@@ -2364,6 +2541,8 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
   std::vector<int> chosen_fingers;
   std::string tried;
   std::vector<std::pair<int, std::string>> failed_forms;  // finger count, why no plan
+  // What the chords through the centre of mass gave, per form and approach that tried them.
+  std::string centre_notes;
   for (int n : result.finger_form.order) {
     const std::vector<int> fingers = planner.FingerSet(n);
     const Matrix3d R_HG = planner.GraspFrame(fingers);
@@ -2430,7 +2609,23 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
         }
         return true;
       };
-      for (const Candidate* c : candidates) {
+      // When nothing above is feasible with 3+ fingers, the chords through the centre of mass
+      // last (GenerateCentreOfMass: the grasp whose moment about the centre of mass is least).
+      std::vector<Candidate> centre;
+      std::optional<Planner::CentreAccount> centre_account;
+      std::map<std::string, int> why_before_centre;
+      for (std::size_t ci = 0;; ++ci) {
+        if (ci == candidates.size()) {
+          if (n < 3 || centre_account || !feasible.empty() || planner.TimedOut()) break;
+          centre_account.emplace();
+          centre = planner.GenerateCentreOfMass(
+              fingers, approach, R_HG,
+              result.finger_form.hand_opening_m - 2 * request.min_back_off_m, &*centre_account);
+          why_before_centre = form_why;
+          for (const Candidate& k : centre) candidates.push_back(&k);
+          if (ci == candidates.size()) break;
+        }
+        const Candidate* c = candidates[ci];
         // The axis candidates and the pinch-line ones each have the budget of full checks (the
         // axis candidates' search is the one before the pinch lines, unchanged).
         if (checked_axis >= budget && checked_local >= budget) break;
@@ -2575,7 +2770,11 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
         } else {
           rule += std::to_string(candidates.size()) + " candidates (" +
                   std::to_string(axis.size()) + " about the centroid axis, " +
-                  std::to_string(local.size()) + " from pinch lines), " +
+                  std::to_string(local.size()) + " from pinch lines" +
+                  (centre_account ? ", " + std::to_string(centre.size()) +
+                                        " through the centre of mass"
+                                  : std::string()) +
+                  "), " +
                   std::to_string(std::min<int>(checked, static_cast<int>(candidates.size()))) +
                   " checked, 0 feasible";
           const auto top =
@@ -2586,6 +2785,13 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
             const auto d = form_detail.find(top->first);
             if (d != form_detail.end()) rule += ", e.g. " + d->second;
           }
+        }
+        if (centre_account) {
+          const std::string account = CentreAccountText(*centre_account, centre.size(),
+                                                        why_before_centre, form_why);
+          rule += "; " + account;
+          centre_notes += (centre_notes.empty() ? "" : "; ") + std::to_string(n) + "-finger " +
+                          approach + " " + account;
         }
         result.form_rejections.push_back(rule);
       }
@@ -2653,10 +2859,12 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
                     "object too heavy: " + std::to_string(joint_refused) +
                         " reachable grasps, the fingertips' joint torque limits hold at most " +
                         Num(best_joint_hold, "%.2f") + " x the weight at their contacts (" +
-                        tried + "); last rejection: " + last_why);
+                        tried + "); last rejection: " + last_why +
+                        (centre_notes.empty() ? "" : "; " + centre_notes));
     }
     return finish(PlanStatus::kNoReachableGrasp,
-                  "no reachable grasp (" + tried + "); last rejection: " + last_why);
+                  "no reachable grasp (" + tried + "); last rejection: " + last_why +
+                      (centre_notes.empty() ? "" : "; " + centre_notes));
   }
 
   // ------------------------------------------------------------------------------ the plan
