@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -80,6 +81,36 @@ void WriteLyingPrismOff(const fs::path& path, double R, double length, int n) {
     o << "3 " << i << " " << n + j << " " << j << "\n";
     o << "3 " << 2 * n << " " << i << " " << j << "\n";
     o << "3 " << 2 * n + 1 << " " << n + j << " " << n + i << "\n";
+  }
+}
+
+// A pistol lying on its side (issue 15's power drill, simplified): a barrel 120 x 40 mm (x, y)
+// and below it a handle 30 x 70 mm whose top joins the barrel's underside at x 0..30 mm, both
+// 30 mm thick (z, from the table up). Its centroid, (4.6, 33.3) mm, lies in the barrel 3 mm
+// above the junction, at neither part's middle.
+void WritePistolOff(const fs::path& path) {
+  const std::vector<std::pair<double, double>> p{{-0.06, 0.03}, {0.0, 0.03},  {0.0, -0.04},
+                                                 {0.03, -0.04}, {0.03, 0.03}, {0.06, 0.03},
+                                                 {0.06, 0.07},  {-0.06, 0.07}};
+  // The outline counter-clockwise seen from +z; the barrel fanned from its top-left corner (the
+  // junction's corners are vertices of both parts), the handle in two triangles.
+  const std::vector<std::array<int, 3>> caps{{7, 0, 1}, {7, 1, 4}, {7, 4, 5},
+                                             {7, 5, 6}, {1, 2, 3}, {1, 3, 4}};
+  const int n = static_cast<int>(p.size());
+  std::ofstream o(path);
+  o.precision(17);
+  o << "OFF\n" << 2 * n << " " << 2 * caps.size() + 2 * n << " 0\n";
+  for (double z : {0.0, 0.03}) {
+    for (const auto& [x, y] : p) o << x << " " << y << " " << z << "\n";
+  }
+  for (const auto& t : caps) {
+    o << "3 " << t[0] << " " << t[2] << " " << t[1] << "\n";              // bottom, facing -z
+    o << "3 " << n + t[0] << " " << n + t[1] << " " << n + t[2] << "\n";  // top, facing +z
+  }
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    o << "3 " << i << " " << j << " " << n + j << "\n3 " << i << " " << n + j << " " << n + i
+      << "\n";
   }
 }
 
@@ -246,6 +277,24 @@ TEST(MeshPipelineCliTest, ALyingCylinderIsPinchedAcrossItsMiddleAndLifted) {
     EXPECT_TRUE(planned) << why;
     EXPECT_TRUE(why.empty() || why.find("dropped_on_lift") != std::string::npos) << why;
   }
+  fs::remove_all(work);
+}
+
+// The pistol of WritePistolOff at the default density (500 kg/m3: 0.10 kg), planned and lifted
+// at zero error by the DLR/HIT II. Measured (main 88fd01f and with the centre-of-mass chords,
+// which this grasp does not need): the 3-finger top grasp lifts; the Allegro's 3-finger grasp of
+// the barrel 31 mm from the centroid slides in the fingers and drops in the lift (the object
+// settles 20 mm, 1.2 mm still sliding in the hold's last 0.5 s), a physical outcome, stated.
+TEST(MeshPipelineCliTest, ALyingPistolShapeIsPlannedAndLifted) {
+  const fs::path work = FreshDir("pistol");
+  const fs::path mesh = work / "meshes" / "pistol.off";
+  fs::create_directories(mesh.parent_path());
+  WritePistolOff(mesh);
+  bool planned = false;
+  EXPECT_EQ(PlanAndLift("dlr-hit-ii", mesh, work, &planned), "");
+  const std::string why = PlanAndLift("allegro-v4", mesh, work, &planned);
+  EXPECT_TRUE(planned) << why;
+  EXPECT_TRUE(why.empty() || why.find("dropped_on_lift") != std::string::npos) << why;
   fs::remove_all(work);
 }
 

@@ -8,6 +8,8 @@ vsg_add_test(planner_collision_test SOURCES collision_test.cc LIBS vsgrasp::plan
 vsg_add_test(planner_ik_test SOURCES ik_test.cc LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)
 vsg_add_test(planner_plan_test SOURCES plan_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::executor vsgrasp::model)
+vsg_add_test(planner_placement_centre_test SOURCES placement_centre_test.cc
+  LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)
 vsg_add_test(planner_plan_ycb_test SOURCES plan_ycb_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets LABELS slow)
 # The `vsgrasp plan` command body, compiled into its test (the cli target is an executable);

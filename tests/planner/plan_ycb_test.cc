@@ -106,5 +106,44 @@ TEST(PlanTest, YcbMeshesGetAPlanOrAStatedStatus) {
   }
 }
 
+// The power drill lying as scanned (0.895 kg): its centre of mass lies inside the handle where
+// it joins the body. A plan, or a refusal that says what the grasps across the part holding the
+// centre of mass gave (planner/placement_centre.h), with the finger form's width taken across
+// the centroid axis (not the 13.2 mm ridge beside it at 0.8 of the height that main 88fd01f
+// reported) and no "grip of 0 N" (a grip that holds nothing is said so). Measured (this
+// change): dlr-hit-ii 1 chord 61.3 mm through the centre of mass, its touch points on faces
+// too short above the contact for the lift's sag or turned off the closing line; allegro-v4 no
+// chord within its opening and cone (the 62.3 mm chord's rest normals 21.6 deg off it).
+TEST(PlanTest, PowerDrillRefusalAccountsForItsCentreOfMass) {
+  if (YcbDir().empty()) GTEST_SKIP() << "VSG_YCB_DIR is unset or missing: no YCB meshes";
+  const std::filesystem::path mesh = YcbDir() / "035_power_drill.ply";
+  ASSERT_TRUE(std::filesystem::is_regular_file(mesh)) << mesh;
+  const datasets::LoadedObject object = datasets::LoadObject(mesh.string());
+  for (const char* h : {"dlr-hit-ii", "allegro-v4"}) {
+    SCOPED_TRACE(h);
+    const datasets::LoadedHand hand = datasets::LoadHand(h);
+    const PlanResult r = PlanGrasp(hand.hand, object.object);
+    std::printf("%-12s %s\n", h, r.message.c_str());
+    // The width across the centroid axis: the handle's, 40-65 mm (measured 43.8 mm).
+    EXPECT_GE(r.finger_form.object_width_m, 0.040) << r.finger_form.reason;
+    EXPECT_LE(r.finger_form.object_width_m, 0.065) << r.finger_form.reason;
+    for (const std::string& f : r.form_rejections) {
+      EXPECT_EQ(f.find("at the grip 0 N"), std::string::npos) << f;
+    }
+    if (r.status == PlanStatus::kSolved) continue;
+    // Every 3+-finger form and approach that found nothing says what the chords through the
+    // centre of mass gave, in its rejection and in the message.
+    int accounted = 0;
+    for (const std::string& f : r.form_rejections) {
+      if (f.find("-finger ") == std::string::npos || f.rfind("2-finger", 0) == 0) continue;
+      if (f.find(" form: ") != std::string::npos) continue;  // the form's summary line
+      EXPECT_NE(f.find("through the centre of mass: "), std::string::npos) << f;
+      ++accounted;
+    }
+    EXPECT_GE(accounted, 2);
+    EXPECT_NE(r.message.find("through the centre of mass: "), std::string::npos) << r.message;
+  }
+}
+
 }  // namespace
 }  // namespace vsg::planner
