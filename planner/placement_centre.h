@@ -30,8 +30,10 @@ struct CentreOfMassChordQuery {
   int directions{12};
   /// Offsets of the chord's point from the centre of mass, vertical and horizontal across the
   /// chord; every combination is tried, in this order (the centre of mass itself first).
-  std::vector<double> height_offsets_m{0.0, -0.006, 0.006, -0.012, 0.012};
-  std::vector<double> lateral_offsets_m{0.0, -0.006, 0.006, -0.012, 0.012};
+  /// The default: the centre of mass and 8 mm either way (a fingertip sphere's radius): 9
+  /// points, 108 chords tried.
+  std::vector<double> height_offsets_m{0.0, -0.008, 0.008};
+  std::vector<double> lateral_offsets_m{0.0, -0.008, 0.008};
   /// Radius of the fingertip spheres that close along the chord [m] (> 0).
   double sphere_radius_m{0.01};
   /// Widths kept, between the two rest contacts: min_width_m ≤ width ≤ max_width_m.

@@ -500,6 +500,8 @@ class Planner {
   // instead of at the line's ends and ray hits with their facet normals: GenerateCentreOfMass.
   bool touch_contacts_{false};
   CentreAccount touch_account_;
+  std::optional<std::vector<GraspLine>> centre_chords_O_;
+  double centre_chords_radius_m_{0.0}, centre_chords_width_m_{0.0};
   std::vector<Vector3d> palm_points_H_;
   // Per finger: thumb-to-fingertip displacements the workspaces allow (coarse voxels of
   // kReachVoxel_m → number of sample pairs), built on first use.
@@ -1367,9 +1369,17 @@ std::vector<Candidate> Planner::GenerateCentreOfMass(const std::vector<int>& fin
   q.max_width_m = std::max(1e-3, max_width_m);
   q.min_width_m = std::min(0.002, q.max_width_m);
   q.max_cone_angle_rad = 0.75 * std::atan(friction_);  // as FindPinchLines
+  // The chords depend on the sphere and the widths only: found once per radius and width for
+  // every form and approach that comes here.
   const Isometry3d X_OW = X_WO_.inverse();
+  if (!centre_chords_O_ || centre_chords_radius_m_ != r_max ||
+      centre_chords_width_m_ != q.max_width_m) {
+    centre_chords_O_ = FindCentreOfMassChords(geometry_, X_OW * com_W_, q);
+    centre_chords_radius_m_ = r_max;
+    centre_chords_width_m_ = q.max_width_m;
+  }
   std::vector<GraspLine> lines_W;
-  for (const GraspLine& l : FindCentreOfMassChords(geometry_, X_OW * com_W_, q)) {
+  for (const GraspLine& l : *centre_chords_O_) {
     GraspLine w = l;
     w.entry_O_m = X_WO_ * l.entry_O_m;
     w.exit_O_m = X_WO_ * l.exit_O_m;
@@ -2609,14 +2619,20 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
         }
         return true;
       };
-      // When nothing above is feasible with 3+ fingers, the chords through the centre of mass
-      // last (GenerateCentreOfMass: the grasp whose moment about the centre of mass is least).
+      // When nothing above is feasible with 3+ fingers in the last form tried (the plan is
+      // about to be refused), the chords through the centre of mass last (GenerateCentreOfMass:
+      // the grasp whose moment about the centre of mass is least). Only there: a pass in an
+      // earlier form cost the objects a later form plans 0.06 s of median planning time
+      // (BM_PlanYcbMedian, dlr-hit-ii 0.77 -> 0.83 s) for no plan gained.
+      const bool last_form = n == result.finger_form.order.back();
       std::vector<Candidate> centre;
       std::optional<Planner::CentreAccount> centre_account;
       std::map<std::string, int> why_before_centre;
       for (std::size_t ci = 0;; ++ci) {
         if (ci == candidates.size()) {
-          if (n < 3 || centre_account || !feasible.empty() || planner.TimedOut()) break;
+          if (n < 3 || !last_form || centre_account || !feasible.empty() || planner.TimedOut()) {
+            break;
+          }
           centre_account.emplace();
           centre = planner.GenerateCentreOfMass(
               fingers, approach, R_HG,

@@ -131,16 +131,18 @@ TEST(PlanTest, PowerDrillRefusalAccountsForItsCentreOfMass) {
       EXPECT_EQ(f.find("at the grip 0 N"), std::string::npos) << f;
     }
     if (r.status == PlanStatus::kSolved) continue;
-    // Every 3+-finger form and approach that found nothing says what the chords through the
-    // centre of mass gave, in its rejection and in the message.
+    // The last form tried (3+ fingers here), both approaches, says what the chords through the
+    // centre of mass gave, in its rejection and in the message (the pass runs only there).
+    ASSERT_FALSE(r.finger_form.order.empty());
+    const std::string last = std::to_string(r.finger_form.order.back()) + "-finger ";
     int accounted = 0;
     for (const std::string& f : r.form_rejections) {
-      if (f.find("-finger ") == std::string::npos || f.rfind("2-finger", 0) == 0) continue;
+      if (f.rfind(last, 0) != 0) continue;
       if (f.find(" form: ") != std::string::npos) continue;  // the form's summary line
       EXPECT_NE(f.find("through the centre of mass: "), std::string::npos) << f;
       ++accounted;
     }
-    EXPECT_GE(accounted, 2);
+    EXPECT_EQ(accounted, 2);  // top and side
     EXPECT_NE(r.message.find("through the centre of mass: "), std::string::npos) << r.message;
   }
 }
