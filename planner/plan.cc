@@ -1404,9 +1404,17 @@ std::vector<Candidate> Planner::GenerateCentreOfMass(const std::vector<int>& fin
     touch_account_.min_width_m = first ? l.width_m : std::min(touch_account_.min_width_m, l.width_m);
     touch_account_.max_width_m = std::max(touch_account_.max_width_m, l.width_m);
   }
+  // The form's own counts (its "no candidates" account) stay those of its pinch lines: this
+  // pass has its own account.
+  const int reach_rejected = reach_rejected_, unsupported = unsupported_;
+  const double reach_miss_m = reach_miss_m_, unsupported_tilt_rad = unsupported_tilt_rad_;
   std::vector<Candidate> out = GenerateLocal(fingers, approach, R_HG);
   touch_account_.beyond_reach = reach_rejected_;
   *account = touch_account_;
+  reach_rejected_ = reach_rejected;
+  reach_miss_m_ = reach_miss_m;
+  unsupported_ = unsupported;
+  unsupported_tilt_rad_ = unsupported_tilt_rad;
   touch_contacts_ = false;
   centre_lines_ = centre_lines;
   lines_W_.swap(lines_W);
