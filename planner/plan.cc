@@ -416,6 +416,8 @@ class Planner {
     int off_line{0};     // the rest normal faces the closing line at more than 60 deg, or the
                          // sphere is on the table
     int unsupported{0};  // the face too short above the contact for the lift's sag (Supported)
+    double unsupported_tilt_rad{0.0};  // the largest normal tilt after that sag
+    double sag_m{0.0};                 // the sag allowance [m]
     int unclosed{0};     // the contacts not in force closure (epsilon <= 0)
     int beyond_reach{0};  // touch points farther apart than the fingers reach
   };
@@ -1408,8 +1410,11 @@ std::vector<Candidate> Planner::GenerateCentreOfMass(const std::vector<int>& fin
   // pass has its own account.
   const int reach_rejected = reach_rejected_, unsupported = unsupported_;
   const double reach_miss_m = reach_miss_m_, unsupported_tilt_rad = unsupported_tilt_rad_;
+  unsupported_tilt_rad_ = 0.0;
   std::vector<Candidate> out = GenerateLocal(fingers, approach, R_HG);
   touch_account_.beyond_reach = reach_rejected_;
+  touch_account_.unsupported_tilt_rad = unsupported_tilt_rad_;
+  touch_account_.sag_m = last_sag_m_;
   *account = touch_account_;
   reach_rejected_ = reach_rejected;
   reach_miss_m_ = reach_miss_m;
@@ -2478,7 +2483,11 @@ std::string CentreAccountText(const Planner::CentreAccount& a, std::size_t candi
     add(a.unrested, "a fingertip sphere closing along the chord starts in the object or misses it");
     add(a.off_line, "a fingertip rests on a face turned more than 60 deg from its closing line "
                     "or on the table");
-    add(a.unsupported, "a fingertip's face too short above its contact for the lift's sag");
+    const std::string sag = "a fingertip's face too short above its contact: after a " +
+                            Mm(a.sag_m) + " mm sag in the lift its normal tilts up to " +
+                            Num(a.unsupported_tilt_rad / kDeg, "%.0f") +
+                            " deg, past the friction cone over the safety factor";
+    add(a.unsupported, sag.c_str());
     add(a.unclosed, "the contacts not in force closure");
     add(a.beyond_reach, "touch points farther apart than the fingers reach");
     if (!parts.empty()) t += " (" + parts + ")";

@@ -111,9 +111,10 @@ TEST(PlanTest, YcbMeshesGetAPlanOrAStatedStatus) {
 // centre of mass gave (planner/placement_centre.h), with the finger form's width taken across
 // the centroid axis (not the 13.2 mm ridge beside it at 0.8 of the height that main 88fd01f
 // reported) and no "grip of 0 N" (a grip that holds nothing is said so). Measured (this
-// change): dlr-hit-ii 1 chord 61.3 mm through the centre of mass, its touch points on faces
-// too short above the contact for the lift's sag or turned off the closing line; allegro-v4 no
-// chord within its opening and cone (the 62.3 mm chord's rest normals 21.6 deg off it).
+// change): dlr-hit-ii 1 chord 61.3 mm through the centre of mass, its touch points on the
+// rounded handle, whose normal tilts 24 deg after the 5 mm lift sag (atan(mu / 2) = 14 deg
+// allowed), or on faces turned more than 60 deg off the closing line; allegro-v4 no chord within
+// its opening and cone (the 62.3 mm chord's rest normals 21.6 deg off it, 20 deg allowed).
 TEST(PlanTest, PowerDrillRefusalAccountsForItsCentreOfMass) {
   if (YcbDir().empty()) GTEST_SKIP() << "VSG_YCB_DIR is unset or missing: no YCB meshes";
   const std::filesystem::path mesh = YcbDir() / "035_power_drill.ply";
