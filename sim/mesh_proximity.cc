@@ -321,13 +321,49 @@ int MeshProximity::FindContacts(const Vector3d& p, double r, Contact* out,
     return minima[a].depth_m > minima[b].depth_m ||
            (minima[a].depth_m == minima[b].depth_m && dist[a] < dist[b]);
   });
+  // A merged minimum is blended into the patch's contact (its normal and point), weighted by
+  // w = depth − kBlendFloor × the patch's deepest depth when positive: the deepest alone
+  // decides while the others are shallower than that fraction, and when two minima of one
+  // patch come to the same depth they weigh the same, so the contact normal turns through
+  // their mean instead of jumping from one to the other where their depths cross. (Keeping
+  // the deepest alone did jump: a 14 mm Allegro fingertip on the YCB large marker's scan had
+  // two minima 13° apart at 0.129 mm; the pinched marker rocked across their crossing and the
+  // normal flipped between them several times per millisecond: a discontinuous force that
+  // kept the Runge–Kutta steps at 6–60 µs until the stall guard ended the trial.) The depth
+  // stays the deepest one's (continuous: the largest of continuous functions).
+  constexpr double kBlendFloor = 0.5;
   const double cos_merge = std::cos(30.0 * std::numbers::pi / 180.0);
+  std::array<int, kMaxContacts> kept{};
+  std::array<Vector3d, kMaxContacts> normal_sum, point_sum;
+  std::array<double, kMaxContacts> weight_sum{};
   int nc = 0;
-  for (int i = 0; i < nm && nc < kMaxContacts; ++i) {
+  for (int i = 0; i < nm; ++i) {
     const Contact& c = minima[order[i]];
-    bool merged = false;
-    for (int j = 0; j < nc && !merged; ++j) merged = out[j].normal.dot(c.normal) > cos_merge;
-    if (!merged) out[nc++] = c;
+    int patch = -1;
+    for (int j = 0; j < nc && patch < 0; ++j) {
+      if (minima[kept[j]].normal.dot(c.normal) > cos_merge) patch = j;
+    }
+    if (patch < 0) {
+      if (nc == kMaxContacts) continue;
+      patch = nc++;
+      kept[patch] = order[i];
+      normal_sum[patch].setZero();
+      point_sum[patch].setZero();
+      weight_sum[patch] = 0.0;
+    }
+    const double w = c.depth_m - kBlendFloor * minima[kept[patch]].depth_m;
+    if (!(w > 0.0)) continue;
+    normal_sum[patch] += w * c.normal;
+    point_sum[patch] += w * c.point;
+    weight_sum[patch] += w;
+  }
+  for (int j = 0; j < nc; ++j) {
+    out[j] = minima[kept[j]];
+    const double len = normal_sum[j].norm();
+    if (weight_sum[j] > 0.0 && len > 0.0) {
+      out[j].normal = normal_sum[j] / len;
+      out[j].point = point_sum[j] / weight_sum[j];
+    }
   }
   return nc;
 }

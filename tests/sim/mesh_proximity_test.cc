@@ -8,11 +8,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <random>
 #include <set>
 
 #include "datasets/catalogue.h"
 #include "datasets/primitives.h"
+#include "model/mesh.h"
 
 namespace vsg::sim::internal {
 namespace {
@@ -193,6 +195,64 @@ TEST(MeshProximityTest, SupportVerticesOfABoxAreItsCorners) {
     const Vector3d c = mp.InscribedCentre(v, rho);
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(std::abs(c[k]), e[k] - rho, 1e-12);
   }
+}
+
+// A block whose top is a shallow V valley: two walls tilted ±6.5° about x, meeting at y = 0,
+// z = z0 (a closed, outward-oriented mesh of 16 triangles). [m]
+model::TriangleMesh ValleyBlock(double alpha_rad, double z0) {
+  const double h = 0.02, zt = z0 + h * std::tan(alpha_rad);
+  model::TriangleMesh m;
+  m.vertices = {{-h, -h, 0}, {h, -h, 0},  {h, h, 0},   {-h, h, 0},  {-h, -h, zt},
+                {h, -h, zt}, {-h, 0, z0}, {h, 0, z0}, {-h, h, zt}, {h, h, zt}};
+  m.triangles = {{0, 2, 1}, {0, 3, 2}, {4, 5, 7}, {4, 7, 6}, {6, 7, 9}, {6, 9, 8},
+                 {0, 1, 5}, {0, 5, 4}, {2, 3, 8}, {2, 8, 9}, {1, 2, 7}, {1, 7, 5},
+                 {2, 9, 7}, {0, 6, 3}, {0, 4, 6}, {3, 6, 8}};
+  return m;
+}
+
+// A sphere over the valley touches both walls: two minima of the distance whose normals are 13°
+// apart, one patch (within 30°). Their depths cross where the sphere passes the valley line.
+// The contact must follow continuously (keeping the deepest alone flipped the normal by 13° at
+// the crossing: the YCB large marker's stall under an Allegro fingertip), equal the bisector
+// there by symmetry, and be the deeper wall's own normal once the other is shallower than half
+// of it. Oracle: the walls' planes (depth r − distance to the plane, analytic).
+TEST(MeshProximityTest, TwoMinimaOfOnePatchBlendWithoutAJumpWhereTheirDepthsCross) {
+  const double alpha = 6.5 * std::numbers::pi / 180.0, z0 = 0.01, r = 0.014;
+  const model::TriangleMesh mesh = ValleyBlock(alpha, z0);
+  ASSERT_TRUE(model::ValidateMesh(mesh).ok());
+  MeshProximity prox(mesh);
+  const Vector3d n_a(0, std::sin(alpha), std::cos(alpha));   // wall y < 0
+  const Vector3d n_b(0, -std::sin(alpha), std::cos(alpha));  // wall y > 0
+  const double depth0 = 1.3e-4;                               // at the valley line
+  const double hz = z0 + (r - depth0) / std::cos(alpha);      // sphere centre height
+  std::array<MeshProximity::Contact, MeshProximity::kMaxContacts> out;
+  double nearest = 0.0;
+  Vector3d previous = Vector3d::Zero();
+  double largest_turn_deg = 0.0;
+  for (int k = -600; k <= 600; ++k) {
+    const double y = 1e-6 * k;  // 1 µm steps over ±0.6 mm
+    const Vector3d p(0.003, y, hz);
+    ASSERT_EQ(prox.FindContacts(p, r, out.data(), &nearest), 1) << "y " << y;
+    const double d_a = (p - Vector3d(0, 0, z0)).dot(n_a), d_b = (p - Vector3d(0, 0, z0)).dot(n_b);
+    EXPECT_NEAR(out[0].depth_m, r - std::min(d_a, d_b), 1e-12) << "y " << y;
+    const Vector3d& n = out[0].normal;
+    EXPECT_NEAR(n.norm(), 1.0, 1e-12);
+    if (k > -600) {
+      largest_turn_deg = std::max(
+          largest_turn_deg,
+          std::acos(std::clamp(n.dot(previous), -1.0, 1.0)) * 180.0 / std::numbers::pi);
+    }
+    previous = n;
+    if (k == 0) {
+      EXPECT_LT((n - Vector3d::UnitZ()).norm(), 1e-9) << "not the bisector";
+    }
+    const double shallow = r - std::max(d_a, d_b), deep = r - std::min(d_a, d_b);
+    if (shallow < 0.5 * deep) {
+      EXPECT_LT((n - (y > 0 ? n_b : n_a)).norm(), 1e-9) << "y " << y;
+    }
+  }
+  // The normal turns 13° over the ±0.38 mm where both walls weigh: ≈ 0.02° per µm step.
+  EXPECT_LT(largest_turn_deg, 0.2);
 }
 
 }  // namespace
