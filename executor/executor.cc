@@ -123,11 +123,13 @@ GraspExecutor::GraspExecutor(const model::Hand& hand, ExecutorConfig config)
       d_p_(hand.fingers().size(), 0.0),
       q_d_(hand.fingers().size()),
       x_d_(hand.fingers().size(), Eigen::Vector3d::Zero()),
+      x_p_(hand.fingers().size(), Eigen::Vector3d::Zero()),
       tip_speed_(hand.fingers().size(), 0.0) {
   const int n = hand.num_coordinates();
   for (std::size_t s = 0; s < participants_.size(); ++s) {
     slot_of_finger_[participants_[s]] = static_cast<int>(s);
     std::vector<model::PathPoint> path = config_.fingers[s].approach_path;
+    planned_end_.push_back(path.size() - 1);
     if (config_.overshoot_m > 0.0) {
       model::PathPoint end = path.back();
       end.t_s += config_.overshoot_duration_s;
@@ -181,6 +183,7 @@ void GraspExecutor::Reset() noexcept {
       d_p_[f] = config_.joint_gains.idle_damping_N_m_s_per_rad;
       q_d_[f] = config_.q_preshape.segment(finger.first_coordinate, finger.num_coordinates);
       x_d_[f].setZero();
+      x_p_[f].setZero();
     } else {
       finger_phase_[f] = FingerPhase::kApproach;
       joint_impedance_[f] = false;
@@ -188,6 +191,7 @@ void GraspExecutor::Reset() noexcept {
       d_p_[f] = 0.0;
       q_d_[f].setZero(finger.num_coordinates);
       x_d_[f] = paths_[slot].front().p_H_m;
+      x_p_[f] = x_d_[f];
     }
   }
   tau_gravity_.setZero();
@@ -380,9 +384,14 @@ void GraspExecutor::CaptureShapeHold(const Eigen::Vector3d& up_H) noexcept {
   for (int s = 0; s < n; ++s) shape_hold_H_.segment<3>(3 * s) = tips_.p_HS[participants_[s]];
 }
 
-Eigen::Vector3d GraspExecutor::ApproachForce(int finger) const noexcept {
-  return config_.impedance.stiffness_N_per_m * (x_d_[finger] - dyn_.p_HS(finger)) -
+Eigen::Vector3d GraspExecutor::ImpedanceForce(int finger,
+                                              const Eigen::Vector3d& target_H) const noexcept {
+  return config_.impedance.stiffness_N_per_m * (target_H - dyn_.p_HS(finger)) -
          config_.impedance.damping_N_s_per_m * dyn_.v_HS(finger);
+}
+
+Eigen::Vector3d GraspExecutor::ApproachForce(int finger) const noexcept {
+  return ImpedanceForce(finger, x_d_[finger]);
 }
 
 void GraspExecutor::AddTipForce(int finger, const Eigen::Vector3d& F_H) noexcept {
@@ -409,7 +418,13 @@ void GraspExecutor::ComputeLaw(const HandState& state) noexcept {
     const int a = finger.first_coordinate;
     const int m = finger.num_coordinates;
     const int slot = slot_of_finger_[f];
-    if (slot >= 0) x_d_[f] = DesiredTip(slot, t_path);
+    if (slot >= 0) {
+      x_d_[f] = DesiredTip(slot, t_path);
+      // The planned path without the overshoot: once the cursor is on the appended overshoot
+      // segment (or past it), the planned contact, the path's own last point.
+      const std::size_t end = planned_end_[slot];
+      x_p_[f] = path_cursor_[slot] >= end ? paths_[slot][end].p_H_m : x_d_[f];
+    }
     if (joint_impedance_[f]) {
       // Idle fingers (preshape) and the reactive finger (q_d = q(t_c), k_p = 0).
       tau_ctrl_.segment(a, m) +=
@@ -425,7 +440,7 @@ void GraspExecutor::ComputeLaw(const HandState& state) noexcept {
   if (!up_H.isZero()) {
     for (int f : participants_) {
       if (f != first_contact_finger_) {
-        AddTipForce(f, up_H.dot(ApproachForce(f)) * up_H);
+        AddTipForce(f, up_H.dot(ImpedanceForce(f, x_p_[f])) * up_H);
       } else if (caged_) {
         // The first finger's height target: from its height at caging (no force step) to the
         // planned one at a bounded speed, from the cycle after caging on.
@@ -433,7 +448,7 @@ void GraspExecutor::ComputeLaw(const HandState& state) noexcept {
           const double max_step =
               config_.first_finger_height_speed_m_per_s * (state.t_s - t_prev_s_);
           const double dz =
-              std::clamp(up_H.dot(x_d_[f] - first_height_hold_H_), -max_step, max_step);
+              std::clamp(up_H.dot(x_p_[f] - first_height_hold_H_), -max_step, max_step);
           first_height_hold_H_ += dz * up_H;
         }
         first_height_fresh_ = false;

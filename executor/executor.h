@@ -21,10 +21,14 @@
 ///    distance of the first contact and moves to l_0 at that speed (no force step).
 ///  - planned heights (adaptive, ExecutorConfig::keep_planned_height, from the first contact
 ///    on): every participating finger but the first in contact tracks the vertical component
-///    of its path, τ_i += J_iᵀ û ûᵀ (K_c (x_d − x_i) − D_c ẋ_i), û = −g_H / ‖g_H‖. The first
+///    of its planned path x_p (the path held at the planned contact, without the baseline's
+///    overshoot), τ_i += J_iᵀ û ûᵀ (K_c (x_p − x_i) − D_c ẋ_i), û = −g_H / ‖g_H‖. (With the
+///    overshoot in it, the target lay overshoot × n_z past the contact along the vertical, a
+///    push of K_c times that the planner's grip never counted: 1.2 N down on the DLR/HIT II
+///    banana's top from the thumb, which tipped it out of the grasp in the lift.) The first
 ///    finger stays vertically compliant (phase 3) until the grasp is caged; from then on
 ///    τ_1 += J_1ᵀ û ûᵀ (K_c (z_1 − x_1) − D_c ẋ_1) with a target z_1 that starts at the height
-///    the fingertip has at caging and moves to its planned height at
+///    the fingertip has at caging and moves to its planned height (x_p's) at
 ///    ExecutorConfig::first_finger_height_speed_m_per_s. The planned heights are what the
 ///    grip was designed for (planner::CalcHoldGripForce assumes the contacts at one height),
 ///    but setting the target there at once was a step of K_c Δz ≈ 8–9 N in one cycle for a
@@ -185,8 +189,13 @@ class GraspExecutor {
   bool has_joint_impedance(int finger) const { return joint_impedance_[finger]; }
   double joint_stiffness_N_m_per_rad(int finger) const { return k_p_[finger]; }
   const model::FingerVector& q_desired(int finger) const { return q_d_[finger]; }
-  /// Desired fingertip position of the approach law [m, H] (last value computed).
+  /// Desired fingertip position of the approach law [m, H] (last value computed): the planned
+  /// path, then the overshoot past its end along the contact normal.
   const Eigen::Vector3d& x_desired_H(int finger) const { return x_d_[finger]; }
+  /// The same without the overshoot: the planned path, held at its last point (the planned
+  /// contact) [m, H]. The heights the adaptive law keeps (keep_planned_height) are its vertical
+  /// component (last value computed).
+  const Eigen::Vector3d& x_planned_H(int finger) const { return x_p_[finger]; }
   /// The springs (with damping resolved) and their readings (length, spring force, damping
   /// force, energy: the paper's Fig. 3 and 4 time series). The readings are evaluated every
   /// cycle from the first Update on; the forces act only while springs_active().
@@ -230,6 +239,8 @@ class GraspExecutor {
   void ComputeLaw(const HandState& state) noexcept;
   // The approach impedance force K_c (x_d − x) − D_c ẋ on a fingertip [N, H].
   Eigen::Vector3d ApproachForce(int finger) const noexcept;
+  // K_c (target − x) − D_c ẋ on the fingertip of `finger` [N, H].
+  Eigen::Vector3d ImpedanceForce(int finger, const Eigen::Vector3d& target_H) const noexcept;
   // τ += J_fᵀ F for a force F on the fingertip sphere centre of `finger`.
   void AddTipForce(int finger, const Eigen::Vector3d& F_H) noexcept;
   Eigen::Vector3d DesiredTip(int slot, double t_path_s) noexcept;
@@ -245,6 +256,7 @@ class GraspExecutor {
   std::vector<int> slot_of_finger_;  // hand finger → index into participants_, or -1
   std::vector<std::vector<model::PathPoint>> paths_;  // per participant, overshoot appended
   std::vector<std::size_t> path_cursor_;              // per participant: current segment
+  std::vector<std::size_t> planned_end_;  // per participant: index of the plan's last point
   model::HandVector effort_limit_;
   bool viscous_compensation_{false};  // drive-friction feed-forward with non-zero entries
   bool coulomb_compensation_{false};
@@ -266,6 +278,7 @@ class GraspExecutor {
   std::vector<double> d_p_;
   std::vector<model::FingerVector> q_d_;
   std::vector<Eigen::Vector3d> x_d_;
+  std::vector<Eigen::Vector3d> x_p_;  // the planned path without the overshoot (x_planned_H)
   bool caged_{false};  // adaptive: every participating finger has been in contact
   Eigen::Vector3d x_centroid_hold_H_{Eigen::Vector3d::Zero()};    // fingertip centroid then
   Eigen::Vector3d first_height_hold_H_{Eigen::Vector3d::Zero()};  // first finger's target

@@ -320,6 +320,16 @@ TEST(HouseholdPipelineCliTest, EveryPlannedShapeSimulatesAndTheLiftedOnesAreCoun
 // keeps what it caged in the lift (the pitcher base and the windex bottle on dlr-hit-ii, with
 // the ramp). The floor below holds what is reached (measured after the session-10 merges); the
 // outcomes are printed.
+// Session 11 (h-lift): the adaptive heights without the baseline's overshoot
+// (executor/executor.h) lift the dlr-hit-ii banana (dropped before: the thumb pressed 1.2 N
+// down on its top) and drop the allegro-v4 banana, which the baseline drops too and which the
+// adaptive grasp "lifted" before tilted 0.86 rad with the middle finger off it (seeds 1-5: held
+// at 0.35-0.86 rad before, dropped after). The allegro-v4 marker simulates again (sim_stalled
+// before: the contact normal of sim/mesh_proximity.cc flipped between two minima) and drops,
+// as the baseline does (it swings about its 2-finger pinch line, as measured before the stall).
+// The windex bottle, which alone on the table tips 0.5 rad within 0.44 s (its scanned base is
+// rounded), both hands grasped while it fell (dlr-hit-ii lifted it at some seeds, allegro-v4
+// dropped it): measured dlr-hit-ii 9 planned, 8 lifted; allegro-v4 8 planned, 5 lifted.
 TEST(YcbPipelineCliTest, EveryPlannedObjectSimulatesAndTheLiftedOnesAreCounted) {
   const char* dir = std::getenv("VSG_YCB_DIR");
   if (dir == nullptr || !fs::is_directory(dir)) {
@@ -333,7 +343,7 @@ TEST(YcbPipelineCliTest, EveryPlannedObjectSimulatesAndTheLiftedOnesAreCounted) 
   ASSERT_EQ(meshes.size(), 12u);
   const fs::path work = FreshDir("ycb");
   for (const auto& [hand, min_planned, min_lifted] :
-       {std::tuple{"dlr-hit-ii", 9, 8}, std::tuple{"allegro-v4", 8, 6}}) {
+       {std::tuple{"dlr-hit-ii", 9, 8}, std::tuple{"allegro-v4", 8, 5}}) {
     ExpectPlannedAndLifted(hand, meshes, work, min_planned, min_lifted);
   }
   fs::remove_all(work);

@@ -826,6 +826,70 @@ TEST_P(ExecutorTest, KeepsThePlannedHeightsAfterTheFirstContact) {
   EXPECT_LT((diff - expected).norm(), 1e-9 * (1.0 + expected.norm()));
 }
 
+// The heights the adaptive law keeps are the planned path's, without the overshoot: the
+// overshoot extends the path past the planned contact along its normal so that the baseline
+// squeezes (ExecutorConfig::overshoot_m), while the adaptive grip is the springs'. Kept in the
+// height targets, its vertical part pushed every finger along the vertical of its contact
+// normal with K_c × overshoot × n_z on top of the planned grip (the DLR/HIT II banana: the
+// thumb, on the top of the banana, pressed 1.2 N down, tipping it out of the grasp in the
+// lift). Oracle: two adaptive executors that differ only in overshoot_m, on identical inputs
+// through the path's end, the overshoot and caging: identical commands once the springs are
+// on, while the approach law (before the first contact, past the path's end) and the baseline
+// do see the overshoot.
+TEST_P(ExecutorTest, AdaptiveHeightsIgnoreTheBaselinesOvershoot) {
+  const model::Hand& h = hand();
+  ExecutorConfig small = Config();
+  small.overshoot_m = 0.0;
+  ExecutorConfig large = small;
+  large.overshoot_m = 0.02;
+  GraspExecutor ex_small(h, small), ex_large(h, large);
+  Script s(h, kind());
+  s.g_H = Eigen::Vector3d(0.5, 1.0, -9.7);  // a tilted hand: every axis has a vertical part
+  double t = 0.0;
+  HandVector cmd_small, cmd_large;
+  auto step = [&] {
+    (void)ex_small.Update(s.At(t), &cmd_small);
+    (void)ex_large.Update(s.At(t), &cmd_large);
+    t += kDt_s;
+  };
+  // Approach past the path's end (0.5 s) into the overshoot: the approach law differs.
+  while (t < 0.55) step();
+  EXPECT_GT((ex_small.tau_before_feedback() - ex_large.tau_before_feedback()).norm(), 1e-3)
+      << "the overshoot does not reach the approach law";
+  s.Push("index");
+  for (int i = 0; i < 30 && ex_small.first_contact_finger() < 0; ++i) step();
+  ASSERT_GE(ex_small.first_contact_finger(), 0);
+  ASSERT_EQ(ex_large.first_contact_finger(), ex_small.first_contact_finger());
+  std::mt19937 rng(47);
+  double largest = 0.0;
+  for (int i = 0; i < 400; ++i) {
+    if (i == 100) {
+      for (const model::Finger& f : h.fingers()) s.Push(f.name);  // all touch: caged
+    }
+    if (i % 50 == 0) s.q = testing::RandomQ(h, rng, 0.1);
+    step();
+    ASSERT_TRUE(ex_small.springs_active());
+    largest = std::max(largest, ex_small.tau_before_feedback().norm());
+    EXPECT_EQ(ex_small.tau_before_feedback(), ex_large.tau_before_feedback()) << "t " << t;
+    for (const FingerConfig& fc : small.fingers) {
+      EXPECT_EQ(ex_small.x_planned_H(fc.finger), fc.approach_path.back().p_H_m);
+    }
+  }
+  EXPECT_TRUE(ex_small.caged());
+  EXPECT_GT(largest, 1e-3);
+  // The baseline keeps the overshoot: it is its grip.
+  GraspExecutor base_small(h, testing::MakeConfig(GetParam(), Strategy::kNonAdaptive));
+  ExecutorConfig base_large_config = testing::MakeConfig(GetParam(), Strategy::kNonAdaptive);
+  base_large_config.overshoot_m += 0.02;
+  GraspExecutor base_large(h, base_large_config);
+  HandVector b1, b2;
+  for (double tb = 0.0; tb < 0.7; tb += kDt_s) {
+    (void)base_small.Update(s.At(tb), &b1);
+    (void)base_large.Update(s.At(tb), &b2);
+  }
+  EXPECT_GT((base_small.tau_before_feedback() - base_large.tau_before_feedback()).norm(), 1e-3);
+}
+
 // Speed 0 is the paper's law as written: l_0 from the first contact on.
 TEST_P(ExecutorTest, SpringsWithoutEngagementUseTheRestLengthAtOnce) {
   const model::Hand& h = hand();
@@ -1052,7 +1116,7 @@ TEST_P(ExecutorTest, CagingAppliesNoForceStepToTheFirstFinger) {
   for (int tries = 0; tries < 100 && std::abs(dz) < 0.01; ++tries) {
     s.q = testing::RandomQ(h, rng, 0.1);
     kin.Update(s.q);
-    dz = up.dot(ex.x_desired_H(first) - kin.p_HS(first));
+    dz = up.dot(ex.x_planned_H(first) - kin.p_HS(first));
   }
   ASSERT_GE(std::abs(dz), 0.01);
   RunCycles(&ex, s, &t, 5, &cmd);
@@ -1071,7 +1135,7 @@ TEST_P(ExecutorTest, CagingAppliesNoForceStepToTheFirstFinger) {
       (ex.tau_before_feedback() - before).segment(ff.first_coordinate, ff.num_coordinates).norm();
   // What a planned-height target would have added in that cycle.
   const Eigen::Vector3d F_planned =
-      config.impedance.stiffness_N_per_m * up.dot(ex.x_desired_H(first) - kin.p_HS(first)) * up;
+      config.impedance.stiffness_N_per_m * up.dot(ex.x_planned_H(first) - kin.p_HS(first)) * up;
   double planned_step_sq = 0.0;
   for (int c = 0; c < ff.num_coordinates; ++c) {
     const double tau_c = kin.J_S(first).col(c).dot(F_planned);
@@ -1082,7 +1146,7 @@ TEST_P(ExecutorTest, CagingAppliesNoForceStepToTheFirstFinger) {
   EXPECT_LT(step, 1e-9) << "force step on the first finger at caging (a planned-height target "
                         << "would give " << planned_step << " N m)";
   // The ramp: per cycle at most K_c v Δt at the tip; after Δz / v (and the path's end) the
-  // planned-height term in full.
+  // planned-height term in full (the planned path's end: no overshoot in the adaptive law).
   const HandVector at_cage = ex.tau_before_feedback();
   double J_norm = 0.0;
   for (int c = 0; c < ff.num_coordinates; ++c) J_norm += kin.J_S(first).col(c).squaredNorm();
@@ -1100,7 +1164,7 @@ TEST_P(ExecutorTest, CagingAppliesNoForceStepToTheFirstFinger) {
     last = ex.tau_before_feedback();
   }
   const Eigen::Vector3d F_end =
-      config.impedance.stiffness_N_per_m * up.dot(ex.x_desired_H(first) - kin.p_HS(first)) * up;
+      config.impedance.stiffness_N_per_m * up.dot(ex.x_planned_H(first) - kin.p_HS(first)) * up;
   for (int c = 0; c < ff.num_coordinates; ++c) {
     const int k = ff.first_coordinate + c;
     EXPECT_NEAR(ex.tau_before_feedback()[k] - at_cage[k], kin.J_S(first).col(c).dot(F_end), 1e-9)
