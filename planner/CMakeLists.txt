@@ -8,9 +8,9 @@ find_package(ompl REQUIRED)
 vsg_add_module(planner
   SOURCES quality.cc quality_hull.cc quality_qhull.cc geometry.cc collision.cc ik.cc springs.cc
           approach.cc arm_path.cc hold.cc contact_support.cc envelope.cc plan.cc plan_request.cc
-          thin_parts.cc
+          thin_parts.cc stands.cc
   HEADERS quality.h geometry.h collision.h ik.h springs.h approach.h arm_path.h hold.h
-          contact_support.h envelope.h plan.h thin_parts.h
+          contact_support.h envelope.h plan.h thin_parts.h stands.h
   PUBLIC_DEPS vsgrasp::model
   PRIVATE_DEPS Qhull::qhull_r CGAL::CGAL CGAL::Eigen3_support fcl ${OMPL_LIBRARIES})
 # OMPL 1.5's headers are not -Wpedantic clean: include them as system headers.

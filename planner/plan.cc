@@ -25,6 +25,7 @@
 #include "planner/ik.h"
 #include "planner/plan_internal.h"
 #include "planner/quality.h"
+#include "planner/stands.h"
 #include "planner/thin_parts.h"
 
 namespace vsg::planner {
@@ -2324,6 +2325,21 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
   }
   if (hand.num_fingers() < 2 || !hand.fingers()[0].is_thumb) {
     throw std::invalid_argument("hand '" + hand.name() + "': needs a thumb and another finger");
+  }
+  // The planner puts the object upright on the table (Planner: X_WO a translation); one that
+  // falls over from there is refused, not grasped while it falls (planner/stands.h).
+  if (const StandCheck stand =
+          CheckStandsUpright(object.mesh.vertices, geometry->principal_axes().p_OCm_m);
+      !stand.stands) {
+    return finish(PlanStatus::kDoesNotStand,
+                  "object does not stand: upright on the table its centre of mass (" +
+                      Num(1e3 * stand.upright_com_height_m, "%.1f") +
+                      " mm high) falls by " + Num(1e3 * stand.com_drop_m, "%.1f") +
+                      " mm as it tips over " + Num(stand.rest_tilt_rad * 180.0 / std::numbers::pi, "%.0f") +
+                      " deg towards (" + Num(stand.fall_direction_O.x(), "%.2f") + ", " +
+                      Num(stand.fall_direction_O.y(), "%.2f") +
+                      ") of its mesh frame (its base does not carry it; a grasp would close on "
+                      "a falling object)");
   }
   std::vector<Workspace> workspace = SampleWorkspaces(hand);
   std::vector<GraspLine> lines;

@@ -94,10 +94,11 @@ enum class [[nodiscard]] PlanStatus{
     kInvalidMesh,       ///< the mesh fails validation (open, non-manifold, non-finite, …)
     kTimeout,           ///< PlanRequest::timeout_s passed before a grasp was found
     kNoArmPath,         ///< no collision-free arm transit from the requested start pose
+    kDoesNotStand,      ///< upright on the table the object falls over (planner/stands.h)
 };
 
 /// "solved", "no reachable grasp", "object too large", "object too heavy", "invalid mesh",
-/// "timeout", "no arm path".
+/// "timeout", "no arm path", "object does not stand".
 std::string_view ToString(PlanStatus status);
 
 /// Which fingers to use: auto or 2, 3, 5 (the thumb and the first 1, 2, 4 other fingers).

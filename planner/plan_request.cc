@@ -74,6 +74,8 @@ std::string_view ToString(PlanStatus status) {
       return "timeout";
     case PlanStatus::kNoArmPath:
       return "no arm path";
+    case PlanStatus::kDoesNotStand:
+      return "object does not stand";
   }
   return "unknown";
 }

@@ -330,6 +330,8 @@ TEST(HouseholdPipelineCliTest, EveryPlannedShapeSimulatesAndTheLiftedOnesAreCoun
 // The windex bottle, which alone on the table tips 0.5 rad within 0.44 s (its scanned base is
 // rounded), both hands grasped while it fell (dlr-hit-ii lifted it at some seeds, allegro-v4
 // dropped it): measured dlr-hit-ii 9 planned, 8 lifted; allegro-v4 8 planned, 5 lifted.
+// The planner now refuses it (planner/stands.h): dlr-hit-ii 8 planned, 8 lifted; allegro-v4 7
+// planned, 5 lifted.
 TEST(YcbPipelineCliTest, EveryPlannedObjectSimulatesAndTheLiftedOnesAreCounted) {
   const char* dir = std::getenv("VSG_YCB_DIR");
   if (dir == nullptr || !fs::is_directory(dir)) {
@@ -343,7 +345,7 @@ TEST(YcbPipelineCliTest, EveryPlannedObjectSimulatesAndTheLiftedOnesAreCounted) 
   ASSERT_EQ(meshes.size(), 12u);
   const fs::path work = FreshDir("ycb");
   for (const auto& [hand, min_planned, min_lifted] :
-       {std::tuple{"dlr-hit-ii", 9, 8}, std::tuple{"allegro-v4", 8, 5}}) {
+       {std::tuple{"dlr-hit-ii", 8, 8}, std::tuple{"allegro-v4", 7, 5}}) {
     ExpectPlannedAndLifted(hand, meshes, work, min_planned, min_lifted);
   }
   fs::remove_all(work);

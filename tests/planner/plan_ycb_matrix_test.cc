@@ -86,8 +86,9 @@ TEST_P(PlanYcbMatrixTest, PlannedCountHeldAndEveryPlanPhysicallyValid) {
   // of the pitcher; the bowl and the lying marker as above; both dropped in simulation before
   // the rules). Since the pinch lines straight above a lying object's centre of mass
   // (planner/thin_parts.h) both hands plan the marker too. The test holds what is reached (a
-  // floor).
-  EXPECT_GE(solved, GetParam() == "dlr-hit-ii" ? 9 : 8);
+  // floor). Session 11: the windex bottle is refused by both hands (planner/stands.h: upright
+  // its centre of mass falls 68.6 mm as it tips onto its side; it did so in simulation too).
+  EXPECT_GE(solved, GetParam() == "dlr-hit-ii" ? 8 : 7);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothHands, PlanYcbMatrixTest,

@@ -1,0 +1,82 @@
+#include "planner/stands.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+
+namespace vsg::planner {
+namespace {
+
+using Eigen::Vector3d;
+
+// U(n): the centre of mass's height above a plane with outward normal n (file comment).
+double ComHeight(const std::vector<Vector3d>& vertices, const Vector3d& com, const Vector3d& n) {
+  double h = -std::numeric_limits<double>::infinity();
+  for (const Vector3d& v : vertices) h = std::max(h, n.dot(v));
+  return h - n.dot(com);
+}
+
+}  // namespace
+
+StandCheck CheckStandsUpright(const std::vector<Vector3d>& vertices, const Vector3d& com_O,
+                              double max_drop_m) {
+  if (vertices.empty()) throw std::invalid_argument("CheckStandsUpright: no vertices");
+  if (!com_O.allFinite()) throw std::invalid_argument("CheckStandsUpright: com not finite");
+  for (const Vector3d& v : vertices) {
+    if (!v.allFinite()) throw std::invalid_argument("CheckStandsUpright: a vertex is not finite");
+  }
+  if (!(max_drop_m > 0.0)) {
+    throw std::invalid_argument("CheckStandsUpright: max_drop_m must be > 0");
+  }
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  const Vector3d down(0.0, 0.0, -1.0);
+  Vector3d n = down;
+  double u = ComHeight(vertices, com_O, n);
+  StandCheck out;
+  out.upright_com_height_m = u;
+  double step = 2.0 * kDeg;
+  bool first_move = true;
+  // At most 90 deg / 0.05 deg moves at the smallest step: the descent from upright cannot need
+  // more to reach any pose; the bound only keeps a degenerate input finite.
+  for (int iteration = 0; iteration < 4000 && step >= 0.05 * kDeg; ++iteration) {
+    // Tangent axes at n, from the coordinate axis least aligned with it.
+    const Vector3d axis = std::abs(n.x()) < 0.7 ? Vector3d::UnitX() : Vector3d::UnitY();
+    const Vector3d t1 = n.cross(axis).normalized();
+    const Vector3d t2 = n.cross(t1);
+    double best_u = u;
+    Vector3d best_n = n;
+    for (int i = -1; i <= 1; ++i) {
+      for (int j = -1; j <= 1; ++j) {
+        if (i == 0 && j == 0) continue;
+        const Vector3d m = (n + step * (i * t1 + j * t2)).normalized();
+        const double um = ComHeight(vertices, com_O, m);
+        if (um < best_u - 1e-12) {
+          best_u = um;
+          best_n = m;
+        }
+      }
+    }
+    if (best_n == n) {
+      step *= 0.5;
+      continue;
+    }
+    if (first_move) {
+      const Vector3d d = best_n - n;
+      out.fall_direction_O = Vector3d(d.x(), d.y(), 0.0).normalized();
+      first_move = false;
+    }
+    n = best_n;
+    u = best_u;
+  }
+  out.rest_com_height_m = u;
+  out.com_drop_m = std::max(0.0, out.upright_com_height_m - u);
+  out.rest_tilt_rad = std::acos(std::clamp(n.dot(down), -1.0, 1.0));
+  out.stands = out.com_drop_m <= max_drop_m;
+  return out;
+}
+
+}  // namespace vsg::planner
