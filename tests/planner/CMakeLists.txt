@@ -48,6 +48,10 @@ vsg_add_test(planner_contact_support_test SOURCES contact_support_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets)
 vsg_add_test(planner_thin_parts_test SOURCES thin_parts_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)
+# The most a pinch across a vessel's thin wall holds (a straight wall worked out by hand, the
+# moment bound of two contacts) and the planner's refusal of a flared thin bowl, both hands.
+vsg_add_test(planner_wall_pinch_test SOURCES wall_pinch_test.cc
+  LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)
 # Both hands x every built-in object x 2 / 3 requested fingers x top / side: the requested form
 # or a stated status, and joint-continuous fingertip approaches (slow: 32 plans).
 vsg_add_test(planner_plan_matrix_test SOURCES plan_matrix_test.cc
@@ -60,3 +64,7 @@ vsg_add_test(planner_plan_everyday_test SOURCES plan_everyday_test.cc
 # (tests/planner/plan_checks.h); about 30 s in Release.
 vsg_add_test(planner_plan_ycb_matrix_test SOURCES plan_ycb_matrix_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model LABELS slow)
+# The heavy narrow bottle (issue 15's YCB bleach cleanser): finger forms short of the count tried
+# after the others, the joint hold with the moment, the thumb springs fitted per grasp.
+vsg_add_test(planner_heavy_narrow_test SOURCES heavy_narrow_test.cc
+  LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)

@@ -85,10 +85,13 @@ TEST_P(PlanYcbMatrixTest, PlannedCountHeldAndEveryPlanPhysicallyValid) {
   // fingertip limits, 1.34 and 1.84 x; the drill's contacts do not hold it; no reachable grasp
   // of the pitcher; the bowl and the lying marker as above; both dropped in simulation before
   // the rules). Since the pinch lines straight above a lying object's centre of mass
-  // (planner/thin_parts.h) both hands plan the marker too. The test holds what is reached (a
-  // floor). Session 11: the windex bottle is refused by both hands (planner/stands.h: upright
-  // its centre of mass falls 68.6 mm as it tips onto its side; it did so in simulation too).
-  EXPECT_GE(solved, GetParam() == "dlr-hit-ii" ? 8 : 7);
+  // (planner/thin_parts.h) both hands plan the marker too. Session 11: dlr-hit-ii plans the
+  // bleach with 3 fingers at its cap (the forms short of the fingertip-force count are tried
+  // after the 5-finger one reaches nothing; its joints hold 1.56 x the weight, 1.09 with the
+  // moment), 10; the windex bottle is refused by both hands (planner/stands.h: upright its
+  // centre of mass falls 68.6 mm as it tips onto its side; it did so in simulation too): 9 and
+  // 7. The test holds what is reached (a floor).
+  EXPECT_GE(solved, GetParam() == "dlr-hit-ii" ? 9 : 7);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothHands, PlanYcbMatrixTest,
