@@ -88,8 +88,10 @@ TEST_P(PlanYcbMatrixTest, PlannedCountHeldAndEveryPlanPhysicallyValid) {
   // (planner/thin_parts.h) both hands plan the marker too. Session 11: dlr-hit-ii plans the
   // bleach with 3 fingers at its cap (the forms short of the fingertip-force count are tried
   // after the 5-finger one reaches nothing; its joints hold 1.56 x the weight, 1.09 with the
-  // moment), 10. The test holds what is reached (a floor).
-  EXPECT_GE(solved, GetParam() == "dlr-hit-ii" ? 10 : 8);
+  // moment), 10; the windex bottle is refused by both hands (planner/stands.h: upright its
+  // centre of mass falls 68.6 mm as it tips onto its side; it did so in simulation too): 9 and
+  // 7. The test holds what is reached (a floor).
+  EXPECT_GE(solved, GetParam() == "dlr-hit-ii" ? 9 : 7);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothHands, PlanYcbMatrixTest,
