@@ -2575,7 +2575,8 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
                       " deg towards (" + Num(stand.fall_direction_O.x(), "%.2f") + ", " +
                       Num(stand.fall_direction_O.y(), "%.2f") +
                       ") of its mesh frame (its base does not carry it; a grasp would close on "
-                      "a falling object)");
+                      "a falling object). A scan's underside is often rounded or open: give a "
+                      "mesh whose base is flat where the object stands");
   }
   std::vector<Workspace> workspace = SampleWorkspaces(hand);
   std::vector<GraspLine> lines;
@@ -2692,7 +2693,13 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
       // the grasp whose moment about the centre of mass is least). Only there: a pass in an
       // earlier form cost the objects a later form plans 0.06 s of median planning time
       // (BM_PlanYcbMedian, dlr-hit-ii 0.77 -> 0.83 s) for no plan gained.
-      const bool last_form = n == result.finger_form.order.back();
+      // "Last" among the 3+-finger forms: a 2-finger form tried after them (a form short of the
+      // fingertip-force count goes last) does not take the pass away from them.
+      int last_multi = 0;
+      for (int m : result.finger_form.order) {
+        if (m >= 3) last_multi = m;
+      }
+      const bool last_form = n == last_multi;
       std::vector<Candidate> centre;
       std::optional<Planner::CentreAccount> centre_account;
       std::map<std::string, int> why_before_centre;

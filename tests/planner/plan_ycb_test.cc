@@ -132,10 +132,15 @@ TEST(PlanTest, PowerDrillRefusalAccountsForItsCentreOfMass) {
       EXPECT_EQ(f.find("at the grip 0 N"), std::string::npos) << f;
     }
     if (r.status == PlanStatus::kSolved) continue;
-    // The last form tried (3+ fingers here), both approaches, says what the chords through the
-    // centre of mass gave, in its rejection and in the message (the pass runs only there).
-    ASSERT_FALSE(r.finger_form.order.empty());
-    const std::string last = std::to_string(r.finger_form.order.back()) + "-finger ";
+    // The last 3+-finger form tried, both approaches, says what the chords through the centre
+    // of mass gave, in its rejection and in the message (the pass runs only there; a 2-finger
+    // form short of the fingertip-force count is tried after it).
+    int last_multi = 0;
+    for (int m : r.finger_form.order) {
+      if (m >= 3) last_multi = m;
+    }
+    ASSERT_GE(last_multi, 3);
+    const std::string last = std::to_string(last_multi) + "-finger ";
     int accounted = 0;
     for (const std::string& f : r.form_rejections) {
       if (f.rfind(last, 0) != 0) continue;
