@@ -10,6 +10,8 @@
 /// built once (not real-time: about 0.1 s of CPU for a 16k-triangle scan) and is immutable;
 /// its const queries may run concurrently from several threads.
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -144,6 +146,31 @@ struct GraspLine {
   double width_m{0.0};                                       ///< ‖exit − entry‖ [m]
   double cone_angle_rad{0.0};  ///< the larger angle of the line to an inward normal [rad]
 };
+
+/// The grasp line from `entry_O_m` to `exit_O_m` with the outward unit normals there, when it
+/// has a length and both inward normals lie within the cone about it whose half-angle has the
+/// cosine `cos_max_cone`; nullopt otherwise.
+inline std::optional<GraspLine> MakeGraspLine(const Eigen::Vector3d& entry_O_m,
+                                              const Eigen::Vector3d& entry_normal_O,
+                                              const Eigen::Vector3d& exit_O_m,
+                                              const Eigen::Vector3d& exit_normal_O,
+                                              double cos_max_cone) {
+  const Eigen::Vector3d v = exit_O_m - entry_O_m;
+  const double width = v.norm();
+  if (!(width > 0.0)) return std::nullopt;
+  const Eigen::Vector3d d = v / width;
+  const double cos_entry = -d.dot(entry_normal_O), cos_exit = d.dot(exit_normal_O);
+  if (cos_entry < cos_max_cone || cos_exit < cos_max_cone) return std::nullopt;
+  GraspLine line;
+  line.entry_O_m = entry_O_m;
+  line.entry_normal_O = entry_normal_O;
+  line.exit_O_m = exit_O_m;
+  line.exit_normal_O = exit_normal_O;
+  line.direction_O = d;
+  line.width_m = width;
+  line.cone_angle_rad = std::acos(std::clamp(std::min(cos_entry, cos_exit), -1.0, 1.0));
+  return line;
+}
 
 /// Where FindGraspLines looks.
 struct GraspLineQuery {

@@ -49,10 +49,10 @@ GripFit FitThumbSprings(const model::Hand& hand, const SpringRequest& request,
   const Eigen::Isometry3d X_HW = query.X_WH.inverse();
   MarginChords chords;
   chords.planned_force_N = out.grip_force_N;
-  SpringBodies bodies;
   const Vector3d x1 = X_HW * query.touch_W[0];
   const double r1 = hand.fingers()[static_cast<std::size_t>(query.fingers[0])].sphere_radius_m;
-  Vector3d pull = Vector3d::Zero();
+  std::vector<int> others;
+  std::vector<Vector3d> units;
   for (std::size_t i = 1; i < n; ++i) {
     const int fi = query.fingers[i];
     const Vector3d xi = X_HW * query.touch_W[i];
@@ -61,23 +61,13 @@ GripFit FitThumbSprings(const model::Hand& hand, const SpringRequest& request,
       throw std::invalid_argument("FitThumbSprings: touch_W: thumb and finger " +
                                   std::to_string(fi) + " coincide");
     }
-    const Vector3d u = (x1 - xi) / dist;
     chords.planned_chord_m.push_back(dist);
     chords.contact_radius_sum_m.push_back(
         r1 + hand.fingers()[static_cast<std::size_t>(fi)].sphere_radius_m);
-    const double m1 = CalcEffectiveMass(kin, query.fingers[0], u);
-    const double mi = CalcEffectiveMass(kin, fi, u);
-    bodies.thumb_mass_kg.push_back(m1);
-    bodies.finger_mass_kg.push_back(mi);
-    bodies.reduced_mass_kg.push_back(1.0 / (1.0 / m1 + 1.0 / mi));
-    bodies.finger_force_limit_N.push_back(CalcFingertipForceLimit(kin, fi, u));
-    bodies.spring_unit_H.push_back(u);
-    bodies.finger_names.push_back(hand.fingers()[static_cast<std::size_t>(fi)].name);
-    pull += u;
+    others.push_back(fi);
+    units.push_back((x1 - xi) / dist);
   }
-  bodies.thumb_force_limit_N =
-      pull.norm() > 1e-9 ? CalcFingertipForceLimit(kin, query.fingers[0], pull.normalized())
-                         : std::numeric_limits<double>::infinity();
+  const SpringBodies bodies = CalcSpringBodies(kin, query.fingers[0], others, units);
   out.stiffness = ChooseThumbStiffness(request, chords, bodies);
   return out;
 }

@@ -73,22 +73,13 @@ std::vector<GraspLine> FindCentreOfMassChords(const ObjectGeometry& geometry,
         const std::optional<FingertipTouch> entry = rest(*behind, d);
         const std::optional<FingertipTouch> exit = rest(*ahead, -d);
         if (!entry || !exit) continue;
-        const Vector3d v = exit->contact_O_m - entry->contact_O_m;
-        const double width = v.norm();
-        if (width < query.min_width_m || width > query.max_width_m || !(width > 0.0)) continue;
-        const Vector3d u = v / width;
-        const double cos_entry = -u.dot(entry->normal_out_O);
-        const double cos_exit = u.dot(exit->normal_out_O);
-        if (cos_entry < cos_max || cos_exit < cos_max) continue;
-        GraspLine line;
-        line.entry_O_m = entry->contact_O_m;
-        line.entry_normal_O = entry->normal_out_O;
-        line.exit_O_m = exit->contact_O_m;
-        line.exit_normal_O = exit->normal_out_O;
-        line.direction_O = u;
-        line.width_m = width;
-        line.cone_angle_rad = std::acos(std::clamp(std::min(cos_entry, cos_exit), -1.0, 1.0));
-        out.push_back(line);
+        const std::optional<GraspLine> line =
+            MakeGraspLine(entry->contact_O_m, entry->normal_out_O, exit->contact_O_m,
+                          exit->normal_out_O, cos_max);
+        if (!line || line->width_m < query.min_width_m || line->width_m > query.max_width_m) {
+          continue;
+        }
+        out.push_back(*line);
       }
     }
   }

@@ -3105,28 +3105,17 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
     radii.push_back(hand.fingers()[static_cast<std::size_t>(fingers[ii])].sphere_radius_m);
   }
   std::vector<double> dists;
+  std::vector<int> others;
+  std::vector<Vector3d> units;
   for (int i = 1; i < n; ++i) {
-    const int fi = fingers[static_cast<std::size_t>(i)];
     // The planned touch points (the IK reaches them within ik_tolerance_m).
     const Vector3d x1 = X_HW * f.c.touch_W[0], xi = X_HW * f.c.touch_W[static_cast<std::size_t>(i)];
     const double dist = (x1 - xi).norm();
-    const Vector3d u = (x1 - xi) / dist;
     dists.push_back(dist);
-    const double m1 = CalcEffectiveMass(kin, fingers[0], u), mi = CalcEffectiveMass(kin, fi, u);
-    bodies.thumb_mass_kg.push_back(m1);
-    bodies.finger_mass_kg.push_back(mi);
-    bodies.reduced_mass_kg.push_back(1.0 / (1.0 / m1 + 1.0 / mi));
-    bodies.finger_force_limit_N.push_back(CalcFingertipForceLimit(kin, fi, u));
-    bodies.spring_unit_H.push_back(u);
-    bodies.finger_names.push_back(hand.fingers()[static_cast<std::size_t>(fi)].name);
+    others.push_back(fingers[static_cast<std::size_t>(i)]);
+    units.push_back((x1 - xi) / dist);
   }
-  {
-    Vector3d pull = Vector3d::Zero();
-    for (const Vector3d& u : bodies.spring_unit_H) pull += u;
-    bodies.thumb_force_limit_N =
-        pull.norm() > 1e-9 ? CalcFingertipForceLimit(kin, fingers[0], pull.normalized())
-                           : std::numeric_limits<double>::infinity();
-  }
+  bodies = CalcSpringBodies(kin, fingers[0], others, units);
   // The object's signed distance in H from the mesh (ObjectGeometry's AABB tree and
   // pseudo-normals), the plan's pose of the object.
   const Isometry3d X_OH = plan.X_HO.inverse();

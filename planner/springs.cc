@@ -693,4 +693,34 @@ StiffnessChoice ChooseThumbStiffness(const SpringRequest& request, const MarginC
   return out;
 }
 
+SpringBodies CalcSpringBodies(const model::HandKinematics& kinematics, int thumb,
+                              const std::vector<int>& fingers,
+                              const std::vector<Eigen::Vector3d>& u_H) {
+  using Eigen::Vector3d;
+  if (u_H.size() != fingers.size()) {
+    throw std::invalid_argument("CalcSpringBodies: u_H: one per finger (" +
+                                std::to_string(fingers.size()) + "), got " +
+                                std::to_string(u_H.size()));
+  }
+  SpringBodies bodies;
+  Vector3d pull = Vector3d::Zero();
+  for (std::size_t i = 0; i < fingers.size(); ++i) {
+    const int f = fingers[i];
+    const Vector3d& u = u_H[i];
+    const double m1 = CalcEffectiveMass(kinematics, thumb, u);
+    const double mi = CalcEffectiveMass(kinematics, f, u);
+    bodies.thumb_mass_kg.push_back(m1);
+    bodies.finger_mass_kg.push_back(mi);
+    bodies.reduced_mass_kg.push_back(1.0 / (1.0 / m1 + 1.0 / mi));
+    bodies.finger_force_limit_N.push_back(CalcFingertipForceLimit(kinematics, f, u));
+    bodies.spring_unit_H.push_back(u);
+    bodies.finger_names.push_back(kinematics.hand().fingers()[static_cast<std::size_t>(f)].name);
+    pull += u;
+  }
+  bodies.thumb_force_limit_N = pull.norm() > 1e-9
+                                   ? CalcFingertipForceLimit(kinematics, thumb, pull.normalized())
+                                   : std::numeric_limits<double>::infinity();
+  return bodies;
+}
+
 }  // namespace vsg::planner

@@ -336,6 +336,16 @@ struct SpringBodies {
   std::vector<std::string> finger_names;       ///< for the messages (else "finger i")
 };
 
+/// The spring bodies of the thumb `thumb` against each finger of `fingers`, the springs along
+/// the unit vectors u_H (one per finger, from its fingertip to the thumb's, in H) at the
+/// configuration the kinematics were last updated with: the effective masses and their reduced
+/// mass, each finger's force limit along its spring, the thumb's along the springs' sum
+/// (infinite when they cancel), the finger names.
+/// @throws std::invalid_argument as CalcEffectiveMass, or when the sizes differ.
+SpringBodies CalcSpringBodies(const model::HandKinematics& kinematics, int thumb,
+                              const std::vector<int>& fingers,
+                              const std::vector<Eigen::Vector3d>& u_H);
+
 /// The thumb-spring design: K the smallest stiffness on a 5 % geometric grid from the request's
 /// K (the paper's 220 N/m, chosen there for a 40 g glue stick: never less) for which the squeeze
 /// F/K that makes the grip force F at the planned chords is at most max_squeeze_fraction × d_i,

@@ -131,24 +131,13 @@ std::vector<GraspLine> FindCentrePinchLines(const ObjectGeometry& geometry,
       }
       // The spheres must close on the object from outside, not meet beyond each other.
       if ((b->centre - a->centre).dot(u) <= 0.0) continue;
-      const Vector3d v = b->contact - a->contact;
-      const double width = v.norm();
-      if (!(width > 0.0) || width > query.max_width_m) continue;
-      const Vector3d d = v / width;
-      const double cos_entry = -d.dot(a->normal_out), cos_exit = d.dot(b->normal_out);
-      if (cos_entry < cos_max || cos_exit < cos_max) continue;
+      const std::optional<GraspLine> line =
+          MakeGraspLine(a->contact, a->normal_out, b->contact, b->normal_out, cos_max);
+      if (!line || line->width_m > query.max_width_m) continue;
       // The centre of mass must hang below the contacts' line (the turn HoldRule measures).
       const Vector3d mid = 0.5 * (a->contact + b->contact);
       if (mid.z() <= c.z()) continue;
-      GraspLine line;
-      line.entry_O_m = a->contact;
-      line.entry_normal_O = a->normal_out;
-      line.exit_O_m = b->contact;
-      line.exit_normal_O = b->normal_out;
-      line.direction_O = d;
-      line.width_m = width;
-      line.cone_angle_rad = std::acos(std::clamp(std::min(cos_entry, cos_exit), -1.0, 1.0));
-      out.push_back(line);
+      out.push_back(*line);
       ++kept;
       last_h = h;
     }
