@@ -2132,14 +2132,15 @@ bool JointHoldRule(const model::Hand& hand, const std::vector<int>& fingers, dou
 bool SpringsFitRule(const model::Hand& hand, const std::vector<int>& fingers,
                     const SpringRequest& sr, double mass_kg, double mu, const Feasible& f,
                     std::string* why, std::string* detail) {
-  GripFitQuery q;
-  q.fingers = fingers;
-  q.q_touch = f.q_touch;
-  q.X_WH = f.X_WH;
-  q.touch_W = f.c.touch_W;
-  q.normals_out_W = f.c.normal_out_W;
-  q.friction = mu;
-  q.mass_kg = mass_kg;
+  // Every field given (designated): g++ 12 at -O1 with the sanitizers reports the default
+  // X_WH's Identity() as maybe-uninitialized when it is built and then overwritten.
+  const GripFitQuery q{.fingers = fingers,
+                       .q_touch = f.q_touch,
+                       .X_WH = f.X_WH,
+                       .touch_W = f.c.touch_W,
+                       .normals_out_W = f.c.normal_out_W,
+                       .friction = mu,
+                       .mass_kg = mass_kg};
   const GripFit fit = FitThumbSprings(hand, sr, q);
   if (fit.stiffness.ok) return true;
   *why = "the thumb springs' grip does not fit the fingertip force limits at these contacts";
