@@ -3097,7 +3097,6 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
   const Matrix3d R_HW = X_HW.linear();
   std::vector<std::vector<Vector3d>> sphere_paths;
   std::vector<double> radii;
-  SpringBodies bodies;
   for (int i = 0; i < n; ++i) {
     const auto ii = static_cast<std::size_t>(i);
     std::vector<Vector3d> path;
@@ -3116,7 +3115,7 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
     others.push_back(fingers[static_cast<std::size_t>(i)]);
     units.push_back((x1 - xi) / dist);
   }
-  bodies = CalcSpringBodies(kin, fingers[0], others, units);
+  const SpringBodies bodies = CalcSpringBodies(kin, fingers[0], others, units);
   // The object's signed distance in H from the mesh (ObjectGeometry's AABB tree and
   // pseudo-normals), the plan's pose of the object.
   const Isometry3d X_OH = plan.X_HO.inverse();
