@@ -25,6 +25,7 @@
 #include "planner/grip_fit.h"
 #include "planner/hold.h"
 #include "planner/ik.h"
+#include "planner/lift_hold.h"
 #include "planner/placement_centre.h"
 #include "planner/plan_internal.h"
 #include "planner/quality.h"
@@ -3161,6 +3162,48 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
   }
   const double K = stiffness.stiffness_N_per_m;
   result.grip_force_N = stiffness.rest.planned_grip_force_N;
+  // The springs' squeeze and the weight at once within the joint limits (lift_hold.h). Refused
+  // when both bounds fail: the squeeze as designed leaves the joints short of the weight with
+  // its moment (the pessimistic bound: every contact keeps its squeeze), and no squeeze lets
+  // them hold the grip's safety factor times it (the optimistic one: the best normal forces,
+  // CalcJointLimitedHoldFactor with the moment). Measured: the DLR/HIT II bleach (0.18, 1.09:
+  // dropped by both controllers at the designed squeeze and at 0.5-0.7 of it); an Allegro
+  // 85 mm box at 0.89 with 2.80 lifts (the normal forces relax from the squeeze as the drives
+  // saturate), so the pessimistic bound alone is not a refusal. A squeeze beyond the joint
+  // limits saturates the drives, and what presses is not the designed grip: not judged here
+  // (such grasps of the YCB mustard bottle and a heavy narrow box lift).
+  {
+    std::vector<Vector3d> normals_in;
+    for (const Vector3d& no : f.c.normal_out_W) normals_in.push_back(-no);
+    const double weight_N = object.mass.mass_kg * model::kStandardGravity_m_per_s2;
+    const Vector3d com_W = planner.X_WO() * geometry->principal_axes().p_OCm_m;
+    std::vector<double> squeeze;
+    const LiftHoldResult lift =
+        CalcPlanLiftHold(kin, fingers, f.X_WH.linear(), f.c.touch_W, f.c.contact_W, normals_in,
+                         stiffness.rest.planned_force_N, com_W, weight_N, planner.friction(),
+                         &squeeze);
+    const double any_squeeze =
+        lift.squeeze_feasible && lift.factor < 1.0
+            ? CalcJointLimitedHoldFactor(kin, fingers, f.X_WH.linear(), f.c.contact_W,
+                                         normals_in, com_W, weight_N, planner.friction(), true)
+                  .factor
+            : std::numeric_limits<double>::infinity();
+    if (any_squeeze < sr.grip_safety_factor) {
+      std::ostringstream o;
+      o << "object too heavy: the springs' squeeze (";
+      for (int i = 0; i < n; ++i) {
+        o << (i > 0 ? ", " : "") << hand.fingers()[static_cast<std::size_t>(fingers[i])].name
+          << " " << Num(squeeze[static_cast<std::size_t>(i)]) << " N";
+      }
+      o << " normal) leaves the fingertips' joint torque limits at most " << Num(lift.factor, "%.2f")
+        << " x the weight " << Num(weight_N) << " N with its moment about the centre of mass "
+        << "in the lift (mu " << Num(planner.friction()) << "), and at any squeeze at most "
+        << Num(any_squeeze, "%.2f") << " x, short of the grip's safety factor "
+        << Num(sr.grip_safety_factor) << ", at the chosen " << n << "-finger grasp";
+      result.plan.reset();
+      return finish(PlanStatus::kObjectTooHeavy, o.str());
+    }
+  }
   std::ostringstream springs;
   for (int i = 1; i < n; ++i) {
     const auto ii = static_cast<std::size_t>(i - 1);

@@ -410,6 +410,10 @@ TEST(HouseholdPipelineCliTest, EveryPlannedShapeSimulatesAndTheLiftedOnesAreCoun
 // dropped it); the planner now refuses it (planner/stands.h). Measured on this branch before
 // the merge with h-bleach: dlr-hit-ii 8 planned, 8 lifted (all); allegro-v4 7 planned, 5
 // lifted; after it (the bleach planned and dropped by both controllers): dlr-hit-ii 9, 8.
+// Session 12 (h-engage): the bleach is dropped by both controllers also with the springs fully
+// engaged before the lift (their squeeze takes 88 % of the thumb's joint torque, which saturates
+// under its share of the weight 0.1 s into the lift); the planner refuses it as too heavy
+// (planner/lift_hold.h): dlr-hit-ii 8 planned, 8 lifted, every planned object lifted.
 TEST(YcbPipelineCliTest, EveryPlannedObjectSimulatesAndTheLiftedOnesAreCounted) {
   const char* dir = std::getenv("VSG_YCB_DIR");
   if (dir == nullptr || !fs::is_directory(dir)) {
@@ -423,7 +427,7 @@ TEST(YcbPipelineCliTest, EveryPlannedObjectSimulatesAndTheLiftedOnesAreCounted) 
   ASSERT_EQ(meshes.size(), 12u);
   const fs::path work = FreshDir("ycb");
   for (const auto& [hand, min_planned, min_lifted] :
-       {std::tuple{"dlr-hit-ii", 9, 8}, std::tuple{"allegro-v4", 7, 5}}) {
+       {std::tuple{"dlr-hit-ii", 8, 8}, std::tuple{"allegro-v4", 7, 5}}) {
     ExpectPlannedAndLifted(hand, meshes, work, min_planned, min_lifted);
   }
   fs::remove_all(work);

@@ -44,6 +44,10 @@ vsg_add_test(planner_plan_side_test SOURCES plan_side_test.cc
 vsg_add_test(planner_springs_test SOURCES springs_test.cc LIBS vsgrasp::planner vsgrasp::model)
 vsg_add_test(planner_hold_test SOURCES hold_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)
+# The squeeze-and-lift program against hand-worked statics, and the DLR/HIT II's refusal of the
+# YCB bleach bottle (skipped without VSG_YCB_DIR).
+vsg_add_test(planner_lift_hold_test SOURCES lift_hold_test.cc
+  LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)
 vsg_add_test(planner_envelope_test SOURCES envelope_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets)
 vsg_add_test(planner_contact_support_test SOURCES contact_support_test.cc
