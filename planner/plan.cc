@@ -3195,8 +3195,8 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
         o << (i > 0 ? ", " : "") << hand.fingers()[static_cast<std::size_t>(fingers[i])].name
           << " " << Num(squeeze[static_cast<std::size_t>(i)]) << " N";
       }
-      o << " normal) leaves the fingertips' joint torque limits at most " << Num(lift.factor, "%.2f")
-        << " x the weight " << Num(weight_N) << " N with its moment about the centre of mass "
+      o << " normal) leaves the fingertips' joint torque limits at most "
+        << Num(lift.factor, "%.2f") << " x the weight " << Num(weight_N) << " N with its moment about the centre of mass "
         << "in the lift (mu " << Num(planner.friction()) << "), and at any squeeze at most "
         << Num(any_squeeze, "%.2f") << " x, short of the grip's safety factor "
         << Num(sr.grip_safety_factor) << ", at the chosen " << n << "-finger grasp";

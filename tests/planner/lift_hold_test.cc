@@ -3,11 +3,6 @@
 
 #include "planner/lift_hold.h"
 
-#include "datasets/catalogue.h"
-#include "model/kinematics.h"
-#include "planner/hold.h"
-#include "planner/plan.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,6 +11,11 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+
+#include "datasets/catalogue.h"
+#include "model/kinematics.h"
+#include "planner/hold.h"
+#include "planner/plan.h"
 
 namespace vsg::planner {
 namespace {
@@ -136,8 +136,9 @@ TEST(LiftHoldTest, RejectsBadInputNamingTheRule) {
 // heavy with the squeeze's number.
 TEST(LiftHoldTest, TheDlrHitIiRefusesTheBleachBottleItCannotLift) {
   const char* dir = std::getenv("VSG_YCB_DIR");
-  const std::filesystem::path mesh =
-      dir == nullptr ? std::filesystem::path() : std::filesystem::path(dir) / "021_bleach_cleanser.ply";
+  const std::filesystem::path mesh = dir == nullptr
+                                         ? std::filesystem::path()
+                                         : std::filesystem::path(dir) / "021_bleach_cleanser.ply";
   if (dir == nullptr || !std::filesystem::is_regular_file(mesh)) {
     GTEST_SKIP() << "VSG_YCB_DIR not set or without 021_bleach_cleanser.ply";
   }
