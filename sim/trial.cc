@@ -206,6 +206,9 @@ struct Branch {
   double t_exec0{0.0};
   double z_obj0{0.0};
   double z_hand0{0.0};
+  // The largest normal force the table put on the object during the hold, and when [N], [s].
+  double hold_table_force_N{0.0};
+  double hold_table_time_s{0.0};
   double next_log_s{0.0};
   // The stall guard's current window: its start (simulated time) and the plant's step count
   // then.
@@ -714,6 +717,13 @@ void Trials::Monitor(Branch& b) {
              "object " + Num(hand_rise - obj_rise) + " m below the hand at t " + Num(t) + " s");
       return;
     }
+    // The hold: the arm has stopped at the lift height; a lifted object no longer touches the
+    // table (TrialOutcome::kSuccess).
+    if (t >= r.lift_start_time_s + arm.lift_duration_s - 0.5 * dt_ &&
+        c.object_table_force_N > b.hold_table_force_N) {
+      b.hold_table_force_N = c.object_table_force_N;
+      b.hold_table_time_s = t;
+    }
     if (t >= r.lift_start_time_s + arm.lift_duration_s + arm.hold_duration_s - 0.5 * dt_) {
       // Classify: risen with the hand and held by the thumb and at least one other finger.
       const std::string rose = "object rose " + Num(obj_rise) + " m of " +
@@ -722,6 +732,11 @@ void Trials::Monitor(Branch& b) {
       if (obj_rise < arm.lift_height_m - config_.slip_tolerance_m) {
         Settle(b, TrialOutcome::kDroppedOnLift,
                rose + ", more than the slip tolerance " + Num(config_.slip_tolerance_m) + " m");
+      } else if (b.hold_table_force_N > config_.contact_force_N) {
+        Settle(b, TrialOutcome::kDroppedOnLift,
+               rose + ", but it still rests on the table during the hold (the table pushes " +
+                   Num(b.hold_table_force_N) + " N on it at t " + Num(b.hold_table_time_s) +
+                   " s): it turned in the fingers rather than leave the table");
       } else if (!HeldByThumbAndFinger(b, plant)) {
         Settle(b, TrialOutcome::kDroppedOnLift, rose + ", not held between the thumb and a finger");
       } else {

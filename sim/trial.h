@@ -44,7 +44,11 @@ namespace vsg::sim {
 
 /// How a trial ended.
 enum class TrialOutcome : std::uint8_t {
-  kSuccess,             ///< after lift and hold the object rose with the hand, held by the tips
+  /// After lift and hold the object rose with the hand, held by the tips, and did not touch
+  /// the table during the hold (a lying rod pinched off its centre of mass can turn up on its
+  /// end in the fingers, its centre of mass risen the lift height, and stand on the table:
+  /// measured on the YCB banana and marker in session 12).
+  kSuccess,
   kDroppedOnLift,       ///< the object did not follow the hand during lift or hold
   kTippedOver,          ///< the object tilted past tip_angle_rad before the lift
   kPushedAway,          ///< the object slid further than pushed_away_m before the lift

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -283,6 +284,103 @@ TEST(MeshPipelineCliTest, ALyingCylinderIsPinchedAcrossItsMiddleAndLifted) {
   fs::remove_all(work);
 }
 
+// The lowest point above the table (z = 0) of the prism of WriteLyingPrismOff (its corners, in
+// the mesh frame) at each logged instant of the hold (`vsgrasp simulate --log` rows in phase
+// "lift" from lift_duration_s after the first on) [m]; NaN when the log has no such row.
+double LowestPointDuringHold(const fs::path& csv, double R, double length, int n,
+                             double lift_duration_s) {
+  std::vector<std::array<double, 3>> corners;
+  const double zc = R * std::cos(std::numbers::pi / n);
+  for (double y : {-0.5 * length, 0.5 * length}) {
+    for (int i = 0; i < n; ++i) {
+      const double a = -0.5 * std::numbers::pi + 2.0 * std::numbers::pi * (i + 0.5) / n;
+      corners.push_back({R * std::cos(a), y, zc + R * std::sin(a)});
+    }
+  }
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  const auto split = [](const std::string& l) {
+    std::vector<std::string> cells;
+    std::string cell;
+    std::istringstream ss(l);
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    return cells;
+  };
+  header = split(line);
+  const auto col = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+  };
+  const int ct = col("t_s"), cp = col("phase"), cz = col("obj_z"), cw = col("obj_qw"),
+            cx = col("obj_qx"), cy = col("obj_qy"), cq = col("obj_qz");
+  if (std::min({ct, cp, cz, cw, cx, cy, cq}) < 0) return std::nan("");
+  double lift_t0 = std::nan(""), lowest = std::nan("");
+  while (std::getline(in, line)) {
+    const std::vector<std::string> c = split(line);
+    if (static_cast<int>(c.size()) != static_cast<int>(header.size()) || c[cp] != "lift") continue;
+    const double t = std::stod(c[ct]);
+    if (std::isnan(lift_t0)) lift_t0 = t;
+    if (t - lift_t0 < lift_duration_s - 1e-9) continue;
+    const double w = std::stod(c[cw]), x = std::stod(c[cx]), y = std::stod(c[cy]),
+                 z = std::stod(c[cq]);
+    // The third row of the rotation matrix of the unit quaternion (w, x, y, z).
+    const std::array<double, 3> r3{2 * (x * z - w * y), 2 * (y * z + w * x),
+                                   1 - 2 * (x * x + y * y)};
+    for (const auto& v : corners) {
+      const double h = std::stod(c[cz]) + r3[0] * v[0] + r3[1] * v[1] + r3[2] * v[2];
+      lowest = std::isnan(lowest) ? h : std::min(lowest, h);
+    }
+  }
+  return lowest;
+}
+
+// A lifted object has left the table: the trial must not count a rod that turned in the
+// fingers onto its end and stands on the table, its centre of mass risen the lift height.
+// The DLR/HIT II pinches the 18 mm rod of the test above across its middle, the pinch line
+// about 1 mm from the centre of mass, so the rod turns about that line in the lift; 4 mm along
+// its axis off the plan (no perception noise) it turns until an end rests on the table
+// (measured: 0.4 mm into it during the whole hold, the table pushing 0.08 N of its 0.15 N
+// weight). The oracle is the geometry: the prism's lowest corner over the logged hold, posed
+// from the log, against the trial's classification from the contact forces.
+TEST(MeshPipelineCliTest, ARodTurnedOntoTheTableInTheFingersIsNotLifted) {
+  const fs::path work = FreshDir("rod_on_table");
+  const fs::path mesh = work / "meshes" / "lying18.off";
+  fs::create_directories(mesh.parent_path());
+  constexpr double kR = 0.009, kLength = 0.120;
+  constexpr int kSides = 48;
+  WriteLyingPrismOff(mesh, kR, kLength, kSides);
+  const fs::path plan = work / "rod.json";
+  const CliResult p = RunCli("plan --hand dlr-hit-ii --object '" + mesh.string() +
+                             "' --timeout-s 600 -o '" + plan.string() + "'");
+  ASSERT_EQ(p.rc, 0) << p.out << p.err;
+  const double lift_duration_s =
+      nlohmann::json::parse(vsg::testing::ReadWholeFile(plan))["arm"]["lift_duration_s"].get<double>();
+  for (const auto& [error, rests] : {std::pair<std::string, bool>{"0,0", false}, {"0,4", true}}) {
+    SCOPED_TRACE("error " + error + " mm");
+    const fs::path csv = work / ("rod_" + std::to_string(rests) + ".csv");
+    const CliResult s = RunCli("simulate --plan '" + plan.string() + "' --error-mm " + error +
+                               " --set trial.pose_noise_m=0 --set trial.yaw_noise_rad=0 --log '" +
+                               csv.string() + "' --json");
+    ASSERT_TRUE(s.rc == 0 || s.rc == 4) << s.err;
+    const nlohmann::json j = nlohmann::json::parse(s.out);
+    const double lowest_m = LowestPointDuringHold(csv, kR, kLength, kSides, lift_duration_s);
+    ASSERT_FALSE(std::isnan(lowest_m)) << "no hold rows in " << csv;
+    if (rests) {
+      EXPECT_LT(lowest_m, 0.0) << "the case meant to rest on the table does not";
+      EXPECT_EQ(j.value("outcome", ""), "dropped_on_lift") << j.value("detail", "");
+      EXPECT_NE(j.value("detail", "").find("rests on the table during the hold"),
+                std::string::npos)
+          << j.value("detail", "");
+    } else {
+      EXPECT_GT(lowest_m, 0.001) << "the case meant to be lifted clear touches the table";
+      EXPECT_EQ(j.value("outcome", ""), "success") << j.value("detail", "");
+    }
+  }
+  fs::remove_all(work);
+}
+
 // A heavy narrow bottle-like box: 48 x 70 x 200 mm with the YCB bleach cleanser's published
 // mass 1.131 kg (Calli et al. 2015; the bleach bottle is 48 mm thick, 250 mm tall). The
 // DLR/HIT II's 5-finger form reaches no grasp of it (no placement puts the four stacked or
@@ -338,7 +436,10 @@ TEST(MeshPipelineCliTest, ALyingPistolShapeIsPlannedAndLifted) {
 // (executor/config.h hold_grasp_shape): dlr-hit-ii 10 lifted (the 50 mm ball and the 120 x 40 x
 // 80 mm box added), allegro-v4 9 (the 70 mm ball and the 85 mm box added; the 60 mm can and the
 // 55 mm box drop with the baseline too, their contacts 2 mm under the top edge). The floor holds
-// what is reached; the outcomes are printed.
+// what is reached; the outcomes are printed. Session 12: a lifted object must have left the
+// table during the hold (sim/trial.h kSuccess); the dlr-hit-ii 120 x 40 x 80 mm box, counted
+// lifted before, turns 0.79 rad in the fingers with a corner on the table (the table pushing
+// 1.13 N of its 0.96 N weight at seed 1, 7.6 N at seed 2): dlr-hit-ii 10 planned, 9 lifted.
 TEST(HouseholdPipelineCliTest, EveryPlannedShapeSimulatesAndTheLiftedOnesAreCounted) {
   const fs::path work = FreshDir("household");
   const fs::path dir = work / "meshes";
@@ -360,7 +461,7 @@ TEST(HouseholdPipelineCliTest, EveryPlannedShapeSimulatesAndTheLiftedOnesAreCoun
   std::sort(meshes.begin(), meshes.end());
   ASSERT_EQ(meshes.size(), 16u);
   for (const auto& [hand, min_planned, min_lifted] :
-       {std::tuple{"dlr-hit-ii", 10, 10}, std::tuple{"allegro-v4", 15, 9}}) {
+       {std::tuple{"dlr-hit-ii", 10, 9}, std::tuple{"allegro-v4", 15, 9}}) {
     ExpectPlannedAndLifted(hand, meshes, work, min_planned, min_lifted);
   }
   fs::remove_all(work);
@@ -414,6 +515,11 @@ TEST(HouseholdPipelineCliTest, EveryPlannedShapeSimulatesAndTheLiftedOnesAreCoun
 // engaged before the lift (their squeeze takes 88 % of the thumb's joint torque, which saturates
 // under its share of the weight 0.1 s into the lift); the planner refuses it as too heavy
 // (planner/lift_hold.h): dlr-hit-ii 8 planned, 8 lifted, every planned object lifted.
+// Session 12 (lead): a lifted object must have left the table during the hold
+// (sim/trial.h kSuccess). The dlr-hit-ii marker, pinched about 1 mm above its centre of mass,
+// turns about the pinch line in the lift (61 deg at zero error without perception noise) and
+// at seed 1 rests an end on the table (the table pushing 0.11 N of its 0.15 N weight): counted
+// lifted before, dropped now: dlr-hit-ii 8 planned, 7 lifted.
 TEST(YcbPipelineCliTest, EveryPlannedObjectSimulatesAndTheLiftedOnesAreCounted) {
   const char* dir = std::getenv("VSG_YCB_DIR");
   if (dir == nullptr || !fs::is_directory(dir)) {
@@ -427,7 +533,7 @@ TEST(YcbPipelineCliTest, EveryPlannedObjectSimulatesAndTheLiftedOnesAreCounted) 
   ASSERT_EQ(meshes.size(), 12u);
   const fs::path work = FreshDir("ycb");
   for (const auto& [hand, min_planned, min_lifted] :
-       {std::tuple{"dlr-hit-ii", 8, 8}, std::tuple{"allegro-v4", 7, 5}}) {
+       {std::tuple{"dlr-hit-ii", 8, 7}, std::tuple{"allegro-v4", 7, 5}}) {
     ExpectPlannedAndLifted(hand, meshes, work, min_planned, min_lifted);
   }
   fs::remove_all(work);
