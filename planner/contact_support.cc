@@ -31,6 +31,7 @@ FaceSupport CheckFaceSupport(const ObjectGeometry& geometry, const Eigen::Isomet
   // Up along the face: +z with its normal part removed.
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ() - n.z() * n;
   FaceSupport out;
+  out.normal_W = n;
   if (up.norm() < 1e-6 || sag_m == 0.0) return out;
   const Eigen::Vector3d centre_W = p_W + r_m * n + sag_m * up.normalized();
   const ClosestPoint cp = geometry.FindClosestPoint(X_OW * centre_W);
@@ -39,7 +40,8 @@ FaceSupport CheckFaceSupport(const ObjectGeometry& geometry, const Eigen::Isomet
   const Eigen::Vector3d to_centre_W = centre_W - X_OW.inverse() * cp.p_O_m;
   const double d = to_centre_W.norm();
   if (d <= 0.0) return out;
-  out.tilt_rad = std::acos(std::clamp(to_centre_W.dot(n) / d, -1.0, 1.0));
+  out.normal_W = to_centre_W / d;
+  out.tilt_rad = std::acos(std::clamp(out.normal_W.dot(n), -1.0, 1.0));
   out.supported = out.tilt_rad <= max_tilt_rad;
   return out;
 }

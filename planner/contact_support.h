@@ -31,6 +31,9 @@ struct FaceSupport {
   /// The contact normal's tilt after the sag, from the planned normal [rad] (0 on a face that
   /// goes on, or when the sag runs along the normal).
   double tilt_rad{0.0};
+  /// The outward unit normal at the contact after the sag, W (n_W when the fingertip is not
+  /// moved or the face bends towards the finger).
+  Eigen::Vector3d normal_W{Eigen::Vector3d::UnitZ()};
 };
 
 /// The fingertip sphere of radius r_m touching the object at p_W with outward normal n_W

@@ -25,6 +25,7 @@
 #include "planner/grip_fit.h"
 #include "planner/hold.h"
 #include "planner/ik.h"
+#include "planner/pinch_margin.h"
 #include "planner/placement_centre.h"
 #include "planner/plan_internal.h"
 #include "planner/quality.h"
@@ -471,6 +472,15 @@ class Planner {
   // Whether the face under a fingertip of radius r at p_W (outward normal n_W) carries it
   // through the object's sag in the lift (planner/contact_support.h); counts the refusals.
   bool Supported(const Vector3d& p_W, const Vector3d& n_W, double r);
+
+ public:
+  // A 2-finger candidate's squeeze within the friction cone reduced by the grip's safety
+  // factor, at its contacts and after the lift's sag (planner/pinch_margin.h); false with the
+  // angles in *detail. Other candidates pass.
+  // *worst_rad: the larger of its two angles (0 for other candidates).
+  bool PinchKeepsMargin(const Candidate& c, std::string* detail, double* worst_rad) const;
+
+ private:
   // Opens finger fi from q (its fingertip at touch_H) in joint space until its fingertip is
   // target_m from touch_H, see Check.
   // up_H: the world's up direction in H.
@@ -780,6 +790,32 @@ bool Planner::Supported(const Vector3d& p_W, const Vector3d& n_W, double r) {
     unsupported_tilt_rad_ = std::max(unsupported_tilt_rad_, fs.tilt_rad);
   }
   return fs.supported;
+}
+
+bool Planner::PinchKeepsMargin(const Candidate& c, std::string* detail,
+                               double* worst_rad) const {
+  *worst_rad = 0.0;
+  if (c.contact_W.size() != 2) return true;
+  PinchMarginQuery q;
+  for (std::size_t i = 0; i < 2; ++i) {
+    q.centre_W[i] = c.touch_W[i];
+    q.contact_W[i] = c.contact_W[i];
+    q.normal_out_W[i] = c.normal_out_W[i].normalized();
+  }
+  q.sag_m = CalcLiftSagAllowance(object_.mass.mass_kg * model::kStandardGravity_m_per_s2,
+                                 request_.springs.impedance_stiffness_N_per_m,
+                                 request_.springs.grip_safety_factor);
+  q.max_angle_rad = std::atan(friction_ / request_.springs.grip_safety_factor);
+  const PinchMargin m = CheckPinchMargin(geometry_, X_WO_.inverse(), q);
+  *worst_rad = std::max(m.angle_rad[0], m.angle_rad[1]);
+  if (m.holds) return true;
+  const auto deg = [](double a) { return Num(a / kDeg, "%.1f"); };
+  *detail = "the line " + deg(m.contact_angle_rad[0]) + " and " + deg(m.contact_angle_rad[1]) +
+            " deg off the inward normals at the contacts (thumb, finger), " +
+            deg(m.sagged_angle_rad[0]) + " and " + deg(m.sagged_angle_rad[1]) + " after a " +
+            Mm(q.sag_m) + " mm rise along the faces, more than atan(mu / " +
+            Num(request_.springs.grip_safety_factor) + ") = " + deg(q.max_angle_rad) + " deg";
+  return false;
 }
 
 bool Planner::Ray(const Vector3d& origin_W, const Vector3d& dir_W, Vector3d* p_W,
@@ -2040,6 +2076,11 @@ HoldCheck CheckHold(const std::vector<Vector3d>& touch_W, const std::vector<Vect
 // down (180 deg with the centre of mass straight above the line).
 constexpr double kMaxPinchTurn_deg = 20.0;  // a chosen limit (see HoldRule), not a physical one
 
+// The rule PinchKeepsMargin applies (planner/pinch_margin.h), as counted.
+constexpr const char* kPinchMarginRule =
+    "a 2-finger pinch whose line leaves the friction cone over the grip's safety factor at a "
+    "contact or after the lift's sag (the object turns about the line)";
+
 // The planner's hold rules for a candidate: "" when it passes, else the rule (a fixed text) and
 // in *detail its numbers.
 std::string HoldRule(const Candidate& c, const SpringRequest& sr, double mu, double mass_kg,
@@ -2647,6 +2688,10 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
       std::vector<Feasible> feasible;
       std::map<std::string, int> form_why;
       std::map<std::string, std::string> form_detail;
+      // The pinch-margin refusal with the smallest angle (PinchKeepsMargin), for the summary.
+      double pinch_best_rad = std::numeric_limits<double>::infinity();
+      std::string pinch_best_detail;
+      int pinch_refused = 0;
       int checked = 0, checked_axis = 0, checked_local = 0, unplaced = 0, unheld = 0;
       int transit_failures = 0;
       int primary_feasible = 0;
@@ -2750,6 +2795,23 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
             ++planner.rejections()[hold_why];
             ++form_why[hold_why];
             form_detail[hold_why] = detail;
+            detail.clear();
+            if (++unheld >= 20 * budget) break;
+            continue;
+          }
+          // A 2-finger pinch's squeeze must keep its margin in the friction cones while the
+          // lift turns the object about the line (planner/pinch_margin.h).
+          double pinch_rad = 0.0;
+          if (!planner.PinchKeepsMargin(*c, &detail, &pinch_rad)) {
+            last_why = std::string(kPinchMarginRule) + " (" + detail + ")";
+            ++planner.rejections()[kPinchMarginRule];
+            ++form_why[kPinchMarginRule];
+            form_detail[kPinchMarginRule] = detail;
+            ++pinch_refused;
+            if (pinch_rad < pinch_best_rad) {
+              pinch_best_rad = pinch_rad;
+              pinch_best_detail = detail;
+            }
             detail.clear();
             if (++unheld >= 20 * budget) break;
             continue;
@@ -2889,6 +2951,10 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
             rule += "; most often: " + top->first + " (" + std::to_string(top->second) + " x)";
             const auto d = form_detail.find(top->first);
             if (d != form_detail.end()) rule += ", e.g. " + d->second;
+          }
+          if (pinch_refused > 0) {
+            rule += "; " + std::to_string(pinch_refused) + " x " + kPinchMarginRule +
+                    ", the nearest: " + pinch_best_detail;
           }
         }
         if (centre_account) {

@@ -273,12 +273,14 @@ TEST(MeshPipelineCliTest, ALyingCylinderIsPinchedAcrossItsMiddleAndLifted) {
   bool planned = false;
   EXPECT_EQ(PlanAndLift("dlr-hit-ii", mesh, work, &planned), "");
   {
-    // Measured, not reached: the Allegro's 14 mm spheres must rest 15 deg above the cylinder's
-    // equator to clear the table, and the pinch swings about its line in the lift (55 deg) while
-    // sliding along the axis, then drops. Planned, a physical outcome.
+    // The Allegro's 14 mm spheres must rest 15 deg above the cylinder's equator to clear the
+    // table; planned there, the pinch swung about its line in the lift (55 deg) while sliding
+    // along the axis, and both controllers dropped it. Now refused: the line leaves the friction
+    // cone over the grip's safety factor (planner/pinch_margin.h).
     const std::string why = PlanAndLift("allegro-v4", mesh, work, &planned);
-    EXPECT_TRUE(planned) << why;
-    EXPECT_TRUE(why.empty() || why.find("dropped_on_lift") != std::string::npos) << why;
+    EXPECT_FALSE(planned) << why;
+    EXPECT_NE(why.find("a 2-finger pinch whose line leaves the friction cone"), std::string::npos)
+        << why;
   }
   fs::remove_all(work);
 }
@@ -410,6 +412,10 @@ TEST(HouseholdPipelineCliTest, EveryPlannedShapeSimulatesAndTheLiftedOnesAreCoun
 // dropped it); the planner now refuses it (planner/stands.h). Measured on this branch before
 // the merge with h-bleach: dlr-hit-ii 8 planned, 8 lifted (all); allegro-v4 7 planned, 5
 // lifted; after it (the bleach planned and dropped by both controllers): dlr-hit-ii 9, 8.
+// Session 12 (h-grip): the allegro-v4 marker is refused (planner/pinch_margin.h: its pinch line
+// lies 12-13 deg off the normals, 16-17 deg after the lift's sag, past atan(mu / 2) = 14 deg;
+// in the lift the marker turned 15 deg about the line at zero pose error and the thumb slid
+// over its top): allegro-v4 6 planned, 5 lifted; dlr-hit-ii unchanged (9, 8).
 TEST(YcbPipelineCliTest, EveryPlannedObjectSimulatesAndTheLiftedOnesAreCounted) {
   const char* dir = std::getenv("VSG_YCB_DIR");
   if (dir == nullptr || !fs::is_directory(dir)) {
@@ -423,7 +429,7 @@ TEST(YcbPipelineCliTest, EveryPlannedObjectSimulatesAndTheLiftedOnesAreCounted) 
   ASSERT_EQ(meshes.size(), 12u);
   const fs::path work = FreshDir("ycb");
   for (const auto& [hand, min_planned, min_lifted] :
-       {std::tuple{"dlr-hit-ii", 9, 8}, std::tuple{"allegro-v4", 7, 5}}) {
+       {std::tuple{"dlr-hit-ii", 9, 8}, std::tuple{"allegro-v4", 6, 5}}) {
     ExpectPlannedAndLifted(hand, meshes, work, min_planned, min_lifted);
   }
   fs::remove_all(work);

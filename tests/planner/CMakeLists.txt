@@ -50,6 +50,10 @@ vsg_add_test(planner_contact_support_test SOURCES contact_support_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets)
 vsg_add_test(planner_thin_parts_test SOURCES thin_parts_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)
+# The 2-finger pinch's margin in the friction cones through the lift: the analytic angles across
+# a lying rod, and the Allegro's refusal of a lying 19 mm rod by that rule (issue 15).
+vsg_add_test(planner_pinch_margin_test SOURCES pinch_margin_test.cc
+  LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)
 # The most a pinch across a vessel's thin wall holds (a straight wall worked out by hand, the
 # moment bound of two contacts) and the planner's refusal of a flared thin bowl, both hands.
 vsg_add_test(planner_wall_pinch_test SOURCES wall_pinch_test.cc

@@ -130,8 +130,9 @@ TEST_P(PlanEverydayTest, EveryShapeIsPlannedWithPhysicallyValidContacts) {
 // the centre's height, or off it along the axis, turns it (the YCB marker pinched at its centre's
 // height swung 60 deg into the table in the lift, the arm stalled). So a 2-finger plan must
 // hang the centre of mass below the contacts' line, within the pinch-turn rule's 20 deg: the
-// lines straight above the centre of mass of planner/thin_parts.h (both hands plan one since;
-// before, no 2-finger pinch passed the rule and the DLR/HIT II planned 3 fingers).
+// lines straight above the centre of mass of planner/thin_parts.h (the DLR/HIT II plans one
+// since; before, no 2-finger pinch passed the rule and it planned 3 fingers). The Allegro's is
+// refused by the pinch's friction margin (below).
 TEST_P(PlanEverydayTest, ALyingCylinderIsPinchedByTwoFingersOnlyAboveItsCentreOfMass) {
   const datasets::LoadedHand hand = datasets::LoadHand(GetParam());
   const std::filesystem::path dir =
@@ -149,6 +150,19 @@ TEST_P(PlanEverydayTest, ALyingCylinderIsPinchedByTwoFingersOnlyAboveItsCentreOf
   const PlanResult r = PlanGrasp(hand.hand, object.object, request);
   std::printf("%-12s lying cylinder %-18s %.3f s CPU  %s\n", GetParam().c_str(),
               std::string(ToString(r.status)).c_str(), r.cpu_s, r.message.c_str());
+  if (GetParam() == "allegro-v4") {
+    // The Allegro's 14 mm fingertips clear the table only 12 deg or more above the axis, where
+    // the pinch line leaves the friction cone over the grip's safety factor with the lift's sag
+    // (planner/pinch_margin.h; planned before, both controllers dropped it): refused by that rule.
+    EXPECT_EQ(r.status, PlanStatus::kNoReachableGrasp) << r.message;
+    std::string forms;
+    for (const std::string& f : r.form_rejections) forms += f + "\n";
+    EXPECT_NE(forms.find("a 2-finger pinch whose line leaves the friction cone"),
+              std::string::npos)
+        << forms;
+    std::filesystem::remove_all(dir);
+    return;
+  }
   ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
   test::ExpectPhysicallyValidPlan(hand.hand, object.object, r);
   ASSERT_EQ(r.plan->fingers.size(), 2u) << r.plan->rationale;

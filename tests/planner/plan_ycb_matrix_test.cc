@@ -90,8 +90,10 @@ TEST_P(PlanYcbMatrixTest, PlannedCountHeldAndEveryPlanPhysicallyValid) {
   // after the 5-finger one reaches nothing; its joints hold 1.56 x the weight, 1.09 with the
   // moment), 10; the windex bottle is refused by both hands (planner/stands.h: upright its
   // centre of mass falls 68.6 mm as it tips onto its side; it did so in simulation too): 9 and
-  // 7. The test holds what is reached (a floor).
-  EXPECT_GE(solved, GetParam() == "dlr-hit-ii" ? 9 : 7);
+  // 7. Session 12: allegro-v4 refuses the marker (planner/pinch_margin.h: its 14 mm fingertips
+  // pinch it 12-13 deg off the normals, 16-17 deg after the lift's sag, past atan(mu / 2); both
+  // controllers dropped it): 6. The test holds what is reached (a floor).
+  EXPECT_GE(solved, GetParam() == "dlr-hit-ii" ? 9 : 6);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothHands, PlanYcbMatrixTest,
