@@ -92,8 +92,10 @@ TEST_P(PlanYcbMatrixTest, PlannedCountHeldAndEveryPlanPhysicallyValid) {
   // centre of mass falls 68.6 mm as it tips onto its side; it did so in simulation too): 9 and
   // 7. Session 12: allegro-v4 refuses the marker (planner/pinch_margin.h: its 14 mm fingertips
   // pinch it 12-13 deg off the normals, 16-17 deg after the lift's sag, past atan(mu / 2); both
-  // controllers dropped it): 6. The test holds what is reached (a floor).
-  EXPECT_GE(solved, GetParam() == "dlr-hit-ii" ? 9 : 6);
+  // controllers dropped it): 6; dlr-hit-ii refuses the bleach as too heavy (planner/lift_hold.h:
+  // the springs' squeeze takes 88 % of the thumb's joint torque; both controllers dropped it): 8.
+  // The test holds what is reached (a floor).
+  EXPECT_GE(solved, GetParam() == "dlr-hit-ii" ? 8 : 6);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothHands, PlanYcbMatrixTest,
