@@ -9,10 +9,10 @@ vsg_add_module(planner
   SOURCES quality.cc quality_hull.cc quality_qhull.cc geometry.cc collision.cc ik.cc springs.cc
           approach.cc arm_path.cc hold.cc contact_support.cc envelope.cc plan.cc plan_request.cc
           thin_parts.cc wall_pinch.cc grip_fit.cc fingertip_touch.cc placement_centre.cc
-          stands.cc
+          stands.cc rest_pose.cc
   HEADERS quality.h geometry.h collision.h ik.h springs.h approach.h arm_path.h hold.h
           contact_support.h envelope.h plan.h thin_parts.h wall_pinch.h grip_fit.h
-          fingertip_touch.h placement_centre.h stands.h
+          fingertip_touch.h placement_centre.h stands.h rest_pose.h
   PUBLIC_DEPS vsgrasp::model
   PRIVATE_DEPS Qhull::qhull_r CGAL::CGAL CGAL::Eigen3_support fcl ${OMPL_LIBRARIES})
 # OMPL 1.5's headers are not -Wpedantic clean: include them as system headers.

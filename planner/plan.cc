@@ -28,6 +28,7 @@
 #include "planner/placement_centre.h"
 #include "planner/plan_internal.h"
 #include "planner/quality.h"
+#include "planner/rest_pose.h"
 #include "planner/stands.h"
 #include "planner/thin_parts.h"
 #include "planner/wall_pinch.h"
@@ -2563,21 +2564,31 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
   if (hand.num_fingers() < 2 || !hand.fingers()[0].is_thumb) {
     throw std::invalid_argument("hand '" + hand.name() + "': needs a thumb and another finger");
   }
-  // The planner puts the object upright on the table (Planner: X_WO a translation); one that
-  // falls over from there is refused, not grasped while it falls (planner/stands.h).
-  if (const StandCheck stand =
-          CheckStandsUpright(object.mesh.vertices, geometry->principal_axes().p_OCm_m);
-      !stand.stands) {
-    return finish(PlanStatus::kDoesNotStand,
-                  "object does not stand: upright on the table its centre of mass (" +
-                      Num(1e3 * stand.upright_com_height_m, "%.1f") +
-                      " mm high) falls by " + Num(1e3 * stand.com_drop_m, "%.1f") +
-                      " mm as it tips over " + Num(stand.rest_tilt_rad * 180.0 / std::numbers::pi, "%.0f") +
-                      " deg towards (" + Num(stand.fall_direction_O.x(), "%.2f") + ", " +
-                      Num(stand.fall_direction_O.y(), "%.2f") +
-                      ") of its mesh frame (its base does not carry it; a grasp would close on "
-                      "a falling object). A scan's underside is often rounded or open: give a "
-                      "mesh whose base is flat where the object stands");
+  // The planner puts the object upright on the table (Planner: X_WO a translation). One that
+  // falls over from there is planned where it comes to rest (planner/rest_pose.h): turned onto
+  // that rest, planned, the plan's object pose composed with the turn; refused only when that
+  // rest is not verified (a grasp would close on a falling object).
+  if (const RestPose rest =
+          FindRestPose(object.mesh.vertices, geometry->principal_axes().p_OCm_m);
+      !rest.stands_upright) {
+    const StandCheck& stand = rest.upright;
+    if (!rest.verified) {
+      return finish(PlanStatus::kDoesNotStand,
+                    "object does not stand: upright on the table its centre of mass (" +
+                        Num(1e3 * stand.upright_com_height_m, "%.1f") +
+                        " mm high) falls by " + Num(1e3 * stand.com_drop_m, "%.1f") +
+                        " mm as it tips over " + Num(stand.rest_tilt_rad * 180.0 / std::numbers::pi, "%.0f") +
+                        " deg towards (" + Num(stand.fall_direction_O.x(), "%.2f") + ", " +
+                        Num(stand.fall_direction_O.y(), "%.2f") +
+                        ") of its mesh frame (its base does not carry it), and where it ends no "
+                        "rest is verified: " + rest.why_not + ". A scan's underside is often "
+                        "rounded or open: give a mesh whose base is flat where the object stands");
+    }
+    PlanRequest at_rest = request;
+    if (at_rest.object_asset.sha256.empty()) at_rest.object_asset.sha256 = HashMesh(object.mesh);
+    result = PlanGrasp(hand, RotateObject(object, rest.R_RO), at_rest);
+    ComposeRestPose(rest, &result);
+    return finish(result.status, std::move(result.message));
   }
   std::vector<Workspace> workspace = SampleWorkspaces(hand);
   std::vector<GraspLine> lines;

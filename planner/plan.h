@@ -5,7 +5,9 @@
 ///
 /// Pipeline (every number below is a PlanRequest field):
 ///  1. Geometry (planner/geometry.h): the mesh is validated and analysed; it rests on the table
-///     (z = 0 of W) in its own orientation, its volume centroid over the origin of W's xy.
+///     (z = 0 of W) in its own orientation, its volume centroid over the origin of W's xy. An
+///     object that falls over from there (planner/stands.h) is turned onto the rest it comes to
+///     (planner/rest_pose.h) and planned there, the turn composed into X_WO and the plan's X_HO.
 ///  2. Finger form (`auto`, ChooseFingerForm): the object's smallest width across the grasp
 ///     against the hand's opening, its weight against the friction the fingertip forces can
 ///     raise, and the room for two fingertips side by side; explained in the plan's rationale.
@@ -94,7 +96,7 @@ enum class [[nodiscard]] PlanStatus{
     kInvalidMesh,       ///< the mesh fails validation (open, non-manifold, non-finite, …)
     kTimeout,           ///< PlanRequest::timeout_s passed before a grasp was found
     kNoArmPath,         ///< no collision-free arm transit from the requested start pose
-    kDoesNotStand,      ///< upright on the table the object falls over (planner/stands.h)
+    kDoesNotStand,      ///< it falls over upright and no rest is verified where it ends (planner/rest_pose.h)
 };
 
 /// "solved", "no reachable grasp", "object too large", "object too heavy", "invalid mesh",

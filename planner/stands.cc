@@ -73,6 +73,7 @@ StandCheck CheckStandsUpright(const std::vector<Vector3d>& vertices, const Vecto
     u = best_u;
   }
   out.rest_com_height_m = u;
+  out.rest_down_O = n;
   out.com_drop_m = std::max(0.0, out.upright_com_height_m - u);
   out.rest_tilt_rad = std::acos(std::clamp(n.dot(down), -1.0, 1.0));
   out.stands = out.com_drop_m <= max_drop_m;

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// Whether an object stands on the table in the pose the planner puts it in: its mesh frame
-/// upright, resting on its lowest points (Planner: X_WO a translation).
+/// Whether an object stands on the table in the pose the planner first puts it in: its mesh
+/// frame upright, resting on its lowest points (Planner: X_WO a translation). One that does not
+/// is planned at the rest the descent below ends in (planner/rest_pose.h).
 ///
 /// A rigid body resting on a plane has its centre of mass at the height
 ///   U(n) = h(n) − n·c,  h(n) = max over the mesh's vertices v of n·v,
@@ -10,7 +11,7 @@
 /// are the local minima of U over the unit sphere. From the upright pose n = −z the object
 /// rolls down U until it reaches one: when that lowers the centre of mass by more than a few
 /// millimetres the object falls over onto another face rather than settle, and a grasp planned
-/// on the upright object would close on an object that is falling.
+/// on the upright object would close on an object that is falling: it is planned lying there.
 ///
 /// Measured on the YCB 022_windex_bottle (its scanned base is rounded): tilting 1 deg towards
 /// −y lowers its centre of mass 0.71 mm; the descent ends lying on its side, 91 deg over, the
@@ -36,6 +37,10 @@ struct StandCheck {
   /// The direction of the first descent step from upright (unit, horizontal, object frame):
   /// the way it starts to fall (zero when it does not move).
   Eigen::Vector3d fall_direction_O{Eigen::Vector3d::Zero()};
+  /// The plane normal out of the body where the descent ends (unit, object frame): the
+  /// object's "down" at that rest (−z when it does not move; planner/rest_pose.h turns it
+  /// into the rest pose).
+  Eigen::Vector3d rest_down_O{0.0, 0.0, -1.0};
 };
 
 /// Descends U(n) from n = −z (the file comment): steps on the unit sphere along the two

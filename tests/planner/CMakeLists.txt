@@ -1,5 +1,8 @@
 vsg_add_test(planner_quality_test SOURCES quality_test.cc LIBS vsgrasp::planner)
 vsg_add_test(planner_stands_test SOURCES stands_test.cc LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)
+# The rest pose of an object that does not stand upright, and the planner planning it there.
+vsg_add_test(planner_rest_pose_test SOURCES rest_pose_test.cc
+  LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)
 # The `vsgrasp quality` command body, compiled into its test (the cli target is an executable).
 vsg_add_test(planner_quality_command_test
   SOURCES quality_command_test.cc ${PROJECT_SOURCE_DIR}/cli/quality_command.cc

@@ -132,7 +132,7 @@ model::TriangleMesh CapsuleMesh(double r, double h, int rings_half, int seg) {
   return m;
 }
 
-TEST(StandsTest, ThePlannerRefusesACapsuleStandingOnItsRoundEnd) {
+TEST(StandsTest, ThePlannerDoesNotGraspACapsuleStandingOnItsRoundEndUpright) {
   const model::TriangleMesh mesh = CapsuleMesh(0.02, 0.15, 12, 32);
   ASSERT_TRUE(model::ValidateMesh(mesh).ok());
   const model::Object capsule = model::MakeObject("capsule", mesh, 0.085, 0.0, 0.5);
@@ -140,13 +140,17 @@ TEST(StandsTest, ThePlannerRefusesACapsuleStandingOnItsRoundEnd) {
   PlanRequest request;
   request.timeout_s = 600.0;  // not what this is about (sanitizer builds are slow)
   const PlanResult r = PlanGrasp(hand.hand, capsule, request);
-  EXPECT_EQ(r.status, PlanStatus::kDoesNotStand) << r.message;
-  EXPECT_FALSE(r.plan);
-  EXPECT_EQ(r.message.rfind("object does not stand: upright on the table its centre of mass "
-                            "(75.0 mm high) falls by 55.",
+  EXPECT_NE(r.status, PlanStatus::kDoesNotStand) << r.message;
+  EXPECT_EQ(r.message.rfind("does not stand upright; planned in its rest pose, tilted 90 deg, "
+                            "centre of mass 55.",
                             0),
             0u)
       << r.message;
+  // Planned lying: the object's up axis (z of its mesh frame) horizontal in the plan.
+  if (r.plan) {
+    const Eigen::Matrix3d R_WO = (r.plan->arm.X_WH_grasp * r.plan->X_HO).linear();
+    EXPECT_NEAR((R_WO * Vector3d::UnitZ()).z(), 0.0, 0.01);
+  }
   EXPECT_EQ(ToString(PlanStatus::kDoesNotStand), "object does not stand");
 }
 
