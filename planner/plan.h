@@ -96,7 +96,7 @@ enum class [[nodiscard]] PlanStatus{
     kInvalidMesh,       ///< the mesh fails validation (open, non-manifold, non-finite, …)
     kTimeout,           ///< PlanRequest::timeout_s passed before a grasp was found
     kNoArmPath,         ///< no collision-free arm transit from the requested start pose
-    kDoesNotStand,      ///< it falls over upright and no rest is verified where it ends (planner/rest_pose.h)
+    kDoesNotStand,      ///< falls over upright, no rest verified where it ends (rest_pose.h)
 };
 
 /// "solved", "no reachable grasp", "object too large", "object too heavy", "invalid mesh",

@@ -59,6 +59,9 @@ void RestPoseConfig::Validate() const {
   if (!(min_support_margin_m >= 0.0) || !std::isfinite(min_support_margin_m)) {
     bad("min_support_margin_m", min_support_margin_m, ">= 0 and finite");
   }
+  if (!(nudge_rad > 0.0) || !(nudge_rad <= std::numbers::pi / 4)) {
+    bad("nudge_rad", nudge_rad, "in (0, pi/4]");
+  }
 }
 
 RestPose FindRestPose(const std::vector<Vector3d>& vertices, const Vector3d& com_O,
@@ -69,13 +72,37 @@ RestPose FindRestPose(const std::vector<Vector3d>& vertices, const Vector3d& com
   out.com_height_m = out.upright.upright_com_height_m;
   if (out.upright.stands) return out;
   out.stands_upright = false;
-  out.down_O = out.upright.rest_down_O.normalized();
+  Vector3d n = out.upright.rest_down_O.normalized();
+  double u = CalcComHeight(vertices, com_O, n);
+  for (int round = 0; round < 10; ++round) {
+    const Vector3d axis = std::abs(n.x()) < 0.7 ? Vector3d::UnitX() : Vector3d::UnitY();
+    const Vector3d t1 = n.cross(axis).normalized();
+    const Vector3d t2 = n.cross(t1);
+    Vector3d best_n = n;
+    double best_u = u;
+    for (int k = 0; k < 8; ++k) {
+      const double az = k * std::numbers::pi / 4;
+      const Vector3d start = std::cos(config.nudge_rad) * n +
+                             std::sin(config.nudge_rad) * (std::cos(az) * t1 + std::sin(az) * t2);
+      const Vector3d m = DescendToRest(vertices, com_O, start);
+      const double um = CalcComHeight(vertices, com_O, m);
+      if (um < best_u - 1e-4) {
+        best_u = um;
+        best_n = m;
+      }
+    }
+    if (best_u == u) break;
+    n = best_n;
+    u = best_u;
+    ++out.deepened;
+  }
+  out.down_O = n;
   out.R_RO = Eigen::Quaterniond::FromTwoVectors(out.down_O, Vector3d(0.0, 0.0, -1.0))
                  .normalized()
                  .toRotationMatrix();
   out.tilt_rad = Eigen::AngleAxisd(out.R_RO).angle();
-  out.com_height_m = out.upright.rest_com_height_m;
-  out.com_drop_m = out.upright.com_drop_m;
+  out.com_height_m = u;
+  out.com_drop_m = std::max(0.0, out.upright.upright_com_height_m - u);
 
   std::vector<Vector3d> rotated;
   rotated.reserve(vertices.size());

@@ -5,7 +5,8 @@
 /// (PlanGrasp) instead of refusing it.
 ///
 /// The descent of U(n) (planner/stands.h) from upright ends at the plane normal n_O, the
-/// object's "down" at rest, in its own frame O. The rest frame R is O turned by R_RO, the
+/// object's "down" at rest, in its own frame O (moved on to a lower rest when a nudge of a few
+/// degrees finds one: RestPoseConfig::nudge_rad). The rest frame R is O turned by R_RO, the
 /// rotation of least angle that maps n_O to −z (the rule for the yaw about the vertical, which
 /// the table leaves free: the object tipped straight over about a horizontal axis, as it falls
 /// from upright, its long axis ending along the direction it fell). A point of the object is
@@ -41,6 +42,14 @@ struct RestPoseConfig {
   /// The centre of mass's projection at least this far inside the support polygon [m] (≥ 0):
   /// a rest that a push of a millimetre rolls off is no rest to plan on.
   double min_support_margin_m{0.001};
+  /// The rest is nudged this far [rad] (> 0, ≤ π/4) in 8 directions about it, and the descent
+  /// run from each; one that ends more than 0.1 mm lower replaces it, until none does (at most
+  /// 10 times). A rest a nudge of a few degrees leaves for a lower one is no rest to plan on:
+  /// the YCB windex bottle, left where the descent from upright ends (lying, 91 deg), rolled
+  /// 0.41 rad about its long axis in 1 s alone on the simulated table, its centre of mass 1.3 mm
+  /// lower. 5 deg: about what setting an object down by hand or the fingers' first touch turn it
+  /// by (no source; a stated choice).
+  double nudge_rad{5.0 * 3.14159265358979323846 / 180.0};
   /// @throws std::invalid_argument "RestPoseConfig: FIELD = VALUE must be …".
   void Validate() const;
 };
@@ -58,6 +67,8 @@ struct RestPose {
   Eigen::Matrix3d R_RO{Eigen::Matrix3d::Identity()};  ///< rest frame R from O (file comment)
   Eigen::Vector3d down_O{0.0, 0.0, -1.0};             ///< n_O, unit
   double tilt_rad{0.0};                               ///< angle of R_RO [rad]
+  /// How many times a nudge found a lower rest (RestPoseConfig::nudge_rad).
+  int deepened{0};
   /// Centre-of-mass height above the table at the rest [m], and its drop from upright [m].
   double com_height_m{0.0};
   double com_drop_m{0.0};

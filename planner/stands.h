@@ -53,4 +53,16 @@ struct StandCheck {
 StandCheck CheckStandsUpright(const std::vector<Eigen::Vector3d>& vertices,
                               const Eigen::Vector3d& com_O, double max_drop_m = 0.005);
 
+/// The descent of CheckStandsUpright from the plane normal `down_O` (any non-zero direction,
+/// object frame) instead of −z: returns the unit normal it ends at. When `first_step_O` is
+/// given it receives the first move (zero when none). @throws std::invalid_argument for empty
+/// vertices or a non-finite com or down, or a zero down.
+Eigen::Vector3d DescendToRest(const std::vector<Eigen::Vector3d>& vertices,
+                              const Eigen::Vector3d& com_O, const Eigen::Vector3d& down_O,
+                              Eigen::Vector3d* first_step_O = nullptr);
+
+/// U(n) of the file comment for the plane normal `down_O` (normalised here) [m].
+double CalcComHeight(const std::vector<Eigen::Vector3d>& vertices, const Eigen::Vector3d& com_O,
+                     const Eigen::Vector3d& down_O);
+
 }  // namespace vsg::planner

@@ -377,7 +377,7 @@ Vector3d MeshProximity::InscribedCentre(int v, double rho) const {
   return mesh_.vertices[v] - (rho / std::max(c, 0.25)) * n;
 }
 
-std::vector<int> MeshProximity::SupportVertices(int directions) const {
+std::vector<int> MeshProximity::SupportVertices(int directions, const Eigen::Matrix3d& R_OT) const {
   std::vector<char> used(mesh_.vertices.size(), 0);
   for (int t : faces_) {
     for (int v : mesh_.triangles[t]) used[v] = 1;
@@ -390,7 +390,7 @@ std::vector<int> MeshProximity::SupportVertices(int directions) const {
     // Azimuths off the axes (a generic offset of 0.5 rad): an axis-aligned direction ties the
     // vertices along a box edge, none of them a corner.
     const double phi = golden * i + 0.5;
-    const Vector3d d(r * std::cos(phi), r * std::sin(phi), z);
+    const Vector3d d = R_OT * Vector3d(r * std::cos(phi), r * std::sin(phi), z);
     int best = -1;
     double best_h = -std::numeric_limits<double>::infinity();
     for (int v = 0; v < static_cast<int>(mesh_.vertices.size()); ++v) {

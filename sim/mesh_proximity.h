@@ -84,8 +84,12 @@ class MeshProximity {
   Eigen::Vector3d InscribedCentre(int v, double rho) const;
 
   /// The mesh vertices that are extreme in `directions` evenly spread directions (a
-  /// Fibonacci sphere): each one a vertex of the convex hull, without repeats.
-  std::vector<int> SupportVertices(int directions) const;
+  /// Fibonacci sphere about O's z axis, turned by R_OT: d_O = R_OT · d), each one a vertex of
+  /// the convex hull, without repeats. The plant turns the sphere's pole −z onto the object's
+  /// initial "down" (the table's normal in O), so an object placed lying gets the pattern of
+  /// support directions about its table that an upright one gets about its base.
+  std::vector<int> SupportVertices(int directions,
+                                   const Eigen::Matrix3d& R_OT = Eigen::Matrix3d::Identity()) const;
 
  private:
   struct Node {

@@ -90,6 +90,10 @@ void ContactConfig::Validate() const {
     Bad("contact.cylinder_rim_points must be >= 3 (got " + std::to_string(cylinder_rim_points) +
         ")");
   }
+  if (!(mesh_rest_support_band_m > 0.0) || !(mesh_rest_support_band_m <= 0.01)) {
+    Bad("contact.mesh_rest_support_band_m must be in (0, 0.01] m (got " +
+        std::to_string(mesh_rest_support_band_m) + ")");
+  }
   if (mesh_support_directions < 4) {
     Bad("contact.mesh_support_directions must be >= 4 (got " +
         std::to_string(mesh_support_directions) + ")");

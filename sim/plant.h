@@ -196,6 +196,15 @@ struct ContactConfig {
   /// many points on its rim as half the directions (the lower hemisphere's), the order of the
   /// cylinder's 16 per end times two, and costs one plane test each per evaluation.
   int mesh_support_directions{128};
+  /// Mesh objects that start tilted (a plan of an object's rest pose, planner/rest_pose.h:
+  /// a bottle lying on its curved side touches the table within a narrow strip that few of
+  /// the directions above find): also the vertices within this height of the lowest one at
+  /// the start [m] (> 0, ≤ 0.01), the ones it rests and rocks on. Converged, not fitted: the
+  /// YCB windex bottle alone at its rest for 1 s rolled 0.41 rad at 0.5 mm (the planner's
+  /// support band), and ran the same trajectory to the last digit at 2, 5 and 10 mm (no vertex
+  /// beyond 2 mm comes down to the table). An object starting upright (at most yawed) keeps
+  /// exactly the directions' set.
+  double mesh_rest_support_band_m{2.0e-3};
   bool link_contacts{true};           ///< finger link and palm shapes touch the object/table
   bool fingertip_table_contact{true}; ///< fingertip spheres touch the table
   /// Finger link and palm spheres touch the table too.

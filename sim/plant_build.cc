@@ -1,11 +1,14 @@
 // Building the plant's Simbody system. Compiled as C++17 without NDEBUG (see sim/CMakeLists.txt).
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
+
+#include <Eigen/Geometry>
 
 #include "sim/contact_trackers.h"
 #include "sim/mesh_proximity.h"
@@ -788,8 +791,41 @@ void Plant::Impl::AddPlantContactPairs() {
     // A mesh stands on the vertices of its convex hull: the extreme vertex in each of
     // mesh_support_directions directions (each a hull vertex), rounded from inside by a sphere
     // of the edge radius (MeshProximity::InscribedCentre), as the primitives stand on their rim
-    // and corner spheres.
-    for (int v : mesh_proximity->SupportVertices(cfg.contact.mesh_support_directions)) {
+    // and corner spheres. The directions are spread about the table's normal as the object
+    // starts (its down in O): an object placed lying (a plan of its rest pose,
+    // planner/rest_pose.h) gets as many support points on the side it lies on as an upright
+    // one on its base (with O's −z, 128 directions left a lying capsule's face one long edge
+    // and it rolled 7 deg off it alone on the table). Upright (a yaw at most) they stay exactly
+    // the upright set.
+    const Eigen::Vector3d down_O = initial.X_WO.linear().transpose() * Eigen::Vector3d(0, 0, -1);
+    const Eigen::Matrix3d R_OT =
+        (down_O - Eigen::Vector3d(0, 0, -1)).norm() <= 1e-9
+            ? Eigen::Matrix3d::Identity()
+            : Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d(0, 0, -1), down_O)
+                  .normalized()
+                  .toRotationMatrix();
+    std::vector<int> supports =
+        mesh_proximity->SupportVertices(cfg.contact.mesh_support_directions, R_OT);
+    if (!R_OT.isIdentity(0.0)) {
+      // Tilted: also the vertices it rests on (ContactConfig::mesh_rest_support_band_m).
+      const std::vector<Eigen::Vector3d>& vs = mesh_proximity->mesh().vertices;
+      std::vector<char> used(vs.size(), 0);
+      for (const auto& t : mesh_proximity->mesh().triangles) {
+        for (int v : t) used[static_cast<std::size_t>(v)] = 1;
+      }
+      double h_max = -std::numeric_limits<double>::infinity();
+      for (std::size_t v = 0; v < vs.size(); ++v) {
+        if (used[v]) h_max = std::max(h_max, vs[v].dot(down_O));
+      }
+      for (std::size_t v = 0; v < vs.size(); ++v) {
+        const int iv = static_cast<int>(v);
+        if (used[v] && vs[v].dot(down_O) >= h_max - cfg.contact.mesh_rest_support_band_m &&
+            std::find(supports.begin(), supports.end(), iv) == supports.end()) {
+          supports.push_back(iv);
+        }
+      }
+    }
+    for (int v : supports) {
       support(ToVec3(mesh_proximity->InscribedCentre(v, rho)), rho, E_support);
     }
   } else if (prim.kind == model::Primitive::Kind::kCylinder) {

@@ -27,6 +27,7 @@
 #include "model/object.h"
 #include "planner/plan.h"
 #include "plan_checks.h"
+#include "tests/planner/capsule_mesh.h"
 
 namespace vsg::planner {
 namespace {
@@ -36,41 +37,6 @@ using Eigen::Vector3d;
 constexpr double kPi = std::numbers::pi;
 constexpr double kR = 0.02, kH = 0.15;  // [m]
 constexpr int kSides = 16;
-
-// A closed capsule mesh along z (radius r, total height h, `seg` sides), standing on its lower
-// round end at z = 0.
-model::TriangleMesh CapsuleMesh(double r, double h, int rings_half, int seg) {
-  model::TriangleMesh m;
-  std::vector<std::pair<double, double>> lat;  // (radius, z) from the bottom up
-  for (int i = 1; i <= rings_half; ++i) {
-    const double a = 0.5 * kPi * i / rings_half;
-    lat.emplace_back(r * std::sin(a), r - r * std::cos(a));
-  }
-  for (int i = 0; i < rings_half; ++i) {
-    const double a = 0.5 * kPi * i / rings_half;
-    lat.emplace_back(r * std::cos(a), h - r + r * std::sin(a));
-  }
-  m.vertices.emplace_back(0, 0, 0);
-  for (const auto& [rr, z] : lat) {
-    for (int j = 0; j < seg; ++j) {
-      const double t = 2.0 * kPi * j / seg;
-      m.vertices.emplace_back(rr * std::cos(t), rr * std::sin(t), z);
-    }
-  }
-  m.vertices.emplace_back(0, 0, h);
-  const int n = static_cast<int>(lat.size());
-  auto idx = [&](int i, int j) { return 1 + i * seg + (j % seg); };
-  for (int j = 0; j < seg; ++j) m.triangles.push_back({0, idx(0, j + 1), idx(0, j)});
-  for (int i = 0; i + 1 < n; ++i) {
-    for (int j = 0; j < seg; ++j) {
-      m.triangles.push_back({idx(i, j), idx(i, j + 1), idx(i + 1, j + 1)});
-      m.triangles.push_back({idx(i, j), idx(i + 1, j + 1), idx(i + 1, j)});
-    }
-  }
-  const int top = static_cast<int>(m.vertices.size()) - 1;
-  for (int j = 0; j < seg; ++j) m.triangles.push_back({top, idx(n - 1, j), idx(n - 1, j + 1)});
-  return m;
-}
 
 // The side face whose outward normal is nearest `down_O`, and that normal.
 Vector3d NearestFaceNormal(const Vector3d& down_O) {
@@ -95,7 +61,7 @@ double AngleBetween(const Matrix3d& a, const Matrix3d& b) {
 }
 
 model::Object Capsule() {
-  const model::TriangleMesh mesh = CapsuleMesh(kR, kH, 12, kSides);
+  const model::TriangleMesh mesh = test::CapsuleMesh(kR, kH, 12, kSides);
   EXPECT_TRUE(model::ValidateMesh(mesh).ok());
   return model::MakeObject("capsule", mesh, 0.085, 0.0, 0.5);
 }

@@ -12,6 +12,7 @@
 #include "model/mesh.h"
 #include "model/object.h"
 #include "planner/plan.h"
+#include "tests/planner/capsule_mesh.h"
 
 #include <cmath>
 #include <numbers>
@@ -98,42 +99,8 @@ TEST(StandsTest, RejectsEmptyAndNonFiniteInput) {
                std::invalid_argument);
 }
 
-// A closed capsule mesh along z (radius r, height h), standing on its lower round end.
-model::TriangleMesh CapsuleMesh(double r, double h, int rings_half, int seg) {
-  model::TriangleMesh m;
-  std::vector<std::pair<double, double>> lat;  // (radius, z) from the bottom up
-  for (int i = 1; i <= rings_half; ++i) {
-    const double a = 0.5 * kPi * i / rings_half;
-    lat.emplace_back(r * std::sin(a), r - r * std::cos(a));
-  }
-  for (int i = 0; i < rings_half; ++i) {
-    const double a = 0.5 * kPi * i / rings_half;
-    lat.emplace_back(r * std::cos(a), h - r + r * std::sin(a));
-  }
-  m.vertices.emplace_back(0, 0, 0);
-  for (const auto& [rr, z] : lat) {
-    for (int j = 0; j < seg; ++j) {
-      const double t = 2.0 * kPi * j / seg;
-      m.vertices.emplace_back(rr * std::cos(t), rr * std::sin(t), z);
-    }
-  }
-  m.vertices.emplace_back(0, 0, h);
-  const int n = static_cast<int>(lat.size());
-  auto idx = [&](int i, int j) { return 1 + i * seg + (j % seg); };
-  for (int j = 0; j < seg; ++j) m.triangles.push_back({0, idx(0, j + 1), idx(0, j)});
-  for (int i = 0; i + 1 < n; ++i) {
-    for (int j = 0; j < seg; ++j) {
-      m.triangles.push_back({idx(i, j), idx(i, j + 1), idx(i + 1, j + 1)});
-      m.triangles.push_back({idx(i, j), idx(i + 1, j + 1), idx(i + 1, j)});
-    }
-  }
-  const int top = static_cast<int>(m.vertices.size()) - 1;
-  for (int j = 0; j < seg; ++j) m.triangles.push_back({top, idx(n - 1, j), idx(n - 1, j + 1)});
-  return m;
-}
-
 TEST(StandsTest, ThePlannerDoesNotGraspACapsuleStandingOnItsRoundEndUpright) {
-  const model::TriangleMesh mesh = CapsuleMesh(0.02, 0.15, 12, 32);
+  const model::TriangleMesh mesh = test::CapsuleMesh(0.02, 0.15, 12, 32);
   ASSERT_TRUE(model::ValidateMesh(mesh).ok());
   const model::Object capsule = model::MakeObject("capsule", mesh, 0.085, 0.0, 0.5);
   const datasets::LoadedHand hand = datasets::LoadHand("dlr-hit-ii");

@@ -15,6 +15,10 @@ if(TARGET vsg_executor)
   # The planner's side grasp simulated (2 trials, ~3 s in Release).
   vsg_add_test(sim_side_trial_test SOURCES side_trial_test.cc
     LIBS vsgrasp::sim vsgrasp::planner vsgrasp::datasets LABELS slow)
+  # Objects that do not stand upright at the planner's rest pose: alone on the table, and the
+  # lying capsule's plan lifted (about 10 s in Release).
+  vsg_add_test(sim_rest_pose_sim_test SOURCES rest_pose_sim_test.cc
+    LIBS vsgrasp::sim vsgrasp::planner vsgrasp::datasets LABELS slow)
   # Both controllers in one shared simulation, the plant fork, the early no-grasp settle.
   vsg_add_test(sim_trial_pair_test SOURCES trial_pair_test.cc
     LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
