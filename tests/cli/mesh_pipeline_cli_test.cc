@@ -2,7 +2,8 @@
 // grasp of a mesh file, then simulate that plan from another folder at zero position error with
 // the adaptive controller, and expect the object lifted. VSG_MESH_PIPELINE_PART 1 (fast): a
 // φ66 × 110 mm can and a 70 × 70 × 90 mm box the test writes as OFF files (the household
-// shapes that fit the hand's opening); part 2 (slow): every YCB mesh in $VSG_YCB_DIR with both
+// shapes that fit the hand's opening), and shapes lying on the table (a cylinder, a pistol, a
+// capsule that falls over upright and is planned in its rest pose); part 2 (slow): every YCB mesh in $VSG_YCB_DIR with both
 // built-in hands.
 
 #include <gtest/gtest.h>
@@ -320,6 +321,71 @@ TEST(MeshPipelineCliTest, ALyingPistolShapeIsPlannedAndLifted) {
   bool planned = false;
   EXPECT_EQ(PlanAndLift("dlr-hit-ii", mesh, work, &planned), "");
   const std::string why = PlanAndLift("allegro-v4", mesh, work, &planned);
+  EXPECT_TRUE(planned) << why;
+  EXPECT_TRUE(why.empty() || why.find("dropped_on_lift") != std::string::npos) << why;
+  fs::remove_all(work);
+}
+
+// A capsule (radius 20 mm, 150 mm, 16 sides, 12 rings per cap) standing on its round end as an
+// OFF file: upright it falls over (planner/stands.h), so the planner plans it lying on a side
+// face (planner/rest_pose.h). The plan file's X_HO carries that turn: `simulate`, which loads
+// the mesh in its own upright frame from another folder, places it lying; the DLR/HIT II lifts
+// it at zero error (adaptive). The Allegro's 3-finger grasp of it drops in the lift (with both
+// controllers; measured, stated).
+void WriteCapsuleOff(const fs::path& path) {
+  constexpr double r = 0.02, h = 0.15;
+  constexpr int rings = 12, seg = 16;
+  std::vector<std::pair<double, double>> lat;  // (radius, z) from the bottom up
+  for (int i = 1; i <= rings; ++i) {
+    const double a = 0.5 * std::numbers::pi * i / rings;
+    lat.emplace_back(r * std::sin(a), r - r * std::cos(a));
+  }
+  for (int i = 0; i < rings; ++i) {
+    const double a = 0.5 * std::numbers::pi * i / rings;
+    lat.emplace_back(r * std::cos(a), h - r + r * std::sin(a));
+  }
+  const int n = static_cast<int>(lat.size());
+  std::ofstream o(path);
+  o.precision(17);
+  o << "OFF\n" << n * seg + 2 << " " << 2 * seg * n << " 0\n0 0 0\n";
+  for (const auto& [rr, z] : lat) {
+    for (int j = 0; j < seg; ++j) {
+      const double t = 2.0 * std::numbers::pi * j / seg;
+      o << rr * std::cos(t) << " " << rr * std::sin(t) << " " << z << "\n";
+    }
+  }
+  o << "0 0 " << h << "\n";
+  auto idx = [&](int i, int j) { return 1 + i * seg + (j % seg); };
+  for (int j = 0; j < seg; ++j) o << "3 0 " << idx(0, j + 1) << " " << idx(0, j) << "\n";
+  for (int i = 0; i + 1 < n; ++i) {
+    for (int j = 0; j < seg; ++j) {
+      o << "3 " << idx(i, j) << " " << idx(i, j + 1) << " " << idx(i + 1, j + 1) << "\n";
+      o << "3 " << idx(i, j) << " " << idx(i + 1, j + 1) << " " << idx(i + 1, j) << "\n";
+    }
+  }
+  const int top = n * seg + 1;
+  for (int j = 0; j < seg; ++j) {
+    o << "3 " << top << " " << idx(n - 1, j) << " " << idx(n - 1, j + 1) << "\n";
+  }
+}
+
+TEST(MeshPipelineCliTest, ACapsuleThatDoesNotStandIsPlannedLyingAndLifted) {
+  const fs::path work = FreshDir("capsule");
+  const fs::path mesh = work / "meshes" / "capsule.off";
+  fs::create_directories(mesh.parent_path());
+  WriteCapsuleOff(mesh);
+  bool planned = false;
+  EXPECT_EQ(PlanAndLift("dlr-hit-ii", mesh, work, &planned, "--mass-kg 0.085"), "");
+  ASSERT_TRUE(planned);
+  // The plan as written: the object's mesh z axis horizontal (lying), its rest in the message.
+  std::ifstream in(work / "plans" / "dlr-hit-ii-capsule.json");
+  const nlohmann::json plan = nlohmann::json::parse(in, nullptr, false);
+  ASSERT_FALSE(plan.is_discarded());
+  EXPECT_EQ(plan.value("rationale", "").rfind("The object does not stand upright; planned in its "
+                                              "rest pose, tilted 90 deg",
+                                              0),
+            0u);
+  const std::string why = PlanAndLift("allegro-v4", mesh, work, &planned, "--mass-kg 0.085");
   EXPECT_TRUE(planned) << why;
   EXPECT_TRUE(why.empty() || why.find("dropped_on_lift") != std::string::npos) << why;
   fs::remove_all(work);
