@@ -2619,7 +2619,8 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
                     "object does not stand: upright on the table its centre of mass (" +
                         Num(1e3 * stand.upright_com_height_m, "%.1f") +
                         " mm high) falls by " + Num(1e3 * stand.com_drop_m, "%.1f") +
-                        " mm as it tips over " + Num(stand.rest_tilt_rad * 180.0 / std::numbers::pi, "%.0f") +
+                        " mm as it tips over " +
+                        Num(stand.rest_tilt_rad * 180.0 / std::numbers::pi, "%.0f") +
                         " deg towards (" + Num(stand.fall_direction_O.x(), "%.2f") + ", " +
                         Num(stand.fall_direction_O.y(), "%.2f") +
                         ") of its mesh frame (its base does not carry it), and where it ends no "

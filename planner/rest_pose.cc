@@ -1,5 +1,6 @@
 #include "planner/rest_pose.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -8,8 +9,6 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
-
-#include <Eigen/Geometry>
 
 #include "model/polygon2d.h"
 

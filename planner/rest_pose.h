@@ -18,10 +18,9 @@
 /// vertices within support_band_m of the lowest) at least min_support_margin_m from its
 /// edges.
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "model/object.h"
 #include "planner/plan.h"

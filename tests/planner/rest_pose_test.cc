@@ -13,20 +13,19 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/Geometry>
-
 #include "datasets/catalogue.h"
 #include "model/mesh.h"
 #include "model/object.h"
-#include "planner/plan.h"
 #include "plan_checks.h"
+#include "planner/plan.h"
 #include "tests/planner/capsule_mesh.h"
 
 namespace vsg::planner {

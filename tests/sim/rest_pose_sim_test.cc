@@ -6,13 +6,12 @@
 // lifted at zero error by the adaptive controller (sim::RunTrial).
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-
-#include <Eigen/Geometry>
 
 #include "datasets/catalogue.h"
 #include "executor/config.h"
