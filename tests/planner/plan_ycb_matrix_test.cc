@@ -94,6 +94,8 @@ TEST_P(PlanYcbMatrixTest, PlannedCountHeldAndEveryPlanPhysicallyValid) {
   // pinch it 12-13 deg off the normals, 16-17 deg after the lift's sag, past atan(mu / 2); both
   // controllers dropped it): 6; dlr-hit-ii refuses the bleach as too heavy (planner/lift_hold.h:
   // the springs' squeeze takes 88 % of the thumb's joint torque; both controllers dropped it): 8.
+  // Since planner/rest_pose.h the windex bottle is planned lying in its rest pose, where neither
+  // hand reaches a grasp that holds it (its status is then the lying object's).
   // The test holds what is reached (a floor).
   EXPECT_GE(solved, GetParam() == "dlr-hit-ii" ? 8 : 6);
 }
