@@ -144,7 +144,11 @@ TEST(LiftHoldTest, TheDlrHitIiRefusesTheBleachBottleItCannotLift) {
   }
   const datasets::LoadedHand hand = datasets::LoadHand("dlr-hit-ii");
   const datasets::LoadedObject object = datasets::LoadObject(mesh.string());
-  const PlanResult r = PlanGrasp(hand.hand, object.object);
+  PlanRequest request;
+  // The planning budget is measured by BM_PlanYcb, not here: under the sanitizers this search
+  // took more than its 10 s default wall budget (CI of session 12).
+  request.timeout_s = 600.0;
+  const PlanResult r = PlanGrasp(hand.hand, object.object, request);
   EXPECT_EQ(r.status, PlanStatus::kObjectTooHeavy) << r.message;
   EXPECT_FALSE(r.plan.has_value());
   EXPECT_NE(r.message.find("the springs' squeeze"), std::string::npos) << r.message;
