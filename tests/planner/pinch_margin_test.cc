@@ -9,7 +9,6 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <string>
 
@@ -17,6 +16,7 @@
 #include "datasets/primitives.h"
 #include "planner/plan.h"
 #include "tests/expect_throws.h"
+#include "tests/planner/mesh_off.h"
 
 namespace vsg::planner {
 namespace {
@@ -151,11 +151,7 @@ TEST(PinchMarginTest, PlannerRefusesTheAllegrosPinchOfALyingRodWithTheRule) {
   {
     model::TriangleMesh m = LyingRod(0.12, 0.001);
     for (Vector3d& v : m.vertices) v.z() += kRod;  // on the table
-    std::ofstream o(file);
-    o.precision(17);
-    o << "OFF\n" << m.vertices.size() << " " << m.triangles.size() << " 0\n";
-    for (const Vector3d& v : m.vertices) o << v.x() << " " << v.y() << " " << v.z() << "\n";
-    for (const auto& t : m.triangles) o << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
+    test::WriteMeshOff(file, m);
   }
   const datasets::LoadedObject object = datasets::LoadObject(file.string());
   std::filesystem::remove_all(dir);

@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <string>
 
@@ -18,6 +17,7 @@
 #include "datasets/primitives.h"
 #include "planner/plan.h"
 #include "tests/expect_throws.h"
+#include "tests/planner/mesh_off.h"
 
 namespace vsg::planner {
 namespace {
@@ -125,14 +125,7 @@ TEST(ThinPartsTest, PlannerPinchesALyingCylinderAcrossItsMiddle) {
       std::filesystem::temp_directory_path() / ("vsgrasp_thin_parts_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::filesystem::path file = dir / "lying_cylinder.off";
-  {
-    const model::TriangleMesh m = LyingCylinderMesh();
-    std::ofstream o(file);
-    o.precision(17);
-    o << "OFF\n" << m.vertices.size() << " " << m.triangles.size() << " 0\n";
-    for (const Vector3d& v : m.vertices) o << v.x() << " " << v.y() << " " << v.z() << "\n";
-    for (const auto& t : m.triangles) o << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
-  }
+  test::WriteMeshOff(file, LyingCylinderMesh());
   const datasets::LoadedObject object = datasets::LoadObject(file.string());
   std::filesystem::remove_all(dir);
   const datasets::LoadedHand hand = datasets::LoadHand("dlr-hit-ii");
