@@ -43,6 +43,12 @@ constexpr std::array kParameters{
                      "0 = contact.friction, else the object's own (as before the split; 0.5 for "
                      "built-ins, not a measurement)",
                      VSG_FIELD(plant.contact.hand_table_friction)},
+    PhysicsParameter{"contact.patch_torsion_scale", "1", 0.0, 1.0,
+                     "factor on the fingertip patch's resistance to spin about the contact "
+                     "normal (Hertz patch: stiffness 4/3 kappa E* a^3, limit 3 pi/16 mu a f_n, "
+                     "Johnson 1985); 1 = the patch the normal law assumes, 0 = point contacts "
+                     "(a two-finger pinch turns freely about its line)",
+                     VSG_FIELD(plant.contact.patch_torsion_scale)},
     PhysicsParameter{"contact.hand_modulus_Pa", "Pa", 1e5, 1e10,
                      "Hertz modulus of the fingertip pads and links; 2e7 Pa, in series with the object's "
                      "about 7e6 Pa (a modelling choice, not measured on the hand)",

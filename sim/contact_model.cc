@@ -203,7 +203,7 @@ void EvalPair(const SimTK::Transform* X_GB, const SpatialVec* V_GB, const Contac
   }
   if (nt == 0) {
     if (c.z_offset >= 0) {
-      for (int k = 0; k < 3; ++k) cache.zdot[c.z_offset + k] = -z[c.z_offset + k] * inv_tau;
+      for (int k = 0; k < kBristleStates; ++k) cache.zdot[c.z_offset + k] = -z[c.z_offset + k] * inv_tau;
     }
     return;
   }
@@ -211,6 +211,7 @@ void EvalPair(const SimTK::Transform* X_GB, const SpatialVec* V_GB, const Contac
   const SpatialVec& V2 = V_GB[c.body2];
   Vec3 F_normal(0), p_sum(0), n_sum(0);
   double fn_sum = 0.0, potential = 0.0, sqrt_a2_sum = 0.0;
+  double a_fn_sum = 0.0, a3_sum = 0.0;  // torsion: Σ a_i f_n,i [m·N], Σ a_i³ [m³]
   for (int i = 0; i < nt; ++i) {
     const Vec3& n = touch[i].n_G;
     const double d = touch[i].depth;
@@ -230,7 +231,10 @@ void EvalPair(const SimTK::Transform* X_GB, const SpatialVec* V_GB, const Contac
     F_normal += F;
     fn_sum += fn;
     potential += 0.4 * fH * d;
-    sqrt_a2_sum += std::sqrt(a2);
+    const double a = std::sqrt(a2);
+    sqrt_a2_sum += a;
+    a_fn_sum += a * fn;
+    a3_sum += a * a2;
     if (nt == 1) {
       p_sum = p_G;
       n_sum = n;
@@ -271,8 +275,24 @@ void EvalPair(const SimTK::Transform* X_GB, const SpatialVec* V_GB, const Contac
     const double z_norm = z_t.norm();
     const double z_max = k_t > 0.0 ? limit / k_t : 0.0;
     if (z_norm > z_max && z_norm > 0.0) zd -= ((z_norm - z_max) * inv_tau / z_norm) * z_t;
+    // Torsion of the patch about n (file comment): equal and opposite torques on both bodies.
+    const double w_n = ~(V1[0] - V2[0]) * n;
+    const double theta = has_z ? z[c.z_offset + 3] : 0.0;
+    const double k_r = fp.torsion_scale * (4.0 / 3.0) * fp.stiffness_ratio * c.modulus_Pa * a3_sum;
+    const double tau_trial = -k_r * theta - (k_r * fp.damping_time_s) * w_n;
+    const double tau_limit = fp.torsion_scale * (3.0 * SimTK::Pi / 16.0) * c.mu * a_fn_sum;
+    const double tau = std::clamp(tau_trial, -tau_limit, tau_limit);
+    const Vec3 M = tau * n;
+    F_G[c.body1] += SpatialVec(M, Vec3(0));
+    F_G[c.body2] -= SpatialVec(M, Vec3(0));
+    double theta_dot = w_n;
+    const double theta_max = k_r > 0.0 ? tau_limit / k_r : 0.0;
+    if (std::abs(theta) > theta_max) {
+      theta_dot -= (std::abs(theta) - theta_max) * inv_tau * (theta > 0.0 ? 1.0 : -1.0);
+    }
     if (has_z) {
       for (int k = 0; k < 3; ++k) cache.zdot[c.z_offset + k] = zd[k];
+      cache.zdot[c.z_offset + 3] = theta_dot;
     }
   }
   const Vec3 F = F_normal + F_t;
@@ -317,7 +337,7 @@ void EvalContacts(const SimTK::Transform* X_GB, const SpatialVec* V_GB,
       cache.pairs[i] = PairResult{};
       const ContactPair& c = pairs[i];
       if (c.z_offset >= 0) {
-        for (int k = 0; k < 3; ++k) cache.zdot[c.z_offset + k] = -z[c.z_offset + k] * inv_tau;
+        for (int k = 0; k < kBristleStates; ++k) cache.zdot[c.z_offset + k] = -z[c.z_offset + k] * inv_tau;
       }
     }
   }

@@ -26,6 +26,22 @@
 /// steps near the 1 ms control period (a velocity-regularised Coulomb law with transition
 /// velocity v_t has rate μ f_n / (m v_t), ≈ 10⁴–10⁵ s⁻¹ for a fingertip, and needs an implicit
 /// integrator).
+/// Torsion (a soft-finger contact): the Hertz patch of radius a = √(R d) also resists spin about
+/// the normal. A fourth state θ (rad) per frictional pair is the twist of the patch, with ω_n the
+/// relative spin rate about n,
+///   trial torque τ* = −k_θ θ − k_θ t_d ω_n,   k_θ = 16/3 · G* a³ = 4/3 · κ E* a³
+///                                            (Lubkin's elastic twist of a Hertz contact,
+///                                            G* = κ E*/4 as for k_t above),
+///   torque       τ = τ* when |τ*| ≤ τ_max = 3π/16 · μ a f_n, else τ_max · sign(τ*)
+///                (full slip under the Hertz pressure p ∝ √(1 − r²/a²): the friction
+///                μ p(r) at lever r integrated over the patch; K. L. Johnson, Contact
+///                Mechanics, 1985, § 7.5),
+///   θ̇ = ω_n − max(0, |θ| − τ_max/k_θ)·sign(θ) / τ_r in contact,  θ̇ = −θ / τ_r out of contact.
+/// It adds no parameter: a, μ, E*, κ, t_d and τ_r are the normal and tangential laws' own. A mesh
+/// pair's touches add in parallel (k_θ ∝ Σ a_i³, τ_max ∝ Σ a_i f_n,i) about the resultant's
+/// normal. Without it two fingertips pinching a rod are a hinge about their line: any offset of
+/// the centre of mass from that line turns the rod however hard it is squeezed, which a real
+/// pad's patch resists (1–2 mN·m for a ≈ 10 mm fingertip at 2 N).
 /// Hand–hand pairs (fingertips against other fingers) are frictionless and carry no state.
 
 #include <SimTKsimbody.h>
@@ -35,6 +51,10 @@
 #include "sim/mesh_proximity.h"
 
 namespace vsg::sim::internal {
+
+/// Continuous states per frictional pair: the tangential bristle z (3, World axes, m) and the
+/// patch's twist θ (rad).
+inline constexpr int kBristleStates = 4;
 
 /// Effective modulus of two Hertz materials, combined as Simbody's HertzCircular does.
 double CombinedModulus(double E1_Pa, double E2_Pa);
@@ -68,7 +88,7 @@ struct ContactPair {
   double modulus_Pa{0.0};    ///< E*, combined
   double dissipation_s_per_m{0.0};
   double mu{0.0};            ///< ≤ 0: frictionless, no state
-  /// First of the 3 bristle states; −1 when frictionless or, for a frictional pair with lazily
+  /// First of the kBristleStates states (z then θ); −1 when frictionless or, for a frictional pair with lazily
   /// allocated states (PlantConfig::lazy_bristle_states), while it holds no slot of the pool.
   int z_offset{-1};
   int tag{0};                ///< caller's bookkeeping (who touches whom)
@@ -86,6 +106,7 @@ struct FrictionParams {
   double stiffness_ratio{0.82};  ///< κ
   double damping_time_s{1.0e-3};  ///< t_d
   double relaxation_time_s{1.0e-3};  ///< τ_r
+  double torsion_scale{1.0};  ///< factor on k_θ and τ_max (1: the patch; 0: point contacts)
 };
 
 /// What one pair does at one state.

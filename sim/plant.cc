@@ -85,6 +85,10 @@ void ContactConfig::Validate() const {
   if (!std::isfinite(finger_object_friction)) Bad("contact.finger_object_friction must be finite");
   if (!std::isfinite(object_table_friction)) Bad("contact.object_table_friction must be finite");
   if (!std::isfinite(hand_table_friction)) Bad("contact.hand_table_friction must be finite");
+  if (!(patch_torsion_scale >= 0.0) || !(patch_torsion_scale <= 1.0)) {
+    Bad("contact.patch_torsion_scale must be in [0, 1] (got " +
+        std::to_string(patch_torsion_scale) + ")");
+  }
   RequirePositive(edge_radius_m, "contact.edge_radius_m");
   if (cylinder_rim_points < 3) {
     Bad("contact.cylinder_rim_points must be >= 3 (got " + std::to_string(cylinder_rim_points) +
@@ -399,20 +403,22 @@ bool Plant::Impl::UpdateBristleSlots(const State& s, bool release) {
       if (p.z_offset < 0) {
         if (group_gap >= margin || internal::PairGap(X, p) >= margin) continue;
         if (free_slots.empty()) return false;
-        p.z_offset = 3 * free_slots.back();  // a free slot holds z = 0
+        p.z_offset = internal::kBristleStates * free_slots.back();  // a free slot holds z = 0
         free_slots.pop_back();
         ++bristle_assignments;
       } else if (release && (group_gap > 2.0 * margin ||
                              internal::PairGap(X, p) > 2.0 * margin)) {
         double z_max = 0.0;
-        for (int k = 0; k < 3; ++k) z_max = std::max(z_max, std::abs(z[p.z_offset + k]));
+        for (int k = 0; k < internal::kBristleStates; ++k) {
+          z_max = std::max(z_max, std::abs(z[p.z_offset + k]));
+        }
         if (z_max > 1e-12) continue;  // still relaxing
         if (z_max > 0.0) {
           // A free slot holds exactly 0 (the next pair to take it starts unstretched).
           if (zs == nullptr) zs = &g.UpdZ(upd_state());
-          for (int k = 0; k < 3; ++k) (*zs)[p.z_offset + k] = 0.0;
+          for (int k = 0; k < internal::kBristleStates; ++k) (*zs)[p.z_offset + k] = 0.0;
         }
-        free_slots.push_back(p.z_offset / 3);
+        free_slots.push_back(p.z_offset / internal::kBristleStates);
         p.z_offset = -1;
       }
     }

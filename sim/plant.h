@@ -170,6 +170,11 @@ struct ContactConfig {
   double tangential_stiffness_ratio{0.82};
   double tangential_damping_time_s{2.0e-4};
   double friction_relaxation_time_s{1.0e-3};
+  /// kPlant: the Hertz patch's resistance to spin about the normal (sim/contact_model.h:
+  /// k_θ = 4/3 κ E* a³, τ_max = 3π/16 μ a f_n, Johnson 1985 § 7.5), scaled by this factor:
+  /// 1 (the default) is the patch the normal law already assumes, 0 the point contacts of
+  /// sessions 1–12 (a pinch is a hinge about the fingertips' line). For sensitivity studies.
+  double patch_torsion_scale{1.0};
   /// Coulomb coefficients of friction, one per pair of materials (issue 16 asks for the
   /// sensitivity to "friction object–table and finger–object" separately). Each pair takes,
   /// in this order, its own field when > 0, else `friction` when > 0, else the object's own
@@ -318,8 +323,8 @@ struct PlantConfig {
   long max_steps_per_tick{1000};
   /// Restart the integrator at every tick (slow; only to check that not restarting is exact).
   bool restart_integrator_each_tick{false};
-  /// ContactEngine::kPlant: frictional pairs take their 3 bristle states from a pool when they
-  /// come within reach (see the file comment) instead of holding them from the start; false
+  /// ContactEngine::kPlant: frictional pairs take their 4 bristle states (tangential z, twist
+  /// θ) from a pool when they come within reach (see the file comment) instead of holding them from the start; false
   /// gives every frictional pair its own states (the reference for tests/sim/speed_guard_test).
   bool lazy_bristle_states{true};
   /// Initial size of that pool [pairs] (≥ 1; it doubles, with one integrator restart, when it
@@ -382,7 +387,7 @@ struct PlantStats {
   long error_test_failures{0};
   long convergence_failures{0};
   long restarts{0};
-  int bristle_states{0};        ///< continuous bristle states in the Simbody state (3 per slot)
+  int bristle_states{0};        ///< continuous bristle states in the Simbody state (4 per slot: z, θ)
   int bristle_pool_growths{0};  ///< times the lazy pool grew (each a plant rebuild and restart)
   long bristle_assignments{0};  ///< slots handed to pairs coming within reach
   int bristle_peak_pairs{0};    ///< most slots held at once

@@ -373,7 +373,7 @@ void Plant::Impl::Build(const PlantInitialState& init) {
     free_slots.clear();
     for (int k = pool_pairs - 1; k >= 0; --k) free_slots.push_back(k);  // slot 0 first
   }
-  const int num_z = lazy_z ? 3 * pool_pairs : 3 * num_frictional;
+  const int num_z = internal::kBristleStates * (lazy_z ? pool_pairs : num_frictional);
   auto* guts = new HandGuts(&matter, cfg.actuator, lead, effort, blocks, num_z);
   guts->set_has_contact_model(plant_contact);
   // Without a Simbody constraint on the hand its forward dynamics is replaced anyway: lock the
@@ -392,6 +392,7 @@ void Plant::Impl::Build(const PlantInitialState& init) {
     fp.stiffness_ratio = cfg.contact.tangential_stiffness_ratio;
     fp.damping_time_s = cfg.contact.tangential_damping_time_s;
     fp.relaxation_time_s = cfg.contact.friction_relaxation_time_s;
+    fp.torsion_scale = cfg.contact.patch_torsion_scale;
     contact_force =
         new ContactForceImpl(&matter, drives.get(), pairs, fp, cfg.gravity_m_per_s2);
     SimTK::Force::Custom(forces, contact_force);
@@ -418,10 +419,18 @@ void Plant::Impl::Build(const PlantInitialState& init) {
         body_reach[p.body2] = std::max(body_reach[p.body2], r2);
       }
     }
-    // Simbody's error norm is the RMS over z: weights sqrt(pool / all) give the norm of the
-    // always-on states (the states left out are exactly 0 and have no error).
-    s.updZWeights() = Vector(3 * pool_pairs, std::sqrt(static_cast<double>(pool_pairs) /
-                                                       static_cast<double>(num_frictional)));
+  }
+  if (plant_contact && num_z > 0) {
+    // Simbody's error norm is the RMS over z. Lazy states: weights sqrt(pool / all) give the
+    // norm of the always-on states (the states left out are exactly 0 and have no error). The
+    // twist θ [rad] is weighed by the arc it turns at a 1 mm patch radius (1e-3 m/rad; the
+    // fingertips' Hertz radius is 1–1.5 mm at 1–2 N), so an error of both bristles counts alike.
+    const double w = lazy_z ? std::sqrt(static_cast<double>(pool_pairs) /
+                                        static_cast<double>(num_frictional))
+                            : 1.0;
+    Vector weights(num_z, w);
+    for (int k = 3; k < num_z; k += internal::kBristleStates) weights[k] = 1e-3 * w;
+    s.updZWeights() = weights;
   }
   // Surface roles in the tracker's numbering: bodies in MobilizedBodyIndex order, then surfaces
   // in the order they were added.
@@ -666,7 +675,7 @@ void Plant::Impl::AddPlantContactPairs() {
     p.mu = friction;
     // Lazy states: slots are handed out by UpdateBristleSlots.
     p.z_offset = friction > 0.0 && !cfg.lazy_bristle_states ? num_z : -1;
-    if (friction > 0.0) num_z += 3;
+    if (friction > 0.0) num_z += internal::kBristleStates;
     pairs.push_back(p);
     pair_roles.push_back({k1, f1, k2});
   };

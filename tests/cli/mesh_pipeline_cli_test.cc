@@ -342,11 +342,12 @@ double LowestPointDuringHold(const fs::path& csv, double R, double length, int n
 // A lifted object has left the table: the trial must not count a rod that turned in the
 // fingers onto its end and stands on the table, its centre of mass risen the lift height.
 // The DLR/HIT II pinches the 18 mm rod of the test above across its middle, the pinch line
-// about 1 mm from the centre of mass, so the rod turns about that line in the lift; 4 mm along
-// its axis off the plan (no perception noise) it turns until an end rests on the table
-// (measured: 0.4 mm into it during the whole hold, the table pushing 0.08 N of its 0.15 N
-// weight). The oracle is the geometry: the prism's lowest corner over the logged hold, posed
-// from the log, against the trial's classification from the contact forces.
+// about 1 mm from the centre of mass. With point contacts (contact.patch_torsion_scale=0) the
+// pinch is a hinge about that line: 4 mm along the axis off the plan (no perception noise) the
+// rod turns until an end rests on the table (measured: 0.4 mm into it during the whole hold,
+// the table pushing 0.08 N of its 0.15 N weight). The fingertip patches' torsion (the default)
+// holds the same rod clear. The oracle is the geometry: the prism's lowest corner over the
+// logged hold, posed from the log, against the trial's classification from the contact forces.
 TEST(MeshPipelineCliTest, ARodTurnedOntoTheTableInTheFingersIsNotLifted) {
   const fs::path work = FreshDir("rod_on_table");
   const fs::path mesh = work / "meshes" / "lying18.off";
@@ -360,12 +361,19 @@ TEST(MeshPipelineCliTest, ARodTurnedOntoTheTableInTheFingersIsNotLifted) {
   ASSERT_EQ(p.rc, 0) << p.out << p.err;
   const double lift_duration_s =
       nlohmann::json::parse(vsg::testing::ReadWholeFile(plan))["arm"]["lift_duration_s"].get<double>();
-  for (const auto& [error, rests] : {std::pair<std::string, bool>{"0,0", false}, {"0,4", true}}) {
-    SCOPED_TRACE("error " + error + " mm");
-    const fs::path csv = work / ("rod_" + std::to_string(rests) + ".csv");
+  struct Case {
+    std::string error_mm, torsion_scale;
+    bool rests;
+  };
+  for (const Case& c : {Case{"0,0", "1", false}, Case{"0,4", "0", true}, Case{"0,4", "1", false}}) {
+    const std::string& error = c.error_mm;
+    const bool rests = c.rests;
+    SCOPED_TRACE("error " + error + " mm, patch torsion scale " + c.torsion_scale);
+    const fs::path csv = work / ("rod_" + error.substr(2) + "_" + c.torsion_scale + ".csv");
     const CliResult s = RunCli("simulate --plan '" + plan.string() + "' --error-mm " + error +
-                               " --set trial.pose_noise_m=0 --set trial.yaw_noise_rad=0 --log '" +
-                               csv.string() + "' --json");
+                               " --set trial.pose_noise_m=0 --set trial.yaw_noise_rad=0" +
+                               " --set contact.patch_torsion_scale=" + c.torsion_scale +
+                               " --log '" + csv.string() + "' --json");
     ASSERT_TRUE(s.rc == 0 || s.rc == 4) << s.err;
     const nlohmann::json j = nlohmann::json::parse(s.out);
     const double lowest_m = LowestPointDuringHold(csv, kR, kLength, kSides, lift_duration_s);

@@ -6,6 +6,19 @@ vsg_add_test(sim_arm_motion_test SOURCES arm_motion_test.cc LIBS vsgrasp::sim)
 vsg_add_test(sim_mesh_refine_test SOURCES mesh_refine_test.cc LIBS vsgrasp::sim)
 vsg_add_test(sim_mesh_proximity_test SOURCES mesh_proximity_test.cc
   LIBS vsgrasp::sim vsgrasp::datasets)
+# The contact element's patch torsion against contact mechanics. It includes the internal
+# contact header, so its unit is compiled like sim's Simbody units (an object library in C++17,
+# without NDEBUG; see sim/CMakeLists.txt), away from the modules' C++20 usage requirements.
+find_package(Simbody REQUIRED)
+add_library(sim_patch_torsion_obj OBJECT patch_torsion_test.cc)
+set_target_properties(sim_patch_torsion_obj PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+                                                       CXX_EXTENSIONS OFF)
+target_compile_options(sim_patch_torsion_obj PRIVATE -UNDEBUG -Wno-array-bounds)
+target_include_directories(sim_patch_torsion_obj PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(sim_patch_torsion_obj SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
+target_link_libraries(sim_patch_torsion_obj PRIVATE GTest::gtest Eigen3::Eigen vsg_warnings)
+vsg_add_test(sim_patch_torsion_test SOURCES $<TARGET_OBJECTS:sim_patch_torsion_obj>
+  LIBS vsgrasp::sim ${Simbody_LIBRARIES})
 vsg_add_test(sim_mesh_contact_test SOURCES mesh_contact_test.cc
   LIBS vsgrasp::sim vsgrasp::datasets)
 if(TARGET vsg_executor)
