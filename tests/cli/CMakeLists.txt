@@ -44,7 +44,8 @@ vsg_add_test(cli_demo_test SOURCES demo_cli_test.cc LIBS nlohmann_json::nlohmann
 target_compile_definitions(cli_demo_test PRIVATE VSG_WANT_CLI_PATH=1)
 add_dependencies(cli_demo_test vsgrasp)
 # Plan a mesh file, simulate the plan from another folder, expect it lifted: shapes the test
-# writes (fast), every YCB mesh with both hands (slow), 16 household shapes with both hands (slow).
+# writes (fast: a can, a box and four lying shapes), every YCB mesh with both hands (slow), more
+# cans and boxes, a heavy bottle and 16 household shapes with both hands (slow).
 foreach(part 1 2 3)
   if(part EQUAL 1)
     set(name cli_mesh_pipeline_test)

@@ -1,10 +1,11 @@
 // The user's path on objects the project has not seen, through the real executable: plan a
 // grasp of a mesh file, then simulate that plan from another folder at zero position error with
 // the adaptive controller, and expect the object lifted. VSG_MESH_PIPELINE_PART 1 (fast): a
-// φ66 × 110 mm can and a 70 × 70 × 90 mm box the test writes as OFF files (the issue's household
-// shapes that fit the hand's opening), and shapes lying on the table (a cylinder, a pistol, a
-// capsule that falls over upright and is planned in its rest pose); part 2 (slow): every YCB mesh in $VSG_YCB_DIR with both
-// built-in hands.
+// φ66 × 110 mm can and a 50 mm square box the test writes as OFF files (the issue's household
+// shapes that fit the hand's opening), and shapes lying on the table (a cylinder, a rod, a
+// pistol, a capsule that falls over upright and is planned in its rest pose); part 2 (slow):
+// every YCB mesh in $VSG_YCB_DIR with both built-in hands; part 3 (slow): more cans and boxes,
+// a heavy narrow bottle, and 16 household shapes with both hands.
 
 #include <gtest/gtest.h>
 
@@ -118,7 +119,7 @@ void WritePistolOff(const fs::path& path) {
 
 #endif
 
-#if VSG_MESH_PIPELINE_PART == 1 || VSG_MESH_PIPELINE_PART == 3
+#if VSG_MESH_PIPELINE_PART == 3
 // A box of sides a x b x c, base on z = 0, as an OFF file.
 void WriteBoxOff(const fs::path& path, double a, double b, double c) {
   std::ofstream o(path);
@@ -222,44 +223,21 @@ void ExpectPlannedAndLifted(const std::string& hand, const std::vector<fs::path>
 
 #if VSG_MESH_PIPELINE_PART == 1
 
-TEST(MeshPipelineCliTest, CansAndBoxesThePlannerHasNotSeenArePlannedAndLifted) {
+// The fast suite's planner plans of meshes the test writes, simulated end to end: a φ66 mm can
+// (DLR/HIT II) and a 50 mm square box (Allegro). The other cans and boxes of both hands run once,
+// in the slow household part (HouseholdPipelineCliTest.CansAndBoxes...): under the sanitizers a
+// trial is 10-15 times slower, and they take the same code paths as these two.
+TEST(MeshPipelineCliTest, ACanAndABoxThePlannerHasNotSeenArePlannedAndLifted) {
   const fs::path work = FreshDir("shapes");
   const fs::path meshes = work / "meshes";
   fs::create_directories(meshes);
   WritePrismOff(meshes / "can66.off", 0.033, 0.110, 48);
-  WritePrismOff(meshes / "box70.off", 0.035 * std::numbers::sqrt2, 0.090, 4);
   WritePrismOff(meshes / "box50.off", 0.025 * std::numbers::sqrt2, 0.080, 4);
-  // Planned with contacts 0.4-0.5 mm under the top edge before planner/contact_support.h, these
-  // two dropped in the lift with both controllers (the fingertips rode onto the edge).
-  WritePrismOff(meshes / "box40.off", 0.020 * std::numbers::sqrt2, 0.090, 4);
-  WritePrismOff(meshes / "can60.off", 0.030, 0.100, 48);
   for (const auto& [hand, name] :
-       {std::pair{"dlr-hit-ii", "can66.off"}, std::pair{"dlr-hit-ii", "box50.off"},
-        std::pair{"dlr-hit-ii", "box40.off"}, std::pair{"dlr-hit-ii", "can60.off"},
-        std::pair{"allegro-v4", "can66.off"}, std::pair{"allegro-v4", "box50.off"}}) {
+       {std::pair{"dlr-hit-ii", "can66.off"}, std::pair{"allegro-v4", "box50.off"}}) {
     SCOPED_TRACE(std::string(hand) + " " + name);
     bool planned = false;
     EXPECT_EQ(PlanAndLift(hand, meshes / name, work, &planned), "");
-  }
-  {
-    // Measured, not reached: the Allegro plans the 70 mm box (3 fingers pitched -55 deg, the
-    // placement chosen for fingertip travel) but both controllers drop it in the lift (tilted
-    // 0.41 rad): the planner's thumb springs give 2.3 N at the planned 100 mm chords (grip force
-    // = the hold rule at e = 0; the planner's rest lengths with margin,
-    // SpringRequest::margin_rest_lengths, are off by default). A physical outcome, planned.
-    bool planned = false;
-    const std::string why = PlanAndLift("allegro-v4", meshes / "box70.off", work, &planned);
-    EXPECT_TRUE(planned) << why;
-    EXPECT_TRUE(why.empty() || why.find("dropped_on_lift") != std::string::npos) << why;
-  }
-  // Not reached yet: the DLR/HIT II model finds no pinch of the 70 mm box (a distal link meets
-  // the face, or the thumb cannot back off from it). The refusal names the rule per grasp form.
-  bool planned = true;
-  const std::string why = PlanAndLift("dlr-hit-ii", meshes / "box70.off", work, &planned);
-  EXPECT_FALSE(planned);
-  EXPECT_NE(why.find("no reachable grasp"), std::string::npos) << why;
-  for (const char* form : {"5-finger form:", "3-finger form:", "2-finger form:"}) {
-    EXPECT_NE(why.find(form), std::string::npos) << form << " in " << why;
   }
   fs::remove_all(work);
 }
@@ -392,30 +370,6 @@ TEST(MeshPipelineCliTest, ARodTurnedOntoTheTableInTheFingersIsNotLifted) {
   fs::remove_all(work);
 }
 
-// A heavy narrow bottle-like box: 48 x 70 x 200 mm with the YCB bleach cleanser's published
-// mass 1.131 kg (Calli et al. 2015; the bleach bottle is 48 mm thick, 250 mm tall). The
-// DLR/HIT II's 5-finger form reaches no grasp of it (no placement puts the four stacked or
-// side-by-side fingertips and the thumb in the workspaces); the fingertip-force count puts the
-// 3-finger form at 22.1 N against the 22.2 N margin, and before the forms short of the count
-// were tried after the others the planner stopped at "no reachable grasp". 3 fingers from the
-// side hold 1.08 x the weight with its moment within the joint torque limits (hold.h), and the
-// object is lifted (measured: it rose 41.0 mm of the 50 mm lift, sliding about 9 mm in the
-// fingers). The Allegro V4 reaches grasps of it but its fingertips' joint torque limits hold at
-// most 0.99 x the weight at any of them: refused as too heavy, with that number.
-TEST(MeshPipelineCliTest, AHeavyNarrowBottleIsPlannedWithFewerFingersAndLifted) {
-  const fs::path work = FreshDir("heavy");
-  const fs::path mesh = work / "meshes" / "bottle48x70x200.off";
-  fs::create_directories(mesh.parent_path());
-  WriteBoxOff(mesh, 0.048, 0.070, 0.200);
-  bool planned = false;
-  EXPECT_EQ(PlanAndLift("dlr-hit-ii", mesh, work, &planned, "--mass-kg 1.131"), "");
-  const std::string why = PlanAndLift("allegro-v4", mesh, work, &planned, "--mass-kg 1.131");
-  EXPECT_FALSE(planned);
-  EXPECT_NE(why.find("object too heavy"), std::string::npos) << why;
-  EXPECT_NE(why.find("joint torque limits hold at most"), std::string::npos) << why;
-  fs::remove_all(work);
-}
-
 // The pistol of WritePistolOff at the default density (500 kg/m3: 0.10 kg), planned and lifted
 // at zero error by the DLR/HIT II. Measured (main 88fd01f and with the centre-of-mass chords,
 // which this grasp does not need): the 3-finger top grasp lifts; the Allegro's 3-finger grasp of
@@ -500,6 +454,72 @@ TEST(MeshPipelineCliTest, ACapsuleThatDoesNotStandIsPlannedLyingAndLifted) {
 }
 
 #elif VSG_MESH_PIPELINE_PART == 3
+
+TEST(HouseholdPipelineCliTest, CansAndBoxesOfBothHandsArePlannedAndLiftedOrRefusedWithTheRule) {
+  const fs::path work = FreshDir("shapes");
+  const fs::path meshes = work / "meshes";
+  fs::create_directories(meshes);
+  WritePrismOff(meshes / "can66.off", 0.033, 0.110, 48);
+  WritePrismOff(meshes / "box70.off", 0.035 * std::numbers::sqrt2, 0.090, 4);
+  WritePrismOff(meshes / "box50.off", 0.025 * std::numbers::sqrt2, 0.080, 4);
+  // Planned with contacts 0.4-0.5 mm under the top edge before planner/contact_support.h, these
+  // two dropped in the lift with both controllers (the fingertips rode onto the edge).
+  WritePrismOff(meshes / "box40.off", 0.020 * std::numbers::sqrt2, 0.090, 4);
+  WritePrismOff(meshes / "can60.off", 0.030, 0.100, 48);
+  for (const auto& [hand, name] :
+       {std::pair{"dlr-hit-ii", "box50.off"}, std::pair{"dlr-hit-ii", "box40.off"},
+        std::pair{"dlr-hit-ii", "can60.off"}, std::pair{"allegro-v4", "can66.off"}}) {
+    SCOPED_TRACE(std::string(hand) + " " + name);
+    bool planned = false;
+    EXPECT_EQ(PlanAndLift(hand, meshes / name, work, &planned), "");
+  }
+  {
+    // Measured, not reached: the Allegro plans the 70 mm box (3 fingers pitched -55 deg, the
+    // placement chosen for fingertip travel) but both controllers drop it in the lift (tilted
+    // 0.41 rad): the planner's thumb springs give 2.3 N at the planned 100 mm chords (grip force
+    // = the hold rule at e = 0; the planner's rest lengths with margin,
+    // SpringRequest::margin_rest_lengths, are off by default). A physical outcome, planned.
+    bool planned = false;
+    const std::string why = PlanAndLift("allegro-v4", meshes / "box70.off", work, &planned);
+    EXPECT_TRUE(planned) << why;
+    EXPECT_TRUE(why.empty() || why.find("dropped_on_lift") != std::string::npos) << why;
+  }
+  // Not reached yet: the DLR/HIT II model finds no pinch of the 70 mm box (a distal link meets
+  // the face, or the thumb cannot back off from it). The refusal names the rule per grasp form.
+  bool planned = true;
+  const std::string why = PlanAndLift("dlr-hit-ii", meshes / "box70.off", work, &planned);
+  EXPECT_FALSE(planned);
+  EXPECT_NE(why.find("no reachable grasp"), std::string::npos) << why;
+  for (const char* form : {"5-finger form:", "3-finger form:", "2-finger form:"}) {
+    EXPECT_NE(why.find(form), std::string::npos) << form << " in " << why;
+  }
+  fs::remove_all(work);
+}
+
+// A heavy narrow bottle-like box: 48 x 70 x 200 mm with the YCB bleach cleanser's published
+// mass 1.131 kg (Calli et al. 2015; the bleach bottle is 48 mm thick, 250 mm tall). The
+// DLR/HIT II's 5-finger form reaches no grasp of it (no placement puts the four stacked or
+// side-by-side fingertips and the thumb in the workspaces); the fingertip-force count puts the
+// 3-finger form at 22.1 N against the 22.2 N margin, and before the forms short of the count
+// were tried after the others the planner stopped at "no reachable grasp". 3 fingers from the
+// side hold 1.08 x the weight with its moment within the joint torque limits (hold.h), and the
+// object is lifted (measured: it rose 41.0 mm of the 50 mm lift, sliding about 9 mm in the
+// fingers). The Allegro V4 reaches grasps of it but its fingertips' joint torque limits hold at
+// most 0.99 x the weight at any of them: refused as too heavy, with that number.
+TEST(HouseholdPipelineCliTest, AHeavyNarrowBottleIsPlannedWithFewerFingersAndLifted) {
+  const fs::path work = FreshDir("heavy");
+  const fs::path mesh = work / "meshes" / "bottle48x70x200.off";
+  fs::create_directories(mesh.parent_path());
+  WriteBoxOff(mesh, 0.048, 0.070, 0.200);
+  bool planned = false;
+  EXPECT_EQ(PlanAndLift("dlr-hit-ii", mesh, work, &planned, "--mass-kg 1.131"), "");
+  const std::string why = PlanAndLift("allegro-v4", mesh, work, &planned, "--mass-kg 1.131");
+  EXPECT_FALSE(planned);
+  EXPECT_NE(why.find("object too heavy"), std::string::npos) << why;
+  EXPECT_NE(why.find("joint torque limits hold at most"), std::string::npos) << why;
+  fs::remove_all(work);
+}
+
 
 // Household shapes the project has not been tuned on (issue 15: "the same on household shapes
 // the project has not seen"): cans, square boxes, a flat box, a lying box, a short can, a rod and
