@@ -18,6 +18,7 @@
 #include "executor/config.h"
 #include "executor/executor.h"
 #include "hardware/allegro_driver.h"
+#include "hardware/allegro_protocol.h"
 #include "hardware/can_log.h"
 #include "hardware/rt_loop.h"
 #include "hardware/socketcan_bus.h"
@@ -72,26 +73,24 @@ void ExecuteOptions::Validate() const {
   }
 }
 
-DryRunBus::DryRunBus(hardware::CanBus* inner, int device_id) : inner_(inner), codec_(device_id) {
-  if (inner_ == nullptr) throw std::invalid_argument("DryRunBus: inner bus must not be null");
+DryRunBus::DryRunBus(hardware::CanBus* inner, const hardware::HandProtocol* protocol)
+    : inner_(inner), protocol_(protocol) {
+  if (inner_ == nullptr || protocol_ == nullptr) {
+    throw std::invalid_argument("DryRunBus: inner bus and protocol must not be null");
+  }
 }
 
 hardware::BusStatus DryRunBus::Send(const hardware::CanFrame& frame) noexcept {
-  if (!frame.extended && !frame.rtr && !frame.error) {
-    if (frame.id == codec_.WireId(hardware::AllegroMessageId::kServoOn)) {
+  hardware::CanFrame replacement;
+  switch (protocol_->DryRun(frame, &replacement)) {
+    case hardware::DryRunAction::kWithhold:
       ++servo_on_swallowed_;
       return hardware::BusStatus::kOk;
-    }
-    for (int f = 0; f < hardware::kAllegroFingers; ++f) {
-      if (frame.id == codec_.WireId(hardware::AllegroMessageId::kSetTorque, f)) {
-        hardware::CanFrame zero;
-        if (codec_.EncodeZeroTorque(f, &zero) != hardware::CodecStatus::kOk) {
-          return hardware::BusStatus::kInvalidFrame;
-        }
-        ++torque_zeroed_;
-        return inner_->Send(zero);
-      }
-    }
+    case hardware::DryRunAction::kReplace:
+      ++torque_zeroed_;
+      return inner_->Send(replacement);
+    case hardware::DryRunAction::kPass:
+      break;
   }
   return inner_->Send(frame);
 }
@@ -123,9 +122,10 @@ int RunExecute(const ExecuteOptions& options, std::ostream& out, std::ostream& e
 
   hardware::SocketCanOptions so;
   so.interface_name = options.can;
-  const hardware::AllegroCodec codec(options.device_id);
-  const auto filters = codec.HandToHostFilters();
-  so.node.filters.assign(filters.begin(), filters.end());
+  hardware::AllegroV4ProtocolConfig pc;
+  pc.device_id = options.device_id;
+  const hardware::AllegroV4Protocol protocol(pc);
+  so.node.filters = protocol.HandToHostFilters();
   so.Validate();
   std::unique_ptr<hardware::SocketCanBus> socket;
   try {
@@ -147,7 +147,7 @@ int RunExecute(const ExecuteOptions& options, std::ostream& out, std::ostream& e
   }
   std::unique_ptr<DryRunBus> dry;
   if (options.dry_run) {
-    dry = std::make_unique<DryRunBus>(bus, options.device_id);
+    dry = std::make_unique<DryRunBus>(bus, &protocol);
     bus = dry.get();
   }
 

@@ -30,7 +30,7 @@
 #include <string>
 
 #include "hardware/can_bus.h"
-#include "hardware/allegro_codec.h"
+#include "hardware/hand_protocol.h"
 
 namespace CLI {
 class App;
@@ -59,13 +59,14 @@ int RunExecute(const ExecuteOptions& options, std::ostream& out, std::ostream& e
 /// Registers `execute` on `app`; its callback sets `run`.
 void AddExecuteCommand(CLI::App& app, std::function<int()>& run);
 
-/// A CanBus decorator for --dry-run: the servo-on frame is swallowed (reported as sent) and
-/// every torque frame is replaced by the zero-torque frame of its finger; all else passes.
+/// A CanBus decorator for --dry-run: what the hand's protocol says enables motion (the
+/// Allegro's servo on) is swallowed (reported as sent) and every motion command (torque frame)
+/// is replaced by the protocol's zero-torque frame; all else passes (HandProtocol::DryRun).
 /// @note real-time safe
 class DryRunBus final : public hardware::CanBus {
  public:
-  /// `inner` must outlive this object.
-  DryRunBus(hardware::CanBus* inner, int device_id);
+  /// `inner` and `protocol` must outlive this object.
+  DryRunBus(hardware::CanBus* inner, const hardware::HandProtocol* protocol);
   hardware::BusStatus Send(const hardware::CanFrame& frame) noexcept override;
   hardware::BusStatus Receive(hardware::CanFrame* frame, int64_t timeout_ns) noexcept override {
     return inner_->Receive(frame, timeout_ns);
@@ -79,7 +80,7 @@ class DryRunBus final : public hardware::CanBus {
 
  private:
   hardware::CanBus* inner_;
-  hardware::AllegroCodec codec_;
+  const hardware::HandProtocol* protocol_;
   uint64_t servo_on_swallowed_ = 0;
   uint64_t torque_zeroed_ = 0;
 };

@@ -1,580 +1,78 @@
 #include "hardware/allegro_driver.h"
 
 #include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <cstdio>
+#include <memory>
 #include <stdexcept>
-#include <variant>
-
-#include "hardware/can_log.h"
 
 namespace vsg::hardware {
 namespace internal {
 namespace {
 
-constexpr const char* kFingerNames[] = {"index", "middle", "ring", "thumb"};
-
-int64_t Ns(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
-
-void RequirePositive(double v, const char* field) {
-  if (!std::isfinite(v) || v <= 0.0) {
-    throw std::invalid_argument(std::string("AllegroDriverConfig.") + field + " = " +
-                                std::to_string(v) + ": must be finite and > 0");
-  }
-}
-
-std::string FrameText(const CanFrame& f) {
-  char buf[kCandumpLineMax];
-  CanFrame g = f;
-  g.timestamp_ns = 0;
-  const size_t n = FormatCandumpLine(g, "x", buf);
-  // Drop the "(0000000000.000000) x " prefix: keep "id#data".
-  return n > 22 ? std::string(buf + 22, n - 22) : std::string("?");
-}
-
-}  // namespace
-}  // namespace internal
-
-const char* ToString(DriverState state) noexcept {
-  switch (state) {
-    case DriverState::kUnconfigured: return "unconfigured";
-    case DriverState::kInactive: return "inactive";
-    case DriverState::kActive: return "active";
-    case DriverState::kFault: return "fault";
-    case DriverState::kClosed: return "closed";
-  }
-  return "unknown";
-}
-
-void AllegroDriverConfig::Validate() const {
-  if (device_id < 0 || device_id > 3) {
-    throw std::invalid_argument("AllegroDriverConfig.device_id = " + std::to_string(device_id) +
-                                ": must be 0..3");
-  }
-  pwm_caps.Validate();
-  torque_scaling.Validate();
-  observer.Validate();
-  internal::RequirePositive(cycle_deadline_s, "cycle_deadline_s");
-  internal::RequirePositive(watchdog_timeout_s, "watchdog_timeout_s");
-  internal::RequirePositive(info_timeout_s, "info_timeout_s");
-  internal::RequirePositive(startup_timeout_s, "startup_timeout_s");
-  internal::RequirePositive(velocity_cutoff_Hz, "velocity_cutoff_Hz");
-  internal::RequirePositive(max_plausible_speed_rad_per_s, "max_plausible_speed_rad_per_s");
-  internal::RequirePositive(max_temperature_C, "max_temperature_C");
-  if (watchdog_timeout_s < cycle_deadline_s) {
-    throw std::invalid_argument("AllegroDriverConfig.watchdog_timeout_s (" +
-                                std::to_string(watchdog_timeout_s) +
-                                ") must not be shorter than cycle_deadline_s (" +
-                                std::to_string(cycle_deadline_s) + ")");
-  }
-  if (!std::isfinite(status_poll_period_s) || status_poll_period_s < 0.0) {
-    throw std::invalid_argument("AllegroDriverConfig.status_poll_period_s must be finite, ≥ 0");
-  }
-  if (max_consecutive_tx_failures < 1) {
-    throw std::invalid_argument("AllegroDriverConfig.max_consecutive_tx_failures must be ≥ 1");
-  }
-  if (!g_H.allFinite()) throw std::invalid_argument("AllegroDriverConfig.g_H must be finite");
-}
-
-AllegroDriver::AllegroDriver(CanBus* bus, const model::Hand& hand, AllegroDriverConfig config,
-                             const Clock* clock, std::function<void(const std::string&)> log)
-    : bus_(bus),
-      hand_(&hand),
-      config_((config.Validate(), std::move(config))),
-      clock_(clock),
-      log_(std::move(log)),
-      codec_(config_.device_id),
-      velocity_(hand.num_coordinates(), config_.velocity_cutoff_Hz),
-      observer_(hand, config_.observer) {
-  if (bus_ == nullptr || clock_ == nullptr) {
-    throw std::invalid_argument("AllegroDriver: bus and clock must not be null");
-  }
+const model::Hand& CheckAllegroHand(const model::Hand& hand, const AllegroDriverConfig& config) {
+  config.Validate();
   if (hand.num_coordinates() != kAllegroJoints) {
     throw std::invalid_argument("AllegroDriver: hand '" + hand.name() + "' has " +
                                 std::to_string(hand.num_coordinates()) +
                                 " coordinates, an Allegro has 16");
   }
-  std::array<bool, kAllegroJoints> used{};
-  for (int b = 0; b < kAllegroJoints; ++b) {
-    const auto k = hand.FindCoordinate(config_.joint_names[b]);
-    if (!k) {
-      throw std::invalid_argument("AllegroDriverConfig.joint_names[" + std::to_string(b) +
-                                  "] = '" + config_.joint_names[b] + "': hand '" + hand.name() +
-                                  "' has no actuated joint of that name");
-    }
-    if (used[*k]) {
-      throw std::invalid_argument("AllegroDriverConfig.joint_names[" + std::to_string(b) +
-                                  "] = '" + config_.joint_names[b] + "' is used twice");
-    }
-    used[*k] = true;
-    coordinate_[b] = *k;
-  }
-  // Conservative limits from the model and the configured PWM caps; never from the reply.
-  const int n = kAllegroJoints;
-  limits_.lower_rad = hand.lower_limits();
-  limits_.upper_rad = hand.upper_limits();
-  limits_.effort_N_m.setZero(n);
-  limits_.velocity_rad_per_s.setZero(n);
-  const double per_count = config_.torque_scaling.full_scale_torque_Nm / kAllegroPwmFullScale;
-  for (int b = 0; b < n; ++b) {
-    const int k = coordinate_[b];
-    const double cap_Nm = config_.pwm_caps.counts[b] * per_count;
-    const double model_Nm = hand.effort_limits()[k];
-    limits_.effort_N_m[k] = model_Nm > 0.0 ? std::min(cap_Nm, model_Nm) : cap_Nm;
-  }
-  q_.setZero(n);
-  tau_applied_.setZero(n);
-  activation_q_.setZero(n);
+  return hand;
 }
 
-AllegroDriver::~AllegroDriver() { Close(); }
+}  // namespace
+}  // namespace internal
 
-void AllegroDriver::Log(const std::string& line) const noexcept {
-  if (!log_) return;
-  try {
-    log_(std::string(bus_->interface_name()) + ": " + line);
-  } catch (...) {
-    // Logging must never take the driver down (it runs in Close() and shutdown paths).
-  }
+void AllegroDriverConfig::Validate() const {
+  protocol().Validate();
+  generic().Validate("AllegroDriverConfig");
 }
 
-void AllegroDriver::PumpFor(double seconds, const std::function<bool()>& done) {
-  const int64_t end = clock_->now_ns() + internal::Ns(seconds);
-  // Also bounded in real time, whatever the driver's clock does.
-  const auto real_end = std::chrono::steady_clock::now() +
-                        std::chrono::nanoseconds(internal::Ns(seconds) + 1'000'000'000);
-  while (!done()) {
-    const int64_t left = end - clock_->now_ns();
-    if (left <= 0 || std::chrono::steady_clock::now() > real_end) return;
-    CanFrame f;
-    const BusStatus s = bus_->Receive(&f, std::min<int64_t>(left, 10'000'000));
-    if (s == BusStatus::kOk) {
-      Process(f);
-    } else if (s != BusStatus::kTimeout) {
-      return;
-    }
-  }
+AllegroV4ProtocolConfig AllegroDriverConfig::protocol() const {
+  AllegroV4ProtocolConfig p;
+  p.device_id = device_id;
+  p.pwm_caps = pwm_caps;
+  p.torque_scaling = torque_scaling;
+  return p;
 }
 
-LifecycleResult AllegroDriver::Configure() {
-  if (state_ != DriverState::kUnconfigured && state_ != DriverState::kInactive) {
-    return {false, std::string("configure: not allowed in state ") + ToString(state_)};
-  }
-  CanFrame f;
-  int flushed = 0;
-  while (bus_->Receive(&f, 0) == BusStatus::kOk) ++flushed;
-  const BusHealth h = bus_->health();
-  if (h.state >= CanErrorState::kPassive) {
-    return {false, std::string("configure: the bus is ") + ToString(h.state)};
-  }
-  if (!SendFrame(codec_.EncodeServoOff())) {
-    return {false, "configure: cannot send servo off (is the interface up?)"};
-  }
-  servo_on_ = false;
-  CanFrame req;
-  (void)codec_.EncodeRequest(AllegroRequestKind::kInformation, 0, &req);
-  (void)SendFrame(req);
-  (void)codec_.EncodeRequest(AllegroRequestKind::kSerial, 0, &req);
-  (void)SendFrame(req);
-  PumpFor(config_.info_timeout_s, [this] { return has_information_ && has_serial_; });
-  if (state_ == DriverState::kFault) return {false, std::string("configure: ") + fault_reason_};
-  state_ = DriverState::kInactive;
-  std::string msg = "configured (flushed " + std::to_string(flushed) + " frames); ";
-  if (has_information_) {
-    msg += "hardware " + std::to_string(information_.hardware_version) + ", firmware " +
-           std::to_string(information_.firmware_version) + ", " +
-           (information_.is_left() ? "left" : "right") + " hand, palm " +
-           std::to_string(int{information_.palm_temperature_C}) + " C";
-  } else {
-    msg += "no information reply";
-  }
-  msg += has_serial_ ? ", serial '" + std::string(serial_.text.data(),
-                                                 std::find(serial_.text.begin(),
-                                                           serial_.text.end(), '\0')) + "'"
-                     : ", no serial reply";
-  msg += "; PWM caps are the configured ones either way";
-  Log(msg);
-  return {true, msg};
+CanHandDriverConfig AllegroDriverConfig::generic() const {
+  CanHandDriverConfig c;
+  c.joint_names.assign(joint_names.begin(), joint_names.end());
+  c.cycle_deadline_s = cycle_deadline_s;
+  c.watchdog_timeout_s = watchdog_timeout_s;
+  c.info_timeout_s = info_timeout_s;
+  c.startup_timeout_s = startup_timeout_s;
+  c.velocity_cutoff_Hz = velocity_cutoff_Hz;
+  c.observer = observer;
+  c.max_plausible_speed_rad_per_s = max_plausible_speed_rad_per_s;
+  c.max_temperature_C = max_temperature_C;
+  c.temperature_period_ms = temperature_period_ms;
+  c.status_poll_period_s = status_poll_period_s;
+  c.max_consecutive_tx_failures = max_consecutive_tx_failures;
+  c.g_H = g_H;
+  return c;
 }
 
-LifecycleResult AllegroDriver::Activate() {
-  if (state_ != DriverState::kInactive) {
-    return {false, std::string("activate: not allowed in state ") + ToString(state_)};
-  }
-  fresh_.fill(false);
-  seen_.fill(false);
-  velocity_.Reset();
-  observer_.Reset();
-  AllegroPeriodicRead periods;
-  periods.position_ms = kAllegroPositionPeriod_ms;
-  periods.temperature_ms = config_.temperature_period_ms;
-  if (!SendFrame(codec_.EncodePeriodicRead(periods))) {
-    return {false, "activate: cannot send the periodic-read request"};
-  }
-  PumpFor(config_.startup_timeout_s, [this] {
-    return state_ == DriverState::kFault ||
-           std::all_of(seen_.begin(), seen_.end(), [](bool b) { return b; });
-  });
-  if (state_ == DriverState::kFault) return {false, std::string("activate: ") + fault_reason_};
-  std::string missing;
-  for (int f = 0; f < kAllegroFingers; ++f) {
-    if (!seen_[f]) missing += std::string(missing.empty() ? "" : ", ") + internal::kFingerNames[f];
-  }
-  if (!missing.empty()) {
-    (void)SendFrame(codec_.EncodePeriodicRead(AllegroPeriodicRead{}));
-    const std::string msg = "activate: no position frames from " + missing + " within " +
-                            std::to_string(config_.startup_timeout_s) + " s";
-    Log(msg);
-    return {false, msg};
-  }
-  if (!SendZeroTorque() || !SendFrame(codec_.EncodeServoOn())) {
-    return {false, "activate: cannot send zero torque and servo on"};
-  }
-  servo_on_ = true;
-  tau_applied_.setZero();
-  activation_q_ = q_;
-  const int64_t now = clock_->now_ns();
-  cycle_start_ns_ = now;
-  last_sample_ns_ = 0;
-  last_status_request_ns_ = now;
-  last_frame_ns_.fill(now);
-  fresh_.fill(false);
-  consecutive_tx_failures_ = 0;
-  state_ = DriverState::kActive;
-  Log("active: position frames every 3 ms, servo on, holding the current pose");
-  return {true, "active"};
+AllegroDriver::AllegroDriver(CanBus* bus, const model::Hand& hand,
+                             const AllegroDriverConfig& config, const Clock* clock,
+                             std::function<void(const std::string&)> log)
+    : CanHandDriver(bus, internal::CheckAllegroHand(hand, config),
+                    std::make_unique<AllegroV4Protocol>(config.protocol()), config.generic(),
+                    clock, std::move(log), "AllegroDriverConfig") {}
+
+AllegroInformation AllegroDriver::information() const noexcept {
+  AllegroInformation info;
+  const HandIdentity& id = identity();
+  info.hardware_version = static_cast<uint16_t>(id.hardware_version);
+  info.firmware_version = static_cast<uint16_t>(id.firmware_version);
+  info.hand_side = id.left_hand ? 1 : 0;
+  info.palm_temperature_C = static_cast<int8_t>(id.board_temperature_C);
+  return info;
 }
 
-LifecycleResult AllegroDriver::Deactivate() {
-  if (state_ != DriverState::kActive && state_ != DriverState::kFault) {
-    return {false, std::string("deactivate: not allowed in state ") + ToString(state_)};
-  }
-  const bool sent = SendZeroTorque() & SendFrame(codec_.EncodeServoOff());
-  servo_on_ = false;
-  tau_applied_.setZero();
-  if (state_ == DriverState::kActive) state_ = DriverState::kInactive;
-  Log(sent ? "deactivated: zero torque, servo off" : "deactivate: the bus refused a frame");
-  return {sent, sent ? "inactive" : "deactivate: zero torque or servo off not sent"};
-}
-
-void AllegroDriver::Close() noexcept {
-  if (state_ == DriverState::kClosed) return;
-  // Servo off is sent whatever the state: the hand may have been left on by another program.
-  (void)SendZeroTorque();
-  if (!SendFrame(codec_.EncodeServoOff()) && bus_->health().state == CanErrorState::kBusOff) {
-    // A bus-off controller cannot reach the hand, which keeps its last torque: restart the
-    // controller where permitted and try again.
-    if (bus_->Restart() == BusStatus::kOk) {
-      (void)SendZeroTorque();
-      (void)SendFrame(codec_.EncodeServoOff());
-      Log("close: restarted the bus-off controller to send servo off");
-    } else {
-      Log("close: bus-off and the controller cannot be restarted: servo off NOT sent");
-    }
-  }
-  if (state_ != DriverState::kUnconfigured) {
-    (void)SendFrame(codec_.EncodePeriodicRead(AllegroPeriodicRead{}));
-  }
-  (void)SendFrame(codec_.EncodeServoOff());  // the last frame of every session
-  servo_on_ = false;
-  state_ = DriverState::kClosed;
-}
-
-bool AllegroDriver::SendFrame(const CanFrame& frame) noexcept {
-  const BusStatus s = bus_->Send(frame);
-  if (s == BusStatus::kOk) return true;
-  ++stats_.tx_failures;
-  return false;
-}
-
-bool AllegroDriver::SendZeroTorque() noexcept {
-  bool ok = true;
-  for (int f = 0; f < kAllegroFingers; ++f) {
-    CanFrame frame;
-    (void)codec_.EncodeZeroTorque(f, &frame);
-    ok = SendFrame(frame) && ok;
-  }
-  tau_applied_.setZero();
-  return ok;
-}
-
-void AllegroDriver::EmergencyStop() noexcept {
-  (void)SendZeroTorque();
-  (void)SendFrame(codec_.EncodeServoOff());
-  servo_on_ = false;
-}
-
-void AllegroDriver::Fault(executor::HandFault kind, const char* reason) noexcept {
-  if (state_ == DriverState::kFault) return;
-  fault_ = kind;
-  std::snprintf(fault_text_, sizeof fault_text_, "%s", reason);
-  fault_reason_ = fault_text_;
-  state_ = DriverState::kFault;
-  EmergencyStop();
-}
-
-bool AllegroDriver::AllFresh() const noexcept {
-  return std::all_of(fresh_.begin(), fresh_.end(), [](bool b) { return b; });
-}
-
-void AllegroDriver::ProcessPosition(const AllegroPosition& p, const CanFrame& frame) noexcept {
-  ++stats_.position_frames;
-  const int f = p.finger;
-  const int64_t now = clock_->now_ns();
-  const int64_t ts = frame.timestamp_ns != 0 ? frame.timestamp_ns : now;
-  const double dt = seen_[f] ? (ts - last_frame_ts_ns_[f]) * 1e-9 : 0.0;
-  if (seen_[f]) {
-    // A corrupt payload (a bit flip the CRC missed) shows as a jump no finger can make.
-    const double allowed =
-        config_.max_plausible_speed_rad_per_s * std::max(dt, 1e-3) + 0.05;
-    for (int j = 0; j < kAllegroJointsPerFinger; ++j) {
-      const int k = coordinate_[f * kAllegroJointsPerFinger + j];
-      if (std::abs(AllegroCountsToRadians(p.counts[j]) - q_[k]) > allowed) {
-        ++stats_.implausible_frames;
-        stats_.last_unknown = frame;
-        return;
-      }
-    }
-    if (dt <= 0.0) return;  // a duplicate or a reordered older frame: nothing new
-  }
-  for (int j = 0; j < kAllegroJointsPerFinger; ++j) {
-    const int k = coordinate_[f * kAllegroJointsPerFinger + j];
-    q_[k] = AllegroCountsToRadians(p.counts[j]);
-    velocity_.Update(k, q_[k], dt);
-  }
-  seen_[f] = true;
-  fresh_[f] = true;
-  last_frame_ns_[f] = now;
-  last_frame_ts_ns_[f] = ts;
-  latest_rx_wall_ns_ = frame.timestamp_ns;
-}
-
-void AllegroDriver::Process(const CanFrame& frame) noexcept {
-  if (frame.error) {
-    ++stats_.error_frames;
-    const CanErrorInfo e = DecodeErrorFrame(frame);
-    if (e.has_state && e.state == CanErrorState::kBusOff) {
-      Fault(executor::HandFault::kCommunication, "CAN controller bus-off");
-    } else if (e.has_state && e.state == CanErrorState::kPassive) {
-      Fault(executor::HandFault::kCommunication, "CAN controller error-passive");
-    }
-    return;
-  }
-  AllegroMessage m;
-  const CodecStatus s = codec_.Decode(frame, &m);
-  switch (s) {
-    case CodecStatus::kOk: break;
-    case CodecStatus::kOtherDevice:
-      ++stats_.other_device_frames;
-      return;
-    case CodecStatus::kUnknownId:
-    case CodecStatus::kExtendedId:
-      ++stats_.unknown_frames;
-      stats_.last_unknown = frame;
-      return;
-    default:
-      ++stats_.bad_frames;
-      stats_.last_unknown = frame;
-      return;
-  }
-  if (const auto* p = std::get_if<AllegroPosition>(&m)) {
-    ProcessPosition(*p, frame);
-  } else if (const auto* st = std::get_if<AllegroStatus>(&m)) {
-    ++stats_.status_frames;
-    if ((st->bits & (kAllegroStatusJointOverTemperature | kAllegroStatusPalmOverTemperature)) != 0) {
-      Fault(executor::HandFault::kOverTemperature, "hand status: over-temperature fault");
-    } else if ((st->bits & kAllegroStatusJointCommTimeout) != 0) {
-      Fault(executor::HandFault::kCommunication, "hand status: joint communication timeout");
-    }
-  } else if (const auto* t = std::get_if<AllegroTemperature>(&m)) {
-    ++stats_.temperature_frames;
-    for (int j = 0; j < kAllegroJointsPerFinger; ++j) {
-      if (t->joint_C[j] > config_.max_temperature_C) {
-        char text[96];
-        std::snprintf(text, sizeof text, "%s joint %d at %d C (limit %.0f C)",
-                      internal::kFingerNames[t->finger], j, int{t->joint_C[j]},
-                      config_.max_temperature_C);
-        Fault(executor::HandFault::kOverTemperature, text);
-        return;
-      }
-    }
-  } else if (const auto* in = std::get_if<AllegroInformation>(&m)) {
-    information_ = *in;
-    has_information_ = true;
-    if ((in->status & kAllegroStatusFaultMask) != 0) {
-      Fault(executor::HandFault::kOverTemperature, "information reply: hand status fault");
-    } else if (in->palm_temperature_C > config_.max_temperature_C) {
-      Fault(executor::HandFault::kOverTemperature, "information reply: palm over temperature");
-    }
-  } else if (const auto* se = std::get_if<AllegroSerial>(&m)) {
-    serial_ = *se;
-    has_serial_ = true;
-  } else if (std::holds_alternative<AllegroImu>(m)) {
-    // Not used by the controller.
-  } else {
-    ++stats_.foreign_commands;  // another host is commanding this hand
-    stats_.last_unknown = frame;
-  }
-}
-
-executor::HandIoStatus AllegroDriver::Read(executor::HandState* state) noexcept {
-  state->valid = false;
-  if (state_ == DriverState::kFault) return executor::HandIoStatus::kFault;
-  if (state_ != DriverState::kActive) return executor::HandIoStatus::kInactive;
-  const int64_t deadline = cycle_start_ns_ + static_cast<int64_t>(config_.cycle_deadline_s * 1e9);
-  while (!AllFresh() && state_ == DriverState::kActive) {
-    const int64_t wait = std::max<int64_t>(deadline - clock_->now_ns(), 0);
-    CanFrame f;
-    const BusStatus s = bus_->Receive(&f, wait);
-    if (s == BusStatus::kOk) {
-      Process(f);
-    } else if (s == BusStatus::kTimeout) {
-      break;
-    } else {
-      Fault(executor::HandFault::kCommunication, "CAN receive failed");
-    }
-  }
-  // Take whatever else is already queued (bounded), newest values win: a backlog never
-  // makes the loop lag behind the hand.
-  for (int extra = 0; extra < 64 && state_ == DriverState::kActive; ++extra) {
-    CanFrame f;
-    if (bus_->Receive(&f, 0) != BusStatus::kOk) break;
-    Process(f);
-  }
-  const int64_t now = clock_->now_ns();
-  if (state_ == DriverState::kActive) {
-    const int64_t limit = static_cast<int64_t>(config_.watchdog_timeout_s * 1e9);
-    for (int f = 0; f < kAllegroFingers; ++f) {
-      if (now - last_frame_ns_[f] > limit) {
-        char text[96];
-        std::snprintf(text, sizeof text,
-                      "finger %d (%s): no position frame for %.1f ms (watchdog %.1f ms)", f,
-                      internal::kFingerNames[f], (now - last_frame_ns_[f]) * 1e-6,
-                      config_.watchdog_timeout_s * 1e3);
-        Fault(executor::HandFault::kCommunication, text);
-        break;
-      }
-    }
-    const BusHealth h = bus_->health();
-    if (h.state == CanErrorState::kBusOff) {
-      Fault(executor::HandFault::kCommunication, "CAN controller bus-off");
-    } else if (h.state == CanErrorState::kPassive) {
-      Fault(executor::HandFault::kCommunication, "CAN controller error-passive");
-    }
-  }
-  if (state_ == DriverState::kFault) return executor::HandIoStatus::kFault;
-  const bool complete = AllFresh();
-  const bool any = std::any_of(fresh_.begin(), fresh_.end(), [](bool b) { return b; });
-  cycle_start_ns_ = now;
-  if (!any) return executor::HandIoStatus::kNoNewSample;
-  ++stats_.cycles;
-  ++(complete ? stats_.complete_cycles : stats_.deadline_cycles);
-  cycle_rx_wall_ns_ = latest_rx_wall_ns_;
-  fresh_.fill(false);
-
-  const double dt = last_sample_ns_ != 0 ? (now - last_sample_ns_) * 1e-9 : 0.0;
-  last_sample_ns_ = now;
-  (void)observer_.Update(dt, q_, velocity_.velocities(), tau_applied_, config_.g_H);
-  state->t_s = now * 1e-9;
-  state->q = q_;
-  state->qd = velocity_.velocities();
-  state->tau_measured = observer_.tau_ext_N_m();
-  state->tau_kind = executor::TorqueKind::kExternalEstimate;
-  state->g_H = config_.g_H;
-  state->valid = true;
-
-  if (config_.status_poll_period_s > 0.0 &&
-      now - last_status_request_ns_ >= static_cast<int64_t>(config_.status_poll_period_s * 1e9)) {
-    CanFrame req;
-    (void)codec_.EncodeRequest(AllegroRequestKind::kStatus, 0, &req);
-    (void)SendFrame(req);
-    last_status_request_ns_ = now;
-  }
-  return executor::HandIoStatus::kOk;
-}
-
-executor::HandIoStatus AllegroDriver::Write(
-    const Eigen::Ref<const model::HandVector>& tau_cmd_N_m) noexcept {
-  if (state_ == DriverState::kFault) return executor::HandIoStatus::kFault;
-  if (state_ != DriverState::kActive) return executor::HandIoStatus::kInactive;
-  if (tau_cmd_N_m.size() != kAllegroJoints || !tau_cmd_N_m.allFinite()) {
-    ++stats_.commands_rejected;
-    (void)SendZeroTorque();  // the Allegro keeps its last torque: never leave it running
-    return executor::HandIoStatus::kRejected;
-  }
-  bool clamped = false;
-  bool sent_all = true;
-  const double per_count = config_.torque_scaling.full_scale_torque_Nm / kAllegroPwmFullScale;
-  for (int f = 0; f < kAllegroFingers; ++f) {
-    std::array<double, kAllegroJointsPerFinger> tau{};
-    for (int j = 0; j < kAllegroJointsPerFinger; ++j) {
-      const int k = coordinate_[f * kAllegroJointsPerFinger + j];
-      const double lim = limits_.effort_N_m[k];
-      tau[j] = std::clamp(tau_cmd_N_m[k], -lim, lim);
-      clamped = clamped || tau[j] != tau_cmd_N_m[k];
-    }
-    std::array<int16_t, kAllegroJointsPerFinger> pwm{};
-    if (AllegroTorqueToPwm(f, tau, config_.pwm_caps, config_.torque_scaling, &pwm) !=
-        CodecStatus::kOk) {
-      clamped = true;
-    }
-    CanFrame frame;
-    (void)codec_.EncodeSetTorque(f, pwm, config_.pwm_caps, &frame);
-    const BusStatus s = bus_->Send(frame);
-    if (s == BusStatus::kOk) {
-      ++stats_.torque_frames;
-      for (int j = 0; j < kAllegroJointsPerFinger; ++j) {
-        tau_applied_[coordinate_[f * kAllegroJointsPerFinger + j]] = pwm[j] * per_count;
-      }
-    } else {
-      ++stats_.tx_failures;
-      sent_all = false;
-      if (s == BusStatus::kBusOff) {
-        Fault(executor::HandFault::kCommunication, "CAN controller bus-off (send refused)");
-        return executor::HandIoStatus::kFault;
-      }
-    }
-  }
-  cycle_tx_wall_ns_ = DefaultWallClock().now_ns();
-  if (clamped) ++stats_.commands_clamped;
-  consecutive_tx_failures_ = sent_all ? 0 : consecutive_tx_failures_ + 1;
-  if (consecutive_tx_failures_ >= config_.max_consecutive_tx_failures) {
-    Fault(executor::HandFault::kCommunication, "torque frames could not be sent (tx queue full)");
-    return executor::HandIoStatus::kFault;
-  }
-  return executor::HandIoStatus::kOk;
-}
-
-void AllegroDriver::ReportDiagnostics() {
-  const AllegroDriverStats& s = stats_;
-  const AllegroDriverStats& r = reported_;
-  const int64_t now = clock_->now_ns();
-  const double span_s = last_report_ns_ != 0 ? (now - last_report_ns_) * 1e-9 : 0.0;
-  char span[48];
-  std::snprintf(span, sizeof span, " in the last %.1f s", span_s);
-  const std::string in_span = last_report_ns_ != 0 ? span : "";
-  auto delta = [](uint64_t a, uint64_t b) { return std::to_string(a - b); };
-  if (s.unknown_frames != r.unknown_frames || s.bad_frames != r.bad_frames ||
-      s.foreign_commands != r.foreign_commands || s.implausible_frames != r.implausible_frames) {
-    Log(delta(s.unknown_frames, r.unknown_frames) + " unknown, " +
-        delta(s.bad_frames, r.bad_frames) + " malformed, " +
-        delta(s.implausible_frames, r.implausible_frames) + " implausible frames and " +
-        delta(s.foreign_commands, r.foreign_commands) + " commands from another node" + in_span +
-        " (last " + internal::FrameText(s.last_unknown) + ")");
-  }
-  if (s.deadline_cycles != r.deadline_cycles) {
-    Log(delta(s.deadline_cycles, r.deadline_cycles) +
-        " cycles started on the deadline (a finger's frame late)" + in_span);
-  }
-  if (s.tx_failures != r.tx_failures) {
-    Log(delta(s.tx_failures, r.tx_failures) + " frames could not be sent" + in_span);
-  }
-  if (s.error_frames != r.error_frames) {
-    Log(delta(s.error_frames, r.error_frames) + " CAN error frames" + in_span);
-  }
-  reported_ = stats_;
-  last_report_ns_ = now;
+AllegroSerial AllegroDriver::serial() const noexcept {
+  AllegroSerial s;
+  std::copy_n(serial_bytes().begin(), s.text.size(), s.text.begin());
+  return s;
 }
 
 }  // namespace vsg::hardware

@@ -98,7 +98,7 @@ std::string FormatRtLoopReport(const RtLoopReport& r) {
   return s;
 }
 
-RtLoopReport RunRtLoop(AllegroDriver* driver, CycleController* controller,
+RtLoopReport RunRtLoop(CanHandDriver* driver, CycleController* controller,
                        const RtLoopConfig& config, const std::atomic<bool>* stop) {
   config.Validate();
   if (driver == nullptr || controller == nullptr) {
@@ -137,7 +137,8 @@ RtLoopReport RunRtLoop(AllegroDriver* driver, CycleController* controller,
   model::HandVector tau = model::HandVector::Zero(n);
   const Clock& clock = DefaultMonotonicClock();
   const int64_t start = clock.now_ns();
-  const int64_t period_ns = int64_t{kAllegroPositionPeriod_ms} * 1'000'000;
+  const auto period_ns =
+      static_cast<int64_t>(std::llround(driver->protocol().position_period_s() * 1e9));
   const auto diag_ns = static_cast<int64_t>(config.diagnostics_period_s * 1e9);
   const auto end_ns = config.duration_s > 0.0
                           ? start + static_cast<int64_t>(config.duration_s * 1e9)

@@ -1,11 +1,12 @@
 #pragma once
 /// @file
-/// The real-time loop of a hand driver: driven by the hand's 333 Hz position frames (the
-/// driver's Read returns when all four fingers' frames arrived or on its deadline), then the
-/// controller's Update, then the driver's Write (clamp, four torque frames). SCHED_FIFO and
+/// The real-time loop of a CAN hand driver (can_hand_driver.h, any protocol): driven by the
+/// hand's position frames (the driver's Read returns when every finger's frame arrived or on
+/// its deadline; 333 Hz on the Allegro), then the controller's Update, then the driver's Write
+/// (clamp, one torque frame per finger). SCHED_FIFO and
 /// locked memory where permitted; per-cycle latency (position frame received → last torque
 /// frame sent) and period jitter are measured and reported. A clean shutdown on SIGINT or
-/// SIGTERM always ends with servo off (AllegroDriver::Close).
+/// SIGTERM always ends with servo off (CanHandDriver::Close).
 ///
 /// Also: a CanBus decorator that records every frame of a session in the candump -l format.
 
@@ -16,7 +17,7 @@
 
 #include "executor/executor.h"
 #include "executor/hand_interface.h"
-#include "hardware/allegro_driver.h"
+#include "hardware/can_hand_driver.h"
 #include "hardware/can_bus.h"
 #include "hardware/can_log.h"
 #include "model/hand.h"
@@ -78,7 +79,8 @@ struct RtLoopConfig {
   bool realtime = true;             ///< try SCHED_FIFO and mlockall
   int priority = 80;                ///< SCHED_FIFO priority 1..99
   double diagnostics_period_s = 1.0;  ///< driver diagnostics logged at most this often
-  /// A period longer than this many nominal periods (3 ms) counts as a missed cycle.
+  /// A period longer than this many nominal periods (the protocol's position period, 3 ms on
+  /// the Allegro) counts as a missed cycle.
   double missed_period_factor = 1.5;
   size_t max_samples = 1 << 17;     ///< latency/period samples kept (preallocated)
   /// Throws std::invalid_argument naming the field.
@@ -88,7 +90,7 @@ struct RtLoopConfig {
 /// What the loop measured.
 struct RtLoopReport {
   uint64_t cycles = 0;          ///< controller updates and writes
-  uint64_t missed_cycles = 0;   ///< periods > factor × 3 ms, deadline cycles, empty reads
+  uint64_t missed_cycles = 0;   ///< periods > factor × period, deadline cycles, empty reads
   double duration_s = 0.0;
   double period_mean_ms = 0.0;
   double period_jitter_us = 0.0;   ///< standard deviation of the period
@@ -109,7 +111,7 @@ struct RtLoopReport {
 /// Runs the loop on an active driver until the duration passed, *stop became true, the
 /// driver faulted or the controller failed; then deactivates and closes the driver (servo
 /// off). @note not real-time safe itself; the cycle inside allocates nothing
-[[nodiscard]] RtLoopReport RunRtLoop(AllegroDriver* driver, CycleController* controller,
+[[nodiscard]] RtLoopReport RunRtLoop(CanHandDriver* driver, CycleController* controller,
                                      const RtLoopConfig& config,
                                      const std::atomic<bool>* stop = nullptr);
 

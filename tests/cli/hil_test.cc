@@ -345,7 +345,8 @@ TEST(DryRunBus, WithholdsServoOnAndZeroesTorque) {
   hardware::InProcessBus bus;
   std::unique_ptr<CanBus> host = bus.Open("can0");
   std::unique_ptr<CanBus> hand = bus.Open("can0");
-  DryRunBus dry(host.get(), 0);
+  const hardware::AllegroV4Protocol protocol;
+  DryRunBus dry(host.get(), &protocol);
   const hardware::AllegroCodec codec(0);
   ASSERT_EQ(dry.Send(codec.EncodeServoOn()), BusStatus::kOk);
   CanFrame torque;
