@@ -8,6 +8,13 @@ if(TARGET vsg_executor)
   vsg_add_test(hardware_allegro_driver_test SOURCES allegro_driver_test.cc LIBS ${rig_libs})
   vsg_add_test(hardware_momentum_observer_test SOURCES momentum_observer_test.cc LIBS ${rig_libs})
   vsg_add_test(hardware_allegro_emulator_test SOURCES allegro_emulator_test.cc LIBS ${rig_libs})
+  vsg_add_test(hardware_allegro_protocol_test SOURCES allegro_protocol_test.cc LIBS ${rig_libs})
+  # The HandInterface conformance suite: SimHand, the driver against the emulator, the
+  # scripted double.
+  if(TARGET vsg_sim)
+    vsg_add_test(hardware_hand_conformance_test SOURCES hand_conformance_test.cc
+      LIBS ${rig_libs} vsgrasp::sim)
+  endif()
   # The two processes of the real-kernel test (run inside qemu only).
   add_executable(hardware_vcan_driver vcan_driver_main.cc)
   target_link_libraries(hardware_vcan_driver PRIVATE ${rig_libs} vsg_warnings)
