@@ -13,8 +13,10 @@ set(hardware_headers
 set(hardware_public_deps vsgrasp::model)
 # The driver implements the executor's HandInterface.
 if(TARGET vsg_executor)
-  list(APPEND hardware_sources can_hand_driver.cc allegro_driver.cc rt_loop.cc)
-  list(APPEND hardware_headers can_hand_driver.h allegro_driver.h rt_loop.h)
+  list(APPEND hardware_sources can_hand_driver.cc allegro_driver.cc rt_loop.cc
+    rt_supervisor.cc)
+  list(APPEND hardware_headers can_hand_driver.h allegro_driver.h rt_loop.h
+    rt_supervisor.h)
   list(APPEND hardware_public_deps vsgrasp::executor)
 endif()
 

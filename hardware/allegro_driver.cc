@@ -48,6 +48,7 @@ CanHandDriverConfig AllegroDriverConfig::generic() const {
   c.temperature_period_ms = temperature_period_ms;
   c.status_poll_period_s = status_poll_period_s;
   c.max_consecutive_tx_failures = max_consecutive_tx_failures;
+  c.max_unknown_frames_per_s = max_unknown_frames_per_s;
   c.g_H = g_H;
   return c;
 }

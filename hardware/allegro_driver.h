@@ -44,6 +44,9 @@ struct AllegroDriverConfig {
   uint16_t temperature_period_ms = 100;   ///< periodic temperature frames, 0 = off
   double status_poll_period_s = 0.1;      ///< status requested (RTR) this often, 0 = never
   int max_consecutive_tx_failures = 3;    ///< more failed torque sends in a row: fault
+  /// More unknown frames than this within 1 s stop the hand; 0: count only (see
+  /// CanHandDriverConfig).
+  int max_unknown_frames_per_s = 0;
   Eigen::Vector3d g_H{0.0, 0.0, -model::kStandardGravity_m_per_s2};  ///< gravity in H
   /// Throws std::invalid_argument naming the field and the rule.
   void Validate() const;

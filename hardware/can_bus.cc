@@ -14,6 +14,7 @@ const char* ToString(BusStatus status) noexcept {
     case BusStatus::kIoError: return "I/O error";
     case BusStatus::kNotPermitted: return "operation not permitted";
     case BusStatus::kUnsupported: return "not supported by the interface";
+    case BusStatus::kNoDevice: return "the interface vanished (no such device)";
   }
   return "unknown bus status";
 }

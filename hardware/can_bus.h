@@ -22,6 +22,7 @@ enum class BusStatus : uint8_t {
   kIoError,       ///< Any other system error.
   kNotPermitted,  ///< The operation needs privileges the process lacks (restart, state).
   kUnsupported,   ///< The interface does not offer the operation (e.g. vcan has no state).
+  kNoDevice,      ///< The interface vanished (ENODEV, ENXIO): the socket must be reopened.
 };
 
 /// Name of a status ("ok", "timeout", "bus-off", …).

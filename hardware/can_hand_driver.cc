@@ -66,6 +66,11 @@ void CanHandDriverConfig::Validate(const char* prefix) const {
   if (max_consecutive_tx_failures < 1) {
     throw std::invalid_argument(p + ".max_consecutive_tx_failures must be ≥ 1");
   }
+  if (max_unknown_frames_per_s < 0) {
+    throw std::invalid_argument(p + ".max_unknown_frames_per_s = " +
+                                std::to_string(max_unknown_frames_per_s) +
+                                ": must be ≥ 0 (0: count only)");
+  }
   if (!g_H.allFinite()) throw std::invalid_argument(p + ".g_H must be finite");
 }
 
@@ -185,8 +190,10 @@ LifecycleResult CanHandDriver::Configure() {
   if (h.state >= CanErrorState::kPassive) {
     return {false, std::string("configure: the bus is ") + ToString(h.state)};
   }
-  if (!SendFrame(protocol_->EncodeServo(false))) {
-    return {false, "configure: cannot send servo off (is the interface up?)"};
+  if (const BusStatus s = bus_->Send(protocol_->EncodeServo(false)); s != BusStatus::kOk) {
+    ++stats_.tx_failures;
+    return {false, std::string("configure: ") + bus_->interface_name() +
+                       ": cannot send servo off: " + ToString(s) + " (is the interface up?)"};
   }
   servo_on_ = false;
   CanFrame req;
@@ -333,6 +340,40 @@ void CanHandDriver::Fault(executor::HandFault kind, const char* reason) noexcept
   EmergencyStop();
 }
 
+void CanHandDriver::BusFault(const char* what, BusStatus status) noexcept {
+  char text[sizeof fault_text_];
+  if (status == BusStatus::kOk) {
+    std::snprintf(text, sizeof text, "%s: %s", bus_->interface_name(), what);
+  } else {
+    std::snprintf(text, sizeof text, "%s: %s: %s", bus_->interface_name(), what,
+                  ToString(status));
+  }
+  Fault(executor::HandFault::kCommunication, text);
+}
+
+void CanHandDriver::CountUnknown(const CanFrame& frame, const char* reason) noexcept {
+  ++stats_.unknown_frames;
+  stats_.last_unknown = frame;
+  if (config_.max_unknown_frames_per_s <= 0 || state_ == DriverState::kFault) return;
+  const int64_t now = clock_->now_ns();
+  if (unknown_in_window_ == 0 || now - unknown_window_start_ns_ >= 1'000'000'000) {
+    unknown_window_start_ns_ = now;
+    unknown_in_window_ = 0;
+  }
+  if (++unknown_in_window_ <= config_.max_unknown_frames_per_s) return;
+  char line[kCandumpLineMax];
+  CanFrame g = frame;
+  g.timestamp_ns = 0;
+  const size_t n = FormatCandumpLine(g, "x", line);
+  char text[sizeof fault_text_];
+  std::snprintf(text, sizeof text,
+                "%s: unknown frame %s (%s): %d unknown frames within 1 s exceed "
+                "max_unknown_frames_per_s = %d",
+                bus_->interface_name(), n > 22 ? line + 22 : "?", reason, unknown_in_window_,
+                config_.max_unknown_frames_per_s);
+  Fault(executor::HandFault::kCommunication, text);
+}
+
 bool CanHandDriver::AllFresh() const noexcept {
   return std::all_of(fresh_.begin(), fresh_.begin() + groups_, [](bool b) { return b; });
 }
@@ -379,9 +420,9 @@ void CanHandDriver::Process(const CanFrame& frame) noexcept {
     ++stats_.error_frames;
     const CanErrorInfo e = DecodeErrorFrame(frame);
     if (e.has_state && e.state == CanErrorState::kBusOff) {
-      Fault(executor::HandFault::kCommunication, "CAN controller bus-off");
+      BusFault("CAN controller bus-off (error frame)", BusStatus::kOk);
     } else if (e.has_state && e.state == CanErrorState::kPassive) {
-      Fault(executor::HandFault::kCommunication, "CAN controller error-passive");
+      BusFault("CAN controller error-passive (error frame)", BusStatus::kOk);
     }
     return;
   }
@@ -441,8 +482,7 @@ void CanHandDriver::Process(const CanFrame& frame) noexcept {
       ++stats_.other_device_frames;
       return;
     case HandMessageKind::kUnknown:
-      ++stats_.unknown_frames;
-      stats_.last_unknown = frame;
+      CountUnknown(frame, m.reason);
       return;
     case HandMessageKind::kMalformed:
       ++stats_.bad_frames;
@@ -465,15 +505,20 @@ executor::HandIoStatus CanHandDriver::Read(executor::HandState* state) noexcept 
     } else if (s == BusStatus::kTimeout) {
       break;
     } else {
-      Fault(executor::HandFault::kCommunication, "CAN receive failed");
+      BusFault("receive failed", s);
     }
   }
   // Take whatever else is already queued (bounded), newest values win: a backlog never
   // makes the loop lag behind the hand.
   for (int extra = 0; extra < 64 && state_ == DriverState::kActive; ++extra) {
     CanFrame f;
-    if (bus_->Receive(&f, 0) != BusStatus::kOk) break;
-    Process(f);
+    const BusStatus s = bus_->Receive(&f, 0);
+    if (s == BusStatus::kOk) {
+      Process(f);
+    } else {
+      if (s != BusStatus::kTimeout) BusFault("receive failed", s);
+      break;
+    }
   }
   const int64_t now = clock_->now_ns();
   if (state_ == DriverState::kActive) {
@@ -485,15 +530,15 @@ executor::HandIoStatus CanHandDriver::Read(executor::HandState* state) noexcept 
                       "finger %d (%s): no position frame for %.1f ms (watchdog %.1f ms)", g,
                       protocol_->group_name(g), (now - last_frame_ns_[g]) * 1e-6,
                       config_.watchdog_timeout_s * 1e3);
-        Fault(executor::HandFault::kCommunication, text);
+        BusFault(text, BusStatus::kOk);
         break;
       }
     }
     const BusHealth h = bus_->health();
     if (h.state == CanErrorState::kBusOff) {
-      Fault(executor::HandFault::kCommunication, "CAN controller bus-off");
+      BusFault("CAN controller bus-off", BusStatus::kOk);
     } else if (h.state == CanErrorState::kPassive) {
-      Fault(executor::HandFault::kCommunication, "CAN controller error-passive");
+      BusFault("CAN controller error-passive", BusStatus::kOk);
     }
   }
   if (state_ == DriverState::kFault) return executor::HandIoStatus::kFault;
@@ -558,7 +603,12 @@ executor::HandIoStatus CanHandDriver::Write(
       ++stats_.tx_failures;
       sent_all = false;
       if (s == BusStatus::kBusOff) {
-        Fault(executor::HandFault::kCommunication, "CAN controller bus-off (send refused)");
+        BusFault("CAN controller bus-off (send refused)", BusStatus::kOk);
+        return executor::HandIoStatus::kFault;
+      }
+      if (s == BusStatus::kNetworkDown || s == BusStatus::kNoDevice ||
+          s == BusStatus::kClosed || s == BusStatus::kIoError) {
+        BusFault("torque frame not sent", s);
         return executor::HandIoStatus::kFault;
       }
     }
@@ -567,7 +617,7 @@ executor::HandIoStatus CanHandDriver::Write(
   if (clamped) ++stats_.commands_clamped;
   consecutive_tx_failures_ = sent_all ? 0 : consecutive_tx_failures_ + 1;
   if (consecutive_tx_failures_ >= config_.max_consecutive_tx_failures) {
-    Fault(executor::HandFault::kCommunication, "torque frames could not be sent (tx queue full)");
+    BusFault("torque frames could not be sent (tx queue full)", BusStatus::kOk);
     return executor::HandIoStatus::kFault;
   }
   return executor::HandIoStatus::kOk;

@@ -20,8 +20,13 @@
 /// Safety: per-group staleness watchdog (stale → zero torque in the same cycle, then servo
 /// off); non-finite commands are never sent (zero torque instead), every command is clamped to
 /// the effort limits and the protocol's caps; implausible position jumps are discarded;
-/// hand-reported faults, over-temperature, error-passive and bus-off stop the hand; unknown
-/// frames are counted and reported at a bounded rate by ReportDiagnostics().
+/// hand-reported faults, over-temperature, error-passive and bus-off stop the hand, and so does
+/// an interface that goes down or vanishes (a receive or send refused with kNetworkDown,
+/// kNoDevice, kClosed or kIoError); unknown frames are counted and reported at a bounded rate
+/// by ReportDiagnostics(), and stop the hand past max_unknown_frames_per_s when that is set.
+/// Every fault that comes from the bus names the interface ("can0: …") in fault_reason().
+/// A stopped driver is not restarted: a new driver re-runs the lifecycle (RunSupervised in
+/// rt_supervisor.h does so on a communication fault).
 
 #include <array>
 #include <cstdint>
@@ -58,6 +63,10 @@ struct CanHandDriverConfig {
   uint16_t temperature_period_ms = 100;   ///< periodic temperature frames, 0 = off
   double status_poll_period_s = 0.1;      ///< status requested this often, 0 = never
   int max_consecutive_tx_failures = 3;    ///< more failed torque sends in a row: fault
+  /// More unknown frames (identifiers of no message of the protocol, 29-bit frames) than this
+  /// within one second stop the hand (a communication fault naming the last frame and this
+  /// rule); 0: they are only counted and reported (ReportDiagnostics).
+  int max_unknown_frames_per_s = 0;
   Eigen::Vector3d g_H{0.0, 0.0, -model::kStandardGravity_m_per_s2};  ///< gravity in H
   /// Throws std::invalid_argument naming the field and the rule; `prefix` names the struct
   /// in the message ("CanHandDriverConfig", "AllegroDriverConfig").
@@ -180,6 +189,9 @@ class CanHandDriver : public executor::HandInterface {
   void Process(const CanFrame& frame) noexcept;
   void ProcessPosition(const HandMessage& m, const CanFrame& frame) noexcept;
   void Fault(executor::HandFault kind, const char* reason) noexcept;
+  /// A communication fault from the bus: "IFACE: what[: status]".
+  void BusFault(const char* what, BusStatus status) noexcept;
+  void CountUnknown(const CanFrame& frame, const char* reason) noexcept;
   void EmergencyStop() noexcept;
   bool SendZeroTorque() noexcept;
   bool SendFrame(const CanFrame& frame) noexcept;
@@ -222,6 +234,8 @@ class CanHandDriver : public executor::HandInterface {
   int64_t cycle_rx_wall_ns_ = 0;
   int64_t cycle_tx_wall_ns_ = 0;
   int consecutive_tx_failures_ = 0;
+  int64_t unknown_window_start_ns_ = 0;
+  int unknown_in_window_ = 0;
 
   bool has_identity_ = false;
   bool has_serial_ = false;

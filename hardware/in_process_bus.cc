@@ -5,9 +5,12 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <map>
 #include <mutex>
 #include <random>
 #include <stdexcept>
+#include <system_error>
+#include <cerrno>
 #include <utility>
 #include <vector>
 
@@ -65,6 +68,14 @@ struct NodeState {
   std::vector<QueuedFrame> queue;  // reserved to the capacity: never reallocates
   std::condition_variable cv;
   BusHealth health;
+  uint64_t epoch = 0;  // the link epoch it was opened in (kGone starts a new one)
+  struct LinkEntry* link = nullptr;
+};
+
+// The link of one interface name.
+struct LinkEntry {
+  LinkState state = LinkState::kUp;
+  uint64_t epoch = 0;
 };
 
 struct RuleState {
@@ -84,6 +95,13 @@ class BusCore {
 
   void Attach(NodeState* node) {
     std::lock_guard lock(mu_);
+    LinkEntry& link = links_[node->name];
+    if (link.state == LinkState::kGone) {
+      throw std::system_error(ENODEV, std::generic_category(),
+                              "InProcessBus::Open '" + node->name + "'");
+    }
+    node->link = &link;
+    node->epoch = link.epoch;
     node->queue.reserve(static_cast<size_t>(capacity_));
     nodes_.push_back(node);
   }
@@ -92,8 +110,37 @@ class BusCore {
     nodes_.erase(std::remove(nodes_.begin(), nodes_.end(), node), nodes_.end());
   }
 
+  static BusStatus LinkStatus(const NodeState* node) noexcept {
+    if (node->epoch != node->link->epoch) return BusStatus::kNoDevice;
+    if (node->link->state == LinkState::kDown) return BusStatus::kNetworkDown;
+    return BusStatus::kOk;
+  }
+
+  void SetLink(const std::string& name, LinkState s) {
+    std::lock_guard lock(mu_);
+    LinkEntry& link = links_[name];
+    if (s == LinkState::kGone && link.state != LinkState::kGone) ++link.epoch;
+    link.state = s;
+    if (s != LinkState::kUp) {
+      for (NodeState* n : nodes_) {
+        if (n->link != &link) continue;
+        n->queue.clear();
+        n->cv.notify_all();
+      }
+    }
+  }
+  LinkState link(const std::string& name) const {
+    std::lock_guard lock(mu_);
+    const auto it = links_.find(name);
+    return it == links_.end() ? LinkState::kUp : it->second.state;
+  }
+
   BusStatus Send(NodeState* from, const CanFrame& in) noexcept {
     std::lock_guard lock(mu_);
+    if (const BusStatus l = LinkStatus(from); l != BusStatus::kOk) {
+      ++from->health.tx_failed;
+      return l;
+    }
     if (!IsWellFormed(in)) {
       ++from->health.tx_failed;
       return BusStatus::kInvalidFrame;
@@ -175,6 +222,7 @@ class BusCore {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::nanoseconds(
                                                                  std::max<int64_t>(timeout_ns, 0));
     for (;;) {
+      if (const BusStatus l = LinkStatus(node); l != BusStatus::kOk) return l;
       const int64_t now = clock_->now_ns();
       int64_t earliest = INT64_MAX;
       for (auto it = node->queue.begin(); it != node->queue.end(); ++it) {
@@ -288,6 +336,7 @@ class BusCore {
     if (tap_) tap_(f);
     for (NodeState* n : nodes_) {
       if (n == from && !n->options.receive_own) continue;
+      if (LinkStatus(n) != BusStatus::kOk) continue;  // a down or vanished link receives nothing
       if (f.error) {
         if (!n->options.error_frames) continue;
       } else if (!n->options.filters.empty() &&
@@ -314,6 +363,7 @@ class BusCore {
   std::vector<RuleState> rules_;
   std::vector<CanFrame> held_;
   CanErrorState state_ = CanErrorState::kActive;
+  std::map<std::string, LinkEntry> links_;  // map nodes: stable addresses for NodeState::link
   InProcessBusStats stats_;
   std::function<void(const CanFrame&)> tap_;
 };
@@ -382,6 +432,13 @@ void InProcessBus::Inject(const CanFrame& frame) {
 }
 
 void InProcessBus::SetState(CanErrorState state) { core_->SetState(state); }
+
+void InProcessBus::SetLink(const std::string& interface_name, LinkState state) {
+  core_->SetLink(interface_name, state);
+}
+LinkState InProcessBus::link(const std::string& interface_name) const {
+  return core_->link(interface_name);
+}
 
 void InProcessBus::SetTap(std::function<void(const CanFrame&)> tap) {
   core_->SetTap(std::move(tap));

@@ -49,6 +49,15 @@ struct FaultRule {
   void Validate() const;
 };
 
+/// State of the link behind every node of an in-process bus (what `ip link set … down` and
+/// removing a USB adapter do to a SocketCAN interface).
+enum class LinkState : uint8_t {
+  kUp,    ///< Normal operation.
+  kDown,  ///< Send and Receive return kNetworkDown; frames on the way are lost.
+  kGone,  ///< The interface vanished: every node opened so far returns kNoDevice for good
+          ///< (its socket must be reopened); Open throws until the link is up again.
+};
+
 /// Counts of what the bus did.
 struct InProcessBusStats {
   uint64_t sent = 0;          ///< Frames nodes handed to Send successfully.
@@ -85,7 +94,8 @@ class InProcessBus {
   InProcessBus& operator=(const InProcessBus&) = delete;
 
   /// Opens a node named `interface_name` (the name it reports for logs). Throws
-  /// std::invalid_argument for an empty name. @note not real-time safe
+  /// std::invalid_argument for an empty name and std::system_error (ENODEV) while the link is
+  /// kGone. @note not real-time safe
   [[nodiscard]] std::unique_ptr<CanBus> Open(const std::string& interface_name,
                                              CanNodeOptions options = {});
 
@@ -100,6 +110,11 @@ class InProcessBus {
   /// Sets the fault-confinement state of the bus and tells every node with an error frame;
   /// kBusOff makes every Send fail until a node calls Restart().
   void SetState(CanErrorState state);
+  /// Takes the link of the nodes named `interface_name` down, removes it or brings it back
+  /// (LinkState); nodes of other names (e.g. the hand's side) are not affected. Going down or
+  /// away drops their queued frames; nodes opened after kGone work again once it is kUp.
+  void SetLink(const std::string& interface_name, LinkState state);
+  [[nodiscard]] LinkState link(const std::string& interface_name) const;
   /// Calls `tap` (under the bus lock, from the sending thread) with every frame put on the
   /// bus, after faults; null removes it. For tests that check everything on the wire.
   void SetTap(std::function<void(const CanFrame&)> tap);

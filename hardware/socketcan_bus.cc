@@ -196,9 +196,21 @@ BusStatus SocketCanBus::Send(const CanFrame& frame) noexcept {
       return state_.load(std::memory_order_relaxed) == CanErrorState::kBusOff
                  ? BusStatus::kBusOff
                  : BusStatus::kNetworkDown;
+    case ENODEV:
+    case ENXIO: return BusStatus::kNoDevice;
     default: return BusStatus::kIoError;
   }
 }
+
+namespace internal {
+namespace {
+BusStatus ReceiveErrno(int err) noexcept {
+  if (err == ENETDOWN) return BusStatus::kNetworkDown;
+  if (err == ENODEV || err == ENXIO) return BusStatus::kNoDevice;
+  return BusStatus::kIoError;
+}
+}  // namespace
+}  // namespace internal
 
 BusStatus SocketCanBus::Receive(CanFrame* frame, int64_t timeout_ns) noexcept {
   if (fd_ < 0) return BusStatus::kClosed;
@@ -220,7 +232,7 @@ BusStatus SocketCanBus::Receive(CanFrame* frame, int64_t timeout_ns) noexcept {
   ssize_t n = read_once();
   if (n < 0) {
     if (errno != EAGAIN && errno != EWOULDBLOCK) {
-      return errno == ENETDOWN ? BusStatus::kNetworkDown : BusStatus::kIoError;
+      return internal::ReceiveErrno(errno);
     }
     if (timeout_ns <= 0) return BusStatus::kTimeout;
     pollfd p{fd_, POLLIN, 0};
@@ -232,7 +244,7 @@ BusStatus SocketCanBus::Receive(CanFrame* frame, int64_t timeout_ns) noexcept {
     n = read_once();
     if (n < 0) {
       if (errno == EAGAIN || errno == EWOULDBLOCK) return BusStatus::kTimeout;
-      return errno == ENETDOWN ? BusStatus::kNetworkDown : BusStatus::kIoError;
+      return internal::ReceiveErrno(errno);
     }
   }
   if (n != static_cast<ssize_t>(sizeof k)) return BusStatus::kIoError;

@@ -9,6 +9,7 @@ if(TARGET vsg_executor)
   vsg_add_test(hardware_momentum_observer_test SOURCES momentum_observer_test.cc LIBS ${rig_libs})
   vsg_add_test(hardware_allegro_emulator_test SOURCES allegro_emulator_test.cc LIBS ${rig_libs})
   vsg_add_test(hardware_allegro_protocol_test SOURCES allegro_protocol_test.cc LIBS ${rig_libs})
+  vsg_add_test(hardware_reconnect_test SOURCES reconnect_test.cc LIBS ${rig_libs})
   # The HandInterface conformance suite: SimHand, the driver against the emulator, the
   # scripted double.
   if(TARGET vsg_sim)
