@@ -9,6 +9,8 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <vector>
 #include <stdexcept>
 #include <system_error>
 
@@ -21,6 +23,7 @@
 #include "hardware/allegro_protocol.h"
 #include "hardware/can_log.h"
 #include "hardware/rt_loop.h"
+#include "hardware/rt_supervisor.h"
 #include "hardware/socketcan_bus.h"
 
 namespace vsg::cli {
@@ -55,6 +58,23 @@ class RecordingExecutorController final : public hardware::CycleController {
   executor::GraspExecutor* ex_;
 };
 
+// The joint-space gains given on the command line replace the defaults (the plan has no place
+// for them; its springs carry the task-space gains).
+void ApplyGainFlags(const ExecuteOptions& o, executor::ExecutorConfig* c) {
+  if (o.joint_damping) c->joint_gains.damping_N_m_s_per_rad = *o.joint_damping;
+  if (o.idle_stiffness) c->joint_gains.idle_stiffness_N_m_per_rad = *o.idle_stiffness;
+  if (o.idle_damping) c->joint_gains.idle_damping_N_m_s_per_rad = *o.idle_damping;
+  if (o.reactive_damping) c->joint_gains.reactive_damping_N_m_s_per_rad = *o.reactive_damping;
+}
+
+void RequireGain(const std::optional<double>& v, const char* flag, bool positive) {
+  if (v && (!std::isfinite(*v) || *v < 0.0 || (positive && *v == 0.0))) {
+    throw std::invalid_argument(std::string(flag) + ": must be finite and " +
+                                (positive ? "> 0" : ">= 0") + " (got " + std::to_string(*v) +
+                                ")");
+  }
+}
+
 }  // namespace
 
 void ExecuteOptions::Validate() const {
@@ -71,6 +91,22 @@ void ExecuteOptions::Validate() const {
   if (device_id < 0 || device_id > 3) {
     throw std::invalid_argument("--device: must be 0..3 (got " + std::to_string(device_id) + ")");
   }
+  if (max_reconnects < 1) {
+    throw std::invalid_argument("--max-reconnects: must be >= 1 (got " +
+                                std::to_string(max_reconnects) + ")");
+  }
+  if (!std::isfinite(reconnect_timeout_s) || reconnect_timeout_s <= 0.0) {
+    throw std::invalid_argument("--reconnect-timeout-s: must be finite and > 0 (got " +
+                                std::to_string(reconnect_timeout_s) + ")");
+  }
+  if (max_unknown_frames_per_s < 0) {
+    throw std::invalid_argument("--max-unknown-frames-per-s: must be >= 0 (got " +
+                                std::to_string(max_unknown_frames_per_s) + "; 0: count only)");
+  }
+  RequireGain(joint_damping, "--joint-damping", false);
+  RequireGain(idle_stiffness, "--idle-stiffness", true);
+  RequireGain(idle_damping, "--idle-damping", false);
+  RequireGain(reactive_damping, "--reactive-damping", false);
 }
 
 DryRunBus::DryRunBus(hardware::CanBus* inner, const hardware::HandProtocol* protocol)
@@ -116,90 +152,128 @@ int RunExecute(const ExecuteOptions& options, std::ostream& out, std::ostream& e
   }
   datasets::CheckPlanAgainstHand(loaded.plan, hand.hand, loaded.name);
   const executor::Strategy strategy = executor::StrategyFromString(options.strategy);
-  executor::GraspExecutor ex(
-      hand.hand, executor::BuildExecutorConfig(loaded.plan, hand.hand, strategy,
-                                               executor::TorqueKind::kExternalEstimate, loaded.name));
+  executor::ExecutorConfig exec_config = executor::BuildExecutorConfig(
+      loaded.plan, hand.hand, strategy, executor::TorqueKind::kExternalEstimate, loaded.name);
+  ApplyGainFlags(options, &exec_config);
+  try {
+    executor::ValidateExecutorConfig(exec_config, hand.hand);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--joint-damping/--idle-stiffness/--idle-damping/"
+                                            "--reactive-damping: ") + e.what());
+  }
+  // One executor per run: after a reconnect the grasp starts over from the hand's pose.
+  std::vector<std::unique_ptr<executor::GraspExecutor>> executors;
+  std::vector<std::unique_ptr<RecordingExecutorController>> controllers;
+  executors.push_back(std::make_unique<executor::GraspExecutor>(hand.hand, exec_config));
 
-  hardware::SocketCanOptions so;
-  so.interface_name = options.can;
   hardware::AllegroV4ProtocolConfig pc;
   pc.device_id = options.device_id;
   const hardware::AllegroV4Protocol protocol(pc);
+  hardware::SocketCanOptions so;
+  so.interface_name = options.can;
   so.node.filters = protocol.HandToHostFilters();
   so.Validate();
-  std::unique_ptr<hardware::SocketCanBus> socket;
+  // The interface must exist at start (a typo is bad input); later (re)connections may fail.
+  std::shared_ptr<hardware::SocketCanBus> first_socket;
   try {
-    socket = std::make_unique<hardware::SocketCanBus>(so);
+    first_socket = std::make_shared<hardware::SocketCanBus>(so);
   } catch (const std::system_error& e) {
     throw std::invalid_argument(std::string("--can '") + options.can + "': " + e.what());
   }
   std::unique_ptr<hardware::CanRecorder> recorder;
-  std::unique_ptr<hardware::RecordingBus> recording;
-  hardware::CanBus* bus = socket.get();
   if (!options.record.empty()) {
     try {
       recorder = std::make_unique<hardware::CanRecorder>(options.record, options.can);
     } catch (const std::runtime_error& e) {
       throw std::invalid_argument(std::string("--record: ") + e.what());
     }
-    recording = std::make_unique<hardware::RecordingBus>(bus, recorder.get());
-    bus = recording.get();
-  }
-  std::unique_ptr<DryRunBus> dry;
-  if (options.dry_run) {
-    dry = std::make_unique<DryRunBus>(bus, &protocol);
-    bus = dry.get();
   }
 
   hardware::AllegroDriverConfig dc;
   dc.device_id = options.device_id;
+  dc.max_unknown_frames_per_s = options.max_unknown_frames_per_s;
   dc.g_H = loaded.plan.arm.X_WH_grasp.linear().transpose() *
            Eigen::Vector3d(0, 0, -model::kStandardGravity_m_per_s2);
-  hardware::AllegroDriver driver(bus, hand.hand, dc, &hardware::DefaultMonotonicClock(),
-                                 [&out](const std::string& line) { out << "driver: " << line << "\n"; });
+  dc.Validate();
+  std::vector<std::shared_ptr<DryRunBus>> dry_buses;
+  auto driver_log = [&out](const std::string& line) { out << "driver: " << line << "\n"; };
+  const hardware::ConnectFn connect =
+      [&](std::string*) -> std::unique_ptr<hardware::HandLink> {
+    auto link = std::make_unique<hardware::HandLink>();
+    std::shared_ptr<hardware::CanBus> bus =
+        first_socket ? std::shared_ptr<hardware::CanBus>(std::move(first_socket))
+                     : std::make_shared<hardware::SocketCanBus>(so);  // throws while it is gone
+    link->buses.push_back(bus);
+    if (recorder) {
+      bus = std::make_shared<hardware::RecordingBus>(bus.get(), recorder.get());
+      link->buses.push_back(bus);
+    }
+    if (options.dry_run) {
+      auto dry = std::make_shared<DryRunBus>(bus.get(), &protocol);
+      dry_buses.push_back(dry);
+      bus = dry;
+      link->buses.push_back(bus);
+    }
+    link->driver = std::make_unique<hardware::AllegroDriver>(
+        bus.get(), hand.hand, dc, &hardware::DefaultMonotonicClock(), driver_log);
+    return link;
+  };
+  const hardware::ControllerFn controller = [&](int run) -> hardware::CycleController* {
+    if (run > 0) {
+      executors.push_back(std::make_unique<executor::GraspExecutor>(hand.hand, exec_config));
+    }
+    controllers.push_back(std::make_unique<RecordingExecutorController>(executors.back().get()));
+    return controllers.back().get();
+  };
+
   out << "plan " << loaded.name << " (sha256 " << loaded.sha256.substr(0, 12) << "…) on "
       << hand.name << " at " << options.can << ", strategy " << executor::ToString(strategy)
-      << (options.dry_run ? ", DRY RUN (servos stay off, zero torque on the bus)" : "") << "\n";
-  int rc = kExitOk;
-  const hardware::LifecycleResult configured = driver.Configure();
-  out << "configure: " << configured.message << "\n";
-  hardware::RtLoopReport report;
-  RecordingExecutorController controller(&ex);
-  if (!configured.ok) {
-    rc = kExitFailed;
-  } else if (signals.requested().load()) {
-    rc = kExitInterrupted;
-  } else {
-    const hardware::LifecycleResult activated = driver.Activate();
-    out << "activate: " << activated.message << "\n";
-    if (!activated.ok) {
-      rc = kExitFailed;
-    } else {
-      hardware::RtLoopConfig lc;
-      lc.duration_s = options.duration_s;
-      report = hardware::RunRtLoop(&driver, &controller, lc, &signals.requested());
-      out << hardware::FormatRtLoopReport(report) << "\n";
-      if (signals.requested().load()) {
-        rc = kExitInterrupted;
-      } else if (report.stop_reason != "duration reached") {
-        rc = kExitFailed;
-      }
-    }
-  }
-  driver.Close();  // idempotent: servo off whatever happened above
-  out << "executor: phase " << executor::ToString(controller.phase_) << ", status "
-      << executor::ToString(controller.status_);
-  for (int i = 0; i < controller.changes_; ++i) {
-    out << (i == 0 ? "; " : ", ") << executor::ToString(controller.phases_[i]) << " at "
-        << controller.times_[i] << " s";
-  }
-  if (ex.first_contact_finger() >= 0) {
-    out << "; first contact: " << hand.hand.fingers()[ex.first_contact_finger()].name;
+      << (options.dry_run ? ", DRY RUN (servos stay off, zero torque on the bus)" : "");
+  if (options.reconnect) {
+    out << ", reconnect up to " << options.max_reconnects << " times within "
+        << options.reconnect_timeout_s << " s each";
   }
   out << "\n";
-  if (dry) {
-    out << "dry run: " << dry->servo_on_swallowed() << " servo-on frame(s) withheld, "
-        << dry->torque_zeroed() << " torque frames sent as zero torque\n";
+  hardware::RtLoopConfig lc;
+  lc.duration_s = options.duration_s;
+  hardware::ReconnectConfig rc;
+  rc.max_reconnects = options.reconnect ? options.max_reconnects : 0;
+  rc.reconnect_timeout_s = options.reconnect_timeout_s;
+  const hardware::SupervisedReport report = hardware::RunSupervised(
+      connect, controller, lc, rc, &signals.requested(),
+      [&out](const std::string& line) { out << line << "\n"; });
+  int rc_exit = kExitOk;
+  if (signals.requested().load()) {
+    rc_exit = kExitInterrupted;
+  } else if (report.stop_reason != "duration reached") {
+    rc_exit = kExitFailed;
+  }
+  if (report.reconnects > 0 || report.failed_attempts > 0) {
+    out << "session: " << report.runs.size() << " run(s), " << report.reconnects
+        << " reconnect(s), " << report.failed_attempts << " failed connection attempt(s)\n";
+  }
+  if (!controllers.empty()) {
+    const RecordingExecutorController& c = *controllers.back();
+    out << "executor: phase " << executor::ToString(c.phase_) << ", status "
+        << executor::ToString(c.status_);
+    for (int i = 0; i < c.changes_; ++i) {
+      out << (i == 0 ? "; " : ", ") << executor::ToString(c.phases_[i]) << " at " << c.times_[i]
+          << " s";
+    }
+    if (executors.back()->first_contact_finger() >= 0) {
+      out << "; first contact: " << hand.hand.fingers()[executors.back()->first_contact_finger()].name;
+    }
+    out << "\n";
+  }
+  if (options.dry_run) {
+    uint64_t withheld = 0;
+    uint64_t zeroed = 0;
+    for (const auto& d : dry_buses) {
+      withheld += d->servo_on_swallowed();
+      zeroed += d->torque_zeroed();
+    }
+    out << "dry run: " << withheld << " servo-on frame(s) withheld, " << zeroed
+        << " torque frames sent as zero torque\n";
   }
   if (recorder) {
     recorder->Flush();
@@ -210,9 +284,11 @@ int RunExecute(const ExecuteOptions& options, std::ostream& out, std::ostream& e
     }
     out << "\n";
   }
-  if (rc == kExitFailed) err << "vsgrasp: execute: " << report.stop_reason << "\n";
-  if (rc == kExitInterrupted) out << "stopped by signal " << signals.signal_number() << ", servo off\n";
-  return rc;
+  if (rc_exit == kExitFailed) err << "vsgrasp: execute: " << report.stop_reason << "\n";
+  if (rc_exit == kExitInterrupted) {
+    out << "stopped by signal " << signals.signal_number() << ", servo off\n";
+  }
+  return rc_exit;
 }
 
 void AddExecuteCommand(CLI::App& app, std::function<int()>& run) {
@@ -229,6 +305,24 @@ void AddExecuteCommand(CLI::App& app, std::function<int()>& run) {
   sub->add_option("--duration-s", options->duration_s, "Stop after this long [s]; 0: until stopped");
   sub->add_option("--device", options->device_id, "Allegro device id 0..3");
   sub->add_option("--strategy", options->strategy, "adaptive or non_adaptive");
+  sub->add_flag("--reconnect", options->reconnect,
+                "After a communication fault (bus-off, interface down or gone, stale or "
+                "unknown frames) stop the hand, then reconnect and re-run the lifecycle");
+  sub->add_option("--max-reconnects", options->max_reconnects,
+                  "With --reconnect: reconnect at most this many times (default 3)");
+  sub->add_option("--reconnect-timeout-s", options->reconnect_timeout_s,
+                  "With --reconnect: give up when the hand is not back within this long [s]");
+  sub->add_option("--max-unknown-frames-per-s", options->max_unknown_frames_per_s,
+                  "Stop the hand when more unknown frames than this arrive within 1 s (0: only "
+                  "count and report them)");
+  sub->add_option("--joint-damping", options->joint_damping,
+                  "Executor joint damping on every coordinate [N m s/rad] (default 0.002)");
+  sub->add_option("--idle-stiffness", options->idle_stiffness,
+                  "Stiffness holding the fingers not in the grasp [N m/rad] (default 0.5)");
+  sub->add_option("--idle-damping", options->idle_damping,
+                  "Damping of the fingers not in the grasp [N m s/rad] (default 0.01)");
+  sub->add_option("--reactive-damping", options->reactive_damping,
+                  "Joint damping of the first finger in contact [N m s/rad] (default 0.01)");
   sub->callback([options, &run] {
     run = [options] { return RunExecute(*options, std::cout, std::cerr); };
   });

@@ -1,8 +1,10 @@
 #pragma once
 /// @file
 /// `vsgrasp execute --plan PLAN --hand allegro-v4 --can IFACE [--record FILE.log] [--dry-run]
-/// [--duration-s T] [--device N] [--strategy adaptive|non_adaptive]`: runs a grasp plan on an
-/// Allegro Hand V4 over SocketCAN.
+/// [--duration-s T] [--device N] [--strategy adaptive|non_adaptive] [--reconnect
+/// [--max-reconnects N] [--reconnect-timeout-s T]] [--max-unknown-frames-per-s N]
+/// [--joint-damping D] [--idle-stiffness K] [--idle-damping D] [--reactive-damping D]`: runs a
+/// grasp plan on an Allegro Hand V4 over SocketCAN.
 ///
 /// Lifecycle: the plan is loaded and checked against the hand (a plan made for another hand,
 /// or for a different model of this one, is refused: exit 3); the raw socket is opened on IFACE;
@@ -21,11 +23,22 @@
 /// loop timing and the plan, not the grasp. --record writes every frame sent and received (what
 /// went on the wire, i.e. after the dry-run substitution) in the candump -l format.
 ///
+/// Robustness: bus-off, error-passive, an interface that goes down or vanishes, stale position
+/// frames and (with --max-unknown-frames-per-s) a flood of unknown frames stop the hand (zero
+/// torque, servo off) with a message naming the interface, the frame and the rule. With
+/// --reconnect the command then reopens the socket and re-runs the lifecycle (configure with
+/// the information request, which logs the firmware version; activate; servo on), retrying
+/// every 0.5 s until the hand answers or --reconnect-timeout-s passed, at most
+/// --max-reconnects times; the grasp starts over with a fresh executor; the session's duration
+/// is the total. Faults of the hand itself (over-temperature, status faults) are never
+/// reconnected.
+///
 /// Exit codes: 0 the loop ran to the duration; 3 bad input (plan, hand, interface, flags);
 /// 4 activation failed or the loop stopped on a fault; 130 stopped by a signal after the clean
 /// shutdown.
 
 #include <functional>
+#include <optional>
 #include <ostream>
 #include <string>
 
@@ -48,6 +61,16 @@ struct ExecuteOptions {
   double duration_s = 0.0;          ///< ≥ 0, 0 = until stopped
   int device_id = 0;                ///< 0..3
   std::string strategy = "adaptive";
+  bool reconnect = false;             ///< reconnect after communication faults
+  int max_reconnects = 3;             ///< ≥ 1; with reconnect
+  double reconnect_timeout_s = 30.0;  ///< > 0; with reconnect
+  int max_unknown_frames_per_s = 0;   ///< ≥ 0; 0 = count only
+  /// Executor joint-space gains (executor::JointGains); unset: the defaults. The plan has no
+  /// field for them (its springs carry the task-space gains), so they are flags only.
+  std::optional<double> joint_damping;     ///< [N·m·s/rad] ≥ 0
+  std::optional<double> idle_stiffness;    ///< [N·m/rad] > 0
+  std::optional<double> idle_damping;      ///< [N·m·s/rad] ≥ 0
+  std::optional<double> reactive_damping;  ///< [N·m·s/rad] ≥ 0
   /// Throws std::invalid_argument naming the flag.
   void Validate() const;
 };

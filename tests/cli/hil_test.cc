@@ -431,6 +431,26 @@ TEST(ExecuteCommand, BadFlagsAndInterfacesAreBadInput) {
   EXPECT_EQ(RunCli("execute --can vcan0").rc, 2);  // --plan missing: usage
 }
 
+// The reconnect, unknown-frame and gain flags are validated before anything is opened.
+TEST(ExecuteCommand, RobustnessAndGainFlagsAreValidated) {
+  const auto plan = AllegroPlanFile().string();
+  const std::string base = "execute --plan " + plan + " --can vcan0 --dry-run ";
+  const std::pair<const char*, const char*> cases[] = {
+      {"--reconnect --max-reconnects 0", "--max-reconnects: must be >= 1"},
+      {"--reconnect --reconnect-timeout-s 0", "--reconnect-timeout-s: must be finite and > 0"},
+      {"--max-unknown-frames-per-s -1", "--max-unknown-frames-per-s: must be >= 0"},
+      {"--joint-damping -0.1", "--joint-damping: must be finite and >= 0"},
+      {"--idle-stiffness 0", "--idle-stiffness: must be finite and > 0"},
+      {"--idle-damping nan", "--idle-damping: must be finite and >= 0"},
+      {"--reactive-damping -1", "--reactive-damping: must be finite and >= 0"},
+  };
+  for (const auto& [flags, message] : cases) {
+    const CliResult r = RunCli(base + flags);
+    EXPECT_EQ(r.rc, 3) << flags << ": " << r.out << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << flags << ": " << r.err;
+  }
+}
+
 // `canlog` (and its old name `can-replay`) decode a recorded session: a clean one (servo off
 // after the last torque frame) exits 0, one that ends with the servo on exits 4.
 TEST(CanlogCommand, DecodesARecordedSessionUnderBothNames) {
