@@ -12,6 +12,12 @@ namespace vsg::hardware {
 namespace internal {
 namespace {
 
+// "STEP: message" unless the message already names its step.
+std::string Step(const char* step, const std::string& message) {
+  const std::string prefix = std::string(step) + ": ";
+  return message.rfind(prefix, 0) == 0 ? message : prefix + message;
+}
+
 struct Attempt {
   std::unique_ptr<HandLink> link;
   std::string error;  // why it failed, "" on success
@@ -33,14 +39,14 @@ Attempt TryStart(const ConnectFn& connect, const std::function<void(const std::s
     return a;
   }
   const LifecycleResult c = a.link->driver->Configure();
-  if (log) log("configure: " + c.message);
+  if (log) log(Step("configure", c.message));
   if (!c.ok) {
     a.error = c.message;
     a.link.reset();
     return a;
   }
   const LifecycleResult act = a.link->driver->Activate();
-  if (log) log("activate: " + act.message);
+  if (log) log(Step("activate", act.message));
   if (!act.ok) {
     a.error = act.message;
     a.link.reset();

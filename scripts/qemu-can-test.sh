@@ -11,7 +11,9 @@
 # --cli also runs the `vsgrasp` command itself on vcan0: `vsgrasp emulate --scripted` and
 # `vsgrasp execute --dry-run --plan PLAN.json` (an allegro-v4 plan, e.g. the
 # built-in datasets/plans/allegro-v4/glue-stick/2-finger-top.json) as two processes for 2.5 s with --record, then `vsgrasp canlog` on
-# the recorded session; it fails on any non-zero exit or a missed cycle.
+# the recorded session; it fails on any non-zero exit or a missed cycle. Then it runs
+# `execute --dry-run --reconnect` and takes vcan0 down and up mid-run: the run must stop naming
+# vcan0, reconnect, re-run the lifecycle (the firmware version read again) and exit 0.
 #
 # Guest time: by default the guest runs on qemu's instruction-counting clock (-icount
 # shift=0,sleep=off: 1 ns per instruction, idle time skipped; one vCPU), so a loaded host
@@ -210,6 +212,20 @@ echo "qemu-can-test: $canplayer_note"
     echo "wait \$epid; erc=\$?"
     echo "$c canlog /tmp/vsg_cli.log; lrc=\$?"
     echo "echo \"=== VSG-RC cli execute \$rc emulate \$erc canlog \$lrc\"; [ \$rc -eq 0 ] && [ \$erc -eq 0 ] && [ \$lrc -eq 0 ] || status=1"
+    # Robustness: vcan0 taken down and up while execute runs with --reconnect: the driver must
+    # stop the hand naming vcan0, reconnect and re-run the lifecycle, and finish the duration.
+    echo "echo '=== VSG-RUN cli: execute --reconnect with vcan0 taken down and up mid-run'"
+    echo "$c emulate --hand allegro-v4 --can vcan0 --scripted --duration-s 9 & epid=\$!"
+    echo "sleep 1"
+    echo "$c execute --plan /etc/vsg-allegro-plan.json --hand allegro-v4 --can vcan0 --dry-run --reconnect --reconnect-timeout-s 5 --duration-s 4 >/tmp/vsg_rc.out 2>&1 & xpid=\$!"
+    echo "sleep 1.5; ip link set dev vcan0 down; sleep 1; ip link set dev vcan0 up"
+    echo "wait \$xpid; rc=\$?"
+    echo "cat /tmp/vsg_rc.out"
+    echo "grep -q 'reconnect 1 of 3 after: .*vcan0: ' /tmp/vsg_rc.out || { echo 'reconnect: no stop naming vcan0, or no reconnect'; rc=1; }"
+    echo "[ \$(grep -c '^activate: active' /tmp/vsg_rc.out) -ge 2 ] || { echo 'reconnect: the lifecycle did not run again'; rc=1; }"
+    echo "[ \$(grep -c 'firmware 256' /tmp/vsg_rc.out) -ge 2 ] || { echo 'reconnect: firmware version not read again'; rc=1; }"
+    echo "wait \$epid; erc=\$?"
+    echo "echo \"=== VSG-RC cli reconnect \$rc emulate \$erc\"; [ \$rc -eq 0 ] && [ \$erc -eq 0 ] || status=1"
   fi
   echo 'echo "VSG-QEMU-EXIT $status"'
   echo 'poweroff -f'
