@@ -153,7 +153,7 @@ int RunExecute(const ExecuteOptions& options, std::ostream& out, std::ostream& e
   datasets::CheckPlanAgainstHand(loaded.plan, hand.hand, loaded.name);
   const executor::Strategy strategy = executor::StrategyFromString(options.strategy);
   executor::ExecutorConfig exec_config = executor::BuildExecutorConfig(
-      loaded.plan, hand.hand, strategy, executor::TorqueKind::kExternalEstimate, loaded.name);
+      loaded.plan, hand.hand, strategy, hardware::CanHandDriver::kTorqueKind, loaded.name);
   ApplyGainFlags(options, &exec_config);
   try {
     executor::ValidateExecutorConfig(exec_config, hand.hand);

@@ -558,7 +558,7 @@ executor::HandIoStatus CanHandDriver::Read(executor::HandState* state) noexcept 
   state->q = q_;
   state->qd = velocity_.velocities();
   state->tau_measured = observer_.tau_ext_N_m();
-  state->tau_kind = executor::TorqueKind::kExternalEstimate;
+  state->tau_kind = kTorqueKind;
   state->g_H = config_.g_H;
   state->valid = true;
 
