@@ -21,9 +21,19 @@ const model::Hand& CheckAllegroHand(const model::Hand& hand, const AllegroDriver
 }  // namespace
 }  // namespace internal
 
+AllegroDriverConfig::AllegroDriverConfig() {
+  const AllegroV4Protocol p;
+  for (int b = 0; b < kAllegroJoints; ++b) joint_names.push_back(p.default_joint_name(b));
+}
+
 void AllegroDriverConfig::Validate() const {
   protocol().Validate();
-  generic().Validate("AllegroDriverConfig");
+  CanHandDriverConfig::Validate("AllegroDriverConfig");
+  if (joint_names.size() != static_cast<size_t>(kAllegroJoints)) {
+    throw std::invalid_argument("AllegroDriverConfig.joint_names: " +
+                                std::to_string(joint_names.size()) +
+                                " names, an Allegro has 16 joints");
+  }
 }
 
 AllegroV4ProtocolConfig AllegroDriverConfig::protocol() const {
@@ -32,25 +42,6 @@ AllegroV4ProtocolConfig AllegroDriverConfig::protocol() const {
   p.pwm_caps = pwm_caps;
   p.torque_scaling = torque_scaling;
   return p;
-}
-
-CanHandDriverConfig AllegroDriverConfig::generic() const {
-  CanHandDriverConfig c;
-  c.joint_names.assign(joint_names.begin(), joint_names.end());
-  c.cycle_deadline_s = cycle_deadline_s;
-  c.watchdog_timeout_s = watchdog_timeout_s;
-  c.info_timeout_s = info_timeout_s;
-  c.startup_timeout_s = startup_timeout_s;
-  c.velocity_cutoff_Hz = velocity_cutoff_Hz;
-  c.observer = observer;
-  c.max_plausible_speed_rad_per_s = max_plausible_speed_rad_per_s;
-  c.max_temperature_C = max_temperature_C;
-  c.temperature_period_ms = temperature_period_ms;
-  c.status_poll_period_s = status_poll_period_s;
-  c.max_consecutive_tx_failures = max_consecutive_tx_failures;
-  c.max_unknown_frames_per_s = max_unknown_frames_per_s;
-  c.g_H = g_H;
-  return c;
 }
 
 AllegroDriver::AllegroDriver(CanBus* bus, const model::Hand& hand,
