@@ -171,7 +171,9 @@ int RunExecute(const ExecuteOptions& options, std::ostream& out, std::ostream& e
   const hardware::AllegroV4Protocol protocol(pc);
   hardware::SocketCanOptions so;
   so.interface_name = options.can;
-  so.node.filters = protocol.HandToHostFilters();
+  // The kernel filters pass only the hand's messages; a limit on unknown frames needs to see
+  // every frame, so it opens the socket unfiltered.
+  if (options.max_unknown_frames_per_s == 0) so.node.filters = protocol.HandToHostFilters();
   so.Validate();
   // The interface must exist at start (a typo is bad input); later (re)connections may fail.
   std::shared_ptr<hardware::SocketCanBus> first_socket;

@@ -31,7 +31,9 @@
 /// every 0.5 s until the hand answers or --reconnect-timeout-s passed, at most
 /// --max-reconnects times; the grasp starts over with a fresh executor; the session's duration
 /// is the total. Faults of the hand itself (over-temperature, status faults) are never
-/// reconnected.
+/// reconnected. The socket normally filters for the hand's messages in the kernel, so unknown
+/// identifiers never arrive; with --max-unknown-frames-per-s > 0 it receives every frame so
+/// that the rule can see them.
 ///
 /// Exit codes: 0 the loop ran to the duration; 3 bad input (plan, hand, interface, flags);
 /// 4 activation failed or the loop stopped on a fault; 130 stopped by a signal after the clean

@@ -13,7 +13,9 @@
 # built-in datasets/plans/allegro-v4/glue-stick/2-finger-top.json) as two processes for 2.5 s with --record, then `vsgrasp canlog` on
 # the recorded session; it fails on any non-zero exit or a missed cycle. Then it runs
 # `execute --dry-run --reconnect` and takes vcan0 down and up mid-run: the run must stop naming
-# vcan0, reconnect, re-run the lifecycle (the firmware version read again) and exit 0.
+# vcan0, reconnect, re-run the lifecycle (the firmware version read again) and exit 0; and,
+# where can-utils' cansend is installed, `execute --max-unknown-frames-per-s 10` while 20
+# unknown frames are sent: it must stop (exit 4) naming vcan0, the frame and the rule.
 #
 # Guest time: by default the guest runs on qemu's instruction-counting clock (-icount
 # shift=0,sleep=off: 1 ns per instruction, idle time skipped; one vCPU), so a loaded host
@@ -173,6 +175,7 @@ if command -v canplayer >/dev/null; then
   canplayer_note="canplayer in the image"
 fi
 echo "qemu-can-test: $canplayer_note"
+command -v cansend >/dev/null && copy_with_libs "$(command -v cansend)"
 
 {
   echo '#!/bin/busybox sh'
@@ -226,6 +229,23 @@ echo "qemu-can-test: $canplayer_note"
     echo "[ \$(grep -c 'firmware 256' /tmp/vsg_rc.out) -ge 2 ] || { echo 'reconnect: firmware version not read again'; rc=1; }"
     echo "wait \$epid; erc=\$?"
     echo "echo \"=== VSG-RC cli reconnect \$rc emulate \$erc\"; [ \$rc -eq 0 ] && [ \$erc -eq 0 ] || status=1"
+    # Unknown frames on the wire (another node the host does not know, sent with cansend):
+    # with --max-unknown-frames-per-s 10 the run must stop naming vcan0, the frame and the rule.
+    if [[ -x "$root/bin/cansend" ]]; then
+      echo "echo '=== VSG-RUN cli: execute --max-unknown-frames-per-s 10 against unknown frames'"
+      echo "$c emulate --hand allegro-v4 --can vcan0 --scripted --duration-s 6 & epid=\$!"
+      echo "sleep 1"
+      echo "$c execute --plan /etc/vsg-allegro-plan.json --hand allegro-v4 --can vcan0 --dry-run --max-unknown-frames-per-s 10 --duration-s 3 >/tmp/vsg_uk.out 2>&1 & xpid=\$!"
+      echo "sleep 1.5; i=0; while [ \$i -lt 20 ]; do cansend vcan0 7F0#0102; i=\$((i+1)); done"
+      echo "wait \$xpid; rc=\$?"
+      echo "cat /tmp/vsg_uk.out"
+      echo "[ \$rc -eq 4 ] || { echo \"unknown frames: exit \$rc, not 4\"; rc=1; }"
+      echo "grep -q 'vcan0: unknown frame 7F0#0102 (identifier of no Allegro V4 message): 11 unknown frames within 1 s exceed max_unknown_frames_per_s = 10' /tmp/vsg_uk.out && rc=0 || { echo 'unknown frames: no stop naming the frame and the rule'; rc=1; }"
+      echo "wait \$epid; erc=\$?"
+      echo "echo \"=== VSG-RC cli unknown-frames \$rc emulate \$erc\"; [ \$rc -eq 0 ] && [ \$erc -eq 0 ] || status=1"
+    else
+      echo "echo '=== VSG-NOTE cansend not in the image: the unknown-frame run is left out'"
+    fi
   fi
   echo 'echo "VSG-QEMU-EXIT $status"'
   echo 'poweroff -f'
