@@ -345,7 +345,8 @@ TEST(DryRunBus, WithholdsServoOnAndZeroesTorque) {
   hardware::InProcessBus bus;
   std::unique_ptr<CanBus> host = bus.Open("can0");
   std::unique_ptr<CanBus> hand = bus.Open("can0");
-  DryRunBus dry(host.get(), 0);
+  const hardware::AllegroV4Protocol protocol;
+  DryRunBus dry(host.get(), &protocol);
   const hardware::AllegroCodec codec(0);
   ASSERT_EQ(dry.Send(codec.EncodeServoOn()), BusStatus::kOk);
   CanFrame torque;
@@ -428,6 +429,26 @@ TEST(ExecuteCommand, BadFlagsAndInterfacesAreBadInput) {
   EXPECT_EQ(r.rc, 3);
   EXPECT_NE(r.err.find("--scripted: has no object or arm"), std::string::npos) << r.err;
   EXPECT_EQ(RunCli("execute --can vcan0").rc, 2);  // --plan missing: usage
+}
+
+// The reconnect, unknown-frame and gain flags are validated before anything is opened.
+TEST(ExecuteCommand, RobustnessAndGainFlagsAreValidated) {
+  const auto plan = AllegroPlanFile().string();
+  const std::string base = "execute --plan " + plan + " --can vcan0 --dry-run ";
+  const std::pair<const char*, const char*> cases[] = {
+      {"--reconnect --max-reconnects 0", "--max-reconnects: must be >= 1"},
+      {"--reconnect --reconnect-timeout-s 0", "--reconnect-timeout-s: must be finite and > 0"},
+      {"--max-unknown-frames-per-s -1", "--max-unknown-frames-per-s: must be >= 0"},
+      {"--joint-damping -0.1", "--joint-damping: must be finite and >= 0"},
+      {"--idle-stiffness 0", "--idle-stiffness: must be finite and > 0"},
+      {"--idle-damping nan", "--idle-damping: must be finite and >= 0"},
+      {"--reactive-damping -1", "--reactive-damping: must be finite and >= 0"},
+  };
+  for (const auto& [flags, message] : cases) {
+    const CliResult r = RunCli(base + flags);
+    EXPECT_EQ(r.rc, 3) << flags << ": " << r.out << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << flags << ": " << r.err;
+  }
 }
 
 // `canlog` (and its old name `can-replay`) decode a recorded session: a clean one (servo off
