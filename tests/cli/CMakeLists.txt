@@ -57,8 +57,8 @@ foreach(part 1 2 3)
     set(name cli_ycb_pipeline_test)
     set(labels slow)
   endif()
-  vsg_add_test(${name} SOURCES mesh_pipeline_cli_test.cc LIBS nlohmann_json::nlohmann_json
-               LABELS ${labels})
+  vsg_add_test(${name} SOURCES mesh_pipeline_cli_test.cc
+               LIBS nlohmann_json::nlohmann_json Eigen3::Eigen LABELS ${labels})
   if(TARGET ${name})
     target_compile_definitions(${name} PRIVATE VSG_WANT_CLI_PATH=1 VSG_MESH_PIPELINE_PART=${part})
     add_dependencies(${name} vsgrasp)

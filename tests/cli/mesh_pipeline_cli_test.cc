@@ -24,6 +24,8 @@
 #include <vector>
 
 #include "tests/cli/run_cli.h"
+#include "tests/planner/capsule_mesh.h"
+#include "tests/planner/mesh_off.h"
 
 namespace {
 
@@ -394,48 +396,11 @@ TEST(MeshPipelineCliTest, ALyingPistolShapeIsPlannedAndLifted) {
 // the mesh in its own upright frame from another folder, places it lying; the DLR/HIT II lifts
 // it at zero error (adaptive). The Allegro's 3-finger grasp of it drops in the lift (with both
 // controllers; measured, stated).
-void WriteCapsuleOff(const fs::path& path) {
-  constexpr double r = 0.02, h = 0.15;
-  constexpr int rings = 12, seg = 16;
-  std::vector<std::pair<double, double>> lat;  // (radius, z) from the bottom up
-  for (int i = 1; i <= rings; ++i) {
-    const double a = 0.5 * std::numbers::pi * i / rings;
-    lat.emplace_back(r * std::sin(a), r - r * std::cos(a));
-  }
-  for (int i = 0; i < rings; ++i) {
-    const double a = 0.5 * std::numbers::pi * i / rings;
-    lat.emplace_back(r * std::cos(a), h - r + r * std::sin(a));
-  }
-  const int n = static_cast<int>(lat.size());
-  std::ofstream o(path);
-  o.precision(17);
-  o << "OFF\n" << n * seg + 2 << " " << 2 * seg * n << " 0\n0 0 0\n";
-  for (const auto& [rr, z] : lat) {
-    for (int j = 0; j < seg; ++j) {
-      const double t = 2.0 * std::numbers::pi * j / seg;
-      o << rr * std::cos(t) << " " << rr * std::sin(t) << " " << z << "\n";
-    }
-  }
-  o << "0 0 " << h << "\n";
-  auto idx = [&](int i, int j) { return 1 + i * seg + (j % seg); };
-  for (int j = 0; j < seg; ++j) o << "3 0 " << idx(0, j + 1) << " " << idx(0, j) << "\n";
-  for (int i = 0; i + 1 < n; ++i) {
-    for (int j = 0; j < seg; ++j) {
-      o << "3 " << idx(i, j) << " " << idx(i, j + 1) << " " << idx(i + 1, j + 1) << "\n";
-      o << "3 " << idx(i, j) << " " << idx(i + 1, j + 1) << " " << idx(i + 1, j) << "\n";
-    }
-  }
-  const int top = n * seg + 1;
-  for (int j = 0; j < seg; ++j) {
-    o << "3 " << top << " " << idx(n - 1, j) << " " << idx(n - 1, j + 1) << "\n";
-  }
-}
-
 TEST(MeshPipelineCliTest, ACapsuleThatDoesNotStandIsPlannedLyingAndLifted) {
   const fs::path work = FreshDir("capsule");
   const fs::path mesh = work / "meshes" / "capsule.off";
   fs::create_directories(mesh.parent_path());
-  WriteCapsuleOff(mesh);
+  vsg::planner::test::WriteMeshOff(mesh, vsg::planner::test::CapsuleMesh(0.02, 0.15, 12, 16));
   bool planned = false;
   EXPECT_EQ(PlanAndLift("dlr-hit-ii", mesh, work, &planned, "--mass-kg 0.085"), "");
   ASSERT_TRUE(planned);
