@@ -256,6 +256,11 @@ class Trials {
   TrialPerturbation pert_;
   double friction_{0.0};
   Eigen::Isometry3d X_WO0_;
+  /// The object's centre of mass in W at pose X_WO. Rise and displacement are measured there,
+  /// not at the frame origin, which a mesh file puts anywhere (the YCB pitcher's lies 123 mm
+  /// below its centre of mass, so a hold's 0.02 rad swing moved it ±2.5 mm while the centre of
+  /// mass stood still); for the built-in primitives the two coincide.
+  Eigen::Vector3d Com_W(const Eigen::Isometry3d& X_WO) const { return X_WO * object_.mass.p_OCm_m; }
   Eigen::Vector3d up_O_;
   PlantInitialState init_;
   std::vector<std::unique_ptr<Branch>> branches_;
@@ -350,7 +355,7 @@ void Trials::Finalize(Branch& b) {
   const Plant& plant = *b.plant;
   const Eigen::Isometry3d X_WO = plant.X_WO();
   if (X_WO.matrix().allFinite()) {
-    if (b.r.lifted) b.r.object_rise_m = X_WO.translation().z() - b.z_obj0;
+    if (b.r.lifted) b.r.object_rise_m = Com_W(X_WO).z() - b.z_obj0;
     b.r.tilt_rad = internal::TiltAngle(up_O_, X_WO);
   }
   b.r.final_finger_force_N = plant.contacts().finger_force_N;
@@ -641,14 +646,14 @@ void Trials::Monitor(Branch& b) {
   if (r.first_contact_finger < 0 && b.exec.first_contact_finger() >= 0) {
     r.first_contact_finger = b.exec.first_contact_finger();
     r.first_contact_time_s = b.exec.first_contact_time_s();  // HandState time is plant time
-    r.displacement_at_detection_m = (X_WO.translation() - X_WO0_.translation()).head<2>().norm();
+    r.displacement_at_detection_m = (Com_W(X_WO) - Com_W(X_WO0_)).head<2>().norm();
   }
   if (b.log != nullptr && t + 0.5 * dt_ >= b.next_log_s) {
     b.next_log_s += config_.log_period_s;
     WriteLogRow(b, t, X_WO);
   }
 
-  const double displacement_m = (X_WO.translation() - X_WO0_.translation()).head<2>().norm();
+  const double displacement_m = (Com_W(X_WO) - Com_W(X_WO0_)).head<2>().norm();
   const double tilt_rad = internal::TiltAngle(up_O_, X_WO);
   if (b.stage != Stage::kLift) {
     r.displacement_before_lift_m = displacement_m;
@@ -702,7 +707,7 @@ void Trials::Monitor(Branch& b) {
       b.stage = Stage::kLift;
       r.lifted = true;
       r.lift_start_time_s = t;
-      b.z_obj0 = X_WO.translation().z();
+      b.z_obj0 = Com_W(X_WO).z();
       b.z_hand0 = plant.X_WH().translation().z();
       b.arm_request.move = true;
       b.arm_request.p_target_WH_m =
@@ -711,7 +716,7 @@ void Trials::Monitor(Branch& b) {
     }
   } else {
     const double hand_rise = plant.X_WH().translation().z() - b.z_hand0;
-    const double obj_rise = X_WO.translation().z() - b.z_obj0;
+    const double obj_rise = Com_W(X_WO).z() - b.z_obj0;
     if (hand_rise - obj_rise > config_.drop_lag_m) {
       Settle(b, TrialOutcome::kDroppedOnLift,
              "object " + Num(hand_rise - obj_rise) + " m below the hand at t " + Num(t) + " s");

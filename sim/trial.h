@@ -109,12 +109,15 @@ struct TrialConfig {
   double contact_force_N{0.05};
   /// Tipped over: the object's initial up axis tilts more than this before the lift. (0, π].
   double tip_angle_rad{0.5};
-  /// Pushed away: the object origin moves more than this horizontally before the lift. > 0 [m].
+  /// Pushed away: the object's centre of mass moves more than this horizontally before the
+  /// lift. > 0 [m].
   /// The default is half the paper's 120 mm opening: an object pushed back into the hand and
   /// then lifted counts as a success (the paper's criterion), one pushed this far is out of
   /// the hand's reach.
   double pushed_away_m{0.06};
-  /// Success: at the end of the hold the object rose by at least lift − this. > 0 [m].
+  /// Success: at the end of the hold the object's centre of mass rose by at least lift − this
+  /// (since session 13 at the centre of mass, not at the frame origin a mesh file puts
+  /// anywhere). > 0 [m].
   /// A definition without a source: the paper counts a trial "grasped and stably lifted up"
   /// (§4). It decides counts: held YCB grasps settle 0.4–20 mm in the fingers as the lift loads
   /// them (measured in session 11 on the planner's plans, both hands, both controllers; the
@@ -251,17 +254,17 @@ struct TrialResult {
   /// First finger that physically touched the object (force above contact_force_N) and when.
   int first_touch_finger{-1};
   double first_touch_time_s{0.0};
-  /// Horizontal displacement of the object origin from its placed pose at the first detection
+  /// Horizontal displacement of the object's centre of mass from its placed pose at the first detection
   /// [m] (0 without one): how far the touch moved the object before the executor knew of it.
   double displacement_at_detection_m{0.0};
   bool grasp_completed{false};  ///< the executor reached kGraspComplete
   double grasp_complete_time_s{0.0};
   bool lifted{false};  ///< the lift started
   double lift_start_time_s{0.0};
-  /// Horizontal displacement of the object origin from its placed pose at the lift start (or at
+  /// Horizontal displacement of the object's centre of mass from its placed pose at the lift start (or at
   /// the end, when there was no lift) [m].
   double displacement_before_lift_m{0.0};
-  double object_rise_m{0.0};  ///< object origin rise from the lift start to the end [m]
+  double object_rise_m{0.0};  ///< rise of the object's centre of mass, lift start to end [m]
   double tilt_rad{0.0};       ///< tilt of the object's initial up axis at the end [rad]
   std::vector<double> peak_finger_force_N;   ///< per finger of the hand, over the whole trial
   std::vector<double> final_finger_force_N;  ///< per finger at the end

@@ -15,6 +15,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -387,6 +389,88 @@ TEST(MeshPipelineCliTest, ALyingPistolShapeIsPlannedAndLifted) {
   const std::string why = PlanAndLift("allegro-v4", mesh, work, &planned);
   EXPECT_TRUE(planned) << why;
   EXPECT_TRUE(why.empty() || why.find("dropped_on_lift") != std::string::npos) << why;
+  fs::remove_all(work);
+}
+
+// The lift is measured at the object's centre of mass, not at its frame origin, which a mesh
+// file puts anywhere: a 50 x 50 x 80 mm box written with its origin 120 mm to the side of and
+// 300 mm below its geometry (so a tilt of 0.01 rad in the hold moves the origin 1.2 mm more than
+// the centre of mass). Oracle: the centre of mass's rise from the lift's first logged row to the
+// last, posed from the CSV log with the box's analytic centre (uniform density), against the
+// trial's object_rise_m.
+TEST(MeshPipelineCliTest, TheLiftIsMeasuredAtTheCentreOfMassWhereverTheFileOriginLies) {
+  const fs::path work = FreshDir("com_rise");
+  const fs::path mesh = work / "meshes" / "box_far_origin.off";
+  fs::create_directories(mesh.parent_path());
+  const Eigen::Vector3d offset(0.12, 0.0, 0.30), half(0.025, 0.025, 0.040);
+  {
+    std::ofstream o(mesh);
+    o.precision(17);
+    o << "OFF\n8 12 0\n";
+    for (double z : {-1.0, 1.0}) {
+      for (double y : {-1.0, 1.0}) {
+        for (double x : {-1.0, 1.0}) {
+          const Eigen::Vector3d v = offset + Eigen::Vector3d(x, y, z).cwiseProduct(half);
+          o << v.x() << " " << v.y() << " " << v.z() << "\n";
+        }
+      }
+    }
+    for (const char* f : {"0 2 1", "1 2 3", "4 5 6", "5 7 6", "0 1 4", "1 5 4", "2 6 3",
+                          "3 6 7", "0 4 2", "2 4 6", "1 3 5", "3 7 5"}) {
+      o << "3 " << f << "\n";
+    }
+  }
+  const fs::path plan = work / "box.json";
+  const CliResult p = RunCli("plan --hand dlr-hit-ii --object '" + mesh.string() +
+                             "' --timeout-s 600 -o '" + plan.string() + "'");
+  ASSERT_EQ(p.rc, 0) << p.out << p.err;
+  const fs::path csv = work / "box.csv";
+  const CliResult s = RunCli("simulate --plan '" + plan.string() +
+                             "' --error-mm 0,0 --controller adaptive --log '" + csv.string() +
+                             "' --json");
+  ASSERT_TRUE(s.rc == 0 || s.rc == 4) << s.err;
+  const nlohmann::json j = nlohmann::json::parse(s.out);
+  ASSERT_EQ(j.value("outcome", ""), "success") << j.value("detail", "");
+  // The centre of mass's and the origin's heights over the log, at the lift's first row and at
+  // the last row.
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  const auto split = [](const std::string& l) {
+    std::vector<std::string> cells;
+    std::string cell;
+    std::istringstream ss(l);
+    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+    return cells;
+  };
+  const std::vector<std::string> header = split(line);
+  const auto col = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+  };
+  const int cp = col("phase"), cx = col("obj_x"), cy = col("obj_y"), cz = col("obj_z"),
+            cw = col("obj_qw"), cqx = col("obj_qx"), cqy = col("obj_qy"), cqz = col("obj_qz");
+  ASSERT_GE(std::min({cp, cx, cy, cz, cw, cqx, cqy, cqz}), 0) << line;
+  double com0 = std::nan(""), com1 = std::nan(""), origin0 = 0.0, origin1 = 0.0;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> c = split(line);
+    if (c[cp] != "lift") continue;
+    const Eigen::Quaterniond q(std::stod(c[cw]), std::stod(c[cqx]), std::stod(c[cqy]),
+                               std::stod(c[cqz]));
+    const Eigen::Vector3d p_W(std::stod(c[cx]), std::stod(c[cy]), std::stod(c[cz]));
+    const double com_z = (p_W + q.normalized() * offset).z();
+    if (std::isnan(com0)) {
+      com0 = com_z;
+      origin0 = p_W.z();
+    }
+    com1 = com_z;
+    origin1 = p_W.z();
+  }
+  ASSERT_FALSE(std::isnan(com0)) << "no lift rows in " << csv;
+  const double rise = j["object_rise_m"].get<double>();
+  std::cout << "[ measured ] centre-of-mass rise " << com1 - com0 << " m, origin rise "
+            << origin1 - origin0 << " m, trial " << rise << " m\n";
+  EXPECT_NEAR(rise, com1 - com0, 3e-4);
   fs::remove_all(work);
 }
 
