@@ -18,6 +18,7 @@
 #include "cli/quality_command.h"
 #include "cli/report_command.h"
 #include "cli/simulate_command.h"
+#include "cli/view_command.h"
 
 namespace {
 
@@ -123,6 +124,7 @@ int main(int argc, char** argv) {
   vsg::cli::AddReportCommand(app, run);
   vsg::cli::AddBenchmarkCommand(app, run);
   vsg::cli::AddPlanCommand(app, run);
+  vsg::cli::AddViewCommand(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

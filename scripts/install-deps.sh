@@ -20,6 +20,7 @@ build_pkgs=(
   libtbb-dev
   libnlopt-dev
   libopenmpi-dev openmpi-bin
+  libjs-three  # three.js, inlined into the 3D viewer pages at run time (vsgrasp view)
 )
 # Only for the test suite: a real browser for the report test, the real-kernel CAN tests
 # under qemu (kernel fetched as a Debian package), can-utils for log replay.

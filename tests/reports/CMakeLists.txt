@@ -29,3 +29,9 @@ if(TARGET reports_command_test)
     target_compile_definitions(reports_command_test PRIVATE VSG_WANT_CLI_PATH=1)
   endif()
 endif()
+# The 3D viewer: the page's data and errors; the page rendered in headless Chromium (WebGL).
+vsg_add_test(reports_viewer_test SOURCES viewer_test.cc
+             LIBS vsgrasp::reports vsgrasp::datasets nlohmann_json::nlohmann_json ZLIB::ZLIB)
+vsg_add_test(reports_viewer_browser_test SOURCES viewer_browser_test.cc
+             LIBS vsgrasp::reports vsgrasp::datasets nlohmann_json::nlohmann_json ZLIB::ZLIB
+             LABELS browser)

@@ -13,36 +13,23 @@
 
 #include "reports/html_report.h"
 #include "reports/report_data.h"
+#include "tests/reports/chromium.h"
 #include "tests/reports/report_test_util.h"
 
 namespace vsg::reports {
 namespace {
 
-std::string FindChromium() {
-  if (const char* env = std::getenv("VSG_CHROMIUM"); env != nullptr && *env != '\0') return env;
-  for (const char* candidate : {"/usr/bin/chromium", "/usr/bin/chromium-browser"}) {
-    if (std::filesystem::exists(candidate)) return candidate;
-  }
-  return "";
-}
-
-// Runs chromium headless with `mode` ("--screenshot=FILE" or "--dump-dom") on `page`, output to
-// `stdout_file`; returns the exit status.
+// The old headless mode, no GPU (the page is SVG).
 int RunChromium(const std::string& chromium, const std::filesystem::path& profile,
                 const std::string& mode, const std::filesystem::path& page,
                 const std::filesystem::path& stdout_file,
                 const std::filesystem::path& stderr_file) {
-  const std::string cmd = "timeout 120 '" + chromium +
-                          "' --headless --no-sandbox --disable-gpu --hide-scrollbars "
-                          "--no-first-run --no-default-browser-check --user-data-dir='" +
-                          profile.string() + "' --window-size=1400,1000 " + mode + " 'file://" +
-                          page.string() + "' > '" + stdout_file.string() + "' 2> '" +
-                          stderr_file.string() + "'";
-  return std::system(cmd.c_str());
+  return test::RunChromium(chromium, test::kChromiumNoGpu, profile, mode,
+                           "file://" + page.string(), stdout_file, stderr_file);
 }
 
 TEST(BrowserTest, ChromiumRendersTheMapAndTheTable) {
-  const std::string chromium = FindChromium();
+  const std::string chromium = test::FindChromium();
   if (chromium.empty()) {
     GTEST_SKIP() << "chromium is not installed (/usr/bin/chromium missing; "
                     "scripts/install-deps.sh --test installs it): report rendering not checked";

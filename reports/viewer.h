@@ -1,0 +1,145 @@
+#pragma once
+/// @file
+/// The 3D viewer page: one self-contained HTML file (no network) that shows a grasp plan, and
+/// optionally one or two recorded trials of it, with three.js (Debian's libjs-three, read from
+/// /usr/share/javascript at page-writing time and inlined).
+///
+/// What it draws, in the world frame W (z up, the table top at z = 0): the table, the object
+/// mesh, every collision shape of the hand's links posed by forward kinematics (the same
+/// kinematic tree as model::HandKinematics, evaluated in the page), the planned contacts with
+/// their inward normals, the fingertips' planned approach paths, and the virtual springs
+/// between the thumb and each finger (rest length, stiffness, damping in the legend). A trial
+/// adds a time track: per sample the palm pose, the joint angles, the object pose, per finger
+/// the contact point and the force on the object, per thumb spring its length and force;
+/// play, pause, a scrub slider and a speed choice; two tracks side by side or one at a time.
+///
+/// The page honours a URL fragment: `#t=end` or `#t=SECONDS` shows that instant, `#track=K`
+/// shows track K alone, `#split=1` both side by side (the default with two tracks). After
+/// drawing, the element `<pre id="viewer-state">` holds JSON with what is shown (the time, per
+/// track the object position and the fingertip sphere centres its forward kinematics gave, the
+/// number of resources the page fetched): a check a test can read from the rendered DOM.
+///
+/// The camera (ViewerCamera) is fixed by the page writer so a reader can project a point to
+/// the screen: a perspective camera with vertical field of view fov_deg at eye_W looking at
+/// target_W, z up, the canvas filling the window.
+
+#include <Eigen/Geometry>
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "model/grasp_plan.h"
+#include "model/hand.h"
+#include "model/mesh.h"
+#include "model/types.h"
+
+namespace vsg::reports {
+
+/// Where Debian's libjs-three puts three.js.
+inline constexpr std::string_view kThreeJsDir = "/usr/share/javascript/three";
+
+/// Colours of the page (a test looks for them).
+inline constexpr std::string_view kViewerObjectColor = "#f0a030";
+inline constexpr std::string_view kViewerHandColor = "#3b6fb6";
+
+/// One planned contact and approach, in W.
+struct ViewerContact {
+  std::string finger;
+  Eigen::Vector3d p_W_m{Eigen::Vector3d::Zero()};  ///< contact point [m]
+  Eigen::Vector3d n_W{Eigen::Vector3d::UnitX()};   ///< inward normal (unit)
+  std::vector<Eigen::Vector3d> path_W_m;           ///< fingertip sphere centre path [m]
+};
+
+/// One virtual spring of the plan: thumb → finger (collision false) or between adjacent
+/// fingers (collision true; rest length = the safe distance below which it pushes).
+struct ViewerSpring {
+  int finger_a{-1};  ///< index into the hand's fingers
+  int finger_b{-1};
+  bool collision{false};
+  double rest_length_m{0.0};
+  double stiffness_N_per_m{0.0};
+  double damping_N_s_per_m{0.0};
+};
+
+/// The fixed camera of the page.
+struct ViewerCamera {
+  Eigen::Vector3d eye_W_m{0.4, -0.4, 0.3};
+  Eigen::Vector3d target_W_m{Eigen::Vector3d::Zero()};
+  double fov_deg{40.0};  ///< vertical field of view
+};
+
+/// The static scene: the plan.
+struct ViewerScene {
+  std::string title;
+  std::vector<std::string> legend_lines;  ///< extra text lines for the legend
+  model::TriangleMesh object_mesh;        ///< in the object frame O [m]
+  Eigen::Isometry3d X_WO{Eigen::Isometry3d::Identity()};  ///< the object where the plan expects it
+  Eigen::Isometry3d X_WH{Eigen::Isometry3d::Identity()};  ///< the palm at the grasp pose
+  model::HandVector q;                    ///< the preshape, actuated coordinates [rad]/[m]
+  std::vector<ViewerContact> contacts;
+  std::vector<ViewerSpring> springs;
+  ViewerCamera camera;
+};
+
+/// One sample of a trial's time track, in W.
+struct ViewerSample {
+  double t_s{0.0};
+  int phase{0};  ///< index into ViewerTrack::phase_names
+  Eigen::Isometry3d X_WH{Eigen::Isometry3d::Identity()};
+  model::HandVector q;  ///< actuated coordinates
+  Eigen::Isometry3d X_WO{Eigen::Isometry3d::Identity()};
+  /// Per finger of the hand: the force-weighted contact point on the object [m] and the force
+  /// the finger puts on the object [N] (zero when it does not touch), and the executor's
+  /// contact detection.
+  std::vector<Eigen::Vector3d> p_contact_W_m;
+  std::vector<Eigen::Vector3d> F_on_object_W_N;
+  std::vector<bool> detected;
+  /// Per thumb spring (ViewerScene::springs order, collision springs excluded): its length [m]
+  /// and force [N].
+  std::vector<double> spring_length_m;
+  std::vector<double> spring_force_N;
+};
+
+/// One trial's track.
+struct ViewerTrack {
+  std::string controller;  ///< e.g. "adaptive"
+  std::string outcome;     ///< e.g. "success: object rose …"
+  std::vector<std::string> phase_names;
+  std::vector<ViewerSample> samples;  ///< increasing t_s
+};
+
+/// How numbers are rounded in the page: positions to 0.1 mm, quaternion components and joint
+/// angles to 1e-4 (rad), forces to 1 mN, times to 0.1 ms.
+inline constexpr double kViewerPositionStep_m = 1e-4;
+inline constexpr double kViewerAngleStep = 1e-4;
+inline constexpr double kViewerForceStep_N = 1e-3;
+inline constexpr double kViewerTimeStep_s = 1e-4;
+
+/// The page's data (scene, hand, tracks) as JSON text, rounded as above. Exposed for tests.
+/// @throws std::invalid_argument if a sample's sizes do not match the hand, or a number is not
+///         finite.
+[[nodiscard]] std::string MakeViewerData(const model::Hand& hand, const ViewerScene& scene,
+                                         const std::vector<ViewerTrack>& tracks);
+
+/// The whole page. `three_dir` is where three.js lives (build/three.min.js and
+/// examples/js/controls/OrbitControls.js below it).
+/// @throws std::runtime_error naming the missing file and the package ("install libjs-three")
+///         when a script is absent; what MakeViewerData throws.
+[[nodiscard]] std::string MakeViewerPage(const model::Hand& hand, const ViewerScene& scene,
+                                         const std::vector<ViewerTrack>& tracks = {},
+                                         const std::filesystem::path& three_dir =
+                                             std::filesystem::path(kThreeJsDir));
+
+/// Builds the static scene of a plan: the object at the plan's expected pose (X_WH_grasp ·
+/// X_HO), the palm at the grasp pose, the preshape (coordinates the plan does not list: 0
+/// clamped into the limits), the contacts, normals and paths moved to W, the springs, and a
+/// camera that sees the hand and the object (`lift_m` more room above, for a trial's lift).
+/// Precondition: the plan was checked against the hand (datasets::CheckPlanAgainstHand).
+/// @throws std::invalid_argument naming a plan finger or preshape joint the hand lacks.
+[[nodiscard]] ViewerScene MakePlanScene(const model::Hand& hand,
+                                        const model::TriangleMesh& object_mesh,
+                                        const model::GraspPlan& plan, double lift_m = 0.0);
+
+}  // namespace vsg::reports
