@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <numbers>
@@ -17,6 +18,8 @@
 
 #include "analysis/physics_params.h"
 #include "cli/commands.h"
+#include "cli/trial_view.h"
+#include "cli/view_command.h"
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
 #include "executor/config.h"
@@ -96,14 +99,55 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
     }
   }
 
+  if (!options.view_path.empty()) {
+    // Checked before the simulation (the page is written after it).
+    const std::filesystem::path folder = std::filesystem::path(options.view_path).parent_path();
+    std::error_code ec;
+    if (!folder.empty() && !std::filesystem::is_directory(folder, ec)) {
+      throw std::invalid_argument("--view: cannot write '" + options.view_path + "': no folder '" +
+                                  folder.string() + "'");
+    }
+    const std::filesystem::path three = std::filesystem::path(ThreeJsDir()) / "build" / "three.min.js";
+    if (!std::filesystem::exists(three)) {
+      err << "vsgrasp simulate: error: --view: three.js script '" << three.string()
+          << "' is missing: install libjs-three (apt-get install libjs-three; "
+             "scripts/install-deps.sh installs it)\n";
+      return kExitFailed;
+    }
+  }
+
   sim::TrialSpec spec;
   spec.error_x_m = error_x_m;
   spec.error_y_m = error_y_m;
   spec.error_yaw_rad = options.yaw_deg * std::numbers::pi / 180.0;
   spec.seed = options.seed;
   const sim::TrialConfig config = ApplyPhysicsFlags(options.physics, sim::TrialConfig{});
-  const sim::TrialResult result = sim::RunTrial(hand.hand, object.object, plan, strategy, spec,
-                                                config, log.is_open() ? &log : nullptr);
+  std::ostream* csv = log.is_open() ? &log : nullptr;
+  sim::TrialResult result;
+  std::size_t view_bytes = 0;
+  if (options.view_path.empty()) {
+    result = sim::RunTrial(hand.hand, object.object, plan, strategy, spec, config, csv);
+  } else {
+    // Both controllers on the same trial (RunTrialPair: each the same as its RunTrial), so the
+    // view can show them side by side.
+    const bool adaptive = strategy == executor::Strategy::kAdaptive;
+    sim::TrialTrack track_a, track_n;
+    const sim::TrialPair pair = sim::RunTrialPairWithTracks(
+        hand.hand, object.object, plan, spec, config, &track_a, &track_n,
+        adaptive ? csv : nullptr, adaptive ? nullptr : csv);
+    result = adaptive ? pair.adaptive : pair.non_adaptive;
+    std::ostringstream error;
+    error << std::fixed << std::setprecision(1) << error_x_m * 1e3 << ", " << error_y_m * 1e3
+          << " mm, yaw " << options.yaw_deg << " deg, seed " << options.seed;
+    const std::string page = MakeTrialViewPage(
+        hand.hand, object.object.mesh, plan, "trial of " + loaded.name,
+        {"object error " + error.str(), "hand " + hand.name + ", object " + object.name,
+         "drag: orbit, wheel: zoom, right drag: pan; #t=end, #track=K in the URL"},
+        {{"adaptive", &pair.adaptive, &track_a}, {"non-adaptive", &pair.non_adaptive, &track_n}},
+        ThreeJsDir());
+    WritePage(options.view_path, page, "--view");
+    view_bytes = page.size();
+  }
   if (log.is_open()) {
     log.flush();
     if (!log) throw std::runtime_error("--log: writing '" + options.log_path + "' failed");
@@ -148,6 +192,15 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
                        {"bristle_states", result.stats.bristle_states},
                        {"peak_steps_per_ms", result.peak_steps_per_ms}};
     if (!options.log_path.empty()) j["log"] = options.log_path;
+    {
+      const Eigen::Quaterniond q(result.X_WO_final.linear());
+      const Eigen::Vector3d& p = result.X_WO_final.translation();
+      j["final_object_pose_W"] = {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()};
+    }
+    if (!options.view_path.empty()) {
+      j["view"] = options.view_path;
+      j["view_bytes"] = view_bytes;
+    }
     out << j.dump(2) << "\n";
   } else {
     out << std::fixed;
@@ -175,6 +228,10 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
         << " s simulated in " << result.wall_time_s << " s wall (" << rtf
         << "x real time)\n";
     if (!options.log_path.empty()) out << "log               " << options.log_path << "\n";
+    if (!options.view_path.empty()) {
+      out << "view              " << options.view_path << " (" << (view_bytes + 512) / 1024
+          << " kB, both controllers)\n";
+    }
   }
   return success ? kExitOk : kExitFailed;
 }
@@ -193,6 +250,8 @@ void AddSimulateCommand(CLI::App& app, std::function<int()>& run) {
                   "adaptive (the virtual-spring grasp) or non-adaptive (the baseline)");
   sub->add_option("--seed", options->seed, "Perturbation seed (default 1)");
   sub->add_option("--log", options->log_path, "Write the time series to this CSV file");
+  sub->add_option("--view", options->view_path,
+                  "Write the trial in 3D (both controllers, play/scrub) to this HTML file");
   sub->add_option("--hand", options->hand, "Hand name or URDF (default: the plan's)");
   sub->add_option("--object", options->object, "Object name or mesh (default: the plan's)");
   AddPhysicsFlags(sub, &options->physics);

@@ -23,6 +23,8 @@ struct SimulateOptions {
   std::string controller{"adaptive"};  ///< "adaptive" or "non-adaptive"
   std::uint64_t seed{1};          ///< perturbation seed
   std::string log_path;           ///< CSV time series; empty: none
+  /// The trial in 3D (both controllers' tracks, cli/trial_view.h) to this HTML file; empty: none.
+  std::string view_path;
   std::optional<std::string> hand;    ///< hand override (name or URDF); default: the plan's
   std::optional<std::string> object;  ///< object override (name or mesh); default: the plan's
   bool json{false};

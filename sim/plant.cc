@@ -233,6 +233,8 @@ void Plant::Impl::Summarize() {
   F_hand.resize(matter.getNumBodies());
   F_hand.setToZero();
   finger_sum_scratch.assign(hand.num_fingers(), Vec3(0));
+  finger_point_sum_scratch.assign(hand.num_fingers(), Vec3(0));
+  finger_weight_scratch.assign(hand.num_fingers(), 0.0);
   if (plant_contact) {
     SummarizePlant(F_hand);
   } else {
@@ -260,6 +262,18 @@ void Plant::Impl::Summarize() {
   tau_ext_filtered += alpha * (tau_ext - tau_ext_filtered);
 }
 
+void Plant::Impl::SummarizeFingerForces() {
+  const int nf = hand.num_fingers();
+  summary.finger_force_W_N.resize(static_cast<std::size_t>(nf));
+  summary.finger_contact_point_W_m.resize(static_cast<std::size_t>(nf));
+  for (int f = 0; f < nf; ++f) {
+    const Vec3& F = finger_sum_scratch[f];
+    summary.finger_force_W_N[f] = Eigen::Vector3d(F[0], F[1], F[2]);
+    const double w = finger_weight_scratch[f];
+    const Vec3 p = w > 0.0 ? finger_point_sum_scratch[f] / w : Vec3(0);
+    summary.finger_contact_point_W_m[f] = Eigen::Vector3d(p[0], p[1], p[2]);
+  }
+}
 
 void Plant::Impl::SummarizePlant(SimTK::Vector_<SpatialVec>& F_hand) {
   const State& s = state();
@@ -286,6 +300,9 @@ void Plant::Impl::SummarizePlant(SimTK::Vector_<SpatialVec>& F_hand) {
       } else if (role.finger1 >= 0) {
         finger_sum[role.finger1] += r.F1_G;
         summary.finger_normal_force_N[role.finger1] += r.normal_N;
+        const double w = r.F1_G.norm();
+        finger_point_sum_scratch[role.finger1] += w * r.p_G;
+        finger_weight_scratch[role.finger1] += w;
       }
     } else if (role.kind2 == SurfaceKind::kTable) {
       if (IsObject(role.kind1)) {
@@ -296,6 +313,7 @@ void Plant::Impl::SummarizePlant(SimTK::Vector_<SpatialVec>& F_hand) {
     }
   }
   for (int f = 0; f < hand.num_fingers(); ++f) summary.finger_force_N[f] = finger_sum[f].norm();
+  SummarizeFingerForces();
 }
 
 void Plant::Impl::SummarizeSimbody(SimTK::Vector_<SpatialVec>& F_hand) {
@@ -345,6 +363,9 @@ void Plant::Impl::SummarizeSimbody(SimTK::Vector_<SpatialVec>& F_hand) {
       } else if (finger >= 0) {
         finger_sum[finger] += F_on_other;
         summary.finger_normal_force_N[finger] += fn;
+        const double w = F_on_other.norm();
+        finger_point_sum_scratch[finger] += w * cf.getContactPoint();
+        finger_weight_scratch[finger] += w;
       }
     } else if ((k1 == SurfaceKind::kTable && is_hand(k2)) ||
                (k2 == SurfaceKind::kTable && is_hand(k1))) {
@@ -352,6 +373,7 @@ void Plant::Impl::SummarizeSimbody(SimTK::Vector_<SpatialVec>& F_hand) {
     }
   }
   for (int f = 0; f < hand.num_fingers(); ++f) summary.finger_force_N[f] = finger_sum[f].norm();
+  SummarizeFingerForces();
 }
 
 // ---------------------------------------------------------------------------------------------

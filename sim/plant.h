@@ -360,6 +360,11 @@ struct ContactSummary {
   /// bodies [N], and the normal part of it summed over contacts [N].
   std::vector<double> finger_force_N;
   std::vector<double> finger_normal_force_N;
+  /// Per finger: the total force the object exerts on the finger's bodies, in W [N] (its norm
+  /// is finger_force_N), and the contact point of that force in W [m]: the mean of the
+  /// finger's contact points weighted by their force magnitudes (zero without a contact).
+  std::vector<Eigen::Vector3d> finger_force_W_N;
+  std::vector<Eigen::Vector3d> finger_contact_point_W_m;
   double palm_force_N{0.0};          ///< object on the palm
   double object_table_force_N{0.0};  ///< normal force table → object
   double hand_table_force_N{0.0};    ///< normal force table → hand

@@ -606,8 +606,12 @@ struct Plant::Impl {
   SimTK::Vector_<SpatialVec> F_hand_scratch;
   internal::Vector f_u_scratch;
   std::vector<Vec3> finger_sum_scratch;
+  std::vector<Vec3> finger_point_sum_scratch;   // Σ |F| p per finger [N·m]
+  std::vector<double> finger_weight_scratch;    // Σ |F| per finger [N]
   void SummarizeSimbody(SimTK::Vector_<SpatialVec>& F_hand);
   void SummarizePlant(SimTK::Vector_<SpatialVec>& F_hand);
+  // Fills summary.finger_force_W_N and finger_contact_point_W_m from the scratch sums.
+  void SummarizeFingerForces();
   long tick{0};
   long restarts{0};
   bool diverged{false};

@@ -193,11 +193,13 @@ struct ArmRequest {
 // plant (Trials::Run); from the first tick where they would differ, each continues on its own
 // fork of it.
 struct Branch {
-  Branch(const model::Hand& hand, executor::ExecutorConfig config, std::ostream* csv_log, bool keep)
-      : ecfg(std::move(config)), exec(hand, ecfg), log(csv_log), wanted(keep) {}
+  Branch(const model::Hand& hand, executor::ExecutorConfig config, std::ostream* csv_log,
+         TrialTrack* pose_track, bool keep)
+      : ecfg(std::move(config)), exec(hand, ecfg), log(csv_log), track(pose_track), wanted(keep) {}
   executor::ExecutorConfig ecfg;
   executor::GraspExecutor exec;
   std::ostream* log;
+  TrialTrack* track;  // the pose track, or null
   bool wanted;  // its result is returned (else it only shadows the other until they part)
   bool active{true};
   bool command_ready{false};  // tau holds this tick's command (computed before a fork)
@@ -228,7 +230,8 @@ class Trials {
   Trials(const model::Hand& hand, const model::Object& object, const model::GraspPlan& plan,
          const TrialSpec& spec, const TrialConfig& config);
   // Adds a controller; `keep`: its result is wanted.
-  void Add(executor::Strategy strategy, std::ostream* csv_log, bool keep);
+  void Add(executor::Strategy strategy, std::ostream* csv_log, bool keep,
+           TrialTrack* track = nullptr);
   void Run();
   TrialResult& result(int i) { return branches_[i]->r; }
 
@@ -246,6 +249,7 @@ class Trials {
   void Fork(const std::shared_ptr<Plant>& common);
   bool NoGraspSettled(const Branch& b, double t, std::string* detail) const;
   void WriteLogRow(Branch& b, double t, const Eigen::Isometry3d& X_WO);
+  void RecordTrackSample(Branch& b);
   std::vector<Branch*> Active() const;
 
   const model::Hand& hand_;
@@ -305,7 +309,8 @@ Trials::Trials(const model::Hand& hand, const model::Object& object, const model
            arm.hold_duration_s + 1.0;
 }
 
-void Trials::Add(executor::Strategy strategy, std::ostream* csv_log, bool keep) {
+void Trials::Add(executor::Strategy strategy, std::ostream* csv_log, bool keep,
+                 TrialTrack* track) {
   executor::ExecutorConfig ecfg =
       executor::BuildExecutorConfig(plan_, hand_, strategy, config_.torque_kind, "trial plan");
   // The executor compensates the drive friction the simulated hand has (its drive model).
@@ -314,7 +319,8 @@ void Trials::Add(executor::Strategy strategy, std::ostream* csv_log, bool keep) 
   ecfg.drive_friction.coulomb_N_m.setConstant(hand_.num_coordinates(),
                                               pcfg_.actuator.coulomb_friction_N_m);
   ecfg.drive_friction.coulomb_velocity_rad_per_s = pcfg_.actuator.coulomb_velocity_rad_per_s;
-  auto b = std::make_unique<Branch>(hand_, std::move(ecfg), csv_log, keep);
+  auto b = std::make_unique<Branch>(hand_, std::move(ecfg), csv_log, track, keep);
+  if (track != nullptr) *track = TrialTrack{};
   b->r.perturbation = pert_;
   b->r.friction = friction_;
   b->r.object_mass_kg = object_.mass.mass_kg;
@@ -350,12 +356,18 @@ void Trials::Finalize(Branch& b) {
   const Plant& plant = *b.plant;
   const Eigen::Isometry3d X_WO = plant.X_WO();
   if (X_WO.matrix().allFinite()) {
+    b.r.X_WO_final = X_WO;
     if (b.r.lifted) b.r.object_rise_m = X_WO.translation().z() - b.z_obj0;
     b.r.tilt_rad = internal::TiltAngle(up_O_, X_WO);
   }
   b.r.final_finger_force_N = plant.contacts().finger_force_N;
   b.r.sim_time_s = plant.time_s();
   b.r.stats = plant.stats();
+  // The final instant closes the track (unless a sample was just taken at it).
+  if (b.track != nullptr && X_WO.matrix().allFinite() &&
+      (b.track->samples.empty() || b.track->samples.back().t_s < plant.time_s())) {
+    RecordTrackSample(b);
+  }
 }
 
 bool Trials::HeldByThumbAndFinger(const Branch& b, const Plant& plant) const {
@@ -597,6 +609,36 @@ void Trials::WriteLogRow(Branch& b, double t, const Eigen::Isometry3d& X_WO) {
       << Num(q_WO.y()) << ',' << Num(q_WO.z()) << '\n';
 }
 
+void Trials::RecordTrackSample(Branch& b) {
+  const Plant& plant = *b.plant;
+  const ContactSummary& c = plant.contacts();
+  TrialTrack& track = *b.track;
+  const std::string_view phase = b.stage == Stage::kArmApproach
+                                     ? std::string_view("arm_approach")
+                                     : executor::ToString(b.exec.hand_phase());
+  const auto it = std::find(track.phase_names.begin(), track.phase_names.end(), phase);
+  TrialTrackSample s;
+  s.phase = static_cast<int>(it - track.phase_names.begin());
+  if (it == track.phase_names.end()) track.phase_names.emplace_back(phase);
+  s.t_s = plant.time_s();
+  s.X_WH = plant.X_WH();
+  s.q = plant.sample().q;
+  s.X_WO = plant.X_WO();
+  s.finger_force_W_N = c.finger_force_W_N;
+  s.finger_contact_point_W_m = c.finger_contact_point_W_m;
+  s.detected.resize(static_cast<std::size_t>(hand_.num_fingers()));
+  for (int f = 0; f < hand_.num_fingers(); ++f) {
+    s.detected[static_cast<std::size_t>(f)] =
+        b.stage != Stage::kArmApproach && b.exec.contact_detector().in_contact(f);
+  }
+  for (int i = 0; i < b.exec.springs().num_thumb_springs(); ++i) {
+    const executor::SpringReading& sr = b.exec.springs().thumb_reading(i);
+    s.spring_length_m.push_back(sr.length_m);
+    s.spring_force_N.push_back(sr.spring_force_N);
+  }
+  track.samples.push_back(std::move(s));
+}
+
 bool Trials::NoGraspSettled(const Branch& b, double t, std::string* detail) const {
   using internal::Num;
   const Plant& plant = *b.plant;
@@ -643,9 +685,10 @@ void Trials::Monitor(Branch& b) {
     r.first_contact_time_s = b.exec.first_contact_time_s();  // HandState time is plant time
     r.displacement_at_detection_m = (X_WO.translation() - X_WO0_.translation()).head<2>().norm();
   }
-  if (b.log != nullptr && t + 0.5 * dt_ >= b.next_log_s) {
+  if ((b.log != nullptr || b.track != nullptr) && t + 0.5 * dt_ >= b.next_log_s) {
     b.next_log_s += config_.log_period_s;
-    WriteLogRow(b, t, X_WO);
+    if (b.log != nullptr) WriteLogRow(b, t, X_WO);
+    if (b.track != nullptr) RecordTrackSample(b);
   }
 
   const double displacement_m = (X_WO.translation() - X_WO0_.translation()).head<2>().norm();
@@ -876,6 +919,35 @@ TrialPair RunTrialPair(const model::Hand& hand, const model::Object& object,
   Trials trials(hand, object, plan, spec, config);
   trials.Add(executor::Strategy::kAdaptive, csv_log_adaptive, /*keep=*/true);
   trials.Add(executor::Strategy::kNonAdaptive, csv_log_non_adaptive, /*keep=*/true);
+  trials.Run();
+  TrialPair pair;
+  pair.adaptive = std::move(trials.result(0));
+  pair.non_adaptive = std::move(trials.result(1));
+  return pair;
+}
+
+TrialResult RunTrialWithTrack(const model::Hand& hand, const model::Object& object,
+                              const model::GraspPlan& plan, executor::Strategy strategy,
+                              const TrialSpec& spec, const TrialConfig& config, TrialTrack* track,
+                              std::ostream* csv_log) {
+  const executor::Strategy other = strategy == executor::Strategy::kAdaptive
+                                       ? executor::Strategy::kNonAdaptive
+                                       : executor::Strategy::kAdaptive;
+  Trials trials(hand, object, plan, spec, config);
+  trials.Add(strategy, csv_log, /*keep=*/true, track);
+  trials.Add(other, nullptr, /*keep=*/false);
+  trials.Run();
+  return std::move(trials.result(0));
+}
+
+TrialPair RunTrialPairWithTracks(const model::Hand& hand, const model::Object& object,
+                                 const model::GraspPlan& plan, const TrialSpec& spec,
+                                 const TrialConfig& config, TrialTrack* adaptive,
+                                 TrialTrack* non_adaptive, std::ostream* csv_log_adaptive,
+                                 std::ostream* csv_log_non_adaptive) {
+  Trials trials(hand, object, plan, spec, config);
+  trials.Add(executor::Strategy::kAdaptive, csv_log_adaptive, /*keep=*/true, adaptive);
+  trials.Add(executor::Strategy::kNonAdaptive, csv_log_non_adaptive, /*keep=*/true, non_adaptive);
   trials.Run();
   TrialPair pair;
   pair.adaptive = std::move(trials.result(0));

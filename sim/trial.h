@@ -39,6 +39,7 @@
 #include "model/hand.h"
 #include "model/object.h"
 #include "sim/plant.h"
+#include "sim/trial_track.h"
 
 namespace vsg::sim {
 
@@ -262,6 +263,8 @@ struct TrialResult {
   /// the end, when there was no lift) [m].
   double displacement_before_lift_m{0.0};
   double object_rise_m{0.0};  ///< object origin rise from the lift start to the end [m]
+  /// The object pose at the end of the trial, in W.
+  Eigen::Isometry3d X_WO_final{Eigen::Isometry3d::Identity()};
   double tilt_rad{0.0};       ///< tilt of the object's initial up axis at the end [rad]
   std::vector<double> peak_finger_force_N;   ///< per finger of the hand, over the whole trial
   std::vector<double> final_finger_force_N;  ///< per finger at the end
@@ -309,5 +312,24 @@ TrialPair RunTrialPair(const model::Hand& hand, const model::Object& object,
                        const model::GraspPlan& plan, const TrialSpec& spec,
                        const TrialConfig& config, std::ostream* csv_log_adaptive = nullptr,
                        std::ostream* csv_log_non_adaptive = nullptr);
+
+/// RunTrial that also records the trial's pose track into `track` (TrialTrack: at the CSV
+/// log's instants and at the end). The trial is the same as without it, bit for bit.
+/// @throws what RunTrial throws.
+/// @note not real-time safe
+TrialResult RunTrialWithTrack(const model::Hand& hand, const model::Object& object,
+                              const model::GraspPlan& plan, executor::Strategy strategy,
+                              const TrialSpec& spec, const TrialConfig& config, TrialTrack* track,
+                              std::ostream* csv_log = nullptr);
+
+/// RunTrialPair that also records each controller's pose track (either pointer may be null).
+/// @throws what RunTrial throws.
+/// @note not real-time safe
+TrialPair RunTrialPairWithTracks(const model::Hand& hand, const model::Object& object,
+                                 const model::GraspPlan& plan, const TrialSpec& spec,
+                                 const TrialConfig& config, TrialTrack* adaptive,
+                                 TrialTrack* non_adaptive,
+                                 std::ostream* csv_log_adaptive = nullptr,
+                                 std::ostream* csv_log_non_adaptive = nullptr);
 
 }  // namespace vsg::sim

@@ -129,7 +129,7 @@ if(TARGET cli_reproduction_study_test)
   add_dependencies(cli_reproduction_study_test vsgrasp)
 endif()
 # `vsgrasp view` and `simulate --view`: the pages, bad input, the track against the trial.
-vsg_add_test(cli_view_test SOURCES view_cli_test.cc LIBS nlohmann_json::nlohmann_json)
+vsg_add_test(cli_view_test SOURCES view_cli_test.cc LIBS nlohmann_json::nlohmann_json Eigen3::Eigen)
 if(TARGET cli_view_test)
   target_compile_definitions(cli_view_test PRIVATE VSG_WANT_CLI_PATH=1)
   add_dependencies(cli_view_test vsgrasp)
