@@ -1,3 +1,4 @@
+find_package(ZLIB REQUIRED)
 vsg_add_test(cli_test SOURCES cli_test.cc LIBS nlohmann_json::nlohmann_json Eigen3::Eigen)
 if(TARGET cli_test)
   target_compile_definitions(cli_test PRIVATE VSG_WANT_CLI_PATH=1)
@@ -133,4 +134,10 @@ vsg_add_test(cli_view_test SOURCES view_cli_test.cc LIBS nlohmann_json::nlohmann
 if(TARGET cli_view_test)
   target_compile_definitions(cli_view_test PRIVATE VSG_WANT_CLI_PATH=1)
   add_dependencies(cli_view_test vsgrasp)
+endif()
+vsg_add_test(cli_view_browser_test SOURCES view_browser_test.cc
+  LIBS vsgrasp::reports nlohmann_json::nlohmann_json ZLIB::ZLIB LABELS browser)
+if(TARGET cli_view_browser_test)
+  target_compile_definitions(cli_view_browser_test PRIVATE VSG_WANT_CLI_PATH=1)
+  add_dependencies(cli_view_browser_test vsgrasp)
 endif()
