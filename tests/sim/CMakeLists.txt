@@ -10,6 +10,8 @@ vsg_add_test(sim_mesh_contact_test SOURCES mesh_contact_test.cc
   LIBS vsgrasp::sim vsgrasp::datasets)
 if(TARGET vsg_executor)
   vsg_add_test(sim_hand_test SOURCES sim_hand_test.cc LIBS vsgrasp::sim)
+  # The pose track of one trial against its CSV log and its result (one trial, ~1 s in Release).
+  vsg_add_test(sim_trial_track_test SOURCES trial_track_test.cc LIBS vsgrasp::sim vsgrasp::datasets)
   vsg_add_test(sim_trial_test SOURCES trial_test.cc LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
   vsg_add_test(sim_spring_test SOURCES spring_test.cc LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
   # The planner's side grasp simulated (2 trials, ~3 s in Release).
