@@ -245,8 +245,10 @@ inline constexpr const char* kViewerScript = R"JS(
         var si = 0;
         D.springs.forEach(function (sp) {
           if (sp.col) return;
+          var len = tr.sl[ns * k + si];
           lines.push('  ' + H.fingers[sp.a].name + '\u2013' + H.fingers[sp.b].name + ' ' +
-                     (1e3 * tr.sl[ns * k + si]).toFixed(1) + ' mm, ' + tr.sf[ns * k + si].toFixed(2) + ' N');
+                     (len > 0 ? (1e3 * len).toFixed(1) + ' mm, ' + tr.sf[ns * k + si].toFixed(2) + ' N'
+                              : 'not engaged'));
           si++;
         });
         hud.push(lines.join('\n'));

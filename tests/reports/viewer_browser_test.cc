@@ -23,11 +23,15 @@ bool ThreeJsInstalled() {
   return std::filesystem::exists(std::filesystem::path(kThreeJsDir) / "build" / "three.min.js");
 }
 
-TEST(ViewerBrowserTest, PlanPageShowsTheObjectAndTheHandWhereTheCameraMustSeeThem) {
+// Both hands: their kinematic trees differ (the DLR/HIT II's coupled distal joints, the
+// Allegro's boxes and joint offsets).
+class ViewerBrowserTest : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ViewerBrowserTest, PlanPageShowsTheObjectAndTheHandWhereTheCameraMustSeeThem) {
   const std::string chromium = test::FindChromium();
   if (chromium.empty()) GTEST_SKIP() << "chromium is not installed: the viewer is not rendered";
   if (!ThreeJsInstalled()) GTEST_SKIP() << "libjs-three is not installed";
-  const datasets::LoadedPlan loaded = datasets::LoadPlan("builtin:dlr-hit-ii/glue-stick/3-finger-top");
+  const datasets::LoadedPlan loaded = datasets::LoadPlan(GetParam());
   const datasets::LoadedHand hand = datasets::LoadHand(loaded.plan.hand.name);
   const datasets::LoadedObject object = datasets::LoadPlanObject(loaded);
   ViewerScene scene = MakePlanScene(hand.hand, object.object.mesh, loaded.plan);
@@ -100,8 +104,12 @@ TEST(ViewerBrowserTest, PlanPageShowsTheObjectAndTheHandWhereTheCameraMustSeeThe
   }
 }
 
+INSTANTIATE_TEST_SUITE_P(Hands, ViewerBrowserTest,
+                         ::testing::Values("builtin:dlr-hit-ii/glue-stick/3-finger-top",
+                                           "builtin:allegro-v4/glue-stick/2-finger-top"));
+
 // The network check finds a request when there is one (else an empty list proves nothing).
-TEST(ViewerBrowserTest, TheNetworkCheckSeesARequestOfThePage) {
+TEST(ViewerNetworkCheckTest, SeesARequestOfThePage) {
   const std::string chromium = test::FindChromium();
   if (chromium.empty()) GTEST_SKIP() << "chromium is not installed";
   test::TempDir dir("viewer_browser_net");
