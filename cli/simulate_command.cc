@@ -107,7 +107,8 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
       throw std::invalid_argument("--view: cannot write '" + options.view_path + "': no folder '" +
                                   folder.string() + "'");
     }
-    const std::filesystem::path three = std::filesystem::path(ThreeJsDir()) / "build" / "three.min.js";
+    const std::filesystem::path three =
+        std::filesystem::path(ThreeJsDir()) / "build" / "three.min.js";
     if (!std::filesystem::exists(three)) {
       err << "vsgrasp simulate: error: --view: three.js script '" << three.string()
           << "' is missing: install libjs-three (apt-get install libjs-three; "

@@ -75,16 +75,16 @@ int RunView(const ViewOptions& options, std::ostream& out, std::ostream& err) {
 void AddViewCommand(CLI::App& app, std::function<int()>& run) {
   auto options = std::make_shared<ViewOptions>();
   CLI::App* sub = app.add_subcommand(
-      "view", "The plan in 3D: one self-contained HTML page (three.js, no network) with the "
-              "object, the table, the preshaped hand, the contacts, approach paths and springs");
+      "view",
+      "The plan in 3D: one self-contained HTML page (three.js, no network) with the "
+      "object, the table, the preshaped hand, the contacts, approach paths and springs");
   sub->add_option("plan", options->plan, "builtin:<hand>/<object>/<set-up> or a plan JSON file")
       ->required();
   sub->add_option("-o,--output", options->output, "HTML file to write (default plan.html)");
   sub->add_option("--hand", options->hand, "Hand name or URDF (default: the plan's)");
   sub->add_option("--object", options->object, "Object name or mesh (default: the plan's)");
-  sub->callback([&run, options] {
-    run = [options] { return RunView(*options, std::cout, std::cerr); };
-  });
+  sub->callback(
+      [&run, options] { run = [options] { return RunView(*options, std::cout, std::cerr); }; });
 }
 
 }  // namespace vsg::cli

@@ -1,10 +1,11 @@
 #include "reports/viewer.h"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+
+#include <nlohmann/json.hpp>
+
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -110,7 +111,7 @@ Json HandJson(const model::Hand& hand) {
       o["a"] = {joint.axis.x(), joint.axis.y(), joint.axis.z()};
       o["t"] = joint.type == model::JointType::kFixed       ? "f"
                : joint.type == model::JointType::kPrismatic ? "p"
-                                                             : "r";
+                                                            : "r";
       o["k"] = joint.coordinate;
       o["m"] = joint.mimic_multiplier;
       o["o"] = joint.mimic_offset;
@@ -146,8 +147,8 @@ Json TrackJson(const model::Hand& hand, const ViewerTrack& track, int num_thumb_
     if (s.q.size() != nq || s.p_contact_W_m.size() != nf || s.F_on_object_W_N.size() != nf ||
         s.detected.size() != nf ||
         s.spring_length_m.size() != static_cast<std::size_t>(num_thumb_springs) ||
-        s.spring_force_N.size() != static_cast<std::size_t>(num_thumb_springs) ||
-        s.phase < 0 || s.phase >= static_cast<int>(track.phase_names.size())) {
+        s.spring_force_N.size() != static_cast<std::size_t>(num_thumb_springs) || s.phase < 0 ||
+        s.phase >= static_cast<int>(track.phase_names.size())) {
       throw std::invalid_argument("viewer: " + where + ": sizes do not match the hand (" +
                                   std::to_string(nq) + " coordinates, " + std::to_string(nf) +
                                   " fingers, " + std::to_string(num_thumb_springs) +
@@ -164,20 +165,28 @@ Json TrackJson(const model::Hand& hand, const ViewerTrack& track, int num_thumb_
     for (int k = 0; k < nq; ++k) q.push_back(Round(s.q[k], kViewerAngleStep, where));
     for (std::size_t f = 0; f < nf; ++f) {
       AppendPoint(cp, s.p_contact_W_m[f], where);
-      for (int k = 0; k < 3; ++k) F.push_back(Round(s.F_on_object_W_N[f][k], kViewerForceStep_N, where));
+      for (int k = 0; k < 3; ++k)
+        F.push_back(Round(s.F_on_object_W_N[f][k], kViewerForceStep_N, where));
       det.push_back(s.detected[f] ? 1 : 0);
     }
     for (int k = 0; k < num_thumb_springs; ++k) {
-      sl.push_back(Round(s.spring_length_m[static_cast<std::size_t>(k)], kViewerPositionStep_m, where));
+      sl.push_back(
+          Round(s.spring_length_m[static_cast<std::size_t>(k)], kViewerPositionStep_m, where));
       sf.push_back(Round(s.spring_force_N[static_cast<std::size_t>(k)], kViewerForceStep_N, where));
     }
   }
-  return {{"controller", track.controller}, {"outcome", track.outcome},
-          {"phases", track.phase_names},    {"t", std::move(t)},
-          {"ph", std::move(ph)},            {"palm", std::move(palm)},
-          {"q", std::move(q)},              {"obj", std::move(obj)},
-          {"cp", std::move(cp)},            {"F", std::move(F)},
-          {"det", std::move(det)},          {"sl", std::move(sl)},
+  return {{"controller", track.controller},
+          {"outcome", track.outcome},
+          {"phases", track.phase_names},
+          {"t", std::move(t)},
+          {"ph", std::move(ph)},
+          {"palm", std::move(palm)},
+          {"q", std::move(q)},
+          {"obj", std::move(obj)},
+          {"cp", std::move(cp)},
+          {"F", std::move(F)},
+          {"det", std::move(det)},
+          {"sl", std::move(sl)},
           {"sf", std::move(sf)}};
 }
 
@@ -225,8 +234,9 @@ std::string Legend(const model::Hand& hand, const ViewerScene& scene, bool has_t
   key("#a0307a", "virtual springs thumb \u2192 finger");
   key("#888888", "collision springs (adjacent fingers)");
   if (has_tracks) key("#b00020", "force on the object at each contact (5 mm per N)");
-  out += "<table id=\"springs\"><tr><th>spring</th><th>rest [mm]</th><th>K [N/m]</th>"
-         "<th>D [N\u00b7s/m]</th></tr>";
+  out +=
+      "<table id=\"springs\"><tr><th>spring</th><th>rest [mm]</th><th>K [N/m]</th>"
+      "<th>D [N\u00b7s/m]</th></tr>";
   for (const ViewerSpring& s : scene.springs) {
     const std::string name = hand.fingers().at(static_cast<std::size_t>(s.finger_a)).name +
                              "\u2013" +
@@ -245,8 +255,7 @@ std::string MakeViewerData(const model::Hand& hand, const ViewerScene& scene,
                            const std::vector<ViewerTrack>& tracks) {
   if (scene.q.size() != hand.num_coordinates()) {
     throw std::invalid_argument("viewer: the preshape has " + std::to_string(scene.q.size()) +
-                                " coordinates, the hand " +
-                                std::to_string(hand.num_coordinates()));
+                                " coordinates, the hand " + std::to_string(hand.num_coordinates()));
   }
   Json d;
   d["title"] = scene.title;
@@ -322,13 +331,14 @@ std::string MakeViewerPage(const model::Hand& hand, const ViewerScene& scene,
   page += "</style></head><body>\n";
   page += Legend(hand, scene, !tracks.empty());
   if (!tracks.empty()) {
-    page += "<div id=\"controls\"><button id=\"play\">play</button> "
-            "<input id=\"scrub\" type=\"range\" min=\"0\" max=\"1000\" value=\"0\"/> "
-            "<span id=\"time\"></span> speed <select id=\"speed\">"
-            "<option value=\"0.1\">0.1\u00d7</option><option value=\"0.25\">0.25\u00d7</option>"
-            "<option value=\"0.5\">0.5\u00d7</option><option value=\"1\" selected=\"selected\">"
-            "1\u00d7</option><option value=\"2\">2\u00d7</option></select> view <select "
-            "id=\"which\"></select></div>\n<div id=\"labels\"></div>\n";
+    page +=
+        "<div id=\"controls\"><button id=\"play\">play</button> "
+        "<input id=\"scrub\" type=\"range\" min=\"0\" max=\"1000\" value=\"0\"/> "
+        "<span id=\"time\"></span> speed <select id=\"speed\">"
+        "<option value=\"0.1\">0.1\u00d7</option><option value=\"0.25\">0.25\u00d7</option>"
+        "<option value=\"0.5\">0.5\u00d7</option><option value=\"1\" selected=\"selected\">"
+        "1\u00d7</option><option value=\"2\">2\u00d7</option></select> view <select "
+        "id=\"which\"></select></div>\n<div id=\"labels\"></div>\n";
   }
   page += "<pre id=\"viewer-state\" hidden=\"hidden\"></pre>\n";
   page += "<script>\n" + three + "\n</script>\n<script>\n" + orbit + "\n</script>\n";

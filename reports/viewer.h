@@ -73,11 +73,11 @@ struct ViewerCamera {
 /// The static scene: the plan.
 struct ViewerScene {
   std::string title;
-  std::vector<std::string> legend_lines;  ///< extra text lines for the legend
-  model::TriangleMesh object_mesh;        ///< in the object frame O [m]
+  std::vector<std::string> legend_lines;                  ///< extra text lines for the legend
+  model::TriangleMesh object_mesh;                        ///< in the object frame O [m]
   Eigen::Isometry3d X_WO{Eigen::Isometry3d::Identity()};  ///< the object where the plan expects it
   Eigen::Isometry3d X_WH{Eigen::Isometry3d::Identity()};  ///< the palm at the grasp pose
-  model::HandVector q;                    ///< the preshape, actuated coordinates [rad]/[m]
+  model::HandVector q;  ///< the preshape, actuated coordinates [rad]/[m]
   std::vector<ViewerContact> contacts;
   std::vector<ViewerSpring> springs;
   ViewerCamera camera;
@@ -127,10 +127,9 @@ inline constexpr double kViewerTimeStep_s = 1e-4;
 /// examples/js/controls/OrbitControls.js below it).
 /// @throws std::runtime_error naming the missing file and the package ("install libjs-three")
 ///         when a script is absent; what MakeViewerData throws.
-[[nodiscard]] std::string MakeViewerPage(const model::Hand& hand, const ViewerScene& scene,
-                                         const std::vector<ViewerTrack>& tracks = {},
-                                         const std::filesystem::path& three_dir =
-                                             std::filesystem::path(kThreeJsDir));
+[[nodiscard]] std::string MakeViewerPage(
+    const model::Hand& hand, const ViewerScene& scene, const std::vector<ViewerTrack>& tracks = {},
+    const std::filesystem::path& three_dir = std::filesystem::path(kThreeJsDir));
 
 /// Builds the static scene of a plan: the object at the plan's expected pose (X_WH_grasp ·
 /// X_HO), the palm at the grasp pose, the preshape (coordinates the plan does not list: 0

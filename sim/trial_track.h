@@ -14,8 +14,8 @@ namespace vsg::sim {
 
 /// One sample, in the world frame W.
 struct TrialTrackSample {
-  double t_s{0.0};  ///< plant time [s]
-  int phase{0};     ///< index into TrialTrack::phase_names
+  double t_s{0.0};                                        ///< plant time [s]
+  int phase{0};                                           ///< index into TrialTrack::phase_names
   Eigen::Isometry3d X_WH{Eigen::Isometry3d::Identity()};  ///< the palm
   model::HandVector q;                                    ///< measured actuated coordinates
   Eigen::Isometry3d X_WO{Eigen::Isometry3d::Identity()};  ///< the object

@@ -72,13 +72,14 @@ TEST(ViewBrowserTest, ScrubbedToTheEndTheLiftedObjectIsHigherOnTheScreen) {
   };
   const double predicted_px =
       reports::test::Project(data["camera"], at(0), reports::test::kShotWidth,
-                             reports::test::kShotHeight).y() -
+                             reports::test::kShotHeight)
+          .y() -
       reports::test::Project(data["camera"], at(last), reports::test::kShotWidth,
-                             reports::test::kShotHeight).y();
+                             reports::test::kShotHeight)
+          .y();
   ASSERT_GT(predicted_px, 40.0) << "the lift should move the object on the screen";
-  EXPECT_GT(row0 - row1, 0.5 * predicted_px)
-      << "object rows: start " << row0 << ", end " << row1 << ", predicted rise " << predicted_px
-      << " px";
+  EXPECT_GT(row0 - row1, 0.5 * predicted_px) << "object rows: start " << row0 << ", end " << row1
+                                             << ", predicted rise " << predicted_px << " px";
   EXPECT_LT(row0 - row1, 1.5 * predicted_px);
 }
 

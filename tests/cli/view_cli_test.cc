@@ -3,17 +3,17 @@
 // `vsgrasp simulate --view`: the page's tracks against the trial's own results.
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
 #include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
-#include <iostream>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
 
 #include "tests/cli/run_cli.h"
 
@@ -25,7 +25,8 @@ using testing::RunCli;
 TEST(ViewCliTest, WritesOneSelfContainedPageForABuiltinPlan) {
   testing::TempDir dir("view_cli");
   const auto page = dir.path() / "plan.html";
-  const auto r = RunCli("view builtin:dlr-hit-ii/glue-stick/2-finger-top -o '" + page.string() + "'");
+  const auto r =
+      RunCli("view builtin:dlr-hit-ii/glue-stick/2-finger-top -o '" + page.string() + "'");
   if (r.rc == 4 && r.err.find("libjs-three") != std::string::npos) {
     GTEST_SKIP() << "libjs-three is not installed: " << r.err;
   }
@@ -43,7 +44,8 @@ TEST(ViewCliTest, WritesOneSelfContainedPageForABuiltinPlan) {
 TEST(ViewCliTest, MissingPlanIsBadInputNamingTheFile) {
   testing::TempDir dir("view_cli_missing");
   const auto page = dir.path() / "out.html";
-  const auto r = RunCli("view '" + (dir.path() / "nope.json").string() + "' -o '" + page.string() + "'");
+  const auto r =
+      RunCli("view '" + (dir.path() / "nope.json").string() + "' -o '" + page.string() + "'");
   EXPECT_EQ(r.rc, 3) << r.err;
   EXPECT_NE(r.err.find("nope.json"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(page));
@@ -69,7 +71,8 @@ TEST(ViewCliTest, MissingThreeJsIsNamedWithItsPackage) {
   testing::TempDir dir("view_cli_three");
   const auto page = dir.path() / "out.html";
   ::setenv("VSG_THREE_JS_DIR", "/nonexistent/three", 1);  // inherited by the command
-  const auto r = RunCli("view builtin:dlr-hit-ii/glue-stick/2-finger-top -o '" + page.string() + "'");
+  const auto r =
+      RunCli("view builtin:dlr-hit-ii/glue-stick/2-finger-top -o '" + page.string() + "'");
   ::unsetenv("VSG_THREE_JS_DIR");
   EXPECT_EQ(r.rc, 4) << r.err;
   EXPECT_NE(r.err.find("/nonexistent/three/build/three.min.js"), std::string::npos) << r.err;
@@ -125,8 +128,8 @@ TEST(SimulateViewCliTest, TrackReproducesTheFinalObjectPoseAndLeavesTheTrialAlon
   const nlohmann::json p = nlohmann::json::parse(plain.out);
   const nlohmann::json n = nlohmann::json::parse(non_adaptive.out);
   for (const char* key : {"outcome", "detail", "first_touch_time_s", "first_contact_time_s",
-                          "displacement_before_lift_m", "object_rise_m", "tilt_rad",
-                          "peak_force_N", "sim_time_s", "final_object_pose_W"}) {
+                          "displacement_before_lift_m", "object_rise_m", "tilt_rad", "peak_force_N",
+                          "sim_time_s", "final_object_pose_W"}) {
     EXPECT_EQ(a[key], p[key]) << key;
   }
   EXPECT_EQ(a["view"], page.string());
@@ -164,7 +167,8 @@ TEST(SimulateViewCliTest, UnwritableViewIsBadInputNamingTheFlag) {
       "simulate --plan builtin:dlr-hit-ii/glue-stick/2-finger-top --view /nonexistent/dir/t.html");
   if (r.rc == 4 && r.err.find("libjs-three") != std::string::npos) GTEST_SKIP() << r.err;
   EXPECT_EQ(r.rc, 3) << r.err;
-  EXPECT_NE(r.err.find("--view: cannot write '/nonexistent/dir/t.html'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--view: cannot write '/nonexistent/dir/t.html'"), std::string::npos)
+      << r.err;
 }
 
 }  // namespace

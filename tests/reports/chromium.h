@@ -34,9 +34,8 @@ inline int RunChromium(const std::string& chromium, const std::string& flags,
   const std::string cmd = "timeout 120 '" + chromium + "' " + flags +
                           " --no-sandbox --hide-scrollbars --no-first-run "
                           "--no-default-browser-check --user-data-dir='" +
-                          profile.string() + "' --window-size=" + window + " " + mode + " '" +
-                          url + "' > '" + stdout_file.string() + "' 2> '" +
-                          stderr_file.string() + "'";
+                          profile.string() + "' --window-size=" + window + " " + mode + " '" + url +
+                          "' > '" + stdout_file.string() + "' 2> '" + stderr_file.string() + "'";
   return std::system(cmd.c_str());
 }
 

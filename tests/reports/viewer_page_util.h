@@ -3,13 +3,14 @@
 // Chromium (software WebGL, network disabled) as a screenshot and as the state the page reports,
 // the camera projection of a world point to a pixel, and colour counts in a pixel window.
 
-#include <nlohmann/json.hpp>
-
 #include <Eigen/Core>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+
+#include <nlohmann/json.hpp>
+
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -50,7 +51,8 @@ inline std::vector<std::string> PageRequests(const std::string& netlog) {
     const auto& p = e["params"];
     if (!p.contains("url") || !p.contains("initiator")) continue;
     const std::string url = p["url"].get<std::string>();
-    const std::string initiator = p["initiator"].is_string() ? p["initiator"].get<std::string>() : "";
+    const std::string initiator =
+        p["initiator"].is_string() ? p["initiator"].get<std::string>() : "";
     if (initiator == "not an origin") continue;
     if (url.rfind("file:", 0) == 0 || url.rfind("data:", 0) == 0 || url.rfind("blob:", 0) == 0) {
       continue;
@@ -81,7 +83,8 @@ inline Rendered Render(const std::string& chromium, const std::filesystem::path&
   rc = RunChromium(chromium, flags + " --log-net-log='" + netlog.string() + "'",
                    work / "profile-dom", "--dump-dom", url, work / "dom.html", work / "dom.err",
                    window);
-  if (rc != 0) throw std::runtime_error("chromium --dump-dom failed:\n" + ReadText(work / "dom.err"));
+  if (rc != 0)
+    throw std::runtime_error("chromium --dump-dom failed:\n" + ReadText(work / "dom.err"));
   const std::string dom = ReadText(work / "dom.html");
   const std::string open = "<pre id=\"viewer-state\" hidden=\"hidden\">";
   const std::size_t a = dom.find(open);
@@ -89,8 +92,8 @@ inline Rendered Render(const std::string& chromium, const std::filesystem::path&
   const std::size_t b = dom.find("</pre>", a);
   std::string text = dom.substr(a + open.size(), b - a - open.size());
   // The DOM dump escapes text: &quot; does not occur in element text, &amp; &lt; &gt; do.
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"&lt;", "<"},
-                                 {"&gt;", ">"}, {"&amp;", "&"}}) {
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"&lt;", "<"}, {"&gt;", ">"}, {"&amp;", "&"}}) {
     for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at)) {
       text.replace(at, from.size(), to);
     }

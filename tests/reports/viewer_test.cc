@@ -2,6 +2,8 @@
 // script element, the plan moved to the world frame, a camera that frames the scene, and the
 // errors for a missing three.js and for tracks that do not fit the hand.
 
+#include "reports/viewer.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +12,6 @@
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
 #include "model/kinematics.h"
-#include "reports/viewer.h"
 #include "tests/expect_throws.h"
 #include "tests/reports/viewer_page_util.h"
 
@@ -49,7 +50,7 @@ TEST(ViewerTest, DataIsRoundedAndCannotEndTheScriptElement) {
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     for (int k = 0; k < 3; ++k) {
       const double x = v[3 * i + k].get<double>();
-      EXPECT_NEAR(x * 1e4, std::round(x * 1e4), 1e-6);   // a multiple of 0.1 mm
+      EXPECT_NEAR(x * 1e4, std::round(x * 1e4), 1e-6);  // a multiple of 0.1 mm
       EXPECT_LE(std::abs(x - mesh.vertices[i][k]), 0.5e-4 + 1e-12);
     }
   }
@@ -77,8 +78,8 @@ TEST(ViewerTest, PlanSceneIsInTheWorldFrameAndTheCameraFramesIt) {
     ASSERT_EQ(c.path_W_m.size(), plan.fingers[i].approach_path.size());
     // The last path point is where the sphere touches the contact: one radius away.
     const int f = *fx.hand.hand.FindFinger(c.finger);
-    EXPECT_NEAR((c.path_W_m.back() - c.p_W_m).norm(),
-                fx.hand.hand.fingers()[f].sphere_radius_m, 1e-3);
+    EXPECT_NEAR((c.path_W_m.back() - c.p_W_m).norm(), fx.hand.hand.fingers()[f].sphere_radius_m,
+                1e-3);
   }
   EXPECT_EQ(fx.scene.springs.size(), plan.thumb_springs.size() + plan.collision_springs.size());
   // The camera: every object vertex and every link origin of the preshaped hand inside the
@@ -104,7 +105,8 @@ TEST(ViewerTest, PreshapeJointTheHandLacksIsNamed) {
   Fixture fx;
   model::GraspPlan plan = fx.loaded.plan;
   plan.preshape.emplace_back("no_such_joint", 0.1);
-  vsg::testing::ExpectThrowsWith([&] { (void)MakePlanScene(fx.hand.hand, fx.object.object.mesh, plan); }, "no_such_joint");
+  vsg::testing::ExpectThrowsWith(
+      [&] { (void)MakePlanScene(fx.hand.hand, fx.object.object.mesh, plan); }, "no_such_joint");
 }
 
 ViewerSample Sample(const model::Hand& hand, double t, int springs) {
@@ -126,19 +128,21 @@ TEST(ViewerTest, TrackThatDoesNotFitTheHandIsRejected) {
   track.controller = "adaptive";
   track.phase_names = {"approach"};
   track.samples = {Sample(fx.hand.hand, 0.0, springs), Sample(fx.hand.hand, 0.01, springs)};
-  const nlohmann::json d =
-      nlohmann::json::parse(MakeViewerData(fx.hand.hand, fx.scene, {track}));
+  const nlohmann::json d = nlohmann::json::parse(MakeViewerData(fx.hand.hand, fx.scene, {track}));
   EXPECT_EQ(d["tracks"][0]["t"].size(), 2u);
   EXPECT_EQ(d["tracks"][0]["q"].size(), 2u * fx.hand.hand.num_coordinates());
   ViewerTrack bad = track;
   bad.samples[1].q = model::HandVector::Zero(3);
-  vsg::testing::ExpectThrowsWith([&] { (void)MakeViewerData(fx.hand.hand, fx.scene, {bad}); }, "sample 1: sizes do not match the hand");
+  vsg::testing::ExpectThrowsWith([&] { (void)MakeViewerData(fx.hand.hand, fx.scene, {bad}); },
+                                 "sample 1: sizes do not match the hand");
   bad = track;
   bad.samples[1].t_s = 0.0;
-  vsg::testing::ExpectThrowsWith([&] { (void)MakeViewerData(fx.hand.hand, fx.scene, {bad}); }, "times must increase");
+  vsg::testing::ExpectThrowsWith([&] { (void)MakeViewerData(fx.hand.hand, fx.scene, {bad}); },
+                                 "times must increase");
   bad = track;
   bad.samples[0].X_WO.translation().x() = std::nan("");
-  vsg::testing::ExpectThrowsWith([&] { (void)MakeViewerData(fx.hand.hand, fx.scene, {bad}); }, "not finite");
+  vsg::testing::ExpectThrowsWith([&] { (void)MakeViewerData(fx.hand.hand, fx.scene, {bad}); },
+                                 "not finite");
 }
 
 }  // namespace

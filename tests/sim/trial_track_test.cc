@@ -20,7 +20,8 @@ namespace vsg::sim {
 namespace {
 
 TEST(TrialTrackTest, TrackFollowsTheLogEndsAtTheFinalPoseAndPlacesContactsOnTheFingertips) {
-  const datasets::LoadedPlan loaded = datasets::LoadPlan("builtin:dlr-hit-ii/glue-stick/2-finger-top");
+  const datasets::LoadedPlan loaded =
+      datasets::LoadPlan("builtin:dlr-hit-ii/glue-stick/2-finger-top");
   const model::Hand hand = datasets::LoadHand(loaded.plan.hand.name).hand;
   const model::Object object = datasets::LoadPlanObject(loaded).object;
   TrialSpec spec;
@@ -30,8 +31,8 @@ TEST(TrialTrackTest, TrackFollowsTheLogEndsAtTheFinalPoseAndPlacesContactsOnTheF
       RunTrial(hand, object, loaded.plan, executor::Strategy::kAdaptive, spec, config);
   std::ostringstream csv;
   TrialTrack track;
-  const TrialResult r = RunTrialWithTrack(hand, object, loaded.plan,
-                                          executor::Strategy::kAdaptive, spec, config, &track, &csv);
+  const TrialResult r = RunTrialWithTrack(hand, object, loaded.plan, executor::Strategy::kAdaptive,
+                                          spec, config, &track, &csv);
   // The same trial.
   EXPECT_EQ(r.outcome, plain.outcome);
   EXPECT_EQ(r.detail, plain.detail);
