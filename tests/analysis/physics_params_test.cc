@@ -29,6 +29,7 @@ std::vector<double> Fields(const sim::TrialConfig& c) {
           c.plant.contact.finger_object_friction,
           c.plant.contact.object_table_friction,
           c.plant.contact.hand_table_friction,
+          c.plant.contact.patch_torsion_scale,
           c.plant.contact.hand_modulus_Pa,
           c.plant.contact.object_modulus_Pa,
           c.plant.contact.dissipation_s_per_m,
