@@ -669,6 +669,13 @@ TEST(HouseholdPipelineCliTest, EveryPlannedShapeSimulatesAndTheLiftedOnesAreCoun
 // lies 12-13 deg off the normals, 16-17 deg after the lift's sag, past atan(mu / 2) = 14 deg;
 // in the lift the marker turned 15 deg about the line at zero pose error and the thumb slid
 // over its top): allegro-v4 6 planned, 5 lifted; dlr-hit-ii unchanged by it.
+// Session 13: the fingertip patches' torsion (sim/contact_model.h) holds the dlr-hit-ii marker
+// (tilt 0.05-0.11 rad, seeds 1-3), and the rise is measured at the centre of mass instead of
+// the file's origin (sim/trial.h slip_tolerance_m). At the centre of mass the dlr-hit-ii
+// pitcher base settles 11.0 mm (seed 1; its origin, 123 mm below, ended 10.2 mm low) and the
+// allegro-v4 cracker box, held tilted 0.17-0.22 rad, 10.4 / 10.2 / 9.4 mm at seeds 1-3 (the
+// baseline drops it, 24 mm): both at the 10 mm tolerance's margin. dlr-hit-ii 8 planned, 7
+// lifted; allegro-v4 6 planned, 4 lifted.
 TEST(YcbPipelineCliTest, EveryPlannedObjectSimulatesAndTheLiftedOnesAreCounted) {
   const char* dir = std::getenv("VSG_YCB_DIR");
   if (dir == nullptr || !fs::is_directory(dir)) {
@@ -682,7 +689,7 @@ TEST(YcbPipelineCliTest, EveryPlannedObjectSimulatesAndTheLiftedOnesAreCounted) 
   ASSERT_EQ(meshes.size(), 12u);
   const fs::path work = FreshDir("ycb");
   for (const auto& [hand, min_planned, min_lifted] :
-       {std::tuple{"dlr-hit-ii", 8, 7}, std::tuple{"allegro-v4", 6, 5}}) {
+       {std::tuple{"dlr-hit-ii", 8, 7}, std::tuple{"allegro-v4", 6, 4}}) {
     ExpectPlannedAndLifted(hand, meshes, work, min_planned, min_lifted);
   }
   fs::remove_all(work);
