@@ -4,6 +4,8 @@
 #      install-consumer, real-kernel CAN under qemu, headless-browser report);
 #   2. an AddressSanitizer + UndefinedBehaviorSanitizer build running all tests but those
 #      labelled `slow`, `qemu`, `install`, `mpi`, `browser` or `tools` (they run once, in step 1).
+#      It is optimised at -O2 (was -O1: with Eigen and CGAL not inlined there, the sanitized
+#      tests ran 10-15 times slower than Release, and their run was the longest step of CI).
 # Prints a closing line "tests: N passed, N failed".
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,7 +22,7 @@ ctest --test-dir build/release --output-on-failure -j"$jobs" --timeout 1500 \
   --output-junit "$PWD/build/release/ctest-junit.xml" || rc1=$?
 
 cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DVSG_SANITIZE=ON -DVSG_WERROR=ON \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g" -DVSG_SANITIZE=ON -DVSG_WERROR=ON \
   -DVSG_BUILD_BENCH=OFF >/dev/null
 cmake --build build/asan -j"$jobs"
 rc2=0
