@@ -183,6 +183,14 @@ int MeshTouches(const ContactPair& c, const Vec3& p1_G, const SimTK::Transform& 
   return n;
 }
 
+// A pair out of contact: its bristle states, if it holds any, relax to 0 with τ_r.
+void RelaxBristle(const ContactPair& c, const double* z, double inv_tau, ContactCache& cache) {
+  if (c.z_offset < 0) return;
+  for (int k = 0; k < kBristleStates; ++k) {
+    cache.zdot[c.z_offset + k] = -z[c.z_offset + k] * inv_tau;
+  }
+}
+
 // One pair (see EvalContacts). Each touching point gets its Hertz–Hunt–Crossley normal force
 // at the middle of its overlap; the pair's friction is one bristle on the plane normal to the
 // resultant of the normal forces, at their centre, with the touches' tangential stiffnesses in
@@ -202,9 +210,7 @@ void EvalPair(const SimTK::Transform* X_GB, const SpatialVec* V_GB, const Contac
     nt = 1;
   }
   if (nt == 0) {
-    if (c.z_offset >= 0) {
-      for (int k = 0; k < kBristleStates; ++k) cache.zdot[c.z_offset + k] = -z[c.z_offset + k] * inv_tau;
-    }
+    RelaxBristle(c, z, inv_tau, cache);
     return;
   }
   const SpatialVec& V1 = V_GB[c.body1];
@@ -278,7 +284,8 @@ void EvalPair(const SimTK::Transform* X_GB, const SpatialVec* V_GB, const Contac
     // Torsion of the patch about n (file comment): equal and opposite torques on both bodies.
     const double w_n = ~(V1[0] - V2[0]) * n;
     const double theta = has_z ? z[c.z_offset + 3] : 0.0;
-    const double k_r = fp.torsion_scale * (4.0 / 3.0) * fp.stiffness_ratio * c.modulus_Pa * a3_sum;
+    const double k_r =
+        fp.torsion_scale * (4.0 / 3.0) * fp.stiffness_ratio * c.modulus_Pa * a3_sum;
     const double tau_trial = -k_r * theta - (k_r * fp.damping_time_s) * w_n;
     const double tau_limit = fp.torsion_scale * (3.0 * SimTK::Pi / 16.0) * c.mu * a_fn_sum;
     const double tau = std::clamp(tau_trial, -tau_limit, tau_limit);
@@ -336,9 +343,7 @@ void EvalContacts(const SimTK::Transform* X_GB, const SpatialVec* V_GB,
     for (int i : g.pairs) {
       cache.pairs[i] = PairResult{};
       const ContactPair& c = pairs[i];
-      if (c.z_offset >= 0) {
-        for (int k = 0; k < kBristleStates; ++k) cache.zdot[c.z_offset + k] = -z[c.z_offset + k] * inv_tau;
-      }
+      RelaxBristle(c, z, inv_tau, cache);
     }
   }
 }
