@@ -7,7 +7,8 @@ find_package(ompl REQUIRED)
 
 vsg_add_module(planner
   SOURCES quality.cc quality_hull.cc quality_qhull.cc geometry.cc collision.cc ik.cc springs.cc
-          approach.cc arm_path.cc hold.cc contact_support.cc envelope.cc plan.cc plan_request.cc
+          approach.cc arm_path.cc hold.cc contact_support.cc envelope.cc plan.cc plan_candidates.cc plan_feasibility.cc plan_form.cc plan_rationale.cc
+          plan_workspace.cc plan_search.cc plan_ranking.cc plan_design.cc plan_request.cc
           thin_parts.cc wall_pinch.cc grip_fit.cc fingertip_touch.cc placement_centre.cc
           stands.cc lift_hold.cc pinch_margin.cc rest_pose.cc
   HEADERS quality.h geometry.h collision.h ik.h springs.h approach.h arm_path.h hold.h
