@@ -280,14 +280,8 @@ std::vector<Candidate> Planner::Generate(const std::vector<int>& fingers,
               // Three or more contacts that are not force closure (ε = 0: e.g. side rays at 30 deg
               // to a box face, outside the friction cone) are no precision grasp.
               if (n >= 3 && c.epsilon <= 0.0) continue;
-              double anti = 1.0;
-              for (int i = 1; i < n; ++i) {
-                const Vector3d line =
-                    (c.contact_W[static_cast<std::size_t>(i)] - c.contact_W[0]).normalized();
-                anti = std::min({anti, -c.normal_out_W[0].dot(line),
-                                 c.normal_out_W[static_cast<std::size_t>(i)].dot(line)});
-              }
-              c.antipodality = anti;
+              c.antipodality = Antipodality(c);
+              const double anti = c.antipodality;
               c.rank = n == 2 ? anti : c.epsilon + 1e-3 * anti;
               out.push_back(std::move(c));
             }
@@ -571,14 +565,8 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
             contacts.push_back(
                 {c.contact_W[static_cast<std::size_t>(i)], nin, nin.unitOrthogonal()});
           }
-          double anti = 1.0;
-          for (int i = 1; i < n; ++i) {
-            const Vector3d l =
-                (c.contact_W[static_cast<std::size_t>(i)] - c.contact_W[0]).normalized();
-            anti = std::min({anti, -c.normal_out_W[0].dot(l),
-                             c.normal_out_W[static_cast<std::size_t>(i)].dot(l)});
-          }
-          c.antipodality = anti;
+          c.antipodality = Antipodality(c);
+          const double anti = c.antipodality;
           const double rho = geometry_.torque_scale_m();
           const double off_com = (mid - com_W_).norm() / rho;
           if (n >= 3) {

@@ -44,25 +44,11 @@ std::vector<Placement> Planner::Placements(const std::vector<int>& fingers,
   return best;
 }
 
-std::vector<Placement> Planner::Placements(const Candidate& c, const std::vector<int>& fingers,
-                                           const Matrix3d& R_HG) const {
-  const int n = static_cast<int>(fingers.size());
-  const Matrix3d R_HW = HandInWorld(c, R_HG).transpose();
-  const Vector3d palm_H = -R_HG.col(2);
-  std::vector<Vector3d> d(static_cast<std::size_t>(n)), e(static_cast<std::size_t>(n)),
-      o(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    const auto ii = static_cast<std::size_t>(i);
-    d[ii] = R_HW * (c.touch_W[ii] - c.c_W);
-    const Vector3d out_H = R_HW * c.normal_out_W[ii];
-    e[ii] = d[ii] + 0.012 * (out_H + 0.7 * palm_H).normalized();
-    o[ii] = out_H;
-  }
-  return Prioritised(c, R_HW.transpose(), Placements(fingers, d, e, o));
-}
-
-double Planner::MaxTravel(const Candidate& c, const std::vector<int>& fingers,
-                          const Matrix3d& R_HG) const {
+// The workspace placements of c before Prioritised: each touch point d_i in H about the grasp
+// centre, its back-off e_i 12 mm out along the normal and towards the palm, the outward normal.
+std::vector<Placement> Planner::WorkspacePlacements(const Candidate& c,
+                                                    const std::vector<int>& fingers,
+                                                    const Matrix3d& R_HG) const {
   const int n = static_cast<int>(fingers.size());
   const Matrix3d R_HW = HandInWorld(c, R_HG).transpose();
   const Vector3d palm_H = -R_HG.col(2);
@@ -74,8 +60,20 @@ double Planner::MaxTravel(const Candidate& c, const std::vector<int>& fingers,
     o[ii] = R_HW * c.normal_out_W[ii];
     e[ii] = d[ii] + 0.012 * (o[ii] + 0.7 * palm_H).normalized();
   }
+  return Placements(fingers, d, e, o);
+}
+
+std::vector<Placement> Planner::Placements(const Candidate& c, const std::vector<int>& fingers,
+                                           const Matrix3d& R_HG) const {
+  return Prioritised(c, HandInWorld(c, R_HG), WorkspacePlacements(c, fingers, R_HG));
+}
+
+double Planner::MaxTravel(const Candidate& c, const std::vector<int>& fingers,
+                          const Matrix3d& R_HG) const {
   double best = 0.0;
-  for (const Placement& p : Placements(fingers, d, e, o)) best = std::max(best, p.travel_m);
+  for (const Placement& p : WorkspacePlacements(c, fingers, R_HG)) {
+    best = std::max(best, p.travel_m);
+  }
   return best;
 }
 

@@ -264,6 +264,17 @@ struct JointOpening {
   std::vector<HandVector> path;
 };
 
+// The worst alignment of the thumb-to-finger lines with the inward normals at their ends
+// (1: every line along both normals), over the non-thumb contacts, at most 1.
+inline double Antipodality(const Candidate& c) {
+  double anti = 1.0;
+  for (std::size_t i = 1; i < c.contact_W.size(); ++i) {
+    const Vector3d line = (c.contact_W[i] - c.contact_W[0]).normalized();
+    anti = std::min({anti, -c.normal_out_W[0].dot(line), c.normal_out_W[i].dot(line)});
+  }
+  return anti;
+}
+
 // min(smallest fingertip back-off, smallest cage tolerance) [m].
 inline double PredictedTolerance(const Feasible& f) {
   double t = f.cage_min_m;
@@ -399,6 +410,9 @@ class Planner {
   // The longest predicted fingertip travel over the workspace placements of c (no palm
   // check: a cheap screen of hand pitches).
   double MaxTravel(const Candidate& c, const std::vector<int>& fingers, const Matrix3d& R_HG) const;
+  // The placements before Prioritised (Placements' list unordered).
+  std::vector<Placement> WorkspacePlacements(const Candidate& c, const std::vector<int>& fingers,
+                                             const Matrix3d& R_HG) const;
   // The placements Check tries, in order (see there).
   std::vector<Placement> Prioritised(const Candidate& c, const Matrix3d& R_WH,
                                      std::vector<Placement> all) const;
