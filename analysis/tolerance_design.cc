@@ -1006,7 +1006,7 @@ std::string SearchRecordJson(const ToleranceSearchResult& r, const ToleranceSear
   o << "  \"software_version\": " << JsonString(std::string(SoftwareVersion())) << ",\n";
   o << "  \"hand\": " << JsonString(start_plan.hand.name) << ",\n";
   o << "  \"object\": " << JsonString(start_plan.object.name) << ",\n";
-  o << "  \"approach\": " << JsonString(start_plan.approach) << ",\n";
+  o << "  \"approach\": " << JsonString(std::string(ToString(start_plan.approach))) << ",\n";
   o << "  \"fingers\": " << start_plan.fingers.size() << ",\n";
   o << "  \"objective\": \"maximise the adaptive controller's covered area [m^2] on the refined "
        "coverage grid; the non-adaptive area of the same plan and trials is recorded\",\n";

@@ -222,7 +222,7 @@ void BM_PlanGlueStick(benchmark::State& state) {
   const vsg::model::Object object = vsg::datasets::LoadObject("glue-stick").object;
   vsg::planner::PlanRequest request;
   request.fingers = vsg::planner::FingerForm::kThree;
-  request.approach = vsg::planner::ApproachSide::kTop;
+  request.approach = vsg::model::Approach::kTop;
   RunPlan(state, hand, object, request);
 }
 BENCHMARK(BM_PlanGlueStick)->Unit(benchmark::kMillisecond)->Iterations(5);

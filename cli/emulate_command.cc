@@ -114,7 +114,7 @@ int RunEmulate(const EmulateOptions& options, std::ostream& out, std::ostream& e
     if (plan_source.empty()) {
       planner::PlanRequest request;
       request.fingers = planner::FingerForm::kTwo;
-      request.approach = planner::ApproachSide::kTop;
+      request.approach = model::Approach::kTop;
       request.hand_asset = {hand.name, hand.sha256};
       request.object_asset = {object.name, object.sha256};
       request.planner_version = std::string("vsgrasp ") + VSG_VERSION;

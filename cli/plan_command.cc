@@ -231,7 +231,7 @@ int RunPlanCommand(const PlanOptions& given, std::ostream& out) {
   if (options.optimize_tolerance) (void)CheckSearchOptions(options);
   planner::PlanRequest request;
   request.fingers = planner::FingerFormFromString(options.fingers);
-  request.approach = planner::ApproachSideFromString(options.approach);
+  request.approach = planner::ApproachRequestFromString(options.approach);
   if (options.friction) request.friction = *options.friction;
   if (options.damping_ratio) request.springs.thumb_damping_ratio = *options.damping_ratio;
   request.timeout_s = options.timeout_s;
@@ -308,7 +308,7 @@ int RunPlanCommand(const PlanOptions& given, std::ostream& out) {
     j["candidates_checked"] = result.candidates_checked;
     if (result.plan) {
       const model::GraspPlan& p = *result.plan;
-      j["approach"] = p.approach;
+      j["approach"] = std::string(ToString(p.approach));
       j["epsilon"] = p.quality.epsilon;
       j["volume"] = p.quality.volume;
       j["force_closure"] = p.quality.force_closure;
@@ -382,7 +382,7 @@ int RunPlanCommand(const PlanOptions& given, std::ostream& out) {
     }
     if (result.plan) {
       const model::GraspPlan& p = *result.plan;
-      out << "approach: " << p.approach << "\n";
+      out << "approach: " << ToString(p.approach) << "\n";
       for (const model::PlannedFinger& f : p.fingers) {
         out << "  " << f.name << ": contact (" << Fixed(1e3 * f.contact_point_H_m.x(), "%.1f")
             << ", " << Fixed(1e3 * f.contact_point_H_m.y(), "%.1f") << ", "

@@ -763,19 +763,7 @@ void Orient(TriangleMesh* mesh, std::vector<std::string>* changes) {
 
 }  // namespace
 
-std::string_view ToString(MeshFormat format) {
-  switch (format) {
-    case MeshFormat::kObj:
-      return "obj";
-    case MeshFormat::kPly:
-      return "ply";
-    case MeshFormat::kStl:
-      return "stl";
-    case MeshFormat::kOff:
-      return "off";
-  }
-  return "unknown";
-}
+std::string_view ToString(MeshFormat format) { return kMeshFormatNames.Name(format); }
 
 MeshFormat MeshFormatFromPath(const std::filesystem::path& path) {
   const std::string ext = LowerExtension(path);

@@ -9,12 +9,20 @@
 #include <string_view>
 #include <vector>
 
+#include "model/enum_names.h"
 #include "model/mesh.h"
 
 namespace vsg::datasets {
 
 /// A mesh file format.
 enum class MeshFormat { kObj, kPly, kStl, kOff };
+/// The names of MeshFormat in files, flags and messages (model/enum_names.h).
+inline constexpr auto kMeshFormatNames = model::MakeEnumTable<MeshFormat>({
+    {MeshFormat::kObj, "obj"},
+    {MeshFormat::kPly, "ply"},
+    {MeshFormat::kStl, "stl"},
+    {MeshFormat::kOff, "off"},
+});
 
 /// Returns "obj", "ply", "stl" or "off".
 std::string_view ToString(MeshFormat format);

@@ -370,6 +370,12 @@ void ValidateSprings(const GraspPlan& plan, const Checker& c) {
 
 }  // namespace
 
+Approach ApproachFromString(std::string_view text) {
+  if (const std::optional<Approach> a = kApproachNames.Find(text)) return *a;
+  throw std::invalid_argument("approach '" + std::string(text) + "': expected one of " +
+                              kApproachNames.List());
+}
+
 void ValidateGraspPlan(const GraspPlan& plan, std::string_view source) {
   const Checker c(source);
   c.Name(plan.planner_version, "planner_version");
@@ -380,8 +386,8 @@ void ValidateGraspPlan(const GraspPlan& plan, std::string_view source) {
   c.Text(plan.object.path, "object.path");
   if (!plan.hand.path.empty()) c.Fail("hand.path", "a hand is named by `name` only");
   c.Pose(plan.X_HO, "X_HO");
-  if (plan.approach != "top" && plan.approach != "side") {
-    c.Fail("approach", "must be \"top\" or \"side\", got " + Quote(plan.approach));
+  if (!kApproachNames.Contains(plan.approach)) {
+    c.Fail("approach", "must be " + kApproachNames.List(true));
   }
 
   const ArmMotion& arm = plan.arm;
@@ -460,7 +466,7 @@ Json PlanJson(const GraspPlan& plan) {
   j["hand"] = AssetJson(plan.hand);
   j["object"] = AssetJson(plan.object);
   j["X_HO"] = PoseJson(plan.X_HO, plan.quaternions_as_read.X_HO_wxyz);
-  j["approach"] = plan.approach;
+  j["approach"] = std::string(ToString(plan.approach));
 
   Json& arm = j["arm"] = Json::object();
   arm["X_WH_grasp"] = PoseJson(plan.arm.X_WH_grasp, plan.quaternions_as_read.X_WH_grasp_wxyz);
@@ -991,7 +997,12 @@ GraspPlan ReadPlan(const Reader& r, const Json& root) {
   plan.hand = ReadAsset(r, root.at("hand"), "hand", false);
   plan.object = ReadAsset(r, root.at("object"), "object", v2);
   plan.X_HO = r.Pose(root.at("X_HO"), "X_HO", &plan.quaternions_as_read.X_HO_wxyz);
-  plan.approach = r.String(root.at("approach"), "approach");
+  {
+    const std::string approach = r.String(root.at("approach"), "approach");
+    const std::optional<Approach> a = kApproachNames.Find(approach);
+    if (!a) r.Fail("approach", "must be \"top\" or \"side\", got " + Quote(approach));
+    plan.approach = *a;
+  }
   plan.arm = ReadArm(r, root.at("arm"), &plan.quaternions_as_read.X_WH_grasp_wxyz);
 
   const Json& fingers = r.Array(root.at("fingers"), "fingers");

@@ -10,12 +10,14 @@
 /// docs/grasp-plan.md documents every field of the JSON form with its unit and rule.
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
+#include "model/enum_names.h"
 #include "model/types.h"
 
 namespace vsg::model {
@@ -29,6 +31,15 @@ inline constexpr std::string_view kGraspPlanSchemaV1 = "vsgrasp.grasp_plan/1";
 
 /// Tolerance on the norm of unit vectors and quaternions: |‖v‖ − 1| ≤ this.
 inline constexpr double kGraspPlanUnitTolerance = 1e-6;
+
+/// Where the hand comes from: from above (the palm travelling down) or from the side.
+enum class Approach : std::uint8_t { kTop, kSide };
+/// The names in a plan file and on the command line ("top", "side").
+inline constexpr auto kApproachNames = MakeEnumTable<Approach>(
+    {{Approach::kTop, "top"}, {Approach::kSide, "side"}});
+inline std::string_view ToString(Approach approach) { return kApproachNames.Name(approach); }
+/// @throws std::invalid_argument naming the accepted values.
+Approach ApproachFromString(std::string_view text);
 
 /// A file the plan was made for, by name and content hash.
 struct PlannedAsset {
@@ -171,8 +182,8 @@ struct GraspPlan {
   PlannedAsset object;
   /// Object pose in H that the plan assumes (at the grasp pose of the arm).
   Eigen::Isometry3d X_HO{Eigen::Isometry3d::Identity()};
-  /// Approach label: "top" or "side" (informative; the motion is ArmMotion).
-  std::string approach{"top"};
+  /// Where the hand comes from (informative; the motion is ArmMotion); "top" / "side" in JSON.
+  Approach approach{Approach::kTop};
   ArmMotion arm;
   /// Participating fingers, thumb first.
   std::vector<PlannedFinger> fingers;

@@ -88,19 +88,7 @@ std::vector<std::string> LinkNamesInOrder(const std::string& xml) {
 
 }  // namespace
 
-std::string_view ToString(JointType type) {
-  switch (type) {
-    case JointType::kRevolute:
-      return "revolute";
-    case JointType::kContinuous:
-      return "continuous";
-    case JointType::kPrismatic:
-      return "prismatic";
-    case JointType::kFixed:
-      return "fixed";
-  }
-  return "unknown";
-}
+std::string_view ToString(JointType type) { return kJointTypeNames.Name(type); }
 
 Hand Hand::FromUrdf(std::string_view urdf_xml, std::string_view source) {
   const std::string xml(urdf_xml);

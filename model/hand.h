@@ -24,12 +24,20 @@
 #include <string_view>
 #include <vector>
 
+#include "model/enum_names.h"
 #include "model/types.h"
 
 namespace vsg::model {
 
 /// Kind of a URDF joint.
 enum class JointType { kRevolute, kContinuous, kPrismatic, kFixed };
+/// The names of JointType in files, flags and messages (model/enum_names.h).
+inline constexpr auto kJointTypeNames = MakeEnumTable<JointType>({
+    {JointType::kRevolute, "revolute"},
+    {JointType::kContinuous, "continuous"},
+    {JointType::kPrismatic, "prismatic"},
+    {JointType::kFixed, "fixed"},
+});
 
 /// Returns "revolute", "continuous", "prismatic" or "fixed".
 std::string_view ToString(JointType type);

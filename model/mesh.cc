@@ -164,31 +164,7 @@ bool InsideShell(const TriangleMesh& mesh, const std::vector<int>& triangles,
 
 }  // namespace
 
-std::string_view ToString(MeshDefect defect) {
-  switch (defect) {
-    case MeshDefect::kEmpty:
-      return "empty";
-    case MeshDefect::kNonFiniteVertex:
-      return "non_finite_vertex";
-    case MeshDefect::kBadIndex:
-      return "bad_index";
-    case MeshDefect::kDegenerateTriangle:
-      return "degenerate_triangle";
-    case MeshDefect::kOpen:
-      return "open";
-    case MeshDefect::kNonManifoldEdge:
-      return "non_manifold_edge";
-    case MeshDefect::kInconsistentOrientation:
-      return "inconsistent_orientation";
-    case MeshDefect::kMultipleShells:
-      return "multiple_shells";
-    case MeshDefect::kNonPositiveVolume:
-      return "non_positive_volume";
-    case MeshDefect::kImplausibleSize:
-      return "implausible_size";
-  }
-  return "unknown";
-}
+std::string_view ToString(MeshDefect defect) { return kMeshDefectNames.Name(defect); }
 
 bool IsDegenerateTriangle(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                           const Eigen::Vector3d& c) {

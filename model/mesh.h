@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "model/enum_names.h"
 #include "model/types.h"
 
 namespace vsg::model {
@@ -32,6 +33,19 @@ enum class MeshDefect {
                              ///< the wrong way for its nesting (solids out, cavities in)
   kImplausibleSize,          ///< far too large or too small for a graspable object
 };
+/// The names of MeshDefect in files, flags and messages (model/enum_names.h).
+inline constexpr auto kMeshDefectNames = MakeEnumTable<MeshDefect>({
+    {MeshDefect::kEmpty, "empty"},
+    {MeshDefect::kNonFiniteVertex, "non_finite_vertex"},
+    {MeshDefect::kBadIndex, "bad_index"},
+    {MeshDefect::kDegenerateTriangle, "degenerate_triangle"},
+    {MeshDefect::kOpen, "open"},
+    {MeshDefect::kNonManifoldEdge, "non_manifold_edge"},
+    {MeshDefect::kInconsistentOrientation, "inconsistent_orientation"},
+    {MeshDefect::kMultipleShells, "multiple_shells"},
+    {MeshDefect::kNonPositiveVolume, "non_positive_volume"},
+    {MeshDefect::kImplausibleSize, "implausible_size"},
+});
 
 /// Returns a stable identifier: "empty", "non_finite_vertex", "bad_index",
 /// "degenerate_triangle", "open", "non_manifold_edge", "inconsistent_orientation",

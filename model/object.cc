@@ -94,19 +94,7 @@ Eigen::Matrix3d PrimitiveInertia(const Primitive& p, double m) {
 
 }  // namespace
 
-std::string_view ToString(Primitive::Kind kind) {
-  switch (kind) {
-    case Primitive::Kind::kCylinder:
-      return "cylinder";
-    case Primitive::Kind::kBox:
-      return "box";
-    case Primitive::Kind::kSphere:
-      return "sphere";
-    case Primitive::Kind::kCapsule:
-      return "capsule";
-  }
-  return "unknown";
-}
+std::string_view ToString(Primitive::Kind kind) { return kPrimitiveKindNames.Name(kind); }
 
 void ValidatePrimitive(const Primitive& p) {
   const std::string where = "primitive " + std::string(ToString(p.kind));

@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "model/enum_names.h"
 #include "model/mesh.h"
 
 namespace vsg::model {
@@ -23,6 +24,13 @@ struct Primitive {
   Eigen::Vector3d box_size_m{Eigen::Vector3d::Zero()};  ///< box
 };
 
+/// The names of Primitive::Kind (model/enum_names.h).
+inline constexpr auto kPrimitiveKindNames = MakeEnumTable<Primitive::Kind>({
+    {Primitive::Kind::kCylinder, "cylinder"},
+    {Primitive::Kind::kBox, "box"},
+    {Primitive::Kind::kSphere, "sphere"},
+    {Primitive::Kind::kCapsule, "capsule"},
+});
 /// Returns "cylinder", "box", "sphere" or "capsule".
 std::string_view ToString(Primitive::Kind kind);
 

@@ -137,15 +137,7 @@ void ValidateCollisionQuery(const CollisionQuery& query, const model::Hand& hand
   }
 }
 
-std::string_view ToString(CollisionBody body) {
-  switch (body) {
-    case CollisionBody::kObject:
-      return "object";
-    case CollisionBody::kTable:
-      return "table";
-  }
-  return "unknown";
-}
+std::string_view ToString(CollisionBody body) { return kCollisionBodyNames.Name(body); }
 
 std::string Describe(const model::Hand& hand, const CollisionPair& pair) {
   const model::Link& link = hand.links()[static_cast<std::size_t>(pair.link)];

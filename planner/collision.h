@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "model/enum_names.h"
 #include "model/hand.h"
 #include "model/types.h"
 #include "planner/geometry.h"
@@ -66,6 +67,11 @@ void ValidateCollisionQuery(const CollisionQuery& query, const model::Hand& hand
 
 /// The body a hand shape meets.
 enum class CollisionBody { kObject, kTable };
+/// The names of CollisionBody in files, flags and messages (model/enum_names.h).
+inline constexpr auto kCollisionBodyNames = model::MakeEnumTable<CollisionBody>({
+    {CollisionBody::kObject, "object"},
+    {CollisionBody::kTable, "table"},
+});
 
 /// Returns "object" or "table".
 std::string_view ToString(CollisionBody body);

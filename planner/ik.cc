@@ -30,15 +30,7 @@ std::string Num(double v) {
 
 }  // namespace
 
-std::string_view ToString(IkStatus status) {
-  switch (status) {
-    case IkStatus::kConverged:
-      return "converged";
-    case IkStatus::kUnreachable:
-      return "unreachable";
-  }
-  return "unknown";
-}
+std::string_view ToString(IkStatus status) { return kIkStatusNames.Name(status); }
 
 void IkConfig::Validate() const {
   auto fail = [](const char* field, double v, const char* rule) {

@@ -25,6 +25,7 @@
 #include <span>
 #include <string_view>
 
+#include "model/enum_names.h"
 #include "model/hand.h"
 #include "model/kinematics.h"
 #include "model/types.h"
@@ -36,6 +37,11 @@ enum class [[nodiscard]] IkStatus{
     kConverged,    ///< every target reached within IkConfig::tolerance_m
     kUnreachable,  ///< some target was not reached by any attempt; the best residual is reported
 };
+/// The names of IkStatus in files, flags and messages (model/enum_names.h).
+inline constexpr auto kIkStatusNames = model::MakeEnumTable<IkStatus>({
+    {IkStatus::kConverged, "converged"},
+    {IkStatus::kUnreachable, "unreachable"},
+});
 
 /// Returns "converged" or "unreachable".
 std::string_view ToString(IkStatus status);

@@ -77,6 +77,7 @@
 #include <utility>
 #include <vector>
 
+#include "model/enum_names.h"
 #include "model/grasp_plan.h"
 #include "model/hand.h"
 #include "model/object.h"
@@ -98,6 +99,17 @@ enum class [[nodiscard]] PlanStatus{
     kNoArmPath,         ///< no collision-free arm transit from the requested start pose
     kDoesNotStand,      ///< falls over upright, no rest verified where it ends (rest_pose.h)
 };
+/// The names of PlanStatus in files, flags and messages (model/enum_names.h).
+inline constexpr auto kPlanStatusNames = model::MakeEnumTable<PlanStatus>({
+    {PlanStatus::kSolved, "solved"},
+    {PlanStatus::kNoReachableGrasp, "no reachable grasp"},
+    {PlanStatus::kObjectTooLarge, "object too large"},
+    {PlanStatus::kObjectTooHeavy, "object too heavy"},
+    {PlanStatus::kInvalidMesh, "invalid mesh"},
+    {PlanStatus::kTimeout, "timeout"},
+    {PlanStatus::kNoArmPath, "no arm path"},
+    {PlanStatus::kDoesNotStand, "object does not stand"},
+});
 
 /// "solved", "no reachable grasp", "object too large", "object too heavy", "invalid mesh",
 /// "timeout", "no arm path", "object does not stand".
@@ -105,15 +117,20 @@ std::string_view ToString(PlanStatus status);
 
 /// Which fingers to use: auto or 2, 3, 5 (the thumb and the first 1, 2, 4 other fingers).
 enum class FingerForm { kAuto, kTwo, kThree, kFive };
-/// Where the hand comes from.
-enum class ApproachSide { kAuto, kTop, kSide };
+/// The names of FingerForm in files, flags and messages (model/enum_names.h).
+inline constexpr auto kFingerFormNames = model::MakeEnumTable<FingerForm>({
+    {FingerForm::kAuto, "auto"},
+    {FingerForm::kTwo, "2"},
+    {FingerForm::kThree, "3"},
+    {FingerForm::kFive, "5"},
+});
 
 /// "auto", "2", "3", "5" and back. @throws std::invalid_argument naming the accepted values.
 std::string_view ToString(FingerForm form);
 FingerForm FingerFormFromString(std::string_view text);
-/// "auto", "top", "side" and back. @throws std::invalid_argument naming the accepted values.
-std::string_view ToString(ApproachSide side);
-ApproachSide ApproachSideFromString(std::string_view text);
+/// The approach a request names: "auto" (nullopt: both sides, from above first), "top" or
+/// "side" (model::kApproachNames). @throws std::invalid_argument naming the accepted values.
+std::optional<model::Approach> ApproachRequestFromString(std::string_view text);
 
 /// A fixed hand placement for the planner's search (for a caller that chooses it, e.g. the
 /// simulator-in-the-loop optimiser of analysis/): each field set restricts the search to that
@@ -162,7 +179,8 @@ struct HandPlacement {
 /// What to plan; every field has a default.
 struct PlanRequest {
   FingerForm fingers{FingerForm::kAuto};
-  ApproachSide approach{ApproachSide::kAuto};
+  /// Where the hand comes from; unset: from above, then from the side.
+  std::optional<model::Approach> approach;
   /// Coulomb friction μ for ε and the grip force; default the object's.
   std::optional<double> friction;
   /// Thumb–finger opening of the hand [m] for the finger-form check; 0: measured on the model
@@ -274,7 +292,7 @@ struct PlanResult {
   std::optional<model::GraspPlan> plan;
   FingerFormChoice finger_form;
   /// Of the chosen grasp (0 without a plan):
-  std::string approach;               ///< "top" or "side"
+  model::Approach approach{model::Approach::kTop};
   double epsilon{0.0};                ///< also plan->quality.epsilon
   double ik_residual_m{0.0};          ///< largest fingertip residual at the contacts
   HandPlacement placement;            ///< where the hand was placed

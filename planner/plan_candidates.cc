@@ -72,7 +72,7 @@ std::vector<int> Planner::FingerSlots(const std::vector<int>& fingers, const Mat
 }
 
 std::vector<Candidate> Planner::Generate(const std::vector<int>& fingers,
-                                         const std::string& approach, const Matrix3d& R_HG) {
+                                         model::Approach approach, const Matrix3d& R_HG) {
   const int n = static_cast<int>(fingers.size());
   const double reach = (geometry_.max_corner_m() - geometry_.min_corner_m()).norm() + 0.05;
   const double r_max = [&] {
@@ -83,7 +83,7 @@ std::vector<Candidate> Planner::Generate(const std::vector<int>& fingers,
   }();
   std::vector<double> heights;
   std::vector<double> spreads;
-  if (approach == "top") {
+  if (approach == model::Approach::kTop) {
     for (double d : {0.015, 0.022, 0.030, 0.040}) {
       if (d < 0.8 * height_m_) heights.push_back(height_m_ - d);
     }
@@ -123,12 +123,12 @@ std::vector<Candidate> Planner::Generate(const std::vector<int>& fingers,
   // shift from π) [deg]; the second is dlr_reach_test.cc's set-up in the grasp frame of the
   // DLR/HIT II (thumb at 19 deg, fingers centred at 151 deg).
   std::vector<std::pair<double, double>> arcs{{0.0, 0.0}};
-  if (approach == "top" && n >= 4) arcs = {{0.0, 0.0}, {48.0, -29.0}};
+  if (approach == model::Approach::kTop && n >= 4) arcs = {{0.0, 0.0}, {48.0, -29.0}};
   // Four side-by-side fingers whose tips cannot all be at one height without a link of one
   // touching the next fingertip: each next finger (index → little) this much higher [m].
   std::vector<double> ramps{0.0};
-  if (approach == "top" && n >= 4) ramps = {0.0, 0.008, 0.004};
-  const int per_height = approach == "top" ? 12 : 24;
+  if (approach == model::Approach::kTop && n >= 4) ramps = {0.0, 0.008, 0.004};
+  const int per_height = approach == model::Approach::kTop ? 12 : 24;
   std::vector<Candidate> out;
   std::vector<double> pitches{0.0, 20 * kDeg, -20 * kDeg, 45 * kDeg, -45 * kDeg};
   if (request_.placement.pitch_rad) pitches = {*request_.placement.pitch_rad};
@@ -176,7 +176,7 @@ std::vector<Candidate> Planner::Generate(const std::vector<int>& fingers,
               c.height_m = h;
               c.spread = spread;
               const Vector3d dir(std::cos(c.yaw_rad), std::sin(c.yaw_rad), 0.0);
-              if (approach == "top") {
+              if (approach == model::Approach::kTop) {
                 c.R_WG.col(2) = Vector3d(0, 0, -1);
                 c.R_WG.col(0) = dir;
               } else {
@@ -198,7 +198,7 @@ std::vector<Candidate> Planner::Generate(const std::vector<int>& fingers,
                 }
                 for (int s = 0; s < m; ++s) {
                   const double w = m == 1 ? 0.0 : 0.5 * (m - 1) - s;  // +… −, decreasing
-                  if (approach == "top") {
+                  if (approach == model::Approach::kTop) {
                     const double a = std::numbers::pi + arc_shift -
                                      (m == 1 ? 0.0 : w / (0.5 * (m - 1))) * spread;
                     const Vector3d radial = std::cos(a) * x + std::sin(a) * y;
@@ -353,7 +353,7 @@ void Planner::SetLines(const std::vector<GraspLine>& lines_O,
 }
 
 std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
-                                              const std::string& approach, const Matrix3d& R_HG) {
+                                              model::Approach approach, const Matrix3d& R_HG) {
   const int n = static_cast<int>(fingers.size());
   const int m = n - 1;
   reach_rejected_ = 0;
@@ -368,7 +368,7 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
   // The approach turned about the pinch line from straight down: from above or tilted by 30
   // deg (top), or level (side: the arm moves horizontally, as the side approach's contract).
   const std::vector<double> tilts =
-      approach == "top" ? std::vector<double>{0.0, 30.0, -30.0} : std::vector<double>{90.0, -90.0};
+      approach == model::Approach::kTop ? std::vector<double>{0.0, 30.0, -30.0} : std::vector<double>{90.0, -90.0};
   const std::vector<int> slot_of = FingerSlots(fingers, R_HG);
   const Isometry3d X_OW = X_WO_.inverse();
   // The centre lines (FindCentrePinchLines) are for the 2-finger pinch, which they keep from
@@ -391,7 +391,7 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
         const Vector3d z = std::cos(tilt * kDeg) * z0 + std::sin(tilt * kDeg) * w0;
         if (z.z() > 0.05) continue;  // never from below the table
         const bool from_above = -z.z() >= std::cos(45 * kDeg);
-        if (from_above != (approach == "top")) continue;
+        if (from_above != (approach == model::Approach::kTop)) continue;
         Matrix3d R;
         R.col(0) = x;
         R.col(2) = z;
@@ -410,7 +410,7 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
           c.R_WG = R;
           c.c_W = mid;
           // From the side, y_G down: the unused fingers and the palm beyond them are above.
-          c.rolled = approach == "side" && R.col(1).z() < 0.0;
+          c.rolled = approach == model::Approach::kSide && R.col(1).z() < 0.0;
           c.contact_W.resize(static_cast<std::size_t>(n));
           c.normal_out_W.resize(static_cast<std::size_t>(n));
           c.touch_W.resize(static_cast<std::size_t>(n));
@@ -586,7 +586,7 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
           }
           // From above, a contact deep below the object's top puts the finger links along its
           // side: the depth below the top, in units of ρ, counts against it.
-          if (approach == "top") c.rank -= 0.3 * (height_m_ - mid.z()) / rho;
+          if (approach == model::Approach::kTop) c.rank -= 0.3 * (height_m_ - mid.z()) / rho;
           // More ways to reach the pair (workspace sample pairs) rank a little higher: a
           // placement well inside the workspaces rather than at their edge.
           c.rank += 0.02 * std::min(1.0, reach / 200.0);
@@ -615,7 +615,7 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
 }
 
 std::vector<Candidate> Planner::GenerateCentreOfMass(const std::vector<int>& fingers,
-                                                     const std::string& approach,
+                                                     model::Approach approach,
                                                      const Matrix3d& R_HG, double max_width_m,
                                                      CentreAccount* account) {
   double r_max = 0.0;

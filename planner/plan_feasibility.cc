@@ -526,7 +526,7 @@ void Planner::CageTolerance(Feasible* f, const std::vector<int>& fingers) const 
   // directions perpendicular to the approach, from the side the grasp frame's horizontal x_G and
   // the approach itself (y_G is vertical there).
   const Vector3d x = f->c.R_WG.col(0);
-  const Vector3d y = f->c.approach == "side" ? a : Vector3d(f->c.R_WG.col(1));
+  const Vector3d y = f->c.approach == model::Approach::kSide ? a : Vector3d(f->c.R_WG.col(1));
   double min_tol = kMaxCage_m, sum = 0.0;
   for (int k = 0; k < 8; ++k) {
     const double phi = 2 * std::numbers::pi * k / 8;

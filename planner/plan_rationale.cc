@@ -54,7 +54,7 @@ namespace vsg::planner::internal {
 
 std::string DescribeApproachRefusal(const ApproachTally& t, const Planner& planner,
                                     bool part_grasp) {
-  std::string rule = std::to_string(t.fingers) + "-finger " + t.approach + ": ";
+  std::string rule = std::to_string(t.fingers) + "-finger " + std::string(ToString(t.approach)) + ": ";
   if (t.candidates == 0) {
     rule += "no candidates: ";
     if (planner.lines() == 0) {
@@ -197,7 +197,7 @@ std::string DescribePlan(const PlanDesign& d, const Feasible& f, const model::Ob
   const GraspQuality& quality = d.quality;
   const double K = d.stiffness.stiffness_N_per_m;
   std::ostringstream why;
-  why << n << "-finger precision grasp from " << (f.c.approach == "top" ? "above" : "the side")
+  why << n << "-finger precision grasp from " << (f.c.approach == model::Approach::kTop ? "above" : "the side")
       << " of '" << object.name << "'. Finger form: " << result.finger_form.reason << ". ";
   for (const std::string& fallback : result.fallbacks) why << fallback << "; ";
   if (!result.fallbacks.empty()) why << "fell back to " << n << " fingers. ";
@@ -213,7 +213,7 @@ std::string DescribePlan(const PlanDesign& d, const Feasible& f, const model::Ob
     if (n > 2) why << ", fingers side by side " << Mm(f.c.spread) << " mm apart";
   } else {
     why << "Contacts by ray casting on the mesh, "
-        << (f.c.approach == "top" ? "at yaw " : "approach yaw ") << Num(f.c.yaw_rad / kDeg, "%.0f")
+        << (f.c.approach == model::Approach::kTop ? "at yaw " : "approach yaw ") << Num(f.c.yaw_rad / kDeg, "%.0f")
         << " deg, " << Mm(f.c.height_m) << " mm above the table, "
         << "hand pitched " << Num(f.c.pitch_rad / kDeg, "%.0f") << " deg about the grasp frame's y";
   }
@@ -222,8 +222,8 @@ std::string DescribePlan(const PlanDesign& d, const Feasible& f, const model::Ob
            "unused ones and the palm beyond them above the grasp)";
   }
   if (n > 2 && !f.c.local) {
-    why << (f.c.approach == "top" ? ", fingers +-" : ", fingers stacked ")
-        << (f.c.approach == "top"
+    why << (f.c.approach == model::Approach::kTop ? ", fingers +-" : ", fingers stacked ")
+        << (f.c.approach == model::Approach::kTop
                 ? Num(f.c.spread / kDeg * (n > 3 ? 1.5 : 1.0), "%.0f") + " deg about the axis"
                 : Mm(f.c.spread) + " mm apart");
   }
@@ -332,7 +332,7 @@ std::string DescribeSolved(const Feasible& f, int fingers, double epsilon,
     fell_back = " (fell back from the " + std::to_string(search.failed_forms.front().first) +
                 "-finger form: no reachable grasp)";
   }
-  return std::to_string(fingers) + "-finger " + f.c.approach + " grasp" + fell_back +
+  return std::to_string(fingers) + "-finger " + std::string(ToString(f.c.approach)) + " grasp" + fell_back +
          ", epsilon " + Num(epsilon) + ", cage tolerance " + Mm(f.cage_min_m) + " mm (mean " +
          Mm(f.cage_mean_m) + " mm)";
 }

@@ -58,41 +58,9 @@ void PlacementRequest::Validate() const {
   }
 }
 
-std::string_view ToString(PlanStatus status) {
-  switch (status) {
-    case PlanStatus::kSolved:
-      return "solved";
-    case PlanStatus::kNoReachableGrasp:
-      return "no reachable grasp";
-    case PlanStatus::kObjectTooLarge:
-      return "object too large";
-    case PlanStatus::kObjectTooHeavy:
-      return "object too heavy";
-    case PlanStatus::kInvalidMesh:
-      return "invalid mesh";
-    case PlanStatus::kTimeout:
-      return "timeout";
-    case PlanStatus::kNoArmPath:
-      return "no arm path";
-    case PlanStatus::kDoesNotStand:
-      return "object does not stand";
-  }
-  return "unknown";
-}
+std::string_view ToString(PlanStatus status) { return kPlanStatusNames.Name(status); }
 
-std::string_view ToString(FingerForm form) {
-  switch (form) {
-    case FingerForm::kAuto:
-      return "auto";
-    case FingerForm::kTwo:
-      return "2";
-    case FingerForm::kThree:
-      return "3";
-    case FingerForm::kFive:
-      return "5";
-  }
-  return "auto";
-}
+std::string_view ToString(FingerForm form) { return kFingerFormNames.Name(form); }
 
 FingerForm FingerFormFromString(std::string_view text) {
   for (FingerForm f :
@@ -103,24 +71,11 @@ FingerForm FingerFormFromString(std::string_view text) {
                               "': expected one of auto, 2, 3, 5");
 }
 
-std::string_view ToString(ApproachSide side) {
-  switch (side) {
-    case ApproachSide::kAuto:
-      return "auto";
-    case ApproachSide::kTop:
-      return "top";
-    case ApproachSide::kSide:
-      return "side";
-  }
-  return "auto";
-}
-
-ApproachSide ApproachSideFromString(std::string_view text) {
-  for (ApproachSide s : {ApproachSide::kAuto, ApproachSide::kTop, ApproachSide::kSide}) {
-    if (text == ToString(s)) return s;
-  }
-  throw std::invalid_argument("approach '" + std::string(text) +
-                              "': expected one of auto, top, side");
+std::optional<model::Approach> ApproachRequestFromString(std::string_view text) {
+  if (text == "auto") return std::nullopt;
+  if (const std::optional<model::Approach> a = model::kApproachNames.Find(text)) return a;
+  throw std::invalid_argument("approach '" + std::string(text) + "': expected one of auto, " +
+                              model::kApproachNames.List());
 }
 
 void PlanRequest::Validate() const {

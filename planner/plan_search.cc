@@ -36,7 +36,7 @@ class ApproachSearch {
         out_(*out) {}
 
   ApproachTally Run(int n, const std::vector<int>& fingers, const Matrix3d& R_HG,
-                    const std::string& approach, int budget, bool last_form);
+                    model::Approach approach, int budget, bool last_form);
 
  private:
   // Counts a refusal by its rule, with its numbers when there are any.
@@ -104,7 +104,7 @@ bool ApproachSearch::ArmReaches(const Feasible& g) {
 }
 
 ApproachTally ApproachSearch::Run(int n, const std::vector<int>& fingers, const Matrix3d& R_HG,
-                                  const std::string& approach, int budget, bool last_form) {
+                                  model::Approach approach, int budget, bool last_form) {
   tally_ = ApproachTally{};
   tally_.fingers = n;
   tally_.approach = approach;
@@ -248,9 +248,9 @@ ApproachTally ApproachSearch::Run(int n, const std::vector<int>& fingers, const 
 SearchOutcome SearchGrasps(Planner& planner, const model::Hand& hand, const model::Object& object,
                            const PlanRequest& request, const FingerFormChoice& form) {
   SearchOutcome out;
-  std::vector<std::string> approaches;
-  if (request.approach != ApproachSide::kSide) approaches.push_back("top");
-  if (request.approach != ApproachSide::kTop) approaches.push_back("side");
+  std::vector<model::Approach> approaches;
+  if (request.approach != model::Approach::kSide) approaches.push_back(model::Approach::kTop);
+  if (request.approach != model::Approach::kTop) approaches.push_back(model::Approach::kSide);
   // "Last" among the 3+-finger forms (the pass through the centre of mass): a 2-finger form
   // tried after them (a form short of the fingertip-force count goes last) does not take the
   // pass away from them.
@@ -268,10 +268,10 @@ SearchOutcome SearchGrasps(Planner& planner, const model::Hand& hand, const mode
             ? request.max_checked_candidates
             : std::max(request.max_checked_candidates, request.requested_form_checked_candidates);
     std::string form_tried;
-    for (const std::string& approach : approaches) {
+    for (model::Approach approach : approaches) {
       ApproachTally tally = search.Run(n, fingers, R_HG, approach, budget, n == last_multi);
       const std::string line =
-          std::to_string(n) + "-finger " + approach + ": " + std::to_string(tally.candidates) +
+          std::to_string(n) + "-finger " + std::string(ToString(approach)) + ": " + std::to_string(tally.candidates) +
           " candidates, " +
           std::to_string(std::min<int>(tally.checked, static_cast<int>(tally.candidates))) +
           " checked, " + std::to_string(tally.feasible.size()) + " feasible";
@@ -279,7 +279,7 @@ SearchOutcome SearchGrasps(Planner& planner, const model::Hand& hand, const mode
         out.form_rejections.push_back(DescribeApproachRefusal(tally, planner, form.part_grasp));
         if (tally.centre_account) {
           out.centre_notes += (out.centre_notes.empty() ? "" : "; ") + std::to_string(n) +
-                              "-finger " + approach + " " +
+                              "-finger " + std::string(ToString(approach)) + " " +
                               CentreAccountText(*tally.centre_account, tally.centre,
                                                 tally.why_before_centre, tally.why);
         }

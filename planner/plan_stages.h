@@ -165,7 +165,7 @@ Matrix3d GraspFrameInHand(const model::Hand& hand, const InverseKinematics& ik,
                           const std::vector<int>& fingers);
 
 struct Candidate {
-  std::string approach;  // "top" / "side"
+  model::Approach approach{model::Approach::kTop};
   double yaw_rad{0.0};
   double height_m{0.0};          // grasp centre height in W
   double spread{0.0};            // azimuth spread [rad] (top) or finger spacing [m] (side)
@@ -209,7 +209,7 @@ inline double WrapAngle(double a) {
 
 // PlacementRequest::yaw_rad of a candidate: the azimuth of x_G (top) or of z_G (side) in W.
 inline double PlacementYaw(const Candidate& c) {
-  const Vector3d v = c.approach == "top" ? Vector3d(c.R_WG.col(0)) : Vector3d(c.R_WG.col(2));
+  const Vector3d v = c.approach == model::Approach::kTop ? Vector3d(c.R_WG.col(0)) : Vector3d(c.R_WG.col(2));
   return std::atan2(v.y(), v.x());
 }
 
@@ -355,11 +355,11 @@ class Planner {
     return f;
   }
 
-  std::vector<Candidate> Generate(const std::vector<int>& fingers, const std::string& approach,
+  std::vector<Candidate> Generate(const std::vector<int>& fingers, model::Approach approach,
                                   const Matrix3d& R_HG);
   // Candidates from the object's pinch lines (set by SetLines), from above, tilted or from the
   // side, for any part of the object whose width fits the opening.
-  std::vector<Candidate> GenerateLocal(const std::vector<int>& fingers, const std::string& approach,
+  std::vector<Candidate> GenerateLocal(const std::vector<int>& fingers, model::Approach approach,
                                        const Matrix3d& R_HG);
   // What GenerateCentreOfMass found: the chords above the table and their widths [m], and why
   // touch points were dropped (GenerateLocal with touch_contacts_).
@@ -379,7 +379,7 @@ class Planner {
   // (placement_centre.h) up to max_width_m, the fingertips at rest on the surface
   // (fingertip_touch.h), and what became of them.
   std::vector<Candidate> GenerateCentreOfMass(const std::vector<int>& fingers,
-                                              const std::string& approach, const Matrix3d& R_HG,
+                                              model::Approach approach, const Matrix3d& R_HG,
                                               double max_width_m, CentreAccount* account);
   // first_O: lines listed before all others, without the spacing rule, for 2-finger pinches
   // only (FindCentrePinchLines); the others as before (at most 96, spaced).
@@ -542,7 +542,7 @@ ArmTransit PlanTransitToApproach(Planner& planner, const model::Hand& hand,
 // and the words of a refusal.
 struct ApproachTally {
   int fingers{0};
-  std::string approach;  // "top" / "side"
+  model::Approach approach{model::Approach::kTop};
   std::vector<Feasible> feasible;
   std::size_t candidates{0}, axis{0}, local{0}, centre{0};  // candidates by source
   int checked{0};

@@ -42,7 +42,7 @@ void FillFromSweep(const analysis::ResultsStore& store, BenchmarkObjectRow* row)
     const model::GraspPlan plan = model::GraspPlanFromJson(
         sweep.plan_json, store.file().string() + " sweep " + std::to_string(id));
     row->has_plan = true;
-    row->approach = plan.approach;
+    row->approach = std::string(ToString(plan.approach));
     for (const model::PlannedFinger& f : plan.fingers) {
       row->fingers.push_back(f.name);
       row->contacts_H_m.push_back(

@@ -61,15 +61,7 @@ void RequireNonNegative(double v, const char* where) {
 using namespace internal;  // NOLINT: the Simbody names of plant_internal.h
 
 // ---------------------------------------------------------------------------------------------
-std::string_view ToString(CouplingModel model) {
-  switch (model) {
-    case CouplingModel::kCoordinateCoupler: return "coordinate_coupler";
-    case CouplingModel::kLinearConstraint: return "linear_constraint";
-    case CouplingModel::kElasticWire: return "elastic_wire";
-    case CouplingModel::kProjected: return "projected";
-  }
-  return "unknown";
-}
+std::string_view ToString(CouplingModel model) { return kCouplingModelNames.Name(model); }
 
 void ContactConfig::Validate() const {
   RequirePositive(hand_modulus_Pa, "contact.hand_modulus_Pa");

@@ -113,6 +113,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "model/enum_names.h"
 #include "model/hand.h"
 #include "model/object.h"
 #include "model/types.h"
@@ -129,6 +130,13 @@ enum class CouplingModel {
   /// exact, no constraint, no stiff spring; the fastest.
   kProjected,
 };
+/// The names of CouplingModel in files, flags and messages (model/enum_names.h).
+inline constexpr auto kCouplingModelNames = model::MakeEnumTable<CouplingModel>({
+    {CouplingModel::kCoordinateCoupler, "coordinate_coupler"},
+    {CouplingModel::kLinearConstraint, "linear_constraint"},
+    {CouplingModel::kElasticWire, "elastic_wire"},
+    {CouplingModel::kProjected, "projected"},
+});
 
 /// Returns "coordinate_coupler", "linear_constraint", "elastic_wire" or "projected".
 std::string_view ToString(CouplingModel model);

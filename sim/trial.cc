@@ -20,18 +20,6 @@ namespace vsg::sim {
 namespace internal {
 namespace {
 
-constexpr std::array<std::pair<TrialOutcome, std::string_view>, 9> kOutcomeNames{{
-    {TrialOutcome::kSuccess, "success"},
-    {TrialOutcome::kDroppedOnLift, "dropped_on_lift"},
-    {TrialOutcome::kTippedOver, "tipped_over"},
-    {TrialOutcome::kPushedAway, "pushed_away"},
-    {TrialOutcome::kNoGrasp, "no_grasp"},
-    {TrialOutcome::kSimulationDiverged, "simulation_diverged"},
-    {TrialOutcome::kControllerFault, "controller_fault"},
-    {TrialOutcome::kStartOverlap, "start_overlap"},
-    {TrialOutcome::kSimStalled, "sim_stalled"},
-}};
-
 std::string Num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.6g", v);
@@ -80,21 +68,12 @@ double TiltAngle(const Eigen::Vector3d& up_O, const Eigen::Isometry3d& X_WO) {
 }  // namespace
 }  // namespace internal
 
-std::string_view ToString(TrialOutcome outcome) {
-  for (const auto& [value, name] : internal::kOutcomeNames) {
-    if (value == outcome) return name;
-  }
-  return "unknown";
-}
+std::string_view ToString(TrialOutcome outcome) { return kTrialOutcomeNames.Name(outcome); }
 
 TrialOutcome TrialOutcomeFromString(std::string_view text) {
-  std::string known;
-  for (const auto& [value, name] : internal::kOutcomeNames) {
-    if (name == text) return value;
-    known += (known.empty() ? "" : ", ") + std::string(name);
-  }
+  if (const std::optional<TrialOutcome> o = kTrialOutcomeNames.Find(text)) return *o;
   throw std::invalid_argument("trial outcome '" + std::string(text) +
-                              "': unknown, expected one of " + known);
+                              "': unknown, expected one of " + kTrialOutcomeNames.List());
 }
 
 void TrialConfig::Validate() const {

@@ -34,6 +34,7 @@
 #include <string_view>
 #include <vector>
 
+#include "model/enum_names.h"
 #include "executor/config.h"
 #include "model/grasp_plan.h"
 #include "model/hand.h"
@@ -66,6 +67,18 @@ enum class TrialOutcome : std::uint8_t {
   /// the stage and the hand part nearest the object.
   kSimStalled,
 };
+/// The names of TrialOutcome in files, flags and messages (model/enum_names.h).
+inline constexpr auto kTrialOutcomeNames = model::MakeEnumTable<TrialOutcome>({
+    {TrialOutcome::kSuccess, "success"},
+    {TrialOutcome::kDroppedOnLift, "dropped_on_lift"},
+    {TrialOutcome::kTippedOver, "tipped_over"},
+    {TrialOutcome::kPushedAway, "pushed_away"},
+    {TrialOutcome::kNoGrasp, "no_grasp"},
+    {TrialOutcome::kSimulationDiverged, "simulation_diverged"},
+    {TrialOutcome::kControllerFault, "controller_fault"},
+    {TrialOutcome::kStartOverlap, "start_overlap"},
+    {TrialOutcome::kSimStalled, "sim_stalled"},
+});
 
 /// Returns "success", "dropped_on_lift", "tipped_over", "pushed_away", "no_grasp",
 /// "simulation_diverged", "controller_fault", "start_overlap" or "sim_stalled".

@@ -454,7 +454,7 @@ TEST(ToleranceDesignPinTest, ThePinnedPlacementPlansAGraspAtThatPlacement) {
   const datasets::LoadedObject object = datasets::LoadObject("glue-stick");
   planner::PlanRequest r;
   r.fingers = planner::FingerForm::kThree;
-  r.approach = planner::ApproachSide::kTop;
+  r.approach = model::Approach::kTop;
   r.timeout_s = 60.0;
   const planner::PlanResult free = planner::PlanGrasp(hand.hand, object.object, r);
   ASSERT_EQ(free.status, planner::PlanStatus::kSolved) << free.message;

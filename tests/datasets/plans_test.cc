@@ -125,7 +125,7 @@ TEST(PlansTest, BuiltinPlansAreConsistentWithTheHandAndTheObject) {
     EXPECT_LT((X_WO.linear() - Eigen::Matrix3d::Identity()).norm(), 1e-9);
     EXPECT_NEAR(plan.arm.approach_direction_W.norm(), 1.0, 1e-9);
     EXPECT_LT(plan.arm.approach_direction_W.z(), 0.0);
-    EXPECT_EQ(plan.approach, "top");
+    EXPECT_EQ(plan.approach, model::Approach::kTop);
 
     const HandVector q_pre = PreshapeOf(plan, hand.hand);
     model::HandKinematics fk(hand.hand);

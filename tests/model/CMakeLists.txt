@@ -7,3 +7,5 @@ vsg_add_test(model_dlr_reach_test SOURCES dlr_reach_test.cc
   LIBS vsgrasp::model vsgrasp::datasets vsgrasp::planner)
 vsg_add_test(model_grasp_plan_transit_test SOURCES grasp_plan_transit_test.cc LIBS vsgrasp::model)
 vsg_add_test(model_polygon2d_test SOURCES polygon2d_test.cc LIBS vsgrasp::model)
+vsg_add_test(model_enum_names_test SOURCES enum_names_test.cc
+  LIBS vsgrasp::model vsgrasp::planner vsgrasp::sim vsgrasp::datasets)

@@ -187,7 +187,7 @@ GraspPlan RandomPlan(std::mt19937_64& rng) {
   plan.hand = {name(), Sha256Hex(name() + std::to_string(rng()))};
   plan.object = {name(), Sha256Hex(name() + std::to_string(rng()))};
   plan.X_HO = pose();
-  plan.approach = (rng() % 2) ? "top" : "side";
+  plan.approach = (rng() % 2) ? Approach::kTop : Approach::kSide;
   plan.arm.X_WH_grasp = pose();
   plan.arm.approach_direction_W = direction();
   plan.arm.approach_distance_m = (rng() % 4 == 0) ? 0.0 : positive();
@@ -252,7 +252,7 @@ TEST(GraspPlanTest, FixtureHasThePlannedValues) {
   // quaternion (0, 1, 0, 0): half a turn about x.
   EXPECT_EQ(plan.X_HO.linear(), Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal().toDenseMatrix());
   EXPECT_EQ(plan.X_HO.translation(), Eigen::Vector3d(0.03, 0.012, 0.2));
-  EXPECT_EQ(plan.approach, "top");
+  EXPECT_EQ(plan.approach, Approach::kTop);
   EXPECT_EQ(plan.arm.approach_direction_W, Eigen::Vector3d(0.0, 0.0, -1.0));
   EXPECT_EQ(plan.arm.approach_duration_s, 2.0);
   // Where the plan puts the object in W: X_WO = X_WH X_HO, upright at 50 mm above the table.

@@ -167,7 +167,7 @@ TEST(ArmTransitTest, PlanGraspPutsTheTransitIntoThePlan) {
   const datasets::LoadedObject object = datasets::LoadObject("glue-stick");
   PlanRequest request;
   request.fingers = FingerForm::kThree;
-  request.approach = ApproachSide::kTop;
+  request.approach = model::Approach::kTop;
   request.timeout_s = 600.0;
   const PlanResult r = PlanGrasp(hand.hand, object.object, request);
   ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
@@ -181,7 +181,7 @@ TEST(ArmTransitTest, PlanGraspPutsTheTransitIntoThePlan) {
   EXPECT_GE(r.arm_transit_clearance_m, request.arm_transit.clearance_m);
   // A side grasp's approach starts next to the table: the transit keeps what its end has.
   PlanRequest side = request;
-  side.approach = ApproachSide::kSide;
+  side.approach = model::Approach::kSide;
   const PlanResult s = PlanGrasp(hand.hand, object.object, side);
   ASSERT_EQ(s.status, PlanStatus::kSolved) << s.message;
   ASSERT_FALSE(s.plan->arm.transit.empty());

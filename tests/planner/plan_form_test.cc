@@ -42,7 +42,7 @@ PlanResult Plan(const model::Hand& hand, const model::Object& object, FingerForm
   r.open_in_joint_space = joint_space;
   r.timeout_s = kTestTimeout_s;
   r.fingers = form;
-  r.approach = ApproachSide::kTop;
+  r.approach = model::Approach::kTop;
   r.preshape_clearance_m = clearance_m;
   return PlanGrasp(hand, object, r);
 }
@@ -254,7 +254,7 @@ TEST(PlanFormTest, AutoFormExplainsItsFallback) {
   const datasets::LoadedObject bottle = datasets::LoadObject("spray-bottle");
   PlanRequest req;
   req.timeout_s = kTestTimeout_s;
-  req.approach = ApproachSide::kTop;
+  req.approach = model::Approach::kTop;
   const PlanResult r = PlanGrasp(hand.hand, bottle.object, req);
   ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
   ASSERT_EQ(r.finger_form.order.front(), 5);

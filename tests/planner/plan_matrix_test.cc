@@ -28,7 +28,7 @@ using test::Loaded;
 struct Case {
   std::string hand, object;
   int fingers{2};
-  ApproachSide approach{ApproachSide::kTop};
+  model::Approach approach{model::Approach::kTop};
   std::string label() const {
     return hand + "/" + object + "/" + std::to_string(fingers) + "/" +
            std::string(ToString(approach));
@@ -40,7 +40,7 @@ std::vector<Case> AllCases() {
   for (const datasets::CatalogueEntry& h : datasets::BuiltinHands())
     for (const datasets::CatalogueEntry& o : datasets::BuiltinObjects())
       for (int n : {2, 3})
-        for (ApproachSide a : {ApproachSide::kTop, ApproachSide::kSide})
+        for (model::Approach a : {model::Approach::kTop, model::Approach::kSide})
           out.push_back({h.name, o.name, n, a});
   return out;
 }
@@ -111,7 +111,7 @@ TEST(PlanMatrixTest, RequestedFingerCountIsPlannedOrRefusedWithAReason) {
       EXPECT_EQ(r.plan->fingers.size(), static_cast<std::size_t>(c.fingers))
           << c.label() << ": " << r.message;
       EXPECT_TRUE(r.fallbacks.empty()) << c.label();
-      EXPECT_EQ(r.plan->approach, std::string(ToString(c.approach))) << c.label();
+      EXPECT_EQ(r.plan->approach, c.approach) << c.label();
       EXPECT_EQ(r.message.rfind(std::to_string(c.fingers) + "-finger " +
                                     std::string(ToString(c.approach)) + " grasp",
                                 0),
@@ -132,7 +132,7 @@ TEST(PlanMatrixTest, RequestedFingerCountIsPlannedOrRefusedWithAReason) {
 // their contacts, so the answer is a 2-finger plan or a status naming another rule; with `auto`
 // the planner still grasps it with 3 or more.
 TEST(PlanMatrixTest, TheCountDoesNotRefuseARequestedFormNorReplaceIt) {
-  const Case c{"allegro-v4", "spray-bottle", 2, ApproachSide::kSide};
+  const Case c{"allegro-v4", "spray-bottle", 2, model::Approach::kSide};
   const PlanResult& r = Plan(c);
   ASSERT_EQ(r.finger_form.order, std::vector<int>{2});
   EXPECT_NE(r.finger_form.reason.find("with the 2 fingers requested"), std::string::npos)
@@ -154,7 +154,7 @@ TEST(PlanMatrixTest, TheCountDoesNotRefuseARequestedFormNorReplaceIt) {
   const Loaded& l = Load(c.hand, c.object);
   PlanRequest any;
   any.timeout_s = kTestTimeout_s;
-  any.approach = ApproachSide::kSide;
+  any.approach = model::Approach::kSide;
   const PlanResult a = PlanGrasp(l.hand.hand, l.object.object, any);
   ASSERT_EQ(a.status, PlanStatus::kSolved) << a.message;
   // Enough fingers to hold it by the same rule: 3, or 4 since the pinch-line candidates.

@@ -92,7 +92,7 @@ TEST_F(PlanRequestFileTest, PlacementPinsReachThePlanner) {
   const datasets::LoadedObject object = datasets::LoadObject("glue-stick");
   planner::PlanRequest request;
   request.fingers = planner::FingerForm::kThree;
-  request.approach = planner::ApproachSide::kTop;
+  request.approach = model::Approach::kTop;
   request.timeout_s = 600.0;
   request.hand_asset = {hand.name, hand.sha256};
   request.object_asset = {object.name, object.sha256};

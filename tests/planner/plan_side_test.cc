@@ -53,7 +53,7 @@ const PlanResult& SidePlan(const std::string& hand, const std::string& object,
     PlanRequest r;
     r.timeout_s = kTestTimeout_s;
     r.fingers = form;
-    r.approach = ApproachSide::kSide;
+    r.approach = model::Approach::kSide;
     it = cache.emplace(key, PlanGrasp(l.hand.hand, l.object.object, r)).first;
   }
   return it->second;
@@ -125,8 +125,8 @@ void ExpectValidSidePlan(const std::string& label, const model::Hand& hand,
   const model::GraspPlan& p = *r.plan;
   const std::size_t n = p.fingers.size();
   ASSERT_GE(n, 2u);
-  EXPECT_EQ(p.approach, "side");
-  EXPECT_EQ(r.approach, "side");
+  EXPECT_EQ(p.approach, model::Approach::kSide);
+  EXPECT_EQ(r.approach, model::Approach::kSide);
   EXPECT_EQ(p.fingers[0].name, "thumb");
   EXPECT_NE(p.rationale.find("precision grasp from the side"), std::string::npos) << p.rationale;
 
@@ -339,7 +339,7 @@ void ExpectValidSidePlan(const std::string& label, const model::Hand& hand,
   const std::string json = model::ToJson(p);
   const model::GraspPlan back = model::GraspPlanFromJson(json, label + ".json");
   EXPECT_EQ(model::ToJson(back), json);
-  EXPECT_EQ(back.approach, "side");
+  EXPECT_EQ(back.approach, model::Approach::kSide);
   EXPECT_EQ(back.arm.approach_direction_W, p.arm.approach_direction_W);
   ASSERT_EQ(back.fingers.size(), n);
   for (std::size_t i = 0; i < n; ++i) {

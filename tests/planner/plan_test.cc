@@ -45,7 +45,8 @@ struct Fixture {
 // wall-clock timeout is not what these tests are about (TimeoutIsAStatus tests it).
 constexpr double kTestTimeout_s = 600.0;
 
-PlanResult Plan(const Fixture& fx, FingerForm form, ApproachSide side = ApproachSide::kTop) {
+PlanResult Plan(const Fixture& fx, FingerForm form,
+                std::optional<model::Approach> side = model::Approach::kTop) {
   PlanRequest r;
   r.timeout_s = kTestTimeout_s;
   r.fingers = form;
@@ -144,8 +145,10 @@ TEST(SpringsTest, EffectiveMassIsMinimumKineticEnergy) {
 TEST(PlanTest, StatusAndFormNamesRoundTrip) {
   for (FingerForm f : {FingerForm::kAuto, FingerForm::kTwo, FingerForm::kThree, FingerForm::kFive})
     EXPECT_EQ(FingerFormFromString(ToString(f)), f);
-  for (ApproachSide s : {ApproachSide::kAuto, ApproachSide::kTop, ApproachSide::kSide})
-    EXPECT_EQ(ApproachSideFromString(ToString(s)), s);
+  EXPECT_EQ(ApproachRequestFromString("auto"), std::nullopt);
+  for (model::Approach a : {model::Approach::kTop, model::Approach::kSide})
+    EXPECT_EQ(ApproachRequestFromString(ToString(a)), a);
+  EXPECT_THROW(ApproachRequestFromString("below"), std::invalid_argument);
   EXPECT_EQ(ToString(PlanStatus::kObjectTooLarge), "object too large");
   try {
     (void)FingerFormFromString("4");
@@ -194,7 +197,7 @@ TEST(PlanTest, GlueStickTwoFingerTopIsAntipodal) {
   EXPECT_NEAR(nb.z(), 0.0, 1e-9);
   EXPECT_GE(std::abs(na.dot((b - a).normalized())), std::cos(half) - 1e-9);
   EXPECT_GE(std::abs(nb.dot((b - a).normalized())), std::cos(half) - 1e-9);
-  EXPECT_EQ(p.approach, "top");
+  EXPECT_EQ(p.approach, model::Approach::kTop);
   EXPECT_EQ(p.arm.approach_direction_W, Vector3d(0, 0, -1));
   EXPECT_TRUE(p.collision_springs.empty());
   EXPECT_EQ(p.quality.epsilon, 0.0);  // two point contacts: no torque about their line
@@ -303,7 +306,7 @@ TEST(PlanTest, PreshapeOpensWideAlongTheClosingDirection) {
     r.open_in_joint_space = joint_space;
     r.timeout_s = kTestTimeout_s;
     r.fingers = FingerForm::kThree;
-    r.approach = ApproachSide::kTop;
+    r.approach = model::Approach::kTop;
     const PlanResult res = PlanGrasp(*hand, fx.object.object, r);
     ASSERT_EQ(res.status, PlanStatus::kSolved) << res.message;
     const model::GraspPlan& p = *res.plan;
@@ -347,7 +350,7 @@ TEST(PlanTest, MarginRestLengthsHoldAtEveryToleratedShiftOfTheCylinder) {
   PlanRequest req;
   req.timeout_s = kTestTimeout_s;
   req.fingers = FingerForm::kThree;
-  req.approach = ApproachSide::kTop;
+  req.approach = model::Approach::kTop;
   req.springs.margin_rest_lengths = true;
   const PlanResult r = PlanGrasp(hand, fx.object.object, req);
   ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
@@ -471,7 +474,7 @@ TEST(PlanTest, HeavyObjectGetsAStifferSpringWithinTheSqueezeBound) {
   PlanRequest req;
   req.timeout_s = kTestTimeout_s;
   req.fingers = FingerForm::kThree;
-  req.approach = ApproachSide::kTop;
+  req.approach = model::Approach::kTop;
   const PlanResult r =
       PlanGrasp(fx.hand.hand, datasets::LoadObject("glue-stick", heavy).object, req);
   ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
@@ -508,7 +511,7 @@ TEST(PlanTest, GripForceAboveTheFingertipLimitIsCappedWithItsMarginStated) {
   PlanRequest req;
   req.timeout_s = kTestTimeout_s;
   req.fingers = FingerForm::kThree;
-  req.approach = ApproachSide::kTop;
+  req.approach = model::Approach::kTop;
   const PlanResult r =
       PlanGrasp(fx.hand.hand, datasets::LoadObject("glue-stick", heavy).object, req);
   ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
@@ -526,7 +529,7 @@ TEST(PlanTest, DampingRatioSetsDampingFromEffectiveMass) {
   PlanRequest req;
   req.timeout_s = kTestTimeout_s;
   req.fingers = FingerForm::kThree;
-  req.approach = ApproachSide::kTop;
+  req.approach = model::Approach::kTop;
   req.springs.thumb_damping_ratio = 1.0;
   const PlanResult r = PlanGrasp(fx.hand.hand, fx.object.object, req);
   ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
@@ -697,7 +700,7 @@ TEST(PlanTest, HandTablesSharedAcrossPlansStayPerHand) {
   PlanRequest r;
   r.timeout_s = kTestTimeout_s;
   r.fingers = FingerForm::kThree;
-  r.approach = ApproachSide::kTop;
+  r.approach = model::Approach::kTop;
   const PlanResult a = PlanGrasp(fx.hand.hand, fx.object.object, r);
   const PlanResult b = PlanGrasp(allegro.hand, fx.object.object, r);
   const PlanResult c = PlanGrasp(fx.hand.hand, fx.object.object, r);
@@ -742,7 +745,7 @@ TEST(PlanTest, PlacementRequestFixesTheHandPlacement) {
   PlanRequest r;
   r.timeout_s = kTestTimeout_s;
   r.fingers = FingerForm::kTwo;
-  r.approach = ApproachSide::kTop;
+  r.approach = model::Approach::kTop;
   // 65 mm: above the 100 mm stick's centre of mass (a 2-finger pinch below it would turn the
   // stick over about the pinch line, planner/hold.h; this test used 31 mm before that rule),
   // and between the heights the search visits (85, 78, 70, 60 mm).

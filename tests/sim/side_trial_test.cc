@@ -32,7 +32,7 @@ struct SideGlueStick {
   planner::PlanResult planned = [this] {
     planner::PlanRequest r;
     r.fingers = planner::FingerForm::kThree;
-    r.approach = planner::ApproachSide::kSide;
+    r.approach = model::Approach::kSide;
     r.timeout_s = 600.0;  // sanitizer builds plan 10-30x slower
     return planner::PlanGrasp(hand, object, r);
   }();
@@ -69,7 +69,7 @@ void ExpectSideGraspSucceeds(executor::Strategy strategy) {
   const SideGlueStick& fx = Fixture();
   ASSERT_EQ(fx.planned.status, planner::PlanStatus::kSolved) << fx.planned.message;
   const model::GraspPlan& plan = *fx.planned.plan;
-  ASSERT_EQ(plan.approach, "side");
+  ASSERT_EQ(plan.approach, model::Approach::kSide);
   ASSERT_EQ(plan.fingers.size(), 3u);
   const Vector3d a = plan.arm.approach_direction_W;
   ASSERT_LE(std::abs(a.z()), 1e-9);
