@@ -6,9 +6,9 @@ find_package(Threads REQUIRED)
 find_package(NLopt 2.7 REQUIRED CONFIG)
 
 set(vsg_analysis_sources sweep.cc results_store.cc metrics.cc runner.cc refine.cc coverage.cc
-                         scene.cc isolate.cc)
+                         scene.cc isolate.cc pose_track.cc)
 set(vsg_analysis_headers sweep.h results_store.h metrics.h runner.h refine.h coverage.h scene.h
-                         isolate.h)
+                         isolate.h pose_track.h)
 set(vsg_analysis_public_deps vsgrasp::model)
 if(TARGET vsg_sim AND TARGET vsg_executor)
   list(APPEND vsg_analysis_sources sim_trial.cc physics_params.cc)

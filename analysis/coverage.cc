@@ -9,7 +9,9 @@
 #include <tuple>
 #include <utility>
 
+#include "analysis/metrics.h"
 #include "analysis/refine.h"
+#include "analysis/runner.h"
 
 namespace vsg::analysis {
 namespace internal {
@@ -61,7 +63,9 @@ std::filesystem::path RankStorePath(const std::filesystem::path& store, int rank
 
 std::int64_t MergeTrials(const ResultsStore& from, std::int64_t from_sweep, ResultsStore& to,
                          std::int64_t to_sweep) {
-  return to.InsertBatch(to_sweep, from.LoadTrials(from_sweep));
+  const std::int64_t added = to.InsertBatch(to_sweep, from.LoadTrials(from_sweep));
+  to.PutTracks(to_sweep, from.GetTracks(from_sweep));
+  return added;
 }
 
 CoverageRunSummary RunCoverage(const std::filesystem::path& store_file, std::int64_t sweep_id,
@@ -183,6 +187,70 @@ TrialSpec ChooseTimeSeriesTrial(const SweepInfo& sweep, const std::vector<TrialR
     }
   }
   throw std::logic_error("coverage: the zero-error cell has no adaptive trial 0");
+}
+
+std::string_view ToString(RecordTracks mode) {
+  switch (mode) {
+    case RecordTracks::kNone:
+      return "none";
+    case RecordTracks::kBoundary:
+      return "boundary";
+    case RecordTracks::kAll:
+      return "all";
+  }
+  return "unknown";
+}
+
+RecordTracks RecordTracksFromString(std::string_view text) {
+  for (RecordTracks m : {RecordTracks::kNone, RecordTracks::kBoundary, RecordTracks::kAll}) {
+    if (text == ToString(m)) return m;
+  }
+  throw std::invalid_argument("record tracks '" + std::string(text) +
+                              "' is unknown, expected 'all', 'boundary' or 'none'");
+}
+
+std::vector<int> BoundaryCells(const GridSpec& grid, const std::vector<TrialRecord>& records) {
+  std::vector<int> out;
+  for (int yaw = 0; yaw < static_cast<int>(grid.yaw_rad.size()); ++yaw) {
+    const CoverageReport layer = CalcCoverage(grid, records, yaw);
+    const int nx = grid.cells_x();
+    const int ny = grid.cells_y();
+    for (int iy = 0; iy < ny; ++iy) {
+      for (int ix = 0; ix < nx; ++ix) {
+        bool boundary = false;
+        for (const ControllerCoverage* c : {&layer.adaptive, &layer.non_adaptive}) {
+          const double rate = c->cells[static_cast<std::size_t>(iy * nx + ix)].rate();
+          for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
+            const int jx = ix + dx;
+            const int jy = iy + dy;
+            if (jx < 0 || jy < 0 || jx >= nx || jy >= ny) continue;
+            boundary = boundary || c->cells[static_cast<std::size_t>(jy * nx + jx)].rate() != rate;
+          }
+        }
+        if (boundary) out.push_back((yaw * ny + iy) * nx + ix);
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<TrialSpec> TracksToKeep(RecordTracks mode, const SweepInfo& sweep,
+                                    const std::vector<TrialRecord>& records) {
+  std::vector<TrialSpec> out;
+  if (mode == RecordTracks::kNone || records.empty()) return out;
+  if (mode == RecordTracks::kAll) {
+    for (const TrialRecord& r : records) out.push_back(r.spec);
+    return out;
+  }
+  const std::vector<int> cells = BoundaryCells(sweep.grid, records);
+  const TrialSpec chosen = ChooseTimeSeriesTrial(sweep, records);
+  for (const TrialRecord& r : records) {
+    if (std::binary_search(cells.begin(), cells.end(), r.spec.cell_index) ||
+        SameTrialKey(r.spec, chosen)) {
+      out.push_back(r.spec);
+    }
+  }
+  return out;
 }
 
 }  // namespace vsg::analysis

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "analysis/results_store.h"
@@ -51,8 +52,9 @@ struct CoverageRunSummary {
 [[nodiscard]] std::filesystem::path RankStorePath(const std::filesystem::path& store, int rank);
 
 /// Copies every trial of sweep `from_sweep` of `from` into sweep `to_sweep` of `to` in one
-/// transaction (rows already there are kept, never duplicated). Returns the number of rows
-/// added.
+/// transaction (rows already there are kept, never duplicated), then its pose tracks (one more
+/// transaction; a track already there is replaced by the same trial's). Returns the number of
+/// trial rows added.
 /// @throws whatever ResultsStore::InsertBatch throws (a record of another plan, …).
 std::int64_t MergeTrials(const ResultsStore& from, std::int64_t from_sweep, ResultsStore& to,
                          std::int64_t to_sweep);
@@ -93,5 +95,33 @@ CoverageRunSummary RunCoverage(const std::filesystem::path& store_file, std::int
 /// @throws std::invalid_argument if the grid is invalid or plan_sha256 malformed.
 [[nodiscard]] TrialSpec ChooseTimeSeriesTrial(const SweepInfo& sweep,
                                               const std::vector<TrialRecord>& records);
+
+/// Which trials of a sweep keep their pose tracks (`vsgrasp coverage --record-tracks`).
+enum class RecordTracks {
+  kNone,      ///< no track
+  kBoundary,  ///< BoundaryCells' trials and both controllers of the chosen trial
+  kAll,       ///< every trial
+};
+
+/// "none", "boundary" or "all".
+[[nodiscard]] std::string_view ToString(RecordTracks mode);
+
+/// Inverse of ToString. @throws std::invalid_argument naming the text and the accepted values.
+[[nodiscard]] RecordTracks RecordTracksFromString(std::string_view text);
+
+/// The cells (Cell::index, ascending) whose success rate differs from the rate of one of its
+/// 4-neighbours on the same yaw layer for either controller: the rates CalcCoverage gives
+/// (successes / trials; in a refined sweep the inferred rate for a cell it infers; 0 for a cell
+/// without trials).
+/// @throws what CalcCoverage throws.
+[[nodiscard]] std::vector<int> BoundaryCells(const GridSpec& grid,
+                                             const std::vector<TrialRecord>& records);
+
+/// The specs of `records` whose tracks a sweep keeps under `mode`: kNone none; kAll every
+/// record's; kBoundary the records of BoundaryCells and the records of both controllers of the
+/// trial key of ChooseTimeSeriesTrial (the trial the report shows). In the order of `records`.
+/// @throws what BoundaryCells and ChooseTimeSeriesTrial throw.
+[[nodiscard]] std::vector<TrialSpec> TracksToKeep(RecordTracks mode, const SweepInfo& sweep,
+                                                  const std::vector<TrialRecord>& records);
 
 }  // namespace vsg::analysis

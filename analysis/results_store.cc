@@ -10,6 +10,7 @@
 #include <tuple>
 #include <utility>
 
+#include "analysis/pose_track.h"
 #include "model/sha256.h"
 
 namespace vsg::analysis {
@@ -91,6 +92,9 @@ class Statement {
   void Bind(int i, const std::string& v) {
     Check(sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
   }
+  void BindBlob(int i, const std::string& v) {
+    Check(sqlite3_bind_blob(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+  }
 
   // Returns true while a row is available, false when done.
   bool Step() {
@@ -108,6 +112,13 @@ class Statement {
     const auto* p = sqlite3_column_text(stmt_, i);
     return p == nullptr ? std::string()
                         : std::string(reinterpret_cast<const char*>(p),
+                                      static_cast<std::size_t>(sqlite3_column_bytes(stmt_, i)));
+  }
+
+  std::string Blob(int i) const {
+    const void* p = sqlite3_column_blob(stmt_, i);
+    return p == nullptr ? std::string()
+                        : std::string(static_cast<const char*>(p),
                                       static_cast<std::size_t>(sqlite3_column_bytes(stmt_, i)));
   }
 
@@ -200,6 +211,16 @@ CREATE TABLE sweeps (
 std::string CreateTimeSeriesTable() {
   return CreateTrialTable("time_series", "\n  csv TEXT NOT NULL,");
 }
+
+// The pose tracks table (analysis/pose_track.h, one BLOB per trial): part of a new store and
+// added by the version 5 → 6 migration.
+// (IF NOT EXISTS: a file someone set back to version 5 by hand may still hold the table.)
+std::string CreateTracksTable() {
+  return CreateTrialTable("IF NOT EXISTS tracks", "\n  track BLOB NOT NULL,");
+}
+
+// Version 5 → 6 besides CreateTracksTable: no track was recorded before.
+constexpr const char* kMigrate5To6 = "UPDATE vsgrasp_schema SET version = 6;";
 
 // The benchmark objects table: part of a new store and added by the version 2 → 3 migration.
 constexpr const char* kCreateBenchmarkObjectsTable = R"sql(
@@ -408,6 +429,7 @@ ResultsStore::ResultsStore(const std::filesystem::path& file, StoreAccess access
       internal::Exec(db_, internal::CreateTables().c_str(), file);
       internal::Exec(db_, internal::CreateTimeSeriesTable().c_str(), file);
       internal::Exec(db_, internal::kCreateBenchmarkObjectsTable, file);
+      internal::Exec(db_, internal::CreateTracksTable().c_str(), file);
       internal::Exec(db_, "COMMIT", file);
       internal::Statement s(db_, "INSERT INTO vsgrasp_schema (version) VALUES (?)", file_);
       s.Bind(1, kSchemaVersion);
@@ -474,12 +496,25 @@ ResultsStore::ResultsStore(const std::filesystem::path& file, StoreAccess access
       }
       schema_version_ = 5;
     }
+    if (schema_version_ == 5 && !read_only_) {
+      try {
+        internal::Exec(db_, "BEGIN IMMEDIATE", file);
+        internal::Exec(db_, internal::CreateTracksTable().c_str(), file);
+        internal::Exec(db_, internal::kMigrate5To6, file);
+        internal::Exec(db_, "COMMIT", file);
+      } catch (const std::runtime_error& e) {
+        sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+        throw std::invalid_argument(Where(file) +
+                                    ": cannot migrate schema version 5 to version 6: " + e.what());
+      }
+      schema_version_ = 6;
+    }
     if (schema_version_ != kSchemaVersion &&
         !(read_only_ && schema_version_ >= 1 && schema_version_ < kSchemaVersion)) {
       throw std::invalid_argument(Where(file) + " has schema version " +
                                   std::to_string(schema_version_) +
                                   ", this vsgrasp reads version " + std::to_string(kSchemaVersion) +
-                                  (read_only_ ? " (and versions 1 to 4 read-only)" : ""));
+                                  (read_only_ ? " (and versions 1 to 5 read-only)" : ""));
     }
   } catch (...) {
     sqlite3_close(db_);
@@ -613,6 +648,9 @@ std::int64_t ResultsStore::InsertBatch(std::int64_t sweep_id,
       s.Bind(i++, r.displacement_at_detection_m);
       s.Step();
       added += sqlite3_changes(db_) == 1 ? 1 : 0;
+    }
+    for (const TrialRecord& r : records) {
+      if (!r.pose_track.empty()) PutTrackRow(sweep_id, r.spec, r.pose_track);
     }
     internal::Exec(db_, "COMMIT", file_);
   } catch (...) {
@@ -811,6 +849,124 @@ std::vector<BenchmarkObjectRecord> ResultsStore::ListBenchmarkObjects() const {
     out.push_back(std::move(r));
   }
   return out;
+}
+
+void ResultsStore::PutTrackRow(std::int64_t sweep_id, const TrialSpec& spec,
+                               const std::string& track) {
+  (void)DecodePoseTrack(track, internal::Where(file_) + ": the track of cell " +
+                                   std::to_string(spec.cell_index) + ", trial " +
+                                   std::to_string(spec.trial_index) + ", " +
+                                   std::string(ToString(spec.controller)));
+  internal::Statement s(
+      db_,
+      (std::string("INSERT INTO tracks (sweep_id, ") + internal::kSpecColumns +
+       ", track) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?) "
+       "ON CONFLICT (sweep_id, controller, error_x_m, error_y_m, yaw_rad, seed) "
+       "DO UPDATE SET cell_index = excluded.cell_index, "
+       "trial_index = excluded.trial_index, track = excluded.track")
+          .c_str(),
+      file_);
+  int i = 1;
+  s.Bind(i++, sweep_id);
+  i = internal::BindSpec(s, i, spec);
+  s.BindBlob(i++, track);
+  s.Step();
+}
+
+void ResultsStore::PutTracks(std::int64_t sweep_id,
+                             const std::vector<std::pair<TrialSpec, std::string>>& tracks) {
+  RequireWritable("PutTracks");
+  const SweepInfo sweep = LoadSweep(sweep_id);
+  for (const auto& [spec, track] : tracks) {
+    if (spec.plan_sha256 != sweep.plan_sha256) {
+      throw std::invalid_argument(internal::Where(file_) + ": track for plan " + spec.plan_sha256 +
+                                  " does not belong to sweep " + std::to_string(sweep_id) +
+                                  " of plan " + sweep.plan_sha256);
+    }
+  }
+  if (tracks.empty()) return;
+  internal::Exec(db_, "BEGIN IMMEDIATE", file_);
+  try {
+    for (const auto& [spec, track] : tracks) PutTrackRow(sweep_id, spec, track);
+    internal::Exec(db_, "COMMIT", file_);
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+std::vector<std::pair<TrialSpec, std::string>> ResultsStore::GetTracks(
+    std::int64_t sweep_id, std::optional<int> cell_index) const {
+  std::vector<std::pair<TrialSpec, std::string>> out;
+  if (schema_version_ < 6) return out;  // no tracks before version 6
+  internal::Statement s(db_,
+                        (std::string("SELECT ") + internal::kSpecColumns +
+                         ", track FROM tracks WHERE sweep_id = ? AND (? < 0 OR cell_index = ?) "
+                         "ORDER BY cell_index, trial_index, controller, id")
+                            .c_str(),
+                        file_);
+  s.Bind(1, sweep_id);
+  s.Bind(2, cell_index.value_or(-1));
+  s.Bind(3, cell_index.value_or(-1));
+  while (s.Step()) {
+    TrialSpec spec;
+    const int i = internal::ReadSpec(s, 0, &spec);
+    out.emplace_back(std::move(spec), s.Blob(i));
+  }
+  return out;
+}
+
+std::vector<TrialSpec> ResultsStore::TrackSpecs(std::int64_t sweep_id) const {
+  std::vector<TrialSpec> out;
+  if (schema_version_ < 6) return out;
+  internal::Statement s(db_,
+                        (std::string("SELECT ") + internal::kSpecColumns +
+                         " FROM tracks WHERE sweep_id = ? "
+                         "ORDER BY cell_index, trial_index, controller, id")
+                            .c_str(),
+                        file_);
+  s.Bind(1, sweep_id);
+  while (s.Step()) {
+    TrialSpec spec;
+    (void)internal::ReadSpec(s, 0, &spec);
+    out.push_back(std::move(spec));
+  }
+  return out;
+}
+
+std::int64_t ResultsStore::DeleteTracks(std::int64_t sweep_id,
+                                        const std::vector<TrialSpec>& specs) {
+  RequireWritable("DeleteTracks");
+  if (specs.empty()) return 0;
+  std::int64_t removed = 0;
+  internal::Exec(db_, "BEGIN IMMEDIATE", file_);
+  try {
+    internal::Statement s(db_,
+                          "DELETE FROM tracks WHERE sweep_id = ? AND controller = ? AND "
+                          "error_x_m = ? AND error_y_m = ? AND yaw_rad = ? AND seed = ?",
+                          file_);
+    for (const TrialSpec& spec : specs) {
+      s.Reset();
+      s.Bind(1, sweep_id);
+      s.Bind(2, std::string(ToString(spec.controller)));
+      s.Bind(3, spec.error_x_m);
+      s.Bind(4, spec.error_y_m);
+      s.Bind(5, spec.yaw_rad);
+      s.Bind(6, static_cast<std::int64_t>(spec.seed));
+      s.Step();
+      removed += sqlite3_changes(db_);
+    }
+    internal::Exec(db_, "COMMIT", file_);
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+  return removed;
+}
+
+void ResultsStore::Vacuum() {
+  RequireWritable("Vacuum");
+  internal::Exec(db_, "VACUUM", file_);
 }
 
 }  // namespace vsg::analysis

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -82,8 +83,9 @@ class ResultsStore {
   /// for writing, and read as they are when opened read-only: version 1 (no plan/scene JSON, no
   /// time series, outcome "diverged" instead of "simulation_diverged"), version 2 (no
   /// benchmark_objects table: ListBenchmarkObjects gives none), version 3 (no disturbance
-  /// columns: every trial reads as not disturbed, TrialRecord::disturb_tested false).
-  static constexpr int kSchemaVersion = 5;
+  /// columns: every trial reads as not disturbed, TrialRecord::disturb_tested false), version 4
+  /// (no detection columns, no physics JSON), version 5 (no tracks table: GetTracks gives none).
+  static constexpr int kSchemaVersion = 6;
 
   /// Opens `file`. With StoreAccess::kReadWrite (the default) it creates the file (and the
   /// schema) if it does not exist or is an empty database and migrates a version-1 store to the
@@ -126,7 +128,8 @@ class ResultsStore {
   bool Insert(std::int64_t sweep_id, const TrialRecord& record);
 
   /// Stores several finished trials in ONE transaction: all of them or, on an error, none
-  /// (RunSweep stores both records of a pair task this way). Rows the sweep already has (same
+  /// (RunSweep stores both records of a pair task this way), with the pose track of every
+  /// record that carries one (TrialRecord::pose_track, as PutTracks). Rows the sweep already has (same
   /// controller, errors and seed) are skipped; returns the number of rows added. Every record
   /// is checked before anything is written.
   /// @throws as Insert, for the first offending record.
@@ -162,6 +165,31 @@ class ResultsStore {
   /// read_only().
   std::int64_t PutBenchmarkObject(const BenchmarkObjectRecord& record);
 
+  /// Stores pose tracks (analysis/pose_track.h: EncodePoseTrack bytes) of trials of the sweep
+  /// in one transaction; a track of a trial that has one (same controller, errors and seed)
+  /// replaces it. InsertBatch stores a record's TrialRecord::pose_track the same way.
+  /// @throws std::invalid_argument if the sweep does not exist, a spec's plan is not the
+  /// sweep's, or a track does not decode (DecodePoseTrack); std::runtime_error on an SQLite
+  /// write error; std::logic_error if read_only().
+  void PutTracks(std::int64_t sweep_id,
+                 const std::vector<std::pair<TrialSpec, std::string>>& tracks);
+
+  /// The stored tracks of the sweep (of one cell when `cell_index` is given), ordered by cell
+  /// index, trial index and controller; none in a file before schema version 6.
+  [[nodiscard]] std::vector<std::pair<TrialSpec, std::string>> GetTracks(
+      std::int64_t sweep_id, std::optional<int> cell_index = std::nullopt) const;
+
+  /// The specs of the stored tracks of the sweep (GetTracks without the bytes).
+  [[nodiscard]] std::vector<TrialSpec> TrackSpecs(std::int64_t sweep_id) const;
+
+  /// Deletes the tracks of `specs` (matched by controller, errors and seed) in one
+  /// transaction; returns the number removed. @throws std::logic_error if read_only().
+  std::int64_t DeleteTracks(std::int64_t sweep_id, const std::vector<TrialSpec>& specs);
+
+  /// Rebuilds the file without its free pages (SQLite VACUUM), e.g. after DeleteTracks.
+  /// @throws std::runtime_error on an SQLite error; std::logic_error if read_only().
+  void Vacuum();
+
   /// Every benchmark object row in id order (none in a file of schema version 1 or 2 opened
   /// read-only: those record benchmark objects only as sweeps).
   [[nodiscard]] std::vector<BenchmarkObjectRecord> ListBenchmarkObjects() const;
@@ -169,6 +197,8 @@ class ResultsStore {
  private:
   // Throws std::logic_error naming the file and `what` when the store is read-only.
   void RequireWritable(const char* what) const;
+  // Inserts or replaces one track row, inside the caller's transaction; checks it decodes.
+  void PutTrackRow(std::int64_t sweep_id, const TrialSpec& spec, const std::string& track);
 
   std::filesystem::path file_;
   sqlite3* db_ = nullptr;

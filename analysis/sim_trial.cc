@@ -87,24 +87,48 @@ void SimTrialRunner::CheckPlan(const TrialSpec& spec) const {
   }
 }
 
-TrialRecord SimTrialRunner::Run(const TrialSpec& spec, std::string* csv_log) const {
+PoseTrack FromSimTrack(const sim::TrialTrack& track) {
+  PoseTrack out;
+  out.phase_names = track.phase_names;
+  out.samples.reserve(track.samples.size());
+  for (const sim::TrialTrackSample& s : track.samples) {
+    PoseSample p;
+    p.t_s = s.t_s;
+    p.phase = s.phase;
+    p.X_WH = s.X_WH;
+    p.q.assign(s.q.data(), s.q.data() + s.q.size());
+    p.X_WO = s.X_WO;
+    p.F_on_object_W_N.reserve(s.finger_force_W_N.size());
+    for (const Eigen::Vector3d& F : s.finger_force_W_N) p.F_on_object_W_N.push_back(-F);
+    p.p_contact_W_m = s.finger_contact_point_W_m;
+    p.detected = s.detected;
+    p.spring_length_m = s.spring_length_m;
+    p.spring_force_N = s.spring_force_N;
+    out.samples.push_back(std::move(p));
+  }
+  return out;
+}
+
+TrialRecord SimTrialRunner::Run(const TrialSpec& spec, std::string* csv_log,
+                                bool record_track) const {
   CheckPlan(spec);
   const sim::TrialSpec sim_spec = ToSimSpec(spec);
-  sim::TrialResult result;
-  if (csv_log != nullptr) {
-    std::ostringstream log;
-    result = sim::RunTrial(hand_, object_, plan_, ToStrategy(spec.controller), sim_spec, config_,
-                           &log);
-    *csv_log = log.str();
-  } else {
-    result =
-        sim::RunTrial(hand_, object_, plan_, ToStrategy(spec.controller), sim_spec, config_);
-  }
-  return MakeRecord(spec, result, config_, SoftwareVersion());
+  std::ostringstream log;
+  sim::TrialTrack track;
+  const sim::TrialResult result =
+      record_track ? sim::RunTrialWithTrack(hand_, object_, plan_, ToStrategy(spec.controller),
+                                            sim_spec, config_, &track,
+                                            csv_log != nullptr ? &log : nullptr)
+                   : sim::RunTrial(hand_, object_, plan_, ToStrategy(spec.controller), sim_spec,
+                                   config_, csv_log != nullptr ? &log : nullptr);
+  if (csv_log != nullptr) *csv_log = log.str();
+  TrialRecord record = MakeRecord(spec, result, config_, SoftwareVersion());
+  if (record_track) record.pose_track = EncodePoseTrack(FromSimTrack(track));
+  return record;
 }
 
 RecordPair SimTrialRunner::RunPair(const TrialSpec& spec, std::string* csv_adaptive,
-                                   std::string* csv_non_adaptive) const {
+                                   std::string* csv_non_adaptive, bool record_tracks) const {
   CheckPlan(spec);
   TrialSpec adaptive = spec;
   adaptive.controller = Controller::kAdaptive;
@@ -113,10 +137,17 @@ RecordPair SimTrialRunner::RunPair(const TrialSpec& spec, std::string* csv_adapt
   std::ostringstream log_adaptive;
   std::ostringstream log_non_adaptive;
   const auto start = std::chrono::steady_clock::now();
-  const sim::TrialPair results = sim::RunTrialPair(
-      hand_, object_, plan_, ToSimSpec(spec), config_,
-      csv_adaptive != nullptr ? &log_adaptive : nullptr,
-      csv_non_adaptive != nullptr ? &log_non_adaptive : nullptr);
+  sim::TrialTrack track_adaptive;
+  sim::TrialTrack track_non_adaptive;
+  const sim::TrialPair results =
+      record_tracks
+          ? sim::RunTrialPairWithTracks(hand_, object_, plan_, ToSimSpec(spec), config_,
+                                        &track_adaptive, &track_non_adaptive,
+                                        csv_adaptive != nullptr ? &log_adaptive : nullptr,
+                                        csv_non_adaptive != nullptr ? &log_non_adaptive : nullptr)
+          : sim::RunTrialPair(hand_, object_, plan_, ToSimSpec(spec), config_,
+                              csv_adaptive != nullptr ? &log_adaptive : nullptr,
+                              csv_non_adaptive != nullptr ? &log_non_adaptive : nullptr);
   const double pair_wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (csv_adaptive != nullptr) *csv_adaptive = log_adaptive.str();
@@ -134,6 +165,10 @@ RecordPair SimTrialRunner::RunPair(const TrialSpec& spec, std::string* csv_adapt
                            : 0.5;
   out.adaptive.wall_time_s = pair_wall_s * share;
   out.non_adaptive.wall_time_s = pair_wall_s - out.adaptive.wall_time_s;
+  if (record_tracks) {
+    out.adaptive.pose_track = EncodePoseTrack(FromSimTrack(track_adaptive));
+    out.non_adaptive.pose_track = EncodePoseTrack(FromSimTrack(track_non_adaptive));
+  }
   return out;
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 
+#include "analysis/pose_track.h"
 #include "analysis/runner.h"
 #include "analysis/sweep.h"
 #include "executor/config.h"
@@ -14,6 +15,7 @@
 #include "model/hand.h"
 #include "model/object.h"
 #include "sim/trial.h"
+#include "sim/trial_track.h"
 
 namespace vsg::analysis {
 
@@ -36,6 +38,10 @@ namespace vsg::analysis {
                                      const sim::TrialConfig& config,
                                      std::string_view software_version);
 
+/// The store's form of a sim pose track: the same samples, with per finger the force on the
+/// object (the opposite of sim's force on the finger) and sim's contact point and detection.
+[[nodiscard]] PoseTrack FromSimTrack(const sim::TrialTrack& track);
+
 /// Runs trials of one plan. Holds the hand, object, plan and config by value; Run and RunPair
 /// are const and thread safe: every call builds its own plant (sim::RunTrial and
 /// sim::RunTrialPair do), so any number of threads may share one runner.
@@ -47,11 +53,14 @@ class SimTrialRunner {
                  std::string plan_sha256, sim::TrialConfig config = {});
 
   /// Runs `spec` (its plan_sha256 must be the runner's). `csv_log`, when given, receives the
-  /// trial's time series exactly as sim::RunTrial writes it.
+  /// trial's time series exactly as sim::RunTrial writes it. With `record_track` the record
+  /// carries the trial's pose track (TrialRecord::pose_track, sim::RunTrialWithTrack: the same
+  /// trial bit for bit).
   /// @throws std::invalid_argument for a spec of another plan, and whatever sim::RunTrial
   /// throws (a plan the executor rejects for the hand, …).
   /// @note not real-time safe
-  [[nodiscard]] TrialRecord Run(const TrialSpec& spec, std::string* csv_log = nullptr) const;
+  [[nodiscard]] TrialRecord Run(const TrialSpec& spec, std::string* csv_log = nullptr,
+                                bool record_track = false) const;
 
   /// Runs both controllers of the trial key of `spec` (its controller is not an input) with
   /// one sim::RunTrialPair call, which shares the simulation the two trials have in common.
@@ -60,11 +69,13 @@ class SimTrialRunner {
   /// RunTrialPair call) is split between the two records in proportion to the wall times the
   /// simulator reports for them (halves if it reports none), so the two add up to what the pair
   /// really cost and summed wall times, rates and ETAs stay honest. `csv_adaptive` and
-  /// `csv_non_adaptive`, when given, receive each trial's time series as Run writes it.
+  /// `csv_non_adaptive`, when given, receive each trial's time series as Run writes it. With
+  /// `record_tracks` both records carry their pose tracks (sim::RunTrialPairWithTracks).
   /// @throws as Run.
   /// @note not real-time safe
   [[nodiscard]] RecordPair RunPair(const TrialSpec& spec, std::string* csv_adaptive = nullptr,
-                                   std::string* csv_non_adaptive = nullptr) const;
+                                   std::string* csv_non_adaptive = nullptr,
+                                   bool record_tracks = false) const;
 
   [[nodiscard]] const model::Hand& hand() const { return hand_; }
   [[nodiscard]] const model::Object& object() const { return object_; }

@@ -141,6 +141,11 @@ struct TrialRecord {
   int disturb_held_mask = 0;
   std::vector<double> disturb_displacement_m;
   std::string disturb_detail;
+  /// The trial's pose track (analysis/pose_track.h, EncodePoseTrack bytes) when it was
+  /// recorded, carried from the trial function to the store: ResultsStore::InsertBatch puts it
+  /// in the tracks table, not in the trial row, and LoadTrials leaves it empty (GetTracks
+  /// reads it). Empty: not recorded.
+  std::string pose_track;
 
   friend bool operator==(const TrialRecord&, const TrialRecord&) = default;
 };

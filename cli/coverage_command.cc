@@ -2,6 +2,8 @@
 
 #include "cli/coverage_command.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -9,6 +11,9 @@
 #include <fstream>
 #include <iomanip>
 #include <memory>
+#include <mutex>
+#include <set>
+#include <tuple>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -83,6 +88,81 @@ int AutoRefineLevels(const analysis::GridSpec& grid) {
   int levels = 3;
   while (levels > 0 && (hx % (1 << levels) != 0 || hy % (1 << levels) != 0)) --levels;
   return levels;
+}
+
+// What UpdateTracks did.
+struct TrackUpdate {
+  std::int64_t stored = 0;       // tracks of the sweep in the store afterwards
+  std::int64_t removed = 0;      // tracks deleted (not asked for)
+  std::int64_t resimulated = 0;  // trials run again for a missing track
+};
+
+// Leaves exactly the tracks `mode` asks for in the sweep: deletes the others (the sweep
+// records every trial's track while it runs, the boundary is known only at the end) and
+// re-simulates the trials that have none (stored by an earlier run without recording: the same
+// seed gives the same trial bit for bit), pairs together, on `jobs` threads.
+TrackUpdate UpdateTracks(analysis::ResultsStore& store, const analysis::SweepInfo& sweep,
+                         const std::vector<analysis::TrialRecord>& records,
+                         analysis::RecordTracks mode, const analysis::SimTrialRunner& runner,
+                         int jobs) {
+  TrackUpdate u;
+  const std::vector<analysis::TrialSpec> keep = analysis::TracksToKeep(mode, sweep, records);
+  const std::vector<analysis::TrialSpec> have = store.TrackSpecs(sweep.id);
+  // The store's key of a trial: controller, errors, yaw, seed.
+  using Key = std::tuple<int, double, double, double, std::uint64_t>;
+  auto key = [](const analysis::TrialSpec& s) {
+    return Key{static_cast<int>(s.controller), s.error_x_m, s.error_y_m, s.yaw_rad, s.seed};
+  };
+  std::set<Key> keep_keys, have_keys;
+  for (const analysis::TrialSpec& s : keep) keep_keys.insert(key(s));
+  for (const analysis::TrialSpec& s : have) have_keys.insert(key(s));
+  std::vector<analysis::TrialSpec> drop, missing;
+  for (const analysis::TrialSpec& s : have) {
+    if (keep_keys.count(key(s)) == 0) drop.push_back(s);
+  }
+  for (const analysis::TrialSpec& s : keep) {
+    if (have_keys.count(key(s)) == 0) missing.push_back(s);
+  }
+  u.removed = store.DeleteTracks(sweep.id, drop);
+  if (u.removed > 0) store.Vacuum();
+  const std::vector<analysis::SweepTask> tasks = analysis::GroupByTrialKey(missing);
+  std::vector<std::vector<analysis::TrialRecord>> done(tasks.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  std::exception_ptr error;
+  auto worker = [&] {
+    for (std::size_t k = next.fetch_add(1); k < tasks.size(); k = next.fetch_add(1)) {
+      try {
+        const analysis::SweepTask& t = tasks[k];
+        if (t.is_pair()) {
+          analysis::RecordPair p = runner.RunPair(t.specs[0], nullptr, nullptr, true);
+          done[k] = {std::move(p.adaptive), std::move(p.non_adaptive)};
+        } else {
+          done[k] = {runner.Run(t.specs[0], nullptr, true)};
+        }
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!error) error = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min<int>(jobs, static_cast<int>(tasks.size())); ++t) {
+    pool.emplace_back(worker);
+  }
+  worker();
+  for (std::thread& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+  std::vector<std::pair<analysis::TrialSpec, std::string>> put;
+  for (const auto& records_of_task : done) {
+    for (const analysis::TrialRecord& r : records_of_task) {
+      put.emplace_back(r.spec, r.pose_track);
+      ++u.resimulated;
+    }
+  }
+  store.PutTracks(sweep.id, put);
+  u.stored = static_cast<std::int64_t>(store.TrackSpecs(sweep.id).size());
+  return u;
 }
 
 }  // namespace
@@ -202,6 +282,13 @@ int RunCoverageCommand(const CoverageOptions& o, std::ostream& out, std::ostream
                                 std::to_string(o.jobs) + ")");
   }
   const analysis::GridSpec grid = CoverageGrid(o);
+  analysis::RecordTracks record_tracks = analysis::RecordTracks::kBoundary;
+  try {
+    record_tracks = analysis::RecordTracksFromString(o.record_tracks);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--record-tracks: ") + e.what());
+  }
+  const bool record = record_tracks != analysis::RecordTracks::kNone;
   const int jobs =
       o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 
@@ -268,8 +355,10 @@ int RunCoverageCommand(const CoverageOptions& o, std::ostream& out, std::ostream
         << std::flush;
   }
   const analysis::CoverageRunSummary summary = analysis::RunCoverage(
-      o.db, sweep_id, [&](const analysis::TrialSpec& s) { return runner.Run(s); },
-      [&](const analysis::TrialSpec& s) { return runner.RunPair(s); }, jobs,
+      o.db, sweep_id,
+      [&](const analysis::TrialSpec& s) { return runner.Run(s, nullptr, record); },
+      [&](const analysis::TrialSpec& s) { return runner.RunPair(s, nullptr, nullptr, record); },
+      jobs,
       root && o.progress ? &progress : nullptr, cluster.get());
   if (!root) return kExitOk;
 
@@ -277,6 +366,7 @@ int RunCoverageCommand(const CoverageOptions& o, std::ostream& out, std::ostream
   const analysis::SweepInfo sweep = store.LoadSweep(sweep_id);
   const std::vector<analysis::TrialRecord> records = store.LoadTrials(sweep_id);
   const analysis::CoverageReport report = analysis::CalcCoverage(sweep.grid, records);
+  const TrackUpdate tracks = UpdateTracks(store, sweep, records, record_tracks, runner, jobs);
 
   std::optional<analysis::TrialSpec> series_spec;
   if (o.time_series) {
@@ -299,6 +389,10 @@ int RunCoverageCommand(const CoverageOptions& o, std::ostream& out, std::ostream
                 {"trials_in_store", summary.total_in_store},
                 {"ranks", cluster->size()},
                 {"jobs", jobs}};
+    j["tracks"] = {{"record", o.record_tracks},
+                   {"stored", tracks.stored},
+                   {"removed", tracks.removed},
+                   {"resimulated", tracks.resimulated}};
     if (series_spec) {
       j["time_series"] = {{"controller", std::string(analysis::ToString(series_spec->controller))},
                           {"error_m", {series_spec->error_x_m, series_spec->error_y_m}},
@@ -309,6 +403,10 @@ int RunCoverageCommand(const CoverageOptions& o, std::ostream& out, std::ostream
     out << "trials            " << summary.run << " run now, " << summary.skipped
         << " resumed from the store, " << summary.total_in_store << " in the sweep\n";
     PrintCoverage(sweep, report, out);
+    out << "pose tracks       " << tracks.stored << " stored (--record-tracks " << o.record_tracks
+        << ")";
+    if (tracks.resimulated > 0) out << ", " << tracks.resimulated << " trials re-simulated for them";
+    out << "\n";
     if (series_spec) {
       out << std::fixed << std::setprecision(1) << "time series       "
           << analysis::ToString(series_spec->controller) << " trial at ("
@@ -408,6 +506,10 @@ void AddCoverageCommand(CLI::App& app, std::function<int()>& run) {
   sub->add_flag("--json", options->json, "Machine-readable JSON output on stdout");
   AddPhysicsFlags(sub, &options->physics);
   sub->add_flag("!--no-progress", options->progress, "No progress on stderr");
+  sub->add_option("--record-tracks", options->record_tracks,
+                  "Which trials keep their 3D pose track for the report's viewer: all, boundary "
+                  "(cells whose outcome differs from a neighbour's, and the report's trial) or none")
+      ->capture_default_str();
   sub->add_flag("!--no-time-series", options->time_series,
                 "Do not record the chosen trial's time series after the sweep");
   sub->callback([options, &run] {

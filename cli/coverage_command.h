@@ -34,6 +34,8 @@ struct CoverageOptions {
   bool json{false};             ///< JSON summary on stdout
   bool progress{true};          ///< progress on stderr
   bool time_series{true};       ///< record the chosen trial's time series after the sweep
+  /// Which trials keep their pose tracks (analysis::RecordTracks): "all", "boundary", "none".
+  std::string record_tracks{"boundary"};
   PhysicsFlags physics;         ///< --physics, --set (analysis/physics_params.h)
 };
 

@@ -153,7 +153,7 @@ TEST(PhysicsParamsTest, TheStoreKeepsTheSweepsPhysicsAndMigratesAVersion4File) {
     EXPECT_EQ(reader.LoadSweep(id).physics_json, "");
   }
   ResultsStore store(file);  // migrated
-  EXPECT_EQ(store.schema_version(), 5);
+  EXPECT_EQ(store.schema_version(), ResultsStore::kSchemaVersion);
   EXPECT_EQ(store.LoadSweep(id).physics_json, "");
   const std::int64_t id2 = store.CreateSweep(info);
   EXPECT_EQ(store.LoadSweep(id2).physics_json, info.physics_json);

@@ -346,7 +346,7 @@ TEST(ResultsStoreTest, MigratesVersion1StoresInPlace) {
     store.PutTimeSeries(1, spec, "t_s\n0\n");
     EXPECT_EQ(store.GetTimeSeries(1).size(), 1u);
   }
-  // The file now says version 5 (1 → 2 → 3 → 4 → 5) and opens again without migrating.
+  // The file now says version 6 (1 → 2 → 3 → 4 → 5 → 6) and opens again without migrating.
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
   sqlite3_stmt* st = nullptr;
@@ -551,13 +551,13 @@ TEST(ResultsStoreTest, ReadOnlyOpenRefusesMissingEmptyAndNewerFilesNamingThem) {
                                                  "' is not a vsgrasp results store (not an "
                                                  "SQLite database)"));
 
-  const auto newer = dir.path() / "v6.sqlite";
+  const auto newer = dir.path() / "v7.sqlite";
   { ResultsStore store(newer); }
-  ASSERT_NO_FATAL_FAILURE(RawExec(newer, "UPDATE vsgrasp_schema SET version = 6"));
+  ASSERT_NO_FATAL_FAILURE(RawExec(newer, "UPDATE vsgrasp_schema SET version = 7"));
   const std::string bytes = vsg::testing::ReadWholeFile(newer);
   EXPECT_EQ(ReadOnlyOpenError(newer), "results store '" + newer.string() +
-                                          "' has schema version 6, this vsgrasp reads version 5 "
-                                          "(and versions 1 to 4 read-only)");
+                                          "' has schema version 7, this vsgrasp reads version 6 "
+                                          "(and versions 1 to 5 read-only)");
   EXPECT_EQ(vsg::testing::ReadWholeFile(newer), bytes);
 }
 

@@ -10,7 +10,10 @@
 
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
+#include "analysis/pose_track.h"
+#include "analysis/results_store.h"
 #include "sim/trial.h"
+#include "tests/test_files.h"
 
 namespace vsg::analysis {
 namespace {
@@ -167,6 +170,61 @@ TEST(SimTrialTest, RunPairGivesTheRecordsOfTwoRuns) {
   TrialSpec foreign = key;
   foreign.plan_sha256 = std::string(64, 'e');
   EXPECT_THROW((void)runner.RunPair(foreign), std::invalid_argument);
+}
+
+// Recording the pose tracks changes no number of the records; the stored track, read back from
+// a results store and decoded, ends at the trial's final object pose (sim's X_WO_final of a
+// plain sim::RunTrial) within 1 mm, and starts at the plan's arm approach.
+TEST(SimTrialTest, RecordedTracksLeaveTheRecordsAndEndAtTheFinalObjectPose) {
+  const SimTrialRunner runner = GlueStickRunner();
+  TrialSpec key = Spec(runner, Controller::kAdaptive, 0.01, 0.0, 3);
+  RecordPair plain = runner.RunPair(key);
+  RecordPair tracked = runner.RunPair(key, nullptr, nullptr, true);
+  ASSERT_FALSE(tracked.adaptive.pose_track.empty());
+  ASSERT_FALSE(tracked.non_adaptive.pose_track.empty());
+  TrialRecord single = runner.Run(key, nullptr, true);
+  ASSERT_FALSE(single.pose_track.empty());
+
+  vsg::testing::TempDir dir("sim_trial_tracks");
+  ResultsStore store(dir.path() / "s.sqlite");
+  SweepInfo info;
+  info.plan_sha256 = runner.plan_sha256();
+  info.grid.range_x_m = info.grid.range_y_m = 0.01;
+  info.grid.step_m = 0.01;
+  info.grid.trials_per_cell = 1;
+  const std::int64_t id = store.CreateSweep(info);
+  ASSERT_EQ(store.InsertBatch(id, {tracked.adaptive, tracked.non_adaptive}), 2);
+  const auto stored = store.GetTracks(id);
+  ASSERT_EQ(stored.size(), 2u);
+
+  for (Controller c : kBothControllers) {
+    SCOPED_TRACE(std::string(ToString(c)));
+    TrialSpec spec = key;
+    spec.controller = c;
+    const sim::TrialResult direct = sim::RunTrial(runner.hand(), runner.object(), runner.plan(),
+                                                  ToStrategy(c), ToSimSpec(spec), runner.config());
+    const auto& [stored_spec, bytes] = stored[c == Controller::kAdaptive ? 0 : 1];
+    EXPECT_EQ(stored_spec, spec);
+    const PoseTrack track = DecodePoseTrack(bytes, "stored track");
+    ASSERT_GT(track.samples.size(), 100u);
+    EXPECT_EQ(track.phase_names.front(), "arm_approach");
+    const PoseSample& last = track.samples.back();
+    EXPECT_LT((last.X_WO.translation() - direct.X_WO_final.translation()).norm(), 1e-3);
+    EXPECT_LT(Eigen::AngleAxisd(last.X_WO.linear().transpose() * direct.X_WO_final.linear())
+                  .angle(),
+              1e-3);
+    EXPECT_NEAR(last.t_s, direct.sim_time_s, 1e-4);
+    EXPECT_EQ(static_cast<int>(last.q.size()), runner.hand().num_coordinates());
+  }
+  // The same records, field for field (the wall time aside, and the track itself).
+  for (TrialRecord* r : {&plain.adaptive, &plain.non_adaptive, &tracked.adaptive,
+                         &tracked.non_adaptive, &single}) {
+    r->wall_time_s = 0.0;
+    r->pose_track.clear();
+  }
+  EXPECT_EQ(tracked.adaptive, plain.adaptive);
+  EXPECT_EQ(tracked.non_adaptive, plain.non_adaptive);
+  EXPECT_EQ(single, plain.adaptive);
 }
 
 TEST(SimTrialTest, RejectsAnotherPlansTrial) {

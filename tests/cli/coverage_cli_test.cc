@@ -20,6 +20,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "analysis/coverage.h"
 #include "analysis/results_store.h"
 #include "tests/cli/run_cli.h"
 
@@ -55,6 +56,8 @@ TEST(CoverageCliTest, BadFlagsAreBadInputNamingTheFlag) {
       {"--trials 0", "--trials: must be >= 1"},
       {"--resume", "--resume: '" + (dir / "s.sqlite").string() + "' has no sweep of plan"},
       {"--refine --range-mm 15 --step-mm 5", "--refine: the range is an odd number of steps"},
+      {"--record-tracks some", "--record-tracks: record tracks 'some' is unknown, expected "
+                               "'all', 'boundary' or 'none'"},
   };
   for (const Case& c : cases) {
     const CliResult r = RunCli(std::string("coverage --plan ") + kPlan + db + " " + c.args);
@@ -126,6 +129,55 @@ TEST(CoverageCliTest, SigkillMidSweepThenResumeLosesAndRepeatsNothing) {
   for (int trial = 0; trial < 4; ++trial) {
     EXPECT_EQ(keys.count({0, trial, 0}) + keys.count({0, trial, 1}), 2u) << "trial " << trial;
   }
+}
+
+// --record-tracks: recording changes no trial's numbers (the rows of `all` and `none` are equal
+// but for the wall time); `none` stores no track, `all` one per trial; resuming the finished
+// `all` sweep with `boundary` keeps exactly the tracks analysis::TracksToKeep names and the
+// file shrinks. A 3 x 3 grid, one seed: 18 trials a run.
+TEST(CoverageCliTest, RecordTracksAllAndNoneGiveTheSameRowsAndBoundaryPrunes) {
+  const auto dir = vsg::testing::TestDir("coverage_tracks");
+  auto args = [&](const std::string& mode, const std::string& db) {
+    return std::string("coverage --plan ") + kPlan +
+           " --range-mm 10 --step-mm 10 --trials 1 --jobs 2 --no-time-series --no-progress "
+           "--json --record-tracks " +
+           mode + " --db " + (dir / db).string();
+  };
+  for (const char* mode : {"all", "none"}) {
+    const CliResult r = RunCli(args(mode, std::string(mode) + ".sqlite"));
+    ASSERT_EQ(r.rc, 0) << r.err << r.out;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j.at("tracks").at("stored").get<int>(), std::string(mode) == "all" ? 18 : 0);
+    EXPECT_EQ(j.at("tracks").at("resimulated").get<int>(), 0);  // recorded as they ran
+  }
+  auto rows = [&](const std::string& db) {
+    const vsg::analysis::ResultsStore store(dir / db, vsg::analysis::StoreAccess::kReadOnly);
+    auto r = store.LoadTrials(1);
+    for (auto& rec : r) rec.wall_time_s = 0.0;
+    return r;
+  };
+  const auto all_rows = rows("all.sqlite");
+  ASSERT_EQ(all_rows.size(), 18u);
+  EXPECT_EQ(all_rows, rows("none.sqlite"));
+  {
+    const vsg::analysis::ResultsStore none(dir / "none.sqlite",
+                                           vsg::analysis::StoreAccess::kReadOnly);
+    EXPECT_TRUE(none.GetTracks(1).empty());
+    const vsg::analysis::ResultsStore all(dir / "all.sqlite",
+                                          vsg::analysis::StoreAccess::kReadOnly);
+    EXPECT_EQ(all.TrackSpecs(1).size(), 18u);
+  }
+  const auto size_all = std::filesystem::file_size(dir / "all.sqlite");
+  const CliResult r = RunCli(args("boundary", "all.sqlite") + " --resume");
+  ASSERT_EQ(r.rc, 0) << r.err << r.out;
+  const vsg::analysis::ResultsStore store(dir / "all.sqlite",
+                                          vsg::analysis::StoreAccess::kReadOnly);
+  const auto sweep = store.LoadSweep(1);
+  const auto want = vsg::analysis::TracksToKeep(vsg::analysis::RecordTracks::kBoundary, sweep,
+                                                store.LoadTrials(1));
+  EXPECT_FALSE(want.empty());  // at least the chosen trial's pair
+  EXPECT_EQ(store.TrackSpecs(1), want);
+  EXPECT_LT(std::filesystem::file_size(dir / "all.sqlite"), size_all);
 }
 
 TEST(BenchmarkCliTest, BadFlagsAreBadInputNamingTheFlag) {
