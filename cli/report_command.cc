@@ -11,6 +11,8 @@
 
 #include "analysis/results_store.h"
 #include "cli/commands.h"
+#include "cli/report_viewer.h"
+#include "cli/view_command.h"
 #include "reports/benchmark_report.h"
 #include "reports/html_report.h"
 #include "reports/report_data.h"
@@ -92,14 +94,23 @@ int RunReport(const ReportOptions& options, std::ostream& out) {
   load.series_index = options.trial;
   load.generator_version = VSG_VERSION;
   // Read-only: a report never creates, migrates or writes the results file.
-  const reports::ReportData data =
+  reports::ReportData data =
       reports::LoadReportData(std::filesystem::path(options.results), load);
+  {
+    const analysis::ResultsStore store(options.results, analysis::StoreAccess::kReadOnly);
+    AddReportViewer(store, &data, ThreeJsDir());
+  }
 
   std::ostringstream html;
   reports::WriteHtmlReport(data, html);
   WriteFile(options.output, html.str(), "report");
   out << "report: sweep " << data.sweep.id << " (" << data.records.size() << " trials) -> "
       << options.output << "\n";
+  if (!data.viewer_html.empty()) {
+    out << "viewer: " << data.track_cells.size() << " cells with 3D tracks\n";
+  } else if (!data.viewer_note.empty()) {
+    out << "viewer: none: " << data.viewer_note << "\n";
+  }
   if (!options.csv.empty()) {
     std::ostringstream csv;
     reports::WriteCsvSummary(data, csv);

@@ -176,6 +176,7 @@ std::string_view PaintColor(CellPaint paint) {
 // ---- The Fig. 5 map ----------------------------------------------------------------------
 
 void WriteMap(std::ostream& out, const ReportData& data, const analysis::CoverageReport& layer) {
+  const bool viewer = !data.viewer_html.empty();
   const analysis::GridSpec& g = data.sweep.grid;
   const double half = g.step_m * 500.0;  // half a cell [mm]
   double x0 = -g.range_x_m * 1000.0 - half, x1 = g.range_x_m * 1000.0 + half;
@@ -229,17 +230,41 @@ void WriteMap(std::ostream& out, const ReportData& data, const analysis::Coverag
     const analysis::CellRate& a = layer.adaptive.cells[i];
     const analysis::CellRate& b = layer.non_adaptive.cells[i];
     const CellStyle style = ClassifyCell(a.rate(), b.rate());
-    if (style.paint == CellPaint::kNone) continue;
+    const bool tracked = std::binary_search(data.track_cells.begin(), data.track_cells.end(),
+                                            a.cell.index);
+    // A cell of neither controller is not painted, unless it has a 3D track to click.
+    if (style.paint == CellPaint::kNone && !tracked) continue;
     const double cx = a.cell.error_x_m * 1000.0, cy = a.cell.error_y_m * 1000.0;
     const bool inferred = a.inferred || b.inferred;
-    out << "<rect class=\"cell " << ToString(style.paint) << (inferred ? " inferred" : "")
-        << "\" data-ix=\"" << a.cell.ix << "\" data-iy=\"" << a.cell.iy << "\" x=\""
-        << P(f.X(cx - half)) << "\" y=\"" << P(f.Y(cy + half)) << "\" width=\""
-        << P(2 * half * scale) << "\" height=\"" << P(2 * half * scale) << "\" fill=\""
-        << PaintColor(style.paint) << "\" fill-opacity=\"" << Fixed(style.opacity, 3) << "\""
-        << (inferred ? " stroke=\"#777\" stroke-width=\"0.8\" stroke-dasharray=\"2 2\"" : "")
-        << "><title>x " << Fixed(cx, 1) << " mm, y " << Fixed(cy, 1) << " mm: adaptive "
-        << RateText(a) << ", non-adaptive " << RateText(b) << "</title></rect>\n";
+    const std::string view_attrs =
+        viewer ? " data-cell=\"" +
+                     Esc(CellViewId(a.cell.error_x_m, a.cell.error_y_m, a.cell.iyaw)) + "\"" +
+                     (tracked ? " data-track=\"1\"" : "")
+               : "";
+    const std::string view_text =
+        !viewer ? "" : tracked ? " (3D track stored: click to view)" : " (no 3D track stored)";
+    if (style.paint == CellPaint::kNone) {
+      out << "<rect class=\"track-cell\" data-ix=\"" << a.cell.ix << "\" data-iy=\""
+          << a.cell.iy << "\"" << view_attrs << " x=\"" << P(f.X(cx - half)) << "\" y=\""
+          << P(f.Y(cy + half)) << "\" width=\"" << P(2 * half * scale) << "\" height=\""
+          << P(2 * half * scale) << "\" fill=\"#ffffff\" fill-opacity=\"0\"><title>x "
+          << Fixed(cx, 1) << " mm, y " << Fixed(cy, 1) << " mm: adaptive " << RateText(a)
+          << ", non-adaptive " << RateText(b) << view_text << "</title></rect>\n";
+    } else {
+      out << "<rect class=\"cell " << ToString(style.paint) << (inferred ? " inferred" : "")
+          << "\" data-ix=\"" << a.cell.ix << "\" data-iy=\"" << a.cell.iy << "\"" << view_attrs
+          << " x=\"" << P(f.X(cx - half)) << "\" y=\"" << P(f.Y(cy + half)) << "\" width=\""
+          << P(2 * half * scale) << "\" height=\"" << P(2 * half * scale) << "\" fill=\""
+          << PaintColor(style.paint) << "\" fill-opacity=\"" << Fixed(style.opacity, 3) << "\""
+          << (inferred ? " stroke=\"#777\" stroke-width=\"0.8\" stroke-dasharray=\"2 2\"" : "")
+          << "><title>x " << Fixed(cx, 1) << " mm, y " << Fixed(cy, 1) << " mm: adaptive "
+          << RateText(a) << ", non-adaptive " << RateText(b) << view_text << "</title></rect>\n";
+    }
+    if (tracked && viewer) {
+      // A dot marks the cells with a stored track.
+      out << "<circle class=\"track-mark\" cx=\"" << P(f.X(cx)) << "\" cy=\"" << P(f.Y(cy))
+          << "\" r=\"2\" fill=\"#222\" pointer-events=\"none\"/>\n";
+    }
   }
   out << "</g>\n";
   // Success-region outlines (rate 0.5, analysis::CalcCoverage).
@@ -750,6 +775,91 @@ dt { font-weight: bold; float: left; clear: left; width: 220px; }
 dd { margin-left: 230px; margin-bottom: 3px; }
 )css";
 
+// ---- The 3D viewer -----------------------------------------------------------------------
+
+void WriteViewer(std::ostream& out, const ReportData& data) {
+  out << "<h2 id=\"viewer-heading\">The trials in 3D</h2>\n";
+  if (data.viewer_html.empty()) {
+    out << "<p class=\"note\" id=\"viewer-none\">";
+    if (!data.viewer_note.empty()) {
+      out << Esc(data.viewer_note);
+    } else {
+      out << "This results file holds no 3D pose track of its trials";
+    }
+    out << ". Tracks are recorded by <code>vsgrasp coverage \u2026 --record-tracks boundary</code> "
+           "(the default: the cells whose outcome differs from a neighbour's, and the trial "
+           "of the time series) or <code>--record-tracks all</code>; resuming a finished sweep "
+           "with <code>--resume --record-tracks \u2026</code> adds them by re-running only "
+           "those trials. Then run <code>vsgrasp report</code> again.</p>\n";
+    return;
+  }
+  out << "<section id=\"viewer\" data-shown=\"\">\n<p class=\"note\">The trial of the time "
+         "series, both controllers side by side. Click a map cell marked with a dot to show "
+         "its trials here (a cell without a stored track says so on hover and click); the page "
+         "also honours <code>#cell=X_MM,Y_MM</code> in its address. Drag to orbit, wheel to "
+         "zoom, right drag to pan.</p>\n<p class=\"note\" id=\"viewer-cell-note\"></p>\n"
+      << data.viewer_html << "\n<pre id=\"viewer-state\" hidden=\"hidden\"></pre>\n</section>\n";
+}
+
+// The report's own script (only with a viewer): map clicks and `#cell=` show that cell's
+// trials in the viewer frame; the frame's state is mirrored into #viewer-state and the shown
+// cell into #viewer's data-shown. No ']]>' in it (it sits in a CDATA section).
+constexpr const char* kReportScript = R"JS(
+(function () {
+  'use strict';
+  var frame = document.getElementById('viewer-frame');
+  var section = document.getElementById('viewer');
+  var state = document.getElementById('viewer-state');
+  var note = document.getElementById('viewer-cell-note');
+  if (!frame || !section) return;
+  var hash = {};
+  location.hash.replace(/^#/, '').split('&').forEach(function (kv) {
+    var i = kv.indexOf('=');
+    if (i > 0) hash[decodeURIComponent(kv.slice(0, i))] = decodeURIComponent(kv.slice(i + 1));
+  });
+  function show(id, t) {
+    frame.contentWindow.postMessage({ vsgShowSet: id, t: t === undefined ? 0 : t }, '*');
+  }
+  var pending = hash.cell !== undefined ? hash.cell : null, shownSet = null;
+  function honourHash() {
+    if (pending === null) return;
+    var id = pending;
+    pending = null;
+    var cell = document.querySelector('[data-cell="' + id + '"]');
+    if (cell && cell.hasAttribute('data-track')) {
+      if (shownSet !== id) show(id, hash.t);  // (the frame may have read the address itself)
+    } else {
+      note.textContent = 'cell ' + id + ' mm: no 3D track stored';
+    }
+    section.scrollIntoView();
+  }
+  window.addEventListener('message', function (e) {
+    var m = e.data;
+    if (!m || !m.vsgViewerState) return;
+    var st = m.vsgViewerState, r = frame.getBoundingClientRect();
+    st.frame = [r.left + window.scrollX, r.top + window.scrollY, r.width, r.height];
+    state.textContent = JSON.stringify(st);
+    section.setAttribute('data-shown', m.vsgViewerState.set || '');
+    shownSet = m.vsgViewerState.set;
+    honourHash();
+  });
+  if (hash.viewer !== undefined) section.scrollIntoView();
+  Array.prototype.forEach.call(document.querySelectorAll('[data-cell]'), function (r) {
+    r.style.cursor = 'pointer';
+    r.addEventListener('click', function () {
+      var id = r.getAttribute('data-cell');
+      if (r.hasAttribute('data-track')) {
+        note.textContent = '';
+        show(id, 0);
+        section.scrollIntoView();
+      } else {
+        note.textContent = 'cell ' + id + ' mm: no 3D track stored (record with --record-tracks all)';
+      }
+    });
+  });
+})();
+)JS";
+
 }  // namespace
 }  // namespace internal
 
@@ -783,7 +893,9 @@ void WriteHtmlReport(const ReportData& data, std::ostream& out) {
     out << "<p class=\"note\" id=\"trial-series-none\">The sweep stored no trial time "
            "series.</p>\n";
   }
+  internal::WriteViewer(out, data);
   internal::WriteInputs(out, data);
+  if (!data.viewer_html.empty()) out << "<script>//<![CDATA[\n" << internal::kReportScript << "//]]>\n</script>\n";
   out << "</body>\n</html>\n";
 }
 

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
 #include <stdexcept>
 #include <utility>
 
@@ -293,6 +295,9 @@ ReportData LoadReportData(const analysis::ResultsStore& store, const LoadOptions
     data.series = ParseTrialCsv(logs[pick].second, sweep_what, logs[pick].first);
   }
   ComputeLayers(data);
+  std::set<int> cells;
+  for (const analysis::TrialSpec& t : store.TrackSpecs(data.sweep.id)) cells.insert(t.cell_index);
+  data.track_cells.assign(cells.begin(), cells.end());
   return data;
 }
 
@@ -354,6 +359,18 @@ std::string ReproduceCaveat(const ReportData& data) {
   }
   if (!caveat.empty()) caveat = "The command is approximate: " + caveat + ".";
   return caveat;
+}
+
+std::string CellViewId(double error_x_m, double error_y_m, int yaw_index) {
+  auto mm = [](double v_m) {
+    const double tenths = std::round(v_m * 1e4);  // 0.1 mm
+    std::ostringstream s;
+    s << (tenths == 0.0 ? 0.0 : tenths / 10.0);
+    return s.str();
+  };
+  std::string id = mm(error_x_m) + "," + mm(error_y_m);
+  if (yaw_index > 0) id += "@" + std::to_string(yaw_index);
+  return id;
 }
 
 }  // namespace vsg::reports

@@ -89,7 +89,19 @@ struct ReportData {
   std::string plan_json;                         ///< the plan as stored (empty when absent)
   std::optional<TrialSeries> series;             ///< the chosen trial's time series, if any
   std::string generator_version;                 ///< vsgrasp version writing the report
+  /// Cells (analysis::Cell::index, ascending, unique) with a stored pose track (stores of
+  /// schema version 6; none before).
+  std::vector<int> track_cells;
+  /// The 3D viewer section (an iframe holding the viewer page, reports/viewer.h), composed by
+  /// the caller, who loads the hand and the object mesh (cli::MakeReportViewer); empty: the
+  /// report says why (viewer_note) and how to record tracks.
+  std::string viewer_html;
+  std::string viewer_note;  ///< why there is no viewer, when there are tracks
 };
+
+/// The id the report and its viewer give a map cell: its errors in mm ("10,-20"; to 0.1 mm,
+/// "2.5,0"), with "@K" appended on yaw layer K > 0. The page honours `#cell=ID`.
+[[nodiscard]] std::string CellViewId(double error_x_m, double error_y_m, int yaw_index);
 
 /// Fills `data.layers` from `data.sweep.grid` and `data.records` with analysis::CalcCoverage for
 /// every yaw layer. @throws std::invalid_argument if CalcCoverage does.

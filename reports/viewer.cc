@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "analysis/pose_track.h"
 #include "model/kinematics.h"
 #include "reports/html_report.h"
 #include "reports/viewer_script.h"
@@ -190,6 +191,61 @@ Json TrackJson(const model::Hand& hand, const ViewerTrack& track, int num_thumb_
           {"sf", std::move(sf)}};
 }
 
+std::string Base64(std::string_view bytes) {
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const unsigned v = static_cast<unsigned char>(bytes[i]) << 16 |
+                       static_cast<unsigned char>(bytes[i + 1]) << 8 |
+                       static_cast<unsigned char>(bytes[i + 2]);
+    for (int k = 3; k >= 0; --k) out.push_back(kAlphabet[(v >> (6 * k)) & 63]);
+  }
+  if (i < bytes.size()) {
+    unsigned v = static_cast<unsigned char>(bytes[i]) << 16;
+    if (i + 1 < bytes.size()) v |= static_cast<unsigned char>(bytes[i + 1]) << 8;
+    out.push_back(kAlphabet[(v >> 18) & 63]);
+    out.push_back(kAlphabet[(v >> 12) & 63]);
+    out.push_back(i + 1 < bytes.size() ? kAlphabet[(v >> 6) & 63] : '=');
+    out.push_back('=');
+  }
+  return out;
+}
+
+// The sets as page data, every track checked against the hand and the scene's springs.
+Json SetsJson(const model::Hand& hand, const ViewerSets& sets, int num_thumb_springs) {
+  Json out = Json::array();
+  bool initial_found = false;
+  for (const ViewerTrackSet& set : sets.sets) {
+    initial_found = initial_found || set.id == sets.initial;
+    Json tracks = Json::array();
+    for (const ViewerEncodedTrack& t : set.tracks) {
+      const std::string what = "viewer: set '" + set.id + "', track '" + t.controller + "'";
+      const analysis::PoseTrack track = analysis::DecodePoseTrack(t.encoded, what);
+      if (!track.samples.empty()) {
+        const analysis::PoseSample& s = track.samples.front();
+        if (static_cast<int>(s.q.size()) != hand.num_coordinates() ||
+            static_cast<int>(s.detected.size()) != hand.num_fingers() ||
+            static_cast<int>(s.spring_length_m.size()) != num_thumb_springs) {
+          throw std::invalid_argument(what + ": " + std::to_string(s.q.size()) +
+                                      " coordinates, " + std::to_string(s.detected.size()) +
+                                      " fingers, " + std::to_string(s.spring_length_m.size()) +
+                                      " springs do not match the hand and the plan");
+        }
+      }
+      tracks.push_back(
+          {{"controller", t.controller}, {"outcome", t.outcome}, {"b64", Base64(t.encoded)}});
+    }
+    out.push_back({{"id", set.id}, {"label", set.label}, {"tracks", std::move(tracks)}});
+  }
+  if (!sets.sets.empty() && !initial_found) {
+    throw std::invalid_argument("viewer: the initial set '" + sets.initial + "' is not a set");
+  }
+  return out;
+}
+
 std::string ReadScript(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) {
@@ -219,9 +275,11 @@ std::string Fixed(double value, int decimals) {
 }
 
 // The legend: the key of colours and the springs of the plan.
-std::string Legend(const model::Hand& hand, const ViewerScene& scene, bool has_tracks) {
+std::string Legend(const model::Hand& hand, const ViewerScene& scene, bool has_tracks,
+                   bool has_sets) {
   using internal::EscapeXml;
   std::string out = "<div id=\"legend\"><b>" + EscapeXml(scene.title) + "</b>";
+  if (has_sets) out += "<br/><b id=\"set-label\"></b>";
   for (const std::string& line : scene.legend_lines) out += "<br/>" + EscapeXml(line);
   auto key = [&](std::string_view colour, std::string_view text) {
     out += "<br/><span class=\"key\" style=\"background:" + std::string(colour) + "\"></span>" +
@@ -252,7 +310,10 @@ std::string Legend(const model::Hand& hand, const ViewerScene& scene, bool has_t
 }  // namespace
 
 std::string MakeViewerData(const model::Hand& hand, const ViewerScene& scene,
-                           const std::vector<ViewerTrack>& tracks) {
+                           const std::vector<ViewerTrack>& tracks, const ViewerSets& sets) {
+  if (!sets.sets.empty() && !tracks.empty()) {
+    throw std::invalid_argument("viewer: a page with track sets takes its tracks from them");
+  }
   if (scene.q.size() != hand.num_coordinates()) {
     throw std::invalid_argument("viewer: the preshape has " + std::to_string(scene.q.size()) +
                                 " coordinates, the hand " + std::to_string(hand.num_coordinates()));
@@ -307,6 +368,14 @@ std::string MakeViewerData(const model::Hand& hand, const ViewerScene& scene,
   Json tr = Json::array();
   for (const ViewerTrack& track : tracks) tr.push_back(TrackJson(hand, track, num_thumb_springs));
   d["tracks"] = std::move(tr);
+  if (!sets.sets.empty()) {
+    d["sets"] = SetsJson(hand, sets, num_thumb_springs);
+    d["initialSet"] = sets.initial;
+    d["trackSteps"] = {{"t", analysis::kTrackTimeStep_s},
+                       {"p", analysis::kTrackPositionStep_m},
+                       {"a", analysis::kTrackAngleStep},
+                       {"f", analysis::kTrackForceStep_N}};
+  }
   std::string text = d.dump();
   // Inside <script>: "</" would end the element; "<\/" is the same JSON string.
   for (std::size_t at = text.find("</"); at != std::string::npos; at = text.find("</", at + 3)) {
@@ -317,11 +386,12 @@ std::string MakeViewerData(const model::Hand& hand, const ViewerScene& scene,
 
 std::string MakeViewerPage(const model::Hand& hand, const ViewerScene& scene,
                            const std::vector<ViewerTrack>& tracks,
-                           const std::filesystem::path& three_dir) {
+                           const std::filesystem::path& three_dir, const ViewerSets& sets) {
   const std::string three = ReadScript(three_dir / "build" / "three.min.js");
   const std::string orbit =
       ReadScript(three_dir / "examples" / "js" / "controls" / "OrbitControls.js");
-  const std::string data = MakeViewerData(hand, scene, tracks);
+  const std::string data = MakeViewerData(hand, scene, tracks, sets);
+  const bool has_tracks = !tracks.empty() || !sets.sets.empty();
   std::string page;
   page.reserve(three.size() + orbit.size() + data.size() + 20000);
   page += "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"/>\n<title>";
@@ -329,8 +399,8 @@ std::string MakeViewerPage(const model::Hand& hand, const ViewerScene& scene,
   page += "</title>\n<style>\n";
   page += internal::kViewerCss;
   page += "</style></head><body>\n";
-  page += Legend(hand, scene, !tracks.empty());
-  if (!tracks.empty()) {
+  page += Legend(hand, scene, has_tracks, !sets.sets.empty());
+  if (has_tracks) {
     page +=
         "<div id=\"controls\"><button id=\"play\">play</button> "
         "<input id=\"scrub\" type=\"range\" min=\"0\" max=\"1000\" value=\"0\"/> "

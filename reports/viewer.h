@@ -21,7 +21,13 @@
 ///
 /// The camera (ViewerCamera) is fixed by the page writer so a reader can project a point to
 /// the screen: a perspective camera with vertical field of view fov_deg at eye_W looking at
-/// target_W, z up, the canvas filling the window.
+/// target_W, z up. The legend keeps a column of its own on the left; the views share the rest
+/// of the window, side by side; the state's "views" lists each view's rectangle
+/// [left, top, width, height] in CSS pixels.
+///
+/// A page with track sets (ViewerSets: the report's map cells) shows one set at a time and
+/// reports the shown set's id as "set" in the state; inside a frame it also posts the state to
+/// the embedding page ({vsgViewerState: state}).
 
 #include <Eigen/Geometry>
 
@@ -110,6 +116,30 @@ struct ViewerTrack {
   std::vector<ViewerSample> samples;  ///< increasing t_s
 };
 
+/// One stored trial in the results store's encoding (analysis/pose_track.h: EncodePoseTrack
+/// bytes, base64 in the page), decoded by the page itself: a report carries many trials
+/// compactly this way.
+struct ViewerEncodedTrack {
+  std::string controller;  ///< e.g. "adaptive"
+  std::string outcome;     ///< e.g. "success"
+  std::string encoded;     ///< EncodePoseTrack bytes
+};
+
+/// Trials shown together on demand (the report: the trials of one map cell, both
+/// controllers). The page shows one set at a time; a message {vsgShowSet: id, t: 'end' or
+/// seconds} from the embedding page (window.postMessage) or `#set=ID` switches to another.
+struct ViewerTrackSet {
+  std::string id;     ///< e.g. "10,-20" (the cell's error [mm])
+  std::string label;  ///< e.g. "cell x 10 mm, y -20 mm, seed 7"
+  std::vector<ViewerEncodedTrack> tracks;
+};
+
+/// The sets of a page and the one shown first.
+struct ViewerSets {
+  std::vector<ViewerTrackSet> sets;
+  std::string initial;  ///< id of the set shown first: one of sets
+};
+
 /// How numbers are rounded in the page: positions to 0.1 mm, quaternion components and joint
 /// angles to 1e-4 (rad), forces to 1 mN, times to 0.1 ms.
 inline constexpr double kViewerPositionStep_m = 1e-4;
@@ -120,8 +150,12 @@ inline constexpr double kViewerTimeStep_s = 1e-4;
 /// The page's data (scene, hand, tracks) as JSON text, rounded as above. Exposed for tests.
 /// @throws std::invalid_argument if a sample's sizes do not match the hand, or a number is not
 ///         finite.
+/// With `sets` (non-empty sets), the tracks are those of the initial set and `tracks` must be
+/// empty; every encoded track must decode (analysis::DecodePoseTrack) to the hand's numbers of
+/// coordinates and fingers and the scene's thumb springs.
 [[nodiscard]] std::string MakeViewerData(const model::Hand& hand, const ViewerScene& scene,
-                                         const std::vector<ViewerTrack>& tracks);
+                                         const std::vector<ViewerTrack>& tracks,
+                                         const ViewerSets& sets = {});
 
 /// The whole page. `three_dir` is where three.js lives (build/three.min.js and
 /// examples/js/controls/OrbitControls.js below it).
@@ -129,7 +163,8 @@ inline constexpr double kViewerTimeStep_s = 1e-4;
 ///         when a script is absent; what MakeViewerData throws.
 [[nodiscard]] std::string MakeViewerPage(
     const model::Hand& hand, const ViewerScene& scene, const std::vector<ViewerTrack>& tracks = {},
-    const std::filesystem::path& three_dir = std::filesystem::path(kThreeJsDir));
+    const std::filesystem::path& three_dir = std::filesystem::path(kThreeJsDir),
+    const ViewerSets& sets = {});
 
 /// Builds the static scene of a plan: the object at the plan's expected pose (X_WH_grasp ·
 /// X_HO), the palm at the grasp pose, the preshape (coordinates the plan does not list: 0

@@ -194,19 +194,78 @@ inline constexpr const char* kViewerScript = R"JS(
              tips: T.map(function (v) { return [v.x, v.y, v.z]; }) };
   }
 
-  var tracks = D.tracks || [];
-  var worlds = tracks.length ? tracks.map(function (t) { return makeWorld(t.controller); })
-                             : [makeWorld('plan')];
+  // A stored track (analysis/pose_track.h): per channel zig-zag varint differences of the
+  // values divided by their steps, decoded into the arrays of a track of D.tracks.
+  function decodeTrack(e) {
+    var bin = atob(e.b64), b = new Uint8Array(bin.length), at = 5, k, i, c;
+    for (k = 0; k < bin.length; k++) b[k] = bin.charCodeAt(k);
+    function varint() {
+      var v = 0, mul = 1, x;
+      do { x = b[at++]; v += (x & 127) * mul; mul *= 128; } while (x & 128);
+      return v;
+    }
+    var phases = [], np = varint();
+    for (k = 0; k < np; k++) {
+      var len = varint();
+      phases.push(new TextDecoder().decode(b.subarray(at, at + len)));
+      at += len;
+    }
+    var n = varint(), nq = varint(), nf = varint(), ns = varint(), S = D.trackSteps;
+    var steps = [S.t, 1], add = function (step, count) { for (var j = 0; j < count; j++) steps.push(step); };
+    add(S.p, 3); add(S.a, 4); add(S.a, nq); add(S.p, 3); add(S.a, 4);
+    add(S.f, 3 * nf); add(S.p, 3 * nf); add(1, nf); add(S.p, ns); add(S.f, ns);
+    var m = steps.length, v = new Float64Array(n * m);
+    for (c = 0; c < m; c++) {
+      var prev = 0;
+      for (i = 0; i < n; i++) { var z = varint(); prev += z % 2 ? -(z + 1) / 2 : z / 2; v[i * m + c] = prev; }
+    }
+    var tr = { controller: e.controller, outcome: e.outcome, phases: phases, t: [], ph: [], palm: [],
+               q: [], obj: [], F: [], cp: [], det: [], sl: [], sf: [] };
+    var order = [['t', 1], ['ph', 1], ['palm', 7], ['q', nq], ['obj', 7], ['F', 3 * nf], ['cp', 3 * nf],
+                 ['det', nf], ['sl', ns], ['sf', ns]];
+    for (i = 0; i < n; i++) {
+      c = 0;
+      order.forEach(function (o) {
+        for (var j = 0; j < o[1]; j++, c++) tr[o[0]].push(steps[c] === 1 ? v[i * m + c] : +(v[i * m + c] * steps[c]).toFixed(6));
+      });
+    }
+    return tr;
+  }
+  var sets = D.sets || [], currentSet = null;
+  function findSet(id) { for (var k = 0; k < sets.length; k++) if (sets[k].id === id) return sets[k]; return null; }
+
   var hash = {};
-  location.hash.replace(/^#/, '').split('&').forEach(function (kv) {
-    var i = kv.indexOf('=');
-    if (i > 0) hash[decodeURIComponent(kv.slice(0, i))] = decodeURIComponent(kv.slice(i + 1));
-  });
-  var shown = worlds.map(function (w, i) { return i; });
+  function parseHash(text, rename) {
+    text.replace(/^#/, '').split('&').forEach(function (kv) {
+      var i = kv.indexOf('=');
+      if (i <= 0) return;
+      var k = decodeURIComponent(kv.slice(0, i));
+      hash[rename[k] || k] = decodeURIComponent(kv.slice(i + 1));
+    });
+  }
+  parseHash(location.hash, {});
+  // Embedded (the report's frame): the report's own `#cell=ID&t=…` picks the set at once.
+  try {
+    if (window.parent !== window) parseHash(window.parent.location.hash, { cell: 'set' });
+  } catch (e) { /* another origin: the report sends a message instead */ }
+  var tracks, worlds, shown, tEnd, time = 0;
+  // Shows `trs` (one world each, or the plan alone when there is none).
+  function load(trs) {
+    tracks = trs;
+    worlds = tracks.length ? tracks.map(function (t) { return makeWorld(t.controller); })
+                           : [makeWorld('plan')];
+    shown = worlds.map(function (w, i) { return i; });
+    tEnd = 0;
+    tracks.forEach(function (t) { if (t.t.length) tEnd = Math.max(tEnd, t.t[t.t.length - 1]); });
+  }
+  var first = D.initialSet !== undefined ? findSet(hash.set !== undefined && findSet(hash.set) ? hash.set : D.initialSet) : null;
+  if (first) {
+    currentSet = first.id;
+    var firstLabel = document.getElementById('set-label');
+    if (firstLabel) firstLabel.textContent = first.label;
+  }
+  load(first ? first.tracks.map(decodeTrack) : (D.tracks || []));
   if (hash.track !== undefined && worlds[+hash.track]) shown = [+hash.track];
-  var tEnd = 0;
-  tracks.forEach(function (t) { if (t.t.length) tEnd = Math.max(tEnd, t.t[t.t.length - 1]); });
-  var time = 0;
   if (hash.t === 'end') time = tEnd;
   else if (hash.t !== undefined && isFinite(+hash.t)) time = Math.min(Math.max(+hash.t, 0), tEnd);
 
@@ -260,11 +319,20 @@ inline constexpr const char* kViewerScript = R"JS(
 
   var labels = document.getElementById('labels');
   function render() {
-    var W = window.innerWidth, Hh = window.innerHeight, n = shown.length;
+    // The views share the window right of the legend (which keeps its own column, so it
+    // never covers a view).
+    var legendEl = document.getElementById('legend');
+    var L = legendEl ? Math.ceil(legendEl.getBoundingClientRect().right) + 6 : 0;
+    var W = window.innerWidth - L, Hh = window.innerHeight, n = shown.length;
+    var views = [];
+    renderer.setScissorTest(false);
+    renderer.setClearColor(0xffffff, 1);
+    renderer.clear();
     renderer.setScissorTest(true);
     if (labels) labels.innerHTML = '';
     shown.forEach(function (wi, i) {
-      var x = Math.floor(i * W / n), ww = Math.floor((i + 1) * W / n) - x;
+      var x = L + Math.floor(i * W / n), ww = L + Math.floor((i + 1) * W / n) - x;
+      views.push([x, 0, ww, Hh]);
       renderer.setViewport(x, 0, ww, Hh);
       renderer.setScissor(x, 0, ww, Hh);
       camera.aspect = ww / Hh;
@@ -279,8 +347,15 @@ inline constexpr const char* kViewerScript = R"JS(
       }
     });
     var resources = performance.getEntriesByType ? performance.getEntriesByType('resource').length : -1;
-    report({ time: time, end: tEnd, shown: shown, worlds: shownState, resources: resources,
-             canvas: [renderer.domElement.width, renderer.domElement.height] });
+    var st = { time: time, end: tEnd, shown: shown, worlds: shownState, resources: resources,
+               canvas: [renderer.domElement.width, renderer.domElement.height], views: views };
+    if (legendEl) {
+      var lr = legendEl.getBoundingClientRect();
+      st.legend = [lr.left, lr.top, lr.width, lr.height];
+    }
+    if (currentSet !== null) { st.set = currentSet; st.setLabel = findSet(currentSet).label; }
+    report(st);
+    if (window.parent !== window) window.parent.postMessage({ vsgViewerState: st }, '*');
   }
   var controls = new THREE.OrbitControls(camera, renderer.domElement);
   controls.target.copy(target);
@@ -295,16 +370,20 @@ inline constexpr const char* kViewerScript = R"JS(
     var scrub = document.getElementById('scrub'), play = document.getElementById('play');
     var speed = document.getElementById('speed'), which = document.getElementById('which');
     var timeEl = document.getElementById('time');
-    scrub.max = String(Math.max(1, Math.round(tEnd * 1000)));
-    var options = tracks.map(function (t, i) { return [String(i), t.controller]; });
-    if (tracks.length > 1) options.unshift(['all', 'side by side']);
-    options.forEach(function (o) {
-      var e = document.createElement('option');
-      e.value = o[0];
-      e.textContent = o[1];
-      which.appendChild(e);
-    });
-    which.value = shown.length === 1 && tracks.length > 1 ? String(shown[0]) : which.options[0].value;
+    var fillControls = function () {
+      scrub.max = String(Math.max(1, Math.round(tEnd * 1000)));
+      which.innerHTML = '';
+      var options = tracks.map(function (t, i) { return [String(i), t.controller]; });
+      if (tracks.length > 1) options.unshift(['all', 'side by side']);
+      options.forEach(function (o) {
+        var e = document.createElement('option');
+        e.value = o[0];
+        e.textContent = o[1];
+        which.appendChild(e);
+      });
+      which.value = shown.length === 1 && tracks.length > 1 ? String(shown[0]) : which.options[0].value;
+    };
+    fillControls();
     which.addEventListener('change', function () {
       shown = which.value === 'all' ? worlds.map(function (w, i) { return i; }) : [+which.value];
       update();
@@ -332,6 +411,22 @@ inline constexpr const char* kViewerScript = R"JS(
       if (playing) { if (time >= tEnd) setTime(0); last = 0; requestAnimationFrame(tick); }
     });
     setTime(time);
+    // Another set of trials (the report: a map cell), on a message from the embedding page:
+    // { vsgShowSet: id, t: 'end' | seconds }.
+    window.addEventListener('message', function (e) {
+      var m = e.data;
+      if (!m || m.vsgShowSet === undefined) return;
+      var set = findSet(m.vsgShowSet);
+      if (!set) return;
+      playing = false;
+      play.textContent = 'play';
+      currentSet = set.id;
+      load(set.tracks.map(decodeTrack));
+      fillControls();
+      var setLabel = document.getElementById('set-label');
+      if (setLabel) setLabel.textContent = set.label;
+      setTime(m.t === 'end' ? tEnd : (isFinite(+m.t) ? +m.t : 0));
+    });
   } else {
     update();
     render();

@@ -136,6 +136,12 @@ if(TARGET cli_view_test)
   target_compile_definitions(cli_view_test PRIVATE VSG_WANT_CLI_PATH=1)
   add_dependencies(cli_view_test vsgrasp)
 endif()
+vsg_add_test(cli_report_view_browser_test SOURCES report_view_browser_test.cc
+  LIBS vsgrasp::reports vsgrasp::analysis nlohmann_json::nlohmann_json ZLIB::ZLIB LABELS browser)
+if(TARGET cli_report_view_browser_test)
+  target_compile_definitions(cli_report_view_browser_test PRIVATE VSG_WANT_CLI_PATH=1)
+  add_dependencies(cli_report_view_browser_test vsgrasp)
+endif()
 vsg_add_test(cli_view_browser_test SOURCES view_browser_test.cc
   LIBS vsgrasp::reports nlohmann_json::nlohmann_json ZLIB::ZLIB LABELS browser)
 if(TARGET cli_view_browser_test)

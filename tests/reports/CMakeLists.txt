@@ -22,7 +22,8 @@ vsg_add_test(reports_browser_test SOURCES browser_test.cc LIBS vsgrasp::reports 
 # for the exit codes when it is built.
 vsg_add_test(reports_command_test SOURCES report_command_test.cc
              "${PROJECT_SOURCE_DIR}/cli/report_command.cc"
-             LIBS vsgrasp::reports CLI11::CLI11 ZLIB::ZLIB SQLite::SQLite3)
+             "${PROJECT_SOURCE_DIR}/cli/report_viewer.cc" "${PROJECT_SOURCE_DIR}/cli/view_command.cc"
+             LIBS vsgrasp::reports vsgrasp::datasets CLI11::CLI11 ZLIB::ZLIB SQLite::SQLite3)
 if(TARGET reports_command_test)
   target_compile_definitions(reports_command_test PRIVATE VSG_VERSION="${PROJECT_VERSION}")
   if(TARGET vsgrasp)

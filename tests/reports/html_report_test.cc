@@ -325,6 +325,64 @@ TEST(HtmlReportTest, DistanceTraceComesFromTheFingertipsWhenLogged) {
   EXPECT_GT(first_trace_ys(without.str()).size(), 50u) << "the decaying spring length expected";
 }
 
+// Without tracks the viewer section says how to record them, and the report has no script;
+// with a viewer (a stand-in frame here: the page itself is the viewer's, tested in the browser)
+// every drawn cell names its view id, the cells with a stored track say so (a dot, data-track,
+// the hover text), a cell of neither controller with a track is drawn to be clicked, and the
+// report stays well-formed with its one script in a CDATA section.
+TEST(HtmlReportTest, TheViewerSectionSaysHowToRecordTracksOrNamesTheCellsThatHaveThem) {
+  ReportData data = Shared().data;
+  std::ostringstream bare;
+  WriteHtmlReport(data, bare);
+  EXPECT_NE(bare.str().find("id=\"viewer-none\""), std::string::npos);
+  EXPECT_NE(bare.str().find("--record-tracks boundary"), std::string::npos);
+  EXPECT_EQ(bare.str().find("data-cell="), std::string::npos);
+
+  const analysis::CoverageReport& layer = data.layers.front();
+  int none_cell = -1, painted_cell = -1;
+  for (const analysis::CellRate& c : layer.adaptive.cells) {
+    const analysis::CellRate& n = layer.non_adaptive.cells[static_cast<std::size_t>(c.cell.index)];
+    if (c.rate() == 0.0 && n.rate() == 0.0 && none_cell < 0) none_cell = c.cell.index;
+    if (c.rate() > 0.0 && painted_cell < 0) painted_cell = c.cell.index;
+  }
+  ASSERT_GE(none_cell, 0);
+  ASSERT_GE(painted_cell, 0);
+  data.track_cells = {std::min(none_cell, painted_cell), std::max(none_cell, painted_cell)};
+  data.viewer_html = "<iframe id=\"viewer-frame\" srcdoc=\"&lt;p&gt;x&lt;/p&gt;\"></iframe>";
+  std::ostringstream out;
+  WriteHtmlReport(data, out);
+  const std::string html = out.str();
+  EXPECT_EQ(html.find("id=\"viewer-none\""), std::string::npos);
+  EXPECT_NE(html.find("<section id=\"viewer\""), std::string::npos);
+  EXPECT_NE(html.find("<pre id=\"viewer-state\" hidden=\"hidden\"></pre>"), std::string::npos);
+  std::size_t tracked = 0, marks = 0, scripts = 0;
+  for (std::size_t p = 0; (p = html.find("data-track=\"1\"", p)) != std::string::npos; ++p)
+    ++tracked;
+  for (std::size_t p = 0; (p = html.find("class=\"track-mark\"", p)) != std::string::npos; ++p)
+    ++marks;
+  for (std::size_t p = 0; (p = html.find("<script", p)) != std::string::npos; ++p) ++scripts;
+  EXPECT_EQ(tracked, 2u);
+  EXPECT_EQ(marks, 2u);
+  EXPECT_EQ(scripts, 1u);
+  EXPECT_NE(html.find("class=\"track-cell\""), std::string::npos);  // the unpainted one
+  EXPECT_NE(html.find("(3D track stored: click to view)"), std::string::npos);
+  EXPECT_NE(html.find("(no 3D track stored)"), std::string::npos);
+  const analysis::Cell& c = layer.adaptive.cells[static_cast<std::size_t>(painted_cell)].cell;
+  EXPECT_NE(html.find("data-cell=\"" + CellViewId(c.error_x_m, c.error_y_m, 0) + "\" data-track"),
+            std::string::npos);
+  EXPECT_EQ(test::CheckTagBalance(html), "");
+  if (std::system("command -v xmllint > /dev/null 2>&1") == 0) {
+    test::TempDir dir("viewer_xml");
+    const std::filesystem::path file = dir.path() / "report.html";
+    std::ofstream(file) << html;
+    const std::string cmd = "xmllint --noout '" + file.string() + "' > /dev/null 2>&1";
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << "xmllint (XML mode) rejects the report";
+  }
+  EXPECT_EQ(CellViewId(0.01, -0.02, 0), "10,-20");
+  EXPECT_EQ(CellViewId(0.0025, -0.0, 0), "2.5,0");
+  EXPECT_EQ(CellViewId(0.0, 0.005, 2), "0,5@2");
+}
+
 TEST(HtmlReportTest, RejectsDataWithoutLayers) {
   ReportData data;
   std::ostringstream out;

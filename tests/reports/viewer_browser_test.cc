@@ -69,8 +69,15 @@ TEST_P(ViewerBrowserTest, PlanPageShowsTheObjectAndTheHandWhereTheCameraMustSeeT
     lo = lo.cwiseMin(scene.X_WO * v);
     hi = hi.cwiseMax(scene.X_WO * v);
   }
-  const Eigen::Vector2d obj_px =
-      test::Project(data["camera"], 0.5 * (lo + hi), test::kShotWidth, test::kShotHeight);
+  // The legend keeps its own column: the one view starts right of it.
+  ASSERT_EQ(r.state["views"].size(), 1u);
+  const nlohmann::json& view = r.state["views"][0];
+  ASSERT_TRUE(r.state.contains("legend"));
+  const nlohmann::json& legend = r.state["legend"];
+  EXPECT_GE(view[0].get<double>(), legend[0].get<double>() + legend[2].get<double>())
+      << "the legend covers the view";
+  EXPECT_GT(view[2].get<double>(), 0.5 * test::kShotWidth);
+  const Eigen::Vector2d obj_px = test::ProjectInView(data["camera"], 0.5 * (lo + hi), view);
   EXPECT_GT(test::Share(img, obj_px, 6, test::IsObjectColour), 0.5)
       << "no object colour at the object's centre, pixel " << obj_px.transpose();
   model::HandKinematics kin(hand.hand);
@@ -83,8 +90,7 @@ TEST_P(ViewerBrowserTest, PlanPageShowsTheObjectAndTheHandWhereTheCameraMustSeeT
   ASSERT_FALSE(hand.hand.links()[root].collisions.empty());
   const Eigen::Vector3d palm_W =
       scene.X_WH * kin.X_HL(root) * hand.hand.links()[root].collisions[0].X_LG.translation();
-  const Eigen::Vector2d palm_px =
-      test::Project(data["camera"], palm_W, test::kShotWidth, test::kShotHeight);
+  const Eigen::Vector2d palm_px = test::ProjectInView(data["camera"], palm_W, view);
   EXPECT_GT(test::Share(img, palm_px, 6, test::IsHandColour), 0.5)
       << "no hand colour at the palm, pixel " << palm_px.transpose();
 

@@ -38,6 +38,7 @@ struct Rendered {
   Image image;
   nlohmann::json state;  ///< the page's <pre id="viewer-state">
   std::string netlog;    ///< chromium's net log (JSON) of the DOM run
+  std::string dom;       ///< the DOM dump
   std::string errors;
 };
 
@@ -65,12 +66,13 @@ inline std::vector<std::string> PageRequests(const std::string& netlog) {
 /// Renders `page` (a file) at `fragment` ("" or "#t=end" …): a screenshot and a DOM dump with
 /// the network pointed at a closed loopback port. Throws with chromium's stderr on failure.
 inline Rendered Render(const std::string& chromium, const std::filesystem::path& page,
-                       const std::string& fragment, const std::filesystem::path& work) {
+                       const std::string& fragment, const std::filesystem::path& work,
+                       int width = kShotWidth, int height = kShotHeight) {
   std::filesystem::create_directories(work);
   const std::string net = "--proxy-server=127.0.0.1:9 --disable-background-networking";
   const std::string flags = std::string(kChromiumSoftwareGl) + " " + net;
   const std::string url = "file://" + page.string() + fragment;
-  const std::string window = std::to_string(kShotWidth) + "," + std::to_string(kShotHeight);
+  const std::string window = std::to_string(width) + "," + std::to_string(height);
   Rendered r;
   const auto png = work / "shot.png";
   int rc = RunChromium(chromium, flags, work / "profile-shot", "--screenshot=" + png.string(), url,
@@ -86,6 +88,7 @@ inline Rendered Render(const std::string& chromium, const std::filesystem::path&
   if (rc != 0)
     throw std::runtime_error("chromium --dump-dom failed:\n" + ReadText(work / "dom.err"));
   const std::string dom = ReadText(work / "dom.html");
+  r.dom = dom;
   const std::string open = "<pre id=\"viewer-state\" hidden=\"hidden\">";
   const std::size_t a = dom.find(open);
   if (a == std::string::npos) throw std::runtime_error("no viewer-state in the DOM");
@@ -118,6 +121,15 @@ inline Eigen::Vector2d Project(const nlohmann::json& camera, const Eigen::Vector
   const double x = d.dot(r) / (d.dot(f) * t * width / height);
   const double y = d.dot(u) / (d.dot(f) * t);
   return {(x + 1.0) * 0.5 * width, (1.0 - y) * 0.5 * height};
+}
+
+/// Project into the view rectangle `view` ([left, top, width, height] in CSS pixels, the
+/// page's state "views"): the pixel of the page's screenshot.
+inline Eigen::Vector2d ProjectInView(const nlohmann::json& camera, const Eigen::Vector3d& p_W,
+                                     const nlohmann::json& view) {
+  const double left = view[0].get<double>(), top = view[1].get<double>();
+  return Eigen::Vector2d(left, top) +
+         Project(camera, p_W, view[2].get<double>(), view[3].get<double>());
 }
 
 inline bool IsObjectColour(const std::array<std::uint8_t, 3>& p) {
