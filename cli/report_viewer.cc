@@ -9,6 +9,7 @@
 #include <tuple>
 #include <utility>
 
+#include "cli/view_command.h"
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
 #include "model/grasp_plan.h"
@@ -105,8 +106,7 @@ void AddReportViewer(const analysis::ResultsStore& store, reports::ReportData* d
   reports::ViewerScene scene =
       reports::MakePlanScene(hand, object.object.mesh, loaded.plan, loaded.plan.arm.lift_height_m);
   scene.title = "sweep " + std::to_string(data->sweep.id) + ": " + hand_name + " / " + object.name;
-  scene.legend_lines = {"object mesh: " + std::to_string(object.object.mesh.triangles.size()) +
-                            " triangles (the simulator's contact mesh)",
+  scene.legend_lines = {ObjectMeshLegend(object),
                         std::to_string(stored.size()) + " stored tracks in " +
                             std::to_string(sets.sets.size()) + " cells/trials",
                         "drag: orbit, wheel: zoom, right drag: pan"};

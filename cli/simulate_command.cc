@@ -142,7 +142,7 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
           << " mm, yaw " << options.yaw_deg << " deg, seed " << options.seed;
     const std::string page = MakeTrialViewPage(
         hand.hand, object.object.mesh, plan, "trial of " + loaded.name,
-        {"object error " + error.str(), "hand " + hand.name + ", object " + object.name,
+        {"object error " + error.str(), "hand " + hand.name, ObjectMeshLegend(object),
          "drag: orbit, wheel: zoom, right drag: pan; #t=end, #track=K in the URL"},
         {{"adaptive", &pair.adaptive, &track_a}, {"non-adaptive", &pair.non_adaptive, &track_n}},
         ThreeJsDir());

@@ -11,6 +11,7 @@
 
 #include "cli/commands.h"
 #include "datasets/catalogue.h"
+#include "datasets/mesh_clean.h"
 #include "datasets/plans.h"
 #include "reports/viewer.h"
 
@@ -21,6 +22,20 @@ std::string ThreeJsDir() {
     return env;
   }
   return std::string(reports::kThreeJsDir);
+}
+
+std::string ObjectMeshLegend(const datasets::LoadedObject& object) {
+  const std::size_t n = object.object.mesh.triangles.size();
+  std::string line = "object " + object.name + ": " + std::to_string(n) +
+                     " triangles, the simulator's contact mesh";
+  for (const std::string& r : object.repairs) {
+    const bool simplified = r.rfind("simplified for contact", 0) == 0;
+    const bool refused = r.rfind("not simplified for contact", 0) == 0;
+    if (simplified || (refused && n > static_cast<std::size_t>(datasets::kContactTriangleBudget))) {
+      line += " (" + r + (refused ? "; a large page" : "") + ")";
+    }
+  }
+  return line;
 }
 
 void WritePage(const std::string& path, const std::string& page, const std::string& flag) {
@@ -57,8 +72,7 @@ int RunView(const ViewOptions& options, std::ostream& out, std::ostream& err) {
       options.object ? datasets::LoadObject(*options.object) : datasets::LoadPlanObject(loaded);
   reports::ViewerScene scene = reports::MakePlanScene(hand.hand, object.object.mesh, plan);
   scene.title = "plan " + loaded.name;
-  scene.legend_lines = {"hand " + hand.name + ", object " + object.name + " (" +
-                            std::to_string(object.object.mesh.triangles.size()) + " triangles)",
+  scene.legend_lines = {"hand " + hand.name, ObjectMeshLegend(object),
                         "drag: orbit, wheel: zoom, right drag: pan"};
   std::string page;
   try {

@@ -11,6 +11,8 @@
 #include <ostream>
 #include <string>
 
+#include "datasets/catalogue.h"
+
 #include "model/grasp_plan.h"
 #include "model/hand.h"
 #include "model/mesh.h"
@@ -28,6 +30,13 @@ struct ViewOptions {
 /// The folder three.js is read from: $VSG_THREE_JS_DIR when set (tests), else
 /// reports::kThreeJsDir.
 std::string ThreeJsDir();
+
+/// The viewer legend's line on the object mesh: the object drawn is the one the simulator gets
+/// for contact (datasets::LoadObject simplifies a scan beyond datasets::kContactTriangleBudget),
+/// e.g. "object big.off: 19998 triangles, the simulator's contact mesh (simplified for contact
+/// speed: 119400 -> 19998 triangles …)"; a mesh left unsimplified beyond the budget says why
+/// and that the page is large.
+[[nodiscard]] std::string ObjectMeshLegend(const datasets::LoadedObject& object);
 
 /// Writes `page` to `path` (through a temporary beside it, so a failed run leaves no half
 /// file). `flag` names the option in messages.

@@ -41,6 +41,59 @@ TEST(ViewCliTest, WritesOneSelfContainedPageForABuiltinPlan) {
   EXPECT_FALSE(std::filesystem::exists(page.string() + ".tmp"));
 }
 
+// A scan finer than contact needs (a UV sphere of 119,400 triangles, written here) reaches the
+// page as the simulator's contact mesh (datasets::LoadObject simplifies it to about 20,000),
+// and the legend says so with both counts.
+TEST(ViewCliTest, AFineMeshIsDrawnAsTheSimulatorsContactMeshAndTheLegendSaysSo) {
+  testing::TempDir dir("view_cli_fine");
+  const auto mesh = dir.path() / "fine_sphere.off";
+  {
+    std::ofstream off(mesh);
+    const int nu = 300, nv = 200;
+    const double r = 0.015;
+    off << "OFF\n" << 2 + (nv - 1) * nu << " " << 2 * nu * (nv - 1) << " 0\n";
+    off << "0 0 " << r << "\n";
+    for (int i = 1; i < nv; ++i) {
+      for (int j = 0; j < nu; ++j) {
+        const double th = M_PI * i / nv, ph = 2 * M_PI * j / nu;
+        off << r * std::sin(th) * std::cos(ph) << " " << r * std::sin(th) * std::sin(ph) << " "
+            << r * std::cos(th) << "\n";
+      }
+    }
+    off << "0 0 " << -r << "\n";
+    const int last = 1 + (nv - 1) * nu;
+    for (int j = 0; j < nu; ++j) off << "3 0 " << 1 + j << " " << 1 + (j + 1) % nu << "\n";
+    for (int i = 0; i < nv - 2; ++i) {
+      const int a = 1 + i * nu, b = 1 + (i + 1) * nu;
+      for (int j = 0; j < nu; ++j) {
+        const int k = (j + 1) % nu;
+        off << "3 " << a + j << " " << b + j << " " << b + k << "\n";
+        off << "3 " << a + j << " " << b + k << " " << a + k << "\n";
+      }
+    }
+    const int base = 1 + (nv - 2) * nu;
+    for (int j = 0; j < nu; ++j) off << "3 " << base + j << " " << last << " " << base + (j + 1) % nu << "\n";
+  }
+  const auto page = dir.path() / "plan.html";
+  const auto r = RunCli("view builtin:dlr-hit-ii/glue-stick/3-finger-top --object '" +
+                        mesh.string() + "' -o '" + page.string() + "'");
+  if (r.rc == 4 && r.err.find("libjs-three") != std::string::npos) GTEST_SKIP() << r.err;
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const std::string html = testing::ReadWholeFile(page);
+  const std::string open = "<script id=\"viewer-data\" type=\"application/json\">";
+  const std::size_t a = html.find(open);
+  ASSERT_NE(a, std::string::npos);
+  const std::size_t b = html.find("</script>", a);
+  const nlohmann::json data = nlohmann::json::parse(html.substr(a + open.size(), b - a - open.size()));
+  const std::size_t triangles = data["object"]["f"].size() / 3;
+  EXPECT_LE(triangles, 25000u);  // about the target of 20,000, far below the file's 119,400
+  EXPECT_GT(triangles, 10000u);
+  EXPECT_NE(html.find(std::to_string(triangles) +
+                      " triangles, the simulator&#39;s contact mesh (simplified for contact speed: "
+                      "119400 -&gt; " + std::to_string(triangles)),
+            std::string::npos);
+}
+
 TEST(ViewCliTest, MissingPlanIsBadInputNamingTheFile) {
   testing::TempDir dir("view_cli_missing");
   const auto page = dir.path() / "out.html";
