@@ -28,6 +28,8 @@
 #include "analysis/scene.h"
 #include "analysis/sim_trial.h"
 #include "cli/commands.h"
+#include "cli/report_viewer.h"
+#include "cli/view_command.h"
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
 #include "model/sha256.h"
@@ -466,7 +468,9 @@ int RunCoverageDemo(bool json_output, std::ostream& out, std::ostream& err) {
   load.sweep_id = sweep.id;
   load.generator_version = std::string(analysis::SoftwareVersion());
   std::ostringstream html;
-  reports::WriteHtmlReport(reports::LoadReportData(store, load), html);
+  reports::ReportData report_data = reports::LoadReportData(store, load);
+  AddReportViewer(store, &report_data, ThreeJsDir());
+  reports::WriteHtmlReport(report_data, html);
   write("report.html", html.str());
 
   if (json_output) {

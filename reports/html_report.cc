@@ -783,6 +783,10 @@ void WriteViewer(std::ostream& out, const ReportData& data) {
     out << "<p class=\"note\" id=\"viewer-none\">";
     if (!data.viewer_note.empty()) {
       out << Esc(data.viewer_note);
+    } else if (!data.track_cells.empty()) {
+      out << "The results file holds 3D tracks of " << data.track_cells.size()
+          << " cells, but this report was written without its viewer (<code>vsgrasp report</code> "
+             "embeds it)";
     } else {
       out << "This results file holds no 3D pose track of its trials";
     }
@@ -796,7 +800,8 @@ void WriteViewer(std::ostream& out, const ReportData& data) {
   out << "<section id=\"viewer\" data-shown=\"\">\n<p class=\"note\">The trial of the time "
          "series, both controllers side by side. Click a map cell marked with a dot to show "
          "its trials here (a cell without a stored track says so on hover and click); the page "
-         "also honours <code>#cell=X_MM,Y_MM</code> in its address. Drag to orbit, wheel to "
+         "also honours <code>#cell=X_MM,Y_MM</code> in its address (with several seeds a cell shows its "
+         "lowest stored trial; <code>#cell=X_MM,Y_MM/K</code> trial K). Drag to orbit, wheel to "
          "zoom, right drag to pan.</p>\n<p class=\"note\" id=\"viewer-cell-note\"></p>\n"
       << data.viewer_html << "\n<pre id=\"viewer-state\" hidden=\"hidden\"></pre>\n</section>\n";
 }
@@ -825,7 +830,7 @@ constexpr const char* kReportScript = R"JS(
     if (pending === null) return;
     var id = pending;
     pending = null;
-    var cell = document.querySelector('[data-cell="' + id + '"]');
+    var cell = document.querySelector('[data-cell="' + id.split('/')[0] + '"]');
     if (cell && cell.hasAttribute('data-track')) {
       if (shownSet !== id) show(id, hash.t);  // (the frame may have read the address itself)
     } else {
