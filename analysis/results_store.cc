@@ -857,15 +857,14 @@ void ResultsStore::PutTrackRow(std::int64_t sweep_id, const TrialSpec& spec,
                                    std::to_string(spec.cell_index) + ", trial " +
                                    std::to_string(spec.trial_index) + ", " +
                                    std::string(ToString(spec.controller)));
-  internal::Statement s(
-      db_,
-      (std::string("INSERT INTO tracks (sweep_id, ") + internal::kSpecColumns +
-       ", track) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?) "
-       "ON CONFLICT (sweep_id, controller, error_x_m, error_y_m, yaw_rad, seed) "
-       "DO UPDATE SET cell_index = excluded.cell_index, "
-       "trial_index = excluded.trial_index, track = excluded.track")
-          .c_str(),
-      file_);
+  internal::Statement s(db_,
+                        (std::string("INSERT INTO tracks (sweep_id, ") + internal::kSpecColumns +
+                         ", track) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?) "
+                         "ON CONFLICT (sweep_id, controller, error_x_m, error_y_m, yaw_rad, seed) "
+                         "DO UPDATE SET cell_index = excluded.cell_index, "
+                         "trial_index = excluded.trial_index, track = excluded.track")
+                            .c_str(),
+                        file_);
   int i = 1;
   s.Bind(i++, sweep_id);
   i = internal::BindSpec(s, i, spec);

@@ -129,8 +129,8 @@ class ResultsStore {
 
   /// Stores several finished trials in ONE transaction: all of them or, on an error, none
   /// (RunSweep stores both records of a pair task this way), with the pose track of every
-  /// record that carries one (TrialRecord::pose_track, as PutTracks). Rows the sweep already has (same
-  /// controller, errors and seed) are skipped; returns the number of rows added. Every record
+  /// record that carries one (TrialRecord::pose_track, as PutTracks). Rows the sweep already has
+  /// (same controller, errors and seed) are skipped; returns the number of rows added. Every record
   /// is checked before anything is written.
   /// @throws as Insert, for the first offending record.
   std::int64_t InsertBatch(std::int64_t sweep_id, const std::vector<TrialRecord>& records);

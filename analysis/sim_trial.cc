@@ -116,11 +116,11 @@ TrialRecord SimTrialRunner::Run(const TrialSpec& spec, std::string* csv_log,
   std::ostringstream log;
   sim::TrialTrack track;
   const sim::TrialResult result =
-      record_track ? sim::RunTrialWithTrack(hand_, object_, plan_, ToStrategy(spec.controller),
-                                            sim_spec, config_, &track,
-                                            csv_log != nullptr ? &log : nullptr)
-                   : sim::RunTrial(hand_, object_, plan_, ToStrategy(spec.controller), sim_spec,
-                                   config_, csv_log != nullptr ? &log : nullptr);
+      record_track
+          ? sim::RunTrialWithTrack(hand_, object_, plan_, ToStrategy(spec.controller), sim_spec,
+                                   config_, &track, csv_log != nullptr ? &log : nullptr)
+          : sim::RunTrial(hand_, object_, plan_, ToStrategy(spec.controller), sim_spec, config_,
+                          csv_log != nullptr ? &log : nullptr);
   if (csv_log != nullptr) *csv_log = log.str();
   TrialRecord record = MakeRecord(spec, result, config_, SoftwareVersion());
   if (record_track) record.pose_track = EncodePoseTrack(FromSimTrack(track));
@@ -140,14 +140,13 @@ RecordPair SimTrialRunner::RunPair(const TrialSpec& spec, std::string* csv_adapt
   sim::TrialTrack track_adaptive;
   sim::TrialTrack track_non_adaptive;
   const sim::TrialPair results =
-      record_tracks
-          ? sim::RunTrialPairWithTracks(hand_, object_, plan_, ToSimSpec(spec), config_,
-                                        &track_adaptive, &track_non_adaptive,
+      record_tracks ? sim::RunTrialPairWithTracks(
+                          hand_, object_, plan_, ToSimSpec(spec), config_, &track_adaptive,
+                          &track_non_adaptive, csv_adaptive != nullptr ? &log_adaptive : nullptr,
+                          csv_non_adaptive != nullptr ? &log_non_adaptive : nullptr)
+                    : sim::RunTrialPair(hand_, object_, plan_, ToSimSpec(spec), config_,
                                         csv_adaptive != nullptr ? &log_adaptive : nullptr,
-                                        csv_non_adaptive != nullptr ? &log_non_adaptive : nullptr)
-          : sim::RunTrialPair(hand_, object_, plan_, ToSimSpec(spec), config_,
-                              csv_adaptive != nullptr ? &log_adaptive : nullptr,
-                              csv_non_adaptive != nullptr ? &log_non_adaptive : nullptr);
+                                        csv_non_adaptive != nullptr ? &log_non_adaptive : nullptr);
   const double pair_wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (csv_adaptive != nullptr) *csv_adaptive = log_adaptive.str();

@@ -13,10 +13,10 @@
 #include <memory>
 #include <mutex>
 #include <set>
-#include <tuple>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 #include <utility>
 
 #include "analysis/coverage.h"
@@ -357,11 +357,9 @@ int RunCoverageCommand(const CoverageOptions& o, std::ostream& out, std::ostream
         << std::flush;
   }
   const analysis::CoverageRunSummary summary = analysis::RunCoverage(
-      o.db, sweep_id,
-      [&](const analysis::TrialSpec& s) { return runner.Run(s, nullptr, record); },
+      o.db, sweep_id, [&](const analysis::TrialSpec& s) { return runner.Run(s, nullptr, record); },
       [&](const analysis::TrialSpec& s) { return runner.RunPair(s, nullptr, nullptr, record); },
-      jobs,
-      root && o.progress ? &progress : nullptr, cluster.get());
+      jobs, root && o.progress ? &progress : nullptr, cluster.get());
   if (!root) return kExitOk;
 
   analysis::ResultsStore store(o.db);
@@ -407,7 +405,8 @@ int RunCoverageCommand(const CoverageOptions& o, std::ostream& out, std::ostream
     PrintCoverage(sweep, report, out);
     out << "pose tracks       " << tracks.stored << " stored (--record-tracks " << o.record_tracks
         << ")";
-    if (tracks.resimulated > 0) out << ", " << tracks.resimulated << " trials re-simulated for them";
+    if (tracks.resimulated > 0)
+      out << ", " << tracks.resimulated << " trials re-simulated for them";
     out << "\n";
     if (series_spec) {
       out << std::fixed << std::setprecision(1) << "time series       "
@@ -510,9 +509,10 @@ void AddCoverageCommand(CLI::App& app, std::function<int()>& run) {
   sub->add_flag("--json", options->json, "Machine-readable JSON output on stdout");
   AddPhysicsFlags(sub, &options->physics);
   sub->add_flag("!--no-progress", options->progress, "No progress on stderr");
-  sub->add_option("--record-tracks", options->record_tracks,
-                  "Which trials keep their 3D pose track for the report's viewer: all, boundary "
-                  "(cells whose outcome differs from a neighbour's, and the report's trial) or none")
+  sub->add_option(
+         "--record-tracks", options->record_tracks,
+         "Which trials keep their 3D pose track for the report's viewer: all, boundary "
+         "(cells whose outcome differs from a neighbour's, and the report's trial) or none")
       ->capture_default_str();
   sub->add_flag("!--no-time-series", options->time_series,
                 "Do not record the chosen trial's time series after the sweep");

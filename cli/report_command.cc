@@ -94,8 +94,7 @@ int RunReport(const ReportOptions& options, std::ostream& out) {
   load.series_index = options.trial;
   load.generator_version = VSG_VERSION;
   // Read-only: a report never creates, migrates or writes the results file.
-  reports::ReportData data =
-      reports::LoadReportData(std::filesystem::path(options.results), load);
+  reports::ReportData data = reports::LoadReportData(std::filesystem::path(options.results), load);
   {
     const analysis::ResultsStore store(options.results, analysis::StoreAccess::kReadOnly);
     AddReportViewer(store, &data, ThreeJsDir());

@@ -5,14 +5,12 @@
 /// normals, the approach paths and the virtual springs. One self-contained HTML file.
 
 #include <CLI/CLI.hpp>
-
 #include <functional>
 #include <optional>
 #include <ostream>
 #include <string>
 
 #include "datasets/catalogue.h"
-
 #include "model/grasp_plan.h"
 #include "model/hand.h"
 #include "model/mesh.h"

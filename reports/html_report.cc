@@ -230,26 +230,27 @@ void WriteMap(std::ostream& out, const ReportData& data, const analysis::Coverag
     const analysis::CellRate& a = layer.adaptive.cells[i];
     const analysis::CellRate& b = layer.non_adaptive.cells[i];
     const CellStyle style = ClassifyCell(a.rate(), b.rate());
-    const bool tracked = std::binary_search(data.track_cells.begin(), data.track_cells.end(),
-                                            a.cell.index);
+    const bool tracked =
+        std::binary_search(data.track_cells.begin(), data.track_cells.end(), a.cell.index);
     // A cell of neither controller is not painted, unless it has a 3D track to click.
     if (style.paint == CellPaint::kNone && !tracked) continue;
     const double cx = a.cell.error_x_m * 1000.0, cy = a.cell.error_y_m * 1000.0;
     const bool inferred = a.inferred || b.inferred;
     const std::string view_attrs =
-        viewer ? " data-cell=\"" +
-                     Esc(CellViewId(a.cell.error_x_m, a.cell.error_y_m, a.cell.iyaw)) + "\"" +
-                     (tracked ? " data-track=\"1\"" : "")
-               : "";
-    const std::string view_text =
-        !viewer ? "" : tracked ? " (3D track stored: click to view)" : " (no 3D track stored)";
+        viewer
+            ? " data-cell=\"" + Esc(CellViewId(a.cell.error_x_m, a.cell.error_y_m, a.cell.iyaw)) +
+                  "\"" + (tracked ? " data-track=\"1\"" : "")
+            : "";
+    const std::string view_text = !viewer   ? ""
+                                  : tracked ? " (3D track stored: click to view)"
+                                            : " (no 3D track stored)";
     if (style.paint == CellPaint::kNone) {
-      out << "<rect class=\"track-cell\" data-ix=\"" << a.cell.ix << "\" data-iy=\""
-          << a.cell.iy << "\"" << view_attrs << " x=\"" << P(f.X(cx - half)) << "\" y=\""
-          << P(f.Y(cy + half)) << "\" width=\"" << P(2 * half * scale) << "\" height=\""
-          << P(2 * half * scale) << "\" fill=\"#ffffff\" fill-opacity=\"0\"><title>x "
-          << Fixed(cx, 1) << " mm, y " << Fixed(cy, 1) << " mm: adaptive " << RateText(a)
-          << ", non-adaptive " << RateText(b) << view_text << "</title></rect>\n";
+      out << "<rect class=\"track-cell\" data-ix=\"" << a.cell.ix << "\" data-iy=\"" << a.cell.iy
+          << "\"" << view_attrs << " x=\"" << P(f.X(cx - half)) << "\" y=\"" << P(f.Y(cy + half))
+          << "\" width=\"" << P(2 * half * scale) << "\" height=\"" << P(2 * half * scale)
+          << "\" fill=\"#ffffff\" fill-opacity=\"0\"><title>x " << Fixed(cx, 1) << " mm, y "
+          << Fixed(cy, 1) << " mm: adaptive " << RateText(a) << ", non-adaptive " << RateText(b)
+          << view_text << "</title></rect>\n";
     } else {
       out << "<rect class=\"cell " << ToString(style.paint) << (inferred ? " inferred" : "")
           << "\" data-ix=\"" << a.cell.ix << "\" data-iy=\"" << a.cell.iy << "\"" << view_attrs
@@ -800,7 +801,8 @@ void WriteViewer(std::ostream& out, const ReportData& data) {
   out << "<section id=\"viewer\" data-shown=\"\">\n<p class=\"note\">The trial of the time "
          "series, both controllers side by side. Click a map cell marked with a dot to show "
          "its trials here (a cell without a stored track says so on hover and click); the page "
-         "also honours <code>#cell=X_MM,Y_MM</code> in its address (with several seeds a cell shows its "
+         "also honours <code>#cell=X_MM,Y_MM</code> in its address (with several seeds a cell "
+         "shows its "
          "lowest stored trial; <code>#cell=X_MM,Y_MM/K</code> trial K). Drag to orbit, wheel to "
          "zoom, right drag to pan.</p>\n<p class=\"note\" id=\"viewer-cell-note\"></p>\n"
       << data.viewer_html << "\n<pre id=\"viewer-state\" hidden=\"hidden\"></pre>\n</section>\n";
@@ -900,7 +902,8 @@ void WriteHtmlReport(const ReportData& data, std::ostream& out) {
   }
   internal::WriteViewer(out, data);
   internal::WriteInputs(out, data);
-  if (!data.viewer_html.empty()) out << "<script>//<![CDATA[\n" << internal::kReportScript << "//]]>\n</script>\n";
+  if (!data.viewer_html.empty())
+    out << "<script>//<![CDATA[\n" << internal::kReportScript << "//]]>\n</script>\n";
   out << "</body>\n</html>\n";
 }
 

@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
-
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -229,9 +227,9 @@ Json SetsJson(const model::Hand& hand, const ViewerSets& sets, int num_thumb_spr
         if (static_cast<int>(s.q.size()) != hand.num_coordinates() ||
             static_cast<int>(s.detected.size()) != hand.num_fingers() ||
             static_cast<int>(s.spring_length_m.size()) != num_thumb_springs) {
-          throw std::invalid_argument(what + ": " + std::to_string(s.q.size()) +
-                                      " coordinates, " + std::to_string(s.detected.size()) +
-                                      " fingers, " + std::to_string(s.spring_length_m.size()) +
+          throw std::invalid_argument(what + ": " + std::to_string(s.q.size()) + " coordinates, " +
+                                      std::to_string(s.detected.size()) + " fingers, " +
+                                      std::to_string(s.spring_length_m.size()) +
                                       " springs do not match the hand and the plan");
         }
       }

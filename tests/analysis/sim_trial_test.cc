@@ -8,10 +8,10 @@
 #include <stdexcept>
 #include <thread>
 
-#include "datasets/catalogue.h"
-#include "datasets/plans.h"
 #include "analysis/pose_track.h"
 #include "analysis/results_store.h"
+#include "datasets/catalogue.h"
+#include "datasets/plans.h"
 #include "sim/trial.h"
 #include "tests/test_files.h"
 
@@ -210,15 +210,15 @@ TEST(SimTrialTest, RecordedTracksLeaveTheRecordsAndEndAtTheFinalObjectPose) {
     EXPECT_EQ(track.phase_names.front(), "arm_approach");
     const PoseSample& last = track.samples.back();
     EXPECT_LT((last.X_WO.translation() - direct.X_WO_final.translation()).norm(), 1e-3);
-    EXPECT_LT(Eigen::AngleAxisd(last.X_WO.linear().transpose() * direct.X_WO_final.linear())
-                  .angle(),
-              1e-3);
+    EXPECT_LT(
+        Eigen::AngleAxisd(last.X_WO.linear().transpose() * direct.X_WO_final.linear()).angle(),
+        1e-3);
     EXPECT_NEAR(last.t_s, direct.sim_time_s, 1e-4);
     EXPECT_EQ(static_cast<int>(last.q.size()), runner.hand().num_coordinates());
   }
   // The same records, field for field (the wall time aside, and the track itself).
-  for (TrialRecord* r : {&plain.adaptive, &plain.non_adaptive, &tracked.adaptive,
-                         &tracked.non_adaptive, &single}) {
+  for (TrialRecord* r :
+       {&plain.adaptive, &plain.non_adaptive, &tracked.adaptive, &tracked.non_adaptive, &single}) {
     r->wall_time_s = 0.0;
     r->pose_track.clear();
   }

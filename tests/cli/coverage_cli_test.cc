@@ -12,13 +12,12 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <thread>
 #include <tuple>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "analysis/coverage.h"
 #include "analysis/results_store.h"
@@ -56,8 +55,9 @@ TEST(CoverageCliTest, BadFlagsAreBadInputNamingTheFlag) {
       {"--trials 0", "--trials: must be >= 1"},
       {"--resume", "--resume: '" + (dir / "s.sqlite").string() + "' has no sweep of plan"},
       {"--refine --range-mm 15 --step-mm 5", "--refine: the range is an odd number of steps"},
-      {"--record-tracks some", "--record-tracks: record tracks 'some' is unknown, expected "
-                               "'all', 'boundary' or 'none'"},
+      {"--record-tracks some",
+       "--record-tracks: record tracks 'some' is unknown, expected "
+       "'all', 'boundary' or 'none'"},
   };
   for (const Case& c : cases) {
     const CliResult r = RunCli(std::string("coverage --plan ") + kPlan + db + " " + c.args);

@@ -72,7 +72,8 @@ TEST(ViewCliTest, AFineMeshIsDrawnAsTheSimulatorsContactMeshAndTheLegendSaysSo) 
       }
     }
     const int base = 1 + (nv - 2) * nu;
-    for (int j = 0; j < nu; ++j) off << "3 " << base + j << " " << last << " " << base + (j + 1) % nu << "\n";
+    for (int j = 0; j < nu; ++j)
+      off << "3 " << base + j << " " << last << " " << base + (j + 1) % nu << "\n";
   }
   const auto page = dir.path() / "plan.html";
   const auto r = RunCli("view builtin:dlr-hit-ii/glue-stick/3-finger-top --object '" +
@@ -84,13 +85,15 @@ TEST(ViewCliTest, AFineMeshIsDrawnAsTheSimulatorsContactMeshAndTheLegendSaysSo) 
   const std::size_t a = html.find(open);
   ASSERT_NE(a, std::string::npos);
   const std::size_t b = html.find("</script>", a);
-  const nlohmann::json data = nlohmann::json::parse(html.substr(a + open.size(), b - a - open.size()));
+  const nlohmann::json data =
+      nlohmann::json::parse(html.substr(a + open.size(), b - a - open.size()));
   const std::size_t triangles = data["object"]["f"].size() / 3;
   EXPECT_LE(triangles, 25000u);  // about the target of 20,000, far below the file's 119,400
   EXPECT_GT(triangles, 10000u);
   EXPECT_NE(html.find(std::to_string(triangles) +
                       " triangles, the simulator&#39;s contact mesh (simplified for contact speed: "
-                      "119400 -&gt; " + std::to_string(triangles)),
+                      "119400 -&gt; " +
+                      std::to_string(triangles)),
             std::string::npos);
 }
 
