@@ -2,7 +2,8 @@
 // naming the flag; a sweep killed with SIGKILL mid-run leaves whole pairs (both controllers of
 // a seed) only and resumes without a missing or duplicated trial; a 2-rank MPI sweep stores
 // the same records as a threaded run; and (label slow) the adaptive controller covers a larger
-// area than the non-adaptive one on the 3-finger plan.
+// area than the non-adaptive one on the 3-finger plan, and --record-tracks all and none store
+// the same rows (36 trials: slow under the sanitizers).
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -129,55 +130,6 @@ TEST(CoverageCliTest, SigkillMidSweepThenResumeLosesAndRepeatsNothing) {
   for (int trial = 0; trial < 4; ++trial) {
     EXPECT_EQ(keys.count({0, trial, 0}) + keys.count({0, trial, 1}), 2u) << "trial " << trial;
   }
-}
-
-// --record-tracks: recording changes no trial's numbers (the rows of `all` and `none` are equal
-// but for the wall time); `none` stores no track, `all` one per trial; resuming the finished
-// `all` sweep with `boundary` keeps exactly the tracks analysis::TracksToKeep names and the
-// file shrinks. A 3 x 3 grid, one seed: 18 trials a run.
-TEST(CoverageCliTest, RecordTracksAllAndNoneGiveTheSameRowsAndBoundaryPrunes) {
-  const auto dir = vsg::testing::TestDir("coverage_tracks");
-  auto args = [&](const std::string& mode, const std::string& db) {
-    return std::string("coverage --plan ") + kPlan +
-           " --range-mm 10 --step-mm 10 --trials 1 --jobs 2 --no-time-series --no-progress "
-           "--json --record-tracks " +
-           mode + " --db " + (dir / db).string();
-  };
-  for (const char* mode : {"all", "none"}) {
-    const CliResult r = RunCli(args(mode, std::string(mode) + ".sqlite"));
-    ASSERT_EQ(r.rc, 0) << r.err << r.out;
-    const nlohmann::json j = nlohmann::json::parse(r.out);
-    EXPECT_EQ(j.at("tracks").at("stored").get<int>(), std::string(mode) == "all" ? 18 : 0);
-    EXPECT_EQ(j.at("tracks").at("resimulated").get<int>(), 0);  // recorded as they ran
-  }
-  auto rows = [&](const std::string& db) {
-    const vsg::analysis::ResultsStore store(dir / db, vsg::analysis::StoreAccess::kReadOnly);
-    auto r = store.LoadTrials(1);
-    for (auto& rec : r) rec.wall_time_s = 0.0;
-    return r;
-  };
-  const auto all_rows = rows("all.sqlite");
-  ASSERT_EQ(all_rows.size(), 18u);
-  EXPECT_EQ(all_rows, rows("none.sqlite"));
-  {
-    const vsg::analysis::ResultsStore none(dir / "none.sqlite",
-                                           vsg::analysis::StoreAccess::kReadOnly);
-    EXPECT_TRUE(none.GetTracks(1).empty());
-    const vsg::analysis::ResultsStore all(dir / "all.sqlite",
-                                          vsg::analysis::StoreAccess::kReadOnly);
-    EXPECT_EQ(all.TrackSpecs(1).size(), 18u);
-  }
-  const auto size_all = std::filesystem::file_size(dir / "all.sqlite");
-  const CliResult r = RunCli(args("boundary", "all.sqlite") + " --resume");
-  ASSERT_EQ(r.rc, 0) << r.err << r.out;
-  const vsg::analysis::ResultsStore store(dir / "all.sqlite",
-                                          vsg::analysis::StoreAccess::kReadOnly);
-  const auto sweep = store.LoadSweep(1);
-  const auto want = vsg::analysis::TracksToKeep(vsg::analysis::RecordTracks::kBoundary, sweep,
-                                                store.LoadTrials(1));
-  EXPECT_FALSE(want.empty());  // at least the chosen trial's pair
-  EXPECT_EQ(store.TrackSpecs(1), want);
-  EXPECT_LT(std::filesystem::file_size(dir / "all.sqlite"), size_all);
 }
 
 TEST(BenchmarkCliTest, BadFlagsAreBadInputNamingTheFlag) {
@@ -318,6 +270,55 @@ TEST(BenchmarkSlowTest, GlueStickAtTwoPosesCountsBothControllers) {
   vsg::analysis::ResultsStore store(db);
   EXPECT_EQ(store.ListSweeps().size(), 1u);
 }
+// --record-tracks: recording changes no trial's numbers (the rows of `all` and `none` are equal
+// but for the wall time); `none` stores no track, `all` one per trial; resuming the finished
+// `all` sweep with `boundary` keeps exactly the tracks analysis::TracksToKeep names and the
+// file shrinks. A 3 x 3 grid, one seed: 18 trials a run.
+TEST(CoverageCliTest, RecordTracksAllAndNoneGiveTheSameRowsAndBoundaryPrunes) {
+  const auto dir = vsg::testing::TestDir("coverage_tracks");
+  auto args = [&](const std::string& mode, const std::string& db) {
+    return std::string("coverage --plan ") + kPlan +
+           " --range-mm 10 --step-mm 10 --trials 1 --jobs 2 --no-time-series --no-progress "
+           "--json --record-tracks " +
+           mode + " --db " + (dir / db).string();
+  };
+  for (const char* mode : {"all", "none"}) {
+    const CliResult r = RunCli(args(mode, std::string(mode) + ".sqlite"));
+    ASSERT_EQ(r.rc, 0) << r.err << r.out;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j.at("tracks").at("stored").get<int>(), std::string(mode) == "all" ? 18 : 0);
+    EXPECT_EQ(j.at("tracks").at("resimulated").get<int>(), 0);  // recorded as they ran
+  }
+  auto rows = [&](const std::string& db) {
+    const vsg::analysis::ResultsStore store(dir / db, vsg::analysis::StoreAccess::kReadOnly);
+    auto r = store.LoadTrials(1);
+    for (auto& rec : r) rec.wall_time_s = 0.0;
+    return r;
+  };
+  const auto all_rows = rows("all.sqlite");
+  ASSERT_EQ(all_rows.size(), 18u);
+  EXPECT_EQ(all_rows, rows("none.sqlite"));
+  {
+    const vsg::analysis::ResultsStore none(dir / "none.sqlite",
+                                           vsg::analysis::StoreAccess::kReadOnly);
+    EXPECT_TRUE(none.GetTracks(1).empty());
+    const vsg::analysis::ResultsStore all(dir / "all.sqlite",
+                                          vsg::analysis::StoreAccess::kReadOnly);
+    EXPECT_EQ(all.TrackSpecs(1).size(), 18u);
+  }
+  const auto size_all = std::filesystem::file_size(dir / "all.sqlite");
+  const CliResult r = RunCli(args("boundary", "all.sqlite") + " --resume");
+  ASSERT_EQ(r.rc, 0) << r.err << r.out;
+  const vsg::analysis::ResultsStore store(dir / "all.sqlite",
+                                          vsg::analysis::StoreAccess::kReadOnly);
+  const auto sweep = store.LoadSweep(1);
+  const auto want = vsg::analysis::TracksToKeep(vsg::analysis::RecordTracks::kBoundary, sweep,
+                                                store.LoadTrials(1));
+  EXPECT_FALSE(want.empty());  // at least the chosen trial's pair
+  EXPECT_EQ(store.TrackSpecs(1), want);
+  EXPECT_LT(std::filesystem::file_size(dir / "all.sqlite"), size_all);
+}
+
 #endif  // VSG_COVERAGE_PART == 3
 
 }  // namespace
