@@ -195,7 +195,9 @@ PoseTrack DecodePoseTrack(std::string_view bytes, const std::string& what) {
   for (std::size_t c = 0; c < m; ++c) {
     std::int64_t prev = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      prev += internal::UnZigZag(r.Varint());
+      // Wrapping (unsigned) addition: hostile bytes must not overflow a signed integer.
+      prev = static_cast<std::int64_t>(static_cast<std::uint64_t>(prev) +
+                                       static_cast<std::uint64_t>(internal::UnZigZag(r.Varint())));
       ints[i * m + c] = prev;
     }
   }

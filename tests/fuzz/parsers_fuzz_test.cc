@@ -7,6 +7,8 @@
 // ASan/UBSan) a memory or undefined-behaviour error is a failure. Accepted results are checked
 // further: a plan serialises and reads back to the same JSON, a hand's kinematics evaluate to
 // finite values, a mesh validates without throwing, a parsed log line has a valid length.
+// A stored pose track (the results store's BLOB, analysis/pose_track.h) is fuzzed the same way:
+// an accepted one has consistent sizes in every sample.
 
 #include <gtest/gtest.h>
 
@@ -23,6 +25,7 @@
 #include <typeinfo>
 #include <vector>
 
+#include "analysis/pose_track.h"
 #include "datasets/catalogue.h"
 #include "datasets/mesh_io.h"
 #include "datasets/plans.h"
@@ -122,6 +125,45 @@ void ExpectAcceptOrInvalidArgument(const Body& body, const std::string& what, in
     ADD_FAILURE() << what << ": " << typeid(e).name() << " instead of std::invalid_argument: "
                   << e.what();
   }
+}
+
+TEST(ParserFuzzTest, StoredPoseTrack) {
+  analysis::PoseTrack track;
+  track.phase_names = {"arm_approach", "close", "lift"};
+  for (int i = 0; i < 30; ++i) {
+    analysis::PoseSample s;
+    s.t_s = 0.01 * (i + 1);
+    s.phase = i / 10;
+    s.X_WH = Eigen::Translation3d(0.001 * i, -0.2, 0.1) *
+             Eigen::AngleAxisd(0.01 * i, Eigen::Vector3d::UnitZ());
+    s.q = {0.1 * i, -0.2, 0.3};
+    s.X_WO.translation() = Eigen::Vector3d(0.0, 0.0, 0.05 + 0.0001 * i);
+    s.F_on_object_W_N = {Eigen::Vector3d(i > 15 ? 1.5 : 0.0, 0.0, 0.2), Eigen::Vector3d::Zero()};
+    s.p_contact_W_m = {Eigen::Vector3d(0.01, 0.0, 0.05), Eigen::Vector3d::Zero()};
+    s.detected = {i > 17, false};
+    s.spring_length_m = {0.04};
+    s.spring_force_N = {0.3 * i};
+    track.samples.push_back(std::move(s));
+  }
+  const std::string seed = analysis::EncodePoseTrack(track);
+  Mutator mutator(0x5eed7acc);
+  int accepted = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const std::string input = mutator.Mutate(seed);
+    ExpectAcceptOrInvalidArgument(
+        [&] {
+          const analysis::PoseTrack t = analysis::DecodePoseTrack(input, "fuzz track");
+          for (const analysis::PoseSample& s : t.samples) {
+            ASSERT_EQ(s.detected.size(), t.samples[0].detected.size());
+            ASSERT_EQ(s.F_on_object_W_N.size(), s.detected.size());
+            ASSERT_EQ(s.spring_force_N.size(), s.spring_length_m.size());
+            ASSERT_LT(s.phase, static_cast<int>(t.phase_names.size()));
+            ASSERT_TRUE(std::isfinite(s.t_s));
+          }
+        },
+        "pose track mutation " + std::to_string(i), &accepted);
+  }
+  EXPECT_GT(accepted, 0);  // some edits (a changed value) still decode
 }
 
 TEST(ParserFuzzTest, GraspPlanJson) {
