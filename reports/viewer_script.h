@@ -15,7 +15,7 @@ canvas { display: block; }
 #legend table { border-collapse: collapse; margin-top: 4px; }
 #legend td, #legend th { padding: 0 4px; text-align: right; font-size: 11px; }
 #legend td:first-child, #legend th:first-child { text-align: left; }
-#hud { margin-top: 4px; white-space: pre; font: 11px monospace; }
+#hud { margin-top: 4px; white-space: pre-wrap; font: 11px monospace; }
 #controls { position: absolute; left: 6px; bottom: 6px; padding: 4px 7px;
   background: rgba(255,255,255,0.85); border: 1px solid #ccc; }
 #scrub { width: 380px; vertical-align: middle; }
