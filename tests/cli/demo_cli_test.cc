@@ -35,7 +35,17 @@ TEST(DemoCliTest, CoarseSweepOfBothControllersAndAReport) {
   }
   const std::string html = vsg::testing::ReadWholeFile(dir / "vsgrasp-demo" / "report.html");
   EXPECT_NE(html.find("<svg"), std::string::npos);
-  EXPECT_EQ(html.find("http://"), std::string::npos) << "the report must be self-contained";
+  // No URL in the report itself. The 3D viewer's page is inlined in its frame's srcdoc, with
+  // three.js as Debian ships it (author links in comments, the XHTML namespace URI); that it
+  // fetches nothing is checked in the browser (ReportViewBrowserTest, the network log).
+  const std::size_t frame = html.find("<iframe id=\"viewer-frame\"");
+  ASSERT_NE(frame, std::string::npos) << "the demo's report embeds the viewer";
+  const std::size_t frame_end = html.find("></iframe>", frame);
+  ASSERT_NE(frame_end, std::string::npos);
+  const std::string outside = html.substr(0, frame) + html.substr(frame_end);
+  EXPECT_EQ(outside.find("http://"), std::string::npos) << "the report must be self-contained";
+  EXPECT_EQ(outside.find("https://"), std::string::npos) << "the report must be self-contained";
+  EXPECT_EQ(html.find("<script src"), std::string::npos);
   // A second run finds the finished sweep and only reports: no trial runs again.
   const vsg::testing::CliResult again = vsg::testing::RunCli("demo --json", dir);
   ASSERT_EQ(again.rc, 0) << again.err;
