@@ -752,7 +752,7 @@ ToleranceSearchResult SearchToleranceDesign(const model::Hand& hand, const model
   result.context.start_standoff_m = result.start_result.placement.standoff_m;
   result.context.sensor_noise_N_m = config.trial.plant.actuator.torque_noise_N_m;
   result.context.momentum_observer =
-      config.trial.torque_kind == executor::TorqueKind::kJointTorqueSensor;
+      config.trial.torque_kind == model::TorqueSensing::kJointTorqueSensor;
   result.context.filter_cutoff_Hz = start_plan.contact_detection.filter_cutoff_Hz;
   result.context.control_period_s = config.trial.plant.control_period_s;
   result.table = MakeToleranceDesignTable(result.context);

@@ -70,7 +70,7 @@ struct DesignContext {
   /// σ of the white noise on the signal the detector differentiates or reads [N·m]: the joint
   /// torque sensor noise (sim::ActuatorConfig::torque_noise_N_m) with a momentum observer.
   double sensor_noise_N_m{0.005};
-  /// True for executor::TorqueKind::kJointTorqueSensor (the detector's momentum observer),
+  /// True for model::TorqueSensing::kJointTorqueSensor (the detector's momentum observer),
   /// false for an external-torque estimate thresholded as it comes.
   bool momentum_observer{true};
   double filter_cutoff_Hz{50.0};    ///< the plan's contact-detection low-pass cutoff [Hz]

@@ -13,15 +13,12 @@
 #include <utility>
 #include <vector>
 
+#include "datasets/catalogue.h"
 #include "executor/config.h"
 #include "executor/executor.h"
 #include "model/grasp_plan.h"
 #include "model/hand.h"
 #include "model/kinematics.h"
-
-namespace vsg::datasets::internal {
-const std::vector<std::pair<std::string_view, std::string_view>>& BuiltinHandUrdfs();
-}  // namespace vsg::datasets::internal
 
 namespace {
 
@@ -67,20 +64,13 @@ vsg::model::GraspPlan AllFingerPlan(const vsg::model::Hand& hand) {
 enum class Variant { kAdaptive, kCaged, kCagedNoShapeHold };
 
 void BM_ExecutorUpdate(benchmark::State& state, std::string hand_name, Variant variant) {
-  std::string_view urdf;
-  for (const auto& [name, text] : vsg::datasets::internal::BuiltinHandUrdfs()) {
-    if (name == hand_name) urdf = text;
-  }
-  if (urdf.empty()) {
-    state.SkipWithError("no built-in URDF for this hand");
-    return;
-  }
-  const vsg::model::Hand hand = vsg::model::Hand::FromUrdf(urdf, "builtin:" + hand_name);
-  const ex::TorqueKind kind = hand_name == "dlr-hit-ii" ? ex::TorqueKind::kJointTorqueSensor
-                                                        : ex::TorqueKind::kExternalEstimate;
+  // The built-in hand with its traits: the torque kind is the hand's (joint torque sensors on
+  // the DLR/HIT II, the momentum observer's estimate on the Allegro).
+  const vsg::model::Hand hand = vsg::datasets::LoadHand(hand_name).hand;
+  const vsg::model::TorqueSensing kind = hand.traits().torque_sensing;
   ex::ExecutorConfig config =
       ex::BuildExecutorConfig(AllFingerPlan(hand), hand, ex::Strategy::kAdaptive, kind);
-  if (kind == ex::TorqueKind::kJointTorqueSensor) config.k_tau.setConstant(2.0);
+  if (kind == vsg::model::TorqueSensing::kJointTorqueSensor) config.k_tau.setConstant(2.0);
   // The whole law: the drive-friction feed-forward on every coordinate too (the simulated
   // drives' viscous and Coulomb friction, sim/plant.h ActuatorConfig).
   config.drive_friction.viscous_N_m_s_per_rad.setConstant(hand.num_coordinates(), 0.01);

@@ -84,7 +84,7 @@ void BM_HardwareCycle_FramesInTorqueOut(benchmark::State& state) {
     return;
   }
   HoldController hold(hand.hand);
-  executor::HandState hs = executor::MakeHandState(16, executor::TorqueKind::kExternalEstimate);
+  executor::HandState hs = executor::MakeHandState(16, model::TorqueSensing::kExternalEstimate);
   model::HandVector tau = model::HandVector::Zero(16);
   std::vector<double> us;
   us.reserve(20000);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/execute_command.h"
 #include "cli/sim_emulator.h"
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
@@ -44,9 +45,7 @@ bool Summarise(const hardware::AllegroEmulator& emulator, std::ostream& out) {
 }  // namespace
 
 void EmulateOptions::Validate() const {
-  if (hand != "allegro-v4") {
-    throw std::invalid_argument("--hand '" + hand + "': only the Allegro Hand V4 (allegro-v4) is emulated");
-  }
+  if (hand.empty()) throw std::invalid_argument("--hand: must name a hand (e.g. allegro-v4)");
   if (can.empty()) throw std::invalid_argument("--can: must name a CAN interface (e.g. vcan0)");
   if (!std::isfinite(duration_s) || duration_s < 0.0) {
     throw std::invalid_argument("--duration-s: must be finite and >= 0 (got " +
@@ -69,6 +68,7 @@ int RunEmulate(const EmulateOptions& options, std::ostream& out, std::ostream& e
   options.Validate();
   hardware::ShutdownSignals signals;
   const datasets::LoadedHand hand = datasets::LoadHand(options.hand);
+  RequireCanProtocol(hand, "--hand", "emulated");
   hardware::SocketCanOptions so;
   so.interface_name = options.can;
   so.Validate();

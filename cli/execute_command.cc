@@ -79,10 +79,7 @@ void RequireGain(const std::optional<double>& v, const char* flag, bool positive
 
 void ExecuteOptions::Validate() const {
   if (plan.empty()) throw std::invalid_argument("--plan: must name a built-in plan or a JSON file");
-  if (hand != "allegro-v4") {
-    throw std::invalid_argument("--hand '" + hand +
-                                "': only the Allegro Hand V4 (allegro-v4) is driven over CAN");
-  }
+  if (hand.empty()) throw std::invalid_argument("--hand: must name a hand (e.g. allegro-v4)");
   if (can.empty()) throw std::invalid_argument("--can: must name a CAN interface (e.g. can0)");
   if (!std::isfinite(duration_s) || duration_s < 0.0) {
     throw std::invalid_argument("--duration-s: must be finite and >= 0 (got " +
@@ -131,12 +128,25 @@ hardware::BusStatus DryRunBus::Send(const hardware::CanFrame& frame) noexcept {
   return inner_->Send(frame);
 }
 
+void RequireCanProtocol(const datasets::LoadedHand& hand, std::string_view flag,
+                        std::string_view what) {
+  const model::HandTraits& traits = hand.hand.traits();
+  if (traits.bus_protocol == hardware::AllegroV4Protocol::kTraitsName) return;
+  throw std::invalid_argument(
+      std::string(flag) + " '" + hand.name + "': its traits (" + traits.source + ") give " +
+      (traits.bus_protocol.empty() ? std::string("no bus protocol")
+                                   : "bus protocol '" + traits.bus_protocol + "'") +
+      "; only the Allegro Hand V4 protocol (" +
+      std::string(hardware::AllegroV4Protocol::kTraitsName) + ") is " + std::string(what));
+}
+
 int RunExecute(const ExecuteOptions& options, std::ostream& out, std::ostream& err) {
   options.Validate();
   // Signals first: a SIGINT while configuring ends in the same clean shutdown.
   hardware::ShutdownSignals signals;
-  const datasets::LoadedPlan loaded = datasets::LoadPlan(options.plan);
   const datasets::LoadedHand hand = datasets::LoadHand(options.hand);
+  RequireCanProtocol(hand, "--hand", "driven over CAN");
+  const datasets::LoadedPlan loaded = datasets::LoadPlan(options.plan);
   if (loaded.plan.hand.name != hand.name) {
     throw std::invalid_argument("plan '" + loaded.name + "' was made for hand '" +
                                 loaded.plan.hand.name + "', not '" + hand.name +

@@ -43,7 +43,9 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <string_view>
 
+#include "datasets/catalogue.h"
 #include "hardware/can_bus.h"
 #include "hardware/hand_protocol.h"
 
@@ -54,6 +56,12 @@ class App;
 namespace vsg::cli {
 
 /// Options of `vsgrasp execute`.
+/// Throws std::invalid_argument "FLAG 'HAND': its traits (SOURCE) give …" unless the hand's
+/// traits name a bus protocol vsgrasp drives (hardware::AllegroV4Protocol::kTraitsName);
+/// `what` ends the message ("driven over CAN", "emulated").
+void RequireCanProtocol(const datasets::LoadedHand& hand, std::string_view flag,
+                        std::string_view what);
+
 struct ExecuteOptions {
   std::string plan;                 ///< built-in name or JSON file
   std::string hand = "allegro-v4";  ///< the hand on the bus (only the Allegro V4 speaks CAN)

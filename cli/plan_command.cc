@@ -273,6 +273,9 @@ int RunPlanCommand(const PlanOptions& given, std::ostream& out) {
   }
   object_options.density_kg_per_m3 = options.density_kg_per_m3;
   const datasets::LoadedHand hand = datasets::LoadHand(options.hand);
+  if (!hand.hand.traits().from_file) {
+    std::cerr << hand.hand.traits().DefaultsNote(hand.name) << "\n";  // the traits assumed
+  }
   const datasets::LoadedObject object = datasets::LoadObject(options.object, object_options);
   request.hand_asset = {hand.name, hand.sha256};
   request.object_asset = {object.name, object.sha256};
@@ -411,7 +414,7 @@ int RunPlanCommand(const PlanOptions& given, std::ostream& out) {
           << " mm\n";
       for (std::size_t i = 0; i < p.thumb_springs.size(); ++i) {
         const model::ThumbSpring& s = p.thumb_springs[i];
-        out << "thumb spring thumb-" << s.finger << ": rest "
+        out << "thumb spring " << p.fingers[0].name << "-" << s.finger << ": rest "
             << Fixed(1e3 * s.rest_length_m, "%.1f") << " mm, K " << s.stiffness_N_per_m
             << " N/m, D " << Fixed(s.damping_N_s_per_m, "%.3g") << " N s/m ("
             << Fixed(result.thumb_damping_ratio[i], "%.3g") << " x critical)\n";

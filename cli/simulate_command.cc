@@ -79,6 +79,9 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
   const datasets::LoadedPlan loaded = datasets::LoadPlan(options.plan);
   const model::GraspPlan& plan = loaded.plan;
   const datasets::LoadedHand hand = datasets::LoadHand(options.hand.value_or(plan.hand.name));
+  if (!hand.hand.traits().from_file) {
+    err << hand.hand.traits().DefaultsNote(hand.name) << "\n";  // the traits assumed
+  }
   if (!options.hand && hand.sha256 != plan.hand.sha256) {
     err << "vsgrasp simulate: warning: plan '" << loaded.name << "' was made for hand '"
         << plan.hand.name << "' with URDF SHA-256 " << plan.hand.sha256.substr(0, 12)

@@ -16,6 +16,8 @@ namespace vsg::datasets {
 namespace internal {
 // Defined in the file generated from datasets/hands/*.urdf (embed_urdfs.cmake).
 const std::vector<std::pair<std::string_view, std::string_view>>& BuiltinHandUrdfs();
+// Defined in the file generated from datasets/hands/*.traits.json (embed_texts.cmake).
+const std::vector<std::pair<std::string_view, std::string_view>>& BuiltinHandTraitsJsons();
 }  // namespace internal
 
 namespace {
@@ -98,11 +100,29 @@ std::string_view BuiltinHandUrdf(std::string_view name) {
                               "; or give the path of a .urdf file)");
 }
 
+std::string_view BuiltinHandTraitsText(std::string_view name) {
+  BuiltinHandUrdf(name);  // throws the "unknown hand" message
+  for (const auto& [n, json] : internal::BuiltinHandTraitsJsons()) {
+    if (n == name) return json;
+  }
+  throw std::logic_error("built-in hand '" + std::string(name) + "' has no datasets/hands/" +
+                         std::string(name) + ".traits.json");
+}
+
+model::HandTraits BuiltinHandTraits(std::string_view name) {
+  return model::HandTraitsFromJson(BuiltinHandTraitsText(name),
+                                   "builtin:" + std::string(name) + ".traits.json");
+}
+
+std::filesystem::path HandTraitsPath(const std::filesystem::path& urdf_path) {
+  return urdf_path.parent_path() / (urdf_path.stem().string() + std::string(kHandTraitsSuffix));
+}
+
 LoadedHand LoadHand(std::string_view name_or_path) {
   for (const auto& [n, urdf] : internal::BuiltinHandUrdfs()) {
     if (n == name_or_path) {
-      return {model::Hand::FromUrdf(urdf, "builtin:" + std::string(n)), std::string(n),
-              model::Sha256Hex(urdf)};
+      return {model::Hand::FromUrdf(urdf, "builtin:" + std::string(n), BuiltinHandTraits(n)),
+              std::string(n), model::Sha256Hex(urdf)};
     }
   }
   const std::filesystem::path path(name_or_path);
@@ -114,7 +134,13 @@ LoadedHand LoadHand(std::string_view name_or_path) {
     BuiltinHandUrdf(name_or_path);  // throws the "unknown hand" message
   }
   const std::string bytes = ReadFileBytes(path, "URDF");
-  return {model::Hand::FromUrdf(bytes, path.string()), path.filename().string(),
+  model::HandTraits traits;
+  const std::filesystem::path traits_path = HandTraitsPath(path);
+  if (std::filesystem::exists(traits_path, ec)) {
+    traits = model::HandTraitsFromJson(ReadFileBytes(traits_path, "hand traits"),
+                                       traits_path.string());
+  }
+  return {model::Hand::FromUrdf(bytes, path.string(), traits), path.filename().string(),
           model::Sha256Hex(bytes)};
 }
 

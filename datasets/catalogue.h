@@ -33,6 +33,20 @@ inline constexpr std::string_view kDefaultObject = "glue-stick";
 /// the known ones.
 std::string_view BuiltinHandUrdf(std::string_view name);
 
+/// The traits sidecar of a hand URDF is `<stem>.traits.json` beside `<stem>.urdf`
+/// (model/hand_traits.h has its schema; README "Hand URDF conventions").
+inline constexpr std::string_view kHandTraitsSuffix = ".traits.json";
+
+/// Where LoadHand looks for the traits of the URDF at `urdf_path`.
+std::filesystem::path HandTraitsPath(const std::filesystem::path& urdf_path);
+
+/// The traits sidecar text of a built-in hand (datasets/hands/<name>.traits.json, compiled in).
+/// @throws std::invalid_argument for an unknown name, listing the known ones.
+std::string_view BuiltinHandTraitsText(std::string_view name);
+/// The traits of a built-in hand, parsed from BuiltinHandTraitsText.
+/// @throws std::invalid_argument for an unknown name, listing the known ones.
+model::HandTraits BuiltinHandTraits(std::string_view name);
+
 /// A loaded hand with the identity of the bytes it came from.
 struct LoadedHand {
   model::Hand hand;
@@ -41,8 +55,11 @@ struct LoadedHand {
 };
 
 /// Loads a built-in hand by name, or a URDF file when `name_or_path` names an existing file
-/// (or contains a '/' or ends in ".urdf").
-/// @throws std::invalid_argument with the file, element and rule on bad input.
+/// (or contains a '/' or ends in ".urdf"), with its traits: the built-in's, the file's sidecar
+/// (HandTraitsPath) when it exists, else the defaults (hand.traits().from_file is false; print
+/// hand.traits().DefaultsNote(...) to say so). The sha256 is of the URDF bytes alone.
+/// @throws std::invalid_argument with the file, element and rule on bad input (the URDF's or
+///         the sidecar's, "hand traits 'FILE': ELEMENT: RULE").
 LoadedHand LoadHand(std::string_view name_or_path);
 
 /// How to turn a mesh into an object.

@@ -90,6 +90,11 @@ Strategy StrategyFromString(std::string_view text) {
 }
 
 void ValidateExecutorConfig(const ExecutorConfig& c, const model::Hand& hand) {
+  if (c.torque_kind == TorqueSensing::kNone) {
+    Fail("torque_kind",
+         "\"none\": contact detection (paper phase 2) needs joint torque sensors or an "
+         "external-torque estimate");
+  }
   const int n = static_cast<int>(c.fingers.size());
   if (n < 2 || n > hand.num_fingers()) {
     Fail("fingers", "needs 2.." + std::to_string(hand.num_fingers()) +
@@ -216,7 +221,7 @@ void ValidateExecutorConfig(const ExecutorConfig& c, const model::Hand& hand) {
     if (!std::isfinite(c.k_tau[k]) || !(c.k_tau[k] >= 1.0)) {
       Fail(field, "must be finite and >= 1 (eq. 11), got " + Num(c.k_tau[k]));
     }
-    if (c.torque_kind == TorqueKind::kExternalEstimate && c.k_tau[k] != 1.0) {
+    if (c.torque_kind == TorqueSensing::kExternalEstimate && c.k_tau[k] != 1.0) {
       Fail(field,
            "must be 1 when the hand reports an external-torque estimate (eq. 11 needs the "
            "measured joint torque), got " +
@@ -276,7 +281,7 @@ void ValidateExecutorConfig(const ExecutorConfig& c, const model::Hand& hand) {
 }
 
 ExecutorConfig BuildExecutorConfig(const model::GraspPlan& plan, const model::Hand& hand,
-                                   Strategy strategy, TorqueKind torque_kind,
+                                   Strategy strategy, TorqueSensing torque_kind,
                                    std::string_view source) {
   const std::string prefix = "plan '" + std::string(source) + "': ";
   auto fail = [&](const std::string& field, const std::string& rule) {

@@ -129,9 +129,10 @@ struct SafetyConfig {
 /// Everything the executor needs. Field names follow GraspPlan where they come from it.
 struct ExecutorConfig {
   Strategy strategy{Strategy::kAdaptive};
-  /// The kind of torque the hand back end reports (HandInterface::torque_kind()). Every
+  /// The kind of torque the hand back end reports (HandInterface::torque_kind()); not kNone
+  /// (contact detection needs a torque signal). Every
   /// HandState passed to Update must carry this kind.
-  TorqueKind torque_kind{TorqueKind::kJointTorqueSensor};
+  TorqueSensing torque_kind{TorqueSensing::kJointTorqueSensor};
   /// Participating fingers, thumb first (n ≥ 2).
   std::vector<FingerConfig> fingers;
   /// n − 1 springs thumb → finger i (finger_a = the thumb), one per non-thumb finger.
@@ -144,7 +145,7 @@ struct ExecutorConfig {
   /// Cartesian impedance of the approach (phase 1), isotropic.
   model::ApproachImpedance impedance;
   /// eq. 11 gain k_τ ≥ 1 per coordinate (hand.num_coordinates() entries); all 1 disables the
-  /// torque feedback. Must be all 1 for TorqueKind::kExternalEstimate.
+  /// torque feedback. Must be all 1 for TorqueSensing::kExternalEstimate.
   HandVector k_tau;
   ContactDetectionConfig contact_detection;
   /// Drive-friction feed-forward; BuildExecutorConfig takes it from the hand's joints
@@ -213,7 +214,7 @@ struct ExecutorConfig {
 /// @note not real-time safe
 ExecutorConfig BuildExecutorConfig(const model::GraspPlan& plan, const model::Hand& hand,
                                    Strategy strategy = Strategy::kAdaptive,
-                                   TorqueKind torque_kind = TorqueKind::kJointTorqueSensor,
+                                   TorqueSensing torque_kind = TorqueSensing::kJointTorqueSensor,
                                    std::string_view source = "plan");
 
 /// Checks every rule of ExecutorConfig against `hand`: indices in range, thumb first, finger

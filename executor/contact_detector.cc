@@ -7,7 +7,7 @@
 namespace vsg::executor {
 
 ContactDetector::ContactDetector(const model::Hand& hand, const ContactDetectionConfig& config,
-                                 TorqueKind kind, const std::vector<int>& fingers)
+                                 TorqueSensing kind, const std::vector<int>& fingers)
     : hand_(&hand),
       config_(config),
       kind_(kind),
@@ -51,7 +51,7 @@ void ContactDetector::Update(double t_s, const Eigen::Ref<const model::HandVecto
                              const Eigen::Ref<const model::HandVector>& tau_measured,
                              const Eigen::Ref<const model::HandVector>& tau_g) noexcept {
   std::fill(new_contact_.begin(), new_contact_.end(), false);
-  const bool sensor = kind_ == TorqueKind::kJointTorqueSensor;
+  const bool sensor = kind_ == TorqueSensing::kJointTorqueSensor;
   if (!initialised_) {
     initialised_ = true;
     t_prev_s_ = t_s;

@@ -3,7 +3,7 @@
 /// Contact detection per finger on the external joint torque (paper phase 2).
 ///
 /// External torque estimate τ̂_ext, per coordinate:
-///  - TorqueKind::kJointTorqueSensor: a generalised-momentum observer on the link side. With
+///  - TorqueSensing::kJointTorqueSensor: a generalised-momentum observer on the link side. With
 ///    p = M(q) q̇ the link obeys ṗ = τ_s + τ_g + τ_ext + C(q, q̇)ᵀ q̇, so
 ///      raw_k = (p_k − p_{k−1}) / Δt − ½ [(τ_s + τ_g + Cᵀq̇)_k + (τ_s + τ_g + Cᵀq̇)_{k−1}]
 ///    with the velocity-product torque Cᵀ q̇ = ∂T/∂q from internal::ChainDynamics (exact:
@@ -16,7 +16,7 @@
 ///    Subtracting the previous torque command instead (τ_s − τ_cmd) would not work: in a
 ///    quasi-static contact the drive delivers the command, τ_s ≈ τ_cmd, whatever the contact
 ///    force, while the inertial torque M q̈ of a finger in free motion is not external.
-///  - TorqueKind::kExternalEstimate: the back end's estimate is used as raw_k.
+///  - TorqueSensing::kExternalEstimate: the back end's estimate is used as raw_k.
 /// raw is low-passed by a first-order filter, τ̂_k = τ̂_{k−1} + α (raw_k − τ̂_{k−1}),
 /// α = 1 − exp(−2π f_c Δt) (exact for any Δt; for the sensor kind the pair is the classic
 /// momentum observer with gain 2π f_c).
@@ -49,7 +49,7 @@ class ContactDetector {
   /// `fingers`: indices into hand.fingers() to monitor. Preconditions: config validated
   /// (threshold_N_m has hand.num_coordinates() entries). The Hand must outlive this object.
   /// @note not real-time safe
-  ContactDetector(const model::Hand& hand, const ContactDetectionConfig& config, TorqueKind kind,
+  ContactDetector(const model::Hand& hand, const ContactDetectionConfig& config, TorqueSensing kind,
                   const std::vector<int>& fingers);
 
   /// Forgets every contact and the filter state.
@@ -86,7 +86,7 @@ class ContactDetector {
  private:
   const model::Hand* hand_;
   ContactDetectionConfig config_;
-  TorqueKind kind_;
+  TorqueSensing kind_;
   std::vector<bool> monitored_;
   bool initialised_{false};
   double t_prev_s_{0.0};

@@ -510,7 +510,7 @@ ExecutorStatus GraspExecutor::Update(const HandState& state, model::HandVector* 
     t_prev_s_ = state.t_s;
   }
 
-  const bool sensor = config_.torque_kind == TorqueKind::kJointTorqueSensor;
+  const bool sensor = config_.torque_kind == TorqueSensing::kJointTorqueSensor;
   dyn_.Update(state.q, state.qd, state.g_H, sensor, false);
   for (int f = 0; f < hand_->num_fingers(); ++f) {
     tips_.p_HS[f] = dyn_.p_HS(f);

@@ -2,17 +2,7 @@
 
 namespace vsg::executor {
 
-std::string_view ToString(TorqueKind kind) {
-  switch (kind) {
-    case TorqueKind::kJointTorqueSensor:
-      return "joint_torque_sensor";
-    case TorqueKind::kExternalEstimate:
-      return "external_estimate";
-  }
-  return "unknown";
-}
-
-HandState MakeHandState(int num_coordinates, TorqueKind kind) {
+HandState MakeHandState(int num_coordinates, TorqueSensing kind) {
   HandState s;
   s.q.setZero(num_coordinates);
   s.qd.setZero(num_coordinates);

@@ -11,29 +11,17 @@
 #include <cstdint>
 #include <string_view>
 
+#include "model/hand_traits.h"
 #include "model/types.h"
 
 namespace vsg::executor {
 
 using model::HandVector;
 
-/// What HandState::tau_measured holds. Sign convention for both: positive along the joint axis
-/// (the direction in which a positive joint torque command moves the joint).
-enum class TorqueKind : std::uint8_t {
-  /// Total joint torque τ_s the drive transmits to the link, measured by a joint torque sensor
-  /// (DLR/HIT II); the τ of paper eq. 11. Held still without contact, τ_s = −τ_g(q) (it carries
-  /// the finger against gravity). The executor derives the external torque from it with a
-  /// momentum observer (executor/contact_detector.h).
-  kJointTorqueSensor,
-  /// An estimate of the external joint torque τ_ext alone, i.e. what contacts apply to the
-  /// joints (a generalised-momentum observer in the driver of a hand without torque sensors,
-  /// the Allegro). About 0 in free motion. Used as is for contact detection; eq. 11 torque
-  /// feedback needs τ_s and is not available with this kind.
-  kExternalEstimate,
-};
-
-/// Returns "joint_torque_sensor" or "external_estimate".
-std::string_view ToString(TorqueKind kind);
+/// What HandState::tau_measured holds is a model::TorqueSensing (model/hand_traits.h: the one
+/// enum for it, shared with the planner); a back end reports kJointTorqueSensor or
+/// kExternalEstimate, never kNone.
+using model::TorqueSensing;
 
 /// One sample of the hand, as read at the start of a cycle.
 /// Every vector has hand.num_coordinates() entries; HandVector is heap-free (bounded storage),
@@ -43,7 +31,7 @@ struct HandState {
   HandVector q;             ///< actuated joint positions [rad] (or [m] for prismatic joints)
   HandVector qd;            ///< actuated joint velocities [rad/s]
   HandVector tau_measured;  ///< joint torques [N·m], meaning given by tau_kind
-  TorqueKind tau_kind{TorqueKind::kJointTorqueSensor};
+  TorqueSensing tau_kind{TorqueSensing::kJointTorqueSensor};
   /// Gravity expressed in H [m/s²]; changes as the arm moves the hand.
   Eigen::Vector3d g_H{0.0, 0.0, -model::kStandardGravity_m_per_s2};
   /// False when the back end has no fresh, complete sample this cycle (a stale or missing
@@ -53,7 +41,7 @@ struct HandState {
 
 /// Returns a HandState of the right size for n coordinates, zeroed, valid = false.
 /// @note real-time safe (no allocation: HandVector has bounded storage)
-HandState MakeHandState(int num_coordinates, TorqueKind kind = TorqueKind::kJointTorqueSensor);
+HandState MakeHandState(int num_coordinates, TorqueSensing kind = TorqueSensing::kJointTorqueSensor);
 
 /// Result of a HandInterface call.
 enum class HandIoStatus : std::uint8_t {
@@ -104,7 +92,7 @@ class HandInterface {
 
   /// What kind of torque this back end reports in HandState::tau_measured.
   /// @note real-time safe
-  virtual TorqueKind torque_kind() const noexcept = 0;
+  virtual TorqueSensing torque_kind() const noexcept = 0;
 
   /// The limits the back end enforces.
   /// @note real-time safe

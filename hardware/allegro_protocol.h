@@ -15,6 +15,8 @@
 ///  - servo on (0x40) enables the motors; a dry run withholds it and sends every set-torque
 ///    frame (0x60 + f) as zero torque.
 
+#include <string_view>
+
 #include "hardware/allegro_codec.h"
 #include "hardware/hand_protocol.h"
 
@@ -36,6 +38,10 @@ class AllegroV4Protocol final : public HandProtocol {
 
   [[nodiscard]] const AllegroV4ProtocolConfig& config() const noexcept { return config_; }
   [[nodiscard]] const AllegroCodec& codec() const noexcept { return codec_; }
+
+  /// The bus protocol name a hand's traits give for this protocol (model::HandTraits::
+  /// bus_protocol, datasets/hands/allegro-v4.traits.json).
+  static constexpr std::string_view kTraitsName = "allegro-v4";
 
   const char* name() const noexcept override { return "Allegro Hand V4"; }
   int groups() const noexcept override { return kAllegroFingers; }

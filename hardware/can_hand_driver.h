@@ -140,11 +140,11 @@ class CanHandDriver : public executor::HandInterface {
   /// What the driver reports as measured torque: its momentum observer's external-torque
   /// estimate, for every protocol (the CAN hands it drives have no joint torque sensors).
   /// Build the executor's config with this kind.
-  static constexpr executor::TorqueKind kTorqueKind = executor::TorqueKind::kExternalEstimate;
+  static constexpr model::TorqueSensing kTorqueKind = model::TorqueSensing::kExternalEstimate;
 
   // HandInterface. @note real-time safe
   int num_coordinates() const noexcept override { return joints_; }
-  executor::TorqueKind torque_kind() const noexcept override { return kTorqueKind; }
+  model::TorqueSensing torque_kind() const noexcept override { return kTorqueKind; }
   const executor::HandLimits& limits() const noexcept override { return limits_; }
   /// Gathers one cycle of position frames (waiting at most until the cycle deadline), runs
   /// the watchdog, and fills q, q̇ and τ̂_ext. kNoNewSample when no frame arrived before the

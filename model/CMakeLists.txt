@@ -3,9 +3,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 
 vsg_add_module(model
-  SOURCES closest_point.cc hand.cc kinematics.cc mesh.cc object.cc grasp_plan.cc polygon2d.cc
+  SOURCES closest_point.cc hand.cc hand_traits.cc kinematics.cc mesh.cc object.cc grasp_plan.cc polygon2d.cc
           sha256.cc
-  HEADERS types.h closest_point.h hand.h kinematics.h mesh.h object.h grasp_plan.h polygon2d.h
+  HEADERS types.h closest_point.h hand.h hand_traits.h kinematics.h mesh.h object.h grasp_plan.h polygon2d.h
           sha256.h mesh_topology.h
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS ${urdfdom_LIBRARIES} PkgConfig::TINYXML nlohmann_json::nlohmann_json)

@@ -270,10 +270,6 @@ void ValidateFingers(const GraspPlan& plan, const Checker& c) {
     const PlannedFinger& finger = plan.fingers[i];
     const std::string path = Element("fingers", i);
     c.Name(finger.name, Member(path, "name"));
-    if (i == 0 && finger.name != "thumb") {
-      c.Fail(Member(path, "name"),
-             "the first finger must be the thumb (\"thumb\"), got " + Quote(finger.name));
-    }
     const auto [it, inserted] = index_of.emplace(finger.name, i);
     if (!inserted) {
       c.Fail(Member(path, "name"), "duplicate finger " + Quote(finger.name) + " (also " +
@@ -319,8 +315,10 @@ void ValidateSprings(const GraspPlan& plan, const Checker& c) {
     const std::string path = Element("thumb_springs", j);
     const std::string finger_path = Member(path, "finger");
     c.Name(spring.finger, finger_path);
-    if (spring.finger == "thumb") {
-      c.Fail(finger_path, "a thumb spring joins the thumb to another finger, got \"thumb\"");
+    if (spring.finger == plan.fingers[0].name) {
+      c.Fail(finger_path, "a thumb spring joins the thumb (fingers[0], " +
+                              Quote(plan.fingers[0].name) + ") to another finger, got " +
+                              Quote(spring.finger));
     }
     const bool participates = std::any_of(plan.fingers.begin(), plan.fingers.end(),
                                           [&](const auto& f) { return f.name == spring.finger; });

@@ -17,7 +17,6 @@ namespace vsg::model {
 namespace {
 
 constexpr std::string_view kTipSuffix = "_tip";
-constexpr std::string_view kThumbName = "thumb";
 constexpr std::string_view kFingertipCollision = "fingertip";
 
 [[noreturn]] void Fail(std::string_view source, const std::string& what) {
@@ -102,7 +101,8 @@ std::string_view ToString(JointType type) {
   return "unknown";
 }
 
-Hand Hand::FromUrdf(std::string_view urdf_xml, std::string_view source) {
+Hand Hand::FromUrdf(std::string_view urdf_xml, std::string_view source,
+                     const HandTraits& traits) {
   const std::string xml(urdf_xml);
   urdf::ModelInterfaceSharedPtr urdf;
   {
@@ -126,6 +126,7 @@ Hand Hand::FromUrdf(std::string_view urdf_xml, std::string_view source) {
   Hand hand;
   hand.name_ = urdf->getName();
   hand.source_ = std::string(source);
+  hand.traits_ = traits;
   const urdf::LinkConstSharedPtr root = urdf->getRoot();
   if (!root) Fail(source, "no root link");
 
@@ -298,7 +299,7 @@ Hand Hand::FromUrdf(std::string_view urdf_xml, std::string_view source) {
     const Link& tl = hand.links_[tip];
     Finger f;
     f.name = tl.name.substr(0, tl.name.size() - kTipSuffix.size());
-    f.is_thumb = f.name == kThumbName;
+    f.is_thumb = f.name == traits.thumb_finger;
     f.tip_link = tip;
     if (!urdf->links_.at(tl.name)->child_links.empty()) {
       Fail(source, "link '" + tl.name + "': a fingertip link must be a leaf (it has children)");
@@ -329,8 +330,9 @@ Hand Hand::FromUrdf(std::string_view urdf_xml, std::string_view source) {
   const auto thumbs = std::count_if(hand.fingers_.begin(), hand.fingers_.end(),
                                     [](const Finger& f) { return f.is_thumb; });
   if (thumbs != 1) {
-    Fail(source, "exactly one fingertip link must be named 'thumb_tip' (found " +
-                     std::to_string(thumbs) + ")");
+    Fail(source, "the thumb '" + traits.thumb_finger + "' (hand traits: " + traits.source +
+                     ") needs exactly one fingertip link '" + traits.thumb_finger +
+                     std::string(kTipSuffix) + "' (found " + std::to_string(thumbs) + ")");
   }
   std::stable_partition(hand.fingers_.begin(), hand.fingers_.end(),
                         [](const Finger& f) { return f.is_thumb; });

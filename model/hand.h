@@ -7,8 +7,9 @@
 ///  - The root link is the hand base (palm). Every pose and Jacobian is expressed in its frame.
 ///  - A fingertip is a leaf link whose name ends in `_tip`; the finger's name is the link name
 ///    without that suffix. The fingertip frame is that link's frame.
-///  - The finger named `thumb` (link `thumb_tip`) is the thumb; exactly one is required and it
-///    is listed first. The other fingers keep the order in which their tip links appear in the
+///  - The thumb is the finger HandTraits::thumb_finger names (a traits sidecar next to the URDF,
+///    model/hand_traits.h; "thumb", link `thumb_tip`, without one); it must exist and is listed
+///    first. The other fingers keep the order in which their tip links appear in the
 ///    file (adjacent fingers in that order get collision springs).
 ///  - Each tip link carries `<collision name="fingertip">` with a `<sphere>`: the contact sphere,
 ///    its `<origin>` the sphere centre in the tip frame.
@@ -24,6 +25,7 @@
 #include <string_view>
 #include <vector>
 
+#include "model/hand_traits.h"
 #include "model/types.h"
 
 namespace vsg::model {
@@ -96,11 +98,17 @@ struct Finger {
 class Hand {
  public:
   /// Parses a URDF document. `source` names it in error messages (a file name or "builtin:…").
-  /// @throws std::invalid_argument naming the source, the element and the rule broken.
-  static Hand FromUrdf(std::string_view urdf_xml, std::string_view source);
+  /// `traits` (datasets::LoadHand reads them from the hand's sidecar) name the thumb; the
+  /// default HandTraits{} is the convention for a URDF without traits.
+  /// @throws std::invalid_argument naming the source, the element and the rule broken (also
+  ///         when no fingertip link belongs to the traits' thumb finger).
+  static Hand FromUrdf(std::string_view urdf_xml, std::string_view source,
+                       const HandTraits& traits = {});
 
   const std::string& name() const { return name_; }
   const std::string& source() const { return source_; }
+  /// The hand's traits (thumb, torque sensing, bus protocol) it was built with.
+  const HandTraits& traits() const { return traits_; }
   const std::vector<Link>& links() const { return links_; }
   const std::vector<Joint>& joints() const { return joints_; }
   /// Fingers, thumb first.
@@ -132,6 +140,7 @@ class Hand {
   Hand() = default;
   std::string name_;
   std::string source_;
+  HandTraits traits_;
   std::vector<Link> links_;
   std::vector<Joint> joints_;
   std::vector<Finger> fingers_;

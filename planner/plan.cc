@@ -3343,13 +3343,13 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
               << " mm apart at contact"
               << (v.norm() < safe ? " (inside l_safe: the spring pushes them apart there)" : "");
   }
-  const TorqueSensing sensing = ResolveTorqueSensing(sr.torque_sensing, hand);
-  const bool sensor = sensing == TorqueSensing::kJointTorqueSensor;
+  const SensingChoice sensing = ResolveSensing(sr, hand);  // the request's, else the hand traits'
+  const bool sensor = sensing.kind == TorqueSensing::kJointTorqueSensor;
   // σ_f: the joint torque sensors' noise after the momentum observer's low-pass
   // (CalcFilteredNoise, 5 σ_f: springs.h); an external-torque estimate's own noise as it is.
-  const double noise = sensor ? CalcFilteredNoise(sr.sensor_noise_N_m, sr.contact_filter_cutoff_Hz,
+  const double noise = sensor ? CalcFilteredNoise(sensing.noise_N_m, sr.contact_filter_cutoff_Hz,
                                                   sr.control_period_s, true)
-                              : sr.estimate_noise_N_m;
+                              : sensing.noise_N_m;
   plan.contact_detection = {sr.threshold_sigmas * noise, sr.contact_filter_cutoff_Hz, 0.005};
   double m_sum = 0.0;
   for (int i = 0; i < n; ++i) {
@@ -3457,10 +3457,10 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
     why << ". Collision springs K " << Num(sr.collision_stiffness_N_per_m)
         << " N/m, l_safe = 2 r + " << Mm(sr.collision_margin_m) << " mm: " << collision.str();
   }
-  why << ". Torque sensing: " << ToString(sensing) << "; contact threshold "
+  why << ". Torque sensing: " << ToString(sensing.kind) << "; contact threshold "
       << Num(plan.contact_detection.threshold_N_m) << " N m = " << Num(sr.threshold_sigmas)
       << " x sigma " << Num(noise) << " N m"
-      << (sensor ? " (joint torque sensor noise " + Num(sr.sensor_noise_N_m) + " N m after the " +
+      << (sensor ? " (joint torque sensor noise " + Num(sensing.noise_N_m) + " N m after the " +
                        Num(sr.contact_filter_cutoff_Hz) + " Hz low-pass of the momentum observer)"
                  : std::string(" (external-torque estimate noise)"))
       << ", torque feedback k_tau " << Num(plan.torque_feedback.k_tau) << "; impedance "

@@ -33,31 +33,26 @@ void RequireNonNegative(const char* field, double value) {
 
 }  // namespace
 
-std::string_view ToString(TorqueSensing sensing) {
-  switch (sensing) {
-    case TorqueSensing::kAuto:
-      return "auto";
-    case TorqueSensing::kJointTorqueSensor:
-      return "joint_torque_sensor";
-    case TorqueSensing::kExternalEstimate:
-      return "external_estimate";
+SensingChoice ResolveSensing(const SpringRequest& request, const model::Hand& hand) {
+  const model::HandTraits& traits = hand.traits();
+  SensingChoice c;
+  c.kind = request.torque_sensing.value_or(traits.torque_sensing);
+  if (c.kind == TorqueSensing::kNone) {
+    throw std::invalid_argument("hand '" + hand.name() + "' (traits: " + traits.source +
+                                "): torque sensing \"none\": the executor's contact detection "
+                                "needs joint torque sensors or an external-torque estimate");
   }
-  return "auto";
-}
-
-TorqueSensing TorqueSensingFromString(std::string_view text) {
-  for (TorqueSensing s : {TorqueSensing::kAuto, TorqueSensing::kJointTorqueSensor,
-                          TorqueSensing::kExternalEstimate}) {
-    if (text == ToString(s)) return s;
+  if (request.torque_noise_N_m) {
+    c.noise_N_m = *request.torque_noise_N_m;
+  } else if (c.kind == traits.torque_sensing) {
+    c.noise_N_m = traits.torque_noise_N_m;
+  } else {
+    throw std::invalid_argument(
+        "SpringRequest: torque_sensing " + std::string(ToString(c.kind)) +
+        " differs from the traits of hand '" + hand.name() + "' (" +
+        std::string(ToString(traits.torque_sensing)) + "): give torque_noise_N_m for it too");
   }
-  throw std::invalid_argument("torque sensing '" + std::string(text) +
-                              "': expected one of auto, joint_torque_sensor, external_estimate");
-}
-
-TorqueSensing ResolveTorqueSensing(TorqueSensing sensing, const model::Hand& hand) {
-  if (sensing != TorqueSensing::kAuto) return sensing;
-  return hand.name() == "allegro-v4" ? TorqueSensing::kExternalEstimate
-                                     : TorqueSensing::kJointTorqueSensor;
+  return c;
 }
 
 void SpringRequest::Validate() const {
@@ -75,8 +70,7 @@ void SpringRequest::Validate() const {
       << " must be finite and at least 1";
     throw std::invalid_argument(s.str());
   }
-  RequirePositive("sensor_noise_N_m", sensor_noise_N_m);
-  RequirePositive("estimate_noise_N_m", estimate_noise_N_m);
+  if (torque_noise_N_m) RequirePositive("torque_noise_N_m", *torque_noise_N_m);
   RequirePositive("threshold_sigmas", threshold_sigmas);
   RequirePositive("impedance_stiffness_N_per_m", impedance_stiffness_N_per_m);
   RequirePositive("impedance_damping_ratio", impedance_damping_ratio);

@@ -31,23 +31,14 @@
 
 namespace vsg::planner {
 
-/// What the hand measures for contact detection; mirrors executor::TorqueKind (the planner
-/// may not depend on the executor), plus kAuto.
-enum class TorqueSensing {
-  kAuto,               ///< from the hand: see ResolveTorqueSensing
-  kJointTorqueSensor,  ///< joint torque sensors (the DLR/HIT II)
-  kExternalEstimate,   ///< an external-torque estimate from a momentum observer (the Allegro)
+/// How the hand senses torque: model::TorqueSensing, the one enum the executor uses too.
+using model::TorqueSensing;
+
+/// The torque sensing a plan is made for and the σ of its signal [N·m].
+struct SensingChoice {
+  TorqueSensing kind{TorqueSensing::kJointTorqueSensor};
+  double noise_N_m{0.0};
 };
-
-/// "auto", "joint_torque_sensor", "external_estimate" (executor::ToString(TorqueKind)'s names).
-std::string_view ToString(TorqueSensing sensing);
-/// The inverse of ToString. @throws std::invalid_argument naming the accepted values.
-TorqueSensing TorqueSensingFromString(std::string_view text);
-
-/// kAuto becomes kExternalEstimate for the built-in Allegro V4 (URDF robot name "allegro-v4":
-/// no joint torque sensors, shared/reference/hands.md) and kJointTorqueSensor for every other
-/// hand; other values are returned unchanged.
-TorqueSensing ResolveTorqueSensing(TorqueSensing sensing, const model::Hand& hand);
 
 /// What the spring choice is asked for. Stiffnesses and the safe distance are the paper's;
 /// the dampings and the detection threshold are the values the simulated 1 kHz loop is stable
@@ -79,14 +70,14 @@ struct SpringRequest {
   double min_grip_force_N{2.2};
   /// Grip safety factor s (≥ 1): the springs' friction must carry s × the weight.
   double grip_safety_factor{2.0};
-  /// Torque-sensor noise σ [N·m] (> 0); DESIGN.md: 0.005.
-  double sensor_noise_N_m{0.005};
-  /// How the hand senses torque (the threshold's σ and the torque feedback depend on it).
-  TorqueSensing torque_sensing{TorqueSensing::kAuto};
-  /// σ of an external-torque estimate [N·m] (> 0), used instead of sensor_noise_N_m without
-  /// torque sensors: 0.002 is the peak at rest of hardware/momentum_observer.h's estimate
-  /// (its standard deviation is 2.2e-4 N·m), so 5 × 0.002 = 0.01 N·m clears it.
-  double estimate_noise_N_m{0.002};
+  /// How the hand senses torque (the threshold's σ and the torque feedback depend on it);
+  /// unset: the hand's traits (ResolveSensing).
+  std::optional<TorqueSensing> torque_sensing;
+  /// σ of the hand's torque signal [N·m] (> 0); unset: the hand's traits (ResolveSensing). For
+  /// joint torque sensors the sensors' noise (DESIGN.md: 0.005), for an external-torque estimate
+  /// the estimate's peak at rest (the Allegro's momentum observer: 0.002, its standard
+  /// deviation being 2.2e-4 N·m, so 5 × 0.002 = 0.01 N·m clears it).
+  std::optional<double> torque_noise_N_m;
   /// Contact threshold = this × σ_f (> 0), σ_f the filtered noise (CalcFilteredNoise) for a
   /// joint torque sensor, the estimate noise itself for an external-torque estimate. 5 σ_f is
   /// a one-sided exceedance probability of 3e-7 per independent filtered sample (≈ every
@@ -128,6 +119,14 @@ struct SpringRequest {
   ///         field.
   void Validate() const;
 };
+
+/// The request's torque_sensing and torque_noise_N_m where set, else the hand's traits
+/// (model::Hand::traits(): the built-in DLR/HIT II has joint torque sensors with σ 0.005 N·m,
+/// the Allegro V4 an external-torque estimate with σ 0.002 N·m, datasets/hands/*.traits.json).
+/// @throws std::invalid_argument for kNone (contact detection needs a torque signal), and when
+///         the request overrides the kind but not the noise (the traits' σ is of another
+///         signal).
+SensingChoice ResolveSensing(const SpringRequest& request, const model::Hand& hand);
 
 /// Grip force per thumb spring [N] that lets friction carry the weight: the n − 1 springs press
 /// the thumb with Σ F and each finger with F, so the friction available is μ · 2 (n − 1) F;

@@ -4,7 +4,7 @@
 
 namespace vsg::sim {
 
-SimHand::SimHand(Plant& plant, executor::TorqueKind kind) : plant_(&plant), kind_(kind) {
+SimHand::SimHand(Plant& plant, model::TorqueSensing kind) : plant_(&plant), kind_(kind) {
   const model::Hand& hand = plant.hand();
   const int n = hand.num_coordinates();
   limits_.lower_rad = hand.lower_limits();
@@ -34,7 +34,7 @@ executor::HandIoStatus SimHand::Read(executor::HandState* state) noexcept {
   state->q = s.q;
   state->qd = s.qd;
   state->tau_measured =
-      kind_ == executor::TorqueKind::kJointTorqueSensor ? s.tau_sensor : s.tau_ext_estimate;
+      kind_ == model::TorqueSensing::kJointTorqueSensor ? s.tau_sensor : s.tau_ext_estimate;
   state->tau_kind = kind_;
   state->g_H = plant_->g_H();
   state->valid = true;

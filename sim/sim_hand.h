@@ -9,16 +9,16 @@
 
 namespace vsg::sim {
 
-/// HandInterface over a Plant (which must outlive it). With TorqueKind::kJointTorqueSensor the
+/// HandInterface over a Plant (which must outlive it). With TorqueSensing::kJointTorqueSensor the
 /// state carries the noisy joint torque sensor τ_s (the DLR/HIT II); with kExternalEstimate the
 /// noisy ideal-observer external torque (a hand without torque sensors, e.g. the Allegro).
 class SimHand final : public executor::HandInterface {
  public:
   explicit SimHand(Plant& plant,
-                   executor::TorqueKind kind = executor::TorqueKind::kJointTorqueSensor);
+                   model::TorqueSensing kind = model::TorqueSensing::kJointTorqueSensor);
 
   int num_coordinates() const noexcept override;
-  executor::TorqueKind torque_kind() const noexcept override { return kind_; }
+  model::TorqueSensing torque_kind() const noexcept override { return kind_; }
   const executor::HandLimits& limits() const noexcept override { return limits_; }
   /// The plant's latest sample; kNoNewSample if the plant has not advanced since the last Read,
   /// kFault after the plant diverged.
@@ -39,7 +39,7 @@ class SimHand final : public executor::HandInterface {
 
  private:
   Plant* plant_;
-  executor::TorqueKind kind_;
+  model::TorqueSensing kind_;
   executor::HandLimits limits_;
   model::HandVector clamped_;
   double last_read_t_s_{-1.0};

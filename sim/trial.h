@@ -79,7 +79,7 @@ struct TrialConfig {
   /// friction coefficient, sim::PairFriction, is scaled by the trial's friction factor).
   PlantConfig plant;
   /// Torque kind the simulated hand reports (and the executor expects).
-  executor::TorqueKind torque_kind{executor::TorqueKind::kJointTorqueSensor};
+  model::TorqueSensing torque_kind{model::TorqueSensing::kJointTorqueSensor};
   /// Friction coefficient scale, uniform in [1 − s, 1 + s]. In [0, 1).
   double friction_spread{0.1};
   /// Object mass (and inertia) scale, uniform in [1 − s, 1 + s]. In [0, 1).

@@ -178,7 +178,7 @@ TEST(ToleranceDriverTest, AlgorithmNamesRoundTrip) {
 
 // σ of the detector's filtered estimate with white noise on the measured torque and the finger
 // at rest (momentum 0, no gravity), measured on one coordinate over 200 000 samples.
-double MeasuredFilteredNoise(executor::TorqueKind kind, double sigma, double cutoff_Hz) {
+double MeasuredFilteredNoise(model::TorqueSensing kind, double sigma, double cutoff_Hz) {
   const datasets::LoadedHand loaded = datasets::LoadHand("dlr-hit-ii");
   const model::Hand& hand = loaded.hand;
   executor::ContactDetectionConfig c;
@@ -212,10 +212,10 @@ TEST(FilteredNoiseTest, MatchesTheExecutorsDetectorForBothTorqueKinds) {
   EXPECT_NEAR(CalcFilteredNoiseSigma(0.005, false, 50.0, 1e-3), 0.005 * 0.3947155, 1e-9);
   for (double cutoff : {20.0, 50.0, 100.0}) {
     SCOPED_TRACE(cutoff);
-    EXPECT_NEAR(MeasuredFilteredNoise(executor::TorqueKind::kJointTorqueSensor, 0.005, cutoff) /
+    EXPECT_NEAR(MeasuredFilteredNoise(model::TorqueSensing::kJointTorqueSensor, 0.005, cutoff) /
                     CalcFilteredNoiseSigma(0.005, true, cutoff, 1e-3),
                 1.0, 0.02);
-    EXPECT_NEAR(MeasuredFilteredNoise(executor::TorqueKind::kExternalEstimate, 0.005, cutoff) /
+    EXPECT_NEAR(MeasuredFilteredNoise(model::TorqueSensing::kExternalEstimate, 0.005, cutoff) /
                     CalcFilteredNoiseSigma(0.005, false, cutoff, 1e-3),
                 1.0, 0.02);
   }

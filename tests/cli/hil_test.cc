@@ -205,7 +205,7 @@ TEST(HardwareInTheLoop, ExecutorThroughAllegroDriverGraspsAndLiftsTheGlueStick) 
   ASSERT_TRUE(activated.ok) << activated.message;
 
   executor::ExecutorConfig ec = executor::BuildExecutorConfig(
-      plan, hand.hand, executor::Strategy::kAdaptive, executor::TorqueKind::kExternalEstimate,
+      plan, hand.hand, executor::Strategy::kAdaptive, model::TorqueSensing::kExternalEstimate,
       "allegro pinch");
   executor::GraspExecutor ex(hand.hand, ec);
   std::atomic<bool> stop{false};
@@ -296,7 +296,7 @@ TEST(HardwareInTheLoop, SilentFingerMidGraspEndsInZeroTorqueThenServoOff) {
   ASSERT_TRUE(driver.Activate().ok);
   executor::GraspExecutor ex(
       hand.hand, executor::BuildExecutorConfig(plan, hand.hand, executor::Strategy::kAdaptive,
-                                               executor::TorqueKind::kExternalEstimate));
+                                               model::TorqueSensing::kExternalEstimate));
   SilenceIndexAfterContact controller(&ex, &sim, &clock);
   hardware::RtLoopConfig lc;
   lc.realtime = false;
@@ -416,7 +416,11 @@ TEST(ExecuteCommand, BadFlagsAndInterfacesAreBadInput) {
   const auto plan = AllegroPlanFile().string();
   CliResult r = RunCli("execute --plan " + plan + " --hand dlr-hit-ii --can vcan0");
   EXPECT_EQ(r.rc, 3);
-  EXPECT_NE(r.err.find("--hand 'dlr-hit-ii': only the Allegro Hand V4"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--hand 'dlr-hit-ii': its traits (builtin:dlr-hit-ii.traits.json) give no "
+                       "bus protocol; only the Allegro Hand V4 protocol (allegro-v4) is driven "
+                       "over CAN"),
+            std::string::npos)
+      << r.err;
   r = RunCli("execute --plan " + plan + " --can vcan0 --duration-s -1");
   EXPECT_EQ(r.rc, 3);
   EXPECT_NE(r.err.find("--duration-s: must be finite and >= 0"), std::string::npos) << r.err;

@@ -57,6 +57,68 @@ TEST(CatalogueTest, HandFromFileHasTheSameHashAsTheBuiltin) {
   EXPECT_EQ(from_file.hand.source(), path.string());
 }
 
+// The built-in hands carry their traits from datasets/hands/<name>.traits.json: the facts the
+// planner and the CLI act on (hands.md: the Allegro V4 has no joint torque sensors and a CAN
+// bus; the DLR/HIT II has joint torque sensors and is simulated only).
+TEST(CatalogueTest, BuiltinHandsCarryTheirTraits) {
+  const LoadedHand dlr_hand = LoadHand("dlr-hit-ii");
+  const model::HandTraits& dlr = dlr_hand.hand.traits();
+  EXPECT_TRUE(dlr.from_file);
+  EXPECT_EQ(dlr.source, "builtin:dlr-hit-ii.traits.json");
+  EXPECT_EQ(dlr.thumb_finger, "thumb");
+  EXPECT_EQ(dlr.torque_sensing, model::TorqueSensing::kJointTorqueSensor);
+  EXPECT_EQ(dlr.torque_noise_N_m, 0.005);
+  EXPECT_EQ(dlr.bus_protocol, "");
+  const LoadedHand allegro_hand = LoadHand("allegro-v4");
+  const model::HandTraits& allegro = allegro_hand.hand.traits();
+  EXPECT_TRUE(allegro.from_file);
+  EXPECT_EQ(allegro.torque_sensing, model::TorqueSensing::kExternalEstimate);
+  EXPECT_EQ(allegro.torque_noise_N_m, 0.002);
+  EXPECT_EQ(allegro.bus_protocol, "allegro-v4");
+  EXPECT_EQ(BuiltinHandTraits("allegro-v4").bus_protocol, "allegro-v4");
+  EXPECT_NE(ThrownMessage([] { BuiltinHandTraits("shadow-hand"); }).find("unknown hand"),
+            std::string::npos);
+}
+
+// A URDF file gets the sidecar beside it; without one, the stated defaults.
+TEST(CatalogueTest, HandFileReadsItsTraitsSidecar) {
+  const auto dir = TempDir() / "sidecar";
+  std::filesystem::create_directories(dir);
+  const auto urdf = dir / "hand.urdf";
+  std::ofstream(urdf, std::ios::binary) << BuiltinHandUrdf("allegro-v4");
+  EXPECT_EQ(HandTraitsPath(urdf), dir / "hand.traits.json");
+  std::filesystem::remove(dir / "hand.traits.json");
+  const LoadedHand bare = LoadHand(urdf.string());
+  EXPECT_FALSE(bare.hand.traits().from_file);
+  EXPECT_EQ(bare.hand.traits().torque_sensing, model::TorqueSensing::kJointTorqueSensor);
+  EXPECT_NE(bare.hand.traits().DefaultsNote(urdf.string()).find("has no traits file"),
+            std::string::npos);
+
+  std::ofstream(dir / "hand.traits.json", std::ios::binary)
+      << BuiltinHandTraitsText("allegro-v4");
+  const LoadedHand with = LoadHand(urdf.string());
+  EXPECT_TRUE(with.hand.traits().from_file);
+  EXPECT_EQ(with.hand.traits().source, (dir / "hand.traits.json").string());
+  EXPECT_EQ(with.hand.traits().torque_sensing, model::TorqueSensing::kExternalEstimate);
+  EXPECT_EQ(with.hand.traits().bus_protocol, "allegro-v4");
+  // The hash is of the URDF bytes alone (plans keep matching the hand they were made for).
+  EXPECT_EQ(with.sha256, bare.sha256);
+
+  // A bad sidecar is bad input naming the sidecar, the element and the rule.
+  std::ofstream(dir / "hand.traits.json", std::ios::binary)
+      << R"({"schema": 1, "thumb": {"finger": "pinky", "source": "s"},
+             "torque_sensing": {"kind": "joint_torque_sensor", "noise_N_m": 0.005, "source": "s"},
+             "bus": {"protocol": null, "source": "s"}})";
+  EXPECT_EQ(ThrownMessage([&] { LoadHand(urdf.string()); }),
+            "URDF '" + urdf.string() + "': the thumb 'pinky' (hand traits: " +
+                (dir / "hand.traits.json").string() +
+                ") needs exactly one fingertip link 'pinky_tip' (found 0)");
+  std::ofstream(dir / "hand.traits.json", std::ios::binary) << R"({"schema": 1})";
+  EXPECT_EQ(ThrownMessage([&] { LoadHand(urdf.string()); }),
+            "hand traits '" + (dir / "hand.traits.json").string() +
+                "': document.thumb: required member is missing");
+}
+
 TEST(CatalogueTest, UnknownHandNamesTheKnownOnes) {
   const std::string msg = ThrownMessage([] { LoadHand("shadow-hand"); });
   EXPECT_NE(msg.find("unknown hand 'shadow-hand'"), std::string::npos) << msg;

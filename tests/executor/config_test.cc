@@ -12,7 +12,7 @@ namespace {
 using testing::BuiltinHand;
 
 std::string BuildError(const model::GraspPlan& plan, const model::Hand& hand,
-                       TorqueKind kind = TorqueKind::kJointTorqueSensor) {
+                       TorqueSensing kind = TorqueSensing::kJointTorqueSensor) {
   try {
     (void)BuildExecutorConfig(plan, hand, Strategy::kAdaptive, kind, "p.json");
   } catch (const std::invalid_argument& e) {
@@ -57,6 +57,18 @@ TEST(BuildExecutorConfigTest, ResolvesNamesToIndices) {
   EXPECT_EQ(c.k_tau, HandVector::Constant(h.num_coordinates(), 2.5));
 }
 
+// A hand whose traits say it senses no torque cannot detect contact: refused, not run blind.
+TEST(BuildExecutorConfigTest, RefusesAHandWithoutTorqueSensing) {
+  const model::Hand& h = BuiltinHand(testing::kDlr);
+  const model::GraspPlan plan = testing::MakePlan(h, {"thumb", "index"});
+  const std::string e = BuildError(plan, h, TorqueSensing::kNone);
+  EXPECT_NE(e.find("executor config: torque_kind: \"none\": contact detection (paper phase 2) "
+                   "needs joint torque sensors or an external-torque estimate"),
+            std::string::npos)
+      << e;
+  EXPECT_EQ(BuildError(plan, h, TorqueSensing::kExternalEstimate), "");
+}
+
 // The baseline's grip equals the springs' (DESIGN.md: both controllers get the same grip): it
 // presses past the planned contacts with K_c × overshoot, so the overshoot is the thumb springs'
 // mean force at the planned contacts over K_c. A hand-made two-spring plan: thumb sphere centre
@@ -91,12 +103,12 @@ TEST(BuildExecutorConfigTest, TheBaselinesOvershootGivesTheSpringsMeanForce) {
 TEST(BuildExecutorConfigTest, NamesTheBadPlanField) {
   const model::Hand& h = BuiltinHand(testing::kAllegro);
   const model::GraspPlan good = testing::MakePlan(h, testing::AllFingers(h));
-  ASSERT_EQ(BuildError(good, h, TorqueKind::kExternalEstimate), "");
+  ASSERT_EQ(BuildError(good, h, TorqueSensing::kExternalEstimate), "");
 
   struct Case {
     std::function<void(model::GraspPlan*)> edit;
     std::string message;
-    TorqueKind kind = TorqueKind::kExternalEstimate;
+    TorqueSensing kind = TorqueSensing::kExternalEstimate;
   };
   const std::vector<Case> cases = {
       {[](model::GraspPlan* p) { p->fingers[2].name = "pinky"; },
@@ -155,7 +167,7 @@ TEST(BuildExecutorConfigTest, NamesTheBadPlanField) {
       {[](model::GraspPlan* p) { p->torque_feedback.k_tau = 0.5; },
        "plan 'p.json': executor config: k_tau[0] (joint 'thumb_j0'): must be finite and >= 1 "
        "(eq. 11), got 0.5",
-       TorqueKind::kJointTorqueSensor},
+       TorqueSensing::kJointTorqueSensor},
       {[](model::GraspPlan* p) { p->contact_detection.threshold_N_m = 0.0; },
        "plan 'p.json': executor config: contact_detection.threshold_N_m[0] (joint 'thumb_j0'): "
        "must be finite and > 0 (got 0)"},

@@ -23,12 +23,12 @@ const Eigen::Vector3d kGravity_H(0.0, 0.0, -model::kStandardGravity_m_per_s2);
 class DetectionTest : public ::testing::TestWithParam<const char*> {
  protected:
   const model::Hand& hand() const { return BuiltinHand(GetParam()); }
-  TorqueKind kind() const { return testing::KindOf(GetParam()); }
+  TorqueSensing kind() const { return testing::KindOf(GetParam()); }
 
   // The measured torque of a hand held still at q with the external torque tau_ext, plus noise.
   HandVector Measured(const HandVector& q, const HandVector& tau_ext, std::mt19937& rng) const {
     std::normal_distribution<double> noise(0.0, kSigma_N_m);
-    HandVector tau = kind() == TorqueKind::kJointTorqueSensor
+    HandVector tau = kind() == TorqueSensing::kJointTorqueSensor
                          ? testing::StaticSensorTorque(hand(), q, kGravity_H, tau_ext)
                          : tau_ext;
     for (int k = 0; k < tau.size(); ++k) tau[k] += noise(rng);
@@ -164,7 +164,7 @@ TEST(MomentumObserverTest, InertialTorqueOfFreeMotionIsNotContact) {
     kin.Update(q_of(t));
     HandVector tau_g;
     kin.CalcGravityForces(kGravity_H, &tau_g);
-    HandState s = MakeHandState(h.num_coordinates(), TorqueKind::kJointTorqueSensor);
+    HandState s = MakeHandState(h.num_coordinates(), TorqueSensing::kJointTorqueSensor);
     s.t_s = t;
     s.q = q_of(t);
     s.qd = qd_of(t);
@@ -192,7 +192,7 @@ TEST(MomentumObserverTest, ExternalTorqueDuringMotionIsRecovered) {
   cd.threshold_N_m = HandVector::Constant(h.num_coordinates(), 1.0);  // never triggers
   const int f = *h.FindFinger("middle");
   const model::Finger& fi = h.fingers()[f];
-  ContactDetector det(h, cd, TorqueKind::kJointTorqueSensor, {f});
+  ContactDetector det(h, cd, TorqueSensing::kJointTorqueSensor, {f});
   const HandVector q0 = testing::MidRange(h);
   model::HandKinematics kin(h);
   const double omega = 2.0 * std::numbers::pi * 2.0;
@@ -260,7 +260,7 @@ TEST_P(DetectionTest, FilteredNoiseIsWhatTheFilterPasses) {
     samples += det.tau_ext_N_m().size();
   }
   const double alpha = 1.0 - std::exp(-2.0 * std::numbers::pi * 50.0 * kDt_s);
-  const double expected = kind() == TorqueKind::kJointTorqueSensor
+  const double expected = kind() == TorqueSensing::kJointTorqueSensor
                               ? kSigma_N_m * std::sqrt(alpha / 2.0)
                               : kSigma_N_m * std::sqrt(alpha / (2.0 - alpha));
   const double measured = std::sqrt(sum_sq / static_cast<double>(samples));

@@ -75,12 +75,12 @@ TEST_P(NoAllocationTest, UpdateAllocatesNothingAfterWarmUp) {
   if (!VSG_COUNT_MALLOC) GTEST_SKIP() << "heap counting is off under AddressSanitizer";
   const Case c = GetParam();
   const model::Hand& h = testing::BuiltinHand(c.hand);
-  const TorqueKind kind = testing::KindOf(c.hand);
+  const TorqueSensing kind = testing::KindOf(c.hand);
   ExecutorConfig config = testing::MakeConfig(c.hand, c.strategy);
   config.thumb_springs[0].damping_ratio = 0.8;
   for (SpringConfig& s : config.collision_springs) s.length_m = 0.2;  // all collision springs on
   config.completion.hold_time_s = 0.05;
-  if (kind == TorqueKind::kJointTorqueSensor) config.k_tau.setConstant(2.0);
+  if (kind == TorqueSensing::kJointTorqueSensor) config.k_tau.setConstant(2.0);
   GraspExecutor ex(h, config);
 
   // Every state is prepared before counting starts.
@@ -100,7 +100,7 @@ TEST_P(NoAllocationTest, UpdateAllocatesNothingAfterWarmUp) {
       tau_ext[h.fingers()[(i - 300) / 40].first_coordinate + 1] = 0.06;
     }
     s.g_H = Eigen::Vector3d(0.0, 0.0, -9.81);
-    s.tau_measured = kind == TorqueKind::kJointTorqueSensor
+    s.tau_measured = kind == TorqueSensing::kJointTorqueSensor
                          ? testing::StaticSensorTorque(h, s.q, s.g_H, tau_ext)
                          : tau_ext;
     s.valid = true;

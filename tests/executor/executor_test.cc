@@ -22,7 +22,7 @@ constexpr double kDt_s = 1e-3;
 // Builds states for one hand: q, qd, external torque, gravity; the measured torque is derived
 // from the external torque for the hand's torque kind as for a hand held still.
 struct Script {
-  explicit Script(const model::Hand& h, TorqueKind k) : hand(&h), kind(k) {
+  explicit Script(const model::Hand& h, TorqueSensing k) : hand(&h), kind(k) {
     q = testing::MidRange(h);
     qd = HandVector::Zero(h.num_coordinates());
     tau_ext = HandVector::Zero(h.num_coordinates());
@@ -33,7 +33,7 @@ struct Script {
     s.q = q;
     s.qd = qd;
     s.g_H = g_H;
-    s.tau_measured = kind == TorqueKind::kJointTorqueSensor
+    s.tau_measured = kind == TorqueSensing::kJointTorqueSensor
                          ? testing::StaticSensorTorque(*hand, q, g_H, tau_ext)
                          : tau_ext;
     s.valid = true;
@@ -44,7 +44,7 @@ struct Script {
     tau_ext[hand->fingers()[*hand->FindFinger(finger)].first_coordinate + 1] = tau;
   }
   const model::Hand* hand;
-  TorqueKind kind;
+  TorqueSensing kind;
   HandVector q, qd, tau_ext;
   Eigen::Vector3d g_H{Eigen::Vector3d::Zero()};
 };
@@ -94,7 +94,7 @@ Eigen::Vector3d PathAt(const std::vector<model::PathPoint>& path, double t) {
 class ExecutorTest : public ::testing::TestWithParam<const char*> {
  protected:
   const model::Hand& hand() const { return BuiltinHand(GetParam()); }
-  TorqueKind kind() const { return testing::KindOf(GetParam()); }
+  TorqueSensing kind() const { return testing::KindOf(GetParam()); }
   ExecutorConfig Config(Strategy s = Strategy::kAdaptive) const {
     return testing::MakeConfig(GetParam(), s);
   }
@@ -279,7 +279,7 @@ TEST_P(ExecutorTest, SpringDampingAndJointDampingOnlyRemoveEnergy) {
 }
 
 TEST_P(ExecutorTest, TorqueFeedbackFollowsEquation11) {
-  if (kind() != TorqueKind::kJointTorqueSensor) {
+  if (kind() != TorqueSensing::kJointTorqueSensor) {
     // eq. 11 needs τ_s: a hand reporting an external estimate must keep k_τ = 1.
     ExecutorConfig config = Config();
     config.k_tau[2] = 2.0;
@@ -371,9 +371,9 @@ TEST_P(ExecutorTest, FaultsLatchAndCommandZeroTorque) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   const double margin = Config().safety.joint_limit_margin_rad;
-  const TorqueKind other = kind() == TorqueKind::kJointTorqueSensor
-                               ? TorqueKind::kExternalEstimate
-                               : TorqueKind::kJointTorqueSensor;
+  const TorqueSensing other = kind() == TorqueSensing::kJointTorqueSensor
+                               ? TorqueSensing::kExternalEstimate
+                               : TorqueSensing::kJointTorqueSensor;
   const std::vector<FaultCase> cases = {
       {"nan q", ExecutorStatus::kFaultNonFiniteInput, 3,
        [&](HandState* s, auto&, double) { s->q[3] = nan; }},
@@ -445,7 +445,7 @@ TEST(ExecutorFaultTest, NonFiniteOutputLatches) {
   ExecutorConfig config = testing::MakeConfig(testing::kDlr);
   config.k_tau.setConstant(3.0);
   GraspExecutor ex(h, config);
-  Script s(h, TorqueKind::kJointTorqueSensor);
+  Script s(h, TorqueSensing::kJointTorqueSensor);
   HandVector cmd;
   ASSERT_FALSE(IsFault(ex.Update(s.At(0.0), &cmd)));
   HandState st = s.At(0.001);
@@ -570,9 +570,9 @@ TEST(ExecutorConfigTest, IdleFingersHoldThePreshape) {
   const model::Hand& h = BuiltinHand(testing::kDlr);
   model::GraspPlan plan = testing::MakePlan(h, {"thumb", "index", "middle"});
   const ExecutorConfig config =
-      BuildExecutorConfig(plan, h, Strategy::kAdaptive, TorqueKind::kJointTorqueSensor);
+      BuildExecutorConfig(plan, h, Strategy::kAdaptive, TorqueSensing::kJointTorqueSensor);
   GraspExecutor ex(h, config);
-  Script s(h, TorqueKind::kJointTorqueSensor);
+  Script s(h, TorqueSensing::kJointTorqueSensor);
   std::mt19937 rng(71);
   s.q = testing::RandomQ(h, rng, 0.1);
   HandVector cmd;
@@ -639,7 +639,7 @@ TEST(ExecutorConfigTest, DampingRatioNeedsAnInertia) {
 TEST(HandInterfaceTest, ScriptedHandRunsTheCycle) {
   const model::Hand& h = BuiltinHand(testing::kAllegro);
   GraspExecutor ex(h, testing::MakeConfig(testing::kAllegro));
-  testing::ScriptedHand hand(h, TorqueKind::kExternalEstimate, [&](int cycle, HandState* s) {
+  testing::ScriptedHand hand(h, TorqueSensing::kExternalEstimate, [&](int cycle, HandState* s) {
     s->t_s = cycle * kDt_s;
     s->q = testing::MidRange(h);
     s->tau_measured.setZero();
@@ -666,7 +666,7 @@ TEST(EnumNamesTest, EveryValueHasAName) {
   EXPECT_EQ(ToString(ExecutorStatus::kTorqueLimited), "torque_limited");
   EXPECT_EQ(ToString(HandPhase::kGraspComplete), "grasp_complete");
   EXPECT_EQ(ToString(FingerPhase::kReactive), "reactive");
-  EXPECT_EQ(ToString(TorqueKind::kExternalEstimate), "external_estimate");
+  EXPECT_EQ(ToString(TorqueSensing::kExternalEstimate), "external_estimate");
   EXPECT_EQ(ToString(HandIoStatus::kNoNewSample), "no_new_sample");
   EXPECT_EQ(ToString(HandFault::kOverTemperature), "over_temperature");
   for (Strategy s : {Strategy::kAdaptive, Strategy::kNonAdaptive}) {

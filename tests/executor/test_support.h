@@ -143,8 +143,8 @@ inline std::vector<std::string> AllFingers(const model::Hand& hand) {
 }
 
 /// The torque kind each built-in hand reports (the DLR/HIT II has joint torque sensors).
-inline TorqueKind KindOf(std::string_view hand) {
-  return hand == kDlr ? TorqueKind::kJointTorqueSensor : TorqueKind::kExternalEstimate;
+inline TorqueSensing KindOf(std::string_view hand) {
+  return hand == kDlr ? TorqueSensing::kJointTorqueSensor : TorqueSensing::kExternalEstimate;
 }
 
 /// A config over all fingers of the hand with a contact threshold of 5 σ (σ = 0.005 N·m).
@@ -213,7 +213,7 @@ class ScriptedHand final : public HandInterface {
  public:
   using Script = std::function<void(int cycle, HandState* state)>;
 
-  ScriptedHand(const model::Hand& hand, TorqueKind kind, Script script)
+  ScriptedHand(const model::Hand& hand, TorqueSensing kind, Script script)
       : n_(hand.num_coordinates()), kind_(kind), script_(std::move(script)) {
     limits_.lower_rad = hand.lower_limits();
     limits_.upper_rad = hand.upper_limits();
@@ -222,7 +222,7 @@ class ScriptedHand final : public HandInterface {
   }
 
   int num_coordinates() const noexcept override { return n_; }
-  TorqueKind torque_kind() const noexcept override { return kind_; }
+  TorqueSensing torque_kind() const noexcept override { return kind_; }
   const HandLimits& limits() const noexcept override { return limits_; }
   HandFault fault() const noexcept override { return HandFault::kNone; }
 
@@ -245,7 +245,7 @@ class ScriptedHand final : public HandInterface {
 
  private:
   int n_;
-  TorqueKind kind_;
+  TorqueSensing kind_;
   Script script_;
   HandLimits limits_;
   HandVector last_command_;

@@ -26,7 +26,7 @@ TEST(ThresholdTest, PlannerFilteredNoiseIsWhatTheDetectorPasses) {
     cd.filter_cutoff_Hz = cutoff;
     std::vector<int> all;
     for (int f = 0; f < h.num_fingers(); ++f) all.push_back(f);
-    ContactDetector det(h, cd, TorqueKind::kJointTorqueSensor, all);
+    ContactDetector det(h, cd, TorqueSensing::kJointTorqueSensor, all);
     internal::ChainDynamics dyn(h);
     const HandVector q = testing::MidRange(h);
     const Eigen::Vector3d g(0.0, 0.0, -9.81);

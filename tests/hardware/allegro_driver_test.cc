@@ -234,7 +234,7 @@ TEST(AllegroDriverTest, StateIsWhatThePlantDoes) {
   }
   // Positions lag by at most the frames' age (< one period) at the finger's speed.
   EXPECT_LT(max_q_err, 0.01);
-  EXPECT_EQ(rig.state().tau_kind, executor::TorqueKind::kExternalEstimate);
+  EXPECT_EQ(rig.state().tau_kind, model::TorqueSensing::kExternalEstimate);
 }
 
 TEST(AllegroDriverTest, WatchdogStaleFingerZeroTorqueThenServoOffWithinOneCycle) {
@@ -279,7 +279,7 @@ TEST(AllegroDriverTest, WatchdogStaleFingerZeroTorqueThenServoOffWithinOneCycle)
   EXPECT_FALSE(rig.emulator().servo_on());
   EXPECT_EQ(rig.driver().Write(model::HandVector::Constant(16, 0.1)),
             executor::HandIoStatus::kFault);
-  executor::HandState after = executor::MakeHandState(16, executor::TorqueKind::kExternalEstimate);
+  executor::HandState after = executor::MakeHandState(16, model::TorqueSensing::kExternalEstimate);
   EXPECT_EQ(rig.driver().Read(&after), executor::HandIoStatus::kFault);
   EXPECT_FALSE(after.valid);
 }

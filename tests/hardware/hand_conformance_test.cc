@@ -41,7 +41,7 @@ class SimHandAdapter {
                  init.X_WO.translation() = Eigen::Vector3d(0, 0, 0.05);
                  return init;
                }()),
-        hand_(plant_, executor::TorqueKind::kExternalEstimate) {}
+        hand_(plant_, model::TorqueSensing::kExternalEstimate) {}
   static constexpr const char* kName = "SimHand";
   bool Start(std::string*) { return true; }
   HandInterface& hand() { return hand_; }
@@ -87,7 +87,7 @@ class DriverAdapter {
 class ScriptedAdapter {
  public:
   ScriptedAdapter()
-      : hand_(testing::AllegroHand(), executor::TorqueKind::kExternalEstimate,
+      : hand_(testing::AllegroHand(), model::TorqueSensing::kExternalEstimate,
               [](int cycle, HandState* s) { s->t_s = 1e-3 * (cycle + 1); }) {}
   static constexpr const char* kName = "ScriptedHand";
   bool Start(std::string*) { return true; }

@@ -152,7 +152,7 @@ class HandRig {
   std::vector<std::string> log_;
   std::unique_ptr<AllegroDriver> driver_;
   HoldController hold_{AllegroHand()};
-  executor::HandState state_ = executor::MakeHandState(16, executor::TorqueKind::kExternalEstimate);
+  executor::HandState state_ = executor::MakeHandState(16, model::TorqueSensing::kExternalEstimate);
   model::HandVector tau_ = model::HandVector::Zero(16);
   std::string last_error_;
 };

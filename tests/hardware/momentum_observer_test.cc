@@ -61,7 +61,7 @@ TEST(MomentumObserverTest, RecoversAStepOfExternalTorqueOnTheModelPlant) {
   MomentumObserver obs(hand, oc);
   HoldController hold(hand, 0.3, 0.005);
   const int n = 16;
-  executor::HandState s = executor::MakeHandState(n, executor::TorqueKind::kExternalEstimate);
+  executor::HandState s = executor::MakeHandState(n, model::TorqueSensing::kExternalEstimate);
   model::HandVector tau = model::HandVector::Zero(n);
   const double dt = 0.003;
   const int sub = 6;  // plant substeps per sample

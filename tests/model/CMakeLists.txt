@@ -1,4 +1,5 @@
 vsg_add_test(model_hand_test SOURCES hand_test.cc LIBS vsgrasp::model vsgrasp::datasets)
+vsg_add_test(model_hand_traits_test SOURCES hand_traits_test.cc LIBS vsgrasp::model)
 vsg_add_test(model_kinematics_test SOURCES kinematics_test.cc LIBS vsgrasp::model vsgrasp::datasets)
 vsg_add_test(model_mesh_test SOURCES mesh_test.cc LIBS vsgrasp::model vsgrasp::datasets)
 vsg_add_test(model_grasp_plan_test SOURCES grasp_plan_test.cc LIBS vsgrasp::model nlohmann_json::nlohmann_json)

@@ -725,8 +725,12 @@ TEST(GraspPlanValidationTest, RejectsBadFingerSets) {
          j["collision_springs"] = Json::array();
        },
        "fingers: a grasp needs at least 2 fingers (the thumb first), got 1"},
+      // The plan names no hand, so fingers[0] is the thumb whatever its name (the hand's traits
+      // name it: executor::BuildExecutorConfig checks it against the hand); a thumb finger not
+      // first then shows as a thumb spring to fingers[0].
       {"thumb not first", [](Json& j) { std::swap(j["fingers"][0], j["fingers"][1]); },
-       "fingers[0].name: the first finger must be the thumb (\"thumb\"), got \"index\""},
+       "thumb_springs[0].finger: a thumb spring joins the thumb (fingers[0], \"index\") to "
+       "another finger, got \"index\""},
       {"duplicate name", [](Json& j) { j["fingers"][2]["name"] = "index"; },
        "fingers[2].name: duplicate finger \"index\" (also fingers[1])"},
       {"second thumb", [](Json& j) { j["fingers"][2]["name"] = "thumb"; },
@@ -749,7 +753,8 @@ TEST(GraspPlanValidationTest, RejectsBadThumbSprings) {
        "thumb_springs[1].finger: \"ring\" is not a participating finger (fingers: thumb, index, "
        "middle)"},
       {"to the thumb", [](Json& j) { j["thumb_springs"][0]["finger"] = "thumb"; },
-       "thumb_springs[0].finger: a thumb spring joins the thumb to another finger, got \"thumb\""},
+       "thumb_springs[0].finger: a thumb spring joins the thumb (fingers[0], \"thumb\") to "
+       "another finger, got \"thumb\""},
       {"twice", [](Json& j) { j["thumb_springs"][1]["finger"] = "index"; },
        "thumb_springs[1].finger: \"index\" already has a thumb spring (thumb_springs[0])"},
       {"stiffness", [](Json& j) { j["thumb_springs"][0]["stiffness_N_per_m"] = 0.0; },

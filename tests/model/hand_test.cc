@@ -480,8 +480,8 @@ TEST(HandTest, RejectsEmptyDocument) {
 
 TEST(HandTest, RejectsHandWithoutThumb) {
   EXPECT_CONTAINS(RejectionOf("no_thumb.urdf"),
-                  "URDF 'no_thumb.urdf': exactly one fingertip link must be named 'thumb_tip' "
-                  "(found 0)");
+                  "URDF 'no_thumb.urdf': the thumb 'thumb' (hand traits: defaults) needs exactly "
+                  "one fingertip link 'thumb_tip' (found 0)");
 }
 
 TEST(HandTest, RejectsHandWithoutFingertips) {

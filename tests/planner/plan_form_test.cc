@@ -286,8 +286,9 @@ TEST(PlanFormTest, AutoFormExplainsItsFallback) {
 // external-torque estimate.
 TEST(PlanFormTest, AllegroPlansGlueStickAndBoxFromAbove) {
   const datasets::LoadedHand hand = datasets::LoadHand("allegro-v4");
-  EXPECT_EQ(ResolveTorqueSensing(TorqueSensing::kAuto, hand.hand),
-            TorqueSensing::kExternalEstimate);
+  const SensingChoice sensing = ResolveSensing(SpringRequest{}, hand.hand);
+  EXPECT_EQ(sensing.kind, TorqueSensing::kExternalEstimate);
+  EXPECT_EQ(sensing.noise_N_m, 0.002);  // datasets/hands/allegro-v4.traits.json
   for (const char* name : {"glue-stick", "box"}) {
     const datasets::LoadedObject object = datasets::LoadObject(name);
     const ObjectGeometry geometry(object.object.mesh);
@@ -327,7 +328,7 @@ TEST(PlanFormTest, AllegroPlansGlueStickAndBoxFromAbove) {
       EXPECT_NE(p.rationale.find("Torque sensing: external_estimate"), std::string::npos);
       ExpectPreshapeClearance(hand.hand, r, 0.035);
       EXPECT_NO_THROW((void)executor::BuildExecutorConfig(
-          p, hand.hand, executor::Strategy::kAdaptive, executor::TorqueKind::kExternalEstimate));
+          p, hand.hand, executor::Strategy::kAdaptive, model::TorqueSensing::kExternalEstimate));
     }
   }
 }

@@ -118,7 +118,7 @@ MeshHit NearestOnMesh(const model::TriangleMesh& mesh, const Vector3d& p_O) {
 // is a cylinder or a box standing on the table, so side contacts have horizontal normals.
 void ExpectValidSidePlan(const std::string& label, const model::Hand& hand,
                          const model::Object& object, const PlanResult& r, bool upright_walls,
-                         executor::TorqueKind torque) {
+                         model::TorqueSensing torque) {
   SCOPED_TRACE(label);
   ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
   ASSERT_TRUE(r.plan.has_value());
@@ -349,9 +349,8 @@ void ExpectValidSidePlan(const std::string& label, const model::Hand& hand,
       (void)executor::BuildExecutorConfig(back, hand, executor::Strategy::kAdaptive, torque));
 }
 
-executor::TorqueKind TorqueOf(const std::string& hand) {
-  return hand == "allegro-v4" ? executor::TorqueKind::kExternalEstimate
-                              : executor::TorqueKind::kJointTorqueSensor;
+model::TorqueSensing TorqueOf(const std::string& hand) {
+  return datasets::LoadHand(hand).hand.traits().torque_sensing;
 }
 
 // Every built-in object with both built-in hands, `auto` fingers, from the side: a plan that

@@ -40,6 +40,56 @@ double Capacity(const std::vector<Tip>& tips, double mu) {
 
 // Two antipodal tips: both spring forces are normal, each contact gives μ per newton, and the
 // grip force equals CalcGripForce's count (the two rules agree where that count is exact).
+// The torque sensing a plan is made for: the hand's traits unless the request overrides them;
+// a hand without a torque signal and an overridden kind without its noise are refused.
+TEST(SpringsTest, SensingComesFromTheTraitsUnlessTheRequestSetsIt) {
+  const std::string urdf = R"(<robot name="pinch">
+    <link name="palm"/>
+    <joint name="a_j" type="revolute"><parent link="palm"/><child link="a_tip"/>
+      <origin xyz="0.02 0 0"/><axis xyz="0 1 0"/>
+      <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+    <link name="a_tip"><collision name="fingertip"><geometry><sphere radius="0.01"/></geometry>
+      </collision></link>
+    <joint name="b_j" type="revolute"><parent link="palm"/><child link="b_tip"/>
+      <origin xyz="-0.02 0 0"/><axis xyz="0 1 0"/>
+      <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+    <link name="b_tip"><collision name="fingertip"><geometry><sphere radius="0.01"/></geometry>
+      </collision></link>
+  </robot>)";
+  model::HandTraits traits;
+  traits.thumb_finger = "a";
+  traits.torque_sensing = TorqueSensing::kExternalEstimate;
+  traits.torque_noise_N_m = 0.004;
+  traits.source = "t.traits.json";
+  const model::Hand hand = model::Hand::FromUrdf(urdf, "pinch.urdf", traits);
+  SpringRequest request;
+  SensingChoice c = ResolveSensing(request, hand);
+  EXPECT_EQ(c.kind, TorqueSensing::kExternalEstimate);
+  EXPECT_EQ(c.noise_N_m, 0.004);
+  request.torque_noise_N_m = 0.001;
+  c = ResolveSensing(request, hand);
+  EXPECT_EQ(c.kind, TorqueSensing::kExternalEstimate);
+  EXPECT_EQ(c.noise_N_m, 0.001);
+  request.torque_sensing = TorqueSensing::kJointTorqueSensor;
+  c = ResolveSensing(request, hand);
+  EXPECT_EQ(c.kind, TorqueSensing::kJointTorqueSensor);
+  EXPECT_EQ(c.noise_N_m, 0.001);
+  request.torque_noise_N_m.reset();
+  ExpectThrowsWith([&] { ResolveSensing(request, hand); },
+                   "SpringRequest: torque_sensing joint_torque_sensor differs from the traits of "
+                   "hand 'pinch' (external_estimate): give torque_noise_N_m for it too");
+  traits.torque_sensing = TorqueSensing::kNone;
+  traits.torque_noise_N_m = 0.0;
+  const model::Hand numb = model::Hand::FromUrdf(urdf, "pinch.urdf", traits);
+  ExpectThrowsWith([&] { ResolveSensing(SpringRequest{}, numb); },
+                   "hand 'pinch' (traits: t.traits.json): torque sensing \"none\": the "
+                   "executor's contact detection needs joint torque sensors or an external-torque "
+                   "estimate");
+  request = SpringRequest{};
+  request.torque_noise_N_m = 0.0;
+  ExpectThrowsWith([&] { request.Validate(); }, "torque_noise_N_m = 0 must be finite and positive");
+}
+
 TEST(SpringsTest, AntipodalPairCapacityIsTwoMu) {
   const std::vector<Tip> tips = {OnCylinder(0.0, 0.05), OnCylinder(std::numbers::pi, 0.05)};
   EXPECT_NEAR(Capacity(tips, 0.5), 1.0, 1e-12);

@@ -109,10 +109,10 @@ TEST(FalseContactTest, OvershootDetectionsAreRealContactsBetweenTheFingers) {
     spec.error_x_m = kFarAway_m;
     TrialConfig config;
     config.plant.actuator.torque_noise_N_m = 0.0;
-    config.torque_kind = executor::TorqueKind::kJointTorqueSensor;
+    config.torque_kind = model::TorqueSensing::kJointTorqueSensor;
     const TrialResult sensor =
         RunTrial(hand, object, plan.plan, executor::Strategy::kAdaptive, spec, config);
-    config.torque_kind = executor::TorqueKind::kExternalEstimate;
+    config.torque_kind = model::TorqueSensing::kExternalEstimate;
     const TrialResult ideal =
         RunTrial(hand, object, plan.plan, executor::Strategy::kAdaptive, spec, config);
     std::printf("%s: sensor observer %d at %.3f s, true external torque %d at %.3f s\n",

@@ -37,13 +37,13 @@ TEST(SimHandTest, ReadsEachSampleOnceWithTheConfiguredTorqueKind) {
   EXPECT_EQ(s.q, fx.plant.sample().q);
   EXPECT_EQ(s.qd, fx.plant.sample().qd);
   EXPECT_EQ(s.tau_measured, fx.plant.sample().tau_sensor);
-  EXPECT_EQ(s.tau_kind, executor::TorqueKind::kJointTorqueSensor);
+  EXPECT_EQ(s.tau_kind, model::TorqueSensing::kJointTorqueSensor);
   EXPECT_NEAR((s.g_H - Eigen::Vector3d(0, 0, -9.80665)).norm(), 0.0, 1e-12);
 
-  SimHand ext(fx.plant, executor::TorqueKind::kExternalEstimate);
+  SimHand ext(fx.plant, model::TorqueSensing::kExternalEstimate);
   ASSERT_EQ(ext.Read(&s), HandIoStatus::kOk);
   EXPECT_EQ(s.tau_measured, fx.plant.sample().tau_ext_estimate);
-  EXPECT_EQ(s.tau_kind, executor::TorqueKind::kExternalEstimate);
+  EXPECT_EQ(s.tau_kind, model::TorqueSensing::kExternalEstimate);
 }
 
 TEST(SimHandTest, WriteRejectsBadCommandsAndClampsToEffortLimits) {

@@ -33,7 +33,7 @@ struct GlueStick {
       datasets::LoadPlan(vsg::sim::testing::HandmadePlan("glue-stick-3-finger-top")).plan;
   model::HandVector q_preshape =
       executor::BuildExecutorConfig(plan, hand, executor::Strategy::kAdaptive,
-                                    executor::TorqueKind::kJointTorqueSensor, "test")
+                                    model::TorqueSensing::kJointTorqueSensor, "test")
           .q_preshape;
   // The palm at the approach start (as RunTrial places it).
   Eigen::Isometry3d X_WH0 = [this] {

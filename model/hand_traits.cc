@@ -1,0 +1,135 @@
+#include "model/hand_traits.h"
+
+#include <cmath>
+#include <initializer_list>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+namespace vsg::model {
+namespace {
+
+using Json = nlohmann::json;
+
+[[noreturn]] void Fail(std::string_view source, const std::string& element,
+                       const std::string& rule) {
+  throw std::invalid_argument("hand traits '" + std::string(source) + "': " + element + ": " +
+                              rule);
+}
+
+std::string Accepted() {
+  std::string s;
+  for (const auto& [value, name] : kTorqueSensingNames) {
+    s += (s.empty() ? "" : ", ") + std::string(name);
+  }
+  return s;
+}
+
+// Rejects members other than `allowed` and requires every one of them.
+void RequireMembers(const Json& object, std::string_view source, const std::string& element,
+                    std::initializer_list<std::string_view> allowed) {
+  if (!object.is_object()) Fail(source, element, "must be an object");
+  for (const auto& [key, value] : object.items()) {
+    bool known = false;
+    for (std::string_view a : allowed) known = known || key == a;
+    if (!known) {
+      std::string list;
+      for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      Fail(source, element + "." + key, "unknown member (expected " + list + ")");
+    }
+  }
+  for (std::string_view a : allowed) {
+    if (!object.contains(std::string(a))) {
+      Fail(source, element + "." + std::string(a), "required member is missing");
+    }
+  }
+}
+
+std::string RequireName(const Json& object, std::string_view source, const std::string& element,
+                        const char* key) {
+  const Json& v = object.at(key);
+  const std::string where = element + "." + key;
+  if (!v.is_string()) Fail(source, where, "must be a string");
+  std::string s = v.get<std::string>();
+  if (s.empty()) Fail(source, where, "must not be empty");
+  return s;
+}
+
+}  // namespace
+
+std::string_view ToString(TorqueSensing sensing) {
+  for (const auto& [value, name] : kTorqueSensingNames) {
+    if (value == sensing) return name;
+  }
+  return "unknown";
+}
+
+TorqueSensing TorqueSensingFromString(std::string_view text) {
+  for (const auto& [value, name] : kTorqueSensingNames) {
+    if (name == text) return value;
+  }
+  throw std::invalid_argument("torque sensing '" + std::string(text) + "': expected one of " +
+                              Accepted());
+}
+
+std::string HandTraits::DefaultsNote(std::string_view hand_source) const {
+  if (from_file) return {};
+  std::ostringstream s;
+  s << "note: hand '" << hand_source << "' has no traits file (<stem>.traits.json): assuming thumb '"
+    << thumb_finger << "', torque sensing " << ToString(torque_sensing) << " (sigma "
+    << torque_noise_N_m << " N m), no bus protocol";
+  return s.str();
+}
+
+HandTraits HandTraitsFromJson(std::string_view json, std::string_view source) {
+  Json doc;
+  try {
+    doc = Json::parse(json.begin(), json.end());
+  } catch (const Json::exception& e) {
+    Fail(source, "document", std::string("not valid JSON: ") + e.what());
+  }
+  RequireMembers(doc, source, "document", {"schema", "thumb", "torque_sensing", "bus"});
+  const Json& schema = doc.at("schema");
+  if (!schema.is_number_integer() || schema.get<long long>() != 1) {
+    Fail(source, "schema", "must be the integer 1 (the only version this vsgrasp reads)");
+  }
+
+  HandTraits traits;
+  traits.from_file = true;
+  traits.source = std::string(source);
+
+  const Json& thumb = doc.at("thumb");
+  RequireMembers(thumb, source, "thumb", {"finger", "source"});
+  traits.thumb_finger = RequireName(thumb, source, "thumb", "finger");
+  RequireName(thumb, source, "thumb", "source");
+
+  const Json& sensing = doc.at("torque_sensing");
+  RequireMembers(sensing, source, "torque_sensing", {"kind", "noise_N_m", "source"});
+  const std::string kind = RequireName(sensing, source, "torque_sensing", "kind");
+  try {
+    traits.torque_sensing = TorqueSensingFromString(kind);
+  } catch (const std::invalid_argument& e) {
+    Fail(source, "torque_sensing.kind", e.what());
+  }
+  const Json& noise = sensing.at("noise_N_m");
+  if (!noise.is_number()) Fail(source, "torque_sensing.noise_N_m", "must be a number [N m]");
+  traits.torque_noise_N_m = noise.get<double>();
+  if (traits.torque_sensing == TorqueSensing::kNone) {
+    if (traits.torque_noise_N_m != 0.0) {
+      Fail(source, "torque_sensing.noise_N_m", "must be 0 for kind \"none\" (no torque signal)");
+    }
+  } else if (!std::isfinite(traits.torque_noise_N_m) || !(traits.torque_noise_N_m > 0.0)) {
+    Fail(source, "torque_sensing.noise_N_m", "must be finite and > 0 [N m]");
+  }
+  RequireName(sensing, source, "torque_sensing", "source");
+
+  const Json& bus = doc.at("bus");
+  RequireMembers(bus, source, "bus", {"protocol", "source"});
+  if (!bus.at("protocol").is_null()) {
+    traits.bus_protocol = RequireName(bus, source, "bus", "protocol");
+  }
+  RequireName(bus, source, "bus", "source");
+  return traits;
+}
+
+}  // namespace vsg::model

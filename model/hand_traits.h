@@ -1,0 +1,94 @@
+#pragma once
+/// @file
+/// HandTraits: what a hand is, beyond its kinematics, that planning, the executor and the
+/// hardware need to know: which finger is the thumb, how the hand senses joint torque (and how
+/// noisy that is), and which bus protocol drives it. The data of the hand, not of the code: no
+/// module outside `datasets` tests a hand's name (DESIGN.md "Where the newer pieces go").
+///
+/// The carrier is a sidecar JSON file next to the URDF (`<stem>.traits.json` beside
+/// `<stem>.urdf`), read by datasets::LoadHand and parsed here (README "Hand URDF conventions"):
+///
+///     {
+///       "schema": 1,
+///       "thumb": {"finger": "thumb", "source": "..."},
+///       "torque_sensing": {"kind": "joint_torque_sensor", "noise_N_m": 0.005, "source": "..."},
+///       "bus": {"protocol": "allegro-v4", "source": "..."}   // protocol null: no bus
+///     }
+///
+/// Every member is required (so a fact is never guessed), each with the source of the fact;
+/// unknown members are rejected. A URDF without a sidecar gets HandTraits{} (the defaults
+/// documented on each field) with `from_file = false`, and the loaders say so in one line.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+
+namespace vsg::model {
+
+/// How a hand senses joint torque for contact detection. The one enum for it: the planner
+/// (threshold σ, torque feedback), the executor (what HandState::tau_measured holds) and the
+/// hand back ends all use it. Sign convention: positive along the joint axis (the direction in
+/// which a positive joint torque command moves the joint).
+enum class TorqueSensing : std::uint8_t {
+  /// Joint torque sensors measure the total joint torque τ_s the drive transmits to the link
+  /// (the DLR/HIT II); the τ of paper eq. 11. Held still without contact, τ_s = −τ_g(q). The
+  /// executor derives the external torque from it with a momentum observer
+  /// (executor/contact_detector.h).
+  kJointTorqueSensor,
+  /// No torque sensors: the back end estimates the external joint torque τ_ext alone from the
+  /// commanded torque (motor current) and the joint motion with a generalised-momentum
+  /// observer (the Allegro, hardware/momentum_observer.h). About 0 in free motion; used as is
+  /// for contact detection; eq. 11 torque feedback needs τ_s and is not available with it.
+  kExternalEstimate,
+  /// No torque information at all: the executor's contact detection cannot run (the executor
+  /// and the planner refuse such a hand with a message saying so).
+  kNone,
+};
+
+/// The one name table of TorqueSensing (ToString and TorqueSensingFromString read it).
+inline constexpr std::array<std::pair<TorqueSensing, std::string_view>, 3> kTorqueSensingNames{{
+    {TorqueSensing::kJointTorqueSensor, "joint_torque_sensor"},
+    {TorqueSensing::kExternalEstimate, "external_estimate"},
+    {TorqueSensing::kNone, "none"},
+}};
+
+/// "joint_torque_sensor", "external_estimate" or "none".
+std::string_view ToString(TorqueSensing sensing);
+/// The inverse of ToString. @throws std::invalid_argument naming the text and the accepted
+/// values.
+TorqueSensing TorqueSensingFromString(std::string_view text);
+
+/// What the hand's description says about the hand besides its kinematics.
+struct HandTraits {
+  /// Name of the thumb finger (its fingertip link is `<thumb_finger>_tip`). Default "thumb":
+  /// the convention for URDFs without traits.
+  std::string thumb_finger{"thumb"};
+  /// Default kJointTorqueSensor with DESIGN.md's σ = 0.005 N·m: what the simulator models
+  /// (sim/plant.h), stated as an assumption in the loaders' note for a hand without traits.
+  TorqueSensing torque_sensing{TorqueSensing::kJointTorqueSensor};
+  /// σ of the torque signal the hand delivers [N·m], > 0 (0 for kNone): the joint torque
+  /// sensors' noise, or the peak noise at rest of the external-torque estimate.
+  double torque_noise_N_m{0.005};
+  /// The bus protocol that drives the real hand, e.g. "allegro-v4"; empty: not driven over a
+  /// bus by vsgrasp (simulation only). Default empty.
+  std::string bus_protocol;
+  /// True when read from a traits file; false for the defaults above.
+  bool from_file{false};
+  /// Where the traits came from, for messages: the sidecar's name, or "defaults".
+  std::string source{"defaults"};
+
+  /// The one-line note a loader prints for a hand without traits (empty when from_file).
+  std::string DefaultsNote(std::string_view hand_source) const;
+};
+
+/// Parses a traits sidecar (the schema in the file comment). `source` names it in messages.
+/// @throws std::invalid_argument "hand traits 'SOURCE': ELEMENT: RULE" for malformed JSON, a
+///         missing or unknown member, a wrong type, an unknown torque sensing kind, a
+///         non-finite or non-positive noise (0 is required for "none"), an empty name or source
+///         (the bus protocol may be null: a hand vsgrasp does not drive over a bus).
+HandTraits HandTraitsFromJson(std::string_view json, std::string_view source);
+
+}  // namespace vsg::model

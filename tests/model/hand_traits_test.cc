@@ -1,0 +1,165 @@
+#include "model/hand_traits.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "model/hand.h"
+#include "tests/expect_throws.h"
+
+namespace vsg::model {
+namespace {
+
+using vsg::testing::ExpectThrowsWith;
+
+std::string ReadSource(const char* relative) {
+  std::ifstream in(vsg::test_paths::SourcePath(relative), std::ios::binary);
+  if (!in) throw std::runtime_error(std::string("cannot open ") + relative);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+constexpr const char* kValid = R"({
+  "schema": 1,
+  "thumb": {"finger": "anchor", "source": "s1"},
+  "torque_sensing": {"kind": "external_estimate", "noise_N_m": 0.003, "source": "s2"},
+  "bus": {"protocol": "some-bus", "source": "s3"}
+})";
+
+// Replaces the first occurrence of `from` in kValid.
+std::string Edited(const std::string& from, const std::string& to) {
+  std::string s = kValid;
+  const auto at = s.find(from);
+  if (at == std::string::npos) throw std::logic_error("no '" + from + "' in kValid");
+  return s.replace(at, from.size(), to);
+}
+
+TEST(TorqueSensingTest, RoundTripsEveryValueThroughItsName) {
+  std::set<std::string_view> names;
+  for (const auto& [value, name] : kTorqueSensingNames) {
+    EXPECT_EQ(ToString(value), name);
+    EXPECT_EQ(TorqueSensingFromString(ToString(value)), value);
+    names.insert(name);
+  }
+  // Every enumerator is in the table once, under a distinct name.
+  EXPECT_EQ(names.size(), 3u);
+  EXPECT_EQ(ToString(TorqueSensing::kJointTorqueSensor), "joint_torque_sensor");
+  EXPECT_EQ(ToString(TorqueSensing::kExternalEstimate), "external_estimate");
+  EXPECT_EQ(ToString(TorqueSensing::kNone), "none");
+}
+
+TEST(TorqueSensingTest, RejectsUnknownNamesListingTheAcceptedOnes) {
+  ExpectThrowsWith([] { TorqueSensingFromString("auto"); },
+                   "torque sensing 'auto': expected one of joint_torque_sensor, "
+                   "external_estimate, none");
+  ExpectThrowsWith([] { TorqueSensingFromString("Joint_Torque_Sensor"); }, "expected one of");
+}
+
+TEST(HandTraitsTest, ReadsEveryField) {
+  const HandTraits t = HandTraitsFromJson(kValid, "x.traits.json");
+  EXPECT_EQ(t.thumb_finger, "anchor");
+  EXPECT_EQ(t.torque_sensing, TorqueSensing::kExternalEstimate);
+  EXPECT_EQ(t.torque_noise_N_m, 0.003);
+  EXPECT_EQ(t.bus_protocol, "some-bus");
+  EXPECT_TRUE(t.from_file);
+  EXPECT_EQ(t.source, "x.traits.json");
+  EXPECT_EQ(t.DefaultsNote("x.urdf"), "");
+}
+
+TEST(HandTraitsTest, NullProtocolIsNoBusAndNoneNeedsZeroNoise) {
+  const HandTraits t =
+      HandTraitsFromJson(Edited("\"some-bus\"", "null"), "x.traits.json");
+  EXPECT_TRUE(t.bus_protocol.empty());
+  const HandTraits none = HandTraitsFromJson(
+      Edited(R"("kind": "external_estimate", "noise_N_m": 0.003)", R"("kind": "none", "noise_N_m": 0)"),
+      "n.traits.json");
+  EXPECT_EQ(none.torque_sensing, TorqueSensing::kNone);
+  EXPECT_EQ(none.torque_noise_N_m, 0.0);
+}
+
+TEST(HandTraitsTest, DefaultsAreStatedNotSilent) {
+  const HandTraits d;
+  EXPECT_FALSE(d.from_file);
+  EXPECT_EQ(d.thumb_finger, "thumb");
+  EXPECT_EQ(d.torque_sensing, TorqueSensing::kJointTorqueSensor);
+  EXPECT_EQ(d.torque_noise_N_m, 0.005);
+  EXPECT_EQ(d.DefaultsNote("my.urdf"),
+            "note: hand 'my.urdf' has no traits file (<stem>.traits.json): assuming thumb "
+            "'thumb', torque sensing joint_torque_sensor (sigma 0.005 N m), no bus protocol");
+}
+
+TEST(HandTraitsTest, RejectsBadDocumentsNamingFileElementAndRule) {
+  const std::string f = "hand traits 'x.traits.json': ";
+  auto rejects = [&](const std::string& json, const std::string& text) {
+    ExpectThrowsWith([&] { HandTraitsFromJson(json, "x.traits.json"); }, f + text);
+  };
+  rejects("{", "document: not valid JSON");
+  rejects("[]", "document: must be an object");
+  rejects(Edited("\"schema\": 1", "\"schema\": 2"),
+          "schema: must be the integer 1 (the only version this vsgrasp reads)");
+  rejects(Edited("\"schema\": 1,", "\"schema\": 1, \"extra\": true,"),
+          "document.extra: unknown member (expected schema, thumb, torque_sensing, bus)");
+  rejects(Edited(R"("bus": {"protocol": "some-bus", "source": "s3"})", R"("x": 1)"),
+          "document.x: unknown member");
+  rejects(Edited(R"(,
+  "bus": {"protocol": "some-bus", "source": "s3"})", ""),
+          "document.bus: required member is missing");
+  rejects(Edited(R"("finger": "anchor", )", ""), "thumb.finger: required member is missing");
+  rejects(Edited(R"("anchor")", R"("")"), "thumb.finger: must not be empty");
+  rejects(Edited(R"("anchor")", "3"), "thumb.finger: must be a string");
+  rejects(Edited(R"("source": "s1")", R"("source": "")"), "thumb.source: must not be empty");
+  rejects(Edited("external_estimate", "torque_sensor"),
+          "torque_sensing.kind: torque sensing 'torque_sensor': expected one of "
+          "joint_torque_sensor, external_estimate, none");
+  rejects(Edited("0.003", "0"), "torque_sensing.noise_N_m: must be finite and > 0 [N m]");
+  rejects(Edited("0.003", "-0.001"), "torque_sensing.noise_N_m: must be finite and > 0 [N m]");
+  rejects(Edited("0.003", "\"0.003\""), "torque_sensing.noise_N_m: must be a number [N m]");
+  rejects(Edited(R"("kind": "external_estimate")", R"("kind": "none")"),
+          "torque_sensing.noise_N_m: must be 0 for kind \"none\" (no torque signal)");
+  rejects(Edited(R"("source": "s2")", R"("source": "s2", "sigma": 1)"),
+          "torque_sensing.sigma: unknown member (expected kind, noise_N_m, source)");
+  rejects(Edited(R"("bus": {"protocol": "some-bus", "source": "s3"})", R"("bus": null)"),
+          "bus: must be an object");
+  rejects(Edited(R"("some-bus")", R"("")"), "bus.protocol: must not be empty");
+}
+
+// The thumb is the finger the traits name: the gripper test hand's "anchor" becomes the first
+// finger and the thumb; without its traits the URDF has no thumb by the default convention.
+TEST(HandTraitsTest, TheTraitsNameTheThumb) {
+  const std::string urdf = ReadSource("tests/hands/vsg-gripper3.urdf");
+  HandTraits traits;
+  traits.thumb_finger = "anchor";
+  traits.source = "test";
+  const Hand hand = Hand::FromUrdf(urdf, "vsg-gripper3.urdf", traits);
+  ASSERT_EQ(hand.num_fingers(), 3);
+  EXPECT_EQ(hand.fingers()[0].name, "anchor");
+  EXPECT_TRUE(hand.fingers()[0].is_thumb);
+  EXPECT_FALSE(hand.fingers()[1].is_thumb);
+  EXPECT_FALSE(hand.fingers()[2].is_thumb);
+  EXPECT_EQ(hand.traits().thumb_finger, "anchor");
+  // Another choice of thumb reorders the fingers: the traits, not the file, decide.
+  traits.thumb_finger = "right";
+  const Hand other = Hand::FromUrdf(urdf, "vsg-gripper3.urdf", traits);
+  EXPECT_EQ(other.fingers()[0].name, "right");
+  EXPECT_TRUE(other.fingers()[0].is_thumb);
+  ExpectThrowsWith([&] { Hand::FromUrdf(urdf, "vsg-gripper3.urdf"); },
+                   "URDF 'vsg-gripper3.urdf': the thumb 'thumb' (hand traits: defaults) needs "
+                   "exactly one fingertip link 'thumb_tip' (found 0)");
+}
+
+// The committed sidecar of the test hand parses, with the facts the tests rely on.
+TEST(HandTraitsTest, GripperSidecarParses) {
+  const HandTraits t =
+      HandTraitsFromJson(ReadSource("tests/hands/vsg-gripper3.traits.json"), "gripper");
+  EXPECT_EQ(t.thumb_finger, "anchor");
+  EXPECT_EQ(t.torque_sensing, TorqueSensing::kExternalEstimate);
+  EXPECT_EQ(t.torque_noise_N_m, 0.002);
+  EXPECT_TRUE(t.bus_protocol.empty());
+}
+
+}  // namespace
+}  // namespace vsg::model
