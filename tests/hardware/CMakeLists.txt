@@ -10,11 +10,13 @@ if(TARGET vsg_executor)
   vsg_add_test(hardware_allegro_emulator_test SOURCES allegro_emulator_test.cc LIBS ${rig_libs})
   vsg_add_test(hardware_allegro_protocol_test SOURCES allegro_protocol_test.cc LIBS ${rig_libs})
   vsg_add_test(hardware_reconnect_test SOURCES reconnect_test.cc LIBS ${rig_libs})
-  # The HandInterface conformance suite: SimHand, the driver against the emulator, the
+  # The HandInterface conformance suite: SimHand, the driver against the emulator, the driver
+  # against the Simbody-backed emulator (cli/sim_emulator.cc, composed here as in cli), the
   # scripted double.
   if(TARGET vsg_sim)
     vsg_add_test(hardware_hand_conformance_test SOURCES hand_conformance_test.cc
-      LIBS ${rig_libs} vsgrasp::sim)
+      "${PROJECT_SOURCE_DIR}/cli/sim_emulator.cc"
+      LIBS ${rig_libs} vsgrasp::sim vsgrasp::planner)
   endif()
   # The two processes of the real-kernel test (run inside qemu only).
   add_executable(hardware_vcan_driver vcan_driver_main.cc)

@@ -3,6 +3,8 @@
 //   - SimHand over a Simbody plant of the Allegro model (sim/sim_hand.h),
 //   - the CAN driver (CanHandDriver over the Allegro V4 protocol) against the emulated hand
 //     on the in-process bus (tests/hardware/hand_rig.h),
+//   - the CAN driver against the Simbody-backed emulator (cli/sim_emulator.h: the Allegro V4
+//     protocol on the in-process bus, the hand a sim::Plant holding the glue stick's scene),
 //   - the scripted test double of the executor tests (tests/executor/test_support.h).
 // Each back end is reached through a small adapter that says how a cycle advances and where
 // the torque that reached the actuators can be seen; the assertions are the same for all.
@@ -13,7 +15,11 @@
 #include <limits>
 #include <memory>
 
+#include "cli/sim_emulator.h"
+#include "datasets/catalogue.h"
+#include "datasets/plans.h"
 #include "executor/hand_interface.h"
+#include "hardware/in_process_bus.h"
 #include "sim/plant.h"
 #include "sim/sim_hand.h"
 #include "tests/executor/test_support.h"
@@ -50,6 +56,7 @@ class SimHandAdapter {
   HandVector Applied() const { return plant_.sample().tau_applied; }
   bool AppliedAfterEndCycle() const { return true; }
   double quantum_N_m() const { return 1e-12; }
+  long not_counted_allocations() const { return 0; }
 
  private:
   sim::Plant plant_;
@@ -77,10 +84,99 @@ class DriverAdapter {
   bool AppliedAfterEndCycle() const { return false; }
   // One PWM count: 0.70 N·m / 1200 (allegro_codec.h); rounding is at most half of it.
   double quantum_N_m() const { return kAllegroFullScaleTorque_Nm / kAllegroPwmFullScale; }
+  long not_counted_allocations() const { return 0; }
 
  private:
   const AllegroDriver& rig_driver() const { return const_cast<testing::HandRig&>(rig_).driver(); }
   testing::HandRig rig_;
+};
+
+// The driver's node for the Simbody-backed emulator: waiting for a frame steps the emulator and
+// advances the manual clock. The heap allocations of the simulation inside a step are counted
+// apart: they belong to the emulated hand on the far side of the bus, not to the back end under
+// test (the driver), whose Read drives the stepping only because the rig is single-threaded.
+class SimSteppingBus final : public CanBus {
+ public:
+  SimSteppingBus(CanBus* inner, ManualClock* clock, cli::SimEmulator* sim)
+      : inner_(inner), clock_(clock), sim_(sim) {}
+  BusStatus Send(const CanFrame& frame) noexcept override { return inner_->Send(frame); }
+  BusStatus Receive(CanFrame* frame, int64_t timeout_ns) noexcept override {
+    const int64_t end = clock_->now_ns() + timeout_ns;
+    for (;;) {
+      const long before = vsg::testing::MallocCalls();
+      sim_->Step();
+      emulator_allocations_ += vsg::testing::MallocCalls() - before;
+      const BusStatus s = inner_->Receive(frame, 0);
+      if (s != BusStatus::kTimeout) return s;
+      const int64_t now = clock_->now_ns();
+      if (now >= end) return BusStatus::kTimeout;
+      clock_->Advance(std::min<int64_t>(250'000, end - now));
+    }
+  }
+  BusHealth health() const noexcept override { return inner_->health(); }
+  const char* interface_name() const noexcept override { return inner_->interface_name(); }
+  BusStatus Restart() noexcept override { return inner_->Restart(); }
+  long emulator_allocations() const { return emulator_allocations_; }
+
+ private:
+  CanBus* inner_;
+  ManualClock* clock_;
+  cli::SimEmulator* sim_;
+  long emulator_allocations_ = 0;
+};
+
+// The CAN driver against the Simbody-backed emulator: the scene of the built-in Allegro plan
+// (glue stick in front of the preshaped fingers), the driver's momentum observer modelling the
+// plant's drives as cli/execute does.
+class SimEmulatorAdapter {
+ public:
+  SimEmulatorAdapter()
+      : hand_(datasets::LoadHand("allegro-v4")),
+        object_(datasets::LoadObject("glue-stick")),
+        plan_(datasets::LoadPlan("builtin:allegro-v4/glue-stick/2-finger-top").plan),
+        host_(bus_.Open("can0")),
+        hand_node_(bus_.Open("can0")) {
+    sim_ = std::make_unique<cli::SimEmulator>(hand_node_.get(), hand_.hand, object_.object,
+                                              cli::SimEmulatorConfigFromPlan(plan_, hand_.hand),
+                                              &clock_);
+    stepping_ = std::make_unique<SimSteppingBus>(host_.get(), &clock_, sim_.get());
+    AllegroDriverConfig dc;
+    dc.observer.rotor_inertia_kg_m2 = sim_->plant().config().actuator.rotor_inertia_kg_m2;
+    dc.observer.viscous_friction_N_m_s_per_rad =
+        sim_->plant().config().actuator.viscous_friction_N_m_s_per_rad;
+    dc.g_H = plan_.arm.X_WH_grasp.linear().transpose() *
+             Eigen::Vector3d(0, 0, -sim_->plant().config().gravity_m_per_s2);
+    driver_ = std::make_unique<AllegroDriver>(stepping_.get(), hand_.hand, dc, &clock_);
+  }
+  static constexpr const char* kName = "CanHandDriver+SimEmulator";
+  bool Start(std::string* why) {
+    const LifecycleResult c = driver_->Configure();
+    if (!c.ok) {
+      *why = c.message;
+      return false;
+    }
+    const LifecycleResult a = driver_->Activate();
+    *why = a.message;
+    return a.ok;
+  }
+  HandInterface& hand() { return *driver_; }
+  bool EndCycle() { return !sim_->allegro_plant().diverged(); }
+  HandVector Applied() const { return driver_->tau_applied_N_m(); }
+  bool AppliedAfterEndCycle() const { return false; }
+  double quantum_N_m() const { return kAllegroFullScaleTorque_Nm / kAllegroPwmFullScale; }
+  long not_counted_allocations() const { return stepping_->emulator_allocations(); }
+
+ private:
+  const datasets::LoadedHand hand_;
+  const datasets::LoadedObject object_;
+  const model::GraspPlan plan_;
+  ManualClock clock_{1'000'000'000};
+  InProcessBus bus_{InProcessBusOptions{4096, 1, &clock_}};
+  std::unique_ptr<CanBus> host_;
+  std::unique_ptr<CanBus> hand_node_;
+  std::unique_ptr<cli::SimEmulator> sim_;
+  std::unique_ptr<SimSteppingBus> stepping_;
+  std::unique_ptr<AllegroDriver> driver_;
 };
 
 // The scripted double: time advances 1 ms per sample, the pose is still.
@@ -96,6 +192,7 @@ class ScriptedAdapter {
   HandVector Applied() const { return hand_.last_command(); }
   bool AppliedAfterEndCycle() const { return false; }
   double quantum_N_m() const { return 1e-12; }
+  long not_counted_allocations() const { return 0; }
 
  private:
   executor::testing::ScriptedHand hand_;
@@ -123,7 +220,8 @@ class HandConformanceTest : public ::testing::Test {
   HandState state_;
 };
 
-using Backends = ::testing::Types<SimHandAdapter, DriverAdapter, ScriptedAdapter>;
+using Backends =
+    ::testing::Types<SimHandAdapter, DriverAdapter, SimEmulatorAdapter, ScriptedAdapter>;
 class BackendNames {
  public:
   template <typename T>
@@ -234,9 +332,11 @@ TYPED_TEST(HandConformanceTest, ReadAndWriteAllocateNothing) {
   long in_cycle = 0;
   for (int i = 0; i < 50; ++i) {
     const long before = vsg::testing::MallocCalls();
+    const long apart = this->adapter_.not_counted_allocations();
     const HandIoStatus r = this->hand().Read(&this->state_);
     const HandIoStatus w = this->hand().Write(tau);
-    in_cycle += vsg::testing::MallocCalls() - before;
+    in_cycle += vsg::testing::MallocCalls() - before -
+                (this->adapter_.not_counted_allocations() - apart);
     ASSERT_EQ(r, HandIoStatus::kOk);
     ASSERT_EQ(w, HandIoStatus::kOk);
     ASSERT_TRUE(this->adapter_.EndCycle());  // the simulation step may allocate: not counted
