@@ -30,7 +30,9 @@
 #include "hardware/allegro_codec.h"
 #include "hardware/can_log.h"
 #include "model/grasp_plan.h"
+#include "model/hand_traits.h"
 #include "model/hand.h"
+#include "model/hand_traits.h"
 #include "model/kinematics.h"
 #include "model/mesh.h"
 #include "tests/test_files.h"
@@ -171,6 +173,36 @@ TEST(ParserFuzzTest, Urdf) {
     }
   }
   EXPECT_GT(accepted, 0);
+}
+
+// The hand traits sidecars: every mutant parses or is rejected with std::invalid_argument; an
+// accepted one holds a known kind and a finite noise that is > 0 (0 for "none").
+TEST(ParserFuzzTest, HandTraitsJson) {
+  Mutator mutator(0x13198a2e03707344ULL);
+  int accepted = 0;
+  int runs = 0;
+  for (const auto& entry : datasets::BuiltinHands()) {
+    const std::string seed(datasets::BuiltinHandTraitsText(entry.name));
+    for (int i = 0; i < 1000; ++i, ++runs) {
+      const std::string input = mutator.Mutate(seed);
+      ExpectAcceptOrInvalidArgument(
+          [&] {
+            const model::HandTraits t = model::HandTraitsFromJson(input, "fuzz.traits.json");
+            EXPECT_FALSE(t.thumb_finger.empty());
+            EXPECT_TRUE(std::isfinite(t.torque_noise_N_m));
+            EXPECT_TRUE(t.torque_sensing == model::TorqueSensing::kNone
+                            ? t.torque_noise_N_m == 0.0
+                            : t.torque_noise_N_m > 0.0);
+            EXPECT_EQ(model::TorqueSensingFromString(model::ToString(t.torque_sensing)),
+                      t.torque_sensing);
+          },
+          entry.name + " traits mutation " + std::to_string(i), &accepted);
+      if (HasFailure()) return;
+    }
+  }
+  std::printf("hand traits: %d of %d mutants accepted\n", accepted, runs);
+  EXPECT_GT(accepted, 0);
+  EXPECT_LT(accepted, runs / 2);
 }
 
 TEST(ParserFuzzTest, MeshFiles) {
