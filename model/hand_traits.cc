@@ -3,8 +3,10 @@
 #include <cmath>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace vsg::model {
 namespace {
@@ -83,8 +85,39 @@ std::string HandTraits::DefaultsNote(std::string_view hand_source) const {
 
 HandTraits HandTraitsFromJson(std::string_view json, std::string_view source) {
   Json doc;
+  // Duplicate keys are rejected (nlohmann would keep the last silently): one key set per open
+  // object, the path of keys for the message.
+  std::vector<std::set<std::string>> keys;
+  std::vector<std::string> path;
+  std::string last_key;
+  const Json::parser_callback_t reject_duplicates = [&](int, Json::parse_event_t event,
+                                                        Json& parsed) {
+    switch (event) {
+      case Json::parse_event_t::object_start:
+        keys.emplace_back();
+        path.push_back(last_key);
+        break;
+      case Json::parse_event_t::object_end:
+        if (!keys.empty()) keys.pop_back();
+        if (!path.empty()) path.pop_back();
+        break;
+      case Json::parse_event_t::key: {
+        last_key = parsed.get<std::string>();
+        if (!keys.empty() && !keys.back().insert(last_key).second) {
+          std::string where;
+          for (std::size_t i = 1; i < path.size(); ++i) where += path[i] + ".";
+          Fail(source, (where.empty() ? "document." : where) + last_key,
+               "duplicate member");
+        }
+        break;
+      }
+      default:
+        break;
+    }
+    return true;
+  };
   try {
-    doc = Json::parse(json.begin(), json.end());
+    doc = Json::parse(json.begin(), json.end(), reject_duplicates);
   } catch (const Json::exception& e) {
     Fail(source, "document", std::string("not valid JSON: ") + e.what());
   }

@@ -125,6 +125,10 @@ TEST(HandTraitsTest, RejectsBadDocumentsNamingFileElementAndRule) {
   rejects(Edited(R"("bus": {"protocol": "some-bus", "source": "s3"})", R"("bus": null)"),
           "bus: must be an object");
   rejects(Edited(R"("some-bus")", R"("")"), "bus.protocol: must not be empty");
+  rejects(Edited("\"schema\": 1,", "\"schema\": 1, \"schema\": 1,"),
+          "document.schema: duplicate member");
+  rejects(Edited(R"("source": "s2")", R"("source": "s2", "kind": "none")"),
+          "torque_sensing.kind: duplicate member");
 }
 
 // The thumb is the finger the traits name: the gripper test hand's "anchor" becomes the first
