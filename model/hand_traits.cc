@@ -77,9 +77,10 @@ TorqueSensing TorqueSensingFromString(std::string_view text) {
 std::string HandTraits::DefaultsNote(std::string_view hand_source) const {
   if (from_file) return {};
   std::ostringstream s;
-  s << "note: hand '" << hand_source << "' has no traits file (<stem>.traits.json): assuming thumb '"
-    << thumb_finger << "', torque sensing " << ToString(torque_sensing) << " (sigma "
-    << torque_noise_N_m << " N m), no bus protocol";
+  s << "note: hand '" << hand_source
+    << "' has no traits file (<stem>.traits.json): assuming thumb '" << thumb_finger
+    << "', torque sensing " << ToString(torque_sensing) << " (sigma " << torque_noise_N_m
+    << " N m), no bus protocol";
   return s.str();
 }
 
@@ -106,8 +107,7 @@ HandTraits HandTraitsFromJson(std::string_view json, std::string_view source) {
         if (!keys.empty() && !keys.back().insert(last_key).second) {
           std::string where;
           for (std::size_t i = 1; i < path.size(); ++i) where += path[i] + ".";
-          Fail(source, (where.empty() ? "document." : where) + last_key,
-               "duplicate member");
+          Fail(source, (where.empty() ? "document." : where) + last_key, "duplicate member");
         }
         break;
       }

@@ -71,12 +71,12 @@ TEST(HandTraitsTest, ReadsEveryField) {
 }
 
 TEST(HandTraitsTest, NullProtocolIsNoBusAndNoneNeedsZeroNoise) {
-  const HandTraits t =
-      HandTraitsFromJson(Edited("\"some-bus\"", "null"), "x.traits.json");
+  const HandTraits t = HandTraitsFromJson(Edited("\"some-bus\"", "null"), "x.traits.json");
   EXPECT_TRUE(t.bus_protocol.empty());
-  const HandTraits none = HandTraitsFromJson(
-      Edited(R"("kind": "external_estimate", "noise_N_m": 0.003)", R"("kind": "none", "noise_N_m": 0)"),
-      "n.traits.json");
+  const HandTraits none =
+      HandTraitsFromJson(Edited(R"("kind": "external_estimate", "noise_N_m": 0.003)",
+                                R"("kind": "none", "noise_N_m": 0)"),
+                         "n.traits.json");
   EXPECT_EQ(none.torque_sensing, TorqueSensing::kNone);
   EXPECT_EQ(none.torque_noise_N_m, 0.0);
 }
@@ -106,7 +106,8 @@ TEST(HandTraitsTest, RejectsBadDocumentsNamingFileElementAndRule) {
   rejects(Edited(R"("bus": {"protocol": "some-bus", "source": "s3"})", R"("x": 1)"),
           "document.x: unknown member");
   rejects(Edited(R"(,
-  "bus": {"protocol": "some-bus", "source": "s3"})", ""),
+  "bus": {"protocol": "some-bus", "source": "s3"})",
+                 ""),
           "document.bus: required member is missing");
   rejects(Edited(R"("finger": "anchor", )", ""), "thumb.finger: required member is missing");
   rejects(Edited(R"("anchor")", R"("")"), "thumb.finger: must not be empty");
