@@ -97,6 +97,14 @@ json HandJson(const datasets::LoadedHand& loaded, const model::HandVector& q) {
   j["num_movable_joints"] = hand.num_movable_joints();
   j["num_dof"] = hand.num_coordinates();
   j["total_mass_kg"] = hand.total_mass_kg();
+  const model::HandTraits& traits = hand.traits();
+  j["traits"] = {{"source", traits.source},
+                 {"from_file", traits.from_file},
+                 {"thumb", traits.thumb_finger},
+                 {"torque_sensing", std::string(model::ToString(traits.torque_sensing))},
+                 {"torque_noise_N_m", traits.torque_noise_N_m},
+                 {"bus_protocol", traits.bus_protocol.empty() ? json(nullptr)
+                                                              : json(traits.bus_protocol)}};
   json fingers = json::array();
   for (const model::Finger& f : hand.fingers()) {
     json jf;
@@ -168,6 +176,12 @@ void PrintHand(const json& j, std::ostream& out) {
       << " movable), " << j["num_dof"] << " DOF\n";
   out << "  mass        " << std::fixed << std::setprecision(3) << j["total_mass_kg"].get<double>()
       << " kg\n";
+  const json& t = j["traits"];
+  out << "  traits      thumb " << t["thumb"].get<std::string>() << ", torque sensing "
+      << t["torque_sensing"].get<std::string>() << " (sigma " << std::setprecision(3)
+      << t["torque_noise_N_m"].get<double>() << " N m), bus "
+      << (t["bus_protocol"].is_null() ? std::string("none") : t["bus_protocol"].get<std::string>())
+      << " (" << t["source"].get<std::string>() << ")\n";
   for (const auto& f : j["fingers"]) {
     out << "  finger " << f["name"].get<std::string>() << (f["is_thumb"].get<bool>() ? " (thumb)" : "")
         << ": " << f["dof"] << " DOF, tip sphere r = " << std::setprecision(1)

@@ -119,6 +119,25 @@ TEST(CliTest, InspectHandKinematicsMatchesClosedFormReach) {
   EXPECT_NEAR(k["sphere_radius_m"].get<double>(), 0.0093, 1e-12);
 }
 
+// `inspect` shows the traits a hand was loaded with (datasets/hands/*.traits.json).
+TEST(CliTest, InspectHandShowsItsTraits) {
+  Result r = RunCli("inspect allegro-v4 --json");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  auto t = nlohmann::json::parse(r.out)["traits"];
+  EXPECT_EQ(t["source"], "builtin:allegro-v4.traits.json");
+  EXPECT_EQ(t["from_file"], true);
+  EXPECT_EQ(t["thumb"], "thumb");
+  EXPECT_EQ(t["torque_sensing"], "external_estimate");
+  EXPECT_EQ(t["torque_noise_N_m"], 0.002);
+  EXPECT_EQ(t["bus_protocol"], "allegro-v4");
+  r = RunCli("inspect dlr-hit-ii");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("traits      thumb thumb, torque sensing joint_torque_sensor (sigma 0.005 "
+                       "N m), bus none (builtin:dlr-hit-ii.traits.json)"),
+            std::string::npos)
+      << r.out;
+}
+
 TEST(CliTest, JointsFlagIsValidated) {
   Result r = RunCli("inspect dlr-hit-ii --joints index_j3=0.2");
   EXPECT_EQ(r.rc, 3);
