@@ -253,13 +253,13 @@ PlanDesign DesignPlan(Planner& planner, const model::Hand& hand, const model::Ob
     d.collision_springs.push_back({plan.collision_springs.back().finger_a,
                                    plan.collision_springs.back().finger_b, v.norm(), safe});
   }
-  d.sensing = ResolveTorqueSensing(sr.torque_sensing, hand);
-  const bool sensor = d.sensing == TorqueSensing::kJointTorqueSensor;
+  d.sensing = ResolveSensing(sr, hand);  // the request's, else the hand traits'
+  const bool sensor = d.sensing.kind == TorqueSensing::kJointTorqueSensor;
   // σ_f: the joint torque sensors' noise after the momentum observer's low-pass
   // (CalcFilteredNoise, 5 σ_f: springs.h); an external-torque estimate's own noise as it is.
-  d.noise_N_m = sensor ? CalcFilteredNoise(sr.sensor_noise_N_m, sr.contact_filter_cutoff_Hz,
+  d.noise_N_m = sensor ? CalcFilteredNoise(d.sensing.noise_N_m, sr.contact_filter_cutoff_Hz,
                                            sr.control_period_s, true)
-                       : sr.estimate_noise_N_m;
+                       : d.sensing.noise_N_m;
   plan.contact_detection = {sr.threshold_sigmas * d.noise_N_m, sr.contact_filter_cutoff_Hz, 0.005};
   double m_sum = 0.0;
   for (int i = 0; i < n; ++i) {

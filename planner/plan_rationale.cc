@@ -311,11 +311,11 @@ std::string DescribePlan(const PlanDesign& d, const Feasible& f, const model::Ob
                                       : "");
     }
   }
-  const bool sensor = d.sensing == TorqueSensing::kJointTorqueSensor;
-  why << ". Torque sensing: " << ToString(d.sensing) << "; contact threshold "
+  const bool sensor = d.sensing.kind == TorqueSensing::kJointTorqueSensor;
+  why << ". Torque sensing: " << ToString(d.sensing.kind) << "; contact threshold "
       << Num(plan.contact_detection.threshold_N_m) << " N m = " << Num(sr.threshold_sigmas)
       << " x sigma " << Num(d.noise_N_m) << " N m"
-      << (sensor ? " (joint torque sensor noise " + Num(sr.sensor_noise_N_m) + " N m after the " +
+      << (sensor ? " (joint torque sensor noise " + Num(d.sensing.noise_N_m) + " N m after the " +
                        Num(sr.contact_filter_cutoff_Hz) + " Hz low-pass of the momentum observer)"
                  : std::string(" (external-torque estimate noise)"))
       << ", torque feedback k_tau " << Num(plan.torque_feedback.k_tau) << "; impedance "

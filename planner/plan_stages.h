@@ -646,7 +646,7 @@ struct PlanDesign {
   std::string hold_note, safety_note, margin_note;
   StiffnessChoice stiffness;
   int errors_given{0};  // tolerated object shifts offered to the rest-length margin
-  TorqueSensing sensing{TorqueSensing::kAuto};
+  SensingChoice sensing;  // the request's, else the hand traits'
   double noise_N_m{0.0};  // σ of the contact detector's signal
   double fingertip_mass_kg{0.0};
 };

@@ -71,6 +71,8 @@ void ExpectRoundTrip(const EnumTable<E, N>& table, ToStringFn to_string, FromStr
 TEST(EnumNamesTest, EveryTableRoundTripsThroughItsPublicConversions) {
   ExpectRoundTrip(kApproachNames, [](Approach a) { return ToString(a); }, ApproachFromString,
                   "Approach");
+  ExpectRoundTrip(kTorqueSensingNames, [](TorqueSensing t) { return ToString(t); },
+                  TorqueSensingFromString, "TorqueSensing");
   ExpectOneVocabulary(kJointTypeNames, [](JointType t) { return ToString(t); }, "JointType");
   ExpectOneVocabulary(kMeshDefectNames, [](MeshDefect d) { return ToString(d); }, "MeshDefect");
   ExpectOneVocabulary(kPrimitiveKindNames, [](Primitive::Kind k) { return ToString(k); },
