@@ -615,23 +615,6 @@ bool FixDegenerate(TriangleMesh* mesh, std::size_t* collapsed_edges, std::size_t
   return true;
 }
 
-// Möller–Trumbore: does the ray q + s·d, s > 0, cross the triangle?
-bool RayHits(const Eigen::Vector3d& q, const Eigen::Vector3d& d, const Eigen::Vector3d& a,
-             const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  const Eigen::Vector3d e1 = b - a;
-  const Eigen::Vector3d e2 = c - a;
-  const Eigen::Vector3d h = d.cross(e2);
-  const double det = e1.dot(h);
-  if (std::abs(det) < 1e-300) return false;
-  const Eigen::Vector3d s = q - a;
-  const double u = s.dot(h) / det;
-  if (u < 0.0 || u > 1.0) return false;
-  const Eigen::Vector3d qv = s.cross(e1);
-  const double v = d.dot(qv) / det;
-  if (v < 0.0 || u + v > 1.0) return false;
-  return e2.dot(qv) / det > 0.0;
-}
-
 // Orients each shell consistently, then outward (cavities inward). Appends messages.
 void Orient(TriangleMesh* mesh, std::vector<std::string>* changes) {
   auto& tris = mesh->triangles;
@@ -742,7 +725,10 @@ void Orient(TriangleMesh* mesh, std::vector<std::string>* changes) {
       int hits = 0;
       for (int t : members[o]) {
         const auto& tri = tris[static_cast<std::size_t>(t)];
-        hits += RayHits(q, dir, At(*mesh, tri[0]), At(*mesh, tri[1]), At(*mesh, tri[2])) ? 1 : 0;
+        hits += model::internal::RayCrossesTriangle(q, dir, At(*mesh, tri[0]), At(*mesh, tri[1]),
+                                                    At(*mesh, tri[2]))
+                    ? 1
+                    : 0;
       }
       depth += hits % 2;
     }

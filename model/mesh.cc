@@ -121,23 +121,6 @@ MassProperties CalcUnitDensityProperties(const TriangleMesh& mesh) {
   return out;
 }
 
-// Möller–Trumbore: does the ray q + s·d, s > 0, cross the triangle (a, b, c)?
-bool RayCrosses(const Eigen::Vector3d& q, const Eigen::Vector3d& d, const Eigen::Vector3d& a,
-                const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  const Eigen::Vector3d e1 = b - a;
-  const Eigen::Vector3d e2 = c - a;
-  const Eigen::Vector3d h = d.cross(e2);
-  const double det = e1.dot(h);
-  if (std::abs(det) < 1e-300) return false;
-  const Eigen::Vector3d s = q - a;
-  const double u = s.dot(h) / det;
-  if (u < 0.0 || u > 1.0) return false;
-  const Eigen::Vector3d qv = s.cross(e1);
-  const double v = d.dot(qv) / det;
-  if (v < 0.0 || u + v > 1.0) return false;
-  return e2.dot(qv) / det > 0.0;
-}
-
 // Whether q lies inside the closed shell made of `triangles`: the parity of ray crossings,
 // by majority over three skew directions so a ray grazing an edge cannot decide alone.
 bool InsideShell(const TriangleMesh& mesh, const std::vector<int>& triangles,
@@ -151,9 +134,9 @@ bool InsideShell(const TriangleMesh& mesh, const std::vector<int>& triangles,
     int hits = 0;
     for (int t : triangles) {
       const auto& tri = mesh.triangles[static_cast<std::size_t>(t)];
-      hits += RayCrosses(q, d, mesh.vertices[static_cast<std::size_t>(tri[0])],
-                         mesh.vertices[static_cast<std::size_t>(tri[1])],
-                         mesh.vertices[static_cast<std::size_t>(tri[2])])
+      hits += internal::RayCrossesTriangle(q, d, mesh.vertices[static_cast<std::size_t>(tri[0])],
+                                           mesh.vertices[static_cast<std::size_t>(tri[1])],
+                                           mesh.vertices[static_cast<std::size_t>(tri[2])])
                   ? 1
                   : 0;
     }

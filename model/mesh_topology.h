@@ -4,38 +4,36 @@
 /// (datasets). Internal: not part of the stable API.
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <numeric>
 #include <utility>
 #include <vector>
 
+#include "model/disjoint_sets.h"
 #include "model/mesh.h"
 
 namespace vsg::model::internal {
 
-/// Union-find with path halving over 0 … n − 1; the representative of a set is its smallest
-/// member.
-class DisjointSets {
- public:
-  explicit DisjointSets(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
-  int Find(int x) {
-    while (parent_[static_cast<std::size_t>(x)] != x) {
-      auto& p = parent_[static_cast<std::size_t>(x)];
-      p = parent_[static_cast<std::size_t>(p)];
-      x = p;
-    }
-    return x;
-  }
-  void Union(int a, int b) {
-    a = Find(a);
-    b = Find(b);
-    if (a != b) parent_[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-  }
-
- private:
-  std::vector<int> parent_;
-};
+/// Möller–Trumbore: does the ray q + s·d, s > 0, cross the triangle (a, b, c)? (The parity of
+/// such crossings tells inside from outside: mesh validation and mesh repair.)
+inline bool RayCrossesTriangle(const Eigen::Vector3d& q, const Eigen::Vector3d& d,
+                               const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                               const Eigen::Vector3d& c) {
+  const Eigen::Vector3d e1 = b - a;
+  const Eigen::Vector3d e2 = c - a;
+  const Eigen::Vector3d h = d.cross(e2);
+  const double det = e1.dot(h);
+  if (std::abs(det) < 1e-300) return false;
+  const Eigen::Vector3d s = q - a;
+  const double u = s.dot(h) / det;
+  if (u < 0.0 || u > 1.0) return false;
+  const Eigen::Vector3d qv = s.cross(e1);
+  const double v = d.dot(qv) / det;
+  if (v < 0.0 || u + v > 1.0) return false;
+  return e2.dot(qv) / det > 0.0;
+}
 
 /// One directed use of an undirected edge by a triangle.
 struct EdgeUse {

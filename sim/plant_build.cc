@@ -1,4 +1,5 @@
 // Building the plant's Simbody system. Compiled as C++17 without NDEBUG (see sim/CMakeLists.txt).
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,8 +9,7 @@
 #include <string>
 #include <utility>
 
-#include <Eigen/Geometry>
-
+#include "model/disjoint_sets.h"
 #include "sim/contact_trackers.h"
 #include "sim/mesh_proximity.h"
 #include "sim/mesh_refine.h"
@@ -315,13 +315,9 @@ void Plant::Impl::Build(const PlantInitialState& init) {
   {
     // Movable joints in the same finger chain, or coupled, share a block (union–find).
     const int nj = static_cast<int>(joints.size());
-    std::vector<int> parent(nj);
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int a) {
-      while (parent[a] != a) a = parent[a] = parent[parent[a]];
-      return a;
-    };
-    auto join = [&](int a, int b) { parent[find(a)] = find(b); };
+    model::internal::DisjointSets sets(static_cast<std::size_t>(nj));
+    auto find = [&](int a) { return sets.Find(a); };
+    auto join = [&](int a, int b) { sets.Union(a, b); };
     for (const model::Finger& f : hand.fingers()) {
       int prev = -1;
       for (int j : f.chain) {
