@@ -3,7 +3,6 @@
 #include "cli/emulate_command.h"
 
 #include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>

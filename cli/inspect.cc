@@ -98,13 +98,13 @@ json HandJson(const datasets::LoadedHand& loaded, const model::HandVector& q) {
   j["num_dof"] = hand.num_coordinates();
   j["total_mass_kg"] = hand.total_mass_kg();
   const model::HandTraits& traits = hand.traits();
-  j["traits"] = {{"source", traits.source},
-                 {"from_file", traits.from_file},
-                 {"thumb", traits.thumb_finger},
-                 {"torque_sensing", std::string(model::ToString(traits.torque_sensing))},
-                 {"torque_noise_N_m", traits.torque_noise_N_m},
-                 {"bus_protocol", traits.bus_protocol.empty() ? json(nullptr)
-                                                              : json(traits.bus_protocol)}};
+  j["traits"] = {
+      {"source", traits.source},
+      {"from_file", traits.from_file},
+      {"thumb", traits.thumb_finger},
+      {"torque_sensing", std::string(model::ToString(traits.torque_sensing))},
+      {"torque_noise_N_m", traits.torque_noise_N_m},
+      {"bus_protocol", traits.bus_protocol.empty() ? json(nullptr) : json(traits.bus_protocol)}};
   json fingers = json::array();
   for (const model::Finger& f : hand.fingers()) {
     json jf;

@@ -137,8 +137,8 @@ LoadedHand LoadHand(std::string_view name_or_path) {
   model::HandTraits traits;
   const std::filesystem::path traits_path = HandTraitsPath(path);
   if (std::filesystem::exists(traits_path, ec)) {
-    traits = model::HandTraitsFromJson(ReadFileBytes(traits_path, "hand traits"),
-                                       traits_path.string());
+    traits =
+        model::HandTraitsFromJson(ReadFileBytes(traits_path, "hand traits"), traits_path.string());
   }
   return {model::Hand::FromUrdf(bytes, path.string(), traits), path.filename().string(),
           model::Sha256Hex(bytes)};

@@ -41,7 +41,8 @@ struct HandState {
 
 /// Returns a HandState of the right size for n coordinates, zeroed, valid = false.
 /// @note real-time safe (no allocation: HandVector has bounded storage)
-HandState MakeHandState(int num_coordinates, TorqueSensing kind = TorqueSensing::kJointTorqueSensor);
+HandState MakeHandState(int num_coordinates,
+                        TorqueSensing kind = TorqueSensing::kJointTorqueSensor);
 
 /// Result of a HandInterface call.
 enum class HandIoStatus : std::uint8_t {

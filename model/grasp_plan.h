@@ -35,8 +35,8 @@ inline constexpr double kGraspPlanUnitTolerance = 1e-6;
 /// Where the hand comes from: from above (the palm travelling down) or from the side.
 enum class Approach : std::uint8_t { kTop, kSide };
 /// The names in a plan file and on the command line ("top", "side").
-inline constexpr auto kApproachNames = MakeEnumTable<Approach>(
-    {{Approach::kTop, "top"}, {Approach::kSide, "side"}});
+inline constexpr auto kApproachNames =
+    MakeEnumTable<Approach>({{Approach::kTop, "top"}, {Approach::kSide, "side"}});
 inline std::string_view ToString(Approach approach) { return kApproachNames.Name(approach); }
 /// @throws std::invalid_argument naming the accepted values.
 Approach ApproachFromString(std::string_view text);

@@ -89,8 +89,7 @@ std::vector<std::string> LinkNamesInOrder(const std::string& xml) {
 
 std::string_view ToString(JointType type) { return kJointTypeNames.Name(type); }
 
-Hand Hand::FromUrdf(std::string_view urdf_xml, std::string_view source,
-                     const HandTraits& traits) {
+Hand Hand::FromUrdf(std::string_view urdf_xml, std::string_view source, const HandTraits& traits) {
   const std::string xml(urdf_xml);
   urdf::ModelInterfaceSharedPtr urdf;
   {

@@ -91,8 +91,8 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
   std::stable_sort(result.rejections.begin(), result.rejections.end(),
                    [](const auto& a, const auto& b) { return a.second > b.second; });
   if (!search.chosen) {
-    auto [status, message] = DescribeNoGrasp(search, planner, hand, object, request, *geometry,
-                                             result.finger_form);
+    auto [status, message] =
+        DescribeNoGrasp(search, planner, hand, object, request, *geometry, result.finger_form);
     return finish(status, std::move(message));
   }
 
@@ -148,8 +148,8 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
                               Mm(transit.required_clearance_m) + ").";
     model::ValidateGraspPlan(*result.plan, "planner");
   }
-  return finish(PlanStatus::kSolved,
-                DescribeSolved(f, static_cast<int>(fingers.size()), design.quality.epsilon, search));
+  return finish(PlanStatus::kSolved, DescribeSolved(f, static_cast<int>(fingers.size()),
+                                                    design.quality.epsilon, search));
 }
 
 }  // namespace vsg::planner

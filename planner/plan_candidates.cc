@@ -8,9 +8,9 @@ bool Planner::Supported(const Vector3d& p_W, const Vector3d& n_W, double r) {
   // The normal may tilt within the friction cone reduced by the grip's safety factor s: the
   // fingertip force along it still carries s x its share of the weight by friction.
   const double max_tilt = std::atan(friction_ / request_.springs.grip_safety_factor);
-  const double sag = CalcLiftSagAllowance(
-      object_.mass.mass_kg * model::kStandardGravity_m_per_s2,
-      request_.springs.impedance_stiffness_N_per_m, request_.springs.grip_safety_factor);
+  const double sag = CalcLiftSagAllowance(object_.mass.mass_kg * model::kStandardGravity_m_per_s2,
+                                          request_.springs.impedance_stiffness_N_per_m,
+                                          request_.springs.grip_safety_factor);
   const FaceSupport fs = CheckFaceSupport(geometry_, X_WO_.inverse(), p_W, n_W, r, sag, max_tilt);
   last_sag_m_ = sag;
   if (!fs.supported) {
@@ -20,8 +20,7 @@ bool Planner::Supported(const Vector3d& p_W, const Vector3d& n_W, double r) {
   return fs.supported;
 }
 
-bool Planner::PinchKeepsMargin(const Candidate& c, std::string* detail,
-                               double* worst_rad) const {
+bool Planner::PinchKeepsMargin(const Candidate& c, std::string* detail, double* worst_rad) const {
   *worst_rad = 0.0;
   if (c.contact_W.size() != 2) return true;
   PinchMarginQuery q;
@@ -71,8 +70,8 @@ std::vector<int> Planner::FingerSlots(const std::vector<int>& fingers, const Mat
   return slot_of;
 }
 
-std::vector<Candidate> Planner::Generate(const std::vector<int>& fingers,
-                                         model::Approach approach, const Matrix3d& R_HG) {
+std::vector<Candidate> Planner::Generate(const std::vector<int>& fingers, model::Approach approach,
+                                         const Matrix3d& R_HG) {
   const int n = static_cast<int>(fingers.size());
   const double reach = (geometry_.max_corner_m() - geometry_.min_corner_m()).norm() + 0.05;
   const double r_max = [&] {
@@ -367,8 +366,9 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
   const double spacing = 2 * r_max + request_.springs.collision_margin_m + 0.002;
   // The approach turned about the pinch line from straight down: from above or tilted by 30
   // deg (top), or level (side: the arm moves horizontally, as the side approach's contract).
-  const std::vector<double> tilts =
-      approach == model::Approach::kTop ? std::vector<double>{0.0, 30.0, -30.0} : std::vector<double>{90.0, -90.0};
+  const std::vector<double> tilts = approach == model::Approach::kTop
+                                        ? std::vector<double>{0.0, 30.0, -30.0}
+                                        : std::vector<double>{90.0, -90.0};
   const std::vector<int> slot_of = FingerSlots(fingers, R_HG);
   const Isometry3d X_OW = X_WO_.inverse();
   // The centre lines (FindCentrePinchLines) are for the 2-finger pinch, which they keep from
@@ -615,9 +615,8 @@ std::vector<Candidate> Planner::GenerateLocal(const std::vector<int>& fingers,
 }
 
 std::vector<Candidate> Planner::GenerateCentreOfMass(const std::vector<int>& fingers,
-                                                     model::Approach approach,
-                                                     const Matrix3d& R_HG, double max_width_m,
-                                                     CentreAccount* account) {
+                                                     model::Approach approach, const Matrix3d& R_HG,
+                                                     double max_width_m, CentreAccount* account) {
   double r_max = 0.0;
   for (int f : fingers)
     r_max = std::max(r_max, hand_.fingers()[static_cast<std::size_t>(f)].sphere_radius_m);
@@ -658,7 +657,8 @@ std::vector<Candidate> Planner::GenerateCentreOfMass(const std::vector<int>& fin
   touch_account_.chords = static_cast<int>(lines_W_.size());
   for (const GraspLine& l : lines_W_) {
     const bool first = touch_account_.min_width_m == 0.0;
-    touch_account_.min_width_m = first ? l.width_m : std::min(touch_account_.min_width_m, l.width_m);
+    touch_account_.min_width_m =
+        first ? l.width_m : std::min(touch_account_.min_width_m, l.width_m);
     touch_account_.max_width_m = std::max(touch_account_.max_width_m, l.width_m);
   }
   // The form's own counts (its "no candidates" account) stay those of its pinch lines: this
@@ -680,6 +680,5 @@ std::vector<Candidate> Planner::GenerateCentreOfMass(const std::vector<int>& fin
   lines_W_.swap(lines_W);
   return out;
 }
-
 
 }  // namespace vsg::planner::internal

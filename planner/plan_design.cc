@@ -25,8 +25,8 @@ std::string HashMesh(const model::TriangleMesh& mesh) {
 }
 
 PlanDesign DesignPlan(Planner& planner, const model::Hand& hand, const model::Object& object,
-                      const PlanRequest& request, const ObjectGeometry& geometry,
-                      const Feasible& f, const std::vector<int>& fingers) {
+                      const PlanRequest& request, const ObjectGeometry& geometry, const Feasible& f,
+                      const std::vector<int>& fingers) {
   PlanDesign d;
   const int n = static_cast<int>(fingers.size());
   const Isometry3d X_HW = f.X_WH.inverse();
@@ -161,8 +161,8 @@ PlanDesign DesignPlan(Planner& planner, const model::Hand& hand, const model::Ob
   const StiffnessChoice& stiffness = d.stiffness;
   if (!stiffness.ok) {
     d.status = PlanStatus::kObjectTooHeavy;
-    d.refusal = "object too heavy for the thumb springs: " + stiffness.why + d.hold_note +
-                d.safety_note;
+    d.refusal =
+        "object too heavy for the thumb springs: " + stiffness.why + d.hold_note + d.safety_note;
     return d;
   }
   const double K = stiffness.stiffness_N_per_m;
@@ -183,27 +183,26 @@ PlanDesign DesignPlan(Planner& planner, const model::Hand& hand, const model::Ob
     const double weight_N = object.mass.mass_kg * model::kStandardGravity_m_per_s2;
     const Vector3d com_W = planner.X_WO() * geometry.principal_axes().p_OCm_m;
     std::vector<double> squeeze;
-    const LiftHoldResult lift =
-        CalcPlanLiftHold(kin, fingers, f.X_WH.linear(), f.c.touch_W, f.c.contact_W, normals_in,
-                         stiffness.rest.planned_force_N, com_W, weight_N, planner.friction(),
-                         &squeeze);
+    const LiftHoldResult lift = CalcPlanLiftHold(
+        kin, fingers, f.X_WH.linear(), f.c.touch_W, f.c.contact_W, normals_in,
+        stiffness.rest.planned_force_N, com_W, weight_N, planner.friction(), &squeeze);
     const double any_squeeze =
         lift.squeeze_feasible && lift.factor < 1.0
-            ? CalcJointLimitedHoldFactor(kin, fingers, f.X_WH.linear(), f.c.contact_W,
-                                         normals_in, com_W, weight_N, planner.friction(), true)
+            ? CalcJointLimitedHoldFactor(kin, fingers, f.X_WH.linear(), f.c.contact_W, normals_in,
+                                         com_W, weight_N, planner.friction(), true)
                   .factor
             : std::numeric_limits<double>::infinity();
     if (any_squeeze < sr.grip_safety_factor) {
       std::ostringstream o;
       o << "object too heavy: the springs' squeeze (";
       for (int i = 0; i < n; ++i) {
-        o << (i > 0 ? ", " : "") << hand.fingers()[static_cast<std::size_t>(fingers[i])].name
-          << " " << Num(squeeze[static_cast<std::size_t>(i)]) << " N";
+        o << (i > 0 ? ", " : "") << hand.fingers()[static_cast<std::size_t>(fingers[i])].name << " "
+          << Num(squeeze[static_cast<std::size_t>(i)]) << " N";
       }
       o << " normal) leaves the fingertips' joint torque limits at most "
         << Num(lift.factor, "%.2f") << " x the weight " << Num(weight_N)
-        << " N with its moment about the centre of mass in the lift (mu "
-        << Num(planner.friction()) << "), and at any squeeze at most " << Num(any_squeeze, "%.2f")
+        << " N with its moment about the centre of mass in the lift (mu " << Num(planner.friction())
+        << "), and at any squeeze at most " << Num(any_squeeze, "%.2f")
         << " x, short of the grip's safety factor " << Num(sr.grip_safety_factor)
         << ", at the chosen " << n << "-finger grasp";
       d.status = PlanStatus::kObjectTooHeavy;
@@ -228,8 +227,8 @@ PlanDesign DesignPlan(Planner& planner, const model::Hand& hand, const model::Ob
     // go on closing at the speed of their phase-1 paths instead of being pulled by K times the
     // whole remaining stretch (about 15 N from a wide preshape), which yanks the finger in
     // contact and pushes a light object over.
-    plan.thumb_springs.push_back({s.finger, s.rest_m, K, s.damping_N_s_per_m,
-                                  request.fingertip_paths.max_speed_m_per_s});
+    plan.thumb_springs.push_back(
+        {s.finger, s.rest_m, K, s.damping_N_s_per_m, request.fingertip_paths.max_speed_m_per_s});
     d.thumb_springs.push_back(std::move(s));
   }
   for (int i = 1; i + 1 < n; ++i) {
@@ -269,9 +268,9 @@ PlanDesign DesignPlan(Planner& planner, const model::Hand& hand, const model::Ob
     m_sum += CalcEffectiveMass(kin, fingers[static_cast<std::size_t>(i)], u);
   }
   d.fingertip_mass_kg = m_sum / n;
-  plan.impedance = {sr.impedance_stiffness_N_per_m,
-                    CalcDamping(sr.impedance_damping_ratio, sr.impedance_stiffness_N_per_m,
-                                d.fingertip_mass_kg)};
+  plan.impedance = {
+      sr.impedance_stiffness_N_per_m,
+      CalcDamping(sr.impedance_damping_ratio, sr.impedance_stiffness_N_per_m, d.fingertip_mass_kg)};
   // Eq. 11 needs the measured joint torque: without torque sensors k_τ = 1 (no feedback).
   plan.torque_feedback = {sensor ? 1.5 : 1.0};
   plan.completion = {0.005, 0.2};

@@ -555,7 +555,6 @@ void Planner::CageTolerance(Feasible* f, const std::vector<int>& fingers) const 
   f->cage_mean_m = sum / 8;
 }
 
-
 // The grip a candidate's springs give (the plan's: the larger of CalcGripForce and the
 // friction-cone hold rule CalcHoldGripForce, springs.h) and whether it holds the weight with
 // its moment about the centre of mass (hold.h): the normal force at each contact is the
@@ -569,8 +568,8 @@ struct HoldCheck {
   int sliding{0};  // fingers whose spring line leaves their friction cone (they hold nothing)
 };
 HoldCheck CheckHold(const std::vector<Vector3d>& touch_W, const std::vector<Vector3d>& contact_W,
-                    const std::vector<Vector3d>& normal_out_W, const SpringRequest& sr,
-                    double mu, double mass_kg, const Vector3d& com_W) {
+                    const std::vector<Vector3d>& normal_out_W, const SpringRequest& sr, double mu,
+                    double mass_kg, const Vector3d& com_W) {
   const std::size_t n = touch_W.size();
   std::vector<Vector3d> normals_in(n);
   for (std::size_t k = 0; k < n; ++k) normals_in[k] = -normal_out_W[k];
@@ -581,9 +580,9 @@ HoldCheck CheckHold(const std::vector<Vector3d>& touch_W, const std::vector<Vect
     if (a <= 0.0 || (u - a * normals_in[i]).norm() > mu * a) ++out.sliding;
   }
   try {
-    out.grip_N = std::max(CalcGripForce(sr, static_cast<int>(n), mu, mass_kg),
-                          CalcHoldGripForce(sr, touch_W, normals_in, Vector3d::UnitZ(), mu,
-                                            mass_kg));
+    out.grip_N =
+        std::max(CalcGripForce(sr, static_cast<int>(n), mu, mass_kg),
+                 CalcHoldGripForce(sr, touch_W, normals_in, Vector3d::UnitZ(), mu, mass_kg));
   } catch (const std::invalid_argument&) {
     return out;  // no contact can push the object up
   }
@@ -722,10 +721,9 @@ bool SpringsFitRule(const model::Hand& hand, const std::vector<int>& fingers,
   return false;
 }
 
-
-JointOpening Planner::OpenFingerInJointSpace(int fi, const HandVector& q0,
-                                             const Vector3d& touch_H, const Vector3d& out_H,
-                                             const Vector3d& up_H, double target_m) {
+JointOpening Planner::OpenFingerInJointSpace(int fi, const HandVector& q0, const Vector3d& touch_H,
+                                             const Vector3d& out_H, const Vector3d& up_H,
+                                             double target_m) {
   // 0.01 rad: the largest coordinate change per step, well inside the paths' 0.15 rad
   // max_joint_jump_rad, so the opening is one continuous joint motion; 400 steps span 4 rad.
   constexpr double kStep_rad = 0.01;
@@ -811,6 +809,5 @@ JointOpening Planner::OpenFingerInJointSpace(int fi, const HandVector& q0,
   }
   return r;
 }
-
 
 }  // namespace vsg::planner::internal

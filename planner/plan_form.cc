@@ -130,8 +130,8 @@ FingerFormChoice ChooseFingerFormWith(const model::Hand& hand, const model::Obje
     if (capacity(n) >= need) strong.push_back(n);
   }
   if (strong.empty()) {
-    why << ": the estimate holds only " << Num(capacity(forms.back())) << " N with "
-        << forms.back() << " fingers, the joint torque limits at each grasp's contacts decide";
+    why << ": the estimate holds only " << Num(capacity(forms.back())) << " N with " << forms.back()
+        << " fingers, the joint torque limits at each grasp's contacts decide";
     for (auto it = forms.rbegin(); it != forms.rend(); ++it) strong.push_back(*it);
   }
   int preferred = 3;
@@ -158,8 +158,8 @@ FingerFormChoice ChooseFingerFormWith(const model::Hand& hand, const model::Obje
     // A requested form is that form or nothing: never silently more fingers (and the count
     // does not refuse it: the joint torque limits at its grasps' contacts decide).
     if (request.fingers != FingerForm::kAuto) {
-      why << ": the estimate holds only " << Num(capacity(preferred)) << " N with the "
-          << preferred << " fingers requested (" << Num(need)
+      why << ": the estimate holds only " << Num(capacity(preferred)) << " N with the " << preferred
+          << " fingers requested (" << Num(need)
           << " N for the margin), the joint torque limits at each grasp's contacts decide";
       choice.order.push_back(preferred);
       choice.reason = why.str();
@@ -199,7 +199,6 @@ FingerFormChoice ChooseFingerFormWith(const model::Hand& hand, const model::Obje
   choice.reason = why.str();
   return choice;
 }
-
 
 }  // namespace vsg::planner::internal
 

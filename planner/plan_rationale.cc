@@ -21,8 +21,9 @@ std::string CentreAccountText(const Planner::CentreAccount& a, std::size_t candi
       if (count > 0) parts += (parts.empty() ? "" : ", ") + std::to_string(count) + " x " + what;
     };
     add(a.unrested, "a fingertip sphere closing along the chord starts in the object or misses it");
-    add(a.off_line, "a fingertip rests on a face turned more than 60 deg from its closing line "
-                    "or on the table");
+    add(a.off_line,
+        "a fingertip rests on a face turned more than 60 deg from its closing line "
+        "or on the table");
     const std::string sag = "a fingertip's face too short above its contact: after a " +
                             Mm(a.sag_m) + " mm sag in the lift its normal tilts up to " +
                             Num(a.unsupported_tilt_rad / kDeg, "%.0f") +
@@ -47,14 +48,14 @@ std::string CentreAccountText(const Planner::CentreAccount& a, std::size_t candi
   return t;
 }
 
-
 }  // namespace vsg::planner::internal
 
 namespace vsg::planner::internal {
 
 std::string DescribeApproachRefusal(const ApproachTally& t, const Planner& planner,
                                     bool part_grasp) {
-  std::string rule = std::to_string(t.fingers) + "-finger " + std::string(ToString(t.approach)) + ": ";
+  std::string rule =
+      std::to_string(t.fingers) + "-finger " + std::string(ToString(t.approach)) + ": ";
   if (t.candidates == 0) {
     rule += "no candidates: ";
     if (planner.lines() == 0) {
@@ -80,14 +81,13 @@ std::string DescribeApproachRefusal(const ApproachTally& t, const Planner& plann
   } else {
     rule += std::to_string(t.candidates) + " candidates (" + std::to_string(t.axis) +
             " about the centroid axis, " + std::to_string(t.local) + " from pinch lines" +
-            (t.centre_account
-                 ? ", " + std::to_string(t.centre) + " through the centre of mass"
-                 : std::string()) +
+            (t.centre_account ? ", " + std::to_string(t.centre) + " through the centre of mass"
+                              : std::string()) +
             "), " + std::to_string(std::min<int>(t.checked, static_cast<int>(t.candidates))) +
             " checked, 0 feasible";
-    const auto top =
-        std::max_element(t.why.begin(), t.why.end(),
-                         [](const auto& a, const auto& b) { return a.second < b.second; });
+    const auto top = std::max_element(t.why.begin(), t.why.end(), [](const auto& a, const auto& b) {
+      return a.second < b.second;
+    });
     if (top != t.why.end()) {
       rule += "; most often: " + top->first + " (" + std::to_string(top->second) + " x)";
       const auto d = t.detail.find(top->first);
@@ -116,7 +116,8 @@ std::pair<PlanStatus, std::string> DescribeNoGrasp(const SearchOutcome& s, const
     if (s.springs_refused > 0) {
       heavy = "; " + std::to_string(s.springs_refused) +
               " reachable grasps the joint torque limits hold had thumb springs that do not fit "
-              "the fingertip force limits (the first: " + s.springs_refusal + ")";
+              "the fingertip force limits (the first: " +
+              s.springs_refusal + ")";
     }
     if (s.joint_refused > 0) {
       heavy += "; " + std::to_string(s.joint_refused) +
@@ -163,8 +164,8 @@ std::pair<PlanStatus, std::string> DescribeNoGrasp(const SearchOutcome& s, const
     wq.weight_N = object.mass.mass_kg * model::kStandardGravity_m_per_s2;
     const std::string wall = DescribeWallPinchRefusal(BoundWallPinchHold(geometry, wq), wq);
     if (!wall.empty()) {
-      return {PlanStatus::kNoReachableGrasp, "no reachable grasp: " + wall + " (" + s.tried +
-                                                 "); last rejection: " + s.last_why};
+      return {PlanStatus::kNoReachableGrasp,
+              "no reachable grasp: " + wall + " (" + s.tried + "); last rejection: " + s.last_why};
     }
   }
   return {PlanStatus::kNoReachableGrasp,
@@ -197,8 +198,9 @@ std::string DescribePlan(const PlanDesign& d, const Feasible& f, const model::Ob
   const GraspQuality& quality = d.quality;
   const double K = d.stiffness.stiffness_N_per_m;
   std::ostringstream why;
-  why << n << "-finger precision grasp from " << (f.c.approach == model::Approach::kTop ? "above" : "the side")
-      << " of '" << object.name << "'. Finger form: " << result.finger_form.reason << ". ";
+  why << n << "-finger precision grasp from "
+      << (f.c.approach == model::Approach::kTop ? "above" : "the side") << " of '" << object.name
+      << "'. Finger form: " << result.finger_form.reason << ". ";
   for (const std::string& fallback : result.fallbacks) why << fallback << "; ";
   if (!result.fallbacks.empty()) why << "fell back to " << n << " fingers. ";
   if (f.c.local) {
@@ -213,8 +215,9 @@ std::string DescribePlan(const PlanDesign& d, const Feasible& f, const model::Ob
     if (n > 2) why << ", fingers side by side " << Mm(f.c.spread) << " mm apart";
   } else {
     why << "Contacts by ray casting on the mesh, "
-        << (f.c.approach == model::Approach::kTop ? "at yaw " : "approach yaw ") << Num(f.c.yaw_rad / kDeg, "%.0f")
-        << " deg, " << Mm(f.c.height_m) << " mm above the table, "
+        << (f.c.approach == model::Approach::kTop ? "at yaw " : "approach yaw ")
+        << Num(f.c.yaw_rad / kDeg, "%.0f") << " deg, " << Mm(f.c.height_m)
+        << " mm above the table, "
         << "hand pitched " << Num(f.c.pitch_rad / kDeg, "%.0f") << " deg about the grasp frame's y";
   }
   if (f.c.rolled) {
@@ -332,9 +335,9 @@ std::string DescribeSolved(const Feasible& f, int fingers, double epsilon,
     fell_back = " (fell back from the " + std::to_string(search.failed_forms.front().first) +
                 "-finger form: no reachable grasp)";
   }
-  return std::to_string(fingers) + "-finger " + std::string(ToString(f.c.approach)) + " grasp" + fell_back +
-         ", epsilon " + Num(epsilon) + ", cage tolerance " + Mm(f.cage_min_m) + " mm (mean " +
-         Mm(f.cage_mean_m) + " mm)";
+  return std::to_string(fingers) + "-finger " + std::string(ToString(f.c.approach)) + " grasp" +
+         fell_back + ", epsilon " + Num(epsilon) + ", cage tolerance " + Mm(f.cage_min_m) +
+         " mm (mean " + Mm(f.cage_mean_m) + " mm)";
 }
 
 }  // namespace vsg::planner::internal

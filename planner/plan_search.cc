@@ -16,8 +16,7 @@ ArmTransit PlanTransitToApproach(Planner& planner, const model::Hand& hand,
     X_start.linear() = request.arm_start_orientation_W->normalized().toRotationMatrix();
   }
   const HandVector q = q_pre.cwiseMax(hand.lower_limits()).cwiseMin(hand.upper_limits());
-  return PlanArmTransit(planner.checker(), q, X_start, X_goal, planner.X_WO(),
-                        request.arm_transit);
+  return PlanArmTransit(planner.checker(), q, X_start, X_goal, planner.X_WO(), request.arm_transit);
 }
 
 namespace {
@@ -32,7 +31,11 @@ class ApproachSearch {
  public:
   ApproachSearch(Planner& planner, const model::Hand& hand, const model::Object& object,
                  const PlanRequest& request, const FingerFormChoice& form, SearchOutcome* out)
-      : planner_(planner), hand_(hand), object_(object), request_(request), form_(form),
+      : planner_(planner),
+        hand_(hand),
+        object_(object),
+        request_(request),
+        form_(form),
         out_(*out) {}
 
   ApproachTally Run(int n, const std::vector<int>& fingers, const Matrix3d& R_HG,
@@ -110,9 +113,8 @@ ApproachTally ApproachSearch::Run(int n, const std::vector<int>& fingers, const 
   tally_.approach = approach;
   budget_ = budget;
   checked_axis_ = checked_local_ = transit_failures_ = 0;
-  const std::vector<Candidate> axis = form_.part_grasp
-                                          ? std::vector<Candidate>{}
-                                          : planner_.Generate(fingers, approach, R_HG);
+  const std::vector<Candidate> axis =
+      form_.part_grasp ? std::vector<Candidate>{} : planner_.Generate(fingers, approach, R_HG);
   const std::vector<Candidate> local = planner_.GenerateLocal(fingers, approach, R_HG);
   tally_.axis = axis.size();
   tally_.local = local.size();
@@ -137,9 +139,9 @@ ApproachTally ApproachSearch::Run(int n, const std::vector<int>& fingers, const 
         break;
       }
       tally_.centre_account.emplace();
-      centre = planner_.GenerateCentreOfMass(
-          fingers, approach, R_HG, form_.hand_opening_m - 2 * request_.min_back_off_m,
-          &*tally_.centre_account);
+      centre = planner_.GenerateCentreOfMass(fingers, approach, R_HG,
+                                             form_.hand_opening_m - 2 * request_.min_back_off_m,
+                                             &*tally_.centre_account);
       tally_.why_before_centre = tally_.why;
       for (const Candidate& k : centre) candidates.push_back(&k);
       if (ci == candidates.size()) break;
@@ -198,8 +200,7 @@ ApproachTally ApproachSearch::Run(int n, const std::vector<int>& fingers, const 
       // Fingers opened in joint space can make another placement of the hand the best
       // (Check) and the arm may not get there: the candidate again with the back-offs along
       // the normals only, one failure per candidate counting towards the limit.
-      if (std::none_of(f->tilt_deg.begin(), f->tilt_deg.end(),
-                       [](double t) { return t < 0.0; }))
+      if (std::none_of(f->tilt_deg.begin(), f->tilt_deg.end(), [](double t) { return t < 0.0; }))
         continue;
       planner_.set_open_in_joint_space(false);
       --transit_failures_;
@@ -271,8 +272,8 @@ SearchOutcome SearchGrasps(Planner& planner, const model::Hand& hand, const mode
     for (model::Approach approach : approaches) {
       ApproachTally tally = search.Run(n, fingers, R_HG, approach, budget, n == last_multi);
       const std::string line =
-          std::to_string(n) + "-finger " + std::string(ToString(approach)) + ": " + std::to_string(tally.candidates) +
-          " candidates, " +
+          std::to_string(n) + "-finger " + std::string(ToString(approach)) + ": " +
+          std::to_string(tally.candidates) + " candidates, " +
           std::to_string(std::min<int>(tally.checked, static_cast<int>(tally.candidates))) +
           " checked, " + std::to_string(tally.feasible.size()) + " feasible";
       if (tally.feasible.empty()) {
@@ -306,8 +307,8 @@ SearchOutcome SearchGrasps(Planner& planner, const model::Hand& hand, const mode
         top_why = why;
       }
     }
-    out.failed_forms.emplace_back(n, form_tried.empty() ? std::string("no candidates")
-                                                        : form_tried);
+    out.failed_forms.emplace_back(n,
+                                  form_tried.empty() ? std::string("no candidates") : form_tried);
     if (top_count > 0) {
       out.failed_forms.back().second +=
           "; most often: " + top_why + " (" + std::to_string(top_count) + " x)";

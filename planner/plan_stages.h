@@ -15,6 +15,7 @@
 ///    impedance for the chosen grasp;
 ///  - the rationale (plan_rationale.cc): every refusal and choice in words.
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -31,9 +32,6 @@
 #include <stdexcept>
 #include <unordered_map>
 #include <utility>
-
-
-#include <Eigen/Geometry>
 
 #include "model/sha256.h"
 #include "planner/collision.h"
@@ -150,7 +148,6 @@ struct Workspace {
   }
 };
 
-
 Workspace SampleWorkspace(const model::Hand& hand, model::HandKinematics& kin,
                           const InverseKinematics& ik, int f, const HandVector& q_mid);
 
@@ -209,7 +206,8 @@ inline double WrapAngle(double a) {
 
 // PlacementRequest::yaw_rad of a candidate: the azimuth of x_G (top) or of z_G (side) in W.
 inline double PlacementYaw(const Candidate& c) {
-  const Vector3d v = c.approach == model::Approach::kTop ? Vector3d(c.R_WG.col(0)) : Vector3d(c.R_WG.col(2));
+  const Vector3d v =
+      c.approach == model::Approach::kTop ? Vector3d(c.R_WG.col(0)) : Vector3d(c.R_WG.col(2));
   return std::atan2(v.y(), v.x());
 }
 
@@ -245,7 +243,7 @@ struct Feasible {
   // Per finger: its joint-space opening reversed (preshape → contact), empty if it backed off
   // along a line (the approach's FingerJointPath).
   std::vector<FingerJointPath> opening_paths;
-  double finger_clearance_m{0.0};           // finger to finger, contacts and preshape
+  double finger_clearance_m{0.0};  // finger to finger, contacts and preshape
   std::vector<std::string> parked;
   double predicted_tolerance_m{0.0};  // PredictedTolerance
   double score{0.0};
@@ -256,9 +254,9 @@ struct Feasible {
 
 // A finger opened in joint space from its contact (Planner::OpenFingerInJointSpace).
 struct JointOpening {
-  HandVector q;             // the hand with the finger opened
-  double back_off_m{0.0};   // fingertip sphere centre to its touch point [m]
-  std::string stop;         // what stopped it short of the target, "" if it reached it
+  HandVector q;            // the hand with the finger opened
+  double back_off_m{0.0};  // fingertip sphere centre to its touch point [m]
+  std::string stop;        // what stopped it short of the target, "" if it reached it
   // The opening as the hand moved: q0 (the contact) first, q last, no coordinate of two
   // consecutive ones more than the opening's step apart. Reversed, the finger's approach path.
   std::vector<HandVector> path;
@@ -372,8 +370,8 @@ class Planner {
     int unsupported{0};  // the face too short above the contact for the lift's sag (Supported)
     double unsupported_tilt_rad{0.0};  // the largest normal tilt after that sag
     double sag_m{0.0};                 // the sag allowance [m]
-    int unclosed{0};     // the contacts not in force closure (epsilon <= 0)
-    int beyond_reach{0};  // touch points farther apart than the fingers reach
+    int unclosed{0};                   // the contacts not in force closure (epsilon <= 0)
+    int beyond_reach{0};               // touch points farther apart than the fingers reach
   };
   // GenerateLocal's candidates (3+ fingers) on the chords through the centre of mass
   // (placement_centre.h) up to max_width_m, the fingertips at rest on the surface
@@ -438,8 +436,7 @@ class Planner {
   // target_m from touch_H, see Check.
   // up_H: the world's up direction in H.
   JointOpening OpenFingerInJointSpace(int fi, const HandVector& q, const Vector3d& touch_H,
-                                      const Vector3d& out_H, const Vector3d& up_H,
-                                      double target_m);
+                                      const Vector3d& out_H, const Vector3d& up_H, double target_m);
   void CageTolerance(Feasible* f, const std::vector<int>& fingers) const;
 
   double width_m_;
@@ -645,7 +642,7 @@ struct PlanDesign {
   // For the words: how the grip force was raised, the joints' margin, why no rest-length margin.
   std::string hold_note, safety_note, margin_note;
   StiffnessChoice stiffness;
-  int errors_given{0};  // tolerated object shifts offered to the rest-length margin
+  int errors_given{0};    // tolerated object shifts offered to the rest-length margin
   SensingChoice sensing;  // the request's, else the hand traits'
   double noise_N_m{0.0};  // σ of the contact detector's signal
   double fingertip_mass_kg{0.0};
@@ -656,8 +653,8 @@ std::string HashHand(const model::Hand& hand);
 std::string HashMesh(const model::TriangleMesh& mesh);
 
 PlanDesign DesignPlan(Planner& planner, const model::Hand& hand, const model::Object& object,
-                      const PlanRequest& request, const ObjectGeometry& geometry,
-                      const Feasible& f, const std::vector<int>& fingers);
+                      const PlanRequest& request, const ObjectGeometry& geometry, const Feasible& f,
+                      const std::vector<int>& fingers);
 
 // The plan's rationale (plan_rationale.cc): the grasp, how it was chosen, its preshape, paths
 // and springs in words.

@@ -1,8 +1,7 @@
 // The planner's workspace stage (planner/plan_stages.h): fingertip workspaces, the grasp frame,
 // the thumb-to-finger opening and reach tables.
-#include "planner/plan_stages.h"
-
 #include "planner/plan_internal.h"
+#include "planner/plan_stages.h"
 
 namespace vsg::planner::internal {
 
@@ -43,7 +42,6 @@ Workspace SampleWorkspace(const model::Hand& hand, model::HandKinematics& kin,
   w.FillDepth();
   return w;
 }
-
 
 // ---------------------------------------------------------------------------------------------
 
@@ -99,7 +97,6 @@ Matrix3d GraspFrameInHand(const model::Hand& hand, const InverseKinematics& ik,
   return R;
 }
 
-
 namespace {
 
 constexpr double kReachVoxel_m = 0.008;
@@ -113,7 +110,6 @@ std::int64_t CoarseKey(const Vector3d& p) {
 constexpr int kOpeningBinsTheta = 60, kOpeningBinsPhi = 120;  // 3 deg
 
 }  // namespace
-
 
 int OpeningBinReference(const Vector3d& u) {
   const double theta = std::acos(std::clamp(u.z(), -1.0, 1.0));
@@ -205,9 +201,7 @@ int OpeningBin(const Vector3d& u) {
   return it * kOpeningBinsPhi + ip;
 }
 
-
 namespace {
-
 
 // The thumb-to-finger tables (the opening by direction, the reach counts) are functions of two
 // fingers' sampled workspaces only, i.e. of the hand: repeated plans with one hand (the
@@ -338,7 +332,6 @@ int Planner::ReachCount(int finger, const Vector3d& v_H, double* miss_m) {
   }
   return count;
 }
-
 
 double FingertipForceLimit(const model::Hand& hand, model::HandKinematics& kin,
                            const HandVector& q_mid, int f) {

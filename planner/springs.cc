@@ -47,10 +47,10 @@ SensingChoice ResolveSensing(const SpringRequest& request, const model::Hand& ha
   } else if (c.kind == traits.torque_sensing) {
     c.noise_N_m = traits.torque_noise_N_m;
   } else {
-    throw std::invalid_argument(
-        "SpringRequest: torque_sensing " + std::string(ToString(c.kind)) +
-        " differs from the traits of hand '" + hand.name() + "' (" +
-        std::string(ToString(traits.torque_sensing)) + "): give torque_noise_N_m for it too");
+    throw std::invalid_argument("SpringRequest: torque_sensing " + std::string(ToString(c.kind)) +
+                                " differs from the traits of hand '" + hand.name() + "' (" +
+                                std::string(ToString(traits.torque_sensing)) +
+                                "): give torque_noise_N_m for it too");
   }
   return c;
 }

@@ -104,14 +104,13 @@
 /// instead of ≈ 15900 evaluations at (0, 60) mm) and keeps the guard trials' outcomes; 1e7 Pa
 /// changed one (the baseline at +25 mm no longer tipped the stick).
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "model/enum_names.h"
 #include "model/hand.h"

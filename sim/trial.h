@@ -34,8 +34,8 @@
 #include <string_view>
 #include <vector>
 
-#include "model/enum_names.h"
 #include "executor/config.h"
+#include "model/enum_names.h"
 #include "model/grasp_plan.h"
 #include "model/hand.h"
 #include "model/object.h"

@@ -204,9 +204,9 @@ TEST(HardwareInTheLoop, ExecutorThroughAllegroDriverGraspsAndLiftsTheGlueStick) 
   const hardware::LifecycleResult activated = driver.Activate();
   ASSERT_TRUE(activated.ok) << activated.message;
 
-  executor::ExecutorConfig ec = executor::BuildExecutorConfig(
-      plan, hand.hand, executor::Strategy::kAdaptive, model::TorqueSensing::kExternalEstimate,
-      "allegro pinch");
+  executor::ExecutorConfig ec =
+      executor::BuildExecutorConfig(plan, hand.hand, executor::Strategy::kAdaptive,
+                                    model::TorqueSensing::kExternalEstimate, "allegro pinch");
   executor::GraspExecutor ex(hand.hand, ec);
   std::atomic<bool> stop{false};
   GraspAndLift controller(&ex, &sim, plan, &stop);

@@ -94,8 +94,7 @@ TEST(CatalogueTest, HandFileReadsItsTraitsSidecar) {
   EXPECT_NE(bare.hand.traits().DefaultsNote(urdf.string()).find("has no traits file"),
             std::string::npos);
 
-  std::ofstream(dir / "hand.traits.json", std::ios::binary)
-      << BuiltinHandTraitsText("allegro-v4");
+  std::ofstream(dir / "hand.traits.json", std::ios::binary) << BuiltinHandTraitsText("allegro-v4");
   const LoadedHand with = LoadHand(urdf.string());
   EXPECT_TRUE(with.hand.traits().from_file);
   EXPECT_EQ(with.hand.traits().source, (dir / "hand.traits.json").string());
@@ -110,8 +109,8 @@ TEST(CatalogueTest, HandFileReadsItsTraitsSidecar) {
              "torque_sensing": {"kind": "joint_torque_sensor", "noise_N_m": 0.005, "source": "s"},
              "bus": {"protocol": null, "source": "s"}})";
   EXPECT_EQ(ThrownMessage([&] { LoadHand(urdf.string()); }),
-            "URDF '" + urdf.string() + "': the thumb 'pinky' (hand traits: " +
-                (dir / "hand.traits.json").string() +
+            "URDF '" + urdf.string() +
+                "': the thumb 'pinky' (hand traits: " + (dir / "hand.traits.json").string() +
                 ") needs exactly one fingertip link 'pinky_tip' (found 0)");
   std::ofstream(dir / "hand.traits.json", std::ios::binary) << R"({"schema": 1})";
   EXPECT_EQ(ThrownMessage([&] { LoadHand(urdf.string()); }),

@@ -372,8 +372,8 @@ TEST_P(ExecutorTest, FaultsLatchAndCommandZeroTorque) {
   const double inf = std::numeric_limits<double>::infinity();
   const double margin = Config().safety.joint_limit_margin_rad;
   const TorqueSensing other = kind() == TorqueSensing::kJointTorqueSensor
-                               ? TorqueSensing::kExternalEstimate
-                               : TorqueSensing::kJointTorqueSensor;
+                                  ? TorqueSensing::kExternalEstimate
+                                  : TorqueSensing::kJointTorqueSensor;
   const std::vector<FaultCase> cases = {
       {"nan q", ExecutorStatus::kFaultNonFiniteInput, 3,
        [&](HandState* s, auto&, double) { s->q[3] = nan; }},

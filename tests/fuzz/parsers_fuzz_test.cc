@@ -33,7 +33,6 @@
 #include "hardware/allegro_codec.h"
 #include "hardware/can_log.h"
 #include "model/grasp_plan.h"
-#include "model/hand_traits.h"
 #include "model/hand.h"
 #include "model/hand_traits.h"
 #include "model/kinematics.h"
@@ -232,9 +231,8 @@ TEST(ParserFuzzTest, HandTraitsJson) {
             const model::HandTraits t = model::HandTraitsFromJson(input, "fuzz.traits.json");
             EXPECT_FALSE(t.thumb_finger.empty());
             EXPECT_TRUE(std::isfinite(t.torque_noise_N_m));
-            EXPECT_TRUE(t.torque_sensing == model::TorqueSensing::kNone
-                            ? t.torque_noise_N_m == 0.0
-                            : t.torque_noise_N_m > 0.0);
+            EXPECT_TRUE(t.torque_sensing == model::TorqueSensing::kNone ? t.torque_noise_N_m == 0.0
+                                                                        : t.torque_noise_N_m > 0.0);
             EXPECT_EQ(model::TorqueSensingFromString(model::ToString(t.torque_sensing)),
                       t.torque_sensing);
           },

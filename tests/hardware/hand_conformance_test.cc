@@ -41,7 +41,8 @@ class SimHandAdapter {
  public:
   SimHandAdapter()
       : plant_(testing::AllegroHand(), sim::testing::MakeTestCylinder(0.025, 0.1, 0.3, 0.5),
-               sim::PlantConfig{}, [] {
+               sim::PlantConfig{},
+               [] {
                  sim::PlantInitialState init;
                  init.X_WH.translation() = Eigen::Vector3d(0, 0, 2);  // far above the object
                  init.X_WO.translation() = Eigen::Vector3d(0, 0, 0.05);
@@ -335,8 +336,8 @@ TYPED_TEST(HandConformanceTest, ReadAndWriteAllocateNothing) {
     const long apart = this->adapter_.not_counted_allocations();
     const HandIoStatus r = this->hand().Read(&this->state_);
     const HandIoStatus w = this->hand().Write(tau);
-    in_cycle += vsg::testing::MallocCalls() - before -
-                (this->adapter_.not_counted_allocations() - apart);
+    in_cycle +=
+        vsg::testing::MallocCalls() - before - (this->adapter_.not_counted_allocations() - apart);
     ASSERT_EQ(r, HandIoStatus::kOk);
     ASSERT_EQ(w, HandIoStatus::kOk);
     ASSERT_TRUE(this->adapter_.EndCycle());  // the simulation step may allocate: not counted

@@ -3,11 +3,11 @@
 // it (one vocabulary: the file, flag and message names of each enumerator from one place).
 #include "model/enum_names.h"
 
+#include <gtest/gtest.h>
+
 #include <set>
 #include <stdexcept>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "datasets/mesh_io.h"
 #include "model/grasp_plan.h"
@@ -69,30 +69,38 @@ void ExpectRoundTrip(const EnumTable<E, N>& table, ToStringFn to_string, FromStr
 }
 
 TEST(EnumNamesTest, EveryTableRoundTripsThroughItsPublicConversions) {
-  ExpectRoundTrip(kApproachNames, [](Approach a) { return ToString(a); }, ApproachFromString,
-                  "Approach");
-  ExpectRoundTrip(kTorqueSensingNames, [](TorqueSensing t) { return ToString(t); },
-                  TorqueSensingFromString, "TorqueSensing");
-  ExpectOneVocabulary(kJointTypeNames, [](JointType t) { return ToString(t); }, "JointType");
-  ExpectOneVocabulary(kMeshDefectNames, [](MeshDefect d) { return ToString(d); }, "MeshDefect");
-  ExpectOneVocabulary(kPrimitiveKindNames, [](Primitive::Kind k) { return ToString(k); },
-                      "Primitive::Kind");
-  ExpectOneVocabulary(planner::kPlanStatusNames,
-                      [](planner::PlanStatus s) { return planner::ToString(s); }, "PlanStatus");
-  ExpectRoundTrip(planner::kFingerFormNames,
-                  [](planner::FingerForm f) { return planner::ToString(f); },
-                  planner::FingerFormFromString, "FingerForm");
-  ExpectOneVocabulary(planner::kIkStatusNames,
-                      [](planner::IkStatus s) { return planner::ToString(s); }, "IkStatus");
-  ExpectOneVocabulary(planner::kCollisionBodyNames,
-                      [](planner::CollisionBody b) { return planner::ToString(b); },
-                      "CollisionBody");
-  ExpectOneVocabulary(sim::kCouplingModelNames,
-                      [](sim::CouplingModel m) { return sim::ToString(m); }, "CouplingModel");
-  ExpectRoundTrip(sim::kTrialOutcomeNames, [](sim::TrialOutcome o) { return sim::ToString(o); },
-                  sim::TrialOutcomeFromString, "TrialOutcome");
-  ExpectOneVocabulary(datasets::kMeshFormatNames,
-                      [](datasets::MeshFormat f) { return datasets::ToString(f); }, "MeshFormat");
+  ExpectRoundTrip(
+      kApproachNames, [](Approach a) { return ToString(a); }, ApproachFromString, "Approach");
+  ExpectRoundTrip(
+      kTorqueSensingNames, [](TorqueSensing t) { return ToString(t); }, TorqueSensingFromString,
+      "TorqueSensing");
+  ExpectOneVocabulary(
+      kJointTypeNames, [](JointType t) { return ToString(t); }, "JointType");
+  ExpectOneVocabulary(
+      kMeshDefectNames, [](MeshDefect d) { return ToString(d); }, "MeshDefect");
+  ExpectOneVocabulary(
+      kPrimitiveKindNames, [](Primitive::Kind k) { return ToString(k); }, "Primitive::Kind");
+  ExpectOneVocabulary(
+      planner::kPlanStatusNames, [](planner::PlanStatus s) { return planner::ToString(s); },
+      "PlanStatus");
+  ExpectRoundTrip(
+      planner::kFingerFormNames, [](planner::FingerForm f) { return planner::ToString(f); },
+      planner::FingerFormFromString, "FingerForm");
+  ExpectOneVocabulary(
+      planner::kIkStatusNames, [](planner::IkStatus s) { return planner::ToString(s); },
+      "IkStatus");
+  ExpectOneVocabulary(
+      planner::kCollisionBodyNames, [](planner::CollisionBody b) { return planner::ToString(b); },
+      "CollisionBody");
+  ExpectOneVocabulary(
+      sim::kCouplingModelNames, [](sim::CouplingModel m) { return sim::ToString(m); },
+      "CouplingModel");
+  ExpectRoundTrip(
+      sim::kTrialOutcomeNames, [](sim::TrialOutcome o) { return sim::ToString(o); },
+      sim::TrialOutcomeFromString, "TrialOutcome");
+  ExpectOneVocabulary(
+      datasets::kMeshFormatNames, [](datasets::MeshFormat f) { return datasets::ToString(f); },
+      "MeshFormat");
 }
 
 TEST(EnumNamesTest, TheApproachRequestAddsAutoToThePlansNames) {
