@@ -15,11 +15,6 @@ namespace vsg::analysis {
 
 std::string_view SoftwareVersion() { return VSG_VERSION; }
 
-executor::Strategy ToStrategy(Controller controller) {
-  return controller == Controller::kAdaptive ? executor::Strategy::kAdaptive
-                                             : executor::Strategy::kNonAdaptive;
-}
-
 sim::TrialSpec ToSimSpec(const TrialSpec& spec) {
   sim::TrialSpec s;
   s.error_x_m = spec.error_x_m;
@@ -117,9 +112,9 @@ TrialRecord SimTrialRunner::Run(const TrialSpec& spec, std::string* csv_log,
   sim::TrialTrack track;
   const sim::TrialResult result =
       record_track
-          ? sim::RunTrialWithTrack(hand_, object_, plan_, ToStrategy(spec.controller), sim_spec,
+          ? sim::RunTrialWithTrack(hand_, object_, plan_, spec.controller, sim_spec,
                                    config_, &track, csv_log != nullptr ? &log : nullptr)
-          : sim::RunTrial(hand_, object_, plan_, ToStrategy(spec.controller), sim_spec, config_,
+          : sim::RunTrial(hand_, object_, plan_, spec.controller, sim_spec, config_,
                           csv_log != nullptr ? &log : nullptr);
   if (csv_log != nullptr) *csv_log = log.str();
   TrialRecord record = MakeRecord(spec, result, config_, SoftwareVersion());

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sim/trial.h"
+
 namespace vsg::analysis {
 namespace internal {
 namespace {
@@ -36,22 +38,10 @@ std::string TrialName(const TrialSpec& spec) {
 }  // namespace
 }  // namespace internal
 
-std::string_view ToString(Controller controller) {
-  switch (controller) {
-    case Controller::kAdaptive:
-      return "adaptive";
-    case Controller::kNonAdaptive:
-      return "non_adaptive";
-  }
-  return "unknown";
-}
-
 Controller ControllerFromString(std::string_view text) {
-  for (Controller c : kBothControllers) {
-    if (text == ToString(c)) return c;
-  }
-  throw std::invalid_argument("controller '" + std::string(text) +
-                              "' is unknown, expected 'adaptive' or 'non_adaptive'");
+  if (const std::optional<Controller> c = executor::kStrategyNames.Find(text)) return *c;
+  throw std::invalid_argument("controller '" + std::string(text) + "' is unknown, expected " +
+                              executor::kStrategyNames.List());
 }
 
 void GridSpec::Validate() const {
@@ -192,8 +182,7 @@ std::vector<TrialSpec> EnumerateTrials(const std::string& plan_sha256, const Gri
 void ValidateRecord(const TrialRecord& r) {
   const std::string who = internal::TrialName(r.spec);
   auto fail = [&](const std::string& what) { throw std::invalid_argument(who + ": " + what); };
-  if (std::find(std::begin(kTrialOutcomes), std::end(kTrialOutcomes), r.outcome) ==
-      std::end(kTrialOutcomes)) {
+  if (!sim::kTrialOutcomeNames.Find(r.outcome)) {
     fail("outcome '" + r.outcome + "' is unknown");
   }
   if (r.success != (r.outcome == "success")) {

@@ -8,18 +8,20 @@
 #include <string_view>
 #include <vector>
 
+#include "executor/config.h"
+
 namespace vsg::analysis {
 
-/// The controller a trial runs. Coverage always compares both on identical seeded trials.
-enum class Controller { kAdaptive, kNonAdaptive };
+/// The controller a trial runs: the executor's strategy (one enumeration, one name table:
+/// executor::kStrategyNames, "adaptive" / "non_adaptive"). Coverage always compares both on
+/// identical seeded trials.
+using Controller = executor::Strategy;
 
 /// Both controllers in the fixed order in which trials are enumerated.
 inline constexpr Controller kBothControllers[] = {Controller::kAdaptive, Controller::kNonAdaptive};
 
-/// "adaptive" or "non_adaptive".
-[[nodiscard]] std::string_view ToString(Controller controller);
-
-/// Inverse of ToString. @throws std::invalid_argument naming the text and the accepted values.
+/// The controller named `text`. @throws std::invalid_argument naming the text and the accepted
+/// values.
 [[nodiscard]] Controller ControllerFromString(std::string_view text);
 
 /// The error grid of a sweep. Cell centres run from −range to +range in steps of step_m along x
@@ -98,18 +100,10 @@ struct TrialSpec {
 [[nodiscard]] std::vector<TrialSpec> EnumerateTrials(const std::string& plan_sha256,
                                                      const GridSpec& grid);
 
-/// The outcome names a TrialRecord may carry ("success" is the only successful one): exactly
-/// the names sim::ToString(sim::TrialOutcome) gives, in the same order, so one vocabulary runs
-/// from the simulator through the store to the reports.
-inline constexpr std::string_view kTrialOutcomes[] = {
-    "success",          "dropped_on_lift", "tipped_over",
-    "pushed_away",      "no_grasp",        "simulation_diverged",
-    "controller_fault", "start_overlap",   "sim_stalled"};
-
 /// Inputs and outcome of one finished trial, one row of the results store.
 struct TrialRecord {
   TrialSpec spec;
-  std::string outcome = "no_grasp";         ///< one of kTrialOutcomes
+  std::string outcome = "no_grasp";         ///< a name of sim::kTrialOutcomeNames
   bool success = false;                     ///< outcome == "success"
   int first_contact_finger = -1;            ///< finger touching first, −1: no contact
   double first_contact_time_s = 0.0;        ///< time of first contact [s] (0 without contact)

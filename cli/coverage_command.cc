@@ -205,7 +205,7 @@ void PrintCoverage(const analysis::SweepInfo& sweep, const analysis::CoverageRep
   for (const analysis::ControllerCoverage* c : {&report.adaptive, &report.non_adaptive}) {
     char line[200];
     std::snprintf(line, sizeof line, "%-14s %7d %10d %12.2f %28s %5s %5s %5s",
-                  std::string(analysis::ToString(c->controller)).c_str(), c->trials, c->successes,
+                  std::string(executor::ToString(c->controller)).c_str(), c->trials, c->successes,
                   c->area_m2 * 1e4, Mm(c->tolerated.plus_x_m).c_str(),
                   Mm(c->tolerated.minus_x_m).c_str(), Mm(c->tolerated.plus_y_m).c_str(),
                   Mm(c->tolerated.minus_y_m).c_str());
@@ -394,7 +394,7 @@ int RunCoverageCommand(const CoverageOptions& o, std::ostream& out, std::ostream
                    {"removed", tracks.removed},
                    {"resimulated", tracks.resimulated}};
     if (series_spec) {
-      j["time_series"] = {{"controller", std::string(analysis::ToString(series_spec->controller))},
+      j["time_series"] = {{"controller", std::string(executor::ToString(series_spec->controller))},
                           {"error_m", {series_spec->error_x_m, series_spec->error_y_m}},
                           {"seed", series_spec->seed}};
     }
@@ -410,7 +410,7 @@ int RunCoverageCommand(const CoverageOptions& o, std::ostream& out, std::ostream
     out << "\n";
     if (series_spec) {
       out << std::fixed << std::setprecision(1) << "time series       "
-          << analysis::ToString(series_spec->controller) << " trial at ("
+          << executor::ToString(series_spec->controller) << " trial at ("
           << series_spec->error_x_m * 1e3 << ", " << series_spec->error_y_m * 1e3
           << ") mm, seed " << series_spec->seed << ", stored in the results file\n";
     }

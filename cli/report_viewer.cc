@@ -94,7 +94,7 @@ void AddReportViewer(const analysis::ResultsStore& store, reports::ReportData* d
     }
     const auto o = outcome.find(key(spec));
     sets.sets[it->second].tracks.push_back(
-        {std::string(analysis::ToString(spec.controller)),
+        {std::string(executor::ToString(spec.controller)),
          o != outcome.end() ? o->second : std::string("(no trial row)"), bytes});
   }
   sets.initial = sets.sets.front().id;

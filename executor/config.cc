@@ -72,21 +72,12 @@ void ValidateSpring(const std::string& field, const SpringConfig& s, std::string
 
 }  // namespace
 
-std::string_view ToString(Strategy strategy) {
-  switch (strategy) {
-    case Strategy::kAdaptive:
-      return "adaptive";
-    case Strategy::kNonAdaptive:
-      return "non_adaptive";
-  }
-  return "unknown";
-}
+std::string_view ToString(Strategy strategy) { return kStrategyNames.Name(strategy); }
 
 Strategy StrategyFromString(std::string_view text) {
-  if (text == "adaptive") return Strategy::kAdaptive;
-  if (text == "non_adaptive") return Strategy::kNonAdaptive;
-  throw std::invalid_argument("strategy '" + std::string(text) +
-                              "': must be 'adaptive' or 'non_adaptive'");
+  if (const std::optional<Strategy> s = kStrategyNames.Find(text)) return *s;
+  throw std::invalid_argument("strategy '" + std::string(text) + "': expected one of " +
+                              kStrategyNames.List());
 }
 
 void ValidateExecutorConfig(const ExecutorConfig& c, const model::Hand& hand) {

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "model/enum_names.h"
 #include "executor/hand_interface.h"
 #include "model/grasp_plan.h"
 #include "model/hand.h"
@@ -26,6 +27,11 @@ enum class Strategy : std::uint8_t {
   /// completion.
   kNonAdaptive,
 };
+/// The names of Strategy in files, flags and messages (model/enum_names.h).
+inline constexpr auto kStrategyNames = model::MakeEnumTable<Strategy>({
+    {Strategy::kAdaptive, "adaptive"},
+    {Strategy::kNonAdaptive, "non_adaptive"},
+});
 
 /// Returns "adaptive" or "non_adaptive".
 std::string_view ToString(Strategy strategy);

@@ -123,7 +123,7 @@ void WriteJsonSummary(const ReportData& data, std::ostream& out) {
   doc["command"] = ReproduceCommand(data);
   if (data.series) {
     const analysis::TrialSpec& s = data.series->spec;
-    doc["series"] = {{"controller", std::string(analysis::ToString(s.controller))},
+    doc["series"] = {{"controller", std::string(executor::ToString(s.controller))},
                      {"error_x_m", s.error_x_m},
                      {"error_y_m", s.error_y_m},
                      {"yaw_rad", s.yaw_rad},

@@ -42,21 +42,6 @@ TrialSpec Spec(const SimTrialRunner& runner, Controller controller, double ex, d
   return s;
 }
 
-TEST(SimTrialTest, OutcomeVocabularyIsSims) {
-  const sim::TrialOutcome all[] = {
-      sim::TrialOutcome::kSuccess,   sim::TrialOutcome::kDroppedOnLift,
-      sim::TrialOutcome::kTippedOver, sim::TrialOutcome::kPushedAway,
-      sim::TrialOutcome::kNoGrasp,   sim::TrialOutcome::kSimulationDiverged,
-      sim::TrialOutcome::kControllerFault, sim::TrialOutcome::kStartOverlap,
-      sim::TrialOutcome::kSimStalled};
-  ASSERT_EQ(std::size(all), std::size(kTrialOutcomes));
-  for (std::size_t k = 0; k < std::size(all); ++k) {
-    EXPECT_EQ(sim::ToString(all[k]), kTrialOutcomes[k]);
-  }
-  EXPECT_EQ(ToStrategy(Controller::kAdaptive), executor::Strategy::kAdaptive);
-  EXPECT_EQ(ToStrategy(Controller::kNonAdaptive), executor::Strategy::kNonAdaptive);
-}
-
 TEST(SimTrialTest, RecordCarriesTheSimulatorsResultAndCsv) {
   const SimTrialRunner runner = GlueStickRunner();
   const TrialSpec spec = Spec(runner, Controller::kNonAdaptive, 0.005, -0.01, 42);
@@ -202,7 +187,7 @@ TEST(SimTrialTest, RecordedTracksLeaveTheRecordsAndEndAtTheFinalObjectPose) {
     TrialSpec spec = key;
     spec.controller = c;
     const sim::TrialResult direct = sim::RunTrial(runner.hand(), runner.object(), runner.plan(),
-                                                  ToStrategy(c), ToSimSpec(spec), runner.config());
+                                                  c, ToSimSpec(spec), runner.config());
     const auto& [stored_spec, bytes] = stored[c == Controller::kAdaptive ? 0 : 1];
     EXPECT_EQ(stored_spec, spec);
     const PoseTrack track = DecodePoseTrack(bytes, "stored track");

@@ -23,7 +23,7 @@ TEST(SweepTest, ControllerNamesRoundTrip) {
   EXPECT_EQ(ToString(Controller::kAdaptive), "adaptive");
   EXPECT_EQ(ToString(Controller::kNonAdaptive), "non_adaptive");
   EXPECT_THAT(ThrownMessage([] { (void)ControllerFromString("Adaptive"); }),
-              HasSubstr("controller 'Adaptive' is unknown, expected 'adaptive' or 'non_adaptive'"));
+              HasSubstr("controller 'Adaptive' is unknown, expected adaptive, non_adaptive"));
 }
 
 TEST(SweepTest, ValidateNamesFieldAndRule) {

@@ -258,7 +258,7 @@ TEST(StrategyTest, RoundTripsAndRejectsUnknownNames) {
     (void)StrategyFromString("greedy");
     FAIL();
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "strategy 'greedy': must be 'adaptive' or 'non_adaptive'");
+    EXPECT_STREQ(e.what(), "strategy 'greedy': expected one of adaptive, non_adaptive");
   }
 }
 

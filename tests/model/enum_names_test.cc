@@ -10,6 +10,7 @@
 #include <string>
 
 #include "datasets/mesh_io.h"
+#include "executor/config.h"
 #include "model/grasp_plan.h"
 #include "model/hand.h"
 #include "model/mesh.h"
