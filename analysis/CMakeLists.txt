@@ -1,5 +1,7 @@
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
+# TBB 2021 (libtbb-dev, TBB::tbb): the thread pool of the sweeps (runner.cc), PRIVATE to analysis.
+find_package(TBB REQUIRED)
 # NLopt 2.7 (Debian's libnlopt-dev: the C API nlopt.h, CMake config NLoptConfig.cmake with the
 # imported target NLopt::nlopt; pkg-config nlopt): the derivative-free optimizer of the
 # tolerance design search (tolerance_design.cc), PRIVATE to analysis.
@@ -25,7 +27,7 @@ vsg_add_module(analysis
   SOURCES ${vsg_analysis_sources}
   HEADERS ${vsg_analysis_headers}
   PUBLIC_DEPS ${vsg_analysis_public_deps}
-  PRIVATE_DEPS SQLite::SQLite3 Threads::Threads NLopt::nlopt nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS SQLite::SQLite3 Threads::Threads TBB::tbb NLopt::nlopt nlohmann_json::nlohmann_json)
 target_compile_definitions(vsg_analysis PRIVATE VSG_VERSION="${PROJECT_VERSION}")
 
 # MPI lives in its own small library so that only the programs that distribute sweeps link it.

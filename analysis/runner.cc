@@ -1,17 +1,19 @@
 #include "analysis/runner.h"
 
-#include <unistd.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
 
 #include <array>
-#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <exception>
 #include <map>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 #include <tuple>
 #include <utility>
 
@@ -111,10 +113,7 @@ RunSummary RunSweep(ResultsStore& store, std::int64_t sweep_id, const std::vecto
 
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
-  std::mutex mutex;  // guards store, summary, progress and first_error
-  std::exception_ptr first_error;
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
+  std::mutex mutex;  // guards store, summary and progress
 
   // Rate and ETA in trials (a pair task counts 2) per second of this run's wall time.
   auto make_progress = [&] {
@@ -128,37 +127,43 @@ RunSummary RunSweep(ResultsStore& store, std::int64_t sweep_id, const std::vecto
     return p;
   };
 
-  auto worker = [&] {
-    while (!stop.load()) {
-      const std::size_t k = next.fetch_add(1);
-      if (k >= tasks.size()) return;
-      try {
-        const std::vector<TrialRecord> records =
-            internal::RunTask(tasks[k], run_trial, run_pair);
-        std::lock_guard<std::mutex> lock(mutex);
-        const std::int64_t added = records.size() == 1
-                                       ? (store.Insert(sweep_id, records[0]) ? 1 : 0)
-                                       : store.InsertBatch(sweep_id, records);
-        summary.run += added;
-        if (tasks[k].is_pair()) summary.run_in_pairs += added;
-        if (progress != nullptr) progress->OnProgress(make_progress());
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!first_error) first_error = std::current_exception();
-        stop.store(true);
-      }
-    }
+  auto run_task = [&](std::size_t k) {
+    const std::vector<TrialRecord> records = internal::RunTask(tasks[k], run_trial, run_pair);
+    std::lock_guard<std::mutex> lock(mutex);
+    const std::int64_t added = records.size() == 1 ? (store.Insert(sweep_id, records[0]) ? 1 : 0)
+                                                   : store.InsertBatch(sweep_id, records);
+    summary.run += added;
+    if (tasks[k].is_pair()) summary.run_in_pairs += added;
+    if (progress != nullptr) progress->OnProgress(make_progress());
   };
 
+  // TBB schedules the tasks on at most `jobs` threads (the arena; the calling thread is one of
+  // them). Each task is one unit of the range (a trial or a pair runs for seconds, so stealing
+  // costs nothing); the first exception cancels the tasks not yet started and is rethrown here
+  // once the running ones have finished (and stored their rows).
+  std::exception_ptr first_error;
   const int threads = static_cast<int>(std::min<std::size_t>(
       static_cast<std::size_t>(jobs), std::max<std::size_t>(tasks.size(), 1)));
   if (threads == 1) {
-    worker();
+    try {
+      for (std::size_t k = 0; k < tasks.size(); ++k) run_task(k);
+    } catch (...) {
+      first_error = std::current_exception();
+    }
   } else {
-    std::vector<std::thread> pool;
-    pool.reserve(static_cast<std::size_t>(threads));
-    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (std::thread& t : pool) t.join();
+    tbb::task_arena arena(threads);
+    try {
+      arena.execute([&] {
+        tbb::parallel_for(
+            tbb::blocked_range<std::size_t>(0, tasks.size(), 1),
+            [&](const tbb::blocked_range<std::size_t>& range) {
+              for (std::size_t k = range.begin(); k != range.end(); ++k) run_task(k);
+            },
+            tbb::simple_partitioner());
+      });
+    } catch (...) {
+      first_error = std::current_exception();
+    }
   }
   if (progress != nullptr) progress->OnFinish(make_progress());
   if (first_error) std::rethrow_exception(first_error);
@@ -204,29 +209,5 @@ std::string FormatProgress(const Progress& p, int bar_width) {
   }
   return out.str();
 }
-
-TerminalProgress::TerminalProgress(std::ostream& out, bool is_tty, double line_interval_s)
-    : out_(out), tty_(is_tty), line_interval_s_(line_interval_s) {}
-
-void TerminalProgress::OnProgress(const Progress& p) {
-  const double interval = tty_ ? 0.1 : line_interval_s_;
-  if (last_line_s_ >= 0.0 && p.elapsed_s - last_line_s_ < interval) return;
-  last_line_s_ = p.elapsed_s;
-  if (tty_) {
-    out_ << '\r' << FormatProgress(p, 30) << "\x1b[K" << std::flush;
-  } else {
-    out_ << FormatProgress(p, 0) << '\n' << std::flush;
-  }
-}
-
-void TerminalProgress::OnFinish(const Progress& p) {
-  if (tty_) {
-    out_ << '\r' << FormatProgress(p, 30) << "\x1b[K\n" << std::flush;
-  } else {
-    out_ << FormatProgress(p, 0) << '\n' << std::flush;
-  }
-}
-
-bool TerminalProgress::IsTerminal(std::FILE* stream) { return isatty(fileno(stream)) == 1; }
 
 }  // namespace vsg::analysis

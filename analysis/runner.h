@@ -4,9 +4,7 @@
 /// together where both are pending, and stores the records of each task as it finishes.
 
 #include <cstdint>
-#include <cstdio>
 #include <functional>
-#include <ostream>
 #include <string>
 #include <vector>
 
@@ -105,24 +103,5 @@ RunSummary RunSweep(ResultsStore& store, std::int64_t sweep_id, const std::vecto
 
 /// "1h02m03s", "4m05s" or "7s".
 [[nodiscard]] std::string FormatDuration(double seconds);
-
-/// Prints progress to a stream: on a terminal one bar redrawn with a carriage return; otherwise
-/// a plain line at most every line_interval_s seconds, plus the final line.
-class TerminalProgress : public ProgressSink {
- public:
-  /// @param is_tty use IsTerminal(stdout/stderr) for the real streams
-  TerminalProgress(std::ostream& out, bool is_tty, double line_interval_s = 5.0);
-  void OnProgress(const Progress& progress) override;
-  void OnFinish(const Progress& progress) override;
-
-  /// Whether `stream` is a terminal.
-  [[nodiscard]] static bool IsTerminal(std::FILE* stream);
-
- private:
-  std::ostream& out_;
-  bool tty_;
-  double line_interval_s_;
-  double last_line_s_ = -1.0;
-};
 
 }  // namespace vsg::analysis

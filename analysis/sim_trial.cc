@@ -25,7 +25,7 @@ sim::TrialSpec ToSimSpec(const TrialSpec& spec) {
 }
 
 TrialRecord MakeRecord(const TrialSpec& spec, const sim::TrialResult& result,
-                       const sim::TrialConfig& config, std::string_view software_version) {
+                       std::string_view software_version) {
   TrialRecord r;
   r.spec = spec;
   r.outcome = std::string(sim::ToString(result.outcome));
@@ -42,7 +42,7 @@ TrialRecord MakeRecord(const TrialSpec& spec, const sim::TrialResult& result,
   r.wall_time_s = result.wall_time_s;
   r.friction = result.friction;
   r.mass_kg = result.object_mass_kg;
-  r.sensor_noise_N_m = config.plant.actuator.torque_noise_N_m * result.perturbation.sensor_noise_scale;
+  r.sensor_noise_N_m = result.torque_noise_N_m;
   r.pose_noise_m = std::hypot(result.perturbation.dx_m, result.perturbation.dy_m);
   r.software_version = std::string(software_version);
   const sim::TrialDisturbance& d = result.disturbance;
@@ -117,7 +117,7 @@ TrialRecord SimTrialRunner::Run(const TrialSpec& spec, std::string* csv_log,
           : sim::RunTrial(hand_, object_, plan_, spec.controller, sim_spec, config_,
                           csv_log != nullptr ? &log : nullptr);
   if (csv_log != nullptr) *csv_log = log.str();
-  TrialRecord record = MakeRecord(spec, result, config_, SoftwareVersion());
+  TrialRecord record = MakeRecord(spec, result, SoftwareVersion());
   if (record_track) record.pose_track = EncodePoseTrack(FromSimTrack(track));
   return record;
 }
@@ -147,8 +147,8 @@ RecordPair SimTrialRunner::RunPair(const TrialSpec& spec, std::string* csv_adapt
   if (csv_adaptive != nullptr) *csv_adaptive = log_adaptive.str();
   if (csv_non_adaptive != nullptr) *csv_non_adaptive = log_non_adaptive.str();
 
-  RecordPair out{MakeRecord(adaptive, results.adaptive, config_, SoftwareVersion()),
-                 MakeRecord(non_adaptive, results.non_adaptive, config_, SoftwareVersion())};
+  RecordPair out{MakeRecord(adaptive, results.adaptive, SoftwareVersion()),
+                 MakeRecord(non_adaptive, results.non_adaptive, SoftwareVersion())};
   // The pair's wall time, split in proportion to the simulator's own figures (halves when it
   // gives none), so the two records add up to the pair's cost.
   const double wa = results.adaptive.wall_time_s;

@@ -29,11 +29,11 @@ namespace vsg::analysis {
 /// The record of `spec` from the simulator's result. outcome is sim::ToString(result.outcome)
 /// (the one vocabulary of sim::kTrialOutcomeNames); first_contact_finger is the finger the executor
 /// detected first (index into the hand's fingers); peak_force_N per finger of the hand;
-/// friction and mass_kg as perturbed; sensor_noise_N_m = config.plant.actuator.torque_noise_N_m × the
-/// drawn scale; pose_noise_m = |(dx, dy)| of the drawn pose noise.
+/// friction and mass_kg as perturbed; sensor_noise_N_m = sim::TrialResult::torque_noise_N_m (the
+/// drawn σ of the torque sensors' white noise; 0 for a hand sensing through the driver's
+/// observer); pose_noise_m = |(dx, dy)| of the drawn pose noise.
 /// @throws std::invalid_argument if the record fails ValidateRecord (e.g. a non-finite value).
 [[nodiscard]] TrialRecord MakeRecord(const TrialSpec& spec, const sim::TrialResult& result,
-                                     const sim::TrialConfig& config,
                                      std::string_view software_version);
 
 /// The store's form of a sim pose track: the same samples, with per finger the force on the

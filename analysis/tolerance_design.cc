@@ -682,36 +682,6 @@ std::string FormatSearchProgress(const SearchProgress& p) {
   return o.str();
 }
 
-TerminalSearchProgress::TerminalSearchProgress(std::ostream& out, bool is_tty,
-                                               double line_interval_s)
-    : out_(out), tty_(is_tty), line_interval_s_(line_interval_s) {}
-
-void TerminalSearchProgress::OnProgress(const SearchProgress& p) {
-  const double interval = tty_ ? 0.2 : line_interval_s_;
-  if (last_line_s_ >= 0.0 && p.elapsed_s - last_line_s_ < interval) return;
-  last_line_s_ = p.elapsed_s;
-  if (tty_) {
-    out_ << '\r' << FormatSearchProgress(p) << "\x1b[K" << std::flush;
-  } else {
-    out_ << FormatSearchProgress(p) << '\n' << std::flush;
-  }
-}
-
-void TerminalSearchProgress::OnEvaluation(const DesignEvaluation& e, const SearchProgress& p) {
-  char b[200];
-  std::snprintf(b, sizeof b, "#%d %s: adaptive %.1f cm2, non-adaptive %.1f cm2, %d trials, %.0f s",
-                e.index, e.status.c_str(), 1e4 * e.adaptive_area_m2, 1e4 * e.non_adaptive_area_m2,
-                e.trials_run, e.wall_time_s);
-  out_ << (tty_ ? "\r" : "") << b << (tty_ ? "\x1b[K\n" : "\n");
-  if (!e.message.empty()) out_ << "    " << e.message << "\n";
-  out_ << std::flush;
-  last_line_s_ = p.elapsed_s;
-}
-
-void TerminalSearchProgress::OnFinish(const SearchProgress& p) {
-  out_ << (tty_ ? "\r" : "") << FormatSearchProgress(p) << (tty_ ? "\x1b[K\n" : "\n") << std::flush;
-}
-
 ToleranceSearchResult SearchToleranceDesign(const model::Hand& hand, const model::Object& object,
                                             const planner::PlanRequest& base_request,
                                             const ToleranceSearchConfig& config,
@@ -750,9 +720,15 @@ ToleranceSearchResult SearchToleranceDesign(const model::Hand& hand, const model
     result.context.object_height_m = z_max - z_min;
   }
   result.context.start_standoff_m = result.start_result.placement.standoff_m;
-  result.context.sensor_noise_N_m = config.trial.plant.actuator.torque_noise_N_m;
+  // The noise the threshold must clear: the simulated sensors' σ, or for a hand that estimates
+  // its external torque the estimate's measured peak at rest its traits give (taken as a σ:
+  // conservative).
   result.context.momentum_observer =
-      config.trial.torque_kind == model::TorqueSensing::kJointTorqueSensor;
+      config.trial.torque_kind.value_or(hand.traits().torque_sensing) ==
+      model::TorqueSensing::kJointTorqueSensor;
+  result.context.sensor_noise_N_m = result.context.momentum_observer
+                                        ? config.trial.plant.actuator.torque_noise_N_m
+                                        : hand.traits().torque_noise_N_m;
   result.context.filter_cutoff_Hz = start_plan.contact_detection.filter_cutoff_Hz;
   result.context.control_period_s = config.trial.plant.control_period_s;
   result.table = MakeToleranceDesignTable(result.context);

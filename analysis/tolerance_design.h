@@ -272,22 +272,6 @@ class SearchProgressSink {
 /// ETA 4m10s".
 [[nodiscard]] std::string FormatSearchProgress(const SearchProgress& progress);
 
-/// Prints progress like TerminalProgress: a line redrawn on a terminal, else a line at most
-/// every line_interval_s, and one line per finished evaluation either way.
-class TerminalSearchProgress : public SearchProgressSink {
- public:
-  TerminalSearchProgress(std::ostream& out, bool is_tty, double line_interval_s = 10.0);
-  void OnProgress(const SearchProgress& progress) override;
-  void OnEvaluation(const DesignEvaluation& evaluation, const SearchProgress& progress) override;
-  void OnFinish(const SearchProgress& progress) override;
-
- private:
-  std::ostream& out_;
-  bool tty_;
-  double line_interval_s_;
-  double last_line_s_{-1.0};
-};
-
 /// What SearchToleranceDesign found.
 struct ToleranceSearchResult {
   std::vector<DesignParameter> table;

@@ -33,6 +33,7 @@
 #include "analysis/scene.h"
 #include "analysis/sim_trial.h"
 #include "cli/commands.h"
+#include "cli/terminal_progress.h"
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
 #include "model/sha256.h"
@@ -256,7 +257,7 @@ void RunObject(const RunContext& ctx, int i, const std::string& name,
     sim::TrialConfig config = ctx.physics;
     config.disturb = o.disturb;  // DexGraspBench's defaults (sim/trial.h)
     const analysis::SimTrialRunner runner(ctx.hand.hand, object->object, *plan, sha, config);
-    analysis::TerminalProgress progress(ctx.err, analysis::TerminalProgress::IsTerminal(stderr));
+    TerminalProgress progress(ctx.err, IsTerminal(stderr));
     // Both controllers of a pose are one pair task (one shared simulation).
     (void)analysis::RunSweep(
         store, sweep_id, specs, [&](const analysis::TrialSpec& s) { return runner.Run(s); },

@@ -29,6 +29,7 @@
 #include "analysis/sim_trial.h"
 #include "cli/commands.h"
 #include "cli/report_viewer.h"
+#include "cli/terminal_progress.h"
 #include "cli/view_command.h"
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
@@ -349,7 +350,7 @@ int RunCoverageCommand(const CoverageOptions& o, std::ostream& out, std::ostream
   if (setup_error) std::rethrow_exception(setup_error);
   if (sweep_id < 0) return kExitBadInput;  // rank 0 reported it
 
-  analysis::TerminalProgress progress(err, analysis::TerminalProgress::IsTerminal(stderr));
+  TerminalProgress progress(err, IsTerminal(stderr));
   if (root && !o.json) {
     out << "coverage of " << loaded.name << ": sweep " << sweep_id << " in " << o.db << ", "
         << jobs << " threads" << (cluster->size() > 1 ? " per rank, " : "")

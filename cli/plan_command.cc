@@ -16,6 +16,7 @@
 #include "analysis/tolerance_design.h"
 #include "cli/commands.h"
 #include "cli/plan_request_file.h"
+#include "cli/terminal_progress.h"
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
 #include "model/grasp_plan.h"
@@ -142,8 +143,7 @@ int RunSearch(const PlanOptions& options, const planner::PlanRequest& request,
                           " mm, refined at the boundary)"
                     : std::string())
             << ", " << config.jobs << " threads\n";
-  analysis::TerminalSearchProgress progress(std::cerr,
-                                            analysis::TerminalProgress::IsTerminal(stderr));
+  TerminalSearchProgress progress(std::cerr, IsTerminal(stderr));
   const analysis::ToleranceSearchResult result =
       analysis::SearchToleranceDesign(hand.hand, object.object, request, config, &progress);
 

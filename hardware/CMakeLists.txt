@@ -2,14 +2,14 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SOCKETCAN REQUIRED IMPORTED_TARGET libsocketcan)
 find_package(Threads REQUIRED)
 
-# Transport, protocol, recording, the observer and the emulator (model only).
+# Transport, protocol, recording and the emulator (model only).
 set(hardware_sources
   can_frame.cc can_bus.cc clock.cc allegro_codec.cc in_process_bus.cc socketcan_bus.cc
-  can_log.cc allegro_replay.cc momentum_observer.cc allegro_emulator.cc hand_protocol.cc
+  can_log.cc allegro_replay.cc allegro_emulator.cc hand_protocol.cc
   allegro_protocol.cc)
 set(hardware_headers
   can_frame.h can_bus.h clock.h allegro_codec.h in_process_bus.h socketcan_bus.h can_log.h
-  allegro_replay.h momentum_observer.h allegro_emulator.h hand_protocol.h allegro_protocol.h)
+  allegro_replay.h allegro_emulator.h hand_protocol.h allegro_protocol.h)
 set(hardware_public_deps vsgrasp::model)
 # The driver implements the executor's HandInterface.
 if(TARGET vsg_executor)

@@ -39,7 +39,7 @@
 #include "hardware/can_bus.h"
 #include "hardware/clock.h"
 #include "hardware/hand_protocol.h"
-#include "hardware/momentum_observer.h"
+#include "executor/momentum_observer.h"
 #include "model/hand.h"
 
 namespace vsg::hardware {
@@ -56,7 +56,7 @@ struct CanHandDriverConfig {
   double info_timeout_s = 0.2;      ///< Configure waits this long for identity and serial
   double startup_timeout_s = 0.5;   ///< Activate waits this long for every group
   double velocity_cutoff_Hz = 40.0;  ///< VelocityFilter cut-off
-  MomentumObserverConfig observer{};
+  executor::MomentumObserverConfig observer{};
   /// Position jumps faster than this are discarded as corrupt [rad/s].
   double max_plausible_speed_rad_per_s = 30.0;
   double max_temperature_C = 70.0;        ///< a joint or board hotter than this stops the hand
@@ -214,8 +214,8 @@ class CanHandDriver : public executor::HandInterface {
   int joints_ = 0;
   std::array<int, model::kMaxHandDofs> coordinate_{};
   executor::HandLimits limits_;
-  VelocityFilter velocity_;
-  MomentumObserver observer_;
+  executor::VelocityFilter velocity_;
+  executor::MomentumObserver observer_;
 
   DriverState state_ = DriverState::kUnconfigured;
   executor::HandFault fault_ = executor::HandFault::kNone;

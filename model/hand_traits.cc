@@ -19,16 +19,21 @@ using Json = nlohmann::json;
                               rule);
 }
 
-// Rejects members other than `allowed` and requires every one of them.
+// Rejects members other than `allowed` and `optional` and requires every one of `allowed`.
 void RequireMembers(const Json& object, std::string_view source, const std::string& element,
-                    std::initializer_list<std::string_view> allowed) {
+                    std::initializer_list<std::string_view> allowed,
+                    std::initializer_list<std::string_view> optional = {}) {
   if (!object.is_object()) Fail(source, element, "must be an object");
   for (const auto& [key, value] : object.items()) {
     bool known = false;
     for (std::string_view a : allowed) known = known || key == a;
+    for (std::string_view a : optional) known = known || key == a;
     if (!known) {
       std::string list;
       for (std::string_view a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      for (std::string_view a : optional) {
+        list += (list.empty() ? "" : ", ") + std::string(a) + " (optional)";
+      }
       Fail(source, element + "." + key, "unknown member (expected " + list + ")");
     }
   }
@@ -106,7 +111,8 @@ HandTraits HandTraitsFromJson(std::string_view json, std::string_view source) {
   } catch (const Json::exception& e) {
     Fail(source, "document", std::string("not valid JSON: ") + e.what());
   }
-  RequireMembers(doc, source, "document", {"schema", "thumb", "torque_sensing", "bus"});
+  RequireMembers(doc, source, "document", {"schema", "thumb", "torque_sensing", "bus"},
+                 {"joint_position"});
   const Json& schema = doc.at("schema");
   if (!schema.is_number_integer() || schema.get<long long>() != 1) {
     Fail(source, "schema", "must be the integer 1 (the only version this vsgrasp reads)");
@@ -147,6 +153,21 @@ HandTraits HandTraitsFromJson(std::string_view json, std::string_view source) {
     traits.bus_protocol = RequireName(bus, source, "bus", "protocol");
   }
   RequireName(bus, source, "bus", "source");
+
+  if (doc.contains("joint_position")) {
+    const Json& position = doc.at("joint_position");
+    RequireMembers(position, source, "joint_position", {"resolution_rad", "source"});
+    const Json& resolution = position.at("resolution_rad");
+    if (!resolution.is_number()) {
+      Fail(source, "joint_position.resolution_rad", "must be a number [rad]");
+    }
+    traits.joint_position_resolution_rad = resolution.get<double>();
+    if (!std::isfinite(traits.joint_position_resolution_rad) ||
+        !(traits.joint_position_resolution_rad > 0.0)) {
+      Fail(source, "joint_position.resolution_rad", "must be finite and > 0 [rad]");
+    }
+    RequireName(position, source, "joint_position", "source");
+  }
   return traits;
 }
 

@@ -12,11 +12,14 @@
 ///       "schema": 1,
 ///       "thumb": {"finger": "thumb", "source": "..."},
 ///       "torque_sensing": {"kind": "joint_torque_sensor", "noise_N_m": 0.005, "source": "..."},
-///       "bus": {"protocol": "allegro-v4", "source": "..."}   // protocol null: no bus
+///       "bus": {"protocol": "allegro-v4", "source": "..."},  // protocol null: no bus
+///       "joint_position": {"resolution_rad": 8.88e-5, "source": "..."}  // optional
 ///     }
 ///
-/// Every member is required (so a fact is never guessed), each with the source of the fact;
-/// unknown members are rejected. A URDF without a sidecar gets HandTraits{} (the defaults
+/// Every member but `joint_position` is required (so a fact is never guessed), each with the
+/// source of the fact; unknown members are rejected. `joint_position` gives the resolution of
+/// the joint positions the controller reads (the simulator quantises its readings to it);
+/// without it the readings are taken as exact. A URDF without a sidecar gets HandTraits{} (the defaults
 /// documented on each field) with `from_file = false`, and the loaders say so in one line.
 
 #include <array>
@@ -42,7 +45,7 @@ enum class TorqueSensing : std::uint8_t {
   kJointTorqueSensor,
   /// No torque sensors: the back end estimates the external joint torque τ_ext alone from the
   /// commanded torque (motor current) and the joint motion with a generalised-momentum
-  /// observer (the Allegro, hardware/momentum_observer.h). About 0 in free motion; used as is
+  /// observer (the Allegro, executor/momentum_observer.h). About 0 in free motion; used as is
   /// for contact detection; eq. 11 torque feedback needs τ_s and is not available with it.
   kExternalEstimate,
   /// No torque information at all: the executor's contact detection cannot run (the executor
@@ -77,6 +80,9 @@ struct HandTraits {
   /// The bus protocol that drives the real hand, e.g. "allegro-v4"; empty: not driven over a
   /// bus by vsgrasp (simulation only). Default empty.
   std::string bus_protocol;
+  /// Resolution of the joint position readings the controller gets [rad], > 0; 0: exact (no
+  /// `joint_position` in the sidecar). The simulated hand rounds its readings to it.
+  double joint_position_resolution_rad{0.0};
   /// True when read from a traits file; false for the defaults above.
   bool from_file{false};
   /// Where the traits came from, for messages: the sidecar's name, or "defaults".
@@ -89,8 +95,9 @@ struct HandTraits {
 /// Parses a traits sidecar (the schema in the file comment). `source` names it in messages.
 /// @throws std::invalid_argument "hand traits 'SOURCE': ELEMENT: RULE" for malformed JSON, a
 ///         missing or unknown member, a wrong type, an unknown torque sensing kind, a
-///         non-finite or non-positive noise (0 is required for "none"), an empty name or source
-///         (the bus protocol may be null: a hand vsgrasp does not drive over a bus).
+///         non-finite or non-positive noise (0 is required for "none") or position resolution,
+///         an empty name or source (the bus protocol may be null: a hand vsgrasp does not drive
+///         over a bus).
 HandTraits HandTraitsFromJson(std::string_view json, std::string_view source);
 
 }  // namespace vsg::model

@@ -236,6 +236,7 @@ class Trials {
   const TrialConfig& config_;
   model::Object object_;
   PlantConfig pcfg_;
+  SimHandSensing sensing_;
   TrialPerturbation pert_;
   double friction_{0.0};
   Eigen::Isometry3d X_WO0_;
@@ -274,6 +275,9 @@ Trials::Trials(const model::Hand& hand, const model::Object& object, const model
   friction_ = pcfg_.contact.finger_object_friction;
   pcfg_.actuator.torque_noise_N_m *= pert_.sensor_noise_scale;
   pcfg_.noise_seed = pert_.noise_seed;
+  // The hand senses as its traits say (or as the config overrides), with the perturbed drives.
+  sensing_ = SensingFor(hand, pcfg_.actuator, config.torque_kind);
+  sensing_.ideal_estimate = config.ideal_external_torque;
   // Poses: the plan's expected object pose, moved by the error and the noise.
   const model::ArmMotion& arm = plan.arm;
   const Eigen::Isometry3d X_WO_expected = arm.X_WH_grasp * plan.X_HO;
@@ -296,7 +300,7 @@ Trials::Trials(const model::Hand& hand, const model::Object& object, const model
 void Trials::Add(executor::Strategy strategy, std::ostream* csv_log, bool keep,
                  TrialTrack* track) {
   executor::ExecutorConfig ecfg =
-      executor::BuildExecutorConfig(plan_, hand_, strategy, config_.torque_kind, "trial plan");
+      executor::BuildExecutorConfig(plan_, hand_, strategy, sensing_.kind, "trial plan");
   // The executor compensates the drive friction the simulated hand has (its drive model).
   ecfg.drive_friction.viscous_N_m_s_per_rad.setConstant(
       hand_.num_coordinates(), pcfg_.actuator.viscous_friction_N_m_s_per_rad);
@@ -308,8 +312,13 @@ void Trials::Add(executor::Strategy strategy, std::ostream* csv_log, bool keep,
   b->r.perturbation = pert_;
   b->r.friction = friction_;
   b->r.object_mass_kg = object_.mass.mass_kg;
+  b->r.torque_sensing = sensing_.kind;
+  b->r.torque_noise_N_m =
+      sensing_.kind == model::TorqueSensing::kJointTorqueSensor || sensing_.ideal_estimate
+          ? pcfg_.actuator.torque_noise_N_m
+          : 0.0;
   b->r.peak_finger_force_N.assign(hand_.num_fingers(), 0.0);
-  b->state = executor::MakeHandState(hand_.num_coordinates(), config_.torque_kind);
+  b->state = executor::MakeHandState(hand_.num_coordinates(), sensing_.kind);
   b->tau = model::HandVector::Zero(hand_.num_coordinates());
   // The executor's paths end (with the overshoot) this long after its start [s].
   double end_s = 0.0;
@@ -373,7 +382,7 @@ void Trials::Disturb(Branch& b) {
   d = TrialDisturbance{};
   d.tested = true;
   const std::unique_ptr<Plant> plant = b.plant->Fork();
-  SimHand io(*plant, config_.torque_kind);
+  SimHand io(*b.io, *plant);
   const double t0 = plant->time_s();
   const Eigen::Vector3d p_held = plant->X_WO().translation();
   const auto forces =
@@ -445,7 +454,7 @@ void Trials::Fork(const std::shared_ptr<Plant>& common) {
       continue;
     }
     b->plant = std::shared_ptr<Plant>(common->Fork());
-    b->io = std::make_unique<SimHand>(*b->plant, config_.torque_kind);
+    b->io = std::make_unique<SimHand>(*b->io, *b->plant);  // the sensing state carries over
   }
 }
 
@@ -794,7 +803,7 @@ void Trials::Run() {
   const auto common = std::make_shared<Plant>(hand_, object_, pcfg_, init);
   for (const auto& b : branches_) {
     b->plant = common;
-    b->io = std::make_unique<SimHand>(*common, config_.torque_kind);
+    b->io = std::make_unique<SimHand>(*common, sensing_);
     if (b->log != nullptr) WriteCsvHeader(*b->log, hand_, b->exec.springs().num_thumb_springs());
   }
   (void)common->MoveArm(plan_.arm.X_WH_grasp.translation(), plan_.arm.approach_duration_s);

@@ -30,6 +30,7 @@
 #include <array>
 #include <cstdint>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -91,8 +92,14 @@ struct TrialConfig {
   /// The plant (its noise_seed is replaced by one drawn from the trial seed; every pair's
   /// friction coefficient, sim::PairFriction, is scaled by the trial's friction factor).
   PlantConfig plant;
-  /// Torque kind the simulated hand reports (and the executor expects).
-  model::TorqueSensing torque_kind{model::TorqueSensing::kJointTorqueSensor};
+  /// Torque sensing the simulated hand has (and the executor expects); unset: the hand's traits'
+  /// (model::HandTraits::torque_sensing), so an Allegro senses through the momentum observer its
+  /// driver runs and a DLR/HIT II through its joint torque sensors (sim/sim_hand.h). Set it only
+  /// to study another sensing on the same hand.
+  std::optional<model::TorqueSensing> torque_kind;
+  /// A test reference for kExternalEstimate: the plant's ideal external-torque observer instead
+  /// of the driver's (SimHandSensing::ideal_estimate).
+  bool ideal_external_torque{false};
   /// Friction coefficient scale, uniform in [1 − s, 1 + s]. In [0, 1).
   double friction_spread{0.1};
   /// Object mass (and inertia) scale, uniform in [1 − s, 1 + s]. In [0, 1).
@@ -261,6 +268,12 @@ struct TrialResult {
   /// hand–table ones are their PairFriction values times perturbation.friction_scale).
   double friction{0.0};
   double object_mass_kg{0.0};  ///< the perturbed mass
+  /// How the hand sensed torque (TrialConfig::torque_kind or the hand's traits) and the σ of the
+  /// white noise on that signal [N·m]: the perturbed sensor noise for joint torque sensors (and
+  /// the ideal-estimate reference); 0 for the driver's observer, which adds no random noise (its
+  /// error is its lag and the rounding of the positions it reads).
+  model::TorqueSensing torque_sensing{model::TorqueSensing::kJointTorqueSensor};
+  double torque_noise_N_m{0.0};
   /// First finger the executor detected in contact (index into hand.fingers(), −1 for none)
   /// and the detection time.
   int first_contact_finger{-1};

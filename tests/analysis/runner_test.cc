@@ -486,30 +486,5 @@ TEST(RunnerTest, FormatsProgress) {
   EXPECT_EQ(FormatDuration(7.4), "7s");
 }
 
-TEST(RunnerTest, TerminalProgressPlainLinesAreRateLimited) {
-  std::ostringstream out;
-  TerminalProgress printer(out, /*is_tty=*/false, /*line_interval_s=*/5.0);
-  Progress p;
-  p.total = 10;
-  for (int k = 1; k <= 10; ++k) {
-    p.done = p.run = k;
-    p.elapsed_s = 1.0 * k;  // one trial per second: lines at 1 s and 6 s
-    p.rate_per_s = 1.0;
-    p.eta_s = 10.0 - k;
-    printer.OnProgress(p);
-  }
-  printer.OnFinish(p);
-  EXPECT_EQ(out.str(),
-            "1/10  10.0%  1.0 trials/s  ETA 9s\n"
-            "6/10  60.0%  1.0 trials/s  ETA 4s\n"
-            "10/10 100.0%  1.0 trials/s  done in 10s\n");
-  std::ostringstream tty;
-  TerminalProgress bar(tty, /*is_tty=*/true);
-  bar.OnFinish(p);
-  EXPECT_EQ(tty.str().front(), '\r');
-  EXPECT_THAT(tty.str(), HasSubstr("] 10/10 100.0%"));
-  EXPECT_EQ(tty.str().back(), '\n');
-}
-
 }  // namespace
 }  // namespace vsg::analysis

@@ -10,6 +10,9 @@ if(TARGET cli_simulate_test)
   target_compile_definitions(cli_simulate_test PRIVATE VSG_WANT_CLI_PATH=1)
   add_dependencies(cli_simulate_test vsgrasp)
 endif()
+# The progress printers of the command line.
+vsg_add_test(cli_terminal_progress_test SOURCES terminal_progress_test.cc
+  "${PROJECT_SOURCE_DIR}/cli/terminal_progress.cc" LIBS vsgrasp::analysis)
 # Hardware in the loop: executor → Allegro driver → in-process bus → Simbody-backed emulator.
 vsg_add_test(cli_hil_test SOURCES hil_test.cc "${PROJECT_SOURCE_DIR}/cli/sim_emulator.cc"
   "${PROJECT_SOURCE_DIR}/cli/execute_command.cc"

@@ -1,4 +1,4 @@
-#include "hardware/momentum_observer.h"
+#include "executor/momentum_observer.h"
 
 #include <gtest/gtest.h>
 
@@ -10,6 +10,9 @@
 #include "tests/hardware/hand_rig.h"
 
 namespace vsg::hardware {
+using executor::MomentumObserver;
+using executor::MomentumObserverConfig;
+using executor::VelocityFilter;
 namespace {
 
 using testing::AllegroHand;

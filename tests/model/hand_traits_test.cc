@@ -102,7 +102,8 @@ TEST(HandTraitsTest, RejectsBadDocumentsNamingFileElementAndRule) {
   rejects(Edited("\"schema\": 1", "\"schema\": 2"),
           "schema: must be the integer 1 (the only version this vsgrasp reads)");
   rejects(Edited("\"schema\": 1,", "\"schema\": 1, \"extra\": true,"),
-          "document.extra: unknown member (expected schema, thumb, torque_sensing, bus)");
+          "document.extra: unknown member (expected schema, thumb, torque_sensing, bus, "
+          "joint_position (optional))");
   rejects(Edited(R"("bus": {"protocol": "some-bus", "source": "s3"})", R"("x": 1)"),
           "document.x: unknown member");
   rejects(Edited(R"(,
@@ -130,6 +131,45 @@ TEST(HandTraitsTest, RejectsBadDocumentsNamingFileElementAndRule) {
           "document.schema: duplicate member");
   rejects(Edited(R"("source": "s2")", R"("source": "s2", "kind": "none")"),
           "torque_sensing.kind: duplicate member");
+}
+
+// The optional joint position resolution: absent means exact readings; present, it needs a
+// positive finite number of radians and a source like every other fact.
+TEST(HandTraitsTest, JointPositionResolutionIsOptionalAndValidated) {
+  EXPECT_EQ(HandTraitsFromJson(kValid, "x.traits.json").joint_position_resolution_rad, 0.0);
+  const std::string bus = R"("bus": {"protocol": "some-bus", "source": "s3"})";
+  auto with = [&](const std::string& block) {
+    return Edited(bus, bus + ",\n  \"joint_position\": " + block);
+  };
+  const HandTraits t =
+      HandTraitsFromJson(with(R"({"resolution_rad": 8.876e-5, "source": "s4"})"), "x.traits.json");
+  EXPECT_EQ(t.joint_position_resolution_rad, 8.876e-5);
+  const std::string f = "hand traits 'x.traits.json': ";
+  auto rejects = [&](const std::string& json, const std::string& text) {
+    ExpectThrowsWith([&] { HandTraitsFromJson(json, "x.traits.json"); }, f + text);
+  };
+  rejects(with(R"({"resolution_rad": 0, "source": "s4"})"),
+          "joint_position.resolution_rad: must be finite and > 0 [rad]");
+  rejects(with(R"({"resolution_rad": -1e-4, "source": "s4"})"),
+          "joint_position.resolution_rad: must be finite and > 0 [rad]");
+  rejects(with(R"({"resolution_rad": "1e-4", "source": "s4"})"),
+          "joint_position.resolution_rad: must be a number [rad]");
+  rejects(with(R"({"resolution_rad": 1e-4})"), "joint_position.source: required member is missing");
+  rejects(with(R"({"resolution_rad": 1e-4, "source": "s4", "bits": 16})"),
+          "joint_position.bits: unknown member (expected resolution_rad, source)");
+  rejects(with("null"), "joint_position: must be an object");
+}
+
+// The Allegro's sidecar gives the resolution of its CAN position frames (333.3/65536 degrees a
+// count, hardware/allegro_codec.h), the DLR/HIT II's none (its readings are taken as exact).
+TEST(HandTraitsTest, BuiltinSidecarsGiveThePositionResolutionTheyKnow) {
+  const double count_rad = 333.3 / 65536.0 * 3.14159265358979323846 / 180.0;
+  const HandTraits allegro =
+      HandTraitsFromJson(ReadSource("datasets/hands/allegro-v4.traits.json"), "allegro");
+  EXPECT_NEAR(allegro.joint_position_resolution_rad, count_rad, 1e-8);
+  const HandTraits dlr =
+      HandTraitsFromJson(ReadSource("datasets/hands/dlr-hit-ii.traits.json"), "dlr");
+  EXPECT_EQ(dlr.joint_position_resolution_rad, 0.0);
 }
 
 // The thumb is the finger the traits name: the gripper test hand's "anchor" becomes the first

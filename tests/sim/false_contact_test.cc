@@ -113,6 +113,7 @@ TEST(FalseContactTest, OvershootDetectionsAreRealContactsBetweenTheFingers) {
     const TrialResult sensor =
         RunTrial(hand, object, plan.plan, executor::Strategy::kAdaptive, spec, config);
     config.torque_kind = model::TorqueSensing::kExternalEstimate;
+    config.ideal_external_torque = true;
     const TrialResult ideal =
         RunTrial(hand, object, plan.plan, executor::Strategy::kAdaptive, spec, config);
     std::printf("%s: sensor observer %d at %.3f s, true external torque %d at %.3f s\n",

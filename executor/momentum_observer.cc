@@ -1,11 +1,11 @@
-#include "hardware/momentum_observer.h"
+#include "executor/momentum_observer.h"
 
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 
-namespace vsg::hardware {
+namespace vsg::executor {
 
 VelocityFilter::VelocityFilter(int num_coordinates, double cutoff_Hz) : cutoff_Hz_(cutoff_Hz) {
   if (!std::isfinite(cutoff_Hz) || cutoff_Hz <= 0.0) {
@@ -53,6 +53,15 @@ void MomentumObserverConfig::Validate() const {
                                 std::to_string(viscous_friction_N_m_s_per_rad) +
                                 ": must be finite and ≥ 0");
   }
+  if (!std::isfinite(coulomb_friction_N_m) || coulomb_friction_N_m < 0.0) {
+    throw std::invalid_argument("MomentumObserverConfig.coulomb_friction_N_m = " +
+                                std::to_string(coulomb_friction_N_m) + ": must be finite and ≥ 0");
+  }
+  if (!std::isfinite(coulomb_velocity_rad_per_s) || coulomb_velocity_rad_per_s <= 0.0) {
+    throw std::invalid_argument("MomentumObserverConfig.coulomb_velocity_rad_per_s = " +
+                                std::to_string(coulomb_velocity_rad_per_s) +
+                                ": must be finite and > 0");
+  }
 }
 
 MomentumObserver::MomentumObserver(const model::Hand& hand, const MomentumObserverConfig& config)
@@ -65,6 +74,16 @@ MomentumObserver::MomentumObserver(const model::Hand& hand, const MomentumObserv
   r_.setZero(n);
   tau_g_.setZero(n);
   p_.setZero(n);
+}
+
+MomentumObserver::MomentumObserver(const MomentumObserver& other, const model::Hand& hand)
+    : MomentumObserver(other) {
+  if (hand.num_coordinates() != other.kinematics_.hand().num_coordinates()) {
+    throw std::invalid_argument("MomentumObserver: the copy's hand '" + hand.name() + "' has " +
+                                std::to_string(hand.num_coordinates()) + " coordinates, not " +
+                                std::to_string(other.kinematics_.hand().num_coordinates()));
+  }
+  kinematics_ = model::HandKinematics(hand);
 }
 
 void MomentumObserver::Reset() noexcept {
@@ -95,8 +114,12 @@ bool MomentumObserver::Update(double dt_s, const Eigen::Ref<const model::HandVec
     return true;
   }
   integral_ += dt_s * (tau_applied_N_m + tau_g_ - config_.viscous_friction_N_m_s_per_rad * qd + r_);
+  if (config_.coulomb_friction_N_m > 0.0) {
+    integral_.array() -= dt_s * config_.coulomb_friction_N_m *
+                         (qd.array() / config_.coulomb_velocity_rad_per_s).tanh();
+  }
   r_ = config_.gain_per_s * (p_ - p0_ - integral_);
   return true;
 }
 
-}  // namespace vsg::hardware
+}  // namespace vsg::executor

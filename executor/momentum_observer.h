@@ -5,15 +5,20 @@
 /// estimates the external joint torque from the commanded torque and the joint motion
 /// (De Luca & Mattone, ICRA 2003; Haddadin et al., IEEE T-RO 33(6), 2017, §IV).
 ///
-/// Model: d/dt (M(q) q̇) = τ_m + τ_g(q) − b q̇ + τ_ext (the Coriolis term Cᵀq̇, quadratic in
-/// the small finger speeds and inertias, is neglected as in executor/contact_detector.h),
-/// with M the link mass matrix plus a rotor inertia on the diagonal, τ_g the generalised
-/// gravity forces, b a viscous friction. With p = M q̇ the observer
+/// Model: d/dt (M(q) q̇) = τ_m + τ_g(q) − b q̇ − τ_c tanh(q̇/ω_c) + τ_ext (the Coriolis term
+/// Cᵀq̇, quadratic in the small finger speeds and inertias, is neglected as in
+/// executor/contact_detector.h), with M the link mass matrix plus a rotor inertia on the
+/// diagonal, τ_g the generalised gravity forces, b a viscous and τ_c a Coulomb drive friction
+/// (smoothed at rest as in the simulated drive, sim/plant.h ActuatorConfig). With p = M q̇ the
+/// observer
 ///
 ///     r(t) = K_O [ p(t) − p(0) − ∫₀ᵗ (τ_m + τ_g − b q̇ + r) ds ]
 ///
 /// obeys ṙ = K_O (τ_ext − r): r is τ_ext low-passed with time constant 1/K_O. Discretised
 /// with the integral over each sample interval (explicit Euler), stable for K_O Δt < 2.
+///
+/// The simulator runs this same observer for a hand whose traits say kExternalEstimate
+/// (sim/sim_hand.h), so a simulated Allegro senses contact as the driver does.
 ///
 /// Noise and delay (measured through the whole chain — emulator, CAN frames with positions
 /// quantised to 8.9e-5 rad, the driver's 40 Hz velocity filter, K_O = 60 /s, 333 Hz; see
@@ -29,7 +34,7 @@
 #include "model/kinematics.h"
 #include "model/types.h"
 
-namespace vsg::hardware {
+namespace vsg::executor {
 
 /// First-order low-pass of finite-difference velocities, per coordinate.
 class VelocityFilter {
@@ -59,6 +64,8 @@ struct MomentumObserverConfig {
   double gain_per_s = 60.0;                        ///< K_O [1/s], > 0
   double rotor_inertia_kg_m2 = 0.0;                ///< added to every diagonal entry of M, ≥ 0
   double viscous_friction_N_m_s_per_rad = 0.0;     ///< b, ≥ 0
+  double coulomb_friction_N_m = 0.0;               ///< τ_c, ≥ 0 (0: not modelled)
+  double coulomb_velocity_rad_per_s = 0.1;         ///< ω_c of the tanh, > 0 [rad/s]
   /// Throws std::invalid_argument naming the field for a non-finite or out-of-range value.
   void Validate() const;
 };
@@ -69,6 +76,12 @@ class MomentumObserver {
   /// Sizes every buffer for `hand` (which must outlive the observer); validates `config`.
   /// @note not real-time safe
   MomentumObserver(const model::Hand& hand, const MomentumObserverConfig& config);
+
+  /// A copy of `other` (its configuration and state) whose model is `hand` (which must outlive
+  /// it): for a copy of the plant it observes, with an equal hand of its own.
+  /// @throws std::invalid_argument when `hand` has another number of coordinates.
+  /// @note not real-time safe
+  MomentumObserver(const MomentumObserver& other, const model::Hand& hand);
 
   /// Forgets the history; the next Update only initialises p(0).
   /// @note real-time safe
@@ -100,4 +113,4 @@ class MomentumObserver {
   bool initialised_ = false;
 };
 
-}  // namespace vsg::hardware
+}  // namespace vsg::executor
