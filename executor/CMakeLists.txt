@@ -1,7 +1,7 @@
 # The executor runs on a hand's real-time computer: it links only `model` (and through it Eigen).
 vsg_add_module(executor
-  SOURCES hand_interface.cc config.cc chain_dynamics.cc virtual_springs.cc contact_detector.cc
+  SOURCES hand_interface.cc config.cc virtual_springs.cc contact_detector.cc
           executor.cc
-  HEADERS hand_interface.h config.h chain_dynamics.h virtual_springs.h contact_detector.h
+  HEADERS hand_interface.h config.h virtual_springs.h contact_detector.h
           executor.h
   PUBLIC_DEPS vsgrasp::model)

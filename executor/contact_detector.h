@@ -6,7 +6,7 @@
 ///  - TorqueSensing::kJointTorqueSensor: a generalised-momentum observer on the link side. With
 ///    p = M(q) q̇ the link obeys ṗ = τ_s + τ_g + τ_ext + C(q, q̇)ᵀ q̇, so
 ///      raw_k = (p_k − p_{k−1}) / Δt − ½ [(τ_s + τ_g + Cᵀq̇)_k + (τ_s + τ_g + Cᵀq̇)_{k−1}]
-///    with the velocity-product torque Cᵀ q̇ = ∂T/∂q from internal::ChainDynamics (exact:
+///    with the velocity-product torque Cᵀ q̇ = ∂T/∂q from model::ChainDynamics (exact:
 ///    tests/executor/chain_dynamics_test.cc). It grows with q̇²: in the built-in plans' closings
 ///    the noise-free estimate stays under 0.001–0.002 N·m until the paths end with or without it
 ///    (measured with the object far away), in a fast swing (contact_detector_test, 8 rad/s) it
@@ -59,7 +59,7 @@ class ContactDetector {
   /// Takes one sample. momentum: the generalised momentum p = M(q) q̇, velocity_product: the
   /// velocity-product torque C(q, q̇)ᵀ q̇ = ∂T/∂q (both used for the sensor kind only); tau_g: the
   /// generalised gravity forces at q (what gravity exerts, as
-  /// model::HandKinematics::CalcGravityForces). The first sample after construction or Reset()
+  /// model::ChainDynamics::tau_g). The first sample after construction or Reset()
   /// only initialises the observer.
   /// Preconditions: t_s increases strictly from call to call; sizes match the hand.
   /// @note real-time safe

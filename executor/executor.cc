@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "model/chain_dynamics.h"
 #include "model/kinematics.h"
 
 namespace vsg::executor {
@@ -19,8 +20,11 @@ ExecutorConfig Resolve(const model::Hand& hand, ExecutorConfig config) {
   ValidateExecutorConfig(config, hand);
   model::HandKinematics kin(hand);
   kin.Update(config.q_preshape);
+  model::ChainDynamics dyn(hand);
+  dyn.Update(config.q_preshape, model::HandVector::Zero(hand.num_coordinates()),
+             Eigen::Vector3d::Zero(), /*momentum=*/false, /*mass_matrix=*/true);
   model::HandMatrix M;
-  kin.CalcMassMatrix(&M);
+  dyn.CalcMassMatrix(&M);
   auto resolve = [&](std::vector<SpringConfig>* springs, const char* name) {
     for (std::size_t i = 0; i < springs->size(); ++i) {
       SpringConfig& s = (*springs)[i];

@@ -71,14 +71,14 @@
 /// (not from τ_s − τ_cmd, which stays near zero in a quasi-static contact), for a hand that
 /// reports an external-torque estimate that estimate is used; see contact_detector.h.
 /// Fingertip positions, Jacobians, gravity forces and the momentum come from
-/// internal::ChainDynamics (chain_dynamics.h), a one-pass recursion equal to
+/// model::ChainDynamics (chain_dynamics.h), a one-pass recursion equal to
 /// model::HandKinematics (tested) and cheap enough for the 2 µs budget.
 
 #include <cstdint>
 #include <string_view>
 #include <vector>
 
-#include "executor/chain_dynamics.h"
+#include "model/chain_dynamics.h"
 #include "executor/config.h"
 #include "executor/contact_detector.h"
 #include "executor/hand_interface.h"
@@ -249,7 +249,7 @@ class GraspExecutor {
 
   const model::Hand* hand_;
   ExecutorConfig config_;
-  internal::ChainDynamics dyn_;
+  model::ChainDynamics dyn_;
   VirtualSpringFrame frame_;
   ContactDetector detector_;
   std::vector<int> participants_;    // hand finger indices, thumb first

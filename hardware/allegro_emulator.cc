@@ -27,7 +27,7 @@ void ModelAllegroPlantConfig::Validate() const {
 
 ModelAllegroPlant::ModelAllegroPlant(const model::Hand& hand,
                                      const ModelAllegroPlantConfig& config)
-    : hand_(&hand), config_(config), kinematics_(hand) {
+    : hand_(&hand), config_(config), dynamics_(hand) {
   config_.Validate();
   const int n = hand.num_coordinates();
   if (n != kAllegroJoints) {
@@ -58,9 +58,9 @@ ModelAllegroPlant::ModelAllegroPlant(const model::Hand& hand,
 void ModelAllegroPlant::Step(double dt_s, const AllegroJointArray& tau_Nm) noexcept {
   if (!(dt_s > 0.0)) return;
   for (int b = 0; b < kAllegroJoints; ++b) tau_[coord_[b]] = std::isfinite(tau_Nm[b]) ? tau_Nm[b] : 0.0;
-  kinematics_.Update(q_);
-  kinematics_.CalcMassMatrix(&A_);
-  kinematics_.CalcGravityForces(config_.g_H, &tau_g_);
+  dynamics_.Update(q_, qd_, config_.g_H, /*momentum=*/false, /*mass_matrix=*/true);
+  dynamics_.CalcMassMatrix(&A_);
+  tau_g_ = dynamics_.tau_g();
   // (M + I_r + dt b) q̇⁺ = (M + I_r) q̇ + dt (τ + τ_g + τ_ext): damping implicit.
   A_.diagonal().array() += config_.rotor_inertia_kg_m2;
   rhs_.noalias() = A_ * qd_;

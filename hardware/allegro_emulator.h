@@ -21,7 +21,7 @@
 #include "hardware/can_bus.h"
 #include "hardware/clock.h"
 #include "model/hand.h"
-#include "model/kinematics.h"
+#include "model/chain_dynamics.h"
 
 namespace vsg::hardware {
 
@@ -72,7 +72,7 @@ class ModelAllegroPlant final : public AllegroPlant {
  private:
   const model::Hand* hand_;
   ModelAllegroPlantConfig config_;
-  model::HandKinematics kinematics_;
+  model::ChainDynamics dynamics_;
   std::array<int, kAllegroJoints> coord_{};
   model::HandVector q_, qd_, tau_, tau_g_, tau_ext_, rhs_;
   model::HandMatrix A_;

@@ -56,7 +56,7 @@ void MomentumObserverConfig::Validate() const {
 }
 
 MomentumObserver::MomentumObserver(const model::Hand& hand, const MomentumObserverConfig& config)
-    : config_(config), kinematics_(hand) {
+    : config_(config), dynamics_(hand) {
   config_.Validate();
   const int n = hand.num_coordinates();
   M_.setZero(n, n);
@@ -82,10 +82,10 @@ bool MomentumObserver::Update(double dt_s, const Eigen::Ref<const model::HandVec
     Reset();
     return false;
   }
-  kinematics_.Update(q);
-  kinematics_.CalcMassMatrix(&M_);
+  dynamics_.Update(q, qd, g_H, /*momentum=*/false, /*mass_matrix=*/true);
+  dynamics_.CalcMassMatrix(&M_);
   M_.diagonal().array() += config_.rotor_inertia_kg_m2;
-  kinematics_.CalcGravityForces(g_H, &tau_g_);
+  tau_g_ = dynamics_.tau_g();
   p_.noalias() = M_ * qd;
   if (!initialised_) {
     p0_ = p_;

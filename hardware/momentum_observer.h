@@ -26,7 +26,7 @@
 /// estimate in free motion that contact thresholds must exceed.
 
 #include "model/hand.h"
-#include "model/kinematics.h"
+#include "model/chain_dynamics.h"
 #include "model/types.h"
 
 namespace vsg::hardware {
@@ -90,7 +90,7 @@ class MomentumObserver {
 
  private:
   MomentumObserverConfig config_;
-  model::HandKinematics kinematics_;
+  model::ChainDynamics dynamics_;
   model::HandMatrix M_;
   model::HandVector p0_;
   model::HandVector integral_;

@@ -41,14 +41,13 @@ double Percentile(std::vector<double> v, double p) {
 
 HoldController::HoldController(const model::Hand& hand, double stiffness_N_m_per_rad,
                                double damping_N_m_s_per_rad)
-    : kinematics_(hand), k_(stiffness_N_m_per_rad), d_(damping_N_m_s_per_rad) {
+    : dynamics_(hand), k_(stiffness_N_m_per_rad), d_(damping_N_m_s_per_rad) {
   if (!std::isfinite(k_) || k_ < 0.0 || !std::isfinite(d_) || d_ < 0.0) {
     throw std::invalid_argument("HoldController: stiffness " + std::to_string(k_) +
                                 " and damping " + std::to_string(d_) +
                                 " must be finite and ≥ 0");
   }
   target_.setZero(hand.num_coordinates());
-  tau_g_.setZero(hand.num_coordinates());
 }
 
 bool HoldController::Update(const executor::HandState& state, model::HandVector* tau) noexcept {
@@ -60,9 +59,8 @@ bool HoldController::Update(const executor::HandState& state, model::HandVector*
     target_ = state.q;
     has_target_ = true;
   }
-  kinematics_.Update(state.q);
-  kinematics_.CalcGravityForces(state.g_H, &tau_g_);
-  *tau = -tau_g_ + k_ * (target_ - state.q) - d_ * state.qd;
+  dynamics_.Update(state.q, state.qd, state.g_H, /*momentum=*/false, /*mass_matrix=*/false);
+  *tau = -dynamics_.tau_g() + k_ * (target_ - state.q) - d_ * state.qd;
   return tau->allFinite();
 }
 

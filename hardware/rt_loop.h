@@ -20,8 +20,8 @@
 #include "hardware/can_hand_driver.h"
 #include "hardware/can_bus.h"
 #include "hardware/can_log.h"
+#include "model/chain_dynamics.h"
 #include "model/hand.h"
-#include "model/kinematics.h"
 
 namespace vsg::hardware {
 
@@ -50,12 +50,11 @@ class HoldController final : public CycleController {
   [[nodiscard]] const model::HandVector& target() const noexcept { return target_; }
 
  private:
-  model::HandKinematics kinematics_;
+  model::ChainDynamics dynamics_;
   double k_;
   double d_;
   bool has_target_ = false;
   model::HandVector target_;
-  model::HandVector tau_g_;
 };
 
 /// Runs the grasp executor as the cycle's controller.

@@ -43,8 +43,6 @@ HandKinematics::HandKinematics(const Hand& hand)
       progress = true;
     }
   }
-  scratch_.setZero(3, kMaxFingerDofs);
-  scratch_w_.setZero(3, kMaxFingerDofs);
   Update(q_);
 }
 
@@ -119,45 +117,10 @@ void HandKinematics::CalcPointJacobian(int finger, int link, const Eigen::Vector
   AccumulateColumns(finger, link, p_H, J);
 }
 
-void HandKinematics::CalcGravityForces(const Eigen::Vector3d& g_H, HandVector* tau_g) const {
-  tau_g->setZero(hand_->num_coordinates());
-  for (int fi = 0; fi < hand_->num_fingers(); ++fi) {
-    const Finger& f = hand_->fingers()[fi];
-    for (int j : f.chain) {
-      const int l = hand_->joints()[j].child_link;
-      const Link& link = hand_->links()[l];
-      if (link.mass_kg <= 0.0) continue;
-      const Eigen::Vector3d p_HCm = X_HL_[l] * link.p_LCm;
-      scratch_.setZero(3, f.num_coordinates);
-      AccumulateColumns(fi, l, p_HCm, &scratch_);
-      tau_g->segment(f.first_coordinate, f.num_coordinates).noalias() +=
-          scratch_.transpose() * (link.mass_kg * g_H);
-    }
-  }
-}
-
-void HandKinematics::CalcMassMatrix(HandMatrix* M) const {
-  const int n = hand_->num_coordinates();
-  M->setZero(n, n);
-  for (int fi = 0; fi < hand_->num_fingers(); ++fi) {
-    const Finger& f = hand_->fingers()[fi];
-    auto block =
-        M->block(f.first_coordinate, f.first_coordinate, f.num_coordinates, f.num_coordinates);
-    for (int j : f.chain) {
-      const int l = hand_->joints()[j].child_link;
-      const Link& link = hand_->links()[l];
-      if (link.mass_kg <= 0.0) continue;
-      const Eigen::Vector3d p_HCm = X_HL_[l] * link.p_LCm;
-      scratch_.setZero(3, f.num_coordinates);
-      AccumulateColumns(fi, l, p_HCm, &scratch_);
-      scratch_w_.setZero(3, f.num_coordinates);
-      AccumulateAngular(fi, l, &scratch_w_);
-      const Eigen::Matrix3d R = X_HL_[l].linear();
-      const Eigen::Matrix3d I_H = R * link.I_Cm_L * R.transpose();
-      block.noalias() += link.mass_kg * scratch_.transpose() * scratch_;
-      block.noalias() += scratch_w_.transpose() * I_H * scratch_w_;
-    }
-  }
+void HandKinematics::CalcAngularJacobian(int finger, int link, FingerJacobian* J) const {
+  assert(link_finger_[link] == finger || link_finger_[link] < 0);
+  J->setZero(3, hand_->fingers()[finger].num_coordinates);
+  AccumulateAngular(finger, link, J);
 }
 
 }  // namespace vsg::model

@@ -43,15 +43,14 @@ class HandKinematics {
   /// @note real-time safe
   void CalcPointJacobian(int finger, int link, const Eigen::Vector3d& p_H, FingerJacobian* J) const;
 
-  /// Generalised forces gravity exerts on the actuated coordinates, τ_g = Σ_l J_l,cmᵀ m_l g_H,
-  /// for gravity g_H [m/s²] expressed in H. A controller compensates with −τ_g.
+  /// 3×n_f angular-velocity Jacobian of link `link` of finger f (its angular velocity in H per
+  /// unit rate of each of the finger's coordinates). Valid after Update(); same precondition as
+  /// CalcPointJacobian. The dynamics (gravity forces, mass matrix) are model::ChainDynamics's.
   /// @note real-time safe
-  void CalcGravityForces(const Eigen::Vector3d& g_H, HandVector* tau_g) const;
+  void CalcAngularJacobian(int finger, int link, FingerJacobian* J) const;
 
-  /// Joint-space mass matrix M(q) over the actuated coordinates [kg·m²] (links only; motor
-  /// inertia is not in the URDF). Block-diagonal by finger.
-  /// @note real-time safe
-  void CalcMassMatrix(HandMatrix* M) const;
+  /// The actuated coordinates of the last Update().
+  const HandVector& q() const { return q_; }
 
  private:
   // Adds to J (3×n_f) the column contributions of every movable joint on finger f's chain up
@@ -69,8 +68,6 @@ class HandKinematics {
   std::vector<FingerJacobian> J_T_;
   std::vector<int> link_finger_;  // finger moving each link, -1 if rigid with palm
   std::vector<int> topo_joints_;  // joints in parent-before-child order
-  mutable FingerJacobian scratch_;
-  mutable FingerJacobian scratch_w_;
 };
 
 }  // namespace vsg::model

@@ -198,11 +198,11 @@ double CalcEffectiveMass(const model::HandKinematics& kinematics, int finger,
   if (!u_H.allFinite() || std::abs(u_H.norm() - 1.0) > 1e-6) {
     throw std::invalid_argument("CalcEffectiveMass: u_H must be a unit vector");
   }
-  model::HandMatrix M;
-  kinematics.CalcMassMatrix(&M);
+  model::ChainDynamics dynamics(hand);
+  dynamics.Update(kinematics.q(), model::HandVector::Zero(hand.num_coordinates()),
+                  Eigen::Vector3d::Zero(), /*momentum=*/false, /*mass_matrix=*/true);
   const model::Finger& f = hand.fingers()[static_cast<std::size_t>(finger)];
-  const Eigen::MatrixXd Mf =
-      M.block(f.first_coordinate, f.first_coordinate, f.num_coordinates, f.num_coordinates);
+  const Eigen::MatrixXd Mf = dynamics.M(finger);
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(Mf);
   if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || ldlt.vectorD().minCoeff() <= 1e-15) {
     throw std::runtime_error("CalcEffectiveMass: finger '" + f.name +

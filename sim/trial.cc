@@ -13,6 +13,7 @@
 #include <utility>
 
 #include "executor/executor.h"
+#include "model/chain_dynamics.h"
 #include "model/kinematics.h"
 #include "sim/sim_hand.h"
 
@@ -248,6 +249,7 @@ class Trials {
   PlantInitialState init_;
   std::vector<std::unique_ptr<Branch>> branches_;
   model::HandKinematics kin_;
+  model::ChainDynamics dyn_;
   model::HandVector tau_g_;
   double dt_{0.0};
   double t_max_{0.0};
@@ -256,7 +258,7 @@ class Trials {
 
 Trials::Trials(const model::Hand& hand, const model::Object& object, const model::GraspPlan& plan,
                const TrialSpec& spec, const TrialConfig& config)
-    : hand_(hand), plan_(plan), config_(config), object_(object), kin_(hand) {
+    : hand_(hand), plan_(plan), config_(config), object_(object), kin_(hand), dyn_(hand) {
   config.Validate();
   spec.Validate();
   pert_ = DrawPerturbation(config, spec.seed);
@@ -454,8 +456,8 @@ void Trials::Command(Branch& b) {
   if (b.stage == Stage::kArmApproach) {
     // The fingers hold the preshape (joint PD with gravity compensation).
     const PlantSample& s = plant.sample();
-    kin_.Update(s.q);
-    kin_.CalcGravityForces(plant.g_H(), &tau_g_);
+    dyn_.Update(s.q, s.qd, plant.g_H(), /*momentum=*/false, /*mass_matrix=*/false);
+    tau_g_ = dyn_.tau_g();
     b.tau = config_.preshape_stiffness_N_m_per_rad * (b.ecfg.q_preshape - s.q) -
             config_.preshape_damping_N_m_s_per_rad * s.qd - tau_g_;
     return;

@@ -1,15 +1,16 @@
-// The executor's one-pass chain dynamics against model::HandKinematics, an independent
+// The one-pass chain dynamics (model/chain_dynamics.h, the executor's per-cycle dynamics) against model::HandKinematics, an independent
 // implementation (per-link Jacobians): sphere centres, their Jacobians, gravity forces and the
 // mass matrix, at random configurations of both built-in hands and a massless test hand.
-#include "executor/chain_dynamics.h"
+#include "model/chain_dynamics.h"
 
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "test_support.h"
+#include "tests/model/reference_dynamics.h"
 
-namespace vsg::executor::internal {
+namespace vsg::model {
 namespace {
 
 void ExpectAgreement(const model::Hand& h, int trials, unsigned seed) {
@@ -17,18 +18,20 @@ void ExpectAgreement(const model::Hand& h, int trials, unsigned seed) {
   model::HandKinematics kin(h);
   ChainDynamics dyn(h);
   for (int trial = 0; trial < trials; ++trial) {
-    const model::HandVector q = testing::RandomQ(h, rng, 0.0);
+    const model::HandVector q = executor::testing::RandomQ(h, rng, 0.0);
     std::uniform_real_distribution<double> u(-10.0, 10.0);
     const Eigen::Vector3d g(u(rng), u(rng), u(rng));
-    const model::HandVector qd = testing::RandomVector(h.num_coordinates(), rng, 3.0);
+    const model::HandVector qd = executor::testing::RandomVector(h.num_coordinates(), rng, 3.0);
     kin.Update(q);
     dyn.Update(q, qd, g, true, true);
-    model::HandVector tau_g;
-    kin.CalcGravityForces(g, &tau_g);
-    model::HandMatrix M;
-    kin.CalcMassMatrix(&M);
+    const model::HandVector tau_g = testing::ReferenceGravityForces(kin, g);
+    const model::HandMatrix M = testing::ReferenceMassMatrix(kin);
+    model::HandMatrix M_dyn;
+    dyn.CalcMassMatrix(&M_dyn);
+    EXPECT_EQ(M_dyn.rows(), h.num_coordinates());
     const double g_scale = 1e-12 * (1.0 + tau_g.cwiseAbs().maxCoeff());
     const double m_scale = 1e-12 * (1.0 + M.cwiseAbs().maxCoeff());
+    EXPECT_LT((M_dyn - M).cwiseAbs().maxCoeff(), m_scale) << h.name() << " trial " << trial;
     for (int k = 0; k < h.num_coordinates(); ++k) {
       EXPECT_NEAR(dyn.tau_g()[k], tau_g[k], g_scale) << h.name() << " trial " << trial;
     }
@@ -60,18 +63,18 @@ void ExpectAgreement(const model::Hand& h, int trials, unsigned seed) {
 }
 
 TEST(ChainDynamicsTest, AgreesWithModelKinematicsOnTheDlrHitII) {
-  ExpectAgreement(testing::BuiltinHand(testing::kDlr), 50, 1);
+  ExpectAgreement(executor::testing::BuiltinHand(executor::testing::kDlr), 50, 1);
 }
 
 TEST(ChainDynamicsTest, AgreesWithModelKinematicsOnTheAllegro) {
-  ExpectAgreement(testing::BuiltinHand(testing::kAllegro), 50, 2);
+  ExpectAgreement(executor::testing::BuiltinHand(executor::testing::kAllegro), 50, 2);
 }
 
 TEST(ChainDynamicsTest, MasslessHandHasNoGravityOrInertia) {
-  const model::Hand& h = testing::DataHand("massless_two_finger.urdf");
+  const model::Hand& h = executor::testing::DataHand("massless_two_finger.urdf");
   ExpectAgreement(h, 5, 3);
   ChainDynamics dyn(h);
-  dyn.Update(testing::MidRange(h), model::HandVector::Ones(h.num_coordinates()),
+  dyn.Update(executor::testing::MidRange(h), model::HandVector::Ones(h.num_coordinates()),
              Eigen::Vector3d(0, 0, -9.81), true, true);
   EXPECT_EQ(dyn.tau_g().norm(), 0.0);
   EXPECT_EQ(dyn.M(0).norm(), 0.0);
@@ -80,13 +83,13 @@ TEST(ChainDynamicsTest, MasslessHandHasNoGravityOrInertia) {
 TEST(ChainDynamicsTest, MassMatrixGivesTheKineticEnergyOfTheLinks) {
   // ½ q̇ᵀ M q̇ equals Σ ½ (m v_cm² + ωᵀ I ω) of the links, velocities by finite differences of
   // the model's link poses.
-  const model::Hand& h = testing::BuiltinHand(testing::kDlr);
+  const model::Hand& h = executor::testing::BuiltinHand(executor::testing::kDlr);
   std::mt19937 rng(4);
   ChainDynamics dyn(h);
   model::HandKinematics a(h), b(h);
   for (int trial = 0; trial < 10; ++trial) {
-    const model::HandVector q = testing::RandomQ(h, rng);
-    const model::HandVector qd = testing::RandomVector(h.num_coordinates(), rng, 2.0);
+    const model::HandVector q = executor::testing::RandomQ(h, rng);
+    const model::HandVector qd = executor::testing::RandomVector(h.num_coordinates(), rng, 2.0);
     const double dt = 1e-7;
     a.Update(q - 0.5 * dt * qd);
     b.Update(q + 0.5 * dt * qd);
@@ -120,14 +123,13 @@ void ExpectVelocityProductIsEnergyGradient(const model::Hand& h, unsigned seed) 
   model::HandKinematics kin(h);
   auto energy = [&](const model::HandVector& q, const model::HandVector& qd) {
     kin.Update(q);
-    model::HandMatrix M;
-    kin.CalcMassMatrix(&M);
+    const model::HandMatrix M = testing::ReferenceMassMatrix(kin);
     return 0.5 * qd.dot(M * qd);
   };
   double largest = 0.0;
   for (int trial = 0; trial < 20; ++trial) {
-    const model::HandVector q = testing::RandomQ(h, rng, 0.05);
-    const model::HandVector qd = testing::RandomVector(h.num_coordinates(), rng, 3.0);
+    const model::HandVector q = executor::testing::RandomQ(h, rng, 0.05);
+    const model::HandVector qd = executor::testing::RandomVector(h.num_coordinates(), rng, 3.0);
     dyn.Update(q, qd, Eigen::Vector3d::Zero(), true, false);
     for (int k = 0; k < h.num_coordinates(); ++k) {
       const double e = 1e-6;
@@ -144,12 +146,12 @@ void ExpectVelocityProductIsEnergyGradient(const model::Hand& h, unsigned seed) 
 }
 
 TEST(ChainDynamicsTest, VelocityProductIsTheKineticEnergyGradientOnTheDlrHitII) {
-  ExpectVelocityProductIsEnergyGradient(testing::BuiltinHand(testing::kDlr), 5);
+  ExpectVelocityProductIsEnergyGradient(executor::testing::BuiltinHand(executor::testing::kDlr), 5);
 }
 
 TEST(ChainDynamicsTest, VelocityProductIsTheKineticEnergyGradientOnTheAllegro) {
-  ExpectVelocityProductIsEnergyGradient(testing::BuiltinHand(testing::kAllegro), 6);
+  ExpectVelocityProductIsEnergyGradient(executor::testing::BuiltinHand(executor::testing::kAllegro), 6);
 }
 
 }  // namespace
-}  // namespace vsg::executor::internal
+}  // namespace vsg::model

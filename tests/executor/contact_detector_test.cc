@@ -8,8 +8,9 @@
 #include <numbers>
 #include <random>
 
-#include "executor/chain_dynamics.h"
+#include "model/chain_dynamics.h"
 #include "test_support.h"
+#include "tests/model/reference_dynamics.h"
 
 namespace vsg::executor {
 namespace {
@@ -117,7 +118,7 @@ HandVector EnergyGradient(const model::Hand& h, const HandVector& q, const HandV
   auto T = [&](const HandVector& qq) {
     kin.Update(qq);
     model::HandMatrix M;
-    kin.CalcMassMatrix(&M);
+    M = model::testing::ReferenceMassMatrix(kin);
     return 0.5 * qd.dot(M * qd);
   };
   return testing::FdGradient(T, q);
@@ -152,7 +153,7 @@ TEST(MomentumObserverTest, InertialTorqueOfFreeMotionIsNotContact) {
   auto p_of = [&](double t) {
     kin.Update(q_of(t));
     model::HandMatrix M;
-    kin.CalcMassMatrix(&M);
+    M = model::testing::ReferenceMassMatrix(kin);
     return HandVector(M * qd_of(t));
   };
   double peak_inertial = 0.0, peak_estimate = 0.0;
@@ -163,7 +164,7 @@ TEST(MomentumObserverTest, InertialTorqueOfFreeMotionIsNotContact) {
     const HandVector pdot = (p_of(t + ht) - p_of(t - ht)) / (2.0 * ht);
     kin.Update(q_of(t));
     HandVector tau_g;
-    kin.CalcGravityForces(kGravity_H, &tau_g);
+    tau_g = model::testing::ReferenceGravityForces(kin, kGravity_H);
     HandState s = MakeHandState(h.num_coordinates(), TorqueSensing::kJointTorqueSensor);
     s.t_s = t;
     s.q = q_of(t);
@@ -209,7 +210,7 @@ TEST(MomentumObserverTest, ExternalTorqueDuringMotionIsRecovered) {
     state(t, &q, &qd);
     kin.Update(q);
     model::HandMatrix M;
-    kin.CalcMassMatrix(&M);
+    M = model::testing::ReferenceMassMatrix(kin);
     return HandVector(M * qd);
   };
   HandVector tau_ext = HandVector::Zero(h.num_coordinates());
@@ -221,11 +222,11 @@ TEST(MomentumObserverTest, ExternalTorqueDuringMotionIsRecovered) {
     const HandVector pdot = (p_of(t + 1e-6) - p_of(t - 1e-6)) / 2e-6;
     kin.Update(q);
     HandVector tau_g;
-    kin.CalcGravityForces(kGravity_H, &tau_g);
+    tau_g = model::testing::ReferenceGravityForces(kin, kGravity_H);
     model::HandMatrix M;
-    kin.CalcMassMatrix(&M);
+    M = model::testing::ReferenceMassMatrix(kin);
     const HandVector dTdq = EnergyGradient(h, q, qd);
-    internal::ChainDynamics dyn(h);
+    model::ChainDynamics dyn(h);
     dyn.Update(q, qd, kGravity_H, true, false);
     det.Update(t, M * qd, dyn.velocity_product(), pdot - tau_g - dTdq - tau_ext, tau_g);
   }
@@ -247,7 +248,7 @@ TEST_P(DetectionTest, FilteredNoiseIsWhatTheFilterPasses) {
   std::vector<int> all;
   for (int f = 0; f < h.num_fingers(); ++f) all.push_back(f);
   ContactDetector det(h, cd, kind(), all);
-  internal::ChainDynamics dyn(h);
+  model::ChainDynamics dyn(h);
   dyn.Update(q, HandVector::Zero(h.num_coordinates()), kGravity_H, true, false);
   const HandVector zero = HandVector::Zero(h.num_coordinates());
   double sum_sq = 0.0;
@@ -282,7 +283,7 @@ TEST_P(DetectionTest, TouchingFollowsTheContactWithHysteresis) {
   cd.min_duration_s = 0.005;
   const int f = *h.FindFinger("index");
   ContactDetector det(h, cd, kind(), {f});
-  internal::ChainDynamics dyn(h);
+  model::ChainDynamics dyn(h);
   dyn.Update(q, HandVector::Zero(h.num_coordinates()), kGravity_H, true, false);
   HandVector tau_ext = HandVector::Zero(h.num_coordinates());
   const int k = h.fingers()[f].first_coordinate + 1;

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "test_support.h"
+#include "tests/model/reference_dynamics.h"
 
 namespace vsg::executor {
 namespace {
@@ -601,7 +602,7 @@ TEST(ExecutorConfigTest, DampingRatioBecomesDampingAlongTheSpring) {
   model::HandKinematics kin(h);
   kin.Update(config.q_preshape);
   model::HandMatrix M;
-  kin.CalcMassMatrix(&M);
+  M = model::testing::ReferenceMassMatrix(kin);
   const Eigen::MatrixXd Mx = M;
   auto expected_D = [&](const SpringConfig& sp, double zeta) {
     const Eigen::VectorXd g = FdGradient(

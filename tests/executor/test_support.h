@@ -24,6 +24,7 @@
 #include "model/grasp_plan.h"
 #include "model/hand.h"
 #include "model/kinematics.h"
+#include "tests/model/reference_dynamics.h"
 
 namespace vsg::datasets::internal {
 const std::vector<std::pair<std::string_view, std::string_view>>& BuiltinHandUrdfs();
@@ -204,7 +205,7 @@ inline HandVector StaticSensorTorque(const model::Hand& hand, const HandVector& 
   model::HandKinematics kin(hand);
   kin.Update(q);
   HandVector tau_g;
-  kin.CalcGravityForces(g_H, &tau_g);
+  tau_g = model::testing::ReferenceGravityForces(kin, g_H);
   return -tau_g - tau_ext;
 }
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "datasets/plans.h"
-#include "executor/chain_dynamics.h"
+#include "model/chain_dynamics.h"
 #include "executor/contact_detector.h"
 #include "planner/springs.h"
 #include "test_support.h"
@@ -27,7 +27,7 @@ TEST(ThresholdTest, PlannerFilteredNoiseIsWhatTheDetectorPasses) {
     std::vector<int> all;
     for (int f = 0; f < h.num_fingers(); ++f) all.push_back(f);
     ContactDetector det(h, cd, TorqueSensing::kJointTorqueSensor, all);
-    internal::ChainDynamics dyn(h);
+    model::ChainDynamics dyn(h);
     const HandVector q = testing::MidRange(h);
     const Eigen::Vector3d g(0.0, 0.0, -9.81);
     dyn.Update(q, HandVector::Zero(h.num_coordinates()), g, true, false);

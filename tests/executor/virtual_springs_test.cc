@@ -9,6 +9,7 @@
 #include <random>
 
 #include "test_support.h"
+#include "tests/model/reference_dynamics.h"
 
 namespace vsg::executor {
 namespace {
@@ -217,7 +218,7 @@ TEST_P(SpringFrameTest, EffectiveMassIsTheInertiaAlongTheSpring) {
     const int b = 1 + trial % (h.num_fingers() - 1);
     kin.Update(q);
     model::HandMatrix M;
-    kin.CalcMassMatrix(&M);
+    M = model::testing::ReferenceMassMatrix(kin);
     const HandVector g =
         FdGradient([&](const HandVector& qq) { return TipDistance(h, 0, b, qq); }, q, 1e-7);
     const Eigen::MatrixXd Mx = M;

@@ -437,6 +437,7 @@ double PotentialEnergy(const HandKinematics& kin, const Eigen::Vector3d& g_H) {
 TEST_P(HandFixture, GravityForcesAreMinusTheGradientOfPotentialEnergy) {
   const Hand hand = Load(GetParam());
   HandKinematics kin(hand);
+  ChainDynamics dyn(hand);
   std::mt19937 rng(555);
   const Eigen::Vector3d gravities[2] = {Eigen::Vector3d(0, 0, -kStandardGravity_m_per_s2),
                                         Eigen::Vector3d(3.1, -5.2, -7.3)};
@@ -444,8 +445,10 @@ TEST_P(HandFixture, GravityForcesAreMinusTheGradientOfPotentialEnergy) {
     const HandVector q = RandomConfiguration(hand, rng, trial % 2 == 1);
     for (const Eigen::Vector3d& g : gravities) {
       kin.Update(q);
-      HandVector tau;
-      kin.CalcGravityForces(g, &tau);
+      // The product's one-pass dynamics and the per-link reference, both against −∂V/∂q.
+      dyn.Update(q, HandVector::Zero(hand.num_coordinates()), g, false, false);
+      const HandVector tau = dyn.tau_g();
+      const HandVector tau_ref = testing::ReferenceGravityForces(kin, g);
       ASSERT_EQ(tau.size(), hand.num_coordinates());
       const double h = 1e-6;
       for (int c = 0; c < hand.num_coordinates(); ++c) {
@@ -457,6 +460,7 @@ TEST_P(HandFixture, GravityForcesAreMinusTheGradientOfPotentialEnergy) {
         kin.Update(qm);
         const double Vm = PotentialEnergy(kin, g);
         EXPECT_NEAR(tau[c], -(Vp - Vm) / (2 * h), 1e-8) << "coordinate " << c;
+        EXPECT_NEAR(tau_ref[c], -(Vp - Vm) / (2 * h), 1e-8) << "coordinate " << c;
       }
       // (The planar hand's joints all turn about z: gravity along z exerts no torque on it.)
       if (g.x() != 0.0) {
@@ -494,13 +498,18 @@ double KineticEnergy(HandKinematics* kin, const HandVector& q, const HandVector&
 TEST_P(HandFixture, MassMatrixIsTheKineticEnergyHessian) {
   const Hand hand = Load(GetParam());
   HandKinematics kin(hand);
+  ChainDynamics dyn(hand);
   const int n = hand.num_coordinates();
   std::mt19937 rng(777);
   for (int trial = 0; trial < 3; ++trial) {
     const HandVector q = RandomConfiguration(hand, rng, trial == 2);
     kin.Update(q);
     HandMatrix M;
-    kin.CalcMassMatrix(&M);
+    dyn.Update(q, HandVector::Zero(n), Eigen::Vector3d::Zero(), false, true);
+    dyn.CalcMassMatrix(&M);
+    // The per-link reference agrees with the one-pass recursion.
+    EXPECT_LT((testing::ReferenceMassMatrix(kin) - M).cwiseAbs().maxCoeff(),
+              1e-12 * M.cwiseAbs().maxCoeff());
     ASSERT_EQ(M.rows(), n);
     ASSERT_EQ(M.cols(), n);
     EXPECT_LT((M - M.transpose()).cwiseAbs().maxCoeff(), 1e-18);
@@ -547,19 +556,21 @@ TEST_P(HandFixture, UpdateAndCalcAllocateNothing) {
 #else
   const Hand hand = Load(GetParam());
   HandKinematics kin(hand);
+  ChainDynamics dyn(hand);
   std::mt19937 rng(1);
   const HandVector q1 = RandomConfiguration(hand, rng);
   const HandVector q2 = RandomConfiguration(hand, rng);
-  HandVector tau;
+  const HandVector qd = HandVector::Ones(hand.num_coordinates());
   HandMatrix M;
   FingerJacobian J;
   kin.Update(q1);  // warm-up
   const Eigen::Vector3d g(0, 0, -9.81);
   const long before = vsg::testing::MallocCalls();
   kin.Update(q2);
-  kin.CalcGravityForces(g, &tau);
-  kin.CalcMassMatrix(&M);
+  dyn.Update(q2, qd, g, true, true);
+  dyn.CalcMassMatrix(&M);
   kin.CalcPointJacobian(0, hand.fingers()[0].tip_link, kin.p_HS(0), &J);
+  kin.CalcAngularJacobian(0, hand.fingers()[0].tip_link, &J);
   kin.Update(q1);
   const long after = vsg::testing::MallocCalls();
   EXPECT_EQ(after - before, 0);

@@ -28,6 +28,7 @@
 #include "planner/ik.h"
 #include "planner/plan_internal.h"
 #include "planner/springs.h"
+#include "tests/model/reference_dynamics.h"
 
 namespace vsg::planner {
 namespace {
@@ -118,7 +119,7 @@ TEST(SpringsTest, EffectiveMassIsMinimumKineticEnergy) {
   HandVector q = 0.5 * (hand.lower_limits() + hand.upper_limits());
   kin.Update(q);
   model::HandMatrix M;
-  kin.CalcMassMatrix(&M);
+  M = model::testing::ReferenceMassMatrix(kin);
   const int f = 1;
   const model::Finger& finger = hand.fingers()[1];
   const Eigen::MatrixXd Mf = M.block(finger.first_coordinate, finger.first_coordinate,

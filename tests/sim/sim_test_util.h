@@ -17,6 +17,7 @@
 #include "model/kinematics.h"
 #include "model/object.h"
 #include "sim/plant.h"
+#include "tests/model/reference_dynamics.h"
 
 namespace vsg::sim::testing {
 
@@ -154,7 +155,7 @@ class SqueezeController {
                             const Eigen::Vector3d& a_H, const Eigen::Vector3d& u_H) {
     kin_.Update(s.q);
     model::HandVector tau_g;
-    kin_.CalcGravityForces(g_H, &tau_g);
+    tau_g = model::testing::ReferenceGravityForces(kin_, g_H);
     model::HandVector tau = -tau_g - damping_ * s.qd;
     Eigen::Vector3d thumb_force = Eigen::Vector3d::Zero();
     for (int f = 1; f < hand_.num_fingers(); ++f) {
@@ -280,7 +281,7 @@ inline HoldResult RunFiveFingerHold(const model::Hand& hand, PlantConfig cfg,
   auto control = [&](const PlantSample& s) {
     ctl_kin.Update(s.q);
     model::HandVector tau_g;
-    ctl_kin.CalcGravityForces(plant.g_H(), &tau_g);
+    tau_g = model::testing::ReferenceGravityForces(ctl_kin, plant.g_H());
     return model::HandVector(2.0 * (q_close - s.q) - 0.03 * s.qd - tau_g);
   };
   HoldResult out;

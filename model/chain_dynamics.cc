@@ -1,8 +1,8 @@
-#include "executor/chain_dynamics.h"
+#include "model/chain_dynamics.h"
 
 #include <cmath>
 
-namespace vsg::executor::internal {
+namespace vsg::model {
 namespace {
 
 // Entries this close to 0 or ±1 make a fixed rotation a signed permutation (URDF rpy of
@@ -11,7 +11,7 @@ constexpr double kPermutationTolerance = 1e-12;
 
 }  // namespace
 
-ChainDynamics::ChainDynamics(const model::Hand& hand) {
+ChainDynamics::ChainDynamics(const Hand& hand) {
   tau_g_.setZero(hand.num_coordinates());
   momentum_.setZero(hand.num_coordinates());
   velocity_product_.setZero(hand.num_coordinates());
@@ -60,7 +60,7 @@ ChainDynamics::ChainDynamics(const model::Hand& hand) {
           cj.axis_sign = joint.axis[k] > 0.0 ? 1.0 : -1.0;
         }
       }
-      if (joint.type != model::JointType::kFixed) {
+      if (joint.type != JointType::kFixed) {
         cj.column = joint.coordinate - finger.first_coordinate;
         cj.multiplier = joint.mimic_multiplier;
         cj.offset = joint.mimic_offset;
@@ -74,14 +74,22 @@ ChainDynamics::ChainDynamics(const model::Hand& hand) {
   }
 }
 
-void ChainDynamics::Update(const Eigen::Ref<const model::HandVector>& q,
-                           const Eigen::Ref<const model::HandVector>& qd,
+void ChainDynamics::Update(const Eigen::Ref<const HandVector>& q,
+                           const Eigen::Ref<const HandVector>& qd,
                            const Eigen::Vector3d& g_H, bool momentum, bool mass_matrix) noexcept {
   for (FingerWork& f : fingers_) UpdateFinger(&f, q, qd, g_H, momentum, mass_matrix);
 }
 
-void ChainDynamics::UpdateFinger(FingerWork* fw, const Eigen::Ref<const model::HandVector>& q,
-                                 const Eigen::Ref<const model::HandVector>& qd,
+void ChainDynamics::CalcMassMatrix(HandMatrix* M) const {
+  const int n = static_cast<int>(tau_g_.size());
+  M->setZero(n, n);
+  for (const FingerWork& f : fingers_) {
+    M->block(f.first_coordinate, f.first_coordinate, f.num_coordinates, f.num_coordinates) = f.M;
+  }
+}
+
+void ChainDynamics::UpdateFinger(FingerWork* fw, const Eigen::Ref<const HandVector>& q,
+                                 const Eigen::Ref<const HandVector>& qd,
                                  const Eigen::Vector3d& g_H, bool momentum,
                                  bool mass_matrix) noexcept {
   FingerWork& f = *fw;
@@ -111,7 +119,7 @@ void ChainDynamics::UpdateFinger(FingerWork* fw, const Eigen::Ref<const model::H
     }
     f.omega[j].setZero();
     f.v[j].setZero();
-    if (cj.type != model::JointType::kFixed) {
+    if (cj.type != JointType::kFixed) {
       const double theta = cj.multiplier * q[f.first_coordinate + cj.column] + cj.offset;
       const Eigen::Vector3d a = cj.axis_index >= 0
                                     ? Eigen::Vector3d(cj.axis_sign * R.col(cj.axis_index))
@@ -121,7 +129,7 @@ void ChainDynamics::UpdateFinger(FingerWork* fw, const Eigen::Ref<const model::H
         have_reference = true;
       }
       const double qd_j = qd[f.first_coordinate + cj.column];
-      if (cj.type == model::JointType::kPrismatic) {
+      if (cj.type == JointType::kPrismatic) {
         f.v[j] = cj.multiplier * a;
         U += qd_j * f.v[j];
         p += theta * a;
@@ -251,4 +259,4 @@ void ChainDynamics::UpdateFinger(FingerWork* fw, const Eigen::Ref<const model::H
   }
 }
 
-}  // namespace vsg::executor::internal
+}  // namespace vsg::model
