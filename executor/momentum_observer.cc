@@ -65,10 +65,9 @@ void MomentumObserverConfig::Validate() const {
 }
 
 MomentumObserver::MomentumObserver(const model::Hand& hand, const MomentumObserverConfig& config)
-    : config_(config), kinematics_(hand) {
+    : config_(config), dynamics_(hand) {
   config_.Validate();
   const int n = hand.num_coordinates();
-  M_.setZero(n, n);
   p0_.setZero(n);
   integral_.setZero(n);
   r_.setZero(n);
@@ -78,12 +77,12 @@ MomentumObserver::MomentumObserver(const model::Hand& hand, const MomentumObserv
 
 MomentumObserver::MomentumObserver(const MomentumObserver& other, const model::Hand& hand)
     : MomentumObserver(other) {
-  if (hand.num_coordinates() != other.kinematics_.hand().num_coordinates()) {
+  if (hand.num_coordinates() != other.r_.size()) {
     throw std::invalid_argument("MomentumObserver: the copy's hand '" + hand.name() + "' has " +
                                 std::to_string(hand.num_coordinates()) + " coordinates, not " +
-                                std::to_string(other.kinematics_.hand().num_coordinates()));
+                                std::to_string(other.r_.size()));
   }
-  kinematics_ = model::HandKinematics(hand);
+  dynamics_ = model::ChainDynamics(hand);
 }
 
 void MomentumObserver::Reset() noexcept {
@@ -101,11 +100,11 @@ bool MomentumObserver::Update(double dt_s, const Eigen::Ref<const model::HandVec
     Reset();
     return false;
   }
-  kinematics_.Update(q);
-  kinematics_.CalcMassMatrix(&M_);
-  M_.diagonal().array() += config_.rotor_inertia_kg_m2;
-  kinematics_.CalcGravityForces(g_H, &tau_g_);
-  p_.noalias() = M_ * qd;
+  // p = M q̇ (the links' momentum by the chain recursion, plus the rotors'), the gravity forces
+  // and the velocity-product torque Cᵀq̇ = ∂T/∂q of the links, all in one pass.
+  dynamics_.Update(q, qd, g_H, /*momentum=*/true, /*mass_matrix=*/false);
+  tau_g_ = dynamics_.tau_g();
+  p_ = dynamics_.momentum() + config_.rotor_inertia_kg_m2 * qd;
   if (!initialised_) {
     p0_ = p_;
     integral_.setZero();
@@ -113,7 +112,8 @@ bool MomentumObserver::Update(double dt_s, const Eigen::Ref<const model::HandVec
     initialised_ = true;
     return true;
   }
-  integral_ += dt_s * (tau_applied_N_m + tau_g_ - config_.viscous_friction_N_m_s_per_rad * qd + r_);
+  integral_ += dt_s * (tau_applied_N_m + tau_g_ + dynamics_.velocity_product() -
+                       config_.viscous_friction_N_m_s_per_rad * qd + r_);
   if (config_.coulomb_friction_N_m > 0.0) {
     integral_.array() -= dt_s * config_.coulomb_friction_N_m *
                          (qd.array() / config_.coulomb_velocity_rad_per_s).tanh();

@@ -5,14 +5,14 @@
 /// estimates the external joint torque from the commanded torque and the joint motion
 /// (De Luca & Mattone, ICRA 2003; Haddadin et al., IEEE T-RO 33(6), 2017, §IV).
 ///
-/// Model: d/dt (M(q) q̇) = τ_m + τ_g(q) − b q̇ − τ_c tanh(q̇/ω_c) + τ_ext (the Coriolis term
-/// Cᵀq̇, quadratic in the small finger speeds and inertias, is neglected as in
-/// executor/contact_detector.h), with M the link mass matrix plus a rotor inertia on the
-/// diagonal, τ_g the generalised gravity forces, b a viscous and τ_c a Coulomb drive friction
-/// (smoothed at rest as in the simulated drive, sim/plant.h ActuatorConfig). With p = M q̇ the
-/// observer
+/// Model: d/dt (M(q) q̇) = τ_m + τ_g(q) + C(q, q̇)ᵀq̇ − b q̇ − τ_c tanh(q̇/ω_c) + τ_ext, with M
+/// the link mass matrix plus a rotor inertia on the diagonal, τ_g the generalised gravity
+/// forces, Cᵀq̇ = ∂T/∂q the links' velocity-product torque (T their kinetic energy), b a viscous
+/// and τ_c a Coulomb drive friction (smoothed at rest as in the simulated drive, sim/plant.h
+/// ActuatorConfig). The link terms come from model::ChainDynamics in one pass (p = M q̇ by its
+/// momentum recursion, without forming M). With p = M q̇ the observer
 ///
-///     r(t) = K_O [ p(t) − p(0) − ∫₀ᵗ (τ_m + τ_g − b q̇ + r) ds ]
+///     r(t) = K_O [ p(t) − p(0) − ∫₀ᵗ (τ_m + τ_g + Cᵀq̇ − b q̇ − τ_c tanh(q̇/ω_c) + r) ds ]
 ///
 /// obeys ṙ = K_O (τ_ext − r): r is τ_ext low-passed with time constant 1/K_O. Discretised
 /// with the integral over each sample interval (explicit Euler), stable for K_O Δt < 2.
@@ -31,7 +31,7 @@
 /// estimate in free motion that contact thresholds must exceed.
 
 #include "model/hand.h"
-#include "model/kinematics.h"
+#include "model/chain_dynamics.h"
 #include "model/types.h"
 
 namespace vsg::executor {
@@ -103,8 +103,7 @@ class MomentumObserver {
 
  private:
   MomentumObserverConfig config_;
-  model::HandKinematics kinematics_;
-  model::HandMatrix M_;
+  model::ChainDynamics dynamics_;
   model::HandVector p0_;
   model::HandVector integral_;
   model::HandVector r_;
