@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include "model/chain_dynamics.h"
+
 namespace vsg::planner {
 namespace {
 

@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "model/chain_dynamics.h"
 #include "model/hand.h"
 
 namespace vsg::datasets::internal {
@@ -27,6 +28,7 @@ const std::vector<std::pair<std::string_view, std::string_view>>& BuiltinHandUrd
 }  // namespace vsg::datasets::internal
 
 #include "tests/malloc_counter.h"
+#include "tests/model/reference_dynamics.h"
 
 namespace vsg::model {
 namespace {
@@ -448,7 +450,7 @@ TEST_P(HandFixture, GravityForcesAreMinusTheGradientOfPotentialEnergy) {
       // The product's one-pass dynamics and the per-link reference, both against −∂V/∂q.
       dyn.Update(q, HandVector::Zero(hand.num_coordinates()), g, false, false);
       const HandVector tau = dyn.tau_g();
-      const HandVector tau_ref = testing::ReferenceGravityForces(kin, g);
+      const HandVector tau_ref = model::testing::ReferenceGravityForces(kin, g);
       ASSERT_EQ(tau.size(), hand.num_coordinates());
       const double h = 1e-6;
       for (int c = 0; c < hand.num_coordinates(); ++c) {
@@ -508,7 +510,7 @@ TEST_P(HandFixture, MassMatrixIsTheKineticEnergyHessian) {
     dyn.Update(q, HandVector::Zero(n), Eigen::Vector3d::Zero(), false, true);
     dyn.CalcMassMatrix(&M);
     // The per-link reference agrees with the one-pass recursion.
-    EXPECT_LT((testing::ReferenceMassMatrix(kin) - M).cwiseAbs().maxCoeff(),
+    EXPECT_LT((model::testing::ReferenceMassMatrix(kin) - M).cwiseAbs().maxCoeff(),
               1e-12 * M.cwiseAbs().maxCoeff());
     ASSERT_EQ(M.rows(), n);
     ASSERT_EQ(M.cols(), n);

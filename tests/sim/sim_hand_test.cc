@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "model/chain_dynamics.h"
 #include "model/kinematics.h"
 
 #include "tests/sim/sim_test_util.h"
@@ -71,12 +72,10 @@ struct SensingRig {
 
 // A joint PD hold about q0 from the plant's own state plus gravity compensation from the
 // model (so the command is the same whatever the sensing), written through `io`.
-void HoldStep(SimHand& io, const model::HandVector& q0, model::HandKinematics& kin) {
+void HoldStep(SimHand& io, const model::HandVector& q0, model::ChainDynamics& dyn) {
   const PlantSample& s = io.plant().sample();
-  kin.Update(s.q);
-  model::HandVector tau_g(s.q.size());
-  kin.CalcGravityForces(io.plant().g_H(), &tau_g);
-  const model::HandVector tau = 2.0 * (q0 - s.q) - 0.05 * s.qd - tau_g;
+  dyn.Update(s.q, s.qd, io.plant().g_H(), /*momentum=*/false, /*mass_matrix=*/false);
+  const model::HandVector tau = 2.0 * (q0 - s.q) - 0.05 * s.qd - dyn.tau_g();
   ASSERT_EQ(io.Write(tau), HandIoStatus::kOk);
   ASSERT_EQ(io.Advance(), StepStatus::kOk);
 }
@@ -93,12 +92,13 @@ TEST(SimHandTest, TheDriversObserverRecoversAKnownExternalTorqueWithItsLag) {
       SensingFor(hand, rig.plant.config().actuator, model::TorqueSensing::kExternalEstimate);
   SimHand io(rig.plant, sensing);
   model::HandKinematics kin(hand);
+  model::ChainDynamics dyn(hand);
   const model::HandVector q0 = rig.plant.sample().q;
   executor::HandState s = executor::MakeHandState(hand.num_coordinates(),
                                                   model::TorqueSensing::kExternalEstimate);
   for (int i = 0; i < 200; ++i) {  // 0.2 s of hold: the observer settles on zero
     ASSERT_EQ(io.Read(&s), HandIoStatus::kOk);
-    HoldStep(io, q0, kin);
+    HoldStep(io, q0, dyn);
   }
   ASSERT_EQ(io.Read(&s), HandIoStatus::kOk);
   EXPECT_LT(s.tau_measured.cwiseAbs().maxCoeff(), 2e-4) << s.tau_measured.transpose();
@@ -120,7 +120,7 @@ TEST(SimHandTest, TheDriversObserverRecoversAKnownExternalTorqueWithItsLag) {
   ASSERT_GT(std::abs(target), 0.01);
   double t63 = -1.0;
   for (int i = 0; i < 500; ++i) {
-    HoldStep(io, q0, kin);
+    HoldStep(io, q0, dyn);
     ASSERT_EQ(io.Read(&s), HandIoStatus::kOk);
     if (t63 < 0.0 && s.tau_measured[k_big] / target >= 1.0 - std::exp(-1.0)) {
       t63 = s.t_s - t_push;
@@ -148,7 +148,7 @@ TEST(SimHandTest, InFreeMotionTheEstimateIsNearZeroOnlyWithThePlantsDriveModel) 
                                         model::TorqueSensing::kExternalEstimate);
     if (!model_coulomb) sensing.observer.coulomb_friction_N_m = 0.0;
     SimHand io(rig.plant, sensing);
-    model::HandKinematics kin(rig.hand);
+    model::ChainDynamics dyn(rig.hand);
     const model::HandVector q_mid = rig.plant.sample().q;
     executor::HandState s = executor::MakeHandState(rig.hand.num_coordinates(),
                                                     model::TorqueSensing::kExternalEstimate);
@@ -158,7 +158,7 @@ TEST(SimHandTest, InFreeMotionTheEstimateIsNearZeroOnlyWithThePlantsDriveModel) 
       // A 1 Hz swing of 0.3 rad about the start on every coordinate.
       model::HandVector q0 = q_mid;
       q0.array() += 0.3 * std::sin(2.0 * 3.14159265358979 * t);
-      HoldStep(io, q0, kin);
+      HoldStep(io, q0, dyn);
       EXPECT_EQ(io.Read(&s), HandIoStatus::kOk);
       if (t > 0.1) peak = std::max(peak, s.tau_measured.cwiseAbs().maxCoeff());
     }
@@ -181,7 +181,7 @@ TEST(SimHandTest, ACopyOnAForkContinuesTheObserverBitForBit) {
   const SimHandSensing sensing = SensingFor(rig.hand, rig.plant.config().actuator,
                                             model::TorqueSensing::kExternalEstimate);
   SimHand a(rig.plant, sensing);
-  model::HandKinematics kin(rig.hand);
+  model::ChainDynamics dyn(rig.hand);
   model::HandVector q0 = rig.plant.sample().q;
   q0.array() += 0.2;
   executor::HandState sa = executor::MakeHandState(rig.hand.num_coordinates(),
@@ -189,7 +189,7 @@ TEST(SimHandTest, ACopyOnAForkContinuesTheObserverBitForBit) {
   executor::HandState sb = sa, sc = sa;
   for (int i = 0; i < 50; ++i) {
     ASSERT_EQ(a.Read(&sa), HandIoStatus::kOk);
-    HoldStep(a, q0, kin);
+    HoldStep(a, q0, dyn);
   }
   const std::unique_ptr<Plant> fork = rig.plant.Fork();
   const std::unique_ptr<Plant> fork2 = rig.plant.Fork();
@@ -202,9 +202,9 @@ TEST(SimHandTest, ACopyOnAForkContinuesTheObserverBitForBit) {
     ASSERT_EQ(sa.q, sb.q) << "tick " << i;
     ASSERT_EQ(sa.qd, sb.qd) << "tick " << i;
     ASSERT_EQ(sa.tau_measured, sb.tau_measured) << "tick " << i;
-    HoldStep(a, q0, kin);
-    HoldStep(b, q0, kin);
-    HoldStep(c, q0, kin);
+    HoldStep(a, q0, dyn);
+    HoldStep(b, q0, dyn);
+    HoldStep(c, q0, dyn);
   }
   EXPECT_NE(sa.tau_measured, sc.tau_measured);
 }
@@ -219,10 +219,10 @@ TEST(SimHandTest, PositionsAreRoundedToTheTraitsResolution) {
   sensing.position_resolution_rad = 0.01;
   SimHand io(rig.plant, sensing);
   executor::HandState s = executor::MakeHandState(rig.hand.num_coordinates());
-  model::HandKinematics kin(rig.hand);
+  model::ChainDynamics dyn(rig.hand);
   model::HandVector q0 = rig.plant.sample().q;
   q0.array() += 0.123;
-  for (int i = 0; i < 100; ++i) HoldStep(io, q0, kin);
+  for (int i = 0; i < 100; ++i) HoldStep(io, q0, dyn);
   ASSERT_EQ(io.Read(&s), HandIoStatus::kOk);
   const model::HandVector& q = rig.plant.sample().q;
   for (int k = 0; k < q.size(); ++k) {
