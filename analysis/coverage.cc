@@ -189,22 +189,10 @@ TrialSpec ChooseTimeSeriesTrial(const SweepInfo& sweep, const std::vector<TrialR
   throw std::logic_error("coverage: the zero-error cell has no adaptive trial 0");
 }
 
-std::string_view ToString(RecordTracks mode) {
-  switch (mode) {
-    case RecordTracks::kNone:
-      return "none";
-    case RecordTracks::kBoundary:
-      return "boundary";
-    case RecordTracks::kAll:
-      return "all";
-  }
-  return "unknown";
-}
+std::string_view ToString(RecordTracks mode) { return kRecordTracksNames.Name(mode); }
 
 RecordTracks RecordTracksFromString(std::string_view text) {
-  for (RecordTracks m : {RecordTracks::kNone, RecordTracks::kBoundary, RecordTracks::kAll}) {
-    if (text == ToString(m)) return m;
-  }
+  if (const std::optional<RecordTracks> m = kRecordTracksNames.Find(text)) return *m;
   throw std::invalid_argument("record tracks '" + std::string(text) +
                               "' is unknown, expected 'all', 'boundary' or 'none'");
 }

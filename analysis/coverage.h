@@ -13,6 +13,7 @@
 #include "analysis/results_store.h"
 #include "analysis/runner.h"
 #include "analysis/sweep.h"
+#include "model/enum_names.h"
 
 namespace vsg::analysis {
 
@@ -102,6 +103,12 @@ enum class RecordTracks {
   kBoundary,  ///< BoundaryCells' trials and both controllers of the chosen trial
   kAll,       ///< every trial
 };
+/// The names of RecordTracks in flags and messages (model/enum_names.h).
+inline constexpr auto kRecordTracksNames = model::MakeEnumTable<RecordTracks>({
+    {RecordTracks::kNone, "none"},
+    {RecordTracks::kBoundary, "boundary"},
+    {RecordTracks::kAll, "all"},
+});
 
 /// "none", "boundary" or "all".
 [[nodiscard]] std::string_view ToString(RecordTracks mode);

@@ -298,9 +298,7 @@ std::string EvaluationJson(const std::vector<DesignParameter>& table, const Desi
 }  // namespace
 }  // namespace internal
 
-std::string_view ToString(DesignTarget target) {
-  return target == DesignTarget::kRequest ? "request" : "plan";
-}
+std::string_view ToString(DesignTarget target) { return kDesignTargetNames.Name(target); }
 
 double CalcFilteredNoiseSigma(double sensor_noise_N_m, bool momentum_observer,
                               double filter_cutoff_Hz, double control_period_s) {
@@ -549,25 +547,10 @@ std::vector<double> ReadDesign(const std::vector<DesignParameter>& table,
   return x;
 }
 
-std::string_view ToString(SearchAlgorithm a) {
-  switch (a) {
-    case SearchAlgorithm::kSbplx:
-      return "LN_SBPLX";
-    case SearchAlgorithm::kNelderMead:
-      return "LN_NELDERMEAD";
-    case SearchAlgorithm::kBobyqa:
-      return "LN_BOBYQA";
-    case SearchAlgorithm::kCobyla:
-      return "LN_COBYLA";
-  }
-  return "LN_SBPLX";
-}
+std::string_view ToString(SearchAlgorithm a) { return kSearchAlgorithmNames.Name(a); }
 
 SearchAlgorithm SearchAlgorithmFromString(std::string_view text) {
-  for (SearchAlgorithm a : {SearchAlgorithm::kSbplx, SearchAlgorithm::kNelderMead,
-                            SearchAlgorithm::kBobyqa, SearchAlgorithm::kCobyla}) {
-    if (text == ToString(a)) return a;
-  }
+  if (const std::optional<SearchAlgorithm> a = kSearchAlgorithmNames.Find(text)) return *a;
   throw std::invalid_argument("search algorithm '" + std::string(text) +
                               "': expected LN_SBPLX, LN_NELDERMEAD, LN_BOBYQA or LN_COBYLA");
 }

@@ -27,6 +27,7 @@
 
 #include "analysis/metrics.h"
 #include "analysis/sweep.h"
+#include "model/enum_names.h"
 #include "model/grasp_plan.h"
 #include "model/hand.h"
 #include "model/object.h"
@@ -40,6 +41,11 @@ enum class DesignTarget {
   kRequest,  ///< a planner::PlanRequest field: the plan is made again (planner::PlanGrasp)
   kPlan,     ///< a field of the finished model::GraspPlan (no re-planning)
 };
+/// The names of DesignTarget in files and messages (model/enum_names.h).
+inline constexpr auto kDesignTargetNames = model::MakeEnumTable<DesignTarget>({
+    {DesignTarget::kRequest, "request"},
+    {DesignTarget::kPlan, "plan"},
+});
 
 /// "request" or "plan".
 [[nodiscard]] std::string_view ToString(DesignTarget target);
@@ -147,6 +153,13 @@ enum class SearchAlgorithm {
   kBobyqa,      ///< NLOPT_LN_BOBYQA: Powell's quadratic trust-region model
   kCobyla,      ///< NLOPT_LN_COBYLA: Powell's linear approximations
 };
+/// The names of SearchAlgorithm in files, flags and messages (model/enum_names.h).
+inline constexpr auto kSearchAlgorithmNames = model::MakeEnumTable<SearchAlgorithm>({
+    {SearchAlgorithm::kSbplx, "LN_SBPLX"},
+    {SearchAlgorithm::kNelderMead, "LN_NELDERMEAD"},
+    {SearchAlgorithm::kBobyqa, "LN_BOBYQA"},
+    {SearchAlgorithm::kCobyla, "LN_COBYLA"},
+});
 
 /// "LN_SBPLX", "LN_NELDERMEAD", "LN_BOBYQA", "LN_COBYLA" (NLopt's names without NLOPT_).
 [[nodiscard]] std::string_view ToString(SearchAlgorithm algorithm);

@@ -52,61 +52,11 @@ bool AllFinite(const model::HandVector& v) { return v.allFinite(); }
 
 }  // namespace
 
-std::string_view ToString(ExecutorStatus status) {
-  switch (status) {
-    case ExecutorStatus::kOk:
-      return "ok";
-    case ExecutorStatus::kTorqueLimited:
-      return "torque_limited";
-    case ExecutorStatus::kFaultInvalidState:
-      return "fault_invalid_state";
-    case ExecutorStatus::kFaultBadInputSize:
-      return "fault_bad_input_size";
-    case ExecutorStatus::kFaultTorqueKindMismatch:
-      return "fault_torque_kind_mismatch";
-    case ExecutorStatus::kFaultNonFiniteInput:
-      return "fault_non_finite_input";
-    case ExecutorStatus::kFaultTimeNotIncreasing:
-      return "fault_time_not_increasing";
-    case ExecutorStatus::kFaultJointLimit:
-      return "fault_joint_limit";
-    case ExecutorStatus::kFaultNonFiniteOutput:
-      return "fault_non_finite_output";
-  }
-  return "unknown";
-}
+std::string_view ToString(ExecutorStatus status) { return kExecutorStatusNames.Name(status); }
 
-std::string_view ToString(HandPhase phase) {
-  switch (phase) {
-    case HandPhase::kApproach:
-      return "approach";
-    case HandPhase::kAdaptive:
-      return "adaptive";
-    case HandPhase::kGraspComplete:
-      return "grasp_complete";
-    case HandPhase::kLift:
-      return "lift";
-    case HandPhase::kFault:
-      return "fault";
-  }
-  return "unknown";
-}
+std::string_view ToString(HandPhase phase) { return kHandPhaseNames.Name(phase); }
 
-std::string_view ToString(FingerPhase phase) {
-  switch (phase) {
-    case FingerPhase::kIdle:
-      return "idle";
-    case FingerPhase::kApproach:
-      return "approach";
-    case FingerPhase::kReactive:
-      return "reactive";
-    case FingerPhase::kAdaptive:
-      return "adaptive";
-    case FingerPhase::kContact:
-      return "contact";
-  }
-  return "unknown";
-}
+std::string_view ToString(FingerPhase phase) { return kFingerPhaseNames.Name(phase); }
 
 GraspExecutor::GraspExecutor(const model::Hand& hand, ExecutorConfig config)
     : hand_(&hand),

@@ -83,6 +83,7 @@
 #include "executor/contact_detector.h"
 #include "executor/hand_interface.h"
 #include "executor/virtual_springs.h"
+#include "model/enum_names.h"
 #include "model/hand.h"
 #include "model/types.h"
 
@@ -101,6 +102,18 @@ enum class [[nodiscard]] ExecutorStatus : std::uint8_t{
     kFaultJointLimit,          ///< a joint is outside its limits by more than the margin
     kFaultNonFiniteOutput,     ///< the computed command was not finite
 };
+/// The names of ExecutorStatus in logs and messages (model/enum_names.h).
+inline constexpr auto kExecutorStatusNames = model::MakeEnumTable<ExecutorStatus>({
+    {ExecutorStatus::kOk, "ok"},
+    {ExecutorStatus::kTorqueLimited, "torque_limited"},
+    {ExecutorStatus::kFaultInvalidState, "fault_invalid_state"},
+    {ExecutorStatus::kFaultBadInputSize, "fault_bad_input_size"},
+    {ExecutorStatus::kFaultTorqueKindMismatch, "fault_torque_kind_mismatch"},
+    {ExecutorStatus::kFaultNonFiniteInput, "fault_non_finite_input"},
+    {ExecutorStatus::kFaultTimeNotIncreasing, "fault_time_not_increasing"},
+    {ExecutorStatus::kFaultJointLimit, "fault_joint_limit"},
+    {ExecutorStatus::kFaultNonFiniteOutput, "fault_non_finite_output"},
+});
 
 /// Returns "ok", "torque_limited", "fault_invalid_state", "fault_bad_input_size",
 /// "fault_torque_kind_mismatch", "fault_non_finite_input", "fault_time_not_increasing",
@@ -120,6 +133,14 @@ enum class HandPhase : std::uint8_t {
   kLift,           ///< the caller reported the arm lifting / holding; springs stay on
   kFault,          ///< latched fault, zero torque
 };
+/// The names of HandPhase in logs and messages (model/enum_names.h).
+inline constexpr auto kHandPhaseNames = model::MakeEnumTable<HandPhase>({
+    {HandPhase::kApproach, "approach"},
+    {HandPhase::kAdaptive, "adaptive"},
+    {HandPhase::kGraspComplete, "grasp_complete"},
+    {HandPhase::kLift, "lift"},
+    {HandPhase::kFault, "fault"},
+});
 
 /// Returns "approach", "adaptive", "grasp_complete", "lift" or "fault".
 std::string_view ToString(HandPhase phase);
@@ -133,6 +154,14 @@ enum class FingerPhase : std::uint8_t {
   kContact,   ///< in contact (after the first finger), still under the spring law (adaptive)
               ///< or the approach law (baseline)
 };
+/// The names of FingerPhase in logs and messages (model/enum_names.h).
+inline constexpr auto kFingerPhaseNames = model::MakeEnumTable<FingerPhase>({
+    {FingerPhase::kIdle, "idle"},
+    {FingerPhase::kApproach, "approach"},
+    {FingerPhase::kReactive, "reactive"},
+    {FingerPhase::kAdaptive, "adaptive"},
+    {FingerPhase::kContact, "contact"},
+});
 
 /// Returns "idle", "approach", "reactive", "adaptive" or "contact".
 std::string_view ToString(FingerPhase phase);

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <string_view>
 
+#include "model/enum_names.h"
 #include "model/hand_traits.h"
 #include "model/types.h"
 
@@ -52,6 +53,14 @@ enum class HandIoStatus : std::uint8_t {
   kRejected,     ///< Write: the command was refused (wrong size, non-finite); nothing was sent
   kFault,        ///< the back end is in a fault; see HandInterface::fault()
 };
+/// The names of HandIoStatus in logs and messages (model/enum_names.h).
+inline constexpr auto kHandIoStatusNames = model::MakeEnumTable<HandIoStatus>({
+    {HandIoStatus::kOk, "ok"},
+    {HandIoStatus::kNoNewSample, "no_new_sample"},
+    {HandIoStatus::kInactive, "inactive"},
+    {HandIoStatus::kRejected, "rejected"},
+    {HandIoStatus::kFault, "fault"},
+});
 
 /// Returns "ok", "no_new_sample", "inactive", "rejected" or "fault".
 std::string_view ToString(HandIoStatus status);
@@ -66,6 +75,16 @@ enum class HandFault : std::uint8_t {
   kEmergencyStop,
   kInternal,  ///< any other back-end failure (the back end logs the details)
 };
+/// The names of HandFault in logs and messages (model/enum_names.h).
+inline constexpr auto kHandFaultNames = model::MakeEnumTable<HandFault>({
+    {HandFault::kNone, "none"},
+    {HandFault::kCommunication, "communication"},
+    {HandFault::kJointLimit, "joint_limit"},
+    {HandFault::kTorqueLimit, "torque_limit"},
+    {HandFault::kOverTemperature, "over_temperature"},
+    {HandFault::kEmergencyStop, "emergency_stop"},
+    {HandFault::kInternal, "internal"},
+});
 
 /// Returns "none", "communication", "joint_limit", "torque_limit", "over_temperature",
 /// "emergency_stop" or "internal".

@@ -77,20 +77,7 @@ using internal::PutI16;
 using internal::PutU16;
 using internal::ValidFinger;
 
-const char* ToString(CodecStatus status) noexcept {
-  switch (status) {
-    case CodecStatus::kOk: return "ok";
-    case CodecStatus::kClamped: return "encoded with values clamped to their limits";
-    case CodecStatus::kBadFinger: return "finger index outside 0..3";
-    case CodecStatus::kErrorFrame: return "error frame, not an Allegro message";
-    case CodecStatus::kExtendedId: return "29-bit identifier; Allegro V4 uses 11-bit ones";
-    case CodecStatus::kOtherDevice: return "Allegro message for another device id";
-    case CodecStatus::kUnknownId: return "identifier of no Allegro V4 message";
-    case CodecStatus::kWrongDlc: return "payload length (DLC) wrong for the message";
-    case CodecStatus::kUnexpectedRtr: return "remote frame for a message that cannot be requested";
-  }
-  return "unknown codec status";
-}
+const char* ToString(CodecStatus status) noexcept { return kCodecStatusNames.Name(status).data(); }
 
 void AllegroPwmCaps::Validate() const {
   static constexpr const char* kFinger[] = {"index", "middle", "ring", "thumb"};

@@ -73,8 +73,22 @@ enum class CodecStatus : uint8_t {
   kWrongDlc,        ///< The payload length does not match the message.
   kUnexpectedRtr,   ///< A remote frame for a message that cannot be requested.
 };
+/// The descriptions of CodecStatus in logs and messages (model/enum_names.h).
+inline constexpr auto kCodecStatusNames = model::MakeEnumTable<CodecStatus>({
+    {CodecStatus::kOk, "ok"},
+    {CodecStatus::kClamped, "encoded with values clamped to their limits"},
+    {CodecStatus::kBadFinger, "finger index outside 0..3"},
+    {CodecStatus::kErrorFrame, "error frame, not an Allegro message"},
+    {CodecStatus::kExtendedId, "29-bit identifier; Allegro V4 uses 11-bit ones"},
+    {CodecStatus::kOtherDevice, "Allegro message for another device id"},
+    {CodecStatus::kUnknownId, "identifier of no Allegro V4 message"},
+    {CodecStatus::kWrongDlc, "payload length (DLC) wrong for the message"},
+    {CodecStatus::kUnexpectedRtr, "remote frame for a message that cannot be requested"},
+});
 
-/// A clear, constant description of a status ("wrong DLC for the message", …).
+/// A clear, constant description of a status ("wrong DLC for the message", …) (a name of the table:
+/// a literal, so null-terminated; "unknown" outside the enumeration).
+/// @note real-time safe
 [[nodiscard]] const char* ToString(CodecStatus status) noexcept;
 
 /// What a remote (RTR) request asks for.

@@ -24,8 +24,24 @@ enum class BusStatus : uint8_t {
   kUnsupported,   ///< The interface does not offer the operation (e.g. vcan has no state).
   kNoDevice,      ///< The interface vanished (ENODEV, ENXIO): the socket must be reopened.
 };
+/// The names of BusStatus in logs and messages (model/enum_names.h).
+inline constexpr auto kBusStatusNames = model::MakeEnumTable<BusStatus>({
+    {BusStatus::kOk, "ok"},
+    {BusStatus::kTimeout, "timeout"},
+    {BusStatus::kTxQueueFull, "transmit queue full"},
+    {BusStatus::kBusOff, "bus-off"},
+    {BusStatus::kNetworkDown, "network interface down"},
+    {BusStatus::kInvalidFrame, "invalid frame"},
+    {BusStatus::kClosed, "closed"},
+    {BusStatus::kIoError, "I/O error"},
+    {BusStatus::kNotPermitted, "operation not permitted"},
+    {BusStatus::kUnsupported, "not supported by the interface"},
+    {BusStatus::kNoDevice, "the interface vanished (no such device)"},
+});
 
-/// Name of a status ("ok", "timeout", "bus-off", …).
+/// Name of a status ("ok", "timeout", "bus-off", …) (a name of the table: a literal, so
+/// null-terminated; "unknown" outside the enumeration).
+/// @note real-time safe
 [[nodiscard]] const char* ToString(BusStatus status) noexcept;
 
 /// Options of one node (socket) on a bus.

@@ -49,13 +49,7 @@ bool Matches(const CanFilter& filter, const CanFrame& frame) noexcept {
 }
 
 const char* ToString(CanErrorState state) noexcept {
-  switch (state) {
-    case CanErrorState::kActive: return "error-active";
-    case CanErrorState::kWarning: return "error-warning";
-    case CanErrorState::kPassive: return "error-passive";
-    case CanErrorState::kBusOff: return "bus-off";
-  }
-  return "unknown";
+  return kCanErrorStateNames.Name(state).data();
 }
 
 CanErrorInfo DecodeErrorFrame(const CanFrame& frame) noexcept {

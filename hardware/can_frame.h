@@ -7,6 +7,8 @@
 #include <array>
 #include <cstdint>
 
+#include "model/enum_names.h"
+
 namespace vsg::hardware {
 
 /// Identifier mask of an 11-bit (standard) frame.
@@ -73,8 +75,17 @@ inline constexpr uint8_t kCanCtrlActive = 0x40;
 
 /// Fault-confinement state of a CAN controller (ISO 11898-1), in increasing severity.
 enum class CanErrorState : uint8_t { kActive, kWarning, kPassive, kBusOff };
+/// The names of CanErrorState in logs and messages (model/enum_names.h).
+inline constexpr auto kCanErrorStateNames = model::MakeEnumTable<CanErrorState>({
+    {CanErrorState::kActive, "error-active"},
+    {CanErrorState::kWarning, "error-warning"},
+    {CanErrorState::kPassive, "error-passive"},
+    {CanErrorState::kBusOff, "bus-off"},
+});
 
-/// Name of a state ("error-active", "error-warning", "error-passive", "bus-off").
+/// Name of a state ("error-active", "error-warning", "error-passive", "bus-off") (a name of the
+/// table: a literal, so null-terminated; "unknown" outside the enumeration).
+/// @note real-time safe
 [[nodiscard]] const char* ToString(CanErrorState state) noexcept;
 
 /// What one error frame says.

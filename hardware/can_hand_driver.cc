@@ -33,16 +33,7 @@ std::string FrameText(const CanFrame& f) {
 }  // namespace
 }  // namespace internal
 
-const char* ToString(DriverState state) noexcept {
-  switch (state) {
-    case DriverState::kUnconfigured: return "unconfigured";
-    case DriverState::kInactive: return "inactive";
-    case DriverState::kActive: return "active";
-    case DriverState::kFault: return "fault";
-    case DriverState::kClosed: return "closed";
-  }
-  return "unknown";
-}
+const char* ToString(DriverState state) noexcept { return kDriverStateNames.Name(state).data(); }
 
 void CanHandDriverConfig::Validate(const char* prefix) const {
   const std::string p = prefix;

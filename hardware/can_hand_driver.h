@@ -75,6 +75,17 @@ struct CanHandDriverConfig {
 
 /// Lifecycle state.
 enum class DriverState : uint8_t { kUnconfigured, kInactive, kActive, kFault, kClosed };
+/// The names of DriverState in logs and messages (model/enum_names.h).
+inline constexpr auto kDriverStateNames = model::MakeEnumTable<DriverState>({
+    {DriverState::kUnconfigured, "unconfigured"},
+    {DriverState::kInactive, "inactive"},
+    {DriverState::kActive, "active"},
+    {DriverState::kFault, "fault"},
+    {DriverState::kClosed, "closed"},
+});
+/// Name of a state ("unconfigured", "inactive", "active", "fault", "closed") (a name of the table:
+/// a literal, so null-terminated; "unknown" outside the enumeration).
+/// @note real-time safe
 [[nodiscard]] const char* ToString(DriverState state) noexcept;
 
 /// Outcome of a lifecycle transition (not in the cycle path; the message is for people).

@@ -41,8 +41,23 @@ enum class HandMessageKind : uint8_t {
   kUnknown,         ///< no message of this protocol (unknown identifier, 29-bit frame)
   kMalformed,       ///< an identifier of this protocol with a wrong length or RTR bit
 };
+/// The names of HandMessageKind in logs and messages (model/enum_names.h).
+inline constexpr auto kHandMessageKindNames = model::MakeEnumTable<HandMessageKind>({
+    {HandMessageKind::kJointPositions, "joint positions"},
+    {HandMessageKind::kStatus, "status"},
+    {HandMessageKind::kTemperatures, "temperatures"},
+    {HandMessageKind::kIdentity, "identity"},
+    {HandMessageKind::kSerial, "serial"},
+    {HandMessageKind::kIgnored, "ignored"},
+    {HandMessageKind::kHostCommand, "host command"},
+    {HandMessageKind::kOtherDevice, "other device"},
+    {HandMessageKind::kUnknown, "unknown"},
+    {HandMessageKind::kMalformed, "malformed"},
+});
 
-/// Name of a message kind ("joint positions", "unknown", …).
+/// Name of a message kind ("joint positions", "unknown", …) (a name of the table: a literal, so
+/// null-terminated; "unknown" outside the enumeration).
+/// @note real-time safe
 [[nodiscard]] const char* ToString(HandMessageKind kind) noexcept;
 
 /// A fault the hand itself reports (status frame or identity reply).

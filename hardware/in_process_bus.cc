@@ -16,20 +16,7 @@
 
 namespace vsg::hardware {
 
-const char* ToString(FaultKind kind) noexcept {
-  switch (kind) {
-    case FaultKind::kDrop: return "drop";
-    case FaultKind::kDelay: return "delay";
-    case FaultKind::kDuplicate: return "duplicate";
-    case FaultKind::kCorrupt: return "corrupt";
-    case FaultKind::kWrongDlc: return "wrong-dlc";
-    case FaultKind::kReorder: return "reorder";
-    case FaultKind::kUnknownFrame: return "unknown-frame";
-    case FaultKind::kErrorFrame: return "error-frame";
-    case FaultKind::kBusOff: return "bus-off";
-  }
-  return "unknown fault";
-}
+const char* ToString(FaultKind kind) noexcept { return kFaultKindNames.Name(kind).data(); }
 
 void FaultRule::Validate() const {
   const std::string what = std::string("FaultRule (") + ToString(kind) + ")";

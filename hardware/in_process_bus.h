@@ -29,8 +29,22 @@ enum class FaultKind : uint8_t {
                   ///< (and the bus state becomes `state`).
   kBusOff,        ///< After the frame, the bus goes bus-off: every Send fails until Restart.
 };
+/// The names of FaultKind in logs and messages (model/enum_names.h).
+inline constexpr auto kFaultKindNames = model::MakeEnumTable<FaultKind>({
+    {FaultKind::kDrop, "drop"},
+    {FaultKind::kDelay, "delay"},
+    {FaultKind::kDuplicate, "duplicate"},
+    {FaultKind::kCorrupt, "corrupt"},
+    {FaultKind::kWrongDlc, "wrong-dlc"},
+    {FaultKind::kReorder, "reorder"},
+    {FaultKind::kUnknownFrame, "unknown-frame"},
+    {FaultKind::kErrorFrame, "error-frame"},
+    {FaultKind::kBusOff, "bus-off"},
+});
 
-/// Name of a fault kind ("drop", "delay", …).
+/// Name of a fault kind ("drop", "delay", …) (a name of the table: a literal, so null-terminated;
+/// "unknown" outside the enumeration).
+/// @note real-time safe
 [[nodiscard]] const char* ToString(FaultKind kind) noexcept;
 
 /// One fault-injection rule. Rules are applied in the order they were added.

@@ -306,19 +306,7 @@ ReportData LoadReportData(const std::filesystem::path& results_file, const LoadO
   return LoadReportData(store, options);
 }
 
-std::string_view ToString(CellPaint paint) {
-  switch (paint) {
-    case CellPaint::kNone:
-      return "none";
-    case CellPaint::kBoth:
-      return "both";
-    case CellPaint::kAdaptiveOnly:
-      return "adaptive-only";
-    case CellPaint::kNonAdaptiveOnly:
-      return "non-adaptive-only";
-  }
-  return "none";
-}
+std::string_view ToString(CellPaint paint) { return kCellPaintNames.Name(paint); }
 
 CellStyle ClassifyCell(double adaptive_rate, double non_adaptive_rate) {
   if (adaptive_rate > 0.0 && non_adaptive_rate > 0.0) {

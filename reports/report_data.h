@@ -16,6 +16,7 @@
 #include "analysis/metrics.h"
 #include "analysis/results_store.h"
 #include "analysis/sweep.h"
+#include "model/enum_names.h"
 
 namespace vsg::reports {
 
@@ -140,6 +141,13 @@ enum class CellPaint {
   kAdaptiveOnly,     ///< only the adaptive controller succeeded (red)
   kNonAdaptiveOnly,  ///< only the non-adaptive controller succeeded (blue)
 };
+/// The names of CellPaint in files (model/enum_names.h).
+inline constexpr auto kCellPaintNames = model::MakeEnumTable<CellPaint>({
+    {CellPaint::kNone, "none"},
+    {CellPaint::kBoth, "both"},
+    {CellPaint::kAdaptiveOnly, "adaptive-only"},
+    {CellPaint::kNonAdaptiveOnly, "non-adaptive-only"},
+});
 
 /// "none", "both", "adaptive-only" or "non-adaptive-only".
 [[nodiscard]] std::string_view ToString(CellPaint paint);

@@ -10,6 +10,7 @@ vsg_add_test(analysis_runner_test SOURCES runner_test.cc LIBS vsgrasp::analysis)
 vsg_add_test(analysis_isolate_test SOURCES isolate_test.cc LIBS vsgrasp::analysis)
 vsg_add_test(analysis_refine_test SOURCES refine_test.cc LIBS vsgrasp::analysis)
 vsg_add_test(analysis_coverage_test SOURCES coverage_test.cc LIBS vsgrasp::analysis)
+vsg_add_test(analysis_enum_names_test SOURCES enum_names_test.cc LIBS vsgrasp::analysis)
 vsg_add_test(analysis_scene_test SOURCES scene_test.cc
              LIBS vsgrasp::analysis vsgrasp::datasets nlohmann_json::nlohmann_json)
 if(TARGET vsg_analysis AND TARGET vsg_sim)

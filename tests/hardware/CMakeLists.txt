@@ -10,6 +10,7 @@ if(TARGET vsg_executor)
   vsg_add_test(hardware_allegro_emulator_test SOURCES allegro_emulator_test.cc LIBS ${rig_libs})
   vsg_add_test(hardware_allegro_protocol_test SOURCES allegro_protocol_test.cc LIBS ${rig_libs})
   vsg_add_test(hardware_reconnect_test SOURCES reconnect_test.cc LIBS ${rig_libs})
+  vsg_add_test(hardware_enum_names_test SOURCES enum_names_test.cc LIBS vsgrasp::hardware)
   # The HandInterface conformance suite: SimHand, the driver against the emulator, the driver
   # against the Simbody-backed emulator (cli/sim_emulator.cc, composed here as in cli), the
   # scripted double.

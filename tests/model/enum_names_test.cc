@@ -5,9 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include <set>
 #include <stdexcept>
-#include <string>
 
 #include "datasets/mesh_io.h"
 #include "executor/config.h"
@@ -20,6 +18,7 @@
 #include "planner/plan.h"
 #include "sim/plant.h"
 #include "sim/trial.h"
+#include "tests/enum_round_trip.h"
 
 namespace vsg::model {
 namespace {
@@ -46,28 +45,8 @@ TEST(EnumNamesTest, AValueOutsideTheEnumerationIsUnknown) {
   EXPECT_TRUE(kColourNames.Contains(Colour::kBlue));
 }
 
-// Every entry: its name is the public ToString's, unique in the table, and (where the
-// enumeration has one) the public FromString gives the entry back; an unknown name is refused.
-template <typename E, std::size_t N, typename ToStringFn>
-void ExpectOneVocabulary(const EnumTable<E, N>& table, ToStringFn to_string, const char* what) {
-  std::set<std::string> seen;
-  for (const EnumName<E>& e : table.entries()) {
-    EXPECT_EQ(to_string(e.value), e.name) << what;
-    EXPECT_TRUE(seen.insert(std::string(e.name)).second) << what << ": '" << e.name << "' twice";
-    EXPECT_EQ(table.Find(e.name), e.value) << what;
-  }
-  EXPECT_EQ(table.Find("no such name"), std::nullopt) << what;
-}
-
-template <typename E, std::size_t N, typename ToStringFn, typename FromStringFn>
-void ExpectRoundTrip(const EnumTable<E, N>& table, ToStringFn to_string, FromStringFn from_string,
-                     const char* what) {
-  ExpectOneVocabulary(table, to_string, what);
-  for (const EnumName<E>& e : table.entries()) {
-    EXPECT_EQ(from_string(to_string(e.value)), e.value) << what;
-  }
-  EXPECT_THROW(from_string("no such name"), std::invalid_argument) << what;
-}
+using vsg::testing::ExpectOneVocabulary;
+using vsg::testing::ExpectRoundTrip;
 
 TEST(EnumNamesTest, EveryTableRoundTripsThroughItsPublicConversions) {
   ExpectRoundTrip(

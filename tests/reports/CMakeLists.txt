@@ -5,6 +5,7 @@ find_package(SQLite3 REQUIRED)
 vsg_add_test(reports_data_test SOURCES report_data_test.cc
              LIBS vsgrasp::reports nlohmann_json::nlohmann_json ZLIB::ZLIB)
 vsg_add_test(reports_html_test SOURCES html_report_test.cc LIBS vsgrasp::reports ZLIB::ZLIB)
+vsg_add_test(reports_enum_names_test SOURCES enum_names_test.cc LIBS vsgrasp::reports)
 vsg_add_test(reports_benchmark_test SOURCES benchmark_report_test.cc
              LIBS vsgrasp::reports nlohmann_json::nlohmann_json ZLIB::ZLIB)
 if(TARGET reports_benchmark_test)
