@@ -1,10 +1,10 @@
 #include "analysis/sweep.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <stdexcept>
 
+#include "model/format.h"
 #include "sim/trial.h"
 
 namespace vsg::analysis {
@@ -12,20 +12,15 @@ namespace internal {
 namespace {
 
 // Shortest text that reads back to the same double.
-std::string Num(double value) {
-  char buf[64];
-  const auto res = std::to_chars(buf, buf + sizeof buf, value);
-  return std::string(buf, res.ptr);
-}
-
 // Number of steps from 0 to range, checking that range is a whole multiple of step.
 int StepsTo(double range_m, double step_m, const char* field) {
   const double steps = range_m / step_m;
   const double rounded = std::round(steps);
   if (std::abs(steps - rounded) > 1e-6 * std::max(1.0, rounded)) {
-    throw std::invalid_argument("grid: " + std::string(field) + " = " + Num(range_m) +
-                                " m is not a whole multiple of step_m = " + Num(step_m) +
-                                " m (the zero-error cell must be a cell centre)");
+    throw std::invalid_argument(
+        "grid: " + std::string(field) + " = " + model::FormatShortest(range_m) +
+        " m is not a whole multiple of step_m = " + model::FormatShortest(step_m) +
+        " m (the zero-error cell must be a cell centre)");
   }
   return static_cast<int>(rounded);
 }
@@ -45,17 +40,17 @@ Controller ControllerFromString(std::string_view text) {
 }
 
 void GridSpec::Validate() const {
-  using internal::Num;
   auto check_range = [](double v, const char* field) {
     if (!std::isfinite(v) || v < 0.0) {
-      throw std::invalid_argument("grid: " + std::string(field) + " = " + Num(v) +
+      throw std::invalid_argument("grid: " + std::string(field) + " = " + model::FormatShortest(v) +
                                   ", must be finite and >= 0");
     }
   };
   check_range(range_x_m, "range_x_m");
   check_range(range_y_m, "range_y_m");
   if (!std::isfinite(step_m) || step_m <= 0.0) {
-    throw std::invalid_argument("grid: step_m = " + Num(step_m) + ", must be finite and > 0");
+    throw std::invalid_argument("grid: step_m = " + model::FormatShortest(step_m) +
+                                ", must be finite and > 0");
   }
   const double nx = 2.0 * internal::StepsTo(range_x_m, step_m, "range_x_m") + 1.0;
   const double ny = 2.0 * internal::StepsTo(range_y_m, step_m, "range_y_m") + 1.0;
@@ -64,21 +59,21 @@ void GridSpec::Validate() const {
   }
   for (std::size_t i = 0; i < yaw_rad.size(); ++i) {
     if (!std::isfinite(yaw_rad[i])) {
-      throw std::invalid_argument("grid: yaw_rad[" + std::to_string(i) + "] = " + Num(yaw_rad[i]) +
-                                  ", must be finite");
+      throw std::invalid_argument("grid: yaw_rad[" + std::to_string(i) +
+                                  "] = " + model::FormatShortest(yaw_rad[i]) + ", must be finite");
     }
     for (std::size_t j = 0; j < i; ++j) {
       if (yaw_rad[j] == yaw_rad[i]) {
-        throw std::invalid_argument("grid: yaw_rad[" + std::to_string(i) +
-                                    "] = " + Num(yaw_rad[i]) + " repeats yaw_rad[" +
-                                    std::to_string(j) + "], yaw values must be distinct");
+        throw std::invalid_argument(
+            "grid: yaw_rad[" + std::to_string(i) + "] = " + model::FormatShortest(yaw_rad[i]) +
+            " repeats yaw_rad[" + std::to_string(j) + "], yaw values must be distinct");
       }
     }
   }
   if (nx * ny * static_cast<double>(yaw_rad.size()) > kMaxGridCells) {
-    throw std::invalid_argument("grid: " + Num(nx) + " x " + Num(ny) + " x " +
-                                std::to_string(yaw_rad.size()) + " cells exceed the limit of " +
-                                std::to_string(kMaxGridCells));
+    throw std::invalid_argument("grid: " + model::FormatShortest(nx) + " x " +
+                                model::FormatShortest(ny) + " x " + std::to_string(yaw_rad.size()) +
+                                " cells exceed the limit of " + std::to_string(kMaxGridCells));
   }
   if (refine_levels < 0 || refine_levels > 8) {
     throw std::invalid_argument("grid: refine_levels = " + std::to_string(refine_levels) +
@@ -91,9 +86,10 @@ void GridSpec::Validate() const {
     if (hx % unit != 0 || hy % unit != 0) {
       throw std::invalid_argument(
           "grid: with refine_levels = " + std::to_string(refine_levels) +
-          " the ranges must be whole multiples of the coarse step " + Num(unit * step_m) +
-          " m (2^refine_levels x step_m), got range_x_m = " + Num(range_x_m) +
-          " m and range_y_m = " + Num(range_y_m) + " m");
+          " the ranges must be whole multiples of the coarse step " +
+          model::FormatShortest(unit * step_m) +
+          " m (2^refine_levels x step_m), got range_x_m = " + model::FormatShortest(range_x_m) +
+          " m and range_y_m = " + model::FormatShortest(range_y_m) + " m");
     }
   }
   if (trials_per_cell < 1) {
@@ -190,11 +186,12 @@ void ValidateRecord(const TrialRecord& r) {
          r.outcome + "'");
   }
   auto finite = [&](double v, const char* field) {
-    if (!std::isfinite(v)) fail(std::string(field) + " = " + internal::Num(v) + " is not finite");
+    if (!std::isfinite(v))
+      fail(std::string(field) + " = " + model::FormatShortest(v) + " is not finite");
   };
   auto non_negative = [&](double v, const char* field) {
     finite(v, field);
-    if (v < 0.0) fail(std::string(field) + " = " + internal::Num(v) + ", must be >= 0");
+    if (v < 0.0) fail(std::string(field) + " = " + model::FormatShortest(v) + ", must be >= 0");
   };
   finite(r.spec.error_x_m, "error_x_m");
   finite(r.spec.error_y_m, "error_y_m");
@@ -233,7 +230,8 @@ void ValidateRecord(const TrialRecord& r) {
   for (double d : r.disturb_displacement_m) {
     finite(d, "disturb_displacement_m");
     if (d < 0.0 && d != -1.0) {
-      fail("disturb_displacement_m = " + internal::Num(d) + ", must be >= 0 or -1 (not applied)");
+      fail("disturb_displacement_m = " + model::FormatShortest(d) +
+           ", must be >= 0 or -1 (not applied)");
     }
   }
   if (r.disturb_held_mask < 0 || r.disturb_held_mask > kAllHeld) {

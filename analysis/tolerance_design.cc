@@ -22,6 +22,7 @@
 #include "analysis/runner.h"
 #include "analysis/scene.h"
 #include "analysis/sim_trial.h"
+#include "model/format.h"
 #include "model/sha256.h"
 #include "planner/springs.h"
 
@@ -30,12 +31,6 @@ namespace internal {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string Num(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
 
 // The thumb spring's planned chord [m]: the distance of the thumb's and the finger's sphere
 // centres where their approach paths end (at the planned contacts).
@@ -59,8 +54,9 @@ void ApplySqueeze(model::GraspPlan& plan, double squeeze_m) {
     const double chord = ContactChord(plan, s);
     const double rest = chord - squeeze_m;
     if (!(rest > 0.0)) {
-      throw std::invalid_argument("squeeze_m = " + Num(squeeze_m) + " m: longer than the " +
-                                  Num(chord) + " m contact chord of thumb-" + s.finger +
+      throw std::invalid_argument("squeeze_m = " + model::FormatG(squeeze_m) +
+                                  " m: longer than the " + model::FormatG(chord) +
+                                  " m contact chord of thumb-" + s.finger +
                                   " (the rest length must stay > 0)");
     }
     s.rest_length_m = rest;
@@ -208,7 +204,7 @@ double NloptObjective(unsigned n, const double* x, double* grad, void* data) {
     }
     if (!std::isfinite(*value)) {
       throw std::invalid_argument("search: the objective returned a non-finite value " +
-                                  Num(*value));
+                                  model::FormatG(*value));
     }
     ++state->result->evaluations;
     if (state->result->best_x.empty() || *value > state->result->best_value) {
@@ -309,7 +305,7 @@ double CalcFilteredNoiseSigma(double sensor_noise_N_m, bool momentum_observer,
 std::vector<DesignParameter> MakeToleranceDesignTable(const DesignContext& c) {
   if (!std::isfinite(c.threshold_sigmas) || !(c.threshold_sigmas > 0.0)) {
     throw std::invalid_argument("design table: threshold_sigmas = " +
-                                internal::Num(c.threshold_sigmas) + " must be finite and > 0");
+                                model::FormatG(c.threshold_sigmas) + " must be finite and > 0");
   }
   const double sigma_f = CalcFilteredNoiseSigma(c.sensor_noise_N_m, c.momentum_observer,
                                                 c.filter_cutoff_Hz, c.control_period_s);
@@ -317,18 +313,18 @@ std::vector<DesignParameter> MakeToleranceDesignTable(const DesignContext& c) {
   constexpr double kThresholdMax = 0.03;
   if (!(threshold_min < kThresholdMax)) {
     throw std::invalid_argument("design table: the contact threshold's lower bound " +
-                                internal::Num(threshold_min) + " N*m (" +
-                                internal::Num(c.threshold_sigmas) +
+                                model::FormatG(threshold_min) + " N*m (" +
+                                model::FormatG(c.threshold_sigmas) +
                                 " sigma_f of the filtered "
                                 "noise) is not below its upper bound 0.03 N*m");
   }
   if (!std::isfinite(c.object_height_m) || !(c.object_height_m > 0.0) ||
       !std::isfinite(c.start_standoff_m)) {
     throw std::invalid_argument(
-        "design table: object_height_m = " + internal::Num(c.object_height_m) +
+        "design table: object_height_m = " + model::FormatG(c.object_height_m) +
         " must be finite and > 0, "
         "start_standoff_m = " +
-        internal::Num(c.start_standoff_m) + " finite");
+        model::FormatG(c.start_standoff_m) + " finite");
   }
   std::vector<DesignParameter> t;
   // Request rows (the plan is made again): the hand placement, then the preshape.
@@ -422,8 +418,8 @@ std::vector<DesignParameter> MakeToleranceDesignTable(const DesignContext& c) {
     DesignParameter p;
     p.name = "contact_threshold_N_m";
     p.unit = "N*m";
-    p.meaning = "ContactDetection::threshold_N_m; from " + internal::Num(c.threshold_sigmas) +
-                " sigma of the filtered noise (" + internal::Num(sigma_f) +
+    p.meaning = "ContactDetection::threshold_N_m; from " + model::FormatG(c.threshold_sigmas) +
+                " sigma of the filtered noise (" + model::FormatG(sigma_f) +
                 " N*m: no detection on noise alone) to 0.03 N*m (above the planner's 5 sigma "
                 "of the raw noise, 0.025, whose detection lags the touch by 0.3-0.8 s)";
     p.lower = threshold_min;
@@ -478,16 +474,16 @@ void ValidateDesignTable(const std::vector<DesignParameter>& table) {
     if (!names.insert(p.name).second) throw std::invalid_argument(row + "name used twice");
     if (p.unit.empty()) throw std::invalid_argument(row + "no unit");
     if (!std::isfinite(p.lower) || !std::isfinite(p.upper) || !(p.lower < p.upper)) {
-      throw std::invalid_argument(row + "bounds [" + internal::Num(p.lower) + ", " +
-                                  internal::Num(p.upper) + "] must be finite with lower < upper");
+      throw std::invalid_argument(row + "bounds [" + model::FormatG(p.lower) + ", " +
+                                  model::FormatG(p.upper) + "] must be finite with lower < upper");
     }
     const double range = p.upper - p.lower;
     if (!(p.initial_step > 0.0) || !(p.initial_step <= range)) {
-      throw std::invalid_argument(row + "initial_step " + internal::Num(p.initial_step) +
+      throw std::invalid_argument(row + "initial_step " + model::FormatG(p.initial_step) +
                                   " must be in (0, upper - lower]");
     }
     if (!(p.resolution > 0.0) || !(p.resolution <= p.initial_step)) {
-      throw std::invalid_argument(row + "resolution " + internal::Num(p.resolution) +
+      throw std::invalid_argument(row + "resolution " + model::FormatG(p.resolution) +
                                   " must be in (0, initial_step]");
     }
     const bool request = p.target == DesignTarget::kRequest;
@@ -511,7 +507,7 @@ std::vector<double> ClampToBounds(const std::vector<DesignParameter>& table,
   std::vector<double> out(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i])) {
-      throw std::invalid_argument("design point: " + table[i].name + " = " + internal::Num(x[i]) +
+      throw std::invalid_argument("design point: " + table[i].name + " = " + model::FormatG(x[i]) +
                                   " is not finite");
     }
     out[i] = std::clamp(x[i], table[i].lower, table[i].upper);
@@ -629,7 +625,7 @@ void ToleranceSearchConfig::Validate() const {
         "tolerance search: max_evaluations = " + std::to_string(max_evaluations) + " must be >= 1");
   }
   if (!std::isfinite(budget_s) || !(budget_s > 0.0)) {
-    throw std::invalid_argument("tolerance search: budget_s = " + internal::Num(budget_s) +
+    throw std::invalid_argument("tolerance search: budget_s = " + model::FormatG(budget_s) +
                                 " must be finite and > 0");
   }
   if (jobs < 1) {

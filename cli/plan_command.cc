@@ -18,18 +18,13 @@
 #include "cli/plan_request_file.h"
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
+#include "model/format.h"
 #include "model/grasp_plan.h"
 #include "model/sha256.h"
 #include "planner/plan.h"
 
 namespace vsg::cli {
 namespace {
-
-std::string Fixed(double v, const char* format) {
-  char b[64];
-  std::snprintf(b, sizeof b, format, v);
-  return b;
-}
 
 nlohmann::json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -77,7 +72,7 @@ analysis::GridSpec CheckSearchOptions(const PlanOptions& o) {
     throw std::invalid_argument("--optimize-tolerance: needs -o FILE for the best plan");
   }
   if (!std::isfinite(o.budget_min) || !(o.budget_min > 0.0) || o.budget_min > 1440.0) {
-    throw std::invalid_argument("--budget-min " + Fixed(o.budget_min, "%g") +
+    throw std::invalid_argument("--budget-min " + model::FormatG(o.budget_min) +
                                 ": must be in (0, 1440] minutes");
   }
   if (o.max_evaluations < 1) {
@@ -89,18 +84,18 @@ analysis::GridSpec CheckSearchOptions(const PlanOptions& o) {
                                 ": must be >= 1, or 0 for all cores");
   }
   if (!std::isfinite(o.search_step_mm) || !(o.search_step_mm > 0.0)) {
-    throw std::invalid_argument("--search-step-mm " + Fixed(o.search_step_mm, "%g") +
+    throw std::invalid_argument("--search-step-mm " + model::FormatG(o.search_step_mm) +
                                 ": must be > 0");
   }
   if (!std::isfinite(o.search_range_mm) || o.search_range_mm < 0.0) {
-    throw std::invalid_argument("--search-range-mm " + Fixed(o.search_range_mm, "%g") +
+    throw std::invalid_argument("--search-range-mm " + model::FormatG(o.search_range_mm) +
                                 ": must be >= 0");
   }
   const double cells = o.search_range_mm / o.search_step_mm;
   const long whole = std::lround(cells);
   if (std::abs(cells - static_cast<double>(whole)) > 1e-9 || whole % 2 != 0) {
-    throw std::invalid_argument("--search-range-mm " + Fixed(o.search_range_mm, "%g") +
-                                " / --search-step-mm " + Fixed(o.search_step_mm, "%g") +
+    throw std::invalid_argument("--search-range-mm " + model::FormatG(o.search_range_mm) +
+                                " / --search-step-mm " + model::FormatG(o.search_step_mm) +
                                 ": the range must be an even number of steps (one refinement "
                                 "level: a coarse pass at twice the step)");
   }
@@ -135,10 +130,10 @@ int RunSearch(const PlanOptions& options, const planner::PlanRequest& request,
   std::cerr << "tolerance search: " << analysis::ToString(config.algorithm) << " (NLopt "
             << analysis::NloptVersion() << "), at most " << config.max_evaluations
             << " evaluations in " << analysis::FormatDuration(config.budget_s) << ", grid +-"
-            << Fixed(1e3 * config.grid.range_x_m, "%g") << " mm in "
-            << Fixed(1e3 * config.grid.step_m, "%g") << " mm cells"
+            << model::FormatG(1e3 * config.grid.range_x_m) << " mm in "
+            << model::FormatG(1e3 * config.grid.step_m) << " mm cells"
             << (config.grid.refine_levels > 0
-                    ? " (coarse pass " + Fixed(2e3 * config.grid.step_m, "%g") +
+                    ? " (coarse pass " + model::FormatG(2e3 * config.grid.step_m) +
                           " mm, refined at the boundary)"
                     : std::string())
             << ", " << config.jobs << " threads\n";
@@ -160,7 +155,7 @@ int RunSearch(const PlanOptions& options, const planner::PlanRequest& request,
   const analysis::DesignEvaluation* top =
       result.best_index >= 0 ? &result.evaluations[static_cast<std::size_t>(result.best_index)]
                              : nullptr;
-  auto cm2 = [](double a) { return Fixed(1e4 * a, "%.1f"); };
+  auto cm2 = [](double a) { return model::FormatFixed(1e4 * a, 1); };
   if (options.json) {
     nlohmann::json j;
     j["status"] = top != nullptr ? "searched" : "not measured";
@@ -238,7 +233,7 @@ int RunPlanCommand(const PlanOptions& given, std::ostream& out) {
   if (!std::isfinite(options.preshape_clearance_mm) || options.preshape_clearance_mm <= 0.0 ||
       options.preshape_clearance_mm > 100.0) {
     throw std::invalid_argument("--preshape-clearance-mm " +
-                                Fixed(options.preshape_clearance_mm, "%g") +
+                                model::FormatG(options.preshape_clearance_mm) +
                                 ": must be in (0, 100] mm");
   }
   request.preshape_clearance_m = options.preshape_clearance_m
@@ -262,13 +257,14 @@ int RunPlanCommand(const PlanOptions& given, std::ostream& out) {
   if (options.friction) object_options.friction = *options.friction;
   if (options.mass_kg) {
     if (!std::isfinite(*options.mass_kg) || *options.mass_kg <= 0.0) {
-      throw std::invalid_argument("--mass-kg " + Fixed(*options.mass_kg, "%g") + ": must be > 0");
+      throw std::invalid_argument("--mass-kg " + model::FormatG(*options.mass_kg) +
+                                  ": must be > 0");
     }
     object_options.mass_kg = *options.mass_kg;
     object_options.mass_source = "--mass-kg";
   }
   if (!std::isfinite(options.density_kg_per_m3) || options.density_kg_per_m3 <= 0.0) {
-    throw std::invalid_argument("--density " + Fixed(options.density_kg_per_m3, "%g") +
+    throw std::invalid_argument("--density " + model::FormatG(options.density_kg_per_m3) +
                                 ": must be > 0 kg/m³");
   }
   object_options.density_kg_per_m3 = options.density_kg_per_m3;
@@ -372,9 +368,9 @@ int RunPlanCommand(const PlanOptions& given, std::ostream& out) {
     out << j.dump(2) << "\n";
   } else {
     out << "status: " << planner::ToString(result.status) << "\n" << result.message << "\n";
-    out << "object: " << object.name << ", mass " << Fixed(object.object.mass.mass_kg, "%.4g")
+    out << "object: " << object.name << ", mass " << model::FormatG(object.object.mass.mass_kg, 4)
         << " kg (" << object.mass_source << "), friction "
-        << Fixed(object.object.friction, "%.2f") << "\n";
+        << model::FormatFixed(object.object.friction, 2) << "\n";
     out << "finger form: " << result.finger_form.reason << "\n";
     for (const std::string& fallback : result.fallbacks) {
       out << "  " << fallback
@@ -387,50 +383,53 @@ int RunPlanCommand(const PlanOptions& given, std::ostream& out) {
       const model::GraspPlan& p = *result.plan;
       out << "approach: " << ToString(p.approach) << "\n";
       for (const model::PlannedFinger& f : p.fingers) {
-        out << "  " << f.name << ": contact (" << Fixed(1e3 * f.contact_point_H_m.x(), "%.1f")
-            << ", " << Fixed(1e3 * f.contact_point_H_m.y(), "%.1f") << ", "
-            << Fixed(1e3 * f.contact_point_H_m.z(), "%.1f") << ") mm in H, normal ("
-            << Fixed(f.contact_normal_H.x(), "%.3f") << ", "
-            << Fixed(f.contact_normal_H.y(), "%.3f") << ", "
-            << Fixed(f.contact_normal_H.z(), "%.3f") << ")\n";
+        out << "  " << f.name << ": contact ("
+            << model::FormatFixed(1e3 * f.contact_point_H_m.x(), 1) << ", "
+            << model::FormatFixed(1e3 * f.contact_point_H_m.y(), 1) << ", "
+            << model::FormatFixed(1e3 * f.contact_point_H_m.z(), 1) << ") mm in H, normal ("
+            << model::FormatFixed(f.contact_normal_H.x(), 3) << ", "
+            << model::FormatFixed(f.contact_normal_H.y(), 3) << ", "
+            << model::FormatFixed(f.contact_normal_H.z(), 3) << ")\n";
       }
       out << "epsilon: " << p.quality.epsilon
           << " (force closure: " << (p.quality.force_closure ? "yes" : "no") << "; "
           << p.quality.convention << ")\n";
-      out << "IK residual " << Fixed(1e3 * result.ik_residual_m, "%.4f") << " mm; cage tolerance "
-          << Fixed(1e3 * result.cage_tolerance_m, "%.1f") << " mm (mean "
-          << Fixed(1e3 * result.mean_cage_tolerance_m, "%.1f") << " mm); preshape opening "
-          << Fixed(1e3 * result.preshape_opening_m, "%.1f") << " mm\n";
-      out << "preshape clearance (requested " << Fixed(1e3 * request.preshape_clearance_m, "%.1f")
-          << " mm):";
+      out << "IK residual " << model::FormatFixed(1e3 * result.ik_residual_m, 4)
+          << " mm; cage tolerance " << model::FormatFixed(1e3 * result.cage_tolerance_m, 1)
+          << " mm (mean " << model::FormatFixed(1e3 * result.mean_cage_tolerance_m, 1)
+          << " mm); preshape opening " << model::FormatFixed(1e3 * result.preshape_opening_m, 1)
+          << " mm\n";
+      out << "preshape clearance (requested "
+          << model::FormatFixed(1e3 * request.preshape_clearance_m, 1) << " mm):";
       for (std::size_t i = 0; i < p.fingers.size(); ++i) {
         out << " " << p.fingers[i].name << " "
-            << Fixed(1e3 * result.fingertip_clearance_m[i], "%.1f") << " mm";
+            << model::FormatFixed(1e3 * result.fingertip_clearance_m[i], 1) << " mm";
         if (!result.fingertip_clearance_limit[i].empty()) {
           out << " (limited by " << result.fingertip_clearance_limit[i] << ")";
         }
       }
-      out << "; finger-finger clearance " << Fixed(1e3 * result.finger_clearance_m, "%.1f")
+      out << "; finger-finger clearance " << model::FormatFixed(1e3 * result.finger_clearance_m, 1)
           << " mm\n";
       for (std::size_t i = 0; i < p.thumb_springs.size(); ++i) {
         const model::ThumbSpring& s = p.thumb_springs[i];
         out << "thumb spring " << p.fingers[0].name << "-" << s.finger << ": rest "
-            << Fixed(1e3 * s.rest_length_m, "%.1f") << " mm, K " << s.stiffness_N_per_m
-            << " N/m, D " << Fixed(s.damping_N_s_per_m, "%.3g") << " N s/m ("
-            << Fixed(result.thumb_damping_ratio[i], "%.3g") << " x critical)\n";
+            << model::FormatFixed(1e3 * s.rest_length_m, 1) << " mm, K " << s.stiffness_N_per_m
+            << " N/m, D " << model::FormatG(s.damping_N_s_per_m, 3) << " N s/m ("
+            << model::FormatG(result.thumb_damping_ratio[i], 3) << " x critical)\n";
       }
       for (const model::CollisionSpring& s : p.collision_springs) {
         out << "collision spring " << s.finger_a << "-" << s.finger_b << ": l_safe "
-            << Fixed(1e3 * s.safe_distance_m, "%.1f") << " mm, K " << s.stiffness_N_per_m
-            << " N/m, D " << Fixed(s.damping_N_s_per_m, "%.3g") << " N s/m\n";
+            << model::FormatFixed(1e3 * s.safe_distance_m, 1) << " mm, K " << s.stiffness_N_per_m
+            << " N/m, D " << model::FormatG(s.damping_N_s_per_m, 3) << " N s/m\n";
       }
       out << "contact threshold " << p.contact_detection.threshold_N_m << " N m\n";
       if (!p.arm.transit.empty()) {
         const model::ArmWaypoint& a = p.arm.transit.front();
-        out << "arm transit: from (" << Fixed(a.p_WH_m.x(), "%.3f") << ", "
-            << Fixed(a.p_WH_m.y(), "%.3f") << ", " << Fixed(a.p_WH_m.z(), "%.3f") << ") m, "
-            << p.arm.transit.size() << " poses over " << Fixed(p.arm.transit.back().t_s, "%.2f")
-            << " s, clearance " << Fixed(1e3 * result.arm_transit_clearance_m, "%.1f")
+        out << "arm transit: from (" << model::FormatFixed(a.p_WH_m.x(), 3) << ", "
+            << model::FormatFixed(a.p_WH_m.y(), 3) << ", " << model::FormatFixed(a.p_WH_m.z(), 3)
+            << ") m, " << p.arm.transit.size() << " poses over "
+            << model::FormatFixed(p.arm.transit.back().t_s, 2) << " s, clearance "
+            << model::FormatFixed(1e3 * result.arm_transit_clearance_m, 1)
             << " mm: " << result.arm_transit_message << "\n";
       }
       out << "why: " << p.rationale << "\n";
@@ -443,8 +442,8 @@ int RunPlanCommand(const PlanOptions& given, std::ostream& out) {
       for (const auto& [why, count] : result.rejections)
         out << "  " << count << " x " << why << "\n";
     }
-    out << "planning time " << Fixed(result.cpu_s, "%.3f") << " s CPU, "
-        << Fixed(result.elapsed_s, "%.3f") << " s wall\n";
+    out << "planning time " << model::FormatFixed(result.cpu_s, 3) << " s CPU, "
+        << model::FormatFixed(result.elapsed_s, 3) << " s wall\n";
   }
   return result.status == planner::PlanStatus::kSolved ? kExitOk : kExitFailed;
 }

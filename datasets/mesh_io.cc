@@ -19,6 +19,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "model/format.h"
 #include "model/mesh_topology.h"
 
 namespace vsg::datasets {
@@ -36,13 +37,6 @@ using model::internal::SortedEdgeUses;
 
 [[noreturn]] void Fail(const std::filesystem::path& path, const std::string& what) {
   throw std::invalid_argument("mesh '" + path.string() + "': " + what);
-}
-
-std::string FormatNumber(double x) {
-  std::ostringstream s;
-  s.precision(4);
-  s << x;
-  return s.str();
 }
 
 std::string Plural(std::size_t n, const char* one, const char* many) {
@@ -171,12 +165,12 @@ void CheckPlyHeader(const std::filesystem::path& path, std::uintmax_t file_size)
     std::string declared;
     for (const Element& e : elements) {
       if (!declared.empty()) declared += ", ";
-      declared += "'element " + e.name + " " + FormatNumber(e.count) + "'";
+      declared += "'element " + e.name + " " + model::FormatG(e.count, 4) + "'";
     }
     Fail(path, std::string("truncated ") + (binary ? "binary" : "ASCII") +
                    " PLY: the header declares " + declared + ", which need at least " +
-                   FormatNumber(needed) + " bytes after the header, but the file has only " +
-                   FormatNumber(body));
+                   model::FormatG(needed, 4) + " bytes after the header, but the file has only " +
+                   model::FormatG(body, 4));
   }
 }
 
@@ -456,7 +450,7 @@ std::string WeldBoundary(TriangleMesh* mesh, double tol) {
   const std::size_t collapsed = ApplyMerge(mesh, &sets);
   std::string msg = "welded " + std::to_string(merged + targets) +
                     " near-coincident boundary vertices into " + std::to_string(targets) +
-                    " (tolerance " + FormatNumber(tol) + " m)";
+                    " (tolerance " + model::FormatG(tol, 4) + " m)";
   if (collapsed > 0) {
     msg += ", which collapsed " + Plural(collapsed, "triangle", "triangles");
   }

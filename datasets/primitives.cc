@@ -5,10 +5,12 @@
 #include <cmath>
 #include <map>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 #include <unordered_map>
 #include <vector>
+
+#include "model/format.h"
+#include "model/validate.h"
 
 namespace vsg::datasets {
 namespace {
@@ -19,27 +21,13 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kRefineFactor = 0.97;
 constexpr int kMaxRefineRounds = 60;
 
-std::string FormatNumber(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
-void RequirePositive(const char* what, const char* field, double value) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    throw std::invalid_argument(std::string(what) + ": " + field + " = " + FormatNumber(value) +
-                                " must be finite and positive");
-  }
-}
-
 // Rejects a resolution that would need more than kMaxPrimitiveTriangles triangles.
 void CheckTriangleBudget(const char* what, double area_m2, double max_edge_m) {
   const double spacing = max_edge_m / std::sqrt(2.0);
   const double estimate = 2.0 * area_m2 / (spacing * spacing);
   if (estimate > kMaxPrimitiveTriangles) {
-    throw std::invalid_argument(std::string(what) + ": max_edge_m = " + FormatNumber(max_edge_m) +
-                                " would need about " + FormatNumber(estimate) +
+    throw std::invalid_argument(std::string(what) + ": max_edge_m = " + model::FormatG(max_edge_m) +
+                                " would need about " + model::FormatG(estimate) +
                                 " triangles (limit " + std::to_string(kMaxPrimitiveTriangles) +
                                 "); use a larger max_edge_m");
   }
@@ -324,28 +312,28 @@ void CheckObjectArgs(const std::string& name, const model::Primitive& primitive,
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(where + ": " + e.what());
   }
-  RequirePositive(where.c_str(), "mass_kg", mass_kg);
-  RequirePositive(where.c_str(), "friction", friction);
-  RequirePositive(where.c_str(), "max_edge_m", max_edge_m);
+  model::RequirePositive(where, "mass_kg", mass_kg);
+  model::RequirePositive(where, "friction", friction);
+  model::RequirePositive(where, "max_edge_m", max_edge_m);
 }
 
 }  // namespace
 
 TriangleMesh MakeCylinderMesh(double radius_m, double height_m, double max_edge_m) {
   constexpr const char* kWhat = "cylinder mesh";
-  RequirePositive(kWhat, "radius_m", radius_m);
-  RequirePositive(kWhat, "height_m", height_m);
-  RequirePositive(kWhat, "max_edge_m", max_edge_m);
+  model::RequirePositive(kWhat, "radius_m", radius_m);
+  model::RequirePositive(kWhat, "height_m", height_m);
+  model::RequirePositive(kWhat, "max_edge_m", max_edge_m);
   CheckTriangleBudget(kWhat, 2 * kPi * radius_m * (radius_m + height_m), max_edge_m);
   return Refine(max_edge_m, [&](double s) { return CylinderAtSpacing(radius_m, height_m, s); });
 }
 
 TriangleMesh MakeBoxMesh(const Eigen::Vector3d& size_m, double max_edge_m) {
   constexpr const char* kWhat = "box mesh";
-  RequirePositive(kWhat, "size_m.x", size_m.x());
-  RequirePositive(kWhat, "size_m.y", size_m.y());
-  RequirePositive(kWhat, "size_m.z", size_m.z());
-  RequirePositive(kWhat, "max_edge_m", max_edge_m);
+  model::RequirePositive(kWhat, "size_m.x", size_m.x());
+  model::RequirePositive(kWhat, "size_m.y", size_m.y());
+  model::RequirePositive(kWhat, "size_m.z", size_m.z());
+  model::RequirePositive(kWhat, "max_edge_m", max_edge_m);
   CheckTriangleBudget(
       kWhat, 2 * (size_m.x() * size_m.y() + size_m.y() * size_m.z() + size_m.z() * size_m.x()),
       max_edge_m);
@@ -354,8 +342,8 @@ TriangleMesh MakeBoxMesh(const Eigen::Vector3d& size_m, double max_edge_m) {
 
 TriangleMesh MakeSphereMesh(double radius_m, double max_edge_m) {
   constexpr const char* kWhat = "sphere mesh";
-  RequirePositive(kWhat, "radius_m", radius_m);
-  RequirePositive(kWhat, "max_edge_m", max_edge_m);
+  model::RequirePositive(kWhat, "radius_m", radius_m);
+  model::RequirePositive(kWhat, "max_edge_m", max_edge_m);
   CheckTriangleBudget(kWhat, 4 * kPi * radius_m * radius_m, max_edge_m);
   // The icosahedron's edge is 1.0515 times its circumradius; projection stretches subdivided
   // edges near the face centres by up to 1/0.795 = 1.26. Start a little below that bound.
@@ -369,13 +357,13 @@ TriangleMesh MakeSphereMesh(double radius_m, double max_edge_m) {
 
 TriangleMesh MakeCapsuleMesh(double radius_m, double cylinder_height_m, double max_edge_m) {
   constexpr const char* kWhat = "capsule mesh";
-  RequirePositive(kWhat, "radius_m", radius_m);
+  model::RequirePositive(kWhat, "radius_m", radius_m);
   if (!std::isfinite(cylinder_height_m) || cylinder_height_m < 0.0) {
     throw std::invalid_argument(std::string(kWhat) +
-                                ": cylinder_height_m = " + FormatNumber(cylinder_height_m) +
+                                ": cylinder_height_m = " + model::FormatG(cylinder_height_m) +
                                 " must be finite and non-negative");
   }
-  RequirePositive(kWhat, "max_edge_m", max_edge_m);
+  model::RequirePositive(kWhat, "max_edge_m", max_edge_m);
   CheckTriangleBudget(kWhat, 2 * kPi * radius_m * (cylinder_height_m + 2 * radius_m), max_edge_m);
   return Refine(max_edge_m,
                 [&](double s) { return CapsuleAtSpacing(radius_m, cylinder_height_m, s); });

@@ -2,36 +2,25 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "model/format.h"
+#include "model/validate.h"
+
 namespace vsg::executor {
 namespace {
 
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.6g", v);
-  return buf;
-}
+constexpr std::string_view kWhere = "executor config";
+constexpr model::CheckMessage kRule = model::CheckMessage::kRule;  // "f: must be … (got v)"
 
 std::string Idx(std::string_view field, std::size_t i) {
   return std::string(field) + "[" + std::to_string(i) + "]";
 }
 
 [[noreturn]] void Fail(const std::string& field, const std::string& rule) {
-  throw std::invalid_argument("executor config: " + field + ": " + rule);
-}
-
-void RequirePositive(const std::string& field, double v) {
-  if (!std::isfinite(v) || !(v > 0.0)) Fail(field, "must be finite and > 0 (got " + Num(v) + ")");
-}
-
-void RequireNonNegative(const std::string& field, double v) {
-  if (!std::isfinite(v) || !(v >= 0.0)) {
-    Fail(field, "must be finite and >= 0 (got " + Num(v) + ")");
-  }
+  throw std::invalid_argument(std::string(kWhere) + ": " + field + ": " + rule);
 }
 
 std::string FingerList(const model::Hand& hand) {
@@ -63,11 +52,13 @@ std::string CoordName(const model::Hand& hand, int k) {
 }
 
 void ValidateSpring(const std::string& field, const SpringConfig& s, std::string_view length_name) {
-  RequirePositive(field + ".length_m (" + std::string(length_name) + ")", s.length_m);
-  RequirePositive(field + ".stiffness_N_per_m", s.stiffness_N_per_m);
-  RequireNonNegative(field + ".damping_N_s_per_m", s.damping_N_s_per_m);
-  RequireNonNegative(field + ".engage_speed_m_per_s", s.engage_speed_m_per_s);
-  if (s.damping_ratio) RequireNonNegative(field + ".damping_ratio", *s.damping_ratio);
+  model::RequirePositive(kWhere, field + ".length_m (" + std::string(length_name) + ")", s.length_m,
+                         kRule);
+  model::RequirePositive(kWhere, field + ".stiffness_N_per_m", s.stiffness_N_per_m, kRule);
+  model::RequireNonNegative(kWhere, field + ".damping_N_s_per_m", s.damping_N_s_per_m, kRule);
+  model::RequireNonNegative(kWhere, field + ".engage_speed_m_per_s", s.engage_speed_m_per_s, kRule);
+  if (s.damping_ratio)
+    model::RequireNonNegative(kWhere, field + ".damping_ratio", *s.damping_ratio, kRule);
 }
 
 }  // namespace
@@ -111,18 +102,19 @@ void ValidateExecutorConfig(const ExecutorConfig& c, const model::Hand& hand) {
     for (std::size_t k = 0; k < f.approach_path.size(); ++k) {
       const model::PathPoint& p = f.approach_path[k];
       const std::string pf = field + Idx(".approach_path", k);
-      if (!std::isfinite(p.t_s)) Fail(pf + ".t_s", "must be finite (got " + Num(p.t_s) + ")");
+      if (!std::isfinite(p.t_s))
+        Fail(pf + ".t_s", "must be finite (got " + model::FormatG(p.t_s) + ")");
       if (!p.p_H_m.allFinite()) Fail(pf + ".p_H_m", "must be finite");
       if (k == 0 && p.t_s != 0.0)
-        Fail(pf + ".t_s", "the first point must be at t = 0 (got " + Num(p.t_s) + ")");
+        Fail(pf + ".t_s", "the first point must be at t = 0 (got " + model::FormatG(p.t_s) + ")");
       if (k > 0 && !(p.t_s > f.approach_path[k - 1].t_s)) {
-        Fail(pf + ".t_s", "times must increase strictly (got " + Num(p.t_s) + " after " +
-                              Num(f.approach_path[k - 1].t_s) + ")");
+        Fail(pf + ".t_s", "times must increase strictly (got " + model::FormatG(p.t_s) + " after " +
+                              model::FormatG(f.approach_path[k - 1].t_s) + ")");
       }
     }
     if (!f.contact_normal_H.allFinite() || std::abs(f.contact_normal_H.norm() - 1.0) > 1e-6) {
       Fail(field + ".contact_normal_H",
-           "must be a finite unit vector (norm " + Num(f.contact_normal_H.norm()) + ")");
+           "must be a finite unit vector (norm " + model::FormatG(f.contact_normal_H.norm()) + ")");
     }
   }
   const int thumb = c.fingers[0].finger;
@@ -196,45 +188,50 @@ void ValidateExecutorConfig(const ExecutorConfig& c, const model::Hand& hand) {
   for (int k = 0; k < hand.num_coordinates(); ++k) {
     const double q = c.q_preshape[k];
     const std::string field = Idx("q_preshape", k) + CoordName(hand, k);
-    if (!std::isfinite(q)) Fail(field, "must be finite (got " + Num(q) + ")");
+    if (!std::isfinite(q)) Fail(field, "must be finite (got " + model::FormatG(q) + ")");
     if (q < hand.lower_limits()[k] || q > hand.upper_limits()[k]) {
-      Fail(field, Num(q) + " is outside the joint limits [" + Num(hand.lower_limits()[k]) + ", " +
-                      Num(hand.upper_limits()[k]) + "]");
+      Fail(field, model::FormatG(q) + " is outside the joint limits [" +
+                      model::FormatG(hand.lower_limits()[k]) + ", " +
+                      model::FormatG(hand.upper_limits()[k]) + "]");
     }
   }
 
-  RequirePositive("impedance.stiffness_N_per_m", c.impedance.stiffness_N_per_m);
-  RequireNonNegative("impedance.damping_N_s_per_m", c.impedance.damping_N_s_per_m);
+  model::RequirePositive(kWhere, "impedance.stiffness_N_per_m", c.impedance.stiffness_N_per_m,
+                         kRule);
+  model::RequireNonNegative(kWhere, "impedance.damping_N_s_per_m", c.impedance.damping_N_s_per_m,
+                            kRule);
 
   RequireSize("k_tau", c.k_tau, hand);
   for (int k = 0; k < hand.num_coordinates(); ++k) {
     const std::string field = Idx("k_tau", k) + CoordName(hand, k);
     if (!std::isfinite(c.k_tau[k]) || !(c.k_tau[k] >= 1.0)) {
-      Fail(field, "must be finite and >= 1 (eq. 11), got " + Num(c.k_tau[k]));
+      Fail(field, "must be finite and >= 1 (eq. 11), got " + model::FormatG(c.k_tau[k]));
     }
     if (c.torque_kind == TorqueSensing::kExternalEstimate && c.k_tau[k] != 1.0) {
       Fail(field,
            "must be 1 when the hand reports an external-torque estimate (eq. 11 needs the "
            "measured joint torque), got " +
-               Num(c.k_tau[k]));
+               model::FormatG(c.k_tau[k]));
     }
   }
 
   RequireSize("contact_detection.threshold_N_m", c.contact_detection.threshold_N_m, hand);
   for (int k = 0; k < hand.num_coordinates(); ++k) {
-    RequirePositive(Idx("contact_detection.threshold_N_m", k) + CoordName(hand, k),
-                    c.contact_detection.threshold_N_m[k]);
+    model::RequirePositive(kWhere, Idx("contact_detection.threshold_N_m", k) + CoordName(hand, k),
+                           c.contact_detection.threshold_N_m[k], kRule);
   }
-  RequirePositive("contact_detection.filter_cutoff_Hz", c.contact_detection.filter_cutoff_Hz);
-  RequireNonNegative("contact_detection.min_duration_s", c.contact_detection.min_duration_s);
+  model::RequirePositive(kWhere, "contact_detection.filter_cutoff_Hz",
+                         c.contact_detection.filter_cutoff_Hz, kRule);
+  model::RequireNonNegative(kWhere, "contact_detection.min_duration_s",
+                            c.contact_detection.min_duration_s, kRule);
   {
     const double r = c.contact_detection.release_fraction;
     if (!std::isfinite(r) || !(r > 0.0) || r > 1.0) {
-      Fail("contact_detection.release_fraction", "must be in (0, 1], got " + Num(r));
+      Fail("contact_detection.release_fraction", "must be in (0, 1], got " + model::FormatG(r));
     }
   }
-  RequireNonNegative("contact_detection.release_duration_s",
-                     c.contact_detection.release_duration_s);
+  model::RequireNonNegative(kWhere, "contact_detection.release_duration_s",
+                            c.contact_detection.release_duration_s, kRule);
 
   const DriveFrictionCompensation& df = c.drive_friction;
   for (const auto& [name, v] :
@@ -244,31 +241,36 @@ void ValidateExecutorConfig(const ExecutorConfig& c, const model::Hand& hand) {
     if (v->size() == 0) continue;
     RequireSize(name, *v, hand);
     for (int k = 0; k < hand.num_coordinates(); ++k) {
-      RequireNonNegative(Idx(name, k) + CoordName(hand, k), (*v)[k]);
+      model::RequireNonNegative(kWhere, Idx(name, k) + CoordName(hand, k), (*v)[k], kRule);
     }
   }
-  RequirePositive("drive_friction.coulomb_velocity_rad_per_s", df.coulomb_velocity_rad_per_s);
+  model::RequirePositive(kWhere, "drive_friction.coulomb_velocity_rad_per_s",
+                         df.coulomb_velocity_rad_per_s, kRule);
 
-  RequirePositive("completion.rest_speed_m_per_s", c.completion.rest_speed_m_per_s);
-  RequireNonNegative("completion.hold_time_s", c.completion.hold_time_s);
+  model::RequirePositive(kWhere, "completion.rest_speed_m_per_s", c.completion.rest_speed_m_per_s,
+                         kRule);
+  model::RequireNonNegative(kWhere, "completion.hold_time_s", c.completion.hold_time_s, kRule);
 
-  RequireNonNegative("joint_gains.damping_N_m_s_per_rad", c.joint_gains.damping_N_m_s_per_rad);
-  RequireNonNegative("joint_gains.idle_stiffness_N_m_per_rad",
-                     c.joint_gains.idle_stiffness_N_m_per_rad);
-  RequireNonNegative("joint_gains.idle_damping_N_m_s_per_rad",
-                     c.joint_gains.idle_damping_N_m_s_per_rad);
-  RequireNonNegative("joint_gains.reactive_damping_N_m_s_per_rad",
-                     c.joint_gains.reactive_damping_N_m_s_per_rad);
+  model::RequireNonNegative(kWhere, "joint_gains.damping_N_m_s_per_rad",
+                            c.joint_gains.damping_N_m_s_per_rad, kRule);
+  model::RequireNonNegative(kWhere, "joint_gains.idle_stiffness_N_m_per_rad",
+                            c.joint_gains.idle_stiffness_N_m_per_rad, kRule);
+  model::RequireNonNegative(kWhere, "joint_gains.idle_damping_N_m_s_per_rad",
+                            c.joint_gains.idle_damping_N_m_s_per_rad, kRule);
+  model::RequireNonNegative(kWhere, "joint_gains.reactive_damping_N_m_s_per_rad",
+                            c.joint_gains.reactive_damping_N_m_s_per_rad, kRule);
 
-  RequireNonNegative("safety.joint_limit_margin_rad", c.safety.joint_limit_margin_rad);
+  model::RequireNonNegative(kWhere, "safety.joint_limit_margin_rad",
+                            c.safety.joint_limit_margin_rad, kRule);
   const double frac = c.safety.effort_limit_fraction;
   if (!std::isfinite(frac) || !(frac > 0.0) || frac > 1.0) {
-    Fail("safety.effort_limit_fraction", "must be in (0, 1] (got " + Num(frac) + ")");
+    Fail("safety.effort_limit_fraction", "must be in (0, 1] (got " + model::FormatG(frac) + ")");
   }
 
-  RequireNonNegative("overshoot_m", c.overshoot_m);
-  RequirePositive("overshoot_duration_s", c.overshoot_duration_s);
-  RequirePositive("first_finger_height_speed_m_per_s", c.first_finger_height_speed_m_per_s);
+  model::RequireNonNegative(kWhere, "overshoot_m", c.overshoot_m, kRule);
+  model::RequirePositive(kWhere, "overshoot_duration_s", c.overshoot_duration_s, kRule);
+  model::RequirePositive(kWhere, "first_finger_height_speed_m_per_s",
+                         c.first_finger_height_speed_m_per_s, kRule);
 }
 
 ExecutorConfig BuildExecutorConfig(const model::GraspPlan& plan, const model::Hand& hand,

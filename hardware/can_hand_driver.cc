@@ -7,19 +7,13 @@
 #include <stdexcept>
 
 #include "hardware/can_log.h"
+#include "model/validate.h"
 
 namespace vsg::hardware {
 namespace internal {
 namespace {
 
 int64_t Ns(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
-
-void RequirePositive(double v, const char* prefix, const char* field) {
-  if (!std::isfinite(v) || v <= 0.0) {
-    throw std::invalid_argument(std::string(prefix) + "." + field + " = " + std::to_string(v) +
-                                ": must be finite and > 0");
-  }
-}
 
 std::string FrameText(const CanFrame& f) {
   char buf[kCandumpLineMax];
@@ -38,14 +32,13 @@ const char* ToString(DriverState state) noexcept { return kDriverStateNames.Name
 void CanHandDriverConfig::Validate(const char* prefix) const {
   const std::string p = prefix;
   observer.Validate();
-  internal::RequirePositive(cycle_deadline_s, prefix, "cycle_deadline_s");
-  internal::RequirePositive(watchdog_timeout_s, prefix, "watchdog_timeout_s");
-  internal::RequirePositive(info_timeout_s, prefix, "info_timeout_s");
-  internal::RequirePositive(startup_timeout_s, prefix, "startup_timeout_s");
-  internal::RequirePositive(velocity_cutoff_Hz, prefix, "velocity_cutoff_Hz");
-  internal::RequirePositive(max_plausible_speed_rad_per_s, prefix,
-                            "max_plausible_speed_rad_per_s");
-  internal::RequirePositive(max_temperature_C, prefix, "max_temperature_C");
+  model::RequirePositive(prefix, "cycle_deadline_s", cycle_deadline_s);
+  model::RequirePositive(prefix, "watchdog_timeout_s", watchdog_timeout_s);
+  model::RequirePositive(prefix, "info_timeout_s", info_timeout_s);
+  model::RequirePositive(prefix, "startup_timeout_s", startup_timeout_s);
+  model::RequirePositive(prefix, "velocity_cutoff_Hz", velocity_cutoff_Hz);
+  model::RequirePositive(prefix, "max_plausible_speed_rad_per_s", max_plausible_speed_rad_per_s);
+  model::RequirePositive(prefix, "max_temperature_C", max_temperature_C);
   if (watchdog_timeout_s < cycle_deadline_s) {
     throw std::invalid_argument(p + ".watchdog_timeout_s (" + std::to_string(watchdog_timeout_s) +
                                 ") must not be shorter than cycle_deadline_s (" +

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -13,6 +12,8 @@
 #include <unordered_map>
 #include <unordered_set>
 #include <vector>
+
+#include "model/format.h"
 
 namespace vsg::model {
 namespace {
@@ -27,12 +28,6 @@ constexpr double kRotationTolerance = 1e-9;   // max |RᵀR − I| of an in-memo
 
 // ---------------------------------------------------------------------------------------------
 // Messages
-
-std::string Num(double value) {
-  char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
 
 // A string as a JSON string literal (quoted, escaped); invalid UTF-8 is shown replaced.
 std::string Quote(std::string_view text) {
@@ -159,15 +154,15 @@ class Checker {
   }
 
   void Finite(double value, std::string_view path) const {
-    if (!std::isfinite(value)) Fail(path, "must be a finite number, got " + Num(value));
+    if (!std::isfinite(value)) Fail(path, "must be a finite number, got " + FormatShortest(value));
   }
   void Positive(double value, std::string_view path) const {
     Finite(value, path);
-    if (!(value > 0.0)) Fail(path, "must be > 0, got " + Num(value));
+    if (!(value > 0.0)) Fail(path, "must be > 0, got " + FormatShortest(value));
   }
   void NonNegative(double value, std::string_view path) const {
     Finite(value, path);
-    if (!(value >= 0.0)) Fail(path, "must be >= 0, got " + Num(value));
+    if (!(value >= 0.0)) Fail(path, "must be >= 0, got " + FormatShortest(value));
   }
   void Finite(const Eigen::Vector3d& v, std::string_view path) const {
     for (int i = 0; i < 3; ++i) Finite(v[i], Element(path, static_cast<std::size_t>(i)));
@@ -176,7 +171,7 @@ class Checker {
     Finite(v, path);
     const double norm = v.norm();
     if (!(std::abs(norm - 1.0) <= kGraspPlanUnitTolerance)) {
-      Fail(path, "must be a unit vector (norm within 1e-6 of 1), norm is " + Num(norm));
+      Fail(path, "must be a unit vector (norm within 1e-6 of 1), norm is " + FormatShortest(norm));
     }
   }
   void Pose(const Eigen::Isometry3d& X, std::string_view path) const {
@@ -189,7 +184,7 @@ class Checker {
     const double det = R.determinant();
     if (!(error <= kRotationTolerance) || !(det > 0.0)) {
       Fail(path, "rotation must be orthonormal with determinant +1 (max |R^T R - I| = " +
-                     Num(error) + ", det = " + Num(det) + ")");
+                     FormatShortest(error) + ", det = " + FormatShortest(det) + ")");
     }
   }
   void Text(const std::string& text, std::string_view path) const {
@@ -227,10 +222,12 @@ void ValidateTransit(const ArmMotion& arm, const Checker& c) {
     const ArmWaypoint& w = arm.transit[i];
     const std::string path = Element("arm.transit", i);
     c.Finite(w.t_s, Member(path, "t_s"));
-    if (i == 0 && w.t_s != 0.0) c.Fail(Member(path, "t_s"), "must be 0, got " + Num(w.t_s));
+    if (i == 0 && w.t_s != 0.0)
+      c.Fail(Member(path, "t_s"), "must be 0, got " + FormatShortest(w.t_s));
     if (i > 0 && !(w.t_s > arm.transit[i - 1].t_s)) {
       c.Fail(Member(path, "t_s"), "must be greater than the previous waypoint's " +
-                                      Num(arm.transit[i - 1].t_s) + ", got " + Num(w.t_s));
+                                      FormatShortest(arm.transit[i - 1].t_s) + ", got " +
+                                      FormatShortest(w.t_s));
     }
     c.Finite(w.p_WH_m, Member(path, "position_m"));
     const Eigen::Quaterniond q(w.q_WH_wxyz[0], w.q_WH_wxyz[1], w.q_WH_wxyz[2], w.q_WH_wxyz[3]);
@@ -238,7 +235,7 @@ void ValidateTransit(const ArmMotion& arm, const Checker& c) {
     if (!(std::abs(norm - 1.0) <= kGraspPlanUnitTolerance)) {
       c.Fail(Member(path, "quaternion_wxyz"),
              "must be a unit quaternion [w, x, y, z] (norm within 1e-6 of 1), norm is " +
-                 Num(norm));
+                 FormatShortest(norm));
     }
   }
   const ArmWaypoint& last = arm.transit.back();
@@ -251,7 +248,7 @@ void ValidateTransit(const ArmMotion& arm, const Checker& c) {
     c.Fail(Element("arm.transit", arm.transit.size() - 1),
            "the last waypoint must be the approach start (X_WH_grasp moved approach_distance_m "
            "back along approach_direction_W): " +
-               Num(dp * 1000) + " mm and " + Num(angle) + " rad away");
+               FormatShortest(dp * 1000) + " mm and " + FormatShortest(angle) + " rad away");
   }
 }
 
@@ -287,11 +284,13 @@ void ValidateFingers(const GraspPlan& plan, const Checker& c) {
       const std::string point_path = Element(path_path, k);
       c.Finite(point.t_s, Member(point_path, "t_s"));
       if (k == 0 && point.t_s != 0.0) {
-        c.Fail(Member(point_path, "t_s"), "the path must start at t_s = 0, got " + Num(point.t_s));
+        c.Fail(Member(point_path, "t_s"),
+               "the path must start at t_s = 0, got " + FormatShortest(point.t_s));
       }
       if (k > 0 && !(point.t_s > finger.approach_path[k - 1].t_s)) {
-        c.Fail(Member(point_path, "t_s"), "times must strictly increase, got " + Num(point.t_s) +
-                                              " after " + Num(finger.approach_path[k - 1].t_s));
+        c.Fail(Member(point_path, "t_s"), "times must strictly increase, got " +
+                                              FormatShortest(point.t_s) + " after " +
+                                              FormatShortest(finger.approach_path[k - 1].t_s));
       }
       c.Finite(point.p_H_m, Member(point_path, "position_m"));
     }
@@ -419,8 +418,8 @@ void ValidateGraspPlan(const GraspPlan& plan, std::string_view source) {
   c.NonNegative(plan.impedance.damping_N_s_per_m, "impedance.damping_N_s_per_m");
   c.Finite(plan.torque_feedback.k_tau, "torque_feedback.k_tau");
   if (!(plan.torque_feedback.k_tau >= 1.0)) {
-    c.Fail("torque_feedback.k_tau",
-           "must be >= 1 (1 disables the feedback), got " + Num(plan.torque_feedback.k_tau));
+    c.Fail("torque_feedback.k_tau", "must be >= 1 (1 disables the feedback), got " +
+                                        FormatShortest(plan.torque_feedback.k_tau));
   }
   c.Positive(plan.completion.rest_speed_m_per_s, "completion.rest_speed_m_per_s");
   c.Positive(plan.completion.hold_time_s, "completion.hold_time_s");
@@ -832,8 +831,8 @@ class Reader {
     const Eigen::Quaterniond quaternion(q[0], q[1], q[2], q[3]);
     const double norm = quaternion.norm();
     if (!(std::abs(norm - 1.0) <= kGraspPlanUnitTolerance)) {
-      Fail(q_path,
-           "must be a unit quaternion [w, x, y, z] (norm within 1e-6 of 1), norm is " + Num(norm));
+      Fail(q_path, "must be a unit quaternion [w, x, y, z] (norm within 1e-6 of 1), norm is " +
+                       FormatShortest(norm));
     }
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.translation() = Vector(j.at("position_m"), Member(path, "position_m"));

@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <limits>
 #include <numeric>
-#include <sstream>
 #include <stdexcept>
 
+#include "model/format.h"
 #include "model/mesh_topology.h"
 
 namespace vsg::model {
@@ -21,13 +21,6 @@ constexpr double kFlatVolumeRatio = 1e-12;
 // How many shells a kMultipleShells message lists.
 constexpr int kShellsListed = 5;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::string FormatNumber(double x) {
-  std::ostringstream s;
-  s.precision(4);
-  s << x;
-  return s.str();
-}
 
 std::string Plural(int n, const char* one, const char* many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
@@ -104,7 +97,7 @@ MassProperties CalcUnitDensityProperties(const TriangleMesh& mesh) {
   const Moments m1 = CalcMoments(mesh, 0.5 * (lo + hi), false);
   if (!(m1.volume > 0.0)) {
     throw std::invalid_argument("mass properties: the mesh encloses a non-positive volume (" +
-                                FormatNumber(m1.volume) +
+                                FormatG(m1.volume, 4) +
                                 " m³); it must be closed and oriented outward");
   }
   const Eigen::Vector3d centroid = 0.5 * (lo + hi) + m1.first / m1.volume;
@@ -335,7 +328,7 @@ MeshReport ValidateMesh(const TriangleMesh& mesh) {
     for (int i = 0; i < std::min(r.shells, kShellsListed); ++i) {
       if (!list.empty()) list += ", ";
       list += Plural(r.shell_triangles[static_cast<std::size_t>(i)], "triangle", "triangles") +
-              " enclosing " + FormatNumber(r.shell_volumes_m3[static_cast<std::size_t>(i)]) + " m³";
+              " enclosing " + FormatG(r.shell_volumes_m3[static_cast<std::size_t>(i)], 4) + " m³";
     }
     if (r.shells > kShellsListed) list += ", ...";
     r.warnings.push_back(
@@ -352,11 +345,11 @@ MeshReport ValidateMesh(const TriangleMesh& mesh) {
     if (r.signed_volume_m3 < 0.0 &&
         -r.signed_volume_m3 > kFlatVolumeRatio * extent * extent * extent) {
       add(MeshDefect::kNonPositiveVolume,
-          "signed volume " + FormatNumber(r.signed_volume_m3) +
+          "signed volume " + FormatG(r.signed_volume_m3, 4) +
               " m³ is negative: the mesh is inside out (triangles clockwise seen from "
               "outside); reverse the vertex order of every triangle");
     } else {
-      add(MeshDefect::kNonPositiveVolume, "signed volume " + FormatNumber(r.signed_volume_m3) +
+      add(MeshDefect::kNonPositiveVolume, "signed volume " + FormatG(r.signed_volume_m3, 4) +
                                               " m³: the closed surface encloses no volume "
                                               "(it is flat)");
     }
@@ -405,7 +398,7 @@ MeshReport ValidateMesh(const TriangleMesh& mesh) {
           std::to_string(wrong) + " of " + std::to_string(r.shells) +
               " shells face the wrong way for their nesting (first: " +
               Plural(shell_count[f], "triangle", "triangles") + " enclosing " +
-              FormatNumber(shell_volume[f]) + " m³ inside " +
+              FormatG(shell_volume[f], 4) + " m³ inside " +
               Plural(first_depth, "other shell", "other shells") +
               "): a solid's surface must face outward, a cavity's (inside an odd number of "
               "shells) inward");
@@ -413,21 +406,20 @@ MeshReport ValidateMesh(const TriangleMesh& mesh) {
   }
 
   if (any_geometry && r.non_finite_vertices == 0) {
-    const std::string size = "largest extent " + FormatNumber(extent) + " m";
+    const std::string size = "largest extent " + FormatG(extent, 4) + " m";
     if (extent > kMaxPlausibleExtent_m) {
       const double scaled = extent * 1e-3;
       if (scaled >= kMinPlausibleExtent_m && scaled <= kMaxPlausibleExtent_m) {
         add(MeshDefect::kImplausibleSize,
-            size + " is above " + FormatNumber(kMaxPlausibleExtent_m) +
+            size + " is above " + FormatG(kMaxPlausibleExtent_m, 4) +
                 " m: the mesh is probably in millimetres, scale by 0.001 (it would be " +
-                FormatNumber(scaled * 1e3) + " mm)");
+                FormatG(scaled * 1e3, 4) + " mm)");
       } else {
-        add(MeshDefect::kImplausibleSize, size + " is above " +
-                                              FormatNumber(kMaxPlausibleExtent_m) +
+        add(MeshDefect::kImplausibleSize, size + " is above " + FormatG(kMaxPlausibleExtent_m, 4) +
                                               " m: far too large for a graspable object");
       }
     } else if (extent < kMinPlausibleExtent_m) {
-      add(MeshDefect::kImplausibleSize, size + " is below " + FormatNumber(kMinPlausibleExtent_m) +
+      add(MeshDefect::kImplausibleSize, size + " is below " + FormatG(kMinPlausibleExtent_m, 4) +
                                             " m: far too small for a graspable object "
                                             "(coordinates must be in metres)");
     }
@@ -438,7 +430,7 @@ MeshReport ValidateMesh(const TriangleMesh& mesh) {
 MassProperties CalcMassPropertiesFromDensity(const TriangleMesh& mesh, double density_kg_per_m3) {
   if (!std::isfinite(density_kg_per_m3) || density_kg_per_m3 <= 0.0) {
     throw std::invalid_argument("mass properties: density_kg_per_m3 = " +
-                                FormatNumber(density_kg_per_m3) + " must be finite and positive");
+                                FormatG(density_kg_per_m3, 4) + " must be finite and positive");
   }
   MassProperties out = CalcUnitDensityProperties(mesh);
   out.mass_kg = density_kg_per_m3 * out.volume_m3;
@@ -448,7 +440,7 @@ MassProperties CalcMassPropertiesFromDensity(const TriangleMesh& mesh, double de
 
 MassProperties CalcMassPropertiesFromMass(const TriangleMesh& mesh, double mass_kg) {
   if (!std::isfinite(mass_kg) || mass_kg <= 0.0) {
-    throw std::invalid_argument("mass properties: mass_kg = " + FormatNumber(mass_kg) +
+    throw std::invalid_argument("mass properties: mass_kg = " + FormatG(mass_kg, 4) +
                                 " must be finite and positive");
   }
   MassProperties out = CalcUnitDensityProperties(mesh);

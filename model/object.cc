@@ -5,24 +5,19 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "model/format.h"
+
 namespace vsg::model {
 namespace {
 
 // How far a primitive's mesh may differ from the analytic bounding box (relative).
 constexpr double kPrimitiveBoxTolerance = 0.05;
 
-std::string FormatNumber(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
 bool FinitePositive(double x) { return std::isfinite(x) && x > 0.0; }
 
 void RequireFinitePositive(const std::string& where, const char* field, double value) {
   if (!FinitePositive(value)) {
-    throw std::invalid_argument(where + ": " + field + " = " + FormatNumber(value) +
+    throw std::invalid_argument(where + ": " + field + " = " + FormatG(value) +
                                 " must be finite and positive");
   }
 }
@@ -114,7 +109,7 @@ void ValidatePrimitive(const Primitive& p) {
     case Primitive::Kind::kCapsule:
       RequireFinitePositive(where, "radius_m", p.radius_m);
       if (!std::isfinite(p.height_m) || p.height_m < 0.0) {
-        throw std::invalid_argument(where + ": height_m = " + FormatNumber(p.height_m) +
+        throw std::invalid_argument(where + ": height_m = " + FormatG(p.height_m) +
                                     " must be finite and non-negative");
       }
       return;
@@ -145,13 +140,13 @@ Object MakeObject(std::string name, TriangleMesh mesh, double mass_kg, double de
   const std::string where = "object '" + name + "'";
   RequireFinitePositive(where, "friction", friction);
   if (!std::isfinite(mass_kg) || mass_kg < 0.0) {
-    throw std::invalid_argument(where + ": mass_kg = " + FormatNumber(mass_kg) +
+    throw std::invalid_argument(where + ": mass_kg = " + FormatG(mass_kg) +
                                 " must be finite and positive (or 0 to use the density)");
   }
   if (mass_kg == 0.0) {
     RequireFinitePositive(where, "density_kg_per_m3", density_kg_per_m3);
   } else if (!std::isfinite(density_kg_per_m3)) {
-    throw std::invalid_argument(where + ": density_kg_per_m3 = " + FormatNumber(density_kg_per_m3) +
+    throw std::invalid_argument(where + ": density_kg_per_m3 = " + FormatG(density_kg_per_m3) +
                                 " must be finite");
   }
   const MeshReport report = ValidateMesh(mesh);

@@ -15,8 +15,9 @@
 #include <cstdio>
 #include <mutex>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
+
+#include "model/validate.h"
 
 namespace vsg::planner {
 namespace {
@@ -33,14 +34,6 @@ constexpr double kSameBranch_rad = 0.01;
 // radii (9.3 mm on the DLR/HIT II, 14 mm on the Allegro).
 constexpr double kChordTolerance_m = 5e-5;
 namespace og = ompl::geometric;
-
-void RequirePositive(const char* field, double value) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    std::ostringstream s;
-    s << "ApproachConfig: " << field << " = " << value << " must be finite and positive";
-    throw std::invalid_argument(s.str());
-  }
-}
 
 // The joint box without OMPL's default projection: RRT-Connect and the path simplifier use
 // none, and the default one (a random linear projection) holds an Eigen matrix allocated inside
@@ -321,13 +314,13 @@ model::HandVector Interpolate(const std::vector<model::HandVector>& path,
 }  // namespace
 
 void ApproachConfig::Validate() const {
-  RequirePositive("cartesian_step_m", cartesian_step_m);
-  RequirePositive("max_joint_jump_rad", max_joint_jump_rad);
-  RequirePositive("ompl_time_s", ompl_time_s);
-  RequirePositive("resolution.max_step_m", resolution.max_step_m);
-  RequirePositive("resolution.max_step_rad", resolution.max_step_rad);
-  RequirePositive("max_speed_m_per_s", max_speed_m_per_s);
-  RequirePositive("min_duration_s", min_duration_s);
+  model::RequirePositive("ApproachConfig", "cartesian_step_m", cartesian_step_m);
+  model::RequirePositive("ApproachConfig", "max_joint_jump_rad", max_joint_jump_rad);
+  model::RequirePositive("ApproachConfig", "ompl_time_s", ompl_time_s);
+  model::RequirePositive("ApproachConfig", "resolution.max_step_m", resolution.max_step_m);
+  model::RequirePositive("ApproachConfig", "resolution.max_step_rad", resolution.max_step_rad);
+  model::RequirePositive("ApproachConfig", "max_speed_m_per_s", max_speed_m_per_s);
+  model::RequirePositive("ApproachConfig", "min_duration_s", min_duration_s);
   if (num_points < 2) {
     throw std::invalid_argument("ApproachConfig: num_points = " + std::to_string(num_points) +
                                 " must be at least 2");

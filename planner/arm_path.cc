@@ -16,10 +16,12 @@
 #include <limits>
 #include <memory>
 #include <mutex>
-#include <sstream>
 #include <stdexcept>
 #include <tuple>
 #include <utility>
+
+#include "model/format.h"
+#include "model/validate.h"
 
 namespace vsg::planner {
 namespace {
@@ -29,14 +31,6 @@ namespace og = ompl::geometric;
 using Eigen::Isometry3d;
 using Eigen::Quaterniond;
 using Eigen::Vector3d;
-
-void RequirePositive(const char* field, double value) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    std::ostringstream s;
-    s << "ArmTransitConfig: " << field << " = " << value << " must be finite and positive";
-    throw std::invalid_argument(s.str());
-  }
-}
 
 void RequireRigid(const Isometry3d& X, const char* what) {
   const Eigen::Matrix3d R = X.linear();
@@ -129,24 +123,19 @@ class TransitChecker {
   std::string min_what_;
 };
 
-std::string Mm(double m) {
-  std::ostringstream s;
-  s.precision(3);
-  s << m * 1000.0;
-  return s.str();
-}
+std::string Mm(double m) { return model::FormatG(m * 1000.0, 3); }
 
 }  // namespace
 
 void ArmTransitConfig::Validate() const {
-  RequirePositive("clearance_m", clearance_m);
-  RequirePositive("ompl_time_s", ompl_time_s);
-  RequirePositive("workspace_margin_m", workspace_margin_m);
-  RequirePositive("resolution.max_step_m", resolution.max_step_m);
-  RequirePositive("resolution.max_step_rad", resolution.max_step_rad);
-  RequirePositive("max_speed_m_per_s", max_speed_m_per_s);
-  RequirePositive("max_turn_rad_per_s", max_turn_rad_per_s);
-  RequirePositive("min_duration_s", min_duration_s);
+  model::RequirePositive("ArmTransitConfig", "clearance_m", clearance_m);
+  model::RequirePositive("ArmTransitConfig", "ompl_time_s", ompl_time_s);
+  model::RequirePositive("ArmTransitConfig", "workspace_margin_m", workspace_margin_m);
+  model::RequirePositive("ArmTransitConfig", "resolution.max_step_m", resolution.max_step_m);
+  model::RequirePositive("ArmTransitConfig", "resolution.max_step_rad", resolution.max_step_rad);
+  model::RequirePositive("ArmTransitConfig", "max_speed_m_per_s", max_speed_m_per_s);
+  model::RequirePositive("ArmTransitConfig", "max_turn_rad_per_s", max_turn_rad_per_s);
+  model::RequirePositive("ArmTransitConfig", "min_duration_s", min_duration_s);
 }
 
 ArmTransit PlanArmTransit(HandCollisionChecker& checker, const model::HandVector& q_preshape,

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "model/format.h"
 #include "model/kinematics.h"
 
 namespace vsg::planner {
@@ -27,13 +28,6 @@ using model::CollisionShape;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string FormatNumber(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
 void RequirePose(const Isometry3d& X, const char* what, const char* name) {
   const auto& M = X.matrix();
   if (!M.allFinite()) {
@@ -45,8 +39,8 @@ void RequirePose(const Isometry3d& X, const char* what, const char* name) {
   if (error > 1e-9 || R.determinant() < 0.0 || M.row(3) != Eigen::RowVector4d(0, 0, 0, 1)) {
     throw std::invalid_argument(std::string("HandCollisionChecker::") + what + ": " + name +
                                 " is not a rigid transform (rotation off orthonormal by " +
-                                FormatNumber(error) + ", determinant " +
-                                FormatNumber(R.determinant()) + ")");
+                                model::FormatG(error) + ", determinant " +
+                                model::FormatG(R.determinant()) + ")");
   }
 }
 
@@ -117,7 +111,7 @@ Vector3d ProjectOntoShape_G(const Shape& s, const Vector3d& p_G) {
 
 void ValidateCollisionConfig(const CollisionConfig& config) {
   if (!std::isfinite(config.table_z_m)) {
-    throw std::invalid_argument("CollisionConfig: table_z_m = " + FormatNumber(config.table_z_m) +
+    throw std::invalid_argument("CollisionConfig: table_z_m = " + model::FormatG(config.table_z_m) +
                                 " must be finite");
   }
 }
@@ -125,7 +119,7 @@ void ValidateCollisionConfig(const CollisionConfig& config) {
 void ValidateCollisionQuery(const CollisionQuery& query, const model::Hand& hand) {
   if (!std::isfinite(query.contact_tolerance_m) || query.contact_tolerance_m < 0.0) {
     throw std::invalid_argument(
-        "CollisionQuery: contact_tolerance_m = " + FormatNumber(query.contact_tolerance_m) +
+        "CollisionQuery: contact_tolerance_m = " + model::FormatG(query.contact_tolerance_m) +
         " must be finite and non-negative");
   }
   for (int f = hand.num_fingers(); f < model::kMaxFingers; ++f) {
@@ -202,7 +196,7 @@ void HandCollisionChecker::Impl::Validate(const Eigen::Ref<const model::HandVect
   for (int k = 0; k < q.size(); ++k) {
     if (!std::isfinite(q[k])) {
       throw std::invalid_argument(std::string("HandCollisionChecker::") + what + ": q[" +
-                                  std::to_string(k) + "] = " + FormatNumber(q[k]) +
+                                  std::to_string(k) + "] = " + model::FormatG(q[k]) +
                                   " must be finite");
     }
   }
@@ -279,7 +273,7 @@ HandCollisionChecker::HandCollisionChecker(const model::Hand& hand, const Object
           "HandCollisionChecker: link '" + link.name + "' collision '" + cs.name + "'";
       auto positive = [&](double v, const char* field) {
         if (!std::isfinite(v) || v <= 0.0) {
-          throw std::invalid_argument(where + ": " + field + " = " + FormatNumber(v) +
+          throw std::invalid_argument(where + ": " + field + " = " + model::FormatG(v) +
                                       " must be finite and positive");
         }
       };
@@ -476,8 +470,8 @@ PathCheckResult HandCollisionChecker::CheckPath(std::span<const HandWaypoint> pa
   if (!std::isfinite(resolution.max_step_m) || resolution.max_step_m <= 0.0 ||
       !std::isfinite(resolution.max_step_rad) || resolution.max_step_rad <= 0.0) {
     throw std::invalid_argument("HandCollisionChecker::CheckPath: resolution max_step_m = " +
-                                FormatNumber(resolution.max_step_m) +
-                                ", max_step_rad = " + FormatNumber(resolution.max_step_rad) +
+                                model::FormatG(resolution.max_step_m) +
+                                ", max_step_rad = " + model::FormatG(resolution.max_step_rad) +
                                 " must be finite and positive");
   }
   for (const HandWaypoint& w : path) m.Validate(w.q, w.X_WH, X_WO, query, "CheckPath");

@@ -21,6 +21,7 @@
 #include <utility>
 
 #include "model/closest_point.h"
+#include "model/format.h"
 
 namespace vsg::planner {
 namespace {
@@ -38,21 +39,14 @@ using CgalTree = CGAL::AABB_tree<CGAL::AABB_traits<K, CgalPrimitive>>;
 // |n·axis| above this puts a triangle on a cap (face) of the axis, below it on the side.
 constexpr double kFaceCos = 0.70710678118654752;
 
-std::string FormatNumber(double x) {
-  std::ostringstream s;
-  s.precision(6);
-  s << x;
-  return s.str();
-}
-
 K::Point_3 ToCgal(const Vector3d& p) { return K::Point_3(p.x(), p.y(), p.z()); }
 Vector3d ToEigen(const K::Point_3& p) { return Vector3d(p.x(), p.y(), p.z()); }
 
 void RequireFinite(const Vector3d& v, const char* what, const char* name) {
   if (!v.allFinite()) {
     std::ostringstream s;
-    s << "ObjectGeometry::" << what << ": " << name << " = (" << FormatNumber(v.x()) << ", "
-      << FormatNumber(v.y()) << ", " << FormatNumber(v.z()) << ") must be finite";
+    s << "ObjectGeometry::" << what << ": " << name << " = (" << model::FormatG(v.x()) << ", "
+      << model::FormatG(v.y()) << ", " << model::FormatG(v.z()) << ") must be finite";
     throw std::invalid_argument(s.str());
   }
 }
@@ -103,9 +97,9 @@ Matrix3d NearestRotation(const Matrix3d& M) {
 
 void ValidateGeometryConfig(const GeometryConfig& config) {
   if (!std::isfinite(config.max_primitive_residual) || config.max_primitive_residual < 0.0) {
-    throw std::invalid_argument(
-        "GeometryConfig: max_primitive_residual = " + FormatNumber(config.max_primitive_residual) +
-        " must be finite and non-negative");
+    throw std::invalid_argument("GeometryConfig: max_primitive_residual = " +
+                                model::FormatG(config.max_primitive_residual) +
+                                " must be finite and non-negative");
   }
 }
 
@@ -571,7 +565,7 @@ std::optional<RayHit> ObjectGeometry::CastRay(const Eigen::Vector3d& origin_O,
   const Vector3d d = RequireDirection(direction_O, "CastRay", "direction_O");
   if (std::isnan(max_distance_m) || max_distance_m < 0.0) {
     throw std::invalid_argument("ObjectGeometry::CastRay: max_distance_m = " +
-                                FormatNumber(max_distance_m) + " must be non-negative");
+                                model::FormatG(max_distance_m) + " must be non-negative");
   }
   const Impl& m = *impl_;
   const K::Ray_3 ray(ToCgal(origin_O), K::Vector_3(d.x(), d.y(), d.z()));
@@ -636,7 +630,7 @@ CrossSection ObjectGeometry::CalcCrossSection(const Eigen::Vector3d& p_O,
   if (std::abs(u.dot(nrm)) > 1e-6) {
     throw std::invalid_argument(
         "ObjectGeometry::CalcCrossSection: u_O and plane_normal_O make " +
-        FormatNumber(std::acos(std::clamp(u.dot(nrm), -1.0, 1.0)) * 180.0 / std::numbers::pi) +
+        model::FormatG(std::acos(std::clamp(u.dot(nrm), -1.0, 1.0)) * 180.0 / std::numbers::pi) +
         "°, they must be perpendicular");
   }
   const Impl& m = *impl_;
@@ -701,13 +695,13 @@ std::vector<GraspLine> ObjectGeometry::FindGraspLines(const GraspLineQuery& quer
   }
   if (!(query.min_width_m >= 0.0) || !(query.max_width_m >= query.min_width_m) ||
       !std::isfinite(query.max_width_m)) {
-    throw std::invalid_argument("GraspLineQuery: widths " + FormatNumber(query.min_width_m) +
-                                " .. " + FormatNumber(query.max_width_m) +
+    throw std::invalid_argument("GraspLineQuery: widths " + model::FormatG(query.min_width_m) +
+                                " .. " + model::FormatG(query.max_width_m) +
                                 " m must be finite with 0 <= min_width_m <= max_width_m");
   }
   if (!(query.max_cone_angle_rad > 0.0) || !(query.max_cone_angle_rad < std::numbers::pi / 2)) {
     throw std::invalid_argument("GraspLineQuery: max_cone_angle_rad = " +
-                                FormatNumber(query.max_cone_angle_rad) + " must be in (0, pi/2)");
+                                model::FormatG(query.max_cone_angle_rad) + " must be in (0, pi/2)");
   }
   const model::TriangleMesh& mesh = impl_->mesh;
   // Cumulative areas of the non-degenerate triangles, for area-weighted sampling.

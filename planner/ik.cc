@@ -5,9 +5,10 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "model/format.h"
 
 namespace vsg::planner {
 namespace {
@@ -21,21 +22,14 @@ constexpr double kAtLimit = 1e-12;
 // A step shorter than this (in coordinates) ends an attempt: nothing moves any more.
 constexpr double kTinyStep = 1e-15;
 
-std::string Num(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
 }  // namespace
 
 std::string_view ToString(IkStatus status) { return kIkStatusNames.Name(status); }
 
 void IkConfig::Validate() const {
   auto fail = [](const char* field, double v, const char* rule) {
-    throw std::invalid_argument(std::string("IkConfig: ") + field + " = " + Num(v) + " must be " +
-                                rule);
+    throw std::invalid_argument(std::string("IkConfig: ") + field + " = " + model::FormatG(v, 17) +
+                                " must be " + rule);
   };
   if (!(std::isfinite(tolerance_m) && tolerance_m > 0.0)) {
     fail("tolerance_m", tolerance_m, "finite and > 0");

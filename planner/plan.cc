@@ -1,5 +1,6 @@
 #include "planner/plan.h"
 
+#include "model/format.h"
 #include "planner/plan_stages.h"
 
 namespace vsg::planner {
@@ -143,9 +144,9 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
     result.arm_transit_clearance_m = transit.min_clearance_m;
     result.straight_arm_transit = transit.straight;
     result.plan->rationale += " Arm transit: " + std::to_string(transit.waypoints.size()) +
-                              " poses over " + Num(transit.duration_s) + " s, " + transit.message +
-                              ", clearance " + Mm(transit.min_clearance_m) + " mm (at least " +
-                              Mm(transit.required_clearance_m) + ").";
+                              " poses over " + model::FormatG(transit.duration_s, 3) + " s, " +
+                              transit.message + ", clearance " + Mm(transit.min_clearance_m) +
+                              " mm (at least " + Mm(transit.required_clearance_m) + ").";
     model::ValidateGraspPlan(*result.plan, "planner");
   }
   return finish(PlanStatus::kSolved, DescribeSolved(f, static_cast<int>(fingers.size()),

@@ -1,5 +1,6 @@
 // The planner's candidate stage (planner/plan_stages.h): contacts about the centroid axis, on
 // the object's pinch lines and through its centre of mass.
+#include "model/format.h"
 #include "planner/plan_stages.h"
 
 namespace vsg::planner::internal {
@@ -36,12 +37,13 @@ bool Planner::PinchKeepsMargin(const Candidate& c, std::string* detail, double* 
   const PinchMargin m = CheckPinchMargin(geometry_, X_WO_.inverse(), q);
   *worst_rad = std::max(m.angle_rad[0], m.angle_rad[1]);
   if (m.holds) return true;
-  const auto deg = [](double a) { return Num(a / kDeg, "%.1f"); };
+  const auto deg = [](double a) { return model::FormatFixed(a / kDeg, 1); };
   *detail = "the line " + deg(m.contact_angle_rad[0]) + " and " + deg(m.contact_angle_rad[1]) +
             " deg off the inward normals at the contacts (thumb, finger), " +
             deg(m.sagged_angle_rad[0]) + " and " + deg(m.sagged_angle_rad[1]) + " after a " +
             Mm(q.sag_m) + " mm rise along the faces, more than atan(mu / " +
-            Num(request_.springs.grip_safety_factor) + ") = " + deg(q.max_angle_rad) + " deg";
+            model::FormatG(request_.springs.grip_safety_factor, 3) + ") = " + deg(q.max_angle_rad) +
+            " deg";
   return false;
 }
 

@@ -1,6 +1,7 @@
 // The plan's design (planner/plan_stages.h): for the chosen grasp the thumb springs (grip,
 // stiffness, rest lengths with margin, damping), the collision springs, the contact detection
 // threshold, the approach impedance and the grasp quality.
+#include "model/format.h"
 #include "planner/plan_stages.h"
 
 namespace vsg::planner::internal {
@@ -72,9 +73,9 @@ PlanDesign DesignPlan(Planner& planner, const model::Hand& hand, const model::Ob
   const SpringRequest& sr = request.springs;
   if (f.joint_hold_factor < sr.grip_safety_factor) {
     d.safety_note = "; the fingertips' joint torque limits hold " +
-                    Num(f.joint_hold_factor, "%.2f") +
+                    model::FormatFixed(f.joint_hold_factor, 2) +
                     " x the weight at these contacts (of the grip's safety factor " +
-                    Num(sr.grip_safety_factor) + ")";
+                    model::FormatG(sr.grip_safety_factor, 3) + ")";
   }
   d.grip_force_N = CalcGripForce(sr, n, planner.friction(), object.mass.mass_kg);
   // The hold rule at the planned contacts (springs.h CalcHoldGripForce): fingers whose spring
@@ -89,7 +90,7 @@ PlanDesign DesignPlan(Planner& planner, const model::Hand& hand, const model::Ob
       const double hold = CalcHoldGripForce(sr, centres, normals_in, Vector3d::UnitZ(),
                                             planner.friction(), object.mass.mass_kg);
       if (hold > d.grip_force_N) {
-        d.hold_note = " (raised from " + Num(d.grip_force_N) +
+        d.hold_note = " (raised from " + model::FormatG(d.grip_force_N, 3) +
                       " N by the friction-cone hold rule at these contacts)";
         d.grip_force_N = hold;
       }
@@ -197,14 +198,14 @@ PlanDesign DesignPlan(Planner& planner, const model::Hand& hand, const model::Ob
       o << "object too heavy: the springs' squeeze (";
       for (int i = 0; i < n; ++i) {
         o << (i > 0 ? ", " : "") << hand.fingers()[static_cast<std::size_t>(fingers[i])].name << " "
-          << Num(squeeze[static_cast<std::size_t>(i)]) << " N";
+          << model::FormatG(squeeze[static_cast<std::size_t>(i)], 3) << " N";
       }
       o << " normal) leaves the fingertips' joint torque limits at most "
-        << Num(lift.factor, "%.2f") << " x the weight " << Num(weight_N)
-        << " N with its moment about the centre of mass in the lift (mu " << Num(planner.friction())
-        << "), and at any squeeze at most " << Num(any_squeeze, "%.2f")
-        << " x, short of the grip's safety factor " << Num(sr.grip_safety_factor)
-        << ", at the chosen " << n << "-finger grasp";
+        << model::FormatFixed(lift.factor, 2) << " x the weight " << model::FormatG(weight_N, 3)
+        << " N with its moment about the centre of mass in the lift (mu "
+        << model::FormatG(planner.friction(), 3) << "), and at any squeeze at most "
+        << model::FormatFixed(any_squeeze, 2) << " x, short of the grip's safety factor "
+        << model::FormatG(sr.grip_safety_factor, 3) << ", at the chosen " << n << "-finger grasp";
       d.status = PlanStatus::kObjectTooHeavy;
       d.refusal = o.str();
       return d;

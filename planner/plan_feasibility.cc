@@ -1,5 +1,6 @@
 // The planner's feasibility stage (planner/plan_stages.h): hand placements in the workspaces,
 // the full check of a candidate (IK, collisions, back-offs, paths, the cage) and the hold rules.
+#include "model/format.h"
 #include "planner/plan_stages.h"
 
 namespace vsg::planner::internal {
@@ -259,8 +260,9 @@ std::optional<Feasible> Planner::Check(const Candidate& c, const std::vector<int
       if (detail != nullptr && miss_finger >= 0) {
         *detail = "IK miss " + Mm(miss_m) + " mm for the " +
                   hand_.fingers()[static_cast<std::size_t>(miss_finger)].name + " at yaw " +
-                  Num(c.yaw_rad / kDeg, "%.0f") + " deg, pitch " + Num(c.pitch_rad / kDeg, "%.0f") +
-                  " deg, " + Mm(c.height_m) + " mm high";
+                  model::FormatFixed(c.yaw_rad / kDeg, 0) + " deg, pitch " +
+                  model::FormatFixed(c.pitch_rad / kDeg, 0) + " deg, " + Mm(c.height_m) +
+                  " mm high";
       }
       continue;
     }
@@ -634,8 +636,8 @@ std::string HoldRule(const Candidate& c, const SpringRequest& sr, double mu, dou
           std::acos(std::clamp(r.normalized().dot(down.normalized()), -1.0, 1.0)) / kDeg;
       if (turn > kMaxPinchTurn_deg) {
         *detail = "the centre of mass lies " + Mm(r.norm()) + " mm from the line, " +
-                  Num(turn, "%.0f") + " deg from straight below it, more than " +
-                  Num(kMaxPinchTurn_deg, "%.0f") + " deg";
+                  model::FormatFixed(turn, 0) + " deg from straight below it, more than " +
+                  model::FormatFixed(kMaxPinchTurn_deg, 0) + " deg";
         return "a 2-finger pinch whose line is not above the centre of mass: the object turns "
                "about the line (point contacts)";
       }
@@ -657,8 +659,8 @@ std::string HoldRule(const Candidate& c, const SpringRequest& sr, double mu, dou
       *detail = "no grip holds: the springs push no contact up by friction (" + sliding +
                 ": those tips slide off and push nothing)";
     } else {
-      *detail = "friction holds " + Num(h.factor, "%.2f") + " x the weight at the grip " +
-                Num(h.grip_N) + " N per thumb spring" +
+      *detail = "friction holds " + model::FormatFixed(h.factor, 2) + " x the weight at the grip " +
+                model::FormatG(h.grip_N, 3) + " N per thumb spring" +
                 (h.sliding > 0 ? " (" + sliding + ")" : std::string());
     }
     return "the grip does not hold the weight with its moment about the centre of mass at "
@@ -692,8 +694,8 @@ bool JointHoldRule(const model::Hand& hand, const std::vector<int>& fingers, dou
   *why =
       "the fingertips' joint torque limits cannot hold the weight at these contacts (friction "
       "cones, J^T at the touch configuration)";
-  *detail = "at most " + Num(f->joint_hold_factor, "%.2f") + " x the weight " + Num(weight_N) +
-            " N, mu " + Num(mu);
+  *detail = "at most " + model::FormatFixed(f->joint_hold_factor, 2) + " x the weight " +
+            model::FormatG(weight_N, 3) + " N, mu " + model::FormatG(mu, 3);
   return false;
 }
 

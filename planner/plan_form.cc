@@ -1,4 +1,5 @@
 // The planner's finger-form stage (planner/plan_stages.h): how many fingers for the object.
+#include "model/format.h"
 #include "planner/plan_stages.h"
 
 namespace vsg::planner::internal {
@@ -90,9 +91,9 @@ FingerFormChoice ChooseFingerFormWith(const model::Hand& hand, const model::Obje
   auto capacity = [&](int n) { return mu * 2.0 * (n - 1) * f_tip; };
   std::ostringstream why;
   why << "object width " << Mm(width) << " mm vs hand opening " << Mm(choice.hand_opening_m)
-      << " mm; weight " << Num(choice.weight_N) << " N x safety "
-      << request.springs.grip_safety_factor << " vs friction mu " << Num(mu)
-      << " x fingertip force <= " << Num(f_tip) << " N";
+      << " mm; weight " << model::FormatG(choice.weight_N, 3) << " N x safety "
+      << request.springs.grip_safety_factor << " vs friction mu " << model::FormatG(mu, 3)
+      << " x fingertip force <= " << model::FormatG(f_tip, 3) << " N";
   const std::vector<GraspLine> lines =
       mu > 0.0 ? FindPinchLines(geometry, request, choice.hand_opening_m, mu)
                : std::vector<GraspLine>{};
@@ -130,8 +131,8 @@ FingerFormChoice ChooseFingerFormWith(const model::Hand& hand, const model::Obje
     if (capacity(n) >= need) strong.push_back(n);
   }
   if (strong.empty()) {
-    why << ": the estimate holds only " << Num(capacity(forms.back())) << " N with " << forms.back()
-        << " fingers, the joint torque limits at each grasp's contacts decide";
+    why << ": the estimate holds only " << model::FormatG(capacity(forms.back()), 3) << " N with "
+        << forms.back() << " fingers, the joint torque limits at each grasp's contacts decide";
     for (auto it = forms.rbegin(); it != forms.rend(); ++it) strong.push_back(*it);
   }
   int preferred = 3;
@@ -158,8 +159,8 @@ FingerFormChoice ChooseFingerFormWith(const model::Hand& hand, const model::Obje
     // A requested form is that form or nothing: never silently more fingers (and the count
     // does not refuse it: the joint torque limits at its grasps' contacts decide).
     if (request.fingers != FingerForm::kAuto) {
-      why << ": the estimate holds only " << Num(capacity(preferred)) << " N with the " << preferred
-          << " fingers requested (" << Num(need)
+      why << ": the estimate holds only " << model::FormatG(capacity(preferred), 3)
+          << " N with the " << preferred << " fingers requested (" << model::FormatG(need, 3)
           << " N for the margin), the joint torque limits at each grasp's contacts decide";
       choice.order.push_back(preferred);
       choice.reason = why.str();

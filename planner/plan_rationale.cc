@@ -1,4 +1,5 @@
 // The planner's rationale (planner/plan_stages.h): refusals and choices in words.
+#include "model/format.h"
 #include "planner/plan_stages.h"
 
 namespace vsg::planner::internal {
@@ -26,7 +27,7 @@ std::string CentreAccountText(const Planner::CentreAccount& a, std::size_t candi
         "or on the table");
     const std::string sag = "a fingertip's face too short above its contact: after a " +
                             Mm(a.sag_m) + " mm sag in the lift its normal tilts up to " +
-                            Num(a.unsupported_tilt_rad / kDeg, "%.0f") +
+                            model::FormatFixed(a.unsupported_tilt_rad / kDeg, 0) +
                             " deg, past the friction cone over the safety factor";
     add(a.unsupported, sag.c_str());
     add(a.unclosed, "the contacts not in force closure");
@@ -74,7 +75,7 @@ std::string DescribeApproachRefusal(const ApproachTally& t, const Planner& plann
       rule += " (" + std::to_string(planner.unsupported()) +
               " x a fingertip's face too short above its contact: after a " +
               Mm(planner.sag_allowance_m()) + " mm sag in the lift its normal tilts up to " +
-              Num(planner.unsupported_tilt_rad() / kDeg, "%.0f") +
+              model::FormatFixed(planner.unsupported_tilt_rad() / kDeg, 0) +
               " deg, past the friction cone over the safety factor)";
     }
     if (!part_grasp) rule += "; none about the centroid axis either";
@@ -122,10 +123,10 @@ std::pair<PlanStatus, std::string> DescribeNoGrasp(const SearchOutcome& s, const
     if (s.joint_refused > 0) {
       heavy += "; " + std::to_string(s.joint_refused) +
                " reachable grasps refused by the fingertips' joint torque limits (at most " +
-               Num(s.best_joint_hold, "%.2f") + " x the weight)";
+               model::FormatFixed(s.best_joint_hold, 2) + " x the weight)";
     }
-    return {PlanStatus::kTimeout, "timeout after " + Num(request.timeout_s) + " s (" + s.tried +
-                                      "); last rejection: " + s.last_why + heavy};
+    return {PlanStatus::kTimeout, "timeout after " + model::FormatG(request.timeout_s, 3) + " s (" +
+                                      s.tried + "); last rejection: " + s.last_why + heavy};
   }
   if (!s.start_pose_blocked.empty()) {
     return {PlanStatus::kNoArmPath,
@@ -140,15 +141,15 @@ std::pair<PlanStatus, std::string> DescribeNoGrasp(const SearchOutcome& s, const
                 (s.joint_refused > 0
                      ? "; " + std::to_string(s.joint_refused) +
                            " more refused by the fingertips' joint torque limits (at most " +
-                           Num(s.best_joint_hold, "%.2f") + " x the weight)"
+                           model::FormatFixed(s.best_joint_hold, 2) + " x the weight)"
                      : std::string())};
   }
   if (s.joint_refused > 0) {
     return {PlanStatus::kObjectTooHeavy,
             "object too heavy: " + std::to_string(s.joint_refused) +
                 " reachable grasps, the fingertips' joint torque limits hold at most " +
-                Num(s.best_joint_hold, "%.2f") + " x the weight at their contacts (" + s.tried +
-                "); last rejection: " + s.last_why + centre};
+                model::FormatFixed(s.best_joint_hold, 2) + " x the weight at their contacts (" +
+                s.tried + "); last rejection: " + s.last_why + centre};
   }
   // A vessel wider than the opening whose only parts that fit are its walls: whether any pinch
   // of them can hold it at all (planner/wall_pinch.h), the reason when none can.
@@ -175,10 +176,11 @@ std::pair<PlanStatus, std::string> DescribeNoGrasp(const SearchOutcome& s, const
 std::string DescribeUnverifiedRest(const RestPose& rest) {
   const StandCheck& stand = rest.upright;
   return "object does not stand: upright on the table its centre of mass (" +
-         Num(1e3 * stand.upright_com_height_m, "%.1f") + " mm high) falls by " +
-         Num(1e3 * stand.com_drop_m, "%.1f") + " mm as it tips over " +
-         Num(stand.rest_tilt_rad * 180.0 / std::numbers::pi, "%.0f") + " deg towards (" +
-         Num(stand.fall_direction_O.x(), "%.2f") + ", " + Num(stand.fall_direction_O.y(), "%.2f") +
+         model::FormatFixed(1e3 * stand.upright_com_height_m, 1) + " mm high) falls by " +
+         model::FormatFixed(1e3 * stand.com_drop_m, 1) + " mm as it tips over " +
+         model::FormatFixed(stand.rest_tilt_rad * 180.0 / std::numbers::pi, 0) + " deg towards (" +
+         model::FormatFixed(stand.fall_direction_O.x(), 2) + ", " +
+         model::FormatFixed(stand.fall_direction_O.y(), 2) +
          ") of its mesh frame (its base does not carry it), and where it ends no rest is "
          "verified: " +
          rest.why_not +
@@ -206,19 +208,20 @@ std::string DescribePlan(const PlanDesign& d, const Feasible& f, const model::Ob
   if (f.c.local) {
     why << "Contacts on a pinch line of the mesh " << Mm(f.c.line_width_m)
         << " mm wide (within the friction cone at both ends), thumb-finger axis at yaw "
-        << Num(f.c.yaw_rad / kDeg, "%.0f") << " deg, " << Mm(f.c.height_m)
-        << " mm above the table, approach tilted " << Num(f.c.tilt_deg, "%.0f")
-        << " deg from straight down, hand turned " << Num(f.c.hand_yaw_rad / kDeg, "%.0f")
-        << " deg about the approach and pitched " << Num(f.c.pitch_rad / kDeg, "%.0f")
+        << model::FormatFixed(f.c.yaw_rad / kDeg, 0) << " deg, " << Mm(f.c.height_m)
+        << " mm above the table, approach tilted " << model::FormatFixed(f.c.tilt_deg, 0)
+        << " deg from straight down, hand turned " << model::FormatFixed(f.c.hand_yaw_rad / kDeg, 0)
+        << " deg about the approach and pitched " << model::FormatFixed(f.c.pitch_rad / kDeg, 0)
         << " deg about the grasp frame's y (the best supported by the sampled thumb-to-finger "
            "displacements)";
     if (n > 2) why << ", fingers side by side " << Mm(f.c.spread) << " mm apart";
   } else {
     why << "Contacts by ray casting on the mesh, "
         << (f.c.approach == model::Approach::kTop ? "at yaw " : "approach yaw ")
-        << Num(f.c.yaw_rad / kDeg, "%.0f") << " deg, " << Mm(f.c.height_m)
+        << model::FormatFixed(f.c.yaw_rad / kDeg, 0) << " deg, " << Mm(f.c.height_m)
         << " mm above the table, "
-        << "hand pitched " << Num(f.c.pitch_rad / kDeg, "%.0f") << " deg about the grasp frame's y";
+        << "hand pitched " << model::FormatFixed(f.c.pitch_rad / kDeg, 0)
+        << " deg about the grasp frame's y";
   }
   if (f.c.rolled) {
     why << ", grasp frame rolled 180 deg about the approach (the fingers stacked downwards, the "
@@ -227,19 +230,20 @@ std::string DescribePlan(const PlanDesign& d, const Feasible& f, const model::Ob
   if (n > 2 && !f.c.local) {
     why << (f.c.approach == model::Approach::kTop ? ", fingers +-" : ", fingers stacked ")
         << (f.c.approach == model::Approach::kTop
-                ? Num(f.c.spread / kDeg * (n > 3 ? 1.5 : 1.0), "%.0f") + " deg about the axis"
+                ? model::FormatFixed(f.c.spread / kDeg * (n > 3 ? 1.5 : 1.0), 0) +
+                      " deg about the axis"
                 : Mm(f.c.spread) + " mm apart");
   }
-  why << "; epsilon " << Num(quality.epsilon) << " (" << quality.convention << ")";
+  why << "; epsilon " << model::FormatG(quality.epsilon, 3) << " (" << quality.convention << ")";
   if (n == 2)
-    why << ", antipodality " << Num(f.c.antipodality)
+    why << ", antipodality " << model::FormatG(f.c.antipodality, 3)
         << " (2 contacts cannot resist torque about their line)";
   why << ". Chosen of " << result.candidates_checked
       << " checked candidates by epsilon and the cage "
       << "tolerance: the object may shift " << Mm(f.cage_min_m)
       << " mm (worst of 8 directions, mean " << Mm(f.cage_mean_m)
       << " mm) before it meets a preshaped fingertip during the approach. ";
-  why << "IK residual " << Num(f.ik_residual_m * 1000, "%.2g") << " mm; preshape clearance "
+  why << "IK residual " << model::FormatG(f.ik_residual_m * 1000, 2) << " mm; preshape clearance "
       << Mm(request.preshape_clearance_m) << " mm requested, fingertips start";
   for (int i = 0; i < n; ++i) {
     const auto ii = static_cast<std::size_t>(i);
@@ -248,7 +252,7 @@ std::string DescribePlan(const PlanDesign& d, const Feasible& f, const model::Ob
     if (f.tilt_deg[ii] < 0.0)
       why << " opened in joint space";
     else if (f.tilt_deg[ii] != 0.0)
-      why << " at " << Num(f.tilt_deg[ii], "%.0f") << " deg to the palm";
+      why << " at " << model::FormatFixed(f.tilt_deg[ii], 0) << " deg to the palm";
     else
       why << " along the normal";
     if (!f.back_off_limit[ii].empty()) why << " (limited by " << f.back_off_limit[ii] << ")";
@@ -270,41 +274,44 @@ std::string DescribePlan(const PlanDesign& d, const Feasible& f, const model::Ob
   } else {
     why << f.paths.message;
   }
-  why << ", " << Num(f.paths.duration_s) << " s. ";
+  why << ", " << model::FormatG(f.paths.duration_s, 3) << " s. ";
   if (!f.parked.empty()) {
     why << "Parked:";
     for (const std::string& p : f.parked) why << " " << p;
     why << ". ";
   }
-  why << "Springs: grip force " << Num(d.grip_force_N) << " N per thumb spring" << d.hold_note
-      << d.safety_note << " (K " << Num(K) << " N/m, squeeze " << Mm(d.grip_force_N / K)
-      << " mm at the planned chord without margin): ";
+  why << "Springs: grip force " << model::FormatG(d.grip_force_N, 3) << " N per thumb spring"
+      << d.hold_note << d.safety_note << " (K " << model::FormatG(K, 3) << " N/m, squeeze "
+      << Mm(d.grip_force_N / K) << " mm at the planned chord without margin): ";
   for (std::size_t i = 0; i < d.thumb_springs.size(); ++i) {
     const ThumbSpringDesign& s = d.thumb_springs[i];
     why << (i > 0 ? "; " : "") << "thumb-" << s.finger << " " << Mm(s.chord_m)
         << " mm at contact (down to " << Mm(s.min_chord_m) << " mm over the counted errors), rest "
-        << Mm(s.rest_m) << " mm, " << Num(s.force_N) << " N at the planned chord (fingertip limit "
-        << Num(s.force_limit_N) << " N), D " << Num(s.damping_N_s_per_m)
-        << " N s/m = " << Num(s.damping_ratio) << " x critical for m_eff "
-        << Num(s.effective_mass_kg * 1000) << " g";
+        << Mm(s.rest_m) << " mm, " << model::FormatG(s.force_N, 3)
+        << " N at the planned chord (fingertip limit " << model::FormatG(s.force_limit_N, 3)
+        << " N), D " << model::FormatG(s.damping_N_s_per_m, 3)
+        << " N s/m = " << model::FormatG(s.damping_ratio, 3) << " x critical for m_eff "
+        << model::FormatG(s.effective_mass_kg * 1000, 3) << " g";
   }
   const StiffnessChoice& stiffness = d.stiffness;
   why << "; rest lengths with margin at " << stiffness.rest.errors_counted << " of "
       << d.errors_given << " tolerated object shifts (cage in " << sr.margin_directions
       << " directions x " << sr.margin_rings << " rings, each rest length the smallest chord "
-      << "less the force the hold rule needs there, at least " << Num(sr.min_grip_force_N)
-      << " N, over K)" << d.margin_note << ". Stiffness: " << stiffness.why
-      << ". The thumb pushes with " << Num(stiffness.thumb_push_N)
+      << "less the force the hold rule needs there, at least "
+      << model::FormatG(sr.min_grip_force_N, 3) << " N, over K)" << d.margin_note
+      << ". Stiffness: " << stiffness.why << ". The thumb pushes with "
+      << model::FormatG(stiffness.thumb_push_N, 3)
       << " N (the sum of the spring pulls), its fingertip force limit along it "
-      << Num(stiffness.thumb_force_limit_N) << " N";
+      << model::FormatG(stiffness.thumb_force_limit_N, 3) << " N";
   if (stiffness.thumb_push_N > stiffness.thumb_force_limit_N) {
     why << ": its drives saturate, and the hold's safety factor is "
-        << Num(stiffness.grip_safety_factor * stiffness.thumb_force_limit_N /
-               stiffness.thumb_push_N)
-        << " instead of " << Num(stiffness.grip_safety_factor);
+        << model::FormatG(stiffness.grip_safety_factor * stiffness.thumb_force_limit_N /
+                              stiffness.thumb_push_N,
+                          3)
+        << " instead of " << model::FormatG(stiffness.grip_safety_factor, 3);
   }
   if (n > 2) {
-    why << ". Collision springs K " << Num(sr.collision_stiffness_N_per_m)
+    why << ". Collision springs K " << model::FormatG(sr.collision_stiffness_N_per_m, 3)
         << " N/m, l_safe = 2 r + " << Mm(sr.collision_margin_m) << " mm: ";
     for (std::size_t i = 0; i < d.collision_springs.size(); ++i) {
       const CollisionSpringDesign& c = d.collision_springs[i];
@@ -316,15 +323,18 @@ std::string DescribePlan(const PlanDesign& d, const Feasible& f, const model::Ob
   }
   const bool sensor = d.sensing.kind == TorqueSensing::kJointTorqueSensor;
   why << ". Torque sensing: " << ToString(d.sensing.kind) << "; contact threshold "
-      << Num(plan.contact_detection.threshold_N_m) << " N m = " << Num(sr.threshold_sigmas)
-      << " x sigma " << Num(d.noise_N_m) << " N m"
-      << (sensor ? " (joint torque sensor noise " + Num(d.sensing.noise_N_m) + " N m after the " +
-                       Num(sr.contact_filter_cutoff_Hz) + " Hz low-pass of the momentum observer)"
+      << model::FormatG(plan.contact_detection.threshold_N_m, 3)
+      << " N m = " << model::FormatG(sr.threshold_sigmas, 3) << " x sigma "
+      << model::FormatG(d.noise_N_m, 3) << " N m"
+      << (sensor ? " (joint torque sensor noise " + model::FormatG(d.sensing.noise_N_m, 3) +
+                       " N m after the " + model::FormatG(sr.contact_filter_cutoff_Hz, 3) +
+                       " Hz low-pass of the momentum observer)"
                  : std::string(" (external-torque estimate noise)"))
-      << ", torque feedback k_tau " << Num(plan.torque_feedback.k_tau) << "; impedance "
-      << Num(plan.impedance.stiffness_N_per_m) << " N/m, D_c "
-      << Num(plan.impedance.damping_N_s_per_m) << " N s/m (zeta " << Num(sr.impedance_damping_ratio)
-      << ", fingertip mass " << Num(d.fingertip_mass_kg * 1000) << " g).";
+      << ", torque feedback k_tau " << model::FormatG(plan.torque_feedback.k_tau, 3)
+      << "; impedance " << model::FormatG(plan.impedance.stiffness_N_per_m, 3) << " N/m, D_c "
+      << model::FormatG(plan.impedance.damping_N_s_per_m, 3) << " N s/m (zeta "
+      << model::FormatG(sr.impedance_damping_ratio, 3) << ", fingertip mass "
+      << model::FormatG(d.fingertip_mass_kg * 1000, 3) << " g).";
   return why.str();
 }
 
@@ -336,8 +346,8 @@ std::string DescribeSolved(const Feasible& f, int fingers, double epsilon,
                 "-finger form: no reachable grasp)";
   }
   return std::to_string(fingers) + "-finger " + std::string(ToString(f.c.approach)) + " grasp" +
-         fell_back + ", epsilon " + Num(epsilon) + ", cage tolerance " + Mm(f.cage_min_m) +
-         " mm (mean " + Mm(f.cage_mean_m) + " mm)";
+         fell_back + ", epsilon " + model::FormatG(epsilon, 3) + ", cage tolerance " +
+         Mm(f.cage_min_m) + " mm (mean " + Mm(f.cage_mean_m) + " mm)";
 }
 
 }  // namespace vsg::planner::internal

@@ -1,34 +1,20 @@
 // PlanRequest validation and the planner's enum names (planner/plan.h).
 
 #include <cmath>
-#include <cstdio>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "model/format.h"
+#include "model/validate.h"
 #include "planner/plan.h"
 
 namespace vsg::planner {
 namespace {
 
-std::string Num(double v) {
-  char b[48];
-  std::snprintf(b, sizeof b, "%.3g", v);
-  return b;
-}
-
-void RequirePositive(const char* field, double value) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    std::ostringstream s;
-    s << "PlanRequest: " << field << " = " << value << " must be finite and positive";
-    throw std::invalid_argument(s.str());
-  }
-}
-
 void PlacementError(const char* field, double value, const char* rule) {
-  throw std::invalid_argument("PlanRequest: placement." + std::string(field) + " = " + Num(value) +
-                              " must be " + rule);
+  throw std::invalid_argument("PlanRequest: placement." + std::string(field) + " = " +
+                              model::FormatG(value, 3) + " must be " + rule);
 }
 
 }  // namespace
@@ -63,12 +49,9 @@ std::string_view ToString(PlanStatus status) { return kPlanStatusNames.Name(stat
 std::string_view ToString(FingerForm form) { return kFingerFormNames.Name(form); }
 
 FingerForm FingerFormFromString(std::string_view text) {
-  for (FingerForm f :
-       {FingerForm::kAuto, FingerForm::kTwo, FingerForm::kThree, FingerForm::kFive}) {
-    if (text == ToString(f)) return f;
-  }
-  throw std::invalid_argument("finger form '" + std::string(text) +
-                              "': expected one of auto, 2, 3, 5");
+  if (const std::optional<FingerForm> f = kFingerFormNames.Find(text)) return *f;
+  throw std::invalid_argument("finger form '" + std::string(text) + "': expected one of " +
+                              kFingerFormNames.List());
 }
 
 std::optional<model::Approach> ApproachRequestFromString(std::string_view text) {
@@ -79,37 +62,40 @@ std::optional<model::Approach> ApproachRequestFromString(std::string_view text) 
 }
 
 void PlanRequest::Validate() const {
-  if (friction) RequirePositive("friction", *friction);
+  if (friction) model::RequirePositive("PlanRequest", "friction", *friction);
   if (!std::isfinite(max_opening_m) || max_opening_m < 0.0) {
-    throw std::invalid_argument("PlanRequest: max_opening_m = " + Num(max_opening_m) +
+    throw std::invalid_argument("PlanRequest: max_opening_m = " + model::FormatG(max_opening_m, 3) +
                                 " must be finite and non-negative (0: measured)");
   }
   springs.Validate();
   fingertip_paths.Validate();
   placement.Validate();
-  RequirePositive("ik_tolerance_m", ik_tolerance_m);
+  model::RequirePositive("PlanRequest", "ik_tolerance_m", ik_tolerance_m);
   if (ik_tolerance_m > 0.001) {
-    throw std::invalid_argument("PlanRequest: ik_tolerance_m = " + Num(ik_tolerance_m) +
-                                " must be at most 0.001 (1 mm)");
+    throw std::invalid_argument(
+        "PlanRequest: ik_tolerance_m = " + model::FormatG(ik_tolerance_m, 3) +
+        " must be at most 0.001 (1 mm)");
   }
-  RequirePositive("preshape_clearance_m", preshape_clearance_m);
+  model::RequirePositive("PlanRequest", "preshape_clearance_m", preshape_clearance_m);
   if (preshape_clearance_m > 0.1) {
-    throw std::invalid_argument("PlanRequest: preshape_clearance_m = " + Num(preshape_clearance_m) +
-                                " must be at most 0.1 (100 mm)");
+    throw std::invalid_argument(
+        "PlanRequest: preshape_clearance_m = " + model::FormatG(preshape_clearance_m, 3) +
+        " must be at most 0.1 (100 mm)");
   }
-  RequirePositive("min_back_off_m", min_back_off_m);
+  model::RequirePositive("PlanRequest", "min_back_off_m", min_back_off_m);
   if (min_back_off_m > preshape_clearance_m) {
     throw std::invalid_argument(
-        "PlanRequest: min_back_off_m = " + Num(min_back_off_m) +
-        " must not exceed preshape_clearance_m = " + Num(preshape_clearance_m));
+        "PlanRequest: min_back_off_m = " + model::FormatG(min_back_off_m, 3) +
+        " must not exceed preshape_clearance_m = " + model::FormatG(preshape_clearance_m, 3));
   }
   if (!std::isfinite(min_finger_clearance_m) || min_finger_clearance_m < 0.0) {
-    throw std::invalid_argument("PlanRequest: min_finger_clearance_m = " +
-                                Num(min_finger_clearance_m) + " must be finite and non-negative");
+    throw std::invalid_argument(
+        "PlanRequest: min_finger_clearance_m = " + model::FormatG(min_finger_clearance_m, 3) +
+        " must be finite and non-negative");
   }
-  RequirePositive("arm_approach_distance_m", arm_approach_distance_m);
-  RequirePositive("arm_approach_duration_s", arm_approach_duration_s);
-  RequirePositive("transit_rise_m", transit_rise_m);
+  model::RequirePositive("PlanRequest", "arm_approach_distance_m", arm_approach_distance_m);
+  model::RequirePositive("PlanRequest", "arm_approach_duration_s", arm_approach_duration_s);
+  model::RequirePositive("PlanRequest", "transit_rise_m", transit_rise_m);
   arm_transit.Validate();
   if (arm_start_position_W_m && !arm_start_position_W_m->allFinite()) {
     throw std::invalid_argument("PlanRequest: arm_start_position_W_m must be finite");
@@ -125,7 +111,7 @@ void PlanRequest::Validate() const {
         "PlanRequest: max_checked_candidates, requested_form_checked_candidates and "
         "feasible_candidates_compared must be at least 1");
   }
-  RequirePositive("timeout_s", timeout_s);
+  model::RequirePositive("PlanRequest", "timeout_s", timeout_s);
   if (planner_version.empty()) throw std::invalid_argument("PlanRequest: planner_version is empty");
 }
 

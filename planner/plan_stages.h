@@ -33,6 +33,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "model/format.h"
 #include "model/sha256.h"
 #include "planner/collision.h"
 #include "planner/contact_support.h"
@@ -67,16 +68,7 @@ constexpr double kTouchGapTolerance_m = 0.001;
 constexpr int kPlacementsTried = 4;
 constexpr int kTravelTries = 2;  // placements tried first for their predicted fingertip travel
 
-inline std::string Mm(double metres) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f", metres * 1000.0);
-  return b;
-}
-inline std::string Num(double v, const char* format = "%.3g") {
-  char b[48];
-  std::snprintf(b, sizeof b, format, v);
-  return b;
-}
+inline std::string Mm(double metres) { return model::FormatFixed(metres * 1000.0, 1); }
 
 // ---------------------------------------------------------------------------------------------
 // Fingertip workspaces, sampled on a grid of each finger's coordinates and voxelised.

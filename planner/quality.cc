@@ -2,13 +2,13 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "model/format.h"
 #include "planner/quality_internal.h"
 
 namespace vsg::planner {
@@ -16,12 +16,6 @@ namespace {
 
 constexpr double kUnitTolerance = 1e-6;
 constexpr int kMaxConeEdges = 1024;
-
-std::string Number(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.9g", value);
-  return buffer;
-}
 
 bool AllFinite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
@@ -145,7 +139,7 @@ HullQuality FastHull(std::span<const ContactPoint> contacts, const QualityConfig
 
 void ValidateQualityConfig(const QualityConfig& config) {
   if (!std::isfinite(config.friction) || config.friction <= 0.0) {
-    throw std::invalid_argument("QualityConfig.friction = " + Number(config.friction) +
+    throw std::invalid_argument("QualityConfig.friction = " + model::FormatG(config.friction, 9) +
                                 ": the friction coefficient must be finite and > 0");
   }
   if (config.cone_edges < 3 || config.cone_edges > kMaxConeEdges) {
@@ -154,7 +148,7 @@ void ValidateQualityConfig(const QualityConfig& config) {
   }
   if (!std::isfinite(config.torque_scale_m) || config.torque_scale_m <= 0.0) {
     throw std::invalid_argument(
-        "QualityConfig.torque_scale_m = " + Number(config.torque_scale_m) +
+        "QualityConfig.torque_scale_m = " + model::FormatG(config.torque_scale_m, 9) +
         ": the torque scale must be finite and > 0 (e.g. the largest distance from the centre "
         "of mass to the object surface)");
   }
@@ -166,9 +160,9 @@ void ValidateQualityConfig(const QualityConfig& config) {
         "QualityConfig.wrench_dims: no wrench coordinate selected, at least one is required");
   }
   if (!std::isfinite(config.force_closure_threshold) || config.force_closure_threshold < 0.0) {
-    throw std::invalid_argument(
-        "QualityConfig.force_closure_threshold = " + Number(config.force_closure_threshold) +
-        ": it must be finite and >= 0");
+    throw std::invalid_argument("QualityConfig.force_closure_threshold = " +
+                                model::FormatG(config.force_closure_threshold, 9) +
+                                ": it must be finite and >= 0");
   }
 }
 
@@ -186,15 +180,17 @@ void ValidateContacts(std::span<const ContactPoint> contacts) {
     if (!AllFinite(c.tangent)) fail("tangent has a non-finite coordinate");
     const double n_norm = c.normal.norm();
     if (std::abs(n_norm - 1.0) > kUnitTolerance) {
-      fail("normal has norm " + Number(n_norm) + ", it must be a unit vector (within 1e-6)");
+      fail("normal has norm " + model::FormatG(n_norm, 9) +
+           ", it must be a unit vector (within 1e-6)");
     }
     const double t_norm = c.tangent.norm();
     if (std::abs(t_norm - 1.0) > kUnitTolerance) {
-      fail("tangent has norm " + Number(t_norm) + ", it must be a unit vector (within 1e-6)");
+      fail("tangent has norm " + model::FormatG(t_norm, 9) +
+           ", it must be a unit vector (within 1e-6)");
     }
     const double dot = c.normal.dot(c.tangent);
     if (std::abs(dot) > kUnitTolerance) {
-      fail("tangent is not perpendicular to the normal (n.t1 = " + Number(dot) +
+      fail("tangent is not perpendicular to the normal (n.t1 = " + model::FormatG(dot, 9) +
            ", |n.t1| must be <= 1e-6)");
     }
   }
@@ -222,11 +218,11 @@ std::string DescribeQualityConvention(const QualityConfig& config) {
          "wrenches), unit ball in (" +
          dims + "); point contact with friction, m=" + std::to_string(config.cone_edges) +
          " pyramid edges f_k = n + mu (cos th_k t1 + sin th_k t2), th_k = 2 pi k/m, mu=" +
-         Number(config.friction) +
-         "; torque = (p - c) x f / rho, rho=" + Number(config.torque_scale_m) +
+         model::FormatG(config.friction, 9) +
+         "; torque = (p - c) x f / rho, rho=" + model::FormatG(config.torque_scale_m, 9) +
          " m; epsilon = distance from the origin to the nearest hull facet, 0 when not force "
          "closure (epsilon < " +
-         Number(config.force_closure_threshold) + ")";
+         model::FormatG(config.force_closure_threshold, 9) + ")";
 }
 
 GraspQuality CalcGraspQuality(std::span<const ContactPoint> contacts, const QualityConfig& config) {

@@ -12,24 +12,10 @@
 #include <utility>
 #include <vector>
 
+#include "model/validate.h"
+
 namespace vsg::planner {
 namespace {
-
-void RequirePositive(const char* field, double value) {
-  if (!std::isfinite(value) || value <= 0.0) {
-    std::ostringstream s;
-    s << "SpringRequest: " << field << " = " << value << " must be finite and positive";
-    throw std::invalid_argument(s.str());
-  }
-}
-
-void RequireNonNegative(const char* field, double value) {
-  if (!std::isfinite(value) || value < 0.0) {
-    std::ostringstream s;
-    s << "SpringRequest: " << field << " = " << value << " must be finite and non-negative";
-    throw std::invalid_argument(s.str());
-  }
-}
 
 }  // namespace
 
@@ -56,30 +42,36 @@ SensingChoice ResolveSensing(const SpringRequest& request, const model::Hand& ha
 }
 
 void SpringRequest::Validate() const {
-  RequirePositive("thumb_stiffness_N_per_m", thumb_stiffness_N_per_m);
-  RequireNonNegative("thumb_damping_N_s_per_m", thumb_damping_N_s_per_m);
-  if (thumb_damping_ratio) RequirePositive("thumb_damping_ratio", *thumb_damping_ratio);
-  RequirePositive("collision_stiffness_N_per_m", collision_stiffness_N_per_m);
-  RequireNonNegative("collision_damping_N_s_per_m", collision_damping_N_s_per_m);
-  if (collision_damping_ratio) RequirePositive("collision_damping_ratio", *collision_damping_ratio);
-  RequirePositive("collision_margin_m", collision_margin_m);
-  RequirePositive("min_grip_force_N", min_grip_force_N);
+  model::RequirePositive("SpringRequest", "thumb_stiffness_N_per_m", thumb_stiffness_N_per_m);
+  model::RequireNonNegative("SpringRequest", "thumb_damping_N_s_per_m", thumb_damping_N_s_per_m);
+  if (thumb_damping_ratio)
+    model::RequirePositive("SpringRequest", "thumb_damping_ratio", *thumb_damping_ratio);
+  model::RequirePositive("SpringRequest", "collision_stiffness_N_per_m",
+                         collision_stiffness_N_per_m);
+  model::RequireNonNegative("SpringRequest", "collision_damping_N_s_per_m",
+                            collision_damping_N_s_per_m);
+  if (collision_damping_ratio)
+    model::RequirePositive("SpringRequest", "collision_damping_ratio", *collision_damping_ratio);
+  model::RequirePositive("SpringRequest", "collision_margin_m", collision_margin_m);
+  model::RequirePositive("SpringRequest", "min_grip_force_N", min_grip_force_N);
   if (!std::isfinite(grip_safety_factor) || grip_safety_factor < 1.0) {
     std::ostringstream s;
     s << "SpringRequest: grip_safety_factor = " << grip_safety_factor
       << " must be finite and at least 1";
     throw std::invalid_argument(s.str());
   }
-  if (torque_noise_N_m) RequirePositive("torque_noise_N_m", *torque_noise_N_m);
-  RequirePositive("threshold_sigmas", threshold_sigmas);
-  RequirePositive("impedance_stiffness_N_per_m", impedance_stiffness_N_per_m);
-  RequirePositive("impedance_damping_ratio", impedance_damping_ratio);
-  RequirePositive("control_period_s", control_period_s);
-  RequirePositive("max_margin_shift_m", max_margin_shift_m);
+  if (torque_noise_N_m)
+    model::RequirePositive("SpringRequest", "torque_noise_N_m", *torque_noise_N_m);
+  model::RequirePositive("SpringRequest", "threshold_sigmas", threshold_sigmas);
+  model::RequirePositive("SpringRequest", "impedance_stiffness_N_per_m",
+                         impedance_stiffness_N_per_m);
+  model::RequirePositive("SpringRequest", "impedance_damping_ratio", impedance_damping_ratio);
+  model::RequirePositive("SpringRequest", "control_period_s", control_period_s);
+  model::RequirePositive("SpringRequest", "max_margin_shift_m", max_margin_shift_m);
   if (margin_directions < 1 || margin_rings < 1) {
     throw std::invalid_argument("SpringRequest: margin_directions and margin_rings must be >= 1");
   }
-  RequirePositive("contact_filter_cutoff_Hz", contact_filter_cutoff_Hz);
+  model::RequirePositive("SpringRequest", "contact_filter_cutoff_Hz", contact_filter_cutoff_Hz);
   if (!std::isfinite(max_squeeze_fraction) || !(max_squeeze_fraction > 0.0) ||
       !(max_squeeze_fraction < 1.0)) {
     std::ostringstream s;

@@ -1,12 +1,12 @@
 #include "reports/benchmark_report.h"
 
 #include <algorithm>
-#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
 #include <utility>
 
+#include "model/format.h"
 #include "model/grasp_plan.h"
 #include "reports/html_report.h"
 #include "reports/paper_reference.h"
@@ -16,15 +16,9 @@ namespace {
 
 using internal::EscapeXml;
 
-std::string Fixed(double v, int digits) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.*f", digits, v);
-  return b;
-}
-
 std::string Percent(int successes, int trials) {
   if (trials <= 0) return "\u2013";
-  return Fixed(100.0 * successes / static_cast<double>(trials), 1) + " %";
+  return model::FormatFixed(100.0 * successes / static_cast<double>(trials), 1) + " %";
 }
 
 bool IsBenchmarkScene(const std::string& scene_json) {
@@ -214,12 +208,13 @@ void WriteBenchmarkHtml(const BenchmarkReportData& data, std::ostream& out) {
         for (std::size_t f = 0; f < row.fingers.size(); ++f) {
           fingers += (f ? ", " : "") + row.fingers[f];
           const auto& c = row.contacts_H_m[f];
-          contacts += (f ? "; " : "") + row.fingers[f] + " (" + Fixed(1e3 * c[0], 1) + ", " +
-                      Fixed(1e3 * c[1], 1) + ", " + Fixed(1e3 * c[2], 1) + ")";
+          contacts += (f ? "; " : "") + row.fingers[f] + " (" + model::FormatFixed(1e3 * c[0], 1) +
+                      ", " + model::FormatFixed(1e3 * c[1], 1) + ", " +
+                      model::FormatFixed(1e3 * c[2], 1) + ")";
         }
         out << "<td>" << row.fingers.size() << ": " << EscapeXml(fingers) << "</td><td>"
             << EscapeXml(row.approach) << "</td><td class=\"msg\">" << EscapeXml(contacts)
-            << "</td><td class=\"num\">" << Fixed(row.epsilon, 4)
+            << "</td><td class=\"num\">" << model::FormatFixed(row.epsilon, 4)
             << (row.force_closure ? "" : " (no force closure)") << "</td>";
       } else {
         out << "<td>\u2013</td><td>\u2013</td><td>\u2013</td><td>\u2013</td>";
@@ -228,7 +223,7 @@ void WriteBenchmarkHtml(const BenchmarkReportData& data, std::ostream& out) {
       CountCells(out, row.count.non_adaptive_successes, row.count.non_adaptive_trials);
       out << "<td class=\"msg\">" << EscapeXml(Outcomes(row.adaptive_outcomes))
           << "</td><td class=\"msg\">" << EscapeXml(Outcomes(row.non_adaptive_outcomes))
-          << "</td><td class=\"num\">" << Fixed(r.wall_time_s, 1) << "</td>";
+          << "</td><td class=\"num\">" << model::FormatFixed(r.wall_time_s, 1) << "</td>";
       if (disturbed) {
         HeldCells(out, row.count.adaptive_held, row.count.adaptive_successes,
                   row.count.adaptive_trials);

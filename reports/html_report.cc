@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "model/format.h"
 #include "reports/paper_reference.h"
 
 namespace vsg::reports {
@@ -52,11 +53,9 @@ namespace {
 constexpr double kArrow_m = 0.03;
 constexpr double kVerticalApproach = 0.2;
 
-// Fixed-point number text ("-0.0" shown as "0.0").
+// model::FormatFixed without the sign of a value that rounds to zero ("-0.0" shown as "0.0").
 std::string Fixed(double value, int decimals) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
-  std::string s = buffer;
+  std::string s = model::FormatFixed(value, decimals);
   if (s.size() > 1 && s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s.erase(0, 1);
   return s;
 }

@@ -3,12 +3,13 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
+
+#include "model/format.h"
 
 namespace vsg::reports {
 namespace internal {
@@ -79,12 +80,6 @@ bool IsBenchmark(const analysis::SweepInfo& sweep) {
   if (!doc.is_object()) return false;
   const auto it = doc.find("kind");
   return it != doc.end() && it->is_string() && it->get<std::string>() == "benchmark";
-}
-
-std::string FormatMm(double value_m) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", value_m * 1000.0);
-  return buffer;
 }
 
 }  // namespace
@@ -320,8 +315,8 @@ CellStyle ClassifyCell(double adaptive_rate, double non_adaptive_rate) {
 std::string ReproduceCommand(const ReportData& data) {
   const analysis::GridSpec& g = data.sweep.grid;
   std::string cmd = "vsgrasp coverage --plan plan.json";
-  cmd += " --range-mm " + internal::FormatMm(std::max(g.range_x_m, g.range_y_m));
-  cmd += " --step-mm " + internal::FormatMm(g.step_m);
+  cmd += " --range-mm " + model::FormatG(1000.0 * std::max(g.range_x_m, g.range_y_m));
+  cmd += " --step-mm " + model::FormatG(1000.0 * g.step_m);
   cmd += " --trials " + std::to_string(g.trials_per_cell);
   if (g.refine_levels > 0) cmd += " --refine --refine-levels " + std::to_string(g.refine_levels);
   if (g.base_seed != 1) cmd += " --seed " + std::to_string(g.base_seed);
@@ -333,8 +328,9 @@ std::string ReproduceCaveat(const ReportData& data) {
   const analysis::GridSpec& g = data.sweep.grid;
   std::string caveat;
   if (g.range_x_m != g.range_y_m) {
-    caveat += "the sweep has different x and y ranges (" + internal::FormatMm(g.range_x_m) +
-              " and " + internal::FormatMm(g.range_y_m) + " mm), which --range-mm cannot express";
+    caveat += "the sweep has different x and y ranges (" + model::FormatG(1000.0 * g.range_x_m) +
+              " and " + model::FormatG(1000.0 * g.range_y_m) +
+              " mm), which --range-mm cannot express";
   }
   if (g.yaw_rad.size() != 1 || g.yaw_rad[0] != 0.0) {
     caveat += std::string(caveat.empty() ? "" : "; ") +

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "analysis/pose_track.h"
+#include "model/format.h"
 #include "model/kinematics.h"
 #include "reports/html_report.h"
 #include "reports/viewer_script.h"
@@ -264,14 +265,6 @@ std::string ReadScript(const std::filesystem::path& file) {
   return text;
 }
 
-std::string Fixed(double value, int decimals) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(decimals);
-  s << value;
-  return s.str();
-}
-
 // The legend: the key of colours and the springs of the plan.
 std::string Legend(const model::Hand& hand, const ViewerScene& scene, bool has_tracks,
                    bool has_sets) {
@@ -298,8 +291,9 @@ std::string Legend(const model::Hand& hand, const ViewerScene& scene, bool has_t
                              "\u2013" +
                              hand.fingers().at(static_cast<std::size_t>(s.finger_b)).name;
     out += "<tr><td>" + EscapeXml(name) + (s.collision ? " (safe distance)" : "") + "</td><td>" +
-           Fixed(s.rest_length_m * 1e3, 1) + "</td><td>" + Fixed(s.stiffness_N_per_m, 0) +
-           "</td><td>" + Fixed(s.damping_N_s_per_m, 0) + "</td></tr>";
+           model::FormatFixed(s.rest_length_m * 1e3, 1) + "</td><td>" +
+           model::FormatFixed(s.stiffness_N_per_m, 0) + "</td><td>" +
+           model::FormatFixed(s.damping_N_s_per_m, 0) + "</td></tr>";
   }
   out += "</table><div id=\"hud\"></div></div>";
   return out;

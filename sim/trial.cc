@@ -13,40 +13,16 @@
 #include <utility>
 
 #include "executor/executor.h"
+#include "model/format.h"
 #include "model/kinematics.h"
+#include "model/validate.h"
 #include "sim/sim_hand.h"
 
 namespace vsg::sim {
 namespace internal {
 namespace {
 
-std::string Num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.6g", v);
-  return buf;
-}
-
-[[noreturn]] void Bad(std::string_view where, std::string_view field, std::string_view rule,
-                      double value) {
-  throw std::invalid_argument(std::string(where) + ": " + std::string(field) + ": " +
-                              std::string(rule) + " (got " + Num(value) + ")");
-}
-
-void RequireFinite(std::string_view where, std::string_view field, double v) {
-  if (!std::isfinite(v)) Bad(where, field, "must be finite", v);
-}
-void RequirePositive(std::string_view field, double v) {
-  RequireFinite("trial config", field, v);
-  if (v <= 0.0) Bad("trial config", field, "must be > 0", v);
-}
-void RequireNonNegative(std::string_view field, double v) {
-  RequireFinite("trial config", field, v);
-  if (v < 0.0) Bad("trial config", field, "must be >= 0", v);
-}
-void RequireSpread(std::string_view field, double v) {
-  RequireFinite("trial config", field, v);
-  if (v < 0.0 || v >= 1.0) Bad("trial config", field, "must be in [0, 1)", v);
-}
+constexpr model::CheckMessage kRule = model::CheckMessage::kRule;  // "f: must be … (got v)"
 
 // Uniform in [0, 1) from the top 53 bits (std:: distributions are not specified bit for bit).
 double Uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
@@ -79,34 +55,45 @@ TrialOutcome TrialOutcomeFromString(std::string_view text) {
 void TrialConfig::Validate() const {
   using namespace internal;
   plant.Validate();
-  RequireSpread("friction_spread", friction_spread);
-  RequireSpread("mass_spread", mass_spread);
-  RequireSpread("sensor_noise_spread", sensor_noise_spread);
-  RequireNonNegative("pose_noise_m", pose_noise_m);
-  RequireNonNegative("yaw_noise_rad", yaw_noise_rad);
-  RequirePositive("grasp_timeout_s", grasp_timeout_s);
-  RequirePositive("rest_joint_speed_rad_per_s", rest_joint_speed_rad_per_s);
-  RequirePositive("rest_object_speed_m_per_s", rest_object_speed_m_per_s);
-  RequirePositive("rest_object_angular_speed_rad_per_s", rest_object_angular_speed_rad_per_s);
-  RequirePositive("no_grasp_clearance_m", no_grasp_clearance_m);
-  RequirePositive("preshape_stiffness_N_m_per_rad", preshape_stiffness_N_m_per_rad);
-  RequireNonNegative("preshape_damping_N_m_s_per_rad", preshape_damping_N_m_s_per_rad);
-  RequirePositive("contact_force_N", contact_force_N);
-  RequirePositive("tip_angle_rad", tip_angle_rad);
-  if (tip_angle_rad > M_PI) Bad("trial config", "tip_angle_rad", "must be <= pi", tip_angle_rad);
-  RequirePositive("pushed_away_m", pushed_away_m);
-  RequirePositive("slip_tolerance_m", slip_tolerance_m);
-  RequirePositive("drop_lag_m", drop_lag_m);
+  model::RequireInRange("trial config", "friction_spread", friction_spread, 0.0, 1.0,
+                        model::Interval::kRightOpen, kRule);
+  model::RequireInRange("trial config", "mass_spread", mass_spread, 0.0, 1.0,
+                        model::Interval::kRightOpen, kRule);
+  model::RequireInRange("trial config", "sensor_noise_spread", sensor_noise_spread, 0.0, 1.0,
+                        model::Interval::kRightOpen, kRule);
+  model::RequireNonNegative("trial config", "pose_noise_m", pose_noise_m, kRule);
+  model::RequireNonNegative("trial config", "yaw_noise_rad", yaw_noise_rad, kRule);
+  model::RequirePositive("trial config", "grasp_timeout_s", grasp_timeout_s, kRule);
+  model::RequirePositive("trial config", "rest_joint_speed_rad_per_s", rest_joint_speed_rad_per_s,
+                         kRule);
+  model::RequirePositive("trial config", "rest_object_speed_m_per_s", rest_object_speed_m_per_s,
+                         kRule);
+  model::RequirePositive("trial config", "rest_object_angular_speed_rad_per_s",
+                         rest_object_angular_speed_rad_per_s, kRule);
+  model::RequirePositive("trial config", "no_grasp_clearance_m", no_grasp_clearance_m, kRule);
+  model::RequirePositive("trial config", "preshape_stiffness_N_m_per_rad",
+                         preshape_stiffness_N_m_per_rad, kRule);
+  model::RequireNonNegative("trial config", "preshape_damping_N_m_s_per_rad",
+                            preshape_damping_N_m_s_per_rad, kRule);
+  model::RequirePositive("trial config", "contact_force_N", contact_force_N, kRule);
+  model::RequirePositive("trial config", "tip_angle_rad", tip_angle_rad, kRule);
+  if (tip_angle_rad > M_PI)
+    model::FailField("trial config", "tip_angle_rad", tip_angle_rad, "must be <= pi", kRule);
+  model::RequirePositive("trial config", "pushed_away_m", pushed_away_m, kRule);
+  model::RequirePositive("trial config", "slip_tolerance_m", slip_tolerance_m, kRule);
+  model::RequirePositive("trial config", "drop_lag_m", drop_lag_m, kRule);
   if (drop_lag_m <= slip_tolerance_m) {
-    Bad("trial config", "drop_lag_m", "must be > slip_tolerance_m (" + Num(slip_tolerance_m) + ")",
-        drop_lag_m);
+    model::FailField("trial config", "drop_lag_m", drop_lag_m,
+                     "must be > slip_tolerance_m (" + model::FormatG(slip_tolerance_m) + ")",
+                     kRule);
   }
-  RequirePositive("log_period_s", log_period_s);
-  RequirePositive("stall_window_s", stall_window_s);
-  RequirePositive("stall_steps_per_ms", stall_steps_per_ms);
-  RequirePositive("disturb_weights", disturb_weights);
-  RequirePositive("disturb_hold_s", disturb_hold_s);
-  RequirePositive("disturb_max_displacement_m", disturb_max_displacement_m);
+  model::RequirePositive("trial config", "log_period_s", log_period_s, kRule);
+  model::RequirePositive("trial config", "stall_window_s", stall_window_s, kRule);
+  model::RequirePositive("trial config", "stall_steps_per_ms", stall_steps_per_ms, kRule);
+  model::RequirePositive("trial config", "disturb_weights", disturb_weights, kRule);
+  model::RequirePositive("trial config", "disturb_hold_s", disturb_hold_s, kRule);
+  model::RequirePositive("trial config", "disturb_max_displacement_m", disturb_max_displacement_m,
+                         kRule);
 }
 
 std::array<Eigen::Vector3d, kNumDisturbances> DisturbanceForces(double mass_kg,
@@ -118,9 +105,9 @@ std::array<Eigen::Vector3d, kNumDisturbances> DisturbanceForces(double mass_kg,
 }
 
 void TrialSpec::Validate() const {
-  internal::RequireFinite("trial spec", "error_x_m", error_x_m);
-  internal::RequireFinite("trial spec", "error_y_m", error_y_m);
-  internal::RequireFinite("trial spec", "error_yaw_rad", error_yaw_rad);
+  model::RequireFinite("trial spec", "error_x_m", error_x_m, internal::kRule);
+  model::RequireFinite("trial spec", "error_y_m", error_y_m, internal::kRule);
+  model::RequireFinite("trial spec", "error_yaw_rad", error_yaw_rad, internal::kRule);
 }
 
 TrialPerturbation DrawPerturbation(const TrialConfig& config, std::uint64_t seed) {
@@ -368,7 +355,6 @@ bool Trials::HeldByThumbAndFinger(const Branch& b, const Plant& plant) const {
 // The disturbance test (see TrialDisturbance): on a fork of the branch's plant, its executor in
 // the loop, the six forces in turn. The branch has settled; its plant is not changed.
 void Trials::Disturb(Branch& b) {
-  using internal::Num;
   TrialDisturbance& d = b.r.disturbance;
   d = TrialDisturbance{};
   d.tested = true;
@@ -420,20 +406,23 @@ void Trials::Disturb(Branch& b) {
       if (tick(name)) {
         max_m = std::max(max_m, (plant->X_WO().translation() - p_held).norm());
         if (max_m >= config_.disturb_max_displacement_m) {
-          failure = name + ": the object moved " + Num(max_m) + " m from the held pose at t " +
-                    Num(plant->time_s() - t0) + " s of the test";
+          failure = name + ": the object moved " + model::FormatG(max_m) +
+                    " m from the held pose at t " + model::FormatG(plant->time_s() - t0) +
+                    " s of the test";
         }
       }
     }
     d.displacement_m[static_cast<std::size_t>(k)] = max_m;
     if (failure.empty() && !HeldByThumbAndFinger(b, *plant)) {
       failure = name + ": not held between the thumb and a finger after " +
-                Num(config_.disturb_hold_s) + " s (moved " + Num(max_m) + " m)";
+                model::FormatG(config_.disturb_hold_s) + " s (moved " + model::FormatG(max_m) +
+                " m)";
     }
     d.held[static_cast<std::size_t>(k)] = failure.empty();
   }
   d.passed = failure.empty();
-  d.detail = d.passed ? "held under all six forces of " + Num(d.force_N) + " N" : failure;
+  d.detail =
+      d.passed ? "held under all six forces of " + model::FormatG(d.force_N) + " N" : failure;
   d.sim_time_s = plant->time_s() - t0;
 }
 
@@ -512,10 +501,10 @@ void Trials::WriteAndAdvance(Branch& b) {
       o->r.peak_steps_per_ms = std::max(o->r.peak_steps_per_ms, rate);
       if (stalled.empty()) {
         stalled = "integrator stalled: " + std::to_string(taken) + " steps in " +
-                  internal::Num(1e3 * span_s) + " ms simulated (" + internal::Num(rate) +
-                  " steps per simulated ms, limit " + internal::Num(config_.stall_steps_per_ms) +
-                  " over " + internal::Num(1e3 * config_.stall_window_s) +
-                  " ms) to t = " + internal::Num(t) + " s, " + Where(b);
+                  model::FormatG(1e3 * span_s) + " ms simulated (" + model::FormatG(rate) +
+                  " steps per simulated ms, limit " + model::FormatG(config_.stall_steps_per_ms) +
+                  " over " + model::FormatG(1e3 * config_.stall_window_s) +
+                  " ms) to t = " + model::FormatG(t) + " s, " + Where(b);
       }
       continue;
     }
@@ -531,7 +520,6 @@ void Trials::WriteAndAdvance(Branch& b) {
 
 // Where a branch is: its stage and the hand part nearest the object (for a stall's detail).
 std::string Trials::Where(const Branch& b) const {
-  using internal::Num;
   std::string out = "in the ";
   out += b.stage == Stage::kArmApproach ? std::string("arm approach")
          : b.stage == Stage::kGrasp
@@ -540,10 +528,10 @@ std::string Trials::Where(const Branch& b) const {
   try {
     const Plant::NearestHandPart near = b.plant->CalcNearestHandPart();
     if (std::isfinite(near.gap_m)) {
-      out += near.gap_m < 0.0
-                 ? "; the " + near.part + " is " + Num(-1e3 * near.gap_m) + " mm inside the object"
-                 : "; the nearest hand part, the " + near.part + ", is " + Num(1e3 * near.gap_m) +
-                       " mm from the object";
+      out += near.gap_m < 0.0 ? "; the " + near.part + " is " + model::FormatG(-1e3 * near.gap_m) +
+                                    " mm inside the object"
+                              : "; the nearest hand part, the " + near.part + ", is " +
+                                    model::FormatG(1e3 * near.gap_m) + " mm from the object";
     }
   } catch (const std::exception&) {
     // the state is not usable (diverged): the stage alone
@@ -554,24 +542,22 @@ std::string Trials::Where(const Branch& b) const {
 // Settles every branch as start_overlap when the preshaped hand at the approach start overlaps
 // the placed object (TrialConfig::check_start_overlap). True when it did.
 bool Trials::SettleStartOverlap(Plant& plant) {
-  using internal::Num;
   if (!config_.check_start_overlap) return false;
   const Plant::NearestHandPart near = plant.CalcNearestHandPart();
   if (!(near.gap_m < 0.0)) return false;  // clear, or NaN: not measurable (Simbody's contact)
   const std::string detail =
       "the placed object overlaps the preshaped hand at the start of the arm approach: the " +
-      near.part + " is " + Num(-1e3 * near.gap_m) +
+      near.part + " is " + model::FormatG(-1e3 * near.gap_m) +
       " mm inside it (the hand would have struck it on its way down; not simulated)";
   for (Branch* b : Active()) Settle(*b, TrialOutcome::kStartOverlap, detail);
   return true;
 }
 
 void Trials::WriteLogRow(Branch& b, double t, const Eigen::Isometry3d& X_WO) {
-  using internal::Num;
   const Plant& plant = *b.plant;
   const ContactSummary& c = plant.contacts();
   std::ostream& out = *b.log;
-  out << Num(t) << ','
+  out << model::FormatG(t) << ','
       << (b.stage == Stage::kArmApproach ? std::string_view("arm_approach")
                                          : executor::ToString(b.exec.hand_phase()));
   kin_.Update(plant.sample().q);
@@ -579,18 +565,20 @@ void Trials::WriteLogRow(Branch& b, double t, const Eigen::Isometry3d& X_WO) {
   for (int f = 0; f < hand_.num_fingers(); ++f) {
     const Eigen::Vector3d p_W = X_WH * kin_.p_HS(f);
     const bool detected = b.stage != Stage::kArmApproach && b.exec.contact_detector().in_contact(f);
-    out << ',' << Num(p_W.x()) << ',' << Num(p_W.y()) << ',' << Num(p_W.z()) << ','
-        << (detected ? 1 : 0) << ',' << Num(c.finger_force_N[f]);
+    out << ',' << model::FormatG(p_W.x()) << ',' << model::FormatG(p_W.y()) << ','
+        << model::FormatG(p_W.z()) << ',' << (detected ? 1 : 0) << ','
+        << model::FormatG(c.finger_force_N[f]);
   }
   for (int i = 0; i < b.exec.springs().num_thumb_springs(); ++i) {
     const executor::SpringReading& sr = b.exec.springs().thumb_reading(i);
-    out << ',' << Num(sr.length_m) << ',' << Num(sr.spring_force_N) << ','
-        << Num(sr.damping_force_N);
+    out << ',' << model::FormatG(sr.length_m) << ',' << model::FormatG(sr.spring_force_N) << ','
+        << model::FormatG(sr.damping_force_N);
   }
   const Eigen::Quaterniond q_WO(X_WO.linear());
-  out << ',' << Num(X_WO.translation().x()) << ',' << Num(X_WO.translation().y()) << ','
-      << Num(X_WO.translation().z()) << ',' << Num(q_WO.w()) << ',' << Num(q_WO.x()) << ','
-      << Num(q_WO.y()) << ',' << Num(q_WO.z()) << '\n';
+  out << ',' << model::FormatG(X_WO.translation().x()) << ','
+      << model::FormatG(X_WO.translation().y()) << ',' << model::FormatG(X_WO.translation().z())
+      << ',' << model::FormatG(q_WO.w()) << ',' << model::FormatG(q_WO.x()) << ','
+      << model::FormatG(q_WO.y()) << ',' << model::FormatG(q_WO.z()) << '\n';
 }
 
 void Trials::RecordTrackSample(Branch& b) {
@@ -624,7 +612,6 @@ void Trials::RecordTrackSample(Branch& b) {
 }
 
 bool Trials::NoGraspSettled(const Branch& b, double t, std::string* detail) const {
-  using internal::Num;
   const Plant& plant = *b.plant;
   if (!config_.settle_no_grasp_at_rest || b.exec.first_contact_finger() >= 0 ||
       t - b.t_exec0 < paths_end_s_) {
@@ -642,13 +629,12 @@ bool Trials::NoGraspSettled(const Branch& b, double t, std::string* detail) cons
   const double gap_m = plant.CalcHandObjectGap();
   if (!(gap_m > config_.no_grasp_clearance_m)) return false;  // NaN: not measurable
   *detail = "no finger touches the object: the hand rests at the end of its paths " +
-            Num(gap_m * 1e3) + " mm from it (settled at " + Num(t) + " s, before the " +
-            Num(config_.grasp_timeout_s) + " s grasp timeout)";
+            model::FormatG(gap_m * 1e3) + " mm from it (settled at " + model::FormatG(t) +
+            " s, before the " + model::FormatG(config_.grasp_timeout_s) + " s grasp timeout)";
   return true;
 }
 
 void Trials::Monitor(Branch& b) {
-  using internal::Num;
   b.arm_request = ArmRequest{};
   const Plant& plant = *b.plant;
   TrialResult& r = b.r;
@@ -680,11 +666,11 @@ void Trials::Monitor(Branch& b) {
   if (b.stage != Stage::kLift) {
     r.displacement_before_lift_m = displacement_m;
     if (tilt_rad > config_.tip_angle_rad) {
-      Settle(b, TrialOutcome::kTippedOver, "tilt " + Num(tilt_rad) + " rad");
+      Settle(b, TrialOutcome::kTippedOver, "tilt " + model::FormatG(tilt_rad) + " rad");
       return;
     }
     if (displacement_m > config_.pushed_away_m) {
-      Settle(b, TrialOutcome::kPushedAway, "displaced " + Num(displacement_m) + " m");
+      Settle(b, TrialOutcome::kPushedAway, "displaced " + model::FormatG(displacement_m) + " m");
       return;
     }
   }
@@ -706,7 +692,7 @@ void Trials::Monitor(Branch& b) {
         // The executor completed on contacts that are not the object (fingertips closing onto
         // each other with the object out of reach): lifting would lift nothing.
         Settle(b, TrialOutcome::kNoGrasp,
-               "the grasp completed at t " + Num(r.grasp_complete_time_s) +
+               "the grasp completed at t " + model::FormatG(r.grasp_complete_time_s) +
                    " s with no finger on the object (the fingers closed on each other)");
         return;
       }
@@ -716,8 +702,9 @@ void Trials::Monitor(Branch& b) {
       bool any = false;
       for (int f = 0; f < hand_.num_fingers(); ++f) any = any || touching(f);
       if (!any) {
-        Settle(b, TrialOutcome::kNoGrasp,
-               "no finger touches the object after " + Num(config_.grasp_timeout_s) + " s");
+        Settle(
+            b, TrialOutcome::kNoGrasp,
+            "no finger touches the object after " + model::FormatG(config_.grasp_timeout_s) + " s");
         return;
       }
       lift = true;
@@ -741,7 +728,8 @@ void Trials::Monitor(Branch& b) {
     const double obj_rise = Com_W(X_WO).z() - b.z_obj0;
     if (hand_rise - obj_rise > config_.drop_lag_m) {
       Settle(b, TrialOutcome::kDroppedOnLift,
-             "object " + Num(hand_rise - obj_rise) + " m below the hand at t " + Num(t) + " s");
+             "object " + model::FormatG(hand_rise - obj_rise) + " m below the hand at t " +
+                 model::FormatG(t) + " s");
       return;
     }
     // The hold: the arm has stopped at the lift height; a lifted object no longer touches the
@@ -753,16 +741,18 @@ void Trials::Monitor(Branch& b) {
     }
     if (t >= r.lift_start_time_s + arm.lift_duration_s + arm.hold_duration_s - 0.5 * dt_) {
       // Classify: risen with the hand and held by the thumb and at least one other finger.
-      const std::string rose = "object rose " + Num(obj_rise) + " m of " +
-                               Num(arm.lift_height_m) + " m (settled " +
-                               Num(hand_rise - obj_rise) + " m in the fingers)";
+      const std::string rose = "object rose " + model::FormatG(obj_rise) + " m of " +
+                               model::FormatG(arm.lift_height_m) + " m (settled " +
+                               model::FormatG(hand_rise - obj_rise) + " m in the fingers)";
       if (obj_rise < arm.lift_height_m - config_.slip_tolerance_m) {
         Settle(b, TrialOutcome::kDroppedOnLift,
-               rose + ", more than the slip tolerance " + Num(config_.slip_tolerance_m) + " m");
+               rose + ", more than the slip tolerance " + model::FormatG(config_.slip_tolerance_m) +
+                   " m");
       } else if (b.hold_table_force_N > config_.contact_force_N) {
         Settle(b, TrialOutcome::kDroppedOnLift,
                rose + ", but it still rests on the table during the hold (the table pushes " +
-                   Num(b.hold_table_force_N) + " N on it at t " + Num(b.hold_table_time_s) +
+                   model::FormatG(b.hold_table_force_N) + " N on it at t " +
+                   model::FormatG(b.hold_table_time_s) +
                    " s): it turned in the fingers rather than leave the table");
       } else if (!HeldByThumbAndFinger(b, plant)) {
         Settle(b, TrialOutcome::kDroppedOnLift, rose + ", not held between the thumb and a finger");
@@ -871,7 +861,7 @@ void Trials::Run() {
     }
     if (b->active) {
       b->r.outcome = TrialOutcome::kNoGrasp;
-      b->r.detail = "ran out of time (t_max " + internal::Num(t_max_) + " s)";
+      b->r.detail = "ran out of time (t_max " + model::FormatG(t_max_) + " s)";
       Finalize(*b);
     }
     b->wall_s += lap();

@@ -10,3 +10,5 @@ vsg_add_test(model_grasp_plan_transit_test SOURCES grasp_plan_transit_test.cc LI
 vsg_add_test(model_polygon2d_test SOURCES polygon2d_test.cc LIBS vsgrasp::model)
 vsg_add_test(model_enum_names_test SOURCES enum_names_test.cc
   LIBS vsgrasp::model vsgrasp::planner vsgrasp::sim vsgrasp::datasets)
+vsg_add_test(model_format_test SOURCES format_test.cc LIBS vsgrasp::model)
+vsg_add_test(model_validate_test SOURCES validate_test.cc LIBS vsgrasp::model)
