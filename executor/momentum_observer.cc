@@ -5,13 +5,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/validate.h"
+
 namespace vsg::executor {
 
 VelocityFilter::VelocityFilter(int num_coordinates, double cutoff_Hz) : cutoff_Hz_(cutoff_Hz) {
-  if (!std::isfinite(cutoff_Hz) || cutoff_Hz <= 0.0) {
-    throw std::invalid_argument("VelocityFilter: cutoff " + std::to_string(cutoff_Hz) +
-                                " Hz must be finite and positive");
-  }
+  model::RequirePositive("VelocityFilter", "cutoff_Hz", cutoff_Hz);
   if (num_coordinates < 0 || num_coordinates > model::kMaxHandDofs) {
     throw std::invalid_argument("VelocityFilter: " + std::to_string(num_coordinates) +
                                 " coordinates, at most " + std::to_string(model::kMaxHandDofs));
@@ -40,28 +39,13 @@ void VelocityFilter::Update(int k, double q, double dt_s) noexcept {
 }
 
 void MomentumObserverConfig::Validate() const {
-  if (!std::isfinite(gain_per_s) || gain_per_s <= 0.0) {
-    throw std::invalid_argument("MomentumObserverConfig.gain_per_s = " +
-                                std::to_string(gain_per_s) + ": must be finite and > 0");
-  }
-  if (!std::isfinite(rotor_inertia_kg_m2) || rotor_inertia_kg_m2 < 0.0) {
-    throw std::invalid_argument("MomentumObserverConfig.rotor_inertia_kg_m2 = " +
-                                std::to_string(rotor_inertia_kg_m2) + ": must be finite and ≥ 0");
-  }
-  if (!std::isfinite(viscous_friction_N_m_s_per_rad) || viscous_friction_N_m_s_per_rad < 0.0) {
-    throw std::invalid_argument("MomentumObserverConfig.viscous_friction_N_m_s_per_rad = " +
-                                std::to_string(viscous_friction_N_m_s_per_rad) +
-                                ": must be finite and ≥ 0");
-  }
-  if (!std::isfinite(coulomb_friction_N_m) || coulomb_friction_N_m < 0.0) {
-    throw std::invalid_argument("MomentumObserverConfig.coulomb_friction_N_m = " +
-                                std::to_string(coulomb_friction_N_m) + ": must be finite and ≥ 0");
-  }
-  if (!std::isfinite(coulomb_velocity_rad_per_s) || coulomb_velocity_rad_per_s <= 0.0) {
-    throw std::invalid_argument("MomentumObserverConfig.coulomb_velocity_rad_per_s = " +
-                                std::to_string(coulomb_velocity_rad_per_s) +
-                                ": must be finite and > 0");
-  }
+  constexpr const char* kWhere = "MomentumObserverConfig";
+  model::RequirePositive(kWhere, "gain_per_s", gain_per_s);
+  model::RequireNonNegative(kWhere, "rotor_inertia_kg_m2", rotor_inertia_kg_m2);
+  model::RequireNonNegative(kWhere, "viscous_friction_N_m_s_per_rad",
+                            viscous_friction_N_m_s_per_rad);
+  model::RequireNonNegative(kWhere, "coulomb_friction_N_m", coulomb_friction_N_m);
+  model::RequirePositive(kWhere, "coulomb_velocity_rad_per_s", coulomb_velocity_rad_per_s);
 }
 
 MomentumObserver::MomentumObserver(const model::Hand& hand, const MomentumObserverConfig& config)

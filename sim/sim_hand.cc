@@ -5,22 +5,17 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/validate.h"
+
 namespace vsg::sim {
 
 void SimHandSensing::Validate() const {
   if (kind == model::TorqueSensing::kNone) {
     throw std::invalid_argument(
-        "SimHandSensing.kind = none: a hand without torque sensing cannot detect contact");
+        "SimHandSensing: kind = none: a hand without torque sensing cannot detect contact");
   }
-  if (!std::isfinite(position_resolution_rad) || position_resolution_rad < 0.0) {
-    throw std::invalid_argument("SimHandSensing.position_resolution_rad = " +
-                                std::to_string(position_resolution_rad) +
-                                ": must be finite and >= 0 [rad]");
-  }
-  if (!std::isfinite(velocity_cutoff_Hz) || velocity_cutoff_Hz <= 0.0) {
-    throw std::invalid_argument("SimHandSensing.velocity_cutoff_Hz = " +
-                                std::to_string(velocity_cutoff_Hz) + ": must be finite and > 0");
-  }
+  model::RequireNonNegative("SimHandSensing", "position_resolution_rad", position_resolution_rad);
+  model::RequirePositive("SimHandSensing", "velocity_cutoff_Hz", velocity_cutoff_Hz);
   observer.Validate();
 }
 
