@@ -1,10 +1,11 @@
-// Simulation speed. BM_SimTrial: sim::RunTrial with the built-in plans (adaptive controller, zero
-// pose error, seed 1), counter real_time_factor = simulated s / CPU s of the trial (DESIGN.md
-// budget ≥ 10), argument the IntegratorKind (at PlantConfig's default accuracy; 5 is the
+// Simulation speed (the history: docs/sim-performance.md). BM_SimTrial: sim::RunTrial with the
+// built-in plans (adaptive controller, zero pose error, seed 1), counter real_time_factor =
+// simulated s / CPU s of the trial (DESIGN.md budget ≥ 10), argument the reference
+// IntegratorKind (sim/plant_reference.h; at PlantConfig's default accuracy; 5 is the
 // default, the plant's own Runge–Kutta 3, 2 Simbody's Runge–Kutta 3), counters also
 // derivative evaluations (Simbody realizations), accepted steps and rejected steps (error-test
 // failures) per 1 kHz tick, and the bristle friction states in the Simbody state (the lazy pool,
-// sim/plant.h). BM_FiveFingerHold/<CouplingModel>/<IntegratorKind>:
+// sim/plant.h). BM_FiveFingerHold/<CouplingModel>/<IntegratorKind> (the reference options):
 // the five-finger DLR/HIT II hold of a φ50 × 200 mm cylinder with analytic
 // contact (close 0.4 s, lift 50 mm in 0.5 s, hold 1 s; 1.9 s simulated, executor-rate torques
 // from a joint-PD stand-in controller). Counters: simulated seconds per wall second and per
@@ -18,6 +19,7 @@
 
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
+#include "sim/plant_reference.h"
 #include "sim/trial.h"
 #include "tests/sim/sim_test_util.h"
 
@@ -27,8 +29,10 @@ void BM_SimTrial(benchmark::State& state, const std::string& plan_name) {
   const vsg::datasets::LoadedPlan loaded = vsg::datasets::LoadPlan(plan_name);
   const vsg::model::Hand hand = vsg::datasets::LoadHand(loaded.plan.hand.name).hand;
   const vsg::model::Object object = vsg::datasets::LoadObject(loaded.plan.object.name).object;
+  vsg::sim::internal::ReferenceOptions reference;
+  reference.integrator = static_cast<vsg::sim::internal::IntegratorKind>(state.range(0));
   vsg::sim::TrialConfig config;
-  config.plant.integrator = static_cast<vsg::sim::IntegratorKind>(state.range(0));
+  config.plant = vsg::sim::internal::WithReference(config.plant, reference);
   double sim_s = 0.0, cpu_s = 0.0, realizations = 0.0, steps = 0.0, failures = 0.0;
   int bristle_states = 0;
   std::string outcome;
@@ -67,9 +71,9 @@ const bool kSimTrialsRegistered = [] {
     benchmark::RegisterBenchmark(("BM_SimTrial/" + std::string(name).substr(8)).c_str(),
                                  [name](benchmark::State& st) { BM_SimTrial(st, name); })
         ->ArgName("integrator")
-        ->Arg(static_cast<int>(vsg::sim::IntegratorKind::kPlantRungeKutta3))
-        ->Arg(static_cast<int>(vsg::sim::IntegratorKind::kRungeKutta3))
-        ->Arg(static_cast<int>(vsg::sim::IntegratorKind::kRungeKuttaMerson))
+        ->Arg(static_cast<int>(vsg::sim::internal::IntegratorKind::kPlantRungeKutta3))
+        ->Arg(static_cast<int>(vsg::sim::internal::IntegratorKind::kRungeKutta3))
+        ->Arg(static_cast<int>(vsg::sim::internal::IntegratorKind::kRungeKuttaMerson))
         ->Iterations(1)
         ->Repetitions(3)
         ->ReportAggregatesOnly(true)
@@ -81,9 +85,11 @@ const bool kSimTrialsRegistered = [] {
 void BM_FiveFingerHold(benchmark::State& state) {
   const vsg::model::Hand hand = vsg::model::Hand::FromUrdf(
       vsg::datasets::BuiltinHandUrdf("dlr-hit-ii"), "builtin:dlr-hit-ii");
-  vsg::sim::PlantConfig cfg;
-  cfg.coupling = static_cast<vsg::sim::CouplingModel>(state.range(0));
-  cfg.integrator = static_cast<vsg::sim::IntegratorKind>(state.range(1));
+  vsg::sim::internal::ReferenceOptions reference;
+  reference.coupling = static_cast<vsg::sim::internal::CouplingModel>(state.range(0));
+  reference.integrator = static_cast<vsg::sim::internal::IntegratorKind>(state.range(1));
+  const vsg::sim::PlantConfig cfg =
+      vsg::sim::internal::WithReference(vsg::sim::PlantConfig{}, reference);
   double sim_s = 0.0, wall_s = 0.0, cpu_s = 0.0, realizations = 0.0, steps = 0.0, ticks = 0.0;
   double rise = 0.0;
   for (auto _ : state) {
@@ -98,7 +104,7 @@ void BM_FiveFingerHold(benchmark::State& state) {
     rise = r.rise_m;
     if (!r.ok) state.SkipWithError("the plant diverged");
   }
-  state.SetLabel(std::string(vsg::sim::ToString(cfg.coupling)));
+  state.SetLabel(std::string(vsg::sim::internal::ToString(reference.coupling)));
   state.counters["sim_per_wall"] = sim_s / wall_s;
   state.counters["sim_per_cpu"] = sim_s / cpu_s;
   state.counters["evals_per_tick"] = realizations / ticks;
@@ -106,11 +112,11 @@ void BM_FiveFingerHold(benchmark::State& state) {
   state.counters["rise_mm"] = 1e3 * rise;
 }
 BENCHMARK(BM_FiveFingerHold)
-    ->Args({static_cast<int>(vsg::sim::CouplingModel::kProjected), 1})
-    ->Args({static_cast<int>(vsg::sim::CouplingModel::kProjected), 2})
-    ->Args({static_cast<int>(vsg::sim::CouplingModel::kProjected), 3})
-    ->Args({static_cast<int>(vsg::sim::CouplingModel::kProjected), 4})
-    ->Args({static_cast<int>(vsg::sim::CouplingModel::kProjected), 5})
+    ->Args({static_cast<int>(vsg::sim::internal::CouplingModel::kProjected), 1})
+    ->Args({static_cast<int>(vsg::sim::internal::CouplingModel::kProjected), 2})
+    ->Args({static_cast<int>(vsg::sim::internal::CouplingModel::kProjected), 3})
+    ->Args({static_cast<int>(vsg::sim::internal::CouplingModel::kProjected), 4})
+    ->Args({static_cast<int>(vsg::sim::internal::CouplingModel::kProjected), 5})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Union-find, shared by the mesh topology (model/mesh_topology.h: edge-connected shells) and the
-/// simulator's joint blocks (sim/plant_build.cc). Internal: not part of the stable API. C++17
+/// simulator's joint blocks (sim/plant_builder.cc). Internal: not part of the stable API. C++17
 /// (the Simbody translation units include it).
 
 #include <algorithm>

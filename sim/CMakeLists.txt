@@ -5,8 +5,8 @@ find_package(Simbody REQUIRED)
 # without NDEBUG (Debian's libsimbody3.7 is built without it and changes class layout under it).
 # They live in an object library so the C++17 standard applies to them alone; the rest of the
 # module, and everything that includes sim/*.h, is ordinary C++20.
-add_library(vsg_sim_simbody OBJECT plant.cc plant_build.cc plant_drives.cc contact_model.cc
-                                   contact_trackers.cc plant_stepper.cc)
+add_library(vsg_sim_simbody OBJECT plant.cc plant_builder.cc plant_drives.cc contact_model.cc
+                                   contact_trackers.cc plant_stepper.cc bristle_pool.cc)
 set_target_properties(vsg_sim_simbody PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
                                                  CXX_EXTENSIONS OFF POSITION_INDEPENDENT_CODE ON)
 # g++ 12 reports false -Warray-bounds inside Simbody's Mat/Vec templates (row views of a Mat33).

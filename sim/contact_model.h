@@ -88,8 +88,8 @@ struct ContactPair {
   double modulus_Pa{0.0};    ///< E*, combined
   double dissipation_s_per_m{0.0};
   double mu{0.0};            ///< ≤ 0: frictionless, no state
-  /// First of the kBristleStates states (z then θ); −1 when frictionless or, for a frictional pair with lazily
-  /// allocated states (PlantConfig::lazy_bristle_states), while it holds no slot of the pool.
+  /// First of the kBristleStates states (z then θ); −1 when frictionless or, for a frictional pair
+  /// with lazily allocated states (sim/bristle_pool.h), while it holds no slot of the pool.
   int z_offset{-1};
   int tag{0};                ///< caller's bookkeeping (who touches whom)
   const MeshProximity* mesh{nullptr};  ///< kMesh: the object's mesh (outlives the pair)

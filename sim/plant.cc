@@ -1,6 +1,7 @@
-// The Simbody plant: configuration checks, sensing and the public API. Building the Simbody
-// system is in sim/plant_build.cc, its elements in sim/plant_drives.cc. Compiled as C++17
-// without NDEBUG (see sim/CMakeLists.txt).
+// The Simbody plant: configuration checks, the run (integrator, bristle slots, sensing) and the
+// public API. Building the Simbody system is in sim/plant_builder.cc, its elements in
+// sim/plant_drives.cc and sim/plant_stepper.cc. Compiled as C++17 without NDEBUG (see
+// sim/CMakeLists.txt).
 #include "sim/plant.h"
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 #include <string>
 #include <utility>
 
+#include "sim/plant_impl.h"
 #include "sim/plant_internal.h"
 
 namespace vsg::sim {
@@ -56,12 +58,31 @@ void RequireNonNegative(double v, const char* where) {
     Bad(std::string(where) + " must be finite and >= 0 (got " + std::to_string(v) + ")");
   }
 }
+
+std::string_view ToString(CouplingModel model) { return kCouplingModelNames.Name(model); }
+
+void ReferenceOptions::Validate() const {
+  RequirePositive(wire_stiffness_N_m_per_rad, "reference wire_stiffness_N_m_per_rad");
+  RequireNonNegative(wire_damping_N_m_s_per_rad, "reference wire_damping_N_m_s_per_rad");
+  RequirePositive(transition_velocity_m_per_s, "reference transition_velocity_m_per_s");
+  RequirePositive(mesh_cell_m, "reference mesh_cell_m");
+  RequirePositive(mesh_thickness_m, "reference mesh_thickness_m");
+}
+
+const ReferenceOptions& Reference(const PlantConfig& cfg) {
+  static const ReferenceOptions kProduct;
+  return cfg.reference ? *cfg.reference : kProduct;
+}
+
+PlantConfig WithReference(PlantConfig cfg, const ReferenceOptions& options) {
+  cfg.reference = std::make_shared<const ReferenceOptions>(options);
+  return cfg;
+}
 }  // namespace internal
 
 using namespace internal;  // NOLINT: the Simbody names of plant_internal.h
 
 // ---------------------------------------------------------------------------------------------
-std::string_view ToString(CouplingModel model) { return kCouplingModelNames.Name(model); }
 
 void ContactConfig::Validate() const {
   RequirePositive(hand_modulus_Pa, "contact.hand_modulus_Pa");
@@ -69,7 +90,6 @@ void ContactConfig::Validate() const {
   RequirePositive(table_modulus_Pa, "contact.table_modulus_Pa");
   RequirePositive(support_modulus_Pa, "contact.support_modulus_Pa");
   RequireNonNegative(dissipation_s_per_m, "contact.dissipation_s_per_m");
-  RequirePositive(transition_velocity_m_per_s, "contact.transition_velocity_m_per_s");
   RequireNonNegative(tangential_stiffness_ratio, "contact.tangential_stiffness_ratio");
   RequireNonNegative(tangential_damping_time_s, "contact.tangential_damping_time_s");
   RequirePositive(friction_relaxation_time_s, "contact.friction_relaxation_time_s");
@@ -94,8 +114,6 @@ void ContactConfig::Validate() const {
     Bad("contact.mesh_support_directions must be >= 4 (got " +
         std::to_string(mesh_support_directions) + ")");
   }
-  RequirePositive(mesh_cell_m, "contact.mesh_cell_m");
-  RequirePositive(mesh_thickness_m, "contact.mesh_thickness_m");
 }
 
 PairFrictions PairFriction(const ContactConfig& contact, double object_friction) {
@@ -159,8 +177,6 @@ void ActuatorConfig::Validate() const {
 void PlantConfig::Validate() const {
   contact.Validate();
   actuator.Validate();
-  RequirePositive(wire_stiffness_N_m_per_rad, "wire_stiffness_N_m_per_rad");
-  RequireNonNegative(wire_damping_N_m_s_per_rad, "wire_damping_N_m_s_per_rad");
   RequirePositive(joint_limit_stiffness_N_m_per_rad, "joint_limit_stiffness_N_m_per_rad");
   RequireNonNegative(joint_limit_dissipation, "joint_limit_dissipation");
   RequirePositive(control_period_s, "control_period_s");
@@ -173,22 +189,80 @@ void PlantConfig::Validate() const {
   }
   RequireNonNegative(gravity_m_per_s2, "gravity_m_per_s2");
   if (!std::isfinite(table_height_m)) Bad("table_height_m must be finite");
+  if (reference) reference->Validate();
 }
 
-void Plant::Impl::SetJointQs(State& s, const Eigen::Ref<const model::HandVector>& q) const {
-  for (int j = 0; j < static_cast<int>(hand.joints().size()); ++j) {
-    const model::Joint& joint = hand.joints()[j];
-    if (joint_body[j] < 0) continue;
-    bodies[joint_body[j]].setOneQ(s, 0, joint.mimic_multiplier * q[joint.coordinate] +
-                                            joint.mimic_offset);
-    bodies[joint_body[j]].setOneU(s, 0, 0.0);
+Plant::Impl::Impl(const model::Hand& h, const model::Object& o, const PlantConfig& c,
+                  const PlantInitialState& init, int pool_slots)
+    : hand(h), object(o), cfg(c), initial(init), arm(init.X_WH.translation()), rng(c.noise_seed) {
+  internal::BuiltPlant built =
+      internal::PlantBuilder(hand, object, cfg, initial, &arm).Build(pool_slots);
+  sys = std::move(built.system);
+  bristles = std::move(built.pool);
+  MakeIntegrator();
+  // Slots for the pairs within reach at the start.
+  if (bristles.lazy() && !UpdateBristleSlots(built.state, false)) {
+    pool_overflow = true;  // Plant's constructor builds again with a larger pool
+    return;
   }
+  InitializeIntegrator(built.state);
+  tau_ext_filtered.setZero(hand.num_coordinates());
+  if (sys->tracker.getNumSurfaces() != static_cast<int>(sys->surface_role.size())) {
+    Bad("internal: contact surface bookkeeping mismatch");
+  }
+  Sample();
+}
+
+void Plant::Impl::MakeIntegrator() {
+  switch (sys->integrator) {
+    case IntegratorKind::kPlantRungeKutta3:
+      stepper = MakeStepper();
+      break;
+    case IntegratorKind::kRungeKuttaMerson:
+      integ = std::make_unique<SimTK::RungeKuttaMersonIntegrator>(sys->system);
+      break;
+    case IntegratorKind::kRungeKutta3:
+      integ = std::make_unique<SimTK::RungeKutta3Integrator>(sys->system);
+      break;
+    case IntegratorKind::kSemiExplicitEuler2:
+      integ = std::make_unique<SimTK::SemiExplicitEuler2Integrator>(sys->system);
+      break;
+    case IntegratorKind::kAuto:
+    case IntegratorKind::kCPodes:
+      integ = std::make_unique<SimTK::CPodesIntegrator>(sys->system, SimTK::CPodes::BDF,
+                                                        SimTK::CPodes::Newton);
+      break;
+  }
+  if (integ) {
+    integ->setAccuracy(cfg.integrator_accuracy);
+    integ->setAllowInterpolation(false);
+    integ->setInternalStepLimit(static_cast<int>(std::min<long>(cfg.max_steps_per_tick, 1L << 30)));
+  }
+}
+
+void Plant::Impl::InitializeIntegrator(const State& s) {
+  if (stepper) {
+    stepper->Initialize(s, cfg.control_period_s);
+  } else {
+    integ->initialize(s);
+  }
+}
+
+std::unique_ptr<internal::PlantStepper> Plant::Impl::MakeStepper() const {
+  if (!sys->drives->guts().hand_locked()) {
+    Bad("PlantConfig.integrator kPlantRungeKutta3 (and its inverse-dynamics derivative) needs "
+        "the locked hand: prescribe_hand_accelerations with coupling projected or "
+        "elastic_wire");
+  }
+  return std::make_unique<internal::PlantStepper>(
+      sys->system, sys->matter, sys->drives->guts(), arm, sys->bodies[0].getMobilizedBodyIndex(),
+      sys->object_body.getMobilizedBodyIndex(), cfg.integrator_accuracy);
 }
 
 void Plant::Impl::Sample() {
   const State& s = state();
-  system.realize(s, Stage::Dynamics);
-  const HandGuts& g = drives->guts();
+  sys->system.realize(s, Stage::Dynamics);
+  const HandGuts& g = sys->drives->guts();
   const int n = g.n();
   sample.t_s = s.getTime();
   sample.q.resize(n);
@@ -219,38 +293,38 @@ void Plant::Impl::Sample() {
 
 void Plant::Impl::Summarize() {
   const State& s = state();
-  system.realize(s, Stage::Dynamics);
+  sys->system.realize(s, Stage::Dynamics);
   // Every tick: the buffers keep their sizes (no allocation after the first tick).
   summary.finger_force_N.assign(hand.num_fingers(), 0.0);
   summary.finger_normal_force_N.assign(hand.num_fingers(), 0.0);
   summary.palm_force_N = summary.object_table_force_N = summary.hand_table_force_N = 0.0;
   summary.num_contacts = 0;
   SimTK::Vector_<SpatialVec>& F_hand = F_hand_scratch;
-  F_hand.resize(matter.getNumBodies());
+  F_hand.resize(sys->matter.getNumBodies());
   F_hand.setToZero();
   finger_sum_scratch.assign(hand.num_fingers(), Vec3(0));
   finger_point_sum_scratch.assign(hand.num_fingers(), Vec3(0));
   finger_weight_scratch.assign(hand.num_fingers(), 0.0);
-  if (plant_contact) {
+  if (sys->plant_contact) {
     SummarizePlant(F_hand);
   } else {
     SummarizeSimbody(F_hand);
   }
   for (const ExternalForce& e : external_forces) {
     if (e.body < 0) continue;  // on the object: not a force on the hand
-    const MobilizedBody& mb = bodies[e.body];
+    const MobilizedBody& mb = sys->bodies[e.body];
     const Vec3 r = mb.getBodyRotation(s) * e.p_B;
     F_hand[mb.getMobilizedBodyIndex()] += SpatialVec(r % e.f_G, e.f_G);
   }
   // True external joint torque: Jᵀ F over all mobilities, folded into actuated coordinates.
   Vector& f_u = f_u_scratch;
-  matter.multiplyBySystemJacobianTranspose(s, F_hand, f_u);
+  sys->matter.multiplyBySystemJacobianTranspose(s, F_hand, f_u);
   const int n = hand.num_coordinates();
   model::HandVector tau_ext = model::HandVector::Zero(n);
   for (int j = 0; j < static_cast<int>(hand.joints().size()); ++j) {
-    if (joint_body[j] < 0) continue;
+    if (sys->joint_body[j] < 0) continue;
     const model::Joint& joint = hand.joints()[j];
-    const MobilizedBody& mb = bodies[joint_body[j]];
+    const MobilizedBody& mb = sys->bodies[sys->joint_body[j]];
     tau_ext[joint.coordinate] += joint.mimic_multiplier * f_u[mb.getFirstUIndex(s)];
   }
   const double alpha = 1.0 - std::exp(-cfg.actuator.observer_bandwidth_rad_per_s *
@@ -273,19 +347,20 @@ void Plant::Impl::SummarizeFingerForces() {
 
 void Plant::Impl::SummarizePlant(SimTK::Vector_<SpatialVec>& F_hand) {
   const State& s = state();
-  const internal::ContactCache& cache = drives->guts().Cache(s);
+  const internal::ContactCache& cache = sys->drives->guts().Cache(s);
   std::vector<Vec3>& finger_sum = finger_sum_scratch;
-  const Transform* X = internal::BodyTransforms(matter, s);
-  for (std::size_t i = 0; i < pairs.size(); ++i) {
+  const Transform* X = internal::BodyTransforms(sys->matter, s);
+  for (std::size_t i = 0; i < sys->pairs.size(); ++i) {
     const internal::PairResult& r = cache.pairs[i];
     if (!r.active) continue;
     ++summary.num_contacts;
-    const internal::ContactPair& p = pairs[i];
-    const PairRole& role = pair_roles[i];
+    const internal::ContactPair& p = sys->pairs[i];
+    const internal::PairRole& role = sys->pair_roles[i];
     // Forces on hand bodies (for the external-torque observer): body 1, and body 2 if a hand.
     auto on_hand = [&](MobilizedBodyIndex b, const Vec3& F) {
-      const Vec3 rr = r.p_G - (X != nullptr ? X[b].p()
-                                            : matter.getMobilizedBody(b).getBodyOriginLocation(s));
+      const Vec3 rr =
+          r.p_G -
+          (X != nullptr ? X[b].p() : sys->matter.getMobilizedBody(b).getBodyOriginLocation(s));
       F_hand[b] += SpatialVec(rr % F, F);
     };
     if (IsHand(role.kind1)) on_hand(p.body1, r.F1_G);
@@ -315,24 +390,24 @@ void Plant::Impl::SummarizePlant(SimTK::Vector_<SpatialVec>& F_hand) {
 void Plant::Impl::SummarizeSimbody(SimTK::Vector_<SpatialVec>& F_hand) {
   const State& s = state();
   std::vector<Vec3>& finger_sum = finger_sum_scratch;
-  const SimTK::ContactSnapshot& snap = tracker.getActiveContacts(s);
-  const int nf = contact.getNumContactForces(s);
+  const SimTK::ContactSnapshot& snap = sys->tracker.getActiveContacts(s);
+  const int nf = sys->contact.getNumContactForces(s);
   summary.num_contacts = nf;
   const auto is_object = IsObject;
   const auto is_hand = IsHand;
   for (int i = 0; i < nf; ++i) {
-    const SimTK::ContactForce& cf = contact.getContactForce(s, i);
+    const SimTK::ContactForce& cf = sys->contact.getContactForce(s, i);
     const SimTK::Contact& c = snap.getContactById(cf.getContactId());
     const int s1 = c.getSurface1(), s2 = c.getSurface2();
-    const auto [k1, f1] = surface_role[s1];
-    const auto [k2, f2] = surface_role[s2];
+    const auto [k1, f1] = sys->surface_role[s1];
+    const auto [k2, f2] = sys->surface_role[s2];
     const Vec3 F2 = cf.getForceOnSurface2()[1];  // on surface 2, in G
     // Normal direction (surface 1 → 2) for point contacts.
     Vec3 n_G(0);
     if (SimTK::CircularPointContact::isInstance(c)) {
-      const MobilizedBody& mb1 = tracker.getMobilizedBody(SimTK::ContactSurfaceIndex(s1));
-      const Transform X_GS1 = mb1.getBodyTransform(s) *
-                              tracker.getContactSurfaceTransform(SimTK::ContactSurfaceIndex(s1));
+      const MobilizedBody& mb1 = sys->tracker.getMobilizedBody(SimTK::ContactSurfaceIndex(s1));
+      const Transform X_GS1 = mb1.getBodyTransform(s) * sys->tracker.getContactSurfaceTransform(
+                                                            SimTK::ContactSurfaceIndex(s1));
       n_G = X_GS1.R() * Vec3(SimTK::CircularPointContact::getAs(c).getNormal());
     }
     const double fn = n_G.norm() > 0.0 ? std::abs(~F2 * n_G) : F2.norm();
@@ -341,7 +416,7 @@ void Plant::Impl::SummarizeSimbody(SimTK::Vector_<SpatialVec>& F_hand) {
       const int sx = side == 0 ? s1 : s2;
       const SurfaceKind k = side == 0 ? k1 : k2;
       if (!is_hand(k)) continue;
-      const MobilizedBody& mb = tracker.getMobilizedBody(SimTK::ContactSurfaceIndex(sx));
+      const MobilizedBody& mb = sys->tracker.getMobilizedBody(SimTK::ContactSurfaceIndex(sx));
       const Vec3 F = side == 0 ? Vec3(-F2) : F2;
       const Vec3 M = side == 0 ? Vec3(-cf.getForceOnSurface2()[0]) : cf.getForceOnSurface2()[0];
       const Vec3 r = cf.getContactPoint() - mb.getBodyOriginLocation(s);
@@ -383,77 +458,42 @@ Plant::Plant(const model::Hand& hand, const model::Object& object, const PlantCo
 
 // ---------------------------------------------------------------------------------------------
 bool Plant::Impl::UpdateBristleSlots(const State& s, bool release) {
-  if (!lazy_z) return true;
-  system.realize(s, Stage::Velocity);  // a no-op after a step; needed after a restart
-  const int nb = matter.getNumBodies();
-  speed_scratch.resize(nb);
-  const Transform* X = internal::BodyTransforms(matter, s);
-  const SpatialVec* V = internal::BodyVelocities(matter, s);
+  if (!bristles.lazy()) return true;
+  sys->system.realize(s, Stage::Velocity);  // a no-op after a step; needed after a restart
+  const Transform* X = internal::BodyTransforms(sys->matter, s);
+  const SpatialVec* V = internal::BodyVelocities(sys->matter, s);
+  std::vector<Transform> X_copy;
+  std::vector<SpatialVec> V_copy;
   if (X == nullptr || V == nullptr) {  // not one array each: copy body by body
-    X_scratch.resize(nb);
-    V_scratch.resize(nb);
-    for (MobilizedBodyIndex b(0); b < nb; ++b) {
-      X_scratch[b] = matter.getMobilizedBody(b).getBodyTransform(s);
-      V_scratch[b] = matter.getMobilizedBody(b).getBodyVelocity(s);
+    for (MobilizedBodyIndex b(0); b < sys->matter.getNumBodies(); ++b) {
+      X_copy.push_back(sys->matter.getMobilizedBody(b).getBodyTransform(s));
+      V_copy.push_back(sys->matter.getMobilizedBody(b).getBodyVelocity(s));
     }
-    X = X_scratch.data();
-    V = V_scratch.data();
+    X = X_copy.data();
+    V = V_copy.data();
   }
-  for (int b = 0; b < nb; ++b) {
-    speed_scratch[b] = V[b][1].norm() + V[b][0].norm() * body_reach[b];
-  }
-  std::vector<internal::ContactPair>& ps = contact_force->upd_pairs();
-  const HandGuts& g = drives->guts();
+  const HandGuts& g = sys->drives->guts();
   const Vector& z = g.Z(s);
-  const double dt = cfg.control_period_s;
-  Vector* zs = nullptr;  // the integrator's z, once a released slot needs zeroing
-  for (const internal::PairGroup& grp : contact_force->groups()) {
-    const double group_gap = internal::GroupGap(X, grp);
-    for (int i : grp.pairs) {
-      internal::ContactPair& p = ps[i];
-      if (!(p.mu > 0.0)) continue;
-      // Reach within the next tick: 2 mm plus 3 ticks at the fastest point speed of both bodies.
-      const double margin = 2e-3 + 3.0 * dt * (speed_scratch[p.body1] + speed_scratch[p.body2]);
-      if (p.z_offset < 0) {
-        if (group_gap >= margin || internal::PairGap(X, p) >= margin) continue;
-        if (free_slots.empty()) return false;
-        p.z_offset = internal::kBristleStates * free_slots.back();  // a free slot holds z = 0
-        free_slots.pop_back();
-        ++bristle_assignments;
-      } else if (release && (group_gap > 2.0 * margin ||
-                             internal::PairGap(X, p) > 2.0 * margin)) {
-        double z_max = 0.0;
-        for (int k = 0; k < internal::kBristleStates; ++k) {
-          z_max = std::max(z_max, std::abs(z[p.z_offset + k]));
-        }
-        if (z_max > 1e-12) continue;  // still relaxing
-        if (z_max > 0.0) {
-          // A free slot holds exactly 0 (the next pair to take it starts unstretched).
-          if (zs == nullptr) zs = &g.UpdZ(upd_state());
-          for (int k = 0; k < internal::kBristleStates; ++k) (*zs)[p.z_offset + k] = 0.0;
-        }
-        free_slots.push_back(p.z_offset / internal::kBristleStates);
-        p.z_offset = -1;
-      }
+  const bool fits =
+      bristles.Update(X, V, sys->contact_force->upd_pairs(), sys->contact_force->groups(),
+                      z.size() > 0 ? &z[0] : nullptr, release);
+  if (!bristles.to_zero().empty()) {
+    // A free slot holds exactly 0 (the next pair to take it starts unstretched).
+    Vector& zs = g.UpdZ(upd_state());
+    for (int offset : bristles.to_zero()) {
+      for (int k = 0; k < internal::kBristleStates; ++k) zs[offset + k] = 0.0;
     }
   }
-  bristle_peak_pairs =
-      std::max(bristle_peak_pairs, pool_pairs - static_cast<int>(free_slots.size()));
-  return true;
+  return fits;
 }
 
 void Plant::Impl::AdoptRunState(const Impl& old, bool pool_grown) {
   arm = old.arm;
   // Slots: the old mapping, the new slots free (the plant's contact element only: Simbody's
   // contact keeps no slots).
-  if (contact_force != nullptr && old.contact_force != nullptr) {
-    std::vector<internal::ContactPair>& ps = contact_force->upd_pairs();
-    const std::vector<internal::ContactPair>& old_ps = old.contact_force->pairs();
-    if (ps.size() != old_ps.size()) Bad("internal: a fork built a different set of pairs");
-    for (std::size_t i = 0; i < ps.size(); ++i) ps[i].z_offset = old_ps[i].z_offset;
-  }
-  free_slots = old.free_slots;
-  for (int k = pool_pairs - 1; k >= old.pool_pairs; --k) free_slots.insert(free_slots.begin(), k);
+  const bool both = sys->contact_force != nullptr && old.sys->contact_force != nullptr;
+  bristles.Adopt(old.bristles, both ? &old.sys->contact_force->pairs() : nullptr,
+                 both ? &sys->contact_force->upd_pairs() : nullptr, pool_grown);
   // Simbody state: time, q, u, z, the torque command and the external forces.
   const State& os = old.state();
   State s = state();
@@ -465,17 +505,18 @@ void Plant::Impl::AdoptRunState(const Impl& old, bool pool_grown) {
   if (oz.size() > z.size()) Bad("internal: a plant cannot take over a larger bristle state");
   for (int k = 0; k < oz.size(); ++k) z[k] = oz[k];
   s.updZ() = z;
-  drives->guts().UpdCommand(s) = old.drives->guts().Command(os);
+  sys->drives->guts().UpdCommand(s) = old.sys->drives->guts().Command(os);
   external_forces = old.external_forces;
   // A force on a body point is re-expressed through the body's pose: Stage::Position first.
-  system.realize(s, Stage::Position);
-  external.clearAllBodyForces(s);
+  sys->system.realize(s, Stage::Position);
+  sys->external.clearAllBodyForces(s);
   for (const ExternalForce& e : external_forces) {
-    external.addForceToBodyPoint(s, e.body < 0 ? object_body : bodies[e.body], e.p_B, e.f_G);
+    sys->external.addForceToBodyPoint(s, e.body < 0 ? sys->object_body : sys->bodies[e.body], e.p_B,
+                                      e.f_G);
   }
   InitializeIntegrator(s);
   // A fresh fork answers pose queries and takes forces before its first step.
-  system.realize(state(), Stage::Position);
+  sys->system.realize(state(), Stage::Position);
   // The step size carries over: a fork continues as the original would.
   if (stepper && old.stepper) stepper->set_step_size_s(old.stepper->step_size_s());
   // Counters and sensing.
@@ -488,15 +529,12 @@ void Plant::Impl::AdoptRunState(const Impl& old, bool pool_grown) {
   sample = old.sample;
   summary = old.summary;
   tau_ext_filtered = old.tau_ext_filtered;
-  bristle_assignments = old.bristle_assignments;
-  bristle_peak_pairs = old.bristle_peak_pairs;
-  bristle_pool_growths = old.bristle_pool_growths + (pool_grown ? 1 : 0);
-  base_steps = old.base_steps + old.IntegratorSteps();
-  base_realizations = old.base_realizations + old.IntegratorEvaluations();
-  base_error_test_failures = old.base_error_test_failures + old.IntegratorErrorTestFailures();
-  base_convergence_failures = old.base_convergence_failures + old.IntegratorConvergenceFailures();
-  base_misses =
-      old.base_misses + (old.contact_force != nullptr ? old.contact_force->misses() : 0);
+  base.steps = old.base.steps + old.IntegratorSteps();
+  base.realizations = old.base.realizations + old.IntegratorEvaluations();
+  base.error_test_failures = old.base.error_test_failures + old.IntegratorErrorTestFailures();
+  base.convergence_failures = old.base.convergence_failures + old.IntegratorConvergenceFailures();
+  base.bristle_misses = old.base.bristle_misses +
+                        (old.sys->contact_force != nullptr ? old.sys->contact_force->misses() : 0);
 }
 
 Plant::Plant(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -505,7 +543,7 @@ Plant::~Plant() = default;
 
 std::unique_ptr<Plant> Plant::Fork() const {
   const Impl& old = *impl_;
-  auto copy = std::make_unique<Impl>(old.hand, old.object, old.cfg, old.initial, old.pool_pairs);
+  auto copy = std::make_unique<Impl>(old.hand, old.object, old.cfg, old.initial, old.pool_slots());
   copy->AdoptRunState(old, /*pool_grown=*/false);
   return std::unique_ptr<Plant>(new Plant(std::move(copy)));
 }
@@ -515,26 +553,26 @@ double Plant::CalcHandObjectGap() const { return CalcNearestHandPart().gap_m; }
 Plant::NearestHandPart Plant::CalcNearestHandPart() const {
   const Impl& m = *impl_;
   NearestHandPart out;
-  if (!m.plant_contact) {
+  if (!m.sys->plant_contact) {
     out.gap_m = std::numeric_limits<double>::quiet_NaN();
     return out;
   }
   const State& s = m.state();
-  m.system.realize(s, Stage::Position);
-  const Transform* X = internal::BodyTransforms(m.matter, s);
+  m.sys->system.realize(s, Stage::Position);
+  const Transform* X = internal::BodyTransforms(m.sys->matter, s);
   std::vector<Transform> copy;
   if (X == nullptr) {  // not one array: copy body by body
-    for (SimTK::MobilizedBodyIndex b(0); b < m.matter.getNumBodies(); ++b) {
-      copy.push_back(m.matter.getMobilizedBody(b).getBodyTransform(s));
+    for (SimTK::MobilizedBodyIndex b(0); b < m.sys->matter.getNumBodies(); ++b) {
+      copy.push_back(m.sys->matter.getMobilizedBody(b).getBodyTransform(s));
     }
     X = copy.data();
   }
   double gap = std::numeric_limits<double>::infinity();
   int nearest = -1;
-  for (std::size_t i = 0; i < m.pairs.size(); ++i) {
-    const Impl::PairRole& role = m.pair_roles[i];
+  for (std::size_t i = 0; i < m.sys->pairs.size(); ++i) {
+    const internal::PairRole& role = m.sys->pair_roles[i];
     if (internal::IsHand(role.kind1) && internal::IsObject(role.kind2)) {
-      const double g = internal::PairGap(X, m.pairs[i]);
+      const double g = internal::PairGap(X, m.sys->pairs[i]);
       if (g < gap) {
         gap = g;
         nearest = static_cast<int>(i);
@@ -543,7 +581,7 @@ Plant::NearestHandPart Plant::CalcNearestHandPart() const {
   }
   out.gap_m = gap;
   if (nearest >= 0) {
-    const Impl::PairRole& role = m.pair_roles[static_cast<std::size_t>(nearest)];
+    const internal::PairRole& role = m.sys->pair_roles[static_cast<std::size_t>(nearest)];
     const std::string finger =
         role.finger1 >= 0 ? m.hand.fingers()[static_cast<std::size_t>(role.finger1)].name : "";
     switch (role.kind1) {
@@ -569,31 +607,31 @@ bool Plant::SetTorqueCommand(const Eigen::Ref<const model::HandVector>& tau_N_m)
   Impl& m = *impl_;
   const int n = m.hand.num_coordinates();
   if (tau_N_m.size() != n || !tau_N_m.allFinite()) return false;
-  Vector& cmd = m.drives->guts().UpdCommand(m.upd_state());
+  Vector& cmd = m.sys->drives->guts().UpdCommand(m.upd_state());
   for (int k = 0; k < n; ++k) cmd[k] = tau_N_m[k];
   // The command is a discrete input read by the derivative function: CPodes keeps its history
   // (no restart) unless asked to, for the equivalence test.
-  if (m.cfg.restart_integrator_each_tick) m.Restart(Stage::Dynamics);
+  if (internal::Reference(m.cfg).restart_integrator_each_tick) m.Restart(Stage::Dynamics);
   return true;
 }
 
 StepStatus Plant::Step() {
   if (impl_->diverged) return StepStatus::kDiverged;
-  if (impl_->lazy_z && !impl_->UpdateBristleSlots(impl_->state(), true)) {
+  if (impl_->bristles.lazy() && !impl_->UpdateBristleSlots(impl_->state(), true)) {
     // The pool ran out: build the plant again with twice the slots and carry the run over,
     // doubling until the pairs within reach fit (more than twice the pool can come within
     // reach in one tick: an object dropped onto its corners).
-    const int all_pairs = static_cast<int>(impl_->pairs.size());
+    const int all_pairs = static_cast<int>(impl_->sys->pairs.size());
     bool fits = false;
     while (!fits) {
       Impl& old = *impl_;
-      if (old.pool_pairs >= all_pairs) {
+      if (old.bristles.slots() >= all_pairs) {
         old.last_error = "internal: the bristle pool cannot hold the pairs within reach";
         old.diverged = true;
         return StepStatus::kDiverged;
       }
       std::unique_ptr<Impl> grown;
-      for (int pool = 2 * old.pool_pairs; !grown || grown->pool_overflow; pool *= 2) {
+      for (int pool = 2 * old.bristles.slots(); !grown || grown->pool_overflow; pool *= 2) {
         grown = std::make_unique<Impl>(old.hand, old.object, old.cfg, old.initial, pool);
       }
       grown->AdoptRunState(old, /*pool_grown=*/true);
@@ -666,8 +704,8 @@ void Plant::SetExternalForce(int link, const Eigen::Vector3d& p_L_m,
     Bad("external force: link index " + std::to_string(link) + " out of range");
   }
   if (!p_L_m.allFinite() || !f_W_N.allFinite()) Bad("external force: point and force must be finite");
-  const int b = m.link_body[link];
-  const Vec3 p_B = m.X_BL[link] * ToVec3(p_L_m);
+  const int b = m.sys->link_body[link];
+  const Vec3 p_B = m.sys->X_BL[link] * ToVec3(p_L_m);
   m.external_forces.erase(
       std::remove_if(m.external_forces.begin(), m.external_forces.end(),
                      [&](const Impl::ExternalForce& e) {
@@ -676,12 +714,12 @@ void Plant::SetExternalForce(int link, const Eigen::Vector3d& p_L_m,
       m.external_forces.end());
   m.external_forces.push_back({b, p_B, ToVec3(f_W_N)});
   State& s = m.upd_state();
-  m.external.clearAllBodyForces(s);
+  m.sys->external.clearAllBodyForces(s);
   for (const Impl::ExternalForce& e : m.external_forces) {
-    m.external.addForceToBodyPoint(s, e.body < 0 ? m.object_body : m.bodies[e.body], e.p_B,
-                                   e.f_G);
+    m.sys->external.addForceToBodyPoint(s, e.body < 0 ? m.sys->object_body : m.sys->bodies[e.body],
+                                        e.p_B, e.f_G);
   }
-  if (m.cfg.restart_integrator_each_tick) m.Restart(Stage::Dynamics);
+  if (internal::Reference(m.cfg).restart_integrator_each_tick) m.Restart(Stage::Dynamics);
 }
 
 void Plant::SetObjectForce(const Eigen::Vector3d& f_W_N) {
@@ -694,59 +732,61 @@ void Plant::SetObjectForce(const Eigen::Vector3d& f_W_N) {
     m.external_forces.push_back({-1, ToVec3(m.object.mass.p_OCm_m), ToVec3(f_W_N)});
   }
   State& s = m.upd_state();
-  m.external.clearAllBodyForces(s);
+  m.sys->external.clearAllBodyForces(s);
   for (const Impl::ExternalForce& e : m.external_forces) {
-    m.external.addForceToBodyPoint(s, e.body < 0 ? m.object_body : m.bodies[e.body], e.p_B,
-                                   e.f_G);
+    m.sys->external.addForceToBodyPoint(s, e.body < 0 ? m.sys->object_body : m.sys->bodies[e.body],
+                                        e.p_B, e.f_G);
   }
-  if (m.cfg.restart_integrator_each_tick) m.Restart(Stage::Dynamics);
+  if (internal::Reference(m.cfg).restart_integrator_each_tick) m.Restart(Stage::Dynamics);
 }
 
 void Plant::ClearExternalForces() {
   Impl& m = *impl_;
   m.external_forces.clear();
-  m.external.clearAllBodyForces(m.upd_state());
-  if (m.cfg.restart_integrator_each_tick) m.Restart(Stage::Dynamics);
+  m.sys->external.clearAllBodyForces(m.upd_state());
+  if (internal::Reference(m.cfg).restart_integrator_each_tick) m.Restart(Stage::Dynamics);
 }
 
 Eigen::Isometry3d Plant::X_WH() const {
-  return ToIsometry(impl_->bodies[0].getBodyTransform(impl_->state()));
+  return ToIsometry(impl_->sys->bodies[0].getBodyTransform(impl_->state()));
 }
 Eigen::Isometry3d Plant::X_WO() const {
-  return ToIsometry(impl_->object_body.getBodyTransform(impl_->state()));
+  return ToIsometry(impl_->sys->object_body.getBodyTransform(impl_->state()));
 }
 Eigen::Vector3d Plant::w_WO() const {
-  return ToEigen(impl_->object_body.getBodyAngularVelocity(impl_->state()));
+  return ToEigen(impl_->sys->object_body.getBodyAngularVelocity(impl_->state()));
 }
 Eigen::Vector3d Plant::v_WO() const {
-  return ToEigen(impl_->object_body.getBodyOriginVelocity(impl_->state()));
+  return ToEigen(impl_->sys->object_body.getBodyOriginVelocity(impl_->state()));
 }
 Eigen::Isometry3d Plant::X_WL(int link) const {
   const Impl& m = *impl_;
   if (link < 0 || link >= static_cast<int>(m.hand.links().size())) {
     Bad("X_WL: link index " + std::to_string(link) + " out of range");
   }
-  return ToIsometry(m.bodies[m.link_body[link]].getBodyTransform(m.state()) * m.X_BL[link]);
+  return ToIsometry(m.sys->bodies[m.sys->link_body[link]].getBodyTransform(m.state()) *
+                    m.sys->X_BL[link]);
 }
 
 std::vector<double> Plant::joint_positions() const {
   const Impl& m = *impl_;
   std::vector<double> out(m.hand.joints().size(), 0.0);
   for (std::size_t j = 0; j < out.size(); ++j) {
-    if (m.joint_body[j] >= 0) out[j] = m.bodies[m.joint_body[j]].getOneQ(m.state(), 0);
+    if (m.sys->joint_body[j] >= 0)
+      out[j] = m.sys->bodies[m.sys->joint_body[j]].getOneQ(m.state(), 0);
   }
   return out;
 }
 
 model::HandVector Plant::drive_positions() const {
-  const HandGuts& g = impl_->drives->guts();
+  const HandGuts& g = impl_->sys->drives->guts();
   model::HandVector out(g.n());
   for (int k = 0; k < g.n(); ++k) out[k] = g.LinkQ(impl_->state(), k);
   return out;
 }
 
 Eigen::Vector3d Plant::g_H() const {
-  return impl_->R_WH.transpose() * Eigen::Vector3d(0, 0, -impl_->cfg.gravity_m_per_s2);
+  return impl_->sys->R_WH.transpose() * Eigen::Vector3d(0, 0, -impl_->cfg.gravity_m_per_s2);
 }
 
 void Plant::CalcFingertipKinematics(const Eigen::Ref<const model::HandVector>& q, int finger,
@@ -757,21 +797,21 @@ void Plant::CalcFingertipKinematics(const Eigen::Ref<const model::HandVector>& q
     Bad("CalcFingertipKinematics: finger index " + std::to_string(finger) + " out of range");
   }
   State s = m.state();
-  m.SetJointQs(s, q);
-  m.system.realize(s, Stage::Position);
+  m.sys->SetJointQs(m.hand, s, q);
+  m.sys->system.realize(s, Stage::Position);
   const model::Finger& f = m.hand.fingers()[finger];
-  const int b = m.link_body[f.tip_link];
-  const Vec3 station = m.X_BL[f.tip_link] * ToVec3(f.p_TS);
-  const Transform X_WH = m.bodies[0].getBodyTransform(s);
-  const Vec3 p_W = m.bodies[b].findStationLocationInGround(s, station);
+  const int b = m.sys->link_body[f.tip_link];
+  const Vec3 station = m.sys->X_BL[f.tip_link] * ToVec3(f.p_TS);
+  const Transform X_WH = m.sys->bodies[0].getBodyTransform(s);
+  const Vec3 p_W = m.sys->bodies[b].findStationLocationInGround(s, station);
   *p_HS = ToEigen(~X_WH * p_W);
   SimTK::RowVector_<Vec3> JS;
-  m.matter.calcStationJacobian(s, m.bodies[b].getMobilizedBodyIndex(), station, JS);
+  m.sys->matter.calcStationJacobian(s, m.sys->bodies[b].getMobilizedBodyIndex(), station, JS);
   J_S->setZero(3, f.num_coordinates);
   for (int j : f.chain) {
-    if (m.joint_body[j] < 0) continue;
+    if (m.sys->joint_body[j] < 0) continue;
     const model::Joint& joint = m.hand.joints()[j];
-    const int u = m.bodies[m.joint_body[j]].getFirstUIndex(s);
+    const int u = m.sys->bodies[m.sys->joint_body[j]].getFirstUIndex(s);
     J_S->col(joint.coordinate - f.first_coordinate) +=
         joint.mimic_multiplier * ToEigen(~X_WH.R() * JS[u]);
   }
@@ -779,14 +819,14 @@ void Plant::CalcFingertipKinematics(const Eigen::Ref<const model::HandVector>& q
 
 double Plant::CalcEnergy() const {
   const Impl& m = *impl_;
-  m.system.realize(m.state(), Stage::Dynamics);
+  m.sys->system.realize(m.state(), Stage::Dynamics);
   double rotor = 0.0;
-  const HandGuts& g = m.drives->guts();
+  const HandGuts& g = m.sys->drives->guts();
   for (int k = 0; k < g.n(); ++k) {
     const double w = g.LinkU(m.state(), k);
     rotor += 0.5 * m.cfg.actuator.rotor_inertia_kg_m2 * w * w;
   }
-  return m.system.calcEnergy(m.state()) + rotor;
+  return m.sys->system.calcEnergy(m.state()) + rotor;
 }
 
 Eigen::VectorXd Plant::CalcStateDerivative(Derivative how) const {
@@ -794,7 +834,7 @@ Eigen::VectorXd Plant::CalcStateDerivative(Derivative how) const {
   State s = m.state();
   Eigen::VectorXd ydot(s.getNY());
   if (how == Derivative::kSimbodyForwardDynamics) {
-    m.system.realize(s, Stage::Acceleration);
+    m.sys->system.realize(s, Stage::Acceleration);
     const Vector& yd = s.getYDot();
     for (int i = 0; i < yd.size(); ++i) ydot[i] = yd[i];
     return ydot;
@@ -808,22 +848,22 @@ Eigen::VectorXd Plant::CalcStateDerivative(Derivative how) const {
 PlantStats Plant::stats() const {
   const Impl& m = *impl_;
   PlantStats st;
-  st.steps = m.base_steps + m.IntegratorSteps();
-  st.realizations = m.base_realizations + m.IntegratorEvaluations();
-  st.error_test_failures = m.base_error_test_failures + m.IntegratorErrorTestFailures();
-  st.convergence_failures = m.base_convergence_failures + m.IntegratorConvergenceFailures();
+  st.steps = m.base.steps + m.IntegratorSteps();
+  st.realizations = m.base.realizations + m.IntegratorEvaluations();
+  st.error_test_failures = m.base.error_test_failures + m.IntegratorErrorTestFailures();
+  st.convergence_failures = m.base.convergence_failures + m.IntegratorConvergenceFailures();
   st.restarts = m.restarts;
-  st.bristle_states = m.drives->guts().num_z();
-  st.bristle_pool_growths = m.bristle_pool_growths;
-  st.bristle_assignments = m.bristle_assignments;
-  st.bristle_peak_pairs = m.bristle_peak_pairs;
-  st.bristle_misses =
-      m.base_misses + (m.contact_force != nullptr ? m.contact_force->misses() : 0);
+  st.bristle_states = m.sys->drives->guts().num_z();
+  st.bristle_pool_growths = m.bristles.growths();
+  st.bristle_assignments = m.bristles.assignments();
+  st.bristle_peak_pairs = m.bristles.peak_used();
+  st.bristle_misses = m.base.bristle_misses +
+                      (m.sys->contact_force != nullptr ? m.sys->contact_force->misses() : 0);
   return st;
 }
 
 const std::string& Plant::last_error() const { return impl_->last_error; }
 
-int Plant::num_contact_surfaces() const { return impl_->tracker.getNumSurfaces(); }
+int Plant::num_contact_surfaces() const { return impl_->sys->tracker.getNumSurfaces(); }
 
 }  // namespace vsg::sim

@@ -14,95 +14,46 @@
 ///   τ_s,k = τ_k − B q̄̈_k                                               (torque sensor),
 /// B the rotor inertia reflected through the gear (I_rotor·N², on the diagonal of the mass
 /// matrix, which Simbody lacks: the plant solves the equations above itself), G the coupling of
-/// mimic joints (q_joint = G q), b and τ_c viscous and Coulomb friction, sat() the URDF effort
-/// limit, q̄̈ the mean acceleration over the last control period. The sensor measures what the
-/// drive transmits to the link (commanded torque minus what the rotor inertia and the friction
-/// take) plus white noise: the setting of the paper's eq. 11,
-/// where τ_m = K_τ τ_d + (I − K_τ) τ_s makes the link see τ_s = τ_d − (B q̈ + friction)/K_τ, the
-/// apparent rotor inertia and friction scaled by 1/K_τ. (Before session 2 the drive was a
-/// flexible joint, B θ̈ = τ_m − friction − K(θ − q), K = 30 N·m/rad; that transmission mode,
-/// ≈ 270–1700 rad/s, made the system stiff, and a harmonic drive with a torque sensor is stiff
-/// enough that the rigid model changes the grasp dynamics very little.)
+/// mimic joints (q_joint = G q; exact, without a constraint), b and τ_c viscous and Coulomb
+/// friction, sat() the URDF effort limit, q̄̈ the mean acceleration over the last control
+/// period. The sensor measures what the drive transmits to the link (commanded torque minus
+/// what the rotor inertia and the friction take) plus white noise: the setting of the paper's
+/// eq. 11, where τ_m = K_τ τ_d + (I − K_τ) τ_s makes the link see τ_s = τ_d − (B q̈ +
+/// friction)/K_τ, the apparent rotor inertia and friction scaled by 1/K_τ.
 ///
-/// Contact (ContactEngine::kPlant, the default for primitive objects): the plant's own force
-/// element, sim/contact_model.h — analytic sphere against rounded cylinder, box or sphere,
-/// rounding spheres of the object's rim (cylinder) or corners (box) and every hand sphere against
-/// the table plane; Hertz normal force with Hunt–Crossley dissipation (the moduli and dissipation
-/// below, combined as Simbody does), and Coulomb friction by an elasto-plastic bristle with
-/// Mindlin stiffness: true stiction below the cone (no creep), Coulomb sliding on it. Objects
-/// slide, tip and fall. Hand geometry is a set of spheres: the fingertip spheres plus spheres
-/// filling each link collision shape (box, cylinder, sphere). Fingertips against other fingers'
+/// Contact: the plant's own force element, sim/contact_model.h — analytic sphere against
+/// rounded cylinder, box or sphere, or against the object's triangle mesh (any other object,
+/// capsules too); rounding spheres of the object's rim (cylinder), corners (box) or hull
+/// vertices (mesh) and every hand sphere against the table plane; Hertz normal force with
+/// Hunt–Crossley dissipation (the moduli and dissipation below, combined as Simbody does), and
+/// Coulomb friction by an elasto-plastic bristle with Mindlin stiffness and a twist of the
+/// Hertz patch: true stiction below the cone (no creep), Coulomb sliding on it. Objects slide,
+/// tip and fall. Hand geometry is a set of spheres: the fingertip spheres plus spheres filling
+/// each link collision shape (box, cylinder, sphere). Fingertips against other fingers'
 /// spheres: frictionless Hertz.
-/// ContactEngine::kSimbody (and any mesh object, capsules too): Simbody's
-/// CompliantContactSubsystem with HertzCircular (custom trackers for sphere–finite cylinder and
-/// sphere–rounded box) or, for meshes, the triangle mesh refined to mesh_cell_m with elastic
-/// foundation; friction regularised with transition_velocity_m_per_s (creep, stiff).
 ///
-/// Integration: explicit, error-controlled Runge–Kutta 3 (accuracy 3e-3; measured fastest on the
-/// 5-finger hold: 3.2 evaluations per 1 ms tick, Merson 5.1, SemiExplicitEuler2 5.3, CPodes 15)
-/// with the plant contact; CPodes BDF/Newton with Simbody's contact (its regularised friction is
-/// stiff). Accuracy 3e-3 (was 1e-3) takes 3.8 instead of 5.4 evaluations per tick in the 3-finger
-/// glue-stick trial with the same object trajectory within 5 µm of a 1e-5 reference; from 1e-2 on
-/// the trajectory parts from it by 0.6 mm (tests/sim/plant_test.cc checks 3e-3 against 1e-5). The
-/// integrator is not restarted at the 1 kHz ticks: the torque command is a discrete input the
-/// derivative reads from the state. It enters at the acceleration stage (the drive torques are
-/// part of the projected accelerations, sim/plant_internal.h), so a new command costs no force
-/// re-evaluation. With the plant contact and the locked hand (the defaults) the Runge–Kutta 3 is
-/// the plant's own (IntegratorKind::kPlantRungeKutta3; Simbody's tableau and step control) on a
-/// derivative formed without Simbody's forward dynamics, see "Speed".
+/// Integration: explicit, error-controlled Runge–Kutta 3 (PlantConfig::integrator_accuracy),
+/// the plant's own (Simbody's tableau and step control; sim/plant_internal.h, PlantStepper) on
+/// a derivative formed from one inverse-dynamics pass: the hand's mobilizers are locked in
+/// Simbody at zero acceleration, so Simbody solves only the object and returns the torques
+/// that hold the joints, the right-hand side of the drive model above. The integrator is not
+/// restarted at the 1 kHz ticks: the torque command is a discrete input the derivative reads
+/// from the state, at the acceleration stage (a new command costs no force re-evaluation).
 ///
-/// Lazy bristle states (PlantConfig::lazy_bristle_states, the default): most of the ≈ 170
-/// frictional pairs of a DLR/HIT II hand (every link sphere against the object and the table)
-/// never touch in a trial, and their 3 states each, ≈ 90 % of the state vector, only cost
-/// integrator arithmetic. A pair out of contact with zero bristle stays at z = 0 exactly, so its
-/// states can be left out until it comes near: at every tick, before the step, each frictional
-/// pair without states whose surfaces are closer than a margin (2 mm plus 3 ticks of the two
-/// bodies' fastest point speed) takes a free slot of a pool (z = 0), and a pair farther than twice
-/// the margin whose bristle has relaxed below 1e-12 m gives its slot back (z set to 0). A pool
-/// that runs out doubles (the plant is rebuilt and the integrator restarted once). Simbody's
-/// error norm is the RMS over the z, so the z weights are sqrt(pool states / all frictional
-/// states): the norm, and with it the step sizes, are those of the always-on states. A pair
-/// found touching without states in an evaluation is a miss (counted in PlantStats; friction
-/// with z = 0 for it); tests/sim/speed_guard_test.cc checks trials have none and match the
-/// always-on states.
+/// Lazy bristle states: most of the ≈ 170 frictional pairs of a DLR/HIT II hand (every link
+/// sphere against the object and the table) never touch in a trial. A pair out of contact with
+/// zero bristle stays at z = 0 exactly, so its states are left out until it comes near: at
+/// every tick, before the step, each frictional pair without states whose surfaces are closer
+/// than a margin (2 mm plus 3 ticks of the two bodies' fastest point speed) takes a free slot
+/// of a pool (z = 0), and a pair farther than twice the margin whose bristle has relaxed below
+/// 1e-12 m gives its slot back (z set to 0; sim/bristle_pool.h). A pool that runs out doubles
+/// (the plant is rebuilt and the integrator restarted once). The error norm's weights on the
+/// bristle states make it, and with it the step sizes, that of states held by every pair from
+/// the start. A pair found touching without states in an evaluation is a miss (counted in
+/// PlantStats; friction with z = 0 for it).
 ///
-/// Speed, the plant's own integrator (IntegratorKind::kPlantRungeKutta3, sim/plant_internal.h
-/// PlantStepper): with the hand locked, the only free body Simbody's forward dynamics solves is
-/// the object, yet its articulated-body inertias and acceleration passes ran over all 22 bodies
-/// (≈ 25 % of a trial's samples under perf) and its integrator's non-inlined vector arithmetic,
-/// error norm and per-step bookkeeping took ≈ 18 % more. The own stepper realizes only
-/// Stage::Dynamics per evaluation and forms the accelerations from one inverse-dynamics pass
-/// (r = M u̇* + c − f with the hand's u̇* = 0 and the palm's prescribed): the object's from its
-/// 6×6 spatial inertia, the hand's from τ_p = −r through the same projection. Its derivative
-/// equals Simbody's realize(Stage::Acceleration) to 1e-13 relative along a grasp and lift, and
-/// its trajectory is as close to a 1e-6 reference as Simbody's RungeKutta3Integrator's
-/// (tests/sim/plant_stepper_test.cc). BM_SimTrial medians (session 6): 5-finger spray bottle
-/// 13.8× real time (8.5× with Simbody's Runge–Kutta 3), 3-finger glue stick 14.0× (8.5×),
-/// 2-finger 13.5× (8.2×); the same steps and evaluations.
-///
-/// Speed (session 5; callgrind instruction counts of `vsgrasp simulate`, 5-finger spray-bottle
-/// trial at zero error, 5 s simulated, the same 5002 steps and 15030 evaluations before and
-/// after: 8.76e9 → 7.93e9, −9.5 %; 3-finger glue stick at (0, 60) mm: 584k → 532k per
-/// evaluation, −8.9 %):
-/// - Locked hand (PlantConfig::prescribe_hand_accelerations): Simbody's forward dynamics of the
-///   hand was computed and then replaced by the projection; the hand's mobilizers are now locked
-///   at zero acceleration and the projection takes Simbody's prescribed-motion forces τ_p
-///   (= τ₀ − c − M_fp a_palm, the same right-hand side; sim/plant_internal.h). Simbody's
-///   articulated-body pass shrinks to composite-inertia shifts: −8.1 %. Trials agree with the
-///   free hand to round-off (tests/sim/speed_guard_test.cc).
-/// - One lookup per evaluation for the bodies' pose and velocity arrays (BodyTransforms,
-///   BodyVelocities: each per-body getter costs two downcasts in this Simbody build), contiguous
-///   q/u/command data in the sensor sample, plain doubles in the mass-block assembly: −1.5 %.
-/// What remains per evaluation is mostly Simbody's: position and velocity kinematics of the 22
-/// bodies (≈ 25 %), the locked articulated-body and acceleration passes (≈ 16 %), and the
-/// integrator's vector arithmetic and error norm over the ≈ 200 states (≈ 20 %, non-inlined
-/// element access). Error-test failures of the 3-finger glue-stick trials (≈ 1 per 3–4 steps,
-/// 1131 in the (0, 60) mm trial) come from the glue stick resting on its 16 rim supports
-/// (support_modulus_Pa 5e7: the ≈ 1.3 krad/s bounce mode sits at RK3's limit for 1 ms steps),
-/// not from finger–finger contact (frictionless tip pairs with zero modulus fail as often);
-/// 3.5e7 Pa (the default since) removes all of them in the resting phases (3500 steps, 10502
-/// instead of ≈ 15900 evaluations at (0, 60) mm) and keeps the guard trials' outcomes; 1e7 Pa
-/// changed one (the baseline at +25 mm no longer tipped the stick).
+/// Each of these formulations replaced a slower reference that tests still compare it with
+/// (sim/plant_reference.h); what each bought, measured, is in docs/sim-performance.md.
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -112,64 +63,27 @@
 #include <string_view>
 #include <vector>
 
-#include "model/enum_names.h"
 #include "model/hand.h"
 #include "model/object.h"
 #include "model/types.h"
 #include "sim/arm_motion.h"
 
 namespace vsg::sim {
-
-/// How a mimic joint follows its actuated joint (θ = m·q + offset).
-enum class CouplingModel {
-  kCoordinateCoupler,  ///< Simbody Constraint::CoordinateCoupler (exact, slowest)
-  kLinearConstraint,   ///< a hand-written linear holonomic constraint (exact)
-  kElasticWire,        ///< a stiff spring–damper between the two joints (the steel wire)
-  /// The equations of motion projected onto the actuated coordinates (see the file comment):
-  /// exact, no constraint, no stiff spring; the fastest.
-  kProjected,
-};
-/// The names of CouplingModel in files, flags and messages (model/enum_names.h).
-inline constexpr auto kCouplingModelNames = model::MakeEnumTable<CouplingModel>({
-    {CouplingModel::kCoordinateCoupler, "coordinate_coupler"},
-    {CouplingModel::kLinearConstraint, "linear_constraint"},
-    {CouplingModel::kElasticWire, "elastic_wire"},
-    {CouplingModel::kProjected, "projected"},
-});
-
-/// Returns "coordinate_coupler", "linear_constraint", "elastic_wire" or "projected".
-std::string_view ToString(CouplingModel model);
-
-/// Contact geometry choice for the object.
-enum class ObjectContactModel {
-  kAuto,  ///< analytic for cylinder, box and sphere primitives, the mesh otherwise
-  kMesh,  ///< always the mesh (elastic foundation)
-};
-
-/// Who computes contact forces (see the file comment).
-enum class ContactEngine {
-  kPlant,    ///< the plant's analytic element with bristle friction (primitive objects)
-  kSimbody,  ///< Simbody's CompliantContactSubsystem (always used for mesh objects)
-};
+namespace internal {
+struct ReferenceOptions;  // sim/plant_reference.h
+}  // namespace internal
 
 /// Contact parameters. Moduli combine in series per Hertz pair (both 2e7 Pa give ≈ 7e6 Pa).
 struct ContactConfig {
-  ObjectContactModel object_model{ObjectContactModel::kAuto};
-  ContactEngine engine{ContactEngine::kPlant};
   double hand_modulus_Pa{2.0e7};      ///< fingertip pads and links
   double object_modulus_Pa{2.0e7};
   double table_modulus_Pa{2.0e8};
-  /// The small rounding spheres an analytic object stands on (its rim or corners). 3.5e7 Pa
-  /// (was 2e8, then 5e7): a 40 g glue stick on its 16 rim points bounces at ≈ 1.15 krad/s, which
-  /// lets the explicit integrator take 1 ms steps without rejections (at 5e7 Pa, ≈ 1.3 krad/s,
-  /// one step in three or four failed its error test while the stick merely stood on the
-  /// table: ≈ 15,900 instead of 10,500 evaluations in a 3.5 s trial); a 0.3 kg box on 4
-  /// corners sinks ≈ 90 µm (PlantTest bounds it by 0.1 mm; 3e7 Pa gives 101 µm). The guard
-  /// trials keep their outcomes (tests/sim).
+  /// The small rounding spheres an object stands on (its rim, corners or hull vertices). At
+  /// 3.5e7 Pa a 40 g glue stick on its 16 rim points bounces at ≈ 1.15 krad/s, slow enough for
+  /// 1 ms Runge–Kutta 3 steps without rejections, and a 0.3 kg box on 4 corners sinks ≈ 90 µm
+  /// (PlantTest bounds it by 0.1 mm). How the value was chosen: docs/sim-performance.md.
   double support_modulus_Pa{3.5e7};
-  double dissipation_s_per_m{2.0};    ///< Hunt–Crossley c, all materials
-  /// kSimbody: friction transition (creep) velocity; no true stiction, creep ≈ vt·(f_t / μ f_n).
-  double transition_velocity_m_per_s{1.0e-3};
+  double dissipation_s_per_m{2.0};  ///< Hunt–Crossley c, all materials
   /// kPlant bristle friction: tangential/normal Hertz–Mindlin stiffness ratio κ = 4G*/E*
   /// (0.82 for ν = 0.3), the damping time t_d (c_t = k_t·t_d; 0.2 ms keeps c_t/m below
   /// ≈ 1000 s⁻¹ for a 40 g object on its rim) and the relaxation time τ_r of the bristle onto
@@ -221,8 +135,6 @@ struct ContactConfig {
   bool fingertip_table_contact{true}; ///< fingertip spheres touch the table
   /// Finger link and palm spheres touch the table too.
   bool link_table_contact{true};
-  double mesh_cell_m{1.5e-3};         ///< mesh objects: refine until every edge is shorter
-  double mesh_thickness_m{5.0e-3};    ///< elastic-foundation layer thickness
   /// @throws std::invalid_argument naming the field and its rule.
   void Validate() const;
 };
@@ -284,29 +196,10 @@ struct ActuatorConfig {
   void Validate() const;
 };
 
-/// Integrator. kAuto: kPlantRungeKutta3 with ContactEngine::kPlant and the locked hand
-/// (PlantConfig::prescribe_hand_accelerations), Simbody's kRungeKutta3 with ContactEngine::kPlant
-/// otherwise, kCPodes with Simbody's contact. kPlantRungeKutta3 is the plant's own integrator:
-/// the same Runge–Kutta 3 tableau and step control as Simbody's, on a derivative formed from
-/// Simbody's kinematics, forces and inverse dynamics without its forward dynamics (see the file
-/// comment, "Speed"); it needs the locked hand.
-enum class IntegratorKind {
-  kAuto,
-  kRungeKuttaMerson,
-  kRungeKutta3,
-  kSemiExplicitEuler2,
-  kCPodes,
-  kPlantRungeKutta3,
-};
-
 /// Plant parameters.
 struct PlantConfig {
   ContactConfig contact;
   ActuatorConfig actuator;
-  CouplingModel coupling{CouplingModel::kProjected};
-  IntegratorKind integrator{IntegratorKind::kAuto};
-  double wire_stiffness_N_m_per_rad{200.0};   ///< kElasticWire
-  double wire_damping_N_m_s_per_rad{0.02};    ///< kElasticWire
   /// Penalty stops at the URDF limits: the finger's mechanical stops. 500 N·m/rad (was 20): a
   /// stop is rigid next to the executor's 0.05 rad fault margin past a limit
   /// (executor::SafetyConfig), and the 20 N·m/rad stop let the drive alone (1.15 N·m effort)
@@ -328,24 +221,17 @@ struct PlantConfig {
   /// ≈ 0.1–0.3 ms of CPU a step costs with a mesh object, 0.1–0.3 s for one tick. ≥ 1.
   /// Simbody's integrators get it as their internal step limit.
   long max_steps_per_tick{1000};
-  /// Restart the integrator at every tick (slow; only to check that not restarting is exact).
-  bool restart_integrator_each_tick{false};
-  /// ContactEngine::kPlant: frictional pairs take their 4 bristle states (tangential z, twist
-  /// θ) from a pool when they come within reach (see the file comment) instead of holding them from the start; false
-  /// gives every frictional pair its own states (the reference for tests/sim/speed_guard_test).
-  bool lazy_bristle_states{true};
-  /// Initial size of that pool [pairs] (≥ 1; it doubles, with one integrator restart, when it
-  /// runs out).
+  /// Initial size of the bristle pool [pairs] (see the file comment, "Lazy bristle states";
+  /// ≥ 1; it doubles, with one integrator restart, when it runs out).
   int bristle_pool_pairs{48};
-  /// CouplingModel::kProjected and kElasticWire: lock the hand's mobilizers at zero acceleration
-  /// in Simbody and form the projection's right-hand side from Simbody's prescribed-motion forces
-  /// (see the file comment, "Speed"); false takes it from Simbody's forward dynamics of the
-  /// unlocked hand (the reference for tests/sim/speed_guard_test.cc). The same equations.
-  bool prescribe_hand_accelerations{true};
   double gravity_m_per_s2{model::kStandardGravity_m_per_s2};
   double table_height_m{0.0};
   std::uint64_t noise_seed{1};                ///< torque-sensor noise stream
-  /// @throws std::invalid_argument naming the field and its rule.
+  /// Tests and the bench only: the reference formulations the plant is checked and timed
+  /// against (sim/plant_reference.h; set with internal::WithReference). Null, the default: the
+  /// product's formulation.
+  std::shared_ptr<const internal::ReferenceOptions> reference;
+  /// @throws std::invalid_argument naming the field and its rule (also of `reference`).
   void Validate() const;
 };
 

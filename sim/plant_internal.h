@@ -2,9 +2,10 @@
 /// @file
 /// Internal to vsgrasp::sim (includes Simbody; compiled as C++17 without NDEBUG, see
 /// sim/CMakeLists.txt): the Simbody elements of the plant (the prescribed arm, the drive and
-/// coupled-joint subsystem, joint forces, the plant's contact force element, a linear coupler
-/// constraint) and Plant::Impl, shared by sim/plant.cc (the public API and sensing),
-/// sim/plant_build.cc (building the Simbody system) and sim/plant_drives.cc (the elements).
+/// coupled-joint subsystem, the plant's own integrator, joint forces, the plant's contact force
+/// element, a linear coupler constraint) and the conversions between Eigen and Simbody. Built
+/// into a system by sim/plant_builder.h, run by Plant::Impl (sim/plant_impl.h); implemented in
+/// sim/plant.cc (helpers), sim/plant_drives.cc and sim/plant_stepper.cc.
 
 #include <SimTKsimbody.h>
 
@@ -21,9 +22,9 @@
 #include "sim/arm_motion.h"
 #include "sim/contact_model.h"
 #include "sim/plant.h"
+#include "sim/plant_reference.h"
 
-namespace vsg::sim {
-namespace internal {
+namespace vsg::sim::internal {
 
 using SimTK::ContactCliqueId;
 using SimTK::ContactGeometry;
@@ -110,8 +111,8 @@ class ArmMotionImpl : public SimTK::Motion::Custom::Implementation {
 // A Simbody constraint (kLinearConstraint, kCoordinateCoupler) adds forces in the null space of
 // Gᵀ, so the same formula holds with it. kElasticWire gives each mimic joint its own column
 // (no rotor inertia), coupled by the wire spring.
-// Locked hand (PlantConfig::prescribe_hand_accelerations, kProjected and kElasticWire): Simbody's
-// forward dynamics of the hand is thrown away, so every hand mobilizer is locked at zero
+// Locked hand (ReferenceOptions::prescribe_hand_accelerations, kProjected and kElasticWire):
+// Simbody's forward dynamics of the hand is thrown away, so every hand mobilizer is locked at zero
 // acceleration (MobilizedBody::lock, Motion::Acceleration: q and u stay free states). Simbody then
 // solves only the object and returns, for the locked joints, the prescribed-motion forces of
 // its equations M u̇ + τ_p = f (SimbodyMatterSubsystem: "M udot + tau = f"), with q̈_hand = 0
@@ -483,153 +484,4 @@ inline bool IsHand(SurfaceKind k) {
   return k == SurfaceKind::kFingertip || k == SurfaceKind::kFingerLink || k == SurfaceKind::kPalm;
 }
 
-}  // namespace internal
-
-/// The plant behind the pimpl (built in sim/plant_build.cc).
-struct Plant::Impl {
-  using ContactCliqueId = internal::ContactCliqueId;
-  using ContactGeometry = internal::ContactGeometry;
-  using ContactMaterial = internal::ContactMaterial;
-  using MobilizedBody = internal::MobilizedBody;
-  using SpatialVec = internal::SpatialVec;
-  using Stage = internal::Stage;
-  using State = internal::State;
-  using SurfaceKind = internal::SurfaceKind;
-  using Transform = internal::Transform;
-  using Vec3 = internal::Vec3;
-
-  /// pool_pairs: slots of the lazy bristle pool (PlantConfig::lazy_bristle_states).
-  Impl(const model::Hand& h, const model::Object& o, const PlantConfig& c,
-       const PlantInitialState& init, int pool_pairs);
-
-  void Build(const PlantInitialState& init);
-  void AddHandSurfaces();
-  void AddObjectAndTable();
-  void AddSurface(int body, const Transform& X_BS, const ContactGeometry& geo,
-                  const ContactMaterial& mat, SurfaceKind kind, int finger,
-                  const std::vector<ContactCliqueId>& cliques, double thickness = 1.0);
-  void SetJointQs(State& s, const Eigen::Ref<const model::HandVector>& q) const;
-  void Sample();
-  void Summarize();
-  const State& state() const { return stepper ? stepper->state() : integ->getState(); }
-  State& upd_state() { return stepper ? stepper->upd_state() : integ->updAdvancedState(); }
-  void Restart(Stage stage) {
-    if (stepper) {
-      stepper->Invalidate();
-    } else {
-      integ->reinitialize(stage, false);
-    }
-    ++restarts;
-  }
-  // The integrator in use (stepper, or Simbody's integ): start from s, its counters.
-  void InitializeIntegrator(const State& s);
-  // A PlantStepper on this system. @throws std::invalid_argument without the locked hand.
-  std::unique_ptr<internal::PlantStepper> MakeStepper() const;
-  long IntegratorSteps() const { return stepper ? stepper->steps() : integ->getNumStepsTaken(); }
-  long IntegratorEvaluations() const {
-    return stepper ? stepper->evaluations() : integ->getNumRealizations();
-  }
-  long IntegratorErrorTestFailures() const {
-    return stepper ? stepper->error_test_failures() : integ->getNumErrorTestFailures();
-  }
-  long IntegratorConvergenceFailures() const {
-    return stepper ? 0 : integ->getNumConvergenceTestFailures();
-  }
-
-  model::Hand hand;
-  model::Object object;
-  PlantConfig cfg;
-  /// The friction coefficient of each pair (PairFriction) and, for Simbody's contact, of each
-  /// surface (SimbodySurfaceFrictions).
-  PairFrictions mu;
-  SurfaceFrictions surface_mu;
-  ArmTrajectory arm;
-  Eigen::Matrix3d R_WH{Eigen::Matrix3d::Identity()};
-
-  SimTK::MultibodySystem system;
-  SimTK::SimbodyMatterSubsystem matter{system};
-  SimTK::GeneralForceSubsystem forces{system};
-  SimTK::ContactTrackerSubsystem tracker{system};
-  SimTK::CompliantContactSubsystem contact{system, tracker};
-  std::unique_ptr<internal::HandSubsystem> drives;
-  SimTK::Force::DiscreteForces external{forces, matter};
-
-  // Simbody bodies: index 0 is the palm; link_body[l] maps a model link to one of them.
-  std::vector<MobilizedBody> bodies;
-  std::vector<int> body_finger;  // finger owning each body, -1 for the palm
-  std::vector<int> link_body;
-  std::vector<Transform> X_BL;
-  std::vector<int> joint_body;   // body a movable joint mobilises, -1 for fixed joints
-  MobilizedBody object_body;
-  std::vector<std::pair<SurfaceKind, int>> surface_role;  // by ContactSurfaceIndex
-  std::vector<std::vector<std::pair<SurfaceKind, int>>> pending_roles;  // by body index
-
-  std::unique_ptr<SimTK::Integrator> integ;         // Simbody's, or
-  std::unique_ptr<internal::PlantStepper> stepper;  // the plant's own (kPlantRungeKutta3)
-  bool plant_contact{false};  // ContactEngine::kPlant in force for this object
-  internal::ContactForceImpl* contact_force{nullptr};  // owned by the force subsystem
-  /// Mesh objects (and capsules) with the plant contact: the mesh's nearest-point structure,
-  /// shared by every plant of the same mesh.
-  std::shared_ptr<const internal::MeshProximity> mesh_proximity;
-  std::vector<internal::ContactPair> pairs;
-  // Who each pair's bodies are: (kind of body 1, finger of body 1, kind of body 2).
-  struct PairRole {
-    SurfaceKind kind1;
-    int finger1;
-    SurfaceKind kind2;
-  };
-  std::vector<PairRole> pair_roles;
-  void AddPlantContactPairs();
-  // The lazy bristle pool (see plant.h). UpdateBristleSlots hands slots to frictional pairs
-  // within reach in s and, when `release`, takes them back from pairs far out of reach whose
-  // bristle has relaxed (zeroing it in the integrator's state); false when the pool ran out.
-  bool UpdateBristleSlots(const State& s, bool release);
-  // Takes over a running plant's state, slots and counters (this one built with the same or,
-  // when pool_grown, a larger pool) and starts its integrator from that state.
-  void AdoptRunState(const Impl& old, bool pool_grown);
-  bool lazy_z{false};
-  int pool_pairs{0};
-  int num_frictional{0};
-  bool pool_overflow{false};  // the initial assignment did not fit
-  std::vector<int> free_slots;
-  std::vector<double> body_reach;  // per MobilizedBodyIndex: farthest contact surface [m]
-  std::vector<Transform> X_scratch;
-  std::vector<SpatialVec> V_scratch;
-  std::vector<double> speed_scratch;
-  long bristle_assignments{0};
-  int bristle_peak_pairs{0};
-  int bristle_pool_growths{0};
-  long base_steps{0}, base_realizations{0}, base_error_test_failures{0},
-      base_convergence_failures{0}, base_misses{0};
-  PlantInitialState initial;
-  // Summarize's buffers.
-  SimTK::Vector_<SpatialVec> F_hand_scratch;
-  internal::Vector f_u_scratch;
-  std::vector<Vec3> finger_sum_scratch;
-  std::vector<Vec3> finger_point_sum_scratch;   // Σ |F| p per finger [N·m]
-  std::vector<double> finger_weight_scratch;    // Σ |F| per finger [N]
-  void SummarizeSimbody(SimTK::Vector_<SpatialVec>& F_hand);
-  void SummarizePlant(SimTK::Vector_<SpatialVec>& F_hand);
-  // Fills summary.finger_force_W_N and finger_contact_point_W_m from the scratch sums.
-  void SummarizeFingerForces();
-  long tick{0};
-  long restarts{0};
-  bool diverged{false};
-  std::string last_error;
-
-  std::mt19937_64 rng;
-  std::normal_distribution<double> normal{0.0, 1.0};
-  PlantSample sample;
-  ContactSummary summary;
-  model::HandVector tau_ext_filtered;
-  struct ExternalForce {
-    int body;  // index into bodies, or −1: the object
-    Vec3 p_B;
-    Vec3 f_G;
-  };
-  std::vector<ExternalForce> external_forces;
-  std::vector<ContactCliqueId> finger_cliques;
-  ContactCliqueId links_clique, table_exclusion_clique, no_table_clique;
-};
-
-}  // namespace vsg::sim
+}  // namespace vsg::sim::internal

@@ -19,6 +19,7 @@
 #include "planner/ik.h"
 #include "planner/plan.h"
 #include "sim/plant.h"
+#include "sim/plant_reference.h"
 #include "sim/trial.h"
 
 namespace vsg::model {
@@ -94,8 +95,8 @@ TEST(EnumNamesTest, EveryTableRoundTripsThroughItsPublicConversions) {
       planner::kCollisionBodyNames, [](planner::CollisionBody b) { return planner::ToString(b); },
       "CollisionBody");
   ExpectOneVocabulary(
-      sim::kCouplingModelNames, [](sim::CouplingModel m) { return sim::ToString(m); },
-      "CouplingModel");
+      sim::internal::kCouplingModelNames,
+      [](sim::internal::CouplingModel m) { return sim::internal::ToString(m); }, "CouplingModel");
   ExpectRoundTrip(
       sim::kTrialOutcomeNames, [](sim::TrialOutcome o) { return sim::ToString(o); },
       sim::TrialOutcomeFromString, "TrialOutcome");

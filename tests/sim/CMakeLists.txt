@@ -19,6 +19,16 @@ target_include_directories(sim_patch_torsion_obj SYSTEM PRIVATE ${Simbody_INCLUD
 target_link_libraries(sim_patch_torsion_obj PRIVATE GTest::gtest Eigen3::Eigen vsg_warnings)
 vsg_add_test(sim_patch_torsion_test SOURCES $<TARGET_OBJECTS:sim_patch_torsion_obj>
   LIBS vsgrasp::sim ${Simbody_LIBRARIES})
+# The lazy bristle pool's slot rules (internal header with Simbody types: compiled the same way).
+add_library(sim_bristle_pool_obj OBJECT bristle_pool_test.cc)
+set_target_properties(sim_bristle_pool_obj PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+                                                      CXX_EXTENSIONS OFF)
+target_compile_options(sim_bristle_pool_obj PRIVATE -UNDEBUG -Wno-array-bounds)
+target_include_directories(sim_bristle_pool_obj PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(sim_bristle_pool_obj SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
+target_link_libraries(sim_bristle_pool_obj PRIVATE GTest::gtest Eigen3::Eigen vsg_warnings)
+vsg_add_test(sim_bristle_pool_test SOURCES $<TARGET_OBJECTS:sim_bristle_pool_obj>
+  LIBS vsgrasp::sim ${Simbody_LIBRARIES})
 vsg_add_test(sim_mesh_contact_test SOURCES mesh_contact_test.cc
   LIBS vsgrasp::sim vsgrasp::datasets)
 if(TARGET vsg_executor)

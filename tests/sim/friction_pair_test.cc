@@ -16,12 +16,14 @@
 #include <string>
 
 #include "sim/plant.h"
+#include "sim/plant_reference.h"
 #include "tests/expect_throws.h"
 #include "tests/sim/sim_test_util.h"
 
 namespace vsg::sim {
 namespace {
 
+using internal::ContactEngine;
 using testing::LoadHandFile;
 using testing::MakeTestBox;
 
@@ -32,8 +34,8 @@ model::Hand Rig() { return LoadHandFile(kData + "/friction_rig_hand.urdf"); }
 
 // Three different coefficients, none equal to the object's own (0.45 in the tests below).
 PlantConfig ThreePairs(ContactEngine engine) {
-  PlantConfig cfg;
-  cfg.contact.engine = engine;
+  PlantConfig cfg =
+      internal::WithReference(PlantConfig{}, internal::ReferenceOptions{.engine = engine});
   cfg.contact.finger_object_friction = 0.9;
   cfg.contact.object_table_friction = 0.3;
   cfg.contact.hand_table_friction = 0.6;

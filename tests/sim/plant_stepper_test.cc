@@ -19,6 +19,7 @@
 #include "datasets/plans.h"
 #include "executor/executor.h"
 #include "sim/plant.h"
+#include "sim/plant_reference.h"
 #include "sim/sim_hand.h"
 #include "tests/sim/derivative_check.h"
 #include "tests/sim/plan_scene.h"
@@ -27,6 +28,9 @@ namespace vsg::sim {
 namespace {
 
 using Scene = testing::PlanScene;
+using internal::IntegratorKind;
+using internal::ReferenceOptions;
+using internal::WithReference;
 
 // The 3-finger plan executed with the adaptive controller at the grasp pose (the arm already
 // there, the joints at the preshape): the fingers close along their paths onto the stick and
@@ -71,7 +75,8 @@ constexpr int kTicks = 2800;  // closing, squeezing, the lift and 0.3 s of hold
 // Compares the two derivatives every 20 ticks of RunGrasp on scene s.
 void ExpectDerivativesAgree(const Scene& s) {
   PlantConfig cfg;
-  ASSERT_EQ(cfg.integrator, IntegratorKind::kAuto);  // the own integrator, by default
+  ASSERT_EQ(internal::Reference(cfg).integrator,
+            IntegratorKind::kAuto);  // the own integrator, by default
   int compared = 0, touching = 0, object_moving = 0;
   double worst = 0.0;
   RunGrasp(s, cfg, kTicks, [&](Plant& plant, int i) {
@@ -141,13 +146,13 @@ double WorstDifference(const std::vector<Eigen::VectorXd>& a, const std::vector<
 TEST(PlantStepperTest, TrajectoryIsAsAccurateAsSimbodysRungeKutta3) {
   const Scene s(kThreeFinger);
   // The reference: Simbody's Runge–Kutta 3 at accuracy 1e-6.
-  PlantConfig reference;
-  reference.integrator = IntegratorKind::kRungeKutta3;
+  PlantConfig reference =
+      WithReference(PlantConfig{}, ReferenceOptions{.integrator = IntegratorKind::kRungeKutta3});
   reference.integrator_accuracy = 1e-6;
-  PlantConfig own;
-  own.integrator = IntegratorKind::kPlantRungeKutta3;
-  PlantConfig simbody;
-  simbody.integrator = IntegratorKind::kRungeKutta3;
+  const PlantConfig own = WithReference(
+      PlantConfig{}, ReferenceOptions{.integrator = IntegratorKind::kPlantRungeKutta3});
+  const PlantConfig simbody =
+      WithReference(PlantConfig{}, ReferenceOptions{.integrator = IntegratorKind::kRungeKutta3});
   double rise_ref = 0.0, rise_own = 0.0, rise_simbody = 0.0;
   const std::vector<Eigen::VectorXd> ref = Trajectory(s, reference, &rise_ref);
   const std::vector<Eigen::VectorXd> a = Trajectory(s, own, &rise_own);
@@ -202,9 +207,9 @@ TEST(PlantStepperTest, ThreeEvaluationsPerStepLikeSimbodys) {
 
 TEST(PlantStepperTest, NeedsTheLockedHand) {
   const Scene s(kThreeFinger);
-  PlantConfig cfg;
-  cfg.integrator = IntegratorKind::kPlantRungeKutta3;
-  cfg.prescribe_hand_accelerations = false;
+  const PlantConfig cfg =
+      WithReference(PlantConfig{}, ReferenceOptions{.integrator = IntegratorKind::kPlantRungeKutta3,
+                                                    .prescribe_hand_accelerations = false});
   PlantInitialState init;
   init.X_WH = s.plan.arm.X_WH_grasp;
   init.X_WO = s.plan.arm.X_WH_grasp * s.plan.X_HO;

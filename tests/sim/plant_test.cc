@@ -14,9 +14,10 @@
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
 #include "model/kinematics.h"
+#include "sim/plant_reference.h"
 #include "sim/trial.h"
-#include "tests/sim/sim_test_util.h"
 #include "tests/sim/plan_scene.h"
+#include "tests/sim/sim_test_util.h"
 
 namespace vsg::datasets::internal {
 const std::vector<std::pair<std::string_view, std::string_view>>& BuiltinHandUrdfs();
@@ -52,10 +53,11 @@ void ExpectKinematicsMatch(const model::Hand& hand, const std::string& label) {
   // A tilted palm so the H/W conversion is exercised.
   init.X_WH.linear() =
       Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
+  using internal::CouplingModel;
   for (CouplingModel coupling : {CouplingModel::kProjected, CouplingModel::kElasticWire,
                                  CouplingModel::kLinearConstraint}) {
-    PlantConfig cfg;
-    cfg.coupling = coupling;
+    const PlantConfig cfg =
+        internal::WithReference(PlantConfig{}, internal::ReferenceOptions{.coupling = coupling});
     Plant plant(hand, obj, cfg, init);
     model::HandKinematics kin(hand);
     std::mt19937 rng(42);
@@ -158,9 +160,10 @@ TEST(PlantTest, ObjectsAtRestOnTheTableDoNotDrift) {
 
 TEST(PlantTest, MeshObjectStandsOnTheTable) {
   const model::Hand hand = Mixed();
-  PlantConfig cfg;
-  cfg.contact.object_model = ObjectContactModel::kMesh;
-  cfg.contact.mesh_cell_m = 0.005;
+  internal::ReferenceOptions mesh;
+  mesh.object_model = internal::ObjectContactModel::kMesh;
+  mesh.mesh_cell_m = 0.005;
+  const PlantConfig cfg = internal::WithReference(PlantConfig{}, mesh);
   const model::Object obj = MakeTestCylinder(0.025, 0.1, 0.3, 0.5);
   Plant plant(hand, obj, cfg, FarAway(0.05));
   ASSERT_EQ(plant.AdvanceBy(0.3), StepStatus::kOk) << plant.last_error();
@@ -260,8 +263,8 @@ TEST(PlantTest, HeldTorquesWithoutRestartMatchRestartingEveryTick) {
   const model::Hand hand = DlrLike();
   const int n = hand.num_coordinates();
   auto run = [&](bool restart, double* wall, std::vector<double>* trace) {
-    PlantConfig cfg;
-    cfg.restart_integrator_each_tick = restart;
+    PlantConfig cfg = internal::WithReference(
+        PlantConfig{}, internal::ReferenceOptions{.restart_integrator_each_tick = restart});
     cfg.actuator.torque_noise_N_m = 0.0;
     const auto t0 = std::chrono::steady_clock::now();
     // Squeeze for 0.3 s (no lift): torques change every tick and the fingers make contact.
@@ -323,8 +326,8 @@ TEST(PlantTest, HeldTorquesWithoutRestartMatchRestartingInFreeMotion) {
   const model::Hand hand = DlrLike();
   const int n = hand.num_coordinates();
   auto run = [&](bool restart, double accuracy) {
-    PlantConfig cfg;
-    cfg.restart_integrator_each_tick = restart;
+    PlantConfig cfg = internal::WithReference(
+        PlantConfig{}, internal::ReferenceOptions{.restart_integrator_each_tick = restart});
     cfg.integrator_accuracy = accuracy;
     cfg.actuator.torque_noise_N_m = 0.0;
     Plant plant(hand, MakeTestCylinder(0.025, 0.2, 0.35, 0.6), cfg, FarAway(0.1));
@@ -364,7 +367,7 @@ TEST(PlantTest, ProjectedCouplingKeepsMimicJointsExact) {
   const model::Hand hand = DlrLike();
   const int n = hand.num_coordinates();
   PlantConfig cfg;
-  ASSERT_EQ(cfg.coupling, CouplingModel::kProjected);
+  ASSERT_EQ(internal::Reference(cfg).coupling, internal::CouplingModel::kProjected);
   Plant plant(hand, MakeTestCylinder(0.025, 0.2, 0.35, 0.6), cfg, FarAway(0.1));
   model::HandVector mid(n);
   for (int k = 0; k < n; ++k) mid[k] = 0.5 * (hand.lower_limits()[k] + hand.upper_limits()[k]);

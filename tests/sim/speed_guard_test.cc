@@ -13,12 +13,18 @@
 
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
+#include "sim/plant_reference.h"
 #include "sim/trial.h"
-#include "tests/sim/sim_test_util.h"
 #include "tests/sim/plan_scene.h"
+#include "tests/sim/sim_test_util.h"
 
 namespace vsg::sim {
 namespace {
+
+using internal::CouplingModel;
+using internal::IntegratorKind;
+using internal::ReferenceOptions;
+using internal::WithReference;
 
 struct LoggedRun {
   TrialResult result;
@@ -82,9 +88,11 @@ TEST(SpeedGuardTest, LazyBristleStatesMatchAlwaysOnStatesInRealTrials) {
     spec.error_x_m = c.error_x_m;
     spec.error_y_m = c.error_y_m;
     TrialConfig lazy_cfg;
-    ASSERT_TRUE(lazy_cfg.plant.lazy_bristle_states) << "the default is the lazy pool";
+    ASSERT_TRUE(internal::Reference(lazy_cfg.plant).lazy_bristle_states)
+        << "the default is the lazy pool";
     TrialConfig always_cfg;
-    always_cfg.plant.lazy_bristle_states = false;
+    always_cfg.plant =
+        WithReference(always_cfg.plant, ReferenceOptions{.lazy_bristle_states = false});
     const LoggedRun lazy = RunLogged(c.plan, c.strategy, spec, lazy_cfg);
     const LoggedRun always = RunLogged(c.plan, c.strategy, spec, always_cfg);
     const std::string name = Name(c);
@@ -133,7 +141,7 @@ TEST(SpeedGuardTest, PoolThatRunsOutGrowsWithoutChangingTheTrial) {
   TrialConfig tiny;
   tiny.plant.bristle_pool_pairs = 1;
   TrialConfig always;
-  always.plant.lazy_bristle_states = false;
+  always.plant = WithReference(always.plant, ReferenceOptions{.lazy_bristle_states = false});
   const LoggedRun a = RunLogged(c.plan, c.strategy, TrialSpec{}, tiny);
   const LoggedRun b = RunLogged(c.plan, c.strategy, TrialSpec{}, always);
   EXPECT_GE(a.result.stats.bristle_pool_growths, 1);
@@ -150,13 +158,13 @@ TEST(SpeedGuardTest, PoolThatRunsOutGrowsWithoutChangingTheTrial) {
 }
 
 TEST(SpeedGuardTest, LockedHandGivesTheForwardDynamicsOfTheFreeHand) {
-  // PlantConfig::prescribe_hand_accelerations: the hand locked at zero acceleration, the
+  // ReferenceOptions::prescribe_hand_accelerations: the hand locked at zero acceleration, the
   // projection's right-hand side from Simbody's prescribed-motion forces, against Simbody's
   // forward dynamics of the free hand (two independent routes to Gᵀ (τ₀ − c − M_fp a_palm)).
   // They agree to round-off, so trials take the same steps and the object the same path, except
   // where round-off tips an error test the other way (then the two runs agree to the
   // integrator's accuracy: the glue stick resting on its rim at the explicit integrator's
-  // stability limit fails every third tick or so, see plant.h).
+  // stability limit fails every third tick or so, see docs/sim-performance.md).
   struct LockCase {
     Case c;
     bool same_steps;  // measured: the step sequences agree exactly
@@ -184,13 +192,17 @@ TEST(SpeedGuardTest, LockedHandGivesTheForwardDynamicsOfTheFreeHand) {
     spec.error_x_m = c.error_x_m;
     spec.error_y_m = c.error_y_m;
     TrialConfig locked;
-    ASSERT_TRUE(locked.plant.prescribe_hand_accelerations) << "the default locks the hand";
-    locked.plant.coupling = lc.coupling;
+    ASSERT_TRUE(internal::Reference(locked.plant).prescribe_hand_accelerations)
+        << "the default locks the hand";
+    ReferenceOptions ref;
+    ref.coupling = lc.coupling;
     // Both through Simbody's integrator (the free hand cannot use the plant's own, whose
     // derivative tests/sim/plant_stepper_test.cc checks against this forward dynamics).
-    locked.plant.integrator = IntegratorKind::kRungeKutta3;
+    ref.integrator = IntegratorKind::kRungeKutta3;
+    locked.plant = WithReference(locked.plant, ref);
     TrialConfig free_hand = locked;
-    free_hand.plant.prescribe_hand_accelerations = false;
+    ref.prescribe_hand_accelerations = false;
+    free_hand.plant = WithReference(free_hand.plant, ref);
     const LoggedRun a = RunLogged(c.plan, c.strategy, spec, locked);
     const LoggedRun b = RunLogged(c.plan, c.strategy, spec, free_hand);
     const std::string name = Name(c) + " " + std::string(ToString(lc.coupling));
