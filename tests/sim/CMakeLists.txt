@@ -6,29 +6,24 @@ vsg_add_test(sim_arm_motion_test SOURCES arm_motion_test.cc LIBS vsgrasp::sim)
 vsg_add_test(sim_mesh_refine_test SOURCES mesh_refine_test.cc LIBS vsgrasp::sim)
 vsg_add_test(sim_mesh_proximity_test SOURCES mesh_proximity_test.cc
   LIBS vsgrasp::sim vsgrasp::datasets)
-# The contact element's patch torsion against contact mechanics. It includes the internal
-# contact header, so its unit is compiled like sim's Simbody units (an object library in C++17,
-# without NDEBUG; see sim/CMakeLists.txt), away from the modules' C++20 usage requirements.
+# Tests whose units include the internal Simbody headers (sim/contact_model.h,
+# sim/bristle_pool.h) are compiled like sim's Simbody units (an object library in C++17, without
+# NDEBUG; see sim/CMakeLists.txt), away from the modules' C++20 usage requirements.
 find_package(Simbody REQUIRED)
-add_library(sim_patch_torsion_obj OBJECT patch_torsion_test.cc)
-set_target_properties(sim_patch_torsion_obj PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
-                                                       CXX_EXTENSIONS OFF)
-target_compile_options(sim_patch_torsion_obj PRIVATE -UNDEBUG -Wno-array-bounds)
-target_include_directories(sim_patch_torsion_obj PRIVATE ${PROJECT_SOURCE_DIR})
-target_include_directories(sim_patch_torsion_obj SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
-target_link_libraries(sim_patch_torsion_obj PRIVATE GTest::gtest Eigen3::Eigen vsg_warnings)
-vsg_add_test(sim_patch_torsion_test SOURCES $<TARGET_OBJECTS:sim_patch_torsion_obj>
-  LIBS vsgrasp::sim ${Simbody_LIBRARIES})
-# The lazy bristle pool's slot rules (internal header with Simbody types: compiled the same way).
-add_library(sim_bristle_pool_obj OBJECT bristle_pool_test.cc)
-set_target_properties(sim_bristle_pool_obj PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
-                                                      CXX_EXTENSIONS OFF)
-target_compile_options(sim_bristle_pool_obj PRIVATE -UNDEBUG -Wno-array-bounds)
-target_include_directories(sim_bristle_pool_obj PRIVATE ${PROJECT_SOURCE_DIR})
-target_include_directories(sim_bristle_pool_obj SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
-target_link_libraries(sim_bristle_pool_obj PRIVATE GTest::gtest Eigen3::Eigen vsg_warnings)
-vsg_add_test(sim_bristle_pool_test SOURCES $<TARGET_OBJECTS:sim_bristle_pool_obj>
-  LIBS vsgrasp::sim ${Simbody_LIBRARIES})
+function(vsg_add_simbody_unit_test name source)
+  add_library(${name}_obj OBJECT ${source})
+  set_target_properties(${name}_obj PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON
+                                               CXX_EXTENSIONS OFF)
+  target_compile_options(${name}_obj PRIVATE -UNDEBUG -Wno-array-bounds)
+  target_include_directories(${name}_obj PRIVATE ${PROJECT_SOURCE_DIR})
+  target_include_directories(${name}_obj SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
+  target_link_libraries(${name}_obj PRIVATE GTest::gtest Eigen3::Eigen vsg_warnings)
+  vsg_add_test(${name} SOURCES $<TARGET_OBJECTS:${name}_obj> LIBS vsgrasp::sim ${Simbody_LIBRARIES})
+endfunction()
+# The contact element's patch torsion against contact mechanics.
+vsg_add_simbody_unit_test(sim_patch_torsion_test patch_torsion_test.cc)
+# The lazy bristle pool's slot rules.
+vsg_add_simbody_unit_test(sim_bristle_pool_test bristle_pool_test.cc)
 vsg_add_test(sim_mesh_contact_test SOURCES mesh_contact_test.cc
   LIBS vsgrasp::sim vsgrasp::datasets)
 if(TARGET vsg_executor)
