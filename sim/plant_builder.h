@@ -66,7 +66,7 @@ struct PlantSystem {
   std::vector<PairRole> pair_roles;
   std::vector<std::pair<SurfaceKind, int>> surface_role;  // by ContactSurfaceIndex
 
-  /// The integrator to run (never kAuto), and whether the hand's mobilizers are locked.
+  /// The integrator to run (kAuto resolved; the hand is locked when HandGuts::hand_locked()).
   IntegratorKind integrator{IntegratorKind::kPlantRungeKutta3};
 };
 
