@@ -77,7 +77,7 @@ struct BuiltPlant {
   /// default no-pool without lazy states or with Simbody's contact).
   BristlePool pool;
   /// The initial state: joints at q, at rest, the object at X_WO, the palm where the arm puts
-  /// it at t = 0 (realized through Stage::Velocity).
+  /// it at t = 0 (its q and u prescribed, realized through Stage::Position).
   State state;
 };
 
