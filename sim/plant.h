@@ -190,7 +190,9 @@ struct ActuatorConfig {
   /// σ of the white noise on each torque sensor reading (paper: < 0.01 N·m). [N·m]
   double torque_noise_N_m{0.005};
   /// Bandwidth of the ideal external-torque observer (a generalised-momentum observer with a
-  /// perfect model is a first-order low-pass of the true external torque). [rad/s]
+  /// perfect model is a first-order low-pass of the true external torque), the test reference
+  /// PlantSample::tau_ext_estimate; the simulated hands without torque sensors run their
+  /// driver's observer instead (sim/sim_hand.h). [rad/s]
   double observer_bandwidth_rad_per_s{100.0};
   /// @throws std::invalid_argument naming the field and its rule.
   void Validate() const;

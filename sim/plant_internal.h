@@ -54,10 +54,6 @@ Eigen::Isometry3d ToIsometry(const Transform& X);
 bool AllFinite(const Vector& v);
 /// @throws std::invalid_argument with `what`.
 [[noreturn]] void Bad(const std::string& what);
-/// @throws std::invalid_argument "WHERE must be finite and > 0 (got V)".
-void RequirePositive(double v, const char* where);
-/// @throws std::invalid_argument "WHERE must be finite and >= 0 (got V)".
-void RequireNonNegative(double v, const char* where);
 
 /// Simbody keeps the bodies' poses X_GB and spatial velocities V_GB of a State each in one array
 /// indexed by MobilizedBodyIndex. These return the start of that array in s (Stage::Position,

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/validate.h"
 #include "sim/plant_internal.h"
 
 namespace vsg::sim::internal {
@@ -21,11 +22,11 @@ PlantStepper::PlantStepper(const SimTK::MultibodySystem& system,
       palm_(palm),
       object_(object),
       accuracy_(accuracy) {
-  RequirePositive(accuracy, "PlantConfig.integrator_accuracy");
+  model::RequirePositive("PlantConfig", "integrator_accuracy", accuracy, model::CheckMessage::kRule);
 }
 
 void PlantStepper::Initialize(const State& s, double step_hint_s) {
-  RequirePositive(step_hint_s, "PlantStepper step hint [s]");
+  model::RequirePositive("PlantStepper", "step_hint_s", step_hint_s, model::CheckMessage::kRule);
   s_ = s;
   system_->realize(s_, Stage::Instance);
   nq_ = s_.getNQ();
