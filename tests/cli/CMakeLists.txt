@@ -96,6 +96,7 @@ endforeach()
 find_package(CLI11 REQUIRED)
 vsg_add_test(cli_benchmark_crash_test SOURCES benchmark_crash_test.cc
              "${PROJECT_SOURCE_DIR}/cli/benchmark_command.cc" "${PROJECT_SOURCE_DIR}/cli/physics_flags.cc"
+             "${PROJECT_SOURCE_DIR}/cli/terminal_progress.cc"
              LIBS vsgrasp::analysis vsgrasp::planner vsgrasp::datasets vsgrasp::reports
                   vsgrasp::sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(TARGET cli_benchmark_crash_test)

@@ -21,6 +21,7 @@ vsg_add_test(planner_plan_ycb_test SOURCES plan_ycb_test.cc
 find_package(CLI11 REQUIRED)
 vsg_add_test(planner_plan_command_test
   SOURCES plan_command_test.cc ${PROJECT_SOURCE_DIR}/cli/plan_command.cc
+          ${PROJECT_SOURCE_DIR}/cli/terminal_progress.cc
           ${PROJECT_SOURCE_DIR}/cli/plan_request_file.cc
   LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::executor vsgrasp::analysis
        nlohmann_json::nlohmann_json CLI11::CLI11)
@@ -30,6 +31,7 @@ endif()
 # `vsgrasp plan --request FILE`: the request file against the flags and the planner itself.
 vsg_add_test(planner_plan_request_file_test
   SOURCES plan_request_file_test.cc ${PROJECT_SOURCE_DIR}/cli/plan_command.cc
+          ${PROJECT_SOURCE_DIR}/cli/terminal_progress.cc
           ${PROJECT_SOURCE_DIR}/cli/plan_request_file.cc
   LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::executor vsgrasp::analysis
        nlohmann_json::nlohmann_json CLI11::CLI11)
