@@ -274,7 +274,7 @@ TEST(TrialNoGraspTest, ConfigRejectsNonPositiveRestThresholds) {
     c.Validate();
     FAIL() << "accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("no_grasp_clearance_m: must be > 0"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("no_grasp_clearance_m: must be finite and > 0 (got 0)"), std::string::npos)
         << e.what();
   }
   c = TrialConfig{};
