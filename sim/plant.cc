@@ -49,15 +49,19 @@ bool AllFinite(const Vector& v) {
 
 [[noreturn]] void Bad(const std::string& what) { throw std::invalid_argument(what); }
 
-
 std::string_view ToString(CouplingModel model) { return kCouplingModelNames.Name(model); }
 
 void ReferenceOptions::Validate() const {
-  model::RequirePositive("ReferenceOptions", "wire_stiffness_N_m_per_rad", wire_stiffness_N_m_per_rad, model::CheckMessage::kRule);
-  model::RequireNonNegative("ReferenceOptions", "wire_damping_N_m_s_per_rad", wire_damping_N_m_s_per_rad, model::CheckMessage::kRule);
-  model::RequirePositive("ReferenceOptions", "transition_velocity_m_per_s", transition_velocity_m_per_s, model::CheckMessage::kRule);
-  model::RequirePositive("ReferenceOptions", "mesh_cell_m", mesh_cell_m, model::CheckMessage::kRule);
-  model::RequirePositive("ReferenceOptions", "mesh_thickness_m", mesh_thickness_m, model::CheckMessage::kRule);
+  model::RequirePositive("ReferenceOptions", "wire_stiffness_N_m_per_rad",
+                         wire_stiffness_N_m_per_rad, model::CheckMessage::kRule);
+  model::RequireNonNegative("ReferenceOptions", "wire_damping_N_m_s_per_rad",
+                            wire_damping_N_m_s_per_rad, model::CheckMessage::kRule);
+  model::RequirePositive("ReferenceOptions", "transition_velocity_m_per_s",
+                         transition_velocity_m_per_s, model::CheckMessage::kRule);
+  model::RequirePositive("ReferenceOptions", "mesh_cell_m", mesh_cell_m,
+                         model::CheckMessage::kRule);
+  model::RequirePositive("ReferenceOptions", "mesh_thickness_m", mesh_thickness_m,
+                         model::CheckMessage::kRule);
 }
 
 const ReferenceOptions& Reference(const PlantConfig& cfg) {
@@ -76,14 +80,22 @@ using namespace internal;  // NOLINT: the Simbody names of plant_internal.h
 // ---------------------------------------------------------------------------------------------
 
 void ContactConfig::Validate() const {
-  model::RequirePositive("ContactConfig", "hand_modulus_Pa", hand_modulus_Pa, model::CheckMessage::kRule);
-  model::RequirePositive("ContactConfig", "object_modulus_Pa", object_modulus_Pa, model::CheckMessage::kRule);
-  model::RequirePositive("ContactConfig", "table_modulus_Pa", table_modulus_Pa, model::CheckMessage::kRule);
-  model::RequirePositive("ContactConfig", "support_modulus_Pa", support_modulus_Pa, model::CheckMessage::kRule);
-  model::RequireNonNegative("ContactConfig", "dissipation_s_per_m", dissipation_s_per_m, model::CheckMessage::kRule);
-  model::RequireNonNegative("ContactConfig", "tangential_stiffness_ratio", tangential_stiffness_ratio, model::CheckMessage::kRule);
-  model::RequireNonNegative("ContactConfig", "tangential_damping_time_s", tangential_damping_time_s, model::CheckMessage::kRule);
-  model::RequirePositive("ContactConfig", "friction_relaxation_time_s", friction_relaxation_time_s, model::CheckMessage::kRule);
+  model::RequirePositive("ContactConfig", "hand_modulus_Pa", hand_modulus_Pa,
+                         model::CheckMessage::kRule);
+  model::RequirePositive("ContactConfig", "object_modulus_Pa", object_modulus_Pa,
+                         model::CheckMessage::kRule);
+  model::RequirePositive("ContactConfig", "table_modulus_Pa", table_modulus_Pa,
+                         model::CheckMessage::kRule);
+  model::RequirePositive("ContactConfig", "support_modulus_Pa", support_modulus_Pa,
+                         model::CheckMessage::kRule);
+  model::RequireNonNegative("ContactConfig", "dissipation_s_per_m", dissipation_s_per_m,
+                            model::CheckMessage::kRule);
+  model::RequireNonNegative("ContactConfig", "tangential_stiffness_ratio",
+                            tangential_stiffness_ratio, model::CheckMessage::kRule);
+  model::RequireNonNegative("ContactConfig", "tangential_damping_time_s", tangential_damping_time_s,
+                            model::CheckMessage::kRule);
+  model::RequirePositive("ContactConfig", "friction_relaxation_time_s", friction_relaxation_time_s,
+                         model::CheckMessage::kRule);
   if (!std::isfinite(friction)) Bad("contact.friction must be finite");
   if (!std::isfinite(finger_object_friction)) Bad("contact.finger_object_friction must be finite");
   if (!std::isfinite(object_table_friction)) Bad("contact.object_table_friction must be finite");
@@ -92,7 +104,8 @@ void ContactConfig::Validate() const {
     Bad("contact.patch_torsion_scale must be in [0, 1] (got " +
         std::to_string(patch_torsion_scale) + ")");
   }
-  model::RequirePositive("ContactConfig", "edge_radius_m", edge_radius_m, model::CheckMessage::kRule);
+  model::RequirePositive("ContactConfig", "edge_radius_m", edge_radius_m,
+                         model::CheckMessage::kRule);
   if (cylinder_rim_points < 3) {
     Bad("contact.cylinder_rim_points must be >= 3 (got " + std::to_string(cylinder_rim_points) +
         ")");
@@ -114,9 +127,12 @@ PairFrictions PairFriction(const ContactConfig& contact, double object_friction)
   p.finger_object = pick(contact.finger_object_friction);
   p.object_table = pick(contact.object_table_friction);
   p.hand_table = pick(contact.hand_table_friction);
-  model::RequirePositive("PairFrictions", "finger_object (the contact's or the object's friction)", p.finger_object, model::CheckMessage::kRule);
-  model::RequirePositive("PairFrictions", "object_table (the contact's or the object's friction)", p.object_table, model::CheckMessage::kRule);
-  model::RequirePositive("PairFrictions", "hand_table (the contact's or the object's friction)", p.hand_table, model::CheckMessage::kRule);
+  model::RequirePositive("PairFrictions", "finger_object (the contact's or the object's friction)",
+                         p.finger_object, model::CheckMessage::kRule);
+  model::RequirePositive("PairFrictions", "object_table (the contact's or the object's friction)",
+                         p.object_table, model::CheckMessage::kRule);
+  model::RequirePositive("PairFrictions", "hand_table (the contact's or the object's friction)",
+                         p.hand_table, model::CheckMessage::kRule);
   return p;
 }
 
@@ -157,28 +173,39 @@ SurfaceFrictions SimbodySurfaceFrictions(const PairFrictions& pairs, bool separa
 }
 
 void ActuatorConfig::Validate() const {
-  model::RequireNonNegative("ActuatorConfig", "rotor_inertia_kg_m2", rotor_inertia_kg_m2, model::CheckMessage::kRule);
-  model::RequireNonNegative("ActuatorConfig", "viscous_friction_N_m_s_per_rad", viscous_friction_N_m_s_per_rad, model::CheckMessage::kRule);
-  model::RequireNonNegative("ActuatorConfig", "coulomb_friction_N_m", coulomb_friction_N_m, model::CheckMessage::kRule);
-  model::RequirePositive("ActuatorConfig", "coulomb_velocity_rad_per_s", coulomb_velocity_rad_per_s, model::CheckMessage::kRule);
-  model::RequireNonNegative("ActuatorConfig", "torque_noise_N_m", torque_noise_N_m, model::CheckMessage::kRule);
-  model::RequirePositive("ActuatorConfig", "observer_bandwidth_rad_per_s", observer_bandwidth_rad_per_s, model::CheckMessage::kRule);
+  model::RequireNonNegative("ActuatorConfig", "rotor_inertia_kg_m2", rotor_inertia_kg_m2,
+                            model::CheckMessage::kRule);
+  model::RequireNonNegative("ActuatorConfig", "viscous_friction_N_m_s_per_rad",
+                            viscous_friction_N_m_s_per_rad, model::CheckMessage::kRule);
+  model::RequireNonNegative("ActuatorConfig", "coulomb_friction_N_m", coulomb_friction_N_m,
+                            model::CheckMessage::kRule);
+  model::RequirePositive("ActuatorConfig", "coulomb_velocity_rad_per_s", coulomb_velocity_rad_per_s,
+                         model::CheckMessage::kRule);
+  model::RequireNonNegative("ActuatorConfig", "torque_noise_N_m", torque_noise_N_m,
+                            model::CheckMessage::kRule);
+  model::RequirePositive("ActuatorConfig", "observer_bandwidth_rad_per_s",
+                         observer_bandwidth_rad_per_s, model::CheckMessage::kRule);
 }
 
 void PlantConfig::Validate() const {
   contact.Validate();
   actuator.Validate();
-  model::RequirePositive("PlantConfig", "joint_limit_stiffness_N_m_per_rad", joint_limit_stiffness_N_m_per_rad, model::CheckMessage::kRule);
-  model::RequireNonNegative("PlantConfig", "joint_limit_dissipation", joint_limit_dissipation, model::CheckMessage::kRule);
-  model::RequirePositive("PlantConfig", "control_period_s", control_period_s, model::CheckMessage::kRule);
-  model::RequirePositive("PlantConfig", "integrator_accuracy", integrator_accuracy, model::CheckMessage::kRule);
+  model::RequirePositive("PlantConfig", "joint_limit_stiffness_N_m_per_rad",
+                         joint_limit_stiffness_N_m_per_rad, model::CheckMessage::kRule);
+  model::RequireNonNegative("PlantConfig", "joint_limit_dissipation", joint_limit_dissipation,
+                            model::CheckMessage::kRule);
+  model::RequirePositive("PlantConfig", "control_period_s", control_period_s,
+                         model::CheckMessage::kRule);
+  model::RequirePositive("PlantConfig", "integrator_accuracy", integrator_accuracy,
+                         model::CheckMessage::kRule);
   if (max_steps_per_tick < 1) {
     Bad("max_steps_per_tick must be >= 1 (got " + std::to_string(max_steps_per_tick) + ")");
   }
   if (bristle_pool_pairs < 1) {
     Bad("bristle_pool_pairs must be >= 1 (got " + std::to_string(bristle_pool_pairs) + ")");
   }
-  model::RequireNonNegative("PlantConfig", "gravity_m_per_s2", gravity_m_per_s2, model::CheckMessage::kRule);
+  model::RequireNonNegative("PlantConfig", "gravity_m_per_s2", gravity_m_per_s2,
+                            model::CheckMessage::kRule);
   if (!std::isfinite(table_height_m)) Bad("table_height_m must be finite");
   if (reference) reference->Validate();
 }

@@ -91,7 +91,8 @@ PlantBuilder::PlantBuilder(const model::Hand& hand, const model::Object& object,
     : hand_(hand), object_(object), cfg_(cfg), ref_(Reference(cfg)), init_(init), arm_(arm) {
   cfg_.Validate();
   mu_ = PairFriction(cfg_.contact, object_.friction);
-  model::RequirePositive("Plant object", "mass_kg", object_.mass.mass_kg, model::CheckMessage::kRule);
+  model::RequirePositive("Plant object", "mass_kg", object_.mass.mass_kg,
+                         model::CheckMessage::kRule);
   if (!object_.mass.p_OCm_m.allFinite() || !object_.mass.I_Cm_kg_m2.allFinite()) {
     Bad("object '" + object_.name + "': mass properties must be finite");
   }

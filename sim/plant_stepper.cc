@@ -22,7 +22,8 @@ PlantStepper::PlantStepper(const SimTK::MultibodySystem& system,
       palm_(palm),
       object_(object),
       accuracy_(accuracy) {
-  model::RequirePositive("PlantConfig", "integrator_accuracy", accuracy, model::CheckMessage::kRule);
+  model::RequirePositive("PlantConfig", "integrator_accuracy", accuracy,
+                         model::CheckMessage::kRule);
 }
 
 void PlantStepper::Initialize(const State& s, double step_hint_s) {
