@@ -53,7 +53,7 @@ std::vector<double> ChannelSteps(std::size_t nq, std::size_t nf, std::size_t ns)
 }
 
 // The sample's values in ChannelSteps order.
-std::vector<double> Flatten(const PoseSample& s) {
+std::vector<double> Flatten(const model::PoseSample& s) {
   std::vector<double> v;
   v.push_back(s.t_s);
   v.push_back(s.phase);
@@ -108,9 +108,9 @@ class Reader {
 }  // namespace
 }  // namespace internal
 
-std::string EncodePoseTrack(const PoseTrack& track) {
+std::string EncodePoseTrack(const model::PoseTrack& track) {
   const std::size_t n = track.samples.size();
-  const std::size_t nq = n ? track.samples[0].q.size() : 0;
+  const std::size_t nq = n ? static_cast<std::size_t>(track.samples[0].q.size()) : 0;
   const std::size_t nf = n ? track.samples[0].detected.size() : 0;
   const std::size_t ns = n ? track.samples[0].spring_length_m.size() : 0;
   const std::vector<double> steps = internal::ChannelSteps(nq, nf, ns);
@@ -119,11 +119,11 @@ std::string EncodePoseTrack(const PoseTrack& track) {
   std::vector<std::int64_t> ints(n * m);
   double last_t = -INFINITY;
   for (std::size_t i = 0; i < n; ++i) {
-    const PoseSample& s = track.samples[i];
+    const model::PoseSample& s = track.samples[i];
     const std::string who = "pose track sample " + std::to_string(i);
-    if (s.q.size() != nq || s.detected.size() != nf || s.F_on_object_W_N.size() != nf ||
-        s.p_contact_W_m.size() != nf || s.spring_length_m.size() != ns ||
-        s.spring_force_N.size() != ns) {
+    if (static_cast<std::size_t>(s.q.size()) != nq || s.detected.size() != nf ||
+        s.F_on_object_W_N.size() != nf || s.p_contact_W_m.size() != nf ||
+        s.spring_length_m.size() != ns || s.spring_force_N.size() != ns) {
       throw std::invalid_argument(who + ": sizes differ from sample 0's (" + std::to_string(nq) +
                                   " coordinates, " + std::to_string(nf) + " fingers, " +
                                   std::to_string(ns) + " springs)");
@@ -167,7 +167,7 @@ std::string EncodePoseTrack(const PoseTrack& track) {
   return out;
 }
 
-PoseTrack DecodePoseTrack(std::string_view bytes, const std::string& what) {
+model::PoseTrack DecodePoseTrack(std::string_view bytes, const std::string& what) {
   internal::Reader r(bytes, what);
   if (r.Bytes(internal::kMagic.size()) != internal::kMagic) r.Fail("wrong magic");
   const auto version = static_cast<unsigned char>(r.Bytes(1)[0]);
@@ -175,7 +175,7 @@ PoseTrack DecodePoseTrack(std::string_view bytes, const std::string& what) {
     r.Fail("format version " + std::to_string(version) + ", this vsgrasp reads " +
            std::to_string(internal::kFormatVersion));
   }
-  PoseTrack track;
+  model::PoseTrack track;
   const std::uint64_t phases = r.Varint();
   if (phases > internal::kMaxPhases) r.Fail(std::to_string(phases) + " phase names");
   for (std::uint64_t k = 0; k < phases; ++k) {
@@ -184,8 +184,8 @@ PoseTrack DecodePoseTrack(std::string_view bytes, const std::string& what) {
     track.phase_names.emplace_back(r.Bytes(len));
   }
   const std::uint64_t n = r.Varint(), nq = r.Varint(), nf = r.Varint(), ns = r.Varint();
-  if (n > internal::kMaxSamples || nq > internal::kMaxPerSample || nf > internal::kMaxPerSample ||
-      ns > internal::kMaxPerSample) {
+  if (n > internal::kMaxSamples || nq > static_cast<std::uint64_t>(model::kMaxHandDofs) ||
+      nf > internal::kMaxPerSample || ns > internal::kMaxPerSample) {
     r.Fail("counts out of range");
   }
   const std::vector<double> steps = internal::ChannelSteps(nq, nf, ns);
@@ -211,7 +211,7 @@ PoseTrack DecodePoseTrack(std::string_view bytes, const std::string& what) {
       ++c;
       return v;
     };
-    PoseSample& s = track.samples[i];
+    model::PoseSample& s = track.samples[i];
     s.t_s = next();
     s.phase = static_cast<int>(x[c++]);
     if (s.phase < 0 || s.phase >= static_cast<int>(phases)) {
@@ -229,7 +229,7 @@ PoseTrack DecodePoseTrack(std::string_view bytes, const std::string& what) {
       return X;
     };
     s.X_WH = pose();
-    s.q.resize(nq);
+    s.q.resize(static_cast<Eigen::Index>(nq));
     for (double& v : s.q) v = next();
     s.X_WO = pose();
     s.F_on_object_W_N.resize(nf);

@@ -82,34 +82,12 @@ void SimTrialRunner::CheckPlan(const TrialSpec& spec) const {
   }
 }
 
-PoseTrack FromSimTrack(const sim::TrialTrack& track) {
-  PoseTrack out;
-  out.phase_names = track.phase_names;
-  out.samples.reserve(track.samples.size());
-  for (const sim::TrialTrackSample& s : track.samples) {
-    PoseSample p;
-    p.t_s = s.t_s;
-    p.phase = s.phase;
-    p.X_WH = s.X_WH;
-    p.q.assign(s.q.data(), s.q.data() + s.q.size());
-    p.X_WO = s.X_WO;
-    p.F_on_object_W_N.reserve(s.finger_force_W_N.size());
-    for (const Eigen::Vector3d& F : s.finger_force_W_N) p.F_on_object_W_N.push_back(-F);
-    p.p_contact_W_m = s.finger_contact_point_W_m;
-    p.detected = s.detected;
-    p.spring_length_m = s.spring_length_m;
-    p.spring_force_N = s.spring_force_N;
-    out.samples.push_back(std::move(p));
-  }
-  return out;
-}
-
 TrialRecord SimTrialRunner::Run(const TrialSpec& spec, std::string* csv_log,
                                 bool record_track) const {
   CheckPlan(spec);
   const sim::TrialSpec sim_spec = ToSimSpec(spec);
   std::ostringstream log;
-  sim::TrialTrack track;
+  model::PoseTrack track;
   const sim::TrialResult result =
       record_track
           ? sim::RunTrialWithTrack(hand_, object_, plan_, spec.controller, sim_spec,
@@ -118,7 +96,7 @@ TrialRecord SimTrialRunner::Run(const TrialSpec& spec, std::string* csv_log,
                           csv_log != nullptr ? &log : nullptr);
   if (csv_log != nullptr) *csv_log = log.str();
   TrialRecord record = MakeRecord(spec, result, SoftwareVersion());
-  if (record_track) record.pose_track = EncodePoseTrack(FromSimTrack(track));
+  if (record_track) record.pose_track = EncodePoseTrack(track);
   return record;
 }
 
@@ -132,8 +110,8 @@ RecordPair SimTrialRunner::RunPair(const TrialSpec& spec, std::string* csv_adapt
   std::ostringstream log_adaptive;
   std::ostringstream log_non_adaptive;
   const auto start = std::chrono::steady_clock::now();
-  sim::TrialTrack track_adaptive;
-  sim::TrialTrack track_non_adaptive;
+  model::PoseTrack track_adaptive;
+  model::PoseTrack track_non_adaptive;
   const sim::TrialPair results =
       record_tracks ? sim::RunTrialPairWithTracks(
                           hand_, object_, plan_, ToSimSpec(spec), config_, &track_adaptive,
@@ -160,8 +138,8 @@ RecordPair SimTrialRunner::RunPair(const TrialSpec& spec, std::string* csv_adapt
   out.adaptive.wall_time_s = pair_wall_s * share;
   out.non_adaptive.wall_time_s = pair_wall_s - out.adaptive.wall_time_s;
   if (record_tracks) {
-    out.adaptive.pose_track = EncodePoseTrack(FromSimTrack(track_adaptive));
-    out.non_adaptive.pose_track = EncodePoseTrack(FromSimTrack(track_non_adaptive));
+    out.adaptive.pose_track = EncodePoseTrack(track_adaptive);
+    out.non_adaptive.pose_track = EncodePoseTrack(track_non_adaptive);
   }
   return out;
 }

@@ -14,8 +14,8 @@
 #include "model/grasp_plan.h"
 #include "model/hand.h"
 #include "model/object.h"
+#include "model/pose_track.h"
 #include "sim/trial.h"
-#include "sim/trial_track.h"
 
 namespace vsg::analysis {
 
@@ -35,10 +35,6 @@ namespace vsg::analysis {
 /// @throws std::invalid_argument if the record fails ValidateRecord (e.g. a non-finite value).
 [[nodiscard]] TrialRecord MakeRecord(const TrialSpec& spec, const sim::TrialResult& result,
                                      std::string_view software_version);
-
-/// The store's form of a sim pose track: the same samples, with per finger the force on the
-/// object (the opposite of sim's force on the finger) and sim's contact point and detection.
-[[nodiscard]] PoseTrack FromSimTrack(const sim::TrialTrack& track);
 
 /// Runs trials of one plan. Holds the hand, object, plan and config by value; Run and RunPair
 /// are const and thread safe: every call builds its own plant (sim::RunTrial and

@@ -135,7 +135,7 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
     // Both controllers on the same trial (RunTrialPair: each the same as its RunTrial), so the
     // view can show them side by side.
     const bool adaptive = strategy == executor::Strategy::kAdaptive;
-    sim::TrialTrack track_a, track_n;
+    model::PoseTrack track_a, track_n;
     const sim::TrialPair pair = sim::RunTrialPairWithTracks(
         hand.hand, object.object, plan, spec, config, &track_a, &track_n,
         adaptive ? csv : nullptr, adaptive ? nullptr : csv);

@@ -9,9 +9,9 @@
 #include "model/grasp_plan.h"
 #include "model/hand.h"
 #include "model/mesh.h"
+#include "model/pose_track.h"
 #include "reports/viewer.h"
 #include "sim/trial.h"
-#include "sim/trial_track.h"
 
 namespace vsg::cli {
 
@@ -19,7 +19,7 @@ namespace vsg::cli {
 struct TrialToView {
   std::string controller;
   const sim::TrialResult* result{nullptr};
-  const sim::TrialTrack* track{nullptr};
+  const model::PoseTrack* track{nullptr};
 };
 
 /// The viewer's track of a sim track (the same samples; the page rounds them).

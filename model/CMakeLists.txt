@@ -9,7 +9,7 @@ vsg_add_module(model
           sha256.cc format.cc validate.cc
   HEADERS types.h closest_point.h hand.h hand_traits.h kinematics.h chain_dynamics.h mesh.h object.h
           grasp_plan.h
-          polygon2d.h sha256.h mesh_topology.h enum_names.h disjoint_sets.h format.h validate.h
+          polygon2d.h pose_track.h sha256.h mesh_topology.h enum_names.h disjoint_sets.h format.h validate.h
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS ${urdfdom_LIBRARIES} PkgConfig::TINYXML nlohmann_json::nlohmann_json)
 target_include_directories(vsg_model SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})

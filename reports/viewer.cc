@@ -141,14 +141,14 @@ Json TrackJson(const model::Hand& hand, const ViewerTrack& track, int num_thumb_
        obj = Json::array(), cp = Json::array(), F = Json::array(), det = Json::array(),
        sl = Json::array(), sf = Json::array();
   double last_t = -1.0;
-  for (std::size_t i = 0; i < track.samples.size(); ++i) {
-    const ViewerSample& s = track.samples[i];
+  for (std::size_t i = 0; i < track.poses.samples.size(); ++i) {
+    const model::PoseSample& s = track.poses.samples[i];
     const std::string where = "track '" + track.controller + "' sample " + std::to_string(i);
     if (s.q.size() != nq || s.p_contact_W_m.size() != nf || s.F_on_object_W_N.size() != nf ||
         s.detected.size() != nf ||
         s.spring_length_m.size() != static_cast<std::size_t>(num_thumb_springs) ||
         s.spring_force_N.size() != static_cast<std::size_t>(num_thumb_springs) || s.phase < 0 ||
-        s.phase >= static_cast<int>(track.phase_names.size())) {
+        s.phase >= static_cast<int>(track.poses.phase_names.size())) {
       throw std::invalid_argument("viewer: " + where + ": sizes do not match the hand (" +
                                   std::to_string(nq) + " coordinates, " + std::to_string(nf) +
                                   " fingers, " + std::to_string(num_thumb_springs) +
@@ -177,7 +177,7 @@ Json TrackJson(const model::Hand& hand, const ViewerTrack& track, int num_thumb_
   }
   return {{"controller", track.controller},
           {"outcome", track.outcome},
-          {"phases", track.phase_names},
+          {"phases", track.poses.phase_names},
           {"t", std::move(t)},
           {"ph", std::move(ph)},
           {"palm", std::move(palm)},
@@ -222,9 +222,9 @@ Json SetsJson(const model::Hand& hand, const ViewerSets& sets, int num_thumb_spr
     Json tracks = Json::array();
     for (const ViewerEncodedTrack& t : set.tracks) {
       const std::string what = "viewer: set '" + set.id + "', track '" + t.controller + "'";
-      const analysis::PoseTrack track = analysis::DecodePoseTrack(t.encoded, what);
+      const model::PoseTrack track = analysis::DecodePoseTrack(t.encoded, what);
       if (!track.samples.empty()) {
-        const analysis::PoseSample& s = track.samples.front();
+        const model::PoseSample& s = track.samples.front();
         if (static_cast<int>(s.q.size()) != hand.num_coordinates() ||
             static_cast<int>(s.detected.size()) != hand.num_fingers() ||
             static_cast<int>(s.spring_length_m.size()) != num_thumb_springs) {

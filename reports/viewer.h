@@ -30,7 +30,6 @@
 /// the embedding page ({vsgViewerState: state}).
 
 #include <Eigen/Geometry>
-
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -39,6 +38,7 @@
 #include "model/grasp_plan.h"
 #include "model/hand.h"
 #include "model/mesh.h"
+#include "model/pose_track.h"
 #include "model/types.h"
 
 namespace vsg::reports {
@@ -89,31 +89,12 @@ struct ViewerScene {
   ViewerCamera camera;
 };
 
-/// One sample of a trial's time track, in W.
-struct ViewerSample {
-  double t_s{0.0};
-  int phase{0};  ///< index into ViewerTrack::phase_names
-  Eigen::Isometry3d X_WH{Eigen::Isometry3d::Identity()};
-  model::HandVector q;  ///< actuated coordinates
-  Eigen::Isometry3d X_WO{Eigen::Isometry3d::Identity()};
-  /// Per finger of the hand: the force-weighted contact point on the object [m] and the force
-  /// the finger puts on the object [N] (zero when it does not touch), and the executor's
-  /// contact detection.
-  std::vector<Eigen::Vector3d> p_contact_W_m;
-  std::vector<Eigen::Vector3d> F_on_object_W_N;
-  std::vector<bool> detected;
-  /// Per thumb spring (ViewerScene::springs order, collision springs excluded): its length [m]
-  /// and force [N].
-  std::vector<double> spring_length_m;
-  std::vector<double> spring_force_N;
-};
-
-/// One trial's track.
+/// One trial's track: its pose track (model/pose_track.h; per sample one thumb spring per
+/// ViewerScene::springs entry, collision springs excluded) with the labels the page shows.
 struct ViewerTrack {
   std::string controller;  ///< e.g. "adaptive"
   std::string outcome;     ///< e.g. "success: object rose …"
-  std::vector<std::string> phase_names;
-  std::vector<ViewerSample> samples;  ///< increasing t_s
+  model::PoseTrack poses;  ///< samples at increasing t_s
 };
 
 /// One stored trial in the results store's encoding (analysis/pose_track.h: EncodePoseTrack

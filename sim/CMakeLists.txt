@@ -21,7 +21,7 @@ set(vsg_sim_headers arm_motion.h plant.h)
 if(TARGET vsg_executor)
   list(APPEND vsg_sim_public_deps vsgrasp::executor)
   list(APPEND vsg_sim_sources sim_hand.cc trial.cc)
-  list(APPEND vsg_sim_headers sim_hand.h trial.h trial_track.h)
+  list(APPEND vsg_sim_headers sim_hand.h trial.h)
 endif()
 vsg_add_module(sim
   SOURCES ${vsg_sim_sources} $<TARGET_OBJECTS:vsg_sim_simbody>

@@ -161,12 +161,12 @@ struct ArmRequest {
 // fork of it.
 struct Branch {
   Branch(const model::Hand& hand, executor::ExecutorConfig config, std::ostream* csv_log,
-         TrialTrack* pose_track, bool keep)
+         model::PoseTrack* pose_track, bool keep)
       : ecfg(std::move(config)), exec(hand, ecfg), log(csv_log), track(pose_track), wanted(keep) {}
   executor::ExecutorConfig ecfg;
   executor::GraspExecutor exec;
   std::ostream* log;
-  TrialTrack* track;  // the pose track, or null
+  model::PoseTrack* track;  // the pose track, or null
   bool wanted;  // its result is returned (else it only shadows the other until they part)
   bool active{true};
   bool command_ready{false};  // tau holds this tick's command (computed before a fork)
@@ -198,7 +198,7 @@ class Trials {
          const TrialSpec& spec, const TrialConfig& config);
   // Adds a controller; `keep`: its result is wanted.
   void Add(executor::Strategy strategy, std::ostream* csv_log, bool keep,
-           TrialTrack* track = nullptr);
+           model::PoseTrack* track = nullptr);
   void Run();
   TrialResult& result(int i) { return branches_[i]->r; }
 
@@ -287,7 +287,7 @@ Trials::Trials(const model::Hand& hand, const model::Object& object, const model
 }
 
 void Trials::Add(executor::Strategy strategy, std::ostream* csv_log, bool keep,
-                 TrialTrack* track) {
+                 model::PoseTrack* track) {
   executor::ExecutorConfig ecfg =
       executor::BuildExecutorConfig(plan_, hand_, strategy, sensing_.kind, "trial plan");
   // The executor compensates the drive friction the simulated hand has (its drive model).
@@ -297,7 +297,7 @@ void Trials::Add(executor::Strategy strategy, std::ostream* csv_log, bool keep,
                                               pcfg_.actuator.coulomb_friction_N_m);
   ecfg.drive_friction.coulomb_velocity_rad_per_s = pcfg_.actuator.coulomb_velocity_rad_per_s;
   auto b = std::make_unique<Branch>(hand_, std::move(ecfg), csv_log, track, keep);
-  if (track != nullptr) *track = TrialTrack{};
+  if (track != nullptr) *track = model::PoseTrack{};
   b->r.perturbation = pert_;
   b->r.friction = friction_;
   b->r.object_mass_kg = object_.mass.mass_kg;
@@ -595,20 +595,22 @@ void Trials::WriteLogRow(Branch& b, double t, const Eigen::Isometry3d& X_WO) {
 void Trials::RecordTrackSample(Branch& b) {
   const Plant& plant = *b.plant;
   const ContactSummary& c = plant.contacts();
-  TrialTrack& track = *b.track;
+  model::PoseTrack& track = *b.track;
   const std::string_view phase = b.stage == Stage::kArmApproach
                                      ? std::string_view("arm_approach")
                                      : executor::ToString(b.exec.hand_phase());
   const auto it = std::find(track.phase_names.begin(), track.phase_names.end(), phase);
-  TrialTrackSample s;
+  model::PoseSample s;
   s.phase = static_cast<int>(it - track.phase_names.begin());
   if (it == track.phase_names.end()) track.phase_names.emplace_back(phase);
   s.t_s = plant.time_s();
   s.X_WH = plant.X_WH();
   s.q = plant.sample().q;
   s.X_WO = plant.X_WO();
-  s.finger_force_W_N = c.finger_force_W_N;
-  s.finger_contact_point_W_m = c.finger_contact_point_W_m;
+  // The force the finger puts on the object: the opposite of the object's on the finger.
+  s.F_on_object_W_N.reserve(c.finger_force_W_N.size());
+  for (const Eigen::Vector3d& F : c.finger_force_W_N) s.F_on_object_W_N.push_back(-F);
+  s.p_contact_W_m = c.finger_contact_point_W_m;
   s.detected.resize(static_cast<std::size_t>(hand_.num_fingers()));
   for (int f = 0; f < hand_.num_fingers(); ++f) {
     s.detected[static_cast<std::size_t>(f)] =
@@ -913,8 +915,8 @@ TrialPair RunTrialPair(const model::Hand& hand, const model::Object& object,
 
 TrialResult RunTrialWithTrack(const model::Hand& hand, const model::Object& object,
                               const model::GraspPlan& plan, executor::Strategy strategy,
-                              const TrialSpec& spec, const TrialConfig& config, TrialTrack* track,
-                              std::ostream* csv_log) {
+                              const TrialSpec& spec, const TrialConfig& config,
+                              model::PoseTrack* track, std::ostream* csv_log) {
   const executor::Strategy other = strategy == executor::Strategy::kAdaptive
                                        ? executor::Strategy::kNonAdaptive
                                        : executor::Strategy::kAdaptive;
@@ -927,8 +929,8 @@ TrialResult RunTrialWithTrack(const model::Hand& hand, const model::Object& obje
 
 TrialPair RunTrialPairWithTracks(const model::Hand& hand, const model::Object& object,
                                  const model::GraspPlan& plan, const TrialSpec& spec,
-                                 const TrialConfig& config, TrialTrack* adaptive,
-                                 TrialTrack* non_adaptive, std::ostream* csv_log_adaptive,
+                                 const TrialConfig& config, model::PoseTrack* adaptive,
+                                 model::PoseTrack* non_adaptive, std::ostream* csv_log_adaptive,
                                  std::ostream* csv_log_non_adaptive) {
   Trials trials(hand, object, plan, spec, config);
   trials.Add(executor::Strategy::kAdaptive, csv_log_adaptive, /*keep=*/true, adaptive);

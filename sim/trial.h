@@ -40,8 +40,8 @@
 #include "model/grasp_plan.h"
 #include "model/hand.h"
 #include "model/object.h"
+#include "model/pose_track.h"
 #include "sim/plant.h"
-#include "sim/trial_track.h"
 
 namespace vsg::sim {
 
@@ -342,22 +342,22 @@ TrialPair RunTrialPair(const model::Hand& hand, const model::Object& object,
                        const TrialConfig& config, std::ostream* csv_log_adaptive = nullptr,
                        std::ostream* csv_log_non_adaptive = nullptr);
 
-/// RunTrial that also records the trial's pose track into `track` (TrialTrack: at the CSV
+/// RunTrial that also records the trial's pose track into `track` (model::PoseTrack: at the CSV
 /// log's instants and at the end). The trial is the same as without it, bit for bit.
 /// @throws what RunTrial throws.
 /// @note not real-time safe
 TrialResult RunTrialWithTrack(const model::Hand& hand, const model::Object& object,
                               const model::GraspPlan& plan, executor::Strategy strategy,
-                              const TrialSpec& spec, const TrialConfig& config, TrialTrack* track,
-                              std::ostream* csv_log = nullptr);
+                              const TrialSpec& spec, const TrialConfig& config,
+                              model::PoseTrack* track, std::ostream* csv_log = nullptr);
 
 /// RunTrialPair that also records each controller's pose track (either pointer may be null).
 /// @throws what RunTrial throws.
 /// @note not real-time safe
 TrialPair RunTrialPairWithTracks(const model::Hand& hand, const model::Object& object,
                                  const model::GraspPlan& plan, const TrialSpec& spec,
-                                 const TrialConfig& config, TrialTrack* adaptive,
-                                 TrialTrack* non_adaptive,
+                                 const TrialConfig& config, model::PoseTrack* adaptive,
+                                 model::PoseTrack* non_adaptive,
                                  std::ostream* csv_log_adaptive = nullptr,
                                  std::ostream* csv_log_non_adaptive = nullptr);
 

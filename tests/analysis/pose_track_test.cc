@@ -27,17 +27,18 @@ using ::testing::HasSubstr;
 
 // A track of `n` samples of a 3-finger hand with 7 coordinates and 2 thumb springs, values
 // moving smoothly with a few jumps (contact on and off), none on a quantization step.
-PoseTrack SomeTrack(int n) {
-  PoseTrack t;
+model::PoseTrack SomeTrack(int n) {
+  model::PoseTrack t;
   t.phase_names = {"arm_approach", "approach", "close", "lift"};
   for (int i = 0; i < n; ++i) {
-    PoseSample s;
+    model::PoseSample s;
     const double u = 0.001 + i * 0.01;  // [s]
     s.t_s = u;
     s.phase = std::min(3, i * 4 / n);
     s.X_WH = Eigen::Translation3d(0.01 * std::sin(u), -0.2 + 0.03 * u, 0.15 - 0.01 * u) *
              Eigen::AngleAxisd(2.0 + 0.1 * u, Eigen::Vector3d(0.3, -0.5, 0.8).normalized());
-    for (int k = 0; k < 7; ++k) s.q.push_back(0.123456 * k * std::sin(0.7 * u + k));
+    s.q.resize(7);
+    for (int k = 0; k < 7; ++k) s.q[k] = 0.123456 * k * std::sin(0.7 * u + k);
     s.X_WO = Eigen::Translation3d(0.0123456, -0.000987, 0.06 + (i > n / 2 ? 0.002 * u : 0.0)) *
              Eigen::AngleAxisd(0.01 * u, Eigen::Vector3d::UnitZ());
     for (int f = 0; f < 3; ++f) {
@@ -67,13 +68,13 @@ Eigen::Quaterniond QuantizedRotation(const Eigen::Isometry3d& X) {
   return r.normalized();
 }
 
-void ExpectDecodedEqualsQuantized(const PoseTrack& in, const PoseTrack& out) {
+void ExpectDecodedEqualsQuantized(const model::PoseTrack& in, const model::PoseTrack& out) {
   ASSERT_EQ(out.phase_names, in.phase_names);
   ASSERT_EQ(out.samples.size(), in.samples.size());
   constexpr double kTol = 1e-12;  // the decoder multiplies integers by the step
   for (std::size_t i = 0; i < in.samples.size(); ++i) {
-    const PoseSample& a = in.samples[i];
-    const PoseSample& b = out.samples[i];
+    const model::PoseSample& a = in.samples[i];
+    const model::PoseSample& b = out.samples[i];
     SCOPED_TRACE("sample " + std::to_string(i));
     EXPECT_NEAR(b.t_s, Quantized(a.t_s, kTrackTimeStep_s), kTol);
     EXPECT_EQ(b.phase, a.phase);
@@ -89,7 +90,7 @@ void ExpectDecodedEqualsQuantized(const PoseTrack& in, const PoseTrack& out) {
       EXPECT_LT(Eigen::AngleAxisd(Y->linear().transpose() * X->linear()).angle(), 3e-4);
     }
     ASSERT_EQ(b.q.size(), a.q.size());
-    for (std::size_t k = 0; k < a.q.size(); ++k) {
+    for (Eigen::Index k = 0; k < a.q.size(); ++k) {
       EXPECT_NEAR(b.q[k], Quantized(a.q[k], kTrackAngleStep), kTol);
     }
     ASSERT_EQ(b.detected, a.detected);
@@ -111,16 +112,16 @@ void ExpectDecodedEqualsQuantized(const PoseTrack& in, const PoseTrack& out) {
 }
 
 TEST(PoseTrackTest, DecodesToEveryValueRoundedToItsStep) {
-  const PoseTrack track = SomeTrack(700);
+  const model::PoseTrack track = SomeTrack(700);
   const std::string bytes = EncodePoseTrack(track);
   ExpectDecodedEqualsQuantized(track, DecodePoseTrack(bytes, "test"));
   // Compact: 700 samples × 61 numbers; successive samples differ little, so well under two
   // bytes a number (the JSON of the same rounded numbers takes about seven).
   EXPECT_LT(bytes.size(), 700u * 61u * 2u) << bytes.size();
   // An empty track (no samples) round-trips too.
-  PoseTrack empty;
+  model::PoseTrack empty;
   empty.phase_names = {"arm_approach"};
-  const PoseTrack back = DecodePoseTrack(EncodePoseTrack(empty), "empty");
+  const model::PoseTrack back = DecodePoseTrack(EncodePoseTrack(empty), "empty");
   EXPECT_EQ(back.phase_names, empty.phase_names);
   EXPECT_TRUE(back.samples.empty());
 }
@@ -143,8 +144,8 @@ TEST(PoseTrackTest, BadBytesAndBadTracksAreRefusedNamingTheSource) {
   other[4] = 9;
   EXPECT_THAT(error(other), HasSubstr("format version 9"));
 
-  PoseTrack bad = SomeTrack(5);
-  bad.samples[3].q.pop_back();
+  model::PoseTrack bad = SomeTrack(5);
+  bad.samples[3].q.conservativeResize(6);  // one coordinate fewer than the other samples
   EXPECT_THROW((void)EncodePoseTrack(bad), std::invalid_argument);
   bad = SomeTrack(5);
   bad.samples[2].phase = 4;
@@ -173,7 +174,7 @@ TEST(PoseTrackStoreTest, StoredTrackReadsBackAsTheTrackInMemory) {
   const auto file = dir.path() / "s.sqlite";
   const SweepInfo info = Sweep();
   const std::vector<TrialSpec> specs = EnumerateTrials(info.plan_sha256, info.grid);
-  const PoseTrack track = SomeTrack(300);
+  const model::PoseTrack track = SomeTrack(300);
   {
     ResultsStore store(file);
     EXPECT_EQ(store.schema_version(), 6);

@@ -190,10 +190,10 @@ TEST(SimTrialTest, RecordedTracksLeaveTheRecordsAndEndAtTheFinalObjectPose) {
                                                   c, ToSimSpec(spec), runner.config());
     const auto& [stored_spec, bytes] = stored[c == Controller::kAdaptive ? 0 : 1];
     EXPECT_EQ(stored_spec, spec);
-    const PoseTrack track = DecodePoseTrack(bytes, "stored track");
+    const model::PoseTrack track = DecodePoseTrack(bytes, "stored track");
     ASSERT_GT(track.samples.size(), 100u);
     EXPECT_EQ(track.phase_names.front(), "arm_approach");
-    const PoseSample& last = track.samples.back();
+    const model::PoseSample& last = track.samples.back();
     EXPECT_LT((last.X_WO.translation() - direct.X_WO_final.translation()).norm(), 1e-3);
     EXPECT_LT(
         Eigen::AngleAxisd(last.X_WO.linear().transpose() * direct.X_WO_final.linear()).angle(),

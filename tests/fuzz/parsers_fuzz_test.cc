@@ -129,15 +129,16 @@ void ExpectAcceptOrInvalidArgument(const Body& body, const std::string& what, in
 }
 
 TEST(ParserFuzzTest, StoredPoseTrack) {
-  analysis::PoseTrack track;
+  model::PoseTrack track;
   track.phase_names = {"arm_approach", "close", "lift"};
   for (int i = 0; i < 30; ++i) {
-    analysis::PoseSample s;
+    model::PoseSample s;
     s.t_s = 0.01 * (i + 1);
     s.phase = i / 10;
     s.X_WH = Eigen::Translation3d(0.001 * i, -0.2, 0.1) *
              Eigen::AngleAxisd(0.01 * i, Eigen::Vector3d::UnitZ());
-    s.q = {0.1 * i, -0.2, 0.3};
+    s.q = model::HandVector::Zero(3);
+    s.q << 0.1 * i, -0.2, 0.3;
     s.X_WO.translation() = Eigen::Vector3d(0.0, 0.0, 0.05 + 0.0001 * i);
     s.F_on_object_W_N = {Eigen::Vector3d(i > 15 ? 1.5 : 0.0, 0.0, 0.2), Eigen::Vector3d::Zero()};
     s.p_contact_W_m = {Eigen::Vector3d(0.01, 0.0, 0.05), Eigen::Vector3d::Zero()};
@@ -153,8 +154,8 @@ TEST(ParserFuzzTest, StoredPoseTrack) {
     const std::string input = mutator.Mutate(seed);
     ExpectAcceptOrInvalidArgument(
         [&] {
-          const analysis::PoseTrack t = analysis::DecodePoseTrack(input, "fuzz track");
-          for (const analysis::PoseSample& s : t.samples) {
+          const model::PoseTrack t = analysis::DecodePoseTrack(input, "fuzz track");
+          for (const model::PoseSample& s : t.samples) {
             ASSERT_EQ(s.detected.size(), t.samples[0].detected.size());
             ASSERT_EQ(s.F_on_object_W_N.size(), s.detected.size());
             ASSERT_EQ(s.spring_force_N.size(), s.spring_length_m.size());

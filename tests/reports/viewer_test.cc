@@ -109,8 +109,8 @@ TEST(ViewerTest, PreshapeJointTheHandLacksIsNamed) {
       [&] { (void)MakePlanScene(fx.hand.hand, fx.object.object.mesh, plan); }, "no_such_joint");
 }
 
-ViewerSample Sample(const model::Hand& hand, double t, int springs) {
-  ViewerSample s;
+model::PoseSample Sample(const model::Hand& hand, double t, int springs) {
+  model::PoseSample s;
   s.t_s = t;
   s.q = model::HandVector::Zero(hand.num_coordinates());
   s.p_contact_W_m.assign(hand.fingers().size(), Eigen::Vector3d::Zero());
@@ -126,21 +126,21 @@ TEST(ViewerTest, TrackThatDoesNotFitTheHandIsRejected) {
   const int springs = static_cast<int>(fx.loaded.plan.thumb_springs.size());
   ViewerTrack track;
   track.controller = "adaptive";
-  track.phase_names = {"approach"};
-  track.samples = {Sample(fx.hand.hand, 0.0, springs), Sample(fx.hand.hand, 0.01, springs)};
+  track.poses.phase_names = {"approach"};
+  track.poses.samples = {Sample(fx.hand.hand, 0.0, springs), Sample(fx.hand.hand, 0.01, springs)};
   const nlohmann::json d = nlohmann::json::parse(MakeViewerData(fx.hand.hand, fx.scene, {track}));
   EXPECT_EQ(d["tracks"][0]["t"].size(), 2u);
   EXPECT_EQ(d["tracks"][0]["q"].size(), 2u * fx.hand.hand.num_coordinates());
   ViewerTrack bad = track;
-  bad.samples[1].q = model::HandVector::Zero(3);
+  bad.poses.samples[1].q = model::HandVector::Zero(3);
   vsg::testing::ExpectThrowsWith([&] { (void)MakeViewerData(fx.hand.hand, fx.scene, {bad}); },
                                  "sample 1: sizes do not match the hand");
   bad = track;
-  bad.samples[1].t_s = 0.0;
+  bad.poses.samples[1].t_s = 0.0;
   vsg::testing::ExpectThrowsWith([&] { (void)MakeViewerData(fx.hand.hand, fx.scene, {bad}); },
                                  "times must increase");
   bad = track;
-  bad.samples[0].X_WO.translation().x() = std::nan("");
+  bad.poses.samples[0].X_WO.translation().x() = std::nan("");
   vsg::testing::ExpectThrowsWith([&] { (void)MakeViewerData(fx.hand.hand, fx.scene, {bad}); },
                                  "not finite");
 }

@@ -30,7 +30,7 @@ TEST(TrialTrackTest, TrackFollowsTheLogEndsAtTheFinalPoseAndPlacesContactsOnTheF
   const TrialResult plain =
       RunTrial(hand, object, loaded.plan, executor::Strategy::kAdaptive, spec, config);
   std::ostringstream csv;
-  TrialTrack track;
+  model::PoseTrack track;
   const TrialResult r = RunTrialWithTrack(hand, object, loaded.plan, executor::Strategy::kAdaptive,
                                           spec, config, &track, &csv);
   // The same trial.
@@ -53,7 +53,7 @@ TEST(TrialTrackTest, TrackFollowsTheLogEndsAtTheFinalPoseAndPlacesContactsOnTheF
       EXPECT_NEAR(track.samples[i].t_s - track.samples[i - 1].t_s, config.log_period_s, 1e-9);
     }
   }
-  const TrialTrackSample& last = track.samples.back();
+  const model::PoseSample& last = track.samples.back();
   EXPECT_DOUBLE_EQ(last.t_s, r.sim_time_s);
   EXPECT_TRUE(last.X_WO.isApprox(r.X_WO_final, 0.0));
   ASSERT_FALSE(track.phase_names.empty());
@@ -64,19 +64,19 @@ TEST(TrialTrackTest, TrackFollowsTheLogEndsAtTheFinalPoseAndPlacesContactsOnTheF
   // on the object pointing towards the stick's axis.
   model::HandKinematics kin(hand);
   int touching = 0;
-  for (const TrialTrackSample& s : track.samples) {
+  for (const model::PoseSample& s : track.samples) {
     kin.Update(s.q);
     for (int f = 0; f < hand.num_fingers(); ++f) {
-      const Eigen::Vector3d& F = s.finger_force_W_N[static_cast<std::size_t>(f)];
-      if (F.norm() < 0.5) continue;
+      const Eigen::Vector3d& F_on_object = s.F_on_object_W_N[static_cast<std::size_t>(f)];
+      if (F_on_object.norm() < 0.5) continue;
       ++touching;
-      const Eigen::Vector3d& p = s.finger_contact_point_W_m[static_cast<std::size_t>(f)];
+      const Eigen::Vector3d& p = s.p_contact_W_m[static_cast<std::size_t>(f)];
       const Eigen::Vector3d centre = s.X_WH * kin.p_HS(f);
       EXPECT_NEAR((p - centre).norm(), hand.fingers()[f].sphere_radius_m, 1e-3)
           << hand.fingers()[f].name << " at t " << s.t_s;
       const Eigen::Vector3d to_axis = s.X_WO.translation() - p;
       const Eigen::Vector2d inward = to_axis.head<2>().normalized();
-      const Eigen::Vector2d on_object = (-F).head<2>();
+      const Eigen::Vector2d on_object = F_on_object.head<2>();
       EXPECT_GT(on_object.dot(inward), 0.5 * on_object.norm())
           << hand.fingers()[f].name << " at t " << s.t_s;
     }
