@@ -33,6 +33,7 @@
 #include "cli/view_command.h"
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
+#include "model/format.h"
 #include "model/sha256.h"
 #include "reports/html_report.h"
 #include "reports/report_data.h"
@@ -61,12 +62,7 @@ std::string ReadPlanText(const datasets::LoadedPlan& loaded, const std::string& 
   return text;
 }
 
-std::string Mm(const std::optional<double>& v) {
-  if (!v) return "-";
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(1) << *v * 1e3;
-  return s.str();
-}
+std::string Mm(const std::optional<double>& v) { return v ? model::FormatFixed(*v * 1e3, 1) : "-"; }
 
 nlohmann::ordered_json ControllerJson(const analysis::ControllerCoverage& c) {
   nlohmann::ordered_json j;

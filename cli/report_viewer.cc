@@ -4,7 +4,6 @@
 #include <cmath>
 #include <map>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <tuple>
 #include <utility>
@@ -12,6 +11,7 @@
 #include "cli/view_command.h"
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
+#include "model/format.h"
 #include "model/grasp_plan.h"
 #include "reports/html_report.h"
 #include "reports/viewer.h"
@@ -19,11 +19,8 @@
 namespace vsg::cli {
 namespace {
 
-std::string Mm(double v_m) {
-  std::ostringstream s;
-  s << std::round(v_m * 1e4) / 10.0 + 0.0;
-  return s.str();
-}
+// [mm], rounded to 0.1 mm (+0.0: no "-0"), in the cell ids' form ("10", "-12.5").
+std::string Mm(double v_m) { return model::FormatG(std::round(v_m * 1e4) / 10.0 + 0.0); }
 
 int YawIndex(const analysis::GridSpec& grid, double yaw_rad) {
   for (std::size_t k = 0; k < grid.yaw_rad.size(); ++k) {

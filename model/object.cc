@@ -6,21 +6,13 @@
 #include <stdexcept>
 
 #include "model/format.h"
+#include "model/validate.h"
 
 namespace vsg::model {
 namespace {
 
 // How far a primitive's mesh may differ from the analytic bounding box (relative).
 constexpr double kPrimitiveBoxTolerance = 0.05;
-
-bool FinitePositive(double x) { return std::isfinite(x) && x > 0.0; }
-
-void RequireFinitePositive(const std::string& where, const char* field, double value) {
-  if (!FinitePositive(value)) {
-    throw std::invalid_argument(where + ": " + field + " = " + FormatG(value) +
-                                " must be finite and positive");
-  }
-}
 
 double PrimitiveVolume(const Primitive& p) {
   constexpr double kPi = std::numbers::pi;
@@ -95,19 +87,19 @@ void ValidatePrimitive(const Primitive& p) {
   const std::string where = "primitive " + std::string(ToString(p.kind));
   switch (p.kind) {
     case Primitive::Kind::kCylinder:
-      RequireFinitePositive(where, "radius_m", p.radius_m);
-      RequireFinitePositive(where, "height_m", p.height_m);
+      RequirePositive(where, "radius_m", p.radius_m);
+      RequirePositive(where, "height_m", p.height_m);
       return;
     case Primitive::Kind::kBox:
-      RequireFinitePositive(where, "box_size_m.x", p.box_size_m.x());
-      RequireFinitePositive(where, "box_size_m.y", p.box_size_m.y());
-      RequireFinitePositive(where, "box_size_m.z", p.box_size_m.z());
+      RequirePositive(where, "box_size_m.x", p.box_size_m.x());
+      RequirePositive(where, "box_size_m.y", p.box_size_m.y());
+      RequirePositive(where, "box_size_m.z", p.box_size_m.z());
       return;
     case Primitive::Kind::kSphere:
-      RequireFinitePositive(where, "radius_m", p.radius_m);
+      RequirePositive(where, "radius_m", p.radius_m);
       return;
     case Primitive::Kind::kCapsule:
-      RequireFinitePositive(where, "radius_m", p.radius_m);
+      RequirePositive(where, "radius_m", p.radius_m);
       if (!std::isfinite(p.height_m) || p.height_m < 0.0) {
         throw std::invalid_argument(where + ": height_m = " + FormatG(p.height_m) +
                                     " must be finite and non-negative");
@@ -120,7 +112,7 @@ void ValidatePrimitive(const Primitive& p) {
 
 MassProperties CalcMassPropertiesFromMass(const Primitive& primitive, double mass_kg) {
   ValidatePrimitive(primitive);
-  RequireFinitePositive("primitive " + std::string(ToString(primitive.kind)), "mass_kg", mass_kg);
+  RequirePositive("primitive " + std::string(ToString(primitive.kind)), "mass_kg", mass_kg);
   MassProperties out;
   out.volume_m3 = PrimitiveVolume(primitive);
   out.mass_kg = mass_kg;
@@ -130,21 +122,21 @@ MassProperties CalcMassPropertiesFromMass(const Primitive& primitive, double mas
 
 MassProperties CalcMassPropertiesFromDensity(const Primitive& primitive, double density_kg_per_m3) {
   ValidatePrimitive(primitive);
-  RequireFinitePositive("primitive " + std::string(ToString(primitive.kind)), "density_kg_per_m3",
-                        density_kg_per_m3);
+  RequirePositive("primitive " + std::string(ToString(primitive.kind)), "density_kg_per_m3",
+                  density_kg_per_m3);
   return CalcMassPropertiesFromMass(primitive, density_kg_per_m3 * PrimitiveVolume(primitive));
 }
 
 Object MakeObject(std::string name, TriangleMesh mesh, double mass_kg, double density_kg_per_m3,
                   double friction, std::optional<Primitive> primitive) {
   const std::string where = "object '" + name + "'";
-  RequireFinitePositive(where, "friction", friction);
+  RequirePositive(where, "friction", friction);
   if (!std::isfinite(mass_kg) || mass_kg < 0.0) {
     throw std::invalid_argument(where + ": mass_kg = " + FormatG(mass_kg) +
                                 " must be finite and positive (or 0 to use the density)");
   }
   if (mass_kg == 0.0) {
-    RequireFinitePositive(where, "density_kg_per_m3", density_kg_per_m3);
+    RequirePositive(where, "density_kg_per_m3", density_kg_per_m3);
   } else if (!std::isfinite(density_kg_per_m3)) {
     throw std::invalid_argument(where + ": density_kg_per_m3 = " + FormatG(density_kg_per_m3) +
                                 " must be finite");

@@ -60,12 +60,6 @@ std::string Fixed(double value, int decimals) {
   return s;
 }
 
-std::string Exact(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return buffer;
-}
-
 std::string Esc(std::string_view text) { return EscapeXml(text); }
 
 // A tick step of 1, 2 or 5 × 10^k giving about `target` intervals over `span`.
@@ -413,7 +407,8 @@ void MetricRow(std::ostream& out, const std::string& name, const std::string& id
   auto cell = [&](const std::optional<double>& v, const std::string& who) {
     out << "<td class=\"num\" id=\"" << id << "-" << who << "\"";
     if (v) {
-      out << " data-value=\"" << Exact(*v * factor) << "\">" << Fixed(*v * factor, decimals);
+      out << " data-value=\"" << model::FormatShortest(*v * factor) << "\">"
+          << Fixed(*v * factor, decimals);
     } else {
       out << " data-value=\"none\">none";
     }
@@ -456,7 +451,8 @@ void WriteMetricsTable(std::ostream& out, const analysis::CoverageReport& layer)
   auto both = [&](const std::string& name, const std::string& id, const std::optional<double>& v,
                   int decimals, const std::string& unit) {
     out << "<tr><th scope=\"row\">" << Esc(name) << "</th><td class=\"num\" colspan=\"2\" id=\""
-        << p << id << "\" data-value=\"" << (v ? Exact(*v) : std::string("none")) << "\">"
+        << p << id << "\" data-value=\"" << (v ? model::FormatShortest(*v) : std::string("none"))
+        << "\">"
         << (v ? Fixed(*v, decimals) + unit : std::string("undefined (non-adaptive area 0)"))
         << "</td></tr>\n";
   };

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/format.h"
 #include "reports/paper_reference.h"
 
 namespace vsg::reports {
@@ -19,12 +20,6 @@ void RequireLayers(const ReportData& data, const char* who) {
     throw std::invalid_argument(std::string(who) +
                                 ": no coverage layer computed (call ComputeLayers first)");
   }
-}
-
-std::string G(double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return buffer;
 }
 
 json Optional(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
@@ -46,7 +41,6 @@ json ControllerJson(const analysis::ControllerCoverage& c) {
 }  // namespace internal
 
 void WriteCsvSummary(const ReportData& data, std::ostream& out) {
-  using internal::G;
   internal::RequireLayers(data, "CSV summary");
   out << "yaw_index,yaw_rad,ix,iy,error_x_mm,error_y_mm,adaptive_trials,adaptive_successes,"
          "adaptive_rate,non_adaptive_trials,non_adaptive_successes,non_adaptive_rate,paint,"
@@ -56,11 +50,13 @@ void WriteCsvSummary(const ReportData& data, std::ostream& out) {
       const analysis::CellRate& a = layer.adaptive.cells[i];
       const analysis::CellRate& b = layer.non_adaptive.cells.at(i);
       const CellStyle style = ClassifyCell(a.rate(), b.rate());
-      out << layer.yaw_index << ',' << G(layer.yaw_rad) << ',' << a.cell.ix << ',' << a.cell.iy
-          << ',' << G(a.cell.error_x_m * 1000.0) << ',' << G(a.cell.error_y_m * 1000.0) << ','
-          << a.trials << ',' << a.successes << ',' << G(a.rate()) << ',' << b.trials << ','
-          << b.successes << ',' << G(b.rate()) << ',' << ToString(style.paint) << ','
-          << G(style.opacity) << ',' << (a.inferred || b.inferred ? 1 : 0) << '\n';
+      out << layer.yaw_index << ',' << model::FormatShortest(layer.yaw_rad) << ',' << a.cell.ix
+          << ',' << a.cell.iy << ',' << model::FormatShortest(a.cell.error_x_m * 1000.0) << ','
+          << model::FormatShortest(a.cell.error_y_m * 1000.0) << ',' << a.trials << ','
+          << a.successes << ',' << model::FormatShortest(a.rate()) << ',' << b.trials << ','
+          << b.successes << ',' << model::FormatShortest(b.rate()) << ',' << ToString(style.paint)
+          << ',' << model::FormatShortest(style.opacity) << ','
+          << (a.inferred || b.inferred ? 1 : 0) << '\n';
     }
   }
 }
