@@ -268,9 +268,9 @@ void Plant::Impl::InitializeIntegrator(const State& s) {
 
 std::unique_ptr<internal::PlantStepper> Plant::Impl::MakeStepper() const {
   if (!sys->drives->guts().hand_locked()) {
-    Bad("PlantConfig.integrator kPlantRungeKutta3 (and its inverse-dynamics derivative) needs "
-        "the locked hand: prescribe_hand_accelerations with coupling projected or "
-        "elastic_wire");
+    Bad("ReferenceOptions.integrator kPlantRungeKutta3 (and its inverse-dynamics derivative) "
+        "needs the locked hand: ReferenceOptions.prescribe_hand_accelerations with coupling "
+        "projected or elastic_wire");
   }
   return std::make_unique<internal::PlantStepper>(
       sys->system, sys->matter, sys->drives->guts(), arm, sys->bodies[0].getMobilizedBodyIndex(),
