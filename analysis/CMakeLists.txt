@@ -11,11 +11,12 @@ set(vsg_analysis_sources sweep.cc results_store.cc metrics.cc runner.cc refine.c
                          scene.cc isolate.cc pose_track.cc)
 set(vsg_analysis_headers sweep.h results_store.h metrics.h runner.h refine.h coverage.h scene.h
                          isolate.h pose_track.h)
-set(vsg_analysis_public_deps vsgrasp::model)
+# sweep.h's TrialSpec holds a sim::TrialSpec and names the controller by executor::Strategy, so
+# every part of analysis uses sim and executor.
+set(vsg_analysis_public_deps vsgrasp::model vsgrasp::sim vsgrasp::executor)
 if(TARGET vsg_sim AND TARGET vsg_executor)
   list(APPEND vsg_analysis_sources sim_trial.cc physics_params.cc)
   list(APPEND vsg_analysis_headers sim_trial.h physics_params.h)
-  list(APPEND vsg_analysis_public_deps vsgrasp::sim vsgrasp::executor)
   if(TARGET vsg_planner)
     list(APPEND vsg_analysis_sources tolerance_design.cc envelope.cc)
     list(APPEND vsg_analysis_headers tolerance_design.h envelope.h)

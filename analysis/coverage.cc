@@ -158,16 +158,16 @@ TrialSpec ChooseTimeSeriesTrial(const SweepInfo& sweep, const std::vector<TrialR
   std::map<Key, bool> non_adaptive;
   for (const TrialRecord& r : records) {
     if (r.spec.controller == Controller::kNonAdaptive) {
-      non_adaptive[{r.spec.cell_index, r.spec.trial_index, r.spec.seed}] = r.success;
+      non_adaptive[{r.spec.cell_index, r.spec.trial_index, r.spec.trial.seed}] = r.success;
     }
   }
   const TrialRecord* best = nullptr;
   double best_error = -1.0;
   for (const TrialRecord& r : records) {
     if (r.spec.controller != Controller::kAdaptive || !r.success) continue;
-    const auto twin = non_adaptive.find({r.spec.cell_index, r.spec.trial_index, r.spec.seed});
+    const auto twin = non_adaptive.find({r.spec.cell_index, r.spec.trial_index, r.spec.trial.seed});
     if (twin == non_adaptive.end() || twin->second) continue;
-    const double e = std::hypot(r.spec.error_x_m, r.spec.error_y_m);
+    const double e = std::hypot(r.spec.trial.error_x_m, r.spec.trial.error_y_m);
     const bool better =
         best == nullptr || e > best_error ||
         (e == best_error &&

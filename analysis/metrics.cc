@@ -232,8 +232,9 @@ CoverageReport CalcCoverage(const GridSpec& grid, const std::vector<TrialRecord>
                                   std::to_string(cells.size()) + " cells");
     }
     const Cell& cell = cells[static_cast<std::size_t>(s.cell_index)];
-    if (std::abs(s.error_x_m - cell.error_x_m) > tol ||
-        std::abs(s.error_y_m - cell.error_y_m) > tol || s.yaw_rad != cell.yaw_rad) {
+    if (std::abs(s.trial.error_x_m - cell.error_x_m) > tol ||
+        std::abs(s.trial.error_y_m - cell.error_y_m) > tol ||
+        s.trial.error_yaw_rad != cell.yaw_rad) {
       throw std::invalid_argument(who + ": its error does not match the cell centre");
     }
     if (s.trial_index < 0 || s.trial_index >= grid.trials_per_cell) {

@@ -329,10 +329,10 @@ const char* SweepColumns(int version) {
 int BindSpec(Statement& s, int i, const TrialSpec& spec) {
   s.Bind(i++, spec.plan_sha256);
   s.Bind(i++, std::string(ToString(spec.controller)));
-  s.Bind(i++, spec.error_x_m);
-  s.Bind(i++, spec.error_y_m);
-  s.Bind(i++, spec.yaw_rad);
-  s.Bind(i++, static_cast<std::int64_t>(spec.seed));
+  s.Bind(i++, spec.trial.error_x_m);
+  s.Bind(i++, spec.trial.error_y_m);
+  s.Bind(i++, spec.trial.error_yaw_rad);
+  s.Bind(i++, static_cast<std::int64_t>(spec.trial.seed));
   s.Bind(i++, spec.cell_index);
   s.Bind(i++, spec.trial_index);
   return i;
@@ -342,10 +342,10 @@ int BindSpec(Statement& s, int i, const TrialSpec& spec) {
 int ReadSpec(const Statement& s, int i, TrialSpec* spec) {
   spec->plan_sha256 = s.Text(i++);
   spec->controller = ControllerFromString(s.Text(i++));
-  spec->error_x_m = s.Double(i++);
-  spec->error_y_m = s.Double(i++);
-  spec->yaw_rad = s.Double(i++);
-  spec->seed = static_cast<std::uint64_t>(s.Int64(i++));
+  spec->trial.error_x_m = s.Double(i++);
+  spec->trial.error_y_m = s.Double(i++);
+  spec->trial.error_yaw_rad = s.Double(i++);
+  spec->trial.seed = static_cast<std::uint64_t>(s.Int64(i++));
   spec->cell_index = s.Int(i++);
   spec->trial_index = s.Int(i++);
   return i;
@@ -675,8 +675,8 @@ std::vector<TrialSpec> ResultsStore::Pending(std::int64_t sweep_id,
   }
   std::vector<TrialSpec> pending;
   for (const TrialSpec& spec : all) {
-    const Key key{std::string(ToString(spec.controller)), spec.error_x_m, spec.error_y_m,
-                  spec.yaw_rad, spec.seed};
+    const Key key{std::string(ToString(spec.controller)), spec.trial.error_x_m,
+                  spec.trial.error_y_m, spec.trial.error_yaw_rad, spec.trial.seed};
     if (done.count(key) == 0) pending.push_back(spec);
   }
   return pending;
@@ -948,10 +948,10 @@ std::int64_t ResultsStore::DeleteTracks(std::int64_t sweep_id,
       s.Reset();
       s.Bind(1, sweep_id);
       s.Bind(2, std::string(ToString(spec.controller)));
-      s.Bind(3, spec.error_x_m);
-      s.Bind(4, spec.error_y_m);
-      s.Bind(5, spec.yaw_rad);
-      s.Bind(6, static_cast<std::int64_t>(spec.seed));
+      s.Bind(3, spec.trial.error_x_m);
+      s.Bind(4, spec.trial.error_y_m);
+      s.Bind(5, spec.trial.error_yaw_rad);
+      s.Bind(6, static_cast<std::int64_t>(spec.trial.seed));
       s.Step();
       removed += sqlite3_changes(db_);
     }

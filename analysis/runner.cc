@@ -53,17 +53,18 @@ std::vector<TrialRecord> RunTask(const SweepTask& task, const TrialFunction& run
 }  // namespace internal
 
 bool SameTrialKey(const TrialSpec& a, const TrialSpec& b) {
-  return a.plan_sha256 == b.plan_sha256 && a.error_x_m == b.error_x_m &&
-         a.error_y_m == b.error_y_m && a.yaw_rad == b.yaw_rad && a.seed == b.seed &&
-         a.cell_index == b.cell_index && a.trial_index == b.trial_index;
+  return a.plan_sha256 == b.plan_sha256 && a.trial.error_x_m == b.trial.error_x_m &&
+         a.trial.error_y_m == b.trial.error_y_m && a.trial.error_yaw_rad == b.trial.error_yaw_rad &&
+         a.trial.seed == b.trial.seed && a.cell_index == b.cell_index &&
+         a.trial_index == b.trial_index;
 }
 
 std::vector<SweepTask> GroupByTrialKey(const std::vector<TrialSpec>& pending) {
   // Key: every field but the controller. Bit-exact doubles, as the store's UNIQUE key.
   using Key = std::tuple<std::string, double, double, double, std::uint64_t, int, int>;
   auto key_of = [](const TrialSpec& s) {
-    return Key{s.plan_sha256, s.error_x_m, s.error_y_m, s.yaw_rad,
-               s.seed,        s.cell_index, s.trial_index};
+    return Key{s.plan_sha256, s.trial.error_x_m, s.trial.error_y_m, s.trial.error_yaw_rad,
+               s.trial.seed,  s.cell_index,      s.trial_index};
   };
   // First index of each (key, controller) in `pending`.
   std::map<Key, std::array<std::size_t, 2>> first;

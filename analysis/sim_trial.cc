@@ -15,15 +15,6 @@ namespace vsg::analysis {
 
 std::string_view SoftwareVersion() { return VSG_VERSION; }
 
-sim::TrialSpec ToSimSpec(const TrialSpec& spec) {
-  sim::TrialSpec s;
-  s.error_x_m = spec.error_x_m;
-  s.error_y_m = spec.error_y_m;
-  s.error_yaw_rad = spec.yaw_rad;
-  s.seed = spec.seed;
-  return s;
-}
-
 TrialRecord MakeRecord(const TrialSpec& spec, const sim::TrialResult& result,
                        std::string_view software_version) {
   TrialRecord r;
@@ -85,15 +76,13 @@ void SimTrialRunner::CheckPlan(const TrialSpec& spec) const {
 TrialRecord SimTrialRunner::Run(const TrialSpec& spec, std::string* csv_log,
                                 bool record_track) const {
   CheckPlan(spec);
-  const sim::TrialSpec sim_spec = ToSimSpec(spec);
   std::ostringstream log;
   model::PoseTrack track;
   const sim::TrialResult result =
-      record_track
-          ? sim::RunTrialWithTrack(hand_, object_, plan_, spec.controller, sim_spec,
-                                   config_, &track, csv_log != nullptr ? &log : nullptr)
-          : sim::RunTrial(hand_, object_, plan_, spec.controller, sim_spec, config_,
-                          csv_log != nullptr ? &log : nullptr);
+      record_track ? sim::RunTrialWithTrack(hand_, object_, plan_, spec.controller, spec.trial,
+                                            config_, &track, csv_log != nullptr ? &log : nullptr)
+                   : sim::RunTrial(hand_, object_, plan_, spec.controller, spec.trial, config_,
+                                   csv_log != nullptr ? &log : nullptr);
   if (csv_log != nullptr) *csv_log = log.str();
   TrialRecord record = MakeRecord(spec, result, SoftwareVersion());
   if (record_track) record.pose_track = EncodePoseTrack(track);
@@ -114,10 +103,10 @@ RecordPair SimTrialRunner::RunPair(const TrialSpec& spec, std::string* csv_adapt
   model::PoseTrack track_non_adaptive;
   const sim::TrialPair results =
       record_tracks ? sim::RunTrialPairWithTracks(
-                          hand_, object_, plan_, ToSimSpec(spec), config_, &track_adaptive,
+                          hand_, object_, plan_, spec.trial, config_, &track_adaptive,
                           &track_non_adaptive, csv_adaptive != nullptr ? &log_adaptive : nullptr,
                           csv_non_adaptive != nullptr ? &log_non_adaptive : nullptr)
-                    : sim::RunTrialPair(hand_, object_, plan_, ToSimSpec(spec), config_,
+                    : sim::RunTrialPair(hand_, object_, plan_, spec.trial, config_,
                                         csv_adaptive != nullptr ? &log_adaptive : nullptr,
                                         csv_non_adaptive != nullptr ? &log_non_adaptive : nullptr);
   const double pair_wall_s =

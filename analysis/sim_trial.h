@@ -22,10 +22,6 @@ namespace vsg::analysis {
 /// The vsgrasp version this library was built as (CMake PROJECT_VERSION).
 [[nodiscard]] std::string_view SoftwareVersion();
 
-
-/// The sim trial of an analysis trial: the same errors (yaw_rad → error_yaw_rad) and seed.
-[[nodiscard]] sim::TrialSpec ToSimSpec(const TrialSpec& spec);
-
 /// The record of `spec` from the simulator's result. outcome is sim::ToString(result.outcome)
 /// (the one vocabulary of sim::kTrialOutcomeNames); first_contact_finger is the finger the executor
 /// detected first (index into the hand's fingers); peak_force_N per finger of the hand;

@@ -162,10 +162,10 @@ std::vector<TrialSpec> EnumerateTrials(const std::string& plan_sha256, const Gri
         TrialSpec s;
         s.plan_sha256 = plan_sha256;
         s.controller = controller;
-        s.error_x_m = cell.error_x_m;
-        s.error_y_m = cell.error_y_m;
-        s.yaw_rad = cell.yaw_rad;
-        s.seed = TrialSeed(grid.base_seed, cell.index, t);
+        s.trial.error_x_m = cell.error_x_m;
+        s.trial.error_y_m = cell.error_y_m;
+        s.trial.error_yaw_rad = cell.yaw_rad;
+        s.trial.seed = TrialSeed(grid.base_seed, cell.index, t);
         s.cell_index = cell.index;
         s.trial_index = t;
         specs.push_back(std::move(s));
@@ -193,9 +193,9 @@ void ValidateRecord(const TrialRecord& r) {
     finite(v, field);
     if (v < 0.0) fail(std::string(field) + " = " + model::FormatShortest(v) + ", must be >= 0");
   };
-  finite(r.spec.error_x_m, "error_x_m");
-  finite(r.spec.error_y_m, "error_y_m");
-  finite(r.spec.yaw_rad, "yaw_rad");
+  finite(r.spec.trial.error_x_m, "error_x_m");
+  finite(r.spec.trial.error_y_m, "error_y_m");
+  finite(r.spec.trial.error_yaw_rad, "yaw_rad");
   if (r.spec.cell_index < 0 || r.spec.trial_index < 0) fail("cell and trial index must be >= 0");
   if (r.first_contact_finger < -1) {
     fail("first_contact_finger = " + std::to_string(r.first_contact_finger) + ", must be >= -1");

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "executor/config.h"
+#include "sim/trial.h"
 
 namespace vsg::analysis {
 
@@ -70,16 +71,18 @@ struct Cell {
 /// @throws std::invalid_argument if grid.Validate() does.
 [[nodiscard]] std::vector<Cell> MakeCells(const GridSpec& grid);
 
-/// The inputs of one trial.
+/// The inputs of one trial: the sim trial it runs (pose error and seed) and where it belongs
+/// in the sweep.
 struct TrialSpec {
   std::string plan_sha256;  ///< SHA-256 (hex) of the grasp plan
   Controller controller = Controller::kAdaptive;
-  double error_x_m = 0.0;  ///< object position error along x [m]
-  double error_y_m = 0.0;  ///< … along y [m]
-  double yaw_rad = 0.0;    ///< object yaw error [rad]
-  std::uint64_t seed = 0;  ///< seeds every perturbation of the trial
-  int cell_index = 0;      ///< Cell::index of the cell the trial belongs to
-  int trial_index = 0;     ///< 0 … trials_per_cell − 1 within the cell
+  /// What the simulator is asked to run, passed to sim::RunTrial as it is: the object position
+  /// error along x and y [m] (trial.error_x_m, trial.error_y_m), its yaw error [rad]
+  /// (trial.error_yaw_rad) and the seed of every perturbation of the trial (trial.seed). The
+  /// seed defaults to 0 here (sim's own default is 1), as before the two types were one.
+  sim::TrialSpec trial{.seed = 0};
+  int cell_index = 0;   ///< Cell::index of the cell the trial belongs to
+  int trial_index = 0;  ///< 0 … trials_per_cell − 1 within the cell
 
   friend bool operator==(const TrialSpec&, const TrialSpec&) = default;
 };

@@ -244,10 +244,10 @@ void RunObject(const RunContext& ctx, int i, const std::string& name,
       analysis::TrialSpec s;
       s.plan_sha256 = sha;
       s.controller = c;
-      s.error_x_m = r * std::cos(phi);
-      s.error_y_m = r * std::sin(phi);
-      s.yaw_rad = yaw_max * (2.0 * Uniform(seed, 3) - 1.0);
-      s.seed = seed;
+      s.trial.error_x_m = r * std::cos(phi);
+      s.trial.error_y_m = r * std::sin(phi);
+      s.trial.error_yaw_rad = yaw_max * (2.0 * Uniform(seed, 3) - 1.0);
+      s.trial.seed = seed;
       s.cell_index = 0;
       s.trial_index = k;
       specs.push_back(s);

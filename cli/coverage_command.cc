@@ -110,7 +110,8 @@ TrackUpdate UpdateTracks(analysis::ResultsStore& store, const analysis::SweepInf
   // The store's key of a trial: controller, errors, yaw, seed.
   using Key = std::tuple<int, double, double, double, std::uint64_t>;
   auto key = [](const analysis::TrialSpec& s) {
-    return Key{static_cast<int>(s.controller), s.error_x_m, s.error_y_m, s.yaw_rad, s.seed};
+    return Key{static_cast<int>(s.controller), s.trial.error_x_m, s.trial.error_y_m,
+               s.trial.error_yaw_rad, s.trial.seed};
   };
   std::set<Key> keep_keys, have_keys;
   for (const analysis::TrialSpec& s : keep) keep_keys.insert(key(s));
@@ -392,8 +393,8 @@ int RunCoverageCommand(const CoverageOptions& o, std::ostream& out, std::ostream
                    {"resimulated", tracks.resimulated}};
     if (series_spec) {
       j["time_series"] = {{"controller", std::string(executor::ToString(series_spec->controller))},
-                          {"error_m", {series_spec->error_x_m, series_spec->error_y_m}},
-                          {"seed", series_spec->seed}};
+                          {"error_m", {series_spec->trial.error_x_m, series_spec->trial.error_y_m}},
+                          {"seed", series_spec->trial.seed}};
     }
     out << j.dump(2) << "\n";
   } else {
@@ -408,8 +409,8 @@ int RunCoverageCommand(const CoverageOptions& o, std::ostream& out, std::ostream
     if (series_spec) {
       out << std::fixed << std::setprecision(1) << "time series       "
           << executor::ToString(series_spec->controller) << " trial at ("
-          << series_spec->error_x_m * 1e3 << ", " << series_spec->error_y_m * 1e3
-          << ") mm, seed " << series_spec->seed << ", stored in the results file\n";
+          << series_spec->trial.error_x_m * 1e3 << ", " << series_spec->trial.error_y_m * 1e3
+          << ") mm, seed " << series_spec->trial.seed << ", stored in the results file\n";
     }
   }
   return kExitOk;

@@ -64,7 +64,8 @@ void AddReportViewer(const analysis::ResultsStore& store, reports::ReportData* d
   // The outcome of every trial, by the store's key.
   using Key = std::tuple<int, double, double, double, std::uint64_t>;
   auto key = [](const analysis::TrialSpec& s) {
-    return Key{static_cast<int>(s.controller), s.error_x_m, s.error_y_m, s.yaw_rad, s.seed};
+    return Key{static_cast<int>(s.controller), s.trial.error_x_m, s.trial.error_y_m,
+               s.trial.error_yaw_rad, s.trial.seed};
   };
   std::map<Key, std::string> outcome;
   for (const analysis::TrialRecord& r : data->records) outcome[key(r.spec)] = r.outcome;
@@ -77,15 +78,16 @@ void AddReportViewer(const analysis::ResultsStore& store, reports::ReportData* d
     const auto at = std::make_pair(spec.cell_index, spec.trial_index);
     auto it = set_of.find(at);
     if (it == set_of.end()) {
-      const int yaw = YawIndex(data->sweep.grid, spec.yaw_rad);
+      const int yaw = YawIndex(data->sweep.grid, spec.trial.error_yaw_rad);
       reports::ViewerTrackSet set;
-      set.id = reports::CellViewId(spec.error_x_m, spec.error_y_m, yaw);
+      set.id = reports::CellViewId(spec.trial.error_x_m, spec.trial.error_y_m, yaw);
       bool first_of_cell = true;
       for (const auto& [k, index] : set_of) first_of_cell = first_of_cell && k.first != at.first;
       if (!first_of_cell) set.id += "/" + std::to_string(spec.trial_index);
-      set.label = "cell x " + Mm(spec.error_x_m) + " mm, y " + Mm(spec.error_y_m) + " mm" +
-                  (yaw > 0 ? ", yaw layer " + std::to_string(yaw) : "") + ", trial " +
-                  std::to_string(spec.trial_index) + " (seed " + std::to_string(spec.seed) + ")";
+      set.label = "cell x " + Mm(spec.trial.error_x_m) + " mm, y " + Mm(spec.trial.error_y_m) +
+                  " mm" + (yaw > 0 ? ", yaw layer " + std::to_string(yaw) : "") + ", trial " +
+                  std::to_string(spec.trial_index) + " (seed " + std::to_string(spec.trial.seed) +
+                  ")";
       it = set_of.emplace(at, sets.sets.size()).first;
       sets.sets.push_back(std::move(set));
     }

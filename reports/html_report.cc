@@ -551,9 +551,10 @@ void WriteSeries(std::ostream& out, const ReportData& data) {
   const int springs = s.spring_count();
   const analysis::TrialSpec& spec = s.spec;
   out << "<p>Trial: " << Esc(ControllerLabel(spec.controller)) << " controller, error x "
-      << Fixed(spec.error_x_m * 1000, 1) << " mm, y " << Fixed(spec.error_y_m * 1000, 1)
-      << " mm, yaw " << Fixed(spec.yaw_rad * 180.0 / std::numbers::pi, 1) << "\u00b0, seed "
-      << spec.seed << " (cell " << spec.cell_index << ", trial " << spec.trial_index << ").</p>\n";
+      << Fixed(spec.trial.error_x_m * 1000, 1) << " mm, y " << Fixed(spec.trial.error_y_m * 1000, 1)
+      << " mm, yaw " << Fixed(spec.trial.error_yaw_rad * 180.0 / std::numbers::pi, 1)
+      << "\u00b0, seed " << spec.trial.seed << " (cell " << spec.cell_index << ", trial "
+      << spec.trial_index << ").</p>\n";
   if (springs == 0 || s.t_s.size() < 2) {
     out << "<p class=\"note\" id=\"trial-series-empty\">The stored time series has " << s.t_s.size()
         << " rows and " << springs << " thumb springs: nothing to plot.</p>\n";
@@ -731,11 +732,11 @@ void WriteInputs(std::ostream& out, const ReportData& data) {
   if (data.series) {
     const analysis::TrialSpec& s = data.series->spec;
     out << "<p>The trial of the time series alone:</p>\n<pre id=\"trial-command\">"
-        << Esc("vsgrasp simulate --plan plan.json --error-mm " + Fixed(s.error_x_m * 1000, 3) +
-               "," + Fixed(s.error_y_m * 1000, 3) + " --yaw-deg " +
-               Fixed(s.yaw_rad * 180.0 / std::numbers::pi, 6) + " --controller " +
-               ControllerLabel(s.controller) + " --seed " + std::to_string(s.seed) +
-               " --log trial.csv")
+        << Esc("vsgrasp simulate --plan plan.json --error-mm " +
+               Fixed(s.trial.error_x_m * 1000, 3) + "," + Fixed(s.trial.error_y_m * 1000, 3) +
+               " --yaw-deg " + Fixed(s.trial.error_yaw_rad * 180.0 / std::numbers::pi, 6) +
+               " --controller " + ControllerLabel(s.controller) + " --seed " +
+               std::to_string(s.trial.seed) + " --log trial.csv")
         << "</pre>\n";
   }
   if (!data.plan_json.empty()) {

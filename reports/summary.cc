@@ -120,10 +120,10 @@ void WriteJsonSummary(const ReportData& data, std::ostream& out) {
   if (data.series) {
     const analysis::TrialSpec& s = data.series->spec;
     doc["series"] = {{"controller", std::string(executor::ToString(s.controller))},
-                     {"error_x_m", s.error_x_m},
-                     {"error_y_m", s.error_y_m},
-                     {"yaw_rad", s.yaw_rad},
-                     {"seed", s.seed},
+                     {"error_x_m", s.trial.error_x_m},
+                     {"error_y_m", s.trial.error_y_m},
+                     {"yaw_rad", s.trial.error_yaw_rad},
+                     {"seed", s.trial.seed},
                      {"rows", data.series->t_s.size()}};
   }
   out << doc.dump(2) << '\n';

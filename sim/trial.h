@@ -191,7 +191,8 @@ struct TrialConfig {
   void Validate() const;
 };
 
-/// The commanded part of a trial.
+/// The commanded part of a trial: the object pose error and the seed. analysis::TrialSpec
+/// holds one of these (its member `trial`) rather than repeating the fields.
 struct TrialSpec {
   double error_x_m{0.0};      ///< object position error along W x [m]
   double error_y_m{0.0};      ///< object position error along W y [m]
@@ -199,6 +200,9 @@ struct TrialSpec {
   std::uint64_t seed{1};      ///< perturbation seed
   /// @throws std::invalid_argument "trial spec: FIELD: must be finite (got VALUE)".
   void Validate() const;
+
+  // C++20 defaulted comparison: no Simbody (C++17) unit includes this header.
+  friend bool operator==(const TrialSpec&, const TrialSpec&) = default;
 };
 
 /// The seeded perturbation of one trial.

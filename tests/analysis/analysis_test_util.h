@@ -27,20 +27,21 @@ inline TrialRecord FakeTrial(const TrialSpec& spec) {
   TrialRecord r;
   r.spec = spec;
   const double radius = spec.controller == Controller::kAdaptive ? 0.04 : 0.02;
-  const double jitter = 0.008 * (Uniform(spec.seed, 1) - 0.5);
-  r.success = std::hypot(spec.error_x_m, spec.error_y_m) < radius + jitter;
-  r.outcome = r.success ? "success" : (Uniform(spec.seed, 2) < 0.5 ? "pushed_away" : "no_grasp");
-  r.first_contact_finger = static_cast<int>(Uniform(spec.seed, 3) * 3.0);
-  r.first_contact_time_s = 0.5 + Uniform(spec.seed, 4);
-  r.displacement_before_lift_m = 0.01 * Uniform(spec.seed, 5);
-  r.peak_force_N = {10.0 * Uniform(spec.seed, 6), 10.0 * Uniform(spec.seed, 7),
-                    1.0 / 3.0 + Uniform(spec.seed, 8)};
+  const double jitter = 0.008 * (Uniform(spec.trial.seed, 1) - 0.5);
+  r.success = std::hypot(spec.trial.error_x_m, spec.trial.error_y_m) < radius + jitter;
+  r.outcome =
+      r.success ? "success" : (Uniform(spec.trial.seed, 2) < 0.5 ? "pushed_away" : "no_grasp");
+  r.first_contact_finger = static_cast<int>(Uniform(spec.trial.seed, 3) * 3.0);
+  r.first_contact_time_s = 0.5 + Uniform(spec.trial.seed, 4);
+  r.displacement_before_lift_m = 0.01 * Uniform(spec.trial.seed, 5);
+  r.peak_force_N = {10.0 * Uniform(spec.trial.seed, 6), 10.0 * Uniform(spec.trial.seed, 7),
+                    1.0 / 3.0 + Uniform(spec.trial.seed, 8)};
   r.sim_time_s = 4.0;
-  r.wall_time_s = 0.1 + Uniform(spec.seed, 9);
-  r.friction = 0.4 + 0.2 * Uniform(spec.seed, 10);
-  r.mass_kg = 0.1 + 0.05 * Uniform(spec.seed, 11);
+  r.wall_time_s = 0.1 + Uniform(spec.trial.seed, 9);
+  r.friction = 0.4 + 0.2 * Uniform(spec.trial.seed, 10);
+  r.mass_kg = 0.1 + 0.05 * Uniform(spec.trial.seed, 11);
   r.sensor_noise_N_m = 0.005;
-  r.pose_noise_m = 0.001 * Uniform(spec.seed, 12);
+  r.pose_noise_m = 0.001 * Uniform(spec.trial.seed, 12);
   r.software_version = "0.1.0-test";
   return r;
 }

@@ -270,7 +270,7 @@ TEST(CoverageTest, TimeSeriesTrialIsTheFarthestAdaptiveOnlySuccess) {
   }
   const TrialSpec chosen = ChooseTimeSeriesTrial(info, records);
   EXPECT_EQ(chosen.controller, Controller::kAdaptive);
-  const double e = std::hypot(chosen.error_x_m, chosen.error_y_m);
+  const double e = std::hypot(chosen.trial.error_x_m, chosen.trial.error_y_m);
   // FakeTrial: adaptive succeeds inside 40 ± 4 mm, non-adaptive inside 20 ± 4 mm; the farthest
   // 5 mm grid point inside 44 mm that succeeded is between 36 and 44 mm.
   EXPECT_GE(e, 0.036);
@@ -280,7 +280,7 @@ TEST(CoverageTest, TimeSeriesTrialIsTheFarthestAdaptiveOnlySuccess) {
       EXPECT_EQ(r.success, r.spec.controller == Controller::kAdaptive);
     }
     if (r.spec.controller == Controller::kAdaptive && r.success) {
-      EXPECT_LE(std::hypot(r.spec.error_x_m, r.spec.error_y_m), e + 1e-12);
+      EXPECT_LE(std::hypot(r.spec.trial.error_x_m, r.spec.trial.error_y_m), e + 1e-12);
     }
   }
   // Without an adaptive-only success: the zero-error adaptive trial 0.
@@ -289,8 +289,8 @@ TEST(CoverageTest, TimeSeriesTrialIsTheFarthestAdaptiveOnlySuccess) {
     r.outcome = "no_grasp";
   }
   const TrialSpec fallback = ChooseTimeSeriesTrial(info, records);
-  EXPECT_EQ(fallback.error_x_m, 0.0);
-  EXPECT_EQ(fallback.error_y_m, 0.0);
+  EXPECT_EQ(fallback.trial.error_x_m, 0.0);
+  EXPECT_EQ(fallback.trial.error_y_m, 0.0);
   EXPECT_EQ(fallback.trial_index, 0);
   EXPECT_EQ(fallback.controller, Controller::kAdaptive);
 }

@@ -33,8 +33,8 @@ TEST(MetricsTest, DiscRegionAreaIsPiRSquaredWithinDiscretisation) {
   GridSpec g;  // −60…60 mm, 5 mm steps
   g.trials_per_cell = 2;
   const double r = 0.04;
-  const auto records =
-      MakeRecords(g, [&](const TrialSpec& s) { return std::hypot(s.error_x_m, s.error_y_m) <= r; });
+  const auto records = MakeRecords(
+      g, [&](const TrialSpec& s) { return std::hypot(s.trial.error_x_m, s.trial.error_y_m) <= r; });
   const CoverageReport rep = CalcCoverage(g, records);
   const double exact = std::numbers::pi * r * r;
   // A lattice count of a disc differs from πr² by less than one cell per cell of perimeter.
@@ -89,7 +89,7 @@ TEST(MetricsTest, HandComputedThreeByThree) {
   g.step_m = 0.01;
   g.trials_per_cell = 4;
   const auto records = MakeRecords(g, [](const TrialSpec& s) {
-    const int off = (s.error_x_m != 0.0) + (s.error_y_m != 0.0);
+    const int off = (s.trial.error_x_m != 0.0) + (s.trial.error_y_m != 0.0);
     if (s.controller == Controller::kNonAdaptive) return off == 0;
     const int succeeding = off == 0 ? 4 : (off == 1 ? 2 : 1);
     return s.trial_index < succeeding;
@@ -211,7 +211,7 @@ TEST(MetricsTest, RejectsRecordsThatDoNotFitTheGrid) {
   g.trials_per_cell = 1;
   auto records = MakeRecords(g, [](const TrialSpec&) { return true; });
   auto moved = records;
-  moved[3].spec.error_x_m += 0.002;
+  moved[3].spec.trial.error_x_m += 0.002;
   EXPECT_THROW(
       {
         try {
@@ -245,7 +245,8 @@ TEST(MetricsTest, YawLayersAreSeparate) {
   g.step_m = 0.01;
   g.trials_per_cell = 1;
   g.yaw_rad = {0.0, 0.5};
-  const auto records = MakeRecords(g, [](const TrialSpec& s) { return s.yaw_rad == 0.0; });
+  const auto records =
+      MakeRecords(g, [](const TrialSpec& s) { return s.trial.error_yaw_rad == 0.0; });
   EXPECT_NEAR(CalcCoverage(g, records, 0).adaptive.area_m2, 9e-4, 1e-16);
   EXPECT_EQ(CalcCoverage(g, records, 1).adaptive.area_m2, 0.0);
   EXPECT_EQ(CalcCoverage(g, records, 1).yaw_rad, 0.5);

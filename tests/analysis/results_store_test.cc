@@ -214,11 +214,11 @@ TEST(ResultsStoreTest, InsertBatchStoresAllOrNothing) {
     EXPECT_EQ(store.CountTrials(id), 3);
   }
   RawExec(file, "CREATE TRIGGER refuse AFTER INSERT ON trials WHEN NEW.seed = " +
-                    std::to_string(static_cast<std::int64_t>(specs[5].seed)) +
+                    std::to_string(static_cast<std::int64_t>(specs[5].trial.seed)) +
                     " AND NEW.controller = 'non_adaptive' BEGIN SELECT RAISE(ABORT, "
                     "'refused by the test'); END;");
   ResultsStore store(file);
-  ASSERT_EQ(specs[4].seed, specs[5].seed);  // one trial key, both controllers
+  ASSERT_EQ(specs[4].trial.seed, specs[5].trial.seed);  // one trial key, both controllers
   try {
     (void)store.InsertBatch(id, {test::FakeTrial(specs[4]), test::FakeTrial(specs[5])});
     ADD_FAILURE() << "the trigger did not fire";
@@ -337,7 +337,7 @@ TEST(ResultsStoreTest, MigratesVersion1StoresInPlace) {
     EXPECT_TRUE(sweep.scene_json.empty());
     const std::vector<TrialRecord> trials = store.LoadTrials(1);
     ASSERT_EQ(trials.size(), 2u);
-    EXPECT_EQ(trials[0].spec.seed, 77u);
+    EXPECT_EQ(trials[0].spec.trial.seed, 77u);
     EXPECT_EQ(trials[1].outcome, "simulation_diverged");  // renamed to sim's vocabulary
     EXPECT_NO_THROW(ValidateRecord(trials[1]));
     EXPECT_EQ(trials[0].peak_force_N, (std::vector<double>{1.0, 2.0, 3.0}));

@@ -120,7 +120,7 @@ TEST(RunnerTest, RejectsBadJobsAndWrongRecords) {
   }
   auto wrong = [](const TrialSpec& s) {
     TrialSpec other = s;
-    other.seed += 1;
+    other.trial.seed += 1;
     return test::FakeTrial(other);
   };
   try {
@@ -391,7 +391,7 @@ TEST(RunnerPairTest, APairWithAWrongRecordStoresNeitherRecord) {
   const std::int64_t id = store.CreateSweep(info);
   auto wrong = [](const TrialSpec& s) {
     RecordPair p = test::FakePair(s);
-    p.non_adaptive.spec.seed += 1;
+    p.non_adaptive.spec.trial.seed += 1;
     return p;
   };
   try {

@@ -36,9 +36,9 @@ TrialSpec Spec(const SimTrialRunner& runner, Controller controller, double ex, d
   TrialSpec s;
   s.plan_sha256 = runner.plan_sha256();
   s.controller = controller;
-  s.error_x_m = ex;
-  s.error_y_m = ey;
-  s.seed = seed;
+  s.trial.error_x_m = ex;
+  s.trial.error_y_m = ey;
+  s.trial.seed = seed;
   return s;
 }
 
@@ -50,8 +50,8 @@ TEST(SimTrialTest, RecordCarriesTheSimulatorsResultAndCsv) {
   // The same trial straight through sim::RunTrial.
   std::ostringstream log;
   const sim::TrialResult direct =
-      sim::RunTrial(runner.hand(), runner.object(), runner.plan(),
-                    executor::Strategy::kNonAdaptive, ToSimSpec(spec), runner.config(), &log);
+      sim::RunTrial(runner.hand(), runner.object(), runner.plan(), executor::Strategy::kNonAdaptive,
+                    spec.trial, runner.config(), &log);
   EXPECT_EQ(rec.spec, spec);
   EXPECT_EQ(rec.outcome, sim::ToString(direct.outcome));
   EXPECT_EQ(rec.success, direct.outcome == sim::TrialOutcome::kSuccess);
@@ -186,8 +186,8 @@ TEST(SimTrialTest, RecordedTracksLeaveTheRecordsAndEndAtTheFinalObjectPose) {
     SCOPED_TRACE(std::string(ToString(c)));
     TrialSpec spec = key;
     spec.controller = c;
-    const sim::TrialResult direct = sim::RunTrial(runner.hand(), runner.object(), runner.plan(),
-                                                  c, ToSimSpec(spec), runner.config());
+    const sim::TrialResult direct = sim::RunTrial(runner.hand(), runner.object(), runner.plan(), c,
+                                                  spec.trial, runner.config());
     const auto& [stored_spec, bytes] = stored[c == Controller::kAdaptive ? 0 : 1];
     EXPECT_EQ(stored_spec, spec);
     const model::PoseTrack track = DecodePoseTrack(bytes, "stored track");

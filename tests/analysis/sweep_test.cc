@@ -96,7 +96,7 @@ TEST(SweepTest, BothControllersGetIdenticalSeeds) {
     TrialSpec same = n;
     same.controller = Controller::kAdaptive;
     EXPECT_EQ(same, a) << "pair " << k / 2;
-    EXPECT_EQ(a.seed, TrialSeed(g.base_seed, a.cell_index, a.trial_index));
+    EXPECT_EQ(a.trial.seed, TrialSeed(g.base_seed, a.cell_index, a.trial_index));
   }
 }
 
@@ -105,13 +105,14 @@ TEST(SweepTest, SeedsDistinctAcrossCellsAndTrialsAndDependOnBaseSeed) {
   g.yaw_rad = {0.0, 0.2};
   const std::vector<TrialSpec> specs = EnumerateTrials(test::kPlanHash, g);
   std::set<std::uint64_t> seeds;
-  for (const TrialSpec& s : specs) seeds.insert(s.seed);
+  for (const TrialSpec& s : specs) seeds.insert(s.trial.seed);
   EXPECT_EQ(seeds.size(), specs.size() / 2);
   GridSpec other = g;
   other.base_seed = 2;
   const std::vector<TrialSpec> specs2 = EnumerateTrials(test::kPlanHash, other);
   int equal = 0;
-  for (std::size_t k = 0; k < specs.size(); ++k) equal += specs[k].seed == specs2[k].seed;
+  for (std::size_t k = 0; k < specs.size(); ++k)
+    equal += specs[k].trial.seed == specs2[k].trial.seed;
   EXPECT_EQ(equal, 0);
   // Deterministic: the same grid gives the same list.
   EXPECT_EQ(EnumerateTrials(test::kPlanHash, g), specs);

@@ -68,7 +68,8 @@ TEST(ReportViewBrowserTest, OpensOnTheChosenTrialAndACellShowsItsTrials) {
     const analysis::ResultsStore store(db, analysis::StoreAccess::kReadOnly);
     const auto series = store.GetTimeSeries(1);
     ASSERT_EQ(series.size(), 1u);
-    chosen = reports::CellViewId(series[0].first.error_x_m, series[0].first.error_y_m, 0);
+    chosen =
+        reports::CellViewId(series[0].first.trial.error_x_m, series[0].first.trial.error_y_m, 0);
   }
   ASSERT_NE(chosen, "10,0");  // (the zero-error cell on this all-success map)
 

@@ -49,8 +49,8 @@ std::int64_t BenchmarkSweep(analysis::ResultsStore& store, const std::string& pl
       analysis::TrialRecord r;
       r.spec.plan_sha256 = info.plan_sha256;
       r.spec.controller = c;
-      r.spec.error_x_m = 0.001 * k;
-      r.spec.seed = 100 + static_cast<std::uint64_t>(k);
+      r.spec.trial.error_x_m = 0.001 * k;
+      r.spec.trial.seed = 100 + static_cast<std::uint64_t>(k);
       r.spec.trial_index = k;
       r.outcome = c == Controller::kAdaptive ? kPoses[k].adaptive : kPoses[k].non_adaptive;
       r.success = r.outcome == "success";
