@@ -53,9 +53,7 @@ std::vector<TrialRecord> RunTask(const SweepTask& task, const TrialFunction& run
 }  // namespace internal
 
 bool SameTrialKey(const TrialSpec& a, const TrialSpec& b) {
-  return a.plan_sha256 == b.plan_sha256 && a.trial.error_x_m == b.trial.error_x_m &&
-         a.trial.error_y_m == b.trial.error_y_m && a.trial.error_yaw_rad == b.trial.error_yaw_rad &&
-         a.trial.seed == b.trial.seed && a.cell_index == b.cell_index &&
+  return a.plan_sha256 == b.plan_sha256 && a.trial == b.trial && a.cell_index == b.cell_index &&
          a.trial_index == b.trial_index;
 }
 
