@@ -2,6 +2,7 @@
 // the full check of a candidate (IK, collisions, back-offs, paths, the cage) and the hold rules.
 #include "model/format.h"
 #include "planner/plan_stages.h"
+#include "planner/spring_load.h"
 
 namespace vsg::planner::internal {
 
@@ -665,6 +666,40 @@ std::string HoldRule(const Candidate& c, const SpringRequest& sr, double mu, dou
     }
     return "the grip does not hold the weight with its moment about the centre of mass at "
            "these contacts (friction cones)";
+  }
+  // The contact forces the executor gives (spring_load.h): each spring's pull along its line
+  // plus each contact's share of the weight through the fingertips' equal height impedances,
+  // not the best ones the program above may choose. A contact whose force leaves its cone
+  // slides in the lift (measured: the Allegro's 4-finger grasp of the YCB cracker box, the
+  // index at 127 % by this model; in simulation it slid at its cone from the lift's start,
+  // 16.7 mm up the box, and the box settled 10.8 mm in the fingers, past the 10 mm slip
+  // tolerance). Asked of the same candidates as the moment above (2 fingers and the
+  // pinch-line candidates).
+  SpringLoadQuery lq;
+  lq.touch_m = c.touch_W;
+  lq.points_m = c.contact_W;
+  for (const Vector3d& no : c.normal_out_W) lq.normals_in.push_back(-no);
+  lq.spring_force_N.assign(n - 1, h.grip_N);
+  lq.center_of_mass_m = com_W;
+  lq.weight_N = mass_kg * model::kStandardGravity_m_per_s2;
+  lq.friction = mu;
+  const SpringLoadResult load = CalcSpringLoadFriction(lq);
+  if (load.max_use > 1.0) {
+    const auto w = static_cast<std::size_t>(load.worst);
+    const std::string need =
+        std::isfinite(load.friction_use[w])
+            ? "needs " + model::FormatFixed(100.0 * load.friction_use[w], 0) + " %"
+            : "is not pressed by its force (normal part " + model::FormatG(load.normal_N[w], 3) +
+                  " N), more than 100 %";
+    *detail = "contact " + std::to_string(load.worst + 1) + " of " + std::to_string(n) +
+              " (thumb first) " + need + " of its friction cone (mu " + model::FormatG(mu, 3) +
+              "): its spring's pull " +
+              model::FormatFixed(100.0 * load.squeeze_friction_use[w], 0) +
+              " % before the lift, with its share " + model::FormatG(load.vertical_N[w], 3) +
+              " N of the weight " + model::FormatG(lq.weight_N, 3) + " N at the grip " +
+              model::FormatG(h.grip_N, 3) + " N per thumb spring";
+    return "the springs' pull with each contact's share of the weight leaves a friction cone "
+           "(the contact slides in the lift)";
   }
   return "";
 }

@@ -53,6 +53,8 @@ vsg_add_test(planner_hold_test SOURCES hold_test.cc
 # YCB bleach bottle (skipped without VSG_YCB_DIR).
 vsg_add_test(planner_lift_hold_test SOURCES lift_hold_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)
+# The contact forces a thumb-spring grasp gets in the lift against hand-worked statics.
+vsg_add_test(planner_spring_load_test SOURCES spring_load_test.cc LIBS vsgrasp::planner)
 vsg_add_test(planner_envelope_test SOURCES envelope_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets)
 vsg_add_test(planner_contact_support_test SOURCES contact_support_test.cc

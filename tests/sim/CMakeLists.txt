@@ -39,6 +39,10 @@ if(TARGET vsg_executor)
   # lying capsule's plan lifted (about 10 s in Release).
   vsg_add_test(sim_rest_pose_sim_test SOURCES rest_pose_sim_test.cc
     LIBS vsgrasp::sim vsgrasp::planner vsgrasp::datasets LABELS slow)
+  # A YCB mesh planned and lifted at zero error (skipped without VSG_YCB_DIR): the Allegro's
+  # cracker box of issue 15 (about 5 s in Release).
+  vsg_add_test(sim_ycb_plan_lift_test SOURCES ycb_plan_lift_test.cc
+    LIBS vsgrasp::sim vsgrasp::planner vsgrasp::datasets LABELS slow)
   # Both controllers in one shared simulation, the plant fork, the early no-grasp settle.
   vsg_add_test(sim_trial_pair_test SOURCES trial_pair_test.cc
     LIBS vsgrasp::sim vsgrasp::datasets LABELS slow)
