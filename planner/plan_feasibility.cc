@@ -619,7 +619,7 @@ constexpr double kMaxPinchTurn_deg = 20.0;  // a chosen limit (see HoldRule), no
 // The planner's hold rules for a candidate: "" when it passes, else the rule (a fixed text) and
 // in *detail its numbers.
 std::string HoldRule(const Candidate& c, const SpringRequest& sr, double mu, double mass_kg,
-                     const Vector3d& com_W, std::string* detail) {
+                     const Vector3d& com_W, std::string* detail, bool spring_load) {
   const std::size_t n = c.contact_W.size();
   if (n == 2) {
     // The turn of the object about the pinch line until its centre of mass hangs below it. A
@@ -675,6 +675,7 @@ std::string HoldRule(const Candidate& c, const SpringRequest& sr, double mu, dou
   // 16.7 mm up the box, and the box settled 10.8 mm in the fingers, past the 10 mm slip
   // tolerance). Asked of the same candidates as the moment above (2 fingers and the
   // pinch-line candidates).
+  if (!spring_load) return "";
   SpringLoadQuery lq;
   lq.touch_m = c.touch_W;
   lq.points_m = c.contact_W;
@@ -698,8 +699,7 @@ std::string HoldRule(const Candidate& c, const SpringRequest& sr, double mu, dou
               " % before the lift, with its share " + model::FormatG(load.vertical_N[w], 3) +
               " N of the weight " + model::FormatG(lq.weight_N, 3) + " N at the grip " +
               model::FormatG(h.grip_N, 3) + " N per thumb spring";
-    return "the springs' pull with each contact's share of the weight leaves a friction cone "
-           "(the contact slides in the lift)";
+    return kSpringLoadRule;
   }
   return "";
 }

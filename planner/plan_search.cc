@@ -40,6 +40,8 @@ class ApproachSearch {
 
   ApproachTally Run(int n, const std::vector<int>& fingers, const Matrix3d& R_HG,
                     model::Approach approach, int budget, bool last_form);
+  // Whether HoldRule asks the spring-load rule (spring_load.h).
+  void set_spring_load_rule(bool on) { spring_load_rule_ = on; }
 
  private:
   // Counts a refusal by its rule, with its numbers when there are any.
@@ -66,6 +68,7 @@ class ApproachSearch {
   int budget_{0};
   int checked_axis_{0}, checked_local_{0};
   int transit_failures_{0};
+  bool spring_load_rule_{true};
 };
 
 bool ApproachSearch::Holds(Feasible* f, const std::vector<int>& fingers, bool count) {
@@ -168,10 +171,12 @@ ApproachTally ApproachSearch::Run(int n, const std::vector<int>& fingers, const 
     // friction cannot carry the weight and its moment about the centre of mass at the
     // springs' grip are no grasp, and a 2-finger pinch must hang the object below its line.
     std::string why, detail;
-    const std::string hold_why = HoldRule(*c, request_.springs, planner_.friction(),
-                                          object_.mass.mass_kg, planner_.com_W(), &detail);
+    const std::string hold_why =
+        HoldRule(*c, request_.springs, planner_.friction(), object_.mass.mass_kg, planner_.com_W(),
+                 &detail, spring_load_rule_);
     if (!hold_why.empty()) {
       Refuse(hold_why, detail);
+      if (hold_why == kSpringLoadRule) ++tally_.spring_load_refused;
       if (++unheld >= 20 * budget) break;
       continue;
     }
@@ -271,11 +276,33 @@ SearchOutcome SearchGrasps(Planner& planner, const model::Hand& hand, const mode
     std::string form_tried;
     for (model::Approach approach : approaches) {
       ApproachTally tally = search.Run(n, fingers, R_HG, approach, budget, n == last_multi);
+      // The spring-load rule refused every grasp of this form and approach that got that far:
+      // searched again without it, the best of them is planned (a preference, not a refusal).
+      // Its force model leaves out how a contact's slip changes its spring line: a finger whose
+      // line is off its normal along the vertical (a side grasp's fingers stacked downwards)
+      // slides towards the thumb's height and its line's tangential part shrinks (measured: the
+      // Allegro's 4-finger side grasp of a 66 mm can, the lowest finger at 119 % by the model,
+      // lifts, settling 4.0 mm); across the vertical (the top grasp of the YCB cracker box,
+      // 127 %) the weight's share stays and the contact went on sliding.
+      if (tally.feasible.empty() && tally.spring_load_refused > 0 && !planner.TimedOut()) {
+        search.set_spring_load_rule(false);
+        ApproachTally again = search.Run(n, fingers, R_HG, approach, budget, n == last_multi);
+        search.set_spring_load_rule(true);
+        if (!again.feasible.empty()) {
+          again.spring_load_refused = tally.spring_load_refused;
+          again.spring_load_waived = true;
+          tally = std::move(again);
+        }
+      }
       const std::string line =
           std::to_string(n) + "-finger " + std::string(ToString(approach)) + ": " +
           std::to_string(tally.candidates) + " candidates, " +
           std::to_string(std::min<int>(tally.checked, static_cast<int>(tally.candidates))) +
-          " checked, " + std::to_string(tally.feasible.size()) + " feasible";
+          " checked, " + std::to_string(tally.feasible.size()) + " feasible" +
+          (tally.spring_load_waived
+               ? " (searched without the spring-load rule, which refused all " +
+                     std::to_string(tally.spring_load_refused) + " that got that far)"
+               : std::string());
       if (tally.feasible.empty()) {
         out.form_rejections.push_back(DescribeApproachRefusal(tally, planner, form.part_grasp));
         if (tally.centre_account) {

@@ -487,8 +487,12 @@ inline constexpr const char* kPinchMarginRule =
 
 // The planner's hold rules for a candidate: "" when it passes, else the rule (a fixed text) and
 // in *detail its numbers (plan_feasibility.cc).
+// The spring-load rule's text (HoldRule, spring_load.h).
+inline constexpr const char* kSpringLoadRule =
+    "the springs' pull with each contact's share of the weight leaves a friction cone (the "
+    "contact slides in the lift)";
 std::string HoldRule(const Candidate& c, const SpringRequest& sr, double mu, double mass_kg,
-                     const Vector3d& com_W, std::string* detail);
+                     const Vector3d& com_W, std::string* detail, bool spring_load = true);
 bool JointHoldRule(const model::Hand& hand, const std::vector<int>& fingers, double mass_kg,
                    double mu, const Vector3d& com_W, Feasible* f, std::string* why,
                    std::string* detail);
@@ -540,6 +544,10 @@ struct ApproachTally {
   // The pinch-margin refusals (PinchKeepsMargin) and the one with the smallest angle.
   int pinch_refused{0};
   std::string pinch_best_detail;
+  // Candidates refused by the spring-load rule (kSpringLoadRule), and whether the grasps were
+  // searched again without it because it refused every one (plan_search.cc).
+  int spring_load_refused{0};
+  bool spring_load_waived{false};
   // The pass through the centre of mass when it ran, and the rejections before it.
   std::optional<Planner::CentreAccount> centre_account;
   std::map<std::string, int> why_before_centre;
