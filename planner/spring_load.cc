@@ -55,7 +55,11 @@ SpringLoadResult CalcSpringLoadFriction(const SpringLoadQuery& q) {
   // along the two horizontal axes e1, e2 (the moment about up is not the heights' business).
   const Eigen::Vector3d e1 = q.up.unitOrthogonal(), e2 = q.up.cross(e1);
   Eigen::Vector3d M_s = Eigen::Vector3d::Zero();
-  Eigen::MatrixXd A(3, static_cast<Eigen::Index>(n));
+  // Three fixed rows, not Eigen::MatrixXd: the decomposition of a MatrixXd instantiates
+  // ColPivHouseholderQR<MatrixXd>, which OMPL's JacobiSVD also uses; exported from this
+  // library it interposed OMPL's copy, and in the AddressSanitizer build (where Eigen allocates
+  // with its own aligned malloc) OMPL freed our allocation with free() (CI, session 16).
+  Eigen::Matrix<double, 3, Eigen::Dynamic> A(3, static_cast<Eigen::Index>(n));
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d r = q.points_m[i] - q.center_of_mass_m;
     M_s += r.cross(s[i]);
