@@ -255,6 +255,8 @@ void ValidateExecutorConfig(const ExecutorConfig& c, const model::Hand& hand) {
                             c.joint_gains.damping_N_m_s_per_rad, kRule);
   model::RequireNonNegative(kWhere, "joint_gains.idle_stiffness_N_m_per_rad",
                             c.joint_gains.idle_stiffness_N_m_per_rad, kRule);
+  model::RequireNonNegative(kWhere, "joint_gains.null_space_stiffness_N_m_per_rad",
+                            c.joint_gains.null_space_stiffness_N_m_per_rad, kRule);
   model::RequireNonNegative(kWhere, "joint_gains.idle_damping_N_m_s_per_rad",
                             c.joint_gains.idle_damping_N_m_s_per_rad, kRule);
   model::RequireNonNegative(kWhere, "joint_gains.reactive_damping_N_m_s_per_rad",

@@ -122,6 +122,19 @@ struct JointGains {
   double idle_damping_N_m_s_per_rad{0.01};
   /// The first finger in contact (phase 3, q_d = q(t_c), k_p = 0) gets this joint damping. ≥ 0.
   double reactive_damping_N_m_s_per_rad{0.01};
+  /// Null-space posture stiffness [N·m/rad], both controllers alike: from the cycle a grasping
+  /// finger is declared in contact, τ += N (k_ns (q_c − q)) with q_c its coordinates then and
+  /// N = I − J⁺J the projector onto the motions that leave its fingertip sphere centre where
+  /// it is (J the centre's 3 × m Jacobian; only fingers with m > 3 have such motions, e.g. the
+  /// Allegro's 4-joint fingers). Statically it puts no force on the fingertip; it resists the
+  /// fingertip's roll about its centre, which the contact's friction moment drives and which
+  /// only the joint damping resisted before (measured, docs/lift-drops.md: the YCB banana
+  /// rolled off the Allegro's thumb and middle finger, their last joints turning 0.3–0.6 rad
+  /// while the fingertip centres stayed within 0.5 mm). Default: the joint stiffness the idle
+  /// fingers hold their preshape with (0.5 N·m/rad); at it the friction moment μ f_n r of a
+  /// 3.4 N grip on a 14 mm fingertip sphere, 0.024 N·m, turns the fingertip by 0.05 rad. ≥ 0;
+  /// 0 leaves the null space to the joint damping alone.
+  double null_space_stiffness_N_m_per_rad{0.5};
 };
 
 /// Safety limits inside the controller.

@@ -76,6 +76,9 @@ GraspExecutor::GraspExecutor(const model::Hand& hand, ExecutorConfig config)
       k_p_(hand.fingers().size(), 0.0),
       d_p_(hand.fingers().size(), 0.0),
       q_d_(hand.fingers().size()),
+      null_space_hold_(hand.fingers().size(), false),
+      q_null_space_(hand.fingers().size()),
+      P_null_space_(hand.fingers().size()),
       x_d_(hand.fingers().size(), Eigen::Vector3d::Zero()),
       x_p_(hand.fingers().size(), Eigen::Vector3d::Zero()),
       tip_speed_(hand.fingers().size(), 0.0) {
@@ -130,6 +133,9 @@ void GraspExecutor::Reset() noexcept {
     const model::Finger& finger = hand_->fingers()[f];
     const int slot = slot_of_finger_[f];
     tip_speed_[f] = 0.0;
+    null_space_hold_[f] = false;
+    q_null_space_[f].setZero(finger.num_coordinates);
+    P_null_space_[f].setZero(finger.num_coordinates, finger.num_coordinates);
     if (slot < 0) {
       finger_phase_[f] = FingerPhase::kIdle;
       joint_impedance_[f] = true;
@@ -348,6 +354,34 @@ Eigen::Vector3d GraspExecutor::ApproachForce(int finger) const noexcept {
   return ImpedanceForce(finger, x_d_[finger]);
 }
 
+void GraspExecutor::HoldNullSpacePosture(int finger, const HandState& state) noexcept {
+  const model::Finger& f = hand_->fingers()[finger];
+  const int m = f.num_coordinates;
+  null_space_hold_[finger] = true;
+  q_null_space_[finger] = state.q.segment(f.first_coordinate, m);
+  // P_c = I − J⁺J at q_c, J⁺ = Jᵀ (J Jᵀ)⁻¹: the orthogonal projector onto the null space of
+  // the fingertip centre's 3 × m Jacobian there (0 for m ≤ 3 away from singular
+  // configurations; there the regularisation 1e-12 m² keeps J Jᵀ invertible).
+  const model::FingerJacobian& J = dyn_.J_S(finger);
+  const Eigen::Matrix3d A = J * J.transpose() + 1e-12 * Eigen::Matrix3d::Identity();
+  const Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, model::kMaxFingerDofs> AinvJ =
+      A.llt().solve(J);
+  model::FingerMatrix P = model::FingerMatrix::Identity(m, m);
+  P.noalias() -= J.transpose() * AinvJ;
+  P = 0.5 * (P + P.transpose()).eval();  // symmetric to rounding: the torque is a gradient
+  P_null_space_[finger] = P;
+}
+
+void GraspExecutor::AddNullSpacePosture(int finger, const HandState& state) noexcept {
+  const model::Finger& f = hand_->fingers()[finger];
+  const double k = config_.joint_gains.null_space_stiffness_N_m_per_rad;
+  if (f.num_coordinates <= 3 || k == 0.0) return;  // no motion leaves the tip centre in place
+  // τ = −∂/∂q ½ k (q − q_c)ᵀ P_c (q − q_c), P_c fixed: a potential, so passive.
+  tau_ctrl_.segment(f.first_coordinate, f.num_coordinates).noalias() +=
+      k * P_null_space_[finger] *
+      (q_null_space_[finger] - state.q.segment(f.first_coordinate, f.num_coordinates));
+}
+
 void GraspExecutor::AddTipForce(int finger, const Eigen::Vector3d& F_H) noexcept {
   const model::Finger& f = hand_->fingers()[finger];
   const model::FingerJacobian& J = dyn_.J_S(finger);
@@ -441,6 +475,9 @@ void GraspExecutor::ComputeLaw(const HandState& state) noexcept {
       }
     }
   }
+  for (int f = 0; f < hand_->num_fingers(); ++f) {
+    if (null_space_hold_[f]) AddNullSpacePosture(f, state);
+  }
   tau_ctrl_ -= config_.joint_gains.damping_N_m_s_per_rad * state.qd;
   if (config_.gravity_compensation) {
     tau_gravity_ = -dyn_.tau_g();
@@ -474,6 +511,12 @@ ExecutorStatus GraspExecutor::Update(const HandState& state, model::HandVector* 
   detector_.Update(state.t_s, dyn_.momentum(), dyn_.velocity_product(), state.tau_measured,
                    dyn_.tau_g());
 
+  // A grasping finger holds its null-space posture from its detected contact on.
+  for (int f = 0; f < hand_->num_fingers(); ++f) {
+    if (slot_of_finger_[f] >= 0 && !null_space_hold_[f] && detector_.in_contact(f)) {
+      HoldNullSpacePosture(f, state);
+    }
+  }
   AdvancePhases(state);
   ComputeLaw(state);
 

@@ -56,6 +56,14 @@
 ///    a damping. It holds what had no stiffness at all (for 3 fingers the turn of the
 ///    fingertip triangle about the vertical and the index–middle spread) and nothing else;
 ///    see config.h for the measurements that called for it and for where it comes from.
+///  - null-space posture (both controllers, JointGains::null_space_stiffness_N_m_per_rad): a
+///    grasping finger with more coordinates than its 3-D fingertip task holds, from its
+///    detected contact on, the coordinates it had then in the motions that leave its
+///    fingertip sphere centre in place: τ_i += k_ns P_c (q_c − q) with P_c = I − J_i⁺J_i,
+///    J_i⁺ = J_iᵀ(J_iJ_iᵀ)⁻¹, taken at q_c and then held fixed, so the torque is the gradient of
+///    the potential ½ k_ns (q − q_c)ᵀ P_c (q − q_c) and the controller stays passive. It resists
+///    the fingertip's roll under the contact's friction moment; at q_c it puts no force on the
+///    fingertip (to first order in q − q_c none while the tip moves).
 ///  - fingers not in the grasp hold the preshape: τ = k_idle (q_pre − q) − d_idle q̇
 ///  - every coordinate: joint damping −d_j q̇ and gravity compensation −τ_g(q) (eq. 1, 5).
 ///  - torque feedback (eq. 11), for a joint torque sensor: τ_m = K_τ τ + (I − K_τ) τ_s.
@@ -242,6 +250,14 @@ class GraspExecutor {
   const ShapeVector& shape_hold_H() const { return shape_hold_H_; }
   const ShapeMatrix& shape_projector() const { return shape_projector_; }
   int shape_free_dims() const { return shape_free_dims_; }
+  /// The null-space posture of `finger` (JointGains::null_space_stiffness_N_m_per_rad):
+  /// whether it is held (from the finger's detected contact on), the coordinates q_c it holds
+  /// [rad] and the projector P_c = I − J⁺J taken there (m × m; applied only for m > 3).
+  bool null_space_held(int finger) const { return null_space_hold_[finger]; }
+  const model::FingerVector& null_space_q(int finger) const { return q_null_space_[finger]; }
+  const model::FingerMatrix& null_space_projector(int finger) const {
+    return P_null_space_[finger];
+  }
   /// Whether the spring frame drives the fingers (adaptive strategy, after the first contact).
   bool springs_active() const {
     return config_.strategy == Strategy::kAdaptive && first_contact_finger_ >= 0 &&
@@ -270,6 +286,11 @@ class GraspExecutor {
   Eigen::Vector3d ApproachForce(int finger) const noexcept;
   // K_c (target − x) − D_c ẋ on the fingertip of `finger` [N, H].
   Eigen::Vector3d ImpedanceForce(int finger, const Eigen::Vector3d& target_H) const noexcept;
+  // Starts the null-space posture of `finger` at its coordinates now (q_c) and the projector
+  // P_c = I − J⁺J there.
+  void HoldNullSpacePosture(int finger, const HandState& state) noexcept;
+  // τ_f += k_ns P_c (q_c − q) for a finger holding its null-space posture.
+  void AddNullSpacePosture(int finger, const HandState& state) noexcept;
   // τ += J_fᵀ F for a force F on the fingertip sphere centre of `finger`.
   void AddTipForce(int finger, const Eigen::Vector3d& F_H) noexcept;
   Eigen::Vector3d DesiredTip(int slot, double t_path_s) noexcept;
@@ -306,6 +327,11 @@ class GraspExecutor {
   std::vector<double> k_p_;
   std::vector<double> d_p_;
   std::vector<model::FingerVector> q_d_;
+  // The null-space posture (JointGains::null_space_stiffness_N_m_per_rad): held from the
+  // finger's detected contact on, at its coordinates then.
+  std::vector<bool> null_space_hold_;
+  std::vector<model::FingerVector> q_null_space_;
+  std::vector<model::FingerMatrix> P_null_space_;
   std::vector<Eigen::Vector3d> x_d_;
   std::vector<Eigen::Vector3d> x_p_;  // the planned path without the overshoot (x_planned_H)
   bool caged_{false};  // adaptive: every participating finger has been in contact

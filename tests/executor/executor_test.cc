@@ -174,21 +174,43 @@ TEST_P(ExecutorTest, FirstFingerInContactIsReactiveOthersFollowTheSprings) {
     }
   }
 
-  // Move the hand anywhere: q_d stays frozen, and every finger's torque is the spring frame's
-  // −∂V/∂θ — the reactive finger has no pull back to q_d (k_p = 0), no finger follows its path.
+  // The middle finger holds its null-space posture from its contact on, at q(t_c).
+  EXPECT_TRUE(ex.null_space_held(middle));
+  EXPECT_EQ(ex.null_space_q(middle), q_tc);
+
+  // Move the hand anywhere: q_d stays frozen, and every finger's torque is −∂V/∂θ of the spring
+  // frame and the null-space postures held — the reactive finger has no pull back to q_d
+  // (k_p = 0), no finger follows its path.
   std::mt19937 rng(23);
   const std::vector<SpringConfig> thumb = ThumbSprings(ex), coll = CollisionSprings(ex);
+  const double k_ns = Config().joint_gains.null_space_stiffness_N_m_per_rad;
+  double largest_posture = 0.0;
   for (int trial = 0; trial < 10; ++trial) {
     s.q = testing::RandomQ(h, rng, 0.1);
     RunCycles(&ex, s, &t, 3, &cmd);
     EXPECT_EQ(ex.q_desired(middle), q_tc);
     EXPECT_EQ(ex.joint_stiffness_N_m_per_rad(middle), 0.0);
     const HandVector grad = FdGradient(
-        [&](const HandVector& qq) { return testing::SpringEnergy(h, thumb, coll, qq); }, s.q);
+        [&](const HandVector& qq) {
+          return testing::SpringEnergy(h, thumb, coll, qq) + testing::PostureEnergy(h, ex, k_ns, qq);
+        },
+        s.q);
+    largest_posture = std::max(
+        largest_posture,
+        FdGradient([&](const HandVector& qq) { return testing::PostureEnergy(h, ex, k_ns, qq); },
+                   s.q)
+            .cwiseAbs()
+            .maxCoeff());
     for (int k = 0; k < h.num_coordinates(); ++k) {
       EXPECT_NEAR(ex.tau_before_feedback()[k], -grad[k], 1e-6 * (1.0 + grad.cwiseAbs().maxCoeff()))
           << "trial " << trial << " coordinate " << k;
     }
+  }
+  // The posture acts on the 4-joint fingers (Allegro) and on nothing with 3 (DLR/HIT II).
+  if (h.fingers()[middle].num_coordinates > 3) {
+    EXPECT_GT(largest_posture, 1e-3) << "the configurations did not move the null space";
+  } else {
+    EXPECT_EQ(largest_posture, 0.0);
   }
   // Later contacts of other fingers keep the spring law.
   s.Push("index");
@@ -262,7 +284,9 @@ TEST_P(ExecutorTest, SpringDampingAndJointDampingOnlyRemoveEnergy) {
             }
             V += 0.5 * K_c * (shape_P * dX).squaredNorm();
           }
-          return V;
+          // The null-space postures held (from each finger's contact on).
+          return V + testing::PostureEnergy(h, ex, config.joint_gains.null_space_stiffness_N_m_per_rad,
+                                            qq);
         },
         s.q, s.qd);
     const double net = cmd.dot(s.qd) + Vdot;
@@ -523,10 +547,20 @@ TEST_P(ExecutorTest, BaselineKeepsFollowingThePathAfterContact) {
     ASSERT_FALSE(IsFault(touched.Update(with.At(t), &c1)));
     ASSERT_FALSE(IsFault(untouched.Update(without.At(t), &c2)));
     ASSERT_FALSE(IsFault(adaptive.Update(with.At(t), &c3)));
-    // The contact changes nothing in the baseline's law.
+    // The contact changes nothing in the baseline's law but the touched finger's null-space
+    // posture (both controllers hold it; none for a 3-joint finger).
+    const HandVector posture = -FdGradient(
+        [&](const HandVector& qq) {
+          return testing::PostureEnergy(
+              h, touched, touched.config().joint_gains.null_space_stiffness_N_m_per_rad, qq);
+        },
+        with.q);
     for (int k = 0; k < h.num_coordinates(); ++k) {
-      EXPECT_EQ(touched.tau_before_feedback()[k], untouched.tau_before_feedback()[k]) << "i " << i;
+      EXPECT_NEAR(touched.tau_before_feedback()[k] - untouched.tau_before_feedback()[k],
+                  posture[k], 1e-7)
+          << "i " << i;
     }
+    EXPECT_EQ(untouched.null_space_held(index), false);
     // Identical inputs: adaptive and baseline agree until the first contact.
     if (adaptive.first_contact_finger() < 0) {
       EXPECT_EQ((adaptive.tau_before_feedback() - touched.tau_before_feedback()).norm(), 0.0);
@@ -942,7 +976,8 @@ TEST_P(ExecutorTest, CagedGraspHoldsTheFingertipCentroid) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     for (const Eigen::Vector3d& xi : x) c += xi;
     c /= static_cast<double>(x.size());
-    return testing::SpringEnergy(h, thumb, coll, qq) + 0.5 * K_c * (c - c0).squaredNorm();
+    return testing::SpringEnergy(h, thumb, coll, qq) + 0.5 * K_c * (c - c0).squaredNorm() +
+           testing::PostureEnergy(h, ex, config.joint_gains.null_space_stiffness_N_m_per_rad, qq);
   };
   std::mt19937 rng(41);
   double largest_hold = 0.0;
@@ -951,7 +986,12 @@ TEST_P(ExecutorTest, CagedGraspHoldsTheFingertipCentroid) {
     RunCycles(&ex, s, &t, 1, &cmd);
     const HandVector grad = FdGradient(energy, s.q);
     const HandVector spring_only = -FdGradient(
-        [&](const HandVector& qq) { return testing::SpringEnergy(h, thumb, coll, qq); }, s.q);
+        [&](const HandVector& qq) {
+          return testing::SpringEnergy(h, thumb, coll, qq) +
+                 testing::PostureEnergy(h, ex, config.joint_gains.null_space_stiffness_N_m_per_rad,
+                                        qq);
+        },
+        s.q);
     largest_hold = std::max(largest_hold, (-grad - spring_only).cwiseAbs().maxCoeff());
     for (int k = 0; k < h.num_coordinates(); ++k) {
       EXPECT_NEAR(ex.tau_before_feedback()[k], -grad[k], 1e-6 * (1.0 + grad.cwiseAbs().maxCoeff()))

@@ -173,6 +173,37 @@ inline double SpringEnergy(const model::Hand& hand, const std::vector<SpringConf
   return V;
 }
 
+/// Independent energy of the null-space posture (JointGains::null_space_stiffness_N_m_per_rad)
+/// of the fingers `ex` holds one for: ½ k Σ_i (n_iᵀ (q_f − q_c))² over an orthonormal basis n_i
+/// of the null space of the fingertip centre's Jacobian at q_c, that Jacobian by central
+/// differences of the sphere centres and the basis from its SVD (not the executor's J⁺J).
+inline double PostureEnergy(const model::Hand& hand, const GraspExecutor& ex, double k,
+                            const HandVector& q) {
+  double V = 0.0;
+  for (int f = 0; f < hand.num_fingers(); ++f) {
+    const model::Finger& fi = hand.fingers()[f];
+    const int m = fi.num_coordinates;
+    if (!ex.null_space_held(f) || m <= 3) continue;
+    HandVector q_c = q;
+    q_c.segment(fi.first_coordinate, m) = ex.null_space_q(f);
+    Eigen::MatrixXd J(3, m);
+    for (int j = 0; j < m; ++j) {
+      const double h = 1e-6;
+      HandVector qp = q_c, qm = q_c;
+      qp[fi.first_coordinate + j] += h;
+      qm[fi.first_coordinate + j] -= h;
+      J.col(j) = (Tips(hand, qp)[f] - Tips(hand, qm)[f]) / (2.0 * h);
+    }
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeFullV);
+    const Eigen::VectorXd dq = q.segment(fi.first_coordinate, m) - ex.null_space_q(f);
+    for (int i = svd.rank(); i < m; ++i) {
+      const double c = svd.matrixV().col(i).dot(dq);
+      V += 0.5 * k * c * c;
+    }
+  }
+  return V;
+}
+
 /// Central finite-difference gradient of f over q.
 inline HandVector FdGradient(const std::function<double(const HandVector&)>& f, const HandVector& q,
                              double h = 1e-6) {
