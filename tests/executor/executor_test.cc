@@ -192,7 +192,8 @@ TEST_P(ExecutorTest, FirstFingerInContactIsReactiveOthersFollowTheSprings) {
     EXPECT_EQ(ex.joint_stiffness_N_m_per_rad(middle), 0.0);
     const HandVector grad = FdGradient(
         [&](const HandVector& qq) {
-          return testing::SpringEnergy(h, thumb, coll, qq) + testing::PostureEnergy(h, ex, k_ns, qq);
+          return testing::SpringEnergy(h, thumb, coll, qq) +
+                 testing::PostureEnergy(h, ex, k_ns, qq);
         },
         s.q);
     largest_posture = std::max(
@@ -285,8 +286,8 @@ TEST_P(ExecutorTest, SpringDampingAndJointDampingOnlyRemoveEnergy) {
             V += 0.5 * K_c * (shape_P * dX).squaredNorm();
           }
           // The null-space postures held (from each finger's contact on).
-          return V + testing::PostureEnergy(h, ex, config.joint_gains.null_space_stiffness_N_m_per_rad,
-                                            qq);
+          return V + testing::PostureEnergy(
+                         h, ex, config.joint_gains.null_space_stiffness_N_m_per_rad, qq);
         },
         s.q, s.qd);
     const double net = cmd.dot(s.qd) + Vdot;
@@ -556,8 +557,8 @@ TEST_P(ExecutorTest, BaselineKeepsFollowingThePathAfterContact) {
         },
         with.q);
     for (int k = 0; k < h.num_coordinates(); ++k) {
-      EXPECT_NEAR(touched.tau_before_feedback()[k] - untouched.tau_before_feedback()[k],
-                  posture[k], 1e-7)
+      EXPECT_NEAR(touched.tau_before_feedback()[k] - untouched.tau_before_feedback()[k], posture[k],
+                  1e-7)
           << "i " << i;
     }
     EXPECT_EQ(untouched.null_space_held(index), false);
