@@ -65,6 +65,9 @@ void ApplyGainFlags(const ExecuteOptions& o, executor::ExecutorConfig* c) {
   if (o.idle_stiffness) c->joint_gains.idle_stiffness_N_m_per_rad = *o.idle_stiffness;
   if (o.idle_damping) c->joint_gains.idle_damping_N_m_s_per_rad = *o.idle_damping;
   if (o.reactive_damping) c->joint_gains.reactive_damping_N_m_s_per_rad = *o.reactive_damping;
+  if (o.null_space_stiffness) {
+    c->joint_gains.null_space_stiffness_N_m_per_rad = *o.null_space_stiffness;
+  }
 }
 
 void RequireGain(const std::optional<double>& v, const char* flag, bool positive) {
@@ -104,6 +107,7 @@ void ExecuteOptions::Validate() const {
   RequireGain(idle_stiffness, "--idle-stiffness", true);
   RequireGain(idle_damping, "--idle-damping", false);
   RequireGain(reactive_damping, "--reactive-damping", false);
+  RequireGain(null_space_stiffness, "--null-space-stiffness", false);
 }
 
 DryRunBus::DryRunBus(hardware::CanBus* inner, const hardware::HandProtocol* protocol)
@@ -169,7 +173,8 @@ int RunExecute(const ExecuteOptions& options, std::ostream& out, std::ostream& e
     executor::ValidateExecutorConfig(exec_config, hand.hand);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(std::string("--joint-damping/--idle-stiffness/--idle-damping/"
-                                            "--reactive-damping: ") + e.what());
+                                            "--reactive-damping/--null-space-stiffness: ") +
+                                e.what());
   }
   // One executor per run: after a reconnect the grasp starts over from the hand's pose.
   std::vector<std::unique_ptr<executor::GraspExecutor>> executors;
@@ -335,6 +340,9 @@ void AddExecuteCommand(CLI::App& app, std::function<int()>& run) {
                   "Damping of the fingers not in the grasp [N m s/rad] (default 0.01)");
   sub->add_option("--reactive-damping", options->reactive_damping,
                   "Joint damping of the first finger in contact [N m s/rad] (default 0.01)");
+  sub->add_option("--null-space-stiffness", options->null_space_stiffness,
+                  "Stiffness holding a redundant finger's posture, from its contact on, in the "
+                  "motions that leave its fingertip in place [N m/rad] (default 0.5; 0: none)");
   sub->callback([options, &run] {
     run = [options] { return RunExecute(*options, std::cout, std::cerr); };
   });

@@ -3,8 +3,8 @@
 /// `vsgrasp execute --plan PLAN --hand allegro-v4 --can IFACE [--record FILE.log] [--dry-run]
 /// [--duration-s T] [--device N] [--strategy adaptive|non_adaptive] [--reconnect
 /// [--max-reconnects N] [--reconnect-timeout-s T]] [--max-unknown-frames-per-s N]
-/// [--joint-damping D] [--idle-stiffness K] [--idle-damping D] [--reactive-damping D]`: runs a
-/// grasp plan on an Allegro Hand V4 over SocketCAN.
+/// [--joint-damping D] [--idle-stiffness K] [--idle-damping D] [--reactive-damping D]
+/// [--null-space-stiffness K]`: runs a grasp plan on an Allegro Hand V4 over SocketCAN.
 ///
 /// Lifecycle: the plan is loaded and checked against the hand (a plan made for another hand,
 /// or for a different model of this one, is refused: exit 3); the raw socket is opened on IFACE;
@@ -81,6 +81,7 @@ struct ExecuteOptions {
   std::optional<double> idle_stiffness;    ///< [N·m/rad] > 0
   std::optional<double> idle_damping;      ///< [N·m·s/rad] ≥ 0
   std::optional<double> reactive_damping;  ///< [N·m·s/rad] ≥ 0
+  std::optional<double> null_space_stiffness;  ///< [N·m/rad] ≥ 0
   /// Throws std::invalid_argument naming the flag.
   void Validate() const;
 };

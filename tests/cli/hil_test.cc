@@ -447,6 +447,7 @@ TEST(ExecuteCommand, RobustnessAndGainFlagsAreValidated) {
       {"--idle-stiffness 0", "--idle-stiffness: must be finite and > 0"},
       {"--idle-damping nan", "--idle-damping: must be finite and >= 0"},
       {"--reactive-damping -1", "--reactive-damping: must be finite and >= 0"},
+      {"--null-space-stiffness -0.5", "--null-space-stiffness: must be finite and >= 0"},
   };
   for (const auto& [flags, message] : cases) {
     const CliResult r = RunCli(base + flags);
