@@ -27,6 +27,22 @@ namespace {
 // chords through the centre of mass; each candidate through the cheap screens (workspace
 // placement, the hold with its moment, a pinch's margin) before the full check (IK,
 // collisions, paths: Planner::Check), the joint-torque and spring rules and the arm's transit.
+//
+// The spring-load rule (kSpringLoadRule) is a preference, not a refusal: a candidate it alone
+// refuses is kept aside with its placements, and when the pass ends with nothing feasible the
+// kept-aside ones get the remaining checks (Waive), so the best of them is planned. The budgets
+// then read as in one search without the rule: the pass records what each candidate did to
+// them (its Step), and the kept-aside ones are checked in their places among the others, whose
+// outcomes are taken from the pass instead of being computed again.
+//
+// The accounting (planner.rejections(), ApproachTally::why): every candidate that gets past
+// the budget and time checks is counted once, by the rule that finally refused it, or not at
+// all when it is feasible. A kept-aside candidate that the waiver checks is counted by what
+// refuses it there (the pinch margin, Check, the joint-torque and spring rules, the arm's
+// transit); one the waiver does not get to (no waiver: a grasp passed the rule, or the time
+// ran out; or the budgets were spent first) by the spring-load rule. (The arm's transit is
+// counted per attempt, as before: a candidate re-checked with the back-offs along the normals
+// can be counted twice by it.)
 class ApproachSearch {
  public:
   ApproachSearch(Planner& planner, const model::Hand& hand, const model::Object& object,
@@ -40,17 +56,67 @@ class ApproachSearch {
 
   ApproachTally Run(int n, const std::vector<int>& fingers, const Matrix3d& R_HG,
                     model::Approach approach, int budget, bool last_form);
-  // Whether HoldRule asks the spring-load rule (spring_load.h).
-  void set_spring_load_rule(bool on) { spring_load_rule_ = on; }
 
  private:
+  // The counters the budget rules read: full checks per candidate list, failed transits, and
+  // the candidates the hold rules and the pinch margin refused.
+  struct Counters {
+    int axis{0}, local{0}, transit{0}, unheld{0};
+    Counters operator+(const Counters& o) const {
+      return {axis + o.axis, local + o.local, transit + o.transit, unheld + o.unheld};
+    }
+    Counters operator-(const Counters& o) const {
+      return {axis - o.axis, local - o.local, transit - o.transit, unheld - o.unheld};
+    }
+  };
+  // What a candidate of the pass (past the budget and time checks) did.
+  struct Step {
+    std::size_t ci{0};
+    Counters before;
+    int aside{-1};               // its index in aside_ when the spring-load rule refused it
+    bool unheld{false};          // refused by a hold rule or the pinch margin
+    bool transit_failed{false};  // an arm transit failed
+  };
+  // A candidate the spring-load rule alone refused, with what the rest of its checks need.
+  struct Aside {
+    std::size_t ci{0};
+    std::vector<Placement> placements;
+    std::string detail;   // the rule's numbers
+    bool settled{false};  // checked by the waiver (counted there, or feasible)
+  };
+  enum class End { kList, kUnheld, kOther };
+
+  Counters Now() const { return {checked_axis_, checked_local_, transit_failures_, unheld_}; }
+  void Set(const Counters& c) {
+    checked_axis_ = c.axis;
+    checked_local_ = c.local;
+    transit_failures_ = c.transit;
+    unheld_ = c.unheld;
+  }
   // Counts a refusal by its rule, with its numbers when there are any.
   void Refuse(const std::string& why, const std::string& detail) {
+    Note(why, detail);
+    Count(why);
+  }
+  // A refusal's words (the last rejection, the rule's last numbers) and its count, apart for
+  // the kept-aside candidates (counted when settled).
+  void Note(const std::string& why, const std::string& detail) {
     out_.last_why = detail.empty() ? why : why + " (" + detail + ")";
-    ++planner_.rejections()[why];
-    ++tally_.why[why];
     if (!detail.empty()) tally_.detail[why] = detail;
   }
+  void Count(const std::string& why) {
+    ++planner_.rejections()[why];
+    ++tally_.why[why];
+    // A candidate from before the chords through the centre of mass, counted after them.
+    if (before_centre_ && tally_.centre_account) ++tally_.why_before_centre[why];
+  }
+  // The candidates from ci on, until the lists end or a budget stops them; *end why.
+  void Scan(std::size_t ci, End* end);
+  // A candidate past the placements and the hold rules: the pinch margin, the full check, the
+  // joint-torque and spring rules, the arm's transit; false when the search stops here.
+  bool Finish(const Candidate& c, const std::vector<Placement>& placements);
+  // The kept-aside candidates checked in their places (see the class comment).
+  void Waive(End end);
   // The joint-torque hold (JointHoldRule) and the thumb springs' fit (SpringsFitRule) at a
   // reachable grasp; `count` refusals in SearchOutcome's tallies.
   bool Holds(Feasible* f, const std::vector<int>& fingers, bool count);
@@ -65,10 +131,27 @@ class ApproachSearch {
   const FingerFormChoice& form_;
   SearchOutcome& out_;
   ApproachTally tally_;
+  // This form and approach's search.
+  int n_{0};
+  const std::vector<int>* fingers_{nullptr};
+  Matrix3d R_HG_{Matrix3d::Identity()};
+  model::Approach approach_{model::Approach::kTop};
+  bool last_form_{false};
   int budget_{0};
+  std::vector<Candidate> axis_, local_, centre_;
+  std::vector<const Candidate*> candidates_;
+  std::size_t primaries_{0};  // axis_ and local_, before the chords through the centre of mass
   int checked_axis_{0}, checked_local_{0};
   int transit_failures_{0};
+  int unplaced_{0}, unheld_{0}, primary_feasible_{0};
+  double pinch_best_rad_{0.0};
+  bool transit_failed_{false}, transit_spent_{false};
+  int checked_at_centre_{0};
+  bool before_centre_{false};
+  bool centre_generated_in_pass_{false};
   bool spring_load_rule_{true};
+  std::vector<Step> steps_;
+  std::vector<Aside> aside_;
 };
 
 bool ApproachSearch::Holds(Feasible* f, const std::vector<int>& fingers, bool count) {
@@ -97,10 +180,12 @@ bool ApproachSearch::ArmReaches(const Feasible& g) {
   const ArmTransit transit =
       PlanTransitToApproach(planner_, hand_, request_, g.X_WH, g.c.R_WG.col(2), g.q_pre);
   if (transit.solved) return true;
+  transit_failed_ = true;
   // Each failed transit costs OMPL its time limit: after as many failures as feasible grasps
   // are compared, this form and approach stop here.
   if (++transit_failures_ >= request_.feasible_candidates_compared) {
     checked_axis_ = checked_local_ = budget_;
+    transit_spent_ = true;
   }
   if (transit.message.find("the start pose is in collision") != std::string::npos) {
     out_.start_pose_blocked = transit.message;
@@ -109,143 +194,277 @@ bool ApproachSearch::ArmReaches(const Feasible& g) {
   return false;
 }
 
-ApproachTally ApproachSearch::Run(int n, const std::vector<int>& fingers, const Matrix3d& R_HG,
-                                  model::Approach approach, int budget, bool last_form) {
-  tally_ = ApproachTally{};
-  tally_.fingers = n;
-  tally_.approach = approach;
-  budget_ = budget;
-  checked_axis_ = checked_local_ = transit_failures_ = 0;
-  const std::vector<Candidate> axis =
-      form_.part_grasp ? std::vector<Candidate>{} : planner_.Generate(fingers, approach, R_HG);
-  const std::vector<Candidate> local = planner_.GenerateLocal(fingers, approach, R_HG);
-  tally_.axis = axis.size();
-  tally_.local = local.size();
-  std::vector<const Candidate*> candidates;
-  for (std::size_t i = 0; i < std::max(axis.size(), local.size()); ++i) {
-    if (i < axis.size()) candidates.push_back(&axis[i]);
-    if (i < local.size()) candidates.push_back(&local[i]);
+bool ApproachSearch::Finish(const Candidate& c, const std::vector<Placement>& placements) {
+  const std::vector<int>& fingers = *fingers_;
+  std::string why, detail;
+  // A 2-finger pinch's squeeze must keep its margin in the friction cones while the lift
+  // turns the object about the line (planner/pinch_margin.h).
+  double pinch_rad = 0.0;
+  if (!planner_.PinchKeepsMargin(c, &detail, &pinch_rad)) {
+    Refuse(kPinchMarginRule, detail);
+    ++tally_.pinch_refused;
+    if (pinch_rad < pinch_best_rad_) {
+      pinch_best_rad_ = pinch_rad;
+      tally_.pinch_best_detail = detail;
+    }
+    return ++unheld_ < 20 * budget_;
+  }
+  ++tally_.checked;
+  ++(c.local ? checked_local_ : checked_axis_);
+  std::optional<Feasible> f = planner_.Check(c, fingers, R_HG_, &why, &detail, &placements);
+  if (!f) {
+    Refuse(why, detail);
+    return true;
+  }
+  if (!Holds(&*f, fingers, true)) return true;
+  if (!ArmReaches(*f)) {
+    // Fingers opened in joint space can make another placement of the hand the best
+    // (Check) and the arm may not get there: the candidate again with the back-offs along
+    // the normals only, one failure per candidate counting towards the limit.
+    if (std::none_of(f->tilt_deg.begin(), f->tilt_deg.end(), [](double t) { return t < 0.0; }))
+      return true;
+    planner_.set_open_in_joint_space(false);
+    --transit_failures_;
+    f = planner_.Check(c, fingers, R_HG_, &why, &detail, &placements);
+    planner_.set_open_in_joint_space(request_.open_in_joint_space);
+    if (!f || !ArmReaches(*f)) return true;
+    // The same contacts: the joint hold as above, on the re-checked placement.
+    if (!Holds(&*f, fingers, false)) return true;
   }
   std::vector<Feasible>& feasible = tally_.feasible;
-  double pinch_best_rad = std::numeric_limits<double>::infinity();
-  int unplaced = 0, unheld = 0, primary_feasible = 0;
-  std::vector<Candidate> centre;
-  for (std::size_t ci = 0;; ++ci) {
-    if (ci == candidates.size()) {
+  feasible.push_back(std::move(*f));
+  ++primary_feasible_;
+  // The same contacts with the hand pitched otherwise (the contacts do not depend on it):
+  // the pitch whose workspace placements predict the longest fingertip travel, when that
+  // beats this grasp's predicted tolerance by a voxel, is checked too and compared with the
+  // others (the preshape opens widest there).
+  if (!request_.placement.pitch_rad) {
+    const Feasible& base = feasible.back();
+    double best_travel = PredictedTolerance(base) + kVoxel_m;
+    std::optional<Candidate> sibling;
+    for (int k = -12; k <= 12; ++k) {
+      Candidate t = base.c;
+      t.pitch_rad = 5.0 * k * kDeg;
+      if (std::abs(t.pitch_rad - base.c.pitch_rad) < 1e-9) continue;
+      const double travel = planner_.MaxTravel(t, fingers, R_HG_);
+      if (travel > best_travel + 1e-9) {
+        best_travel = travel;
+        sibling = t;
+      }
+    }
+    if (sibling) {
+      const std::vector<Placement> sp = planner_.Placements(*sibling, fingers, R_HG_);
+      std::string swhy, sdetail;
+      std::optional<Feasible> g = planner_.Check(*sibling, fingers, R_HG_, &swhy, &sdetail, &sp);
+      if (g && Holds(&*g, fingers, false) && ArmReaches(*g)) feasible.push_back(std::move(*g));
+    }
+  }
+  return primary_feasible_ < request_.feasible_candidates_compared;
+}
+
+void ApproachSearch::Scan(std::size_t ci, End* end) {
+  *end = End::kOther;
+  for (;; ++ci) {
+    if (ci == candidates_.size()) {
       // The chords through the centre of mass last (GenerateCentreOfMass: the grasp whose
       // moment about the centre of mass is least), when nothing above is feasible with 3+
       // fingers in the last such form tried (the plan is about to be refused). Only there: a
       // pass in an earlier form cost the objects a later form plans 0.06 s of median planning
       // time (BM_PlanYcbMedian, dlr-hit-ii 0.77 -> 0.83 s) for no plan gained.
-      if (n < 3 || !last_form || tally_.centre_account || !feasible.empty() ||
+      if (n_ < 3 || !last_form_ || tally_.centre_account || !tally_.feasible.empty() ||
           planner_.TimedOut()) {
-        break;
+        *end = End::kList;
+        return;
       }
       tally_.centre_account.emplace();
-      centre = planner_.GenerateCentreOfMass(fingers, approach, R_HG,
-                                             form_.hand_opening_m - 2 * request_.min_back_off_m,
-                                             &*tally_.centre_account);
+      centre_ = planner_.GenerateCentreOfMass(*fingers_, approach_, R_HG_,
+                                              form_.hand_opening_m - 2 * request_.min_back_off_m,
+                                              &*tally_.centre_account);
       tally_.why_before_centre = tally_.why;
-      for (const Candidate& k : centre) candidates.push_back(&k);
-      if (ci == candidates.size()) break;
+      checked_at_centre_ = tally_.checked;
+      for (const Candidate& k : centre_) candidates_.push_back(&k);
+      if (ci == candidates_.size()) {
+        *end = End::kList;
+        return;
+      }
     }
-    const Candidate* c = candidates[ci];
+    const Candidate* c = candidates_[ci];
     // The axis candidates and the pinch-line ones each have the budget of full checks.
-    if (checked_axis_ >= budget && checked_local_ >= budget) break;
-    if ((c->local ? checked_local_ : checked_axis_) >= budget) continue;
-    if (planner_.TimedOut()) break;
+    if (checked_axis_ >= budget_ && checked_local_ >= budget_) return;
+    if ((c->local ? checked_local_ : checked_axis_) >= budget_) continue;
+    if (planner_.TimedOut()) return;
+    Step step{ci, Now()};
+    transit_failed_ = false;
     // The workspace placement first (cheap, about 0.1 ms): a candidate beyond the fingers'
     // reach does not use up the budget of full checks (IK, collisions, paths), up to 20
     // times that budget.
-    const std::vector<Placement> placements = planner_.Placements(*c, fingers, R_HG);
+    std::vector<Placement> placements = planner_.Placements(*c, *fingers_, R_HG_);
     if (placements.empty()) {
       Refuse(
           "no hand placement puts every touch point and its back-off in the finger "
           "workspaces (beyond the fingers' reach: a kinematic limit) with the palm out of "
           "the table and the object",
           "");
-      if (++unplaced >= 20 * budget) break;
+      steps_.push_back(step);
+      if (++unplaced_ >= 20 * budget_) return;
       continue;
     }
     // The hold with the moment (CheckHold; cheap, a small linear program): contacts whose
     // friction cannot carry the weight and its moment about the centre of mass at the
     // springs' grip are no grasp, and a 2-finger pinch must hang the object below its line.
-    std::string why, detail;
+    std::string detail;
     const std::string hold_why =
         HoldRule(*c, request_.springs, planner_.friction(), object_.mass.mass_kg, planner_.com_W(),
                  &detail, spring_load_rule_);
     if (!hold_why.empty()) {
-      Refuse(hold_why, detail);
-      if (hold_why == kSpringLoadRule) ++tally_.spring_load_refused;
-      if (++unheld >= 20 * budget) break;
+      step.unheld = true;
+      if (hold_why == kSpringLoadRule) {
+        // Kept aside, counted when settled (the class comment).
+        Note(hold_why, detail);
+        step.aside = static_cast<int>(aside_.size());
+        aside_.push_back(Aside{ci, std::move(placements), detail});
+        ++tally_.spring_load_refused;
+      } else {
+        Refuse(hold_why, detail);
+      }
+      steps_.push_back(step);
+      if (++unheld_ >= 20 * budget_) {
+        *end = End::kUnheld;
+        return;
+      }
       continue;
     }
-    // A 2-finger pinch's squeeze must keep its margin in the friction cones while the lift
-    // turns the object about the line (planner/pinch_margin.h).
-    double pinch_rad = 0.0;
-    if (!planner_.PinchKeepsMargin(*c, &detail, &pinch_rad)) {
-      Refuse(kPinchMarginRule, detail);
-      ++tally_.pinch_refused;
-      if (pinch_rad < pinch_best_rad) {
-        pinch_best_rad = pinch_rad;
-        tally_.pinch_best_detail = detail;
-      }
-      if (++unheld >= 20 * budget) break;
-      continue;
-    }
-    ++tally_.checked;
-    ++(c->local ? checked_local_ : checked_axis_);
-    std::optional<Feasible> f = planner_.Check(*c, fingers, R_HG, &why, &detail, &placements);
-    if (!f) {
-      Refuse(why, detail);
-      continue;
-    }
-    if (!Holds(&*f, fingers, true)) continue;
-    if (!ArmReaches(*f)) {
-      // Fingers opened in joint space can make another placement of the hand the best
-      // (Check) and the arm may not get there: the candidate again with the back-offs along
-      // the normals only, one failure per candidate counting towards the limit.
-      if (std::none_of(f->tilt_deg.begin(), f->tilt_deg.end(), [](double t) { return t < 0.0; }))
-        continue;
-      planner_.set_open_in_joint_space(false);
-      --transit_failures_;
-      f = planner_.Check(*c, fingers, R_HG, &why, &detail, &placements);
-      planner_.set_open_in_joint_space(request_.open_in_joint_space);
-      if (!f || !ArmReaches(*f)) continue;
-      // The same contacts: the joint hold as above, on the re-checked placement.
-      if (!Holds(&*f, fingers, false)) continue;
-    }
-    feasible.push_back(std::move(*f));
-    ++primary_feasible;
-    // The same contacts with the hand pitched otherwise (the contacts do not depend on it):
-    // the pitch whose workspace placements predict the longest fingertip travel, when that
-    // beats this grasp's predicted tolerance by a voxel, is checked too and compared with the
-    // others (the preshape opens widest there).
-    if (!request_.placement.pitch_rad) {
-      const Feasible& base = feasible.back();
-      double best_travel = PredictedTolerance(base) + kVoxel_m;
-      std::optional<Candidate> sibling;
-      for (int k = -12; k <= 12; ++k) {
-        Candidate t = base.c;
-        t.pitch_rad = 5.0 * k * kDeg;
-        if (std::abs(t.pitch_rad - base.c.pitch_rad) < 1e-9) continue;
-        const double travel = planner_.MaxTravel(t, fingers, R_HG);
-        if (travel > best_travel + 1e-9) {
-          best_travel = travel;
-          sibling = t;
-        }
-      }
-      if (sibling) {
-        const std::vector<Placement> sp = planner_.Placements(*sibling, fingers, R_HG);
-        std::string swhy, sdetail;
-        std::optional<Feasible> g = planner_.Check(*sibling, fingers, R_HG, &swhy, &sdetail, &sp);
-        if (g && Holds(&*g, fingers, false) && ArmReaches(*g)) feasible.push_back(std::move(*g));
-      }
-    }
-    if (primary_feasible >= request_.feasible_candidates_compared) break;
+    const bool go = Finish(*c, placements);
+    step.unheld = unheld_ > step.before.unheld;
+    step.transit_failed = transit_failed_;
+    steps_.push_back(step);
+    if (!go) return;
   }
-  tally_.candidates = candidates.size();
-  tally_.centre = centre.size();
+}
+
+void ApproachSearch::Waive(End end) {
+  spring_load_rule_ = false;
+  const Counters end_of_pass = Now();
+  const int checked_in_pass = tally_.checked;
+  // The search without the rule differs from the pass by `delta` in the counters from a
+  // candidate on: by what the kept-aside ones before it did in the waiver instead of being
+  // refused, and by the candidates the budgets skip without the rule that the pass checked.
+  Counters delta;
+  bool stopped = false, reached_centre = false;
+  for (std::size_t i = 0; i < steps_.size(); ++i) {
+    const Step& s = steps_[i];
+    const Counters after = i + 1 < steps_.size() ? steps_[i + 1].before : end_of_pass;
+    if (s.ci >= primaries_ && !reached_centre) {
+      // The chords through the centre of mass only with nothing feasible before them.
+      if (!tally_.feasible.empty() || planner_.TimedOut()) {
+        stopped = true;
+        break;
+      }
+      reached_centre = true;
+    }
+    const Counters before = s.before + delta;
+    if (before.axis >= budget_ && before.local >= budget_) {
+      stopped = true;
+      break;
+    }
+    if ((candidates_[s.ci]->local ? before.local : before.axis) >= budget_) {
+      delta = before - after;  // skipped: it changes no counter
+      continue;
+    }
+    if (s.aside < 0) {
+      // Its outcome is the pass's; the stops it triggers are those of the counters here.
+      if ((s.transit_failed && before.transit + 1 >= request_.feasible_candidates_compared) ||
+          (s.unheld && after.unheld + delta.unheld >= 20 * budget_)) {
+        stopped = true;
+        break;
+      }
+      continue;
+    }
+    if (planner_.TimedOut()) {
+      stopped = true;
+      break;
+    }
+    Aside& a = aside_[static_cast<std::size_t>(s.aside)];
+    Set(before);
+    a.settled = true;
+    before_centre_ = a.ci < primaries_;
+    const bool go = Finish(*candidates_[a.ci], a.placements);
+    before_centre_ = false;
+    delta = Now() - after;
+    if (!go) {
+      stopped = true;
+      break;
+    }
+  }
+  // The pass stopped at the 20 x budget of candidates the hold rules refused, counting the
+  // kept-aside ones: without the rule the search goes on from there.
+  if (!stopped && end == End::kUnheld && !steps_.empty()) {
+    Set(end_of_pass + delta);
+    Scan(steps_.back().ci + 1, &end);
+  }
+  if (tally_.feasible.empty()) return;
+  tally_.spring_load_waived = true;
+  if (tally_.centre_account && !reached_centre && centre_generated_in_pass_) {
+    // Feasible before the chords through the centre of mass: without the rule the search had
+    // not come to them; its tally is that of the other candidates.
+    tally_.centre_account.reset();
+    tally_.why_before_centre.clear();
+    tally_.checked = checked_at_centre_ + (tally_.checked - checked_in_pass);
+    centre_.clear();
+    candidates_.resize(primaries_);
+  }
+}
+
+ApproachTally ApproachSearch::Run(int n, const std::vector<int>& fingers, const Matrix3d& R_HG,
+                                  model::Approach approach, int budget, bool last_form) {
+  tally_ = ApproachTally{};
+  tally_.fingers = n;
+  tally_.approach = approach;
+  n_ = n;
+  fingers_ = &fingers;
+  R_HG_ = R_HG;
+  approach_ = approach;
+  last_form_ = last_form;
+  budget_ = budget;
+  checked_axis_ = checked_local_ = transit_failures_ = 0;
+  unplaced_ = unheld_ = primary_feasible_ = 0;
+  pinch_best_rad_ = std::numeric_limits<double>::infinity();
+  checked_at_centre_ = 0;
+  before_centre_ = false;
+  spring_load_rule_ = true;
+  steps_.clear();
+  aside_.clear();
+  centre_.clear();
+  candidates_.clear();
+  axis_ = form_.part_grasp ? std::vector<Candidate>{} : planner_.Generate(fingers, approach, R_HG);
+  local_ = planner_.GenerateLocal(fingers, approach, R_HG);
+  tally_.axis = axis_.size();
+  tally_.local = local_.size();
+  for (std::size_t i = 0; i < std::max(axis_.size(), local_.size()); ++i) {
+    if (i < axis_.size()) candidates_.push_back(&axis_[i]);
+    if (i < local_.size()) candidates_.push_back(&local_[i]);
+  }
+  primaries_ = candidates_.size();
+  End end = End::kOther;
+  Scan(0, &end);
+  centre_generated_in_pass_ = tally_.centre_account.has_value();
+  // The spring-load rule refused every grasp that got that far: the best of them is planned
+  // (a preference, not a refusal). Its force model leaves out how a contact's slip changes its
+  // spring line: a finger whose line is off its normal along the vertical (a side grasp's
+  // fingers stacked downwards) slides towards the thumb's height and its line's tangential
+  // part shrinks (measured: the Allegro's 4-finger side grasp of a 66 mm can, the lowest finger
+  // at 119 % by the model, lifts, settling 4.0 mm); across the vertical (the top grasp of the
+  // YCB cracker box, 127 %) the weight's share stays and the contact went on sliding.
+  if (tally_.feasible.empty() && !aside_.empty() && !planner_.TimedOut()) Waive(end);
+  // The kept-aside candidates the waiver did not check: refused by the spring-load rule.
+  for (const Aside& a : aside_) {
+    if (a.settled) continue;
+    before_centre_ = a.ci < primaries_;
+    Count(kSpringLoadRule);
+  }
+  before_centre_ = false;
+  tally_.candidates = candidates_.size();
+  tally_.centre = centre_.size();
   return std::move(tally_);
 }
 
@@ -276,24 +495,6 @@ SearchOutcome SearchGrasps(Planner& planner, const model::Hand& hand, const mode
     std::string form_tried;
     for (model::Approach approach : approaches) {
       ApproachTally tally = search.Run(n, fingers, R_HG, approach, budget, n == last_multi);
-      // The spring-load rule refused every grasp of this form and approach that got that far:
-      // searched again without it, the best of them is planned (a preference, not a refusal).
-      // Its force model leaves out how a contact's slip changes its spring line: a finger whose
-      // line is off its normal along the vertical (a side grasp's fingers stacked downwards)
-      // slides towards the thumb's height and its line's tangential part shrinks (measured: the
-      // Allegro's 4-finger side grasp of a 66 mm can, the lowest finger at 119 % by the model,
-      // lifts, settling 4.0 mm); across the vertical (the top grasp of the YCB cracker box,
-      // 127 %) the weight's share stays and the contact went on sliding.
-      if (tally.feasible.empty() && tally.spring_load_refused > 0 && !planner.TimedOut()) {
-        search.set_spring_load_rule(false);
-        ApproachTally again = search.Run(n, fingers, R_HG, approach, budget, n == last_multi);
-        search.set_spring_load_rule(true);
-        if (!again.feasible.empty()) {
-          again.spring_load_refused = tally.spring_load_refused;
-          again.spring_load_waived = true;
-          tally = std::move(again);
-        }
-      }
       const std::string line =
           std::to_string(n) + "-finger " + std::string(ToString(approach)) + ": " +
           std::to_string(tally.candidates) + " candidates, " +

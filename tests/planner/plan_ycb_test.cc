@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <regex>
 #include <string>
 
 #include "datasets/catalogue.h"
@@ -104,6 +106,53 @@ TEST(PlanTest, YcbMeshesGetAPlanOrAStatedStatus) {
       EXPECT_GE(solved, 3);
     }
   }
+}
+
+// The Allegro V4 and the YCB bleach cleanser (1.131 kg): every form fails, and in forms where
+// the spring-load rule refused every grasp that got that far the kept-aside ones are checked
+// without it (planner/plan_search.cc), which finds nothing feasible either. Each candidate is
+// counted once in the rejections, by the rule that finally refused it: a form's count of a rule
+// (the global tally, PlanResult::fallbacks' "most often") is the sum of its approaches' counts
+// of it (ApproachTally, PlanResult::form_rejections), each at most that approach's most frequent
+// count. Before the single pass, the search repeated without the rule counted its candidates a
+// second time in the global tally only (the 4-finger form: 908 x against 108 + 440).
+TEST(PlanTest, SpringLoadWaiverCountsEachCandidateOnce) {
+  if (YcbDir().empty()) GTEST_SKIP() << "VSG_YCB_DIR is unset or missing: no YCB meshes";
+  const std::filesystem::path mesh = YcbDir() / "021_bleach_cleanser.ply";
+  ASSERT_TRUE(std::filesystem::is_regular_file(mesh)) << mesh;
+  const datasets::LoadedObject object = datasets::LoadObject(mesh.string());
+  const datasets::LoadedHand hand = datasets::LoadHand("allegro-v4");
+  PlanRequest req;
+  req.timeout_s = 120.0;  // the counts of the whole search, not of a timed-out part
+  const PlanResult r = PlanGrasp(hand.hand, object.object, req);
+  ASSERT_NE(r.status, PlanStatus::kSolved) << r.message;
+  ASSERT_NE(r.status, PlanStatus::kTimeout) << r.message;
+  const std::regex most_often(R"(most often: (.*?) \((\d+) x\))");
+  // Per finger count: the sum of its approaches' most frequent counts, and their candidates.
+  std::map<int, int> approach_top_sum;
+  long candidates = 0;
+  const std::regex head(R"(^(\d)-finger (top|side): (\d+) candidates)");
+  for (const std::string& f : r.form_rejections) {
+    std::smatch h, m;
+    ASSERT_TRUE(std::regex_search(f, h, head)) << f;
+    candidates += std::stol(h[3]);
+    if (std::regex_search(f, m, most_often)) approach_top_sum[std::stoi(h[1])] += std::stoi(m[2]);
+  }
+  ASSERT_FALSE(r.fallbacks.empty()) << r.message;
+  for (const std::string& fb : r.fallbacks) {
+    SCOPED_TRACE(fb);
+    std::smatch m;
+    if (!std::regex_search(fb, m, most_often)) continue;
+    const int n = fb[0] - '0';
+    ASSERT_TRUE(approach_top_sum.count(n));
+    EXPECT_LE(std::stoi(m[2]), approach_top_sum[n]) << m[1];
+  }
+  // And over the whole search: no more refusals than candidates.
+  long refused = 0;
+  for (const auto& [why, count] : r.rejections) refused += count;
+  EXPECT_LE(refused, candidates);
+  std::printf("allegro-v4 bleach: %ld refusals of %ld candidates, %.1f s CPU\n", refused,
+              candidates, r.cpu_s);
 }
 
 // The power drill lying as scanned (0.895 kg): its centre of mass lies inside the handle where
