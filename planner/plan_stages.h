@@ -544,8 +544,9 @@ struct ApproachTally {
   // The pinch-margin refusals (PinchKeepsMargin) and the one with the smallest angle.
   int pinch_refused{0};
   std::string pinch_best_detail;
-  // Candidates refused by the spring-load rule (kSpringLoadRule), and whether the grasps were
-  // searched again without it because it refused every one (plan_search.cc).
+  // Candidates refused by the spring-load rule (kSpringLoadRule) in the pass, and whether the
+  // feasible grasps are those it refused, checked without it because it refused every one
+  // that got that far (kept aside, plan_search.cc).
   int spring_load_refused{0};
   bool spring_load_waived{false};
   // The pass through the centre of mass when it ran, and the rejections before it.
