@@ -23,8 +23,15 @@ function(vsg_add_test name)
   file(RELATIVE_PATH data_rel "${PROJECT_SOURCE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/data")
   target_compile_options(${name} PRIVATE -include "${PROJECT_SOURCE_DIR}/tests/test_paths.h")
   target_compile_definitions(${name} PRIVATE VSG_TEST_DATA_REL="${data_rel}")
+  # The slow tests (10-100 s each) first: a fresh clone has no measured costs, and CTest
+  # otherwise starts them in declaration order, so one that starts last leaves the other core
+  # idle for its whole run (CTest's measured costs replace this after the first run).
+  set(cost 1)
+  if("slow" IN_LIST ARG_LABELS)
+    set(cost 100)
+  endif()
   gtest_discover_tests(${name}
-    PROPERTIES ENVIRONMENT "VSG_YCB_DIR=${VSG_YCB_DIR}" LABELS "${ARG_LABELS}"
+    PROPERTIES ENVIRONMENT "VSG_YCB_DIR=${VSG_YCB_DIR}" COST ${cost} LABELS "${ARG_LABELS}"
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
