@@ -100,13 +100,17 @@ void ExpectStatedReason(const Case& c, const PlanResult& r) {
 }
 
 // A requested 2 or 3 fingers: a plan with exactly that many, from the requested side, with no
-// fallback, or a non-solved status that names the rule.
-TEST(PlanMatrixTest, RequestedFingerCountIsPlannedOrRefusedWithAReason) {
+// fallback, or a non-solved status that names the rule; and every solved plan of the matrix is
+// one continuous joint motion from the preshape to the contacts (see ExpectContinuousApproach).
+// One test for both: CTest runs each test in its own process, so two tests planned the 32
+// cases twice (about 40 s of the slow suite).
+TEST(PlanMatrixTest, RequestedFingerCountIsPlannedOrRefusedAndApproachesAreContinuous) {
   int solved = 0;
   for (const Case& c : AllCases()) {
     const PlanResult& r = Plan(c);
     if (r.status == PlanStatus::kSolved) {
       ++solved;
+      ExpectContinuousApproach(c.label(), Load(c.hand, c.object).hand.hand, r);
       ASSERT_TRUE(r.plan.has_value()) << c.label();
       EXPECT_EQ(r.plan->fingers.size(), static_cast<std::size_t>(c.fingers))
           << c.label() << ": " << r.message;
@@ -159,19 +163,6 @@ TEST(PlanMatrixTest, TheCountDoesNotRefuseARequestedFormNorReplaceIt) {
   ASSERT_EQ(a.status, PlanStatus::kSolved) << a.message;
   // Enough fingers to hold it by the same rule: 3, or 4 since the pinch-line candidates.
   EXPECT_GE(a.plan->fingers.size(), 3u);
-}
-
-// Every solved plan of the matrix: one continuous joint motion from the preshape to the
-// contacts (see ExpectContinuousApproach).
-TEST(PlanMatrixTest, FingertipApproachesAreContinuousInJointSpace) {
-  int checked = 0;
-  for (const Case& c : AllCases()) {
-    const PlanResult& r = Plan(c);
-    if (r.status != PlanStatus::kSolved) continue;
-    ++checked;
-    ExpectContinuousApproach(c.label(), Load(c.hand, c.object).hand.hand, r);
-  }
-  EXPECT_GE(checked, 19);
 }
 
 // The same with the fingers that cannot back off along their normals opened in joint space:

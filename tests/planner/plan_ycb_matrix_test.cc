@@ -58,6 +58,37 @@ TEST_P(PlanYcbMatrixTest, PlannedCountHeldAndEveryPlanPhysicallyValid) {
     request.timeout_s = 60.0;  // the budget is measured by BM_PlanYcb, not here
     const PlanResult r = PlanGrasp(hand.hand, object.object, request);
     ++total;
+    EXPECT_FALSE(r.message.empty());
+    if (r.status == PlanStatus::kSolved) {
+      EXPECT_LE(r.ik_residual_m, 1e-3);
+      if (r.plan->fingers.size() >= 3) {
+        EXPECT_GT(r.plan->quality.epsilon, 0.0);
+      }
+    }
+    // A form tried first and not planned is named with its reason (the cracker box, 0.411 kg:
+    // 5 fingers preferred, a 3-finger grasp returned).
+    if (r.status == PlanStatus::kSolved &&
+        static_cast<int>(r.plan->fingers.size()) != r.finger_form.order.front()) {
+      const std::string first =
+          std::to_string(r.finger_form.order.front()) + "-finger form: no reachable grasp (";
+      EXPECT_NE(r.plan->rationale.find(first), std::string::npos) << r.plan->rationale;
+      EXPECT_NE(r.plan->rationale.find("fell back to " + std::to_string(r.plan->fingers.size()) +
+                                       " fingers"),
+                std::string::npos)
+          << r.plan->rationale;
+      EXPECT_NE(r.message.find("(fell back from the " +
+                               std::to_string(r.finger_form.order.front()) + "-finger form"),
+                std::string::npos)
+          << r.message;
+    }
+    if (file == "003_cracker_box.ply" && GetParam() == "dlr-hit-ii") {
+      ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
+      EXPECT_EQ(r.finger_form.order.front(), 5);
+      EXPECT_NE(r.plan->rationale.find("5 fingers spread the load"), std::string::npos);
+      EXPECT_NE(r.plan->rationale.find("5-finger form: no reachable grasp (5-finger top: "),
+                std::string::npos)
+          << r.plan->rationale;
+    }
     std::printf("%-12s %-26s %-18s %.3f s CPU  %s\n", GetParam().c_str(), file.c_str(),
                 std::string(ToString(r.status)).c_str(), r.cpu_s, r.message.c_str());
     for (const std::string& form : r.form_rejections) std::printf("    %s\n", form.c_str());

@@ -44,69 +44,10 @@ std::filesystem::path YcbDir() {
   return dir;
 }
 
-TEST(PlanTest, YcbMeshesGetAPlanOrAStatedStatus) {
-  if (YcbDir().empty()) GTEST_SKIP() << "VSG_YCB_DIR is unset or missing: no YCB meshes";
-  for (const char* h : {"dlr-hit-ii", "allegro-v4"}) {
-    const datasets::LoadedHand hand = datasets::LoadHand(h);
-    int total = 0, solved = 0, within_budget = 0, too_large = 0;
-    for (const auto& entry : std::filesystem::directory_iterator(YcbDir())) {
-      if (entry.path().extension() != ".ply") continue;
-      const datasets::LoadedObject object = datasets::LoadObject(entry.path().string());
-      PlanRequest req;
-      req.timeout_s = 5.0;
-      const PlanResult r = PlanGrasp(hand.hand, object.object, req);
-      ++total;
-      EXPECT_FALSE(r.message.empty());
-      if (r.status == PlanStatus::kSolved) {
-        ++solved;
-        EXPECT_LE(r.ik_residual_m, 1e-3);
-        if (r.plan->fingers.size() >= 3) {
-          EXPECT_GT(r.plan->quality.epsilon, 0.0);
-        }
-      }
-      // A form tried first and not planned is named with its reason (the cracker box, 0.411 kg:
-      // 5 fingers preferred, a 3-finger grasp returned).
-      if (r.status == PlanStatus::kSolved &&
-          static_cast<int>(r.plan->fingers.size()) != r.finger_form.order.front()) {
-        const std::string first =
-            std::to_string(r.finger_form.order.front()) + "-finger form: no reachable grasp (";
-        EXPECT_NE(r.plan->rationale.find(first), std::string::npos) << r.plan->rationale;
-        EXPECT_NE(r.plan->rationale.find("fell back to " + std::to_string(r.plan->fingers.size()) +
-                                         " fingers"),
-                  std::string::npos)
-            << r.plan->rationale;
-        EXPECT_NE(r.message.find("(fell back from the " +
-                                 std::to_string(r.finger_form.order.front()) + "-finger form"),
-                  std::string::npos)
-            << r.message;
-      }
-      if (entry.path().filename() == "003_cracker_box.ply" && std::string(h) == "dlr-hit-ii") {
-        ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;
-        EXPECT_EQ(r.finger_form.order.front(), 5);
-        EXPECT_NE(r.plan->rationale.find("5 fingers spread the load"), std::string::npos);
-        EXPECT_NE(r.plan->rationale.find("5-finger form: no reachable grasp (5-finger top: "),
-                  std::string::npos)
-            << r.plan->rationale;
-      }
-      within_budget += r.cpu_s <= 1.0;
-      too_large += r.status == PlanStatus::kObjectTooLarge;
-      std::printf("%-12s %-24s %-20s %.3f s CPU  %s\n", h, entry.path().filename().c_str(),
-                  std::string(ToString(r.status)).c_str(), r.cpu_s, r.message.c_str());
-    }
-    std::printf("%s: %d of %d YCB meshes planned, %d within 1 s CPU\n", h, solved, total,
-                within_budget);
-    EXPECT_EQ(total, 12);
-    // The DLR/HIT II: a plan, or "too large" for what is wider than it opens (measured: 3-4
-    // plans and 2 too large of 12 with the 35 mm preshape clearance and the 3 mm finger-finger
-    // clearance; the CPU times are printed, the budget itself is BM_PlanYcb's).
-    if (std::string(h) == "dlr-hit-ii") {
-      EXPECT_GE(solved + too_large, 5);
-    } else {
-      // The Allegro V4 (measured: 4 plans, 2 too large, 1 too heavy of 12).
-      EXPECT_GE(solved, 3);
-    }
-  }
-}
+// The YCB meshes with both hands (a plan or a stated status, the IK residual, epsilon, the
+// fallback named, the DLR/HIT II's cracker box) are checked by PlanYcbMatrixTest
+// (plan_ycb_matrix_test.cc) on the same plans: each CTest test is its own process, so a
+// second test here planned all 24 again (about 50 s of the slow suite).
 
 // The Allegro V4 and the YCB bleach cleanser (1.131 kg): every form fails, and in forms where
 // the spring-load rule refused every grasp that got that far the kept-aside ones are checked
