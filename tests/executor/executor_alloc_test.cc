@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <limits>
 #include <random>
 #include <string>
@@ -116,6 +117,7 @@ TEST_P(NoAllocationTest, UpdateAllocatesNothingAfterWarmUp) {
   (void)ex.Update(states[0], &cmd);  // warm-up
   bool lifted = false;
   bool saw_adaptive = false, saw_complete = false, saw_shape_hold = false;
+  int null_space_held = 0;  // fingers holding their null-space posture (both strategies)
   long allocations = 0;
   {
     AllocationCounter counter;
@@ -124,6 +126,9 @@ TEST_P(NoAllocationTest, UpdateAllocatesNothingAfterWarmUp) {
       if (IsFault(st)) break;
       saw_adaptive = saw_adaptive || ex.hand_phase() == HandPhase::kAdaptive;
       saw_shape_hold = saw_shape_hold || ex.shape_free_dims() > 0;  // captured at caging
+      int held = 0;
+      for (int f = 0; f < h.num_fingers(); ++f) held += ex.null_space_held(f) ? 1 : 0;
+      null_space_held = std::max(null_space_held, held);
       if (ex.hand_phase() == HandPhase::kGraspComplete) {
         saw_complete = true;
         lifted = ex.RequestLift();
@@ -138,6 +143,9 @@ TEST_P(NoAllocationTest, UpdateAllocatesNothingAfterWarmUp) {
   EXPECT_EQ(allocations, 0);
   EXPECT_EQ(saw_adaptive, c.strategy == Strategy::kAdaptive);
   EXPECT_EQ(saw_shape_hold, c.strategy == Strategy::kAdaptive);
+  // Every finger touched inside the counted cycles, so each took its null-space projector there
+  // (HoldNullSpacePosture) and, on the Allegro's 4-joint fingers, applied it.
+  EXPECT_EQ(null_space_held, h.num_fingers());
   EXPECT_TRUE(saw_complete);
   EXPECT_TRUE(lifted);
 }
