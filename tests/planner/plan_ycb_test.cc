@@ -4,11 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
-#include <regex>
+#include <optional>
 #include <string>
 
 #include "datasets/catalogue.h"
@@ -57,6 +58,21 @@ std::filesystem::path YcbDir() {
 // of it (ApproachTally, PlanResult::form_rejections), each at most that approach's most frequent
 // count. Before the single pass, the search repeated without the rule counted its candidates a
 // second time in the global tally only (the 4-finger form: 908 x against 108 + 440).
+// The count N of "most often: RULE (N x)" in a refusal line (the first " (N x)" after it; the
+// rule's own text may hold parentheses), or none.
+std::optional<int> MostOftenCount(const std::string& s) {
+  const std::string key = "most often: ";
+  const std::size_t start = s.find(key);
+  if (start == std::string::npos) return std::nullopt;
+  for (std::size_t p = s.find(" (", start + key.size()); p != std::string::npos;
+       p = s.find(" (", p + 1)) {
+    std::size_t q = p + 2;
+    while (q < s.size() && std::isdigit(static_cast<unsigned char>(s[q]))) ++q;
+    if (q > p + 2 && s.compare(q, 3, " x)") == 0) return std::stoi(s.substr(p + 2, q - p - 2));
+  }
+  return std::nullopt;
+}
+
 TEST(PlanTest, SpringLoadWaiverCountsEachCandidateOnce) {
   if (YcbDir().empty()) GTEST_SKIP() << "VSG_YCB_DIR is unset or missing: no YCB meshes";
   const std::filesystem::path mesh = YcbDir() / "021_bleach_cleanser.ply";
@@ -68,26 +84,36 @@ TEST(PlanTest, SpringLoadWaiverCountsEachCandidateOnce) {
   const PlanResult r = PlanGrasp(hand.hand, object.object, req);
   ASSERT_NE(r.status, PlanStatus::kSolved) << r.message;
   ASSERT_NE(r.status, PlanStatus::kTimeout) << r.message;
-  const std::regex most_often(R"(most often: (.*?) \((\d+) x\))");
   // Per finger count: the sum of its approaches' most frequent counts, and their candidates.
+  // (Parsed by hand: std::regex here trips GCC 12's -Wmaybe-uninitialized inside <regex> in the
+  // sanitizer build, which treats warnings as errors.)
   std::map<int, int> approach_top_sum;
   long candidates = 0;
-  const std::regex head(R"(^(\d)-finger (top|side): (\d+) candidates)");
   for (const std::string& f : r.form_rejections) {
-    std::smatch h, m;
-    ASSERT_TRUE(std::regex_search(f, h, head)) << f;
-    candidates += std::stol(h[3]);
-    if (std::regex_search(f, m, most_often)) approach_top_sum[std::stoi(h[1])] += std::stoi(m[2]);
+    SCOPED_TRACE(f);
+    // "N-finger top|side: C candidates, ..."
+    ASSERT_TRUE(f.size() > 9 && std::isdigit(static_cast<unsigned char>(f[0])) &&
+                f.compare(1, 8, "-finger ") == 0);
+    const std::size_t colon = f.find(": ");
+    ASSERT_NE(colon, std::string::npos);
+    ASSERT_NE(f.find(" candidates", colon), std::string::npos);
+    const int n = f[0] - '0';
+    candidates += std::stol(f.substr(colon + 2));
+    if (const std::optional<int> top = MostOftenCount(f)) approach_top_sum[n] += *top;
   }
+  ASSERT_FALSE(approach_top_sum.empty()) << "no \"most often\" count parsed";
   ASSERT_FALSE(r.fallbacks.empty()) << r.message;
+  int compared = 0;
   for (const std::string& fb : r.fallbacks) {
     SCOPED_TRACE(fb);
-    std::smatch m;
-    if (!std::regex_search(fb, m, most_often)) continue;
+    const std::optional<int> top = MostOftenCount(fb);
+    if (!top) continue;
     const int n = fb[0] - '0';
     ASSERT_TRUE(approach_top_sum.count(n));
-    EXPECT_LE(std::stoi(m[2]), approach_top_sum[n]) << m[1];
+    EXPECT_LE(*top, approach_top_sum[n]);
+    ++compared;
   }
+  EXPECT_GE(compared, 3);  // the 4-, 3- and 2-finger forms all fail
   // And over the whole search: no more refusals than candidates.
   long refused = 0;
   for (const auto& [why, count] : r.rejections) refused += count;
