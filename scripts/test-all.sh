@@ -25,6 +25,13 @@ cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g" -DVSG_SANITIZE=ON -DVSG_WERROR=ON \
   -DVSG_BUILD_BENCH=OFF >/dev/null
 cmake --build build/asan -j"$jobs"
+# The sanitized run starts its longest tests first by the release run's measured times (the same
+# test names): without them CTest takes them in declaration order, and the fuzz tests, last
+# declared and about 95 s under the sanitizers, ran alone at the end with the other core idle.
+if [[ -f build/release/Testing/Temporary/CTestCostData.txt ]]; then
+  mkdir -p build/asan/Testing/Temporary
+  cp build/release/Testing/Temporary/CTestCostData.txt build/asan/Testing/Temporary/
+fi
 rc2=0
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build/asan --output-on-failure -j"$jobs" -LE 'slow|qemu|install|mpi|browser|tools' \
