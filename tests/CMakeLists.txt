@@ -25,13 +25,15 @@ function(vsg_add_test name)
   target_compile_definitions(${name} PRIVATE VSG_TEST_DATA_REL="${data_rel}")
   # The slow tests (10-100 s each) first: a fresh clone has no measured costs, and CTest
   # otherwise starts them in declaration order, so one that starts last leaves the other core
-  # idle for its whole run (CTest's measured costs replace this after the first run).
-  set(cost 1)
+  # idle for its whole run. Only they carry a COST: a test with the property set keeps it over
+  # the measured costs (Testing/Temporary/CTestCostData.txt), which schedule all the others
+  # (scripts/test-all.sh gives the sanitized run the Release run's).
+  set(cost_property)
   if("slow" IN_LIST ARG_LABELS)
-    set(cost 100)
+    set(cost_property COST 100)
   endif()
   gtest_discover_tests(${name}
-    PROPERTIES ENVIRONMENT "VSG_YCB_DIR=${VSG_YCB_DIR}" COST ${cost} LABELS "${ARG_LABELS}"
+    PROPERTIES ENVIRONMENT "VSG_YCB_DIR=${VSG_YCB_DIR}" ${cost_property} LABELS "${ARG_LABELS}"
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
