@@ -123,10 +123,11 @@ struct JointGains {
   /// The first finger in contact (phase 3, q_d = q(t_c), k_p = 0) gets this joint damping. ≥ 0.
   double reactive_damping_N_m_s_per_rad{0.01};
   /// Null-space posture stiffness [N·m/rad], both controllers alike: from the cycle a grasping
-  /// finger is declared in contact, τ += N (k_ns (q_c − q)) with q_c its coordinates then and
-  /// N = I − J⁺J the projector onto the motions that leave its fingertip sphere centre where
-  /// it is (J the centre's 3 × m Jacobian; only fingers with m > 3 have such motions, e.g. the
-  /// Allegro's 4-joint fingers). Statically it puts no force on the fingertip; it resists the
+  /// finger is declared in contact, τ += k_ns P_c (q_c − q) with q_c its coordinates then and
+  /// P_c = I − J⁺J, taken at q_c and held fixed (so τ is the gradient of a potential), the
+  /// projector onto the motions that leave its fingertip sphere centre where it is (J the
+  /// centre's 3 × m Jacobian; only fingers with m > 3 have such motions, e.g. the Allegro's
+  /// 4-joint fingers). At q_c it puts no force on the fingertip; it resists the
   /// fingertip's roll about its centre, which the contact's friction moment drives and which
   /// only the joint damping resisted before (measured, docs/lift-drops.md: the YCB banana
   /// rolled off the Allegro's thumb and middle finger, their last joints turning 0.3–0.6 rad
