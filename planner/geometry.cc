@@ -10,6 +10,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <iterator>
@@ -128,6 +129,25 @@ struct ObjectGeometry::Impl {
   CgalTriangles cgal_triangles;
   CgalTree tree;
 
+  // Contains() answers from a grid of cubic cells over the bounding box where it can: a cell
+  // whose centre c lies farther than the cell's half-diagonal from the surface lies wholly on
+  // c's side of the closed surface (the unsigned distance is 1-Lipschitz, so no surface point
+  // is nearer to c than |d(c)|, and the segment from c to any point of the cell crosses none).
+  // Each cell is classified by one exact query the first time a point falls in it; cells the
+  // surface passes near are answered by the exact query every time. The planner's collision
+  // checks test the centres of hand shapes that do not touch the surface (wholly inside or
+  // wholly outside), about a million times for a YCB bottle the search refuses (perf, session
+  // 18: a third of the planning time was these queries). States: kUnclassified, kOutside,
+  // kInside, kNearSurface; relaxed atomics, so concurrent planners share the grid without a
+  // lock (two that classify a cell at once store the same state).
+  enum CellSide : std::uint8_t { kUnclassified = 0, kOutside, kInside, kNearSurface };
+  Vector3d grid_origin{Vector3d::Zero()};  // the corner of cell (0, 0, 0) [m]
+  double cell_m{0.0};                      // edge [m]
+  std::array<int, 3> cells{0, 0, 0};
+  std::unique_ptr<std::atomic<std::uint8_t>[]> cell_side;
+
+  void BuildSideGrid();
+
   int Kept(CgalTriangles::const_iterator it) const {
     return static_cast<int>(it - cgal_triangles.begin());
   }
@@ -204,6 +224,25 @@ void ObjectGeometry::Impl::BuildSurface() {
   tree.insert(cgal_triangles.begin(), cgal_triangles.end());
   tree.build();
   tree.accelerate_distance_queries();
+}
+
+void ObjectGeometry::Impl::BuildSideGrid() {
+  // 2 mm cells: a hand shape's centre that does not touch the surface lies at least its own
+  // half-thickness (4.7-14 mm for the fingertips and links of the hands in hands/) from it, so
+  // nearly every such query falls in a classified cell; at most 2^22 cells (4 MB), coarser for
+  // objects larger than 0.32 m across.
+  constexpr double kCellM = 0.002;
+  constexpr double kMaxCells = 4194304.0;
+  const Vector3d size = (max_corner - min_corner).cwiseMax(kCellM);
+  cell_m = std::max(kCellM, std::cbrt(size.prod() / kMaxCells));
+  std::size_t n = 1;
+  for (int k = 0; k < 3; ++k) {
+    cells[static_cast<std::size_t>(k)] = static_cast<int>(std::ceil(size[k] / cell_m)) + 1;
+    n *= static_cast<std::size_t>(cells[static_cast<std::size_t>(k)]);
+  }
+  grid_origin = min_corner - Vector3d::Constant(0.5 * cell_m);
+  // Value-initialised (C++20 std::atomic): every cell kUnclassified.
+  cell_side = std::make_unique<std::atomic<std::uint8_t>[]>(n);
 }
 
 void ObjectGeometry::Impl::BuildPrincipalAxes() {
@@ -532,6 +571,7 @@ ObjectGeometry::ObjectGeometry(model::TriangleMesh mesh, const GeometryConfig& c
   m.min_corner = report.min_corner_m;
   m.max_corner = report.max_corner_m;
   m.BuildSurface();
+  m.BuildSideGrid();
   m.BuildPrincipalAxes();
   m.BuildOrientedBox();
   m.BuildPrimitiveFit();
@@ -618,6 +658,37 @@ ClosestPoint ObjectGeometry::FindClosestPoint(const Eigen::Vector3d& p_O) const 
 }
 
 bool ObjectGeometry::Contains(const Eigen::Vector3d& p_O) const {
+  RequireFinite(p_O, "Contains", "p_O");
+  const Impl& m = *impl_;
+  // Outside the bounding box of a closed surface is outside it.
+  if ((p_O.array() < m.min_corner.array()).any() || (p_O.array() > m.max_corner.array()).any())
+    return false;
+  std::size_t index = 0;
+  for (int k = 0; k < 3; ++k) {
+    const int n = m.cells[static_cast<std::size_t>(k)];
+    const int i = std::clamp(static_cast<int>((p_O[k] - m.grid_origin[k]) / m.cell_m), 0, n - 1);
+    index = index * static_cast<std::size_t>(n) + static_cast<std::size_t>(i);
+  }
+  std::atomic<std::uint8_t>& cell = m.cell_side[index];
+  std::uint8_t side = cell.load(std::memory_order_relaxed);
+  if (side == Impl::kUnclassified) {
+    Vector3d centre;
+    std::size_t rest = index;
+    for (int k = 2; k >= 0; --k) {
+      const auto n = static_cast<std::size_t>(m.cells[static_cast<std::size_t>(k)]);
+      centre[k] = m.grid_origin[k] + (static_cast<double>(rest % n) + 0.5) * m.cell_m;
+      rest /= n;
+    }
+    // The margin keeps a centre whose distance ties the half-diagonal near the surface.
+    const double half_diagonal_m = 0.5 * std::sqrt(3.0) * m.cell_m * (1.0 + 1e-6);
+    const double d = FindClosestPoint(centre).signed_distance_m;
+    side = d > half_diagonal_m    ? Impl::kOutside
+           : d < -half_diagonal_m ? Impl::kInside
+                                  : Impl::kNearSurface;
+    cell.store(side, std::memory_order_relaxed);
+  }
+  if (side == Impl::kOutside) return false;
+  if (side == Impl::kInside) return true;
   return FindClosestPoint(p_O).signed_distance_m < 0.0;
 }
 

@@ -20,6 +20,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <ctime>
@@ -119,23 +120,61 @@ struct Workspace {
     for (std::size_t i = 0; i < found.size() && i < k; ++i) out.push_back(found[i].second);
     return out;
   }
-  // Occupied voxels among the 27 around p's (one lookup in `depth`, filled by FillDepth).
+  // Occupied voxels among the 27 around p's: one read of a dense count grid over the occupied
+  // voxels' bounding box grown by one voxel (FillDepth). The placement scan reads it for every
+  // thumb voxel x finger x travel step (a hash lookup there was 8 % of an Allegro plan, perf,
+  // session 18); a fingertip workspace spans about 0.2 m, 50^3 one-byte cells.
   int Count27(const Vector3d& p) const {
     const auto c = Cell(p);
-    const auto it = depth.find(Key(c[0], c[1], c[2]));
-    return it == depth.end() ? 0 : it->second;
+    std::size_t index = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const int i = c[k] - depth_origin[k];
+      if (i < 0 || i >= depth_cells[k]) return 0;
+      index = index * static_cast<std::size_t>(depth_cells[k]) + static_cast<std::size_t>(i);
+    }
+    return depth[index];
   }
-  std::unordered_map<std::int64_t, int> depth;
+  std::array<int, 3> depth_origin{0, 0, 0};  // voxel index of the grid's first cell
+  std::array<int, 3> depth_cells{0, 0, 0};
+  std::vector<std::uint8_t> depth;  // row-major (x slowest); at most 27
   void FillDepth() {
     depth.clear();
+    depth_cells = {0, 0, 0};
+    if (keys.empty()) return;
     const std::int64_t m = (1 << 21) - 1;
+    auto decode = [m](std::int64_t key) {
+      return std::array<int, 3>{static_cast<int>((key >> 42) & m) - (1 << 20),
+                                static_cast<int>((key >> 21) & m) - (1 << 20),
+                                static_cast<int>(key & m) - (1 << 20)};
+    };
+    std::array<int, 3> lo = decode(keys.front()), hi = lo;
     for (std::int64_t key : keys) {
-      const int iz = static_cast<int>(key & m) - (1 << 20);
-      const int iy = static_cast<int>((key >> 21) & m) - (1 << 20);
-      const int ix = static_cast<int>((key >> 42) & m) - (1 << 20);
+      const auto c = decode(key);
+      for (std::size_t k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], c[k]);
+        hi[k] = std::max(hi[k], c[k]);
+      }
+    }
+    std::size_t n = 1;
+    for (std::size_t k = 0; k < 3; ++k) {
+      depth_origin[k] = lo[k] - 1;
+      depth_cells[k] = hi[k] - lo[k] + 3;
+      n *= static_cast<std::size_t>(depth_cells[k]);
+    }
+    depth.assign(n, 0);
+    const auto sy = static_cast<std::size_t>(depth_cells[2]);
+    const std::size_t sx = static_cast<std::size_t>(depth_cells[1]) * sy;
+    for (std::int64_t key : keys) {
+      const auto c = decode(key);
+      const std::size_t centre = static_cast<std::size_t>(c[0] - depth_origin[0]) * sx +
+                                 static_cast<std::size_t>(c[1] - depth_origin[1]) * sy +
+                                 static_cast<std::size_t>(c[2] - depth_origin[2]);
       for (int dx = -1; dx <= 1; ++dx)
         for (int dy = -1; dy <= 1; ++dy)
-          for (int dz = -1; dz <= 1; ++dz) ++depth[Key(ix + dx, iy + dy, iz + dz)];
+          for (int dz = -1; dz <= 1; ++dz)
+            ++depth[static_cast<std::size_t>(static_cast<std::ptrdiff_t>(centre) +
+                                             dx * static_cast<std::ptrdiff_t>(sx) +
+                                             dy * static_cast<std::ptrdiff_t>(sy) + dz)];
     }
   }
 };

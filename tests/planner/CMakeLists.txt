@@ -8,6 +8,8 @@ vsg_add_test(planner_quality_command_test
   SOURCES quality_command_test.cc ${PROJECT_SOURCE_DIR}/cli/quality_command.cc
   LIBS vsgrasp::planner nlohmann_json::nlohmann_json)
 vsg_add_test(planner_geometry_test SOURCES geometry_test.cc LIBS vsgrasp::planner vsgrasp::datasets)
+# The placement scan's dense neighbour count against a direct count (planner/plan_stages.h).
+vsg_add_test(planner_workspace_depth_test SOURCES workspace_depth_test.cc LIBS vsgrasp::planner)
 vsg_add_test(planner_collision_test SOURCES collision_test.cc LIBS vsgrasp::planner vsgrasp::datasets)
 vsg_add_test(planner_ik_test SOURCES ik_test.cc LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)
 vsg_add_test(planner_plan_test SOURCES plan_test.cc

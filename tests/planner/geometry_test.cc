@@ -16,6 +16,7 @@
 
 #include "datasets/catalogue.h"
 #include "datasets/primitives.h"
+#include "tests/planner/revolve_mesh.h"
 
 namespace vsg::planner {
 namespace {
@@ -344,6 +345,76 @@ TEST(ObjectGeometryTest, ClosestPointOnSphere) {
     if (a > r) {
       EXPECT_FALSE(g.Contains(p)) << i;
     }
+  }
+}
+
+// Contains() answers from its grid of classified cells where it can; the exact answer is the
+// sign of FindClosestPoint's signed distance. The two must agree at every point: uniformly over
+// the bounding box and beyond it, and within 6 mm of the surface where the cells the surface
+// passes near fall back to the exact query. Each point is asked twice (the first classifies its
+// cell, the second reads it), the second sweep in reverse order.
+void ExpectContainsMatchesSignedDistance(const ObjectGeometry& g, const std::string& name) {
+  std::mt19937 rng(18);
+  std::uniform_real_distribution<double> u(0.0, 1.0), v(-1.0, 1.0);
+  const Vector3d lo = g.min_corner_m(), hi = g.max_corner_m(), size = hi - lo;
+  std::vector<Vector3d> points;
+  for (int i = 0; i < 20000; ++i) {
+    const Vector3d t(u(rng), u(rng), u(rng));
+    points.push_back(lo - 0.1 * size + 1.2 * size.cwiseProduct(t));
+  }
+  const model::TriangleMesh& mesh = g.mesh();
+  std::uniform_int_distribution<std::size_t> pick(0, mesh.vertices.size() - 1);
+  for (int i = 0; i < 20000; ++i) {
+    points.push_back(mesh.vertices[pick(rng)] + 0.006 * Vector3d(v(rng), v(rng), v(rng)));
+  }
+  int inside = 0, mismatches = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const Vector3d& p = points[pass == 0 ? k : points.size() - 1 - k];
+      const bool exact = g.FindClosestPoint(p).signed_distance_m < 0.0;
+      if (g.Contains(p) != exact && ++mismatches <= 5) {
+        ADD_FAILURE() << name << ": Contains(" << p.transpose() << ") != " << exact << " (pass "
+                      << pass << ")";
+      }
+      if (pass == 0 && exact) ++inside;
+    }
+  }
+  EXPECT_EQ(mismatches, 0) << name;
+  // Both answers occur often enough for the agreement to mean something.
+  EXPECT_GT(inside, 1000) << name;
+  EXPECT_LT(inside, 39000) << name;
+}
+
+TEST(ObjectGeometryTest, ContainsAgreesWithTheSignedDistanceOnSolidsAndThinWalls) {
+  ExpectContainsMatchesSignedDistance(ObjectGeometry(datasets::MakeBoxMesh({0.05, 0.04, 0.09})),
+                                      "box");
+  ExpectContainsMatchesSignedDistance(ObjectGeometry(datasets::MakeSphereMesh(0.03)), "sphere");
+  // A tub whose 1 mm wall is thinner than a grid cell: every cell on the wall is answered by the
+  // exact query.
+  ExpectContainsMatchesSignedDistance(
+      ObjectGeometry(test::Revolve(
+          {{0.0, 0.0}, {0.06, 0.0}, {0.06, 0.05}, {0.059, 0.05}, {0.059, 0.003}, {0.0, 0.003}},
+          96)),
+      "tub");
+  // Analytic: the box's interior, away from its faces by more than the rounding.
+  const Vector3d half(0.025, 0.02, 0.045);
+  const ObjectGeometry box(datasets::MakeBoxMesh(2.0 * half));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> v(-1.5, 1.5);
+  for (int i = 0; i < 5000; ++i) {
+    const Vector3d p = half.cwiseProduct(Vector3d(v(rng), v(rng), v(rng)));
+    const Vector3d margin = half - p.cwiseAbs();
+    if (margin.cwiseAbs().minCoeff() < 1e-9) continue;
+    EXPECT_EQ(box.Contains(p), margin.minCoeff() > 0.0) << p.transpose();
+  }
+}
+
+TEST(ObjectGeometryTest, ContainsAgreesWithTheSignedDistanceOnYcbScans) {
+  if (YcbDir().empty()) GTEST_SKIP() << "VSG_YCB_DIR is unset or missing: no YCB meshes";
+  // The bottle whose refusal made a million Contains() calls, the thin-walled bowl and mug.
+  for (const char* name : {"021_bleach_cleanser.ply", "024_bowl.ply", "025_mug.ply"}) {
+    const auto loaded = datasets::LoadObject((YcbDir() / name).string());
+    ExpectContainsMatchesSignedDistance(ObjectGeometry(loaded.object.mesh), name);
   }
 }
 
