@@ -107,6 +107,7 @@ PlanResult PlanGrasp(const model::Hand& hand, const model::Object& object,
     result.effective_mass_kg.push_back(s.effective_mass_kg);
     result.thumb_damping_ratio.push_back(s.damping_ratio);
   }
+  design.search_note = search.deeper_search;
   design.plan.rationale = DescribePlan(design, f, object, request, result);
   model::ValidateGraspPlan(design.plan, "planner");
   result.plan = std::move(design.plan);

@@ -112,7 +112,7 @@ std::pair<PlanStatus, std::string> DescribeNoGrasp(const SearchOutcome& s, const
                                                    const ObjectGeometry& geometry,
                                                    const FingerFormChoice& form) {
   const std::string centre = s.centre_notes.empty() ? "" : "; " + s.centre_notes;
-  if (planner.TimedOut()) {
+  if (s.timed_out) {
     std::string heavy;
     if (s.springs_refused > 0) {
       heavy = "; " + std::to_string(s.springs_refused) +
@@ -205,6 +205,9 @@ std::string DescribePlan(const PlanDesign& d, const Feasible& f, const model::Ob
       << "'. Finger form: " << result.finger_form.reason << ". ";
   for (const std::string& fallback : result.fallbacks) why << fallback << "; ";
   if (!result.fallbacks.empty()) why << "fell back to " << n << " fingers. ";
+  if (!d.search_note.empty()) {
+    why << "Found by " << d.search_note << ". ";
+  }
   if (f.c.local) {
     why << "Contacts on a pinch line of the mesh " << Mm(f.c.line_width_m)
         << " mm wide (within the friction cone at both ends), thumb-finger axis at yaw "
@@ -345,6 +348,7 @@ std::string DescribeSolved(const Feasible& f, int fingers, double epsilon,
     fell_back = " (fell back from the " + std::to_string(search.failed_forms.front().first) +
                 "-finger form: no reachable grasp)";
   }
+  if (!search.deeper_search.empty()) fell_back += " (by the deeper search)";
   return std::to_string(fingers) + "-finger " + std::string(ToString(f.c.approach)) + " grasp" +
          fell_back + ", epsilon " + model::FormatG(epsilon, 3) + ", cage tolerance " +
          Mm(f.cage_min_m) + " mm (mean " + Mm(f.cage_mean_m) + " mm)";

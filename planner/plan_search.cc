@@ -1,5 +1,7 @@
 // The planner's search (planner/plan_stages.h): candidates of each finger form from each
 // approach side checked within budgets, the feasible ones ranked, the best chosen.
+#include <set>
+
 #include "planner/plan_stages.h"
 
 namespace vsg::planner::internal {
@@ -43,6 +45,10 @@ namespace {
 // ran out; or the budgets were spent first) by the spring-load rule. (The arm's transit is
 // counted per attempt, as before: a candidate re-checked with the back-offs along the normals
 // can be counted twice by it.)
+constexpr const char* kDeeperHoldRule =
+    "in the deeper search, the fingertips' joint torque limits hold less than the grip's safety "
+    "factor x the weight at these contacts";
+
 class ApproachSearch {
  public:
   ApproachSearch(Planner& planner, const model::Hand& hand, const model::Object& object,
@@ -56,6 +62,13 @@ class ApproachSearch {
 
   ApproachTally Run(int n, const std::vector<int>& fingers, const Matrix3d& R_HG,
                     model::Approach approach, int budget, bool last_form);
+  // Whether the last Run left candidates unchecked because a budget ran out (the full checks
+  // per list, or the 20 x budget of unplaced or unheld ones), not the time, the transits or
+  // the feasible grasps found: a larger budget would check more.
+  bool budget_limited() const { return budget_limited_; }
+  // The spring-load waiver (Waive) in the following Runs; off in the deeper pass, which looks
+  // for grasps that pass every rule.
+  void set_waiver(bool on) { waiver_ = on; }
 
  private:
   // The counters the budget rules read: full checks per candidate list, failed transits, and
@@ -150,6 +163,8 @@ class ApproachSearch {
   bool before_centre_{false};
   bool centre_generated_in_pass_{false};
   bool spring_load_rule_{true};
+  bool budget_limited_{false};
+  bool waiver_{true};
   std::vector<Step> steps_;
   std::vector<Aside> aside_;
 };
@@ -160,6 +175,20 @@ bool ApproachSearch::Holds(Feasible* f, const std::vector<int>& fingers, bool co
   if (!JointHoldRule(hand_, fingers, mass_kg, mu, planner_.com_W(), f, &why, &detail)) {
     if (count) {
       Refuse(why, detail);
+      ++out_.joint_refused;
+      out_.best_joint_hold = std::max(out_.best_joint_hold, f->joint_hold_factor);
+    }
+    return false;
+  }
+  // The deeper search (SearchGrasps) takes no grasp below the grip's safety factor at the
+  // joints: the first pass plans the best it finds above 1 x the weight, the deeper one digs
+  // through hundreds of lower-ranked candidates for grasps that meet every rule in full (an
+  // Allegro V4 grasp of a 1.131 kg box found there at 1.07 x dropped in the lift, measured).
+  if (!waiver_ && f->joint_hold_factor < request_.springs.grip_safety_factor) {
+    if (count) {
+      Refuse(kDeeperHoldRule, "the joints hold " + model::FormatFixed(f->joint_hold_factor, 2) +
+                                  " x the weight, the grip's safety factor is " +
+                                  model::FormatG(request_.springs.grip_safety_factor, 3));
       ++out_.joint_refused;
       out_.best_joint_hold = std::max(out_.best_joint_hold, f->joint_hold_factor);
     }
@@ -290,8 +319,14 @@ void ApproachSearch::Scan(std::size_t ci, End* end) {
     }
     const Candidate* c = candidates_[ci];
     // The axis candidates and the pinch-line ones each have the budget of full checks.
-    if (checked_axis_ >= budget_ && checked_local_ >= budget_) return;
-    if ((c->local ? checked_local_ : checked_axis_) >= budget_) continue;
+    if (checked_axis_ >= budget_ && checked_local_ >= budget_) {
+      budget_limited_ = budget_limited_ || !transit_spent_;
+      return;
+    }
+    if ((c->local ? checked_local_ : checked_axis_) >= budget_) {
+      budget_limited_ = budget_limited_ || !transit_spent_;
+      continue;
+    }
     if (planner_.TimedOut()) return;
     Step step{ci, Now()};
     transit_failed_ = false;
@@ -306,7 +341,10 @@ void ApproachSearch::Scan(std::size_t ci, End* end) {
           "the table and the object",
           "");
       steps_.push_back(step);
-      if (++unplaced_ >= 20 * budget_) return;
+      if (++unplaced_ >= 20 * budget_) {
+        budget_limited_ = true;
+        return;
+      }
       continue;
     }
     // The hold with the moment (CheckHold; cheap, a small linear program): contacts whose
@@ -330,6 +368,7 @@ void ApproachSearch::Scan(std::size_t ci, End* end) {
       steps_.push_back(step);
       if (++unheld_ >= 20 * budget_) {
         *end = End::kUnheld;
+        budget_limited_ = true;
         return;
       }
       continue;
@@ -432,6 +471,8 @@ ApproachTally ApproachSearch::Run(int n, const std::vector<int>& fingers, const 
   checked_at_centre_ = 0;
   before_centre_ = false;
   spring_load_rule_ = true;
+  budget_limited_ = false;
+  transit_spent_ = false;
   steps_.clear();
   aside_.clear();
   centre_.clear();
@@ -455,7 +496,7 @@ ApproachTally ApproachSearch::Run(int n, const std::vector<int>& fingers, const 
   // part shrinks (measured: the Allegro's 4-finger side grasp of a 66 mm can, the lowest finger
   // at 119 % by the model, lifts, settling 4.0 mm); across the vertical (the top grasp of the
   // YCB cracker box, 127 %) the weight's share stays and the contact went on sliding.
-  if (tally_.feasible.empty() && !aside_.empty() && !planner_.TimedOut()) Waive(end);
+  if (waiver_ && tally_.feasible.empty() && !aside_.empty() && !planner_.TimedOut()) Waive(end);
   // The kept-aside candidates the waiver did not check: refused by the spring-load rule.
   for (const Aside& a : aside_) {
     if (a.settled) continue;
@@ -470,8 +511,23 @@ ApproachTally ApproachSearch::Run(int n, const std::vector<int>& fingers, const 
 
 }  // namespace
 
-SearchOutcome SearchGrasps(Planner& planner, const model::Hand& hand, const model::Object& object,
-                           const PlanRequest& request, const FingerFormChoice& form) {
+namespace {
+
+// A (finger count, approach) pair of the search.
+using FormApproach = std::pair<int, model::Approach>;
+
+std::string Name(const FormApproach& p) {
+  return std::to_string(p.first) + "-finger " + std::string(ToString(p.second));
+}
+
+// One pass over the forms in form.order and the requested approach sides with `budget` full
+// checks per candidate list; `only` (when given) restricts it to those pairs. `limited` (when
+// given) collects the pairs whose budget left candidates unchecked, and `limited_why` the
+// rejections their Runs counted.
+SearchOutcome SearchPass(Planner& planner, const model::Hand& hand, const model::Object& object,
+                         const PlanRequest& request, const FingerFormChoice& form, int budget,
+                         bool waiver, const std::set<FormApproach>* only,
+                         std::set<FormApproach>* limited, std::map<std::string, int>* limited_why) {
   SearchOutcome out;
   std::vector<model::Approach> approaches;
   if (request.approach != model::Approach::kSide) approaches.push_back(model::Approach::kTop);
@@ -484,17 +540,23 @@ SearchOutcome SearchGrasps(Planner& planner, const model::Hand& hand, const mode
     if (m >= 3) last_multi = m;
   }
   ApproachSearch search(planner, hand, object, request, form, &out);
+  search.set_waiver(waiver);
   for (int n : form.order) {
+    if (only != nullptr && std::none_of(only->begin(), only->end(),
+                                        [n](const FormApproach& p) { return p.first == n; })) {
+      continue;
+    }
     const std::vector<int> fingers = planner.FingerSet(n);
     const Matrix3d R_HG = planner.GraspFrame(fingers);
     const std::map<std::string, int> rejections_before = planner.rejections();
-    const int budget =
-        request.fingers == FingerForm::kAuto
-            ? request.max_checked_candidates
-            : std::max(request.max_checked_candidates, request.requested_form_checked_candidates);
     std::string form_tried;
     for (model::Approach approach : approaches) {
+      if (only != nullptr && only->count({n, approach}) == 0) continue;
       ApproachTally tally = search.Run(n, fingers, R_HG, approach, budget, n == last_multi);
+      if (limited != nullptr && tally.feasible.empty() && search.budget_limited()) {
+        limited->insert({n, approach});
+        for (const auto& [why, count] : tally.why) (*limited_why)[why] += count;
+      }
       const std::string line =
           std::to_string(n) + "-finger " + std::string(ToString(approach)) + ": " +
           std::to_string(tally.candidates) + " candidates, " +
@@ -542,6 +604,82 @@ SearchOutcome SearchGrasps(Planner& planner, const model::Hand& hand, const mode
           "; most often: " + top_why + " (" + std::to_string(top_count) + " x)";
     }
   }
+  out.timed_out = planner.TimedOut();
+  return out;
+}
+
+}  // namespace
+
+// The automatic form choice checks max_checked_candidates per candidate list (most objects
+// are planned within them, and the refusals of the rest stay fast: their candidates fail the
+// hold rules before the full check). When no form gives a grasp and some (form, approach) pair
+// left candidates unchecked for that budget, those pairs are searched again with the budget of
+// a requested form (requested_form_checked_candidates), for grasps that pass every rule (no
+// spring-load waiver): a ball of 74 mm is planned by the DLR/HIT II's 3-finger form from above
+// only at about the 570th full check, its first few hundred candidates missing the IK by
+// 0.4-4 mm (the chords through a sphere's centre all rank alike by epsilon). Without a grasp
+// there either, the first pass's outcome is the answer, with the deeper search named; the
+// deeper search stops at the wall budget, and that is not a timeout of the plan.
+SearchOutcome SearchGrasps(Planner& planner, const model::Hand& hand, const model::Object& object,
+                           const PlanRequest& request, const FingerFormChoice& form) {
+  const bool automatic = request.fingers == FingerForm::kAuto;
+  const int budget = automatic ? request.max_checked_candidates
+                               : std::max(request.max_checked_candidates,
+                                          request.requested_form_checked_candidates);
+  const std::map<std::string, int> rejections_at_start = planner.rejections();
+  std::set<FormApproach> limited;
+  std::map<std::string, int> limited_why;
+  SearchOutcome out = SearchPass(planner, hand, object, request, form, budget, true, nullptr,
+                                 &limited, &limited_why);
+  const int deep_budget = request.requested_form_checked_candidates;
+  if (out.chosen || out.timed_out || !automatic || deep_budget <= budget || limited.empty() ||
+      !out.start_pose_blocked.empty()) {
+    return out;
+  }
+  std::string pairs;
+  for (int n : form.order) {
+    for (const model::Approach a : {model::Approach::kTop, model::Approach::kSide}) {
+      if (limited.count({n, a}) > 0) pairs += (pairs.empty() ? "" : ", ") + Name({n, a});
+    }
+  }
+  const std::string deeper = "a deeper search of " + pairs + " (up to " +
+                             std::to_string(deep_budget) +
+                             " full checks per candidate list, where the first " +
+                             std::to_string(budget) + " gave no grasp";
+  const std::map<std::string, int> rejections_after = planner.rejections();
+  planner.rejections() = rejections_at_start;
+  SearchOutcome deep = SearchPass(planner, hand, object, request, form, deep_budget, false,
+                                  &limited, nullptr, nullptr);
+  // The account: the first pass's rejections but those of the pairs searched again, then the
+  // deeper search's (each candidate counted once, by the pass that decided it).
+  std::map<std::string, int> account = rejections_after;
+  for (const auto& [why, count] : limited_why) {
+    if ((account[why] -= count) == 0) account.erase(why);
+  }
+  for (const auto& [why, count] : planner.rejections()) {
+    const auto it = rejections_at_start.find(why);
+    const int here = count - (it == rejections_at_start.end() ? 0 : it->second);
+    if (here != 0) account[why] += here;
+  }
+  planner.rejections() = account;
+  if (deep.chosen) {
+    // The forms before the chosen one gave no grasp in either pass.
+    std::vector<std::pair<int, std::string>> failed;
+    for (const auto& f : out.failed_forms) {
+      if (f.first == static_cast<int>(deep.chosen_fingers.size())) break;
+      failed.push_back(f);
+    }
+    deep.failed_forms = std::move(failed);
+    deep.deeper_search = deeper + ")";
+    deep.timed_out = false;
+    return deep;
+  }
+  out.deeper_search =
+      deeper + (deep.timed_out ? "): none within the " + model::FormatG(request.timeout_s, 3) +
+                                     " s wall budget"
+                               : "): none either");
+  out.tried += "; " + out.deeper_search;
+  out.timed_out = false;
   return out;
 }
 

@@ -614,6 +614,12 @@ struct SearchOutcome {
   std::string centre_notes;
   // Per form and approach without a feasible grasp: the rule that failed (PlanResult).
   std::vector<std::string> form_rejections;
+  // The wall budget ran out in the search whose outcome this is (a deeper search that runs out
+  // of it leaves the complete first pass's outcome, not timed out).
+  bool timed_out{false};
+  // SearchGrasps' deeper search of the (form, approach) pairs whose budget ran out, when it
+  // ran: what it searched and what it found (empty: it did not run).
+  std::string deeper_search;
 };
 
 // Candidates of each form in form.order from each requested side, checked within the budgets
@@ -681,6 +687,7 @@ struct PlanDesign {
   std::vector<CollisionSpringDesign> collision_springs;
   // For the words: how the grip force was raised, the joints' margin, why no rest-length margin.
   std::string hold_note, safety_note, margin_note;
+  std::string search_note;  // SearchOutcome::deeper_search of the chosen grasp
   StiffnessChoice stiffness;
   int errors_given{0};    // tolerated object shifts offered to the rest-length margin
   SensingChoice sensing;  // the request's, else the hand traits'

@@ -42,6 +42,19 @@
 namespace vsg {
 namespace {
 
+// The two slowest mutation loops (plan JSON: 8.6 s Release, 96 s under AddressSanitizer and
+// UBSan; mesh files: 6.1 s Release) run a quarter of their mutants in a sanitized build (GCC
+// defines __SANITIZE_ADDRESS__), the same engine and seeds, so the first quarter of the
+// Release run's inputs: the Release run checks every mutant for crashes and wrong exception
+// types, the sanitized one adds the memory and undefined-behaviour errors that do not crash on
+// that share. It was the sanitized suite's longest test (scripts/test-all.sh, README "CI").
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kSanitizedDivisor = 4;
+#else
+constexpr int kSanitizedDivisor = 1;
+#endif
+constexpr int Mutants(int release_count) { return release_count / kSanitizedDivisor; }
+
 class Mutator {
  public:
   explicit Mutator(std::uint64_t seed) : rng_(seed) {}
@@ -173,7 +186,7 @@ TEST(ParserFuzzTest, GraspPlanJson) {
   int accepted = 0, runs = 0;
   for (const std::string& name : datasets::BuiltinPlanNames()) {
     const std::string seed(datasets::BuiltinPlanJson(name));
-    for (int i = 0; i < 4000; ++i, ++runs) {
+    for (int i = 0; i < Mutants(4000); ++i, ++runs) {
       const std::string input = mutator.Mutate(seed);
       ExpectAcceptOrInvalidArgument(
           [&] {
@@ -261,7 +274,7 @@ TEST(ParserFuzzTest, MeshFiles) {
     datasets::WriteMesh(seed_path, box, datasets::MeshFormatFromPath(seed_path), s.binary);
     const std::string seed = testing::ReadWholeFile(seed_path);
     const auto path = dir / (std::string("mutant") + seed_path.extension().string());
-    for (int i = 0; i < 100; ++i) {
+    for (int i = 0; i < Mutants(100); ++i) {
       {
         std::ofstream out(path, std::ios::binary | std::ios::trunc);
         const std::string input = mutator.Mutate(seed);

@@ -87,3 +87,7 @@ vsg_add_test(planner_plan_ycb_matrix_test SOURCES plan_ycb_matrix_test.cc
 # after the others, the joint hold with the moment, the thumb springs fitted per grasp.
 vsg_add_test(planner_heavy_narrow_test SOURCES heavy_narrow_test.cc
   LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model)
+# The automatic form choice's deeper search: a ball planned as its requested form plans it
+# (two plans of a 74 mm sphere, about 5 s Release; slow: 10-30 x that under the sanitizers).
+vsg_add_test(planner_deeper_search_test SOURCES deeper_search_test.cc
+  LIBS vsgrasp::planner vsgrasp::datasets vsgrasp::model LABELS slow)
