@@ -650,19 +650,30 @@ SearchOutcome SearchGrasps(Planner& planner, const model::Hand& hand, const mode
   planner.rejections() = rejections_at_start;
   SearchOutcome deep = SearchPass(planner, hand, object, request, form, deep_budget, false,
                                   &limited, nullptr, nullptr);
-  // The account: the first pass's rejections but those of the pairs searched again, then the
-  // deeper search's (each candidate counted once, by the pass that decided it).
-  std::map<std::string, int> account = rejections_after;
-  for (const auto& [why, count] : limited_why) {
-    if ((account[why] -= count) == 0) account.erase(why);
-  }
+  // What the deeper search refused most often (its own counts).
+  std::string deep_top;
+  int deep_top_count = 0;
   for (const auto& [why, count] : planner.rejections()) {
     const auto it = rejections_at_start.find(why);
     const int here = count - (it == rejections_at_start.end() ? 0 : it->second);
-    if (here != 0) account[why] += here;
+    if (here > deep_top_count) {
+      deep_top_count = here;
+      deep_top = why;
+    }
   }
-  planner.rejections() = account;
   if (deep.chosen) {
+    // The account: the first pass's rejections but those of the pairs searched again, then
+    // the deeper search's (each candidate counted once, by the pass that decided it).
+    std::map<std::string, int> account = rejections_after;
+    for (const auto& [why, count] : limited_why) {
+      if ((account[why] -= count) == 0) account.erase(why);
+    }
+    for (const auto& [why, count] : planner.rejections()) {
+      const auto it = rejections_at_start.find(why);
+      const int here = count - (it == rejections_at_start.end() ? 0 : it->second);
+      if (here != 0) account[why] += here;
+    }
+    planner.rejections() = account;
     // The forms before the chosen one gave no grasp in either pass.
     std::vector<std::pair<int, std::string>> failed;
     for (const auto& f : out.failed_forms) {
@@ -674,10 +685,17 @@ SearchOutcome SearchGrasps(Planner& planner, const model::Hand& hand, const mode
     deep.timed_out = false;
     return deep;
   }
+  // No grasp: the refusal is the first pass's, its account too (its candidates and counts
+  // match); the deeper search is named with what it refused most often.
+  planner.rejections() = rejections_after;
   out.deeper_search =
-      deeper + (deep.timed_out ? "): none within the " + model::FormatG(request.timeout_s, 3) +
-                                     " s wall budget"
-                               : "): none either");
+      deeper +
+      (deep.timed_out
+           ? "): none within the " + model::FormatG(request.timeout_s, 3) + " s wall budget"
+           : "): none either") +
+      (deep_top_count > 0
+           ? ", most often: " + deep_top + " (" + std::to_string(deep_top_count) + " x)"
+           : std::string());
   out.tried += "; " + out.deeper_search;
   out.timed_out = false;
   return out;
