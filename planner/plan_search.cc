@@ -632,8 +632,12 @@ SearchOutcome SearchGrasps(Planner& planner, const model::Hand& hand, const mode
   SearchOutcome out = SearchPass(planner, hand, object, request, form, budget, true, nullptr,
                                  &limited, &limited_why);
   const int deep_budget = request.requested_form_checked_candidates;
+  // Not for an object the first pass found too heavy for the joints at reachable grasps: the
+  // deeper search takes only grasps the joints hold with the full safety factor, and where the
+  // first candidates held less than the weight the lower-ranked ones did not reach it (the
+  // Allegro V4's YCB bleach: none of 1000 per pair, 24 s CPU; a 1.131 kg box: 1.07 x at best).
   if (out.chosen || out.timed_out || !automatic || deep_budget <= budget || limited.empty() ||
-      !out.start_pose_blocked.empty()) {
+      !out.start_pose_blocked.empty() || out.joint_refused > 0) {
     return out;
   }
   std::string pairs;
