@@ -66,9 +66,10 @@ class ApproachSearch {
   // per list, or the 20 x budget of unplaced or unheld ones), not the time, the transits or
   // the feasible grasps found: a larger budget would check more.
   bool budget_limited() const { return budget_limited_; }
-  // The spring-load waiver (Waive) in the following Runs; off in the deeper pass, which looks
-  // for grasps that pass every rule.
-  void set_waiver(bool on) { waiver_ = on; }
+  // The deeper pass (SearchGrasps) for the following Runs: no spring-load waiver (Waive) and no
+  // grasp below the grip's safety factor at the joints (Holds): it looks for grasps that meet
+  // every rule in full.
+  void set_deeper(bool on) { deeper_ = on; }
 
  private:
   // The counters the budget rules read: full checks per candidate list, failed transits, and
@@ -164,7 +165,7 @@ class ApproachSearch {
   bool centre_generated_in_pass_{false};
   bool spring_load_rule_{true};
   bool budget_limited_{false};
-  bool waiver_{true};
+  bool deeper_{false};
   std::vector<Step> steps_;
   std::vector<Aside> aside_;
 };
@@ -184,7 +185,7 @@ bool ApproachSearch::Holds(Feasible* f, const std::vector<int>& fingers, bool co
   // joints: the first pass plans the best it finds above 1 x the weight, the deeper one digs
   // through hundreds of lower-ranked candidates for grasps that meet every rule in full (an
   // Allegro V4 grasp of a 1.131 kg box found there at 1.07 x dropped in the lift, measured).
-  if (!waiver_ && f->joint_hold_factor < request_.springs.grip_safety_factor) {
+  if (deeper_ && f->joint_hold_factor < request_.springs.grip_safety_factor) {
     if (count) {
       Refuse(kDeeperHoldRule, "the joints hold " + model::FormatFixed(f->joint_hold_factor, 2) +
                                   " x the weight, the grip's safety factor is " +
@@ -496,7 +497,7 @@ ApproachTally ApproachSearch::Run(int n, const std::vector<int>& fingers, const 
   // part shrinks (measured: the Allegro's 4-finger side grasp of a 66 mm can, the lowest finger
   // at 119 % by the model, lifts, settling 4.0 mm); across the vertical (the top grasp of the
   // YCB cracker box, 127 %) the weight's share stays and the contact went on sliding.
-  if (waiver_ && tally_.feasible.empty() && !aside_.empty() && !planner_.TimedOut()) Waive(end);
+  if (!deeper_ && tally_.feasible.empty() && !aside_.empty() && !planner_.TimedOut()) Waive(end);
   // The kept-aside candidates the waiver did not check: refused by the spring-load rule.
   for (const Aside& a : aside_) {
     if (a.settled) continue;
@@ -520,13 +521,35 @@ std::string Name(const FormApproach& p) {
   return std::to_string(p.first) + "-finger " + std::string(ToString(p.second));
 }
 
+// The rejections counted since `before` (planner.rejections() then), by rule; none that are 0.
+std::map<std::string, int> RejectionsSince(const std::map<std::string, int>& now,
+                                           const std::map<std::string, int>& before) {
+  std::map<std::string, int> delta;
+  for (const auto& [why, count] : now) {
+    const auto it = before.find(why);
+    const int here = count - (it == before.end() ? 0 : it->second);
+    if (here != 0) delta[why] = here;
+  }
+  return delta;
+}
+
+// The rule counted most often in `delta` (the first by name among equals), and its count (0:
+// none).
+std::pair<std::string, int> MostOften(const std::map<std::string, int>& delta) {
+  std::pair<std::string, int> top{"", 0};
+  for (const auto& [why, count] : delta) {
+    if (count > top.second) top = {why, count};
+  }
+  return top;
+}
+
 // One pass over the forms in form.order and the requested approach sides with `budget` full
 // checks per candidate list; `only` (when given) restricts it to those pairs. `limited` (when
 // given) collects the pairs whose budget left candidates unchecked, and `limited_why` the
 // rejections their Runs counted.
 SearchOutcome SearchPass(Planner& planner, const model::Hand& hand, const model::Object& object,
                          const PlanRequest& request, const FingerFormChoice& form, int budget,
-                         bool waiver, const std::set<FormApproach>* only,
+                         bool deeper, const std::set<FormApproach>* only,
                          std::set<FormApproach>* limited, std::map<std::string, int>* limited_why) {
   SearchOutcome out;
   std::vector<model::Approach> approaches;
@@ -540,7 +563,7 @@ SearchOutcome SearchPass(Planner& planner, const model::Hand& hand, const model:
     if (m >= 3) last_multi = m;
   }
   ApproachSearch search(planner, hand, object, request, form, &out);
-  search.set_waiver(waiver);
+  search.set_deeper(deeper);
   for (int n : form.order) {
     if (only != nullptr && std::none_of(only->begin(), only->end(),
                                         [n](const FormApproach& p) { return p.first == n; })) {
@@ -587,16 +610,8 @@ SearchOutcome SearchPass(Planner& planner, const model::Hand& hand, const model:
     }
     if (out.chosen || planner.TimedOut()) break;
     // This form gave no plan: say so, with its most frequent rejection.
-    std::string top_why;
-    int top_count = 0;
-    for (const auto& [why, count] : planner.rejections()) {
-      const auto it = rejections_before.find(why);
-      const int here = count - (it == rejections_before.end() ? 0 : it->second);
-      if (here > top_count) {
-        top_count = here;
-        top_why = why;
-      }
-    }
+    const auto [top_why, top_count] =
+        MostOften(RejectionsSince(planner.rejections(), rejections_before));
     out.failed_forms.emplace_back(n,
                                   form_tried.empty() ? std::string("no candidates") : form_tried);
     if (top_count > 0) {
@@ -629,7 +644,7 @@ SearchOutcome SearchGrasps(Planner& planner, const model::Hand& hand, const mode
   const std::map<std::string, int> rejections_at_start = planner.rejections();
   std::set<FormApproach> limited;
   std::map<std::string, int> limited_why;
-  SearchOutcome out = SearchPass(planner, hand, object, request, form, budget, true, nullptr,
+  SearchOutcome out = SearchPass(planner, hand, object, request, form, budget, false, nullptr,
                                  &limited, &limited_why);
   const int deep_budget = request.requested_form_checked_candidates;
   // Not for an object the first pass found too heavy for the joints at reachable grasps: the
@@ -652,19 +667,12 @@ SearchOutcome SearchGrasps(Planner& planner, const model::Hand& hand, const mode
                              std::to_string(budget) + " gave no grasp";
   const std::map<std::string, int> rejections_after = planner.rejections();
   planner.rejections() = rejections_at_start;
-  SearchOutcome deep = SearchPass(planner, hand, object, request, form, deep_budget, false,
-                                  &limited, nullptr, nullptr);
-  // What the deeper search refused most often (its own counts).
-  std::string deep_top;
-  int deep_top_count = 0;
-  for (const auto& [why, count] : planner.rejections()) {
-    const auto it = rejections_at_start.find(why);
-    const int here = count - (it == rejections_at_start.end() ? 0 : it->second);
-    if (here > deep_top_count) {
-      deep_top_count = here;
-      deep_top = why;
-    }
-  }
+  SearchOutcome deep = SearchPass(planner, hand, object, request, form, deep_budget, true, &limited,
+                                  nullptr, nullptr);
+  // The deeper search's own counts, and what it refused most often.
+  const std::map<std::string, int> deep_why =
+      RejectionsSince(planner.rejections(), rejections_at_start);
+  const auto [deep_top, deep_top_count] = MostOften(deep_why);
   if (deep.chosen) {
     // The account: the first pass's rejections but those of the pairs searched again, then
     // the deeper search's (each candidate counted once, by the pass that decided it).
@@ -672,11 +680,7 @@ SearchOutcome SearchGrasps(Planner& planner, const model::Hand& hand, const mode
     for (const auto& [why, count] : limited_why) {
       if ((account[why] -= count) == 0) account.erase(why);
     }
-    for (const auto& [why, count] : planner.rejections()) {
-      const auto it = rejections_at_start.find(why);
-      const int here = count - (it == rejections_at_start.end() ? 0 : it->second);
-      if (here != 0) account[why] += here;
-    }
+    for (const auto& [why, count] : deep_why) account[why] += count;
     planner.rejections() = account;
     // The forms before the chosen one gave no grasp in either pass.
     std::vector<std::pair<int, std::string>> failed;
