@@ -296,6 +296,9 @@ int RunCoverageCommand(const CoverageOptions& o, std::ostream& out, std::ostream
   const datasets::LoadedPlan loaded = datasets::LoadPlan(o.plan);
   const std::string plan_text = ReadPlanText(loaded, o.plan);
   const datasets::LoadedHand hand = datasets::LoadHand(loaded.plan.hand.name);
+  for (const std::string& change : datasets::HandChanges(loaded.plan, hand, loaded.name)) {
+    err << "vsgrasp coverage: warning: " << change << "; re-plan for this hand\n";
+  }
   datasets::CheckPlanAgainstHand(loaded.plan, hand.hand, loaded.name);
   const datasets::LoadedObject object = datasets::LoadPlanObject(loaded);
   const sim::TrialConfig physics = ApplyPhysicsFlags(o.physics, sim::TrialConfig{});

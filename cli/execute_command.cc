@@ -157,12 +157,14 @@ int RunExecute(const ExecuteOptions& options, std::ostream& out, std::ostream& e
                                 "': plan a grasp for this hand (vsgrasp plan --hand " +
                                 hand.name + ")");
   }
-  if (loaded.plan.hand.sha256 != hand.sha256) {
-    throw std::invalid_argument("plan '" + loaded.name + "': hand.sha256 " +
-                                loaded.plan.hand.sha256.substr(0, 12) +
-                                "… is not the hash of the '" + hand.name + "' model in use (" +
-                                hand.sha256.substr(0, 12) +
-                                "…): the plan was made for another version of the hand model");
+  // The real hand runs only the plan made for its model and traits (the threshold and the grip
+  // follow from them).
+  if (const std::vector<std::string> changes =
+          datasets::HandChanges(loaded.plan, hand, loaded.name);
+      !changes.empty()) {
+    throw std::invalid_argument(changes.front() +
+                                ": the plan was made for another version of the hand model; "
+                                "re-plan for this hand");
   }
   datasets::CheckPlanAgainstHand(loaded.plan, hand.hand, loaded.name);
   const executor::Strategy strategy = executor::StrategyFromString(options.strategy);

@@ -82,11 +82,10 @@ int RunSimulate(const SimulateOptions& options, std::ostream& out, std::ostream&
   if (!hand.hand.traits().from_file) {
     err << hand.hand.traits().DefaultsNote(hand.name) << "\n";  // the traits assumed
   }
-  if (!options.hand && hand.sha256 != plan.hand.sha256) {
-    err << "vsgrasp simulate: warning: plan '" << loaded.name << "' was made for hand '"
-        << plan.hand.name << "' with URDF SHA-256 " << plan.hand.sha256.substr(0, 12)
-        << "…, the hand loaded now has " << hand.sha256.substr(0, 12)
-        << "…; re-plan if its geometry changed\n";
+  if (!options.hand) {  // a hand given by --hand is the user's choice
+    for (const std::string& change : datasets::HandChanges(plan, hand, loaded.name)) {
+      err << "vsgrasp simulate: warning: " << change << "; re-plan for this hand\n";
+    }
   }
   datasets::CheckPlanAgainstHand(plan, hand.hand, loaded.name);
   // The plan's own object is found relative to the plan file and checked by hash.

@@ -288,4 +288,26 @@ void CheckPlanAgainstHand(const model::GraspPlan& plan, const model::Hand& hand,
   }
 }
 
+std::vector<std::string> HandChanges(const model::GraspPlan& plan, const LoadedHand& hand,
+                                     std::string_view source) {
+  const auto short_hash = [](const std::string& h) { return h.substr(0, 12) + "…"; };
+  std::vector<std::string> out;
+  const std::string made = "plan '" + std::string(source) + "' was made ";
+  if (plan.hand.sha256 != hand.sha256) {
+    out.push_back(made + "for hand '" + plan.hand.name + "' with URDF SHA-256 " +
+                  short_hash(plan.hand.sha256) + ", the hand loaded now ('" + hand.name +
+                  "') has " + short_hash(hand.sha256) + ": its geometry or joints may differ");
+  }
+  if (!plan.hand.traits_sha256.empty()) {
+    const std::string now = model::HandTraitsSha256(hand.hand.traits());
+    if (now != plan.hand.traits_sha256) {
+      out.push_back(made + "with the traits of hand '" + plan.hand.name + "' hashing to " +
+                    short_hash(plan.hand.traits_sha256) + ", the traits loaded now (" +
+                    hand.hand.traits().source + ") hash to " + short_hash(now) +
+                    ": its thumb, torque sensing or noise, bus or position resolution differ");
+    }
+  }
+  return out;
+}
+
 }  // namespace vsg::datasets

@@ -76,4 +76,14 @@ model::PlannedAsset PlanObjectRecord(const LoadedObject& object,
 void CheckPlanAgainstHand(const model::GraspPlan& plan, const model::Hand& hand,
                           std::string_view source);
 
+/// What differs between the hand a plan was made for and `hand`, the one loaded to run it: one
+/// message per differing hash, the URDF's (`hand.sha256`) and the traits' (`hand.traits_sha256`,
+/// model::HandTraitsSha256; not compared when the plan does not record it), each naming the plan
+/// (`source`), the hand and both hashes' first 12 characters, e.g. `plan 'p.json' was made
+/// with the traits of hand 'h.urdf' hashing to 3f2a…, the traits loaded now (h.traits.json) hash
+/// to 9c41…: its thumb, torque sensing or noise, bus or position resolution differ`. Empty: the
+/// same hand. `simulate` and `coverage` print them as warnings; `execute` refuses the plan.
+std::vector<std::string> HandChanges(const model::GraspPlan& plan, const LoadedHand& hand,
+                                     std::string_view source);
+
 }  // namespace vsg::datasets

@@ -11,6 +11,7 @@
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "model/format.h"
@@ -382,6 +383,10 @@ void ValidateGraspPlan(const GraspPlan& plan, std::string_view source) {
   c.Hash(plan.object.sha256, "object.sha256");
   c.Text(plan.object.path, "object.path");
   if (!plan.hand.path.empty()) c.Fail("hand.path", "a hand is named by `name` only");
+  if (!plan.hand.traits_sha256.empty()) c.Hash(plan.hand.traits_sha256, "hand.traits_sha256");
+  if (!plan.object.traits_sha256.empty()) {
+    c.Fail("object.traits_sha256", "only a hand has traits");
+  }
   c.Pose(plan.X_HO, "X_HO");
   if (!kApproachNames.Contains(plan.approach)) {
     c.Fail("approach", "must be " + kApproachNames.List(true));
@@ -451,13 +456,16 @@ Json AssetJson(const PlannedAsset& asset) {
   if (!asset.path.empty()) j["path"] = asset.path;
   if (asset.mass_kg) j["mass_kg"] = *asset.mass_kg;
   if (asset.friction) j["friction"] = *asset.friction;
+  if (!asset.traits_sha256.empty()) j["traits_sha256"] = asset.traits_sha256;
   return j;
 }
 
 Json PlanJson(const GraspPlan& plan) {
   Json j = Json::object();
-  // The lowest version that holds the plan: version 1 has no object path, mass or friction.
-  const bool v1 = plan.object.path.empty() && !plan.object.mass_kg && !plan.object.friction;
+  // The lowest version that holds the plan: version 1 has no object path, mass or friction and
+  // no hand traits hash.
+  const bool v1 = plan.object.path.empty() && !plan.object.mass_kg && !plan.object.friction &&
+                  plan.hand.traits_sha256.empty();
   j["schema"] = std::string(v1 ? kGraspPlanSchemaV1 : kGraspPlanSchema);
   j["planner_version"] = plan.planner_version;
   j["hand"] = AssetJson(plan.hand);
@@ -855,42 +863,55 @@ class Reader {
   std::string_view source_;
 };
 
-// `with_path`: the asset may carry a `path` (objects, schema version 2).
-PlannedAsset ReadAsset(const Reader& r, const Json& j, std::string_view path, bool with_path) {
-  if (!with_path && path == "object" && j.is_object()) {
-    const std::pair<const char*, const char*> v2_fields[] = {
-        {"path", "an object path"}, {"mass_kg", "an object mass"}, {"friction", "an object friction"}};
+// `path` is "hand" or "object". Version 2 adds optional fields: an object's `path`, `mass_kg`
+// and `friction`, a hand's `traits_sha256`; in a version-1 plan each is refused by name.
+PlannedAsset ReadAsset(const Reader& r, const Json& j, std::string_view path, bool v2) {
+  const bool object = path == "object";
+  const std::vector<std::pair<const char*, const char*>> v2_fields =
+      object ? std::vector<std::pair<const char*, const char*>>{{"path", "an object path"},
+                                                                {"mass_kg", "an object mass"},
+                                                                {"friction", "an object friction"}}
+             : std::vector<std::pair<const char*, const char*>>{
+                   {"traits_sha256", "the hand traits' hash"}};
+  if (!v2 && j.is_object()) {
     for (const auto& [field, what] : v2_fields) {
       if (!j.contains(field)) continue;
-      r.Fail(std::string("object.") + field, "unknown field in schema " +
-                                                 Quote(kGraspPlanSchemaV1) + " (" + what +
-                                                 " needs schema " + Quote(kGraspPlanSchema) + ")");
+      r.Fail(std::string(path) + "." + field, "unknown field in schema " +
+                                                  Quote(kGraspPlanSchemaV1) + " (" + what +
+                                                  " needs schema " + Quote(kGraspPlanSchema) + ")");
     }
   }
-  if (with_path) {
+  if (!v2) {
+    r.ExpectFields(j, path, {"name", "sha256"});
+  } else if (object) {
     r.ExpectFields(j, path, {"name", "sha256"}, {"path", "mass_kg", "friction"});
   } else {
-    r.ExpectFields(j, path, {"name", "sha256"});
+    r.ExpectFields(j, path, {"name", "sha256"}, {"traits_sha256"});
   }
   PlannedAsset asset{r.String(j.at("name"), Member(path, "name")),
                      r.String(j.at("sha256"), Member(path, "sha256")),
                      {}};
-  if (with_path && j.contains("path")) {
+  if (!v2) return asset;
+  if (!object) {
+    if (j.contains("traits_sha256")) {
+      asset.traits_sha256 = r.String(j.at("traits_sha256"), Member(path, "traits_sha256"));
+    }
+    return asset;
+  }
+  if (j.contains("path")) {
     asset.path = r.String(j.at("path"), Member(path, "path"));
     if (asset.path.empty()) {
       r.Fail(Member(path, "path"), "must not be empty (leave the field out for no path)");
     }
   }
-  if (with_path) {
-    const auto positive = [&](const char* field) -> std::optional<double> {
-      if (!j.contains(field)) return std::nullopt;
-      const double v = r.Number(j.at(field), Member(path, field));
-      if (!(v > 0.0)) r.Fail(Member(path, field), "must be > 0, got " + Describe(j.at(field)));
-      return v;
-    };
-    asset.mass_kg = positive("mass_kg");
-    asset.friction = positive("friction");
-  }
+  const auto positive = [&](const char* field) -> std::optional<double> {
+    if (!j.contains(field)) return std::nullopt;
+    const double v = r.Number(j.at(field), Member(path, field));
+    if (!(v > 0.0)) r.Fail(Member(path, field), "must be > 0, got " + Describe(j.at(field)));
+    return v;
+  };
+  asset.mass_kg = positive("mass_kg");
+  asset.friction = positive("friction");
   return asset;
 }
 
@@ -991,7 +1012,7 @@ GraspPlan ReadPlan(const Reader& r, const Json& root) {
                   "impedance", "torque_feedback", "completion", "quality", "rationale"});
   GraspPlan plan;
   plan.planner_version = r.String(root.at("planner_version"), "planner_version");
-  plan.hand = ReadAsset(r, root.at("hand"), "hand", false);
+  plan.hand = ReadAsset(r, root.at("hand"), "hand", v2);
   plan.object = ReadAsset(r, root.at("object"), "object", v2);
   plan.X_HO = r.Pose(root.at("X_HO"), "X_HO", &plan.quaternions_as_read.X_HO_wxyz);
   {

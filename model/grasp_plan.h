@@ -56,6 +56,10 @@ struct PlannedAsset {
   /// mass, else density × volume, datasets::LoadObject). Both finite and > 0 when set.
   std::optional<double> mass_kg{};
   std::optional<double> friction{};
+  /// Hands only (schema version 2, optional): HandTraitsSha256 of the traits the plan was made
+  /// with (its thumb, torque sensing and noise, bus), 64 lowercase hex characters. Empty: not
+  /// recorded (a version-1 plan, or one written before session 19), and not checked.
+  std::string traits_sha256{};
 };
 
 /// A timed waypoint of a fingertip sphere centre in H.

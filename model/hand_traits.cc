@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "model/sha256.h"
+
 namespace vsg::model {
 namespace {
 
@@ -72,6 +74,18 @@ std::string HandTraits::DefaultsNote(std::string_view hand_source) const {
     << "', torque sensing " << ToString(torque_sensing) << " (sigma " << torque_noise_N_m
     << " N m), no bus protocol";
   return s.str();
+}
+
+std::string HandTraitsSha256(const HandTraits& traits) {
+  // nlohmann writes an object's keys sorted and a double in its shortest round-trip form, so
+  // equal values give equal bytes.
+  Json j = Json::object();
+  j["thumb_finger"] = traits.thumb_finger;
+  j["torque_sensing"] = std::string(ToString(traits.torque_sensing));
+  j["torque_noise_N_m"] = traits.torque_noise_N_m;
+  j["bus_protocol"] = traits.bus_protocol;
+  j["joint_position_resolution_rad"] = traits.joint_position_resolution_rad;
+  return Sha256Hex(j.dump());
 }
 
 HandTraits HandTraitsFromJson(std::string_view json, std::string_view source) {

@@ -100,4 +100,12 @@ struct HandTraits {
 ///         over a bus).
 HandTraits HandTraitsFromJson(std::string_view json, std::string_view source);
 
+/// Lowercase hex SHA-256 of what the traits say about the hand: the thumb, the torque sensing
+/// and its noise, the bus protocol and the joint position resolution, written canonically (so
+/// the sidecar's layout, its `source` texts and whether the values came from a file or the
+/// defaults do not change it; any changed value does). A plan records it (GraspPlan
+/// `hand.traits_sha256`) beside the URDF's hash: the planner's threshold and grip follow from
+/// these values, and a plan made for other traits is not the plan for this hand.
+std::string HandTraitsSha256(const HandTraits& traits);
+
 }  // namespace vsg::model

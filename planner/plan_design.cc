@@ -37,6 +37,7 @@ PlanDesign DesignPlan(Planner& planner, const model::Hand& hand, const model::Ob
   plan.planner_version = request.planner_version;
   plan.hand = {request.hand_asset.name.empty() ? hand.name() : request.hand_asset.name,
                request.hand_asset.sha256.empty() ? HashHand(hand) : request.hand_asset.sha256};
+  plan.hand.traits_sha256 = model::HandTraitsSha256(hand.traits());
   plan.object = {
       request.object_asset.name.empty() ? object.name : request.object_asset.name,
       request.object_asset.sha256.empty() ? HashMesh(object.mesh) : request.object_asset.sha256};

@@ -407,7 +407,29 @@ TEST(ExecuteCommand, RefusesAPlanForAChangedHandModel) {
   std::ofstream(changed) << json;
   const CliResult r = RunCli("execute --plan " + changed.string() + " --can vcan0");
   EXPECT_EQ(r.rc, 3);
-  EXPECT_NE(r.err.find("hand.sha256 000000000000… is not the hash of the 'allegro-v4' model"),
+  EXPECT_NE(r.err.find("was made for hand 'allegro-v4' with URDF SHA-256 000000000000…, the "
+                       "hand loaded now ('allegro-v4') has " +
+                       hand.sha256.substr(0, 12) + "…"),
+            std::string::npos)
+      << r.err;
+}
+
+// The traits decide the contact threshold and the bus: a plan made for other traits (here its
+// recorded hash replaced) is not run on the hand.
+TEST(ExecuteCommand, RefusesAPlanMadeForOtherHandTraits) {
+  const auto path = AllegroPlanFile();
+  std::string json = vsg::testing::ReadWholeFile(path);
+  const std::string traits = model::HandTraitsSha256(datasets::BuiltinHandTraits("allegro-v4"));
+  const std::size_t at = json.find("\"traits_sha256\": \"" + traits + "\"");
+  ASSERT_NE(at, std::string::npos) << "the built-in plan records its hand's traits";
+  json.replace(json.find(traits, at), 64, std::string(64, 'f'));
+  const auto changed = ScratchDir() / "other-traits.json";
+  std::ofstream(changed) << json;
+  const CliResult r = RunCli("execute --plan " + changed.string() + " --can vcan0 --dry-run");
+  EXPECT_EQ(r.rc, 3) << r.out << r.err;
+  EXPECT_NE(r.err.find("was made with the traits of hand 'allegro-v4' hashing to ffffffffffff…, "
+                       "the traits loaded now (builtin:allegro-v4.traits.json) hash to " +
+                       traits.substr(0, 12) + "…"),
             std::string::npos)
       << r.err;
 }

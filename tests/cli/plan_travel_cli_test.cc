@@ -167,6 +167,7 @@ TEST_F(PlanTravelTest, VersionOnePlanFindsItsMeshBesideThePlan) {
   j["object"].erase("path");
   j["object"].erase("mass_kg");  // version 2 fields too
   j["object"].erase("friction");
+  j["hand"].erase("traits_sha256");
   fs::copy_file(mesh_, a_ / "stick.obj");
   const fs::path v1 = a_ / "v1_plan.json";
   Write(v1, j.dump(2));

@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -80,6 +81,25 @@ TEST(ThirdHandCliTest, PlansSimulatesAndMapsWithTheTraitsItsFilesGive) {
       dir);
   ASSERT_EQ(map.rc, 0) << map.out << map.err;
   EXPECT_TRUE(fs::exists(dir / "map.sqlite"));
+  EXPECT_EQ(sim.err.find("warning"), std::string::npos) << sim.err;
+
+  // The sidecar edited after planning (another noise figure): the plan records the traits'
+  // hash, so simulating it says the traits changed.
+  std::string traits;
+  {
+    std::ifstream in(dir / "vsg-gripper3.traits.json");
+    traits.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::size_t at = traits.find("\"noise_N_m\": 0.002");
+  ASSERT_NE(at, std::string::npos) << traits;
+  traits.replace(at, 18, "\"noise_N_m\": 0.003");
+  std::ofstream(dir / "vsg-gripper3.traits.json", std::ios::trunc) << traits;
+  const CliResult changed = RunCli("simulate --plan plan.json --json", dir);
+  EXPECT_EQ(changed.rc, 0) << changed.out << changed.err;
+  EXPECT_NE(changed.err.find("vsgrasp simulate: warning: plan 'plan.json' was made with the "
+                             "traits of hand 'vsg-gripper3.urdf' hashing to "),
+            std::string::npos)
+      << changed.err;
 }
 
 // Without its sidecar the same URDF is read by the documented defaults, which name no finger

@@ -298,6 +298,78 @@ TEST(PlansTest, LoadPlanErrors) {
   std::filesystem::remove_all(dir);
 }
 
+// A plan records the hashes of the hand's URDF and of its traits; HandChanges names each that
+// differs in the hand loaded to run it. The Allegro's built-in plan against copies of its URDF
+// and traits in a folder of their own, as a user keeps a hand's files.
+TEST(PlansTest, HandChangesNamesTheUrdfOrTheTraitsThatDiffer) {
+  const LoadedPlan loaded = LoadPlan("builtin:allegro-v4/glue-stick/2-finger-top");
+  const model::GraspPlan& plan = loaded.plan;
+  ASSERT_EQ(plan.hand.traits_sha256, model::HandTraitsSha256(BuiltinHandTraits("allegro-v4")));
+  EXPECT_TRUE(HandChanges(plan, LoadHand("allegro-v4"), "p.json").empty());
+
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("vsg_hand_changes_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path urdf = dir / "allegro.urdf";
+  const std::filesystem::path traits = dir / "allegro.traits.json";
+  const std::string urdf_text(BuiltinHandUrdf("allegro-v4"));
+  const std::string traits_text(BuiltinHandTraitsText("allegro-v4"));
+  std::ofstream(urdf, std::ios::binary) << urdf_text;
+  // The same values with other sources and layout: the same traits.
+  {
+    std::string text = traits_text;
+    for (std::size_t at = text.find("\"source\""); at != std::string::npos;
+         at = text.find("\"source\"", at + 1)) {
+      const std::size_t open = text.find('"', text.find(':', at) + 1);
+      const std::size_t close = text.find('"', open + 1);
+      text.replace(open, close - open + 1, "\"our lab's copy\"");
+    }
+    std::ofstream(traits, std::ios::binary) << "\n\n" << text;
+  }
+  EXPECT_TRUE(HandChanges(plan, LoadHand(urdf.string()), "p.json").empty());
+
+  // Another torque noise: the traits differ, named with both hashes.
+  {
+    std::string text = traits_text;
+    const std::string noise = "\"noise_N_m\": 0.002";
+    const std::size_t at = text.find(noise);
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, noise.size(), "\"noise_N_m\": 0.003");
+    std::ofstream(traits, std::ios::binary) << text;
+  }
+  const LoadedHand noisier = LoadHand(urdf.string());
+  ASSERT_EQ(noisier.hand.traits().torque_noise_N_m, 0.003);
+  std::vector<std::string> changes = HandChanges(plan, noisier, "p.json");
+  ASSERT_EQ(changes.size(), 1u);
+  EXPECT_EQ(changes[0],
+            "plan 'p.json' was made with the traits of hand 'allegro-v4' hashing to " +
+                plan.hand.traits_sha256.substr(0, 12) + "…, the traits loaded now (" +
+                traits.string() + ") hash to " +
+                model::HandTraitsSha256(noisier.hand.traits()).substr(0, 12) +
+                "…: its thumb, torque sensing or noise, bus or position resolution differ");
+
+  // No sidecar: the defaults (joint torque sensors, no bus) are other traits too.
+  std::filesystem::remove(traits);
+  changes = HandChanges(plan, LoadHand(urdf.string()), "p.json");
+  ASSERT_EQ(changes.size(), 1u);
+  EXPECT_NE(changes[0].find("the traits loaded now (defaults)"), std::string::npos) << changes[0];
+
+  // A plan that does not record its traits is not checked for them; a changed URDF is named.
+  model::GraspPlan unrecorded = plan;
+  unrecorded.hand.traits_sha256.clear();
+  EXPECT_TRUE(HandChanges(unrecorded, LoadHand("allegro-v4"), "p.json").empty());
+  std::ofstream(urdf, std::ios::binary) << urdf_text << "<!-- recalibrated -->\n";
+  std::ofstream(traits, std::ios::binary) << traits_text;
+  const LoadedHand edited = LoadHand(urdf.string());
+  changes = HandChanges(plan, edited, "p.json");
+  ASSERT_EQ(changes.size(), 1u);
+  EXPECT_EQ(changes[0], "plan 'p.json' was made for hand 'allegro-v4' with URDF SHA-256 " +
+                            plan.hand.sha256.substr(0, 12) +
+                            "…, the hand loaded now ('allegro.urdf') has " +
+                            edited.sha256.substr(0, 12) + "…: its geometry or joints may differ");
+  std::filesystem::remove_all(dir);
+}
+
 // Applies `change` to the 3-finger plan and expects CheckPlanAgainstHand to reject it.
 void ExpectRejected(const std::function<void(model::GraspPlan&)>& change, const std::string& text) {
   model::GraspPlan plan = LoadPlan("builtin:dlr-hit-ii/glue-stick/3-finger-top").plan;

@@ -598,7 +598,7 @@ TEST(GraspPlanSchemaTest, VersionTwoAddsAnOptionalObjectPathAndNothingElse) {
         p["schema"] = "vsgrasp.grasp_plan/2";
         p["hand"]["path"] = "hand.urdf";
       },
-      "hand.path: unknown field (expected: name, sha256)");
+      "hand.path: unknown field (expected: name, sha256, traits_sha256 (optional))");
   ExpectEditRejected(
       [](Json& p) {
         p["schema"] = "vsgrasp.grasp_plan/2";
@@ -667,7 +667,43 @@ TEST(GraspPlanSchemaTest, VersionTwoRecordsTheObjectsMassAndFriction) {
         p["schema"] = "vsgrasp.grasp_plan/2";
         p["hand"]["mass_kg"] = 1.0;
       },
-      "hand.mass_kg: unknown field (expected: name, sha256)");
+      "hand.mass_kg: unknown field (expected: name, sha256, traits_sha256 "
+      "(optional))");
+}
+
+// Version 2 records the hash of the hand's traits beside its URDF's (model::HandTraitsSha256):
+// optional, a SHA-256 digest, written only when set, never in version 1, never for the object.
+TEST(GraspPlanSchemaTest, VersionTwoRecordsTheHandTraitsHash) {
+  const std::string digest(64, 'a');
+  Json j = Json::parse(FixtureText());
+  j["schema"] = "vsgrasp.grasp_plan/2";
+  j["hand"]["traits_sha256"] = digest;
+  const GraspPlan plan = GraspPlanFromJson(j.dump(), "v2 traits");
+  EXPECT_EQ(plan.hand.traits_sha256, digest);
+  const std::string text = ToJson(plan);
+  EXPECT_NE(text.find("\"schema\": \"vsgrasp.grasp_plan/2\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"traits_sha256\": \"" + digest + "\""), std::string::npos) << text;
+  EXPECT_EQ(ToJson(GraspPlanFromJson(text, "again")), text);
+  GraspPlan without = plan;
+  without.hand.traits_sha256.clear();
+  EXPECT_EQ(ToJson(without), FixtureText());
+  ExpectEditRejected([&](Json& p) { p["hand"]["traits_sha256"] = digest; },
+                     "hand.traits_sha256: unknown field in schema \"vsgrasp.grasp_plan/1\" (the "
+                     "hand traits' hash needs schema \"vsgrasp.grasp_plan/2\")");
+  ExpectEditRejected(
+      [](Json& p) {
+        p["schema"] = "vsgrasp.grasp_plan/2";
+        p["hand"]["traits_sha256"] = "ABC";
+      },
+      "hand.traits_sha256: must be a SHA-256 digest: 64 lowercase hexadecimal characters, got "
+      "\"ABC\"");
+  ExpectEditRejected(
+      [&](Json& p) {
+        p["schema"] = "vsgrasp.grasp_plan/2";
+        p["object"]["traits_sha256"] = digest;
+      },
+      "object.traits_sha256: unknown field (expected: name, sha256, path (optional), mass_kg "
+      "(optional), friction (optional))");
 }
 
 // Line and column (1-based) of byte `offset` in `text`.

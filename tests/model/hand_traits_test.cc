@@ -206,5 +206,44 @@ TEST(HandTraitsTest, GripperSidecarParses) {
   EXPECT_TRUE(t.bus_protocol.empty());
 }
 
+// A plan keeps HandTraitsSha256 of the traits it was made with, so the hash must not drift
+// between versions of vsgrasp: the digests below are Python's hashlib.sha256 of the canonical
+// text (json.dumps with sorted keys and no spaces), an implementation independent of ours.
+TEST(HandTraitsTest, Sha256IsOfTheCanonicalValuesAndStable) {
+  const HandTraits defaults;
+  EXPECT_EQ(HandTraitsSha256(defaults),
+            "5b6ef18c0f242ca2827c61de2435fa31c987fa62a8b0f1ba156228114e295662");
+  HandTraits allegro;
+  allegro.torque_sensing = TorqueSensing::kExternalEstimate;
+  allegro.torque_noise_N_m = 0.002;
+  allegro.bus_protocol = "allegro-v4";
+  allegro.joint_position_resolution_rad = 8.876e-5;
+  EXPECT_EQ(HandTraitsSha256(allegro),
+            "eeb4b2a390f192f52b6b37ab546dc4f98ca0cf63215da6b65d8e227d59691193");
+  // Provenance is not content: a file's values equal to the defaults hash as the defaults.
+  HandTraits from_file = defaults;
+  from_file.from_file = true;
+  from_file.source = "lab/hand.traits.json";
+  EXPECT_EQ(HandTraitsSha256(from_file), HandTraitsSha256(defaults));
+  // Every value is in it.
+  std::set<std::string> hashes{HandTraitsSha256(defaults)};
+  HandTraits t = defaults;
+  t.thumb_finger = "finger_0";
+  hashes.insert(HandTraitsSha256(t));
+  t = defaults;
+  t.torque_sensing = TorqueSensing::kExternalEstimate;
+  hashes.insert(HandTraitsSha256(t));
+  t = defaults;
+  t.torque_noise_N_m = 0.0050000001;
+  hashes.insert(HandTraitsSha256(t));
+  t = defaults;
+  t.bus_protocol = "allegro-v4";
+  hashes.insert(HandTraitsSha256(t));
+  t = defaults;
+  t.joint_position_resolution_rad = 1e-4;
+  hashes.insert(HandTraitsSha256(t));
+  EXPECT_EQ(hashes.size(), 6u);
+}
+
 }  // namespace
 }  // namespace vsg::model
