@@ -664,21 +664,16 @@ bool ObjectGeometry::Contains(const Eigen::Vector3d& p_O) const {
   if ((p_O.array() < m.min_corner.array()).any() || (p_O.array() > m.max_corner.array()).any())
     return false;
   std::size_t index = 0;
+  Vector3d centre;  // of the cell
   for (int k = 0; k < 3; ++k) {
     const int n = m.cells[static_cast<std::size_t>(k)];
     const int i = std::clamp(static_cast<int>((p_O[k] - m.grid_origin[k]) / m.cell_m), 0, n - 1);
     index = index * static_cast<std::size_t>(n) + static_cast<std::size_t>(i);
+    centre[k] = m.grid_origin[k] + (i + 0.5) * m.cell_m;
   }
   std::atomic<std::uint8_t>& cell = m.cell_side[index];
   std::uint8_t side = cell.load(std::memory_order_relaxed);
   if (side == Impl::kUnclassified) {
-    Vector3d centre;
-    std::size_t rest = index;
-    for (int k = 2; k >= 0; --k) {
-      const auto n = static_cast<std::size_t>(m.cells[static_cast<std::size_t>(k)]);
-      centre[k] = m.grid_origin[k] + (static_cast<double>(rest % n) + 0.5) * m.cell_m;
-      rest /= n;
-    }
     // The margin keeps a centre whose distance ties the half-diagonal near the surface.
     const double half_diagonal_m = 0.5 * std::sqrt(3.0) * m.cell_m * (1.0 + 1e-6);
     const double d = FindClosestPoint(centre).signed_distance_m;

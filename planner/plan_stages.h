@@ -91,12 +91,15 @@ struct Workspace {
             static_cast<int>(std::floor(p.y() / kVoxel_m)),
             static_cast<int>(std::floor(p.z() / kVoxel_m))};
   }
-  static Vector3d Centre(std::int64_t key) {
+  // The voxel indices Key packed.
+  static std::array<int, 3> Indices(std::int64_t key) {
     const std::int64_t m = (1 << 21) - 1;
-    const int iz = static_cast<int>(key & m) - (1 << 20);
-    const int iy = static_cast<int>((key >> 21) & m) - (1 << 20);
-    const int ix = static_cast<int>((key >> 42) & m) - (1 << 20);
-    return kVoxel_m * Vector3d(ix + 0.5, iy + 0.5, iz + 0.5);
+    return {static_cast<int>((key >> 42) & m) - (1 << 20),
+            static_cast<int>((key >> 21) & m) - (1 << 20), static_cast<int>(key & m) - (1 << 20)};
+  }
+  static Vector3d Centre(std::int64_t key) {
+    const std::array<int, 3> c = Indices(key);
+    return kVoxel_m * Vector3d(c[0] + 0.5, c[1] + 0.5, c[2] + 0.5);
   }
   int Find(const Vector3d& p) const {
     const auto c = Cell(p);
@@ -141,15 +144,9 @@ struct Workspace {
     depth.clear();
     depth_cells = {0, 0, 0};
     if (keys.empty()) return;
-    const std::int64_t m = (1 << 21) - 1;
-    auto decode = [m](std::int64_t key) {
-      return std::array<int, 3>{static_cast<int>((key >> 42) & m) - (1 << 20),
-                                static_cast<int>((key >> 21) & m) - (1 << 20),
-                                static_cast<int>(key & m) - (1 << 20)};
-    };
-    std::array<int, 3> lo = decode(keys.front()), hi = lo;
+    std::array<int, 3> lo = Indices(keys.front()), hi = lo;
     for (std::int64_t key : keys) {
-      const auto c = decode(key);
+      const auto c = Indices(key);
       for (std::size_t k = 0; k < 3; ++k) {
         lo[k] = std::min(lo[k], c[k]);
         hi[k] = std::max(hi[k], c[k]);
@@ -165,7 +162,7 @@ struct Workspace {
     const auto sy = static_cast<std::size_t>(depth_cells[2]);
     const std::size_t sx = static_cast<std::size_t>(depth_cells[1]) * sy;
     for (std::int64_t key : keys) {
-      const auto c = decode(key);
+      const auto c = Indices(key);
       const std::size_t centre = static_cast<std::size_t>(c[0] - depth_origin[0]) * sx +
                                  static_cast<std::size_t>(c[1] - depth_origin[1]) * sy +
                                  static_cast<std::size_t>(c[2] - depth_origin[2]);
