@@ -39,8 +39,21 @@ target_compile_options(vsg_warnings INTERFACE -Wall -Wextra -Wpedantic)
 if(VSG_WERROR)
   target_compile_options(vsg_warnings INTERFACE -Werror)
 endif()
+# UndefinedBehaviorSanitizer without its `alignment` and `null` checks. They instrument every
+# member access and reference binding, and that keeps Eigen's fixed-size products from being
+# inlined. Measured with GCC 12 at -O2 on a loop of 5 million Isometry3d products (idle machine):
+# 7.7 s with every check, 3.2 s without these two, 2.6 s with AddressSanitizer alone and 0.21 s
+# unsanitized. On the executor's tests it halved the sanitized time (MomentumObserverTest's free
+# motion 6.7 -> 3.7 s, ExecutorTest's baseline path of both hands 12.9 -> 6.7 s). What they
+# would catch still stops a test: a load through a null pointer faults and AddressSanitizer
+# reports it with its stack; an Eigen vectorised type at a misaligned address fails Eigen's own
+# assertion (this build keeps assertions) and, without it, its aligned load faults (both tried).
+# AddressSanitizer keeps its stack-use-after-scope check (its default), which finds the
+# dangling references to Eigen temporaries that `auto` invites, although it costs a further
+# 3 x on that loop.
 if(VSG_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize=alignment,null
+                      -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -5,7 +5,9 @@
 #   2. an AddressSanitizer + UndefinedBehaviorSanitizer build running all tests but those
 #      labelled `slow`, `qemu`, `install`, `mpi`, `browser` or `tools` (they run once, in step 1).
 #      It is optimised at -O2 (was -O1: with Eigen and CGAL not inlined there, the sanitized
-#      tests ran 10-15 times slower than Release, and their run was the longest step of CI).
+#      tests ran 10-15 times slower than Release, and their run was the longest step of CI),
+#      and UndefinedBehaviorSanitizer leaves out its alignment and null checks, which kept
+#      Eigen's small products from being inlined (CMakeLists.txt gives the measurements).
 # Prints a closing line "tests: N passed, N failed".
 set -euo pipefail
 cd "$(dirname "$0")/.."
