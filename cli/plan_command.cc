@@ -240,6 +240,7 @@ int RunPlanCommand(const PlanOptions& given, std::ostream& out) {
                                      ? *options.preshape_clearance_m
                                      : 1e-3 * options.preshape_clearance_mm;
   request.open_in_joint_space = options.open_joint_space;
+  request.springs.margin_rest_lengths = options.margin_rest_lengths;
   request.min_back_off_m = std::min(request.min_back_off_m, request.preshape_clearance_m);
   request.plan_arm_transit = !options.no_arm_transit;
   request.placement = options.placement;
@@ -491,6 +492,10 @@ void AddPlanCommand(CLI::App& app, std::function<int()>& run) {
                 "Where the straight back-off along the contact normal stops short, open the "
                 "finger in joint space to the requested clearance; it closes along that "
                 "opening reversed (default off)");
+  sub->add_flag("--margin-rest-lengths", options->margin_rest_lengths,
+                "Design the thumb springs' rest lengths for the chords the tolerated object "
+                "shifts give (the cage in 8 directions x 2 rings, up to 60 mm), not only the "
+                "planned chords: a grip with margin off the plan (default off)");
   sub->add_option("--arm-start-m", options->arm_start_m,
                   "Arm transit start: position X,Y,Z of the palm frame in W [m] (default: 0.2 m "
                   "above the approach start)");

@@ -51,6 +51,9 @@ struct PlanOptions {
   /// Placement pins of the planner's search (a request file's `placement`); default none.
   planner::PlacementRequest placement;
   bool open_joint_space{false};  ///< PlanRequest::open_in_joint_space
+  /// planner::SpringRequest::margin_rest_lengths: rest lengths designed with margin for the
+  /// tolerated object shifts instead of at the planned chords alone (default off, as there).
+  bool margin_rest_lengths{false};
   /// Arm transit start: "X,Y,Z" of H in W [m] and "ROLL,PITCH,YAW" of H in W [deg] (fixed
   /// axes x, y, z); empty: the defaults of planner::PlanRequest. no_arm_transit: none planned.
   std::string arm_start_m;

@@ -101,10 +101,11 @@ void ParsePlanRequest(const std::string& text, const std::string& source,
     r.Fail("JSON", std::string("malformed: ") + e.what());
   }
   if (!j.is_object()) r.Fail("top level", "must be a JSON object, got " + j.dump());
-  r.CheckKeys(j, "",
-              {"schema", "hand", "object", "fingers", "approach", "friction", "mass_kg",
-               "density_kg_per_m3", "damping_ratio", "preshape_clearance_m", "timeout_s",
-               "plan_arm_transit", "open_in_joint_space", "placement", "note"});
+  r.CheckKeys(
+      j, "",
+      {"schema", "hand", "object", "fingers", "approach", "friction", "mass_kg",
+       "density_kg_per_m3", "damping_ratio", "preshape_clearance_m", "timeout_s",
+       "plan_arm_transit", "open_in_joint_space", "margin_rest_lengths", "placement", "note"});
   if (!j.contains("schema")) r.Fail("schema", "missing (must be \"" + std::string(kSchema) + "\")");
   if (r.String(j["schema"], "schema") != kSchema) {
     r.Fail("schema", "must be \"" + std::string(kSchema) + "\", got " + j["schema"].dump());
@@ -163,6 +164,9 @@ void ParsePlanRequest(const std::string& text, const std::string& source,
   }
   if (j.contains("open_in_joint_space")) {
     options->open_joint_space = r.Bool(j["open_in_joint_space"], "open_in_joint_space");
+  }
+  if (j.contains("margin_rest_lengths")) {
+    options->margin_rest_lengths = r.Bool(j["margin_rest_lengths"], "margin_rest_lengths");
   }
   if (j.contains("note")) (void)r.String(j["note"], "note");
   if (j.contains("placement")) {

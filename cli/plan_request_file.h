@@ -22,6 +22,7 @@
 ///       "timeout_s": 600,                 // wall-clock planning budget (> 0, ≤ 86400)
 ///       "plan_arm_transit": true,
 ///       "open_in_joint_space": true,      // PlanRequest::open_in_joint_space (default false)
+///       "margin_rest_lengths": true,      // SpringRequest::margin_rest_lengths (default false)
 ///       "placement": {                    // planner::PlacementRequest: pins of the search
 ///         "contact_height_m": 0.075, "pitch_rad": 0, "standoff_m": 0.17, "yaw_rad": 0,
 ///         "height_tolerance_m": 0.003, "angle_tolerance_rad": 0.09, "standoff_tolerance_m": 0.004

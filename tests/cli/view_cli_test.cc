@@ -41,15 +41,16 @@ TEST(ViewCliTest, WritesOneSelfContainedPageForABuiltinPlan) {
   EXPECT_FALSE(std::filesystem::exists(page.string() + ".tmp"));
 }
 
-// A scan finer than contact needs (a UV sphere of 119,400 triangles, written here) reaches the
-// page as the simulator's contact mesh (datasets::LoadObject simplifies it to about 20,000),
-// and the legend says so with both counts.
+// A scan finer than contact needs (a UV sphere of 57,120 triangles, written here, above the
+// 50,000 of datasets::kContactTriangleBudget) reaches the page as the simulator's contact mesh
+// (datasets::LoadObject simplifies it to about 20,000), and the legend says so with both counts.
+// (It had 119,400 triangles until session 19; the sanitized run of its simplification took 30 s.)
 TEST(ViewCliTest, AFineMeshIsDrawnAsTheSimulatorsContactMeshAndTheLegendSaysSo) {
   testing::TempDir dir("view_cli_fine");
   const auto mesh = dir.path() / "fine_sphere.off";
   {
     std::ofstream off(mesh);
-    const int nu = 300, nv = 200;
+    const int nu = 240, nv = 120;  // 2 nu (nv - 1) triangles
     const double r = 0.015;
     off << "OFF\n" << 2 + (nv - 1) * nu << " " << 2 * nu * (nv - 1) << " 0\n";
     off << "0 0 " << r << "\n";
@@ -88,11 +89,11 @@ TEST(ViewCliTest, AFineMeshIsDrawnAsTheSimulatorsContactMeshAndTheLegendSaysSo) 
   const nlohmann::json data =
       nlohmann::json::parse(html.substr(a + open.size(), b - a - open.size()));
   const std::size_t triangles = data["object"]["f"].size() / 3;
-  EXPECT_LE(triangles, 25000u);  // about the target of 20,000, far below the file's 119,400
+  EXPECT_LE(triangles, 25000u);  // about the target of 20,000, far below the file's 57,120
   EXPECT_GT(triangles, 10000u);
   EXPECT_NE(html.find(std::to_string(triangles) +
                       " triangles, the simulator&#39;s contact mesh (simplified for contact speed: "
-                      "119400 -&gt; " +
+                      "57120 -&gt; " +
                       std::to_string(triangles)),
             std::string::npos);
 }

@@ -21,6 +21,7 @@
 #include "model/grasp_plan.h"
 #include "planner/plan.h"
 #include "tests/expect_throws.h"
+#include "tests/test_paths.h"
 
 namespace vsg::cli {
 namespace {
@@ -139,6 +140,49 @@ TEST_F(PlanRequestFileTest, OpenInJointSpaceDefaultsOffAndCanBeTurnedOn) {
   PlanOptions off;
   ParsePlanRequest(head + R"(, "open_in_joint_space": false})", "r.json", "", &off);
   EXPECT_FALSE(off.open_joint_space);
+}
+
+// The margin rest lengths are off unless asked for, by the file's `margin_rest_lengths` or
+// `vsgrasp plan --margin-rest-lengths`; asked for, the planner designs them for the tolerated
+// shifts and says so in the rationale (planner/plan_design.cc), with other rest lengths than
+// the same request's without them (the built-in 3-finger plan).
+TEST_F(PlanRequestFileTest, MarginRestLengthsDefaultOffAndReachThePlanner) {
+  const std::string head = R"({"schema": "vsgrasp.plan_request/1", "hand": "dlr-hit-ii", )"
+                           R"("object": "glue-stick")";
+  PlanOptions o;
+  ParsePlanRequest(head + "}", "r.json", "", &o);
+  EXPECT_FALSE(o.margin_rest_lengths);
+  ParsePlanRequest(head + R"(, "margin_rest_lengths": true})", "r.json", "", &o);
+  EXPECT_TRUE(o.margin_rest_lengths);
+  ExpectThrowsWith(
+      [&] {
+        PlanOptions bad;
+        ParsePlanRequest(head + R"(, "margin_rest_lengths": 1})", "r.json", "", &bad);
+      },
+      "request 'r.json': margin_rest_lengths: must be true or false, got 1");
+
+  PlanOptions file;
+  file.request =
+      vsg::test_paths::SourcePath("datasets/plan_requests/dlr-hit-ii/glue-stick/3-finger-top.json");
+  file.timeout_s = 600.0;  // sanitizer builds plan 10-30x slower
+  ReadPlanRequestFile(file.request, &file);
+  file.request.clear();
+  file.margin_rest_lengths = true;
+  file.output = (dir_ / "margin.json").string();
+  std::ostringstream out;
+  ASSERT_EQ(RunPlanCommand(file, out), kExitOk) << out.str();
+  const model::GraspPlan with = model::GraspPlanFromJson(ReadFile(file.output), "margin.json");
+  EXPECT_EQ(with.rationale.find("margin not requested"), std::string::npos) << with.rationale;
+  EXPECT_EQ(with.rationale.find("no rest-length margin"), std::string::npos) << with.rationale;
+  const model::GraspPlan without =
+      datasets::LoadPlan("builtin:dlr-hit-ii/glue-stick/3-finger-top").plan;
+  ASSERT_EQ(with.thumb_springs.size(), without.thumb_springs.size());
+  bool differs = false;
+  for (std::size_t i = 0; i < with.thumb_springs.size(); ++i) {
+    differs =
+        differs || with.thumb_springs[i].rest_length_m != without.thumb_springs[i].rest_length_m;
+  }
+  EXPECT_TRUE(differs) << "the margin left every rest length as the planned chords give it";
 }
 
 TEST_F(PlanRequestFileTest, NamesTheFileTheElementAndTheRule) {
