@@ -18,6 +18,7 @@
 #include <thread>
 #include <tuple>
 #include <utility>
+#include <vector>
 
 #include "analysis/coverage.h"
 #include "analysis/envelope.h"
@@ -295,8 +296,15 @@ int RunCoverageCommand(const CoverageOptions& o, std::ostream& out, std::ostream
   // Every input is checked before the first trial.
   const datasets::LoadedPlan loaded = datasets::LoadPlan(o.plan);
   const std::string plan_text = ReadPlanText(loaded, o.plan);
-  const datasets::LoadedHand hand = datasets::LoadHand(loaded.plan.hand.name);
-  for (const std::string& change : datasets::HandChanges(loaded.plan, hand, loaded.name)) {
+  const datasets::LoadedHand hand = datasets::LoadHand(o.hand.value_or(loaded.plan.hand.name));
+  const std::vector<std::string> changes = datasets::HandChanges(loaded.plan, hand, loaded.name);
+  // --hand only says where the plan's hand is: a map of another hand under this plan would mix
+  // two hands in one sweep of the store.
+  if (o.hand && !changes.empty()) {
+    throw std::invalid_argument("--hand '" + *o.hand + "': " + changes.front() +
+                                "; --hand locates the plan's own hand (re-plan for another)");
+  }
+  for (const std::string& change : changes) {
     err << "vsgrasp coverage: warning: " << change << "; re-plan for this hand\n";
   }
   datasets::CheckPlanAgainstHand(loaded.plan, hand.hand, loaded.name);
@@ -503,6 +511,9 @@ void AddCoverageCommand(CLI::App& app, std::function<int()>& run) {
                 "Adaptive refinement: coarse pass, then trials only on the success boundary");
   sub->add_option("--refine-levels", options->refine_levels,
                   "With --refine: levels (coarse step = step x 2^levels); 0 picks up to 3");
+  sub->add_option("--hand", options->hand,
+                  "Where the plan's hand is: built-in name or URDF file (default: the plan's "
+                  "hand.name from the working folder); its hashes must be the plan's");
   sub->add_option("--db", options->db, "Results store (SQLite)")->capture_default_str();
   sub->add_flag("--resume", options->resume, "Continue the newest matching sweep of --db");
   sub->add_option("--jobs", options->jobs, "Threads per process (default: all cores)");

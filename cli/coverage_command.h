@@ -22,6 +22,10 @@ namespace vsg::cli {
 /// Options of `vsgrasp coverage`.
 struct CoverageOptions {
   std::string plan{"builtin:dlr-hit-ii/glue-stick/3-finger-top"};  ///< built-in name or file
+  /// Where the plan's hand is (a built-in name or a URDF file); default the plan's
+  /// `hand.name`, which for a URDF file is its bare file name, found from the working folder.
+  /// It must be the plan's own hand: its URDF and traits hashes those the plan records.
+  std::optional<std::string> hand;
   double range_mm{60.0};        ///< largest |error| of a cell centre along x and y [mm], ≥ 0
   double step_mm{5.0};          ///< cell size [mm], > 0; range a whole multiple of it
   int trials{10};               ///< seeded trials per cell and controller, ≥ 1

@@ -74,13 +74,26 @@ TEST(ThirdHandCliTest, PlansSimulatesAndMapsWithTheTraitsItsFilesGive) {
   const nlohmann::json trial = nlohmann::json::parse(sim.out);
   EXPECT_TRUE(trial.contains("outcome")) << sim.out;
 
-  // A tiny coverage map: 3 × 3 cells, one trial each, both controllers.
+  // A tiny coverage map: 3 × 3 cells, one trial each, both controllers, run from the folder
+  // above: --hand says where the plan's hand is (the plan names it by its file name).
   const CliResult map = RunCli(
-      "coverage --plan plan.json --range-mm 10 --step-mm 10 --trials 1 --jobs 1 --db map.sqlite "
-      "--json",
-      dir);
+      "coverage --plan ok/plan.json --hand ok/vsg-gripper3.urdf --range-mm 10 --step-mm 10 "
+      "--trials 1 --jobs 1 --db ok/map.sqlite --json",
+      dir.parent_path());
   ASSERT_EQ(map.rc, 0) << map.out << map.err;
   EXPECT_TRUE(fs::exists(dir / "map.sqlite"));
+  EXPECT_EQ(map.err.find("warning"), std::string::npos) << map.err;
+  // Another hand is not the plan's: bad input before any trial, naming the flag and the hash.
+  const CliResult other = RunCli(
+      "coverage --plan plan.json --hand allegro-v4 --range-mm 10 --step-mm 10 --trials 1 "
+      "--db other.sqlite",
+      dir);
+  EXPECT_EQ(other.rc, 3) << other.out << other.err;
+  EXPECT_NE(other.err.find("--hand 'allegro-v4': plan 'plan.json' was made for hand "
+                           "'vsg-gripper3.urdf' with URDF SHA-256 "),
+            std::string::npos)
+      << other.err;
+  EXPECT_FALSE(fs::exists(dir / "other.sqlite"));
   EXPECT_EQ(sim.err.find("warning"), std::string::npos) << sim.err;
 
   // The sidecar edited after planning (another noise figure): the plan records the traits'
