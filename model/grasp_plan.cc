@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <nlohmann/json.hpp>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -866,13 +867,14 @@ class Reader {
 // `path` is "hand" or "object". Version 2 adds optional fields: an object's `path`, `mass_kg`
 // and `friction`, a hand's `traits_sha256`; in a version-1 plan each is refused by name.
 PlannedAsset ReadAsset(const Reader& r, const Json& j, std::string_view path, bool v2) {
+  using Field = std::pair<const char*, const char*>;  // name, what it holds
+  static constexpr Field kObjectV2[] = {{"path", "an object path"},
+                                        {"mass_kg", "an object mass"},
+                                        {"friction", "an object friction"}};
+  static constexpr Field kHandV2[] = {{"traits_sha256", "the hand traits' hash"}};
   const bool object = path == "object";
-  const std::vector<std::pair<const char*, const char*>> v2_fields =
-      object ? std::vector<std::pair<const char*, const char*>>{{"path", "an object path"},
-                                                                {"mass_kg", "an object mass"},
-                                                                {"friction", "an object friction"}}
-             : std::vector<std::pair<const char*, const char*>>{
-                   {"traits_sha256", "the hand traits' hash"}};
+  const std::span<const Field> v2_fields =
+      object ? std::span<const Field>(kObjectV2) : std::span<const Field>(kHandV2);
   if (!v2 && j.is_object()) {
     for (const auto& [field, what] : v2_fields) {
       if (!j.contains(field)) continue;

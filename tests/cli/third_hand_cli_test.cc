@@ -10,7 +10,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -98,11 +97,7 @@ TEST(ThirdHandCliTest, PlansSimulatesAndMapsWithTheTraitsItsFilesGive) {
 
   // The sidecar edited after planning (another noise figure): the plan records the traits'
   // hash, so simulating it says the traits changed.
-  std::string traits;
-  {
-    std::ifstream in(dir / "vsg-gripper3.traits.json");
-    traits.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  std::string traits = vsg::testing::ReadWholeFile(dir / "vsg-gripper3.traits.json");
   const std::size_t at = traits.find("\"noise_N_m\": 0.002");
   ASSERT_NE(at, std::string::npos) << traits;
   traits.replace(at, 18, "\"noise_N_m\": 0.003");

@@ -127,19 +127,26 @@ TEST_F(PlanRequestFileTest, ResolvesPathsAgainstTheRequestsFolder) {
   EXPECT_EQ(o.object, "glue-stick");
 }
 
-// The joint-space opening is off unless the request turns it on (the DLR/HIT II built-ins'
-// requests do), the same as `vsgrasp plan --open-joint-space`.
-TEST_F(PlanRequestFileTest, OpenInJointSpaceDefaultsOffAndCanBeTurnedOn) {
+// A boolean request field `field` sets `member`: off when the field is absent, on with true,
+// off with false.
+void ExpectOffUnlessTurnedOn(const std::string& field, bool PlanOptions::*member) {
+  SCOPED_TRACE(field);
   const std::string head = R"({"schema": "vsgrasp.plan_request/1", "hand": "dlr-hit-ii", )"
                            R"("object": "glue-stick")";
   PlanOptions o;
   ParsePlanRequest(head + "}", "r.json", "", &o);
-  EXPECT_FALSE(o.open_joint_space);
-  ParsePlanRequest(head + R"(, "open_in_joint_space": true})", "r.json", "", &o);
-  EXPECT_TRUE(o.open_joint_space);
+  EXPECT_FALSE(o.*member);
+  ParsePlanRequest(head + ", \"" + field + "\": true}", "r.json", "", &o);
+  EXPECT_TRUE(o.*member);
   PlanOptions off;
-  ParsePlanRequest(head + R"(, "open_in_joint_space": false})", "r.json", "", &off);
-  EXPECT_FALSE(off.open_joint_space);
+  ParsePlanRequest(head + ", \"" + field + "\": false}", "r.json", "", &off);
+  EXPECT_FALSE(off.*member);
+}
+
+// The joint-space opening is off unless the request turns it on (the DLR/HIT II built-ins'
+// requests do), the same as `vsgrasp plan --open-joint-space`.
+TEST_F(PlanRequestFileTest, OpenInJointSpaceDefaultsOffAndCanBeTurnedOn) {
+  ExpectOffUnlessTurnedOn("open_in_joint_space", &PlanOptions::open_joint_space);
 }
 
 // The margin rest lengths are off unless asked for, by the file's `margin_rest_lengths` or
@@ -147,13 +154,9 @@ TEST_F(PlanRequestFileTest, OpenInJointSpaceDefaultsOffAndCanBeTurnedOn) {
 // shifts and says so in the rationale (planner/plan_design.cc), with other rest lengths than
 // the same request's without them (the built-in 3-finger plan).
 TEST_F(PlanRequestFileTest, MarginRestLengthsDefaultOffAndReachThePlanner) {
+  ExpectOffUnlessTurnedOn("margin_rest_lengths", &PlanOptions::margin_rest_lengths);
   const std::string head = R"({"schema": "vsgrasp.plan_request/1", "hand": "dlr-hit-ii", )"
                            R"("object": "glue-stick")";
-  PlanOptions o;
-  ParsePlanRequest(head + "}", "r.json", "", &o);
-  EXPECT_FALSE(o.margin_rest_lengths);
-  ParsePlanRequest(head + R"(, "margin_rest_lengths": true})", "r.json", "", &o);
-  EXPECT_TRUE(o.margin_rest_lengths);
   ExpectThrowsWith(
       [&] {
         PlanOptions bad;
