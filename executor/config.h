@@ -222,6 +222,28 @@ struct ExecutorConfig {
   /// fingertips are the paper's §3 frame); the paper leaves the law after phase 4 open. Off:
   /// the law before this hold (springs, heights and centroid only).
   bool hold_grasp_shape{true};
+  /// Adaptive strategy, thumb springs with engage_speed_m_per_s > 0 whose planned chord d_p
+  /// (the distance between the thumb's and the finger's planned contacts, the approach paths'
+  /// last points) exceeds l_0: the spring keeps the squeeze it was designed for,
+  /// K (d_p − l_0), at whatever chord the grasp closes on. Its rest length moves at the
+  /// engage speed towards min(l_0, max(l_min, l − (d_p − l_0))), l the current thumb–finger
+  /// distance and l_min the sum of the two fingertip sphere radii (the tips touching), so
+  ///  - at the planned chord it is l_0, the paper's law;
+  ///  - at a longer chord it stays l_0 (more squeeze, as without this);
+  ///  - at a shorter chord, which a displaced object gives, it shortens, and a finger the
+  ///    springs have drawn in but that has not reached the object keeps closing, as the
+  ///    paper's phase 5 has it ("the remaining fingers would then move in until every finger
+  ///    makes contact with the object").
+  /// Measured on the planner's 3-finger glue-stick plan (DLR/HIT II, stick 25 mm towards the
+  /// fingers, seed 1) before this: the index and middle touched first and pushed the stick
+  /// 11 mm back; the thumb, drawn in, stopped where the thumb–index spring was at 35.8 mm
+  /// against its 34.6 mm rest length (0.26–0.30 N, within the thumb's drive friction), about
+  /// 1 mm short of the stick, and the stick was lifted between the index and the middle with
+  /// the thumb at 0 N. The baseline's squeeze is its approach impedance times the overshoot,
+  /// sized to the same planned force, so both controllers grip with the planned force. The rest
+  /// length changes at the engage speed only (no force step). Off: the rest length stays l_0
+  /// after the engagement.
+  bool hold_planned_squeeze{true};
 };
 
 /// Builds the config for `hand` from `plan`: resolves finger and joint names to indices, copies

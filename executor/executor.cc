@@ -95,6 +95,19 @@ GraspExecutor::GraspExecutor(const model::Hand& hand, ExecutorConfig config)
     }
     paths_.push_back(std::move(path));
   }
+  if (config_.hold_planned_squeeze && config_.strategy == Strategy::kAdaptive) {
+    for (int i = 0; i < frame_.num_thumb_springs(); ++i) {
+      const SpringConfig& sp = frame_.thumb_spring(i);
+      const int sa = slot_of_finger_[sp.finger_a];
+      const int sb = slot_of_finger_[sp.finger_b];
+      if (sa < 0 || sb < 0) continue;
+      const double d_p_m =
+          (paths_[sa][planned_end_[sa]].p_H_m - paths_[sb][planned_end_[sb]].p_H_m).norm();
+      frame_.SetSqueezeHold(i, d_p_m - sp.length_m,
+                            hand.fingers()[sp.finger_a].sphere_radius_m +
+                                hand.fingers()[sp.finger_b].sphere_radius_m);
+    }
+  }
   effort_limit_ = hand.effort_limits() * config_.safety.effort_limit_fraction;
   const DriveFrictionCompensation& df = config_.drive_friction;
   viscous_compensation_ =
@@ -394,7 +407,7 @@ void GraspExecutor::ComputeLaw(const HandState& state) noexcept {
   const bool springs_on =
       config_.strategy == Strategy::kAdaptive && hand_phase_ != HandPhase::kApproach;
   tau_ctrl_.setZero(hand_->num_coordinates());
-  if (springs_on) frame_.AdvanceEngagement(state.t_s - t_prev_s_);
+  if (springs_on) frame_.AdvanceEngagement(state.t_s - t_prev_s_, tips_);
   frame_.Calc(tips_, &tau_frame_);
   if (springs_on) {
     tau_ctrl_ += tau_frame_;

@@ -33,7 +33,9 @@ VirtualSpringFrame::VirtualSpringFrame(const model::Hand& hand,
       collision_(std::move(collision_springs)),
       thumb_readings_(thumb_.size()),
       collision_readings_(collision_.size()),
-      thumb_rest_m_(thumb_.size(), 0.0) {
+      thumb_rest_m_(thumb_.size(), 0.0),
+      hold_stretch_m_(thumb_.size(), 0.0),
+      hold_min_rest_m_(thumb_.size(), 0.0) {
   ResetEngagement();
 }
 
@@ -51,12 +53,26 @@ void VirtualSpringFrame::Engage(const Fingertips& tips) noexcept {
   }
 }
 
-void VirtualSpringFrame::AdvanceEngagement(double dt_s) noexcept {
+void VirtualSpringFrame::SetSqueezeHold(int i, double stretch_m, double min_rest_m) {
+  hold_stretch_m_[i] = stretch_m > 0.0 ? stretch_m : 0.0;
+  hold_min_rest_m_[i] = std::max(0.0, min_rest_m);
+}
+
+void VirtualSpringFrame::AdvanceEngagement(double dt_s, const Fingertips& tips) noexcept {
   if (!(dt_s > 0.0)) return;
   for (std::size_t i = 0; i < thumb_.size(); ++i) {
     const SpringConfig& s = thumb_[i];
     if (!(s.engage_speed_m_per_s > 0.0)) continue;
-    thumb_rest_m_[i] = std::max(s.length_m, thumb_rest_m_[i] - s.engage_speed_m_per_s * dt_s);
+    double target = s.length_m;
+    if (hold_stretch_m_[i] > 0.0) {
+      const double l = (tips.p_HS[s.finger_a] - tips.p_HS[s.finger_b]).norm();
+      if (std::isfinite(l)) {
+        target = std::min(s.length_m, std::max(hold_min_rest_m_[i], l - hold_stretch_m_[i]));
+      }
+    }
+    const double step = s.engage_speed_m_per_s * dt_s;
+    double& rest = thumb_rest_m_[i];
+    rest = rest > target ? std::max(target, rest - step) : std::min(target, rest + step);
   }
 }
 

@@ -108,9 +108,18 @@ class VirtualSpringFrame {
   /// length becomes max(l_0, ‖x_1 − x_i‖) at `tips`. Springs with speed 0 keep l_0.
   /// @note real-time safe
   void Engage(const Fingertips& tips) noexcept;
-  /// Moves every engaging rest length towards l_0 by engage_speed_m_per_s · dt_s (dt_s ≥ 0).
+  /// Moves every engaging rest length towards its target by at most engage_speed_m_per_s ·
+  /// dt_s (dt_s ≥ 0). The target is l_0, or for a spring with a squeeze hold
+  /// (SetSqueezeHold) min(l_0, max(l_min, l − s)) with l its length at `tips`.
   /// @note real-time safe
-  void AdvanceEngagement(double dt_s) noexcept;
+  void AdvanceEngagement(double dt_s, const Fingertips& tips) noexcept;
+  /// Gives thumb spring i a squeeze hold (ExecutorConfig::hold_planned_squeeze): its rest
+  /// length may shorten below l_0 to keep the stretch stretch_m (> 0) [m], never below
+  /// min_rest_m [m]. Only springs with engage_speed_m_per_s > 0 use it.
+  /// @note not real-time safe
+  void SetSqueezeHold(int i, double stretch_m, double min_rest_m);
+  /// The squeeze hold's stretch of thumb spring i [m] (0: none).
+  double squeeze_hold_stretch_m(int i) const { return hold_stretch_m_[i]; }
   /// Back to the configured rest lengths (l_0).
   /// @note real-time safe
   void ResetEngagement() noexcept;
@@ -137,6 +146,8 @@ class VirtualSpringFrame {
   std::vector<SpringReading> thumb_readings_;
   std::vector<SpringReading> collision_readings_;
   std::vector<double> thumb_rest_m_;  // rest length in force per thumb spring
+  std::vector<double> hold_stretch_m_;  // squeeze hold per thumb spring (0: none)
+  std::vector<double> hold_min_rest_m_;
   double energy_J_{0.0};
 };
 

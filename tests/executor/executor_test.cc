@@ -776,6 +776,100 @@ TEST_P(ExecutorTest, EngagingSpringsStartAtTheContactDistanceAndReachTheRestLeng
   }
 }
 
+// The squeeze hold (ExecutorConfig::hold_planned_squeeze). Each thumb spring's planned chord
+// d_p (the distance of the two approach paths' last points) is placed against the chord l the
+// fingertips hold in the test, the stretch s = d_p − l_0 chosen per spring:
+//  - chord shorter than planned (d_p = l + 5 mm, s = 10 mm): the rest length goes to l − s, so
+//    the spring pulls with K s, the planned squeeze, where l_0 would give half of it;
+//  - chord longer than planned (d_p = l − 5 mm, s = 10 mm): it stays l_0;
+//  - a stretch that would take it below the two fingertip spheres touching: it stops there.
+// The rest length moves by at most v dt per cycle, and with the hold off it is l_0.
+TEST_P(ExecutorTest, SqueezeHoldKeepsThePlannedStretchAtAShorterChord) {
+  const model::Hand& h = hand();
+  constexpr double kSpeed = 0.05;
+  constexpr double kStretch = 0.010;
+  ExecutorConfig on = Config();
+  Script s(h, kind());
+  std::vector<double> l, expected_rest;
+  auto slot_of = [&](int finger) {
+    for (std::size_t k = 0; k < on.fingers.size(); ++k) {
+      if (on.fingers[k].finger == finger) return k;
+    }
+    ADD_FAILURE() << "finger " << finger << " not in the plan";
+    return std::size_t{0};
+  };
+  for (std::size_t i = 0; i < on.thumb_springs.size(); ++i) {
+    SpringConfig& sp = on.thumb_springs[i];
+    sp.engage_speed_m_per_s = kSpeed;
+    const double li = testing::TipDistance(h, sp.finger_a, sp.finger_b, s.q);
+    const double floor_m =
+        h.fingers()[sp.finger_a].sphere_radius_m + h.fingers()[sp.finger_b].sphere_radius_m;
+    ASSERT_GT(li, floor_m + 0.02) << "the test needs room above the tips touching";
+    double d_p = 0.0;
+    switch (i % 3) {
+      case 0:  // shorter than planned
+        d_p = li + 0.005;
+        sp.length_m = d_p - kStretch;
+        expected_rest.push_back(li - kStretch);
+        break;
+      case 1:  // longer than planned
+        d_p = li - 0.005;
+        sp.length_m = d_p - kStretch;
+        expected_rest.push_back(sp.length_m);
+        break;
+      default:  // the floor
+        sp.length_m = floor_m + 0.001;
+        d_p = li + 0.005;
+        expected_rest.push_back(floor_m);
+        break;
+    }
+    // Move the finger's planned contact along the thumb–finger line to the chord d_p.
+    const Eigen::Vector3d a = on.fingers[slot_of(sp.finger_a)].approach_path.back().p_H_m;
+    Eigen::Vector3d& b = on.fingers[slot_of(sp.finger_b)].approach_path.back().p_H_m;
+    b = a + d_p * (b - a).normalized();
+    l.push_back(li);
+  }
+  ExecutorConfig off = on;
+  off.hold_planned_squeeze = false;
+  GraspExecutor ex_on(h, on), ex_off(h, off);
+  double t = 0.0;
+  HandVector cmd;
+  s.Push("thumb");
+  const int n = ex_on.springs().num_thumb_springs();
+  ASSERT_EQ(n, static_cast<int>(on.thumb_springs.size()));
+  std::vector<double> prev(n, -1.0);
+  for (int cycle = 0; cycle < 3000; ++cycle) {
+    ASSERT_FALSE(IsFault(ex_on.Update(s.At(t), &cmd)));
+    ASSERT_FALSE(IsFault(ex_off.Update(s.At(t), &cmd)));
+    t += kDt_s;
+    if (ex_on.first_contact_finger() < 0) continue;
+    for (int i = 0; i < n; ++i) {
+      const double rest = ex_on.springs().thumb_rest_length_m(i);
+      if (prev[i] >= 0.0) {
+        ASSERT_LE(std::abs(rest - prev[i]), kSpeed * kDt_s * (1.0 + 1e-9)) << "spring " << i;
+      }
+      prev[i] = rest;
+    }
+  }
+  ASSERT_EQ(ex_on.first_contact_finger(), 0);
+  for (int i = 0; i < n; ++i) {
+    const SpringConfig& sp = ex_on.springs().thumb_spring(i);
+    EXPECT_NEAR(ex_on.springs().squeeze_hold_stretch_m(i),
+                i % 3 == 2 ? l[i] + 0.005 - sp.length_m : kStretch, 1e-12)
+        << "spring " << i;
+    EXPECT_NEAR(ex_on.springs().thumb_rest_length_m(i), expected_rest[i], 1e-12) << "spring " << i;
+    EXPECT_EQ(ex_off.springs().thumb_rest_length_m(i), sp.length_m) << "spring " << i;
+    const double K = sp.stiffness_N_per_m;
+    EXPECT_NEAR(ex_on.springs().thumb_reading(i).spring_force_N, K * (l[i] - expected_rest[i]),
+                1e-9)
+        << "spring " << i;
+    if (i % 3 == 0) {
+      EXPECT_NEAR(ex_on.springs().thumb_reading(i).spring_force_N, K * kStretch, 1e-9);
+      EXPECT_NEAR(ex_off.springs().thumb_reading(i).spring_force_N, K * 0.005, 1e-9);
+    }
+  }
+}
+
 // keep_planned_height: from the first contact on, every participating fingertip but the first
 // in contact (until the grasp is caged) also tracks the vertical (−g) component of its planned
 // path. Oracle: two executors on identical inputs, with and without it; the difference is

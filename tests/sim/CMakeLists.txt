@@ -57,6 +57,9 @@ if(TARGET vsg_executor)
   # Every built-in plan's closing with the object far away, 50 seeds: no false contact.
   vsg_add_test(sim_false_contact_test SOURCES false_contact_test.cc
     LIBS vsgrasp::sim vsgrasp::planner vsgrasp::datasets LABELS slow)
+  # The squeeze hold on the measured trial that called for it (one trial, 0.4 s).
+  vsg_add_test(sim_squeeze_hold_trial_test SOURCES squeeze_hold_trial_test.cc
+    LIBS vsgrasp::sim vsgrasp::datasets)
 endif()
 if(TARGET vsg_executor)
   # The plant's own integrator against Simbody's forward dynamics and RungeKutta3Integrator.
