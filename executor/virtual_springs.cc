@@ -35,15 +35,18 @@ VirtualSpringFrame::VirtualSpringFrame(const model::Hand& hand,
       collision_readings_(collision_.size()),
       thumb_rest_m_(thumb_.size(), 0.0),
       hold_stretch_m_(thumb_.size(), 0.0),
-      hold_min_rest_m_(thumb_.size(), 0.0) {
+      hold_min_rest_m_(thumb_.size(), 0.0),
+      hold_latched_rest_m_(thumb_.size(), 0.0) {
   ResetEngagement();
 }
 
 void VirtualSpringFrame::ResetEngagement() noexcept {
   for (std::size_t i = 0; i < thumb_.size(); ++i) thumb_rest_m_[i] = thumb_[i].length_m;
+  hold_latched_ = false;
 }
 
 void VirtualSpringFrame::Engage(const Fingertips& tips) noexcept {
+  hold_latched_ = false;
   for (std::size_t i = 0; i < thumb_.size(); ++i) {
     const SpringConfig& s = thumb_[i];
     thumb_rest_m_[i] = s.length_m;
@@ -60,13 +63,32 @@ void VirtualSpringFrame::SetSqueezeHold(int i, double stretch_m, double min_rest
 
 void VirtualSpringFrame::AdvanceEngagement(double dt_s, const Fingertips& tips) noexcept {
   if (!(dt_s > 0.0)) return;
+  // 1 µm: a numerical tolerance for "pulls with the planned squeeze" (the rest length reaches
+  // l − s exactly when the chord stays put, and the chord moves by far more than this per
+  // cycle while a finger is still closing).
+  constexpr double kReached_m = 1e-6;
+  if (!hold_latched_) {
+    for (std::size_t i = 0; i < thumb_.size(); ++i) {
+      const SpringConfig& s = thumb_[i];
+      if (!(s.engage_speed_m_per_s > 0.0) || !(hold_stretch_m_[i] > 0.0)) continue;
+      const double l = (tips.p_HS[s.finger_a] - tips.p_HS[s.finger_b]).norm();
+      if (l - thumb_rest_m_[i] >= hold_stretch_m_[i] - kReached_m) hold_latched_ = true;
+    }
+    if (hold_latched_) {
+      for (std::size_t i = 0; i < thumb_.size(); ++i) {
+        hold_latched_rest_m_[i] = std::min(thumb_[i].length_m, thumb_rest_m_[i]);
+      }
+    }
+  }
   for (std::size_t i = 0; i < thumb_.size(); ++i) {
     const SpringConfig& s = thumb_[i];
     if (!(s.engage_speed_m_per_s > 0.0)) continue;
     double target = s.length_m;
     if (hold_stretch_m_[i] > 0.0) {
       const double l = (tips.p_HS[s.finger_a] - tips.p_HS[s.finger_b]).norm();
-      if (std::isfinite(l)) {
+      if (hold_latched_) {
+        target = hold_latched_rest_m_[i];
+      } else if (std::isfinite(l)) {
         target = std::min(s.length_m, std::max(hold_min_rest_m_[i], l - hold_stretch_m_[i]));
       }
     }

@@ -110,7 +110,11 @@ class VirtualSpringFrame {
   void Engage(const Fingertips& tips) noexcept;
   /// Moves every engaging rest length towards its target by at most engage_speed_m_per_s ·
   /// dt_s (dt_s ≥ 0). The target is l_0, or for a spring with a squeeze hold
-  /// (SetSqueezeHold) min(l_0, max(l_min, l − s)) with l its length at `tips`.
+  /// (SetSqueezeHold) min(l_0, max(l_min, l − s)) with l its length at `tips`, until the first
+  /// held spring pulls with its planned squeeze (l − rest ≥ s): the thumb then presses the
+  /// object, and from that cycle on every held spring's target is min(l_0, its rest length
+  /// then), so a finger that slides around the object afterwards relaxes its spring as
+  /// without the hold instead of being pulled on round it.
   /// @note real-time safe
   void AdvanceEngagement(double dt_s, const Fingertips& tips) noexcept;
   /// Gives thumb spring i a squeeze hold (ExecutorConfig::hold_planned_squeeze): its rest
@@ -148,6 +152,10 @@ class VirtualSpringFrame {
   std::vector<double> thumb_rest_m_;  // rest length in force per thumb spring
   std::vector<double> hold_stretch_m_;  // squeeze hold per thumb spring (0: none)
   std::vector<double> hold_min_rest_m_;
+  // The squeeze holds' latch (AdvanceEngagement): set when a held spring first pulls with its
+  // planned squeeze; from then on each held spring's target is its rest length then (≤ l_0).
+  bool hold_latched_{false};
+  std::vector<double> hold_latched_rest_m_;
   double energy_J_{0.0};
 };
 

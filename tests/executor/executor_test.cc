@@ -778,95 +778,164 @@ TEST_P(ExecutorTest, EngagingSpringsStartAtTheContactDistanceAndReachTheRestLeng
 
 // The squeeze hold (ExecutorConfig::hold_planned_squeeze). Each thumb spring's planned chord
 // d_p (the distance of the two approach paths' last points) is placed against the chord l the
-// fingertips hold in the test, the stretch s = d_p − l_0 chosen per spring:
-//  - chord shorter than planned (d_p = l + 5 mm, s = 10 mm): the rest length goes to l − s, so
-//    the spring pulls with K s, the planned squeeze, where l_0 would give half of it;
-//  - chord longer than planned (d_p = l − 5 mm, s = 10 mm): it stays l_0;
-//  - a stretch that would take it below the two fingertip spheres touching: it stops there.
-// The rest length moves by at most v dt per cycle, and with the hold off it is l_0.
-TEST_P(ExecutorTest, SqueezeHoldKeepsThePlannedStretchAtAShorterChord) {
-  const model::Hand& h = hand();
-  constexpr double kSpeed = 0.05;
-  constexpr double kStretch = 0.010;
-  ExecutorConfig on = Config();
-  Script s(h, kind());
-  std::vector<double> l, expected_rest;
+// fingertips hold in the test (q fixed), with the stretch s = d_p − l_0 chosen per spring.
+enum class HoldCase { kShorter, kLonger, kFloor };
+
+struct HoldSetup {
+  ExecutorConfig config;
+  std::vector<double> l;          // the chord the test holds [m]
+  std::vector<double> floor_m;    // the two fingertip radii
+  std::vector<double> stretch_m;  // s
+};
+
+HoldSetup MakeHoldSetup(const model::Hand& h, ExecutorConfig config, const HandVector& q,
+                        const std::vector<HoldCase>& cases, double speed) {
+  HoldSetup out;
   auto slot_of = [&](int finger) {
-    for (std::size_t k = 0; k < on.fingers.size(); ++k) {
-      if (on.fingers[k].finger == finger) return k;
+    for (std::size_t k = 0; k < config.fingers.size(); ++k) {
+      if (config.fingers[k].finger == finger) return k;
     }
     ADD_FAILURE() << "finger " << finger << " not in the plan";
     return std::size_t{0};
   };
-  for (std::size_t i = 0; i < on.thumb_springs.size(); ++i) {
-    SpringConfig& sp = on.thumb_springs[i];
-    sp.engage_speed_m_per_s = kSpeed;
-    const double li = testing::TipDistance(h, sp.finger_a, sp.finger_b, s.q);
+  for (std::size_t i = 0; i < config.thumb_springs.size(); ++i) {
+    SpringConfig& sp = config.thumb_springs[i];
+    sp.engage_speed_m_per_s = speed;
+    const double li = testing::TipDistance(h, sp.finger_a, sp.finger_b, q);
     const double floor_m =
         h.fingers()[sp.finger_a].sphere_radius_m + h.fingers()[sp.finger_b].sphere_radius_m;
-    ASSERT_GT(li, floor_m + 0.02) << "the test needs room above the tips touching";
+    EXPECT_GT(li, floor_m + 0.02) << "the test needs room above the tips touching";
     double d_p = 0.0;
-    switch (i % 3) {
-      case 0:  // shorter than planned
+    switch (cases[i % cases.size()]) {
+      case HoldCase::kShorter:  // planned 5 mm longer than held, s = 10 mm
         d_p = li + 0.005;
-        sp.length_m = d_p - kStretch;
-        expected_rest.push_back(li - kStretch);
+        sp.length_m = d_p - 0.010;
         break;
-      case 1:  // longer than planned
+      case HoldCase::kLonger:  // planned 5 mm shorter than held, s = 12 mm
         d_p = li - 0.005;
-        sp.length_m = d_p - kStretch;
-        expected_rest.push_back(sp.length_m);
+        sp.length_m = d_p - 0.012;
         break;
-      default:  // the floor
+      case HoldCase::kFloor:  // l − s below the tips touching
         sp.length_m = floor_m + 0.001;
         d_p = li + 0.005;
-        expected_rest.push_back(floor_m);
         break;
     }
     // Move the finger's planned contact along the thumb–finger line to the chord d_p.
-    const Eigen::Vector3d a = on.fingers[slot_of(sp.finger_a)].approach_path.back().p_H_m;
-    Eigen::Vector3d& b = on.fingers[slot_of(sp.finger_b)].approach_path.back().p_H_m;
+    const Eigen::Vector3d a = config.fingers[slot_of(sp.finger_a)].approach_path.back().p_H_m;
+    Eigen::Vector3d& b = config.fingers[slot_of(sp.finger_b)].approach_path.back().p_H_m;
     b = a + d_p * (b - a).normalized();
-    l.push_back(li);
+    out.l.push_back(li);
+    out.floor_m.push_back(floor_m);
+    out.stretch_m.push_back(d_p - sp.length_m);
   }
-  ExecutorConfig off = on;
-  off.hold_planned_squeeze = false;
-  GraspExecutor ex_on(h, on), ex_off(h, off);
-  double t = 0.0;
+  out.config = std::move(config);
+  return out;
+}
+
+// Runs `cycles` cycles at 1 kHz on both executors and checks the rate limit v dt of every
+// rest length once the springs are on.
+void RunHold(GraspExecutor* on, GraspExecutor* off, const Script& s, double* t, int cycles,
+             double speed) {
   HandVector cmd;
-  s.Push("thumb");
-  const int n = ex_on.springs().num_thumb_springs();
-  ASSERT_EQ(n, static_cast<int>(on.thumb_springs.size()));
+  const int n = on->springs().num_thumb_springs();
   std::vector<double> prev(n, -1.0);
-  for (int cycle = 0; cycle < 3000; ++cycle) {
-    ASSERT_FALSE(IsFault(ex_on.Update(s.At(t), &cmd)));
-    ASSERT_FALSE(IsFault(ex_off.Update(s.At(t), &cmd)));
-    t += kDt_s;
-    if (ex_on.first_contact_finger() < 0) continue;
+  for (int cycle = 0; cycle < cycles; ++cycle) {
+    ASSERT_FALSE(IsFault(on->Update(s.At(*t), &cmd)));
+    ASSERT_FALSE(IsFault(off->Update(s.At(*t), &cmd)));
+    *t += kDt_s;
+    if (on->first_contact_finger() < 0) continue;
     for (int i = 0; i < n; ++i) {
-      const double rest = ex_on.springs().thumb_rest_length_m(i);
+      const double rest = on->springs().thumb_rest_length_m(i);
       if (prev[i] >= 0.0) {
-        ASSERT_LE(std::abs(rest - prev[i]), kSpeed * kDt_s * (1.0 + 1e-9)) << "spring " << i;
+        ASSERT_LE(std::abs(rest - prev[i]), speed * kDt_s * (1.0 + 1e-9)) << "spring " << i;
       }
       prev[i] = rest;
     }
   }
+}
+
+// The first spring's chord is shorter than planned, the others' longer:
+//  - the first spring's rest length goes to l − s, so it pulls with K s, the planned squeeze,
+//    where l_0 would give half of it; the others stay at l_0;
+//  - the first spring pulling with K s latches the holds: when its chord then shortens (a
+//    finger sliding round the object), its rest length stays, and the spring relaxes as it
+//    would without the hold instead of pulling the finger on.
+// With the hold off every rest length is l_0.
+TEST_P(ExecutorTest, SqueezeHoldKeepsThePlannedStretchAtAShorterChord) {
+  const model::Hand& h = hand();
+  constexpr double kSpeed = 0.05;
+  Script s(h, kind());
+  const HoldSetup setup = MakeHoldSetup(h, Config(), s.q, {HoldCase::kShorter}, kSpeed);
+  ExecutorConfig config = setup.config;
+  for (std::size_t i = 1; i < config.thumb_springs.size(); ++i) {
+    // the others: longer chords (their setup differs only in the case)
+    const HoldSetup longer = MakeHoldSetup(h, Config(), s.q, {HoldCase::kLonger}, kSpeed);
+    config.thumb_springs[i] = longer.config.thumb_springs[i];
+    const int b = config.thumb_springs[i].finger_b;
+    for (std::size_t k = 0; k < config.fingers.size(); ++k) {
+      if (config.fingers[k].finger == b) config.fingers[k] = longer.config.fingers[k];
+    }
+  }
+  ExecutorConfig off = config;
+  off.hold_planned_squeeze = false;
+  GraspExecutor ex_on(h, config), ex_off(h, off);
+  double t = 0.0;
+  s.Push("thumb");
+  RunHold(&ex_on, &ex_off, s, &t, 3000, kSpeed);
   ASSERT_EQ(ex_on.first_contact_finger(), 0);
+  const int n = ex_on.springs().num_thumb_springs();
+  ASSERT_GE(n, 2);
   for (int i = 0; i < n; ++i) {
     const SpringConfig& sp = ex_on.springs().thumb_spring(i);
-    EXPECT_NEAR(ex_on.springs().squeeze_hold_stretch_m(i),
-                i % 3 == 2 ? l[i] + 0.005 - sp.length_m : kStretch, 1e-12)
-        << "spring " << i;
-    EXPECT_NEAR(ex_on.springs().thumb_rest_length_m(i), expected_rest[i], 1e-12) << "spring " << i;
-    EXPECT_EQ(ex_off.springs().thumb_rest_length_m(i), sp.length_m) << "spring " << i;
     const double K = sp.stiffness_N_per_m;
-    EXPECT_NEAR(ex_on.springs().thumb_reading(i).spring_force_N, K * (l[i] - expected_rest[i]),
-                1e-9)
-        << "spring " << i;
-    if (i % 3 == 0) {
-      EXPECT_NEAR(ex_on.springs().thumb_reading(i).spring_force_N, K * kStretch, 1e-9);
-      EXPECT_NEAR(ex_off.springs().thumb_reading(i).spring_force_N, K * 0.005, 1e-9);
+    EXPECT_NEAR(ex_on.springs().squeeze_hold_stretch_m(i), i == 0 ? 0.010 : 0.012, 1e-12);
+    const double rest = i == 0 ? setup.l[0] - 0.010 : sp.length_m;
+    EXPECT_NEAR(ex_on.springs().thumb_rest_length_m(i), rest, 1e-12) << "spring " << i;
+    EXPECT_EQ(ex_off.springs().thumb_rest_length_m(i), sp.length_m) << "spring " << i;
+    if (i == 0) {
+      EXPECT_NEAR(ex_on.springs().thumb_reading(0).spring_force_N, K * 0.010, 1e-9);
+      EXPECT_NEAR(ex_off.springs().thumb_reading(0).spring_force_N, K * 0.005, 1e-9);
     }
+  }
+  // The first finger's chord shortens (its flexion joint turned towards the thumb).
+  const int finger = ex_on.springs().thumb_spring(0).finger_b;
+  const int thumb = ex_on.springs().thumb_spring(0).finger_a;
+  HandVector q = s.q;
+  double best = testing::TipDistance(h, thumb, finger, q);
+  for (double dq : {-0.05, 0.05}) {
+    HandVector qq = s.q;
+    qq[h.fingers()[finger].first_coordinate + 1] += dq;
+    const double d = testing::TipDistance(h, thumb, finger, qq);
+    if (d < best) best = d, q = qq;
+  }
+  ASSERT_LT(best, setup.l[0] - 0.001) << "the test needs a shorter chord";
+  const double rest_latched = ex_on.springs().thumb_rest_length_m(0);
+  s.q = q;
+  RunHold(&ex_on, &ex_off, s, &t, 500, kSpeed);
+  EXPECT_EQ(ex_on.springs().thumb_rest_length_m(0), rest_latched);
+  EXPECT_NEAR(ex_on.springs().thumb_reading(0).spring_force_N,
+              ex_on.springs().thumb_spring(0).stiffness_N_per_m * (best - rest_latched), 1e-9);
+}
+
+// No held spring reaches its planned squeeze (each l − s lies below the fingertips touching),
+// so nothing latches and each rest length goes down to the two fingertip radii and stops.
+TEST_P(ExecutorTest, SqueezeHoldStopsWhereTheFingertipsWouldTouch) {
+  const model::Hand& h = hand();
+  constexpr double kSpeed = 0.05;
+  Script s(h, kind());
+  const HoldSetup setup = MakeHoldSetup(h, Config(), s.q, {HoldCase::kFloor}, kSpeed);
+  ExecutorConfig off = setup.config;
+  off.hold_planned_squeeze = false;
+  GraspExecutor ex_on(h, setup.config), ex_off(h, off);
+  double t = 0.0;
+  s.Push("thumb");
+  RunHold(&ex_on, &ex_off, s, &t, 3000, kSpeed);
+  ASSERT_EQ(ex_on.first_contact_finger(), 0);
+  for (int i = 0; i < ex_on.springs().num_thumb_springs(); ++i) {
+    const SpringConfig& sp = ex_on.springs().thumb_spring(i);
+    EXPECT_NEAR(ex_on.springs().squeeze_hold_stretch_m(i), setup.stretch_m[i], 1e-12);
+    EXPECT_NEAR(ex_on.springs().thumb_rest_length_m(i), setup.floor_m[i], 1e-12) << i;
+    EXPECT_EQ(ex_off.springs().thumb_rest_length_m(i), sp.length_m) << "spring " << i;
   }
 }
 
