@@ -19,6 +19,13 @@
 ///    the springs, which is what squeezes the object between it and the others). With
 ///    SpringConfig::engage_speed_m_per_s > 0 a thumb spring's rest length starts at the
 ///    distance of the first contact and moves to l_0 at that speed (no force step).
+///  - squeeze hold (adaptive, ExecutorConfig::hold_planned_squeeze, engaging springs): a
+///    spring whose chord is shorter than planned keeps its planned squeeze K (d_p − l_0), its
+///    rest length following the chord down at the engage speed (never below the fingertips
+///    touching), so a finger drawn in keeps closing until it presses (the paper's phase 5);
+///    the first cycle a held spring pulls with that squeeze the holds latch, and each held
+///    rest length stays where it is (at most l_0), so a finger sliding round the object then
+///    relaxes its spring (VirtualSpringFrame::AdvanceEngagement).
 ///  - planned heights (adaptive, ExecutorConfig::keep_planned_height, from the first contact
 ///    on): every participating finger but the first in contact tracks the vertical component
 ///    of its planned path x_p (the path held at the planned contact, without the baseline's
