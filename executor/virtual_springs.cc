@@ -35,8 +35,7 @@ VirtualSpringFrame::VirtualSpringFrame(const model::Hand& hand,
       collision_readings_(collision_.size()),
       thumb_rest_m_(thumb_.size(), 0.0),
       hold_stretch_m_(thumb_.size(), 0.0),
-      hold_min_rest_m_(thumb_.size(), 0.0),
-      hold_latched_rest_m_(thumb_.size(), 0.0) {
+      hold_min_rest_m_(thumb_.size(), 0.0) {
   ResetEngagement();
 }
 
@@ -67,29 +66,26 @@ void VirtualSpringFrame::AdvanceEngagement(double dt_s, const Fingertips& tips) 
   // l − s exactly when the chord stays put, and the chord moves by far more than this per
   // cycle while a finger is still closing).
   constexpr double kReached_m = 1e-6;
-  if (!hold_latched_) {
-    for (std::size_t i = 0; i < thumb_.size(); ++i) {
-      const SpringConfig& s = thumb_[i];
-      if (!(s.engage_speed_m_per_s > 0.0) || !(hold_stretch_m_[i] > 0.0)) continue;
-      const double l = (tips.p_HS[s.finger_a] - tips.p_HS[s.finger_b]).norm();
-      if (l - thumb_rest_m_[i] >= hold_stretch_m_[i] - kReached_m) hold_latched_ = true;
-    }
-    if (hold_latched_) {
-      for (std::size_t i = 0; i < thumb_.size(); ++i) {
-        hold_latched_rest_m_[i] = std::min(thumb_[i].length_m, thumb_rest_m_[i]);
-      }
-    }
+  // The held springs' lengths at `tips`, once per cycle and only until the latch (it is all
+  // they are used for); thumb_.size() < kMaxFingers.
+  std::array<double, model::kMaxFingers> l{};
+  for (std::size_t i = 0; i < thumb_.size() && !hold_latched_; ++i) {
+    const SpringConfig& s = thumb_[i];
+    if (!(s.engage_speed_m_per_s > 0.0) || !(hold_stretch_m_[i] > 0.0)) continue;
+    l[i] = (tips.p_HS[s.finger_a] - tips.p_HS[s.finger_b]).norm();
+    if (l[i] - thumb_rest_m_[i] >= hold_stretch_m_[i] - kReached_m) hold_latched_ = true;
   }
   for (std::size_t i = 0; i < thumb_.size(); ++i) {
     const SpringConfig& s = thumb_[i];
     if (!(s.engage_speed_m_per_s > 0.0)) continue;
     double target = s.length_m;
     if (hold_stretch_m_[i] > 0.0) {
-      const double l = (tips.p_HS[s.finger_a] - tips.p_HS[s.finger_b]).norm();
       if (hold_latched_) {
-        target = hold_latched_rest_m_[i];
-      } else if (std::isfinite(l)) {
-        target = std::min(s.length_m, std::max(hold_min_rest_m_[i], l - hold_stretch_m_[i]));
+        // The rest length it has, at most l_0: the rest length only moves towards its target,
+        // so this is the rest length at the latch (or l_0 for one still engaging from above).
+        target = std::min(s.length_m, thumb_rest_m_[i]);
+      } else if (std::isfinite(l[i])) {
+        target = std::min(s.length_m, std::max(hold_min_rest_m_[i], l[i] - hold_stretch_m_[i]));
       }
     }
     const double step = s.engage_speed_m_per_s * dt_s;

@@ -153,9 +153,8 @@ class VirtualSpringFrame {
   std::vector<double> hold_stretch_m_;  // squeeze hold per thumb spring (0: none)
   std::vector<double> hold_min_rest_m_;
   // The squeeze holds' latch (AdvanceEngagement): set when a held spring first pulls with its
-  // planned squeeze; from then on each held spring's target is its rest length then (≤ l_0).
+  // planned squeeze; from then on each held spring's target is its rest length (≤ l_0).
   bool hold_latched_{false};
-  std::vector<double> hold_latched_rest_m_;
   double energy_J_{0.0};
 };
 
