@@ -232,6 +232,8 @@ void ValidateExecutorConfig(const ExecutorConfig& c, const model::Hand& hand) {
   }
   model::RequireNonNegative(kWhere, "contact_detection.release_duration_s",
                             c.contact_detection.release_duration_s, kRule);
+  model::RequireNonNegative(kWhere, "contact_detection.stop_band_rad",
+                            c.contact_detection.stop_band_rad, kRule);
 
   const DriveFrictionCompensation& df = c.drive_friction;
   for (const auto& [name, v] :

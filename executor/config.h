@@ -97,6 +97,19 @@ struct ContactDetectionConfig {
   /// In (0, 1] and ≥ 0 [s].
   double release_fraction{0.5};
   double release_duration_s{0.020};
+  /// A joint at its mechanical stop feels the stop's torque as external, like a contact: the
+  /// stop acts on the link, not through the drive or the torque sensor. So a coordinate whose
+  /// position is within this band of a limit does not count towards detection (onset or
+  /// touching) while its estimate has the sign the stop pushes with (positive at the lower
+  /// limit, negative at the upper); the finger's other joints still sense a fingertip force.
+  /// Measured (the built-in 3-finger glue-stick plan, DLR/HIT II, stick 30 mm towards the
+  /// fingers, seed 1): the thumb, drawn in by the springs, struck its distal joint's lower stop
+  /// 1.2 mm short of the stick; the estimate there rose to 0.054 N·m (6 x the 0.0092 N·m
+  /// threshold) within 10 ms and the thumb was declared in contact at 0 N, so the grasp caged
+  /// and lifted without it. The joint rebounded 6.8 mrad off the stop within the 10 ms the
+  /// filtered estimate took to fall back under the threshold: the band is 10 mrad. ≥ 0 [rad]
+  /// (metres for a prismatic joint); 0 counts every estimate.
+  double stop_band_rad{0.010};
 };
 
 /// Feed-forward compensation of the drive friction (the paper's §4 "friction compensation"),
@@ -241,8 +254,12 @@ struct ExecutorConfig {
   /// 1 mm short of the stick, and the stick was lifted between the index and the middle with
   /// the thumb at 0 N. The baseline's squeeze is its approach impedance times the overshoot,
   /// sized to the same planned force, so both controllers grip with the planned force. The rest
-  /// length changes at the engage speed only (no force step). Off: the rest length stays l_0
-  /// after the engagement.
+  /// length changes at the engage speed only (no force step).
+  /// The latch: from the first cycle a held spring pulls with its planned squeeze (l − rest ≥
+  /// d_p − l_0, the thumb pressing the object), every held spring's target is min(l_0, its rest
+  /// length then), so a chord that shortens later (a finger sliding round the object, or one
+  /// whose line passes beside it closing onto the thumb) draws nothing further in.
+  /// Off: the rest length stays l_0 after the engagement.
   bool hold_planned_squeeze{true};
 };
 

@@ -46,7 +46,8 @@ void ContactDetector::Reset() noexcept {
   std::fill(ratio_.begin(), ratio_.end(), 0.0);
 }
 
-void ContactDetector::Update(double t_s, const Eigen::Ref<const model::HandVector>& momentum,
+void ContactDetector::Update(double t_s, const Eigen::Ref<const model::HandVector>& q,
+                             const Eigen::Ref<const model::HandVector>& momentum,
                              const Eigen::Ref<const model::HandVector>& velocity_product,
                              const Eigen::Ref<const model::HandVector>& tau_measured,
                              const Eigen::Ref<const model::HandVector>& tau_g) noexcept {
@@ -79,6 +80,10 @@ void ContactDetector::Update(double t_s, const Eigen::Ref<const model::HandVecto
     const model::Finger& f = hand_->fingers()[fi];
     double ratio = 0.0;
     for (int k = f.first_coordinate; k < f.first_coordinate + f.num_coordinates; ++k) {
+      const double band = config_.stop_band_rad;
+      const bool lower_stop = q[k] <= hand_->lower_limits()[k] + band && tau_ext_[k] > 0.0;
+      const bool upper_stop = q[k] >= hand_->upper_limits()[k] - band && tau_ext_[k] < 0.0;
+      if (lower_stop || upper_stop) continue;  // the stop's torque, not a contact
       ratio = std::max(ratio, std::abs(tau_ext_[k]) / config_.threshold_N_m[k]);
     }
     ratio_[fi] = ratio;

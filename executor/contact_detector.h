@@ -32,6 +32,11 @@
 /// same moment and ends when every joint stays below release_fraction × threshold for
 /// release_duration_s (hysteresis); it starts again like a new contact. Caging and completion
 /// use it, so a finger that slid off no longer counts.
+/// A joint at its mechanical stop: the stop's torque acts on the link and is external to both
+/// estimates. A coordinate within ContactDetectionConfig::stop_band_rad of a limit whose
+/// estimate has the stop's sign (positive at the lower limit, negative at the upper) is left
+/// out of the finger's threshold ratio, so a finger the springs drive to a limit is not
+/// declared in contact there.
 
 #include <vector>
 
@@ -56,14 +61,16 @@ class ContactDetector {
   /// @note real-time safe
   void Reset() noexcept;
 
-  /// Takes one sample. momentum: the generalised momentum p = M(q) q̇, velocity_product: the
+  /// Takes one sample. q: the measured joint positions (for the stop band); momentum: the
+  /// generalised momentum p = M(q) q̇, velocity_product: the
   /// velocity-product torque C(q, q̇)ᵀ q̇ = ∂T/∂q (both used for the sensor kind only); tau_g: the
   /// generalised gravity forces at q (what gravity exerts, as
   /// model::ChainDynamics::tau_g). The first sample after construction or Reset()
   /// only initialises the observer.
   /// Preconditions: t_s increases strictly from call to call; sizes match the hand.
   /// @note real-time safe
-  void Update(double t_s, const Eigen::Ref<const model::HandVector>& momentum,
+  void Update(double t_s, const Eigen::Ref<const model::HandVector>& q,
+              const Eigen::Ref<const model::HandVector>& momentum,
               const Eigen::Ref<const model::HandVector>& velocity_product,
               const Eigen::Ref<const model::HandVector>& tau_measured,
               const Eigen::Ref<const model::HandVector>& tau_g) noexcept;
@@ -80,7 +87,8 @@ class ContactDetector {
   /// [s]; meaningful when in_contact(f).
   double contact_time_s(int finger) const { return contact_time_s_[finger]; }
   double onset_time_s(int finger) const { return above_since_s_[finger]; }
-  /// max_j |τ̂_ext,j| / threshold_j over finger f's joints, from the last Update().
+  /// max_j |τ̂_ext,j| / threshold_j over finger f's joints outside the stop band (file
+  /// comment), from the last Update().
   double threshold_ratio(int finger) const { return ratio_[finger]; }
 
  private:

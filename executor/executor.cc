@@ -521,7 +521,7 @@ ExecutorStatus GraspExecutor::Update(const HandState& state, model::HandVector* 
     tips_.v_HS[f] = dyn_.v_HS(f);
     tip_speed_[f] = slot_of_finger_[f] >= 0 ? tips_.v_HS[f].norm() : 0.0;
   }
-  detector_.Update(state.t_s, dyn_.momentum(), dyn_.velocity_product(), state.tau_measured,
+  detector_.Update(state.t_s, state.q, dyn_.momentum(), dyn_.velocity_product(), state.tau_measured,
                    dyn_.tau_g());
 
   // A grasping finger holds its null-space posture from its detected contact on.

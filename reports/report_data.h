@@ -60,7 +60,7 @@ struct SeriesColumn {
 
 /// The time series of one trial as sim::RunTrial writes it (header t_s, phase, per finger
 /// *_tip_x/y/z, *_contact, *_force_N, per thumb spring spring<i>_length_m, _spring_N,
-/// _damping_N, then obj_x … obj_qz).
+/// _damping_N, obj_x … obj_qz, then per coordinate <joint>_q_rad and <joint>_tau_ext_N_m).
 struct TrialSeries {
   analysis::TrialSpec spec;           ///< the trial the series belongs to
   std::vector<double> t_s;            ///< time of each row [s]

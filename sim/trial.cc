@@ -137,7 +137,17 @@ void WriteCsvHeader(std::ostream& out, const model::Hand& hand, int num_thumb_sp
   for (int i = 0; i < num_thumb_springs; ++i) {
     out << ",spring" << i << "_length_m,spring" << i << "_spring_N,spring" << i << "_damping_N";
   }
-  out << ",obj_x,obj_y,obj_z,obj_qw,obj_qx,obj_qy,obj_qz\n";
+  out << ",obj_x,obj_y,obj_z,obj_qw,obj_qx,obj_qy,obj_qz";
+  // Per actuated coordinate, named by its joint: the position (a prismatic joint's in m) and
+  // the executor's external-torque estimate, what contact detection thresholds (0 in the arm
+  // approach, before the executor runs).
+  for (int k = 0; k < hand.num_coordinates(); ++k) {
+    const model::Joint& j = hand.coordinate_joint(k);
+    const bool prismatic = j.type == model::JointType::kPrismatic;
+    out << ',' << j.name << (prismatic ? "_q_m," : "_q_rad,") << j.name
+        << (prismatic ? "_f_ext_N" : "_tau_ext_N_m");
+  }
+  out << '\n';
 }
 
 bool SameBits(const model::HandVector& a, const model::HandVector& b) {
@@ -589,7 +599,14 @@ void Trials::WriteLogRow(Branch& b, double t, const Eigen::Isometry3d& X_WO) {
   out << ',' << model::FormatG(X_WO.translation().x()) << ','
       << model::FormatG(X_WO.translation().y()) << ',' << model::FormatG(X_WO.translation().z())
       << ',' << model::FormatG(q_WO.w()) << ',' << model::FormatG(q_WO.x()) << ','
-      << model::FormatG(q_WO.y()) << ',' << model::FormatG(q_WO.z()) << '\n';
+      << model::FormatG(q_WO.y()) << ',' << model::FormatG(q_WO.z());
+  const model::HandVector& q = plant.sample().q;
+  const model::HandVector& tau_ext = b.exec.contact_detector().tau_ext_N_m();
+  const bool estimating = b.stage != Stage::kArmApproach;
+  for (int k = 0; k < hand_.num_coordinates(); ++k) {
+    out << ',' << model::FormatG(q[k]) << ',' << model::FormatG(estimating ? tau_ext[k] : 0.0);
+  }
+  out << '\n';
 }
 
 void Trials::RecordTrackSample(Branch& b) {

@@ -320,8 +320,9 @@ struct TrialResult {
 /// Runs one trial (see the file comment). `csv_log`, when given, receives a header and a row
 /// every config.log_period_s: t_s, phase, per finger of the hand tip_x/y/z (fingertip sphere
 /// centre in W, from the measured q) and contact (0/1, the executor's detection) and force_N,
-/// per thumb spring length_m, spring_N, damping_N, then the object pose (x, y, z, qw, qx, qy,
-/// qz in W).
+/// per thumb spring length_m, spring_N, damping_N, the object pose (x, y, z, qw, qx, qy, qz in
+/// W), then per actuated coordinate <joint>_q_rad (the measured q) and <joint>_tau_ext_N_m (the
+/// executor's external-torque estimate; _q_m and _f_ext_N for a prismatic joint).
 /// @throws std::invalid_argument for an invalid config or spec, a plan the executor rejects
 ///         for this hand (BuildExecutorConfig), or a plant the Plant constructor rejects.
 /// @note not real-time safe

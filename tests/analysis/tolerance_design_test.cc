@@ -190,12 +190,13 @@ double MeasuredFilteredNoise(model::TorqueSensing kind, double sigma, double cut
   std::normal_distribution<double> noise(0.0, sigma);
   const int n = hand.num_coordinates();
   const model::HandVector zero = model::HandVector::Zero(n);
+  const model::HandVector q = 0.5 * (hand.lower_limits() + hand.upper_limits());
   model::HandVector tau = zero;
   double sum = 0.0, sum2 = 0.0;
   int count = 0;
   for (int k = 0; k < 201000; ++k) {
     tau[0] = noise(rng);
-    detector.Update(1e-3 * k, zero, zero, tau, zero);
+    detector.Update(1e-3 * k, q, zero, zero, tau, zero);
     if (k < 1000) continue;  // the filter's start
     const double y = detector.tau_ext_N_m()[0];
     sum += y;

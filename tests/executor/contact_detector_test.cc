@@ -228,7 +228,7 @@ TEST(MomentumObserverTest, ExternalTorqueDuringMotionIsRecovered) {
     const HandVector dTdq = EnergyGradient(h, q, qd);
     model::ChainDynamics dyn(h);
     dyn.Update(q, qd, kGravity_H, true, false);
-    det.Update(t, M * qd, dyn.velocity_product(), pdot - tau_g - dTdq - tau_ext, tau_g);
+    det.Update(t, q, M * qd, dyn.velocity_product(), pdot - tau_g - dTdq - tau_ext, tau_g);
   }
   for (int k = 0; k < h.num_coordinates(); ++k) {
     EXPECT_NEAR(det.tau_ext_N_m()[k], tau_ext[k], 2e-5) << "coordinate " << k;
@@ -254,7 +254,7 @@ TEST_P(DetectionTest, FilteredNoiseIsWhatTheFilterPasses) {
   double sum_sq = 0.0;
   long samples = 0;
   for (int i = 0; i <= 60000; ++i) {
-    det.Update(i * kDt_s, dyn.momentum(), dyn.velocity_product(), Measured(q, zero, rng),
+    det.Update(i * kDt_s, q, dyn.momentum(), dyn.velocity_product(), Measured(q, zero, rng),
                dyn.tau_g());
     if (i < 100) continue;
     sum_sq += det.tau_ext_N_m().squaredNorm();
@@ -292,7 +292,7 @@ TEST_P(DetectionTest, TouchingFollowsTheContactWithHysteresis) {
     tau_ext[k] = tau;
     const int end = i + static_cast<int>(std::lround(seconds / kDt_s));
     for (; i < end; ++i) {
-      det.Update(i * kDt_s, dyn.momentum(), dyn.velocity_product(), Measured(q, tau_ext, rng),
+      det.Update(i * kDt_s, q, dyn.momentum(), dyn.velocity_product(), Measured(q, tau_ext, rng),
                  dyn.tau_g());
       if (ever_off != nullptr && !det.touching(f) && !*ever_off) {
         *ever_off = true;
@@ -320,6 +320,51 @@ TEST_P(DetectionTest, TouchingFollowsTheContactWithHysteresis) {
   EXPECT_LE(off_at - release, cd.release_duration_s + 0.015);
   run(0.1, 1.5 * threshold, nullptr, nullptr);
   EXPECT_TRUE(det.touching(f));
+}
+
+// A joint at its mechanical stop feels the stop's torque as external (ContactDetectionConfig::
+// stop_band_rad): an estimate of 3 x the threshold with the stop's sign (positive at the lower
+// limit, negative at the upper) is not a contact within the band and is one outside it or with
+// the other sign; the finger's other joints still detect.
+TEST_P(DetectionTest, AJointAtItsStopIsNotAContact) {
+  const model::Hand& h = hand();
+  const double threshold = 0.0092;
+  ContactDetectionConfig cd;
+  cd.threshold_N_m = HandVector::Constant(h.num_coordinates(), threshold);
+  cd.filter_cutoff_Hz = 50.0;
+  cd.min_duration_s = 0.005;
+  const int f = *h.FindFinger("thumb");
+  // Its last coordinate: the DLR/HIT II's distal joint (lower limit 0) and the Allegro's.
+  const int k = h.fingers()[f].first_coordinate + h.fingers()[f].num_coordinates - 1;
+  const double lo = h.lower_limits()[k], hi = h.upper_limits()[k];
+  ASSERT_GT(hi - lo, 4.0 * cd.stop_band_rad);
+  // 0.2 s still at q with `tau` on coordinate `j`: whether the thumb was declared in contact.
+  auto detects = [&](double qk, double tau, int j) {
+    HandVector q = testing::MidRange(h);
+    q[k] = qk;
+    HandVector tau_ext = HandVector::Zero(h.num_coordinates());
+    tau_ext[j] = tau;
+    ContactDetector det(h, cd, kind(), {f});
+    model::ChainDynamics dyn(h);
+    dyn.Update(q, HandVector::Zero(h.num_coordinates()), kGravity_H, true, false);
+    std::mt19937 rng(5);
+    for (int i = 0; i < 200; ++i) {
+      det.Update(i * kDt_s, q, dyn.momentum(), dyn.velocity_product(), Measured(q, tau_ext, rng),
+                 dyn.tau_g());
+    }
+    return det.in_contact(f);
+  };
+  const double band = cd.stop_band_rad;
+  const double push = 3.0 * threshold;
+  EXPECT_FALSE(detects(lo, push, k)) << "at the lower stop, pushed up by it";
+  EXPECT_FALSE(detects(lo + 0.5 * band, push, k)) << "in the band above the lower stop";
+  EXPECT_FALSE(detects(hi, -push, k)) << "at the upper stop, pushed down by it";
+  EXPECT_TRUE(detects(lo + 2.0 * band, push, k)) << "outside the band";
+  EXPECT_TRUE(detects(lo, -push, k)) << "at the lower stop, the other sign";
+  EXPECT_TRUE(detects(hi, push, k)) << "at the upper stop, the other sign";
+  EXPECT_TRUE(detects(lo, push, k - 1)) << "another joint of the finger";
+  cd.stop_band_rad = 0.0;
+  EXPECT_TRUE(detects(lo + 0.5 * band, push, k)) << "band 0: every estimate counts";
 }
 
 }  // namespace

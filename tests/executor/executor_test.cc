@@ -854,6 +854,22 @@ void RunHold(GraspExecutor* on, GraspExecutor* off, const Script& s, double* t, 
   }
 }
 
+// An executor with the hold and one without it on the same inputs; the thumb pushed and 3 s run,
+// so the thumb is the first finger in contact and the springs are on.
+struct HoldPair {
+  HoldPair(const model::Hand& h, const ExecutorConfig& config, Script* s, double speed)
+      : on(h, config), off(h, WithoutHold(config)) {
+    s->Push("thumb");
+    RunHold(&on, &off, *s, &t, 3000, speed);
+  }
+  static ExecutorConfig WithoutHold(ExecutorConfig c) {
+    c.hold_planned_squeeze = false;
+    return c;
+  }
+  GraspExecutor on, off;
+  double t{0.0};
+};
+
 // The first spring's chord is shorter than planned, the others' longer:
 //  - the first spring's rest length goes to l − s, so it pulls with K s, the planned squeeze,
 //    where l_0 would give half of it; the others stay at l_0;
@@ -876,12 +892,8 @@ TEST_P(ExecutorTest, SqueezeHoldKeepsThePlannedStretchAtAShorterChord) {
       if (config.fingers[k].finger == b) config.fingers[k] = longer.config.fingers[k];
     }
   }
-  ExecutorConfig off = config;
-  off.hold_planned_squeeze = false;
-  GraspExecutor ex_on(h, config), ex_off(h, off);
-  double t = 0.0;
-  s.Push("thumb");
-  RunHold(&ex_on, &ex_off, s, &t, 3000, kSpeed);
+  HoldPair run(h, config, &s, kSpeed);
+  GraspExecutor &ex_on = run.on, &ex_off = run.off;
   ASSERT_EQ(ex_on.first_contact_finger(), 0);
   const int n = ex_on.springs().num_thumb_springs();
   ASSERT_GE(n, 2);
@@ -911,7 +923,7 @@ TEST_P(ExecutorTest, SqueezeHoldKeepsThePlannedStretchAtAShorterChord) {
   ASSERT_LT(best, setup.l[0] - 0.001) << "the test needs a shorter chord";
   const double rest_latched = ex_on.springs().thumb_rest_length_m(0);
   s.q = q;
-  RunHold(&ex_on, &ex_off, s, &t, 500, kSpeed);
+  RunHold(&ex_on, &ex_off, s, &run.t, 500, kSpeed);
   EXPECT_EQ(ex_on.springs().thumb_rest_length_m(0), rest_latched);
   EXPECT_NEAR(ex_on.springs().thumb_reading(0).spring_force_N,
               ex_on.springs().thumb_spring(0).stiffness_N_per_m * (best - rest_latched), 1e-9);
@@ -924,12 +936,8 @@ TEST_P(ExecutorTest, SqueezeHoldStopsWhereTheFingertipsWouldTouch) {
   constexpr double kSpeed = 0.05;
   Script s(h, kind());
   const HoldSetup setup = MakeHoldSetup(h, Config(), s.q, {HoldCase::kFloor}, kSpeed);
-  ExecutorConfig off = setup.config;
-  off.hold_planned_squeeze = false;
-  GraspExecutor ex_on(h, setup.config), ex_off(h, off);
-  double t = 0.0;
-  s.Push("thumb");
-  RunHold(&ex_on, &ex_off, s, &t, 3000, kSpeed);
+  HoldPair run(h, setup.config, &s, kSpeed);
+  GraspExecutor &ex_on = run.on, &ex_off = run.off;
   ASSERT_EQ(ex_on.first_contact_finger(), 0);
   for (int i = 0; i < ex_on.springs().num_thumb_springs(); ++i) {
     const SpringConfig& sp = ex_on.springs().thumb_spring(i);

@@ -39,7 +39,7 @@ TEST(ThresholdTest, PlannerFilteredNoiseIsWhatTheDetectorPasses) {
     for (int i = 0; i <= 60000; ++i) {
       HandVector tau = still;
       for (int k = 0; k < tau.size(); ++k) tau[k] += noise(rng);
-      det.Update(i * dt, dyn.momentum(), dyn.velocity_product(), tau, dyn.tau_g());
+      det.Update(i * dt, q, dyn.momentum(), dyn.velocity_product(), tau, dyn.tau_g());
       if (i < 200) continue;
       sum_sq += det.tau_ext_N_m().squaredNorm();
       n += det.tau_ext_N_m().size();

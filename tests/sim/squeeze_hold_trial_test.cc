@@ -8,7 +8,9 @@
 // hold, the thumb keeps closing until it presses on the stick with the planned squeeze.
 #include <gtest/gtest.h>
 
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
@@ -36,6 +38,61 @@ TEST(SqueezeHoldTrialTest, TheThumbReachesAStickPushedTowardsTheFingers) {
   // the two springs pull with.
   EXPECT_GT(r.final_finger_force_N[thumb], 1.0);
   EXPECT_GT(r.final_finger_force_N[index], 0.5);
+}
+
+// ContactDetectionConfig::stop_band_rad on the trial that showed the need for it: the same plan,
+// the stick 30 mm towards the fingers, seed 1. The springs draw the thumb in until its distal
+// joint strikes its lower stop, 1.2 mm short of the stick; the stop's torque is external to the
+// joint-torque observer, and before the band the thumb was declared in contact there at 0 N,
+// so the grasp caged and lifted the stick between the index and the middle ("not held between
+// the thumb and a finger"). Oracle from the trial's own log: no row has the thumb detected
+// before a row where it touches (force above the trial's contact force).
+TEST(SqueezeHoldTrialTest, AThumbAtItsJointStopIsNotTakenForAContact) {
+  const datasets::LoadedPlan plan =
+      datasets::LoadPlan("builtin:dlr-hit-ii/glue-stick/3-finger-top");
+  const model::Hand hand = datasets::LoadHand(plan.plan.hand.name).hand;
+  const model::Object object = datasets::LoadObject(plan.plan.object.name).object;
+  TrialSpec spec;
+  spec.error_x_m = -0.030;
+  spec.seed = 1;
+  const TrialConfig config;
+  std::ostringstream log;
+  const TrialResult r =
+      RunTrial(hand, object, plan.plan, executor::Strategy::kAdaptive, spec, config, &log);
+  std::istringstream in(log.str());
+  std::string line;
+  std::getline(in, line);
+  auto split = [](const std::string& text) {
+    std::vector<std::string> out;
+    std::stringstream ss(text);
+    for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
+    return out;
+  };
+  const std::vector<std::string> header = split(line);
+  auto column = [&](const std::string& name) {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return i;
+    }
+    ADD_FAILURE() << "no column " << name;
+    return std::size_t{0};
+  };
+  const std::size_t c_contact = column("thumb_contact"), c_force = column("thumb_force_N");
+  const std::size_t c_q = column("thumb_j2_q_rad");
+  bool touched = false, at_stop = false;
+  int rows = 0;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> row = split(line);
+    ASSERT_EQ(row.size(), header.size());
+    ++rows;
+    touched = touched || std::stod(row[c_force]) > config.contact_force_N;
+    at_stop = at_stop || std::stod(row[c_q]) < 0.01;
+    if (!touched) {
+      ASSERT_EQ(row[c_contact], "0") << "the thumb detected before it touched, t " << row[0];
+    }
+  }
+  EXPECT_GT(rows, 100);
+  EXPECT_TRUE(at_stop) << "not the trial measured: the thumb's distal joint never neared its stop";
+  EXPECT_EQ(r.outcome, TrialOutcome::kSuccess) << ToString(r.outcome) << ": " << r.detail;
 }
 
 }  // namespace
