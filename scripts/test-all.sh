@@ -22,11 +22,15 @@ echo "test-all: release build took $((built - start)) s"
 rc1=0
 ctest --test-dir build/release --output-on-failure -j"$jobs" --timeout 1500 \
   --output-junit "$PWD/build/release/ctest-junit.xml" || rc1=$?
+tested=$(date +%s)
+echo "test-all: release tests took $((tested - built)) s"
 
 cmake -S . -B build/asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g" -DVSG_SANITIZE=ON -DVSG_WERROR=ON \
   -DVSG_BUILD_BENCH=OFF >/dev/null
 cmake --build build/asan -j"$jobs"
+asan_built=$(date +%s)
+echo "test-all: asan+ubsan build took $((asan_built - tested)) s"
 # The sanitized run starts its longest tests first by the release run's measured times (the same
 # test names): without them CTest takes them in declaration order, and the fuzz tests, last
 # declared and about 95 s under the sanitizers, ran alone at the end with the other core idle.
@@ -38,6 +42,7 @@ rc2=0
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build/asan --output-on-failure -j"$jobs" -LE 'slow|qemu|install|mpi|browser|tools' \
   --timeout 1500 --output-junit "$PWD/build/asan/ctest-junit.xml" || rc2=$?
+echo "test-all: asan+ubsan tests took $(($(date +%s) - asan_built)) s"
 
 summary() {  # passed failed skipped from a JUnit file
   python3 - "$1" <<'PY'
