@@ -81,7 +81,8 @@ GraspExecutor::GraspExecutor(const model::Hand& hand, ExecutorConfig config)
       P_null_space_(hand.fingers().size()),
       x_d_(hand.fingers().size(), Eigen::Vector3d::Zero()),
       x_p_(hand.fingers().size(), Eigen::Vector3d::Zero()),
-      tip_speed_(hand.fingers().size(), 0.0) {
+      tip_speed_(hand.fingers().size(), 0.0),
+      blocked_time_s_(hand.fingers().size(), 0.0) {
   const int n = hand.num_coordinates();
   for (std::size_t s = 0; s < participants_.size(); ++s) {
     slot_of_finger_[participants_[s]] = static_cast<int>(s);
@@ -146,6 +147,7 @@ void GraspExecutor::Reset() noexcept {
     const model::Finger& finger = hand_->fingers()[f];
     const int slot = slot_of_finger_[f];
     tip_speed_[f] = 0.0;
+    blocked_time_s_[f] = 0.0;
     null_space_hold_[f] = false;
     q_null_space_[f].setZero(finger.num_coordinates);
     P_null_space_[f].setZero(finger.num_coordinates, finger.num_coordinates);
@@ -227,6 +229,19 @@ Eigen::Vector3d GraspExecutor::DesiredTip(int slot, double t_path_s) noexcept {
   return path[k].p_H_m + s * (path[k + 1].p_H_m - path[k].p_H_m);
 }
 
+bool GraspExecutor::AtAPushedStop(int f, const HandState& state) const noexcept {
+  if (tip_speed_[f] >= config_.completion.rest_speed_m_per_s) return false;
+  const model::Finger& finger = hand_->fingers()[f];
+  const double band = config_.contact_detection.stop_band_rad;
+  for (int k = finger.first_coordinate; k < finger.first_coordinate + finger.num_coordinates; ++k) {
+    // tau_ctrl_ and tau_gravity_ still hold the previous cycle's law (ComputeLaw comes next).
+    const double push = tau_ctrl_[k] - tau_gravity_[k];
+    if (state.q[k] <= hand_->lower_limits()[k] + band && push < 0.0) return true;
+    if (state.q[k] >= hand_->upper_limits()[k] - band && push > 0.0) return true;
+  }
+  return false;
+}
+
 void GraspExecutor::AdvancePhases(const HandState& state) noexcept {
   const double t = state.t_s;
   const double dt = t - t_prev_s_;
@@ -264,11 +279,24 @@ void GraspExecutor::AdvancePhases(const HandState& state) noexcept {
       finger_phase_[f] = FingerPhase::kContact;
     }
   }
+  // Fingers out of reach (file comment); the thumb (participants_[0]) never is.
+  const int thumb = participants_.front();
+  int others_touching = 0;
+  for (int f : participants_) {
+    if (f == thumb) continue;
+    if (detector_.touching(f)) ++others_touching;
+    const bool blocked = !detector_.touching(f) && AtAPushedStop(f, state);
+    blocked_time_s_[f] = blocked ? blocked_time_s_[f] + dt : 0.0;
+  }
+  const bool held = detector_.touching(thumb) && others_touching > 0;
+  auto done = [&](int f) {
+    return detector_.touching(f) || (held && f != thumb && out_of_reach(f));
+  };
   if (!caged_ && hand_phase_ == HandPhase::kAdaptive) {
     bool all = true;
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     for (int f : participants_) {
-      all = all && detector_.touching(f);
+      all = all && done(f);
       centroid += tips_.p_HS[f];
     }
     if (all) {
@@ -292,8 +320,7 @@ void GraspExecutor::AdvancePhases(const HandState& state) noexcept {
   if (hand_phase_ == HandPhase::kApproach || hand_phase_ == HandPhase::kAdaptive) {
     bool settled = true;
     for (int f : participants_) {
-      settled =
-          settled && detector_.touching(f) && tip_speed_[f] < config_.completion.rest_speed_m_per_s;
+      settled = settled && done(f) && tip_speed_[f] < config_.completion.rest_speed_m_per_s;
     }
     rest_time_s_ = settled ? rest_time_s_ + dt : 0.0;
     if (settled && rest_time_s_ >= config_.completion.hold_time_s - 1e-9) {

@@ -95,5 +95,31 @@ TEST(SqueezeHoldTrialTest, AThumbAtItsJointStopIsNotTakenForAContact) {
   EXPECT_EQ(r.outcome, TrialOutcome::kSuccess) << ToString(r.outcome) << ": " << r.detail;
 }
 
+// A finger out of reach (executor.h) on the trial that showed the need for it: the same plan,
+// the stick 20 mm towards the thumb and 10 mm towards the middle, the seed of one of the
+// coverage map's trials there. The index, drawn by its spring, stops at its abduction stop
+// without reaching the stick, which the thumb and the middle hold. Before the rule the grasp
+// never completed, the arm lifted at the grasp timeout with the fingers still in the adaptive
+// phase and the stick dropped out (dropped_on_lift); now the grasp completes without the index.
+TEST(SqueezeHoldTrialTest, AFingerStoppedShortAtItsJointLimitDoesNotHoldUpTheGrasp) {
+  const datasets::LoadedPlan plan =
+      datasets::LoadPlan("builtin:dlr-hit-ii/glue-stick/3-finger-top");
+  const model::Hand hand = datasets::LoadHand(plan.plan.hand.name).hand;
+  const model::Object object = datasets::LoadObject(plan.plan.object.name).object;
+  TrialSpec spec;
+  spec.error_x_m = 0.020;
+  spec.error_y_m = 0.010;
+  spec.seed = 14025891385868559547ULL;
+  const TrialResult r =
+      RunTrial(hand, object, plan.plan, executor::Strategy::kAdaptive, spec, TrialConfig{});
+  EXPECT_EQ(r.outcome, TrialOutcome::kSuccess) << ToString(r.outcome) << ": " << r.detail;
+  const int thumb = *hand.FindFinger("thumb");
+  const int index = *hand.FindFinger("index");
+  const int middle = *hand.FindFinger("middle");
+  EXPECT_EQ(r.peak_finger_force_N[index], 0.0) << "not the trial measured: the index touched";
+  EXPECT_GT(r.final_finger_force_N[thumb], 1.0);
+  EXPECT_GT(r.final_finger_force_N[middle], 1.0);
+}
+
 }  // namespace
 }  // namespace vsg::sim
