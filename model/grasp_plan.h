@@ -22,9 +22,10 @@
 
 namespace vsg::model {
 
-/// Schema identifier of the current version: `object.path` (a mesh found relative to the plan
-/// file). ToJson writes it for a plan that records an object path, else kGraspPlanSchemaV1, so
-/// a plan without one reads back and writes out byte for byte as version 1.
+/// Schema identifier of the current version, which adds `object.path` (a mesh found relative to
+/// the plan file), `object.mass_kg`, `object.friction` and `hand.traits_sha256`. ToJson writes
+/// the lowest version that holds the plan: kGraspPlanSchemaV1 when it records none of the four,
+/// so a version-1 plan reads back and writes out byte for byte.
 inline constexpr std::string_view kGraspPlanSchema = "vsgrasp.grasp_plan/2";
 /// The first version, still read and written (for plans without `object.path`).
 inline constexpr std::string_view kGraspPlanSchemaV1 = "vsgrasp.grasp_plan/1";
