@@ -229,19 +229,6 @@ Eigen::Vector3d GraspExecutor::DesiredTip(int slot, double t_path_s) noexcept {
   return path[k].p_H_m + s * (path[k + 1].p_H_m - path[k].p_H_m);
 }
 
-bool GraspExecutor::AtAPushedStop(int f, const HandState& state) const noexcept {
-  if (tip_speed_[f] >= config_.completion.rest_speed_m_per_s) return false;
-  const model::Finger& finger = hand_->fingers()[f];
-  const double band = config_.contact_detection.stop_band_rad;
-  for (int k = finger.first_coordinate; k < finger.first_coordinate + finger.num_coordinates; ++k) {
-    // tau_ctrl_ and tau_gravity_ still hold the previous cycle's law (ComputeLaw comes next).
-    const double push = tau_ctrl_[k] - tau_gravity_[k];
-    if (state.q[k] <= hand_->lower_limits()[k] + band && push < 0.0) return true;
-    if (state.q[k] >= hand_->upper_limits()[k] - band && push > 0.0) return true;
-  }
-  return false;
-}
-
 void GraspExecutor::AdvancePhases(const HandState& state) noexcept {
   const double t = state.t_s;
   const double dt = t - t_prev_s_;
@@ -285,7 +272,8 @@ void GraspExecutor::AdvancePhases(const HandState& state) noexcept {
   for (int f : participants_) {
     if (f == thumb) continue;
     if (detector_.touching(f)) ++others_touching;
-    const bool blocked = !detector_.touching(f) && AtAPushedStop(f, state);
+    const bool blocked =
+        !detector_.touching(f) && tip_speed_[f] < config_.completion.rest_speed_m_per_s;
     blocked_time_s_[f] = blocked ? blocked_time_s_[f] + dt : 0.0;
   }
   const bool held = detector_.touching(thumb) && others_touching > 0;

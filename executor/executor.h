@@ -6,16 +6,19 @@
 /// Phases (hand): kApproach → (first contact) kAdaptive → (all in contact, tips at rest for
 /// the hold time) kGraspComplete → (RequestLift) kLift. The baseline skips kAdaptive.
 /// Any fault → kFault, latched, zero torque from then on.
-/// A finger out of reach: a participating finger other than the thumb that is not touching,
-/// whose fingertip is at rest (Completion::rest_speed_m_per_s) with one of its joints within
-/// ContactDetectionConfig::stop_band_rad of a limit and the law's torque on it (the command
-/// without the gravity compensation, of the previous cycle) pushing into that stop, for the
-/// completion hold time, can go no further towards the object: caging and completion count it
-/// as done as long as the thumb and another finger touch. Measured (the built-in 3-finger
-/// glue-stick plan, stick 20 mm towards the thumb and 10 mm towards the middle): the index,
-/// drawn by its spring, stopped at its abduction stop 13 mm from the stick; the thumb and the
-/// middle held the stick, but the grasp never completed and the arm lifted at the grasp
-/// timeout with the fingers still in the adaptive phase (dropped). Both controllers.
+/// A finger out of reach: a participating finger other than the thumb that is not touching and
+/// whose fingertip has been at rest (Completion::rest_speed_m_per_s) for the completion hold
+/// time has reached its law's equilibrium short of the object and will go no further: caging
+/// and completion count it as done as long as the thumb and another finger touch. Measured on
+/// the built-in 3-finger glue-stick plan, both with the thumb and the middle holding the stick:
+///  - stick 20 mm towards the thumb and 10 mm towards the middle: the index, drawn by its
+///    spring, stopped at its abduction stop 13 mm from the stick;
+///  - stick 10 mm towards the thumb and 15 mm towards the middle: the index came to rest
+///    relaxed at its spring's rest length l_0 from the thumb (the holds latched when the thumb
+///    pressed with the middle), the stick beside the thumb–index line;
+/// in both the grasp never completed and the arm lifted at the grasp timeout with the fingers
+/// still in the adaptive phase (dropped). The thumb always has to touch: a thumb that slid off
+/// holds up the grasp as before. Both controllers.
 ///
 /// The law, per cycle, in actuated coordinates (coupling folded in by the model):
 ///  - approach (phase 1), each participating finger on its planned path x_d(t) (piecewise
@@ -302,8 +305,6 @@ class GraspExecutor {
   ExecutorStatus Fault(ExecutorStatus status, int coordinate, model::HandVector* tau_cmd) noexcept;
   ExecutorStatus CheckInput(const HandState& state) noexcept;
   void AdvancePhases(const HandState& state) noexcept;
-  // Whether participating finger f is at rest at a joint stop its law pushed into last cycle.
-  bool AtAPushedStop(int f, const HandState& state) const noexcept;
   void ComputeLaw(const HandState& state) noexcept;
   // The approach impedance force K_c (x_d − x) − D_c ẋ on a fingertip [N, H].
   Eigen::Vector3d ApproachForce(int finger) const noexcept;
@@ -367,7 +368,7 @@ class GraspExecutor {
   ShapeMatrix shape_projector_{ShapeMatrix::Zero()};
   int shape_free_dims_{0};
   std::vector<double> tip_speed_;
-  // Per finger: how long it has been at rest at a stop its law pushes into, not touching [s].
+  // Per finger: how long it has been at rest, not touching [s].
   std::vector<double> blocked_time_s_;
 
   // Workspace.

@@ -584,70 +584,54 @@ TEST_P(ExecutorTest, BaselineKeepsFollowingThePathAfterContact) {
   }
 }
 
-// A finger out of reach (executor.h): every finger but the last touches; the last, at rest and
-// not touching, is put at the joint stop its law pushes into. After the completion hold time it
-// counts as done and the grasp completes. At the same posture 2 bands inside the limit it does
-// not, nor at the stop once the thumb lets go. The adaptive law: its springs pull the last
-// finger towards the thumb, into a stop for some coordinate; the baseline's path impedance
-// pushes a finger held at mid-range away from both stops of each joint (its target lies inside
-// the workspace), so it is not scripted here (the rule is the same code).
-TEST_P(ExecutorTest, AFingerAtAStopItsLawPushesIntoIsOutOfReach) {
+// A finger out of reach (executor.h): every finger but the last touches and rests; the last,
+// not touching, rests too. After the completion hold time it counts as done and the grasp
+// completes, in both controllers. While it moves it does not, nor once the thumb lets go.
+TEST_P(ExecutorTest, AFingerAtRestShortOfTheObjectIsOutOfReach) {
   const model::Hand& h = hand();
   const int last = h.num_fingers() - 1;
   const model::Finger& fl = h.fingers()[last];
-  {
-    const ExecutorConfig config = Config(Strategy::kAdaptive);
-    const double band = config.contact_detection.stop_band_rad;
-    // Runs to the state where every finger but the last touches, then puts the last finger's
-    // coordinate k at the stop its law pushes into, `inset` inside it; returns false when no
-    // coordinate's law pushes into a stop there.
-    auto run = [&](GraspExecutor* ex, Script* s, double* t, double inset) {
-      HandVector cmd;
-      RunCycles(ex, *s, t, 50, &cmd);
+  for (Strategy strategy : {Strategy::kAdaptive, Strategy::kNonAdaptive}) {
+    SCOPED_TRACE(ToString(strategy));
+    const ExecutorConfig config = Config(strategy);
+    const int hold_cycles = static_cast<int>(config.completion.hold_time_s / kDt_s);
+    // Every finger but the last touching, the last moving (1 rad/s on each joint) or not.
+    auto start = [&](Script* s, bool last_moving) {
       for (int f = 0; f < last; ++f) s->Push(h.fingers()[f].name);
-      RunCycles(ex, *s, t, 100, &cmd);
-      for (int k = fl.first_coordinate; k < fl.first_coordinate + fl.num_coordinates; ++k) {
-        for (bool lower : {true, false}) {
-          const HandVector q_before = s->q;
-          s->q[k] = lower ? h.lower_limits()[k] + inset : h.upper_limits()[k] - inset;
-          RunCycles(ex, *s, t, 1, &cmd);
-          const double push = ex->tau_before_feedback()[k] - ex->tau_gravity_compensation()[k];
-          if (lower ? push < 0.0 : push > 0.0) return true;
-          s->q = q_before;
-        }
-      }
-      return false;
+      if (last_moving) s->qd.segment(fl.first_coordinate, fl.num_coordinates).setConstant(1.0);
     };
     HandVector cmd;
     {
       GraspExecutor ex(h, config);
       Script s(h, kind());
       double t = 0.0;
-      ASSERT_TRUE(run(&ex, &s, &t, 0.0)) << "no stop the last finger's law pushes into";
-      EXPECT_FALSE(ex.out_of_reach(last));
-      RunCycles(&ex, s, &t, static_cast<int>(config.completion.hold_time_s / kDt_s) + 50, &cmd);
+      start(&s, false);
+      RunCycles(&ex, s, &t, hold_cycles / 2, &cmd);
+      EXPECT_FALSE(ex.out_of_reach(last)) << "before the hold time";
+      RunUntil(
+          &ex, s, &t, 2000, [&] { return ex.hand_phase() == HandPhase::kGraspComplete; }, &cmd);
+      EXPECT_EQ(ex.hand_phase(), HandPhase::kGraspComplete);
       EXPECT_TRUE(ex.out_of_reach(last));
       EXPECT_FALSE(ex.contact_detector().touching(last));
-      RunUntil(
-          &ex, s, &t, 1000, [&] { return ex.hand_phase() == HandPhase::kGraspComplete; }, &cmd);
-      EXPECT_EQ(ex.hand_phase(), HandPhase::kGraspComplete);
+      for (int f = 0; f < last; ++f) EXPECT_FALSE(ex.out_of_reach(f)) << h.fingers()[f].name;
     }
     {
       GraspExecutor ex(h, config);
       Script s(h, kind());
       double t = 0.0;
-      ASSERT_TRUE(run(&ex, &s, &t, 2.0 * band));
-      RunCycles(&ex, s, &t, 1000, &cmd);
-      EXPECT_FALSE(ex.out_of_reach(last)) << "outside the band";
+      start(&s, true);
+      RunCycles(&ex, s, &t, 2000, &cmd);
+      EXPECT_GT(ex.tip_speed_m_per_s(last), config.completion.rest_speed_m_per_s);
+      EXPECT_FALSE(ex.out_of_reach(last)) << "moving";
       EXPECT_NE(ex.hand_phase(), HandPhase::kGraspComplete);
     }
     {
       GraspExecutor ex(h, config);
       Script s(h, kind());
       double t = 0.0;
-      ASSERT_TRUE(run(&ex, &s, &t, 0.0));
+      start(&s, false);
       s.Push("thumb", 0.0);
-      RunCycles(&ex, s, &t, 1000, &cmd);
+      RunCycles(&ex, s, &t, 2000, &cmd);
       EXPECT_NE(ex.hand_phase(), HandPhase::kGraspComplete) << "completed without the thumb";
     }
   }

@@ -95,7 +95,7 @@ TEST(SqueezeHoldTrialTest, AThumbAtItsJointStopIsNotTakenForAContact) {
   EXPECT_EQ(r.outcome, TrialOutcome::kSuccess) << ToString(r.outcome) << ": " << r.detail;
 }
 
-// A finger out of reach (executor.h) on the trial that showed the need for it: the same plan,
+// A finger out of reach (executor.h) on the first trial that showed the need for it: the plan,
 // the stick 20 mm towards the thumb and 10 mm towards the middle, the seed of one of the
 // coverage map's trials there. The index, drawn by its spring, stops at its abduction stop
 // without reaching the stick, which the thumb and the middle hold. Before the rule the grasp
@@ -119,6 +119,28 @@ TEST(SqueezeHoldTrialTest, AFingerStoppedShortAtItsJointLimitDoesNotHoldUpTheGra
   EXPECT_EQ(r.peak_finger_force_N[index], 0.0) << "not the trial measured: the index touched";
   EXPECT_GT(r.final_finger_force_N[thumb], 1.0);
   EXPECT_GT(r.final_finger_force_N[middle], 1.0);
+}
+
+// The second: the stick 10 mm towards the thumb and 15 mm towards the middle. The index comes to
+// rest off its stops, relaxed at its spring's rest length from the thumb, beside the stick the
+// thumb and the middle hold; before the rule the arm lifted at the grasp timeout and the stick
+// dropped.
+TEST(SqueezeHoldTrialTest, AFingerAtRestBesideTheObjectDoesNotHoldUpTheGrasp) {
+  const datasets::LoadedPlan plan =
+      datasets::LoadPlan("builtin:dlr-hit-ii/glue-stick/3-finger-top");
+  const model::Hand hand = datasets::LoadHand(plan.plan.hand.name).hand;
+  const model::Object object = datasets::LoadObject(plan.plan.object.name).object;
+  TrialSpec spec;
+  spec.error_x_m = 0.010;
+  spec.error_y_m = 0.015;
+  spec.seed = 9475316150499092511ULL;
+  const TrialResult r =
+      RunTrial(hand, object, plan.plan, executor::Strategy::kAdaptive, spec, TrialConfig{});
+  EXPECT_EQ(r.outcome, TrialOutcome::kSuccess) << ToString(r.outcome) << ": " << r.detail;
+  const int index = *hand.FindFinger("index");
+  EXPECT_EQ(r.peak_finger_force_N[index], 0.0) << "not the trial measured: the index touched";
+  EXPECT_GT(r.final_finger_force_N[*hand.FindFinger("thumb")], 1.0);
+  EXPECT_GT(r.final_finger_force_N[*hand.FindFinger("middle")], 1.0);
 }
 
 }  // namespace
