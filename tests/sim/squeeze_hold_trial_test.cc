@@ -1,3 +1,4 @@
+// Executor rules on the measured trials that called for them (each test says which).
 // ExecutorConfig::hold_planned_squeeze on the trial that showed the need for it: the planner's
 // 3-finger glue-stick plan (the built-in one, DLR/HIT II), the stick 25 mm towards the fingers,
 // seed 1. The index and middle touch first and push the stick back; before the squeeze hold
@@ -8,6 +9,7 @@
 // hold, the thumb keeps closing until it presses on the stick with the planned squeeze.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -19,20 +21,41 @@
 namespace vsg::sim {
 namespace {
 
-TEST(SqueezeHoldTrialTest, TheThumbReachesAStickPushedTowardsTheFingers) {
-  const datasets::LoadedPlan plan =
-      datasets::LoadPlan("builtin:dlr-hit-ii/glue-stick/3-finger-top");
-  const model::Hand hand = datasets::LoadHand(plan.plan.hand.name).hand;
-  const model::Object object = datasets::LoadObject(plan.plan.object.name).object;
+// The built-in 3-finger glue-stick plan (the planner's, DLR/HIT II) with its hand and object.
+struct GlueStickPlan {
+  datasets::LoadedPlan plan = datasets::LoadPlan("builtin:dlr-hit-ii/glue-stick/3-finger-top");
+  model::Hand hand = datasets::LoadHand(plan.plan.hand.name).hand;
+  model::Object object = datasets::LoadObject(plan.plan.object.name).object;
+  int finger(const char* name) const { return *hand.FindFinger(name); }
+};
+
+// One adaptive trial of the plan, the stick displaced by (x, y) [m], with the given seed.
+TrialResult RunAdaptive(const GlueStickPlan& g, double x_m, double y_m, std::uint64_t seed,
+                        std::ostream* log = nullptr) {
   TrialSpec spec;
-  spec.error_x_m = -0.025;
-  spec.seed = 1;
-  const TrialResult r =
-      RunTrial(hand, object, plan.plan, executor::Strategy::kAdaptive, spec, TrialConfig{});
+  spec.error_x_m = x_m;
+  spec.error_y_m = y_m;
+  spec.seed = seed;
+  return RunTrial(g.hand, g.object, g.plan.plan, executor::Strategy::kAdaptive, spec, TrialConfig{},
+                  log);
+}
+
+// The out-of-reach trials: lifted by the thumb and the middle, the index never touching.
+void ExpectLiftedWithoutTheIndex(const GlueStickPlan& g, const TrialResult& r) {
   EXPECT_EQ(r.outcome, TrialOutcome::kSuccess) << ToString(r.outcome) << ": " << r.detail;
-  const int thumb = *hand.FindFinger("thumb");
-  const int index = *hand.FindFinger("index");
-  ASSERT_EQ(hand.fingers()[r.first_contact_finger].name, "index") << "not the trial measured";
+  EXPECT_EQ(r.peak_finger_force_N[g.finger("index")], 0.0)
+      << "not the trial measured: the index touched";
+  EXPECT_GT(r.final_finger_force_N[g.finger("thumb")], 1.0);
+  EXPECT_GT(r.final_finger_force_N[g.finger("middle")], 1.0);
+}
+
+TEST(SqueezeHoldTrialTest, TheThumbReachesAStickPushedTowardsTheFingers) {
+  const GlueStickPlan g;
+  const TrialResult r = RunAdaptive(g, -0.025, 0.0, 1);
+  EXPECT_EQ(r.outcome, TrialOutcome::kSuccess) << ToString(r.outcome) << ": " << r.detail;
+  const int thumb = g.finger("thumb");
+  const int index = g.finger("index");
+  ASSERT_EQ(r.first_contact_finger, index) << "not the trial measured";
   // The planned squeeze is K (d_p − l_0) = 2.2 N per thumb spring for this plan; the thumb
   // opposes two of them. 1 N is well above the 0.05 N a touch counts at and well below what
   // the two springs pull with.
@@ -48,17 +71,10 @@ TEST(SqueezeHoldTrialTest, TheThumbReachesAStickPushedTowardsTheFingers) {
 // the thumb and a finger"). Oracle from the trial's own log: no row has the thumb detected
 // before a row where it touches (force above the trial's contact force).
 TEST(SqueezeHoldTrialTest, AThumbAtItsJointStopIsNotTakenForAContact) {
-  const datasets::LoadedPlan plan =
-      datasets::LoadPlan("builtin:dlr-hit-ii/glue-stick/3-finger-top");
-  const model::Hand hand = datasets::LoadHand(plan.plan.hand.name).hand;
-  const model::Object object = datasets::LoadObject(plan.plan.object.name).object;
-  TrialSpec spec;
-  spec.error_x_m = -0.030;
-  spec.seed = 1;
+  const GlueStickPlan g;
   const TrialConfig config;
   std::ostringstream log;
-  const TrialResult r =
-      RunTrial(hand, object, plan.plan, executor::Strategy::kAdaptive, spec, config, &log);
+  const TrialResult r = RunAdaptive(g, -0.030, 0.0, 1, &log);
   std::istringstream in(log.str());
   std::string line;
   std::getline(in, line);
@@ -102,23 +118,8 @@ TEST(SqueezeHoldTrialTest, AThumbAtItsJointStopIsNotTakenForAContact) {
 // never completed, the arm lifted at the grasp timeout with the fingers still in the adaptive
 // phase and the stick dropped out (dropped_on_lift); now the grasp completes without the index.
 TEST(SqueezeHoldTrialTest, AFingerStoppedShortAtItsJointLimitDoesNotHoldUpTheGrasp) {
-  const datasets::LoadedPlan plan =
-      datasets::LoadPlan("builtin:dlr-hit-ii/glue-stick/3-finger-top");
-  const model::Hand hand = datasets::LoadHand(plan.plan.hand.name).hand;
-  const model::Object object = datasets::LoadObject(plan.plan.object.name).object;
-  TrialSpec spec;
-  spec.error_x_m = 0.020;
-  spec.error_y_m = 0.010;
-  spec.seed = 14025891385868559547ULL;
-  const TrialResult r =
-      RunTrial(hand, object, plan.plan, executor::Strategy::kAdaptive, spec, TrialConfig{});
-  EXPECT_EQ(r.outcome, TrialOutcome::kSuccess) << ToString(r.outcome) << ": " << r.detail;
-  const int thumb = *hand.FindFinger("thumb");
-  const int index = *hand.FindFinger("index");
-  const int middle = *hand.FindFinger("middle");
-  EXPECT_EQ(r.peak_finger_force_N[index], 0.0) << "not the trial measured: the index touched";
-  EXPECT_GT(r.final_finger_force_N[thumb], 1.0);
-  EXPECT_GT(r.final_finger_force_N[middle], 1.0);
+  const GlueStickPlan g;
+  ExpectLiftedWithoutTheIndex(g, RunAdaptive(g, 0.020, 0.010, 14025891385868559547ULL));
 }
 
 // The second: the stick 10 mm towards the thumb and 15 mm towards the middle. The index comes to
@@ -126,21 +127,8 @@ TEST(SqueezeHoldTrialTest, AFingerStoppedShortAtItsJointLimitDoesNotHoldUpTheGra
 // thumb and the middle hold; before the rule the arm lifted at the grasp timeout and the stick
 // dropped.
 TEST(SqueezeHoldTrialTest, AFingerAtRestBesideTheObjectDoesNotHoldUpTheGrasp) {
-  const datasets::LoadedPlan plan =
-      datasets::LoadPlan("builtin:dlr-hit-ii/glue-stick/3-finger-top");
-  const model::Hand hand = datasets::LoadHand(plan.plan.hand.name).hand;
-  const model::Object object = datasets::LoadObject(plan.plan.object.name).object;
-  TrialSpec spec;
-  spec.error_x_m = 0.010;
-  spec.error_y_m = 0.015;
-  spec.seed = 9475316150499092511ULL;
-  const TrialResult r =
-      RunTrial(hand, object, plan.plan, executor::Strategy::kAdaptive, spec, TrialConfig{});
-  EXPECT_EQ(r.outcome, TrialOutcome::kSuccess) << ToString(r.outcome) << ": " << r.detail;
-  const int index = *hand.FindFinger("index");
-  EXPECT_EQ(r.peak_finger_force_N[index], 0.0) << "not the trial measured: the index touched";
-  EXPECT_GT(r.final_finger_force_N[*hand.FindFinger("thumb")], 1.0);
-  EXPECT_GT(r.final_finger_force_N[*hand.FindFinger("middle")], 1.0);
+  const GlueStickPlan g;
+  ExpectLiftedWithoutTheIndex(g, RunAdaptive(g, 0.010, 0.015, 9475316150499092511ULL));
 }
 
 }  // namespace
