@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,6 +19,7 @@
 #include "model/grasp_plan.h"
 #include "planner/plan.h"
 #include "sim/trial.h"
+#include "tests/sim/trial_log.h"
 
 namespace vsg::sim {
 namespace {
@@ -41,28 +41,6 @@ struct SideGlueStick {
 const SideGlueStick& Fixture() {
   static const SideGlueStick fx;
   return fx;
-}
-
-// The CSV log as columns by header name.
-std::map<std::string, std::vector<std::string>> ReadCsv(const std::string& text) {
-  std::istringstream in(text);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  {
-    std::istringstream h(line);
-    std::string cell;
-    while (std::getline(h, cell, ',')) names.push_back(cell);
-  }
-  std::map<std::string, std::vector<std::string>> columns;
-  while (std::getline(in, line)) {
-    std::istringstream row(line);
-    std::string cell;
-    for (std::size_t i = 0; i < names.size() && std::getline(row, cell, ','); ++i) {
-      columns[names[i]].push_back(cell);
-    }
-  }
-  return columns;
 }
 
 void ExpectSideGraspSucceeds(executor::Strategy strategy) {
@@ -96,7 +74,7 @@ void ExpectSideGraspSucceeds(executor::Strategy strategy) {
   }
 
   // The arm approach from the log: the rows of phase arm_approach, first and last.
-  const auto columns = ReadCsv(log.str());
+  const auto columns = testing::ReadCsv(log.str());
   const std::vector<std::string>& phase = columns.at("phase");
   std::size_t first = phase.size(), last = 0;
   for (std::size_t k = 0; k < phase.size(); ++k) {

@@ -17,6 +17,7 @@
 #include "datasets/catalogue.h"
 #include "datasets/plans.h"
 #include "sim/trial.h"
+#include "tests/sim/trial_log.h"
 
 namespace vsg::sim {
 namespace {
@@ -75,38 +76,24 @@ TEST(SqueezeHoldTrialTest, AThumbAtItsJointStopIsNotTakenForAContact) {
   const TrialConfig config;
   std::ostringstream log;
   const TrialResult r = RunAdaptive(g, -0.030, 0.0, 1, &log);
-  std::istringstream in(log.str());
-  std::string line;
-  std::getline(in, line);
-  auto split = [](const std::string& text) {
-    std::vector<std::string> out;
-    std::stringstream ss(text);
-    for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
-    return out;
-  };
-  const std::vector<std::string> header = split(line);
-  auto column = [&](const std::string& name) {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == name) return i;
-    }
-    ADD_FAILURE() << "no column " << name;
-    return std::size_t{0};
-  };
-  const std::size_t c_contact = column("thumb_contact"), c_force = column("thumb_force_N");
-  const std::size_t c_q = column("thumb_j2_q_rad");
+  const auto columns = testing::ReadCsv(log.str());
+  const std::vector<std::string>& t = columns.at("t_s");
+  const std::vector<std::string>& contact = columns.at("thumb_contact");
+  const std::vector<std::string>& force = columns.at("thumb_force_N");
+  const std::vector<std::string>& q = columns.at("thumb_j2_q_rad");
+  const std::size_t rows = t.size();
+  ASSERT_EQ(contact.size(), rows);
+  ASSERT_EQ(force.size(), rows);
+  ASSERT_EQ(q.size(), rows);
   bool touched = false, at_stop = false;
-  int rows = 0;
-  while (std::getline(in, line)) {
-    const std::vector<std::string> row = split(line);
-    ASSERT_EQ(row.size(), header.size());
-    ++rows;
-    touched = touched || std::stod(row[c_force]) > config.contact_force_N;
-    at_stop = at_stop || std::stod(row[c_q]) < 0.01;
+  for (std::size_t k = 0; k < rows; ++k) {
+    touched = touched || std::stod(force[k]) > config.contact_force_N;
+    at_stop = at_stop || std::stod(q[k]) < 0.01;
     if (!touched) {
-      ASSERT_EQ(row[c_contact], "0") << "the thumb detected before it touched, t " << row[0];
+      ASSERT_EQ(contact[k], "0") << "the thumb detected before it touched, t " << t[k];
     }
   }
-  EXPECT_GT(rows, 100);
+  EXPECT_GT(rows, 100u);
   EXPECT_TRUE(at_stop) << "not the trial measured: the thumb's distal joint never neared its stop";
   EXPECT_EQ(r.outcome, TrialOutcome::kSuccess) << ToString(r.outcome) << ": " << r.detail;
 }
