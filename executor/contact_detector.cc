@@ -79,8 +79,8 @@ void ContactDetector::Update(double t_s, const Eigen::Ref<const model::HandVecto
     if (!monitored_[fi]) continue;
     const model::Finger& f = hand_->fingers()[fi];
     double ratio = 0.0;
+    const double band = config_.stop_band_rad;
     for (int k = f.first_coordinate; k < f.first_coordinate + f.num_coordinates; ++k) {
-      const double band = config_.stop_band_rad;
       const bool lower_stop = q[k] <= hand_->lower_limits()[k] + band && tau_ext_[k] > 0.0;
       const bool upper_stop = q[k] >= hand_->upper_limits()[k] - band && tau_ext_[k] < 0.0;
       if (lower_stop || upper_stop) continue;  // the stop's torque, not a contact

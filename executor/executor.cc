@@ -82,7 +82,7 @@ GraspExecutor::GraspExecutor(const model::Hand& hand, ExecutorConfig config)
       x_d_(hand.fingers().size(), Eigen::Vector3d::Zero()),
       x_p_(hand.fingers().size(), Eigen::Vector3d::Zero()),
       tip_speed_(hand.fingers().size(), 0.0),
-      blocked_time_s_(hand.fingers().size(), 0.0) {
+      rest_without_contact_s_(hand.fingers().size(), 0.0) {
   const int n = hand.num_coordinates();
   for (std::size_t s = 0; s < participants_.size(); ++s) {
     slot_of_finger_[participants_[s]] = static_cast<int>(s);
@@ -147,7 +147,7 @@ void GraspExecutor::Reset() noexcept {
     const model::Finger& finger = hand_->fingers()[f];
     const int slot = slot_of_finger_[f];
     tip_speed_[f] = 0.0;
-    blocked_time_s_[f] = 0.0;
+    rest_without_contact_s_[f] = 0.0;
     null_space_hold_[f] = false;
     q_null_space_[f].setZero(finger.num_coordinates);
     P_null_space_[f].setZero(finger.num_coordinates, finger.num_coordinates);
@@ -268,13 +268,13 @@ void GraspExecutor::AdvancePhases(const HandState& state) noexcept {
   }
   // Fingers out of reach (file comment); the thumb (participants_[0]) never is.
   const int thumb = participants_.front();
+  const auto at_rest = [&](int f) { return tip_speed_[f] < config_.completion.rest_speed_m_per_s; };
   int others_touching = 0;
   for (int f : participants_) {
     if (f == thumb) continue;
     if (detector_.touching(f)) ++others_touching;
-    const bool blocked =
-        !detector_.touching(f) && tip_speed_[f] < config_.completion.rest_speed_m_per_s;
-    blocked_time_s_[f] = blocked ? blocked_time_s_[f] + dt : 0.0;
+    const bool resting_short = !detector_.touching(f) && at_rest(f);
+    rest_without_contact_s_[f] = resting_short ? rest_without_contact_s_[f] + dt : 0.0;
   }
   const bool held = detector_.touching(thumb) && others_touching > 0;
   auto done = [&](int f) {
@@ -308,7 +308,7 @@ void GraspExecutor::AdvancePhases(const HandState& state) noexcept {
   if (hand_phase_ == HandPhase::kApproach || hand_phase_ == HandPhase::kAdaptive) {
     bool settled = true;
     for (int f : participants_) {
-      settled = settled && done(f) && tip_speed_[f] < config_.completion.rest_speed_m_per_s;
+      settled = settled && done(f) && at_rest(f);
     }
     rest_time_s_ = settled ? rest_time_s_ + dt : 0.0;
     if (settled && rest_time_s_ >= config_.completion.hold_time_s - 1e-9) {

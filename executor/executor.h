@@ -298,7 +298,7 @@ class GraspExecutor {
   double rest_time_s() const { return rest_time_s_; }
   /// Whether finger f is out of reach (file comment) in the last Update.
   bool out_of_reach(int finger) const {
-    return blocked_time_s_[finger] >= config_.completion.hold_time_s - 1e-9;
+    return rest_without_contact_s_[finger] >= config_.completion.hold_time_s - 1e-9;
   }
 
  private:
@@ -369,7 +369,7 @@ class GraspExecutor {
   int shape_free_dims_{0};
   std::vector<double> tip_speed_;
   // Per finger: how long it has been at rest, not touching [s].
-  std::vector<double> blocked_time_s_;
+  std::vector<double> rest_without_contact_s_;
 
   // Workspace.
   Fingertips tips_;
